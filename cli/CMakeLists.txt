@@ -1,0 +1,9 @@
+# The `otaform` executable: subcommands sim, run, ...
+add_executable(otaform
+  common_options.cc
+  main.cc
+  sim_command.cc
+)
+target_link_libraries(otaform PRIVATE
+  otaform::config otaform::sim otaform::output
+  CLI11::CLI11 spdlog::spdlog otaform_warnings)

@@ -1,0 +1,32 @@
+#pragma once
+/// Options and helpers shared by the subcommands that run a scenario.
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "core/scenario.h"
+
+namespace otaform::cli {
+
+struct CommonOptions {
+  std::string scenario;
+  std::string out;
+  std::optional<std::uint64_t> seed;
+  bool plots = true;
+
+  void add_to(CLI::App& cmd);
+  /// --out, or out/<scenario name> by default.
+  std::filesystem::path out_dir(const core::Scenario& s) const;
+};
+
+/// One log line per finished run: outcome, MSE change, transmissions.
+void log_run_summary(const nlohmann::json& run);
+/// Logs each plotting failure as a warning (plots are optional; the data files are written).
+void warn_plot_failures(const std::string& errors);
+
+}  // namespace otaform::cli

@@ -1,0 +1,45 @@
+// otaform: the command-line front door.
+//   otaform sim SCENARIO   the reference simulator (one process)
+//   otaform run SCENARIO   the distributed runtime on this machine (one process per agent)
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "cli/sim_command.h"
+#include "config/scenario_error.h"
+
+namespace {
+
+void set_log_level(const std::string& level) {
+  spdlog::set_level(spdlog::level::from_str(level));
+  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"otaform: over-the-air consensus formation control, simulated and distributed"};
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.parse_complete_callback([&] { set_log_level(log_level); });
+
+  int exit_code = 0;
+  otaform::cli::add_sim_command(app, exit_code);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const otaform::config::ScenarioError& e) {
+    std::fprintf(stderr, "otaform: invalid scenario: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "otaform: error: %s\n", e.what());
+    return 1;
+  }
+  return exit_code;
+}

@@ -1,0 +1,52 @@
+#include "cli/sim_command.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <memory>
+
+#include "cli/common_options.h"
+#include "config/scenario_loader.h"
+#include "core/schedule.h"
+#include "output/output_directory.h"
+#include "output/progress.h"
+#include "sim/simulator.h"
+
+namespace otaform::cli {
+namespace {
+
+int run_sim(const CommonOptions& opt) {
+  const core::Scenario scenario = config::load_scenario(opt.scenario, opt.seed);
+  const auto out_dir = opt.out_dir(scenario);
+  spdlog::info("sim: scenario '{}' ({} runs, seed {}) -> {}", scenario.name, scenario.runs.size(),
+               scenario.seed, out_dir.string());
+  output::OutputDirectory out(out_dir, scenario, "sim");
+  const auto start = std::chrono::steady_clock::now();
+  for (const auto& run : scenario.runs) {
+    auto& recorder = out.begin_run(run);
+    output::Progress progress(run.slug, core::Schedule(run.timing, run.seed).rounds());
+    const auto run_start = std::chrono::steady_clock::now();
+    sim::simulate_run(run, recorder, [&](int done, int /*total*/) { progress.update(done); });
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - run_start).count();
+    const auto summary = out.end_run({{"wall_ms", ms}});
+    progress.finish(summary["outcome"].get<std::string>());
+    log_run_summary(summary);
+  }
+  const double total_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  out.summary().set("wall_ms", total_ms);
+  if (opt.plots) warn_plot_failures(out.finish());
+  spdlog::info("sim: done in {:.1f} ms; wrote {}", total_ms, out.summary().path().string());
+  return 0;
+}
+
+}  // namespace
+
+void add_sim_command(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<CommonOptions>();
+  CLI::App* cmd = app.add_subcommand("sim", "Run every run of a scenario in one process (no DDS)");
+  opt->add_to(*cmd);
+  cmd->callback([opt, &exit_code]() { exit_code = run_sim(*opt); });
+}
+
+}  // namespace otaform::cli

@@ -1,0 +1,33 @@
+#include "config/json_file.h"
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "config/scenario_error.h"
+
+namespace otaform::config {
+
+nlohmann::json read_json_file(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ScenarioError(file.string(), "", "cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    // nlohmann: "[json.exception.parse_error.101] parse error at line 3, column 5: <detail>".
+    static const std::regex kPosition("parse error at line ([0-9]+), column ([0-9]+): (.*)");
+    std::smatch m;
+    const std::string what = e.what();
+    const std::string expectation = std::regex_search(what, m, kPosition)
+                                        ? "invalid JSON at line " + m.str(1) + ", column " +
+                                              m.str(2) + " (byte " + std::to_string(e.byte) +
+                                              "): " + m.str(3)
+                                        : "invalid JSON: " + what;
+    throw ScenarioError(file.string(), "", expectation);
+  }
+}
+
+}  // namespace otaform::config

@@ -1,0 +1,40 @@
+#include "config/scenario_error.h"
+
+#include <utility>
+
+namespace otaform::config {
+namespace {
+
+std::string message(const std::string& field_path, const std::string& value,
+                    const std::string& expectation) {
+  const std::string where = field_path.empty() ? "(top level)" : field_path;
+  return value.empty() ? where + ": " + expectation : where + " = " + value + ", " + expectation;
+}
+
+}  // namespace
+
+ScenarioError::ScenarioError(std::string field_path, std::string value, std::string expectation)
+    : std::runtime_error(message(field_path, value, expectation)),
+      field_path_(std::move(field_path)),
+      value_(std::move(value)),
+      expectation_(std::move(expectation)) {}
+
+std::string error_value_text(const nlohmann::json& value) {
+  constexpr std::size_t kMaxLength = 80;
+  std::string text = value.dump();
+  if (text.size() > kMaxLength) {
+    text = text.substr(0, kMaxLength - 3) + "...";
+  }
+  return text;
+}
+
+void throw_at(const JsonPath& path, const nlohmann::json& value, std::string expectation) {
+  throw ScenarioError(path.str(), error_value_text(value), std::move(expectation));
+}
+
+ScenarioError in_file(const ScenarioError& error, const std::string& file) {
+  const std::string where = error.field_path().empty() ? file : file + ": " + error.field_path();
+  return ScenarioError(where, error.value(), error.expectation());
+}
+
+}  // namespace otaform::config

@@ -1,0 +1,48 @@
+#include "config/scenario_hash.h"
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "config/scenario_document.h"
+
+namespace otaform::config {
+namespace {
+
+std::string hex64(std::uint64_t value) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(value));
+  return text;
+}
+
+}  // namespace
+
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (const char c : bytes) {
+    hash ^= static_cast<unsigned char>(c);
+    hash *= 0x100000001b3ULL;
+  }
+  return hash;
+}
+
+std::string scenario_hash(const core::Scenario& scenario) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (const core::RunSpec& run : scenario.runs) {
+    nlohmann::json doc = run_document(run);
+    if (run.channel.coefficients.trace) {
+      // The contents, not the path: the same trace read from elsewhere gives the same digest.
+      nlohmann::json& coefficients = doc["channel"]["coefficients"];
+      coefficients.erase("file");
+      coefficients["trace_fnv1a64"] =
+          hex64(fnv1a64(trace_document(*run.channel.coefficients.trace).dump()));
+    }
+    runs.push_back({{"label", run.label}, {"slug", run.slug}, {"seed", run.seed}, {"run", doc}});
+  }
+  const nlohmann::json canonical = {{"format", "otaform-scenario/1"},
+                                    {"name", scenario.name},
+                                    {"seed", scenario.seed},
+                                    {"runs", runs}};
+  return hex64(fnv1a64(canonical.dump()));
+}
+
+}  // namespace otaform::config

@@ -1,0 +1,29 @@
+#include "core/formation_agent.h"
+
+#include "core/dynamics_factory.h"
+#include "core/integrator.h"
+
+namespace otaform::core {
+
+FormationAgent::FormationAgent(const AgentSpec& spec, const IntegratorSpec& integrator)
+    : id_(spec.id),
+      displacement_(spec.displacement),
+      integrator_(integrator),
+      system_(make_tracking_system(spec.dynamics)),
+      x_(system_->initial_state(spec.position, spec.heading)),
+      reference_(spec.position),
+      initial_heading_(spec.heading) {}
+
+double FormationAgent::heading() const {
+  return system_->heading(x_).value_or(initial_heading_);
+}
+
+SlotVector FormationAgent::broadcast() const {
+  SlotVector s;
+  s << shifted_position(), 1.0;
+  return s;
+}
+
+void FormationAgent::flow(double t0, double t1) { integrate(*system_, reference_, t0, t1, integrator_, x_); }
+
+}  // namespace otaform::core

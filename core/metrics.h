@@ -1,0 +1,29 @@
+#pragma once
+/// Formation metrics and transmission accounting.
+
+#include <vector>
+
+#include "core/types.h"
+
+namespace otaform::core {
+
+/// MSE_k = (1/n) sum_i ||p~_i - mean_j p~_j||^2  (formation error of the shifted positions).
+double formation_mse(const std::vector<Vec2>& shifted);
+/// Delta(x) = max_ij ||x_i - x_j||.
+double disagreement(const std::vector<Vec2>& x);
+/// Directed links j -> i with i != j and a nonzero coefficient.
+int active_links(const Matrix& links);
+
+/// Orthogonal transmissions of one round.
+struct TransmissionCount {
+  long long ota = 0;           ///< one slot per component plus the normalization slot: kSlots
+  long long node_to_node = 0;  ///< kDim per active directed link j -> i, j != i
+  TransmissionCount& operator+=(const TransmissionCount& o) {
+    ota += o.ota;
+    node_to_node += o.node_to_node;
+    return *this;
+  }
+};
+TransmissionCount round_transmissions(int active_link_count);
+
+}  // namespace otaform::core

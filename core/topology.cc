@@ -1,0 +1,82 @@
+#include "core/topology.h"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/random_stream.h"
+
+namespace otaform::core {
+namespace {
+
+/// Nodes reachable from node 0 following edges forward (forward = true: j -> i) or backward.
+int reachable_from_first(const Matrix& a, bool forward) {
+  const int n = static_cast<int>(a.rows());
+  std::vector<char> seen(n, 0);
+  std::vector<int> stack{0};
+  seen[0] = 1;
+  int count = 1;
+  while (!stack.empty()) {
+    const int u = stack.back();
+    stack.pop_back();
+    for (int v = 0; v < n; ++v) {
+      const double edge = forward ? a(v, u) : a(u, v);
+      if (edge != 0.0 && !seen[v]) {
+        seen[v] = 1;
+        ++count;
+        stack.push_back(v);
+      }
+    }
+  }
+  return count;
+}
+
+Matrix erdos_renyi(int n, double p, std::uint64_t seed, int round, int attempt) {
+  RandomStream rng(seed, StreamPurpose::kTopology, static_cast<std::uint64_t>(round),
+                   static_cast<std::uint64_t>(attempt));
+  Matrix a = Matrix::Identity(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i != j && rng.uniform() < p) a(i, j) = 1.0;
+    }
+  }
+  return a;
+}
+
+}  // namespace
+
+bool is_strongly_connected(const Matrix& adjacency) {
+  const int n = static_cast<int>(adjacency.rows());
+  if (n <= 1) return true;
+  return reachable_from_first(adjacency, true) == n && reachable_from_first(adjacency, false) == n;
+}
+
+Matrix ring_topology(int n) {
+  Matrix a = Matrix::Identity(n, n);
+  for (int j = 0; j < n && n > 1; ++j) a((j + 1) % n, j) = 1.0;
+  return a;
+}
+
+Matrix complete_topology(int n) { return Matrix::Ones(n, n); }
+
+Matrix draw_topology(const TopologySpec& spec, int n, std::uint64_t seed, int round,
+                     int max_attempts) {
+  switch (spec.kind) {
+    case TopologyKind::kComplete:
+      return complete_topology(n);
+    case TopologyKind::kRing:
+      return ring_topology(n);
+    case TopologyKind::kErdosRenyi:
+      break;
+  }
+  for (int attempt = 0; attempt < max_attempts; ++attempt) {
+    Matrix a = erdos_renyi(n, spec.edge_probability, seed, round, attempt);
+    if (is_strongly_connected(a)) return a;
+  }
+  throw std::runtime_error("topology: no strongly connected Erdos-Renyi graph with n = " +
+                           std::to_string(n) + ", p = " + std::to_string(spec.edge_probability) +
+                           " in " + std::to_string(max_attempts) + " draws of round " +
+                           std::to_string(round));
+}
+
+}  // namespace otaform::core

@@ -1,0 +1,36 @@
+#pragma once
+#include "core/scenario.h"
+#include "core/tracking_system.h"
+
+namespace otaform::core {
+
+/// Unicycle p' = v e(th), th' = omega, e = [cos th, sin th], driven by the paper's headway law:
+///   eps = kappa ||p - r||, q = p + eps e, z = q - r, F(z) = -gamma z + mu J z, J = [[0,-1],[1,0]],
+///   v = e.F / (1 + kappa e.(p-r)/||p-r||),  omega = (J e).F / eps.
+/// The paper prints omega = e.F / eps; only (J e).F gives q' = F(z) (DESIGN.md). Then
+/// ||z(t)|| = e^{-gamma t} ||z(0)|| and (1-kappa)||p-r|| <= ||z|| <= (1+kappa)||p-r|| give
+/// Assumption 1 with C = (1+kappa)/(1-kappa), lambda = gamma. At p = r: v = omega = 0.
+class Unicycle final : public TrackingSystem {
+ public:
+  explicit Unicycle(const UnicycleParams& params);
+
+  std::string_view name() const override { return "unicycle"; }
+  int state_dim() const override { return 3; }
+  State initial_state(const Vec2& p, double heading) const override;
+  void derivative(const State& x, const Vec2& r, State& dx) const override;
+  Vec2 position(const State& x) const override { return x.head<2>(); }
+  std::optional<double> heading(const State& x) const override { return x(2); }
+  std::optional<TrackingBound> bound() const override;
+
+  /// Inputs (v, omega) of the law at state x; exposed for tests.
+  Vec2 control(const State& x, const Vec2& r) const;
+  /// Headway point q = p + kappa ||p - r|| e(th).
+  Vec2 headway_point(const State& x, const Vec2& r) const;
+  /// F(z) = -gamma z + mu J z.
+  Vec2 headway_field(const Vec2& z) const;
+
+ private:
+  UnicycleParams params_;
+};
+
+}  // namespace otaform::core

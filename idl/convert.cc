@@ -1,0 +1,171 @@
+#include "idl/convert.h"
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+namespace otaform::idl {
+namespace {
+
+template <class Vec, std::size_t N>
+void copy_out(const Vec& v, std::array<double, N>& out) {
+  for (std::size_t s = 0; s < N; ++s) out[s] = v(static_cast<Eigen::Index>(s));
+}
+
+template <class Vec, std::size_t N>
+void copy_in(const std::array<double, N>& in, Vec& v) {
+  for (std::size_t s = 0; s < N; ++s) v(static_cast<Eigen::Index>(s)) = in[s];
+}
+
+std::uint16_t to_id(int id) { return static_cast<std::uint16_t>(id); }
+
+}  // namespace
+
+void to_wire(const TickMsg& msg, wire::Tick& out) {
+  out.run(msg.run);
+  out.round(msg.round);
+  out.t(msg.t);
+  out.t_next(msg.t_next);
+  out.final(msg.final);
+}
+
+void from_wire(const wire::Tick& in, TickMsg& out) {
+  out.run = in.run();
+  out.round = in.round();
+  out.t = in.t();
+  out.t_next = in.t_next();
+  out.final = in.final();
+}
+
+void to_wire(const BroadcastMsg& msg, wire::Broadcast& out) {
+  out.agent(to_id(msg.agent));
+  out.run(msg.run);
+  out.round(msg.round);
+  copy_out(msg.slots, out.slots());
+  copy_out(msg.position, out.position());
+  out.heading(msg.heading);
+  copy_out(msg.reference, out.reference());
+}
+
+void from_wire(const wire::Broadcast& in, BroadcastMsg& out) {
+  out.agent = in.agent();
+  out.run = in.run();
+  out.round = in.round();
+  copy_in(in.slots(), out.slots);
+  copy_in(in.position(), out.position);
+  out.heading = in.heading();
+  copy_in(in.reference(), out.reference);
+}
+
+void to_wire(const AggregateMsg& msg, wire::Aggregate& out) {
+  out.receiver(to_id(msg.receiver));
+  out.run(msg.run);
+  out.round(msg.round);
+  out.t(msg.t);
+  out.t_next(msg.t_next);
+  copy_out(msg.nu, out.nu());
+  copy_out(msg.zeta, out.zeta());
+  out.contributors(to_id(msg.contributors));
+  out.valid(msg.valid);
+}
+
+void from_wire(const wire::Aggregate& in, AggregateMsg& out) {
+  out.receiver = in.receiver();
+  out.run = in.run();
+  out.round = in.round();
+  out.t = in.t();
+  out.t_next = in.t_next();
+  copy_in(in.nu(), out.nu);
+  copy_in(in.zeta(), out.zeta);
+  out.contributors = in.contributors();
+  out.valid = in.valid();
+}
+
+void to_wire(const LinkMsg& msg, wire::LinkMessage& out) {
+  out.receiver(to_id(msg.receiver));
+  out.transmitter(to_id(msg.transmitter));
+  out.run(msg.run);
+  out.round(msg.round);
+  out.t(msg.t);
+  out.t_next(msg.t_next);
+  copy_out(msg.value, out.value());
+  out.weight(msg.weight);
+  out.link_count(to_id(msg.link_count));
+}
+
+void from_wire(const wire::LinkMessage& in, LinkMsg& out) {
+  out.receiver = in.receiver();
+  out.transmitter = in.transmitter();
+  out.run = in.run();
+  out.round = in.round();
+  out.t = in.t();
+  out.t_next = in.t_next();
+  copy_in(in.value(), out.value);
+  out.weight = in.weight();
+  out.link_count = in.link_count();
+}
+
+void to_wire(const ChannelReportMsg& msg, wire::ChannelReport& out) {
+  out.run(msg.run);
+  out.round(msg.round);
+  out.active_links(msg.active_links);
+  out.slot_uses(msg.slot_uses);
+  out.contributors_total(msg.contributors_total);
+  std::vector<double>& h = out.h();
+  h.resize(static_cast<std::size_t>(msg.h.size()));
+  // Row-major on the wire; Eigen's default storage is column-major.
+  std::size_t at = 0;
+  for (Eigen::Index i = 0; i < msg.h.rows(); ++i) {
+    for (Eigen::Index j = 0; j < msg.h.cols(); ++j) h[at++] = msg.h(i, j);
+  }
+}
+
+void from_wire(const wire::ChannelReport& in, ChannelReportMsg& out) {
+  out.run = in.run();
+  out.round = in.round();
+  out.active_links = in.active_links();
+  out.slot_uses = in.slot_uses();
+  out.contributors_total = in.contributors_total();
+  const std::vector<double>& h = in.h();
+  const auto size = static_cast<Eigen::Index>(h.size());
+  auto side = static_cast<Eigen::Index>(std::llround(std::sqrt(static_cast<double>(size))));
+  const bool square = side * side == size;
+  out.h.resize(square ? side : 1, square ? side : size);
+  std::size_t at = 0;
+  for (Eigen::Index i = 0; i < out.h.rows(); ++i) {
+    for (Eigen::Index j = 0; j < out.h.cols(); ++j) out.h(i, j) = h[at++];
+  }
+}
+
+void to_wire(const StatusMsg& msg, wire::Status& out) {
+  out.name(msg.name);
+  out.role(msg.role);
+  out.id(msg.id);
+  out.scenario_hash(msg.scenario_hash);
+  out.pid(msg.pid);
+  out.state(msg.state);
+  out.detail(msg.detail);
+}
+
+void from_wire(const wire::Status& in, StatusMsg& out) {
+  out.name = in.name();
+  out.role = in.role();
+  out.id = in.id();
+  out.scenario_hash = in.scenario_hash();
+  out.pid = in.pid();
+  out.state = in.state();
+  out.detail = in.detail();
+}
+
+void to_wire(const ControlMsg& msg, wire::Control& out) {
+  out.seq(msg.seq);
+  out.command(msg.command);
+}
+
+void from_wire(const wire::Control& in, ControlMsg& out) {
+  out.seq = in.seq();
+  out.command = in.command();
+}
+
+}  // namespace otaform::idl

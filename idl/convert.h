@@ -1,0 +1,81 @@
+#pragma once
+/// Wire <-> message conversions, in one place. INTERNAL to otaform_idl: this header includes the
+/// fastddsgen output, which is only on the target's private include path. Processes use the plain
+/// structs of idl/messages.h through idl/participant.h.
+///
+/// Conversions write into an existing object so that a reused sample does not allocate (the
+/// fixed-size types never do). Ids are narrowed to uint16 on the way out: Participant checks
+/// n <= 65535 at start-up, and validate.h rejects ids >= n on the way in.
+
+#include <cstdint>
+
+#include "idl/messages.h"
+#include "otaform.h"
+#include "otaformPubSubTypes.h"
+
+namespace otaform::idl {
+
+void to_wire(const TickMsg& msg, wire::Tick& out);
+void from_wire(const wire::Tick& in, TickMsg& out);
+void to_wire(const BroadcastMsg& msg, wire::Broadcast& out);
+void from_wire(const wire::Broadcast& in, BroadcastMsg& out);
+void to_wire(const AggregateMsg& msg, wire::Aggregate& out);
+void from_wire(const wire::Aggregate& in, AggregateMsg& out);
+void to_wire(const LinkMsg& msg, wire::LinkMessage& out);
+void from_wire(const wire::LinkMessage& in, LinkMsg& out);
+/// h goes row-major; a received h whose size is not a square k*k arrives as a 1 x size matrix,
+/// which validate.h then rejects with the size it had.
+void to_wire(const ChannelReportMsg& msg, wire::ChannelReport& out);
+void from_wire(const wire::ChannelReport& in, ChannelReportMsg& out);
+void to_wire(const StatusMsg& msg, wire::Status& out);
+void from_wire(const wire::Status& in, StatusMsg& out);
+void to_wire(const ControlMsg& msg, wire::Control& out);
+void from_wire(const wire::Control& in, ControlMsg& out);
+
+/// Serialized payload of a sample as it goes on the wire: CDR plus the 4-byte encapsulation header
+/// (what the generated TopicDataType's getSerializedSizeProvider returns).
+template <class Wire>
+std::uint32_t serialized_size(const Wire& sample) {
+  return static_cast<std::uint32_t>(Wire::getCdrSerializedSize(sample)) + 4U;
+}
+
+/// The generated wire type and its TopicDataType for each message.
+template <class Msg>
+struct WireTraits;
+template <>
+struct WireTraits<TickMsg> {
+  using Wire = wire::Tick;
+  using PubSub = wire::TickPubSubType;
+};
+template <>
+struct WireTraits<BroadcastMsg> {
+  using Wire = wire::Broadcast;
+  using PubSub = wire::BroadcastPubSubType;
+};
+template <>
+struct WireTraits<AggregateMsg> {
+  using Wire = wire::Aggregate;
+  using PubSub = wire::AggregatePubSubType;
+};
+template <>
+struct WireTraits<LinkMsg> {
+  using Wire = wire::LinkMessage;
+  using PubSub = wire::LinkMessagePubSubType;
+};
+template <>
+struct WireTraits<ChannelReportMsg> {
+  using Wire = wire::ChannelReport;
+  using PubSub = wire::ChannelReportPubSubType;
+};
+template <>
+struct WireTraits<StatusMsg> {
+  using Wire = wire::Status;
+  using PubSub = wire::StatusPubSubType;
+};
+template <>
+struct WireTraits<ControlMsg> {
+  using Wire = wire::Control;
+  using PubSub = wire::ControlPubSubType;
+};
+
+}  // namespace otaform::idl

@@ -1,0 +1,104 @@
+#pragma once
+/// The messages of otaform as plain C++ structs: what the processes write and receive. The
+/// generated wire types (idl/otaform.idl) stay inside otaform_idl; idl/convert.cc maps between
+/// the two. Field meanings are those of the IDL; ids are 0-based agent indices < n.
+
+#include <cstdint>
+#include <string>
+
+#include "core/types.h"
+#include "idl/topics.h"
+
+namespace otaform::idl {
+
+/// Round k of run `run` happens at t = t_k; the flow that follows lasts until t_next = t_{k+1}.
+/// final = true at the last instant (no aggregation follows). Tick(run, 0) starts run `run`.
+struct TickMsg {
+  static constexpr Topic kTopic = Topic::kTick;
+  std::uint32_t run = 0;
+  std::uint32_t round = 0;
+  double t = 0.0;
+  double t_next = 0.0;
+  bool final = false;
+};
+
+/// Agent `agent`'s broadcast of round k: slots = [p~_x, p~_y, 1] (normalization slot last).
+/// position, heading, reference: metadata for metrics and geometric channel models.
+struct BroadcastMsg {
+  static constexpr Topic kTopic = Topic::kBroadcast;
+  int agent = 0;
+  std::uint32_t run = 0;
+  std::uint32_t round = 0;
+  core::SlotVector slots = core::SlotVector::Zero();
+  core::Vec2 position = core::Vec2::Zero();
+  double heading = 0.0;
+  core::Vec2 reference = core::Vec2::Zero();
+};
+
+/// What receiver `receiver` gets in round k: nu = superposed slots (nu[kNormalizationSlot] = nu'),
+/// zeta = nu[0..1] / nu'. valid = false when nu' = 0 (zeta is then zero).
+struct AggregateMsg {
+  static constexpr Topic kTopic = Topic::kAggregate;
+  int receiver = 0;
+  std::uint32_t run = 0;
+  std::uint32_t round = 0;
+  double t = 0.0;
+  double t_next = 0.0;
+  core::SlotVector nu = core::SlotVector::Zero();
+  core::Vec2 zeta = core::Vec2::Zero();
+  int contributors = 0;
+  bool valid = false;
+};
+
+/// Node-to-node baseline: the message of one active link transmitter -> receiver in round k.
+/// The receiver combines sum(weight * value) / sum(weight) once it holds link_count of them.
+struct LinkMsg {
+  static constexpr Topic kTopic = Topic::kLink;
+  int receiver = 0;
+  int transmitter = 0;
+  std::uint32_t run = 0;
+  std::uint32_t round = 0;
+  double t = 0.0;
+  double t_next = 0.0;
+  core::Vec2 value = core::Vec2::Zero();
+  double weight = 0.0;
+  int link_count = 0;
+};
+
+/// The channel's account of round k. h = realised H_k (n x n), or 0 x 0 when not sent.
+struct ChannelReportMsg {
+  static constexpr Topic kTopic = Topic::kChannelReport;
+  std::uint32_t run = 0;
+  std::uint32_t round = 0;
+  std::uint32_t active_links = 0;
+  std::uint32_t slot_uses = 0;
+  std::uint32_t contributors_total = 0;
+  core::Matrix h;
+};
+
+/// Process roles, as carried in StatusMsg::role.
+inline constexpr const char* kRoleAgent = "agent";
+inline constexpr const char* kRoleChannel = "channel";
+inline constexpr const char* kRoleOrchestrator = "orchestrator";
+
+/// Hello / status of a process. name is the key (unique per process, e.g. "agent-3");
+/// id = agent id, -1 for the channel and the orchestrator; state e.g. "ready", "failed", "done".
+struct StatusMsg {
+  static constexpr Topic kTopic = Topic::kStatus;
+  std::string name;
+  std::string role;
+  int id = -1;
+  std::string scenario_hash;
+  std::uint32_t pid = 0;
+  std::string state;
+  std::string detail;
+};
+
+/// Orchestrator -> all: command e.g. "shutdown", "abort"; seq increases per command.
+struct ControlMsg {
+  static constexpr Topic kTopic = Topic::kControl;
+  std::uint32_t seq = 0;
+  std::string command;
+};
+
+}  // namespace otaform::idl

@@ -1,0 +1,263 @@
+#include "idl/participant.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <condition_variable>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <mutex>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "idl/convert.h"
+#include "idl/qos.h"
+#include "idl/receiver_filter.h"
+#include "otaformTypeObject.h"
+
+namespace otaform::idl {
+namespace dds = eprosima::fastdds::dds;
+
+namespace {
+
+constexpr int kMaxSwarm = 65535;  // ids travel as uint16
+constexpr int kMaxDomain = 232;
+
+ParticipantOptions resolved(ParticipantOptions options) {
+  if (options.name.empty()) {
+    throw std::invalid_argument("ParticipantOptions.name is empty, expected a unique name");
+  }
+  if (options.swarm_size < 1 || options.swarm_size > kMaxSwarm) {
+    throw std::invalid_argument("ParticipantOptions.swarm_size = " +
+                                std::to_string(options.swarm_size) +
+                                ", expected 1 <= n <= " + std::to_string(kMaxSwarm));
+  }
+  if (!options.domain) options.domain = domain_from_env();
+  if (*options.domain < 0 || *options.domain > kMaxDomain) {
+    throw std::invalid_argument("ParticipantOptions.domain = " + std::to_string(*options.domain) +
+                                ", expected 0 <= domain <= " + std::to_string(kMaxDomain));
+  }
+  if (!options.transport) options.transport = transport_from_env();
+  return options;
+}
+
+template <class T>
+T* require(T* entity, const std::string& what) {
+  if (entity == nullptr) throw std::runtime_error("Fast DDS could not create " + what);
+  return entity;
+}
+
+/// The latest Status per process name, fed by a Status reader.
+struct StatusBoard {
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::map<std::string, StatusMsg> latest;
+
+  void update(const StatusMsg& status) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      latest[status.name] = status;
+    }
+    changed.notify_all();
+  }
+};
+
+}  // namespace
+
+struct Participant::Impl {
+  ParticipantOptions options;
+  dds::DomainParticipant* participant = nullptr;
+  dds::Publisher* publisher = nullptr;
+  dds::Subscriber* subscriber = nullptr;
+  std::array<dds::Topic*, kTopicCount> topics{};
+  TrafficCounter traffic;
+  std::mutex mutex;  // guards everything below
+  std::vector<std::shared_ptr<void>> endpoints;  // Writer<Msg> / Reader<Msg>, type-erased
+  int filtered_topics = 0;
+  Writer<StatusMsg>* status_writer = nullptr;
+  std::once_flag board_once;
+  StatusBoard board;
+
+  template <class Msg>
+  void register_topic() {
+    dds::TypeSupport type(new typename WireTraits<Msg>::PubSub());
+    if (type.register_type(participant) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("Fast DDS could not register type " + type.get_type_name());
+    }
+    const std::string name(topic_name(Msg::kTopic));
+    topics[topic_index(Msg::kTopic)] = require(
+        participant->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT),
+        "topic " + name);
+  }
+
+  /// The topic a reader subscribes to: the topic itself or a per-receiver filtered view of it.
+  dds::TopicDescription* reader_topic(Topic topic, const ReaderOptions& filter) {
+    dds::Topic* related = topics[topic_index(topic)];
+    if (!filter.receiver) return related;
+    if (topic != Topic::kAggregate && topic != Topic::kLink) {
+      throw std::invalid_argument("ReaderOptions.receiver set on " +
+                                  std::string(topic_name(topic)) +
+                                  ", expected only on the aggregate and link topics");
+    }
+    const std::string id = std::to_string(*filter.receiver);
+    const std::string name = std::string(topic_name(topic)) + "/receiver_" + id + "/" +
+                             std::to_string(filtered_topics++);
+    // Experiment switch (A/B against Fast DDS's DDSSQL filter).
+    if (std::getenv("OTAFORM_DDSSQL_FILTER") != nullptr) {
+      return require(
+          participant->create_contentfilteredtopic(name, related, kReceiverFilterExpression, {id}),
+          "content-filtered topic " + name);
+    }
+    return require(participant->create_contentfilteredtopic(
+                       name, related, kReceiverFilterExpression, {id}, kReceiverFilterClass),
+                   "content-filtered topic " + name);
+  }
+};
+
+Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Impl>()) {
+  Impl& d = *impl_;
+  d.options = resolved(std::move(options));
+  // Type objects let the participant parse content filters on these types.
+  registerotaformTypes();
+  const std::string where = "the DDS participant '" + d.options.name + "' on domain " +
+                            std::to_string(*d.options.domain) + " (transport " +
+                            transport_name(*d.options.transport) + ")";
+  d.participant = require(dds::DomainParticipantFactory::get_instance()->create_participant(
+                              static_cast<dds::DomainId_t>(*d.options.domain),
+                              participant_qos(d.options.name, *d.options.transport)),
+                          where);
+  d.publisher = require(d.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT), "publisher");
+  d.subscriber =
+      require(d.participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT), "subscriber");
+  if (d.participant->register_content_filter_factory(
+          kReceiverFilterClass, &ReceiverFilterFactory::instance()) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("Fast DDS could not register the content filter " +
+                             std::string(kReceiverFilterClass));
+  }
+  d.register_topic<TickMsg>();
+  d.register_topic<BroadcastMsg>();
+  d.register_topic<AggregateMsg>();
+  d.register_topic<LinkMsg>();
+  d.register_topic<ChannelReportMsg>();
+  d.register_topic<StatusMsg>();
+  d.register_topic<ControlMsg>();
+  spdlog::debug("dds: joined as {}", where);
+}
+
+Participant::~Participant() {
+  Impl& d = *impl_;
+  // Deleting the readers stops their listeners; only then are the listeners (endpoints) freed.
+  if (d.participant->delete_contained_entities() != ReturnCode_t::RETCODE_OK) {
+    spdlog::warn("dds: could not delete every entity of participant '{}'", d.options.name);
+  }
+  dds::DomainParticipantFactory::get_instance()->delete_participant(d.participant);
+}
+
+template <class Msg>
+Writer<Msg>& Participant::create_writer() {
+  Impl& d = *impl_;
+  std::lock_guard<std::mutex> lock(d.mutex);
+  const int n = d.options.swarm_size;
+  dds::DataWriter* writer = require(
+      d.publisher->create_datawriter(d.topics[topic_index(Msg::kTopic)],
+                                     writer_qos(Msg::kTopic, n, *d.options.transport)),
+      "a writer on " + std::string(topic_name(Msg::kTopic)));
+  auto endpoint = std::make_shared<Writer<Msg>>(writer, d.traffic);
+  d.endpoints.push_back(endpoint);
+  return *endpoint;
+}
+
+template <class Msg>
+Reader<Msg>& Participant::create_reader(typename Reader<Msg>::Callback on_sample,
+                                        ReaderOptions options) {
+  Impl& d = *impl_;
+  std::lock_guard<std::mutex> lock(d.mutex);
+  const int n = d.options.swarm_size;
+  dds::TopicDescription* topic = d.reader_topic(Msg::kTopic, options);
+  auto endpoint = std::make_shared<Reader<Msg>>(std::move(on_sample), d.traffic);
+  endpoint->attach(require(
+      d.subscriber->create_datareader(topic, reader_qos(Msg::kTopic, n, *d.options.transport),
+                                      endpoint->listener()),
+      "a reader on " + std::string(topic_name(Msg::kTopic))));
+  d.endpoints.push_back(endpoint);
+  return *endpoint;
+}
+
+void Participant::watch_statuses() {
+  Impl& d = *impl_;
+  std::call_once(d.board_once, [this, &d] {
+    create_reader<StatusMsg>([&board = d.board](const StatusMsg& s) { board.update(s); });
+  });
+}
+
+bool Participant::publish_status(const std::string& state, const std::string& detail) {
+  Impl& d = *impl_;
+  Writer<StatusMsg>* writer = nullptr;
+  {
+    std::lock_guard<std::mutex> lock(d.mutex);
+    writer = d.status_writer;
+  }
+  if (writer == nullptr) {
+    writer = &create_writer<StatusMsg>();
+    std::lock_guard<std::mutex> lock(d.mutex);
+    d.status_writer = writer;
+  }
+  StatusMsg status;
+  status.name = d.options.name;
+  status.role = d.options.role;
+  status.id = d.options.id;
+  status.scenario_hash = d.options.scenario_hash;
+  status.pid = static_cast<std::uint32_t>(::getpid());
+  status.state = state;
+  status.detail = detail;
+  return writer->write(status);
+}
+
+std::vector<std::string> Participant::wait_for_statuses(
+    const std::vector<std::string>& expected, std::chrono::milliseconds timeout,
+    const std::function<bool(const StatusMsg&)>& accept) {
+  watch_statuses();
+  StatusBoard& board = impl_->board;
+  auto missing = [&] {
+    std::vector<std::string> names;
+    for (const std::string& name : expected) {
+      auto it = board.latest.find(name);
+      if (it == board.latest.end() || (accept && !accept(it->second))) names.push_back(name);
+    }
+    return names;
+  };
+  std::unique_lock<std::mutex> lock(board.mutex);
+  board.changed.wait_for(lock, timeout, [&] { return missing().empty(); });
+  return missing();
+}
+
+std::map<std::string, StatusMsg> Participant::statuses() {
+  watch_statuses();
+  StatusBoard& board = impl_->board;
+  std::lock_guard<std::mutex> lock(board.mutex);
+  return board.latest;
+}
+
+const TrafficCounter& Participant::traffic() const { return impl_->traffic; }
+const ParticipantOptions& Participant::options() const { return impl_->options; }
+int Participant::domain() const { return *impl_->options.domain; }
+Transport Participant::transport() const { return *impl_->options.transport; }
+
+#define OTAFORM_IDL_INSTANTIATE(Msg)                             \
+  template Writer<Msg>& Participant::create_writer<Msg>();       \
+  template Reader<Msg>& Participant::create_reader<Msg>(Reader<Msg>::Callback, ReaderOptions);
+OTAFORM_IDL_INSTANTIATE(TickMsg)
+OTAFORM_IDL_INSTANTIATE(BroadcastMsg)
+OTAFORM_IDL_INSTANTIATE(AggregateMsg)
+OTAFORM_IDL_INSTANTIATE(LinkMsg)
+OTAFORM_IDL_INSTANTIATE(ChannelReportMsg)
+OTAFORM_IDL_INSTANTIATE(StatusMsg)
+OTAFORM_IDL_INSTANTIATE(ControlMsg)
+#undef OTAFORM_IDL_INSTANTIATE
+
+}  // namespace otaform::idl

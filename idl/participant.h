@@ -1,0 +1,112 @@
+#pragma once
+/// One process's membership of the otaform DDS domain (RAII). Owns the DomainParticipant, its
+/// publisher and subscriber, the topics, every writer and reader made through it, and this
+/// process's Status. Generated types never appear here: processes speak idl/messages.h.
+///
+///   idl::ParticipantOptions opt;
+///   opt.name = "agent-3", opt.role = idl::kRoleAgent, opt.id = 3, opt.swarm_size = n;
+///   idl::Participant node(opt);
+///   auto& out = node.create_writer<idl::BroadcastMsg>();
+///   idl::ReaderOptions own;
+///   own.receiver = 3;  // only this agent's aggregates reach it
+///   node.create_reader<idl::AggregateMsg>(on_aggregate, own);
+///   node.publish_status("ready");
+///
+/// Start-up errors throw (bad options: std::invalid_argument; Fast DDS refusing an entity:
+/// std::runtime_error). After that nothing throws: writes return false, callbacks are guarded.
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "idl/messages.h"
+#include "idl/participant_options.h"
+#include "idl/reader.h"
+#include "idl/traffic_counter.h"
+#include "idl/writer.h"
+
+namespace otaform::idl {
+
+struct ReaderOptions {
+  /// Deliver only the samples whose receiver field equals this id (a ContentFilteredTopic
+  /// "receiver = %0", filtered on the writer side). Aggregate and Link topics only.
+  std::optional<int> receiver;
+};
+
+class Participant {
+ public:
+  /// Joins domain options.domain (default $OTAFORM_DOMAIN, else 0). Throws std::invalid_argument
+  /// naming the offending option ("ParticipantOptions.swarm_size = 0, expected 1 <= n <= 65535"),
+  /// std::runtime_error when Fast DDS cannot create the participant.
+  explicit Participant(ParticipantOptions options);
+  /// Stops every callback, then deletes every DDS entity of this process.
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  /// A new writer on Msg::kTopic, valid while this Participant lives.
+  template <class Msg>
+  Writer<Msg>& create_writer();
+
+  /// A new reader on Msg::kTopic calling `on_sample` for every sample (see reader.h for the
+  /// threading rules). Throws std::invalid_argument for a receiver filter on another topic.
+  template <class Msg>
+  Reader<Msg>& create_reader(typename Reader<Msg>::Callback on_sample, ReaderOptions options = {});
+
+  /// Publishes this process's Status: name, role, id, scenario hash from the options, its pid,
+  /// and `state` ("ready", "failed", "done", ...). Transient-local: late joiners see the latest.
+  bool publish_status(const std::string& state, const std::string& detail = {});
+
+  /// Waits until every name in `expected` has published a Status that `accept` likes (any
+  /// Status if no predicate), or `timeout` passes. Returns the names still missing, in the order
+  /// given: empty means all are there.
+  std::vector<std::string> wait_for_statuses(
+      const std::vector<std::string>& expected, std::chrono::milliseconds timeout,
+      const std::function<bool(const StatusMsg&)>& accept = {});
+
+  /// The latest Status of every process heard so far, by name (this process's own included).
+  std::map<std::string, StatusMsg> statuses();
+
+  /// What this process sent and received, per topic.
+  const TrafficCounter& traffic() const;
+
+  /// The options with domain and transport resolved.
+  const ParticipantOptions& options() const;
+  int domain() const;
+  Transport transport() const;
+
+ private:
+  /// Creates the Status reader behind statuses() and wait_for_statuses(), once.
+  void watch_statuses();
+
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+extern template Writer<TickMsg>& Participant::create_writer<TickMsg>();
+extern template Writer<BroadcastMsg>& Participant::create_writer<BroadcastMsg>();
+extern template Writer<AggregateMsg>& Participant::create_writer<AggregateMsg>();
+extern template Writer<LinkMsg>& Participant::create_writer<LinkMsg>();
+extern template Writer<ChannelReportMsg>& Participant::create_writer<ChannelReportMsg>();
+extern template Writer<StatusMsg>& Participant::create_writer<StatusMsg>();
+extern template Writer<ControlMsg>& Participant::create_writer<ControlMsg>();
+extern template Reader<TickMsg>& Participant::create_reader<TickMsg>(Reader<TickMsg>::Callback,
+                                                                     ReaderOptions);
+extern template Reader<BroadcastMsg>& Participant::create_reader<BroadcastMsg>(
+    Reader<BroadcastMsg>::Callback, ReaderOptions);
+extern template Reader<AggregateMsg>& Participant::create_reader<AggregateMsg>(
+    Reader<AggregateMsg>::Callback, ReaderOptions);
+extern template Reader<LinkMsg>& Participant::create_reader<LinkMsg>(Reader<LinkMsg>::Callback,
+                                                                     ReaderOptions);
+extern template Reader<ChannelReportMsg>& Participant::create_reader<ChannelReportMsg>(
+    Reader<ChannelReportMsg>::Callback, ReaderOptions);
+extern template Reader<StatusMsg>& Participant::create_reader<StatusMsg>(
+    Reader<StatusMsg>::Callback, ReaderOptions);
+extern template Reader<ControlMsg>& Participant::create_reader<ControlMsg>(
+    Reader<ControlMsg>::Callback, ReaderOptions);
+
+}  // namespace otaform::idl

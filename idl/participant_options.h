@@ -1,0 +1,37 @@
+#pragma once
+/// How a process joins the otaform DDS domain: who it is, how large the swarm is (which sizes the
+/// instance limits), which domain and which transports. Validated when the Participant is made.
+
+#include <optional>
+#include <string>
+
+namespace otaform::idl {
+
+/// Which transports the participant uses.
+enum class Transport {
+  kDefault,       ///< Fast DDS built-ins: shared memory between local processes, UDPv4 otherwise
+  kUdpLoopback,   ///< UDPv4 on 127.0.0.1 only, data-sharing off: the network path, this host only
+  kSharedMemory,  ///< shared memory only: this host only, no sockets
+};
+
+struct ParticipantOptions {
+  std::string name;           ///< unique per process, e.g. "agent-3": participant and Status key
+  std::string role;           ///< "agent", "channel" or "orchestrator" (see messages.h)
+  int id = -1;                ///< agent id, -1 for the other roles
+  std::string scenario_hash;  ///< carried in this process's Status
+  int swarm_size = 1;         ///< n, 1 <= n <= 65535: sizes every per-agent resource limit
+  /// DDS domain id, 0 <= d <= 232. Unset: $OTAFORM_DOMAIN, else 0.
+  std::optional<int> domain;
+  /// Unset: $OTAFORM_TRANSPORT ("default", "udp_loopback", "shm"), else kDefault.
+  std::optional<Transport> transport;
+};
+
+/// $OTAFORM_DOMAIN, or 0 when unset. Throws std::invalid_argument when it is not 0..232.
+int domain_from_env();
+/// $OTAFORM_TRANSPORT, or kDefault when unset. Throws std::invalid_argument on unknown names.
+Transport transport_from_env();
+/// "default", "udp_loopback", "shm" -> Transport; throws std::invalid_argument otherwise.
+Transport parse_transport(const std::string& name);
+const char* transport_name(Transport transport);
+
+}  // namespace otaform::idl

@@ -1,0 +1,125 @@
+#include "idl/qos.h"
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <memory>
+
+namespace otaform::idl {
+namespace dds = eprosima::fastdds::dds;
+
+namespace {
+
+// Lockstep keeps at most two rounds in flight per instance: an agent publishes Broadcast(k+1)
+// only after its Aggregate(k), which the channel sends only once it holds every Broadcast(k).
+// KEEP_LAST never drops the newest samples, so a depth of 8 rounds per instance leaves a
+// 4x margin for repairs of lost samples (and the run-boundary pair: final Tick, Tick(run+1, 0)).
+constexpr int kRoundDepth = 8;
+// Statuses: only the latest state of a process matters; a few are kept so that a quick
+// "ready" -> "failed" sequence reaches a late joiner in order.
+constexpr int kStatusDepth = 4;
+// Processes other than agents on the Status topic (channel, orchestrator, launcher, tools).
+constexpr int kExtraProcesses = 16;
+// Fast DDS default for writer-side content filtering: 32 filtered readers per writer.
+constexpr int kDefaultReaderFilters = 32;
+
+}  // namespace
+
+TopicPlan topic_plan(Topic topic, int n) {
+  switch (topic) {
+    case Topic::kBroadcast:  // one instance per agent, one sample per instance per round
+    case Topic::kAggregate:  // one instance per receiver, one sample per instance per round
+      return {true, kRoundDepth, n};
+    case Topic::kLink:  // keyed by receiver: up to n link messages per instance per round
+      return {true, std::max(kRoundDepth, 4 * n), n};
+    case Topic::kStatus:
+      return {true, kStatusDepth, n + kExtraProcesses};
+    case Topic::kTick:  // one writer, one sample per round (two at a run boundary)
+    case Topic::kChannelReport:
+    case Topic::kControl:
+      return {false, 2 * kRoundDepth, 1};
+  }
+  return {};
+}
+
+namespace {
+
+// Resource limits consistent with the plan. The Fast DDS default, max_instances = 10, silently
+// never delivers the 11th and later instance of a keyed topic: size it from n.
+dds::ResourceLimitsQosPolicy resource_limits(const TopicPlan& plan) {
+  dds::ResourceLimitsQosPolicy limits;
+  limits.max_instances = plan.max_instances;
+  limits.max_samples_per_instance = plan.depth;
+  limits.max_samples = plan.max_instances * plan.depth;
+  limits.allocated_samples = std::min(limits.max_samples, 100);
+  return limits;
+}
+
+template <class Qos>
+void apply_plan(const TopicPlan& plan, Transport transport, Qos& qos) {
+  // Reliable: a lockstep round waits for every sample, a lost one must be repaired, not skipped.
+  qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  // Transient-local on every topic: a process that matches late (endpoint discovery finishes
+  // after the Status handshake) still gets Tick(0), Broadcast(0), its Aggregate, a Control, and
+  // the orchestrator sees every hello. Costs nothing in steady state: a reliable KEEP_LAST writer
+  // keeps these samples in its history anyway. validate.h drops the stale rounds this replays.
+  qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = plan.depth;
+  qos.resource_limits() = resource_limits(plan);
+  // Data-sharing (zero-copy between local processes) stays on Fast DDS's automatic choice,
+  // except when the caller asked for the UDP path, which must then really be taken.
+  if (transport == Transport::kUdpLoopback || std::getenv("OTAFORM_NO_DS")) qos.data_sharing().off();
+}
+
+}  // namespace
+
+dds::DataWriterQos writer_qos(Topic topic, int n, Transport transport) {
+  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+  apply_plan(topic_plan(topic, n), transport, qos);
+  // Heartbeat period: the default 3 s means a sample lost together with its piggybacked
+  // heartbeat (the last of a round: nothing follows it) stalls the round for 3 s. 50 ms bounds
+  // that stall; heartbeats are a few dozen bytes per writer, so the idle cost stays negligible.
+  qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
+  // Writer-side content filtering serves 32 filtered readers by default; the channel's Aggregate
+  // and Link writers have one filtered reader per agent.
+  qos.writer_resource_limits().reader_filters_allocation.maximum =
+      static_cast<std::size_t>(std::max(kDefaultReaderFilters, n + kExtraProcesses));
+  return qos;
+}
+
+dds::DataReaderQos reader_qos(Topic topic, int n, Transport transport) {
+  dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
+  apply_plan(topic_plan(topic, n), transport, qos);
+  return qos;
+}
+
+dds::DomainParticipantQos participant_qos(const std::string& name, Transport transport) {
+  dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
+  qos.name(name);
+  // Each participant on a host takes the next free participant id (and its ports); Fast DDS gives
+  // up after 100 tries, i.e. at ~100 participants per host and domain. One per agent: raise it.
+  qos.wire_protocol().builtin.mutation_tries = 1000;
+  namespace rtps = eprosima::fastdds::rtps;
+  switch (transport) {
+    case Transport::kDefault:
+      break;
+    case Transport::kUdpLoopback: {
+      auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
+      udp->interfaceWhiteList.emplace_back("127.0.0.1");
+      qos.transport().use_builtin_transports = false;
+      qos.transport().user_transports.push_back(udp);
+      break;
+    }
+    case Transport::kSharedMemory:
+      qos.transport().use_builtin_transports = false;
+      qos.transport().user_transports.push_back(
+          std::make_shared<rtps::SharedMemTransportDescriptor>());
+      break;
+  }
+  return qos;
+}
+
+}  // namespace otaform::idl

@@ -1,0 +1,31 @@
+#pragma once
+/// The QoS of every otaform topic and of the participant, chosen in one place (the reasons are in
+/// qos.cc, next to each value). Writers and readers of a topic get matching settings from the
+/// same TopicPlan, so they always match.
+
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <string>
+
+#include "idl/participant_options.h"
+#include "idl/topics.h"
+
+namespace otaform::idl {
+
+/// History and resource sizes of one topic for a swarm of n agents.
+struct TopicPlan {
+  bool keyed = false;
+  int depth = 1;          ///< KEEP_LAST depth per instance
+  int max_instances = 1;  ///< instances a reader or writer may hold
+};
+
+/// n = swarm size, 1 <= n <= 65535.
+TopicPlan topic_plan(Topic topic, int n);
+
+eprosima::fastdds::dds::DataWriterQos writer_qos(Topic topic, int n, Transport transport);
+eprosima::fastdds::dds::DataReaderQos reader_qos(Topic topic, int n, Transport transport);
+eprosima::fastdds::dds::DomainParticipantQos participant_qos(const std::string& name,
+                                                             Transport transport);
+
+}  // namespace otaform::idl

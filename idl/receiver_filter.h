@@ -1,0 +1,42 @@
+#pragma once
+/// The content filter "receiver = %0" of the Aggregate and Link topics, evaluated straight on the
+/// serialized sample. Internal to otaform_idl (Participant registers it and uses it for every
+/// ReaderOptions::receiver).
+///
+/// Why not Fast DDS's built-in DDSSQL filter: it deserializes every sample into a DynamicData
+/// for every filtered reader, i.e. n^2 deserializations per round for n agents; measured here
+/// with bench/dds_roundtrip --fanout it dominates a round from about a dozen agents on. The
+/// receiver is the first member of both types, so it sits right after the 4-byte encapsulation
+/// header: reading two bytes is all the filter needs.
+
+#include <fastdds/dds/topic/IContentFilter.hpp>
+#include <fastdds/dds/topic/IContentFilterFactory.hpp>
+
+namespace otaform::idl {
+
+/// Registered under this class name on every Participant (writer-side filtering needs the
+/// writer's participant to know the class too).
+inline constexpr const char* kReceiverFilterClass = "OTAFORM_RECEIVER";
+/// The only expression the class accepts; %0 = the receiver id.
+inline constexpr const char* kReceiverFilterExpression = "receiver = %0";
+
+class ReceiverFilterFactory : public eprosima::fastdds::dds::IContentFilterFactory {
+ public:
+  /// Accepts exactly kReceiverFilterExpression with one integer parameter 0..65535, on the
+  /// Aggregate and LinkMessage types; RETCODE_BAD_PARAMETER otherwise.
+  ReturnCode_t create_content_filter(const char* filter_class_name, const char* type_name,
+                                     const eprosima::fastdds::dds::TopicDataType* data_type,
+                                     const char* filter_expression,
+                                     const ParameterSeq& filter_parameters,
+                                     eprosima::fastdds::dds::IContentFilter*& filter_instance)
+      override;
+
+  ReturnCode_t delete_content_filter(
+      const char* filter_class_name,
+      eprosima::fastdds::dds::IContentFilter* filter_instance) override;
+
+  /// One factory serves every participant of the process.
+  static ReceiverFilterFactory& instance();
+};
+
+}  // namespace otaform::idl

@@ -1,0 +1,141 @@
+#include "idl/validate.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace otaform::idl {
+namespace {
+
+std::string describe(RoundId id) {
+  return "(run " + std::to_string(id.run) + ", round " + std::to_string(id.round) + ")";
+}
+
+Rejection stale(const char* type, RoundId got, const ReceiveContext& ctx) {
+  if (!(got < ctx.oldest)) return std::nullopt;
+  return std::string(type) + describe(got) + " is stale, expected " + describe(ctx.oldest) +
+         " or later";
+}
+
+Rejection not_finite(const std::string& field, double value) {
+  if (std::isfinite(value)) return std::nullopt;
+  std::ostringstream out;
+  out << field << " = " << value << ", expected a finite number";
+  return out.str();
+}
+
+template <class Vec>
+Rejection not_finite(const std::string& field, const Vec& v) {
+  for (Eigen::Index s = 0; s < v.size(); ++s) {
+    if (auto why = not_finite(field + "[" + std::to_string(s) + "]", v(s))) return why;
+  }
+  return std::nullopt;
+}
+
+Rejection bad_id(const std::string& field, int id, const ReceiveContext& ctx) {
+  if (id >= 0 && id < ctx.swarm_size) return std::nullopt;
+  return field + " = " + std::to_string(id) + ", expected < n = " + std::to_string(ctx.swarm_size);
+}
+
+Rejection wrong_receiver(const char* type, int receiver, const ReceiveContext& ctx) {
+  if (ctx.receiver < 0 || receiver == ctx.receiver) return std::nullopt;
+  return std::string(type) + ".receiver = " + std::to_string(receiver) + ", expected " +
+         std::to_string(ctx.receiver) + " (this process)";
+}
+
+Rejection bad_interval(const char* type, double t, double t_next) {
+  if (auto why = not_finite(std::string(type) + ".t", t)) return why;
+  if (auto why = not_finite(std::string(type) + ".t_next", t_next)) return why;
+  if (t <= t_next) return std::nullopt;
+  std::ostringstream out;
+  out << type << ".t_next = " << t_next << ", expected >= t = " << t;
+  return out.str();
+}
+
+Rejection out_of_range(const std::string& field, long long value, long long lo, long long hi) {
+  if (value >= lo && value <= hi) return std::nullopt;
+  return field + " = " + std::to_string(value) + ", expected " + std::to_string(lo) +
+         " <= " + field.substr(field.find('.') + 1) + " <= " + std::to_string(hi);
+}
+
+/// The first rejection of a list of checks, evaluated in order.
+template <class... Checks>
+Rejection first_of(Checks&&... checks) {
+  Rejection why;
+  ((why = why ? why : checks()), ...);
+  return why;
+}
+
+}  // namespace
+
+Rejection reject_reason(const TickMsg& msg, const ReceiveContext& ctx) {
+  return first_of([&] { return stale("Tick", round_of(msg), ctx); },
+                  [&] { return bad_interval("Tick", msg.t, msg.t_next); });
+}
+
+Rejection reject_reason(const BroadcastMsg& msg, const ReceiveContext& ctx) {
+  return first_of(
+      [&] { return bad_id("Broadcast.agent", msg.agent, ctx); },
+      [&] { return stale("Broadcast", round_of(msg), ctx); },
+      [&] { return not_finite("Broadcast.slots", msg.slots); },
+      [&] { return not_finite("Broadcast.position", msg.position); },
+      [&] { return not_finite("Broadcast.heading", msg.heading); },
+      [&] { return not_finite("Broadcast.reference", msg.reference); },
+      [&]() -> Rejection {
+        const double one = msg.slots(core::kNormalizationSlot);
+        if (one == 1.0) return std::nullopt;
+        std::ostringstream out;
+        out << "Broadcast.slots[" << core::kNormalizationSlot << "] = " << one
+            << ", expected 1 (normalization slot)";
+        return out.str();
+      });
+}
+
+Rejection reject_reason(const AggregateMsg& msg, const ReceiveContext& ctx) {
+  return first_of(
+      [&] { return bad_id("Aggregate.receiver", msg.receiver, ctx); },
+      [&] { return wrong_receiver("Aggregate", msg.receiver, ctx); },
+      [&] { return stale("Aggregate", round_of(msg), ctx); },
+      [&] { return bad_interval("Aggregate", msg.t, msg.t_next); },
+      [&] { return not_finite("Aggregate.nu", msg.nu); },
+      [&] { return not_finite("Aggregate.zeta", msg.zeta); },
+      [&] { return out_of_range("Aggregate.contributors", msg.contributors, 0, ctx.swarm_size); },
+      [&]() -> Rejection {
+        if (msg.valid || msg.zeta.isZero(0.0)) return std::nullopt;
+        return std::string("Aggregate.zeta is nonzero, expected 0 when valid = false");
+      });
+}
+
+Rejection reject_reason(const LinkMsg& msg, const ReceiveContext& ctx) {
+  return first_of(
+      [&] { return bad_id("LinkMessage.receiver", msg.receiver, ctx); },
+      [&] { return bad_id("LinkMessage.transmitter", msg.transmitter, ctx); },
+      [&] { return wrong_receiver("LinkMessage", msg.receiver, ctx); },
+      [&] { return stale("LinkMessage", round_of(msg), ctx); },
+      [&] { return bad_interval("LinkMessage", msg.t, msg.t_next); },
+      [&] { return not_finite("LinkMessage.value", msg.value); },
+      [&] { return not_finite("LinkMessage.weight", msg.weight); },
+      [&]() -> Rejection {
+        if (msg.weight >= 0.0) return std::nullopt;
+        std::ostringstream out;
+        out << "LinkMessage.weight = " << msg.weight << ", expected >= 0";
+        return out.str();
+      },
+      [&] { return out_of_range("LinkMessage.link_count", msg.link_count, 1, ctx.swarm_size); });
+}
+
+Rejection reject_reason(const ChannelReportMsg& msg, const ReceiveContext& ctx) {
+  const long long n = ctx.swarm_size;
+  return first_of(
+      [&] { return stale("ChannelReport", round_of(msg), ctx); },
+      [&]() -> Rejection {
+        if (msg.h.size() == 0 || (msg.h.rows() == n && msg.h.cols() == n)) return std::nullopt;
+        return "ChannelReport.h has " + std::to_string(msg.h.size()) +
+               " entries, expected n * n = " + std::to_string(n * n) + " (or none)";
+      },
+      [&] { return not_finite("ChannelReport.h", msg.h.reshaped<Eigen::RowMajor>()); },
+      [&] {
+        return out_of_range("ChannelReport.contributors_total", msg.contributors_total, 0, n * n);
+      });
+}
+
+}  // namespace otaform::idl

@@ -1,0 +1,60 @@
+#pragma once
+/// Checks on received messages, for the processes to call before using a sample. Each returns
+/// std::nullopt when the message is acceptable, otherwise the reason, naming the field, what
+/// arrived and what was expected: "Broadcast.agent = 12, expected < n = 12". Nothing throws:
+/// these run in DDS callbacks and the round loop (count, log, drop).
+///
+/// Freshness: a message of a round older than ReceiveContext::oldest is stale and rejected.
+/// Newer rounds are accepted, because samples of different writers are not ordered across topics
+/// (a Broadcast(k+1) may overtake Tick(k+1)); buffer them and compare with round_of().
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <tuple>
+
+#include "idl/messages.h"
+
+namespace otaform::idl {
+
+/// (run, round), ordered lexicographically: run 1's round 0 comes after run 0's last round.
+struct RoundId {
+  std::uint32_t run = 0;
+  std::uint32_t round = 0;
+};
+
+inline bool operator<(RoundId a, RoundId b) {
+  return std::tie(a.run, a.round) < std::tie(b.run, b.round);
+}
+inline bool operator==(RoundId a, RoundId b) { return a.run == b.run && a.round == b.round; }
+inline bool operator!=(RoundId a, RoundId b) { return !(a == b); }
+inline bool operator<=(RoundId a, RoundId b) { return !(b < a); }
+
+/// The round a message belongs to (any message with run and round fields).
+template <class Msg>
+RoundId round_of(const Msg& msg) {
+  return RoundId{msg.run, msg.round};
+}
+
+/// What the receiving process expects.
+struct ReceiveContext {
+  int swarm_size = 0;  ///< n: agent ids must be < n
+  RoundId oldest;      ///< rounds before this one are stale
+  int receiver = -1;   ///< the receiving agent's id for Aggregate and Link messages (-1: any)
+};
+
+using Rejection = std::optional<std::string>;
+
+/// t, t_next finite and t <= t_next.
+Rejection reject_reason(const TickMsg& msg, const ReceiveContext& ctx);
+/// agent < n, every field finite, slots[kNormalizationSlot] = 1.
+Rejection reject_reason(const BroadcastMsg& msg, const ReceiveContext& ctx);
+/// receiver = ctx.receiver (if set) and < n, finite, t <= t_next, 0 <= contributors <= n,
+/// zeta = 0 when !valid.
+Rejection reject_reason(const AggregateMsg& msg, const ReceiveContext& ctx);
+/// receiver = ctx.receiver (if set), ids < n, finite, weight >= 0, 1 <= link_count <= n.
+Rejection reject_reason(const LinkMsg& msg, const ReceiveContext& ctx);
+/// h empty or n x n and finite, contributors_total <= n * n.
+Rejection reject_reason(const ChannelReportMsg& msg, const ReceiveContext& ctx);
+
+}  // namespace otaform::idl

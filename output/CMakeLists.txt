@@ -1,0 +1,14 @@
+# otaform::output: the files of an output directory (CSV, summary.json, plots, progress).
+find_package(fmt REQUIRED)
+add_library(otaform_output STATIC
+  csv_table.cc
+  output_directory.cc
+  plots.cc
+  progress.cc
+  run_recorder.cc
+  summary_writer.cc
+)
+add_library(otaform::output ALIAS otaform_output)
+target_link_libraries(otaform_output
+  PUBLIC otaform::core nlohmann_json::nlohmann_json
+  PRIVATE fmt::fmt otaform_warnings)

@@ -1,0 +1,40 @@
+#pragma once
+/// One output directory of `otaform sim` or `otaform run`: summary.json, a folder per run, plots.
+/// The simulator and the orchestrator drive it the same way, so both write the same files.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/scenario.h"
+#include "output/plots.h"
+#include "output/run_recorder.h"
+#include "output/summary_writer.h"
+
+namespace otaform::output {
+
+class OutputDirectory {
+ public:
+  /// `mode` is "sim" or "run"; written to summary.json with the scenario's name, seed and hash.
+  OutputDirectory(std::filesystem::path dir, const core::Scenario& scenario, std::string mode);
+
+  RunRecorder& begin_run(const core::RunSpec& run);
+  /// Closes the current run's files and appends its summary (with `extra` merged in).
+  nlohmann::json end_run(const nlohmann::json& extra = nlohmann::json::object());
+  /// Draws the figures; returns the reasons of any that could not be drawn.
+  std::string finish();
+
+  SummaryWriter& summary() { return summary_; }
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+  SummaryWriter summary_;
+  std::unique_ptr<RunRecorder> current_;
+  std::vector<PlottedRun> plotted_;
+};
+
+}  // namespace otaform::output

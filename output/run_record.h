@@ -1,0 +1,31 @@
+#pragma once
+/// What one communication instant of a run looks like to the metrics, whoever produced it
+/// (the in-process simulator or the orchestrator of a distributed run).
+
+#include <vector>
+
+#include "core/metrics.h"
+#include "core/types.h"
+
+namespace otaform::output {
+
+struct AgentSample {
+  core::Vec2 position = core::Vec2::Zero();   ///< p_i,k
+  double heading = 0.0;                        ///< th_i,k
+  core::Vec2 reference = core::Vec2::Zero();  ///< r_i,k+ (held over (t_k, t_{k+1}])
+  core::Vec2 displacement = core::Vec2::Zero();
+  core::Vec2 shifted() const { return position - displacement; }
+};
+
+/// Instant k. `weights` is the round's realised H_k (empty at the final instant t_K, where no
+/// round takes place).
+struct InstantRecord {
+  int k = 0;
+  double t = 0.0;
+  std::vector<AgentSample> agents;
+  core::Matrix weights;
+  int active_links = 0;
+  double latency_ms = -1.0;  ///< wall-clock round latency (distributed runs); < 0 = not measured
+};
+
+}  // namespace otaform::output

@@ -1,0 +1,126 @@
+#include "output/run_recorder.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "core/outcome.h"
+#include "core/stochastic.h"
+
+namespace otaform::output {
+namespace {
+
+std::FILE* open_for_writing(const std::filesystem::path& path) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) {
+    throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
+  }
+  return f;
+}
+
+/// Linear-interpolated percentile q in [0, 100].
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q / 100.0 * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+nlohmann::json timing_json(const core::TimingSpec& t) {
+  if (t.fixed()) return t.T_min;
+  return {{"min", t.T_min}, {"max", t.T_max}};
+}
+
+}  // namespace
+
+std::string protocol_name(core::Protocol protocol) {
+  return protocol == core::Protocol::kNodeToNode ? "node_to_node" : "ota";
+}
+
+RunRecorder::RunRecorder(const std::filesystem::path& out_dir, const core::RunSpec& run)
+    : run_(run), dir_(out_dir / run.slug) {
+  std::filesystem::create_directories(dir_);
+  rounds_ = open_for_writing(dir_ / "rounds.csv");
+  agents_ = open_for_writing(dir_ / "agents.csv");
+  std::fputs(
+      "k,t,mse,disagreement,tau1,active_links,ota_transmissions,node_to_node_transmissions,"
+      "ota_cumulative,node_to_node_cumulative,latency_ms\n",
+      rounds_);
+  std::fputs("k,t,agent,x,y,heading,ref_x,ref_y,shifted_x,shifted_y\n", agents_);
+  std::fflush(rounds_);
+  std::fflush(agents_);
+}
+
+RunRecorder::~RunRecorder() {
+  if (rounds_ != nullptr) std::fclose(rounds_);
+  if (agents_ != nullptr) std::fclose(agents_);
+}
+
+void RunRecorder::record(const InstantRecord& in) {
+  std::vector<core::Vec2> shifted;
+  shifted.reserve(in.agents.size());
+  for (const AgentSample& a : in.agents) shifted.push_back(a.shifted());
+  const double mse = core::formation_mse(shifted);
+  const bool is_round = in.weights.size() != 0;
+  const core::TransmissionCount round =
+      is_round ? core::round_transmissions(in.active_links) : core::TransmissionCount{};
+  total_ += round;
+  if (is_round) {
+    ++rounds_done_;
+    links_total_ += in.active_links;
+  }
+  times_.push_back(in.t);
+  mse_.push_back(mse);
+  if (in.latency_ms >= 0.0) latencies_ms_.push_back(in.latency_ms);
+
+  const std::string tau = is_round ? fmt::format("{:.17g}", core::tau1(in.weights)) : "nan";
+  const std::string latency = in.latency_ms >= 0.0 ? fmt::format("{:.6f}", in.latency_ms) : "";
+  fmt::print(rounds_, "{},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{}\n", in.k, in.t, mse,
+             core::disagreement(shifted), tau, in.active_links, round.ota, round.node_to_node,
+             total_.ota, total_.node_to_node, latency);
+  for (std::size_t i = 0; i < in.agents.size(); ++i) {
+    const AgentSample& a = in.agents[i];
+    fmt::print(agents_, "{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",
+               in.k, in.t, i, a.position.x(), a.position.y(), a.heading, a.reference.x(),
+               a.reference.y(), shifted[i].x(), shifted[i].y());
+  }
+  std::fflush(rounds_);
+  std::fflush(agents_);
+}
+
+nlohmann::json RunRecorder::summary(const nlohmann::json& extra) const {
+  const core::Outcome outcome = core::classify_outcome(times_, mse_);
+  nlohmann::json j = {
+      {"label", run_.label},
+      {"slug", run_.slug},
+      {"seed", run_.seed},
+      {"n_agents", run_.agents.size()},
+      {"rounds", rounds_done_},
+      {"T", timing_json(run_.timing)},
+      {"horizon", times_.empty() ? 0.0 : times_.back()},
+      {"protocol", protocol_name(run_.channel.protocol)},
+      {"mse_initial", mse_.empty() ? 0.0 : mse_.front()},
+      {"mse_final", mse_.empty() ? 0.0 : mse_.back()},
+      {"decay_rate", core::decay_rate(times_, mse_)},
+      {"outcome", std::string(core::outcome_name(outcome))},
+      {"active_links", links_total_},
+      {"transmissions", {{"ota", total_.ota}, {"node_to_node", total_.node_to_node}}},
+  };
+  if (!latencies_ms_.empty()) {
+    j["round_latency_ms"] = {{"p50", percentile(latencies_ms_, 50)},
+                             {"p90", percentile(latencies_ms_, 90)},
+                             {"p99", percentile(latencies_ms_, 99)},
+                             {"max", percentile(latencies_ms_, 100)},
+                             {"samples", latencies_ms_.size()}};
+  }
+  j.update(extra);
+  return j;
+}
+
+}  // namespace otaform::output

@@ -1,0 +1,55 @@
+#pragma once
+/// Writes one run's DIR/<slug>/rounds.csv and agents.csv, flushed instant by instant, and keeps
+/// what the summary needs.
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/metrics.h"
+#include "core/scenario.h"
+#include "output/run_record.h"
+
+namespace otaform::output {
+
+class RunRecorder {
+ public:
+  /// Creates DIR/<slug>/ and writes both CSV headers. Throws std::runtime_error naming the path
+  /// when a file cannot be opened.
+  RunRecorder(const std::filesystem::path& out_dir, const core::RunSpec& run);
+  ~RunRecorder();
+  RunRecorder(const RunRecorder&) = delete;
+  RunRecorder& operator=(const RunRecorder&) = delete;
+
+  /// Computes the instant's metrics, appends its rows and flushes both files.
+  void record(const InstantRecord& instant);
+
+  /// summary.json entry for this run; `extra` fields (e.g. DDS traffic) are merged in.
+  nlohmann::json summary(const nlohmann::json& extra = nlohmann::json::object()) const;
+
+  const std::filesystem::path& dir() const { return dir_; }
+  const std::vector<double>& mse_history() const { return mse_; }
+  const std::vector<double>& times() const { return times_; }
+  const core::TransmissionCount& transmissions() const { return total_; }
+
+ private:
+  const core::RunSpec& run_;
+  std::filesystem::path dir_;
+  std::FILE* rounds_ = nullptr;
+  std::FILE* agents_ = nullptr;
+  std::vector<double> times_;
+  std::vector<double> mse_;
+  std::vector<double> latencies_ms_;
+  core::TransmissionCount total_;
+  int rounds_done_ = 0;
+  int links_total_ = 0;
+};
+
+/// JSON name of a protocol ("ota" / "node_to_node").
+std::string protocol_name(core::Protocol protocol);
+
+}  // namespace otaform::output

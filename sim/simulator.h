@@ -1,0 +1,21 @@
+#pragma once
+/// The reference simulator: the core objects wired directly in one process, no DDS.
+///   for k = 0..K-1:  sample p_k; channel round k (slot-by-slot superposition); every agent jumps
+///                    r_i,k+ = d_i + zeta_i,k; record instant k; every agent flows to t_{k+1}.
+///   record the final instant K.
+
+#include <functional>
+
+#include "core/scenario.h"
+#include "output/run_recorder.h"
+
+namespace otaform::sim {
+
+/// Called after each round with (rounds done, rounds in all).
+using ProgressFn = std::function<void(int, int)>;
+
+/// Runs one run, feeding every instant to the recorder.
+void simulate_run(const core::RunSpec& run, output::RunRecorder& recorder,
+                  const ProgressFn& progress = {});
+
+}  // namespace otaform::sim

@@ -1,0 +1,87 @@
+#include "config/trace_loader.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "config/scenario_error.h"
+#include "scenario_samples.h"
+#include "temp_dir.h"
+
+namespace otaform::config {
+namespace {
+
+using nlohmann::json;
+using testing::error_of;
+using testing::TempDir;
+
+json two_round_trace() {
+  return json::parse(R"({
+    "n": 3,
+    "rounds": [
+      {"xi": [[1.0, 0.5, 0.0], [0.0, 0.2, 0.0], [0.3, 0.0, 0.9]]},
+      {"xi": [[0.1, 0.0, 0.0], [0.0, 1.0, 0.7], [0.0, 0.0, 1.0]]}
+    ]
+  })");
+}
+
+TEST(TraceLoader, ReadsRowsAsReceiversAndColumnsAsTransmitters) {
+  const TempDir dir;
+  const auto file = dir.write_json("t.json", two_round_trace());
+
+  const core::CoefficientTrace trace = load_trace(file);
+
+  EXPECT_EQ(trace.n, 3);
+  ASSERT_EQ(trace.rounds.size(), 2u);
+  EXPECT_EQ(trace.rounds[0](0, 1), 0.5);  // transmitter 1 -> receiver 0
+  EXPECT_EQ(trace.rounds[0](2, 0), 0.3);
+  EXPECT_EQ(trace.rounds[0](1, 0), 0.0);  // no link
+  EXPECT_EQ(trace.rounds[1](1, 2), 0.7);
+  EXPECT_EQ(trace.rounds[1](0, 0), 0.1);
+}
+
+TEST(TraceLoader, RejectsAZeroDiagonal) {
+  json doc = two_round_trace();
+  doc["rounds"][1]["xi"][2][2] = 0;
+
+  EXPECT_EQ(error_of([&] { parse_trace(doc, "t.json"); }),
+            "t.json: rounds[1].xi[2][2] = 0, expected a diagonal coefficient > 0 (every "
+            "receiver hears itself)");
+}
+
+TEST(TraceLoader, RejectsCoefficientsOutsideZeroOne) {
+  json doc = two_round_trace();
+  doc["rounds"][0]["xi"][0][1] = 1.5;
+
+  EXPECT_EQ(error_of([&] { parse_trace(doc, "t.json"); }),
+            "t.json: rounds[0].xi[0][1] = 1.5, expected a coefficient in [0, 1]");
+}
+
+TEST(TraceLoader, RejectsAMatrixOfTheWrongSize) {
+  json doc = two_round_trace();
+  doc["rounds"][1]["xi"].erase(2);
+  EXPECT_EQ(error_of([&] { parse_trace(doc, "t.json"); }),
+            "t.json: rounds[1].xi = [[0.1,0.0,0.0],[0.0,1.0,0.7]], expected n = 3 rows, found 2");
+
+  doc = two_round_trace();
+  doc["rounds"][0]["xi"][1].push_back(0.0);
+  EXPECT_EQ(error_of([&] { parse_trace(doc, "t.json"); }),
+            "t.json: rounds[0].xi[1] = [0.0,0.2,0.0,0.0], expected n = 3 coefficients, found 4");
+}
+
+TEST(TraceLoader, RejectsAMissingCount) {
+  json doc = two_round_trace();
+  doc.erase("n");
+
+  EXPECT_EQ(error_of([&] { parse_trace(doc, "t.json"); }), "t.json: missing required field 'n'");
+}
+
+TEST(TraceLoader, MalformedJsonNamesTheFileAndLine) {
+  const TempDir dir;
+  const auto file = dir.write("t.json", "{\"n\": 3,\n \"rounds\": [}");
+
+  EXPECT_THAT(error_of([&] { load_trace(file); }),
+              ::testing::StartsWith(file.string() + ": invalid JSON at line 2"));
+}
+
+}  // namespace
+}  // namespace otaform::config

@@ -1,0 +1,119 @@
+/// The same seed gives the same run, a different seed a different one: a short run of the
+/// paper's kind wired from core objects alone (the simulator's loop in miniature).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "core/channel_model.h"
+#include "core/formation_agent.h"
+#include "core/random_stream.h"
+#include "core/schedule.h"
+#include "core/wmac.h"
+
+namespace otaform::core {
+namespace {
+
+constexpr int kN = 6;
+constexpr double kPi = 3.14159265358979323846;
+
+RunSpec small_run(std::uint64_t seed) {
+  RunSpec run;
+  run.seed = seed;
+  run.timing = TimingSpec{0.05, 0.2, 3.0};
+  for (int i = 0; i < kN; ++i) {
+    RandomStream position(seed, StreamPurpose::kInitialPosition, 0, static_cast<std::uint64_t>(i));
+    RandomStream heading(seed, StreamPurpose::kInitialHeading, 0, static_cast<std::uint64_t>(i));
+    RandomStream gain(seed, StreamPurpose::kGain, 0, static_cast<std::uint64_t>(i));
+    AgentSpec agent;
+    agent.id = i;
+    agent.displacement = 5.0 * Vec2(std::cos(2 * kPi * i / kN), std::sin(2 * kPi * i / kN));
+    agent.position = Vec2(position.uniform(-5.0, 5.0), position.uniform(-5.0, 5.0));
+    agent.heading = heading.uniform(0.0, 2 * kPi);
+    agent.dynamics = UnicycleParams{-10.0 * std::log(gain.uniform(0.4, 1.0)), 0.0, 0.9};
+    run.agents.push_back(agent);
+  }
+  return run;
+}
+
+/// Every agent's state at every instant, flattened.
+std::vector<double> run_trajectory(const RunSpec& run) {
+  std::vector<FormationAgent> agents;
+  for (const AgentSpec& spec : run.agents) agents.emplace_back(spec, run.integrator);
+  const Schedule schedule(run.timing, run.seed);
+  const auto channel = make_channel_model(run.channel, kN, run.seed);
+  ChannelRealisation realisation;
+  std::vector<Vec2> positions(kN);
+  std::vector<SlotVector> amplitudes(kN);
+  std::vector<Aggregate> aggregates;
+  std::vector<double> trace;
+  for (int k = 0; k < schedule.rounds(); ++k) {
+    for (int i = 0; i < kN; ++i) {
+      positions[i] = agents[i].position();
+      amplitudes[i] = agents[i].broadcast();
+    }
+    channel->realise(k, positions, realisation);
+    superpose(realisation, amplitudes, std::vector<char>(kN, 1), aggregates);
+    for (int i = 0; i < kN; ++i) {
+      agents[i].jump(aggregates[i].zeta);
+      agents[i].flow(schedule.t(k), schedule.t(k + 1));
+      for (int s = 0; s < agents[i].state().size(); ++s) trace.push_back(agents[i].state()(s));
+    }
+  }
+  return trace;
+}
+
+TEST(Determinism, SameSeedGivesBitIdenticalRun) {
+  const std::vector<double> a = run_trajectory(small_run(17));
+  const std::vector<double> b = run_trajectory(small_run(17));
+
+  ASSERT_FALSE(a.empty());
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << "entry " << k;
+}
+
+TEST(Determinism, DifferentSeedGivesDifferentRun) {
+  const std::vector<double> a = run_trajectory(small_run(17));
+  const std::vector<double> b = run_trajectory(small_run(18));
+
+  EXPECT_NE(a, b);
+}
+
+TEST(Determinism, ChannelRealisationDoesNotDependOnCallOrder) {
+  // Counter-based streams: drawing rounds backwards, or from a second model instance, gives the
+  // same channels as drawing them forwards.
+  const ChannelSpec spec;
+  const RandomGraphChannel forward(spec, kN, 99);
+  const RandomGraphChannel backward(spec, kN, 99);
+  const std::vector<Vec2> positions(kN, Vec2::Zero());
+  std::vector<ChannelRealisation> first(20);
+  std::vector<ChannelRealisation> second(20);
+
+  for (int k = 0; k < 20; ++k) forward.realise(k, positions, first[k]);
+  for (int k = 19; k >= 0; --k) backward.realise(k, positions, second[k]);
+
+  for (int k = 0; k < 20; ++k) EXPECT_EQ(first[k].links(), second[k].links()) << "round " << k;
+}
+
+TEST(Determinism, DifferentSeedGivesDifferentChannels) {
+  const ChannelSpec spec;
+  const RandomGraphChannel a(spec, kN, 1);
+  const RandomGraphChannel b(spec, kN, 2);
+  const std::vector<Vec2> positions(kN, Vec2::Zero());
+  int different = 0;
+
+  for (int k = 0; k < 20; ++k) {
+    ChannelRealisation ra;
+    ChannelRealisation rb;
+    a.realise(k, positions, ra);
+    b.realise(k, positions, rb);
+    different += ra.links() != rb.links();
+  }
+
+  EXPECT_EQ(different, 20);
+}
+
+}  // namespace
+}  // namespace otaform::core

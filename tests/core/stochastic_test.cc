@@ -1,0 +1,119 @@
+#include "core/stochastic.h"
+
+#include <gtest/gtest.h>
+
+#include "core/random_stream.h"
+
+namespace otaform::core {
+namespace {
+
+/// Random row-stochastic n x n matrix; with `sparse`, about half the off-diagonal entries are 0
+/// (as in a realised H_k), the diagonal always positive.
+Matrix random_row_stochastic(int n, bool sparse, RandomStream& rng) {
+  Matrix a(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const bool link = i == j || !sparse || rng.uniform() < 0.5;
+      a(i, j) = link ? rng.uniform_open_closed(0.0, 1.0) : 0.0;
+    }
+    a.row(i) /= a.row(i).sum();
+  }
+  return a;
+}
+
+const int kSizes[] = {2, 3, 4, 6, 10};
+
+TEST(Stochastic, Tau1OfHandComputedMatrices) {
+  Matrix a(2, 2);
+  a << 1.0, 0.0,  //
+      0.5, 0.5;
+  Matrix b(3, 3);
+  b << 0.5, 0.5, 0.0,  //
+      0.0, 0.5, 0.5,   //
+      0.5, 0.0, 0.5;
+
+  // a: 1/2 (0.5 + 0.5); b: every pair of rows differs by 1/2 in two places.
+  EXPECT_DOUBLE_EQ(tau1(a), 0.5);
+  EXPECT_DOUBLE_EQ(tau1(b), 0.5);
+  EXPECT_DOUBLE_EQ(tau1_overlap(a), 0.5);
+  EXPECT_DOUBLE_EQ(tau1_overlap(b), 0.5);
+}
+
+TEST(Stochastic, BothTau1FormulasAgreeOnRandomStochasticMatrices) {
+  RandomStream rng(1, StreamPurpose::kTest);
+  for (int n : kSizes) {
+    for (bool sparse : {false, true}) {
+      for (int trial = 0; trial < 50; ++trial) {
+        const Matrix a = random_row_stochastic(n, sparse, rng);
+
+        const double t = tau1(a);
+
+        EXPECT_NEAR(t, tau1_overlap(a), 1e-12) << "n " << n << ", sparse " << sparse;
+        EXPECT_GE(t, 0.0);
+        EXPECT_LE(t, 1.0 + 1e-12);
+      }
+    }
+  }
+}
+
+TEST(Stochastic, Tau1IsSubmultiplicative) {
+  RandomStream rng(2, StreamPurpose::kTest);
+  for (int n : kSizes) {
+    for (int trial = 0; trial < 100; ++trial) {
+      const Matrix p = random_row_stochastic(n, trial % 2 == 0, rng);
+      const Matrix q = random_row_stochastic(n, trial % 3 == 0, rng);
+
+      const Matrix pq = p * q;
+
+      EXPECT_TRUE(is_row_stochastic(pq, 1e-12));
+      EXPECT_LE(tau1(pq), tau1(p) * tau1(q) + 1e-12) << "n " << n;
+    }
+  }
+}
+
+TEST(Stochastic, Tau1OfIdentityIsOne) {
+  for (int n : kSizes) {
+    const Matrix identity = Matrix::Identity(n, n);
+
+    EXPECT_EQ(tau1(identity), 1.0) << "n " << n;
+    EXPECT_EQ(tau1_overlap(identity), 1.0) << "n " << n;
+  }
+}
+
+TEST(Stochastic, Tau1OfRankOneStochasticMatrixIsZero) {
+  RandomStream rng(3, StreamPurpose::kTest);
+  for (int n : kSizes) {
+    Eigen::RowVectorXd pi(n);
+    for (int j = 0; j < n; ++j) pi(j) = rng.uniform_open_closed(0.0, 1.0);
+    pi /= pi.sum();
+    const Matrix a = Eigen::VectorXd::Ones(n) * pi;  // every row the same distribution
+
+    EXPECT_NEAR(tau1(a), 0.0, 1e-15) << "n " << n;
+    EXPECT_NEAR(tau1_overlap(a), 0.0, 1e-15) << "n " << n;
+  }
+}
+
+TEST(Stochastic, IsRowStochasticAcceptsRandomStochasticMatrices) {
+  RandomStream rng(4, StreamPurpose::kTest);
+  for (int n : kSizes) EXPECT_TRUE(is_row_stochastic(random_row_stochastic(n, true, rng)));
+}
+
+TEST(Stochastic, IsRowStochasticRejectsWrongSumsNegativesAndEmpty) {
+  Matrix sum_off(2, 2);
+  sum_off << 0.5, 0.5,  //
+      0.5, 0.6;
+  Matrix negative(2, 2);
+  negative << 1.2, -0.2,  //
+      0.0, 1.0;
+  Matrix slightly_off = Matrix::Identity(3, 3);
+  slightly_off(1, 1) += 1e-9;
+
+  EXPECT_FALSE(is_row_stochastic(sum_off));
+  EXPECT_FALSE(is_row_stochastic(negative));
+  EXPECT_FALSE(is_row_stochastic(Matrix()));
+  EXPECT_FALSE(is_row_stochastic(slightly_off));
+  EXPECT_TRUE(is_row_stochastic(slightly_off, 1e-8));
+}
+
+}  // namespace
+}  // namespace otaform::core

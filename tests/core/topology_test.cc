@@ -1,0 +1,130 @@
+#include "core/topology.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+namespace otaform::core {
+namespace {
+
+/// Independent of the graph search in core: a digraph on n nodes is strongly connected iff
+/// (I + A)^(n-1) has no zero entry.
+bool strongly_connected_by_matrix_power(const Matrix& a) {
+  const auto n = a.rows();
+  const Matrix step = Matrix::Identity(n, n) + (a.array() != 0.0).cast<double>().matrix();
+  Matrix reach = Matrix::Identity(n, n);
+  for (Eigen::Index k = 0; k + 1 < n; ++k) reach = step * reach;
+  return (reach.array() > 0.0).all();
+}
+
+TopologySpec paper_topology() { return TopologySpec{TopologyKind::kErdosRenyi, 0.2}; }
+
+TEST(Topology, ErdosRenyiDrawsAreStronglyConnectedZeroOneWithSelfLoops) {
+  for (int round = 0; round < 300; ++round) {
+    const Matrix a = draw_topology(paper_topology(), 6, 42, round);
+
+    ASSERT_EQ(a.rows(), 6);
+    ASSERT_EQ(a.cols(), 6);
+    EXPECT_TRUE(is_strongly_connected(a)) << "round " << round;
+    EXPECT_TRUE(strongly_connected_by_matrix_power(a)) << "round " << round;
+    EXPECT_TRUE((a.diagonal().array() == 1.0).all()) << "round " << round;
+    EXPECT_TRUE((a.array() == 0.0 || a.array() == 1.0).all()) << "round " << round;
+  }
+}
+
+TEST(Topology, SameSeedAndRoundGiveSameGraph) {
+  for (int round : {0, 1, 17, 299}) {
+    EXPECT_EQ(draw_topology(paper_topology(), 6, 5, round),
+              draw_topology(paper_topology(), 6, 5, round));
+  }
+}
+
+TEST(Topology, DifferentRoundsGiveDifferentGraphs) {
+  // Two independent strongly connected draws (n = 6, p = 0.2) coincide with probability
+  // sum_G P(G | SC)^2 = 2.9e-7 (exact enumeration of all 2^30 digraphs), so every consecutive
+  // pair of 100 rounds must differ.
+  int different = 0;
+  for (int round = 0; round < 100; ++round) {
+    different += draw_topology(paper_topology(), 6, 9, round) !=
+                 draw_topology(paper_topology(), 6, 9, round + 1);
+  }
+  EXPECT_EQ(different, 100);
+}
+
+TEST(Topology, DifferentSeedsGiveDifferentGraphs) {
+  int different = 0;
+  for (int round = 0; round < 100; ++round) {
+    different +=
+        draw_topology(paper_topology(), 6, 1, round) != draw_topology(paper_topology(), 6, 2, round);
+  }
+  EXPECT_EQ(different, 100);
+}
+
+TEST(Topology, ImpossibleErdosRenyiDrawThrows) {
+  // p = 0: only self-loops, never strongly connected for n >= 2.
+  EXPECT_THROW(draw_topology(TopologySpec{TopologyKind::kErdosRenyi, 0.0}, 3, 1, 0, 50),
+               std::runtime_error);
+}
+
+TEST(Topology, ErdosRenyiWithCertainEdgesIsComplete) {
+  EXPECT_EQ(draw_topology(TopologySpec{TopologyKind::kErdosRenyi, 1.0}, 4, 1, 0),
+            Matrix::Ones(4, 4));
+}
+
+TEST(Topology, DisconnectedGraphIsNotStronglyConnected) {
+  Matrix two_islands = Matrix::Identity(4, 4);
+  two_islands(0, 1) = two_islands(1, 0) = 1.0;
+  two_islands(2, 3) = two_islands(3, 2) = 1.0;
+
+  EXPECT_FALSE(is_strongly_connected(two_islands));
+  EXPECT_FALSE(strongly_connected_by_matrix_power(two_islands));
+}
+
+TEST(Topology, OneWayPathIsNotStronglyConnected) {
+  // 0 -> 1 -> 2: weakly connected, but nothing reaches 0.
+  Matrix path = Matrix::Identity(3, 3);
+  path(1, 0) = 1.0;
+  path(2, 1) = 1.0;
+
+  EXPECT_FALSE(is_strongly_connected(path));
+  Matrix reversed = path.transpose();
+  EXPECT_FALSE(is_strongly_connected(reversed));
+}
+
+TEST(Topology, RingLinksEachNodeToItsSuccessor) {
+  const int n = 5;
+
+  const Matrix ring = ring_topology(n);
+
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const bool expected = i == j || i == (j + 1) % n;
+      EXPECT_EQ(ring(i, j), expected ? 1.0 : 0.0) << "(" << i << ", " << j << ")";
+    }
+  }
+  EXPECT_TRUE(is_strongly_connected(ring));
+  EXPECT_EQ(draw_topology(TopologySpec{TopologyKind::kRing, 0.2}, n, 3, 7), ring);
+}
+
+TEST(Topology, RingWithoutOneEdgeIsNotStronglyConnected) {
+  Matrix broken = ring_topology(5);
+  broken(3, 2) = 0.0;
+
+  EXPECT_FALSE(is_strongly_connected(broken));
+}
+
+TEST(Topology, CompleteGraphHasEveryLinkAndSelfLoop) {
+  const Matrix complete = complete_topology(4);
+
+  EXPECT_EQ(complete, Matrix::Ones(4, 4));
+  EXPECT_TRUE(is_strongly_connected(complete));
+  EXPECT_EQ(draw_topology(TopologySpec{TopologyKind::kComplete, 0.2}, 4, 3, 7), complete);
+}
+
+TEST(Topology, SingleNodeIsStronglyConnected) {
+  EXPECT_TRUE(is_strongly_connected(Matrix::Ones(1, 1)));
+  EXPECT_EQ(ring_topology(1), Matrix::Ones(1, 1));
+}
+
+}  // namespace
+}  // namespace otaform::core

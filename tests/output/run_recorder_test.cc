@@ -1,0 +1,116 @@
+#include "output/run_recorder.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "output/csv_table.h"
+#include "output/summary_writer.h"
+
+namespace otaform::output {
+namespace {
+
+namespace fs = std::filesystem;
+
+class RunRecorderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("otaform_output_test_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    run_.label = "a run";
+    run_.slug = "r1";
+    run_.agents.resize(2);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  InstantRecord instant(int k, double spread, bool round) {
+    InstantRecord in;
+    in.k = k;
+    in.t = 0.1 * k;
+    in.agents = {{core::Vec2(-spread, 0), 0.0, core::Vec2::Zero(), core::Vec2::Zero()},
+                 {core::Vec2(spread, 0), 0.0, core::Vec2::Zero(), core::Vec2::Zero()}};
+    if (round) {
+      in.weights = core::Matrix::Constant(2, 2, 0.5);
+      in.active_links = 2;
+    }
+    return in;
+  }
+
+  fs::path dir_;
+  core::RunSpec run_;
+};
+
+TEST_F(RunRecorderTest, RowsAreOnDiskBeforeTheRunEnds) {
+  RunRecorder rec(dir_, run_);
+  rec.record(instant(0, 1.0, true));
+  CsvTable rounds;
+  ASSERT_EQ(rounds.read(dir_ / "r1" / "rounds.csv"), "");
+  ASSERT_EQ(rounds.rows().size(), 1u);
+  EXPECT_DOUBLE_EQ(rounds.rows()[0][rounds.column("mse")], 1.0);  // (1 + 1) / 2
+  EXPECT_DOUBLE_EQ(rounds.rows()[0][rounds.column("disagreement")], 2.0);
+  EXPECT_DOUBLE_EQ(rounds.rows()[0][rounds.column("tau1")], 0.0);
+  EXPECT_EQ(rounds.rows()[0][rounds.column("node_to_node_transmissions")], 4.0);
+}
+
+TEST_F(RunRecorderTest, SummaryCountsRoundsNotTheFinalInstant) {
+  RunRecorder rec(dir_, run_);
+  rec.record(instant(0, 1.0, true));
+  rec.record(instant(1, 0.5, true));
+  rec.record(instant(2, 1e-3, false));
+  const auto s = rec.summary({{"extra_field", 7}});
+  EXPECT_EQ(s["rounds"], 2);
+  EXPECT_EQ(s["transmissions"]["ota"], 6);
+  EXPECT_EQ(s["transmissions"]["node_to_node"], 8);
+  EXPECT_EQ(s["outcome"], "converging");
+  EXPECT_EQ(s["extra_field"], 7);
+  EXPECT_DOUBLE_EQ(s["mse_final"].get<double>(), 1e-6);
+}
+
+TEST_F(RunRecorderTest, LatencyPercentilesOnlyWhenMeasured) {
+  RunRecorder rec(dir_, run_);
+  auto in = instant(0, 1.0, true);
+  EXPECT_FALSE(rec.summary().contains("round_latency_ms"));
+  for (int k = 0; k < 101; ++k) {
+    in.k = k;
+    in.latency_ms = k;
+    rec.record(in);
+  }
+  const auto s = rec.summary();
+  EXPECT_DOUBLE_EQ(s["round_latency_ms"]["p50"].get<double>(), 50.0);
+  EXPECT_DOUBLE_EQ(s["round_latency_ms"]["p99"].get<double>(), 99.0);
+}
+
+TEST_F(RunRecorderTest, UnwritableDirectoryNamesThePath) {
+  std::ofstream(dir_.string() + "_file") << "x";
+  try {
+    RunRecorder rec(dir_.string() + "_file", run_);
+    FAIL() << "expected an error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("_file"), std::string::npos) << e.what();
+  }
+  fs::remove(dir_.string() + "_file");
+}
+
+TEST_F(RunRecorderTest, SummaryWriterRewritesAfterEveryRun) {
+  SummaryWriter w(dir_, {{"scenario", "s"}});
+  w.add_run({{"slug", "a"}});
+  std::ifstream f(dir_ / "summary.json");
+  const auto doc = nlohmann::json::parse(f);
+  EXPECT_EQ(doc["scenario"], "s");
+  ASSERT_EQ(doc["runs"].size(), 1u);
+  EXPECT_EQ(doc["runs"][0]["slug"], "a");
+}
+
+TEST(CsvTableTest, MalformedRowNamesFileAndLine) {
+  const fs::path p = fs::temp_directory_path() / ("otaform_csv_" + std::to_string(::getpid()));
+  std::ofstream(p) << "a,b\n1,2\n3\n";
+  CsvTable t;
+  const std::string err = t.read(p);
+  EXPECT_NE(err.find(":3:"), std::string::npos) << err;
+  fs::remove(p);
+}
+
+}  // namespace
+}  // namespace otaform::output

@@ -1,0 +1,18 @@
+# System tests: real processes over real Fast DDS. Each test picks its own DDS domain so that
+# ctest -j can run them side by side (dds_* tests use domains 170..179).
+
+# Wire layer (idl/): dds_echo is the helper process the test starts.
+add_executable(dds_echo dds_echo.cc)
+target_link_libraries(dds_echo PRIVATE otaform::idl CLI11::CLI11 otaform_warnings)
+add_executable(dds_wire_test dds_wire_test.cc)
+target_link_libraries(dds_wire_test PRIVATE GTest::gtest_main otaform_warnings)
+target_compile_definitions(dds_wire_test PRIVATE DDS_ECHO_PATH="$<TARGET_FILE:dds_echo>")
+add_dependencies(dds_wire_test dds_echo)
+gtest_discover_tests(dds_wire_test NO_PRETTY_VALUES PROPERTIES TIMEOUT 120 LABELS system)
+
+# Wire layer in one process: every message type through real DDS, the receive-side checks.
+# One ctest entry (not one per case): its cases share domain 176 and must not run side by side.
+add_executable(dds_convert_test dds_convert_test.cc dds_validate_test.cc)
+target_link_libraries(dds_convert_test PRIVATE otaform::idl GTest::gtest_main otaform_warnings)
+add_test(NAME dds_convert_test COMMAND dds_convert_test)
+set_tests_properties(dds_convert_test PROPERTIES TIMEOUT 60 LABELS system)

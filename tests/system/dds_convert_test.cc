@@ -1,0 +1,231 @@
+/// Every message type through real Fast DDS inside one process (writer and reader on the same
+/// participant, domain 176): each field arrives as it was sent, the traffic counter counts the
+/// serialized bytes, and the start-up checks of Participant throw with the offending option.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+
+#include "idl/participant.h"
+
+namespace idl = otaform::idl;
+using std::chrono::milliseconds;
+
+namespace {
+
+constexpr int kDomain = 176;
+constexpr int kSwarm = 4;
+
+idl::ParticipantOptions test_options(const std::string& name) {
+  idl::ParticipantOptions opt;
+  opt.name = name;
+  opt.role = idl::kRoleOrchestrator;
+  opt.scenario_hash = "abc123";
+  opt.swarm_size = kSwarm;
+  opt.domain = kDomain;
+  opt.transport = idl::Transport::kSharedMemory;
+  return opt;
+}
+
+/// Sends `msg` on its topic and returns what a reader of the same participant received.
+template <class Msg>
+std::optional<Msg> round_trip(idl::Participant& node, const Msg& msg,
+                              idl::ReaderOptions filter = {}) {
+  std::mutex mutex;
+  std::condition_variable arrived;
+  std::optional<Msg> received;
+  auto& reader = node.create_reader<Msg>(
+      [&](const Msg& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        received = m;
+        arrived.notify_all();
+      },
+      filter);
+  auto& writer = node.create_writer<Msg>();
+  if (!writer.wait_for_readers(1, milliseconds(5000))) return std::nullopt;
+  if (!reader.wait_for_writers(1, milliseconds(5000))) return std::nullopt;
+  writer.write(msg);
+  std::unique_lock<std::mutex> lock(mutex);
+  arrived.wait_for(lock, milliseconds(5000), [&] { return received.has_value(); });
+  return received;
+}
+
+class DdsConvertTest : public ::testing::Test {
+ protected:
+  idl::Participant node{test_options("convert-test")};
+};
+
+TEST_F(DdsConvertTest, TickKeepsEveryField) {
+  idl::TickMsg tick{7, 42, 4.2, 4.3, true};
+  const auto got = round_trip(node, tick);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->run, 7U);
+  EXPECT_EQ(got->round, 42U);
+  EXPECT_EQ(got->t, 4.2);
+  EXPECT_EQ(got->t_next, 4.3);
+  EXPECT_TRUE(got->final);
+}
+
+TEST_F(DdsConvertTest, BroadcastKeepsEveryFieldAndCountsItsBytes) {
+  idl::BroadcastMsg b;
+  b.agent = 3;
+  b.run = 1;
+  b.round = 9;
+  b.slots << 1.5, -2.25, 1.0;
+  b.position << 0.1, 0.2;
+  b.heading = 3.0;
+  b.reference << -7.0, 8.0;
+  const auto got = round_trip(node, b);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->agent, 3);
+  EXPECT_EQ(got->run, 1U);
+  EXPECT_EQ(got->round, 9U);
+  EXPECT_EQ(got->slots, b.slots);
+  EXPECT_EQ(got->position, b.position);
+  EXPECT_EQ(got->heading, 3.0);
+  EXPECT_EQ(got->reference, b.reference);
+
+  // 4 encapsulation + agent 2 + pad 2 + run 4 + round 4 + pad 4 + 8 doubles * 8 = 84
+  const idl::TopicTraffic traffic = node.traffic().snapshot(idl::Topic::kBroadcast);
+  EXPECT_EQ(traffic.samples_sent, 1U);
+  EXPECT_EQ(traffic.bytes_sent, 84U);
+  EXPECT_EQ(traffic.samples_received, 1U);
+  EXPECT_EQ(traffic.bytes_received, 84U);
+}
+
+TEST_F(DdsConvertTest, AggregateKeepsEveryFieldThroughTheReceiverFilter) {
+  idl::AggregateMsg a;
+  a.receiver = 2;
+  a.run = 1;
+  a.round = 5;
+  a.t = 0.5;
+  a.t_next = 0.6;
+  a.nu << 0.3, 0.4, 0.9;
+  a.zeta << 0.3 / 0.9, 0.4 / 0.9;
+  a.contributors = 3;
+  a.valid = true;
+  idl::ReaderOptions own;
+  own.receiver = 2;
+  const auto got = round_trip(node, a, own);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->receiver, 2);
+  EXPECT_EQ(got->round, 5U);
+  EXPECT_EQ(got->t, 0.5);
+  EXPECT_EQ(got->t_next, 0.6);
+  EXPECT_EQ(got->nu, a.nu);
+  EXPECT_EQ(got->zeta, a.zeta);
+  EXPECT_EQ(got->contributors, 3);
+  EXPECT_TRUE(got->valid);
+}
+
+TEST_F(DdsConvertTest, LinkMessageKeepsEveryField) {
+  idl::LinkMsg l;
+  l.receiver = 1;
+  l.transmitter = 3;
+  l.run = 2;
+  l.round = 8;
+  l.t = 0.8;
+  l.t_next = 0.9;
+  l.value << 5.0, -6.0;
+  l.weight = 0.25;
+  l.link_count = 2;
+  const auto got = round_trip(node, l);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->receiver, 1);
+  EXPECT_EQ(got->transmitter, 3);
+  EXPECT_EQ(got->round, 8U);
+  EXPECT_EQ(got->value, l.value);
+  EXPECT_EQ(got->weight, 0.25);
+  EXPECT_EQ(got->link_count, 2);
+}
+
+TEST_F(DdsConvertTest, ChannelReportKeepsAnAsymmetricH) {
+  idl::ChannelReportMsg r;
+  r.run = 1;
+  r.round = 3;
+  r.active_links = 5;
+  r.slot_uses = 3;
+  r.contributors_total = 9;
+  r.h.resize(kSwarm, kSwarm);
+  for (int i = 0; i < kSwarm; ++i) {
+    for (int j = 0; j < kSwarm; ++j) r.h(i, j) = 10.0 * i + j;  // h(i, j) != h(j, i)
+  }
+  const auto got = round_trip(node, r);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->active_links, 5U);
+  EXPECT_EQ(got->slot_uses, 3U);
+  EXPECT_EQ(got->contributors_total, 9U);
+  ASSERT_EQ(got->h.rows(), kSwarm);
+  ASSERT_EQ(got->h.cols(), kSwarm);
+  EXPECT_EQ(got->h, r.h);
+}
+
+TEST_F(DdsConvertTest, ChannelReportWithoutHArrivesEmpty) {
+  idl::ChannelReportMsg r;
+  r.round = 4;
+  const auto got = round_trip(node, r);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->h.size(), 0);
+}
+
+TEST_F(DdsConvertTest, StatusCarriesTheOptionsOfItsParticipant) {
+  node.publish_status("ready", "all endpoints created");
+  const auto missing = node.wait_for_statuses({"convert-test"}, milliseconds(5000));
+  ASSERT_TRUE(missing.empty());
+  const idl::StatusMsg s = node.statuses().at("convert-test");
+  EXPECT_EQ(s.role, idl::kRoleOrchestrator);
+  EXPECT_EQ(s.id, -1);
+  EXPECT_EQ(s.scenario_hash, "abc123");
+  EXPECT_EQ(s.pid, static_cast<std::uint32_t>(::getpid()));
+  EXPECT_EQ(s.state, "ready");
+  EXPECT_EQ(s.detail, "all endpoints created");
+}
+
+TEST_F(DdsConvertTest, ControlKeepsEveryField) {
+  const auto got = round_trip(node, idl::ControlMsg{3, "shutdown"});
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->seq, 3U);
+  EXPECT_EQ(got->command, "shutdown");
+}
+
+TEST_F(DdsConvertTest, ReceiverFilterOnAnUnkeyedTopicIsRefused) {
+  idl::ReaderOptions own;
+  own.receiver = 1;
+  EXPECT_THROW(node.create_reader<idl::TickMsg>([](const idl::TickMsg&) {}, own),
+               std::invalid_argument);
+}
+
+TEST_F(DdsConvertTest, ThrowingCallbackIsCountedNotPropagated) {
+  node.create_reader<idl::ControlMsg>([](const idl::ControlMsg&) { throw std::runtime_error("x"); });
+  ASSERT_TRUE(round_trip(node, idl::ControlMsg{1, "abort"}));
+  EXPECT_EQ(node.traffic().snapshot(idl::Topic::kControl).callback_errors, 1U);
+}
+
+TEST(DdsParticipantOptions, SwarmSizeOutOfRangeNamesTheOption) {
+  idl::ParticipantOptions opt = test_options("bad");
+  opt.swarm_size = 0;
+  try {
+    idl::Participant node(opt);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "ParticipantOptions.swarm_size = 0, expected 1 <= n <= 65535");
+  }
+}
+
+TEST(DdsParticipantOptions, DomainOutOfRangeIsRefused) {
+  idl::ParticipantOptions opt = test_options("bad");
+  opt.domain = 233;
+  EXPECT_THROW(idl::Participant node(opt), std::invalid_argument);
+}
+
+TEST(DdsParticipantOptions, UnknownTransportNameIsRefused) {
+  EXPECT_EQ(idl::parse_transport("shm"), idl::Transport::kSharedMemory);
+  EXPECT_THROW(idl::parse_transport("carrier-pigeon"), std::invalid_argument);
+}
+
+}  // namespace

@@ -1,0 +1,138 @@
+/// The receive-side checks of idl/validate.h: each rejection names the field, what arrived and
+/// what was expected; current and future rounds pass, older ones are stale.
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "idl/validate.h"
+
+namespace idl = otaform::idl;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+idl::BroadcastMsg broadcast(int agent, std::uint32_t run, std::uint32_t round) {
+  idl::BroadcastMsg b;
+  b.agent = agent;
+  b.run = run;
+  b.round = round;
+  b.slots << 1.0, 2.0, 1.0;
+  return b;
+}
+
+const idl::ReceiveContext kAtRound5{6, {0, 5}, -1};
+
+TEST(DdsValidate, CurrentAndFutureRoundsAreAccepted) {
+  EXPECT_FALSE(idl::reject_reason(broadcast(0, 0, 5), kAtRound5));
+  EXPECT_FALSE(idl::reject_reason(broadcast(5, 0, 6), kAtRound5));
+  EXPECT_FALSE(idl::reject_reason(broadcast(5, 1, 0), kAtRound5));  // the next run
+}
+
+TEST(DdsValidate, OlderRoundIsStale) {
+  EXPECT_EQ(idl::reject_reason(broadcast(0, 0, 4), kAtRound5),
+            "Broadcast(run 0, round 4) is stale, expected (run 0, round 5) or later");
+}
+
+TEST(DdsValidate, UnknownAgentIsRejected) {
+  EXPECT_EQ(idl::reject_reason(broadcast(6, 0, 5), kAtRound5),
+            "Broadcast.agent = 6, expected < n = 6");
+}
+
+TEST(DdsValidate, NonFiniteSlotIsRejected) {
+  idl::BroadcastMsg b = broadcast(1, 0, 5);
+  b.slots(1) = kNaN;
+  EXPECT_EQ(idl::reject_reason(b, kAtRound5), "Broadcast.slots[1] = nan, expected a finite number");
+  b = broadcast(1, 0, 5);
+  b.heading = kInf;
+  EXPECT_EQ(idl::reject_reason(b, kAtRound5), "Broadcast.heading = inf, expected a finite number");
+}
+
+TEST(DdsValidate, NormalizationSlotMustBeOne) {
+  idl::BroadcastMsg b = broadcast(1, 0, 5);
+  b.slots(otaform::core::kNormalizationSlot) = 0.5;
+  EXPECT_EQ(idl::reject_reason(b, kAtRound5),
+            "Broadcast.slots[2] = 0.5, expected 1 (normalization slot)");
+}
+
+TEST(DdsValidate, AggregateForAnotherReceiverIsRejected) {
+  idl::AggregateMsg a;
+  a.receiver = 3;
+  a.round = 5;
+  a.t = 0.5;
+  a.t_next = 0.6;
+  a.valid = true;
+  a.contributors = 2;
+  const idl::ReceiveContext own{6, {0, 5}, 2};
+  EXPECT_EQ(idl::reject_reason(a, own), "Aggregate.receiver = 3, expected 2 (this process)");
+  a.receiver = 2;
+  EXPECT_FALSE(idl::reject_reason(a, own));
+  a.contributors = 7;
+  EXPECT_EQ(idl::reject_reason(a, own),
+            "Aggregate.contributors = 7, expected 0 <= contributors <= 6");
+}
+
+TEST(DdsValidate, AggregateIntervalMustRunForward) {
+  idl::AggregateMsg a;
+  a.receiver = 0;
+  a.round = 5;
+  a.t = 0.6;
+  a.t_next = 0.5;
+  EXPECT_EQ(idl::reject_reason(a, kAtRound5), "Aggregate.t_next = 0.5, expected >= t = 0.6");
+}
+
+TEST(DdsValidate, InvalidAggregateMustCarryZeroZeta) {
+  idl::AggregateMsg a;
+  a.round = 5;
+  a.valid = false;
+  a.zeta << 1.0, 0.0;
+  EXPECT_EQ(idl::reject_reason(a, kAtRound5),
+            "Aggregate.zeta is nonzero, expected 0 when valid = false");
+}
+
+TEST(DdsValidate, LinkMessageNeedsKnownIdsAndNonNegativeWeight) {
+  idl::LinkMsg l;
+  l.receiver = 1;
+  l.transmitter = 9;
+  l.round = 5;
+  l.link_count = 2;
+  l.weight = 0.5;
+  EXPECT_EQ(idl::reject_reason(l, kAtRound5), "LinkMessage.transmitter = 9, expected < n = 6");
+  l.transmitter = 2;
+  l.weight = -0.1;
+  EXPECT_EQ(idl::reject_reason(l, kAtRound5), "LinkMessage.weight = -0.1, expected >= 0");
+  l.weight = 0.5;
+  l.link_count = 0;
+  EXPECT_EQ(idl::reject_reason(l, kAtRound5),
+            "LinkMessage.link_count = 0, expected 1 <= link_count <= 6");
+}
+
+TEST(DdsValidate, ChannelReportHMustBeNByN) {
+  idl::ChannelReportMsg r;
+  r.round = 5;
+  EXPECT_FALSE(idl::reject_reason(r, kAtRound5));  // no H_k sent
+  r.h = otaform::core::Matrix::Identity(6, 6);
+  EXPECT_FALSE(idl::reject_reason(r, kAtRound5));
+  r.h = otaform::core::Matrix::Identity(5, 5);
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5),
+            "ChannelReport.h has 25 entries, expected n * n = 36 (or none)");
+  r.h = otaform::core::Matrix::Identity(6, 6);
+  r.h(0, 1) = kNaN;
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5),
+            "ChannelReport.h[1] = nan, expected a finite number");
+}
+
+TEST(DdsValidate, TickIntervalMustBeFinite) {
+  idl::TickMsg t{0, 5, 0.5, kNaN, false};
+  EXPECT_EQ(idl::reject_reason(t, kAtRound5), "Tick.t_next = nan, expected a finite number");
+}
+
+TEST(DdsValidate, RoundIdsOrderRunsBeforeRounds) {
+  EXPECT_TRUE((idl::RoundId{0, 299}) < (idl::RoundId{1, 0}));
+  EXPECT_FALSE((idl::RoundId{1, 0}) < (idl::RoundId{0, 299}));
+  EXPECT_EQ(idl::round_of(broadcast(0, 2, 3)), (idl::RoundId{2, 3}));
+}
+
+}  // namespace

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Sets up whatever is missing (tools/setup.sh), then runs the paper's experiment.
+#   tools/paper.sh [extra otaform options]    writes out/paper/
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/tools/setup.sh"
+build_dir="${OTAFORM_BUILD_DIR:-$root/build}"
+cd "$root"
+exec "$build_dir/bin/otaform" sim scenarios/paper.json --out out/paper "$@"

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Sets up whatever is missing on a Debian 12 machine and builds otaform.
+#   tools/setup.sh            install missing packages (as root), configure, build into build/
+#   OTAFORM_BUILD_DIR=dir     build somewhere else
+#   OTAFORM_BUILD_TYPE=Debug  another CMake build type (default Release)
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build_dir="${OTAFORM_BUILD_DIR:-$root/build}"
+build_type="${OTAFORM_BUILD_TYPE:-Release}"
+
+# Every Debian package the build, the tests and the plots use.
+packages=(
+  build-essential cmake pkg-config
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  libeigen3-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libvalijson-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  gnuplot-nox procps iproute2
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if ((${#missing[@]})); then
+  echo "otaform setup: installing ${missing[*]}"
+  if [[ $(id -u) -ne 0 ]]; then
+    echo "otaform setup: missing packages and not root; run as root or install: ${missing[*]}" >&2
+    exit 1
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q
+  apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+jobs="$(nproc 2>/dev/null || echo 2)"
+cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" >/dev/null
+cmake --build "$build_dir" -j "$jobs"

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Sets up whatever is missing (tools/setup.sh), then runs the whole test suite.
+#   tools/test.sh                 unit + system tests (the CI suite)
+#   OTAFORM_TEST_ARGS="-L long"   extra ctest arguments, e.g. the long scale tests
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/tools/setup.sh"
+build_dir="${OTAFORM_BUILD_DIR:-$root/build}"
+# Long scale tests are labelled `long` and skipped unless asked for.
+# shellcheck disable=SC2086
+ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc 2>/dev/null || echo 2)" \
+  ${OTAFORM_TEST_ARGS:--LE long}
