@@ -93,7 +93,8 @@ struct Percentiles {
 Percentiles percentiles(std::vector<double> us) {
   std::sort(us.begin(), us.end());
   auto at = [&us](double q) {
-    return us[std::min(us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(us.size())))];
+    return us[std::min(us.size() - 1,
+                       static_cast<std::size_t>(q * static_cast<double>(us.size())))];
   };
   return {at(0.50), at(0.99), us.back()};
 }
@@ -202,8 +203,8 @@ bool run_ping(int domain, idl::Transport transport, const Config& cfg) {
     std::printf("%-13s timed out\n", label);
     return false;
   }
-  std::printf("%-13s %zu rounds, %d Aggregate(s) per Broadcast, %s\n", label,
-              timings.rtt.size(), cfg.fanout, cfg.filter ? "content-filtered" : "unfiltered");
+  std::printf("%-13s %zu rounds, %d Aggregate(s) per Broadcast, %s\n", label, timings.rtt.size(),
+              cfg.fanout, cfg.filter ? "content-filtered" : "unfiltered");
   print_row("", "hop Broadcast", timings.hop1);
   print_row("", "hop Aggregate (last)", timings.hop2);
   print_row("", "Broadcast -> all Aggregates", timings.rtt);

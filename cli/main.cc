@@ -22,6 +22,7 @@ void set_log_level(const std::string& level) {
 int main(int argc, char** argv) {
   CLI::App app{"otaform: over-the-air consensus formation control, simulated and distributed"};
   app.require_subcommand(1);
+  app.fallthrough();  // --log-level works before or after the subcommand
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));

@@ -322,7 +322,7 @@ void SchemaValidator::validate(const nlohmann::json& doc, const JsonPath& prefix
   JsonPath path = prefix;
   Nodes nodes = expand({root_}, doc);
   bool walked = true;
-  for (std::size_t c = 1; walked && c < best->context.size(); ++c) {
+  for (std::size_t c = 1; c < best->context.size(); ++c) {
     const std::string token = context_token(best->context[c]);
     const Nodes raw = children(nodes, *value, token);
     if (value->is_array() && !token.empty() &&

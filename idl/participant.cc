@@ -12,7 +12,6 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <mutex>
-#include <cstdlib>
 #include <stdexcept>
 
 #include "idl/convert.h"
@@ -33,9 +32,9 @@ ParticipantOptions resolved(ParticipantOptions options) {
     throw std::invalid_argument("ParticipantOptions.name is empty, expected a unique name");
   }
   if (options.swarm_size < 1 || options.swarm_size > kMaxSwarm) {
-    throw std::invalid_argument("ParticipantOptions.swarm_size = " +
-                                std::to_string(options.swarm_size) +
-                                ", expected 1 <= n <= " + std::to_string(kMaxSwarm));
+    throw std::invalid_argument(
+        "ParticipantOptions.swarm_size = " + std::to_string(options.swarm_size) +
+        ", expected 1 <= n <= " + std::to_string(kMaxSwarm));
   }
   if (!options.domain) options.domain = domain_from_env();
   if (*options.domain < 0 || *options.domain > kMaxDomain) {
@@ -70,17 +69,31 @@ struct StatusBoard {
 }  // namespace
 
 struct Participant::Impl {
+  Impl() = default;
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+  /// Runs also when the Participant constructor throws half-way. Deleting the readers stops
+  /// their listeners; only then are the listeners (endpoints, destroyed after this body) freed.
+  ~Impl() {
+    if (participant == nullptr) return;
+    if (participant->delete_contained_entities() != ReturnCode_t::RETCODE_OK) {
+      spdlog::warn("dds: could not delete every entity of participant '{}'", options.name);
+    }
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  }
+
   ParticipantOptions options;
   dds::DomainParticipant* participant = nullptr;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
   std::array<dds::Topic*, kTopicCount> topics{};
   TrafficCounter traffic;
-  std::mutex mutex;  // guards everything below
+  std::mutex mutex;                              // guards endpoints and filtered_topics
   std::vector<std::shared_ptr<void>> endpoints;  // Writer<Msg> / Reader<Msg>, type-erased
   int filtered_topics = 0;
+  std::once_flag status_once;  // creates status_writer
   Writer<StatusMsg>* status_writer = nullptr;
-  std::once_flag board_once;
+  std::once_flag board_once;  // creates the Status reader feeding board
   StatusBoard board;
 
   template <class Msg>
@@ -90,9 +103,9 @@ struct Participant::Impl {
       throw std::runtime_error("Fast DDS could not register type " + type.get_type_name());
     }
     const std::string name(topic_name(Msg::kTopic));
-    topics[topic_index(Msg::kTopic)] = require(
-        participant->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT),
-        "topic " + name);
+    topics[topic_index(Msg::kTopic)] =
+        require(participant->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT),
+                "topic " + name);
   }
 
   /// The topic a reader subscribes to: the topic itself or a per-receiver filtered view of it.
@@ -107,12 +120,7 @@ struct Participant::Impl {
     const std::string id = std::to_string(*filter.receiver);
     const std::string name = std::string(topic_name(topic)) + "/receiver_" + id + "/" +
                              std::to_string(filtered_topics++);
-    // Experiment switch (A/B against Fast DDS's DDSSQL filter).
-    if (std::getenv("OTAFORM_DDSSQL_FILTER") != nullptr) {
-      return require(
-          participant->create_contentfilteredtopic(name, related, kReceiverFilterExpression, {id}),
-          "content-filtered topic " + name);
-    }
+    // Our filter class, not DDSSQL: see receiver_filter.h.
     return require(participant->create_contentfilteredtopic(
                        name, related, kReceiverFilterExpression, {id}, kReceiverFilterClass),
                    "content-filtered topic " + name);
@@ -149,24 +157,17 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
   spdlog::debug("dds: joined as {}", where);
 }
 
-Participant::~Participant() {
-  Impl& d = *impl_;
-  // Deleting the readers stops their listeners; only then are the listeners (endpoints) freed.
-  if (d.participant->delete_contained_entities() != ReturnCode_t::RETCODE_OK) {
-    spdlog::warn("dds: could not delete every entity of participant '{}'", d.options.name);
-  }
-  dds::DomainParticipantFactory::get_instance()->delete_participant(d.participant);
-}
+Participant::~Participant() = default;
 
 template <class Msg>
 Writer<Msg>& Participant::create_writer() {
   Impl& d = *impl_;
   std::lock_guard<std::mutex> lock(d.mutex);
   const int n = d.options.swarm_size;
-  dds::DataWriter* writer = require(
-      d.publisher->create_datawriter(d.topics[topic_index(Msg::kTopic)],
-                                     writer_qos(Msg::kTopic, n, *d.options.transport)),
-      "a writer on " + std::string(topic_name(Msg::kTopic)));
+  dds::DataWriter* writer =
+      require(d.publisher->create_datawriter(d.topics[topic_index(Msg::kTopic)],
+                                             writer_qos(Msg::kTopic, n, *d.options.transport)),
+              "a writer on " + std::string(topic_name(Msg::kTopic)));
   auto endpoint = std::make_shared<Writer<Msg>>(writer, d.traffic);
   d.endpoints.push_back(endpoint);
   return *endpoint;
@@ -180,10 +181,10 @@ Reader<Msg>& Participant::create_reader(typename Reader<Msg>::Callback on_sample
   const int n = d.options.swarm_size;
   dds::TopicDescription* topic = d.reader_topic(Msg::kTopic, options);
   auto endpoint = std::make_shared<Reader<Msg>>(std::move(on_sample), d.traffic);
-  endpoint->attach(require(
-      d.subscriber->create_datareader(topic, reader_qos(Msg::kTopic, n, *d.options.transport),
-                                      endpoint->listener()),
-      "a reader on " + std::string(topic_name(Msg::kTopic))));
+  endpoint->attach(
+      require(d.subscriber->create_datareader(
+                  topic, reader_qos(Msg::kTopic, n, *d.options.transport), endpoint->listener()),
+              "a reader on " + std::string(topic_name(Msg::kTopic))));
   d.endpoints.push_back(endpoint);
   return *endpoint;
 }
@@ -197,16 +198,7 @@ void Participant::watch_statuses() {
 
 bool Participant::publish_status(const std::string& state, const std::string& detail) {
   Impl& d = *impl_;
-  Writer<StatusMsg>* writer = nullptr;
-  {
-    std::lock_guard<std::mutex> lock(d.mutex);
-    writer = d.status_writer;
-  }
-  if (writer == nullptr) {
-    writer = &create_writer<StatusMsg>();
-    std::lock_guard<std::mutex> lock(d.mutex);
-    d.status_writer = writer;
-  }
+  std::call_once(d.status_once, [this, &d] { d.status_writer = &create_writer<StatusMsg>(); });
   StatusMsg status;
   status.name = d.options.name;
   status.role = d.options.role;
@@ -215,7 +207,7 @@ bool Participant::publish_status(const std::string& state, const std::string& de
   status.pid = static_cast<std::uint32_t>(::getpid());
   status.state = state;
   status.detail = detail;
-  return writer->write(status);
+  return d.status_writer->write(status);
 }
 
 std::vector<std::string> Participant::wait_for_statuses(
@@ -248,8 +240,8 @@ const ParticipantOptions& Participant::options() const { return impl_->options; 
 int Participant::domain() const { return *impl_->options.domain; }
 Transport Participant::transport() const { return *impl_->options.transport; }
 
-#define OTAFORM_IDL_INSTANTIATE(Msg)                             \
-  template Writer<Msg>& Participant::create_writer<Msg>();       \
+#define OTAFORM_IDL_INSTANTIATE(Msg)                       \
+  template Writer<Msg>& Participant::create_writer<Msg>(); \
   template Reader<Msg>& Participant::create_reader<Msg>(Reader<Msg>::Callback, ReaderOptions);
 OTAFORM_IDL_INSTANTIATE(TickMsg)
 OTAFORM_IDL_INSTANTIATE(BroadcastMsg)

@@ -63,7 +63,8 @@ class Participant {
 
   /// Waits until every name in `expected` has published a Status that `accept` likes (any
   /// Status if no predicate), or `timeout` passes. Returns the names still missing, in the order
-  /// given: empty means all are there.
+  /// given: empty means all are there. `accept` runs with the status board locked: it must not
+  /// call back into this Participant.
   std::vector<std::string> wait_for_statuses(
       const std::vector<std::string>& expected, std::chrono::milliseconds timeout,
       const std::function<bool(const StatusMsg&)>& accept = {});

@@ -17,9 +17,9 @@ int domain_from_env() {
   char* end = nullptr;
   const long domain = std::strtol(text, &end, 10);
   if (*end != '\0' || domain < 0 || domain > kMaxDomain) {
-    throw std::invalid_argument("OTAFORM_DOMAIN = '" + std::string(text) +
-                                "', expected an integer 0 <= domain <= " +
-                                std::to_string(kMaxDomain));
+    throw std::invalid_argument(
+        "OTAFORM_DOMAIN = '" + std::string(text) +
+        "', expected an integer 0 <= domain <= " + std::to_string(kMaxDomain));
   }
   return static_cast<int>(domain);
 }

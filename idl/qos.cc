@@ -4,7 +4,6 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <memory>
 
 namespace otaform::idl {
@@ -71,7 +70,7 @@ void apply_plan(const TopicPlan& plan, Transport transport, Qos& qos) {
   qos.resource_limits() = resource_limits(plan);
   // Data-sharing (zero-copy between local processes) stays on Fast DDS's automatic choice,
   // except when the caller asked for the UDP path, which must then really be taken.
-  if (transport == Transport::kUdpLoopback || std::getenv("OTAFORM_NO_DS")) qos.data_sharing().off();
+  if (transport == Transport::kUdpLoopback) qos.data_sharing().off();
 }
 
 }  // namespace

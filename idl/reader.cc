@@ -3,10 +3,10 @@
 #include <spdlog/spdlog.h>
 
 #include <exception>
-#include <mutex>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <mutex>
 
 #include "idl/convert.h"
 #include "idl/endpoint_util.h"

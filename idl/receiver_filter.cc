@@ -23,8 +23,8 @@ class ReceiverFilter final : public dds::IContentFilter {
     if (payload.data == nullptr || payload.length < kHeader + 2) return false;
     const std::uint8_t* at = payload.data + kHeader;
     const bool little = (payload.data[1] & 1U) != 0;
-    const auto receiver = static_cast<std::uint16_t>(little ? at[0] | (at[1] << 8)
-                                                            : (at[0] << 8) | at[1]);
+    const auto receiver =
+        static_cast<std::uint16_t>(little ? at[0] | (at[1] << 8) : (at[0] << 8) | at[1]);
     return receiver == receiver_;
   }
 
@@ -50,10 +50,12 @@ bool filterable(const char* type_name) {
 
 }  // namespace
 
-ReturnCode_t ReceiverFilterFactory::create_content_filter(
-    const char* /*filter_class_name*/, const char* type_name,
-    const dds::TopicDataType* /*data_type*/, const char* filter_expression,
-    const ParameterSeq& filter_parameters, dds::IContentFilter*& filter_instance) {
+ReturnCode_t ReceiverFilterFactory::create_content_filter(const char* /*filter_class_name*/,
+                                                          const char* type_name,
+                                                          const dds::TopicDataType* /*data_type*/,
+                                                          const char* filter_expression,
+                                                          const ParameterSeq& filter_parameters,
+                                                          dds::IContentFilter*& filter_instance) {
   // filter_expression is nullptr when only the parameters of an existing filter change.
   const bool updating = filter_expression == nullptr;
   if (!updating && std::strcmp(filter_expression, kReceiverFilterExpression) != 0) {

@@ -4,10 +4,12 @@
 /// ReaderOptions::receiver).
 ///
 /// Why not Fast DDS's built-in DDSSQL filter: it deserializes every sample into a DynamicData
-/// for every filtered reader, i.e. n^2 deserializations per round for n agents; measured here
-/// with bench/dds_roundtrip --fanout it dominates a round from about a dozen agents on. The
-/// receiver is the first member of both types, so it sits right after the 4-byte encapsulation
-/// header: reading two bytes is all the filter needs.
+/// once per filtered reader, n^2 deserializations per round for n agents. Measured with
+/// bench/dds_roundtrip --fanout (one Broadcast answered by n Aggregates, n filtered readers):
+/// n = 12: 5-12 ms per round with DDSSQL, 1.8-2 ms with this filter; n = 33: 54 ms against
+/// 15-27 ms (a loaded 2-core machine). The receiver is the first member of both types, so it
+/// sits right after the 4-byte encapsulation header: two bytes are all the filter reads.
+/// Fast DDS evaluates it on the writer side (the channel), so each agent is sent only its own.
 
 #include <fastdds/dds/topic/IContentFilter.hpp>
 #include <fastdds/dds/topic/IContentFilterFactory.hpp>
@@ -24,12 +26,11 @@ class ReceiverFilterFactory : public eprosima::fastdds::dds::IContentFilterFacto
  public:
   /// Accepts exactly kReceiverFilterExpression with one integer parameter 0..65535, on the
   /// Aggregate and LinkMessage types; RETCODE_BAD_PARAMETER otherwise.
-  ReturnCode_t create_content_filter(const char* filter_class_name, const char* type_name,
-                                     const eprosima::fastdds::dds::TopicDataType* data_type,
-                                     const char* filter_expression,
-                                     const ParameterSeq& filter_parameters,
-                                     eprosima::fastdds::dds::IContentFilter*& filter_instance)
-      override;
+  ReturnCode_t create_content_filter(
+      const char* filter_class_name, const char* type_name,
+      const eprosima::fastdds::dds::TopicDataType* data_type, const char* filter_expression,
+      const ParameterSeq& filter_parameters,
+      eprosima::fastdds::dds::IContentFilter*& filter_instance) override;
 
   ReturnCode_t delete_content_filter(
       const char* filter_class_name,

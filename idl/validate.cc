@@ -73,21 +73,20 @@ Rejection reject_reason(const TickMsg& msg, const ReceiveContext& ctx) {
 }
 
 Rejection reject_reason(const BroadcastMsg& msg, const ReceiveContext& ctx) {
-  return first_of(
-      [&] { return bad_id("Broadcast.agent", msg.agent, ctx); },
-      [&] { return stale("Broadcast", round_of(msg), ctx); },
-      [&] { return not_finite("Broadcast.slots", msg.slots); },
-      [&] { return not_finite("Broadcast.position", msg.position); },
-      [&] { return not_finite("Broadcast.heading", msg.heading); },
-      [&] { return not_finite("Broadcast.reference", msg.reference); },
-      [&]() -> Rejection {
-        const double one = msg.slots(core::kNormalizationSlot);
-        if (one == 1.0) return std::nullopt;
-        std::ostringstream out;
-        out << "Broadcast.slots[" << core::kNormalizationSlot << "] = " << one
-            << ", expected 1 (normalization slot)";
-        return out.str();
-      });
+  return first_of([&] { return bad_id("Broadcast.agent", msg.agent, ctx); },
+                  [&] { return stale("Broadcast", round_of(msg), ctx); },
+                  [&] { return not_finite("Broadcast.slots", msg.slots); },
+                  [&] { return not_finite("Broadcast.position", msg.position); },
+                  [&] { return not_finite("Broadcast.heading", msg.heading); },
+                  [&] { return not_finite("Broadcast.reference", msg.reference); },
+                  [&]() -> Rejection {
+                    const double one = msg.slots(core::kNormalizationSlot);
+                    if (one == 1.0) return std::nullopt;
+                    std::ostringstream out;
+                    out << "Broadcast.slots[" << core::kNormalizationSlot << "] = " << one
+                        << ", expected 1 (normalization slot)";
+                    return out.str();
+                  });
 }
 
 Rejection reject_reason(const AggregateMsg& msg, const ReceiveContext& ctx) {
@@ -125,17 +124,18 @@ Rejection reject_reason(const LinkMsg& msg, const ReceiveContext& ctx) {
 
 Rejection reject_reason(const ChannelReportMsg& msg, const ReceiveContext& ctx) {
   const long long n = ctx.swarm_size;
-  return first_of(
-      [&] { return stale("ChannelReport", round_of(msg), ctx); },
-      [&]() -> Rejection {
-        if (msg.h.size() == 0 || (msg.h.rows() == n && msg.h.cols() == n)) return std::nullopt;
-        return "ChannelReport.h has " + std::to_string(msg.h.size()) +
-               " entries, expected n * n = " + std::to_string(n * n) + " (or none)";
-      },
-      [&] { return not_finite("ChannelReport.h", msg.h.reshaped<Eigen::RowMajor>()); },
-      [&] {
-        return out_of_range("ChannelReport.contributors_total", msg.contributors_total, 0, n * n);
-      });
+  return first_of([&] { return stale("ChannelReport", round_of(msg), ctx); },
+                  [&]() -> Rejection {
+                    if (msg.h.size() == 0 || (msg.h.rows() == n && msg.h.cols() == n))
+                      return std::nullopt;
+                    return "ChannelReport.h has " + std::to_string(msg.h.size()) +
+                           " entries, expected n * n = " + std::to_string(n * n) + " (or none)";
+                  },
+                  [&] { return not_finite("ChannelReport.h", msg.h.reshaped<Eigen::RowMajor>()); },
+                  [&] {
+                    return out_of_range("ChannelReport.contributors_total", msg.contributors_total,
+                                        0, n * n);
+                  });
 }
 
 }  // namespace otaform::idl

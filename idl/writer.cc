@@ -16,7 +16,7 @@ template <class Msg>
 struct Writer<Msg>::Impl {
   dds::DataWriter* writer;
   TrafficCounter& traffic;
-  std::mutex mutex;                      // guards sample
+  std::mutex mutex;                       // guards sample
   typename WireTraits<Msg>::Wire sample;  // reused: fixed-size types never allocate
 };
 

@@ -179,7 +179,8 @@ TEST(ExplicitAgents, OmittedFieldsTakeTheSchemaDefaultsWhichAreCoreDefaults) {
 
   json unicycle_only = generator_scenario();
   unicycle_only["base"]["agents"]["dynamics"] = {{"model", "unicycle"}};
-  const auto& u = unicycle(parse_scenario(unicycle_only, ".").runs[0].agents[0]);
+  const core::Scenario defaulted = parse_scenario(unicycle_only, ".");
+  const auto& u = unicycle(defaulted.runs[0].agents[0]);
   EXPECT_EQ(u.gamma, core::UnicycleParams{}.gamma);
   EXPECT_EQ(u.mu, core::UnicycleParams{}.mu);
   EXPECT_EQ(u.kappa, core::UnicycleParams{}.kappa);

@@ -19,9 +19,9 @@ class DampedOscillator final : public TrackingSystem {
  public:
   DampedOscillator() {
     // State [px, py, vx, vy]; natural frequencies 2 and 3 rad/s, damping ratio 0.1, coupling 0.5.
-    a_ << 0, 0, 1, 0,  //
-        0, 0, 0, 1,    //
-        -4, 0.5, -0.4, 0, //
+    a_ << 0, 0, 1, 0,      //
+        0, 0, 0, 1,        //
+        -4, 0.5, -0.4, 0,  //
         -0.5, -9, 0, -0.6;
   }
   const Matrix4& a() const { return a_; }
@@ -102,8 +102,8 @@ TEST(Integrator, Rk4StepIsFourthOrderTaylorPolynomialOfExpAh) {
 
   // Classical RK4 on a linear system is exactly sum_{m<=4} (hA)^m / m! applied to the error.
   const Matrix4 ha = h * sys.a();
-  const Matrix4 taylor = Matrix4::Identity() + ha + ha * ha / 2.0 + ha * ha * ha / 6.0 +
-                         ha * ha * ha * ha / 24.0;
+  const Matrix4 taylor =
+      Matrix4::Identity() + ha + ha * ha / 2.0 + ha * ha * ha / 6.0 + ha * ha * ha * ha / 24.0;
   const Vector4 rest = DampedOscillator::rest_at(kReference);
   const Vector4 expected = rest + taylor * (kStart - rest);
   EXPECT_LT((Vector4(x) - expected).norm(), 1e-14 * kStart.norm());

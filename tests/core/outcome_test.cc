@@ -64,7 +64,8 @@ TEST(Outcome, TrendSlowerThanMinimumRateIsUndecided) {
 TEST(Outcome, LateDecayThatEndsAboveStartIsUndecided) {
   // Grows 1 -> e^20 over the first 15 s, then decays at 1 / s: the trend of the second half is
   // downward, but MSE_K = e^5 is still above MSE_0.
-  const History h = history([](double t) { return t < 15.0 ? std::exp(4.0 / 3.0 * t) : std::exp(20.0 - (t - 15.0)); });
+  const History h = history(
+      [](double t) { return t < 15.0 ? std::exp(4.0 / 3.0 * t) : std::exp(20.0 - (t - 15.0)); });
 
   EXPECT_EQ(classify(h), Outcome::kUndecided);
 }
@@ -112,8 +113,8 @@ TEST(Outcome, DecayRateRecoversExponentialRate) {
 
 TEST(Outcome, DecayRateUsesOnlySecondHalf) {
   // Transient growth first, then growth at 0.4 / s.
-  const History h = history([](double t) { return t < 25.0 ? 1.0 + t * t : std::exp(0.4 * t); },
-                            99, 0.5);
+  const History h =
+      history([](double t) { return t < 25.0 ? 1.0 + t * t : std::exp(0.4 * t); }, 99, 0.5);
 
   EXPECT_NEAR(decay_rate(h.t, h.mse), 0.4, 1e-10);
 }

@@ -11,6 +11,7 @@ namespace {
 
 std::vector<std::uint64_t> first_words(RandomStream stream, int count) {
   std::vector<std::uint64_t> words;
+  words.reserve(static_cast<std::size_t>(count));
   for (int k = 0; k < count; ++k) words.push_back(stream.next_u64());
   return words;
 }

@@ -54,8 +54,8 @@ TEST(Topology, DifferentRoundsGiveDifferentGraphs) {
 TEST(Topology, DifferentSeedsGiveDifferentGraphs) {
   int different = 0;
   for (int round = 0; round < 100; ++round) {
-    different +=
-        draw_topology(paper_topology(), 6, 1, round) != draw_topology(paper_topology(), 6, 2, round);
+    different += draw_topology(paper_topology(), 6, 1, round) !=
+                 draw_topology(paper_topology(), 6, 2, round);
   }
   EXPECT_EQ(different, 100);
 }

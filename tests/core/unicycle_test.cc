@@ -101,9 +101,9 @@ TEST(Unicycle, HeadwayPointVelocityAlongFlowMatchesField) {
     integrate(system, kReference, 0.0, h, fine, after);
 
     // Central difference of q(t) along the integrated trajectory.
-    const Vec2 q_dot = (system.headway_point(after, kReference) -
-                        system.headway_point(before, kReference)) /
-                       (2.0 * h);
+    const Vec2 q_dot =
+        (system.headway_point(after, kReference) - system.headway_point(before, kReference)) /
+        (2.0 * h);
     const Vec2 f = system.headway_field(system.headway_point(at, kReference) - kReference);
 
     EXPECT_LT((q_dot - f).norm(), 1e-5 * f.norm());

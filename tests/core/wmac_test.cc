@@ -32,12 +32,14 @@ Matrix example_coefficients() {
 std::vector<Vec2> example_shifted_positions() {
   RandomStream rng(8, StreamPurpose::kTest);
   std::vector<Vec2> p;
+  p.reserve(kN);
   for (int j = 0; j < kN; ++j) p.emplace_back(rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0));
   return p;
 }
 
 std::vector<SlotVector> broadcasts(const std::vector<Vec2>& shifted) {
   std::vector<SlotVector> out;
+  out.reserve(shifted.size());
   for (const Vec2& p : shifted) out.emplace_back(p.x(), p.y(), 1.0);
   return out;
 }

@@ -201,7 +201,8 @@ TEST_F(DdsConvertTest, ReceiverFilterOnAnUnkeyedTopicIsRefused) {
 }
 
 TEST_F(DdsConvertTest, ThrowingCallbackIsCountedNotPropagated) {
-  node.create_reader<idl::ControlMsg>([](const idl::ControlMsg&) { throw std::runtime_error("x"); });
+  node.create_reader<idl::ControlMsg>(
+      [](const idl::ControlMsg&) { throw std::runtime_error("x"); });
   ASSERT_TRUE(round_trip(node, idl::ControlMsg{1, "abort"}));
   EXPECT_EQ(node.traffic().snapshot(idl::Topic::kControl).callback_errors, 1U);
 }

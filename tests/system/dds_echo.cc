@@ -47,15 +47,15 @@ idl::ParticipantOptions options_for(const Args& args, const std::string& name) {
 
 void print_traffic(const idl::Participant& node, idl::Topic topic) {
   const idl::TopicTraffic t = node.traffic().snapshot(topic);
-  std::printf("traffic %s sent=%llu bytes_sent=%llu received=%llu bytes_received=%llu lost=%llu "
-              "rejected=%llu\n",
-              std::string(idl::topic_name(topic)).c_str(),
-              static_cast<unsigned long long>(t.samples_sent),
-              static_cast<unsigned long long>(t.bytes_sent),
-              static_cast<unsigned long long>(t.samples_received),
-              static_cast<unsigned long long>(t.bytes_received),
-              static_cast<unsigned long long>(t.samples_lost),
-              static_cast<unsigned long long>(t.samples_rejected));
+  std::printf(
+      "traffic %s sent=%llu bytes_sent=%llu received=%llu bytes_received=%llu lost=%llu "
+      "rejected=%llu\n",
+      std::string(idl::topic_name(topic)).c_str(), static_cast<unsigned long long>(t.samples_sent),
+      static_cast<unsigned long long>(t.bytes_sent),
+      static_cast<unsigned long long>(t.samples_received),
+      static_cast<unsigned long long>(t.bytes_received),
+      static_cast<unsigned long long>(t.samples_lost),
+      static_cast<unsigned long long>(t.samples_rejected));
 }
 
 int run_channel(const Args& args) {
@@ -134,10 +134,9 @@ int run_agents(const Args& args) {
   });
   node.publish_status("ready");
 
-  const auto missing = node.wait_for_statuses({args.peer}, milliseconds(args.wait_ms),
-                                              [](const idl::StatusMsg& s) {
-                                                return s.state == "ready";
-                                              });
+  const auto missing =
+      node.wait_for_statuses({args.peer}, milliseconds(args.wait_ms),
+                             [](const idl::StatusMsg& s) { return s.state == "ready"; });
   if (!missing.empty()) {
     std::printf("missing=%s\n", missing.front().c_str());
     return 2;

@@ -120,8 +120,7 @@ TEST(DdsValidate, ChannelReportHMustBeNByN) {
             "ChannelReport.h has 25 entries, expected n * n = 36 (or none)");
   r.h = otaform::core::Matrix::Identity(6, 6);
   r.h(0, 1) = kNaN;
-  EXPECT_EQ(idl::reject_reason(r, kAtRound5),
-            "ChannelReport.h[1] = nan, expected a finite number");
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5), "ChannelReport.h[1] = nan, expected a finite number");
 }
 
 TEST(DdsValidate, TickIntervalMustBeFinite) {

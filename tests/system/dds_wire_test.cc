@@ -137,8 +137,7 @@ TEST_P(DdsWireTest, FilteredReaderGetsOnlyItsReceiverAndAllTwelveInstancesArrive
   ASSERT_EQ(agents_rc, 0) << agents.output();
   ASSERT_EQ(channel_rc, 0) << channel.output();
   EXPECT_EQ(agents.value("filtered_samples"), kRounds) << agents.output();
-  EXPECT_EQ(agents.values("filtered_receiver"), std::vector<std::string>{"2"})
-      << agents.output();
+  EXPECT_EQ(agents.values("filtered_receiver"), std::vector<std::string>{"2"}) << agents.output();
   EXPECT_EQ(agents.value("all_samples"), kAgents * kRounds) << agents.output();
   EXPECT_EQ(agents.value("all_receivers"), kAgents) << agents.output();
   EXPECT_EQ(channel.value("echoed"), kAgents * kRounds) << channel.output();

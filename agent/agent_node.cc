@@ -1,0 +1,162 @@
+#include "agent/agent_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "idl/validate.h"
+
+namespace otaform::agent {
+namespace {
+template <class... Fs>
+struct Overloaded : Fs... {
+  using Fs::operator()...;
+};
+template <class... Fs>
+Overloaded(Fs...) -> Overloaded<Fs...>;
+}  // namespace
+
+AgentNode::AgentNode(const runtime::ProcessOptions& options, int id)
+    : id_(id), scenario_(options.load()) {
+  for (std::size_t r = 0; r < scenario_.runs.size(); ++r) {
+    const auto n = scenario_.runs[r].agents.size();
+    if (id < 0 || static_cast<std::size_t>(id) >= n) {
+      throw std::invalid_argument("--id = " + std::to_string(id) + ", expected 0 <= id < " +
+                                  std::to_string(n) + " (agents of run '" +
+                                  scenario_.runs[r].slug + "')");
+    }
+  }
+  node_ = std::make_unique<idl::Participant>(
+      options.participant(scenario_, "agent-" + std::to_string(id), idl::kRoleAgent, id));
+  broadcast_writer_ = &node_->create_writer<idl::BroadcastMsg>();
+  idl::ReaderOptions own;
+  own.receiver = id;
+  node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); });
+  node_->create_reader<idl::AggregateMsg>([this](const idl::AggregateMsg& m) { inbox_.push(m); }, own);
+  node_->create_reader<idl::LinkMsg>([this](const idl::LinkMsg& m) { inbox_.push(m); }, own);
+  node_->create_reader<idl::ControlMsg>([this](const idl::ControlMsg& m) { inbox_.push(m); });
+}
+
+int AgentNode::run() {
+  // Ready once the channel and the orchestrator read this agent's broadcasts: a sample written
+  // before its reader matched would be lost (volatile topic) and stall round 0.
+  node_->publish_status("starting");
+  while (!broadcast_writer_->wait_for_readers(2, std::chrono::milliseconds(200))) {
+    if (runtime::stop_requested()) return 0;
+  }
+  node_->publish_status("ready");
+  spdlog::info("agent {} ready on domain {} ({} runs)", id_, node_->domain(), scenario_.runs.size());
+  while (!shutdown_ && !runtime::stop_requested()) {
+    auto event = inbox_.pop_for(std::chrono::milliseconds(100));
+    if (!event) continue;
+    std::visit(Overloaded{
+                   [this](const idl::TickMsg& m) { on_tick(m); },
+                   [this](const idl::AggregateMsg& m) { on_aggregate(m); },
+                   [this](const idl::LinkMsg& m) { on_link(m); },
+                   [this](const idl::ControlMsg& m) {
+                     if (m.command == "shutdown" || m.command == "abort") shutdown_ = true;
+                   },
+               },
+               *event);
+  }
+  node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
+  spdlog::info("agent {} exits ({} messages rejected)", id_, rejected_);
+  return 0;
+}
+
+bool AgentNode::expected(std::uint32_t run, std::uint32_t round, const char* what) const {
+  if (run_ && *run_ == run && round == next_round_) return true;
+  spdlog::debug("agent {}: dropped {} of run {} round {} (awaiting run {} round {})", id_, what,
+                run, round, run_ ? static_cast<int>(*run_) : -1, next_round_);
+  return false;
+}
+
+void AgentNode::on_tick(const idl::TickMsg& tick) {
+  if (auto why = idl::reject_reason(tick, {static_cast<int>(scenario_.runs.size()), {}, -1})) {
+    ++rejected_;
+    spdlog::warn("agent {}: rejected tick: {}", id_, *why);
+    return;
+  }
+  if (tick.run >= scenario_.runs.size()) {
+    ++rejected_;
+    spdlog::warn("agent {}: tick of run {}, the scenario has {}", id_, tick.run, scenario_.runs.size());
+    return;
+  }
+  if (tick.round == 0 && (!run_ || *run_ != tick.run)) {
+    const core::RunSpec& spec = scenario_.runs[tick.run];
+    agent_ = std::make_unique<core::FormationAgent>(spec.agents[static_cast<std::size_t>(id_)],
+                                                    spec.integrator);
+    run_ = tick.run;
+    next_round_ = 0;
+    links_.clear();
+    spdlog::debug("agent {}: run {} ({}) starts", id_, tick.run, spec.slug);
+    broadcast(0);
+  }
+  if (tick.final && run_ && *run_ == tick.run) {
+    nlohmann::json detail = {{"run", tick.run}, {"traffic", runtime::sent_traffic_json(node_->traffic())}};
+    node_->publish_status("run-done", detail.dump());
+  }
+}
+
+void AgentNode::on_aggregate(const idl::AggregateMsg& msg) {
+  const int n = static_cast<int>(scenario_.runs[run_.value_or(0)].agents.size());
+  if (auto why = idl::reject_reason(msg, {n, {run_.value_or(0), next_round_}, id_})) {
+    ++rejected_;
+    spdlog::warn("agent {}: rejected aggregate: {}", id_, *why);
+    return;
+  }
+  if (!expected(msg.run, msg.round, "aggregate")) return;
+  core::Aggregate a;
+  a.nu = msg.nu;
+  a.zeta = msg.zeta;
+  a.contributors = msg.contributors;
+  a.valid = msg.valid;
+  step(msg.round, msg.t, msg.t_next, a);
+}
+
+void AgentNode::on_link(const idl::LinkMsg& msg) {
+  const int n = static_cast<int>(scenario_.runs[run_.value_or(0)].agents.size());
+  if (auto why = idl::reject_reason(msg, {n, {run_.value_or(0), next_round_}, id_})) {
+    ++rejected_;
+    spdlog::warn("agent {}: rejected link message: {}", id_, *why);
+    return;
+  }
+  if (!expected(msg.run, msg.round, "link message")) return;
+  for (const auto& l : links_) {
+    if (l.transmitter == msg.transmitter) {
+      ++rejected_;
+      spdlog::warn("agent {}: duplicate link message from {} in round {}", id_, msg.transmitter, msg.round);
+      return;
+    }
+  }
+  core::DecodedLink link;
+  link.transmitter = msg.transmitter;
+  link.amplitude << msg.value, 1.0;
+  link.weight = msg.weight;
+  links_.push_back(link);
+  if (static_cast<int>(links_.size()) < msg.link_count) return;
+  const core::Aggregate a = core::combine_decoded(links_);
+  links_.clear();
+  step(msg.round, msg.t, msg.t_next, a);
+}
+
+void AgentNode::step(std::uint32_t round, double t, double t_next, const core::Aggregate& a) {
+  if (a.valid) agent_->jump(a.zeta);
+  agent_->flow(t, t_next);
+  next_round_ = round + 1;
+  broadcast(round + 1);
+}
+
+void AgentNode::broadcast(std::uint32_t round) {
+  idl::BroadcastMsg m;
+  m.agent = id_;
+  m.run = *run_;
+  m.round = round;
+  m.slots = agent_->broadcast();
+  m.position = agent_->position();
+  m.heading = agent_->heading();
+  m.reference = agent_->reference();
+  if (!broadcast_writer_->write(m)) spdlog::warn("agent {}: broadcast of round {} failed", id_, round);
+}
+
+}  // namespace otaform::agent

@@ -1,0 +1,57 @@
+#pragma once
+/// otaform-agent: one agent of the swarm as its own process. A thin DDS adapter around
+/// core::FormationAgent, the very object the simulator runs:
+///   Tick(run, 0)      initialise run `run` and publish Broadcast(0) = p~_i,0
+///   Aggregate(k)      jump r_i = d_i + zeta_i,k, flow over (t_k, t_{k+1}], publish Broadcast(k+1)
+///   LinkMessage(k)    node-to-node: collect the round's link messages, combine, then as above
+///   Tick(final)       report this run's DDS traffic in the Status ("run-done")
+///   Control shutdown  exit
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <variant>
+#include <vector>
+
+#include "core/formation_agent.h"
+#include "core/scenario.h"
+#include "core/wmac.h"
+#include "idl/messages.h"
+#include "idl/participant.h"
+#include "runtime/inbox.h"
+#include "runtime/process_options.h"
+
+namespace otaform::agent {
+
+class AgentNode {
+ public:
+  AgentNode(const runtime::ProcessOptions& options, int id);
+  /// Serves until shutdown; returns the process exit code.
+  int run();
+
+ private:
+  using Event = std::variant<idl::TickMsg, idl::AggregateMsg, idl::LinkMsg, idl::ControlMsg>;
+
+  void on_tick(const idl::TickMsg& tick);
+  void on_aggregate(const idl::AggregateMsg& msg);
+  void on_link(const idl::LinkMsg& msg);
+  /// Jump with zeta (when valid), flow over (t, t_next], broadcast round + 1.
+  void step(std::uint32_t round, double t, double t_next, const core::Aggregate& aggregate);
+  void broadcast(std::uint32_t round);
+  bool expected(std::uint32_t run, std::uint32_t round, const char* what) const;
+
+  int id_;
+  core::Scenario scenario_;
+  runtime::Inbox<Event> inbox_;
+  std::optional<std::uint32_t> run_;   ///< run in progress
+  std::uint32_t next_round_ = 0;       ///< round whose aggregate is awaited
+  std::unique_ptr<core::FormationAgent> agent_;
+  std::vector<core::DecodedLink> links_;  ///< node-to-node messages of next_round_
+  std::uint64_t rejected_ = 0;
+  bool shutdown_ = false;
+  // Declared last: its callbacks capture the members above and stop before they go.
+  std::unique_ptr<idl::Participant> node_;
+  idl::Writer<idl::BroadcastMsg>* broadcast_writer_ = nullptr;
+};
+
+}  // namespace otaform::agent

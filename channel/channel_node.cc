@@ -1,0 +1,206 @@
+#include "channel/channel_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+
+#include "core/metrics.h"
+#include "core/wmac.h"
+
+namespace otaform::channel {
+namespace {
+template <class... Fs>
+struct Overloaded : Fs... {
+  using Fs::operator()...;
+};
+template <class... Fs>
+Overloaded(Fs...) -> Overloaded<Fs...>;
+}  // namespace
+
+ChannelNode::ChannelNode(const runtime::ProcessOptions& options) : scenario_(options.load()) {
+  node_ = std::make_unique<idl::Participant>(
+      options.participant(scenario_, "channel", idl::kRoleChannel, -1));
+  aggregate_writer_ = &node_->create_writer<idl::AggregateMsg>();
+  link_writer_ = &node_->create_writer<idl::LinkMsg>();
+  report_writer_ = &node_->create_writer<idl::ChannelReportMsg>();
+  node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); });
+  node_->create_reader<idl::BroadcastMsg>([this](const idl::BroadcastMsg& m) { inbox_.push(m); });
+  node_->create_reader<idl::ControlMsg>([this](const idl::ControlMsg& m) { inbox_.push(m); });
+}
+
+int ChannelNode::run() {
+  node_->publish_status("starting");
+  std::size_t n = 0;
+  for (const auto& run : scenario_.runs) n = std::max(n, run.agents.size());
+  const bool node_to_node = std::any_of(scenario_.runs.begin(), scenario_.runs.end(), [](const auto& r) {
+    return r.channel.protocol == core::Protocol::kNodeToNode;
+  });
+  // Ready once every receiver reads its aggregates (or link messages) and the orchestrator the
+  // reports; until then a sample could be lost on a volatile topic.
+  auto matched = [&] {
+    return aggregate_writer_->matched_readers() >= static_cast<int>(n) &&
+           (!node_to_node || link_writer_->matched_readers() >= static_cast<int>(n)) &&
+           report_writer_->matched_readers() >= 1;
+  };
+  while (!matched()) {
+    if (runtime::stop_requested()) return 0;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  node_->publish_status("ready");
+  spdlog::info("channel ready on domain {}", node_->domain());
+  while (!shutdown_ && !runtime::stop_requested()) {
+    auto event = inbox_.pop_for(std::chrono::milliseconds(100));
+    if (!event) continue;
+    std::visit(Overloaded{
+                   [this](const idl::TickMsg& m) { on_tick(m); },
+                   [this](const idl::BroadcastMsg& m) { on_broadcast(m); },
+                   [this](const idl::ControlMsg& m) {
+                     if (m.command == "shutdown" || m.command == "abort") shutdown_ = true;
+                   },
+               },
+               *event);
+  }
+  node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
+  spdlog::info("channel exits ({} messages rejected)", rejected_);
+  return 0;
+}
+
+ChannelNode::PendingRound& ChannelNode::pending(idl::RoundId id) {
+  auto [it, fresh] = pending_.try_emplace({id.run, id.round});
+  if (fresh) it->second.broadcasts.resize(scenario_.runs[id.run].agents.size());
+  return it->second;
+}
+
+void ChannelNode::on_tick(const idl::TickMsg& tick) {
+  if (auto why = idl::reject_reason(tick, {1, current_, -1})) {
+    ++rejected_;
+    spdlog::warn("channel: rejected tick: {}", *why);
+    return;
+  }
+  if (tick.run >= scenario_.runs.size()) {
+    ++rejected_;
+    spdlog::warn("channel: tick of run {}, the scenario has {} runs", tick.run, scenario_.runs.size());
+    return;
+  }
+  if (tick.round == 0 && current_ < idl::RoundId{tick.run, 0}) current_ = {tick.run, 0};
+  pending(idl::round_of(tick)).tick = tick;
+  advance();
+}
+
+void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
+  if (msg.run >= scenario_.runs.size()) {
+    ++rejected_;
+    spdlog::warn("channel: broadcast of run {}, the scenario has {} runs", msg.run, scenario_.runs.size());
+    return;
+  }
+  const int n = static_cast<int>(scenario_.runs[msg.run].agents.size());
+  if (auto why = idl::reject_reason(msg, {n, current_, -1})) {
+    ++rejected_;
+    spdlog::warn("channel: rejected broadcast: {}", *why);
+    return;
+  }
+  PendingRound& round = pending(idl::round_of(msg));
+  auto& slot = round.broadcasts[static_cast<std::size_t>(msg.agent)];
+  if (slot) {
+    ++rejected_;
+    spdlog::warn("channel: duplicate broadcast of agent {} in run {} round {}", msg.agent, msg.run, msg.round);
+    return;
+  }
+  slot = msg;
+  ++round.received;
+  advance();
+}
+
+void ChannelNode::start_run(std::uint32_t run) {
+  const core::RunSpec& spec = scenario_.runs[run];
+  model_ = core::make_channel_model(spec.channel, static_cast<int>(spec.agents.size()), spec.seed);
+  model_run_ = run;
+  spdlog::debug("channel: run {} ({}) starts", run, spec.slug);
+}
+
+void ChannelNode::advance() {
+  for (;;) {
+    auto it = pending_.find({current_.run, current_.round});
+    if (it == pending_.end()) return;
+    PendingRound& round = it->second;
+    if (!round.tick || round.received < static_cast<int>(round.broadcasts.size())) return;
+    const idl::TickMsg tick = *round.tick;
+    if (!model_run_ || *model_run_ != tick.run) start_run(tick.run);
+    if (tick.final) {
+      nlohmann::json detail = {{"run", tick.run}, {"traffic", runtime::sent_traffic_json(node_->traffic())}};
+      node_->publish_status("run-done", detail.dump());
+      pending_.erase(it);
+      current_ = {tick.run + 1, 0};
+      continue;
+    }
+    superpose_round(tick, round);
+    pending_.erase(it);
+    current_ = {tick.run, tick.round + 1};
+  }
+}
+
+void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& round) {
+  const int n = static_cast<int>(round.broadcasts.size());
+  std::vector<core::SlotVector> amplitudes(n);
+  std::vector<core::Vec2> positions(n);
+  for (int j = 0; j < n; ++j) {
+    amplitudes[j] = round.broadcasts[j]->slots;
+    positions[j] = round.broadcasts[j]->position;
+  }
+  const std::vector<char> transmitted(n, 1);
+  core::ChannelRealisation realisation;
+  model_->realise(static_cast<int>(tick.round), positions, realisation);
+  const bool node_to_node = scenario_.runs[tick.run].channel.protocol == core::Protocol::kNodeToNode;
+  int contributors = 0;
+  if (node_to_node) {
+    for (int i = 0; i < n; ++i) {
+      const auto links = core::decode_links(realisation, amplitudes, transmitted, i);
+      contributors += static_cast<int>(links.size());
+      for (const auto& l : links) {
+        idl::LinkMsg m;
+        m.receiver = i;
+        m.transmitter = l.transmitter;
+        m.run = tick.run;
+        m.round = tick.round;
+        m.t = tick.t;
+        m.t_next = tick.t_next;
+        m.value = l.amplitude.head<2>();
+        m.weight = l.weight;
+        m.link_count = static_cast<int>(links.size());
+        link_writer_->write(m);
+      }
+    }
+  } else {
+    std::vector<core::Aggregate> aggregates;
+    core::superpose(realisation, amplitudes, transmitted, aggregates);
+    for (int i = 0; i < n; ++i) {
+      idl::AggregateMsg m;
+      m.receiver = i;
+      m.run = tick.run;
+      m.round = tick.round;
+      m.t = tick.t;
+      m.t_next = tick.t_next;
+      m.nu = aggregates[i].nu;
+      m.zeta = aggregates[i].zeta;
+      m.contributors = aggregates[i].contributors;
+      m.valid = aggregates[i].valid;
+      contributors += m.contributors;
+      aggregate_writer_->write(m);
+    }
+  }
+  idl::ChannelReportMsg report;
+  report.run = tick.run;
+  report.round = tick.round;
+  const int links = core::active_links(realisation.links());
+  report.active_links = static_cast<std::uint32_t>(links);
+  // Radio slots used: OTA one per slot for the whole swarm; node-to-node one per link and component.
+  report.slot_uses = static_cast<std::uint32_t>(node_to_node ? core::round_transmissions(links).node_to_node
+                                                             : core::round_transmissions(links).ota);
+  report.contributors_total = static_cast<std::uint32_t>(contributors);
+  report.h = core::realised_weights(realisation, transmitted);
+  report_writer_->write(report);
+}
+
+}  // namespace otaform::channel

@@ -1,0 +1,18 @@
+// otaform-channel --scenario FILE: the wireless multiple-access channel service.
+#include <CLI/CLI.hpp>
+
+#include "channel/channel_node.h"
+#include "runtime/process_options.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"otaform-channel: the WMAC model as a Fast DDS service"};
+  otaform::runtime::ProcessOptions options;
+  options.add_to(app);
+  CLI11_PARSE(app, argc, argv);
+  otaform::runtime::setup_logging("channel", options.log_level);
+  otaform::runtime::install_signal_handlers();
+  return otaform::runtime::guarded_main("channel", [&] {
+    otaform::channel::ChannelNode node(options);
+    return node.run();
+  });
+}

@@ -1,0 +1,69 @@
+#pragma once
+/// otaform-orchestrator: drives the sampling clock t_k of a distributed lockstep run and writes
+/// the same output directory as `otaform sim`.
+///
+/// Start-up: waits until every expected process (agent-0..n-1, channel) has said hello, refuses
+/// to start when one is missing after --discovery-timeout (naming it) or reports another scenario
+/// hash (naming it and both hashes).
+/// Per round, the critical path is two DDS hops (Broadcast agent -> channel, Aggregate channel ->
+/// agent); the orchestrator runs beside it: on ChannelReport(k) it publishes Tick(k+1) while the
+/// agents integrate, and records instant k once Broadcast(k), ChannelReport(k) and Broadcast(k+1)
+/// (which carries r_k+) are in.
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "core/scenario.h"
+#include "core/schedule.h"
+#include "idl/messages.h"
+#include "idl/participant.h"
+#include "output/output_directory.h"
+#include "runtime/inbox.h"
+#include "runtime/process_options.h"
+
+namespace otaform::orchestrator {
+
+struct OrchestratorOptions {
+  std::filesystem::path out_dir;
+  std::chrono::milliseconds discovery_timeout{30000};
+  std::chrono::milliseconds round_timeout{10000};
+  bool plots = true;
+  bool progress = true;
+};
+
+/// Exit codes of the orchestrator (and of `otaform run`).
+enum ExitCode : int { kOk = 0, kRunFailed = 1, kBadScenario = 2, kHandshakeFailed = 3 };
+
+class OrchestratorNode {
+ public:
+  OrchestratorNode(const runtime::ProcessOptions& process, OrchestratorOptions options);
+  int run();
+
+ private:
+  using Event = std::variant<idl::BroadcastMsg, idl::ChannelReportMsg>;
+  using Clock = std::chrono::steady_clock;
+
+  /// Hello, hashes, matching. Returns an error message, empty when all is well.
+  std::string handshake();
+  /// One run of the scenario; returns an error message, empty on success.
+  std::string run_one(std::uint32_t index, output::OutputDirectory& out);
+  void publish_tick(std::uint32_t run, const core::Schedule& schedule, int k);
+  nlohmann::json collect_traffic(std::uint32_t run);
+  std::vector<std::string> expected_names() const;
+
+  runtime::ProcessOptions process_;
+  OrchestratorOptions options_;
+  core::Scenario scenario_;
+  runtime::Inbox<Event> inbox_;
+  std::map<std::string, nlohmann::json> last_traffic_;  ///< cumulative sent traffic per process
+  std::unique_ptr<idl::Participant> node_;
+  idl::Writer<idl::TickMsg>* tick_writer_ = nullptr;
+  idl::Writer<idl::ControlMsg>* control_writer_ = nullptr;
+};
+
+}  // namespace otaform::orchestrator

@@ -1,0 +1,85 @@
+#include "runtime/process_options.h"
+
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
+#include "config/scenario_error.h"
+#include "config/scenario_loader.h"
+#include "idl/topics.h"
+
+namespace otaform::runtime {
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int /*sig*/) { g_stop.store(true); }
+}  // namespace
+
+void ProcessOptions::add_to(CLI::App& app) {
+  app.add_option("--scenario", scenario, "Scenario file (every process reads the same one)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--seed", seed, "Override the scenario's seed");
+  app.add_option("--domain", domain, "DDS domain id 0..232 (default: $OTAFORM_DOMAIN, else 0)")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--transport", transport,
+                 "default | udp_loopback | shm (default: $OTAFORM_TRANSPORT, else default)")
+      ->check(CLI::IsMember({"default", "udp_loopback", "shm"}));
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+}
+
+core::Scenario ProcessOptions::load() const { return config::load_scenario(scenario, seed); }
+
+idl::ParticipantOptions ProcessOptions::participant(const core::Scenario& s, std::string name,
+                                                    std::string role, int id) const {
+  idl::ParticipantOptions p;
+  p.name = std::move(name);
+  p.role = std::move(role);
+  p.id = id;
+  p.scenario_hash = s.hash;
+  std::size_t n = 1;
+  for (const auto& run : s.runs) n = std::max(n, run.agents.size());
+  p.swarm_size = static_cast<int>(n);
+  p.domain = domain;
+  if (!transport.empty()) p.transport = idl::parse_transport(transport);
+  return p;
+}
+
+void setup_logging(const std::string& process_name, const std::string& level) {
+  spdlog::set_level(spdlog::level::from_str(level));
+  spdlog::set_pattern("[%H:%M:%S.%e] [" + process_name + "] [%^%l%$] %v");
+}
+
+void install_signal_handlers() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+bool stop_requested() { return g_stop.load(); }
+
+nlohmann::json sent_traffic_json(const idl::TrafficCounter& traffic) {
+  nlohmann::json j = nlohmann::json::object();
+  for (idl::Topic topic : idl::kAllTopics) {
+    const idl::TopicTraffic t = traffic.snapshot(topic);
+    if (t.samples_sent == 0) continue;
+    j[std::string(idl::topic_name(topic))] = {{"samples", t.samples_sent}, {"bytes", t.bytes_sent}};
+  }
+  return j;
+}
+
+int guarded_main(const std::string& process_name, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const config::ScenarioError& e) {
+    spdlog::error("invalid scenario: {}", e.what());
+    std::fprintf(stderr, "%s: invalid scenario: %s\n", process_name.c_str(), e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}
+
+}  // namespace otaform::runtime

@@ -1,0 +1,48 @@
+#pragma once
+/// Command-line options every otaform process shares, and its start-up (logging, signals).
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "core/scenario.h"
+#include "idl/participant_options.h"
+#include "idl/traffic_counter.h"
+
+namespace otaform::runtime {
+
+struct ProcessOptions {
+  std::string scenario;
+  std::optional<std::uint64_t> seed;
+  std::optional<int> domain;
+  std::string transport;  ///< empty: $OTAFORM_TRANSPORT or Fast DDS's default
+  std::string log_level = "info";
+
+  void add_to(CLI::App& app);
+  /// Loads and validates the scenario (throws config::ScenarioError).
+  core::Scenario load() const;
+  /// Participant options for this process; swarm size and hash from the scenario.
+  idl::ParticipantOptions participant(const core::Scenario& s, std::string name, std::string role,
+                                      int id) const;
+};
+
+/// spdlog with the process name in every line, at `level`.
+void setup_logging(const std::string& process_name, const std::string& level);
+
+/// SIGINT / SIGTERM set a flag instead of killing the process, so DDS entities (and their shared
+/// memory segments) are released on the way out.
+void install_signal_handlers();
+bool stop_requested();
+
+/// {"<topic>": {"samples": N, "bytes": B}, ...} of what this process sent (topics with traffic).
+nlohmann::json sent_traffic_json(const idl::TrafficCounter& traffic);
+
+/// Runs `body` and turns exceptions into a logged error and exit code: ScenarioError -> 2,
+/// anything else -> 1.
+int guarded_main(const std::string& process_name, const std::function<int()>& body);
+
+}  // namespace otaform::runtime
