@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "cli/run_command.h"
 #include "cli/sim_command.h"
 #include "config/scenario_error.h"
 
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
 
   int exit_code = 0;
   otaform::cli::add_sim_command(app, exit_code);
+  otaform::cli::add_run_command(app, log_level, exit_code);
 
   try {
     app.parse(argc, argv);

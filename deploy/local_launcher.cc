@@ -1,0 +1,207 @@
+#include "deploy/local_launcher.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "config/scenario_loader.h"
+
+namespace otaform::deploy {
+namespace {
+
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) { g_signal.store(sig); }
+
+struct Child {
+  std::string name;
+  pid_t pid = -1;
+  std::filesystem::path log;  ///< empty: inherits the terminal
+  bool exited = false;
+  int code = 0;
+};
+
+std::filesystem::path self_dir() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::filesystem::current_path() : exe.parent_path();
+}
+
+/// fork + exec; the child dies with the launcher and writes to `log` unless it is empty.
+pid_t spawn(const std::vector<std::string>& argv, const std::filesystem::path& log) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+  if (pid > 0) return pid;
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (getppid() != parent) _exit(127);  // the launcher died before prctl took effect
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+  if (!log.empty()) {
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+      close(fd);
+    }
+  }
+  execv(args[0], args.data());
+  std::fprintf(stderr, "otaform run: cannot start %s: %s\n", args[0], std::strerror(errno));
+  _exit(127);
+}
+
+std::string tail_of(const std::filesystem::path& log, int lines) {
+  std::ifstream f(log);
+  std::vector<std::string> all;
+  for (std::string line; std::getline(f, line);) all.push_back(line);
+  std::string out;
+  for (std::size_t i = all.size() > static_cast<std::size_t>(lines) ? all.size() - lines : 0; i < all.size(); ++i) {
+    out += "    " + all[i] + "\n";
+  }
+  return out;
+}
+
+/// Reaps exited children without blocking.
+void reap(std::vector<Child>& children) {
+  for (;;) {
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid <= 0) return;
+    for (auto& c : children) {
+      if (c.pid != pid) continue;
+      c.exited = true;
+      c.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+  }
+}
+
+bool all_exited(const std::vector<Child>& children) {
+  return std::all_of(children.begin(), children.end(), [](const Child& c) { return c.exited; });
+}
+
+/// Waits up to `grace` for every child, then SIGTERM, then SIGKILL: nothing is left behind.
+void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
+  const auto wait_until = [&](std::chrono::steady_clock::time_point deadline) {
+    while (!all_exited(children) && std::chrono::steady_clock::now() < deadline) {
+      reap(children);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  };
+  wait_until(std::chrono::steady_clock::now() + grace);
+  for (auto& c : children) {
+    if (!c.exited) kill(c.pid, SIGTERM);
+  }
+  wait_until(std::chrono::steady_clock::now() + std::chrono::seconds(3));
+  for (auto& c : children) {
+    if (!c.exited) {
+      spdlog::warn("{} (pid {}) ignored SIGTERM: killing it", c.name, c.pid);
+      kill(c.pid, SIGKILL);
+    }
+  }
+  while (!all_exited(children)) {
+    reap(children);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+}  // namespace
+
+int launch_local(const LaunchOptions& opt) {
+  // Validate before anything starts: a bad scenario costs no process.
+  const core::Scenario scenario = config::load_scenario(opt.scenario, opt.seed);
+  std::size_t n = 0;
+  for (const auto& run : scenario.runs) n = std::max(n, run.agents.size());
+  const std::filesystem::path bin = opt.bin_dir.empty() ? self_dir() : opt.bin_dir;
+  const std::filesystem::path logs = opt.out_dir / "logs";
+  std::filesystem::create_directories(logs);
+
+  int domain = 0;
+  if (opt.domain) {
+    domain = *opt.domain;
+  } else if (const char* env = std::getenv("OTAFORM_DOMAIN"); env != nullptr && *env != '\0') {
+    domain = std::stoi(env);
+  } else {
+    domain = 1 + static_cast<int>(getpid() % 200);  // concurrent launches rarely collide
+  }
+
+  std::vector<std::string> common = {"--scenario", std::filesystem::absolute(opt.scenario).string(),
+                                     "--domain", std::to_string(domain), "--transport", opt.transport,
+                                     "--log-level", opt.log_level};
+  if (opt.seed) common.insert(common.end(), {"--seed", std::to_string(*opt.seed)});
+  auto argv_of = [&](const std::string& exe, std::vector<std::string> extra) {
+    std::vector<std::string> v{(bin / exe).string()};
+    v.insert(v.end(), common.begin(), common.end());
+    v.insert(v.end(), extra.begin(), extra.end());
+    return v;
+  };
+
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+  spdlog::info("run: scenario '{}' ({} runs, {} agents): starting {} processes on DDS domain {} ({})",
+               scenario.name, scenario.runs.size(), n, n + 2, domain, opt.transport);
+  std::vector<Child> children;
+  std::vector<std::string> orch_extra = {"--out", opt.out_dir.string(), "--discovery-timeout",
+                                         std::to_string(opt.discovery_timeout_s), "--round-timeout",
+                                         std::to_string(opt.round_timeout_s)};
+  if (!opt.plots) orch_extra.push_back("--no-plots");
+  children.push_back({"orchestrator", spawn(argv_of("otaform-orchestrator", orch_extra), {}), {}});
+  children.push_back({"channel", -1, logs / "channel.log"});
+  children.back().pid = spawn(argv_of("otaform-channel", {}), children.back().log);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string name = "agent-" + std::to_string(i);
+    children.push_back({name, -1, logs / (name + ".log")});
+    children.back().pid = spawn(argv_of("otaform-agent", {"--id", std::to_string(i)}), children.back().log);
+  }
+
+  int result = 0;
+  for (;;) {
+    reap(children);
+    if (g_signal.load() != 0) {
+      spdlog::warn("run: interrupted; stopping {} processes", children.size());
+      stop_all(children, std::chrono::milliseconds(2000));
+      return 130;
+    }
+    const Child& orch = children.front();
+    if (orch.exited) {
+      result = orch.code;
+      break;
+    }
+    // Agents and the channel exit 0 only when told to (shutdown from the orchestrator, or a
+    // signal); any other exit before the orchestrator's is a failure of the deployment.
+    auto early = std::find_if(children.begin() + 1, children.end(),
+                              [](const Child& c) { return c.exited && c.code != 0; });
+    if (early != children.end()) {
+      spdlog::error("run: {} (pid {}) exited early with code {}; log {}:\n{}", early->name, early->pid,
+                    early->code, early->log.string(), tail_of(early->log, 8));
+      stop_all(children, std::chrono::milliseconds(0));
+      return 1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // The orchestrator told everyone to shut down (or abort): give them a moment, then insist.
+  stop_all(children, std::chrono::milliseconds(5000));
+  for (const auto& c : children) {
+    if (c.name != "orchestrator" && c.code != 0 && result == 0) {
+      spdlog::warn("run: {} exited with code {} (log {})", c.name, c.code, c.log.string());
+    }
+  }
+  if (result != 0) spdlog::error("run: failed (orchestrator exit code {}); process logs in {}", result, logs.string());
+  return result;
+}
+
+}  // namespace otaform::deploy
