@@ -35,7 +35,7 @@ int run_sim(const CommonOptions& opt) {
   const double total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   out.summary().set("wall_ms", total_ms);
-  if (opt.plots) warn_plot_failures(out.finish());
+  warn_plot_failures(out.finish(opt.plots));
   spdlog::info("sim: done in {:.1f} ms; wrote {}", total_ms, out.summary().path().string());
   return 0;
 }

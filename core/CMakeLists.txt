@@ -7,6 +7,7 @@ add_library(otaform_core STATIC
   integrator.cc
   metrics.cc
   outcome.cc
+  scenario.cc
   schedule.cc
   single_integrator.cc
   stochastic.cc

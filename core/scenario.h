@@ -96,3 +96,11 @@ struct Scenario {
 };
 
 }  // namespace otaform::core
+
+namespace otaform::core {
+
+/// True when the two runs describe the same system (agents, timing, integrator, channel model,
+/// seed) and may differ only in protocol, label and slug: their trajectories must be identical.
+bool same_system(const RunSpec& a, const RunSpec& b);
+
+}  // namespace otaform::core

@@ -124,8 +124,8 @@ int OrchestratorNode::run() {
     node_->publish_status("failed", error);
     return kRunFailed;
   }
-  if (options_.plots) {
-    std::istringstream lines(out.finish());
+  {
+    std::istringstream lines(out.finish(options_.plots));
     for (std::string line; std::getline(lines, line);) {
       if (!line.empty()) spdlog::warn("plots: {}", line);
     }

@@ -1,5 +1,7 @@
 #include "output/output_directory.h"
 
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace otaform::output {
@@ -15,6 +17,7 @@ OutputDirectory::OutputDirectory(std::filesystem::path dir, const core::Scenario
 RunRecorder& OutputDirectory::begin_run(const core::RunSpec& run) {
   current_ = std::make_unique<RunRecorder>(dir_, run);
   plotted_.push_back({run.label, run.slug});
+  specs_.push_back(run);
   return *current_;
 }
 
@@ -26,6 +29,52 @@ nlohmann::json OutputDirectory::end_run(const nlohmann::json& extra) {
   return run;
 }
 
-std::string OutputDirectory::finish() { return plot_all(dir_, plotted_); }
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+nlohmann::json side(const nlohmann::json& run) {
+  nlohmann::json s = {{"slug", run["slug"]}, {"transmissions", run["transmissions"]}};
+  if (run.contains("dds_traffic")) {
+    s["dds_samples"] = run["dds_traffic"]["samples"];
+    s["dds_bytes"] = run["dds_traffic"]["bytes"];
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string OutputDirectory::finish(bool plots) {
+  const nlohmann::json& runs = summary_.document()["runs"];
+  nlohmann::json comparisons = nlohmann::json::array();
+  for (std::size_t a = 0; a < specs_.size() && a < runs.size(); ++a) {
+    if (specs_[a].channel.protocol != core::Protocol::kOverTheAir) continue;
+    for (std::size_t b = 0; b < specs_.size() && b < runs.size(); ++b) {
+      if (specs_[b].channel.protocol != core::Protocol::kNodeToNode) continue;
+      if (!core::same_system(specs_[a], specs_[b])) continue;
+      const nlohmann::json ota = side(runs[a]);
+      const nlohmann::json n2n = side(runs[b]);
+      nlohmann::json c = {
+          {"ota", ota},
+          {"node_to_node", n2n},
+          {"trajectories_identical", slurp(dir_ / specs_[a].slug / "agents.csv") ==
+                                         slurp(dir_ / specs_[b].slug / "agents.csv")},
+          {"transmission_ratio", runs[b]["transmissions"]["node_to_node"].get<double>() /
+                                     runs[a]["transmissions"]["ota"].get<double>()},
+      };
+      if (ota.contains("dds_bytes")) {
+        c["dds_bytes_ratio"] = n2n["dds_bytes"].get<double>() / ota["dds_bytes"].get<double>();
+      }
+      comparisons.push_back(std::move(c));
+    }
+  }
+  if (!comparisons.empty()) summary_.set("protocol_comparison", comparisons);
+  return plots ? plot_all(dir_, plotted_) : std::string();
+}
 
 }  // namespace otaform::output

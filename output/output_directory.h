@@ -24,8 +24,10 @@ class OutputDirectory {
   RunRecorder& begin_run(const core::RunSpec& run);
   /// Closes the current run's files and appends its summary (with `extra` merged in).
   nlohmann::json end_run(const nlohmann::json& extra = nlohmann::json::object());
-  /// Draws the figures; returns the reasons of any that could not be drawn.
-  std::string finish();
+  /// Adds `protocol_comparison` to summary.json (every pair of runs of the same system under OTA
+  /// and node-to-node, side by side) and draws the figures; returns the reasons of any figure
+  /// that could not be drawn.
+  std::string finish(bool plots = true);
 
   SummaryWriter& summary() { return summary_; }
   const std::filesystem::path& dir() const { return dir_; }
@@ -35,6 +37,7 @@ class OutputDirectory {
   SummaryWriter summary_;
   std::unique_ptr<RunRecorder> current_;
   std::vector<PlottedRun> plotted_;
+  std::vector<core::RunSpec> specs_;  ///< finished runs, in order
 };
 
 }  // namespace otaform::output

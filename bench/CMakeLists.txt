@@ -1,0 +1,13 @@
+# Benchmarks. Not registered with ctest: run them by hand (see bench/README.md).
+
+# dds_roundtrip: two-process Broadcast -> Aggregate hop latency over Fast DDS.
+add_executable(dds_roundtrip dds_roundtrip.cc)
+target_link_libraries(dds_roundtrip PRIVATE otaform::idl CLI11::CLI11 otaform_warnings)
+
+# otaform_bench: Google Benchmark micro/macro benchmarks of the in-process simulator.
+find_package(benchmark REQUIRED)
+add_executable(otaform_bench sim_bench.cc)
+target_link_libraries(otaform_bench
+  PRIVATE benchmark::benchmark otaform::sim otaform::config otaform_warnings)
+target_compile_definitions(otaform_bench
+  PRIVATE OTAFORM_BENCH_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/scenarios/paper.json")

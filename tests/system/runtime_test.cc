@@ -1,0 +1,590 @@
+/// System tests of the distributed runtime: real otaform / otaform-* processes over real Fast DDS.
+/// Every test uses its own DDS domain (140..169 are reserved for runtime_* tests) so that
+/// ctest -j can run them side by side. Scenarios live in tests/system/scenarios/runtime_*.json.
+///
+/// Covers: sim/run equivalence on a short horizon (mixed models, fixed and random T), node-to-node
+/// equivalence, the orchestrator refusing a scenario-hash mismatch and a missing agent inside its
+/// discovery timeout, the launcher leaving no process behind after success, a killed child and
+/// SIGINT, and a bad scenario refused before any process starts.
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+const std::string kBin = OTAFORM_BIN_DIR;
+const std::string kScenarios = RUNTIME_SCENARIO_DIR;
+
+std::string scenario(const std::string& name) { return kScenarios + "/" + name; }
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// A fresh directory per test, removed afterwards.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag)
+      : path_(fs::path(::testing::TempDir()) /
+              ("otaform_runtime_" + tag + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+/// A child process, stdout and stderr into one file; SIGKILLed if still running at destruction.
+class Child {
+ public:
+  Child(std::vector<std::string> args, const fs::path& log) : log_(log) {
+    std::vector<std::string> env_text;
+    for (char** e = environ; *e != nullptr; ++e) {
+      const std::string entry(*e);
+      if (entry.rfind("OTAFORM_DOMAIN=", 0) != 0 && entry.rfind("OTAFORM_TRANSPORT=", 0) != 0) {
+        env_text.push_back(entry);
+      }
+    }
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    std::vector<char*> envp;
+    for (auto& e : env_text) envp.push_back(e.data());
+    envp.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    spawned_ = posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), envp.data()) == 0;
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  ~Child() {
+    if (spawned_ && !reaped_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+
+  pid_t pid() const { return pid_; }
+  bool running() {
+    if (!spawned_ || reaped_) return false;
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+      reaped_ = true;
+      code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      return false;
+    }
+    return true;
+  }
+
+  /// The exit code (128 + signal if killed by one), or -1 if it had to be killed at the deadline.
+  int wait(milliseconds timeout) {
+    if (!spawned_) return -2;
+    const auto deadline = Clock::now() + timeout;
+    while (running()) {
+      if (Clock::now() > deadline) {
+        ::kill(pid_, SIGKILL);
+        ::waitpid(pid_, nullptr, 0);
+        reaped_ = true;
+        return -1;
+      }
+      std::this_thread::sleep_for(milliseconds(10));
+    }
+    return code_;
+  }
+
+  std::string output() const { return read_text(log_); }
+
+ private:
+  fs::path log_;
+  pid_t pid_ = 0;
+  bool spawned_ = false;
+  bool reaped_ = false;
+  int code_ = -3;
+};
+
+// --- /proc scanning -------------------------------------------------------------------------
+
+struct ProcInfo {
+  pid_t pid;
+  pid_t ppid;
+  char state;
+  std::vector<std::string> argv;
+};
+
+std::vector<ProcInfo> list_processes() {
+  std::vector<ProcInfo> found;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator("/proc", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string stat = read_text(entry.path() / "stat");
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 1));
+    ProcInfo info{std::stoi(name), 0, '?', {}};
+    rest >> info.state >> info.ppid;
+    const std::string cmdline = read_text(entry.path() / "cmdline");
+    std::string arg;
+    for (char c : cmdline) {
+      if (c == '\0') {
+        info.argv.push_back(arg);
+        arg.clear();
+      } else {
+        arg += c;
+      }
+    }
+    found.push_back(std::move(info));
+  }
+  return found;
+}
+
+bool has_domain(const ProcInfo& p, int domain) {
+  for (std::size_t i = 0; i + 1 < p.argv.size(); ++i) {
+    if (p.argv[i] == "--domain" && p.argv[i + 1] == std::to_string(domain)) return true;
+  }
+  return false;
+}
+
+/// Live (non-zombie) processes that are children of `parent` or carry `--domain D`, except `self`.
+std::vector<ProcInfo> leftovers(pid_t parent, int domain, pid_t self = -1) {
+  std::vector<ProcInfo> left;
+  for (auto& p : list_processes()) {
+    if (p.pid == self || p.state == 'Z') continue;
+    if (p.ppid == parent || has_domain(p, domain)) left.push_back(p);
+  }
+  return left;
+}
+
+std::vector<ProcInfo> children_of(pid_t parent) {
+  std::vector<ProcInfo> kids;
+  for (auto& p : list_processes()) {
+    if (p.ppid == parent && p.state != 'Z') kids.push_back(p);
+  }
+  return kids;
+}
+
+std::string describe(const std::vector<ProcInfo>& procs) {
+  std::string text;
+  for (const auto& p : procs) {
+    text += std::to_string(p.pid) + " (ppid " + std::to_string(p.ppid) + "):";
+    for (const auto& a : p.argv) text += " " + a;
+    text += "\n";
+  }
+  return text;
+}
+
+/// Waits up to `grace` for leftovers to go; returns what is left (and SIGKILLs it, so that one
+/// failing test does not poison the next).
+std::vector<ProcInfo> wait_no_leftovers(pid_t parent, int domain, milliseconds grace) {
+  const auto deadline = Clock::now() + grace;
+  auto left = leftovers(parent, domain);
+  while (!left.empty() && Clock::now() < deadline) {
+    std::this_thread::sleep_for(milliseconds(50));
+    left = leftovers(parent, domain);
+  }
+  for (const auto& p : left) ::kill(p.pid, SIGKILL);
+  return left;
+}
+
+/// Also checks the launched children recorded while it ran (they may have been reparented).
+std::vector<pid_t> still_alive(const std::set<pid_t>& pids) {
+  std::vector<pid_t> alive;
+  const auto procs = list_processes();
+  for (const auto& p : procs) {
+    if (pids.count(p.pid) != 0 && p.state != 'Z') alive.push_back(p.pid);
+  }
+  return alive;
+}
+
+/// Children of `parent` that have exec'ed an otaform-* binary (a forked child shows the
+/// launcher's own command line until its exec).
+std::vector<ProcInfo> launched_children(pid_t parent) {
+  std::vector<ProcInfo> kids;
+  for (auto& p : children_of(parent)) {
+    if (!p.argv.empty() && p.argv[0].find("otaform-") != std::string::npos) kids.push_back(p);
+  }
+  return kids;
+}
+
+/// Polls until `parent` has at least `count` exec'ed children; returns them.
+std::vector<ProcInfo> wait_children(pid_t parent, std::size_t count, milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  auto kids = launched_children(parent);
+  while (kids.size() < count && Clock::now() < deadline) {
+    std::this_thread::sleep_for(milliseconds(50));
+    kids = launched_children(parent);
+  }
+  return kids;
+}
+
+// --- output files ---------------------------------------------------------------------------
+
+std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream lines(read_text(path));
+  for (std::string line; std::getline(lines, line);) {
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream parts(line);
+    while (std::getline(parts, cell, ',')) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+nlohmann::json read_json(const fs::path& path) {
+  try {
+    return nlohmann::json::parse(read_text(path));
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << path << ": " << e.what();
+    return nlohmann::json::object();
+  }
+}
+
+std::vector<std::string> common_run_args(const std::string& file, const fs::path& out, int domain) {
+  return {kBin + "/otaform", "run", scenario(file), "--out", out.string(), "--domain",
+          std::to_string(domain), "--transport", "shm", "--no-plots", "--discovery-timeout", "10",
+          "--round-timeout", "5"};
+}
+
+int run_launcher(const std::string& file, const fs::path& out, int domain, std::string* output) {
+  Child launcher(common_run_args(file, out, domain), out.string() + ".log");
+  const int rc = launcher.wait(milliseconds(20000));
+  *output = launcher.output();
+  return rc;
+}
+
+int run_sim(const std::string& file, const fs::path& out, std::string* output) {
+  Child sim({kBin + "/otaform", "sim", scenario(file), "--out", out.string(), "--no-plots"},
+            out.string() + ".log");
+  const int rc = sim.wait(milliseconds(10000));
+  *output = sim.output();
+  return rc;
+}
+
+const std::vector<std::string> kSlugs = {"fixed", "random"};
+
+// --- 1. sim / run equivalence ---------------------------------------------------------------
+
+TEST(RuntimeEquivalence, RunMatchesSimOnShortHorizon) {
+  constexpr int kDomain = 140;
+  TempDir dir("equiv");
+  std::string sim_out, run_out;
+  ASSERT_EQ(run_sim("runtime_short.json", dir.path() / "sim", &sim_out), 0) << sim_out;
+  ASSERT_EQ(run_launcher("runtime_short.json", dir.path() / "run", kDomain, &run_out), 0)
+      << run_out;
+
+  for (const auto& slug : kSlugs) {
+    SCOPED_TRACE(slug);
+    const auto sim_agents = read_text(dir.path() / "sim" / slug / "agents.csv");
+    const auto run_agents = read_text(dir.path() / "run" / slug / "agents.csv");
+    ASSERT_FALSE(sim_agents.empty());
+    EXPECT_TRUE(sim_agents == run_agents) << "agents.csv differs between sim and run";
+
+    const auto sim_rounds = read_csv(dir.path() / "sim" / slug / "rounds.csv");
+    const auto run_rounds = read_csv(dir.path() / "run" / slug / "rounds.csv");
+    ASSERT_GE(sim_rounds.size(), 3u);
+    ASSERT_EQ(sim_rounds.size(), run_rounds.size());
+    ASSERT_EQ(sim_rounds[0], run_rounds[0]) << "header";
+    std::size_t latency = sim_rounds[0].size();
+    for (std::size_t c = 0; c < sim_rounds[0].size(); ++c) {
+      if (sim_rounds[0][c] == "latency_ms") latency = c;
+    }
+    ASSERT_LT(latency, sim_rounds[0].size()) << "no latency_ms column";
+    std::size_t latencies = 0;
+    for (std::size_t r = 1; r < sim_rounds.size(); ++r) {
+      ASSERT_EQ(sim_rounds[r].size(), sim_rounds[0].size()) << "row " << r;
+      ASSERT_EQ(run_rounds[r].size(), sim_rounds[0].size()) << "row " << r;
+      for (std::size_t c = 0; c < sim_rounds[0].size(); ++c) {
+        if (c == latency) continue;
+        EXPECT_EQ(sim_rounds[r][c], run_rounds[r][c]) << "row " << r << " column " << sim_rounds[0][c];
+      }
+      EXPECT_TRUE(sim_rounds[r][latency].empty()) << "sim row " << r << " has a latency";
+      if (!run_rounds[r][latency].empty()) {
+        ++latencies;
+        EXPECT_GE(std::stod(run_rounds[r][latency]), 0.0);
+      }
+    }
+    // Every round (all rows but the last, the end of the horizon) has its latency.
+    EXPECT_GE(latencies, sim_rounds.size() - 2);
+  }
+
+  const auto sim = read_json(dir.path() / "sim" / "summary.json");
+  const auto run = read_json(dir.path() / "run" / "summary.json");
+  EXPECT_EQ(sim.value("scenario_hash", ""), run.value("scenario_hash", "x"));
+  EXPECT_EQ(run.value("mode", ""), "run");
+  ASSERT_EQ(sim["runs"].size(), kSlugs.size());
+  ASSERT_EQ(run["runs"].size(), kSlugs.size());
+  for (std::size_t i = 0; i < kSlugs.size(); ++i) {
+    SCOPED_TRACE(kSlugs[i]);
+    const auto& s = sim["runs"][i];
+    const auto& r = run["runs"][i];
+    EXPECT_EQ(s["slug"], r["slug"]);
+    EXPECT_EQ(s["outcome"], r["outcome"]);
+    EXPECT_EQ(s["transmissions"], r["transmissions"]);
+    EXPECT_EQ(s["rounds"], r["rounds"]);
+    EXPECT_EQ(s["active_links"], r["active_links"]);
+    EXPECT_EQ(s["mse_final"], r["mse_final"]);
+    EXPECT_FALSE(s.contains("round_latency_ms"));
+    ASSERT_TRUE(r.contains("round_latency_ms")) << r.dump();
+    const auto& lat = r["round_latency_ms"];
+    ASSERT_TRUE(lat.contains("p50") && lat.contains("p99")) << lat.dump();
+    EXPECT_GT(lat["p50"].get<double>(), 0.0);
+    EXPECT_GE(lat["p99"].get<double>(), lat["p50"].get<double>());
+    EXPECT_EQ(lat["samples"], r["rounds"]);
+    ASSERT_TRUE(r.contains("dds_traffic")) << r.dump();
+    EXPECT_GT(r["dds_traffic"].value("samples", 0), 0);
+    EXPECT_GT(r["dds_traffic"].value("bytes", 0), 0);
+  }
+}
+
+// --- 2. node-to-node equivalence ------------------------------------------------------------
+
+TEST(RuntimeEquivalence, NodeToNodeMatchesOta) {
+  constexpr int kOtaDomain = 141;
+  constexpr int kN2nDomain = 142;
+  TempDir dir("n2n");
+  std::string ota_out, n2n_out;
+  ASSERT_EQ(run_launcher("runtime_short.json", dir.path() / "ota", kOtaDomain, &ota_out), 0)
+      << ota_out;
+  ASSERT_EQ(run_launcher("runtime_short_n2n.json", dir.path() / "n2n", kN2nDomain, &n2n_out), 0)
+      << n2n_out;
+  for (const auto& slug : kSlugs) {
+    SCOPED_TRACE(slug);
+    const auto ota = read_text(dir.path() / "ota" / slug / "agents.csv");
+    ASSERT_FALSE(ota.empty());
+    EXPECT_TRUE(ota == read_text(dir.path() / "n2n" / slug / "agents.csv"))
+        << "agents.csv differs between OTA and node-to-node";
+  }
+  const auto ota = read_json(dir.path() / "ota" / "summary.json");
+  const auto n2n = read_json(dir.path() / "n2n" / "summary.json");
+  ASSERT_EQ(ota["runs"].size(), kSlugs.size());
+  ASSERT_EQ(n2n["runs"].size(), kSlugs.size());
+  for (std::size_t i = 0; i < kSlugs.size(); ++i) {
+    SCOPED_TRACE(kSlugs[i]);
+    const auto& o = ota["runs"][i];
+    const auto& n = n2n["runs"][i];
+    EXPECT_EQ(o["protocol"], "ota");
+    EXPECT_EQ(n["protocol"], "node_to_node");
+    EXPECT_EQ(o["transmissions"], n["transmissions"]);
+    const int rounds = n["rounds"].get<int>();
+    EXPECT_EQ(n["transmissions"]["ota"].get<int>(), 3 * rounds);
+    EXPECT_EQ(n["transmissions"]["node_to_node"].get<int>(), 2 * n["active_links"].get<int>());
+    EXPECT_GT(n["transmissions"]["node_to_node"].get<int>(), 0);
+    const auto& ob = o["dds_traffic"]["by_topic"];
+    const auto& nb = n["dds_traffic"]["by_topic"];
+    EXPECT_TRUE(ob.contains("otaform/aggregate")) << ob.dump();
+    EXPECT_FALSE(ob.contains("otaform/link")) << ob.dump();
+    ASSERT_TRUE(nb.contains("otaform/link")) << nb.dump();
+    EXPECT_FALSE(nb.contains("otaform/aggregate")) << nb.dump();
+    // One sample per active link plus each receiver's own (self-loop) message, per round.
+    EXPECT_GE(nb["otaform/link"]["samples"].get<int>(), n["active_links"].get<int>());
+  }
+}
+
+// --- 3./4. handshake refusals ---------------------------------------------------------------
+
+struct HandPlaced {
+  std::vector<std::unique_ptr<Child>> others;
+  void start_agent(const std::string& file, int id, int domain, const fs::path& dir) {
+    others.push_back(std::make_unique<Child>(
+        std::vector<std::string>{kBin + "/otaform-agent", "--scenario", scenario(file), "--id",
+                                 std::to_string(id), "--domain", std::to_string(domain),
+                                 "--transport", "shm"},
+        dir / ("agent-" + std::to_string(id) + ".log")));
+  }
+  void start_channel(const std::string& file, int domain, const fs::path& dir) {
+    others.push_back(std::make_unique<Child>(
+        std::vector<std::string>{kBin + "/otaform-channel", "--scenario", scenario(file),
+                                 "--domain", std::to_string(domain), "--transport", "shm"},
+        dir / "channel.log"));
+  }
+};
+
+std::unique_ptr<Child> start_orchestrator(const std::string& file, int domain, double timeout_s,
+                                          const fs::path& dir) {
+  return std::make_unique<Child>(
+      std::vector<std::string>{kBin + "/otaform-orchestrator", "--scenario", scenario(file),
+                               "--out", (dir / "out").string(), "--domain",
+                               std::to_string(domain), "--transport", "shm",
+                               "--discovery-timeout", std::to_string(timeout_s), "--no-plots",
+                               "--no-progress"},
+      dir / "orchestrator.log");
+}
+
+TEST(RuntimeHandshake, ScenarioHashMismatchRefused) {
+  constexpr int kDomain = 143;
+  constexpr double kTimeout = 5;
+  TempDir dir("hash");
+  HandPlaced rest;
+  // runtime_short_b.json: the same 4 agents, agent 2's kp changed from 1 to 1.25.
+  for (int id = 0; id < 4; ++id) rest.start_agent("runtime_short_b.json", id, kDomain, dir.path());
+  rest.start_channel("runtime_short_b.json", kDomain, dir.path());
+  const auto start = Clock::now();
+  auto orchestrator = start_orchestrator("runtime_short.json", kDomain, kTimeout, dir.path());
+  const int rc = orchestrator->wait(milliseconds(static_cast<int>(kTimeout * 1000) + 4000));
+  const auto elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  const std::string out = orchestrator->output();
+  EXPECT_EQ(rc, 3) << out;
+  EXPECT_LT(elapsed, kTimeout + 3) << out;
+  EXPECT_NE(out.find("hash"), std::string::npos) << out;
+  for (const std::string name : {"agent-0", "agent-1", "agent-2", "agent-3", "channel"}) {
+    EXPECT_NE(out.find(name), std::string::npos) << "names " << name << ":\n" << out;
+  }
+  rest.others.clear();  // SIGKILL the hand-placed processes
+  EXPECT_TRUE(wait_no_leftovers(-1, kDomain, milliseconds(2000)).empty());
+}
+
+TEST(RuntimeHandshake, MissingAgentRefused) {
+  constexpr int kDomain = 144;
+  constexpr double kTimeout = 3;
+  TempDir dir("missing");
+  HandPlaced rest;
+  for (int id : {0, 1, 3}) rest.start_agent("runtime_short.json", id, kDomain, dir.path());
+  rest.start_channel("runtime_short.json", kDomain, dir.path());
+  const auto start = Clock::now();
+  auto orchestrator = start_orchestrator("runtime_short.json", kDomain, kTimeout, dir.path());
+  const int rc = orchestrator->wait(milliseconds(12000));
+  const auto elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  const std::string out = orchestrator->output();
+  EXPECT_EQ(rc, 3) << out;
+  EXPECT_GE(elapsed, kTimeout - 0.5) << out;
+  EXPECT_LT(elapsed, 8.0) << out;
+  EXPECT_NE(out.find("agent-2"), std::string::npos) << out;
+  rest.others.clear();
+  EXPECT_TRUE(wait_no_leftovers(-1, kDomain, milliseconds(2000)).empty());
+}
+
+// --- 5. the launcher leaves nothing behind --------------------------------------------------
+
+TEST(RuntimeLauncher, NothingLeftAfterSuccess) {
+  constexpr int kDomain = 145;
+  TempDir dir("success");
+  Child launcher(common_run_args("runtime_short.json", dir.path() / "out", kDomain),
+                 dir.path() / "launcher.log");
+  std::set<pid_t> seen;
+  const auto deadline = Clock::now() + milliseconds(20000);
+  while (launcher.running() && Clock::now() < deadline) {
+    for (const auto& p : children_of(launcher.pid())) seen.insert(p.pid);
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  const pid_t pid = launcher.pid();
+  EXPECT_EQ(launcher.wait(milliseconds(1000)), 0) << launcher.output();
+  const auto left = wait_no_leftovers(pid, kDomain, milliseconds(1000));
+  EXPECT_TRUE(left.empty()) << describe(left);
+  EXPECT_TRUE(still_alive(seen).empty());
+}
+
+TEST(RuntimeLauncher, NothingLeftAfterAgentKilled) {
+  constexpr int kDomain = 146;
+  TempDir dir("killed");
+  Child launcher(common_run_args("runtime_long.json", dir.path() / "out", kDomain),
+                 dir.path() / "launcher.log");
+  const auto kids = wait_children(launcher.pid(), 6, milliseconds(5000));
+  ASSERT_EQ(kids.size(), 6u) << describe(kids) << launcher.output();
+  std::set<pid_t> seen;
+  for (const auto& p : kids) seen.insert(p.pid);
+  // Let the run get going (rounds flowing), then kill -9 one agent.
+  const fs::path rounds = dir.path() / "out" / "default" / "rounds.csv";
+  const auto started = Clock::now() + milliseconds(8000);
+  while (Clock::now() < started && (!fs::exists(rounds) || fs::file_size(rounds) < 2000)) {
+    std::this_thread::sleep_for(milliseconds(50));
+  }
+  pid_t victim = -1;
+  for (const auto& p : kids) {
+    for (std::size_t i = 0; i + 1 < p.argv.size(); ++i) {
+      if (p.argv[i] == "--id" && p.argv[i + 1] == "1") victim = p.pid;
+    }
+  }
+  ASSERT_GT(victim, 0) << describe(kids);
+  ASSERT_EQ(::kill(victim, SIGKILL), 0);
+  const int rc = launcher.wait(milliseconds(15000));
+  EXPECT_NE(rc, 0) << launcher.output();
+  EXPECT_NE(rc, -1) << "launcher did not exit after a child was killed\n" << launcher.output();
+  const auto left = wait_no_leftovers(launcher.pid(), kDomain, milliseconds(1000));
+  EXPECT_TRUE(left.empty()) << describe(left);
+  EXPECT_TRUE(still_alive(seen).empty());
+}
+
+TEST(RuntimeLauncher, NothingLeftAfterSigint) {
+  constexpr int kDomain = 147;
+  TempDir dir("sigint");
+  Child launcher(common_run_args("runtime_long.json", dir.path() / "out", kDomain),
+                 dir.path() / "launcher.log");
+  const auto kids = wait_children(launcher.pid(), 6, milliseconds(5000));
+  ASSERT_EQ(kids.size(), 6u) << describe(kids) << launcher.output();
+  std::set<pid_t> seen;
+  for (const auto& p : kids) seen.insert(p.pid);
+  const fs::path rounds = dir.path() / "out" / "default" / "rounds.csv";
+  const auto started = Clock::now() + milliseconds(8000);
+  while (Clock::now() < started && (!fs::exists(rounds) || fs::file_size(rounds) < 2000)) {
+    std::this_thread::sleep_for(milliseconds(50));
+  }
+  EXPECT_TRUE(fs::exists(rounds)) << "run never started\n" << launcher.output();
+  ASSERT_EQ(::kill(launcher.pid(), SIGINT), 0);
+  const int rc = launcher.wait(milliseconds(10000));
+  EXPECT_EQ(rc, 130) << launcher.output();
+  const auto left = wait_no_leftovers(launcher.pid(), kDomain, milliseconds(1000));
+  EXPECT_TRUE(left.empty()) << describe(left);
+  EXPECT_TRUE(still_alive(seen).empty());
+}
+
+// --- bad scenario ---------------------------------------------------------------------------
+
+TEST(RuntimeLauncher, BadScenarioExits2WithoutStartingProcesses) {
+  constexpr int kDomain = 148;
+  TempDir dir("bad");
+  // runtime_invalid.json: agent 3's kappa = 1.5.
+  Child launcher(common_run_args("runtime_invalid.json", dir.path() / "out", kDomain),
+                 dir.path() / "launcher.log");
+  bool child_seen = false;
+  const auto deadline = Clock::now() + milliseconds(5000);
+  while (launcher.running() && Clock::now() < deadline) {
+    if (!children_of(launcher.pid()).empty()) child_seen = true;
+    std::this_thread::sleep_for(milliseconds(5));
+  }
+  const int rc = launcher.wait(milliseconds(1000));
+  const std::string out = launcher.output();
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("base.agents[3].dynamics.kappa"), std::string::npos) << out;
+  EXPECT_FALSE(child_seen);
+  EXPECT_FALSE(fs::exists(dir.path() / "out" / "logs"));
+  EXPECT_TRUE(wait_no_leftovers(launcher.pid(), kDomain, milliseconds(200)).empty());
+}
+
+}  // namespace
