@@ -4,17 +4,10 @@
 
 #include <chrono>
 
+#include "core/overloaded.h"
 #include "idl/validate.h"
 
 namespace otaform::agent {
-namespace {
-template <class... Fs>
-struct Overloaded : Fs... {
-  using Fs::operator()...;
-};
-template <class... Fs>
-Overloaded(Fs...) -> Overloaded<Fs...>;
-}  // namespace
 
 AgentNode::AgentNode(const runtime::ProcessOptions& options, int id)
     : id_(id), scenario_(options.load()) {
@@ -22,8 +15,8 @@ AgentNode::AgentNode(const runtime::ProcessOptions& options, int id)
     const auto n = scenario_.runs[r].agents.size();
     if (id < 0 || static_cast<std::size_t>(id) >= n) {
       throw std::invalid_argument("--id = " + std::to_string(id) + ", expected 0 <= id < " +
-                                  std::to_string(n) + " (agents of run '" +
-                                  scenario_.runs[r].slug + "')");
+                                  std::to_string(n) + " (agents of run '" + scenario_.runs[r].slug +
+                                  "')");
     }
   }
   node_ = std::make_unique<idl::Participant>(
@@ -32,7 +25,8 @@ AgentNode::AgentNode(const runtime::ProcessOptions& options, int id)
   idl::ReaderOptions own;
   own.receiver = id;
   node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); });
-  node_->create_reader<idl::AggregateMsg>([this](const idl::AggregateMsg& m) { inbox_.push(m); }, own);
+  node_->create_reader<idl::AggregateMsg>([this](const idl::AggregateMsg& m) { inbox_.push(m); },
+                                          own);
   node_->create_reader<idl::LinkMsg>([this](const idl::LinkMsg& m) { inbox_.push(m); }, own);
   node_->create_reader<idl::ControlMsg>([this](const idl::ControlMsg& m) { inbox_.push(m); });
 }
@@ -45,11 +39,12 @@ int AgentNode::run() {
     if (runtime::stop_requested()) return 0;
   }
   node_->publish_status("ready");
-  spdlog::info("agent {} ready on domain {} ({} runs)", id_, node_->domain(), scenario_.runs.size());
+  spdlog::info("agent {} ready on domain {} ({} runs)", id_, node_->domain(),
+               scenario_.runs.size());
   while (!shutdown_ && !runtime::stop_requested()) {
     auto event = inbox_.pop_for(std::chrono::milliseconds(100));
     if (!event) continue;
-    std::visit(Overloaded{
+    std::visit(core::Overloaded{
                    [this](const idl::TickMsg& m) { on_tick(m); },
                    [this](const idl::AggregateMsg& m) { on_aggregate(m); },
                    [this](const idl::LinkMsg& m) { on_link(m); },
@@ -79,7 +74,8 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
   }
   if (tick.run >= scenario_.runs.size()) {
     ++rejected_;
-    spdlog::warn("agent {}: tick of run {}, the scenario has {}", id_, tick.run, scenario_.runs.size());
+    spdlog::warn("agent {}: tick of run {}, the scenario has {}", id_, tick.run,
+                 scenario_.runs.size());
     return;
   }
   if (tick.round == 0 && (!run_ || *run_ != tick.run)) {
@@ -93,19 +89,25 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
     broadcast(0);
   }
   if (tick.final && run_ && *run_ == tick.run) {
-    nlohmann::json detail = {{"run", tick.run}, {"traffic", runtime::sent_traffic_json(node_->traffic())}};
+    nlohmann::json detail = {{"run", tick.run},
+                             {"traffic", runtime::sent_traffic_json(node_->traffic())}};
     node_->publish_status("run-done", detail.dump());
   }
 }
 
-void AgentNode::on_aggregate(const idl::AggregateMsg& msg) {
+template <class Msg>
+bool AgentNode::accept(const Msg& msg, const char* what) {
   const int n = static_cast<int>(scenario_.runs[run_.value_or(0)].agents.size());
   if (auto why = idl::reject_reason(msg, {n, {run_.value_or(0), next_round_}, id_})) {
     ++rejected_;
-    spdlog::warn("agent {}: rejected aggregate: {}", id_, *why);
-    return;
+    spdlog::warn("agent {}: rejected {}: {}", id_, what, *why);
+    return false;
   }
-  if (!expected(msg.run, msg.round, "aggregate")) return;
+  return expected(msg.run, msg.round, what);
+}
+
+void AgentNode::on_aggregate(const idl::AggregateMsg& msg) {
+  if (!accept(msg, "aggregate")) return;
   core::Aggregate a;
   a.nu = msg.nu;
   a.zeta = msg.zeta;
@@ -115,17 +117,12 @@ void AgentNode::on_aggregate(const idl::AggregateMsg& msg) {
 }
 
 void AgentNode::on_link(const idl::LinkMsg& msg) {
-  const int n = static_cast<int>(scenario_.runs[run_.value_or(0)].agents.size());
-  if (auto why = idl::reject_reason(msg, {n, {run_.value_or(0), next_round_}, id_})) {
-    ++rejected_;
-    spdlog::warn("agent {}: rejected link message: {}", id_, *why);
-    return;
-  }
-  if (!expected(msg.run, msg.round, "link message")) return;
+  if (!accept(msg, "link message")) return;
   for (const auto& l : links_) {
     if (l.transmitter == msg.transmitter) {
       ++rejected_;
-      spdlog::warn("agent {}: duplicate link message from {} in round {}", id_, msg.transmitter, msg.round);
+      spdlog::warn("agent {}: duplicate link message from {} in round {}", id_, msg.transmitter,
+                   msg.round);
       return;
     }
   }
@@ -156,7 +153,8 @@ void AgentNode::broadcast(std::uint32_t round) {
   m.position = agent_->position();
   m.heading = agent_->heading();
   m.reference = agent_->reference();
-  if (!broadcast_writer_->write(m)) spdlog::warn("agent {}: broadcast of round {} failed", id_, round);
+  if (!broadcast_writer_->write(m))
+    spdlog::warn("agent {}: broadcast of round {} failed", id_, round);
 }
 
 }  // namespace otaform::agent

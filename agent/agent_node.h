@@ -39,12 +39,15 @@ class AgentNode {
   void step(std::uint32_t round, double t, double t_next, const core::Aggregate& aggregate);
   void broadcast(std::uint32_t round);
   bool expected(std::uint32_t run, std::uint32_t round, const char* what) const;
+  /// Valid (idl/validate.h) and of the awaited round; logs and counts what it drops.
+  template <class Msg>
+  bool accept(const Msg& msg, const char* what);
 
   int id_;
   core::Scenario scenario_;
   runtime::Inbox<Event> inbox_;
-  std::optional<std::uint32_t> run_;   ///< run in progress
-  std::uint32_t next_round_ = 0;       ///< round whose aggregate is awaited
+  std::optional<std::uint32_t> run_;  ///< run in progress
+  std::uint32_t next_round_ = 0;      ///< round whose aggregate is awaited
   std::unique_ptr<core::FormationAgent> agent_;
   std::vector<core::DecodedLink> links_;  ///< node-to-node messages of next_round_
   std::uint64_t rejected_ = 0;

@@ -7,17 +7,10 @@
 #include <thread>
 
 #include "core/metrics.h"
+#include "core/overloaded.h"
 #include "core/wmac.h"
 
 namespace otaform::channel {
-namespace {
-template <class... Fs>
-struct Overloaded : Fs... {
-  using Fs::operator()...;
-};
-template <class... Fs>
-Overloaded(Fs...) -> Overloaded<Fs...>;
-}  // namespace
 
 ChannelNode::ChannelNode(const runtime::ProcessOptions& options) : scenario_(options.load()) {
   node_ = std::make_unique<idl::Participant>(
@@ -34,9 +27,9 @@ int ChannelNode::run() {
   node_->publish_status("starting");
   std::size_t n = 0;
   for (const auto& run : scenario_.runs) n = std::max(n, run.agents.size());
-  const bool node_to_node = std::any_of(scenario_.runs.begin(), scenario_.runs.end(), [](const auto& r) {
-    return r.channel.protocol == core::Protocol::kNodeToNode;
-  });
+  const bool node_to_node =
+      std::any_of(scenario_.runs.begin(), scenario_.runs.end(),
+                  [](const auto& r) { return r.channel.protocol == core::Protocol::kNodeToNode; });
   // Ready once every receiver reads its aggregates (or link messages) and the orchestrator the
   // reports; until then a sample could be lost on a volatile topic.
   auto matched = [&] {
@@ -53,7 +46,7 @@ int ChannelNode::run() {
   while (!shutdown_ && !runtime::stop_requested()) {
     auto event = inbox_.pop_for(std::chrono::milliseconds(100));
     if (!event) continue;
-    std::visit(Overloaded{
+    std::visit(core::Overloaded{
                    [this](const idl::TickMsg& m) { on_tick(m); },
                    [this](const idl::BroadcastMsg& m) { on_broadcast(m); },
                    [this](const idl::ControlMsg& m) {
@@ -81,7 +74,8 @@ void ChannelNode::on_tick(const idl::TickMsg& tick) {
   }
   if (tick.run >= scenario_.runs.size()) {
     ++rejected_;
-    spdlog::warn("channel: tick of run {}, the scenario has {} runs", tick.run, scenario_.runs.size());
+    spdlog::warn("channel: tick of run {}, the scenario has {} runs", tick.run,
+                 scenario_.runs.size());
     return;
   }
   if (tick.round == 0 && current_ < idl::RoundId{tick.run, 0}) current_ = {tick.run, 0};
@@ -92,7 +86,8 @@ void ChannelNode::on_tick(const idl::TickMsg& tick) {
 void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
   if (msg.run >= scenario_.runs.size()) {
     ++rejected_;
-    spdlog::warn("channel: broadcast of run {}, the scenario has {} runs", msg.run, scenario_.runs.size());
+    spdlog::warn("channel: broadcast of run {}, the scenario has {} runs", msg.run,
+                 scenario_.runs.size());
     return;
   }
   const int n = static_cast<int>(scenario_.runs[msg.run].agents.size());
@@ -105,7 +100,8 @@ void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
   auto& slot = round.broadcasts[static_cast<std::size_t>(msg.agent)];
   if (slot) {
     ++rejected_;
-    spdlog::warn("channel: duplicate broadcast of agent {} in run {} round {}", msg.agent, msg.run, msg.round);
+    spdlog::warn("channel: duplicate broadcast of agent {} in run {} round {}", msg.agent, msg.run,
+                 msg.round);
     return;
   }
   slot = msg;
@@ -129,7 +125,8 @@ void ChannelNode::advance() {
     const idl::TickMsg tick = *round.tick;
     if (!model_run_ || *model_run_ != tick.run) start_run(tick.run);
     if (tick.final) {
-      nlohmann::json detail = {{"run", tick.run}, {"traffic", runtime::sent_traffic_json(node_->traffic())}};
+      nlohmann::json detail = {{"run", tick.run},
+                               {"traffic", runtime::sent_traffic_json(node_->traffic())}};
       node_->publish_status("run-done", detail.dump());
       pending_.erase(it);
       current_ = {tick.run + 1, 0};
@@ -152,7 +149,8 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
   const std::vector<char> transmitted(n, 1);
   core::ChannelRealisation realisation;
   model_->realise(static_cast<int>(tick.round), positions, realisation);
-  const bool node_to_node = scenario_.runs[tick.run].channel.protocol == core::Protocol::kNodeToNode;
+  const bool node_to_node =
+      scenario_.runs[tick.run].channel.protocol == core::Protocol::kNodeToNode;
   int contributors = 0;
   if (node_to_node) {
     for (int i = 0; i < n; ++i) {
@@ -195,9 +193,11 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
   report.round = tick.round;
   const int links = core::active_links(realisation.links());
   report.active_links = static_cast<std::uint32_t>(links);
-  // Radio slots used: OTA one per slot for the whole swarm; node-to-node one per link and component.
-  report.slot_uses = static_cast<std::uint32_t>(node_to_node ? core::round_transmissions(links).node_to_node
-                                                             : core::round_transmissions(links).ota);
+  // Radio slots used: OTA one per slot for the whole swarm; node-to-node one per link and
+  // component.
+  report.slot_uses =
+      static_cast<std::uint32_t>(node_to_node ? core::round_transmissions(links).node_to_node
+                                              : core::round_transmissions(links).ota);
   report.contributors_total = static_cast<std::uint32_t>(contributors);
   report.h = core::realised_weights(realisation, transmitted);
   report_writer_->write(report);

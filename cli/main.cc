@@ -1,9 +1,9 @@
 // otaform: the command-line front door.
 //   otaform sim SCENARIO   the reference simulator (one process)
 //   otaform run SCENARIO   the distributed runtime on this machine (one process per agent)
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 

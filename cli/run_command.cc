@@ -12,16 +12,21 @@ void add_run_command(CLI::App& app, const std::string& log_level, int& exit_code
   auto common = std::make_shared<CommonOptions>();
   auto launch = std::make_shared<deploy::LaunchOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "run", "Run a scenario as a distributed deployment on this machine: orchestrator, channel "
-             "service and one process per agent over Fast DDS");
+      "run",
+      "Run a scenario as a distributed deployment on this machine: orchestrator, channel "
+      "service and one process per agent over Fast DDS");
   common->add_to(*cmd);
-  cmd->add_option("--domain", launch->domain, "DDS domain id 0..232 (default: $OTAFORM_DOMAIN, else from the pid)")
+  cmd->add_option("--domain", launch->domain,
+                  "DDS domain id 0..232 (default: $OTAFORM_DOMAIN, else from the pid)")
       ->check(CLI::Range(0, 232));
-  cmd->add_option("--transport", launch->transport, "shm (default) or udp_loopback: both stay on this host")
+  cmd->add_option("--transport", launch->transport,
+                  "shm (default) or udp_loopback: both stay on this host")
       ->check(CLI::IsMember({"shm", "udp_loopback"}));
-  cmd->add_option("--discovery-timeout", launch->discovery_timeout_s, "Seconds to wait for every process")
+  cmd->add_option("--discovery-timeout", launch->discovery_timeout_s,
+                  "Seconds to wait for every process")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--round-timeout", launch->round_timeout_s, "Seconds without progress before a run fails")
+  cmd->add_option("--round-timeout", launch->round_timeout_s,
+                  "Seconds without progress before a run fails")
       ->check(CLI::PositiveNumber);
   cmd->callback([common, launch, &log_level, &exit_code]() {
     const core::Scenario s = config::load_scenario(common->scenario, common->seed);

@@ -27,7 +27,9 @@ int run_sim(const CommonOptions& opt) {
     output::Progress progress(run.slug, core::Schedule(run.timing, run.seed).rounds());
     const auto run_start = std::chrono::steady_clock::now();
     sim::simulate_run(run, recorder, [&](int done, int /*total*/) { progress.update(done); });
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - run_start).count();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - run_start)
+            .count();
     const auto summary = out.end_run({{"wall_ms", ms}});
     progress.finish(summary["outcome"].get<std::string>());
     log_run_summary(summary);

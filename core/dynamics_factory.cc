@@ -1,33 +1,25 @@
 #include "core/dynamics_factory.h"
 
 #include "core/double_integrator.h"
+#include "core/overloaded.h"
 #include "core/single_integrator.h"
 #include "core/unicycle.h"
 
 namespace otaform::core {
-namespace {
-template <class... Fs>
-struct Overloaded : Fs... {
-  using Fs::operator()...;
-};
-template <class... Fs>
-Overloaded(Fs...) -> Overloaded<Fs...>;
-}  // namespace
 
 std::unique_ptr<TrackingSystem> make_tracking_system(const DynamicsSpec& spec) {
-  return std::visit(
-      Overloaded{
-          [](const SingleIntegratorParams& p) -> std::unique_ptr<TrackingSystem> {
-            return std::make_unique<SingleIntegrator>(p);
-          },
-          [](const UnicycleParams& p) -> std::unique_ptr<TrackingSystem> {
-            return std::make_unique<Unicycle>(p);
-          },
-          [](const DoubleIntegratorParams& p) -> std::unique_ptr<TrackingSystem> {
-            return std::make_unique<DoubleIntegrator>(p);
-          },
-      },
-      spec);
+  return std::visit(Overloaded{
+                        [](const SingleIntegratorParams& p) -> std::unique_ptr<TrackingSystem> {
+                          return std::make_unique<SingleIntegrator>(p);
+                        },
+                        [](const UnicycleParams& p) -> std::unique_ptr<TrackingSystem> {
+                          return std::make_unique<Unicycle>(p);
+                        },
+                        [](const DoubleIntegratorParams& p) -> std::unique_ptr<TrackingSystem> {
+                          return std::make_unique<DoubleIntegrator>(p);
+                        },
+                    },
+                    spec);
 }
 
 }  // namespace otaform::core

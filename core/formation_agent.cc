@@ -14,9 +14,7 @@ FormationAgent::FormationAgent(const AgentSpec& spec, const IntegratorSpec& inte
       reference_(spec.position),
       initial_heading_(spec.heading) {}
 
-double FormationAgent::heading() const {
-  return system_->heading(x_).value_or(initial_heading_);
-}
+double FormationAgent::heading() const { return system_->heading(x_).value_or(initial_heading_); }
 
 SlotVector FormationAgent::broadcast() const {
   SlotVector s;
@@ -24,6 +22,8 @@ SlotVector FormationAgent::broadcast() const {
   return s;
 }
 
-void FormationAgent::flow(double t0, double t1) { integrate(*system_, reference_, t0, t1, integrator_, x_); }
+void FormationAgent::flow(double t0, double t1) {
+  integrate(*system_, reference_, t0, t1, integrator_, x_);
+}
 
 }  // namespace otaform::core

@@ -30,9 +30,9 @@ class RandomStream {
  public:
   RandomStream(std::uint64_t seed, StreamPurpose purpose, std::uint64_t round = 0,
                std::uint64_t i = 0, std::uint64_t j = 0)
-      : key_(mix64(mix64(mix64(mix64(mix64(seed) ^ static_cast<std::uint64_t>(purpose)) ^ round) ^
-                         i) ^
-                   j)) {}
+      : key_(mix64(
+            mix64(mix64(mix64(mix64(seed) ^ static_cast<std::uint64_t>(purpose)) ^ round) ^ i) ^
+            j)) {}
 
   /// The counter-th 64-bit word of this stream.
   std::uint64_t at(std::uint64_t counter) const { return mix64(key_ ^ mix64(counter)); }

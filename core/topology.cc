@@ -73,10 +73,10 @@ Matrix draw_topology(const TopologySpec& spec, int n, std::uint64_t seed, int ro
     Matrix a = erdos_renyi(n, spec.edge_probability, seed, round, attempt);
     if (is_strongly_connected(a)) return a;
   }
-  throw std::runtime_error("topology: no strongly connected Erdos-Renyi graph with n = " +
-                           std::to_string(n) + ", p = " + std::to_string(spec.edge_probability) +
-                           " in " + std::to_string(max_attempts) + " draws of round " +
-                           std::to_string(round));
+  throw std::runtime_error(
+      "topology: no strongly connected Erdos-Renyi graph with n = " + std::to_string(n) +
+      ", p = " + std::to_string(spec.edge_probability) + " in " + std::to_string(max_attempts) +
+      " draws of round " + std::to_string(round));
 }
 
 }  // namespace otaform::core

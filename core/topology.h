@@ -13,8 +13,8 @@ namespace otaform::core {
 bool is_strongly_connected(const Matrix& adjacency);
 
 /// Round k's graph. Erdos-Renyi: each directed edge j -> i (i != j) independently with probability
-/// p, redrawn (attempt by attempt, from streams keyed by (round, attempt)) until strongly connected.
-/// Throws std::runtime_error if no strongly connected draw appears in max_attempts.
+/// p, redrawn (attempt by attempt, from streams keyed by (round, attempt)) until strongly
+/// connected. Throws std::runtime_error if no strongly connected draw appears in max_attempts.
 Matrix draw_topology(const TopologySpec& spec, int n, std::uint64_t seed, int round,
                      int max_attempts = 100000);
 

@@ -50,8 +50,9 @@ std::vector<DecodedLink> decode_links(const ChannelRealisation& channel,
 }
 
 Aggregate combine_decoded(std::vector<DecodedLink> links) {
-  std::sort(links.begin(), links.end(),
-            [](const DecodedLink& a, const DecodedLink& b) { return a.transmitter < b.transmitter; });
+  std::sort(links.begin(), links.end(), [](const DecodedLink& a, const DecodedLink& b) {
+    return a.transmitter < b.transmitter;
+  });
   Aggregate a;
   for (const DecodedLink& link : links) {
     if (link.weight <= 0.0) continue;

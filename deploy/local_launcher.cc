@@ -70,7 +70,8 @@ std::string tail_of(const std::filesystem::path& log, int lines) {
   std::vector<std::string> all;
   for (std::string line; std::getline(f, line);) all.push_back(line);
   std::string out;
-  for (std::size_t i = all.size() > static_cast<std::size_t>(lines) ? all.size() - lines : 0; i < all.size(); ++i) {
+  for (std::size_t i = all.size() > static_cast<std::size_t>(lines) ? all.size() - lines : 0;
+       i < all.size(); ++i) {
     out += "    " + all[i] + "\n";
   }
   return out;
@@ -139,9 +140,11 @@ int launch_local(const LaunchOptions& opt) {
     domain = 1 + static_cast<int>(getpid() % 200);  // concurrent launches rarely collide
   }
 
-  std::vector<std::string> common = {"--scenario", std::filesystem::absolute(opt.scenario).string(),
-                                     "--domain", std::to_string(domain), "--transport", opt.transport,
-                                     "--log-level", opt.log_level};
+  std::vector<std::string> common = {
+      "--scenario",  std::filesystem::absolute(opt.scenario).string(),
+      "--domain",    std::to_string(domain),
+      "--transport", opt.transport,
+      "--log-level", opt.log_level};
   if (opt.seed) common.insert(common.end(), {"--seed", std::to_string(*opt.seed)});
   auto argv_of = [&](const std::string& exe, std::vector<std::string> extra) {
     std::vector<std::string> v{(bin / exe).string()};
@@ -152,11 +155,15 @@ int launch_local(const LaunchOptions& opt) {
 
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
-  spdlog::info("run: scenario '{}' ({} runs, {} agents): starting {} processes on DDS domain {} ({})",
-               scenario.name, scenario.runs.size(), n, n + 2, domain, opt.transport);
+  spdlog::info(
+      "run: scenario '{}' ({} runs, {} agents): starting {} processes on DDS domain {} ({})",
+      scenario.name, scenario.runs.size(), n, n + 2, domain, opt.transport);
   std::vector<Child> children;
-  std::vector<std::string> orch_extra = {"--out", opt.out_dir.string(), "--discovery-timeout",
-                                         std::to_string(opt.discovery_timeout_s), "--round-timeout",
+  std::vector<std::string> orch_extra = {"--out",
+                                         opt.out_dir.string(),
+                                         "--discovery-timeout",
+                                         std::to_string(opt.discovery_timeout_s),
+                                         "--round-timeout",
                                          std::to_string(opt.round_timeout_s)};
   if (!opt.plots) orch_extra.push_back("--no-plots");
   children.push_back({"orchestrator", spawn(argv_of("otaform-orchestrator", orch_extra), {}), {}});
@@ -165,7 +172,8 @@ int launch_local(const LaunchOptions& opt) {
   for (std::size_t i = 0; i < n; ++i) {
     const std::string name = "agent-" + std::to_string(i);
     children.push_back({name, -1, logs / (name + ".log")});
-    children.back().pid = spawn(argv_of("otaform-agent", {"--id", std::to_string(i)}), children.back().log);
+    children.back().pid =
+        spawn(argv_of("otaform-agent", {"--id", std::to_string(i)}), children.back().log);
   }
 
   int result = 0;
@@ -186,8 +194,8 @@ int launch_local(const LaunchOptions& opt) {
     auto early = std::find_if(children.begin() + 1, children.end(),
                               [](const Child& c) { return c.exited && c.code != 0; });
     if (early != children.end()) {
-      spdlog::error("run: {} (pid {}) exited early with code {}; log {}:\n{}", early->name, early->pid,
-                    early->code, early->log.string(), tail_of(early->log, 8));
+      spdlog::error("run: {} (pid {}) exited early with code {}; log {}:\n{}", early->name,
+                    early->pid, early->code, early->log.string(), tail_of(early->log, 8));
       stop_all(children, std::chrono::milliseconds(0));
       return 1;
     }
@@ -200,7 +208,9 @@ int launch_local(const LaunchOptions& opt) {
       spdlog::warn("run: {} exited with code {} (log {})", c.name, c.code, c.log.string());
     }
   }
-  if (result != 0) spdlog::error("run: failed (orchestrator exit code {}); process logs in {}", result, logs.string());
+  if (result != 0)
+    spdlog::error("run: failed (orchestrator exit code {}); process logs in {}", result,
+                  logs.string());
   return result;
 }
 

@@ -14,7 +14,7 @@ struct LaunchOptions {
   std::filesystem::path scenario;
   std::filesystem::path out_dir;
   std::optional<std::uint64_t> seed;
-  std::optional<int> domain;     ///< unset: $OTAFORM_DOMAIN, else one derived from the pid
+  std::optional<int> domain;      ///< unset: $OTAFORM_DOMAIN, else one derived from the pid
   std::string transport = "shm";  ///< this host only: shm or udp_loopback
   std::string log_level = "info";
   double discovery_timeout_s = 30;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "core/overloaded.h"
 #include "idl/topics.h"
 #include "idl/validate.h"
 #include "output/progress.h"
@@ -13,14 +14,8 @@
 namespace otaform::orchestrator {
 namespace {
 
-template <class... Fs>
-struct Overloaded : Fs... {
-  using Fs::operator()...;
-};
-template <class... Fs>
-Overloaded(Fs...) -> Overloaded<Fs...>;
-
-double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+double ms_between(std::chrono::steady_clock::time_point a,
+                  std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
@@ -85,8 +80,9 @@ std::string OrchestratorNode::handshake() {
                        missing.size(), names.size(), options_.discovery_timeout.count() / 1000.0,
                        join(missing));
   }
-  const auto not_ready = node_->wait_for_statuses(
-      names, options_.discovery_timeout, [](const idl::StatusMsg& s) { return s.state == "ready"; });
+  const auto not_ready =
+      node_->wait_for_statuses(names, options_.discovery_timeout,
+                               [](const idl::StatusMsg& s) { return s.state == "ready"; });
   if (!not_ready.empty()) {
     return fmt::format("refusing to start: not ready within {} s: {}",
                        options_.discovery_timeout.count() / 1000.0, join(not_ready));
@@ -206,16 +202,19 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
       std::vector<std::string> missing;
       auto it = instants.find(next_record);
       for (int i = 0; i < n; ++i) {
-        if (it == instants.end() || !it->second.broadcasts[i]) missing.push_back("agent-" + std::to_string(i));
+        if (it == instants.end() || !it->second.broadcasts[i])
+          missing.push_back("agent-" + std::to_string(i));
       }
-      return fmt::format("run {} stalled at instant {}: nothing for {} s; missing broadcasts from [{}]{}",
-                         spec.slug, next_record, options_.round_timeout.count() / 1000.0,
-                         join(missing), missing.empty() ? " (channel report missing)" : "");
+      return fmt::format(
+          "run {} stalled at instant {}: nothing for {} s; missing broadcasts from [{}]{}",
+          spec.slug, next_record, options_.round_timeout.count() / 1000.0, join(missing),
+          missing.empty() ? " (channel report missing)" : "");
     }
     last_progress = now;
-    std::visit(Overloaded{
+    std::visit(core::Overloaded{
                    [&](const idl::BroadcastMsg& m) {
-                     if (auto why = idl::reject_reason(m, {n, {index, static_cast<std::uint32_t>(next_record)}, -1})) {
+                     if (auto why = idl::reject_reason(
+                             m, {n, {index, static_cast<std::uint32_t>(next_record)}, -1})) {
                        spdlog::warn("rejected broadcast: {}", *why);
                        return;
                      }
@@ -226,7 +225,8 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
                      ++d.received;
                    },
                    [&](const idl::ChannelReportMsg& m) {
-                     if (auto why = idl::reject_reason(m, {n, {index, static_cast<std::uint32_t>(next_record)}, -1})) {
+                     if (auto why = idl::reject_reason(
+                             m, {n, {index, static_cast<std::uint32_t>(next_record)}, -1})) {
                        spdlog::warn("rejected channel report: {}", *why);
                        return;
                      }
@@ -248,20 +248,21 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
   nlohmann::json extra = {{"wall_ms", wall_ms}, {"dds_traffic", collect_traffic(index)}};
   const nlohmann::json summary = out.end_run(extra);
   spdlog::info("{}: {} (MSE {:.3e} -> {:.3e}), {} rounds in {:.0f} ms, OTA {} vs node-to-node {}",
-               spec.slug, summary["outcome"].get<std::string>(), summary["mse_initial"].get<double>(),
-               summary["mse_final"].get<double>(), rounds, wall_ms,
-               summary["transmissions"]["ota"].get<long long>(),
+               spec.slug, summary["outcome"].get<std::string>(),
+               summary["mse_initial"].get<double>(), summary["mse_final"].get<double>(), rounds,
+               wall_ms, summary["transmissions"]["ota"].get<long long>(),
                summary["transmissions"]["node_to_node"].get<long long>());
   return "";
 }
 
 nlohmann::json OrchestratorNode::collect_traffic(std::uint32_t run) {
   const auto names = expected_names();
-  const auto missing = node_->wait_for_statuses(names, std::chrono::milliseconds(5000), [run](const idl::StatusMsg& s) {
-    if (s.state != "run-done") return false;
-    const auto d = nlohmann::json::parse(s.detail, nullptr, false);
-    return d.is_object() && d.value("run", -1) == static_cast<int>(run);
-  });
+  const auto missing = node_->wait_for_statuses(
+      names, std::chrono::milliseconds(5000), [run](const idl::StatusMsg& s) {
+        if (s.state != "run-done") return false;
+        const auto d = nlohmann::json::parse(s.detail, nullptr, false);
+        return d.is_object() && d.value("run", -1) == static_cast<int>(run);
+      });
   if (!missing.empty()) spdlog::warn("no traffic report of run {} from {}", run, join(missing));
   std::map<std::string, nlohmann::json> now;
   for (const auto& [name, status] : node_->statuses()) {
@@ -273,10 +274,15 @@ nlohmann::json OrchestratorNode::collect_traffic(std::uint32_t run) {
   nlohmann::json by_topic = nlohmann::json::object();
   std::uint64_t samples = 0, bytes = 0;
   for (const auto& [name, traffic] : now) {
-    const nlohmann::json before = last_traffic_.count(name) ? last_traffic_[name] : nlohmann::json::object();
+    const nlohmann::json before =
+        last_traffic_.count(name) ? last_traffic_[name] : nlohmann::json::object();
     for (const auto& [topic, t] : traffic.items()) {
-      const std::uint64_t s = t["samples"].get<std::uint64_t>() - before.value(topic, nlohmann::json::object()).value("samples", std::uint64_t{0});
-      const std::uint64_t b = t["bytes"].get<std::uint64_t>() - before.value(topic, nlohmann::json::object()).value("bytes", std::uint64_t{0});
+      const std::uint64_t s =
+          t["samples"].get<std::uint64_t>() -
+          before.value(topic, nlohmann::json::object()).value("samples", std::uint64_t{0});
+      const std::uint64_t b =
+          t["bytes"].get<std::uint64_t>() -
+          before.value(topic, nlohmann::json::object()).value("bytes", std::uint64_t{0});
       auto& slot = by_topic[topic];
       if (slot.is_null()) slot = {{"samples", 0}, {"bytes", 0}};
       slot["samples"] = slot.value("samples", std::uint64_t{0}) + s;
@@ -286,8 +292,10 @@ nlohmann::json OrchestratorNode::collect_traffic(std::uint32_t run) {
     }
     last_traffic_[name] = traffic;
   }
-  return {{"by_topic", by_topic}, {"samples", samples}, {"bytes", bytes}, {"complete", missing.empty()}};
+  return {{"by_topic", by_topic},
+          {"samples", samples},
+          {"bytes", bytes},
+          {"complete", missing.empty()}};
 }
-
 
 }  // namespace otaform::orchestrator

@@ -38,7 +38,8 @@ std::string plot_mse(const std::filesystem::path& out_dir, const std::vector<Plo
   gp << "set terminal pngcairo size 1000,650 enhanced font 'Sans,11'\n"
      << "set output " << quote((out_dir / "mse.png").string()) << "\n"
      << "set datafile separator ','\nset logscale y\nset format y '10^{%L}'\n"
-     << "set xlabel 't [s]'\nset ylabel 'formation MSE'\nset grid\nset key outside top center horizontal\n"
+     << "set xlabel 't [s]'\nset ylabel 'formation MSE'\nset grid\nset key outside top center "
+        "horizontal\n"
      << "set title 'Formation error over time'\nplot ";
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const auto csv = out_dir / runs[r].slug / "rounds.csv";
@@ -78,16 +79,19 @@ std::string plot_trajectories(const std::filesystem::path& out_dir, const Plotte
   std::ostringstream gp;
   gp << "set terminal pngcairo size 800,800 enhanced font 'Sans,11'\n"
      << "set output " << quote((dir / "trajectories.png").string()) << "\n"
-     << "set size ratio -1\nset grid\nset xlabel 'x'\nset ylabel 'y'\nset key outside bottom center horizontal\n"
+     << "set size ratio -1\nset grid\nset xlabel 'x'\nset ylabel 'y'\nset key outside bottom "
+        "center horizontal\n"
      << "set title " << quote("Trajectories: " + run.label) << "\n";
   for (const auto& [id, pts] : paths) {
     const std::size_t stride = pts.size() / 3000 + 1;  // keep the script small on long runs
     gp << "$path" << id << " << EOD\n";
-    for (std::size_t s = 0; s < pts.size(); s += stride) gp << fmt::format("{} {}\n", pts[s].first, pts[s].second);
+    for (std::size_t s = 0; s < pts.size(); s += stride)
+      gp << fmt::format("{} {}\n", pts[s].first, pts[s].second);
     gp << fmt::format("{} {}\nEOD\n", pts.back().first, pts.back().second);
   }
   gp << "$final << EOD\n";
-  for (const auto& [id, pts] : paths) gp << fmt::format("{} {}\n", pts.back().first, pts.back().second);
+  for (const auto& [id, pts] : paths)
+    gp << fmt::format("{} {}\n", pts.back().first, pts.back().second);
   gp << "EOD\n$target << EOD\n";
   // Target of agent i: consensus point + d_i, with d_i = p_i - p~_i at the final instant.
   for (const auto& [id, pts] : paths) {

@@ -11,7 +11,7 @@ namespace otaform::output {
 
 struct AgentSample {
   core::Vec2 position = core::Vec2::Zero();   ///< p_i,k
-  double heading = 0.0;                        ///< th_i,k
+  double heading = 0.0;                       ///< th_i,k
   core::Vec2 reference = core::Vec2::Zero();  ///< r_i,k+ (held over (t_k, t_{k+1}])
   core::Vec2 displacement = core::Vec2::Zero();
   core::Vec2 shifted() const { return position - displacement; }

@@ -2,9 +2,8 @@
 /// DIR/summary.json, rewritten (atomically) after every run so a failure loses nothing written.
 
 #include <filesystem>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace otaform::output {
 

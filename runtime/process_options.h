@@ -2,10 +2,9 @@
 /// Command-line options every otaform process shares, and its start-up (logging, signals).
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 

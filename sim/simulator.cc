@@ -48,7 +48,8 @@ void simulate_run(const core::RunSpec& run, output::RunRecorder& recorder,
     if (run.channel.protocol == core::Protocol::kNodeToNode) {
       aggregates.resize(n);
       for (int i = 0; i < n; ++i) {
-        aggregates[i] = core::combine_decoded(core::decode_links(realisation, amplitudes, transmitted, i));
+        aggregates[i] =
+            core::combine_decoded(core::decode_links(realisation, amplitudes, transmitted, i));
       }
     } else {
       core::superpose(realisation, amplitudes, transmitted, aggregates);

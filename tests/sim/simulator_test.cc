@@ -47,7 +47,8 @@ std::string slurp(const fs::path& p) {
 class SimulatorTest : public ::testing::Test {
  protected:
   fs::path dir(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("otaform_sim_test_" + std::to_string(::getpid())) / name;
+    const fs::path d =
+        fs::temp_directory_path() / ("otaform_sim_test_" + std::to_string(::getpid())) / name;
     fs::remove_all(d);
     return d;
   }
