@@ -28,7 +28,10 @@ AgentNode::AgentNode(const runtime::ProcessOptions& options, int id)
   node_->create_reader<idl::AggregateMsg>([this](const idl::AggregateMsg& m) { inbox_.push(m); },
                                           own);
   node_->create_reader<idl::LinkMsg>([this](const idl::LinkMsg& m) { inbox_.push(m); }, own);
-  node_->create_reader<idl::ControlMsg>([this](const idl::ControlMsg& m) { inbox_.push(m); });
+  node_->create_reader<idl::ControlMsg>([this](const idl::ControlMsg& m) {
+    // Acted on here, not via the inbox: it must also end the start-up wait.
+    if (m.command == "shutdown" || m.command == "abort") shutdown_.store(true);
+  });
 }
 
 int AgentNode::run() {
@@ -36,21 +39,18 @@ int AgentNode::run() {
   // before its reader matched would be lost (volatile topic) and stall round 0.
   node_->publish_status("starting");
   while (!broadcast_writer_->wait_for_readers(2, std::chrono::milliseconds(200))) {
-    if (runtime::stop_requested()) return 0;
+    if (runtime::stop_requested() || shutdown_.load()) return 0;
   }
   node_->publish_status("ready");
   spdlog::info("agent {} ready on domain {} ({} runs)", id_, node_->domain(),
                scenario_.runs.size());
-  while (!shutdown_ && !runtime::stop_requested()) {
+  while (!shutdown_.load() && !runtime::stop_requested()) {
     auto event = inbox_.pop_for(std::chrono::milliseconds(100));
     if (!event) continue;
     std::visit(core::Overloaded{
                    [this](const idl::TickMsg& m) { on_tick(m); },
                    [this](const idl::AggregateMsg& m) { on_aggregate(m); },
                    [this](const idl::LinkMsg& m) { on_link(m); },
-                   [this](const idl::ControlMsg& m) {
-                     if (m.command == "shutdown" || m.command == "abort") shutdown_ = true;
-                   },
                },
                *event);
   }

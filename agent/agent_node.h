@@ -7,6 +7,7 @@
 ///   Tick(final)       report this run's DDS traffic in the Status ("run-done")
 ///   Control shutdown  exit
 
+#include <atomic>
 #include <map>
 #include <memory>
 #include <optional>
@@ -30,7 +31,7 @@ class AgentNode {
   int run();
 
  private:
-  using Event = std::variant<idl::TickMsg, idl::AggregateMsg, idl::LinkMsg, idl::ControlMsg>;
+  using Event = std::variant<idl::TickMsg, idl::AggregateMsg, idl::LinkMsg>;
 
   void on_tick(const idl::TickMsg& tick);
   void on_aggregate(const idl::AggregateMsg& msg);
@@ -51,7 +52,7 @@ class AgentNode {
   std::unique_ptr<core::FormationAgent> agent_;
   std::vector<core::DecodedLink> links_;  ///< node-to-node messages of next_round_
   std::uint64_t rejected_ = 0;
-  bool shutdown_ = false;
+  std::atomic<bool> shutdown_{false};  ///< set by a shutdown/abort Control (DDS thread)
   // Declared last: its callbacks capture the members above and stop before they go.
   std::unique_ptr<idl::Participant> node_;
   idl::Writer<idl::BroadcastMsg>* broadcast_writer_ = nullptr;

@@ -20,7 +20,10 @@ ChannelNode::ChannelNode(const runtime::ProcessOptions& options) : scenario_(opt
   report_writer_ = &node_->create_writer<idl::ChannelReportMsg>();
   node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); });
   node_->create_reader<idl::BroadcastMsg>([this](const idl::BroadcastMsg& m) { inbox_.push(m); });
-  node_->create_reader<idl::ControlMsg>([this](const idl::ControlMsg& m) { inbox_.push(m); });
+  node_->create_reader<idl::ControlMsg>([this](const idl::ControlMsg& m) {
+    // Acted on here, not via the inbox: it must also end the start-up wait.
+    if (m.command == "shutdown" || m.command == "abort") shutdown_.store(true);
+  });
 }
 
 int ChannelNode::run() {
@@ -38,20 +41,17 @@ int ChannelNode::run() {
            report_writer_->matched_readers() >= 1;
   };
   while (!matched()) {
-    if (runtime::stop_requested()) return 0;
+    if (runtime::stop_requested() || shutdown_.load()) return 0;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   node_->publish_status("ready");
   spdlog::info("channel ready on domain {}", node_->domain());
-  while (!shutdown_ && !runtime::stop_requested()) {
+  while (!shutdown_.load() && !runtime::stop_requested()) {
     auto event = inbox_.pop_for(std::chrono::milliseconds(100));
     if (!event) continue;
     std::visit(core::Overloaded{
                    [this](const idl::TickMsg& m) { on_tick(m); },
                    [this](const idl::BroadcastMsg& m) { on_broadcast(m); },
-                   [this](const idl::ControlMsg& m) {
-                     if (m.command == "shutdown" || m.command == "abort") shutdown_ = true;
-                   },
                },
                *event);
   }

@@ -5,6 +5,7 @@
 /// and publishes one Aggregate per receiver, or, for the node-to-node baseline, one LinkMessage
 /// per active link; then a ChannelReport with the round's counts and H_k.
 
+#include <atomic>
 #include <map>
 #include <memory>
 #include <optional>
@@ -27,7 +28,7 @@ class ChannelNode {
   int run();
 
  private:
-  using Event = std::variant<idl::TickMsg, idl::BroadcastMsg, idl::ControlMsg>;
+  using Event = std::variant<idl::TickMsg, idl::BroadcastMsg>;
   struct PendingRound {
     std::optional<idl::TickMsg> tick;
     std::vector<std::optional<idl::BroadcastMsg>> broadcasts;
@@ -49,7 +50,7 @@ class ChannelNode {
   std::unique_ptr<core::ChannelModel> model_;
   std::map<std::pair<std::uint32_t, std::uint32_t>, PendingRound> pending_;
   std::uint64_t rejected_ = 0;
-  bool shutdown_ = false;
+  std::atomic<bool> shutdown_{false};  ///< set by a shutdown/abort Control (DDS thread)
   std::unique_ptr<idl::Participant> node_;
   idl::Writer<idl::AggregateMsg>* aggregate_writer_ = nullptr;
   idl::Writer<idl::LinkMsg>* link_writer_ = nullptr;

@@ -26,6 +26,12 @@ double tau1_overlap(const Matrix& a) {
   return 1.0 - least;
 }
 
+Matrix window_product(const std::vector<Matrix>& h, std::size_t k, std::size_t length) {
+  Matrix p = h.at(k);
+  for (std::size_t s = 1; s < length; ++s) p = h.at(k + s) * p;
+  return p;
+}
+
 bool is_row_stochastic(const Matrix& a, double tol) {
   if (a.size() == 0 || (a.array() < -tol).any()) return false;
   return ((a.rowwise().sum().array() - 1.0).abs() <= tol).all();

@@ -1,6 +1,9 @@
 #pragma once
 /// Tools on (row-)stochastic matrices.
 
+#include <cstddef>
+#include <vector>
+
 #include "core/types.h"
 
 namespace otaform::core {
@@ -9,6 +12,9 @@ namespace otaform::core {
 double tau1(const Matrix& a);
 /// tau_1(A) = 1 - min_ij sum_s min(A_is, A_js): the same number for row-stochastic A.
 double tau1_overlap(const Matrix& a);
+/// Backward product H_{k+L-1} ... H_{k+1} H_k of consecutive rounds' weights (Assumption 2's
+/// window of length L starting at round k). Requires k + L <= h.size() and L >= 1.
+Matrix window_product(const std::vector<Matrix>& h, std::size_t k, std::size_t length);
 /// Every entry >= -tol and every row sums to 1 within tol.
 bool is_row_stochastic(const Matrix& a, double tol = 1e-12);
 

@@ -201,8 +201,9 @@ int launch_local(const LaunchOptions& opt) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  // The orchestrator told everyone to shut down (or abort): give them a moment, then insist.
-  stop_all(children, std::chrono::milliseconds(5000));
+  // The orchestrator told everyone to shut down (or abort): give them a moment, then insist. A
+  // failed orchestrator may not have reached anyone: do not wait for long.
+  stop_all(children, std::chrono::milliseconds(result == 0 ? 5000 : 1000));
   for (const auto& c : children) {
     if (c.name != "orchestrator" && c.code != 0 && result == 0) {
       spdlog::warn("run: {} exited with code {} (log {})", c.name, c.code, c.log.string());

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <sstream>
+#include <thread>
 
 #include "core/overloaded.h"
 #include "idl/topics.h"
@@ -71,15 +72,17 @@ std::string OrchestratorNode::handshake() {
                                        it->second.scenario_hash));
     }
   }
+  std::vector<std::string> problems;
   if (!mismatched.empty()) {
-    return fmt::format("refusing to start: scenario hash mismatch, expected {} ({}): {}",
-                       scenario_.hash, process_.scenario, join(mismatched));
+    problems.push_back(fmt::format("scenario hash mismatch, expected {} ({}): {}", scenario_.hash,
+                                   process_.scenario, join(mismatched)));
   }
   if (!missing.empty()) {
-    return fmt::format("refusing to start: {} of {} processes not discovered within {} s: {}",
-                       missing.size(), names.size(), options_.discovery_timeout.count() / 1000.0,
-                       join(missing));
+    problems.push_back(fmt::format("{} of {} processes not discovered within {} s: {}",
+                                   missing.size(), names.size(),
+                                   options_.discovery_timeout.count() / 1000.0, join(missing)));
   }
+  if (!problems.empty()) return "refusing to start: " + join(problems);
   const auto not_ready =
       node_->wait_for_statuses(names, options_.discovery_timeout,
                                [](const idl::StatusMsg& s) { return s.state == "ready"; });
@@ -100,8 +103,10 @@ int OrchestratorNode::run() {
   if (const std::string err = handshake(); !err.empty()) {
     spdlog::error("{}", err);
     node_->publish_status("failed", err);
+    send_control("abort");  // whoever did come up goes home
     return kHandshakeFailed;
   }
+  const auto start = Clock::now();
   output::OutputDirectory out(options_.out_dir, scenario_, "run");
   std::string error;
   for (std::uint32_t r = 0; r < scenario_.runs.size() && error.empty(); ++r) {
@@ -111,10 +116,8 @@ int OrchestratorNode::run() {
       error = fmt::format("run {} failed: {}", scenario_.runs[r].slug, e.what());
     }
   }
-  idl::ControlMsg control;
-  control.seq = 1;
-  control.command = error.empty() ? "shutdown" : "abort";
-  control_writer_->write(control);
+  send_control(error.empty() ? "shutdown" : "abort");
+  out.summary().set("wall_ms", ms_between(start, Clock::now()));
   if (!error.empty()) {
     spdlog::error("{}", error);
     node_->publish_status("failed", error);
@@ -129,6 +132,15 @@ int OrchestratorNode::run() {
   node_->publish_status("done");
   spdlog::info("wrote {}", out.summary().path().string());
   return kOk;
+}
+
+void OrchestratorNode::send_control(const std::string& command) {
+  idl::ControlMsg control;
+  control.seq = ++control_seq_;
+  control.command = command;
+  if (!control_writer_->write(control)) spdlog::warn("control '{}' could not be written", command);
+  // Reliable and transient-local; give the sample a moment to leave before this process goes.
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
 }
 
 void OrchestratorNode::publish_tick(std::uint32_t run, const core::Schedule& schedule, int k) {

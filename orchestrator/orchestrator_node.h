@@ -52,6 +52,7 @@ class OrchestratorNode {
   std::string handshake();
   /// One run of the scenario; returns an error message, empty on success.
   std::string run_one(std::uint32_t index, output::OutputDirectory& out);
+  void send_control(const std::string& command);
   void publish_tick(std::uint32_t run, const core::Schedule& schedule, int k);
   nlohmann::json collect_traffic(std::uint32_t run);
   std::vector<std::string> expected_names() const;
@@ -60,6 +61,7 @@ class OrchestratorNode {
   OrchestratorOptions options_;
   core::Scenario scenario_;
   runtime::Inbox<Event> inbox_;
+  std::uint32_t control_seq_ = 0;
   std::map<std::string, nlohmann::json> last_traffic_;  ///< cumulative sent traffic per process
   std::unique_ptr<idl::Participant> node_;
   idl::Writer<idl::TickMsg>* tick_writer_ = nullptr;

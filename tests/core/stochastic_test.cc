@@ -117,3 +117,31 @@ TEST(Stochastic, IsRowStochasticRejectsWrongSumsNegativesAndEmpty) {
 
 }  // namespace
 }  // namespace otaform::core
+
+namespace otaform::core {
+namespace {
+
+TEST(StochasticWindow, ProductMultipliesLaterRoundsOnTheLeft) {
+  Matrix a(2, 2), b(2, 2), c(2, 2);
+  a << 1, 0, 0.5, 0.5;
+  b << 0.25, 0.75, 0, 1;
+  c << 0, 1, 1, 0;
+  const std::vector<Matrix> h = {a, b, c};
+  EXPECT_TRUE(window_product(h, 0, 1).isApprox(a, 1e-15));
+  EXPECT_TRUE(window_product(h, 0, 3).isApprox(c * b * a, 1e-15));
+  EXPECT_TRUE(window_product(h, 1, 2).isApprox(c * b, 1e-15));
+  EXPECT_TRUE(is_row_stochastic(window_product(h, 0, 3)));
+}
+
+TEST(StochasticWindow, MixingOnlyOverTheWindow) {
+  // Two permutation-like rounds never mix alone (tau1 = 1) but their product can.
+  Matrix p(2, 2), q(2, 2);
+  p << 1, 0, 1, 0;  // everyone copies agent 0: tau1 = 0
+  q << 0, 1, 1, 0;  // swap: tau1 = 1
+  EXPECT_DOUBLE_EQ(tau1(q), 1.0);
+  EXPECT_DOUBLE_EQ(tau1(window_product({q, p}, 0, 2)), 0.0);
+  EXPECT_THROW(window_product({q}, 0, 2), std::out_of_range);
+}
+
+}  // namespace
+}  // namespace otaform::core
