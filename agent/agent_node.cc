@@ -4,6 +4,7 @@
 
 #include <chrono>
 
+#include "core/integrator.h"
 #include "core/overloaded.h"
 #include "idl/validate.h"
 
@@ -22,6 +23,7 @@ AgentNode::AgentNode(const runtime::ProcessOptions& options, int id)
   node_ = std::make_unique<idl::Participant>(
       options.participant(scenario_, "agent-" + std::to_string(id), idl::kRoleAgent, id));
   broadcast_writer_ = &node_->create_writer<idl::BroadcastMsg>();
+  report_writer_ = &node_->create_writer<idl::AgentReportMsg>();
   idl::ReaderOptions own;
   own.receiver = id;
   node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); });
@@ -38,7 +40,8 @@ int AgentNode::run() {
   // Ready once the channel and the orchestrator read this agent's broadcasts: a sample written
   // before its reader matched would be lost (volatile topic) and stall round 0.
   node_->publish_status("starting");
-  while (!broadcast_writer_->wait_for_readers(2, std::chrono::milliseconds(200))) {
+  while (!broadcast_writer_->wait_for_readers(1, std::chrono::milliseconds(200)) ||
+         !report_writer_->wait_for_readers(1, std::chrono::milliseconds(0))) {
     if (runtime::stop_requested() || shutdown_.load()) return 0;
   }
   node_->publish_status("ready");
@@ -86,6 +89,7 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
     next_round_ = 0;
     links_.clear();
     spdlog::debug("agent {}: run {} ({}) starts", id_, tick.run, spec.slug);
+    report(0, tick.t, 0, 0.0);
     broadcast(0);
   }
   if (tick.final && run_ && *run_ == tick.run) {
@@ -139,9 +143,29 @@ void AgentNode::on_link(const idl::LinkMsg& msg) {
 
 void AgentNode::step(std::uint32_t round, double t, double t_next, const core::Aggregate& a) {
   if (a.valid) agent_->jump(a.zeta);
+  const auto start = std::chrono::steady_clock::now();
   agent_->flow(t, t_next);
+  const double flow_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   next_round_ = round + 1;
+  // The broadcast first: it is on the round's critical path, the report is not.
   broadcast(round + 1);
+  report(round + 1, t_next, core::step_count(t, t_next, scenario_.runs[*run_].integrator.dt), flow_us);
+}
+
+void AgentNode::report(std::uint32_t round, double t, int steps, double flow_us) {
+  idl::AgentReportMsg m;
+  m.agent = id_;
+  m.run = *run_;
+  m.round = round;
+  m.t = t;
+  m.position = agent_->position();
+  m.heading = agent_->heading();
+  m.reference = agent_->reference();
+  m.steps = static_cast<std::uint32_t>(steps);
+  m.flow_us = flow_us;
+  m.rejected = static_cast<std::uint32_t>(rejected_);
+  if (!report_writer_->write(m)) spdlog::warn("agent {}: report of round {} failed", id_, round);
 }
 
 void AgentNode::broadcast(std::uint32_t round) {

@@ -1,8 +1,9 @@
 #pragma once
 /// otaform-agent: one agent of the swarm as its own process. A thin DDS adapter around
 /// core::FormationAgent, the very object the simulator runs:
-///   Tick(run, 0)      initialise run `run` and publish Broadcast(0) = p~_i,0
+///   Tick(run, 0)      initialise run `run`, publish AgentReport(0) and Broadcast(0) = p~_i,0
 ///   Aggregate(k)      jump r_i = d_i + zeta_i,k, flow over (t_k, t_{k+1}], publish Broadcast(k+1)
+///                     (to the channel) and AgentReport(k+1) (to the orchestrator)
 ///   LinkMessage(k)    node-to-node: collect the round's link messages, combine, then as above
 ///   Tick(final)       report this run's DDS traffic in the Status ("run-done")
 ///   Control shutdown  exit
@@ -39,6 +40,8 @@ class AgentNode {
   /// Jump with zeta (when valid), flow over (t, t_next], broadcast round + 1.
   void step(std::uint32_t round, double t, double t_next, const core::Aggregate& aggregate);
   void broadcast(std::uint32_t round);
+  /// End-of-interval report of instant `round` at time t.
+  void report(std::uint32_t round, double t, int steps, double flow_us);
   bool expected(std::uint32_t run, std::uint32_t round, const char* what) const;
   /// Valid (idl/validate.h) and of the awaited round; logs and counts what it drops.
   template <class Msg>
@@ -56,6 +59,7 @@ class AgentNode {
   // Declared last: its callbacks capture the members above and stop before they go.
   std::unique_ptr<idl::Participant> node_;
   idl::Writer<idl::BroadcastMsg>* broadcast_writer_ = nullptr;
+  idl::Writer<idl::AgentReportMsg>* report_writer_ = nullptr;
 };
 
 }  // namespace otaform::agent

@@ -58,6 +58,32 @@ void from_wire(const wire::Broadcast& in, BroadcastMsg& out) {
   copy_in(in.reference(), out.reference);
 }
 
+void to_wire(const AgentReportMsg& msg, wire::AgentReport& out) {
+  out.agent(to_id(msg.agent));
+  out.run(msg.run);
+  out.round(msg.round);
+  out.t(msg.t);
+  copy_out(msg.position, out.position());
+  out.heading(msg.heading);
+  copy_out(msg.reference, out.reference());
+  out.steps(msg.steps);
+  out.flow_us(msg.flow_us);
+  out.rejected(msg.rejected);
+}
+
+void from_wire(const wire::AgentReport& in, AgentReportMsg& out) {
+  out.agent = in.agent();
+  out.run = in.run();
+  out.round = in.round();
+  out.t = in.t();
+  copy_in(in.position(), out.position);
+  out.heading = in.heading();
+  copy_in(in.reference(), out.reference);
+  out.steps = in.steps();
+  out.flow_us = in.flow_us();
+  out.rejected = in.rejected();
+}
+
 void to_wire(const AggregateMsg& msg, wire::Aggregate& out) {
   out.receiver(to_id(msg.receiver));
   out.run(msg.run);

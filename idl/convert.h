@@ -19,6 +19,8 @@ void to_wire(const TickMsg& msg, wire::Tick& out);
 void from_wire(const wire::Tick& in, TickMsg& out);
 void to_wire(const BroadcastMsg& msg, wire::Broadcast& out);
 void from_wire(const wire::Broadcast& in, BroadcastMsg& out);
+void to_wire(const AgentReportMsg& msg, wire::AgentReport& out);
+void from_wire(const wire::AgentReport& in, AgentReportMsg& out);
 void to_wire(const AggregateMsg& msg, wire::Aggregate& out);
 void from_wire(const wire::Aggregate& in, AggregateMsg& out);
 void to_wire(const LinkMsg& msg, wire::LinkMessage& out);
@@ -51,6 +53,11 @@ template <>
 struct WireTraits<BroadcastMsg> {
   using Wire = wire::Broadcast;
   using PubSub = wire::BroadcastPubSubType;
+};
+template <>
+struct WireTraits<AgentReportMsg> {
+  using Wire = wire::AgentReport;
+  using PubSub = wire::AgentReportPubSubType;
 };
 template <>
 struct WireTraits<AggregateMsg> {

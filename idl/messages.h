@@ -35,6 +35,23 @@ struct BroadcastMsg {
   core::Vec2 reference = core::Vec2::Zero();
 };
 
+/// Agent `agent`'s end-of-interval report: its state at t = t_round after the flow over
+/// (t_{round-1}, t_round] (round 0: the initial state), the reference held over that interval,
+/// the integrator steps and wall time of the flow, and how many messages it has rejected so far.
+struct AgentReportMsg {
+  static constexpr Topic kTopic = Topic::kAgentReport;
+  int agent = 0;
+  std::uint32_t run = 0;
+  std::uint32_t round = 0;
+  double t = 0.0;
+  core::Vec2 position = core::Vec2::Zero();
+  double heading = 0.0;
+  core::Vec2 reference = core::Vec2::Zero();
+  std::uint32_t steps = 0;
+  double flow_us = 0.0;
+  std::uint32_t rejected = 0;
+};
+
 /// What receiver `receiver` gets in round k: nu = superposed slots (nu[kNormalizationSlot] = nu'),
 /// zeta = nu[0..1] / nu'. valid = false when nu' = 0 (zeta is then zero).
 struct AggregateMsg {

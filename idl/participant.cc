@@ -149,6 +149,7 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
   }
   d.register_topic<TickMsg>();
   d.register_topic<BroadcastMsg>();
+  d.register_topic<AgentReportMsg>();
   d.register_topic<AggregateMsg>();
   d.register_topic<LinkMsg>();
   d.register_topic<ChannelReportMsg>();
@@ -245,6 +246,7 @@ Transport Participant::transport() const { return *impl_->options.transport; }
   template Reader<Msg>& Participant::create_reader<Msg>(Reader<Msg>::Callback, ReaderOptions);
 OTAFORM_IDL_INSTANTIATE(TickMsg)
 OTAFORM_IDL_INSTANTIATE(BroadcastMsg)
+OTAFORM_IDL_INSTANTIATE(AgentReportMsg)
 OTAFORM_IDL_INSTANTIATE(AggregateMsg)
 OTAFORM_IDL_INSTANTIATE(LinkMsg)
 OTAFORM_IDL_INSTANTIATE(ChannelReportMsg)

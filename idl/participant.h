@@ -90,6 +90,7 @@ class Participant {
 
 extern template Writer<TickMsg>& Participant::create_writer<TickMsg>();
 extern template Writer<BroadcastMsg>& Participant::create_writer<BroadcastMsg>();
+extern template Writer<AgentReportMsg>& Participant::create_writer<AgentReportMsg>();
 extern template Writer<AggregateMsg>& Participant::create_writer<AggregateMsg>();
 extern template Writer<LinkMsg>& Participant::create_writer<LinkMsg>();
 extern template Writer<ChannelReportMsg>& Participant::create_writer<ChannelReportMsg>();
@@ -99,6 +100,8 @@ extern template Reader<TickMsg>& Participant::create_reader<TickMsg>(Reader<Tick
                                                                      ReaderOptions);
 extern template Reader<BroadcastMsg>& Participant::create_reader<BroadcastMsg>(
     Reader<BroadcastMsg>::Callback, ReaderOptions);
+extern template Reader<AgentReportMsg>& Participant::create_reader<AgentReportMsg>(
+    Reader<AgentReportMsg>::Callback, ReaderOptions);
 extern template Reader<AggregateMsg>& Participant::create_reader<AggregateMsg>(
     Reader<AggregateMsg>::Callback, ReaderOptions);
 extern template Reader<LinkMsg>& Participant::create_reader<LinkMsg>(Reader<LinkMsg>::Callback,

@@ -29,6 +29,7 @@ constexpr int kDefaultReaderFilters = 32;
 TopicPlan topic_plan(Topic topic, int n) {
   switch (topic) {
     case Topic::kBroadcast:  // one instance per agent, one sample per instance per round
+    case Topic::kAgentReport:
     case Topic::kAggregate:  // one instance per receiver, one sample per instance per round
       return {true, kRoundDepth, n};
     case Topic::kLink:  // keyed by receiver: up to n link messages per instance per round

@@ -131,6 +131,7 @@ bool Reader<Msg>::wait_for_writers(int count, std::chrono::milliseconds timeout)
 
 template class Reader<TickMsg>;
 template class Reader<BroadcastMsg>;
+template class Reader<AgentReportMsg>;
 template class Reader<AggregateMsg>;
 template class Reader<LinkMsg>;
 template class Reader<ChannelReportMsg>;

@@ -48,6 +48,7 @@ class Reader {
 
 extern template class Reader<TickMsg>;
 extern template class Reader<BroadcastMsg>;
+extern template class Reader<AgentReportMsg>;
 extern template class Reader<AggregateMsg>;
 extern template class Reader<LinkMsg>;
 extern template class Reader<ChannelReportMsg>;

@@ -16,13 +16,14 @@ enum class Topic : int {
   kChannelReport,  ///< channel -> orchestrator: links, slot uses, H_k
   kStatus,         ///< every process: hello and state (keyed by process name)
   kControl,        ///< orchestrator -> all: shutdown, abort
+  kAgentReport,    ///< agent -> orchestrator: end-of-interval report (keyed by agent)
 };
 
-constexpr std::size_t kTopicCount = 7;
+constexpr std::size_t kTopicCount = 8;
 
 constexpr std::array<std::string_view, kTopicCount> kTopicNames = {
     "otaform/tick",           "otaform/broadcast", "otaform/aggregate", "otaform/link",
-    "otaform/channel_report", "otaform/status",    "otaform/control",
+    "otaform/channel_report", "otaform/status",    "otaform/control",   "otaform/agent_report",
 };
 
 constexpr std::string_view topic_name(Topic topic) {
@@ -33,7 +34,7 @@ constexpr std::size_t topic_index(Topic topic) { return static_cast<std::size_t>
 
 constexpr std::array<Topic, kTopicCount> kAllTopics = {
     Topic::kTick,          Topic::kBroadcast, Topic::kAggregate, Topic::kLink,
-    Topic::kChannelReport, Topic::kStatus,    Topic::kControl,
+    Topic::kChannelReport, Topic::kStatus,    Topic::kControl,   Topic::kAgentReport,
 };
 
 }  // namespace otaform::idl

@@ -89,6 +89,16 @@ Rejection reject_reason(const BroadcastMsg& msg, const ReceiveContext& ctx) {
                   });
 }
 
+Rejection reject_reason(const AgentReportMsg& msg, const ReceiveContext& ctx) {
+  return first_of([&] { return bad_id("AgentReport.agent", msg.agent, ctx); },
+                  [&] { return stale("AgentReport", round_of(msg), ctx); },
+                  [&] { return not_finite("AgentReport.t", msg.t); },
+                  [&] { return not_finite("AgentReport.position", msg.position); },
+                  [&] { return not_finite("AgentReport.heading", msg.heading); },
+                  [&] { return not_finite("AgentReport.reference", msg.reference); },
+                  [&] { return not_finite("AgentReport.flow_us", msg.flow_us); });
+}
+
 Rejection reject_reason(const AggregateMsg& msg, const ReceiveContext& ctx) {
   return first_of(
       [&] { return bad_id("Aggregate.receiver", msg.receiver, ctx); },

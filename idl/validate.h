@@ -49,6 +49,8 @@ using Rejection = std::optional<std::string>;
 Rejection reject_reason(const TickMsg& msg, const ReceiveContext& ctx);
 /// agent < n, every field finite, slots[kNormalizationSlot] = 1.
 Rejection reject_reason(const BroadcastMsg& msg, const ReceiveContext& ctx);
+/// agent < n, every field finite, t >= 0.
+Rejection reject_reason(const AgentReportMsg& msg, const ReceiveContext& ctx);
 /// receiver = ctx.receiver (if set) and < n, finite, t <= t_next, 0 <= contributors <= n,
 /// zeta = 0 when !valid.
 Rejection reject_reason(const AggregateMsg& msg, const ReceiveContext& ctx);

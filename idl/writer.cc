@@ -58,6 +58,7 @@ bool Writer<Msg>::wait_for_readers(int count, std::chrono::milliseconds timeout)
 
 template class Writer<TickMsg>;
 template class Writer<BroadcastMsg>;
+template class Writer<AgentReportMsg>;
 template class Writer<AggregateMsg>;
 template class Writer<LinkMsg>;
 template class Writer<ChannelReportMsg>;

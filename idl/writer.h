@@ -41,6 +41,7 @@ class Writer {
 
 extern template class Writer<TickMsg>;
 extern template class Writer<BroadcastMsg>;
+extern template class Writer<AgentReportMsg>;
 extern template class Writer<AggregateMsg>;
 extern template class Writer<LinkMsg>;
 extern template class Writer<ChannelReportMsg>;

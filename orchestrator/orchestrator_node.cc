@@ -22,7 +22,7 @@ double ms_between(std::chrono::steady_clock::time_point a,
 
 /// What the orchestrator holds of one instant until it can record it.
 struct InstantData {
-  std::vector<std::optional<idl::BroadcastMsg>> broadcasts;
+  std::vector<std::optional<idl::AgentReportMsg>> reports;  ///< AgentReport(k) per agent
   int received = 0;
   std::optional<idl::ChannelReportMsg> report;
   std::chrono::steady_clock::time_point tick_sent{};
@@ -44,7 +44,7 @@ OrchestratorNode::OrchestratorNode(const runtime::ProcessOptions& process,
       process_.participant(scenario_, "orchestrator", idl::kRoleOrchestrator, -1));
   tick_writer_ = &node_->create_writer<idl::TickMsg>();
   control_writer_ = &node_->create_writer<idl::ControlMsg>();
-  node_->create_reader<idl::BroadcastMsg>([this](const idl::BroadcastMsg& m) { inbox_.push(m); });
+  node_->create_reader<idl::AgentReportMsg>([this](const idl::AgentReportMsg& m) { inbox_.push(m); });
   node_->create_reader<idl::ChannelReportMsg>(
       [this](const idl::ChannelReportMsg& m) { inbox_.push(m); });
 }
@@ -165,7 +165,7 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
   std::map<int, InstantData> instants;
   auto instant = [&](int k) -> InstantData& {
     auto [it, fresh] = instants.try_emplace(k);
-    if (fresh) it->second.broadcasts.resize(static_cast<std::size_t>(n));
+    if (fresh) it->second.reports.resize(static_cast<std::size_t>(n));
     return it->second;
   };
   int next_record = 0;
@@ -189,8 +189,8 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
       rec.k = k;
       rec.t = schedule.t(k);
       for (int i = 0; i < n; ++i) {
-        const idl::BroadcastMsg& b = *d.broadcasts[i];
-        rec.agents.push_back({b.position, b.heading, next->broadcasts[i]->reference,
+        const idl::AgentReportMsg& b = *d.reports[i];
+        rec.agents.push_back({b.position, b.heading, next->reports[i]->reference,
                               spec.agents[static_cast<std::size_t>(i)].displacement});
       }
       if (!last) {
@@ -214,26 +214,26 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
       std::vector<std::string> missing;
       auto it = instants.find(next_record);
       for (int i = 0; i < n; ++i) {
-        if (it == instants.end() || !it->second.broadcasts[i])
+        if (it == instants.end() || !it->second.reports[i])
           missing.push_back("agent-" + std::to_string(i));
       }
       return fmt::format(
-          "run {} stalled at instant {}: nothing for {} s; missing broadcasts from [{}]{}",
+          "run {} stalled at instant {}: nothing for {} s; no report from [{}]{}",
           spec.slug, next_record, options_.round_timeout.count() / 1000.0, join(missing),
           missing.empty() ? " (channel report missing)" : "");
     }
     last_progress = now;
     std::visit(core::Overloaded{
-                   [&](const idl::BroadcastMsg& m) {
+                   [&](const idl::AgentReportMsg& m) {
                      if (auto why = idl::reject_reason(
                              m, {n, {index, static_cast<std::uint32_t>(next_record)}, -1})) {
-                       spdlog::warn("rejected broadcast: {}", *why);
+                       spdlog::warn("rejected agent report: {}", *why);
                        return;
                      }
                      if (m.run != index || static_cast<int>(m.round) > rounds) return;
                      InstantData& d = instant(static_cast<int>(m.round));
-                     if (d.broadcasts[m.agent]) return;  // duplicate
-                     d.broadcasts[m.agent] = m;
+                     if (d.reports[m.agent]) return;  // duplicate
+                     d.reports[m.agent] = m;
                      ++d.received;
                    },
                    [&](const idl::ChannelReportMsg& m) {

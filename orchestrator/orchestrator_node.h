@@ -7,8 +7,8 @@
 /// hash (naming it and both hashes).
 /// Per round, the critical path is two DDS hops (Broadcast agent -> channel, Aggregate channel ->
 /// agent); the orchestrator runs beside it: on ChannelReport(k) it publishes Tick(k+1) while the
-/// agents integrate, and records instant k once Broadcast(k), ChannelReport(k) and Broadcast(k+1)
-/// (which carries r_k+) are in.
+/// agents integrate, and records instant k once AgentReport(k), ChannelReport(k) and
+/// AgentReport(k+1) (which carries r_k+, the reference held over (t_k, t_{k+1}]) are in.
 
 #include <chrono>
 #include <filesystem>
@@ -45,7 +45,7 @@ class OrchestratorNode {
   int run();
 
  private:
-  using Event = std::variant<idl::BroadcastMsg, idl::ChannelReportMsg>;
+  using Event = std::variant<idl::AgentReportMsg, idl::ChannelReportMsg>;
   using Clock = std::chrono::steady_clock;
 
   /// Hello, hashes, matching. Returns an error message, empty when all is well.

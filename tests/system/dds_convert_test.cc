@@ -71,6 +71,32 @@ TEST_F(DdsConvertTest, TickKeepsEveryField) {
   EXPECT_TRUE(got->final);
 }
 
+TEST_F(DdsConvertTest, AgentReportKeepsEveryField) {
+  idl::AgentReportMsg r;
+  r.agent = 5;
+  r.run = 2;
+  r.round = 300;
+  r.t = 30.0;
+  r.position << -1.25, 2.5;
+  r.heading = -0.75;
+  r.reference << 4.0, -8.0;
+  r.steps = 100;
+  r.flow_us = 12.5;
+  r.rejected = 3;
+  const auto got = round_trip(node, r);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->agent, 5);
+  EXPECT_EQ(got->run, 2U);
+  EXPECT_EQ(got->round, 300U);
+  EXPECT_EQ(got->t, 30.0);
+  EXPECT_EQ(got->position, r.position);
+  EXPECT_EQ(got->heading, -0.75);
+  EXPECT_EQ(got->reference, r.reference);
+  EXPECT_EQ(got->steps, 100U);
+  EXPECT_EQ(got->flow_us, 12.5);
+  EXPECT_EQ(got->rejected, 3U);
+}
+
 TEST_F(DdsConvertTest, BroadcastKeepsEveryFieldAndCountsItsBytes) {
   idl::BroadcastMsg b;
   b.agent = 3;

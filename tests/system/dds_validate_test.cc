@@ -50,6 +50,22 @@ TEST(DdsValidate, NonFiniteSlotIsRejected) {
   EXPECT_EQ(idl::reject_reason(b, kAtRound5), "Broadcast.heading = inf, expected a finite number");
 }
 
+TEST(DdsValidate, AgentReportFromUnknownAgentOrWithNaNIsRejected) {
+  idl::AgentReportMsg r;
+  r.agent = 6;
+  r.round = 5;
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5), "AgentReport.agent = 6, expected < n = 6");
+  r.agent = 2;
+  r.position(0) = kNaN;
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5),
+            "AgentReport.position[0] = nan, expected a finite number");
+  r.position(0) = 0.0;
+  EXPECT_FALSE(idl::reject_reason(r, kAtRound5));
+  r.round = 4;
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5),
+            "AgentReport(run 0, round 4) is stale, expected (run 0, round 5) or later");
+}
+
 TEST(DdsValidate, NormalizationSlotMustBeOne) {
   idl::BroadcastMsg b = broadcast(1, 0, 5);
   b.slots(otaform::core::kNormalizationSlot) = 0.5;
