@@ -28,12 +28,16 @@ constexpr int kDefaultReaderFilters = 32;
 
 TopicPlan topic_plan(Topic topic, int n) {
   switch (topic) {
+    // Instance slots are first come, first served: a faulty or hostile participant that
+    // publishes under unknown keys first would otherwise take the slot of a real agent, whose
+    // samples the reader then rejects (found by the rogue-publisher system test). Headroom
+    // keeps the real agents' slots; validate.h drops the unknown ids themselves.
     case Topic::kBroadcast:  // one instance per agent, one sample per instance per round
     case Topic::kAgentReport:
     case Topic::kAggregate:  // one instance per receiver, one sample per instance per round
-      return {true, kRoundDepth, n};
+      return {true, kRoundDepth, n + kExtraProcesses};
     case Topic::kLink:  // keyed by receiver: up to n link messages per instance per round
-      return {true, std::max(kRoundDepth, 4 * n), n};
+      return {true, std::max(kRoundDepth, 4 * n), n + kExtraProcesses};
     case Topic::kStatus:
       return {true, kStatusDepth, n + kExtraProcesses};
     case Topic::kTick:  // one writer, one sample per round (two at a run boundary)

@@ -19,12 +19,15 @@ set_tests_properties(dds_convert_test PROPERTIES TIMEOUT 60 LABELS system)
 
 # Distributed runtime: the real otaform, otaform-orchestrator, otaform-channel and otaform-agent
 # processes over Fast DDS (runtime_test.cc). Each case uses its own domain in 140..169.
+add_executable(rogue_publisher rogue_publisher.cc)
+target_link_libraries(rogue_publisher PRIVATE otaform::idl CLI11::CLI11 otaform_warnings)
 add_executable(runtime_test runtime_test.cc)
 target_link_libraries(runtime_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
                                            otaform_warnings)
 target_compile_definitions(runtime_test PRIVATE
   OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>"
   RUNTIME_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
-add_dependencies(runtime_test otaform otaform-agent otaform-channel otaform-orchestrator)
+add_dependencies(runtime_test otaform otaform-agent otaform-channel otaform-orchestrator
+                 rogue_publisher)
 gtest_discover_tests(runtime_test TEST_PREFIX runtime. NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 60 LABELS system)

@@ -588,3 +588,35 @@ TEST(RuntimeLauncher, BadScenarioExits2WithoutStartingProcesses) {
 }
 
 }  // namespace
+
+// --- 6. a faulty or hostile participant ------------------------------------------------------
+
+TEST(RuntimeHostile, RoguePublisherCannotPoisonTheRun) {
+  constexpr int kDomain = 149;
+  TempDir dir("rogue");
+  std::string sim_out;
+  ASSERT_EQ(run_sim("runtime_short.json", dir.path() / "sim", &sim_out), 0) << sim_out;
+  // The rogue floods every topic of the run's domain while the deployment runs.
+  Child rogue({kBin + "/rogue_publisher", "--domain", std::to_string(kDomain), "--agents", "4",
+               "--seconds", "6", "--transport", "shm"},
+              dir.path() / "rogue.log");
+  std::this_thread::sleep_for(milliseconds(300));
+  std::string run_out;
+  ASSERT_EQ(run_launcher("runtime_short.json", dir.path() / "run", kDomain, &run_out), 0)
+      << run_out;
+  EXPECT_EQ(rogue.wait(milliseconds(15000)), 0) << rogue.output();
+  EXPECT_NE(rogue.output().find("hostile samples"), std::string::npos) << rogue.output();
+
+  for (const auto& slug : kSlugs) {
+    SCOPED_TRACE(slug);
+    const auto sim_agents = read_text(dir.path() / "sim" / slug / "agents.csv");
+    ASSERT_FALSE(sim_agents.empty());
+    EXPECT_TRUE(sim_agents == read_text(dir.path() / "run" / slug / "agents.csv"))
+        << "the rogue changed the trajectories";
+  }
+  // The receivers said what they dropped, with the reason.
+  const std::string channel_log = read_text(dir.path() / "run" / "logs" / "channel.log");
+  const std::string agent1_log = read_text(dir.path() / "run" / "logs" / "agent-1.log");
+  EXPECT_NE(channel_log.find("rejected"), std::string::npos) << channel_log.substr(0, 2000);
+  EXPECT_NE(agent1_log.find("rejected aggregate"), std::string::npos) << agent1_log.substr(0, 2000);
+}

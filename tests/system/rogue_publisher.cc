@@ -1,0 +1,109 @@
+// rogue_publisher: a faulty or hostile participant for the system tests. It joins a deployment's
+// DDS domain, follows its ticks, and floods every topic the agents, the channel and the
+// orchestrator read with samples that must be rejected: unknown ids, NaN/Inf, a normalization
+// slot other than 1, stale rounds, rounds far ahead, impossible counts. (A rogue that publishes
+// well-formed samples under another agent's key is an authentication problem: DDS Security's
+// permissions, not validation, stop it.)
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <thread>
+
+#include "idl/participant.h"
+
+namespace idl = otaform::idl;
+
+int main(int argc, char** argv) {
+  CLI::App app{"rogue_publisher: hostile samples for the runtime's system tests"};
+  int domain = 0, agents = 4;
+  double seconds = 5;
+  std::string transport = "shm";
+  app.add_option("--domain", domain)->required();
+  app.add_option("--agents", agents)->required();
+  app.add_option("--seconds", seconds);
+  app.add_option("--transport", transport);
+  CLI11_PARSE(app, argc, argv);
+
+  idl::ParticipantOptions opt;
+  opt.name = "rogue";
+  opt.role = "rogue";
+  opt.scenario_hash = "0000000000000000";
+  opt.swarm_size = agents + 8;  // room for its own out-of-range keys on the writer side
+  opt.domain = domain;
+  opt.transport = idl::parse_transport(transport);
+  idl::Participant node(opt);
+  std::atomic<std::uint32_t> run{0}, round{0};
+  node.create_reader<idl::TickMsg>([&](const idl::TickMsg& t) {
+    run = t.run;
+    round = t.round;
+  });
+  auto& broadcast = node.create_writer<idl::BroadcastMsg>();
+  auto& aggregate = node.create_writer<idl::AggregateMsg>();
+  auto& report = node.create_writer<idl::AgentReportMsg>();
+  auto& channel_report = node.create_writer<idl::ChannelReportMsg>();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+
+  std::uint64_t sent = 0;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    const std::uint32_t r = run, k = round;
+    idl::BroadcastMsg b;
+    b.run = r;
+    b.slots << 1.0, 1.0, 1.0;
+    b.agent = agents + 3;  // unknown id
+    b.round = k;
+    broadcast.write(b);
+    b.agent = 1;  // NaN amplitude
+    b.round = k + 1;
+    b.slots << nan, 0.0, 1.0;
+    broadcast.write(b);
+    b.agent = 2;  // not a normalization slot
+    b.slots << 0.0, 0.0, 0.5;
+    broadcast.write(b);
+    b.agent = 0;  // far ahead: must not be buffered
+    b.slots << 0.0, 0.0, 1.0;
+    b.round = k + 1000;
+    broadcast.write(b);
+
+    idl::AggregateMsg a;
+    a.receiver = 1;
+    a.run = r;
+    a.round = k;
+    a.t = 0.0;
+    a.t_next = 0.1;
+    a.zeta << nan, inf;
+    a.valid = true;
+    aggregate.write(a);
+    a.zeta << 0.0, 0.0;
+    a.contributors = agents + 10;  // more contributors than agents
+    aggregate.write(a);
+    a.contributors = 1;
+    a.t_next = -1.0;  // interval backwards
+    aggregate.write(a);
+
+    idl::AgentReportMsg rep;
+    rep.agent = 3;
+    rep.run = r;
+    rep.round = k + 1;
+    rep.position << nan, 0.0;
+    report.write(rep);
+    rep.agent = agents + 5;
+    rep.position << 0.0, 0.0;
+    report.write(rep);
+
+    idl::ChannelReportMsg cr;
+    cr.run = r;
+    cr.round = k;
+    cr.h = otaform::core::Matrix::Constant(agents + 1, agents + 1, 0.5);  // wrong size
+    channel_report.write(cr);
+    sent += 10;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::printf("rogue sent %llu hostile samples\n", static_cast<unsigned long long>(sent));
+  return 0;
+}
