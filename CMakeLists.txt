@@ -24,7 +24,7 @@ find_package(fastrtps REQUIRED)
 add_library(otaform_warnings INTERFACE)
 target_compile_options(otaform_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
 
-foreach(component core config output sim idl runtime agent channel orchestrator deploy cli)
+foreach(component core config output sim analysis idl runtime agent channel orchestrator deploy cli)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()

@@ -79,6 +79,7 @@ void ChannelNode::on_tick(const idl::TickMsg& tick) {
     return;
   }
   if (tick.round == 0 && current_ < idl::RoundId{tick.run, 0}) current_ = {tick.run, 0};
+  if (too_far_ahead(idl::round_of(tick), "tick")) return;
   pending(idl::round_of(tick)).tick = tick;
   advance();
 }
@@ -96,6 +97,7 @@ void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
     spdlog::warn("channel: rejected broadcast: {}", *why);
     return;
   }
+  if (too_far_ahead(idl::round_of(msg), "broadcast")) return;
   PendingRound& round = pending(idl::round_of(msg));
   auto& slot = round.broadcasts[static_cast<std::size_t>(msg.agent)];
   if (slot) {
@@ -107,6 +109,18 @@ void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
   slot = msg;
   ++round.received;
   advance();
+}
+
+bool ChannelNode::too_far_ahead(idl::RoundId id, const char* what) {
+  // Lockstep keeps at most the current and the next round in flight; anything further ahead is
+  // a faulty or hostile sender, and buffering it would let it grow this process without bound.
+  const bool ahead = id.run == current_.run ? id.round > current_.round + kLookahead
+                                            : !(id.run == current_.run + 1 && id.round <= kLookahead);
+  if (!ahead) return false;
+  ++rejected_;
+  spdlog::warn("channel: rejected {} of run {} round {}: expected run {} round {}..{}", what, id.run,
+               id.round, current_.run, current_.round, current_.round + kLookahead);
+  return true;
 }
 
 void ChannelNode::start_run(std::uint32_t run) {
@@ -146,16 +160,19 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
     amplitudes[j] = round.broadcasts[j]->slots;
     positions[j] = round.broadcasts[j]->position;
   }
-  const std::vector<char> transmitted(n, 1);
   core::ChannelRealisation realisation;
   model_->realise(static_cast<int>(tick.round), positions, realisation);
+  const std::vector<char>& transmitted = realisation.transmitted;  // dropout, agents out
   const bool node_to_node =
       scenario_.runs[tick.run].channel.protocol == core::Protocol::kNodeToNode;
   int contributors = 0;
   if (node_to_node) {
     for (int i = 0; i < n; ++i) {
-      const auto links = core::decode_links(realisation, amplitudes, transmitted, i);
+      auto links = core::decode_links(realisation, amplitudes, transmitted, i);
       contributors += static_cast<int>(links.size());
+      // A receiver that decoded nothing (its own broadcast dropped, no neighbour heard) still
+      // gets one message, of weight 0, so that it completes the round holding its reference.
+      if (links.empty()) links.push_back({i, core::SlotVector(0.0, 0.0, 1.0), 0.0});
       for (const auto& l : links) {
         idl::LinkMsg m;
         m.receiver = i;
@@ -191,7 +208,7 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
   idl::ChannelReportMsg report;
   report.run = tick.run;
   report.round = tick.round;
-  const int links = core::active_links(realisation.links());
+  const int links = core::delivered_links(realisation);
   report.active_links = static_cast<std::uint32_t>(links);
   // Radio slots used: OTA one per slot for the whole swarm; node-to-node one per link and
   // component.

@@ -38,6 +38,9 @@ class ChannelNode {
   void on_tick(const idl::TickMsg& tick);
   void on_broadcast(const idl::BroadcastMsg& msg);
   PendingRound& pending(idl::RoundId id);
+  /// True (logged, counted) for a round beyond what lockstep can have in flight.
+  bool too_far_ahead(idl::RoundId id, const char* what);
+  static constexpr std::uint32_t kLookahead = 2;
   /// Runs every round whose tick and broadcasts are all in, in order.
   void advance();
   void start_run(std::uint32_t run);

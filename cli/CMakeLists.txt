@@ -1,10 +1,12 @@
-# The `otaform` executable: subcommands sim, run, ...
+# The `otaform` executable: subcommands sim, run, analyze, sweep.
 add_executable(otaform
+  analyze_command.cc
   common_options.cc
   main.cc
   run_command.cc
   sim_command.cc
+  sweep_command.cc
 )
 target_link_libraries(otaform PRIVATE
-  otaform::config otaform::deploy otaform::sim otaform::output
+  otaform::analysis otaform::config otaform::deploy otaform::sim otaform::output
   CLI11::CLI11 spdlog::spdlog otaform_warnings)

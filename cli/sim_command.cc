@@ -5,6 +5,8 @@
 #include <chrono>
 #include <memory>
 
+#include "analysis/analyze.h"
+#include "cli/analyze_command.h"
 #include "cli/common_options.h"
 #include "config/scenario_loader.h"
 #include "core/schedule.h"
@@ -38,6 +40,12 @@ int run_sim(const CommonOptions& opt) {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   out.summary().set("wall_ms", total_ms);
   warn_plot_failures(out.finish(opt.plots));
+  try {  // the theory is an addition: its failure must not fail a finished run
+    const auto analyzed = analysis::finish_analysis(out_dir, scenario, opt.plots);
+    log_theory(analyzed.summary, analyzed.warnings);
+  } catch (const std::exception& e) {
+    spdlog::warn("analysis of {} failed: {}", out_dir.string(), e.what());
+  }
   spdlog::info("sim: done in {:.1f} ms; wrote {}", total_ms, out.summary().path().string());
   return 0;
 }

@@ -63,11 +63,24 @@ core::DynamicsSpec resolve_dynamics(const json& dynamics, const JsonPath& path, 
     p.k = param("k", 0);
     return p;
   }
-  if (model == "unicycle") {
-    core::UnicycleParams p;
+  // The headway law's gamma, mu, kappa take draw indices 0, 1, 2 wherever a model uses it.
+  const auto law = [&] {
+    return core::UnicycleParams{param("gamma", 0), param("mu", 1), param("kappa", 2)};
+  };
+  if (model == "unicycle") return law();
+  if (model == "differential_drive") {
+    core::DifferentialDriveParams p;
+    p.law = law();
+    p.wheel_radius = param("wheel_radius", 3);
+    p.axle_length = param("axle_length", 4);
+    p.max_wheel_speed = param("max_wheel_speed", 5);
+    return p;
+  }
+  if (model == "car_like") {
+    core::CarLikeParams p;
     p.gamma = param("gamma", 0);
-    p.mu = param("mu", 1);
-    p.kappa = param("kappa", 2);
+    p.wheelbase = param("wheelbase", 1);
+    p.max_steering = param("max_steering", 2);
     return p;
   }
   core::DoubleIntegratorParams p;  // the schema admits no other model

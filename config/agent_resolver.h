@@ -7,7 +7,10 @@
 ///   heading    RandomStream(seed, kInitialHeading, 0, i)
 ///   parameter  RandomStream(seed, kGain, 0, i, j), j = the parameter's index in its model:
 ///              single_integrator k: 0; unicycle gamma: 0, mu: 1, kappa: 2;
-///              double_integrator kp: 0, kd: 1
+///              double_integrator kp: 0, kd: 1;
+///              differential_drive gamma: 0, mu: 1, kappa: 2, wheel_radius: 3,
+///              axle_length: 4, max_wheel_speed: 5; car_like gamma: 0, wheelbase: 1,
+///              max_steering: 2
 /// In an explicit list the agent index i is the agent's id.
 
 #include <cstdint>

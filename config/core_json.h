@@ -14,9 +14,15 @@ NLOHMANN_JSON_SERIALIZE_ENUM(IntegratorMethod,
                              {{IntegratorMethod::kRk4, "rk4"}, {IntegratorMethod::kEuler, "euler"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(TopologyKind, {{TopologyKind::kErdosRenyi, "erdos_renyi"},
                                             {TopologyKind::kComplete, "complete"},
-                                            {TopologyKind::kRing, "ring"}})
+                                            {TopologyKind::kRing, "ring"},
+                                            {TopologyKind::kGeometric, "geometric"},
+                                            {TopologyKind::kSwitching, "switching"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(CoefficientKind, {{CoefficientKind::kUniform, "uniform"},
-                                               {CoefficientKind::kTrace, "trace"}})
+                                               {CoefficientKind::kTrace, "trace"},
+                                               {CoefficientKind::kStatic, "static"},
+                                               {CoefficientKind::kRayleigh, "rayleigh"},
+                                               {CoefficientKind::kRician, "rician"},
+                                               {CoefficientKind::kPathLoss, "path_loss"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(Protocol, {{Protocol::kOverTheAir, "ota"},
                                         {Protocol::kNodeToNode, "node_to_node"}})
 
@@ -24,7 +30,8 @@ NLOHMANN_JSON_SERIALIZE_ENUM(Protocol, {{Protocol::kOverTheAir, "ota"},
 
 namespace otaform::config {
 
-/// "single_integrator", "unicycle" or "double_integrator": the scenario file's "model".
+/// "single_integrator", "unicycle", "double_integrator", "differential_drive" or "car_like":
+/// the scenario file's "model".
 std::string model_name(const core::DynamicsSpec& dynamics);
 
 }  // namespace otaform::config

@@ -1,5 +1,6 @@
 #include "config/run_resolver.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -7,6 +8,8 @@
 #include "config/agent_resolver.h"
 #include "config/core_json.h"
 #include "config/scenario_error.h"
+#include "core/schedule.h"
+#include "core/topology.h"
 
 namespace otaform::config {
 namespace {
@@ -73,23 +76,199 @@ core::CoefficientSpec trace_coefficients(const json& name, const JsonPath& path,
   return spec;
 }
 
+/// n x n 0/1 adjacency with self-loops from [transmitter, receiver] links.
+core::Matrix edge_graph(const json& edges, const JsonPath& path, int n) {
+  core::Matrix a = core::Matrix::Identity(n, n);
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    for (std::size_t end = 0; end < 2; ++end) {
+      const json& id = edges[e][end];
+      if (id.get<int>() >= n) {
+        throw_at(path[e][end], id,
+                 "expected an agent id in 0.." + std::to_string(n - 1) + " (of " +
+                     std::to_string(n) + " agents)");
+      }
+    }
+    a(edges[e][1].get<int>(), edges[e][0].get<int>()) = 1.0;
+  }
+  return a;
+}
+
+core::TopologySpec resolve_topology(const json& topology, const JsonPath& path, int n) {
+  core::TopologySpec spec;
+  spec.kind = topology.at("kind").get<core::TopologyKind>();
+  switch (spec.kind) {
+    case core::TopologyKind::kErdosRenyi:
+      spec.edge_probability = topology.at("p").get<double>();
+      break;
+    case core::TopologyKind::kGeometric:
+      spec.radius = topology.at("radius").get<double>();
+      break;
+    case core::TopologyKind::kSwitching:
+      spec.period = topology.value("period", spec.period);  // no schema default: see graphs
+      break;
+    case core::TopologyKind::kComplete:
+    case core::TopologyKind::kRing:
+      break;
+  }
+  if (spec.kind != core::TopologyKind::kSwitching) return spec;
+  const auto graphs = topology.find("graphs");
+  if (graphs == topology.end()) {
+    if (spec.period > n) {
+      throw_at(path / "period", topology.at("period"),
+               "expected 2 <= period <= n = " + std::to_string(n) +
+                   " (each round's receivers are the agents i = k mod period)");
+    }
+    return spec;
+  }
+  if (topology.contains("period") && topology.at("period").get<std::size_t>() != graphs->size()) {
+    throw_at(path / "period", topology.at("period"),
+             "expected period = " + std::to_string(graphs->size()) + " (the number of graphs)");
+  }
+  spec.period = static_cast<int>(graphs->size());
+  core::Matrix united = core::Matrix::Zero(n, n);
+  for (std::size_t g = 0; g < graphs->size(); ++g) {
+    spec.sequence.push_back(edge_graph((*graphs)[g], (path / "graphs")[g], n));
+    united += spec.sequence.back();
+  }
+  if (!core::is_strongly_connected(united)) {
+    throw_at(path / "graphs", *graphs,
+             "expected graphs whose union is strongly connected (Assumption 2 over a window of " +
+                 std::to_string(graphs->size()) + " rounds)");
+  }
+  return spec;
+}
+
+core::CoefficientSpec resolve_coefficients(const json& coefficients, const JsonPath& path,
+                                           const core::RunSpec& run,
+                                           const std::filesystem::path& base_dir,
+                                           TraceCache& traces) {
+  core::CoefficientSpec spec;
+  spec.kind = coefficients.at("kind").get<core::CoefficientKind>();
+  switch (spec.kind) {
+    case core::CoefficientKind::kTrace:
+      return trace_coefficients(coefficients.at("file"), path / "file", run, base_dir, traces);
+    case core::CoefficientKind::kUniform:
+    case core::CoefficientKind::kStatic:
+      spec.xi_min = coefficients.at("xi_min").get<double>();
+      break;
+    case core::CoefficientKind::kRician:
+      spec.k_factor = coefficients.at("k_factor").get<double>();
+      [[fallthrough]];
+    case core::CoefficientKind::kRayleigh:
+      spec.saturation = coefficients.at("saturation").get<double>();
+      spec.floor = coefficients.at("floor").get<double>();
+      break;
+    case core::CoefficientKind::kPathLoss:
+      spec.exponent = coefficients.at("exponent").get<double>();
+      spec.reference_distance = coefficients.at("reference_distance").get<double>();
+      spec.shadowing_db = coefficients.at("shadowing_db").get<double>();
+      spec.floor = coefficients.at("floor").get<double>();
+      break;
+  }
+  return spec;
+}
+
+core::ImpairmentSpec resolve_impairments(const json& impairments) {
+  core::ImpairmentSpec spec;
+  if (const auto o = impairments.find("outages"); o != impairments.end()) {
+    spec.outages.p_good_bad = o->at("p_good_bad").get<double>();
+    spec.outages.p_bad_good = o->at("p_bad_good").get<double>();
+  }
+  spec.dropout = impairments.at("dropout").get<double>();
+  spec.slot_drift = impairments.at("slot_drift").get<double>();
+  if (const auto noise = impairments.find("noise"); noise != impairments.end()) {
+    spec.noise = true;
+    spec.snr_db = noise->at("snr_db").get<double>();
+  }
+  return spec;
+}
+
+std::vector<int> agent_ids(const json& ids, const JsonPath& path, int n) {
+  std::vector<int> out;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const int id = ids[k].get<int>();
+    if (id >= n) {
+      throw_at(path[k], ids[k],
+               "expected an agent id in 0.." + std::to_string(n - 1) + " (of " +
+                   std::to_string(n) + " agents)");
+    }
+    out.push_back(id);
+  }
+  return out;
+}
+
+/// The round of an event: "round" as written, or the first k with t_k >= "time".
+int event_round(const json& event, const JsonPath& path, const core::RunSpec& run) {
+  const bool by_round = event.contains("round");
+  if (by_round == event.contains("time")) {
+    throw_at(path, event, "expected exactly one of \"round\" and \"time\" in a channel event");
+  }
+  const core::Schedule schedule(run.timing, run.seed);
+  const int rounds = schedule.rounds();
+  if (by_round) {
+    const int k = event.at("round").get<int>();
+    if (k >= rounds) {
+      throw_at(path / "round", event.at("round"),
+               "expected a round < " + std::to_string(rounds) + " (the run's rounds)");
+    }
+    return k;
+  }
+  const double t = event.at("time").get<double>();
+  for (int k = 0; k < rounds; ++k) {
+    if (schedule.t(k) >= t) return k;
+  }
+  throw_at(path / "time", event.at("time"),
+           "expected a time <= t_" + std::to_string(rounds - 1) + " = " +
+               number(schedule.t(rounds - 1)) + " (the run's last communication instant)");
+}
+
+std::vector<core::ChannelEvent> resolve_timeline(const json& timeline, const JsonPath& path,
+                                                 const core::RunSpec& run,
+                                                 const std::filesystem::path& base_dir,
+                                                 TraceCache& traces) {
+  const int n = static_cast<int>(run.agents.size());
+  std::vector<core::ChannelEvent> events;
+  for (std::size_t e = 0; e < timeline.size(); ++e) {
+    const json& entry = timeline[e];
+    const JsonPath where = path[e];
+    core::ChannelEvent event;
+    event.round = event_round(entry, where, run);
+    if (const auto t = entry.find("topology"); t != entry.end()) {
+      event.topology = resolve_topology(*t, where / "topology", n);
+    }
+    if (const auto c = entry.find("coefficients"); c != entry.end()) {
+      event.coefficients = resolve_coefficients(*c, where / "coefficients", run, base_dir, traces);
+    }
+    if (const auto i = entry.find("impairments"); i != entry.end()) {
+      event.impairments = resolve_impairments(*i);
+    }
+    if (const auto l = entry.find("leave"); l != entry.end()) {
+      event.leave = agent_ids(*l, where / "leave", n);
+    }
+    if (const auto j = entry.find("join"); j != entry.end()) {
+      event.join = agent_ids(*j, where / "join", n);
+    }
+    events.push_back(std::move(event));
+  }
+  std::stable_sort(events.begin(), events.end(),
+                   [](const auto& a, const auto& b) { return a.round < b.round; });
+  return events;
+}
+
 core::ChannelSpec resolve_channel(const json& channel, const JsonPath& path,
                                   const core::RunSpec& run, const std::filesystem::path& base_dir,
                                   TraceCache& traces) {
+  const int n = static_cast<int>(run.agents.size());
   core::ChannelSpec spec;
   spec.protocol = channel.at("protocol").get<core::Protocol>();
-  const json& topology = channel.at("topology");
-  spec.topology.kind = topology.at("kind").get<core::TopologyKind>();
-  if (spec.topology.kind == core::TopologyKind::kErdosRenyi) {
-    spec.topology.edge_probability = topology.at("p").get<double>();
+  spec.topology = resolve_topology(channel.at("topology"), path / "topology", n);
+  spec.coefficients =
+      resolve_coefficients(channel.at("coefficients"), path / "coefficients", run, base_dir, traces);
+  if (const auto i = channel.find("impairments"); i != channel.end()) {
+    spec.impairments = resolve_impairments(*i);
   }
-  const json& coefficients = channel.at("coefficients");
-  if (coefficients.at("kind").get<core::CoefficientKind>() == core::CoefficientKind::kTrace) {
-    spec.coefficients = trace_coefficients(coefficients.at("file"), path / "coefficients" / "file",
-                                           run, base_dir, traces);
-  } else {
-    spec.coefficients.kind = core::CoefficientKind::kUniform;
-    spec.coefficients.xi_min = coefficients.at("xi_min").get<double>();
+  if (const auto t = channel.find("timeline"); t != channel.end()) {
+    spec.timeline = resolve_timeline(*t, path / "timeline", run, base_dir, traces);
   }
   return spec;
 }

@@ -12,17 +12,31 @@ using nlohmann::json;
 
 json vec2(const core::Vec2& v) { return json::array({v.x(), v.y()}); }
 
+/// The headway law's parameters, as the unicycle and the differential drive write them.
+void write_law(const core::UnicycleParams& law, json& doc) {
+  doc["gamma"] = law.gamma;
+  doc["mu"] = law.mu;
+  doc["kappa"] = law.kappa;
+}
+
 json dynamics_document(const core::DynamicsSpec& dynamics) {
   json doc = {{"model", model_name(dynamics)}};
   if (const auto* s = std::get_if<core::SingleIntegratorParams>(&dynamics)) {
     doc["k"] = s->k;
   } else if (const auto* u = std::get_if<core::UnicycleParams>(&dynamics)) {
-    doc["gamma"] = u->gamma;
-    doc["mu"] = u->mu;
-    doc["kappa"] = u->kappa;
+    write_law(*u, doc);
   } else if (const auto* d = std::get_if<core::DoubleIntegratorParams>(&dynamics)) {
     doc["kp"] = d->kp;
     doc["kd"] = d->kd;
+  } else if (const auto* w = std::get_if<core::DifferentialDriveParams>(&dynamics)) {
+    write_law(w->law, doc);
+    doc["wheel_radius"] = w->wheel_radius;
+    doc["axle_length"] = w->axle_length;
+    doc["max_wheel_speed"] = w->max_wheel_speed;
+  } else if (const auto* c = std::get_if<core::CarLikeParams>(&dynamics)) {
+    doc["gamma"] = c->gamma;
+    doc["wheelbase"] = c->wheelbase;
+    doc["max_steering"] = c->max_steering;
   }
   return doc;
 }
@@ -41,24 +55,111 @@ json timing_document(const core::TimingSpec& timing) {
   return {{"T", period}, {"horizon", timing.horizon}};
 }
 
+json edge_list(const core::Matrix& graph) {
+  json edges = json::array();
+  for (Eigen::Index j = 0; j < graph.cols(); ++j) {
+    for (Eigen::Index i = 0; i < graph.rows(); ++i) {
+      if (i != j && graph(i, j) != 0.0) edges.push_back({j, i});
+    }
+  }
+  return edges;
+}
+
+json topology_document(const core::TopologySpec& topology) {
+  json doc = {{"kind", topology.kind}};
+  switch (topology.kind) {
+    case core::TopologyKind::kErdosRenyi:
+      doc["p"] = topology.edge_probability;
+      break;
+    case core::TopologyKind::kGeometric:
+      doc["radius"] = topology.radius;
+      break;
+    case core::TopologyKind::kSwitching:
+      doc["period"] = topology.period;
+      if (!topology.sequence.empty()) {
+        json graphs = json::array();
+        for (const core::Matrix& g : topology.sequence) graphs.push_back(edge_list(g));
+        doc["graphs"] = graphs;
+      }
+      break;
+    case core::TopologyKind::kComplete:
+    case core::TopologyKind::kRing:
+      break;
+  }
+  return doc;
+}
+
+json coefficients_document(const core::CoefficientSpec& c) {
+  json doc = {{"kind", c.kind}};
+  switch (c.kind) {
+    case core::CoefficientKind::kTrace:
+      doc["file"] = c.trace_path;
+      break;
+    case core::CoefficientKind::kUniform:
+    case core::CoefficientKind::kStatic:
+      doc["xi_min"] = c.xi_min;
+      break;
+    case core::CoefficientKind::kRician:
+      doc["k_factor"] = c.k_factor;
+      [[fallthrough]];
+    case core::CoefficientKind::kRayleigh:
+      doc["saturation"] = c.saturation;
+      doc["floor"] = c.floor;
+      break;
+    case core::CoefficientKind::kPathLoss:
+      doc["exponent"] = c.exponent;
+      doc["reference_distance"] = c.reference_distance;
+      doc["shadowing_db"] = c.shadowing_db;
+      doc["floor"] = c.floor;
+      break;
+  }
+  return doc;
+}
+
+json impairments_document(const core::ImpairmentSpec& impairments) {
+  json doc = {{"dropout", impairments.dropout}, {"slot_drift", impairments.slot_drift}};
+  if (impairments.outages.enabled()) {
+    doc["outages"] = {{"p_good_bad", impairments.outages.p_good_bad},
+                      {"p_bad_good", impairments.outages.p_bad_good}};
+  }
+  if (impairments.noise) doc["noise"] = {{"snr_db", impairments.snr_db}};
+  return doc;
+}
+
+bool unimpaired(const core::ImpairmentSpec& i) {
+  return !i.outages.enabled() && i.dropout == 0.0 && i.slot_drift == 0.0 && !i.noise;
+}
+
+json event_document(const core::ChannelEvent& event) {
+  json doc = {{"round", event.round}};
+  if (event.topology) doc["topology"] = topology_document(*event.topology);
+  if (event.coefficients) doc["coefficients"] = coefficients_document(*event.coefficients);
+  if (event.impairments) doc["impairments"] = impairments_document(*event.impairments);
+  if (!event.leave.empty()) doc["leave"] = event.leave;
+  if (!event.join.empty()) doc["join"] = event.join;
+  return doc;
+}
+
+/// Impairments and timeline appear only when the run has them, so that scenarios written before
+/// they existed keep their documents and hashes.
 json channel_document(const core::ChannelSpec& channel) {
-  json topology = {{"kind", channel.topology.kind}};
-  if (channel.topology.kind == core::TopologyKind::kErdosRenyi) {
-    topology["p"] = channel.topology.edge_probability;
+  json doc = {{"protocol", channel.protocol},
+              {"topology", topology_document(channel.topology)},
+              {"coefficients", coefficients_document(channel.coefficients)}};
+  if (!unimpaired(channel.impairments)) doc["impairments"] = impairments_document(channel.impairments);
+  if (!channel.timeline.empty()) {
+    json timeline = json::array();
+    for (const core::ChannelEvent& event : channel.timeline) timeline.push_back(event_document(event));
+    doc["timeline"] = timeline;
   }
-  json coefficients = {{"kind", channel.coefficients.kind}};
-  if (channel.coefficients.kind == core::CoefficientKind::kTrace) {
-    coefficients["file"] = channel.coefficients.trace_path;
-  } else {
-    coefficients["xi_min"] = channel.coefficients.xi_min;
-  }
-  return {{"protocol", channel.protocol}, {"topology", topology}, {"coefficients", coefficients}};
+  return doc;
 }
 
 }  // namespace
 
 std::string model_name(const core::DynamicsSpec& dynamics) {
-  constexpr const char* kNames[] = {"single_integrator", "unicycle", "double_integrator"};
+  constexpr const char* kNames[] = {"single_integrator", "unicycle", "double_integrator",
+                                    "differential_drive", "car_like"};
   static_assert(std::size(kNames) == std::variant_size_v<core::DynamicsSpec>);
   return kNames[dynamics.index()];
 }

@@ -14,6 +14,9 @@ std::string hex64(std::uint64_t value) {
   return text;
 }
 
+/// The trace's contents, not its path: the same trace read from elsewhere gives the same digest.
+void digest_trace(const core::CoefficientSpec& spec, nlohmann::json& coefficients);
+
 }  // namespace
 
 std::uint64_t fnv1a64(std::string_view bytes) {
@@ -25,16 +28,26 @@ std::uint64_t fnv1a64(std::string_view bytes) {
   return hash;
 }
 
+namespace {
+
+void digest_trace(const core::CoefficientSpec& spec, nlohmann::json& coefficients) {
+  if (!spec.trace) return;
+  coefficients.erase("file");
+  coefficients["trace_fnv1a64"] = hex64(fnv1a64(trace_document(*spec.trace).dump()));
+}
+
+}  // namespace
+
 std::string scenario_hash(const core::Scenario& scenario) {
   nlohmann::json runs = nlohmann::json::array();
   for (const core::RunSpec& run : scenario.runs) {
     nlohmann::json doc = run_document(run);
-    if (run.channel.coefficients.trace) {
-      // The contents, not the path: the same trace read from elsewhere gives the same digest.
-      nlohmann::json& coefficients = doc["channel"]["coefficients"];
-      coefficients.erase("file");
-      coefficients["trace_fnv1a64"] =
-          hex64(fnv1a64(trace_document(*run.channel.coefficients.trace).dump()));
+    digest_trace(run.channel.coefficients, doc["channel"]["coefficients"]);
+    for (std::size_t e = 0; e < run.channel.timeline.size(); ++e) {
+      const auto& event = run.channel.timeline[e];
+      if (event.coefficients) {
+        digest_trace(*event.coefficients, doc["channel"]["timeline"][e]["coefficients"]);
+      }
     }
     runs.push_back({{"label", run.label}, {"slug", run.slug}, {"seed", run.seed}, {"run", doc}});
   }

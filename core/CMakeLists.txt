@@ -1,9 +1,15 @@
 # otaform::core: the laws. Pure C++17 + Eigen: no DDS, no I/O, no logging.
 add_library(otaform_core STATIC
+  car_like.cc
   channel_model.cc
+  convex_hull.cc
+  differential_drive.cc
   double_integrator.cc
   dynamics_factory.cc
+  fading.cc
   formation_agent.cc
+  gilbert_elliott.cc
+  impairments.cc
   integrator.cc
   metrics.cc
   outcome.cc
@@ -11,6 +17,9 @@ add_library(otaform_core STATIC
   schedule.cc
   single_integrator.cc
   stochastic.cc
+  theory.cc
+  theory_step_response.cc
+  timeline_channel.cc
   topology.cc
   unicycle.cc
   wmac.cc

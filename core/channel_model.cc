@@ -3,51 +3,73 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/random_stream.h"
+#include "core/fading.h"
+#include "core/impairments.h"
+#include "core/timeline_channel.h"
 #include "core/topology.h"
 
 namespace otaform::core {
 
-RandomGraphChannel::RandomGraphChannel(const ChannelSpec& spec, int n, std::uint64_t seed)
-    : spec_(spec), n_(n), seed_(seed) {}
+SettingChannel::SettingChannel(const ChannelSpec& spec, int n, std::uint64_t seed,
+                               int first_round)
+    : spec_(spec), n_(n), seed_(seed), origin_(static_cast<std::size_t>(n), Vec2::Zero()) {
+  spec_.timeline.clear();
+  if (spec_.coefficients.kind == CoefficientKind::kTrace && !spec_.coefficients.trace) {
+    throw std::invalid_argument("SettingChannel: no trace loaded");
+  }
+  if (spec_.impairments.outages.enabled()) {
+    outages_.emplace(spec_.impairments.outages, n, seed, first_round);
+  }
+}
 
-void RandomGraphChannel::realise(int round, const std::vector<Vec2>& /*positions*/,
-                                 ChannelRealisation& out) const {
-  Matrix xi = draw_topology(spec_.topology, n_, seed_, round);
-  const double lo = spec_.coefficients.xi_min;
-  for (int i = 0; i < n_; ++i) {
-    for (int j = 0; j < n_; ++j) {
-      if (xi(i, j) == 0.0) continue;
-      RandomStream rng(seed_, StreamPurpose::kCoefficient, static_cast<std::uint64_t>(round),
-                       static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(j));
-      xi(i, j) = rng.uniform_open_closed(lo, 1.0);
+Matrix SettingChannel::coefficients(int round, const std::vector<Vec2>& positions) const {
+  const CoefficientSpec& c = spec_.coefficients;
+  if (c.kind == CoefficientKind::kTrace) {
+    if (round < 0 || round >= static_cast<int>(c.trace->rounds.size())) {
+      throw std::out_of_range("trace has " + std::to_string(c.trace->rounds.size()) +
+                              " rounds, round " + std::to_string(round) + " requested");
+    }
+    return c.trace->rounds[static_cast<std::size_t>(round)];
+  }
+  const bool geometric = spec_.topology.kind == TopologyKind::kGeometric ||
+                         c.kind == CoefficientKind::kPathLoss;
+  const bool located = positions.size() == static_cast<std::size_t>(n_);
+  if (geometric && !located) {
+    throw std::invalid_argument("channel: " + std::to_string(n_) + " positions expected, got " +
+                                std::to_string(positions.size()));
+  }
+  const std::vector<Vec2>& p = located ? positions : origin_;
+  Matrix xi = draw_topology(spec_.topology, p, seed_, round);
+  draw_coefficients(c, seed_, round, p, xi);
+  return xi;
+}
+
+void SettingChannel::realise(int round, const std::vector<Vec2>& positions,
+                             ChannelRealisation& out) const {
+  Matrix xi = coefficients(round, positions);
+  if (outages_) {
+    outages_->advance_to(round);
+    for (int i = 0; i < n_; ++i) {
+      for (int j = 0; j < n_; ++j) {
+        if (outages_->out(i, j)) xi(i, j) = 0.0;
+      }
     }
   }
   out.set_all_slots(xi);
-  out.noise.resize(0, 0);
-}
-
-TraceChannel::TraceChannel(std::shared_ptr<const CoefficientTrace> trace)
-    : trace_(std::move(trace)) {
-  if (!trace_) throw std::invalid_argument("TraceChannel: no trace loaded");
-}
-
-void TraceChannel::realise(int round, const std::vector<Vec2>& /*positions*/,
-                           ChannelRealisation& out) const {
-  if (round < 0 || round >= static_cast<int>(trace_->rounds.size())) {
-    throw std::out_of_range("trace has " + std::to_string(trace_->rounds.size()) +
-                            " rounds, round " + std::to_string(round) + " requested");
+  out.transmitted.assign(static_cast<std::size_t>(n_), 1);
+  const ImpairmentSpec& imp = spec_.impairments;
+  draw_dropout(imp.dropout, seed_, round, out.transmitted);
+  apply_slot_drift(imp.slot_drift, seed_, round, out);
+  if (imp.noise) {
+    draw_receiver_noise(imp.snr_db, seed_, round, out);
+  } else {
+    out.noise.resize(0, 0);
   }
-  out.set_all_slots(trace_->rounds[static_cast<std::size_t>(round)]);
-  out.noise.resize(0, 0);
 }
 
 std::unique_ptr<ChannelModel> make_channel_model(const ChannelSpec& spec, int n,
                                                  std::uint64_t seed) {
-  if (spec.coefficients.kind == CoefficientKind::kTrace) {
-    return std::make_unique<TraceChannel>(spec.coefficients.trace);
-  }
-  return std::make_unique<RandomGraphChannel>(spec, n, seed);
+  return std::make_unique<TimelineChannel>(spec, n, seed);
 }
 
 }  // namespace otaform::core

@@ -1,10 +1,13 @@
 #pragma once
-/// Where each round's channel comes from: topology plus fading coefficients, or a replayed trace.
+/// Where each round's channel comes from (docs/channels.md): a topology, a coefficient model and
+/// impairments, switched by the scenario's timeline.
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
+#include "core/gilbert_elliott.h"
 #include "core/scenario.h"
 #include "core/wmac.h"
 
@@ -13,38 +16,40 @@ namespace otaform::core {
 class ChannelModel {
  public:
   virtual ~ChannelModel() = default;
-  /// Round k's realisation for agents at the given positions (geometric models use them).
-  /// Deterministic in (seed, k, positions). May throw only for modelling errors (e.g. a trace
+  /// Round k's realisation (coefficients per slot, noise, transmitted) for agents at the given
+  /// positions (geometric topologies and path loss use them; n entries). Deterministic in
+  /// (seed, k, positions): every draw is keyed by (round, i, j). Models with memory over rounds
+  /// (Gilbert-Elliott) cache their state and are cheapest called with increasing rounds, as the
+  /// simulator and the channel process do. May throw only for modelling errors (e.g. a trace
   /// too short), which configuration checks are meant to rule out before a run.
   virtual void realise(int round, const std::vector<Vec2>& positions,
                        ChannelRealisation& out) const = 0;
 };
 
-/// Topology per round from the spec, coefficients xi_ij ~ U(xi_min, 1] i.i.d. per link and round
-/// (streams keyed by (round, i, j)), equal in all slots.
-class RandomGraphChannel final : public ChannelModel {
+/// One setting of the channel (spec's topology, coefficients, impairments; its timeline is
+/// ignored), from round first_round on. Per round: graph (or the trace's round), coefficients on
+/// its links, Gilbert-Elliott outages, equal in all slots; then dropout, slot drift and receiver
+/// noise.
+class SettingChannel final : public ChannelModel {
  public:
-  RandomGraphChannel(const ChannelSpec& spec, int n, std::uint64_t seed);
+  SettingChannel(const ChannelSpec& spec, int n, std::uint64_t seed, int first_round = 0);
   void realise(int round, const std::vector<Vec2>& positions,
                ChannelRealisation& out) const override;
 
  private:
+  Matrix coefficients(int round, const std::vector<Vec2>& positions) const;
+
   ChannelSpec spec_;
   int n_;
   std::uint64_t seed_;
+  std::vector<Vec2> origin_;  ///< n zero positions for models that ignore positions
+  mutable std::optional<GilbertElliott> outages_;  ///< a cache: states are functions of round
 };
 
-/// Replays recorded coefficients: round k uses trace.rounds[k] in every slot.
-class TraceChannel final : public ChannelModel {
- public:
-  explicit TraceChannel(std::shared_ptr<const CoefficientTrace> trace);
-  void realise(int round, const std::vector<Vec2>& positions,
-               ChannelRealisation& out) const override;
+/// The name the single-setting model had before timelines (random graphs with fading).
+using RandomGraphChannel = SettingChannel;
 
- private:
-  std::shared_ptr<const CoefficientTrace> trace_;
-};
-
+/// The run's channel: spec with its timeline (core/timeline_channel.h).
 std::unique_ptr<ChannelModel> make_channel_model(const ChannelSpec& spec, int n,
                                                  std::uint64_t seed);
 

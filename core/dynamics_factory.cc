@@ -1,5 +1,7 @@
 #include "core/dynamics_factory.h"
 
+#include "core/car_like.h"
+#include "core/differential_drive.h"
 #include "core/double_integrator.h"
 #include "core/overloaded.h"
 #include "core/single_integrator.h"
@@ -17,6 +19,12 @@ std::unique_ptr<TrackingSystem> make_tracking_system(const DynamicsSpec& spec) {
                         },
                         [](const DoubleIntegratorParams& p) -> std::unique_ptr<TrackingSystem> {
                           return std::make_unique<DoubleIntegrator>(p);
+                        },
+                        [](const DifferentialDriveParams& p) -> std::unique_ptr<TrackingSystem> {
+                          return std::make_unique<DifferentialDrive>(p);
+                        },
+                        [](const CarLikeParams& p) -> std::unique_ptr<TrackingSystem> {
+                          return std::make_unique<CarLike>(p);
                         },
                     },
                     spec);

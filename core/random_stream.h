@@ -3,7 +3,9 @@
 /// (seed, purpose, round, i, j, counter), never of call order across agents or processes, so the
 /// in-process simulator and a distributed run draw the same numbers.
 
+#include <cmath>
 #include <cstdint>
+#include <utility>
 
 namespace otaform::core {
 
@@ -15,6 +17,13 @@ enum class StreamPurpose : std::uint64_t {
   kInitialPosition = 4,
   kInitialHeading = 5,
   kGain = 6,
+  kStaticCoefficient = 7,  ///< static: xi_ij drawn once, keyed (0, i, j)
+  kFading = 8,             ///< rayleigh / rician scattered component, keyed (round, i, j)
+  kShadowing = 9,          ///< path_loss log-normal shadowing, keyed (round, i, j)
+  kOutage = 10,            ///< Gilbert-Elliott initial state and transitions, keyed (round, i, j)
+  kDropout = 11,           ///< transmitter dropout, keyed (round, j)
+  kSlotDrift = 12,         ///< slot drift, keyed (round, i, j), counter = slot
+  kNoise = 13,             ///< receiver noise, keyed (round, i), pairs of normals per slot
   kTest = 99,
 };
 
@@ -43,6 +52,12 @@ class RandomStream {
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   /// Uniform in (lo, hi]: the paper's xi ~ U(0, 1] never yields 0.
   double uniform_open_closed(double lo, double hi) { return hi - (hi - lo) * uniform(); }
+  /// Two independent standard normals (Box-Muller on two uniforms; the first in (0, 1]).
+  std::pair<double, double> normal_pair() {
+    const double radius = std::sqrt(-2.0 * std::log(uniform_open_closed(0.0, 1.0)));
+    const double angle = 6.283185307179586 * uniform();
+    return {radius * std::cos(angle), radius * std::sin(angle)};
+  }
 
  private:
   std::uint64_t key_;

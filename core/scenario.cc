@@ -1,25 +1,80 @@
 #include "core/scenario.h"
 
+#include <type_traits>
+#include <variant>
+
 namespace otaform::core {
 namespace {
 
+bool same_law(const UnicycleParams& x, const UnicycleParams& y) {
+  return x.gamma == y.gamma && x.mu == y.mu && x.kappa == y.kappa;
+}
+
+bool same_params(const SingleIntegratorParams& x, const SingleIntegratorParams& y) {
+  return x.k == y.k;
+}
+bool same_params(const UnicycleParams& x, const UnicycleParams& y) { return same_law(x, y); }
+bool same_params(const DoubleIntegratorParams& x, const DoubleIntegratorParams& y) {
+  return x.kp == y.kp && x.kd == y.kd;
+}
+bool same_params(const DifferentialDriveParams& x, const DifferentialDriveParams& y) {
+  return same_law(x.law, y.law) && x.wheel_radius == y.wheel_radius &&
+         x.axle_length == y.axle_length && x.max_wheel_speed == y.max_wheel_speed;
+}
+bool same_params(const CarLikeParams& x, const CarLikeParams& y) {
+  return x.gamma == y.gamma && x.wheelbase == y.wheelbase && x.max_steering == y.max_steering;
+}
+
 bool same_dynamics(const DynamicsSpec& a, const DynamicsSpec& b) {
   if (a.index() != b.index()) return false;
-  if (const auto* x = std::get_if<SingleIntegratorParams>(&a)) {
-    return x->k == std::get<SingleIntegratorParams>(b).k;
-  }
-  if (const auto* x = std::get_if<UnicycleParams>(&a)) {
-    const auto& y = std::get<UnicycleParams>(b);
-    return x->gamma == y.gamma && x->mu == y.mu && x->kappa == y.kappa;
-  }
-  const auto& x = std::get<DoubleIntegratorParams>(a);
-  const auto& y = std::get<DoubleIntegratorParams>(b);
-  return x.kp == y.kp && x.kd == y.kd;
+  return std::visit(
+      [&b](const auto& x) { return same_params(x, std::get<std::decay_t<decltype(x)>>(b)); }, a);
 }
 
 bool same_agent(const AgentSpec& a, const AgentSpec& b) {
   return a.id == b.id && a.displacement == b.displacement && a.position == b.position &&
          a.heading == b.heading && same_dynamics(a.dynamics, b.dynamics);
+}
+
+bool same_topology(const TopologySpec& a, const TopologySpec& b) {
+  return a.kind == b.kind && a.edge_probability == b.edge_probability && a.radius == b.radius &&
+         a.period == b.period && a.sequence == b.sequence;
+}
+
+bool same_coefficients(const CoefficientSpec& a, const CoefficientSpec& b) {
+  return a.kind == b.kind && a.xi_min == b.xi_min && a.trace == b.trace &&
+         a.trace_path == b.trace_path && a.k_factor == b.k_factor &&
+         a.saturation == b.saturation && a.floor == b.floor && a.exponent == b.exponent &&
+         a.reference_distance == b.reference_distance && a.shadowing_db == b.shadowing_db;
+}
+
+bool same_impairments(const ImpairmentSpec& a, const ImpairmentSpec& b) {
+  return a.outages.p_good_bad == b.outages.p_good_bad &&
+         a.outages.p_bad_good == b.outages.p_bad_good && a.dropout == b.dropout &&
+         a.slot_drift == b.slot_drift && a.noise == b.noise && a.snr_db == b.snr_db;
+}
+
+template <class T, class Same>
+bool same_optional(const std::optional<T>& a, const std::optional<T>& b, Same same) {
+  return a.has_value() == b.has_value() && (!a || same(*a, *b));
+}
+
+bool same_event(const ChannelEvent& a, const ChannelEvent& b) {
+  return a.round == b.round && same_optional(a.topology, b.topology, same_topology) &&
+         same_optional(a.coefficients, b.coefficients, same_coefficients) &&
+         same_optional(a.impairments, b.impairments, same_impairments) && a.leave == b.leave &&
+         a.join == b.join;
+}
+
+/// Everything of the channel but the protocol.
+bool same_channel_model(const ChannelSpec& a, const ChannelSpec& b) {
+  if (a.timeline.size() != b.timeline.size()) return false;
+  for (std::size_t k = 0; k < a.timeline.size(); ++k) {
+    if (!same_event(a.timeline[k], b.timeline[k])) return false;
+  }
+  return same_topology(a.topology, b.topology) &&
+         same_coefficients(a.coefficients, b.coefficients) &&
+         same_impairments(a.impairments, b.impairments);
 }
 
 }  // namespace
@@ -29,16 +84,9 @@ bool same_system(const RunSpec& a, const RunSpec& b) {
   for (std::size_t i = 0; i < a.agents.size(); ++i) {
     if (!same_agent(a.agents[i], b.agents[i])) return false;
   }
-  const auto& ca = a.channel;
-  const auto& cb = b.channel;
   return a.timing.T_min == b.timing.T_min && a.timing.T_max == b.timing.T_max &&
          a.timing.horizon == b.timing.horizon && a.integrator.method == b.integrator.method &&
-         a.integrator.dt == b.integrator.dt && ca.topology.kind == cb.topology.kind &&
-         ca.topology.edge_probability == cb.topology.edge_probability &&
-         ca.coefficients.kind == cb.coefficients.kind &&
-         ca.coefficients.xi_min == cb.coefficients.xi_min &&
-         ca.coefficients.trace == cb.coefficients.trace &&
-         ca.coefficients.trace_path == cb.coefficients.trace_path;
+         a.integrator.dt == b.integrator.dt && same_channel_model(a.channel, b.channel);
 }
 
 }  // namespace otaform::core

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -27,7 +28,23 @@ struct DoubleIntegratorParams {
   double kp = 1.0;
   double kd = 2.0;
 };
-using DynamicsSpec = std::variant<SingleIntegratorParams, UnicycleParams, DoubleIntegratorParams>;
+/// A differential-drive base driven by the headway law; wheel speeds wl, wr (rad/s) saturated at
+/// max_wheel_speed with their ratio kept (core/differential_drive.h).
+struct DifferentialDriveParams {
+  UnicycleParams law;
+  double wheel_radius = 0.1;     ///< R, m
+  double axle_length = 0.5;      ///< L, distance between the wheels, m
+  double max_wheel_speed = 20.0; ///< w_max, rad/s
+};
+/// A kinematic bicycle (rear-axle position) with steering |delta| <= max_steering, tracking by
+/// pure pursuit with speed gamma x (remaining arc length) (core/car_like.h).
+struct CarLikeParams {
+  double gamma = 1.0;         ///< rate of the arc-length decay, 1/s
+  double wheelbase = 0.5;     ///< Lw, m
+  double max_steering = 0.6;  ///< delta_max, rad, 0 < delta_max < pi/2
+};
+using DynamicsSpec = std::variant<SingleIntegratorParams, UnicycleParams, DoubleIntegratorParams,
+                                  DifferentialDriveParams, CarLikeParams>;
 
 struct AgentSpec {
   int id = 0;
@@ -51,10 +68,16 @@ struct IntegratorSpec {
   double dt = 1e-3;
 };
 
-enum class TopologyKind { kErdosRenyi, kComplete, kRing };
+enum class TopologyKind { kErdosRenyi, kComplete, kRing, kGeometric, kSwitching };
 struct TopologySpec {
   TopologyKind kind = TopologyKind::kErdosRenyi;
   double edge_probability = 0.2;  ///< directed Erdos-Renyi, resampled until strongly connected
+  double radius = 1.0;            ///< geometric: j -> i when ||p_i - p_j|| <= radius
+  int period = 3;                 ///< switching: L, round k uses graph k mod L
+  /// switching: the L graphs (0/1 adjacency with self-loops); empty = the generated sequence in
+  /// which, in round k, receivers i = k (mod L) hear every transmitter and the others only
+  /// themselves (core/topology.h).
+  std::vector<Matrix> sequence;
 };
 
 /// xi[i][j] per round: coefficient from transmitter j to receiver i (0 = no link).
@@ -63,12 +86,48 @@ struct CoefficientTrace {
   std::vector<Matrix> rounds;
 };
 
-enum class CoefficientKind { kUniform, kTrace };
+/// How the coefficient of an active link is drawn (docs/channels.md). Fading power gains g have
+/// unit mean and map into (0, 1] as xi = min(1, max(floor, g / saturation)).
+enum class CoefficientKind { kUniform, kTrace, kStatic, kRayleigh, kRician, kPathLoss };
 struct CoefficientSpec {
   CoefficientKind kind = CoefficientKind::kUniform;
-  double xi_min = 0.0;  ///< xi ~ U(xi_min, 1]
+  double xi_min = 0.0;  ///< uniform, static: xi ~ U(xi_min, 1]
   std::string trace_path;
   std::shared_ptr<const CoefficientTrace> trace;  ///< loaded by config/ when kind == kTrace
+  double k_factor = 0.0;    ///< rician: K = LOS power / scattered power
+  double saturation = 3.0;  ///< rayleigh, rician: the power gain mapped to xi = 1
+  double floor = 1e-3;      ///< rayleigh, rician, path_loss: smallest xi of an active link
+  double exponent = 3.0;    ///< path_loss: eta in g = (d0 / max(d, d0))^eta 10^(X / 10)
+  double reference_distance = 1.0;  ///< path_loss: d0 > 0
+  double shadowing_db = 4.0;        ///< path_loss: X ~ N(0, sigma^2) in dB, per link and round
+};
+
+/// Gilbert-Elliott outages: per directed link j -> i (i != j) a two-state Markov chain,
+/// P(good -> bad) = p_good_bad, P(bad -> good) = p_bad_good; a link in the bad state is out.
+struct OutageSpec {
+  double p_good_bad = 0.0;
+  double p_bad_good = 1.0;
+  bool enabled() const { return p_good_bad > 0.0; }
+};
+
+/// Impairments on top of any coefficient model.
+struct ImpairmentSpec {
+  OutageSpec outages;
+  double dropout = 0.0;     ///< P(a transmitter misses a round), i.i.d. per (round, agent)
+  double slot_drift = 0.0;  ///< component-slot xi = min(1, xi (1 + drift u)), u ~ U[-1, 1)
+  bool noise = false;       ///< additive receiver noise on every slot
+  double snr_db = 30.0;     ///< noise: sigma^2 = 10^(-snr_db / 10) (unit amplitude, unit xi)
+};
+
+/// A timeline event at round `round`: replace the topology, coefficient model or impairments
+/// from that round on, and take agents out of the channel or bring them back.
+struct ChannelEvent {
+  int round = 0;
+  std::optional<TopologySpec> topology;
+  std::optional<CoefficientSpec> coefficients;
+  std::optional<ImpairmentSpec> impairments;
+  std::vector<int> leave;  ///< out: neither transmit nor receive until they join
+  std::vector<int> join;
 };
 
 enum class Protocol { kOverTheAir, kNodeToNode };
@@ -76,6 +135,8 @@ struct ChannelSpec {
   Protocol protocol = Protocol::kOverTheAir;
   TopologySpec topology;
   CoefficientSpec coefficients;
+  ImpairmentSpec impairments;
+  std::vector<ChannelEvent> timeline;  ///< sorted by round (stable: same-round events in order)
 };
 
 struct RunSpec {

@@ -1,5 +1,6 @@
 #include "core/topology.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -59,13 +60,40 @@ Matrix ring_topology(int n) {
 
 Matrix complete_topology(int n) { return Matrix::Ones(n, n); }
 
-Matrix draw_topology(const TopologySpec& spec, int n, std::uint64_t seed, int round,
-                     int max_attempts) {
+Matrix geometric_topology(const std::vector<Vec2>& positions, double radius) {
+  const int n = static_cast<int>(positions.size());
+  Matrix a = Matrix::Identity(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i != j && (positions[i] - positions[j]).norm() <= radius) a(i, j) = 1.0;
+    }
+  }
+  return a;
+}
+
+Matrix switching_topology(const TopologySpec& spec, int n, int round) {
+  const int period = std::max(1, spec.period);
+  const int phase = round % period;
+  if (!spec.sequence.empty()) {
+    return spec.sequence[static_cast<std::size_t>(round) % spec.sequence.size()];
+  }
+  Matrix a = Matrix::Identity(n, n);
+  for (int i = phase; i < n; i += period) a.row(i).setOnes();
+  return a;
+}
+
+Matrix draw_topology(const TopologySpec& spec, const std::vector<Vec2>& positions,
+                     std::uint64_t seed, int round, int max_attempts) {
+  const int n = static_cast<int>(positions.size());
   switch (spec.kind) {
     case TopologyKind::kComplete:
       return complete_topology(n);
     case TopologyKind::kRing:
       return ring_topology(n);
+    case TopologyKind::kGeometric:
+      return geometric_topology(positions, spec.radius);
+    case TopologyKind::kSwitching:
+      return switching_topology(spec, n, round);
     case TopologyKind::kErdosRenyi:
       break;
   }
@@ -77,6 +105,15 @@ Matrix draw_topology(const TopologySpec& spec, int n, std::uint64_t seed, int ro
       "topology: no strongly connected Erdos-Renyi graph with n = " + std::to_string(n) +
       ", p = " + std::to_string(spec.edge_probability) + " in " + std::to_string(max_attempts) +
       " draws of round " + std::to_string(round));
+}
+
+Matrix draw_topology(const TopologySpec& spec, int n, std::uint64_t seed, int round,
+                     int max_attempts) {
+  if (spec.kind == TopologyKind::kGeometric) {
+    throw std::invalid_argument("topology: a geometric graph needs the agents' positions");
+  }
+  return draw_topology(spec, std::vector<Vec2>(static_cast<std::size_t>(n), Vec2::Zero()), seed,
+                       round, max_attempts);
 }
 
 }  // namespace otaform::core

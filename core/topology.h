@@ -3,6 +3,7 @@
 /// hears transmitter j.
 
 #include <cstdint>
+#include <vector>
 
 #include "core/scenario.h"
 #include "core/types.h"
@@ -12,11 +13,27 @@ namespace otaform::core {
 /// True when every node reaches every other along directed edges j -> i (A(i, j) != 0).
 bool is_strongly_connected(const Matrix& adjacency);
 
-/// Round k's graph. Erdos-Renyi: each directed edge j -> i (i != j) independently with probability
+/// Round k's graph for agents at `positions` (geometric uses them; every other kind ignores
+/// them). Erdos-Renyi: each directed edge j -> i (i != j) independently with probability
 /// p, redrawn (attempt by attempt, from streams keyed by (round, attempt)) until strongly
 /// connected. Throws std::runtime_error if no strongly connected draw appears in max_attempts.
+/// Geometric: j -> i when ||p_i - p_j|| <= radius (symmetric; may be disconnected). Switching:
+/// switching_topology. Throws std::invalid_argument for a geometric spec without n positions.
+Matrix draw_topology(const TopologySpec& spec, const std::vector<Vec2>& positions,
+                     std::uint64_t seed, int round, int max_attempts = 100000);
+/// The same for kinds that do not depend on positions (throws std::invalid_argument for
+/// geometric).
 Matrix draw_topology(const TopologySpec& spec, int n, std::uint64_t seed, int round,
                      int max_attempts = 100000);
+
+/// Links within `radius` of each other's positions, self-loops included.
+Matrix geometric_topology(const std::vector<Vec2>& positions, double radius);
+/// Round k of a switching sequence of period L = spec.period: spec.sequence[k mod L] if given,
+/// else the generated graph in which receivers i = k (mod L) hear everyone and the others only
+/// themselves. For 2 <= L <= n each graph is disconnected (tau_1(H_k) = 1) while every L
+/// consecutive graphs together hold every link, so every backward product of L rounds' H_k is
+/// positive (tau_1 < 1): Assumption 2 with window L.
+Matrix switching_topology(const TopologySpec& spec, int n, int round);
 
 /// Directed ring j -> j+1 (mod n) with self-loops.
 Matrix ring_topology(int n);

@@ -7,6 +7,31 @@ namespace {
 Vec2 rotate_quarter(const Vec2& a) { return Vec2(-a.y(), a.x()); }  // J a
 }  // namespace
 
+Vec2 headway_point(const UnicycleParams& params, const Vec2& p, double th, const Vec2& r) {
+  return p + params.kappa * (p - r).norm() * Vec2(std::cos(th), std::sin(th));
+}
+
+Vec2 headway_field(const UnicycleParams& params, const Vec2& z) {
+  return -params.gamma * z + params.mu * rotate_quarter(z);
+}
+
+TrackingBound headway_bound(const UnicycleParams& params) {
+  const double k = params.kappa;
+  return TrackingBound{(1.0 + k) / (1.0 - k), params.gamma};
+}
+
+Vec2 headway_control(const UnicycleParams& params, const Vec2& p, double th, const Vec2& r) {
+  const Vec2 diff = p - r;
+  const double dist = diff.norm();
+  if (dist == 0.0) return Vec2::Zero();  // at the reference: eps = 0, omega undefined; stay put
+  const Vec2 e(std::cos(th), std::sin(th));
+  const double eps = params.kappa * dist;
+  const Vec2 f = headway_field(params, p + eps * e - r);
+  const double v = e.dot(f) / (1.0 + params.kappa * e.dot(diff) / dist);
+  const double omega = rotate_quarter(e).dot(f) / eps;
+  return Vec2(v, omega);
+}
+
 Unicycle::Unicycle(const UnicycleParams& params) : params_(params) {}
 
 State Unicycle::initial_state(const Vec2& p, double heading) const {
@@ -16,37 +41,24 @@ State Unicycle::initial_state(const Vec2& p, double heading) const {
 }
 
 Vec2 Unicycle::headway_point(const State& x, const Vec2& r) const {
-  const Vec2 p = x.head<2>();
-  const Vec2 e(std::cos(x(2)), std::sin(x(2)));
-  return p + params_.kappa * (p - r).norm() * e;
+  return core::headway_point(params_, x.head<2>(), x(2), r);
 }
 
-Vec2 Unicycle::headway_field(const Vec2& z) const {
-  return -params_.gamma * z + params_.mu * rotate_quarter(z);
-}
+Vec2 Unicycle::headway_field(const Vec2& z) const { return core::headway_field(params_, z); }
 
 Vec2 Unicycle::control(const State& x, const Vec2& r) const {
-  const Vec2 p = x.head<2>();
-  const Vec2 diff = p - r;
-  const double dist = diff.norm();
-  if (dist == 0.0) return Vec2::Zero();  // at the reference: eps = 0, omega undefined; stay put
-  const Vec2 e(std::cos(x(2)), std::sin(x(2)));
-  const double eps = params_.kappa * dist;
-  const Vec2 f = headway_field(p + eps * e - r);
-  const double v = e.dot(f) / (1.0 + params_.kappa * e.dot(diff) / dist);
-  const double omega = rotate_quarter(e).dot(f) / eps;
-  return Vec2(v, omega);
+  return headway_control(params_, x.head<2>(), x(2), r);
+}
+
+void unicycle_rates(double th, const Vec2& u, State& dx) {
+  dx.resize(3);
+  dx << u(0) * std::cos(th), u(0) * std::sin(th), u(1);
 }
 
 void Unicycle::derivative(const State& x, const Vec2& r, State& dx) const {
-  const Vec2 u = control(x, r);
-  dx.resize(3);
-  dx << u(0) * std::cos(x(2)), u(0) * std::sin(x(2)), u(1);
+  unicycle_rates(x(2), control(x, r), dx);
 }
 
-std::optional<TrackingBound> Unicycle::bound() const {
-  const double k = params_.kappa;
-  return TrackingBound{(1.0 + k) / (1.0 - k), params_.gamma};
-}
+std::optional<TrackingBound> Unicycle::bound() const { return headway_bound(params_); }
 
 }  // namespace otaform::core

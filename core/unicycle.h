@@ -4,6 +4,22 @@
 
 namespace otaform::core {
 
+/// Headway point q = p + kappa ||p - r|| e(th), e(th) = [cos th, sin th].
+Vec2 headway_point(const UnicycleParams& params, const Vec2& p, double th, const Vec2& r);
+/// F(z) = -gamma z + mu J z.
+Vec2 headway_field(const UnicycleParams& params, const Vec2& z);
+/// Assumption 1 of the unsaturated law: C = (1+kappa)/(1-kappa), lambda = gamma.
+TrackingBound headway_bound(const UnicycleParams& params);
+
+/// The paper's headway law for a unicycle-like base at position p with heading th, reference r:
+/// the inputs (v, omega) below (eps = kappa ||p - r||), giving q' = F(z) for q = p + eps e(th).
+/// q' is linear in (v, omega): scaling both by s gives q' = s F(z). Shared by every platform
+/// driven by the law (Unicycle, DifferentialDrive, CarLike). At p = r: (0, 0).
+Vec2 headway_control(const UnicycleParams& params, const Vec2& p, double th, const Vec2& r);
+
+/// Unicycle kinematics with inputs u = (v, omega): dx = (v cos th, v sin th, omega), dx sized 3.
+void unicycle_rates(double th, const Vec2& u, State& dx);
+
 /// Unicycle p' = v e(th), th' = omega, e = [cos th, sin th], driven by the paper's headway law:
 ///   eps = kappa ||p - r||, q = p + eps e, z = q - r, F(z) = -gamma z + mu J z, J = [[0,-1],[1,0]],
 ///   v = e.F / (1 + kappa e.(p-r)/||p-r||),  omega = (J e).F / eps.

@@ -17,12 +17,19 @@ namespace otaform::core {
 struct ChannelRealisation {
   std::array<Matrix, kSlots> xi;
   Matrix noise;  ///< n x kSlots additive receiver noise per slot; empty = none
+  /// transmitted[j] == 0: transmitter j is silent this round (dropout, out of the channel) and
+  /// in no receiver's sum. Filled by the channel model (all 1 unless it says otherwise).
+  std::vector<char> transmitted;
   /// Link coefficients of the normalization slot: the round's graph and weights.
   const Matrix& links() const { return xi[kNormalizationSlot]; }
   int size() const { return static_cast<int>(links().rows()); }
   /// Same coefficients in every slot.
   void set_all_slots(const Matrix& coefficients);
 };
+
+/// Directed links j -> i (i != j) with a coefficient whose transmitter sent: the links that
+/// carried something this round.
+int delivered_links(const ChannelRealisation& channel);
 
 /// What receiver i decodes from one round.
 struct Aggregate {

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <thread>
 
+#include "analysis/analyze.h"
 #include "core/overloaded.h"
 #include "idl/topics.h"
 #include "idl/validate.h"
@@ -128,6 +129,14 @@ int OrchestratorNode::run() {
     for (std::string line; std::getline(lines, line);) {
       if (!line.empty()) spdlog::warn("plots: {}", line);
     }
+  }
+  try {  // the theory is an addition: its failure must not fail a finished run
+    const auto analyzed = analysis::finish_analysis(options_.out_dir, scenario_, options_.plots);
+    for (const auto& run : analyzed.summary["runs"]) {
+      spdlog::info("theory: {}", analysis::theory_line(run));
+    }
+  } catch (const std::exception& e) {
+    spdlog::warn("analysis of {} failed: {}", options_.out_dir.string(), e.what());
   }
   node_->publish_status("done");
   spdlog::info("wrote {}", out.summary().path().string());

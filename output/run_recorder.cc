@@ -48,18 +48,22 @@ RunRecorder::RunRecorder(const std::filesystem::path& out_dir, const core::RunSp
   std::filesystem::create_directories(dir_);
   rounds_ = open_for_writing(dir_ / "rounds.csv");
   agents_ = open_for_writing(dir_ / "agents.csv");
+  weights_ = open_for_writing(dir_ / "weights.csv");
   std::fputs(
       "k,t,mse,disagreement,tau1,active_links,ota_transmissions,node_to_node_transmissions,"
       "ota_cumulative,node_to_node_cumulative,latency_ms\n",
       rounds_);
   std::fputs("k,t,agent,x,y,heading,ref_x,ref_y,shifted_x,shifted_y\n", agents_);
+  std::fputs("k,i,j,h\n", weights_);
   std::fflush(rounds_);
   std::fflush(agents_);
+  std::fflush(weights_);
 }
 
 RunRecorder::~RunRecorder() {
   if (rounds_ != nullptr) std::fclose(rounds_);
   if (agents_ != nullptr) std::fclose(agents_);
+  if (weights_ != nullptr) std::fclose(weights_);
 }
 
 void RunRecorder::record(const InstantRecord& in) {
@@ -90,8 +94,17 @@ void RunRecorder::record(const InstantRecord& in) {
                in.k, in.t, i, a.position.x(), a.position.y(), a.heading, a.reference.x(),
                a.reference.y(), shifted[i].x(), shifted[i].y());
   }
+  // h_ij,k of receiver i from transmitter j, nonzero entries only.
+  for (Eigen::Index i = 0; i < in.weights.rows(); ++i) {
+    for (Eigen::Index j = 0; j < in.weights.cols(); ++j) {
+      if (in.weights(i, j) != 0.0) {
+        fmt::print(weights_, "{},{},{},{:.17g}\n", in.k, i, j, in.weights(i, j));
+      }
+    }
+  }
   std::fflush(rounds_);
   std::fflush(agents_);
+  std::fflush(weights_);
 }
 
 nlohmann::json RunRecorder::summary(const nlohmann::json& extra) const {

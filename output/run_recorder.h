@@ -1,6 +1,6 @@
 #pragma once
-/// Writes one run's DIR/<slug>/rounds.csv and agents.csv, flushed instant by instant, and keeps
-/// what the summary needs.
+/// Writes one run's DIR/<slug>/rounds.csv, agents.csv and weights.csv (the realised H_k, for
+/// products over windows offline), flushed instant by instant, and keeps what the summary needs.
 
 #include <cstdio>
 #include <filesystem>
@@ -17,7 +17,7 @@ namespace otaform::output {
 
 class RunRecorder {
  public:
-  /// Creates DIR/<slug>/ and writes both CSV headers. Throws std::runtime_error naming the path
+  /// Creates DIR/<slug>/ and writes the CSV headers. Throws std::runtime_error naming the path
   /// when a file cannot be opened.
   RunRecorder(const std::filesystem::path& out_dir, const core::RunSpec& run);
   ~RunRecorder();
@@ -40,6 +40,7 @@ class RunRecorder {
   std::filesystem::path dir_;
   std::FILE* rounds_ = nullptr;
   std::FILE* agents_ = nullptr;
+  std::FILE* weights_ = nullptr;
   std::vector<double> times_;
   std::vector<double> mse_;
   std::vector<double> latencies_ms_;

@@ -33,7 +33,6 @@ void simulate_run(const core::RunSpec& run, output::RunRecorder& recorder,
 
   const core::Schedule schedule(run.timing, run.seed);
   const auto channel = core::make_channel_model(run.channel, n, run.seed);
-  const std::vector<char> transmitted(n, 1);
   core::ChannelRealisation realisation;
   std::vector<core::SlotVector> amplitudes(n);
   std::vector<core::Vec2> positions(n);
@@ -45,6 +44,7 @@ void simulate_run(const core::RunSpec& run, output::RunRecorder& recorder,
       positions[i] = agents[i].position();
     }
     channel->realise(k, positions, realisation);
+    const std::vector<char>& transmitted = realisation.transmitted;  // dropout, agents out
     if (run.channel.protocol == core::Protocol::kNodeToNode) {
       aggregates.resize(n);
       for (int i = 0; i < n; ++i) {
@@ -59,7 +59,7 @@ void simulate_run(const core::RunSpec& run, output::RunRecorder& recorder,
     }
     output::InstantRecord in = sample(k, schedule.t(k), agents);
     in.weights = core::realised_weights(realisation, transmitted);
-    in.active_links = core::active_links(realisation.links());
+    in.active_links = core::delivered_links(realisation);
     recorder.record(in);
     for (auto& a : agents) a.flow(schedule.t(k), schedule.t(k + 1));
     if (progress) progress(k + 1, schedule.rounds());

@@ -5,6 +5,8 @@ if(NOT TARGET GTest::gtest_main)
 endif()
 
 add_executable(otaform_config_tests
+  platforms_test.cc
+  channel_config_test.cc
   scenario_document_test.cc
   scenario_hash_test.cc
   scenario_loader_test.cc

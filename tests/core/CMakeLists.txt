@@ -1,10 +1,16 @@
 # Unit tests of otaform::core, one file per core source (plus the cross-cutting determinism test).
 add_executable(otaform_core_tests
+  car_like_test.cc
   channel_model_test.cc
+  convex_hull_test.cc
   determinism_test.cc
+  differential_drive_test.cc
   double_integrator_test.cc
   dynamics_factory_test.cc
+  fading_test.cc
   formation_agent_test.cc
+  gilbert_elliott_test.cc
+  impairments_test.cc
   integrator_test.cc
   metrics_test.cc
   outcome_test.cc
@@ -12,6 +18,9 @@ add_executable(otaform_core_tests
   schedule_test.cc
   single_integrator_test.cc
   stochastic_test.cc
+  switching_topology_test.cc
+  theory_test.cc
+  timeline_channel_test.cc
   topology_test.cc
   unicycle_test.cc
   wmac_test.cc

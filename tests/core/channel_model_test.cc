@@ -24,6 +24,13 @@ ChannelSpec paper_channel(double xi_min) {
 
 const std::vector<Vec2> kPositions(kN, Vec2::Zero());
 
+ChannelSpec trace_spec(std::shared_ptr<const CoefficientTrace> trace) {
+  ChannelSpec spec;
+  spec.coefficients.kind = CoefficientKind::kTrace;
+  spec.coefficients.trace = std::move(trace);
+  return spec;
+}
+
 /// Three agents, two rounds; round 1 is the one computed by hand below.
 std::shared_ptr<const CoefficientTrace> hand_trace() {
   auto trace = std::make_shared<CoefficientTrace>();
@@ -112,7 +119,7 @@ TEST(ChannelModel, UniformCoefficientsAreDrawnPerLink) {
 }
 
 TEST(ChannelModel, TraceReplayReproducesHandComputedRound) {
-  const TraceChannel channel(hand_trace());
+  const SettingChannel channel(trace_spec(hand_trace()), 3, 1);
   ChannelRealisation realisation;
   const std::vector<SlotVector> broadcasts = {SlotVector(0.0, 0.0, 1.0), SlotVector(3.0, 0.0, 1.0),
                                               SlotVector(0.0, 6.0, 1.0)};
@@ -139,7 +146,7 @@ TEST(ChannelModel, TraceReplayReproducesHandComputedRound) {
 }
 
 TEST(ChannelModel, RoundPastTraceThrowsOutOfRange) {
-  const TraceChannel channel(hand_trace());
+  const SettingChannel channel(trace_spec(hand_trace()), 3, 1);
   ChannelRealisation out;
   const std::vector<Vec2> positions(3, Vec2::Zero());
 
@@ -149,19 +156,23 @@ TEST(ChannelModel, RoundPastTraceThrowsOutOfRange) {
 }
 
 TEST(ChannelModel, TraceChannelWithoutTraceIsRejected) {
-  EXPECT_THROW(TraceChannel(nullptr), std::invalid_argument);
+  EXPECT_THROW(SettingChannel(trace_spec(nullptr), 3, 1), std::invalid_argument);
 }
 
-TEST(ChannelModel, FactoryPicksModelFromCoefficientKind) {
-  ChannelSpec trace_spec;
-  trace_spec.coefficients.kind = CoefficientKind::kTrace;
-  trace_spec.coefficients.trace = hand_trace();
-
+TEST(ChannelModel, FactoryModelReplaysTracesAndDrawsTheRest) {
   const auto uniform = make_channel_model(paper_channel(0.0), kN, 1);
-  const auto replay = make_channel_model(trace_spec, 3, 1);
+  const auto replay = make_channel_model(trace_spec(hand_trace()), 3, 1);
+  ChannelRealisation drawn;
+  ChannelRealisation replayed;
+  ChannelRealisation direct;
 
-  EXPECT_NE(dynamic_cast<const RandomGraphChannel*>(uniform.get()), nullptr);
-  EXPECT_NE(dynamic_cast<const TraceChannel*>(replay.get()), nullptr);
+  uniform->realise(2, kPositions, drawn);
+  replay->realise(1, std::vector<Vec2>(3, Vec2::Zero()), replayed);
+  RandomGraphChannel(paper_channel(0.0), kN, 1).realise(2, kPositions, direct);
+
+  EXPECT_EQ(replayed.links(), hand_trace()->rounds[1]);
+  EXPECT_EQ(drawn.links(), direct.links());
+  EXPECT_EQ(drawn.transmitted, std::vector<char>(kN, 1));
 }
 
 TEST(ChannelModel, CompleteTopologyGivesEveryLinkACoefficient) {

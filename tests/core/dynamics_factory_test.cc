@@ -30,9 +30,26 @@ TEST(DynamicsFactory, DoubleIntegratorSpecGivesDoubleIntegrator) {
   EXPECT_NEAR(system->bound()->lambda, 0.5, 1e-12);
 }
 
+TEST(DynamicsFactory, DifferentialDriveSpecGivesDifferentialDrive) {
+  const auto system = make_tracking_system(DifferentialDriveParams{});
+
+  EXPECT_EQ(system->name(), "differential_drive");
+  EXPECT_EQ(system->state_dim(), 3);
+  EXPECT_FALSE(system->bound().has_value());
+}
+
+TEST(DynamicsFactory, CarLikeSpecGivesCarLike) {
+  const auto system = make_tracking_system(CarLikeParams{});
+
+  EXPECT_EQ(system->name(), "car_like");
+  EXPECT_EQ(system->state_dim(), 3);
+  EXPECT_FALSE(system->bound().has_value());
+}
+
 TEST(DynamicsFactory, InitialStateSizeMatchesStateDimension) {
   const DynamicsSpec specs[] = {SingleIntegratorParams{}, UnicycleParams{},
-                                DoubleIntegratorParams{}};
+                                DoubleIntegratorParams{}, DifferentialDriveParams{},
+                                CarLikeParams{}};
   for (const DynamicsSpec& spec : specs) {
     const auto system = make_tracking_system(spec);
 

@@ -31,3 +31,14 @@ add_dependencies(runtime_test otaform otaform-agent otaform-channel otaform-orch
                  rogue_publisher)
 gtest_discover_tests(runtime_test TEST_PREFIX runtime. NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 60 LABELS system)
+
+# Channel models in the distributed runtime (runtime_channel_test.cc): sim/run agreement under
+# every channel family, node-to-node under dropout and timelines. Domains 120..129.
+add_executable(runtime_channel_test runtime_channel_test.cc)
+target_link_libraries(runtime_channel_test PRIVATE GTest::gtest_main otaform_warnings)
+target_compile_definitions(runtime_channel_test PRIVATE
+  OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>"
+  RUNTIME_CHANNEL_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/runtime_channel_scenarios")
+add_dependencies(runtime_channel_test otaform otaform-agent otaform-channel otaform-orchestrator)
+gtest_discover_tests(runtime_channel_test TEST_PREFIX runtime_channel. NO_PRETTY_VALUES
+                     PROPERTIES TIMEOUT 120 LABELS system)

@@ -1,0 +1,379 @@
+#include "analysis/sweep.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "analysis/figures.h"
+#include "analysis/run_data.h"
+#include "analysis/run_theory.h"
+#include "config/json_file.h"
+#include "config/scenario_error.h"
+#include "config/scenario_loader.h"
+#include "core/outcome.h"
+#include "output/run_recorder.h"
+#include "sim/simulator.h"
+
+namespace otaform::analysis {
+namespace {
+
+using config::JsonPath;
+using config::throw_at;
+using Clock = std::chrono::steady_clock;
+
+/// Sets doc[a][b]...[z] = value for path "a/b/.../z", creating objects on the way.
+void set_path(nlohmann::json& doc, const std::string& path, double value) {
+  nlohmann::json* at = &doc;
+  std::stringstream ss(path);
+  std::vector<std::string> keys;
+  for (std::string key; std::getline(ss, key, '/');) {
+    if (!key.empty()) keys.push_back(key);
+  }
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    if (!at->is_object()) *at = nlohmann::json::object();
+    at = &(*at)[keys[i]];
+  }
+  *at = value;
+}
+
+SweepAxis parse_axis(const nlohmann::json& j, const JsonPath& where) {
+  SweepAxis axis;
+  if (!j.is_object()) throw_at(where, j, "expected an object {\"path\", \"values\"}");
+  if (!j.contains("path") || !j["path"].is_string() || j["path"].get<std::string>().empty()) {
+    throw_at(where / "path", j.value("path", nlohmann::json()), "expected a non-empty string");
+  }
+  axis.path = j["path"].get<std::string>();
+  axis.label = j.value("label", axis.path);
+  if (!j.contains("values") || !j["values"].is_array() || j["values"].empty()) {
+    throw_at(where / "values", j.value("values", nlohmann::json()),
+             "expected a non-empty array of numbers");
+  }
+  for (std::size_t v = 0; v < j["values"].size(); ++v) {
+    if (!j["values"][v].is_number())
+      throw_at((where / "values")[v], j["values"][v], "expected a number");
+    axis.values.push_back(j["values"][v].get<double>());
+  }
+  const std::string scale = j.value("scale", "linear");
+  if (scale != "linear" && scale != "log")
+    throw_at(where / "scale", j["scale"], "expected \"linear\" or \"log\"");
+  axis.log_scale = scale == "log";
+  if (axis.log_scale) {
+    for (std::size_t v = 0; v < axis.values.size(); ++v) {
+      if (!(axis.values[v] > 0))
+        throw_at((where / "values")[v], axis.values[v], "expected > 0 on a log axis");
+    }
+  }
+  return axis;
+}
+
+nlohmann::json base_run_document(const nlohmann::json& scenario, const std::string& slug,
+                                 const JsonPath& where) {
+  nlohmann::json base = scenario.value("base", nlohmann::json::object());
+  if (slug.empty()) return base;
+  for (const auto& run : scenario.value("runs", nlohmann::json::array())) {
+    if (run.value("slug", "") == slug) {
+      base.merge_patch(run.value("override", nlohmann::json::object()));
+      return base;
+    }
+  }
+  throw_at(where, slug, "expected the slug of a run of the scenario");
+}
+
+double finite_or(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
+
+SweepRow run_point(const SweepPoint& point, const std::filesystem::path& scratch, bool keep) {
+  SweepRow row;
+  row.values = point.values;
+  row.seed = point.seed;
+  row.t_min = point.run.timing.T_min;
+  const auto start = Clock::now();
+  try {
+    nlohmann::json summary;
+    {
+      output::RunRecorder recorder(scratch, point.run);
+      sim::simulate_run(point.run, recorder);
+      summary = recorder.summary();
+    }
+    row.outcome = summary["outcome"].get<std::string>();
+    row.decay_rate = summary["decay_rate"].is_number() ? summary["decay_rate"].get<double>() : NAN;
+    row.mse_final =
+        summary["mse_final"].is_number() ? summary["mse_final"].get<double>() : INFINITY;
+    TheoryOptions options;
+    options.sigma_grid = 200;
+    const RunData data = load_run_data(scratch / point.run.slug);
+    const RunTheory theory = compute_run_theory(point.run, data, options);
+    row.t_star = theory.theorem1.t_star;
+    row.theorem1 = theory.theorem1.certified;
+    row.theorem2_margin = theory.theorem2.min_margin;
+    row.theorem2 = theory.theorem2.certified;
+  } catch (const std::exception& e) {
+    row.error = e.what();
+  }
+  row.wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  if (!keep) {
+    std::error_code ec;
+    std::filesystem::remove_all(scratch, ec);
+  }
+  return row;
+}
+
+/// Cell edges around sorted values: midpoints (geometric on a log axis), ends mirrored.
+std::vector<double> edges(const SweepAxis& axis) {
+  std::vector<double> v = axis.values;
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  auto f = [&](double x) { return axis.log_scale ? std::log(x) : x; };
+  auto g = [&](double x) { return axis.log_scale ? std::exp(x) : x; };
+  std::vector<double> e(v.size() + 1);
+  const double half = v.size() > 1 ? 0.5 * (f(v[1]) - f(v[0])) : 0.5;
+  for (std::size_t i = 1; i < v.size(); ++i) e[i] = g(0.5 * (f(v[i - 1]) + f(v[i])));
+  const double half_end = v.size() > 1 ? 0.5 * (f(v.back()) - f(v[v.size() - 2])) : 0.5;
+  e.front() = g(f(v.front()) - half);
+  e.back() = g(f(v.back()) + half_end);
+  return e;
+}
+
+std::size_t index_of(const std::vector<double>& sorted, double x) {
+  return static_cast<std::size_t>(std::lower_bound(sorted.begin(), sorted.end(), x) -
+                                  sorted.begin());
+}
+
+/// Tics at the grid's own values (a log axis otherwise shows only the decades).
+std::string tics(const char* axis, const std::vector<double>& values) {
+  std::string t = fmt::format("set {}tics (", axis);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    t += fmt::format("{}{:g}", i ? ", " : "", values[i]);
+  return t + ")\n";
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+SweepSpec load_sweep(const std::filesystem::path& file) {
+  const nlohmann::json doc = config::read_json_file(file);
+  const JsonPath root;
+  SweepSpec spec;
+  spec.name = doc.value("name", file.stem().string());
+  if (!doc.contains("scenario") || !doc["scenario"].is_string()) {
+    throw_at(root / "scenario", doc.value("scenario", nlohmann::json()),
+             "expected the path of a scenario file, relative to the sweep file");
+  }
+  const auto scenario_file = file.parent_path() / doc["scenario"].get<std::string>();
+  const nlohmann::json scenario = config::read_json_file(scenario_file);
+  const nlohmann::json base = base_run_document(scenario, doc.value("run", ""), root / "run");
+  if (!doc.contains("axes") || !doc["axes"].is_array() || doc["axes"].empty() ||
+      doc["axes"].size() > 2) {
+    throw_at(root / "axes", doc.value("axes", nlohmann::json()),
+             "expected an array of 1 or 2 axes");
+  }
+  for (std::size_t a = 0; a < doc["axes"].size(); ++a) {
+    spec.axes.push_back(parse_axis(doc["axes"][a], (root / "axes")[a]));
+  }
+  for (const auto& s : doc.value("seeds", nlohmann::json::array({1}))) {
+    if (!s.is_number_integer() || s.get<long long>() < 0) {
+      throw_at(root / "seeds", s, "expected non-negative integers");
+    }
+    spec.seeds.push_back(s.get<std::uint64_t>());
+  }
+  for (const auto& m : doc.value("marks", nlohmann::json::array())) {
+    spec.marks.push_back({m.value("label", ""), m.value("at", std::vector<double>{})});
+  }
+  // The grid, axis 1 slowest, seeds fastest; every point resolved now so errors come first.
+  std::size_t cells = 1;
+  for (const auto& axis : spec.axes) cells *= axis.values.size();
+  for (std::size_t c = 0; c < cells; ++c) {
+    std::vector<double> values(spec.axes.size());
+    std::size_t rest = c;
+    for (std::size_t a = spec.axes.size(); a-- > 0;) {
+      values[a] = spec.axes[a].values[rest % spec.axes[a].values.size()];
+      rest /= spec.axes[a].values.size();
+    }
+    nlohmann::json run = base;
+    for (std::size_t a = 0; a < spec.axes.size(); ++a) set_path(run, spec.axes[a].path, values[a]);
+    for (const std::uint64_t seed : spec.seeds) {
+      const nlohmann::json point_doc = {{"name", spec.name}, {"seed", seed}, {"base", run}};
+      core::Scenario s = config::parse_scenario(point_doc, scenario_file.parent_path(), seed);
+      SweepPoint p;
+      p.index = spec.points.size();
+      p.values = values;
+      p.seed = seed;
+      p.run = std::move(s.runs.at(0));
+      p.run.slug = "run";
+      spec.points.push_back(std::move(p));
+    }
+  }
+  return spec;
+}
+
+SweepResult run_sweep(const SweepSpec& spec, const std::filesystem::path& out, int threads,
+                      bool keep_runs, const std::function<void(int, int)>& progress) {
+  SweepResult result;
+  result.threads = std::max(1, threads);
+  result.rows.resize(spec.points.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex done_mutex;
+  int done = 0;
+  const auto start = Clock::now();
+  auto worker = [&] {
+    for (std::size_t i = next++; i < spec.points.size(); i = next++) {
+      const auto scratch = out / "points" / fmt::format("{:05d}", i);
+      result.rows[i] = run_point(spec.points[i], scratch, keep_runs);
+      std::lock_guard<std::mutex> lock(done_mutex);
+      ++done;
+      if (progress) progress(done, static_cast<int>(spec.points.size()));
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < result.threads; ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  for (const auto& row : result.rows) result.job_s += row.wall_ms / 1000.0;
+  if (!keep_runs) {
+    std::error_code ec;
+    std::filesystem::remove(out / "points", ec);  // only if empty
+  }
+  return result;
+}
+
+void write_sweep_csv(const std::filesystem::path& out, const SweepSpec& spec,
+                     const SweepResult& result) {
+  std::filesystem::create_directories(out);
+  std::ofstream f(out / "sweep.csv");
+  if (!f) throw std::runtime_error("cannot write " + (out / "sweep.csv").string());
+  for (const auto& axis : spec.axes) f << axis.path << ',';
+  f << "seed,outcome,decay_rate,mse_final,T_min,theorem1_T_star,theorem1,theorem2_min_margin,"
+       "theorem2,wall_ms,error\n";
+  for (const SweepRow& r : result.rows) {
+    for (double v : r.values) f << fmt::format("{:.17g},", v);
+    std::string error = r.error;
+    std::replace(error.begin(), error.end(), ',', ';');
+    f << fmt::format("{},{},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{},{:.3f},{}\n", r.seed,
+                     r.error.empty() ? r.outcome : "failed", r.decay_rate, r.mse_final, r.t_min,
+                     r.t_star, status_word(r.theorem1), r.theorem2_margin, status_word(r.theorem2),
+                     r.wall_ms, error);
+  }
+}
+
+std::string plot_heatmap(const std::filesystem::path& out, const SweepSpec& spec,
+                         const SweepResult& result) {
+  if (spec.axes.size() != 2) return "heatmap needs two axes: skipped heatmap.png";
+  const SweepAxis& ax = spec.axes[0];
+  const SweepAxis& ay = spec.axes[1];
+  std::vector<double> xs = ax.values, ys = ay.values;
+  std::sort(xs.begin(), xs.end());
+  std::sort(ys.begin(), ys.end());
+  xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+  ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
+  const auto ex = edges(ax), ey = edges(ay);
+  struct Cell {
+    std::vector<double> rates;
+    std::map<std::string, int> outcomes;
+    std::vector<double> t_star;
+    int runs = 0;
+  };
+  std::map<std::pair<std::size_t, std::size_t>, Cell> cells;
+  for (const SweepRow& r : result.rows) {
+    if (!r.error.empty()) continue;
+    Cell& c = cells[{index_of(xs, r.values[0]), index_of(ys, r.values[1])}];
+    c.rates.push_back(finite_or(r.decay_rate, r.outcome == "diverging" ? 10.0 : -10.0));
+    ++c.outcomes[r.outcome];
+    c.t_star.push_back(finite_or(r.t_star, 1e300));
+    ++c.runs;
+  }
+  std::ostringstream data[3];  // converging, diverging, undecided majority
+  std::ostringstream boxes;
+  std::map<std::size_t, std::vector<double>> t_star_by_y;
+  for (const auto& [key, c] : cells) {
+    const auto [i, j] = key;
+    double mean = 0;
+    for (double v : c.rates) mean += v;
+    mean /= static_cast<double>(c.rates.size());
+    boxes << fmt::format("{} {} {} {} {} {} {}\n", xs[i], ys[j], ex[i], ex[i + 1], ey[j], ey[j + 1],
+                         std::clamp(mean, -3.0, 3.0));
+    std::string major = "undecided";
+    int most = -1;
+    for (const auto& [name, count] : c.outcomes) {
+      if (count > most) most = count, major = name;
+    }
+    const int slot = major == "converging" ? 0 : (major == "diverging" ? 1 : 2);
+    data[slot] << fmt::format("{} {}\n", xs[i], ys[j]);
+    for (double t : c.t_star) t_star_by_y[j].push_back(t);
+  }
+  // Theorem 1's T* drawn where it lies: as T = T*(y) when the x axis is the period.
+  std::ostringstream curve;
+  std::string t_star_note;
+  const bool x_is_period = ax.path == "timing/T" || ax.path == "timing/T/min";
+  double t_lo = INFINITY, t_hi = 0;
+  for (const auto& [j, ts] : t_star_by_y) {
+    const double t = median(ts);
+    t_lo = std::min(t_lo, t), t_hi = std::max(t_hi, t);
+    if (x_is_period && t < 1e299) curve << fmt::format("{} {}\n", t, ys[j]);
+  }
+  t_star_note = t_hi >= 1e299 ? "T* infinite (no window mixes) somewhere"
+                              : fmt::format("Theorem 1 T* (median over seeds) = {:.3g} .. {:.3g} s",
+                                            t_lo, t_hi);
+  const bool curve_visible = x_is_period && t_lo <= ex.back();
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1000,760 enhanced font 'Sans,11'\n"
+     << "set output " << gnuplot_quote((out / "heatmap.png").string()) << "\n"
+     << "set xlabel " << gnuplot_quote(ax.label) << "\nset ylabel " << gnuplot_quote(ay.label)
+     << "\n"
+     << (ax.log_scale ? "set logscale x\n" + tics("x", xs) : "")
+     << (ay.log_scale ? "set logscale y\n" + tics("y", ys) : "")
+     << fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", ex.front(), ex.back(), ey.front(),
+                    ey.back())
+     << "set cbrange [-3:3]\nset cblabel 'mean decay rate of MSE [1/s] (clipped to +-3)'\n"
+     << "set palette defined (-3 '#2166ac', 0 '#f7f7f7', 3 '#b2182b')\n"
+     << "set key outside bottom center horizontal\n"
+     << "set title "
+     << gnuplot_quote(fmt::format(
+            "{}: {} points x {} seeds. {}{}", spec.name, cells.size(), spec.seeds.size(),
+            t_star_note,
+            x_is_period && !curve_visible ? " (right of the grid: nothing certified)" : ""))
+     << "\n$boxes << EOD\n"
+     << boxes.str() << "EOD\n";
+  const char* names[3] = {"converging", "diverging", "undecided"};
+  for (int s = 0; s < 3; ++s) gp << "$" << names[s] << " << EOD\n" << data[s].str() << "EOD\n";
+  gp << "$tstar << EOD\n" << curve.str() << "EOD\n$marks << EOD\n";
+  for (const auto& m : spec.marks) {
+    if (m.at.size() == 2) gp << fmt::format("{} {} {}\n", m.at[0], m.at[1], gnuplot_quote(m.label));
+  }
+  gp << "EOD\nplot $boxes using 1:2:3:4:5:6:7 with boxxyerror fs solid 1.0 noborder lc palette "
+        "notitle";
+  const char* style[3] = {"pt 6 ps 1.3 lc rgb '#08306b'", "pt 2 ps 1.3 lc rgb '#67000d'",
+                          "pt 8 ps 1.3 lc rgb '#444444'"};
+  for (int s = 0; s < 3; ++s) {
+    if (!data[s].str().empty()) {
+      gp << ", \\\n     $" << names[s] << " using 1:2 with points " << style[s]
+         << " title 'majority " << names[s] << "'";
+    }
+  }
+  if (!curve.str().empty()) {
+    gp << ", \\\n     $tstar using 1:2 with linespoints lw 3 pt 7 lc rgb 'black' title "
+          "'Theorem 1: T* (certified for T > T*)'";
+  }
+  if (!spec.marks.empty()) {
+    gp << ", \\\n     $marks using 1:2 with points pt 3 ps 3 lw 2 lc rgb '#ff7f00' title 'paper "
+          "runs'"
+       << ", \\\n     $marks using 1:2:3 with labels offset 0,1.5 font 'Sans,11' tc rgb '#000000' "
+          "notitle";
+  }
+  gp << "\n";
+  std::ofstream(out / "heatmap.dat") << boxes.str();
+  return run_gnuplot_script(out / "heatmap.gp", gp.str());
+}
+
+}  // namespace otaform::analysis

@@ -1,0 +1,93 @@
+#pragma once
+/// `otaform sweep SWEEP.json --out DIR`: a grid over scenario fields times seeds, run in process
+/// on a pool of threads. Sweep file:
+///   { "name": "sweep-mu-T", "scenario": "paper.json", "run": "run1-mu0-T0.1",
+///     "axes": [ {"path": "timing/T", "label": "T [s]", "values": [0.1, 1], "scale": "log"},
+///               {"path": "agents/dynamics/mu/over_T", "label": "mu T", "values": [0, 1.57]} ],
+///     "seeds": [1, 2, 3],
+///     "marks": [ {"label": "run 1", "at": [0.1, 0]} ] }
+/// "scenario" is relative to the sweep file; "run" picks the run (base merged with its override)
+/// the grid starts from (default: base). A path names members of that run document, '/'-separated;
+/// members missing or not objects on the way are created (so ".../mu/over_T" turns mu = 0 into
+/// mu = {"over_T": v}). Axis 1 is the heatmap's x, axis 2 its y.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/scenario.h"
+
+namespace otaform::analysis {
+
+struct SweepAxis {
+  std::string path;
+  std::string label;
+  std::vector<double> values;
+  bool log_scale = false;
+};
+
+struct SweepMark {
+  std::string label;
+  std::vector<double> at;  ///< one coordinate per axis
+};
+
+struct SweepPoint {
+  std::size_t index = 0;
+  std::vector<double> values;  ///< one per axis
+  std::uint64_t seed = 1;
+  core::RunSpec run;  ///< resolved and validated before anything runs
+};
+
+struct SweepSpec {
+  std::string name;
+  std::vector<SweepAxis> axes;
+  std::vector<std::uint64_t> seeds;
+  std::vector<SweepMark> marks;
+  std::vector<SweepPoint> points;  ///< grid (axis 1 slowest) x seeds
+};
+
+/// Reads and validates the sweep file and every grid point's scenario. Throws
+/// config::ScenarioError naming the field ("axes[1].path ...", or the point's scenario field).
+SweepSpec load_sweep(const std::filesystem::path& file);
+
+struct SweepRow {
+  std::vector<double> values;
+  std::uint64_t seed = 1;
+  std::string outcome;
+  double decay_rate = 0.0;
+  double mse_final = 0.0;
+  double t_star = 0.0;  ///< Theorem 1 T* of the realised run (inf: no mixing window)
+  double t_min = 0.0;
+  bool theorem1 = false;
+  double theorem2_margin = 0.0;
+  bool theorem2 = false;
+  double wall_ms = 0.0;
+  std::string error;  ///< set when the point failed (the sweep carries on)
+};
+
+struct SweepResult {
+  std::vector<SweepRow> rows;  ///< in point order
+  int threads = 1;
+  double wall_s = 0.0;
+  double job_s = 0.0;  ///< sum of the points' own wall times
+};
+
+/// Runs every point on `threads` threads (each point in its own scratch folder under
+/// out/points/, removed afterwards unless keep_runs). `progress(done, total)` is called under a
+/// lock after each point.
+SweepResult run_sweep(const SweepSpec& spec, const std::filesystem::path& out, int threads,
+                      bool keep_runs, const std::function<void(int, int)>& progress = {});
+
+/// DIR/sweep.csv: one row per grid point and seed.
+void write_sweep_csv(const std::filesystem::path& out, const SweepSpec& spec,
+                     const SweepResult& result);
+
+/// DIR/heatmap.png (+ heatmap.gp, heatmap.dat): mean decay rate per cell, the majority outcome,
+/// the Theorem 1 T* curve and the marks. Needs two axes. Returns "" or the reason.
+std::string plot_heatmap(const std::filesystem::path& out, const SweepSpec& spec,
+                         const SweepResult& result);
+
+}  // namespace otaform::analysis

@@ -1,0 +1,51 @@
+#include "core/impairments.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/random_stream.h"
+
+namespace otaform::core {
+
+void draw_dropout(double dropout, std::uint64_t seed, int round, std::vector<char>& transmitted) {
+  if (dropout <= 0.0) return;
+  for (std::size_t j = 0; j < transmitted.size(); ++j) {
+    RandomStream rng(seed, StreamPurpose::kDropout, static_cast<std::uint64_t>(round), j);
+    if (rng.uniform() < dropout) transmitted[j] = 0;
+  }
+}
+
+void apply_slot_drift(double drift, std::uint64_t seed, int round, ChannelRealisation& channel) {
+  if (drift <= 0.0) return;
+  const Matrix& base = channel.links();
+  for (int i = 0; i < base.rows(); ++i) {
+    for (int j = 0; j < base.cols(); ++j) {
+      if (base(i, j) <= 0.0) continue;
+      RandomStream rng(seed, StreamPurpose::kSlotDrift, static_cast<std::uint64_t>(round),
+                       static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(j));
+      for (int s = 0; s < kNormalizationSlot; ++s) {
+        channel.xi[s](i, j) = std::min(1.0, base(i, j) * (1.0 + drift * rng.uniform(-1.0, 1.0)));
+      }
+    }
+  }
+}
+
+double noise_sigma(double snr_db) { return std::pow(10.0, -snr_db / 20.0); }
+
+void draw_receiver_noise(double snr_db, std::uint64_t seed, int round,
+                         ChannelRealisation& channel) {
+  const int n = channel.size();
+  const double sigma = noise_sigma(snr_db);
+  channel.noise.resize(n, kSlots);
+  for (int i = 0; i < n; ++i) {
+    RandomStream rng(seed, StreamPurpose::kNoise, static_cast<std::uint64_t>(round),
+                     static_cast<std::uint64_t>(i));
+    for (int s = 0; s < kSlots; s += 2) {
+      const auto [a, b] = rng.normal_pair();
+      channel.noise(i, s) = sigma * a;
+      if (s + 1 < kSlots) channel.noise(i, s + 1) = sigma * b;
+    }
+  }
+}
+
+}  // namespace otaform::core

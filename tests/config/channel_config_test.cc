@@ -1,0 +1,261 @@
+/// Channel models in scenario files: coefficient kinds, topologies, impairments and the timeline
+/// (config/scenario.schema.json, config/run_resolver.cc), their errors and their documents.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "config/scenario_document.h"
+#include "config/scenario_loader.h"
+#include "core/scenario.h"
+#include "scenario_samples.h"
+#include "temp_dir.h"
+
+namespace otaform::config {
+namespace {
+
+using nlohmann::json;
+using testing::error_of;
+using testing::generator_scenario;
+using ::testing::HasSubstr;
+
+/// The generator scenario (4 agents, T = 0.1, horizon 1: 10 rounds) with `channel` as base channel.
+json with_channel(const json& channel) {
+  json doc = generator_scenario();
+  doc["base"]["channel"] = channel;
+  return doc;
+}
+
+core::ChannelSpec channel_of(const json& channel) {
+  return parse_scenario(with_channel(channel), ".").runs.at(0).channel;
+}
+
+std::string channel_error(const json& channel) {
+  return error_of([&] { parse_scenario(with_channel(channel), "."); });
+}
+
+TEST(ChannelConfig, WithoutNewFieldsTheChannelIsThePapers) {
+  const core::ChannelSpec spec = channel_of(json::object());
+  EXPECT_EQ(spec.topology.kind, core::TopologyKind::kErdosRenyi);
+  EXPECT_EQ(spec.coefficients.kind, core::CoefficientKind::kUniform);
+  EXPECT_FALSE(spec.impairments.outages.enabled());
+  EXPECT_EQ(spec.impairments.dropout, 0.0);
+  EXPECT_EQ(spec.impairments.slot_drift, 0.0);
+  EXPECT_FALSE(spec.impairments.noise);
+  EXPECT_TRUE(spec.timeline.empty());
+  // ... and the resolved document has no impairments or timeline (hashes of older files hold).
+  const json doc = run_document(parse_scenario(with_channel(json::object()), ".").runs.at(0));
+  EXPECT_FALSE(doc["channel"].contains("impairments"));
+  EXPECT_FALSE(doc["channel"].contains("timeline"));
+}
+
+TEST(ChannelConfig, FadingKindsTakeTheirParametersAndSchemaDefaults) {
+  const auto rayleigh = channel_of({{"coefficients", {{"kind", "rayleigh"}}}}).coefficients;
+  EXPECT_EQ(rayleigh.kind, core::CoefficientKind::kRayleigh);
+  EXPECT_EQ(rayleigh.saturation, core::CoefficientSpec{}.saturation);
+  EXPECT_EQ(rayleigh.floor, core::CoefficientSpec{}.floor);
+
+  const auto rician =
+      channel_of({{"coefficients", {{"kind", "rician"}, {"k_factor", 6}, {"saturation", 2}}}})
+          .coefficients;
+  EXPECT_EQ(rician.kind, core::CoefficientKind::kRician);
+  EXPECT_EQ(rician.k_factor, 6.0);
+  EXPECT_EQ(rician.saturation, 2.0);
+
+  const auto path = channel_of({{"coefficients",
+                                 {{"kind", "path_loss"}, {"exponent", 2.5}, {"shadowing_db", 6}}}})
+                        .coefficients;
+  EXPECT_EQ(path.kind, core::CoefficientKind::kPathLoss);
+  EXPECT_EQ(path.exponent, 2.5);
+  EXPECT_EQ(path.shadowing_db, 6.0);
+  EXPECT_EQ(path.reference_distance, 1.0);
+
+  const auto fixed = channel_of({{"coefficients", {{"kind", "static"}, {"xi_min", 0.2}}}});
+  EXPECT_EQ(fixed.coefficients.kind, core::CoefficientKind::kStatic);
+  EXPECT_EQ(fixed.coefficients.xi_min, 0.2);
+}
+
+TEST(ChannelConfig, GeometricAndSwitchingTopologiesResolve) {
+  const auto geo = channel_of({{"topology", {{"kind", "geometric"}, {"radius", 4}}}}).topology;
+  EXPECT_EQ(geo.kind, core::TopologyKind::kGeometric);
+  EXPECT_EQ(geo.radius, 4.0);
+
+  const auto generated = channel_of({{"topology", {{"kind", "switching"}}}}).topology;
+  EXPECT_EQ(generated.kind, core::TopologyKind::kSwitching);
+  EXPECT_EQ(generated.period, 3);
+  EXPECT_TRUE(generated.sequence.empty());
+
+  const json graphs = json::array({json::array({{0, 1}, {1, 2}}), json::array({{2, 3}, {3, 0}})});
+  const auto listed =
+      channel_of({{"topology", {{"kind", "switching"}, {"graphs", graphs}}}}).topology;
+  EXPECT_EQ(listed.period, 2);
+  ASSERT_EQ(listed.sequence.size(), 2u);
+  EXPECT_EQ(listed.sequence[0](1, 0), 1.0);  // [transmitter 0, receiver 1]
+  EXPECT_EQ(listed.sequence[0](0, 1), 0.0);
+  EXPECT_EQ(listed.sequence[1](0, 3), 1.0);
+  EXPECT_EQ(listed.sequence[1](2, 2), 1.0);  // self-loops implied
+}
+
+TEST(ChannelConfig, ImpairmentsResolve) {
+  const auto imp = channel_of({{"impairments",
+                                {{"outages", {{"p_good_bad", 0.1}, {"p_bad_good", 0.4}}},
+                                 {"dropout", 0.05},
+                                 {"slot_drift", 0.2},
+                                 {"noise", {{"snr_db", 15}}}}}})
+                       .impairments;
+  EXPECT_EQ(imp.outages.p_good_bad, 0.1);
+  EXPECT_EQ(imp.outages.p_bad_good, 0.4);
+  EXPECT_EQ(imp.dropout, 0.05);
+  EXPECT_EQ(imp.slot_drift, 0.2);
+  EXPECT_TRUE(imp.noise);
+  EXPECT_EQ(imp.snr_db, 15.0);
+}
+
+TEST(ChannelConfig, TimelineEventsAtRoundsAndTimesAreSortedByRound) {
+  const json timeline = json::array(
+      {{{"time", 0.45}, {"coefficients", {{"kind", "rayleigh"}}}},
+       {{"round", 2}, {"leave", {1, 3}}},
+       {{"round", 7}, {"join", {1}}, {"topology", {{"kind", "ring"}}}},
+       {{"round", 3}, {"impairments", {{"dropout", 0.1}}}}});
+  const auto events = channel_of({{"timeline", timeline}}).timeline;
+  ASSERT_EQ(events.size(), 4u);
+  EXPECT_EQ(events[0].round, 2);
+  EXPECT_EQ(events[0].leave, (std::vector<int>{1, 3}));
+  EXPECT_EQ(events[1].round, 3);
+  ASSERT_TRUE(events[1].impairments);
+  EXPECT_EQ(events[1].impairments->dropout, 0.1);
+  EXPECT_EQ(events[2].round, 5);  // t_5 = 0.5 is the first instant >= 0.45
+  ASSERT_TRUE(events[2].coefficients);
+  EXPECT_EQ(events[2].coefficients->kind, core::CoefficientKind::kRayleigh);
+  EXPECT_EQ(events[2].coefficients->saturation, 3.0);  // defaults inside events too
+  EXPECT_FALSE(events[2].topology);
+  EXPECT_EQ(events[3].round, 7);
+  ASSERT_TRUE(events[3].topology);
+  EXPECT_EQ(events[3].topology->kind, core::TopologyKind::kRing);
+}
+
+TEST(ChannelConfig, ResolvedDocumentLoadsBackToTheSameSystemAndHash) {
+  const json channel = {
+      {"topology", {{"kind", "switching"}, {"graphs", json::array({json::array({{0, 1}, {1, 2}}),
+                                                                  json::array({{2, 3}, {3, 0}})})}}},
+      {"coefficients", {{"kind", "rician"}, {"k_factor", 2}}},
+      {"impairments", {{"outages", {{"p_good_bad", 0.1}, {"p_bad_good", 0.4}}},
+                       {"noise", {{"snr_db", 20}}}}},
+      {"timeline", json::array({{{"time", 0.3}, {"topology", {{"kind", "geometric"}, {"radius", 2}}},
+                                 {"coefficients", {{"kind", "path_loss"}}}},
+                                {{"round", 1}, {"leave", {2}}},
+                                {{"round", 4}, {"join", {2}}, {"impairments", {{"dropout", 0.2}}}}})}};
+  const core::Scenario original = parse_scenario(with_channel(channel), ".");
+  const core::Scenario reloaded = parse_scenario(resolved_document(original), ".");
+  ASSERT_EQ(reloaded.runs.size(), 1u);
+  EXPECT_TRUE(core::same_system(original.runs[0], reloaded.runs[0]));
+  EXPECT_EQ(original.hash, reloaded.hash);
+}
+
+TEST(ChannelConfig, EveryChannelFieldChangesTheHashAndTheSystem) {
+  const core::Scenario plain = parse_scenario(with_channel(json::object()), ".");
+  const std::vector<json> changed = {
+      {{"coefficients", {{"kind", "rayleigh"}}}},
+      {{"topology", {{"kind", "geometric"}, {"radius", 1}}}},
+      {{"impairments", {{"dropout", 0.1}}}},
+      {{"impairments", {{"slot_drift", 0.1}}}},
+      {{"impairments", {{"noise", {{"snr_db", 10}}}}}},
+      {{"impairments", {{"outages", {{"p_good_bad", 0.1}, {"p_bad_good", 0.5}}}}}},
+      {{"timeline", json::array({{{"round", 1}, {"leave", {0}}}})}},
+  };
+  for (const json& channel : changed) {
+    const core::Scenario other = parse_scenario(with_channel(channel), ".");
+    EXPECT_NE(other.hash, plain.hash) << channel.dump();
+    EXPECT_FALSE(core::same_system(plain.runs[0], other.runs[0])) << channel.dump();
+  }
+}
+
+// --- errors ---------------------------------------------------------------------------------
+
+TEST(ChannelConfigErrors, RicianNeedsItsKFactor) {
+  EXPECT_EQ(channel_error({{"coefficients", {{"kind", "rician"}}}}),
+            "base.channel.coefficients: missing required field 'k_factor'");
+}
+
+TEST(ChannelConfigErrors, OutOfRangeFadingParametersAreNamed) {
+  EXPECT_THAT(channel_error({{"coefficients", {{"kind", "rayleigh"}, {"floor", 0}}}}),
+              HasSubstr("base.channel.coefficients.floor = 0, expected a floor 0 < floor <= 1"));
+  EXPECT_THAT(channel_error({{"coefficients", {{"kind", "path_loss"}, {"k_factor", 1}}}}),
+              HasSubstr("unknown field 'k_factor'"));
+}
+
+TEST(ChannelConfigErrors, GeometricNeedsARadius) {
+  EXPECT_EQ(channel_error({{"topology", {{"kind", "geometric"}}}}),
+            "base.channel.topology: missing required field 'radius'");
+}
+
+TEST(ChannelConfigErrors, SwitchingPeriodAboveTheSwarmSizeIsRejected) {
+  EXPECT_EQ(channel_error({{"topology", {{"kind", "switching"}, {"period", 5}}}}),
+            "base.channel.topology.period = 5, expected 2 <= period <= n = 4 (each round's "
+            "receivers are the agents i = k mod period)");
+}
+
+TEST(ChannelConfigErrors, SwitchingGraphsMustUniteIntoAStronglyConnectedGraph) {
+  const json graphs = json::array({json::array({{0, 1}}), json::array({{1, 2}, {2, 3}})});
+  EXPECT_THAT(channel_error({{"topology", {{"kind", "switching"}, {"graphs", graphs}}}}),
+              HasSubstr("expected graphs whose union is strongly connected"));
+  const json bad_id = json::array({json::array({{0, 9}}), json::array({{1, 2}})});
+  EXPECT_EQ(channel_error({{"topology", {{"kind", "switching"}, {"graphs", bad_id}}}}),
+            "base.channel.topology.graphs[0][0][1] = 9, expected an agent id in 0..3 (of 4 agents)");
+  EXPECT_THAT(channel_error({{"topology", {{"kind", "switching"}, {"period", 3},
+                                           {"graphs", json::array({json::array({{0, 1}}),
+                                                                   json::array({{1, 0}})})}}}}),
+              HasSubstr("base.channel.topology.period = 3, expected period = 2"));
+}
+
+TEST(ChannelConfigErrors, ImpairmentRangesAreChecked) {
+  EXPECT_EQ(channel_error({{"impairments", {{"dropout", 1}}}}),
+            "base.channel.impairments.dropout = 1, expected a dropout probability 0 <= q < 1 (a "
+            "transmitter misses a round)");
+  EXPECT_EQ(channel_error({{"impairments", {{"noise", json::object()}}}}),
+            "base.channel.impairments.noise: missing required field 'snr_db'");
+  EXPECT_THAT(channel_error({{"impairments", {{"fading", 1}}}}),
+              HasSubstr("base.channel.impairments: unknown field 'fading'"));
+}
+
+TEST(ChannelConfigErrors, EventNeedsExactlyOneOfRoundAndTime) {
+  EXPECT_THAT(channel_error({{"timeline", json::array({{{"round", 1}, {"time", 0.1},
+                                                         {"leave", {0}}}})}}),
+              HasSubstr("base.channel.timeline[0] = "));
+  EXPECT_THAT(channel_error({{"timeline", json::array({{{"leave", {0}}, {"join", {1}}}})}}),
+              HasSubstr("expected exactly one of \"round\" and \"time\""));
+}
+
+TEST(ChannelConfigErrors, EventsBeyondTheRunAreRejected) {
+  EXPECT_EQ(channel_error({{"timeline", json::array({{{"round", 10}, {"leave", {0}}}})}}),
+            "base.channel.timeline[0].round = 10, expected a round < 10 (the run's rounds)");
+  EXPECT_THAT(channel_error({{"timeline", json::array({{{"time", 0.95}, {"leave", {0}}}})}}),
+              HasSubstr("base.channel.timeline[0].time = 0.95, expected a time <= t_9"));
+}
+
+TEST(ChannelConfigErrors, EventAgentIdsMustBeInTheSwarm) {
+  EXPECT_EQ(channel_error({{"timeline", json::array({{{"round", 1}, {"leave", {4}}}})}}),
+            "base.channel.timeline[0].leave[0] = 4, expected an agent id in 0..3 (of 4 agents)");
+}
+
+TEST(ChannelConfigErrors, EventWithNothingToDoIsRejected) {
+  EXPECT_THAT(channel_error({{"timeline", json::array({{{"round", 1}}})}}),
+              HasSubstr("base.channel.timeline[0]"));
+}
+
+TEST(ChannelConfigErrors, EventModelsAreCheckedLikeTheBaseChannel) {
+  EXPECT_EQ(channel_error({{"timeline", json::array({{{"round", 1},
+                                                       {"coefficients", {{"kind", "rician"}}}}})}}),
+            "base.channel.timeline[0].coefficients: missing required field 'k_factor'");
+}
+
+TEST(ChannelConfig, ReadyScenariosLoad) {
+  for (const char* name : {"static.json", "rayleigh.json", "rician.json", "path_loss.json",
+                           "outages.json", "dropout.json", "slot_impairments.json",
+                           "switching.json", "timeline.json"}) {
+    SCOPED_TRACE(name);
+    EXPECT_NO_THROW(load_scenario(std::filesystem::path(OTAFORM_REPO_DIR) / "scenarios" / name));
+  }
+}
+
+}  // namespace
+}  // namespace otaform::config

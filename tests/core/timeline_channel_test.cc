@@ -1,0 +1,87 @@
+#include "core/timeline_channel.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace otaform::core {
+namespace {
+
+constexpr int kN = 5;
+const std::vector<Vec2> kOrigin(kN, Vec2::Zero());
+
+ChannelRealisation realise(const ChannelModel& model, int round) {
+  ChannelRealisation r;
+  model.realise(round, kOrigin, r);
+  return r;
+}
+
+TEST(Timeline, WithoutEventsTheTimelineIsItsSetting) {
+  ChannelSpec spec;
+  const TimelineChannel timeline(spec, kN, 3);
+  const SettingChannel setting(spec, kN, 3);
+  for (int k = 0; k < 10; ++k) EXPECT_EQ(realise(timeline, k).links(), realise(setting, k).links());
+}
+
+TEST(Timeline, AModelSwitchedInAtARoundDrawsWhatItWouldHaveDrawnFromTheStart) {
+  ChannelSpec spec;  // uniform over Erdos-Renyi
+  ChannelEvent event;
+  event.round = 4;
+  event.topology = TopologySpec{TopologyKind::kComplete};
+  event.coefficients = CoefficientSpec{};
+  event.coefficients->kind = CoefficientKind::kRayleigh;
+  spec.timeline = {event};
+  ChannelSpec after;
+  after.topology = *event.topology;
+  after.coefficients = *event.coefficients;
+
+  const TimelineChannel timeline(spec, kN, 8);
+  const SettingChannel before_model(ChannelSpec{}, kN, 8);
+  const SettingChannel after_model(after, kN, 8);
+
+  for (int k = 0; k < 10; ++k) {
+    const SettingChannel& expected = k < 4 ? before_model : after_model;
+    EXPECT_EQ(realise(timeline, k).links(), realise(expected, k).links()) << "round " << k;
+  }
+}
+
+TEST(Timeline, AnAgentOutOfTheChannelNeitherSendsNorReceivesUntilItJoins) {
+  ChannelSpec spec;
+  spec.topology.kind = TopologyKind::kComplete;
+  ChannelEvent leave;
+  leave.round = 2;
+  leave.leave = {3};
+  ChannelEvent join;
+  join.round = 5;
+  join.join = {3};
+  spec.timeline = {join, leave};  // out of order: sorted by round
+  const TimelineChannel timeline(spec, kN, 2);
+  const std::vector<SlotVector> amplitudes(kN, SlotVector(1.0, 2.0, 1.0));
+
+  for (int k = 0; k < 8; ++k) {
+    const ChannelRealisation r = realise(timeline, k);
+    const bool out = k >= 2 && k < 5;
+    EXPECT_EQ(r.transmitted[3] == 0, out) << "round " << k;
+    EXPECT_EQ(r.links().row(3).isZero(), out) << "round " << k;
+    std::vector<Aggregate> aggregates;
+    superpose(r, amplitudes, r.transmitted, aggregates);
+    EXPECT_EQ(aggregates[3].valid, !out) << "round " << k;
+    EXPECT_EQ(aggregates[0].contributors, out ? kN - 1 : kN) << "round " << k;
+    EXPECT_EQ(timeline.present(k)[3] == 0, out);
+  }
+}
+
+TEST(Timeline, ImpairmentsCanBeSwitchedOnAtARound) {
+  ChannelSpec spec;
+  ChannelEvent noisy;
+  noisy.round = 3;
+  noisy.impairments = ImpairmentSpec{};
+  noisy.impairments->noise = true;
+  noisy.impairments->snr_db = 20.0;
+  spec.timeline = {noisy};
+  const TimelineChannel timeline(spec, kN, 4);
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(realise(timeline, k).noise.size() != 0, k >= 3);
+}
+
+}  // namespace
+}  // namespace otaform::core

@@ -1,0 +1,190 @@
+/// System tests of the channel models in the distributed runtime: `otaform run` (real processes
+/// over Fast DDS) reproduces `otaform sim` bit for bit under every channel family, including
+/// transmitter dropout, Gilbert-Elliott outages, geometric topologies and path loss from the
+/// agents' reported positions, switching topologies, timeline events and slot impairments; and
+/// the node-to-node baseline matches over-the-air under TDMA without noise, dropout and agents
+/// leaving the channel included. Domains 120..129. Scenarios: tests/system/runtime_channel_scenarios.
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+const std::string kBin = OTAFORM_BIN_DIR;
+const std::string kScenarios = RUNTIME_CHANNEL_SCENARIO_DIR;
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag)
+      : path_(fs::path(::testing::TempDir()) /
+              ("otaform_channel_" + tag + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+/// Runs a command to completion (SIGKILL at the timeout), output into `log`; the exit code, or -1.
+int run(std::vector<std::string> args, const fs::path& log, milliseconds timeout) {
+  std::vector<std::string> env_text;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    if (entry.rfind("OTAFORM_DOMAIN=", 0) != 0 && entry.rfind("OTAFORM_TRANSPORT=", 0) != 0) {
+      env_text.push_back(entry);
+    }
+  }
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<char*> envp;
+  for (auto& e : env_text) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = 0;
+  const bool spawned =
+      posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data()) == 0;
+  posix_spawn_file_actions_destroy(&actions);
+  if (!spawned) return -2;
+  const auto deadline = Clock::now() + timeout;
+  int status = 0;
+  while (::waitpid(pid, &status, WNOHANG) != pid) {
+    if (Clock::now() > deadline) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+int otaform_sim(const std::string& file, const fs::path& out) {
+  return run({kBin + "/otaform", "sim", kScenarios + "/" + file, "--out", out.string(),
+              "--no-plots"},
+             out.string() + ".log", milliseconds(20000));
+}
+
+int otaform_run(const std::string& file, const fs::path& out, int domain) {
+  return run({kBin + "/otaform", "run", kScenarios + "/" + file, "--out", out.string(),
+              "--domain", std::to_string(domain), "--transport", "shm", "--no-plots",
+              "--discovery-timeout", "10", "--round-timeout", "5"},
+             out.string() + ".log", milliseconds(45000));
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+/// rounds.csv without its latency_ms column (wall clock, only in distributed runs).
+std::vector<std::string> rounds_without_latency(const fs::path& file) {
+  std::vector<std::string> rows = lines(read_text(file));
+  if (rows.empty()) return rows;
+  std::vector<std::string> header;
+  std::istringstream cells(rows[0]);
+  for (std::string cell; std::getline(cells, cell, ',');) header.push_back(cell);
+  std::size_t latency = header.size();
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    if (header[c] == "latency_ms") latency = c;
+  }
+  for (std::string& row : rows) {
+    std::vector<std::string> parts;
+    std::string cell;
+    std::istringstream in(row);
+    while (std::getline(in, cell, ',')) parts.push_back(cell);
+    if (!row.empty() && row.back() == ',') parts.emplace_back();
+    std::string kept;
+    for (std::size_t c = 0; c < parts.size(); ++c) {
+      if (c != latency) kept += parts[c] + ",";
+    }
+    row = kept;
+  }
+  return rows;
+}
+
+const std::vector<std::string> kModelSlugs = {"rayleigh_outages", "rician",   "dropout",
+                                              "geometric",        "timeline", "drift_noise"};
+const std::vector<std::string> kN2nSlugs = {"dropout", "geometric", "timeline"};
+
+TEST(RuntimeChannel, RunMatchesSimUnderEveryChannelFamily) {
+  constexpr int kDomain = 120;
+  TempDir dir("models");
+  const fs::path sim = dir.path() / "sim";
+  const fs::path dist = dir.path() / "run";
+  ASSERT_EQ(otaform_sim("runtime_channel_models.json", sim), 0)
+      << read_text(sim.string() + ".log");
+  ASSERT_EQ(otaform_run("runtime_channel_models.json", dist, kDomain), 0)
+      << read_text(dist.string() + ".log");
+  for (const auto& slug : kModelSlugs) {
+    SCOPED_TRACE(slug);
+    const std::string sim_agents = read_text(sim / slug / "agents.csv");
+    ASSERT_GT(lines(sim_agents).size(), 10u);
+    EXPECT_TRUE(sim_agents == read_text(dist / slug / "agents.csv"))
+        << "agents.csv differs between sim and run";
+    const auto sim_rounds = rounds_without_latency(sim / slug / "rounds.csv");
+    const auto run_rounds = rounds_without_latency(dist / slug / "rounds.csv");
+    ASSERT_EQ(sim_rounds.size(), run_rounds.size());
+    for (std::size_t r = 0; r < sim_rounds.size(); ++r) {
+      EXPECT_EQ(sim_rounds[r], run_rounds[r]) << "rounds.csv row " << r;
+    }
+  }
+}
+
+TEST(RuntimeChannel, NodeToNodeMatchesOtaWithDropoutAndAgentsLeaving) {
+  constexpr int kOtaDomain = 121;
+  constexpr int kN2nDomain = 122;
+  TempDir dir("n2n");
+  const fs::path ota = dir.path() / "ota";
+  const fs::path n2n = dir.path() / "n2n";
+  ASSERT_EQ(otaform_run("runtime_channel_ota.json", ota, kOtaDomain), 0)
+      << read_text(ota.string() + ".log");
+  ASSERT_EQ(otaform_run("runtime_channel_n2n.json", n2n, kN2nDomain), 0)
+      << read_text(n2n.string() + ".log");
+  for (const auto& slug : kN2nSlugs) {
+    SCOPED_TRACE(slug);
+    const std::string a = read_text(ota / slug / "agents.csv");
+    ASSERT_GT(lines(a).size(), 10u);
+    EXPECT_TRUE(a == read_text(n2n / slug / "agents.csv"))
+        << "agents.csv differs between OTA and node-to-node";
+  }
+}
+
+}  // namespace
