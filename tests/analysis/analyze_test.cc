@@ -100,3 +100,30 @@ TEST(AnalyzeDirectory, MissingScenarioRecordIsAnError) {
 
 }  // namespace
 }  // namespace otaform::analysis
+
+namespace otaform::analysis {
+namespace {
+
+TEST(AnalyzePaper, MuZeroHasBetterTheorem2MarginsAndNothingIsCalledDivergent) {
+  TempDir tmp;
+  const core::Scenario s =
+      config::load_scenario(std::filesystem::path(OTAFORM_REPO_DIR) / "scenarios/paper.json");
+  const nlohmann::json summary = simulate_and_analyze(tmp, s);
+  ASSERT_EQ(summary["runs"].size(), 3u);
+  const nlohmann::json& mu0 = summary["runs"][0]["theory"]["theorem2"];
+  const nlohmann::json& mu_pi = summary["runs"][1]["theory"]["theorem2"];
+  // The paper's argument: the rotating field (mu = pi/(2T)) bends the paths away from the
+  // segments toward the references, so its a-posteriori margins are worse at the same T.
+  EXPECT_GT(mu0["min_margin"].get<double>(), mu_pi["min_margin"].get<double>());
+  EXPECT_GT(mu0["median_margin"].get<double>(), mu_pi["median_margin"].get<double>());
+  for (const auto& run : summary["runs"]) {
+    for (const char* theorem : {"theorem1", "theorem2"}) {
+      const std::string status = run["theory"][theorem]["status"];
+      EXPECT_TRUE(status == "certified" || status == "not certified") << status;
+    }
+  }
+  EXPECT_EQ(summary["runs"][1]["outcome"], "diverging");  // what happened, not what a bound says
+}
+
+}  // namespace
+}  // namespace otaform::analysis
