@@ -3,7 +3,8 @@
 /// transmitter dropout, Gilbert-Elliott outages, geometric topologies and path loss from the
 /// agents' reported positions, switching topologies, timeline events and slot impairments; and
 /// the node-to-node baseline matches over-the-air under TDMA without noise, dropout and agents
-/// leaving the channel included. Domains 120..129. Scenarios: tests/system/runtime_channel_scenarios.
+/// leaving the channel included. Domains 120..129. Scenarios:
+/// tests/system/runtime_channel_scenarios.
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -20,90 +21,29 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "process_harness.h"
 
 namespace {
 
-namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-using std::chrono::milliseconds;
+using namespace otaform::system_test;  // NOLINT(google-build-using-namespace)
 
 const std::string kBin = OTAFORM_BIN_DIR;
 const std::string kScenarios = RUNTIME_CHANNEL_SCENARIO_DIR;
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag)
-      : path_(fs::path(::testing::TempDir()) /
-              ("otaform_channel_" + tag + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-/// Runs a command to completion (SIGKILL at the timeout), output into `log`; the exit code, or -1.
 int run(std::vector<std::string> args, const fs::path& log, milliseconds timeout) {
-  std::vector<std::string> env_text;
-  for (char** e = environ; *e != nullptr; ++e) {
-    const std::string entry(*e);
-    if (entry.rfind("OTAFORM_DOMAIN=", 0) != 0 && entry.rfind("OTAFORM_TRANSPORT=", 0) != 0) {
-      env_text.push_back(entry);
-    }
-  }
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<char*> envp;
-  for (auto& e : env_text) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = 0;
-  const bool spawned =
-      posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data()) == 0;
-  posix_spawn_file_actions_destroy(&actions);
-  if (!spawned) return -2;
-  const auto deadline = Clock::now() + timeout;
-  int status = 0;
-  while (::waitpid(pid, &status, WNOHANG) != pid) {
-    if (Clock::now() > deadline) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, nullptr, 0);
-      return -1;
-    }
-    std::this_thread::sleep_for(milliseconds(10));
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return run_to_completion(std::move(args), log, timeout);
 }
 
 int otaform_sim(const std::string& file, const fs::path& out) {
-  return run({kBin + "/otaform", "sim", kScenarios + "/" + file, "--out", out.string(),
-              "--no-plots"},
-             out.string() + ".log", milliseconds(20000));
+  return run(
+      {kBin + "/otaform", "sim", kScenarios + "/" + file, "--out", out.string(), "--no-plots"},
+      out.string() + ".log", milliseconds(20000));
 }
 
 int otaform_run(const std::string& file, const fs::path& out, int domain) {
-  return run({kBin + "/otaform", "run", kScenarios + "/" + file, "--out", out.string(),
-              "--domain", std::to_string(domain), "--transport", "shm", "--no-plots",
-              "--discovery-timeout", "10", "--round-timeout", "5"},
+  return run({kBin + "/otaform", "run", kScenarios + "/" + file, "--out", out.string(), "--domain",
+              std::to_string(domain), "--transport", "shm", "--no-plots", "--discovery-timeout",
+              "10", "--round-timeout", "5"},
              out.string() + ".log", milliseconds(45000));
 }
 
@@ -149,8 +89,7 @@ TEST(RuntimeChannel, RunMatchesSimUnderEveryChannelFamily) {
   TempDir dir("models");
   const fs::path sim = dir.path() / "sim";
   const fs::path dist = dir.path() / "run";
-  ASSERT_EQ(otaform_sim("runtime_channel_models.json", sim), 0)
-      << read_text(sim.string() + ".log");
+  ASSERT_EQ(otaform_sim("runtime_channel_models.json", sim), 0) << read_text(sim.string() + ".log");
   ASSERT_EQ(otaform_run("runtime_channel_models.json", dist, kDomain), 0)
       << read_text(dist.string() + ".log");
   for (const auto& slug : kModelSlugs) {

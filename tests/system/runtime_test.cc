@@ -24,117 +24,16 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "process_harness.h"
 
 namespace {
 
-namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-using std::chrono::milliseconds;
+using namespace otaform::system_test;  // NOLINT(google-build-using-namespace)
 
 const std::string kBin = OTAFORM_BIN_DIR;
 const std::string kScenarios = RUNTIME_SCENARIO_DIR;
 
 std::string scenario(const std::string& name) { return kScenarios + "/" + name; }
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-/// A fresh directory per test, removed afterwards.
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag)
-      : path_(fs::path(::testing::TempDir()) /
-              ("otaform_runtime_" + tag + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-/// A child process, stdout and stderr into one file; SIGKILLed if still running at destruction.
-class Child {
- public:
-  Child(std::vector<std::string> args, const fs::path& log) : log_(log) {
-    std::vector<std::string> env_text;
-    for (char** e = environ; *e != nullptr; ++e) {
-      const std::string entry(*e);
-      if (entry.rfind("OTAFORM_DOMAIN=", 0) != 0 && entry.rfind("OTAFORM_TRANSPORT=", 0) != 0) {
-        env_text.push_back(entry);
-      }
-    }
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    std::vector<char*> envp;
-    for (auto& e : env_text) envp.push_back(e.data());
-    envp.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    spawned_ = posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), envp.data()) == 0;
-    posix_spawn_file_actions_destroy(&actions);
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-
-  ~Child() {
-    if (spawned_ && !reaped_) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-
-  pid_t pid() const { return pid_; }
-  bool running() {
-    if (!spawned_ || reaped_) return false;
-    int status = 0;
-    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-      reaped_ = true;
-      code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      return false;
-    }
-    return true;
-  }
-
-  /// The exit code (128 + signal if killed by one), or -1 if it had to be killed at the deadline.
-  int wait(milliseconds timeout) {
-    if (!spawned_) return -2;
-    const auto deadline = Clock::now() + timeout;
-    while (running()) {
-      if (Clock::now() > deadline) {
-        ::kill(pid_, SIGKILL);
-        ::waitpid(pid_, nullptr, 0);
-        reaped_ = true;
-        return -1;
-      }
-      std::this_thread::sleep_for(milliseconds(10));
-    }
-    return code_;
-  }
-
-  std::string output() const { return read_text(log_); }
-
- private:
-  fs::path log_;
-  pid_t pid_ = 0;
-  bool spawned_ = false;
-  bool reaped_ = false;
-  int code_ = -3;
-};
 
 // --- /proc scanning -------------------------------------------------------------------------
 
@@ -277,9 +176,20 @@ nlohmann::json read_json(const fs::path& path) {
 }
 
 std::vector<std::string> common_run_args(const std::string& file, const fs::path& out, int domain) {
-  return {kBin + "/otaform", "run", scenario(file), "--out", out.string(), "--domain",
-          std::to_string(domain), "--transport", "shm", "--no-plots", "--discovery-timeout", "10",
-          "--round-timeout", "5"};
+  return {kBin + "/otaform",
+          "run",
+          scenario(file),
+          "--out",
+          out.string(),
+          "--domain",
+          std::to_string(domain),
+          "--transport",
+          "shm",
+          "--no-plots",
+          "--discovery-timeout",
+          "10",
+          "--round-timeout",
+          "5"};
 }
 
 int run_launcher(const std::string& file, const fs::path& out, int domain, std::string* output) {
@@ -332,7 +242,8 @@ TEST(RuntimeEquivalence, RunMatchesSimOnShortHorizon) {
       ASSERT_EQ(run_rounds[r].size(), sim_rounds[0].size()) << "row " << r;
       for (std::size_t c = 0; c < sim_rounds[0].size(); ++c) {
         if (c == latency) continue;
-        EXPECT_EQ(sim_rounds[r][c], run_rounds[r][c]) << "row " << r << " column " << sim_rounds[0][c];
+        EXPECT_EQ(sim_rounds[r][c], run_rounds[r][c])
+            << "row " << r << " column " << sim_rounds[0][c];
       }
       EXPECT_TRUE(sim_rounds[r][latency].empty()) << "sim row " << r << " has a latency";
       if (!run_rounds[r][latency].empty()) {
@@ -440,10 +351,9 @@ std::unique_ptr<Child> start_orchestrator(const std::string& file, int domain, d
                                           const fs::path& dir) {
   return std::make_unique<Child>(
       std::vector<std::string>{kBin + "/otaform-orchestrator", "--scenario", scenario(file),
-                               "--out", (dir / "out").string(), "--domain",
-                               std::to_string(domain), "--transport", "shm",
-                               "--discovery-timeout", std::to_string(timeout_s), "--no-plots",
-                               "--no-progress"},
+                               "--out", (dir / "out").string(), "--domain", std::to_string(domain),
+                               "--transport", "shm", "--discovery-timeout",
+                               std::to_string(timeout_s), "--no-plots", "--no-progress"},
       dir / "orchestrator.log");
 }
 
