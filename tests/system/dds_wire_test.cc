@@ -3,91 +3,33 @@
 /// by side. Shows content filtering, more than 10 keyed instances, the transient-local start-up
 /// and the Status handshake naming who is missing.
 
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
-#include <cstdlib>
-#include <fstream>
+#include <cstdio>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
-extern char** environ;
+#include "process_harness.h"
 
 namespace {
 
 using std::chrono::milliseconds;
 
-/// A child process with its stdout in a file; killed if it outlives its deadline.
+/// A dds_echo process on a domain and transport, with its output in a file.
 class Child {
  public:
   Child(const std::vector<std::string>& args, int domain, const std::string& transport)
       : out_path_(::testing::TempDir() + "dds_echo_" + std::to_string(::getpid()) + "_" +
-                  std::to_string(count_++) + ".out") {
-    std::vector<std::string> env_text;
-    for (char** e = environ; *e != nullptr; ++e) {
-      const std::string entry(*e);
-      if (entry.rfind("OTAFORM_DOMAIN=", 0) != 0 && entry.rfind("OTAFORM_TRANSPORT=", 0) != 0) {
-        env_text.push_back(entry);
-      }
-    }
-    env_text.push_back("OTAFORM_DOMAIN=" + std::to_string(domain));
-    env_text.push_back("OTAFORM_TRANSPORT=" + transport);
-    std::vector<char*> argv;
-    std::vector<std::string> all = {DDS_ECHO_PATH};
-    all.insert(all.end(), args.begin(), args.end());
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    std::vector<char*> envp;
-    for (auto& e : env_text) envp.push_back(e.data());
-    envp.push_back(nullptr);
-
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_path_.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    spawned_ = posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), envp.data()) == 0;
-    posix_spawn_file_actions_destroy(&actions);
-  }
-
-  ~Child() {
-    if (spawned_ && !reaped_) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-    std::remove(out_path_.c_str());
-  }
+                  std::to_string(count_++) + ".out"),
+        process_(with_echo(args), out_path_,
+                 {"OTAFORM_DOMAIN=" + std::to_string(domain), "OTAFORM_TRANSPORT=" + transport}) {}
+  ~Child() { std::remove(out_path_.c_str()); }
 
   /// The exit code, or -1 if it had to be killed at the deadline.
-  int wait(milliseconds timeout) {
-    if (!spawned_) return -2;
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    int status = 0;
-    while (::waitpid(pid_, &status, WNOHANG) == 0) {
-      if (std::chrono::steady_clock::now() > deadline) {
-        ::kill(pid_, SIGKILL);
-        ::waitpid(pid_, &status, 0);
-        reaped_ = true;
-        return -1;
-      }
-      std::this_thread::sleep_for(milliseconds(10));
-    }
-    reaped_ = true;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-
-  std::string output() const {
-    std::ifstream in(out_path_);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-  }
+  int wait(milliseconds timeout) { return process_.wait(timeout); }
+  std::string output() const { return process_.output(); }
 
   /// Every value of `key=value` lines in the output.
   std::vector<std::string> values(const std::string& key) const {
@@ -105,11 +47,14 @@ class Child {
   }
 
  private:
+  static std::vector<std::string> with_echo(const std::vector<std::string>& args) {
+    std::vector<std::string> all = {DDS_ECHO_PATH};
+    all.insert(all.end(), args.begin(), args.end());
+    return all;
+  }
   static inline int count_ = 0;
   std::string out_path_;
-  pid_t pid_ = 0;
-  bool spawned_ = false;
-  bool reaped_ = false;
+  otaform::system_test::Child process_;
 };
 
 struct Transport {

@@ -54,7 +54,11 @@ class TempDir {
 /// A child process, stdout and stderr into one file; SIGKILLed if still running at destruction.
 class Child {
  public:
-  Child(std::vector<std::string> args, const fs::path& log) : log_(log) {
+  /// Starts args[0] with OTAFORM_DOMAIN / OTAFORM_TRANSPORT removed from the environment (tests
+  /// pass domains explicitly) and `extra_env` ("NAME=value") added.
+  Child(std::vector<std::string> args, const fs::path& log,
+        const std::vector<std::string>& extra_env = {})
+      : log_(log) {
     std::vector<std::string> env_text;
     for (char** e = environ; *e != nullptr; ++e) {
       const std::string entry(*e);
@@ -62,6 +66,7 @@ class Child {
         env_text.push_back(entry);
       }
     }
+    env_text.insert(env_text.end(), extra_env.begin(), extra_env.end());
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);

@@ -420,58 +420,62 @@ TEST(RuntimeLauncher, NothingLeftAfterSuccess) {
   EXPECT_TRUE(still_alive(seen).empty());
 }
 
+/// The long-horizon scenario under `otaform run` with all 6 children seen and rounds flowing.
+struct LongRun {
+  Child launcher;
+  std::vector<ProcInfo> kids;
+  std::set<pid_t> seen;
+  fs::path rounds;
+
+  LongRun(const TempDir& dir, int domain)
+      : launcher(common_run_args("runtime_long.json", dir.path() / "out", domain),
+                 dir.path() / "launcher.log"),
+        kids(wait_children(launcher.pid(), 6, milliseconds(5000))),
+        rounds(dir.path() / "out" / "default" / "rounds.csv") {
+    for (const auto& p : kids) seen.insert(p.pid);
+    const auto started = Clock::now() + milliseconds(8000);
+    while (Clock::now() < started && (!fs::exists(rounds) || fs::file_size(rounds) < 2000)) {
+      std::this_thread::sleep_for(milliseconds(50));
+    }
+  }
+};
+
 TEST(RuntimeLauncher, NothingLeftAfterAgentKilled) {
   constexpr int kDomain = 146;
   TempDir dir("killed");
-  Child launcher(common_run_args("runtime_long.json", dir.path() / "out", kDomain),
-                 dir.path() / "launcher.log");
-  const auto kids = wait_children(launcher.pid(), 6, milliseconds(5000));
-  ASSERT_EQ(kids.size(), 6u) << describe(kids) << launcher.output();
-  std::set<pid_t> seen;
-  for (const auto& p : kids) seen.insert(p.pid);
-  // Let the run get going (rounds flowing), then kill -9 one agent.
-  const fs::path rounds = dir.path() / "out" / "default" / "rounds.csv";
-  const auto started = Clock::now() + milliseconds(8000);
-  while (Clock::now() < started && (!fs::exists(rounds) || fs::file_size(rounds) < 2000)) {
-    std::this_thread::sleep_for(milliseconds(50));
-  }
+  LongRun run(dir, kDomain);
+  Child& launcher = run.launcher;
+  ASSERT_EQ(run.kids.size(), 6u) << describe(run.kids) << launcher.output();
+  // The run is going (rounds flowing): kill -9 one agent.
   pid_t victim = -1;
-  for (const auto& p : kids) {
+  for (const auto& p : run.kids) {
     for (std::size_t i = 0; i + 1 < p.argv.size(); ++i) {
       if (p.argv[i] == "--id" && p.argv[i + 1] == "1") victim = p.pid;
     }
   }
-  ASSERT_GT(victim, 0) << describe(kids);
+  ASSERT_GT(victim, 0) << describe(run.kids);
   ASSERT_EQ(::kill(victim, SIGKILL), 0);
   const int rc = launcher.wait(milliseconds(15000));
   EXPECT_NE(rc, 0) << launcher.output();
   EXPECT_NE(rc, -1) << "launcher did not exit after a child was killed\n" << launcher.output();
   const auto left = wait_no_leftovers(launcher.pid(), kDomain, milliseconds(1000));
   EXPECT_TRUE(left.empty()) << describe(left);
-  EXPECT_TRUE(still_alive(seen).empty());
+  EXPECT_TRUE(still_alive(run.seen).empty());
 }
 
 TEST(RuntimeLauncher, NothingLeftAfterSigint) {
   constexpr int kDomain = 147;
   TempDir dir("sigint");
-  Child launcher(common_run_args("runtime_long.json", dir.path() / "out", kDomain),
-                 dir.path() / "launcher.log");
-  const auto kids = wait_children(launcher.pid(), 6, milliseconds(5000));
-  ASSERT_EQ(kids.size(), 6u) << describe(kids) << launcher.output();
-  std::set<pid_t> seen;
-  for (const auto& p : kids) seen.insert(p.pid);
-  const fs::path rounds = dir.path() / "out" / "default" / "rounds.csv";
-  const auto started = Clock::now() + milliseconds(8000);
-  while (Clock::now() < started && (!fs::exists(rounds) || fs::file_size(rounds) < 2000)) {
-    std::this_thread::sleep_for(milliseconds(50));
-  }
-  EXPECT_TRUE(fs::exists(rounds)) << "run never started\n" << launcher.output();
+  LongRun run(dir, kDomain);
+  Child& launcher = run.launcher;
+  ASSERT_EQ(run.kids.size(), 6u) << describe(run.kids) << launcher.output();
+  EXPECT_TRUE(fs::exists(run.rounds)) << "run never started\n" << launcher.output();
   ASSERT_EQ(::kill(launcher.pid(), SIGINT), 0);
   const int rc = launcher.wait(milliseconds(10000));
   EXPECT_EQ(rc, 130) << launcher.output();
   const auto left = wait_no_leftovers(launcher.pid(), kDomain, milliseconds(1000));
   EXPECT_TRUE(left.empty()) << describe(left);
-  EXPECT_TRUE(still_alive(seen).empty());
+  EXPECT_TRUE(still_alive(run.seen).empty());
 }
 
 // --- bad scenario ---------------------------------------------------------------------------
