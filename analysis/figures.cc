@@ -4,27 +4,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "output/gnuplot.h"
+
 namespace otaform::analysis {
 
-bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
-
-std::string gnuplot_quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string run_gnuplot_script(const std::filesystem::path& script, const std::string& text) {
-  if (!have_gnuplot()) return "gnuplot not found: skipped " + script.stem().string() + ".png";
-  std::ofstream(script) << text;
-  const std::string cmd = "gnuplot " + gnuplot_quote(script.string()) + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) return "gnuplot failed on " + script.string() + " (exit " + std::to_string(rc) + ")";
-  return "";
-}
+using output::gnuplot_quote;
+using output::run_gnuplot_script;
 
 namespace {
 

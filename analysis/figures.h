@@ -26,9 +26,5 @@ std::string plot_margins(const std::filesystem::path& dir, const std::vector<Fig
 std::string plot_theory_figures(const std::filesystem::path& dir,
                                 const std::vector<FigureRun>& runs);
 
-/// Shared with the sweep heatmap: gnuplot available, quoting, running a script file.
-bool have_gnuplot();
-std::string gnuplot_quote(const std::string& s);
-std::string run_gnuplot_script(const std::filesystem::path& script, const std::string& text);
 
 }  // namespace otaform::analysis

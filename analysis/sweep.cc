@@ -19,10 +19,14 @@
 #include "config/scenario_error.h"
 #include "config/scenario_loader.h"
 #include "core/outcome.h"
+#include "output/gnuplot.h"
 #include "output/run_recorder.h"
 #include "sim/simulator.h"
 
 namespace otaform::analysis {
+
+using output::gnuplot_quote;
+using output::run_gnuplot_script;
 namespace {
 
 using config::JsonPath;

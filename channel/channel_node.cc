@@ -11,6 +11,21 @@
 #include "core/wmac.h"
 
 namespace otaform::channel {
+namespace {
+
+/// A message to `receiver` for the round of `tick`, carrying its flow interval (t_k, t_{k+1}].
+template <class Msg>
+Msg addressed(int receiver, const idl::TickMsg& tick) {
+  Msg m;
+  m.receiver = receiver;
+  m.run = tick.run;
+  m.round = tick.round;
+  m.t = tick.t;
+  m.t_next = tick.t_next;
+  return m;
+}
+
+}  // namespace
 
 ChannelNode::ChannelNode(const runtime::ProcessOptions& options) : scenario_(options.load()) {
   node_ = std::make_unique<idl::Participant>(
@@ -114,12 +129,13 @@ void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
 bool ChannelNode::too_far_ahead(idl::RoundId id, const char* what) {
   // Lockstep keeps at most the current and the next round in flight; anything further ahead is
   // a faulty or hostile sender, and buffering it would let it grow this process without bound.
-  const bool ahead = id.run == current_.run ? id.round > current_.round + kLookahead
-                                            : !(id.run == current_.run + 1 && id.round <= kLookahead);
+  const bool ahead = id.run == current_.run
+                         ? id.round > current_.round + kLookahead
+                         : !(id.run == current_.run + 1 && id.round <= kLookahead);
   if (!ahead) return false;
   ++rejected_;
-  spdlog::warn("channel: rejected {} of run {} round {}: expected run {} round {}..{}", what, id.run,
-               id.round, current_.run, current_.round, current_.round + kLookahead);
+  spdlog::warn("channel: rejected {} of run {} round {}: expected run {} round {}..{}", what,
+               id.run, id.round, current_.run, current_.round, current_.round + kLookahead);
   return true;
 }
 
@@ -174,13 +190,8 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
       // gets one message, of weight 0, so that it completes the round holding its reference.
       if (links.empty()) links.push_back({i, core::SlotVector(0.0, 0.0, 1.0), 0.0});
       for (const auto& l : links) {
-        idl::LinkMsg m;
-        m.receiver = i;
+        idl::LinkMsg m = addressed<idl::LinkMsg>(i, tick);
         m.transmitter = l.transmitter;
-        m.run = tick.run;
-        m.round = tick.round;
-        m.t = tick.t;
-        m.t_next = tick.t_next;
         m.value = l.amplitude.head<2>();
         m.weight = l.weight;
         m.link_count = static_cast<int>(links.size());
@@ -191,12 +202,7 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
     std::vector<core::Aggregate> aggregates;
     core::superpose(realisation, amplitudes, transmitted, aggregates);
     for (int i = 0; i < n; ++i) {
-      idl::AggregateMsg m;
-      m.receiver = i;
-      m.run = tick.run;
-      m.round = tick.round;
-      m.t = tick.t;
-      m.t_next = tick.t_next;
+      idl::AggregateMsg m = addressed<idl::AggregateMsg>(i, tick);
       m.nu = aggregates[i].nu;
       m.zeta = aggregates[i].zeta;
       m.contributors = aggregates[i].contributors;

@@ -35,7 +35,7 @@ void add_run_command(CLI::App& app, const std::string& log_level, int& exit_code
     launch->out_dir = common->out_dir(s);
     launch->plots = common->plots;
     launch->log_level = log_level;
-    exit_code = deploy::launch_local(*launch);
+    exit_code = deploy::launch_local(*launch, s);
   });
 }
 

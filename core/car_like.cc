@@ -27,11 +27,7 @@ double arc_over_chord(double phi) { return phi == 0.0 ? 1.0 : phi / std::sin(phi
 CarLike::CarLike(const CarLikeParams& params)
     : params_(params), max_curvature_(std::tan(params.max_steering) / params.wheelbase) {}
 
-State CarLike::initial_state(const Vec2& p, double heading) const {
-  State x(3);
-  x << p, heading;
-  return x;
-}
+State CarLike::initial_state(const Vec2& p, double heading) const { return pose_state(p, heading); }
 
 double CarLike::min_turning_radius() const { return 1.0 / max_curvature_; }
 

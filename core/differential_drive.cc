@@ -19,9 +19,7 @@ double scale_for(const Vec2& wheels, double max_wheel_speed) {
 DifferentialDrive::DifferentialDrive(const DifferentialDriveParams& params) : params_(params) {}
 
 State DifferentialDrive::initial_state(const Vec2& p, double heading) const {
-  State x(3);
-  x << p, heading;
-  return x;
+  return pose_state(p, heading);
 }
 
 Vec2 DifferentialDrive::demanded_wheel_speeds(const State& x, const Vec2& r) const {

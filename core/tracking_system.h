@@ -15,6 +15,13 @@ struct TrackingBound {
   double lambda = 0.0;
 };
 
+/// The state [x, y, th] of the planar pose models (unicycle, differential drive, car-like).
+inline State pose_state(const Vec2& p, double heading) {
+  State x(3);
+  x << p, heading;
+  return x;
+}
+
 class TrackingSystem {
  public:
   virtual ~TrackingSystem() = default;

@@ -35,9 +35,7 @@ Vec2 headway_control(const UnicycleParams& params, const Vec2& p, double th, con
 Unicycle::Unicycle(const UnicycleParams& params) : params_(params) {}
 
 State Unicycle::initial_state(const Vec2& p, double heading) const {
-  State x(3);
-  x << p, heading;
-  return x;
+  return pose_state(p, heading);
 }
 
 Vec2 Unicycle::headway_point(const State& x, const Vec2& r) const {

@@ -17,8 +17,6 @@
 #include <thread>
 #include <vector>
 
-#include "config/scenario_loader.h"
-
 namespace otaform::deploy {
 namespace {
 
@@ -122,9 +120,7 @@ void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
 
 }  // namespace
 
-int launch_local(const LaunchOptions& opt) {
-  // Validate before anything starts: a bad scenario costs no process.
-  const core::Scenario scenario = config::load_scenario(opt.scenario, opt.seed);
+int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   std::size_t n = 0;
   for (const auto& run : scenario.runs) n = std::max(n, run.agents.size());
   const std::filesystem::path bin = opt.bin_dir.empty() ? self_dir() : opt.bin_dir;

@@ -8,6 +8,8 @@
 #include <optional>
 #include <string>
 
+#include "core/scenario.h"
+
 namespace otaform::deploy {
 
 struct LaunchOptions {
@@ -23,8 +25,9 @@ struct LaunchOptions {
   std::filesystem::path bin_dir;  ///< where otaform-agent & co live (default: beside otaform)
 };
 
-/// Runs the deployment; returns the exit code (the orchestrator's, or 1 when a process failed,
-/// 130 on SIGINT / SIGTERM). Process logs go to DIR/logs/<name>.log.
-int launch_local(const LaunchOptions& options);
+/// Runs the deployment of `scenario`, already loaded (and so validated: a bad scenario costs no
+/// process) from options.scenario with options.seed; returns the exit code (the orchestrator's,
+/// or 1 when a process failed, 130 on SIGINT / SIGTERM). Process logs go to DIR/logs/<name>.log.
+int launch_local(const LaunchOptions& options, const core::Scenario& scenario);
 
 }  // namespace otaform::deploy

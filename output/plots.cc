@@ -8,52 +8,30 @@
 #include <sstream>
 
 #include "output/csv_table.h"
+#include "output/gnuplot.h"
 
 namespace otaform::output {
-namespace {
-
-std::string quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string run_gnuplot(const std::filesystem::path& script) {
-  const std::string cmd = "gnuplot " + quote(script.string()) + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) return "gnuplot failed on " + script.string() + " (exit " + std::to_string(rc) + ")";
-  return "";
-}
-
-bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
-
-}  // namespace
+namespace {}  // namespace
 
 std::string plot_mse(const std::filesystem::path& out_dir, const std::vector<PlottedRun>& runs) {
-  if (!have_gnuplot()) return "gnuplot not found: skipped mse.png (tools/setup.sh installs it)";
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1000,650 enhanced font 'Sans,11'\n"
-     << "set output " << quote((out_dir / "mse.png").string()) << "\n"
+     << "set output " << gnuplot_quote((out_dir / "mse.png").string()) << "\n"
      << "set datafile separator ','\nset logscale y\nset format y '10^{%L}'\n"
      << "set xlabel 't [s]'\nset ylabel 'formation MSE'\nset grid\nset key outside top center "
         "horizontal\n"
      << "set title 'Formation error over time'\nplot ";
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const auto csv = out_dir / runs[r].slug / "rounds.csv";
-    gp << (r ? ", \\\n     " : "") << quote(csv.string())
-       << " using 't':'mse' with lines lw 2 title " << quote(runs[r].label);
+    gp << (r ? ", \\\n     " : "") << gnuplot_quote(csv.string())
+       << " using 't':'mse' with lines lw 2 title " << gnuplot_quote(runs[r].label);
   }
   gp << "\n";
   const auto script = out_dir / "mse.gp";
-  std::ofstream(script) << gp.str();
-  return run_gnuplot(script);
+  return run_gnuplot_script(script, gp.str());
 }
 
 std::string plot_trajectories(const std::filesystem::path& out_dir, const PlottedRun& run) {
-  if (!have_gnuplot()) return "gnuplot not found: skipped trajectories.png";
   const auto dir = out_dir / run.slug;
   CsvTable table;
   if (std::string err = table.read(dir / "agents.csv"); !err.empty()) return err;
@@ -78,10 +56,10 @@ std::string plot_trajectories(const std::filesystem::path& out_dir, const Plotte
 
   std::ostringstream gp;
   gp << "set terminal pngcairo size 800,800 enhanced font 'Sans,11'\n"
-     << "set output " << quote((dir / "trajectories.png").string()) << "\n"
+     << "set output " << gnuplot_quote((dir / "trajectories.png").string()) << "\n"
      << "set size ratio -1\nset grid\nset xlabel 'x'\nset ylabel 'y'\nset key outside bottom "
         "center horizontal\n"
-     << "set title " << quote("Trajectories: " + run.label) << "\n";
+     << "set title " << gnuplot_quote("Trajectories: " + run.label) << "\n";
   for (const auto& [id, pts] : paths) {
     const std::size_t stride = pts.size() / 3000 + 1;  // keep the script small on long runs
     gp << "$path" << id << " << EOD\n";
@@ -106,8 +84,7 @@ std::string plot_trajectories(const std::filesystem::path& out_dir, const Plotte
   gp << "$final with points pt 7 ps 1.5 lc rgb 'black' title 'final', "
      << "$target with points pt 6 ps 2.5 lw 2 lc rgb 'red' title 'formation target'\n";
   const auto script = dir / "trajectories.gp";
-  std::ofstream(script) << gp.str();
-  return run_gnuplot(script);
+  return run_gnuplot_script(script, gp.str());
 }
 
 std::string plot_all(const std::filesystem::path& out_dir, const std::vector<PlottedRun>& runs) {
