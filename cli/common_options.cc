@@ -4,6 +4,8 @@
 
 #include <sstream>
 
+#include "config/scenario_loader.h"
+
 namespace otaform::cli {
 
 void CommonOptions::add_to(CLI::App& cmd) {
@@ -11,7 +13,8 @@ void CommonOptions::add_to(CLI::App& cmd) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd.add_option("--out,-o", out, "Output directory (default: out/<scenario name>)");
-  cmd.add_option("--seed", seed, "Override the scenario's seed (every run's seed)");
+  cmd.add_option("--seed", seed, "Override the scenario's seed (every run's seed)")
+      ->check(CLI::Validator([](std::string& s) { return config::seed_option_error(s); }, "SEED"));
   cmd.add_flag("!--no-plots", plots, "Skip the PNG figures");
 }
 

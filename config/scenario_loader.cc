@@ -87,4 +87,11 @@ core::Scenario load_scenario(const std::filesystem::path& file,
   return parse_scenario(read_json_file(file), file.parent_path(), seed_override);
 }
 
+std::string seed_option_error(const std::string& text) {
+  const bool digits = !text.empty() && text.size() <= 19 &&
+                      text.find_first_not_of("0123456789") == std::string::npos;
+  if (digits && std::stoull(text) < (1ULL << 63)) return "";
+  return "--seed = " + text + ", expected an integer in [0, 2^63)";
+}
+
 }  // namespace otaform::config

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 
 #include "core/scenario.h"
 
@@ -24,5 +25,9 @@ core::Scenario load_scenario(const std::filesystem::path& file,
 /// The same for a parsed document; trace files are looked up relative to `base_dir`.
 core::Scenario parse_scenario(const nlohmann::json& doc, const std::filesystem::path& base_dir,
                               std::optional<std::uint64_t> seed_override = {});
+
+/// Checks a --seed given on a command line: empty when it is an integer in [0, 2^63) (the range
+/// a scenario file accepts), else the reason.
+std::string seed_option_error(const std::string& text);
 
 }  // namespace otaform::config

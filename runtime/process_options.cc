@@ -20,7 +20,8 @@ void ProcessOptions::add_to(CLI::App& app) {
   app.add_option("--scenario", scenario, "Scenario file (every process reads the same one)")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--seed", seed, "Override the scenario's seed");
+  app.add_option("--seed", seed, "Override the scenario's seed")
+      ->check(CLI::Validator([](std::string& s) { return config::seed_option_error(s); }, "SEED"));
   app.add_option("--domain", domain, "DDS domain id 0..232 (default: $OTAFORM_DOMAIN, else 0)")
       ->check(CLI::Range(0, 232));
   app.add_option("--transport", transport,

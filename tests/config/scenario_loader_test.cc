@@ -541,3 +541,19 @@ TEST(Determinism, SeedOverrideReplacesTheScenarioSeedAndEveryRunSeed) {
 
 }  // namespace
 }  // namespace otaform::config
+
+namespace otaform::config {
+namespace {
+
+TEST(SeedOption, AcceptsTheFileRangeAndNamesAnythingElse) {
+  EXPECT_EQ(seed_option_error("0"), "");
+  EXPECT_EQ(seed_option_error("9223372036854775807"), "");
+  EXPECT_EQ(seed_option_error("-1"), "--seed = -1, expected an integer in [0, 2^63)");
+  EXPECT_EQ(seed_option_error("9223372036854775808"),
+            "--seed = 9223372036854775808, expected an integer in [0, 2^63)");
+  EXPECT_EQ(seed_option_error("7x"), "--seed = 7x, expected an integer in [0, 2^63)");
+  EXPECT_EQ(seed_option_error(""), "--seed = , expected an integer in [0, 2^63)");
+}
+
+}  // namespace
+}  // namespace otaform::config
