@@ -6,8 +6,12 @@
 #include <chrono>
 #include <thread>
 
+#include "config/channel_command.h"
+#include "config/scenario_document.h"
+#include "config/scenario_error.h"
 #include "core/metrics.h"
 #include "core/overloaded.h"
+#include "core/schedule.h"
 #include "core/wmac.h"
 
 namespace otaform::channel {
@@ -27,14 +31,19 @@ Msg addressed(int receiver, const idl::TickMsg& tick) {
 
 }  // namespace
 
-ChannelNode::ChannelNode(const runtime::ProcessOptions& options) : scenario_(options.load()) {
+ChannelNode::ChannelNode(const runtime::ProcessOptions& options)
+    : scenario_(options.load()),
+      base_dir_(std::filesystem::path(options.scenario).parent_path()) {
   node_ = std::make_unique<idl::Participant>(
       options.participant(scenario_, "channel", idl::kRoleChannel, -1));
   aggregate_writer_ = &node_->create_writer<idl::AggregateMsg>();
   link_writer_ = &node_->create_writer<idl::LinkMsg>();
   report_writer_ = &node_->create_writer<idl::ChannelReportMsg>();
+  ack_writer_ = &node_->create_writer<idl::ChannelCommandAckMsg>();
   node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); });
   node_->create_reader<idl::BroadcastMsg>([this](const idl::BroadcastMsg& m) { inbox_.push(m); });
+  node_->create_reader<idl::ChannelCommandMsg>(
+      [this](const idl::ChannelCommandMsg& m) { inbox_.push(m); });
   node_->create_reader<idl::ControlMsg>([this](const idl::ControlMsg& m) {
     // Acted on here, not via the inbox: it must also end the start-up wait.
     if (m.command == "shutdown" || m.command == "abort") shutdown_.store(true);
@@ -67,6 +76,7 @@ int ChannelNode::run() {
     std::visit(core::Overloaded{
                    [this](const idl::TickMsg& m) { on_tick(m); },
                    [this](const idl::BroadcastMsg& m) { on_broadcast(m); },
+                   [this](const idl::ChannelCommandMsg& m) { on_command(m); },
                },
                *event);
   }
@@ -139,9 +149,61 @@ bool ChannelNode::too_far_ahead(idl::RoundId id, const char* what) {
   return true;
 }
 
+void ChannelNode::on_command(const idl::ChannelCommandMsg& msg) {
+  const auto key = std::make_pair(msg.issuer, msg.seq);
+  auto it = answered_.find(key);
+  if (it == answered_.end()) {
+    it = answered_.emplace(key, apply_command(msg)).first;
+  } else {
+    spdlog::info("channel: command {} #{} again: answered as before", msg.issuer, msg.seq);
+  }
+  ack_writer_->write(it->second);
+}
+
+idl::ChannelCommandAckMsg ChannelNode::apply_command(const idl::ChannelCommandMsg& msg) {
+  idl::ChannelCommandAckMsg ack;
+  ack.issuer = msg.issuer;
+  ack.seq = msg.seq;
+  ack.run = current_.run;
+  ack.applied_round = current_.round;
+  if (current_.run >= scenario_.runs.size()) {
+    ack.reason = "the deployment has run all its " + std::to_string(scenario_.runs.size()) +
+                 " runs: no run in progress to apply it to";
+    spdlog::warn("channel: refused command {} #{}: {}", msg.issuer, msg.seq, ack.reason);
+    return ack;
+  }
+  const core::RunSpec& spec = scenario_.runs[current_.run];
+  core::ChannelEvent event;
+  try {
+    event = config::parse_channel_command(msg.body, spec, static_cast<int>(current_.round),
+                                          base_dir_);
+  } catch (const config::ScenarioError& e) {
+    ack.reason = e.what();
+    spdlog::warn("channel: refused command {} #{}: {}", msg.issuer, msg.seq, ack.reason);
+    return ack;
+  }
+  const nlohmann::json document = config::event_document(event);
+  ack.accepted = true;
+  ack.applied_round = static_cast<std::uint32_t>(event.round);
+  ack.applied_t = core::Schedule(spec.timing, spec.seed).t(event.round);
+  ack.event = document.dump();
+  injections_[current_.run].push_back(
+      {event, {{"issuer", msg.issuer}, {"seq", msg.seq}, {"event", document}}});
+  // The model of the run in progress is rebuilt with the event in its timeline; the rounds
+  // before event.round draw exactly what they drew (the model is a function of the round).
+  if (model_run_ && *model_run_ == current_.run) start_run(current_.run);
+  spdlog::info("channel: command {} #{} accepted: {} from run {} round {} (t = {})", msg.issuer,
+               msg.seq, ack.event, ack.run, ack.applied_round, ack.applied_t);
+  return ack;
+}
+
 void ChannelNode::start_run(std::uint32_t run) {
   const core::RunSpec& spec = scenario_.runs[run];
-  model_ = core::make_channel_model(spec.channel, static_cast<int>(spec.agents.size()), spec.seed);
+  live_channel_ = spec.channel;
+  for (const Injection& injection : injections_[run]) {
+    live_channel_.timeline.push_back(injection.event);
+  }
+  model_ = core::make_channel_model(live_channel_, static_cast<int>(spec.agents.size()), spec.seed);
   model_run_ = run;
   spdlog::debug("channel: run {} ({}) starts", run, spec.slug);
 }
@@ -182,10 +244,13 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
   const bool node_to_node =
       scenario_.runs[tick.run].channel.protocol == core::Protocol::kNodeToNode;
   int contributors = 0;
+  std::vector<core::Aggregate> aggregates;
   if (node_to_node) {
+    aggregates.resize(n);
     for (int i = 0; i < n; ++i) {
       auto links = core::decode_links(realisation, amplitudes, transmitted, i);
       contributors += static_cast<int>(links.size());
+      aggregates[i] = core::combine_decoded(links);  // what receiver i will compute (metrics)
       // A receiver that decoded nothing (its own broadcast dropped, no neighbour heard) still
       // gets one message, of weight 0, so that it completes the round holding its reference.
       if (links.empty()) links.push_back({i, core::SlotVector(0.0, 0.0, 1.0), 0.0});
@@ -199,7 +264,6 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
       }
     }
   } else {
-    std::vector<core::Aggregate> aggregates;
     core::superpose(realisation, amplitudes, transmitted, aggregates);
     for (int i = 0; i < n; ++i) {
       idl::AggregateMsg m = addressed<idl::AggregateMsg>(i, tick);
@@ -223,6 +287,14 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
                                               : core::round_transmissions(links).ota);
   report.contributors_total = static_cast<std::uint32_t>(contributors);
   report.h = core::realised_weights(realisation, transmitted);
+  report.hull_excess = core::hull_excess(realisation, amplitudes, transmitted, aggregates);
+  report.events =
+      static_cast<std::uint32_t>(core::channel_events_at(live_channel_, static_cast<int>(tick.round)));
+  nlohmann::json injected = nlohmann::json::array();
+  for (const Injection& injection : injections_[tick.run]) {
+    if (injection.event.round == static_cast<int>(tick.round)) injected.push_back(injection.record);
+  }
+  if (!injected.empty()) report.injected = injected.dump();
   report_writer_->write(report);
 }
 

@@ -4,11 +4,21 @@
 /// the same object the simulator uses), superposes slot by slot (normalization slot included)
 /// and publishes one Aggregate per receiver, or, for the node-to-node baseline, one LinkMessage
 /// per active link; then a ChannelReport with the round's counts and H_k.
+///
+/// Channel commands (otaform inject) change the channel of the run in progress: a command is
+/// validated like a timeline entry, added to the run's timeline from the next round the channel
+/// has not yet drawn (or the later round it names), and answered with a ChannelCommandAck; the
+/// ChannelReport of the round where it takes effect carries it, so the metrics name that round.
+/// The run is then exactly the run of the scenario with that event in its timeline.
 
 #include <atomic>
+#include <filesystem>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -28,7 +38,12 @@ class ChannelNode {
   int run();
 
  private:
-  using Event = std::variant<idl::TickMsg, idl::BroadcastMsg>;
+  using Event = std::variant<idl::TickMsg, idl::BroadcastMsg, idl::ChannelCommandMsg>;
+  /// An accepted command: its event and how the report names it ({issuer, seq, event}).
+  struct Injection {
+    core::ChannelEvent event;
+    nlohmann::json record;
+  };
   struct PendingRound {
     std::optional<idl::TickMsg> tick;
     std::vector<std::optional<idl::BroadcastMsg>> broadcasts;
@@ -37,6 +52,10 @@ class ChannelNode {
 
   void on_tick(const idl::TickMsg& tick);
   void on_broadcast(const idl::BroadcastMsg& msg);
+  void on_command(const idl::ChannelCommandMsg& msg);
+  /// The ack of a new command: validates it against the run in progress and, when accepted,
+  /// adds it to that run's timeline.
+  idl::ChannelCommandAckMsg apply_command(const idl::ChannelCommandMsg& msg);
   PendingRound& pending(idl::RoundId id);
   /// True (logged, counted) for a round beyond what lockstep can have in flight.
   bool too_far_ahead(idl::RoundId id, const char* what);
@@ -51,6 +70,10 @@ class ChannelNode {
   idl::RoundId current_{};  ///< the next round to run
   std::optional<std::uint32_t> model_run_;
   std::unique_ptr<core::ChannelModel> model_;
+  core::ChannelSpec live_channel_;  ///< run model_run_'s channel, its injections included
+  std::map<std::uint32_t, std::vector<Injection>> injections_;  ///< accepted, by run
+  std::map<std::pair<std::string, std::uint32_t>, idl::ChannelCommandAckMsg> answered_;
+  std::filesystem::path base_dir_;  ///< trace files of commands are relative to the scenario
   std::map<std::pair<std::uint32_t, std::uint32_t>, PendingRound> pending_;
   std::uint64_t rejected_ = 0;
   std::atomic<bool> shutdown_{false};  ///< set by a shutdown/abort Control (DDS thread)
@@ -58,6 +81,7 @@ class ChannelNode {
   idl::Writer<idl::AggregateMsg>* aggregate_writer_ = nullptr;
   idl::Writer<idl::LinkMsg>* link_writer_ = nullptr;
   idl::Writer<idl::ChannelReportMsg>* report_writer_ = nullptr;
+  idl::Writer<idl::ChannelCommandAckMsg>* ack_writer_ = nullptr;
 };
 
 }  // namespace otaform::channel

@@ -1,12 +1,13 @@
-# The `otaform` executable: subcommands sim, run, analyze, sweep.
+# The `otaform` executable: subcommands sim, run, inject, analyze, sweep.
 add_executable(otaform
   analyze_command.cc
   common_options.cc
+  inject_command.cc
   main.cc
   run_command.cc
   sim_command.cc
   sweep_command.cc
 )
 target_link_libraries(otaform PRIVATE
-  otaform::analysis otaform::config otaform::deploy otaform::sim otaform::output
+  otaform::analysis otaform::config otaform::deploy otaform::runtime otaform::sim otaform::output
   CLI11::CLI11 spdlog::spdlog otaform_warnings)

@@ -28,6 +28,11 @@ void add_run_command(CLI::App& app, const std::string& log_level, int& exit_code
   cmd->add_option("--round-timeout", launch->round_timeout_s,
                   "Seconds without progress before a run fails")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--real-time-factor", launch->real_time_factor,
+                  "Pace the sampling clock against the wall clock: t_k at start + t_k / factor "
+                  "(1 = real time; default 0 = lockstep, as fast as rounds complete). Results "
+                  "are the same; pacing leaves time to watch or inject")
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([common, launch, &log_level, &exit_code]() {
     const core::Scenario s = config::load_scenario(common->scenario, common->seed);
     launch->scenario = common->scenario;

@@ -23,6 +23,7 @@ endforeach()
 
 add_library(otaform_config
   agent_resolver.cc
+  channel_command.cc
   embedded_schemas.cc
   json_file.cc
   json_path.cc

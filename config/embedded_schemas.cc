@@ -18,6 +18,12 @@ const SchemaValidator& run_validator() {
   return validator;
 }
 
+const SchemaValidator& channel_event_validator() {
+  static const SchemaValidator validator(nlohmann::json::parse(scenario_schema_text()),
+                                         "channel_event");
+  return validator;
+}
+
 const SchemaValidator& trace_file_validator() {
   static const SchemaValidator validator(nlohmann::json::parse(trace_schema_text()));
   return validator;

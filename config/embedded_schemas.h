@@ -19,6 +19,8 @@ std::string_view trace_schema_text();
 const SchemaValidator& scenario_file_validator();
 /// Validates one run document (the "run" definition: base, or base merged with an override).
 const SchemaValidator& run_validator();
+/// Validates one channel event (the "channel_event" definition: a timeline entry, an injection).
+const SchemaValidator& channel_event_validator();
 /// Validates trace files.
 const SchemaValidator& trace_file_validator();
 

@@ -14,8 +14,12 @@ nlohmann::json read_json_file(const std::filesystem::path& file) {
   if (!in) throw ScenarioError(file.string(), "", "cannot open the file");
   std::ostringstream text;
   text << in.rdbuf();
+  return parse_json_text(text.str(), file.string());
+}
+
+nlohmann::json parse_json_text(const std::string& text, const std::string& where) {
   try {
-    return nlohmann::json::parse(text.str());
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     // nlohmann: "[json.exception.parse_error.101] parse error at line 3, column 5: <detail>".
     static const std::regex kPosition("parse error at line ([0-9]+), column ([0-9]+): (.*)");
@@ -26,7 +30,7 @@ nlohmann::json read_json_file(const std::filesystem::path& file) {
                                               m.str(2) + " (byte " + std::to_string(e.byte) +
                                               "): " + m.str(3)
                                         : "invalid JSON: " + what;
-    throw ScenarioError(file.string(), "", expectation);
+    throw ScenarioError(where, "", expectation);
   }
 }
 

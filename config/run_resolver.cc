@@ -226,29 +226,9 @@ std::vector<core::ChannelEvent> resolve_timeline(const json& timeline, const Jso
                                                  const core::RunSpec& run,
                                                  const std::filesystem::path& base_dir,
                                                  TraceCache& traces) {
-  const int n = static_cast<int>(run.agents.size());
   std::vector<core::ChannelEvent> events;
   for (std::size_t e = 0; e < timeline.size(); ++e) {
-    const json& entry = timeline[e];
-    const JsonPath where = path[e];
-    core::ChannelEvent event;
-    event.round = event_round(entry, where, run);
-    if (const auto t = entry.find("topology"); t != entry.end()) {
-      event.topology = resolve_topology(*t, where / "topology", n);
-    }
-    if (const auto c = entry.find("coefficients"); c != entry.end()) {
-      event.coefficients = resolve_coefficients(*c, where / "coefficients", run, base_dir, traces);
-    }
-    if (const auto i = entry.find("impairments"); i != entry.end()) {
-      event.impairments = resolve_impairments(*i);
-    }
-    if (const auto l = entry.find("leave"); l != entry.end()) {
-      event.leave = agent_ids(*l, where / "leave", n);
-    }
-    if (const auto j = entry.find("join"); j != entry.end()) {
-      event.join = agent_ids(*j, where / "join", n);
-    }
-    events.push_back(std::move(event));
+    events.push_back(resolve_channel_event(timeline[e], path[e], run, base_dir, traces));
   }
   std::stable_sort(events.begin(), events.end(),
                    [](const auto& a, const auto& b) { return a.round < b.round; });
@@ -274,6 +254,31 @@ core::ChannelSpec resolve_channel(const json& channel, const JsonPath& path,
 }
 
 }  // namespace
+
+core::ChannelEvent resolve_channel_event(const nlohmann::json& entry, const JsonPath& where,
+                                         const core::RunSpec& run,
+                                         const std::filesystem::path& base_dir,
+                                         TraceCache& traces) {
+  const int n = static_cast<int>(run.agents.size());
+  core::ChannelEvent event;
+  event.round = event_round(entry, where, run);
+  if (const auto t = entry.find("topology"); t != entry.end()) {
+    event.topology = resolve_topology(*t, where / "topology", n);
+  }
+  if (const auto c = entry.find("coefficients"); c != entry.end()) {
+    event.coefficients = resolve_coefficients(*c, where / "coefficients", run, base_dir, traces);
+  }
+  if (const auto i = entry.find("impairments"); i != entry.end()) {
+    event.impairments = resolve_impairments(*i);
+  }
+  if (const auto l = entry.find("leave"); l != entry.end()) {
+    event.leave = agent_ids(*l, where / "leave", n);
+  }
+  if (const auto j = entry.find("join"); j != entry.end()) {
+    event.join = agent_ids(*j, where / "join", n);
+  }
+  return event;
+}
 
 std::size_t max_rounds(const core::TimingSpec& timing) {
   return static_cast<std::size_t>(std::floor(timing.horizon / timing.T_min + 1e-9));

@@ -22,6 +22,14 @@ struct RunContext {
 /// Everything but label and slug. Throws ScenarioError naming the field under `context.path`.
 core::RunSpec resolve_run(const nlohmann::json& run, const RunContext& context, TraceCache& traces);
 
+/// One channel event of a run's timeline (validated and defaulted against the schema's
+/// "channel_event"): its round ("round", or the first t_k >= "time", checked < the run's rounds),
+/// topology, coefficients, impairments, leave and join (ids < n). Throws ScenarioError at `path`.
+core::ChannelEvent resolve_channel_event(const nlohmann::json& event, const JsonPath& path,
+                                         const core::RunSpec& run,
+                                         const std::filesystem::path& base_dir,
+                                         TraceCache& traces);
+
 /// Upper bound on the rounds of a run: floor(horizon / T_min + 1e-9) (exact for a fixed T).
 std::size_t max_rounds(const core::TimingSpec& timing);
 

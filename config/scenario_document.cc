@@ -130,16 +130,6 @@ bool unimpaired(const core::ImpairmentSpec& i) {
   return !i.outages.enabled() && i.dropout == 0.0 && i.slot_drift == 0.0 && !i.noise;
 }
 
-json event_document(const core::ChannelEvent& event) {
-  json doc = {{"round", event.round}};
-  if (event.topology) doc["topology"] = topology_document(*event.topology);
-  if (event.coefficients) doc["coefficients"] = coefficients_document(*event.coefficients);
-  if (event.impairments) doc["impairments"] = impairments_document(*event.impairments);
-  if (!event.leave.empty()) doc["leave"] = event.leave;
-  if (!event.join.empty()) doc["join"] = event.join;
-  return doc;
-}
-
 /// Impairments and timeline appear only when the run has them, so that scenarios written before
 /// they existed keep their documents and hashes.
 json channel_document(const core::ChannelSpec& channel) {
@@ -156,6 +146,16 @@ json channel_document(const core::ChannelSpec& channel) {
 }
 
 }  // namespace
+
+nlohmann::json event_document(const core::ChannelEvent& event) {
+  json doc = {{"round", event.round}};
+  if (event.topology) doc["topology"] = topology_document(*event.topology);
+  if (event.coefficients) doc["coefficients"] = coefficients_document(*event.coefficients);
+  if (event.impairments) doc["impairments"] = impairments_document(*event.impairments);
+  if (!event.leave.empty()) doc["leave"] = event.leave;
+  if (!event.join.empty()) doc["join"] = event.join;
+  return doc;
+}
 
 std::string model_name(const core::DynamicsSpec& dynamics) {
   constexpr const char* kNames[] = {"single_integrator", "unicycle", "double_integrator",

@@ -13,6 +13,9 @@ namespace otaform::config {
 /// out. Valid against the schema's "run" definition. A trace is referred to by trace_path.
 nlohmann::json run_document(const core::RunSpec& run);
 
+/// A timeline event as a scenario file writes it: {"round": k, ...} with only what it changes.
+nlohmann::json event_document(const core::ChannelEvent& event);
+
 /// A scenario file equivalent to `scenario`: base = the first run's document, and every run's
 /// override = the merge patch from base to its own document. parse_scenario reads it back to the
 /// same runs. Throws std::invalid_argument for a scenario without runs.

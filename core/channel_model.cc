@@ -1,5 +1,6 @@
 #include "core/channel_model.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -70,6 +71,12 @@ void SettingChannel::realise(int round, const std::vector<Vec2>& positions,
 std::unique_ptr<ChannelModel> make_channel_model(const ChannelSpec& spec, int n,
                                                  std::uint64_t seed) {
   return std::make_unique<TimelineChannel>(spec, n, seed);
+}
+
+int channel_events_at(const ChannelSpec& spec, int round) {
+  return static_cast<int>(
+      std::count_if(spec.timeline.begin(), spec.timeline.end(),
+                    [round](const ChannelEvent& event) { return event.round == round; }));
 }
 
 }  // namespace otaform::core

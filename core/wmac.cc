@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/convex_hull.h"
+
 namespace otaform::core {
 
 void ChannelRealisation::set_all_slots(const Matrix& coefficients) {
@@ -89,6 +91,22 @@ Matrix realised_weights(const ChannelRealisation& channel, const std::vector<cha
     }
   }
   return h;
+}
+
+double hull_excess(const ChannelRealisation& channel, const std::vector<SlotVector>& amplitudes,
+                   const std::vector<char>& transmitted, const std::vector<Aggregate>& aggregates) {
+  const Matrix& links = channel.links();
+  double worst = 0.0;
+  std::vector<Vec2> heard;
+  for (int i = 0; i < static_cast<int>(aggregates.size()); ++i) {
+    if (!aggregates[i].valid) continue;
+    heard.clear();
+    for (int j = 0; j < links.cols(); ++j) {
+      if (transmitted[j] && links(i, j) > 0.0) heard.push_back(amplitudes[j].head<2>());
+    }
+    worst = std::max(worst, hull_distance(aggregates[i].zeta, heard));
+  }
+  return worst;
 }
 
 }  // namespace otaform::core

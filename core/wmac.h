@@ -67,4 +67,12 @@ Aggregate combine_decoded(std::vector<DecodedLink> links);
 /// slot and the transmitters that sent (zero rows where nothing arrived).
 Matrix realised_weights(const ChannelRealisation& channel, const std::vector<char>& transmitted);
 
+/// How far the round's aggregates stray from what a convex combination can reach: the largest
+/// distance of a valid zeta_i from the convex hull of the values p~_j receiver i heard (j sent,
+/// xi_ij > 0 in the normalization slot); 0 when no aggregate is valid. Under the TDMA assumption
+/// without noise zeta_i is a convex combination and this is 0 up to round-off (~1e-15 of the
+/// values' scale); slot drift and receiver noise make it positive (docs/channels.md).
+double hull_excess(const ChannelRealisation& channel, const std::vector<SlotVector>& amplitudes,
+                   const std::vector<char>& transmitted, const std::vector<Aggregate>& aggregates);
+
 }  // namespace otaform::core

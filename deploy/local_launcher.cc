@@ -1,6 +1,7 @@
 #include "deploy/local_launcher.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/prctl.h>
@@ -13,6 +14,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -118,6 +120,19 @@ void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
   }
 }
 
+/// DIR/deployment.json: where this deployment runs, for tools that join it (otaform inject).
+void write_deployment_record(const LaunchOptions& opt, int domain) {
+  const nlohmann::json record = {
+      {"domain", domain},
+      {"transport", opt.transport},
+      {"scenario", std::filesystem::absolute(opt.scenario).string()},
+      {"launcher_pid", static_cast<long>(getpid())}};
+  const std::filesystem::path file = opt.out_dir / "deployment.json";
+  std::ofstream out(file);
+  out << record.dump(2) << "\n";
+  if (!out) spdlog::warn("run: could not write {}", file.string());
+}
+
 }  // namespace
 
 int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
@@ -162,6 +177,11 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
                                          "--round-timeout",
                                          std::to_string(opt.round_timeout_s)};
   if (!opt.plots) orch_extra.push_back("--no-plots");
+  if (opt.real_time_factor > 0) {
+    orch_extra.insert(orch_extra.end(),
+                      {"--real-time-factor", fmt::format("{}", opt.real_time_factor)});
+  }
+  write_deployment_record(opt, domain);
   children.push_back({"orchestrator", spawn(argv_of("otaform-orchestrator", orch_extra), {}), {}});
   children.push_back({"channel", -1, logs / "channel.log"});
   children.back().pid = spawn(argv_of("otaform-channel", {}), children.back().log);

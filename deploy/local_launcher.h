@@ -21,13 +21,16 @@ struct LaunchOptions {
   std::string log_level = "info";
   double discovery_timeout_s = 30;
   double round_timeout_s = 10;
+  double real_time_factor = 0;  ///< > 0: paced clock (orchestrator --real-time-factor)
   bool plots = true;
   std::filesystem::path bin_dir;  ///< where otaform-agent & co live (default: beside otaform)
 };
 
 /// Runs the deployment of `scenario`, already loaded (and so validated: a bad scenario costs no
 /// process) from options.scenario with options.seed; returns the exit code (the orchestrator's,
-/// or 1 when a process failed, 130 on SIGINT / SIGTERM). Process logs go to DIR/logs/<name>.log.
+/// or 1 when a process failed, 130 on SIGINT / SIGTERM). Process logs go to DIR/logs/<name>.log;
+/// DIR/deployment.json says where the deployment runs ({"domain", "transport", "scenario",
+/// "launcher_pid"}), so that `otaform inject --deployment DIR` finds it.
 int launch_local(const LaunchOptions& options, const core::Scenario& scenario);
 
 }  // namespace otaform::deploy

@@ -138,6 +138,9 @@ void to_wire(const ChannelReportMsg& msg, wire::ChannelReport& out) {
   out.active_links(msg.active_links);
   out.slot_uses(msg.slot_uses);
   out.contributors_total(msg.contributors_total);
+  out.hull_excess(msg.hull_excess);
+  out.events(msg.events);
+  out.injected(msg.injected);
   std::vector<double>& h = out.h();
   h.resize(static_cast<std::size_t>(msg.h.size()));
   // Row-major on the wire; Eigen's default storage is column-major.
@@ -153,6 +156,9 @@ void from_wire(const wire::ChannelReport& in, ChannelReportMsg& out) {
   out.active_links = in.active_links();
   out.slot_uses = in.slot_uses();
   out.contributors_total = in.contributors_total();
+  out.hull_excess = in.hull_excess();
+  out.events = in.events();
+  out.injected = in.injected();
   const std::vector<double>& h = in.h();
   const auto size = static_cast<Eigen::Index>(h.size());
   auto side = static_cast<Eigen::Index>(std::llround(std::sqrt(static_cast<double>(size))));
@@ -192,6 +198,40 @@ void to_wire(const ControlMsg& msg, wire::Control& out) {
 void from_wire(const wire::Control& in, ControlMsg& out) {
   out.seq = in.seq();
   out.command = in.command();
+}
+
+void to_wire(const ChannelCommandMsg& msg, wire::ChannelCommand& out) {
+  out.issuer(msg.issuer);
+  out.seq(msg.seq);
+  out.body(msg.body);
+}
+
+void from_wire(const wire::ChannelCommand& in, ChannelCommandMsg& out) {
+  out.issuer = in.issuer();
+  out.seq = in.seq();
+  out.body = in.body();
+}
+
+void to_wire(const ChannelCommandAckMsg& msg, wire::ChannelCommandAck& out) {
+  out.issuer(msg.issuer);
+  out.seq(msg.seq);
+  out.accepted(msg.accepted);
+  out.reason(msg.reason);
+  out.run(msg.run);
+  out.applied_round(msg.applied_round);
+  out.applied_t(msg.applied_t);
+  out.event(msg.event);
+}
+
+void from_wire(const wire::ChannelCommandAck& in, ChannelCommandAckMsg& out) {
+  out.issuer = in.issuer();
+  out.seq = in.seq();
+  out.accepted = in.accepted();
+  out.reason = in.reason();
+  out.run = in.run();
+  out.applied_round = in.applied_round();
+  out.applied_t = in.applied_t();
+  out.event = in.event();
 }
 
 }  // namespace otaform::idl

@@ -33,6 +33,10 @@ void to_wire(const StatusMsg& msg, wire::Status& out);
 void from_wire(const wire::Status& in, StatusMsg& out);
 void to_wire(const ControlMsg& msg, wire::Control& out);
 void from_wire(const wire::Control& in, ControlMsg& out);
+void to_wire(const ChannelCommandMsg& msg, wire::ChannelCommand& out);
+void from_wire(const wire::ChannelCommand& in, ChannelCommandMsg& out);
+void to_wire(const ChannelCommandAckMsg& msg, wire::ChannelCommandAck& out);
+void from_wire(const wire::ChannelCommandAck& in, ChannelCommandAckMsg& out);
 
 /// Serialized payload of a sample as it goes on the wire: CDR plus the 4-byte encapsulation header
 /// (what the generated TopicDataType's getSerializedSizeProvider returns).
@@ -83,6 +87,17 @@ template <>
 struct WireTraits<ControlMsg> {
   using Wire = wire::Control;
   using PubSub = wire::ControlPubSubType;
+};
+
+template <>
+struct WireTraits<ChannelCommandMsg> {
+  using Wire = wire::ChannelCommand;
+  using PubSub = wire::ChannelCommandPubSubType;
+};
+template <>
+struct WireTraits<ChannelCommandAckMsg> {
+  using Wire = wire::ChannelCommandAck;
+  using PubSub = wire::ChannelCommandAckPubSubType;
 };
 
 }  // namespace otaform::idl

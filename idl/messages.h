@@ -83,6 +83,9 @@ struct LinkMsg {
 };
 
 /// The channel's account of round k. h = realised H_k (n x n), or 0 x 0 when not sent.
+/// hull_excess = core::hull_excess of the round; events = timeline events (scheduled or
+/// injected) that took effect in it; injected = JSON array of the injected ones
+/// ([{"issuer", "seq", "event"}]), empty when none.
 struct ChannelReportMsg {
   static constexpr Topic kTopic = Topic::kChannelReport;
   std::uint32_t run = 0;
@@ -90,6 +93,9 @@ struct ChannelReportMsg {
   std::uint32_t active_links = 0;
   std::uint32_t slot_uses = 0;
   std::uint32_t contributors_total = 0;
+  double hull_excess = 0.0;
+  std::uint32_t events = 0;
+  std::string injected;
   core::Matrix h;
 };
 
@@ -116,6 +122,29 @@ struct ControlMsg {
   static constexpr Topic kTopic = Topic::kControl;
   std::uint32_t seq = 0;
   std::string command;
+};
+
+/// otaform inject -> channel: one timeline event as JSON (config/channel_command.h), applied to
+/// the run in progress. (issuer, seq) identifies it: a repeat is answered again, not re-applied.
+struct ChannelCommandMsg {
+  static constexpr Topic kTopic = Topic::kChannelCommand;
+  std::string issuer;
+  std::uint32_t seq = 0;
+  std::string body;
+};
+
+/// channel -> issuer: accepted (the event takes effect from round applied_round of run `run`,
+/// at t = applied_t; event = the resolved event as a timeline entry) or refused with a reason.
+struct ChannelCommandAckMsg {
+  static constexpr Topic kTopic = Topic::kChannelCommandAck;
+  std::string issuer;
+  std::uint32_t seq = 0;
+  bool accepted = false;
+  std::string reason;
+  std::uint32_t run = 0;
+  std::uint32_t applied_round = 0;
+  double applied_t = 0.0;
+  std::string event;
 };
 
 }  // namespace otaform::idl

@@ -155,6 +155,8 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
   d.register_topic<ChannelReportMsg>();
   d.register_topic<StatusMsg>();
   d.register_topic<ControlMsg>();
+  d.register_topic<ChannelCommandMsg>();
+  d.register_topic<ChannelCommandAckMsg>();
   spdlog::debug("dds: joined as {}", where);
 }
 
@@ -252,6 +254,8 @@ OTAFORM_IDL_INSTANTIATE(LinkMsg)
 OTAFORM_IDL_INSTANTIATE(ChannelReportMsg)
 OTAFORM_IDL_INSTANTIATE(StatusMsg)
 OTAFORM_IDL_INSTANTIATE(ControlMsg)
+OTAFORM_IDL_INSTANTIATE(ChannelCommandMsg)
+OTAFORM_IDL_INSTANTIATE(ChannelCommandAckMsg)
 #undef OTAFORM_IDL_INSTANTIATE
 
 }  // namespace otaform::idl

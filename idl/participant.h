@@ -96,6 +96,8 @@ extern template Writer<LinkMsg>& Participant::create_writer<LinkMsg>();
 extern template Writer<ChannelReportMsg>& Participant::create_writer<ChannelReportMsg>();
 extern template Writer<StatusMsg>& Participant::create_writer<StatusMsg>();
 extern template Writer<ControlMsg>& Participant::create_writer<ControlMsg>();
+extern template Writer<ChannelCommandMsg>& Participant::create_writer<ChannelCommandMsg>();
+extern template Writer<ChannelCommandAckMsg>& Participant::create_writer<ChannelCommandAckMsg>();
 extern template Reader<TickMsg>& Participant::create_reader<TickMsg>(Reader<TickMsg>::Callback,
                                                                      ReaderOptions);
 extern template Reader<BroadcastMsg>& Participant::create_reader<BroadcastMsg>(
@@ -112,5 +114,9 @@ extern template Reader<StatusMsg>& Participant::create_reader<StatusMsg>(
     Reader<StatusMsg>::Callback, ReaderOptions);
 extern template Reader<ControlMsg>& Participant::create_reader<ControlMsg>(
     Reader<ControlMsg>::Callback, ReaderOptions);
+extern template Reader<ChannelCommandMsg>& Participant::create_reader<ChannelCommandMsg>(
+    Reader<ChannelCommandMsg>::Callback, ReaderOptions);
+extern template Reader<ChannelCommandAckMsg>& Participant::create_reader<ChannelCommandAckMsg>(
+    Reader<ChannelCommandAckMsg>::Callback, ReaderOptions);
 
 }  // namespace otaform::idl

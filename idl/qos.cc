@@ -43,6 +43,10 @@ TopicPlan topic_plan(Topic topic, int n) {
     case Topic::kTick:  // one writer, one sample per round (two at a run boundary)
     case Topic::kChannelReport:
     case Topic::kControl:
+    // Commands and their answers: unkeyed, a handful per run; every reader takes each sample
+    // as it arrives, the history only covers a reader that matches late.
+    case Topic::kChannelCommand:
+    case Topic::kChannelCommandAck:
       return {false, 2 * kRoundDepth, 1};
   }
   return {};

@@ -137,5 +137,7 @@ template class Reader<LinkMsg>;
 template class Reader<ChannelReportMsg>;
 template class Reader<StatusMsg>;
 template class Reader<ControlMsg>;
+template class Reader<ChannelCommandMsg>;
+template class Reader<ChannelCommandAckMsg>;
 
 }  // namespace otaform::idl

@@ -17,13 +17,16 @@ enum class Topic : int {
   kStatus,         ///< every process: hello and state (keyed by process name)
   kControl,        ///< orchestrator -> all: shutdown, abort
   kAgentReport,    ///< agent -> orchestrator: end-of-interval report (keyed by agent)
+  kChannelCommand,     ///< otaform inject -> channel: a channel event for the running run
+  kChannelCommandAck,  ///< channel -> issuer: accepted (from round k) or refused (reason)
 };
 
-constexpr std::size_t kTopicCount = 8;
+constexpr std::size_t kTopicCount = 10;
 
 constexpr std::array<std::string_view, kTopicCount> kTopicNames = {
     "otaform/tick",           "otaform/broadcast", "otaform/aggregate", "otaform/link",
     "otaform/channel_report", "otaform/status",    "otaform/control",   "otaform/agent_report",
+    "otaform/channel_command", "otaform/channel_command_ack",
 };
 
 constexpr std::string_view topic_name(Topic topic) {
@@ -35,6 +38,7 @@ constexpr std::size_t topic_index(Topic topic) { return static_cast<std::size_t>
 constexpr std::array<Topic, kTopicCount> kAllTopics = {
     Topic::kTick,          Topic::kBroadcast, Topic::kAggregate, Topic::kLink,
     Topic::kChannelReport, Topic::kStatus,    Topic::kControl,   Topic::kAgentReport,
+    Topic::kChannelCommand, Topic::kChannelCommandAck,
 };
 
 }  // namespace otaform::idl

@@ -145,6 +145,12 @@ Rejection reject_reason(const ChannelReportMsg& msg, const ReceiveContext& ctx) 
                   [&] {
                     return out_of_range("ChannelReport.contributors_total", msg.contributors_total,
                                         0, n * n);
+                  },
+                  [&]() -> Rejection {
+                    if (std::isfinite(msg.hull_excess) && msg.hull_excess >= 0.0)
+                      return std::nullopt;
+                    return "ChannelReport.hull_excess = " + std::to_string(msg.hull_excess) +
+                           ", expected a finite distance >= 0";
                   });
 }
 

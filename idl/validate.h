@@ -56,7 +56,7 @@ Rejection reject_reason(const AgentReportMsg& msg, const ReceiveContext& ctx);
 Rejection reject_reason(const AggregateMsg& msg, const ReceiveContext& ctx);
 /// receiver = ctx.receiver (if set), ids < n, finite, weight >= 0, 1 <= link_count <= n.
 Rejection reject_reason(const LinkMsg& msg, const ReceiveContext& ctx);
-/// h empty or n x n and finite, contributors_total <= n * n.
+/// h empty or n x n and finite, contributors_total <= n * n, hull_excess finite and >= 0.
 Rejection reject_reason(const ChannelReportMsg& msg, const ReceiveContext& ctx);
 
 }  // namespace otaform::idl

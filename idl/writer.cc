@@ -64,5 +64,7 @@ template class Writer<LinkMsg>;
 template class Writer<ChannelReportMsg>;
 template class Writer<StatusMsg>;
 template class Writer<ControlMsg>;
+template class Writer<ChannelCommandMsg>;
+template class Writer<ChannelCommandAckMsg>;
 
 }  // namespace otaform::idl

@@ -30,6 +30,26 @@ struct InstantData {
   double latency_ms = -1.0;
 };
 
+/// Appends the injections a ChannelReport carries (JSON array text, empty for none) to `out`,
+/// each with the round and time at which it took effect.
+void record_injections(const std::string& injected, int k, double t, nlohmann::json& out) {
+  if (injected.empty()) return;
+  const auto list = nlohmann::json::parse(injected, nullptr, false);
+  if (!list.is_array()) {
+    spdlog::warn("round {}: unreadable injection record from the channel: {}", k, injected);
+    return;
+  }
+  for (nlohmann::json entry : list) {
+    if (!entry.is_object()) continue;
+    entry["applied_round"] = k;
+    entry["applied_t"] = t;
+    spdlog::info("round {} (t = {}): injection {} #{} took effect: {}", k, t,
+                 entry.value("issuer", std::string("?")), entry.value("seq", 0),
+                 entry.value("event", nlohmann::json()).dump());
+    out.push_back(std::move(entry));
+  }
+}
+
 std::string join(const std::vector<std::string>& v) {
   std::string out;
   for (const auto& s : v) out += (out.empty() ? "" : ", ") + s;
@@ -169,6 +189,7 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
   const int rounds = schedule.rounds();
   output::RunRecorder& recorder = out.begin_run(spec);
   output::Progress progress(spec.slug, rounds, false);
+  nlohmann::json injections = nlohmann::json::array();
   if (!options_.progress) progress.finish();
 
   std::map<int, InstantData> instants;
@@ -180,8 +201,18 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
   int next_record = 0;
   const auto run_start = Clock::now();
   auto last_progress = run_start;
-  instant(0).tick_sent = Clock::now();
-  publish_tick(index, schedule, 0);
+  // Tick(k) of a paced run waits for start + t_k / factor (lockstep: it goes out at once).
+  int due_tick = -1;  ///< a paced tick waiting for its time, -1 = none
+  auto due_at = [&](int k) {
+    return run_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                           (schedule.t(k) - schedule.t(0)) / options_.real_time_factor));
+  };
+  auto send_tick = [&](int k) {
+    instant(k).tick_sent = Clock::now();
+    publish_tick(index, schedule, k);
+    last_progress = instant(k).tick_sent;
+  };
+  send_tick(0);
 
   auto complete = [&](int k) {
     auto it = instants.find(k);
@@ -205,7 +236,10 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
       if (!last) {
         rec.weights = d.report->h;
         rec.active_links = static_cast<int>(d.report->active_links);
+        rec.hull_excess = d.report->hull_excess;
+        rec.channel_events = static_cast<int>(d.report->events);
         rec.latency_ms = d.latency_ms;
+        record_injections(d.report->injected, k, rec.t, injections);
       }
       recorder.record(rec);
       instants.erase(k);
@@ -216,9 +250,20 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
 
   while (next_record <= rounds) {
     if (runtime::stop_requested()) return "interrupted";
-    auto event = inbox_.pop_for(std::chrono::milliseconds(50));
+    auto wait = std::chrono::duration_cast<Clock::duration>(std::chrono::milliseconds(50));
+    if (due_tick >= 0) {
+      const auto until = due_at(due_tick) - Clock::now();
+      if (until <= Clock::duration::zero()) {
+        send_tick(due_tick);
+        due_tick = -1;
+      } else {
+        wait = std::min(wait, until);
+      }
+    }
+    auto event = inbox_.pop_for(std::chrono::duration_cast<std::chrono::milliseconds>(wait));
     const auto now = Clock::now();
     if (!event) {
+      if (due_tick >= 0) continue;  // pacing, not a stall
       if (now - last_progress < options_.round_timeout) continue;
       std::vector<std::string> missing;
       auto it = instants.find(next_record);
@@ -257,16 +302,27 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
                      if (d.report) return;
                      d.report = m;
                      d.latency_ms = ms_between(d.tick_sent, now);
-                     instant(k + 1).tick_sent = now;
-                     publish_tick(index, schedule, k + 1);
+                     if (options_.real_time_factor > 0.0 && due_at(k + 1) > now) {
+                       due_tick = k + 1;
+                     } else {
+                       send_tick(k + 1);
+                     }
                    },
                },
                *event);
     record_ready();
   }
+  // The last instant is recorded from the agents' reports; a paced final tick may still wait.
+  if (due_tick >= 0) {
+    std::this_thread::sleep_until(due_at(due_tick));
+    send_tick(due_tick);
+  }
   progress.finish();
   const double wall_ms = ms_between(run_start, Clock::now());
-  nlohmann::json extra = {{"wall_ms", wall_ms}, {"dds_traffic", collect_traffic(index)}};
+  nlohmann::json extra = {{"wall_ms", wall_ms},
+                          {"dds_traffic", collect_traffic(index)},
+                          {"injections", injections}};
+  if (options_.real_time_factor > 0.0) extra["real_time_factor"] = options_.real_time_factor;
   const nlohmann::json summary = out.end_run(extra);
   spdlog::info("{}: {} (MSE {:.3e} -> {:.3e}), {} rounds in {:.0f} ms, OTA {} vs node-to-node {}",
                spec.slug, summary["outcome"].get<std::string>(),

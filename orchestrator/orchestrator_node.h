@@ -9,6 +9,8 @@
 /// agent); the orchestrator runs beside it: on ChannelReport(k) it publishes Tick(k+1) while the
 /// agents integrate, and records instant k once AgentReport(k), ChannelReport(k) and
 /// AgentReport(k+1) (which carries r_k+, the reference held over (t_k, t_{k+1}]) are in.
+/// Injections (otaform inject) reach it through the ChannelReport of the round where they take
+/// effect: rounds.csv counts them (channel_events), summary.json lists them (injections).
 
 #include <chrono>
 #include <filesystem>
@@ -34,6 +36,11 @@ struct OrchestratorOptions {
   std::chrono::milliseconds round_timeout{10000};
   bool plots = true;
   bool progress = true;
+  /// > 0: the sampling clock follows the wall clock, Tick(k) goes out no earlier than
+  /// start + t_k / real_time_factor (1 = real time, 10 = ten times faster). 0: lockstep as fast
+  /// as rounds complete. The results are the same either way; pacing gives a live deployment
+  /// real time, e.g. to watch it or to change its channel (otaform inject) while it runs.
+  double real_time_factor = 0.0;
 };
 
 /// Exit codes of the orchestrator (and of `otaform run`).

@@ -25,6 +25,10 @@ struct InstantRecord {
   std::vector<AgentSample> agents;
   core::Matrix weights;
   int active_links = 0;
+  /// core::hull_excess of the round's aggregates (0 under TDMA without noise).
+  double hull_excess = 0.0;
+  /// Timeline events (scheduled or injected) that took effect in this round.
+  int channel_events = 0;
   double latency_ms = -1.0;  ///< wall-clock round latency (distributed runs); < 0 = not measured
 };
 

@@ -51,7 +51,7 @@ RunRecorder::RunRecorder(const std::filesystem::path& out_dir, const core::RunSp
   weights_ = open_for_writing(dir_ / "weights.csv");
   std::fputs(
       "k,t,mse,disagreement,tau1,active_links,ota_transmissions,node_to_node_transmissions,"
-      "ota_cumulative,node_to_node_cumulative,latency_ms\n",
+      "ota_cumulative,node_to_node_cumulative,hull_excess,channel_events,latency_ms\n",
       rounds_);
   std::fputs("k,t,agent,x,y,heading,ref_x,ref_y,shifted_x,shifted_y\n", agents_);
   std::fputs("k,i,j,h\n", weights_);
@@ -78,16 +78,19 @@ void RunRecorder::record(const InstantRecord& in) {
   if (is_round) {
     ++rounds_done_;
     links_total_ += in.active_links;
+    hull_excess_max_ = std::max(hull_excess_max_, in.hull_excess);
+    channel_events_ += in.channel_events;
   }
   times_.push_back(in.t);
   mse_.push_back(mse);
   if (in.latency_ms >= 0.0) latencies_ms_.push_back(in.latency_ms);
 
   const std::string tau = is_round ? fmt::format("{:.17g}", core::tau1(in.weights)) : "nan";
+  const std::string hull = is_round ? fmt::format("{:.17g}", in.hull_excess) : "nan";
   const std::string latency = in.latency_ms >= 0.0 ? fmt::format("{:.6f}", in.latency_ms) : "";
-  fmt::print(rounds_, "{},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{}\n", in.k, in.t, mse,
+  fmt::print(rounds_, "{},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{},{}\n", in.k, in.t, mse,
              core::disagreement(shifted), tau, in.active_links, round.ota, round.node_to_node,
-             total_.ota, total_.node_to_node, latency);
+             total_.ota, total_.node_to_node, hull, in.channel_events, latency);
   for (std::size_t i = 0; i < in.agents.size(); ++i) {
     const AgentSample& a = in.agents[i];
     fmt::print(agents_, "{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",
@@ -124,6 +127,8 @@ nlohmann::json RunRecorder::summary(const nlohmann::json& extra) const {
       {"outcome", std::string(core::outcome_name(outcome))},
       {"active_links", links_total_},
       {"transmissions", {{"ota", total_.ota}, {"node_to_node", total_.node_to_node}}},
+      {"hull_excess_max", hull_excess_max_},
+      {"channel_events", channel_events_},
   };
   if (!latencies_ms_.empty()) {
     j["round_latency_ms"] = {{"p50", percentile(latencies_ms_, 50)},

@@ -47,6 +47,8 @@ class RunRecorder {
   core::TransmissionCount total_;
   int rounds_done_ = 0;
   int links_total_ = 0;
+  double hull_excess_max_ = 0.0;
+  int channel_events_ = 0;
 };
 
 /// JSON name of a protocol ("ota" / "node_to_node").

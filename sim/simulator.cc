@@ -60,6 +60,8 @@ void simulate_run(const core::RunSpec& run, output::RunRecorder& recorder,
     output::InstantRecord in = sample(k, schedule.t(k), agents);
     in.weights = core::realised_weights(realisation, transmitted);
     in.active_links = core::delivered_links(realisation);
+    in.hull_excess = core::hull_excess(realisation, amplitudes, transmitted, aggregates);
+    in.channel_events = core::channel_events_at(run.channel, k);
     recorder.record(in);
     for (auto& a : agents) a.flow(schedule.t(k), schedule.t(k + 1));
     if (progress) progress(k + 1, schedule.rounds());

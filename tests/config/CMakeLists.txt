@@ -6,6 +6,7 @@ endif()
 
 add_executable(otaform_config_tests
   platforms_test.cc
+  channel_command_test.cc
   channel_config_test.cc
   scenario_document_test.cc
   scenario_hash_test.cc

@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "core/channel_model.h"
-#include "core/convex_hull.h"
 #include "core/random_stream.h"
 
 namespace otaform::core {
@@ -43,14 +42,7 @@ double worst_hull_excess(const ChannelSpec& spec, int rounds) {
     const auto amplitudes = broadcasts(k);
     std::vector<Aggregate> out;
     superpose(r, amplitudes, r.transmitted, out);
-    for (int i = 0; i < kN; ++i) {
-      if (!out[i].valid) continue;
-      std::vector<Vec2> heard;
-      for (int j = 0; j < kN; ++j) {
-        if (r.transmitted[j] && r.links()(i, j) > 0.0) heard.push_back(amplitudes[j].head<2>());
-      }
-      worst = std::max(worst, hull_distance(out[i].zeta, heard));
-    }
+    worst = std::max(worst, hull_excess(r, amplitudes, r.transmitted, out));
   }
   return worst;
 }

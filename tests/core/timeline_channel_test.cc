@@ -85,3 +85,48 @@ TEST(Timeline, ImpairmentsCanBeSwitchedOnAtARound) {
 
 }  // namespace
 }  // namespace otaform::core
+
+namespace otaform::core {
+namespace {
+
+TEST(Timeline, AnEventAddedLaterLeavesTheRoundsBeforeItAsTheyWere) {
+  // What the channel service relies on when a command arrives: rebuilding the model with one
+  // more event changes nothing before the event's round, Gilbert-Elliott outages included.
+  ChannelSpec spec;
+  spec.impairments.outages = {0.2, 0.5};
+  ChannelSpec injected = spec;
+  ChannelEvent event;
+  event.round = 6;
+  event.coefficients = CoefficientSpec{};
+  event.coefficients->kind = CoefficientKind::kRayleigh;
+  event.leave = {2};
+  injected.timeline.push_back(event);
+  const TimelineChannel before(spec, kN, 21);
+  const TimelineChannel after(injected, kN, 21);
+  for (int k = 0; k < 12; ++k) {
+    const auto a = realise(before, k);
+    const auto b = realise(after, k);
+    if (k < 6) {
+      EXPECT_EQ(a.links(), b.links()) << "round " << k;
+      EXPECT_EQ(a.transmitted, b.transmitted) << "round " << k;
+    } else {
+      EXPECT_NE(a.links(), b.links()) << "round " << k;
+      EXPECT_EQ(b.transmitted[2], 0) << "round " << k;
+    }
+  }
+}
+
+TEST(Timeline, ChannelEventsAtCountsTheEventsOfARound) {
+  ChannelSpec spec;
+  ChannelEvent a, b, c;
+  a.round = 3;
+  b.round = 3;
+  c.round = 5;
+  spec.timeline = {a, b, c};
+  EXPECT_EQ(channel_events_at(spec, 3), 2);
+  EXPECT_EQ(channel_events_at(spec, 5), 1);
+  EXPECT_EQ(channel_events_at(spec, 4), 0);
+}
+
+}  // namespace
+}  // namespace otaform::core

@@ -272,3 +272,44 @@ TEST(WmacDrift, SlotDriftPushesZetaOutOfConvexHull) {
 
 }  // namespace
 }  // namespace otaform::core
+
+namespace otaform::core {
+namespace {
+
+/// Two agents at (0, 0) and (2, 0), both hearing each other with unit coefficients.
+struct TwoAgents {
+  ChannelRealisation channel;
+  std::vector<SlotVector> amplitudes = {SlotVector(0, 0, 1), SlotVector(2, 0, 1)};
+  std::vector<char> sent = {1, 1};
+  TwoAgents() { channel.set_all_slots(Matrix::Ones(2, 2)); }
+  double excess() {
+    std::vector<Aggregate> out;
+    superpose(channel, amplitudes, sent, out);
+    return hull_excess(channel, amplitudes, sent, out);
+  }
+};
+
+TEST(HullExcess, IsZeroForAConvexCombination) {
+  TwoAgents two;
+  EXPECT_EQ(two.excess(), 0.0);  // zeta = (1, 0) for both: on the segment
+}
+
+TEST(HullExcess, IsTheDistanceOfZetaFromTheHullWhenTheSlotsDisagree) {
+  TwoAgents two;
+  // Receiver 0's x slot hears transmitter 1 three times stronger than its normalization slot:
+  // nu_x = 3 * 2 = 6, nu' = 2, zeta_x = 3, one unit beyond the segment [0, 2].
+  two.channel.xi[0](0, 1) = 3.0;
+  EXPECT_DOUBLE_EQ(two.excess(), 1.0);
+}
+
+TEST(HullExcess, CountsOnlyWhatTheReceiverHeard) {
+  TwoAgents two;
+  two.channel.xi[0](0, 1) = 3.0;
+  two.sent = {1, 0};  // transmitter 1 silent: receiver 0 hears itself, zeta = (0, 0)
+  EXPECT_EQ(two.excess(), 0.0);
+  two.sent = {0, 0};  // nobody sent: no valid aggregate, nothing to measure
+  EXPECT_EQ(two.excess(), 0.0);
+}
+
+}  // namespace
+}  // namespace otaform::core

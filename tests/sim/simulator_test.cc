@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/convex_hull.h"
 #include "core/scenario.h"
 #include "output/csv_table.h"
 #include "output/run_recorder.h"
@@ -122,6 +123,88 @@ TEST_F(SimulatorTest, ReferencesAreConvexCombinationsShiftedByDisplacement) {
       EXPECT_GE(zeta_x, lo - 1e-12);
       EXPECT_LE(zeta_x, hi + 1e-12);
     }
+  }
+}
+
+TEST_F(SimulatorTest, HullExcessIsZeroUnderTdmaAndPositiveWithSlotDriftOrNoise) {
+  const core::RunSpec tdma = small_run(8);
+  core::RunSpec drift = tdma, noise = tdma;
+  drift.channel.impairments.slot_drift = 0.2;
+  noise.channel.impairments.noise = true;
+  noise.channel.impairments.snr_db = 20;
+  auto worst = [&](const core::RunSpec& run, const std::string& name) {
+    const fs::path d = dir(name);
+    output::RunRecorder rec(d, run);
+    simulate_run(run, rec);
+    output::CsvTable rounds;
+    EXPECT_EQ(rounds.read(d / run.slug / "rounds.csv"), "");
+    const int col = rounds.column("hull_excess");
+    double column_max = 0.0;
+    for (std::size_t r = 0; r + 1 < rounds.rows().size(); ++r) {
+      column_max = std::max(column_max, rounds.rows()[r][col]);
+    }
+    EXPECT_TRUE(std::isnan(rounds.rows().back()[col]));  // the final instant has no round
+    EXPECT_EQ(rec.summary()["hull_excess_max"].get<double>(), column_max);
+    return column_max;
+  };
+  EXPECT_LE(worst(tdma, "tdma"), 1e-12);
+  EXPECT_GT(worst(drift, "drift"), 1e-3);
+  EXPECT_GT(worst(noise, "noise"), 1e-3);
+}
+
+TEST_F(SimulatorTest, HullExcessColumnIsTheDistanceOfEachReferenceFromItsNeighboursHull) {
+  // Recomputed from the other files: zeta_i = r_i+ - d_i (agents.csv), the values heard are the
+  // shifted positions of the j with h_ij > 0 (weights.csv). Slot drift only (the normalization
+  // slot is untouched, so every receiver with a weight row jumps).
+  core::RunSpec run = small_run(9);
+  run.channel.impairments.slot_drift = 0.3;
+  const auto d = simulate(run, "cross");
+  output::CsvTable rounds, agents, weights;
+  ASSERT_EQ(rounds.read(d / "rounds.csv"), "");
+  ASSERT_EQ(agents.read(d / "agents.csv"), "");
+  ASSERT_EQ(weights.read(d / "weights.csv"), "");
+  const int n = 5;
+  const int rx = agents.column("ref_x"), ry = agents.column("ref_y"),
+            sx = agents.column("shifted_x"), sy = agents.column("shifted_y");
+  std::vector<std::vector<std::vector<int>>> heard(rounds.rows().size(),
+                                                   std::vector<std::vector<int>>(n));
+  for (const auto& w : weights.rows()) {
+    heard[static_cast<std::size_t>(w[0])][static_cast<std::size_t>(w[1])].push_back(
+        static_cast<int>(w[2]));
+  }
+  double positive = 0;
+  for (std::size_t k = 0; k + 1 < rounds.rows().size(); ++k) {
+    double expected = 0.0;
+    for (int i = 0; i < n; ++i) {
+      if (heard[k][i].empty()) continue;
+      const auto& row = agents.rows()[k * n + i];
+      const core::Vec2 zeta = core::Vec2(row[rx], row[ry]) - run.agents[i].displacement;
+      std::vector<core::Vec2> values;
+      for (int j : heard[k][i]) {
+        values.emplace_back(agents.rows()[k * n + j][sx], agents.rows()[k * n + j][sy]);
+      }
+      expected = std::max(expected, core::hull_distance(zeta, values));
+    }
+    EXPECT_NEAR(rounds.rows()[k][rounds.column("hull_excess")], expected, 1e-9) << "round " << k;
+    positive += expected > 1e-6;
+  }
+  EXPECT_GT(positive, 10);  // drift of 0.3 throws many aggregates out of their hull
+}
+
+TEST_F(SimulatorTest, ChannelEventsColumnNamesTheRoundsOfTimelineEvents) {
+  core::RunSpec run = small_run(4);
+  core::ChannelEvent event;
+  event.round = 12;
+  event.leave = {1};
+  run.channel.timeline = {event, event};
+  event.round = 20;
+  run.channel.timeline.push_back(event);
+  const auto d = simulate(run, "events");
+  output::CsvTable rounds;
+  ASSERT_EQ(rounds.read(d / "rounds.csv"), "");
+  for (const auto& row : rounds.rows()) {
+    const int k = static_cast<int>(row[rounds.column("k")]);
+    EXPECT_EQ(row[rounds.column("channel_events")], k == 12 ? 2 : k == 20 ? 1 : 0) << "k " << k;
   }
 }
 

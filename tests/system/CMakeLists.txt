@@ -18,7 +18,7 @@ add_test(NAME dds_convert_test COMMAND dds_convert_test)
 set_tests_properties(dds_convert_test PROPERTIES TIMEOUT 60 LABELS system)
 
 # Distributed runtime: the real otaform, otaform-orchestrator, otaform-channel and otaform-agent
-# processes over Fast DDS (runtime_test.cc). Each case uses its own domain in 140..169.
+# processes over Fast DDS (runtime_test.cc). Each case uses its own domain in 140..149.
 add_executable(rogue_publisher rogue_publisher.cc)
 target_link_libraries(rogue_publisher PRIVATE otaform::idl CLI11::CLI11 otaform_warnings)
 add_executable(runtime_test runtime_test.cc)
@@ -41,4 +41,16 @@ target_compile_definitions(runtime_channel_test PRIVATE
   RUNTIME_CHANNEL_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/runtime_channel_scenarios")
 add_dependencies(runtime_channel_test otaform otaform-agent otaform-channel otaform-orchestrator)
 gtest_discover_tests(runtime_channel_test TEST_PREFIX runtime_channel. NO_PRETTY_VALUES
+                     PROPERTIES TIMEOUT 120 LABELS system)
+
+# Runtime injection (runtime_inject_test.cc): `otaform inject` into a paced `otaform run`, the
+# round the metrics name, the replay in the simulator, refusals. Domains 150..159.
+add_executable(runtime_inject_test runtime_inject_test.cc)
+target_link_libraries(runtime_inject_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
+                                                  otaform_warnings)
+target_compile_definitions(runtime_inject_test PRIVATE
+  OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>"
+  RUNTIME_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
+add_dependencies(runtime_inject_test otaform otaform-agent otaform-channel otaform-orchestrator)
+gtest_discover_tests(runtime_inject_test TEST_PREFIX runtime_inject. NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 120 LABELS system)

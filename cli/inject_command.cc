@@ -1,0 +1,165 @@
+#include "cli/inject_command.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "runtime/channel_command_client.h"
+
+namespace otaform::cli {
+namespace {
+
+struct InjectOptions {
+  std::string event;
+  std::string file;
+  std::string deployment;
+  std::optional<int> domain;
+  std::string transport;
+  double timeout_s = 10;
+  bool json = false;
+};
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("--file " + path + ": cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// Domain and transport: --domain / --transport win over DIR/deployment.json, then
+/// $OTAFORM_DOMAIN; the transport defaults to shm, what `otaform run` uses.
+void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
+  std::optional<int> domain = opt.domain;
+  std::string transport = opt.transport;
+  if (!opt.deployment.empty()) {
+    const std::string file = opt.deployment + "/deployment.json";
+    std::ifstream in(file);
+    if (!in) {
+      throw std::runtime_error("--deployment " + opt.deployment + ": no " + file +
+                               " (expected the --out directory of a running `otaform run`)");
+    }
+    const auto record = nlohmann::json::parse(in, nullptr, false);
+    if (!record.is_object() || !record.contains("domain") || !record["domain"].is_number_integer()) {
+      throw std::runtime_error(file + ": expected {\"domain\": D, \"transport\": ...}");
+    }
+    if (!domain) domain = record["domain"].get<int>();
+    if (transport.empty()) transport = record.value("transport", std::string());
+  }
+  if (!domain) {
+    const char* env = std::getenv("OTAFORM_DOMAIN");
+    if (env == nullptr || *env == '\0') {
+      throw std::runtime_error(
+          "which deployment? give --deployment DIR (the --out of `otaform run`) or --domain D");
+    }
+    domain = idl::domain_from_env();
+  }
+  req.domain = *domain;
+  req.transport = idl::parse_transport(transport.empty() ? "shm" : transport);
+}
+
+int report(const InjectOptions& opt, const runtime::CommandRequest& req,
+           const runtime::CommandResult& r) {
+  using runtime::CommandStatus;
+  if (opt.json) {
+    nlohmann::json j = {{"issuer", r.issuer}, {"domain", req.domain}};
+    switch (r.status) {
+      case CommandStatus::kAccepted:
+      case CommandStatus::kRefused:
+        j["accepted"] = r.ack.accepted;
+        j["run"] = r.ack.run;
+        if (r.ack.accepted) {
+          j["applied_round"] = r.ack.applied_round;
+          j["applied_t"] = r.ack.applied_t;
+          j["event"] = nlohmann::json::parse(r.ack.event, nullptr, false);
+        } else {
+          j["reason"] = r.ack.reason;
+        }
+        break;
+      case CommandStatus::kNoChannel:
+        j["error"] = "no channel service";
+        break;
+      case CommandStatus::kNoAnswer:
+        j["error"] = "no answer";
+        break;
+    }
+    std::printf("%s\n", j.dump().c_str());
+  }
+  switch (r.status) {
+    case CommandStatus::kAccepted:
+      if (!opt.json) {
+        std::printf("accepted: takes effect in run %u from round %u (t = %g s): %s\n", r.ack.run,
+                    r.ack.applied_round, r.ack.applied_t, r.ack.event.c_str());
+      }
+      return 0;
+    case CommandStatus::kRefused:
+      std::fprintf(stderr, "otaform inject: refused by the channel service: %s\n",
+                   r.ack.reason.c_str());
+      return 1;
+    case CommandStatus::kNoChannel:
+      std::fprintf(stderr,
+                   "otaform inject: no channel service on DDS domain %d (transport %s) within "
+                   "%g s: is the deployment running, on this domain and transport?\n",
+                   req.domain, idl::transport_name(req.transport), opt.timeout_s);
+      return 3;
+    case CommandStatus::kNoAnswer:
+      std::fprintf(stderr,
+                   "otaform inject: the channel service on domain %d did not answer within %g s\n",
+                   req.domain, opt.timeout_s);
+      return 3;
+  }
+  return 1;
+}
+
+}  // namespace
+
+void add_inject_command(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<InjectOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "inject",
+      "Change the channel of a running deployment: send one channel event (a timeline entry, "
+      "e.g. '{\"coefficients\": {\"kind\": \"rayleigh\"}}') to its channel service, which "
+      "applies it at the next round boundary (or the \"round\"/\"time\" it names) and answers");
+  auto* event = cmd->add_option("event", opt->event,
+                                "The event as JSON: topology, coefficients, impairments, leave, "
+                                "join; optional round or time (docs/channels.md)");
+  auto* file = cmd->add_option("--file", opt->file, "Read the event from a JSON file instead")
+                   ->check(CLI::ExistingFile);
+  event->excludes(file);
+  cmd->add_option("--deployment", opt->deployment,
+                  "Output directory of the running `otaform run` (its deployment.json names the "
+                  "domain and transport)")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--domain", opt->domain, "DDS domain id 0..232 (default: from --deployment, "
+                                           "else $OTAFORM_DOMAIN)")
+      ->check(CLI::Range(0, 232));
+  cmd->add_option("--transport", opt->transport,
+                  "shm, udp_loopback or default (default: from --deployment, else shm)")
+      ->check(CLI::IsMember({"shm", "udp_loopback", "default"}));
+  cmd->add_option("--timeout", opt->timeout_s,
+                  "Seconds to find the channel service, and again for its answer")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--json", opt->json, "Print the answer as one JSON object");
+  cmd->callback([opt, &exit_code]() {
+    if (opt->event.empty() && opt->file.empty()) {
+      throw CLI::RequiredError("an event (JSON argument) or --file");
+    }
+    runtime::CommandRequest req;
+    resolve_target(*opt, req);
+    req.body = opt->file.empty() ? opt->event : read_file(opt->file);
+    req.timeout = std::chrono::milliseconds(static_cast<long>(opt->timeout_s * 1000));
+    spdlog::debug("inject: domain {}, transport {}: {}", req.domain,
+                  idl::transport_name(req.transport), req.body);
+    exit_code = report(*opt, req, runtime::send_channel_command(req));
+  });
+}
+
+}  // namespace otaform::cli

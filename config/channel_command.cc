@@ -1,0 +1,53 @@
+#include "config/channel_command.h"
+
+#include "config/embedded_schemas.h"
+#include "config/json_file.h"
+#include "config/run_resolver.h"
+#include "config/scenario_error.h"
+#include "config/trace_cache.h"
+#include "core/schedule.h"
+
+namespace otaform::config {
+
+core::ChannelEvent parse_channel_command(const std::string& body, const core::RunSpec& run,
+                                         int next_round, const std::filesystem::path& base_dir) {
+  const JsonPath path("command");
+  if (body.size() > kMaxCommandBytes) {
+    throw ScenarioError("command", "",
+                        "a body of " + std::to_string(body.size()) + " bytes, expected at most " +
+                            std::to_string(kMaxCommandBytes));
+  }
+  nlohmann::json event = parse_json_text(body, "command");
+  if (!event.is_object()) {
+    throw_at(path, event, "expected a channel event object, e.g. {\"coefficients\": {...}}");
+  }
+  bool changes = false;
+  for (const auto& [key, value] : event.items()) changes = changes || (key != "round" && key != "time");
+  if (!changes) {
+    throw_at(path, event,
+             "expected at least one of \"topology\", \"coefficients\", \"impairments\", "
+             "\"leave\", \"join\"");
+  }
+  const int rounds = core::Schedule(run.timing, run.seed).rounds();
+  if (next_round >= rounds) {
+    throw ScenarioError("command", "",
+                        "no round left to apply it to: run " + run.slug + " has run all its " +
+                            std::to_string(rounds) + " rounds");
+  }
+  if (!event.contains("round") && !event.contains("time")) event["round"] = next_round;
+  channel_event_validator().apply_defaults(event);
+  channel_event_validator().validate(event, path);
+  TraceCache traces;
+  core::ChannelEvent resolved = resolve_channel_event(event, path, run, base_dir, traces);
+  if (resolved.round < next_round) {
+    const bool by_round = event.contains("round");
+    throw_at(path / (by_round ? "round" : "time"), event.at(by_round ? "round" : "time"),
+             "expected a round >= " + std::to_string(next_round) +
+                 (by_round ? std::string(" (rounds before it have been run)")
+                           : " (the first t_k >= time is round " +
+                                 std::to_string(resolved.round) + ", which has been run)"));
+  }
+  return resolved;
+}
+
+}  // namespace otaform::config

@@ -1,0 +1,43 @@
+#pragma once
+/// The client side of channel commands (otaform inject): joins a running deployment's DDS
+/// domain, sends one command to its channel service and waits for the answer.
+///
+///   runtime::CommandRequest req;
+///   req.domain = 42, req.body = R"({"coefficients": {"kind": "rayleigh"}})";
+///   const runtime::CommandResult r = runtime::send_channel_command(req);
+///   if (r.status == runtime::CommandStatus::kAccepted) use(r.ack.applied_round);
+
+#include <chrono>
+#include <string>
+
+#include "idl/messages.h"
+#include "idl/participant_options.h"
+
+namespace otaform::runtime {
+
+struct CommandRequest {
+  int domain = 0;
+  idl::Transport transport = idl::Transport::kSharedMemory;
+  std::string body;    ///< one timeline event as JSON (config/channel_command.h)
+  std::string issuer;  ///< empty: "<host>/inject-<pid>"
+  std::uint32_t seq = 1;
+  std::chrono::milliseconds timeout{10000};  ///< for finding the channel, and for its answer
+};
+
+enum class CommandStatus {
+  kAccepted,   ///< ack.accepted: takes effect from ack.applied_round of run ack.run
+  kRefused,    ///< ack.reason says why; nothing changed
+  kNoChannel,  ///< no channel service matched within the timeout (wrong domain or transport?)
+  kNoAnswer,   ///< the channel matched but did not answer within the timeout
+};
+
+struct CommandResult {
+  CommandStatus status = CommandStatus::kNoChannel;
+  idl::ChannelCommandAckMsg ack;  ///< valid for kAccepted and kRefused
+  std::string issuer;             ///< the issuer the command went out under
+};
+
+/// Sends req.body and waits for its ack. Throws only what Participant throws at start-up.
+CommandResult send_channel_command(const CommandRequest& req);
+
+}  // namespace otaform::runtime

@@ -1,0 +1,83 @@
+/// Channel commands (otaform inject): one timeline event as JSON, checked against the run in
+/// progress like a timeline entry, plus what only an injection can get wrong (a round that has
+/// been run, a run with no rounds left).
+
+#include "config/channel_command.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "config/scenario_document.h"
+#include "config/scenario_loader.h"
+#include "scenario_samples.h"
+
+namespace otaform::config {
+namespace {
+
+using nlohmann::json;
+using testing::error_of;
+using ::testing::HasSubstr;
+
+/// The generator scenario's run: 4 agents, T = 0.1, horizon 1 (10 rounds).
+core::RunSpec small_run() { return parse_scenario(testing::generator_scenario(), ".").runs.at(0); }
+
+core::ChannelEvent command(const std::string& body, int next_round = 3) {
+  return parse_channel_command(body, small_run(), next_round, ".");
+}
+
+std::string refusal(const std::string& body, int next_round = 3) {
+  return error_of([&] { command(body, next_round); });
+}
+
+TEST(ChannelCommand, WithoutRoundOrTimeItAppliesAtTheNextRoundBoundary) {
+  const core::ChannelEvent e = command(R"({"coefficients": {"kind": "rayleigh"}})", 7);
+  EXPECT_EQ(e.round, 7);
+  ASSERT_TRUE(e.coefficients);
+  EXPECT_EQ(e.coefficients->kind, core::CoefficientKind::kRayleigh);
+  EXPECT_FALSE(e.topology);
+  // The schema's defaults are filled in, as for a timeline entry, and the event document is
+  // what a timeline would hold to replay it.
+  EXPECT_EQ(e.coefficients->floor, core::CoefficientSpec{}.floor);
+  EXPECT_EQ(event_document(e)["round"], 7);
+  EXPECT_EQ(event_document(e)["coefficients"]["kind"], "rayleigh");
+}
+
+TEST(ChannelCommand, ALaterRoundOrTimeIsKept) {
+  EXPECT_EQ(command(R"({"leave": [1, 2], "round": 8})").round, 8);
+  EXPECT_EQ(command(R"({"leave": [1, 2], "round": 8})").leave, (std::vector<int>{1, 2}));
+  EXPECT_EQ(command(R"({"join": [0], "time": 0.55})").round, 6);  // first t_k >= 0.55
+  EXPECT_EQ(command(R"({"impairments": {"slot_drift": 0.3}})").impairments->slot_drift, 0.3);
+  EXPECT_EQ(command(R"({"topology": {"kind": "ring"}})").topology->kind, core::TopologyKind::kRing);
+}
+
+TEST(ChannelCommand, ARoundThatHasBeenRunIsRefused) {
+  EXPECT_EQ(refusal(R"({"leave": [1], "round": 2})", 3),
+            "command.round = 2, expected a round >= 3 (rounds before it have been run)");
+  EXPECT_THAT(refusal(R"({"leave": [1], "time": 0.1})", 3),
+              HasSubstr("command.time = 0.1, expected a round >= 3 (the first t_k >= time is "
+                        "round 1, which has been run)"));
+}
+
+TEST(ChannelCommand, ARunWithNoRoundsLeftRefusesEveryCommand) {
+  EXPECT_THAT(refusal(R"({"leave": [1]})", 10),
+              HasSubstr("no round left to apply it to: run default has run all its 10 rounds"));
+}
+
+TEST(ChannelCommand, MalformedCommandsNameTheFieldAndTheExpectation) {
+  EXPECT_THAT(refusal(R"({"coefficients": {"kind": "raleigh"}})"),
+              HasSubstr("command.coefficients.kind = \"raleigh\", expected one of"));
+  EXPECT_EQ(refusal(R"({"leave": [4]})"),
+            "command.leave[0] = 4, expected an agent id in 0..3 (of 4 agents)");
+  EXPECT_THAT(refusal(R"({"leave": [1], "round": 10})"),
+              HasSubstr("command.round = 10, expected a round < 10"));
+  EXPECT_THAT(refusal(R"({"leave": [1], "colour": "red"})"), HasSubstr("colour"));
+  EXPECT_THAT(refusal(R"({"leave": [1)"), HasSubstr("command: invalid JSON at line 1"));
+  EXPECT_THAT(refusal(R"([1, 2])"), HasSubstr("expected a channel event object"));
+  EXPECT_THAT(refusal(R"({"round": 5})"),
+              HasSubstr("expected at least one of \"topology\", \"coefficients\""));
+  EXPECT_THAT(refusal(std::string(kMaxCommandBytes + 1, ' ')),
+              HasSubstr("bytes, expected at most 65536"));
+}
+
+}  // namespace
+}  // namespace otaform::config
