@@ -153,7 +153,12 @@ void ChannelNode::on_command(const idl::ChannelCommandMsg& msg) {
   const auto key = std::make_pair(msg.issuer, msg.seq);
   auto it = answered_.find(key);
   if (it == answered_.end()) {
+    if (answer_order_.size() >= kAnswersKept) {
+      answered_.erase(answer_order_.front());
+      answer_order_.pop_front();
+    }
     it = answered_.emplace(key, apply_command(msg)).first;
+    answer_order_.push_back(key);
   } else {
     spdlog::info("channel: command {} #{} again: answered as before", msg.issuer, msg.seq);
   }
@@ -173,6 +178,12 @@ idl::ChannelCommandAckMsg ChannelNode::apply_command(const idl::ChannelCommandMs
     return ack;
   }
   const core::RunSpec& spec = scenario_.runs[current_.run];
+  if (injections_[current_.run].size() >= kMaxInjectionsPerRun) {
+    ack.reason = "run " + spec.slug + " has accepted " + std::to_string(kMaxInjectionsPerRun) +
+                 " commands, the most one run takes";
+    spdlog::warn("channel: refused command {} #{}: {}", msg.issuer, msg.seq, ack.reason);
+    return ack;
+  }
   core::ChannelEvent event;
   try {
     event = config::parse_channel_command(msg.body, spec, static_cast<int>(current_.round),

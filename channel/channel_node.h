@@ -12,6 +12,7 @@
 /// The run is then exactly the run of the scenario with that event in its timeline.
 
 #include <atomic>
+#include <deque>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -72,7 +73,14 @@ class ChannelNode {
   std::unique_ptr<core::ChannelModel> model_;
   core::ChannelSpec live_channel_;  ///< run model_run_'s channel, its injections included
   std::map<std::uint32_t, std::vector<Injection>> injections_;  ///< accepted, by run
+  /// Answers by (issuer, seq), the oldest forgotten beyond kAnswersKept (bounded memory under a
+  /// flood of commands; a repeat older than that is answered anew, and refused if it was applied
+  /// to a round that has passed).
   std::map<std::pair<std::string, std::uint32_t>, idl::ChannelCommandAckMsg> answered_;
+  std::deque<std::pair<std::string, std::uint32_t>> answer_order_;
+  static constexpr std::size_t kAnswersKept = 4096;
+  /// Each accepted command rebuilds the run's channel model with one more event: bounded.
+  static constexpr std::size_t kMaxInjectionsPerRun = 256;
   std::filesystem::path base_dir_;  ///< trace files of commands are relative to the scenario
   std::map<std::pair<std::uint32_t, std::uint32_t>, PendingRound> pending_;
   std::uint64_t rejected_ = 0;

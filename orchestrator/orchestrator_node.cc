@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "analysis/analyze.h"
+#include "config/channel_command.h"
 #include "core/overloaded.h"
 #include "idl/topics.h"
 #include "idl/validate.h"
@@ -60,7 +61,7 @@ std::string join(const std::vector<std::string>& v) {
 
 OrchestratorNode::OrchestratorNode(const runtime::ProcessOptions& process,
                                    OrchestratorOptions options)
-    : process_(process), options_(std::move(options)), scenario_(process.load()) {
+    : process_(process), options_(std::move(options)), scenario_(process.load()), ran_(scenario_) {
   node_ = std::make_unique<idl::Participant>(
       process_.participant(scenario_, "orchestrator", idl::kRoleOrchestrator, -1));
   tick_writer_ = &node_->create_writer<idl::TickMsg>();
@@ -151,7 +152,7 @@ int OrchestratorNode::run() {
     }
   }
   try {  // the theory is an addition: its failure must not fail a finished run
-    const auto analyzed = analysis::finish_analysis(options_.out_dir, scenario_, options_.plots);
+    const auto analyzed = analysis::finish_analysis(options_.out_dir, ran_, options_.plots);
     for (const auto& run : analyzed.summary["runs"]) {
       spdlog::info("theory: {}", analysis::theory_line(run));
     }
@@ -324,12 +325,29 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
                           {"injections", injections}};
   if (options_.real_time_factor > 0.0) extra["real_time_factor"] = options_.real_time_factor;
   const nlohmann::json summary = out.end_run(extra);
+  add_to_record(index, injections);
   spdlog::info("{}: {} (MSE {:.3e} -> {:.3e}), {} rounds in {:.0f} ms, OTA {} vs node-to-node {}",
                spec.slug, summary["outcome"].get<std::string>(),
                summary["mse_initial"].get<double>(), summary["mse_final"].get<double>(), rounds,
                wall_ms, summary["transmissions"]["ota"].get<long long>(),
                summary["transmissions"]["node_to_node"].get<long long>());
   return "";
+}
+
+void OrchestratorNode::add_to_record(std::uint32_t run, const nlohmann::json& injections) {
+  core::RunSpec& spec = ran_.runs[run];
+  const std::filesystem::path base_dir = std::filesystem::path(process_.scenario).parent_path();
+  for (const nlohmann::json& injection : injections) {
+    try {  // the channel resolved it already; this only turns the document back into an event
+      spec.channel.timeline.push_back(
+          config::parse_channel_command(injection.at("event").dump(), spec, 0, base_dir));
+    } catch (const std::exception& e) {
+      spdlog::warn("{}: injection {} left out of scenario.json: {}", spec.slug,
+                   injection.dump(), e.what());
+    }
+  }
+  std::stable_sort(spec.channel.timeline.begin(), spec.channel.timeline.end(),
+                   [](const auto& a, const auto& b) { return a.round < b.round; });
 }
 
 nlohmann::json OrchestratorNode::collect_traffic(std::uint32_t run) {

@@ -62,11 +62,15 @@ class OrchestratorNode {
   void send_control(const std::string& command);
   void publish_tick(std::uint32_t run, const core::Schedule& schedule, int k);
   nlohmann::json collect_traffic(std::uint32_t run);
+  /// Adds the injections recorded in run `run` to ran_'s timeline of that run.
+  void add_to_record(std::uint32_t run, const nlohmann::json& injections);
   std::vector<std::string> expected_names() const;
 
   runtime::ProcessOptions process_;
   OrchestratorOptions options_;
   core::Scenario scenario_;
+  /// What ran: scenario_ with every injected event in its run's timeline (DIR/scenario.json).
+  core::Scenario ran_;
   runtime::Inbox<Event> inbox_;
   std::uint32_t control_seq_ = 0;
   std::map<std::string, nlohmann::json> last_traffic_;  ///< cumulative sent traffic per process

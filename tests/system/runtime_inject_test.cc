@@ -173,6 +173,16 @@ TEST(RuntimeInject, CommandsTakeEffectAtTheRoundTheMetricsNameAndRefusalsChangeN
       << "agents.csv differs from the replay";
   EXPECT_EQ(rounds_table(sim / "default" / "rounds.csv"), rounds);
 
+  // DIR/scenario.json records what ran, injections included: it replays the deployment too.
+  const fs::path record = dir.path() / "record";
+  ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", (out / "scenario.json").string(), "--out",
+                               record.string(), "--no-plots"},
+                              dir.path() / "record.log", milliseconds(30000)),
+            0)
+      << read_text(dir.path() / "record.log");
+  EXPECT_TRUE(read_text(record / "default" / "agents.csv") == run_agents)
+      << "agents.csv differs from the run of DIR/scenario.json";
+
   // Without the injections the run would have been another one, identical up to round_a.
   const fs::path plain = dir.path() / "plain";
   ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", kScenario, "--out", plain.string(),
