@@ -35,7 +35,8 @@ gtest_discover_tests(runtime_test TEST_PREFIX runtime. NO_PRETTY_VALUES
 # Channel models in the distributed runtime (runtime_channel_test.cc): sim/run agreement under
 # every channel family, node-to-node under dropout and timelines. Domains 120..129.
 add_executable(runtime_channel_test runtime_channel_test.cc)
-target_link_libraries(runtime_channel_test PRIVATE GTest::gtest_main otaform_warnings)
+target_link_libraries(runtime_channel_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
+                                                   otaform_warnings)
 target_compile_definitions(runtime_channel_test PRIVATE
   OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>"
   RUNTIME_CHANNEL_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/runtime_channel_scenarios")
@@ -54,3 +55,15 @@ target_compile_definitions(runtime_inject_test PRIVATE
 add_dependencies(runtime_inject_test otaform otaform-agent otaform-channel otaform-orchestrator)
 gtest_discover_tests(runtime_inject_test TEST_PREFIX runtime_inject. NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 120 LABELS system)
+
+# Every ready scenario of scenarios/ under `otaform run` against `otaform sim`
+# (ready_scenarios_test.cc). One case per file, domains 100..119.
+add_executable(ready_scenarios_test ready_scenarios_test.cc)
+target_link_libraries(ready_scenarios_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
+                                                   otaform_warnings)
+target_compile_definitions(ready_scenarios_test PRIVATE
+  OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>"
+  OTAFORM_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(ready_scenarios_test otaform otaform-agent otaform-channel otaform-orchestrator)
+gtest_discover_tests(ready_scenarios_test TEST_PREFIX ready. NO_PRETTY_VALUES
+                     PROPERTIES TIMEOUT 180 LABELS system)

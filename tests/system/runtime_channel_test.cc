@@ -21,6 +21,8 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "process_harness.h"
 
 namespace {
@@ -103,6 +105,18 @@ TEST(RuntimeChannel, RunMatchesSimUnderEveryChannelFamily) {
     ASSERT_EQ(sim_rounds.size(), run_rounds.size());
     for (std::size_t r = 0; r < sim_rounds.size(); ++r) {
       EXPECT_EQ(sim_rounds[r], run_rounds[r]) << "rounds.csv row " << r;
+    }
+  }
+  // The distributed metrics show the aggregates leaving the convex hull exactly where TDMA is
+  // broken (slot drift, noise), and never elsewhere (fading, outages, dropout, timelines).
+  const auto summary = nlohmann::json::parse(read_text(dist / "summary.json"));
+  for (const auto& run : summary["runs"]) {
+    SCOPED_TRACE(run["slug"].get<std::string>());
+    const double excess = run["hull_excess_max"].get<double>();
+    if (run["slug"] == "drift_noise") {
+      EXPECT_GT(excess, 1e-3);
+    } else {
+      EXPECT_LE(excess, 1e-12);
     }
   }
 }
