@@ -11,3 +11,8 @@ target_link_libraries(otaform_bench
   PRIVATE benchmark::benchmark otaform::sim otaform::config otaform_warnings)
 target_compile_definitions(otaform_bench
   PRIVATE OTAFORM_BENCH_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/scenarios/paper.json")
+
+# scale_bench: `otaform run` at several swarm sizes, latency and traffic per round side by side.
+add_executable(scale_bench scale_bench.cc)
+target_link_libraries(scale_bench PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json otaform_warnings)
+add_dependencies(scale_bench otaform otaform-agent otaform-channel otaform-orchestrator)

@@ -67,3 +67,13 @@ target_compile_definitions(ready_scenarios_test PRIVATE
 add_dependencies(ready_scenarios_test otaform otaform-agent otaform-channel otaform-orchestrator)
 gtest_discover_tests(ready_scenarios_test TEST_PREFIX ready. NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 180 LABELS system)
+
+# Scale (runtime_scale_test.cc): n = 25, 50, 100 agent processes against the simulator. Label
+# `long`: not in the CI suite; run with OTAFORM_TEST_ARGS="-L long" tools/test.sh. Domains 90..99.
+add_executable(runtime_scale_test runtime_scale_test.cc)
+target_link_libraries(runtime_scale_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
+                                                 otaform_warnings)
+target_compile_definitions(runtime_scale_test PRIVATE OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>")
+add_dependencies(runtime_scale_test otaform otaform-agent otaform-channel otaform-orchestrator)
+gtest_discover_tests(runtime_scale_test TEST_PREFIX scale. NO_PRETTY_VALUES
+                     PROPERTIES TIMEOUT 600 LABELS long RUN_SERIAL TRUE)

@@ -94,8 +94,8 @@ TEST_P(ReadyScenario, RunsDistributedAndMatchesTheSimulator) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, ReadyScenario, ::testing::ValuesIn(ready_scenarios()),
-                         [](const auto& info) {
-                           std::string id = info.param;
+                         [](const auto& p) {
+                           std::string id = p.param;
                            std::replace(id.begin(), id.end(), '-', '_');
                            return id;
                          });

@@ -1,0 +1,96 @@
+// scale_bench: the distributed runtime against the swarm size. For each n it writes a scenario
+// (n single integrators, Erdos-Renyi with mean in-degree 4, T = 0.1), runs it with `otaform run`
+// (n + 2 processes over Fast DDS on this machine) and prints, from the run's summary.json, the
+// round latency percentiles, the DDS traffic per round and the start-up time, side by side.
+//
+//   build/bin/scale_bench                       n = 6, 12, 25, 50
+//   build/bin/scale_bench --n 6,25,100 --rounds 100 --transport udp_loopback
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+json scenario(int n, int rounds) {
+  return {{"name", "scale-" + std::to_string(n)},
+          {"seed", 5},
+          {"base",
+           {{"agents",
+             {{"count", n},
+              {"formation", {{"polygon", {{"radius", n / 2.0}}}}},
+              {"initial_position", {{"uniform_box", {{"x", {-10, 10}}, {"y", {-10, 10}}}}}},
+              {"dynamics", {{"model", "single_integrator"}, {"k", 2}}}}},
+            {"timing", {{"T", 0.1}, {"horizon", 0.1 * rounds}}},
+            {"integrator", {{"method", "rk4"}, {"dt", 0.01}}},
+            {"channel",
+             {{"topology", {{"kind", "erdos_renyi"}, {"p", std::min(1.0, 4.0 / n)}}},
+              {"coefficients", {{"kind", "uniform"}, {"xi_min", 0.1}}}}}}}};
+}
+
+std::string self_dir() { return fs::canonical("/proc/self/exe").parent_path().string(); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"scale_bench: otaform run against the swarm size n"};
+  std::vector<int> sizes = {6, 12, 25, 50};
+  int rounds = 50;
+  int domain = 185;
+  std::string transport = "shm";
+  app.add_option("--n", sizes, "Swarm sizes")->delimiter(',')->check(CLI::Range(2, 500));
+  app.add_option("--rounds", rounds, "Rounds per run")->check(CLI::Range(1, 100000));
+  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--transport", transport, "shm or udp_loopback")
+      ->check(CLI::IsMember({"shm", "udp_loopback"}));
+  CLI11_PARSE(app, argc, argv);
+
+  const fs::path work =
+      fs::temp_directory_path() / ("otaform_scale_bench_" + std::to_string(getpid()));
+  fs::create_directories(work);
+  std::printf("%6s %10s %10s %10s %10s %12s %12s\n", "n", "startup_s", "p50_ms", "p90_ms",
+              "p99_ms", "kB/round", "samples/rnd");
+  int failures = 0;
+  for (int n : sizes) {
+    const fs::path file = work / ("scale" + std::to_string(n) + ".json");
+    const fs::path out = work / ("out" + std::to_string(n));
+    std::ofstream(file) << scenario(n, rounds).dump(2);
+    const std::string cmd = "'" + self_dir() + "/otaform' --log-level warn run '" + file.string() +
+                            "' --out '" + out.string() + "' --no-plots --domain " +
+                            std::to_string(domain) + " --transport " + transport +
+                            " --discovery-timeout 300 > '" + out.string() + ".log' 2>&1";
+    const auto start = std::chrono::steady_clock::now();
+    const int code = std::system(cmd.c_str());
+    const double total_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (code != 0) {
+      std::printf("%6d failed (exit %d), log %s.log\n", n, code, out.string().c_str());
+      ++failures;
+      continue;
+    }
+    std::ifstream in(out / "summary.json");
+    const json run = json::parse(in)["runs"][0];
+    const json& lat = run["round_latency_ms"];
+    const double run_s = run["wall_ms"].get<double>() / 1000.0;
+    const double kb = run["dds_traffic"]["bytes"].get<double>() / 1024.0 / rounds;
+    const double samples = run["dds_traffic"]["samples"].get<double>() / rounds;
+    std::printf("%6d %10.2f %10.3f %10.3f %10.3f %12.1f %12.1f\n", n, total_s - run_s,
+                lat["p50"].get<double>(), lat["p90"].get<double>(), lat["p99"].get<double>(), kb,
+                samples);
+    std::fflush(stdout);
+  }
+  std::printf("(startup_s: whole `otaform run` wall time minus the run's own, i.e. process start,\n"
+              " discovery, handshake, analysis; outputs in %s)\n",
+              work.string().c_str());
+  return failures == 0 ? 0 : 1;
+}

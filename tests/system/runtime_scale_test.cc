@@ -1,0 +1,72 @@
+/// Scale tests (ctest label `long`, not in the CI suite: `OTAFORM_TEST_ARGS="-L long"
+/// tools/test.sh`): deployments of n = 25, 50 and 100 agent processes over Fast DDS reproduce
+/// `otaform sim` bit for bit and converge. One case per n, on domains 90..99, run serially (a
+/// 100-process deployment needs the whole machine).
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "process_harness.h"
+
+namespace {
+
+using namespace otaform::system_test;  // NOLINT(google-build-using-namespace)
+using nlohmann::json;
+
+const std::string kBin = OTAFORM_BIN_DIR;
+
+/// n single integrators and unicycles on a circle, 20 rounds over Erdos-Renyi with p = 4/n.
+json scale_scenario(int n) {
+  return {{"name", "scale-" + std::to_string(n)},
+          {"seed", 5},
+          {"base",
+           {{"agents",
+             {{"count", n},
+              {"formation", {{"polygon", {{"radius", n / 2.0}}}}},
+              {"initial_position", {{"uniform_box", {{"x", {-10, 10}}, {"y", {-10, 10}}}}}},
+              {"dynamics", {{"model", "single_integrator"}, {"k", 2}}}}},
+            {"timing", {{"T", 0.1}, {"horizon", 2}}},
+            {"integrator", {{"method", "rk4"}, {"dt", 0.01}}},
+            {"channel",
+             {{"topology", {{"kind", "erdos_renyi"}, {"p", 4.0 / n}}},
+              {"coefficients", {{"kind", "uniform"}, {"xi_min", 0.1}}}}}}}};
+}
+
+class Scale : public ::testing::TestWithParam<int> {};
+
+TEST_P(Scale, ADeploymentOfNAgentProcessesMatchesTheSimulator) {
+  const int n = GetParam();
+  TempDir dir("scale_" + std::to_string(n));
+  const fs::path file = dir.path() / "scale.json";
+  std::ofstream(file) << scale_scenario(n).dump(2);
+  const fs::path sim = dir.path() / "sim";
+  const fs::path run = dir.path() / "run";
+  ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", file.string(), "--out", sim.string(),
+                               "--no-plots"},
+                              dir.path() / "sim.log", milliseconds(60000)),
+            0)
+      << read_text(dir.path() / "sim.log");
+  const int domain = n == 25 ? 90 : n == 50 ? 91 : 92;
+  ASSERT_EQ(run_to_completion({kBin + "/otaform", "run", file.string(), "--out", run.string(),
+                               "--no-plots", "--domain", std::to_string(domain),
+                               "--discovery-timeout", "240", "--round-timeout", "60"},
+                              dir.path() / "run.log", milliseconds(480000)),
+            0)
+      << read_text(dir.path() / "run.log");
+  const std::string agents = read_text(sim / "default" / "agents.csv");
+  EXPECT_TRUE(agents == read_text(run / "default" / "agents.csv")) << "agents.csv differs";
+  const json summary = json::parse(read_text(run / "summary.json"));
+  EXPECT_EQ(summary["runs"][0]["n_agents"], n);
+  EXPECT_EQ(summary["runs"][0]["rounds"], 20);
+  EXPECT_LT(summary["runs"][0]["mse_final"].get<double>(),
+            summary["runs"][0]["mse_initial"].get<double>());
+  std::printf("n = %d: round latency %s ms\n", n,
+              summary["runs"][0]["round_latency_ms"].dump().c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Agents, Scale, ::testing::Values(25, 50, 100),
+                         [](const auto& p) { return "n" + std::to_string(p.param); });
+
+}  // namespace
