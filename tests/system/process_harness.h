@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -30,6 +31,43 @@ inline std::string read_text(const fs::path& path) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+/// The lines of a text, without their line ends.
+inline std::vector<std::string> text_lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+/// The cells of one CSV line (no quoting in otaform's files); an empty last cell is kept.
+inline std::vector<std::string> csv_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::istringstream in(line);
+  for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+/// A CSV file as rows of cells, header first.
+inline std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
+  std::vector<std::vector<std::string>> rows;
+  for (const std::string& line : text_lines(read_text(path))) rows.push_back(csv_cells(line));
+  return rows;
+}
+
+/// rounds.csv without its latency_ms column (wall clock: only distributed runs have it), for
+/// comparing a distributed run with the simulator cell by cell.
+inline std::vector<std::vector<std::string>> read_rounds_without_latency(const fs::path& path) {
+  auto rows = read_csv(path);
+  if (rows.empty()) return rows;
+  const auto& header = rows.front();
+  const auto latency = std::find(header.begin(), header.end(), "latency_ms") - header.begin();
+  for (auto& row : rows) {
+    if (latency < static_cast<long>(row.size())) row.erase(row.begin() + latency);
+  }
+  return rows;
 }
 
 /// A fresh directory per test, removed afterwards.

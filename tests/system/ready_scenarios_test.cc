@@ -34,26 +34,6 @@ std::vector<std::string> ready_scenarios() {
   return names;
 }
 
-/// rounds.csv with the latency_ms cells blanked (wall clock: distributed runs only).
-std::string without_latency(const std::string& text) {
-  std::istringstream in(text);
-  std::string out, line;
-  std::size_t latency = std::string::npos;
-  while (std::getline(in, line)) {
-    std::vector<std::string> row;
-    std::istringstream cells(line);
-    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(cell);
-    if (!line.empty() && line.back() == ',') row.emplace_back();  // an empty last cell
-    if (latency == std::string::npos) {
-      latency = static_cast<std::size_t>(std::find(row.begin(), row.end(), "latency_ms") - row.begin());
-    }
-    if (latency < row.size()) row[latency].clear();
-    for (const auto& cell : row) out += cell + ",";
-    out += "\n";
-  }
-  return out;
-}
-
 class ReadyScenario : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ReadyScenario, RunsDistributedAndMatchesTheSimulator) {
@@ -88,8 +68,8 @@ TEST_P(ReadyScenario, RunsDistributedAndMatchesTheSimulator) {
     const std::string agents = read_text(sim / slug / "agents.csv");
     ASSERT_FALSE(agents.empty());
     EXPECT_TRUE(agents == read_text(run / slug / "agents.csv")) << "agents.csv differs";
-    EXPECT_EQ(without_latency(read_text(sim / slug / "rounds.csv")),
-              without_latency(read_text(run / slug / "rounds.csv")));
+    EXPECT_EQ(read_rounds_without_latency(sim / slug / "rounds.csv"),
+              read_rounds_without_latency(run / slug / "rounds.csv"));
   }
 }
 

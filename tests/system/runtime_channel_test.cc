@@ -49,39 +49,6 @@ int otaform_run(const std::string& file, const fs::path& out, int domain) {
              out.string() + ".log", milliseconds(45000));
 }
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
-/// rounds.csv without its latency_ms column (wall clock, only in distributed runs).
-std::vector<std::string> rounds_without_latency(const fs::path& file) {
-  std::vector<std::string> rows = lines(read_text(file));
-  if (rows.empty()) return rows;
-  std::vector<std::string> header;
-  std::istringstream cells(rows[0]);
-  for (std::string cell; std::getline(cells, cell, ',');) header.push_back(cell);
-  std::size_t latency = header.size();
-  for (std::size_t c = 0; c < header.size(); ++c) {
-    if (header[c] == "latency_ms") latency = c;
-  }
-  for (std::string& row : rows) {
-    std::vector<std::string> parts;
-    std::string cell;
-    std::istringstream in(row);
-    while (std::getline(in, cell, ',')) parts.push_back(cell);
-    if (!row.empty() && row.back() == ',') parts.emplace_back();
-    std::string kept;
-    for (std::size_t c = 0; c < parts.size(); ++c) {
-      if (c != latency) kept += parts[c] + ",";
-    }
-    row = kept;
-  }
-  return rows;
-}
-
 const std::vector<std::string> kModelSlugs = {"rayleigh_outages", "rician",   "dropout",
                                               "geometric",        "timeline", "drift_noise"};
 const std::vector<std::string> kN2nSlugs = {"dropout", "geometric", "timeline"};
@@ -97,11 +64,11 @@ TEST(RuntimeChannel, RunMatchesSimUnderEveryChannelFamily) {
   for (const auto& slug : kModelSlugs) {
     SCOPED_TRACE(slug);
     const std::string sim_agents = read_text(sim / slug / "agents.csv");
-    ASSERT_GT(lines(sim_agents).size(), 10u);
+    ASSERT_GT(text_lines(sim_agents).size(), 10u);
     EXPECT_TRUE(sim_agents == read_text(dist / slug / "agents.csv"))
         << "agents.csv differs between sim and run";
-    const auto sim_rounds = rounds_without_latency(sim / slug / "rounds.csv");
-    const auto run_rounds = rounds_without_latency(dist / slug / "rounds.csv");
+    const auto sim_rounds = read_rounds_without_latency(sim / slug / "rounds.csv");
+    const auto run_rounds = read_rounds_without_latency(dist / slug / "rounds.csv");
     ASSERT_EQ(sim_rounds.size(), run_rounds.size());
     for (std::size_t r = 0; r < sim_rounds.size(); ++r) {
       EXPECT_EQ(sim_rounds[r], run_rounds[r]) << "rounds.csv row " << r;
@@ -134,7 +101,7 @@ TEST(RuntimeChannel, NodeToNodeMatchesOtaWithDropoutAndAgentsLeaving) {
   for (const auto& slug : kN2nSlugs) {
     SCOPED_TRACE(slug);
     const std::string a = read_text(ota / slug / "agents.csv");
-    ASSERT_GT(lines(a).size(), 10u);
+    ASSERT_GT(text_lines(a).size(), 10u);
     EXPECT_TRUE(a == read_text(n2n / slug / "agents.csv"))
         << "agents.csv differs between OTA and node-to-node";
   }

@@ -20,38 +20,6 @@ using nlohmann::json;
 const std::string kBin = OTAFORM_BIN_DIR;
 const std::string kScenario = std::string(RUNTIME_SCENARIO_DIR) + "/runtime_inject.json";
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
-std::vector<std::string> cells(const std::string& row) {
-  std::vector<std::string> out;
-  std::istringstream in(row);
-  for (std::string cell; std::getline(in, cell, ',');) out.push_back(cell);
-  if (!row.empty() && row.back() == ',') out.emplace_back();
-  return out;
-}
-
-/// rounds.csv as rows of cells, without latency_ms (wall clock: distributed runs only).
-std::vector<std::vector<std::string>> rounds_table(const fs::path& file) {
-  std::vector<std::vector<std::string>> rows;
-  std::size_t latency = std::string::npos;
-  for (const std::string& line : lines(read_text(file))) {
-    auto row = cells(line);
-    if (rows.empty()) {
-      for (std::size_t c = 0; c < row.size(); ++c) {
-        if (row[c] == "latency_ms") latency = c;
-      }
-    }
-    if (latency < row.size()) row.erase(row.begin() + static_cast<long>(latency));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 std::size_t column(const std::vector<std::vector<std::string>>& table, const std::string& name) {
   for (std::size_t c = 0; c < table.at(0).size(); ++c) {
     if (table[0][c] == name) return c;
@@ -62,7 +30,7 @@ std::size_t column(const std::vector<std::vector<std::string>>& table, const std
 
 /// The JSON line `otaform inject --json` printed (stderr lines are in the same log).
 json answer_of(const std::string& output) {
-  for (const std::string& line : lines(output)) {
+  for (const std::string& line : text_lines(output)) {
     if (!line.empty() && line[0] == '{') return json::parse(line, nullptr, false);
   }
   return json();
@@ -86,7 +54,7 @@ Injected inject(const fs::path& deployment, const std::string& event, const fs::
 bool wait_for_rows(const fs::path& rounds, std::size_t rows, Child& run) {
   const auto deadline = Clock::now() + milliseconds(30000);
   while (Clock::now() < deadline && run.running()) {
-    if (lines(read_text(rounds)).size() >= rows + 1) return true;
+    if (text_lines(read_text(rounds)).size() >= rows + 1) return true;
     std::this_thread::sleep_for(milliseconds(20));
   }
   return false;
@@ -139,7 +107,7 @@ TEST(RuntimeInject, CommandsTakeEffectAtTheRoundTheMetricsNameAndRefusalsChangeN
   ASSERT_EQ(run.wait(milliseconds(60000)), 0) << run.output();
 
   // The metrics name the rounds: rounds.csv counts one channel event at each, none elsewhere...
-  const auto rounds = rounds_table(out / "default" / "rounds.csv");
+  const auto rounds = read_rounds_without_latency(out / "default" / "rounds.csv");
   ASSERT_EQ(rounds.size(), 202u);  // header, instants 0..200
   const std::size_t events = column(rounds, "channel_events");
   for (std::size_t r = 1; r < rounds.size(); ++r) {
@@ -171,7 +139,7 @@ TEST(RuntimeInject, CommandsTakeEffectAtTheRoundTheMetricsNameAndRefusalsChangeN
   const std::string run_agents = read_text(out / "default" / "agents.csv");
   EXPECT_TRUE(read_text(sim / "default" / "agents.csv") == run_agents)
       << "agents.csv differs from the replay";
-  EXPECT_EQ(rounds_table(sim / "default" / "rounds.csv"), rounds);
+  EXPECT_EQ(read_rounds_without_latency(sim / "default" / "rounds.csv"), rounds);
 
   // DIR/scenario.json records what ran, injections included: it replays the deployment too.
   const fs::path record = dir.path() / "record";
@@ -189,11 +157,11 @@ TEST(RuntimeInject, CommandsTakeEffectAtTheRoundTheMetricsNameAndRefusalsChangeN
                                "--no-plots"},
                               dir.path() / "plain.log", milliseconds(30000)),
             0);
-  const auto plain_rows = lines(read_text(plain / "default" / "agents.csv"));
-  const auto run_rows = lines(run_agents);
+  const auto plain_rows = text_lines(read_text(plain / "default" / "agents.csv"));
+  const auto run_rows = text_lines(run_agents);
   ASSERT_EQ(plain_rows.size(), run_rows.size());
   for (std::size_t r = 1; r < run_rows.size(); ++r) {
-    const int k = std::stoi(cells(run_rows[r])[0]);
+    const int k = std::stoi(csv_cells(run_rows[r])[0]);
     if (k < round_a) {
       EXPECT_EQ(plain_rows[r], run_rows[r]) << "agents.csv row " << r;
     }

@@ -152,20 +152,6 @@ std::vector<ProcInfo> wait_children(pid_t parent, std::size_t count, millisecond
 
 // --- output files ---------------------------------------------------------------------------
 
-std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream lines(read_text(path));
-  for (std::string line; std::getline(lines, line);) {
-    std::vector<std::string> cells;
-    std::string cell;
-    std::istringstream parts(line);
-    while (std::getline(parts, cell, ',')) cells.push_back(cell);
-    if (!line.empty() && line.back() == ',') cells.emplace_back();
-    rows.push_back(cells);
-  }
-  return rows;
-}
-
 nlohmann::json read_json(const fs::path& path) {
   try {
     return nlohmann::json::parse(read_text(path));
