@@ -1,8 +1,11 @@
 #include "cli/inject_command.h"
 
 #include <fmt/format.h>
+#include <signal.h>
+#include <unistd.h>
 #include <spdlog/spdlog.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -13,6 +16,7 @@
 #include <stdexcept>
 
 #include "runtime/channel_command_client.h"
+#include "runtime/process_options.h"
 
 namespace otaform::cli {
 namespace {
@@ -50,6 +54,15 @@ void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
     const auto record = nlohmann::json::parse(in, nullptr, false);
     if (!record.is_object() || !record.contains("domain") || !record["domain"].is_number_integer()) {
       throw std::runtime_error(file + ": expected {\"domain\": D, \"transport\": ...}");
+    }
+    // A record of a deployment on this host whose launcher is gone: say so now, not after
+    // waiting out the timeout for a channel service that cannot answer.
+    const long launcher = record.value("launcher_pid", 0L);
+    if (launcher > 0 && record.value("host", std::string()) == runtime::host_name() &&
+        ::kill(static_cast<pid_t>(launcher), 0) != 0 && errno == ESRCH) {
+      throw std::runtime_error("--deployment " + opt.deployment +
+                               ": that deployment has ended (its launcher, pid " +
+                               std::to_string(launcher) + ", is gone)");
     }
     if (!domain) domain = record["domain"].get<int>();
     if (transport.empty()) transport = record.value("transport", std::string());

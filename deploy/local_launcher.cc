@@ -19,11 +19,13 @@
 #include <thread>
 #include <vector>
 
+#include "runtime/process_options.h"
+
 namespace otaform::deploy {
 namespace {
 
 std::atomic<int> g_signal{0};
-extern "C" void on_signal(int sig) { g_signal.store(sig); }
+extern "C" void on_launcher_signal(int sig) { g_signal.store(sig); }
 
 struct Child {
   std::string name;
@@ -126,7 +128,8 @@ void write_deployment_record(const LaunchOptions& opt, int domain) {
       {"domain", domain},
       {"transport", opt.transport},
       {"scenario", std::filesystem::absolute(opt.scenario).string()},
-      {"launcher_pid", static_cast<long>(getpid())}};
+      {"launcher_pid", static_cast<long>(getpid())},
+      {"host", runtime::host_name()}};
   const std::filesystem::path file = opt.out_dir / "deployment.json";
   std::ofstream out(file);
   out << record.dump(2) << "\n";
@@ -164,8 +167,8 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
     return v;
   };
 
-  signal(SIGINT, on_signal);
-  signal(SIGTERM, on_signal);
+  signal(SIGINT, on_launcher_signal);
+  signal(SIGTERM, on_launcher_signal);
   spdlog::info(
       "run: scenario '{}' ({} runs, {} agents): starting {} processes on DDS domain {} ({})",
       scenario.name, scenario.runs.size(), n, n + 2, domain, opt.transport);

@@ -30,7 +30,7 @@ struct LaunchOptions {
 /// process) from options.scenario with options.seed; returns the exit code (the orchestrator's,
 /// or 1 when a process failed, 130 on SIGINT / SIGTERM). Process logs go to DIR/logs/<name>.log;
 /// DIR/deployment.json says where the deployment runs ({"domain", "transport", "scenario",
-/// "launcher_pid"}), so that `otaform inject --deployment DIR` finds it.
+/// "launcher_pid", "host"}), so that `otaform inject --deployment DIR` finds it.
 int launch_local(const LaunchOptions& options, const core::Scenario& scenario);
 
 }  // namespace otaform::deploy

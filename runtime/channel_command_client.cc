@@ -2,19 +2,14 @@
 
 #include <unistd.h>
 
-#include <array>
-
 #include "idl/participant.h"
 #include "runtime/inbox.h"
+#include "runtime/process_options.h"
 
 namespace otaform::runtime {
 namespace {
 
-std::string default_issuer() {
-  std::array<char, 256> host{};
-  if (gethostname(host.data(), host.size() - 1) != 0) host[0] = '\0';
-  return std::string(host.data()) + "/inject-" + std::to_string(getpid());
-}
+std::string default_issuer() { return host_name() + "/inject-" + std::to_string(getpid()); }
 
 }  // namespace
 

@@ -1,6 +1,9 @@
 #include "runtime/process_options.h"
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <array>
 
 #include <atomic>
 #include <csignal>
@@ -13,7 +16,7 @@
 namespace otaform::runtime {
 namespace {
 std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int /*sig*/) { g_stop.store(true); }
+extern "C" void on_process_signal(int /*sig*/) { g_stop.store(true); }
 }  // namespace
 
 void ProcessOptions::add_to(CLI::App& app) {
@@ -54,11 +57,17 @@ void setup_logging(const std::string& process_name, const std::string& level) {
 }
 
 void install_signal_handlers() {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  std::signal(SIGINT, on_process_signal);
+  std::signal(SIGTERM, on_process_signal);
 }
 
 bool stop_requested() { return g_stop.load(); }
+
+std::string host_name() {
+  std::array<char, 256> host{};
+  if (gethostname(host.data(), host.size() - 1) != 0) return "";
+  return host.data();
+}
 
 nlohmann::json sent_traffic_json(const idl::TrafficCounter& traffic) {
   nlohmann::json j = nlohmann::json::object();

@@ -32,6 +32,9 @@ struct ProcessOptions {
 /// spdlog with the process name in every line, at `level`.
 void setup_logging(const std::string& process_name, const std::string& level);
 
+/// This machine's host name ("" if unknown): names command issuers and deployment records.
+std::string host_name();
+
 /// SIGINT / SIGTERM set a flag instead of killing the process, so DDS entities (and their shared
 /// memory segments) are released on the way out.
 void install_signal_handlers();

@@ -105,6 +105,11 @@ TEST(RuntimeInject, CommandsTakeEffectAtTheRoundTheMetricsNameAndRefusalsChangeN
       << garbled.output;
 
   ASSERT_EQ(run.wait(milliseconds(60000)), 0) << run.output();
+  // Once the deployment is over, its record says so at once.
+  const Injected after = inject(out, R"({"leave": [1]})", dir.path() / "after.log");
+  EXPECT_EQ(after.code, 1);
+  EXPECT_NE(after.output.find("that deployment has ended (its launcher, pid "), std::string::npos)
+      << after.output;
 
   // The metrics name the rounds: rounds.csv counts one channel event at each, none elsewhere...
   const auto rounds = read_rounds_without_latency(out / "default" / "rounds.csv");
