@@ -58,8 +58,8 @@ int main(int argc, char** argv) {
   const fs::path work =
       fs::temp_directory_path() / ("otaform_scale_bench_" + std::to_string(getpid()));
   fs::create_directories(work);
-  std::printf("%6s %10s %10s %10s %10s %12s %12s\n", "n", "startup_s", "p50_ms", "p90_ms",
-              "p99_ms", "kB/round", "samples/rnd");
+  std::printf("%6s %10s %10s %10s %10s %12s %12s\n", "n", "startup_s", "p50_ms", "p90_ms", "p99_ms",
+              "kB/round", "samples/rnd");
   int failures = 0;
   for (int n : sizes) {
     const fs::path file = work / ("scale" + std::to_string(n) + ".json");
@@ -89,8 +89,9 @@ int main(int argc, char** argv) {
                 samples);
     std::fflush(stdout);
   }
-  std::printf("(startup_s: whole `otaform run` wall time minus the run's own, i.e. process start,\n"
-              " discovery, handshake, analysis; outputs in %s)\n",
-              work.string().c_str());
+  std::printf(
+      "(startup_s: whole `otaform run` wall time minus the run's own, i.e. process start,\n"
+      " discovery, handshake, analysis; outputs in %s)\n",
+      work.string().c_str());
   return failures == 0 ? 0 : 1;
 }

@@ -32,8 +32,7 @@ Msg addressed(int receiver, const idl::TickMsg& tick) {
 }  // namespace
 
 ChannelNode::ChannelNode(const runtime::ProcessOptions& options)
-    : scenario_(options.load()),
-      base_dir_(std::filesystem::path(options.scenario).parent_path()) {
+    : scenario_(options.load()), base_dir_(std::filesystem::path(options.scenario).parent_path()) {
   node_ = std::make_unique<idl::Participant>(
       options.participant(scenario_, "channel", idl::kRoleChannel, -1));
   aggregate_writer_ = &node_->create_writer<idl::AggregateMsg>();
@@ -186,8 +185,8 @@ idl::ChannelCommandAckMsg ChannelNode::apply_command(const idl::ChannelCommandMs
   }
   core::ChannelEvent event;
   try {
-    event = config::parse_channel_command(msg.body, spec, static_cast<int>(current_.round),
-                                          base_dir_);
+    event =
+        config::parse_channel_command(msg.body, spec, static_cast<int>(current_.round), base_dir_);
   } catch (const config::ScenarioError& e) {
     ack.reason = e.what();
     spdlog::warn("channel: refused command {} #{}: {}", msg.issuer, msg.seq, ack.reason);
@@ -299,8 +298,8 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
   report.contributors_total = static_cast<std::uint32_t>(contributors);
   report.h = core::realised_weights(realisation, transmitted);
   report.hull_excess = core::hull_excess(realisation, amplitudes, transmitted, aggregates);
-  report.events =
-      static_cast<std::uint32_t>(core::channel_events_at(live_channel_, static_cast<int>(tick.round)));
+  report.events = static_cast<std::uint32_t>(
+      core::channel_events_at(live_channel_, static_cast<int>(tick.round)));
   nlohmann::json injected = nlohmann::json::array();
   for (const Injection& injection : injections_[tick.run]) {
     if (injection.event.round == static_cast<int>(tick.round)) injected.push_back(injection.record);

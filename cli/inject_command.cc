@@ -2,8 +2,8 @@
 
 #include <fmt/format.h>
 #include <signal.h>
-#include <unistd.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -52,7 +52,8 @@ void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
                                " (expected the --out directory of a running `otaform run`)");
     }
     const auto record = nlohmann::json::parse(in, nullptr, false);
-    if (!record.is_object() || !record.contains("domain") || !record["domain"].is_number_integer()) {
+    if (!record.is_object() || !record.contains("domain") ||
+        !record["domain"].is_number_integer()) {
       throw std::runtime_error(file + ": expected {\"domain\": D, \"transport\": ...}");
     }
     // A record of a deployment on this host whose launcher is gone: say so now, not after
@@ -151,8 +152,9 @@ void add_inject_command(CLI::App& app, int& exit_code) {
                   "Output directory of the running `otaform run` (its deployment.json names the "
                   "domain and transport)")
       ->check(CLI::ExistingDirectory);
-  cmd->add_option("--domain", opt->domain, "DDS domain id 0..232 (default: from --deployment, "
-                                           "else $OTAFORM_DOMAIN)")
+  cmd->add_option("--domain", opt->domain,
+                  "DDS domain id 0..232 (default: from --deployment, "
+                  "else $OTAFORM_DOMAIN)")
       ->check(CLI::Range(0, 232));
   cmd->add_option("--transport", opt->transport,
                   "shm, udp_loopback or default (default: from --deployment, else shm)")

@@ -22,7 +22,8 @@ core::ChannelEvent parse_channel_command(const std::string& body, const core::Ru
     throw_at(path, event, "expected a channel event object, e.g. {\"coefficients\": {...}}");
   }
   bool changes = false;
-  for (const auto& [key, value] : event.items()) changes = changes || (key != "round" && key != "time");
+  for (const auto& [key, value] : event.items())
+    changes = changes || (key != "round" && key != "time");
   if (!changes) {
     throw_at(path, event,
              "expected at least one of \"topology\", \"coefficients\", \"impairments\", "
@@ -44,8 +45,8 @@ core::ChannelEvent parse_channel_command(const std::string& body, const core::Ru
     throw_at(path / (by_round ? "round" : "time"), event.at(by_round ? "round" : "time"),
              "expected a round >= " + std::to_string(next_round) +
                  (by_round ? std::string(" (rounds before it have been run)")
-                           : " (the first t_k >= time is round " +
-                                 std::to_string(resolved.round) + ", which has been run)"));
+                           : " (the first t_k >= time is round " + std::to_string(resolved.round) +
+                                 ", which has been run)"));
   }
   return resolved;
 }

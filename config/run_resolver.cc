@@ -189,8 +189,8 @@ std::vector<int> agent_ids(const json& ids, const JsonPath& path, int n) {
     const int id = ids[k].get<int>();
     if (id >= n) {
       throw_at(path[k], ids[k],
-               "expected an agent id in 0.." + std::to_string(n - 1) + " (of " +
-                   std::to_string(n) + " agents)");
+               "expected an agent id in 0.." + std::to_string(n - 1) + " (of " + std::to_string(n) +
+                   " agents)");
     }
     out.push_back(id);
   }
@@ -242,8 +242,8 @@ core::ChannelSpec resolve_channel(const json& channel, const JsonPath& path,
   core::ChannelSpec spec;
   spec.protocol = channel.at("protocol").get<core::Protocol>();
   spec.topology = resolve_topology(channel.at("topology"), path / "topology", n);
-  spec.coefficients =
-      resolve_coefficients(channel.at("coefficients"), path / "coefficients", run, base_dir, traces);
+  spec.coefficients = resolve_coefficients(channel.at("coefficients"), path / "coefficients", run,
+                                           base_dir, traces);
   if (const auto i = channel.find("impairments"); i != channel.end()) {
     spec.impairments = resolve_impairments(*i);
   }

@@ -27,8 +27,7 @@ core::RunSpec resolve_run(const nlohmann::json& run, const RunContext& context, 
 /// topology, coefficients, impairments, leave and join (ids < n). Throws ScenarioError at `path`.
 core::ChannelEvent resolve_channel_event(const nlohmann::json& event, const JsonPath& path,
                                          const core::RunSpec& run,
-                                         const std::filesystem::path& base_dir,
-                                         TraceCache& traces);
+                                         const std::filesystem::path& base_dir, TraceCache& traces);
 
 /// Upper bound on the rounds of a run: floor(horizon / T_min + 1e-9) (exact for a fixed T).
 std::size_t max_rounds(const core::TimingSpec& timing);

@@ -136,10 +136,12 @@ json channel_document(const core::ChannelSpec& channel) {
   json doc = {{"protocol", channel.protocol},
               {"topology", topology_document(channel.topology)},
               {"coefficients", coefficients_document(channel.coefficients)}};
-  if (!unimpaired(channel.impairments)) doc["impairments"] = impairments_document(channel.impairments);
+  if (!unimpaired(channel.impairments))
+    doc["impairments"] = impairments_document(channel.impairments);
   if (!channel.timeline.empty()) {
     json timeline = json::array();
-    for (const core::ChannelEvent& event : channel.timeline) timeline.push_back(event_document(event));
+    for (const core::ChannelEvent& event : channel.timeline)
+      timeline.push_back(event_document(event));
     doc["timeline"] = timeline;
   }
   return doc;

@@ -11,8 +11,7 @@
 
 namespace otaform::core {
 
-SettingChannel::SettingChannel(const ChannelSpec& spec, int n, std::uint64_t seed,
-                               int first_round)
+SettingChannel::SettingChannel(const ChannelSpec& spec, int n, std::uint64_t seed, int first_round)
     : spec_(spec), n_(n), seed_(seed), origin_(static_cast<std::size_t>(n), Vec2::Zero()) {
   spec_.timeline.clear();
   if (spec_.coefficients.kind == CoefficientKind::kTrace && !spec_.coefficients.trace) {
@@ -32,8 +31,8 @@ Matrix SettingChannel::coefficients(int round, const std::vector<Vec2>& position
     }
     return c.trace->rounds[static_cast<std::size_t>(round)];
   }
-  const bool geometric = spec_.topology.kind == TopologyKind::kGeometric ||
-                         c.kind == CoefficientKind::kPathLoss;
+  const bool geometric =
+      spec_.topology.kind == TopologyKind::kGeometric || c.kind == CoefficientKind::kPathLoss;
   const bool located = positions.size() == static_cast<std::size_t>(n_);
   if (geometric && !located) {
     throw std::invalid_argument("channel: " + std::to_string(n_) + " positions expected, got " +

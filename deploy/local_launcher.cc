@@ -124,12 +124,11 @@ void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
 
 /// DIR/deployment.json: where this deployment runs, for tools that join it (otaform inject).
 void write_deployment_record(const LaunchOptions& opt, int domain) {
-  const nlohmann::json record = {
-      {"domain", domain},
-      {"transport", opt.transport},
-      {"scenario", std::filesystem::absolute(opt.scenario).string()},
-      {"launcher_pid", static_cast<long>(getpid())},
-      {"host", runtime::host_name()}};
+  const nlohmann::json record = {{"domain", domain},
+                                 {"transport", opt.transport},
+                                 {"scenario", std::filesystem::absolute(opt.scenario).string()},
+                                 {"launcher_pid", static_cast<long>(getpid())},
+                                 {"host", runtime::host_name()}};
   const std::filesystem::path file = opt.out_dir / "deployment.json";
   std::ofstream out(file);
   out << record.dump(2) << "\n";

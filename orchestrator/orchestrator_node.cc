@@ -66,7 +66,8 @@ OrchestratorNode::OrchestratorNode(const runtime::ProcessOptions& process,
       process_.participant(scenario_, "orchestrator", idl::kRoleOrchestrator, -1));
   tick_writer_ = &node_->create_writer<idl::TickMsg>();
   control_writer_ = &node_->create_writer<idl::ControlMsg>();
-  node_->create_reader<idl::AgentReportMsg>([this](const idl::AgentReportMsg& m) { inbox_.push(m); });
+  node_->create_reader<idl::AgentReportMsg>(
+      [this](const idl::AgentReportMsg& m) { inbox_.push(m); });
   node_->create_reader<idl::ChannelReportMsg>(
       [this](const idl::ChannelReportMsg& m) { inbox_.push(m); });
 }
@@ -272,10 +273,9 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
         if (it == instants.end() || !it->second.reports[i])
           missing.push_back("agent-" + std::to_string(i));
       }
-      return fmt::format(
-          "run {} stalled at instant {}: nothing for {} s; no report from [{}]{}",
-          spec.slug, next_record, options_.round_timeout.count() / 1000.0, join(missing),
-          missing.empty() ? " (channel report missing)" : "");
+      return fmt::format("run {} stalled at instant {}: nothing for {} s; no report from [{}]{}",
+                         spec.slug, next_record, options_.round_timeout.count() / 1000.0,
+                         join(missing), missing.empty() ? " (channel report missing)" : "");
     }
     last_progress = now;
     std::visit(core::Overloaded{
@@ -320,9 +320,8 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
   }
   progress.finish();
   const double wall_ms = ms_between(run_start, Clock::now());
-  nlohmann::json extra = {{"wall_ms", wall_ms},
-                          {"dds_traffic", collect_traffic(index)},
-                          {"injections", injections}};
+  nlohmann::json extra = {
+      {"wall_ms", wall_ms}, {"dds_traffic", collect_traffic(index)}, {"injections", injections}};
   if (options_.real_time_factor > 0.0) extra["real_time_factor"] = options_.real_time_factor;
   const nlohmann::json summary = out.end_run(extra);
   add_to_record(index, injections);
@@ -342,8 +341,8 @@ void OrchestratorNode::add_to_record(std::uint32_t run, const nlohmann::json& in
       spec.channel.timeline.push_back(
           config::parse_channel_command(injection.at("event").dump(), spec, 0, base_dir));
     } catch (const std::exception& e) {
-      spdlog::warn("{}: injection {} left out of scenario.json: {}", spec.slug,
-                   injection.dump(), e.what());
+      spdlog::warn("{}: injection {} left out of scenario.json: {}", spec.slug, injection.dump(),
+                   e.what());
     }
   }
   std::stable_sort(spec.channel.timeline.begin(), spec.channel.timeline.end(),

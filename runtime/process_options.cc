@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <array>
-
 #include <atomic>
 #include <csignal>
 #include <cstdio>

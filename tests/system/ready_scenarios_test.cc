@@ -46,9 +46,9 @@ TEST_P(ReadyScenario, RunsDistributedAndMatchesTheSimulator) {
   TempDir dir("ready_" + name);
   const fs::path sim = dir.path() / "sim";
   const fs::path run = dir.path() / "run";
-  ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", file.string(), "--out", sim.string(),
-                               "--no-plots"},
-                              dir.path() / "sim.log", milliseconds(60000)),
+  ASSERT_EQ(run_to_completion(
+                {kBin + "/otaform", "sim", file.string(), "--out", sim.string(), "--no-plots"},
+                dir.path() / "sim.log", milliseconds(60000)),
             0)
       << read_text(dir.path() / "sim.log");
   ASSERT_EQ(run_to_completion({kBin + "/otaform", "run", file.string(), "--out", run.string(),

@@ -70,8 +70,8 @@ TEST(RuntimeInject, CommandsTakeEffectAtTheRoundTheMetricsNameAndRefusalsChangeN
   ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 11, run)) << run.output();
 
   // At the next round boundary: the ack names the round.
-  const Injected now = inject(out, R"({"coefficients": {"kind": "rayleigh"}})",
-                              dir.path() / "now.log");
+  const Injected now =
+      inject(out, R"({"coefficients": {"kind": "rayleigh"}})", dir.path() / "now.log");
   ASSERT_EQ(now.code, 0) << now.output;
   const json a = answer_of(now.output);
   ASSERT_TRUE(a.value("accepted", false)) << now.output;
@@ -158,9 +158,9 @@ TEST(RuntimeInject, CommandsTakeEffectAtTheRoundTheMetricsNameAndRefusalsChangeN
 
   // Without the injections the run would have been another one, identical up to round_a.
   const fs::path plain = dir.path() / "plain";
-  ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", kScenario, "--out", plain.string(),
-                               "--no-plots"},
-                              dir.path() / "plain.log", milliseconds(30000)),
+  ASSERT_EQ(run_to_completion(
+                {kBin + "/otaform", "sim", kScenario, "--out", plain.string(), "--no-plots"},
+                dir.path() / "plain.log", milliseconds(30000)),
             0);
   const auto plain_rows = text_lines(read_text(plain / "default" / "agents.csv"));
   const auto run_rows = text_lines(run_agents);

@@ -43,9 +43,9 @@ TEST_P(Scale, ADeploymentOfNAgentProcessesMatchesTheSimulator) {
   std::ofstream(file) << scale_scenario(n).dump(2);
   const fs::path sim = dir.path() / "sim";
   const fs::path run = dir.path() / "run";
-  ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", file.string(), "--out", sim.string(),
-                               "--no-plots"},
-                              dir.path() / "sim.log", milliseconds(60000)),
+  ASSERT_EQ(run_to_completion(
+                {kBin + "/otaform", "sim", file.string(), "--out", sim.string(), "--no-plots"},
+                dir.path() / "sim.log", milliseconds(60000)),
             0)
       << read_text(dir.path() / "sim.log");
   const int domain = n == 25 ? 90 : n == 50 ? 91 : 92;
