@@ -103,10 +103,47 @@ std::string summary_table(const nlohmann::json& runs) {
   return h + "</table>\n";
 }
 
+/// What the channel did to a run: whether the aggregates stayed convex combinations
+/// (hull_excess_max), the timeline events and the injections. Empty for summaries written before
+/// these fields existed.
+std::string channel_facts(const nlohmann::json& run) {
+  std::string h;
+  if (run.contains("hull_excess_max")) {
+    const double x = run["hull_excess_max"].get<double>();
+    h += x <= 1e-9 ? fmt::format(
+                         "<p>Every aggregate was a convex combination of what its receiver heard "
+                         "(largest distance from that hull: {:.2g} m, round-off).</p>\n",
+                         x)
+                   : fmt::format(
+                         "<p><b>Aggregates left the convex hull</b> of what their receivers heard, "
+                         "by up to {:.3g} m: slot drift or receiver noise break the TDMA "
+                         "assumption (rounds.csv <code>hull_excess</code>).</p>\n",
+                         x);
+  }
+  const int events = run.value("channel_events", 0);
+  const auto injections = run.value("injections", nlohmann::json::array());
+  if (events > 0) {
+    h += fmt::format("<p>{} channel event{} took effect ({} injected while it ran).</p>\n", events,
+                     events == 1 ? "" : "s", injections.size());
+  }
+  if (!injections.empty()) {
+    h += "<ul>\n";
+    for (const auto& injection : injections) {
+      h += fmt::format("<li>round {} (t = {} s): <code>{}</code> from {}</li>\n",
+                       injection.value("applied_round", -1), number(injection["applied_t"]),
+                       html_escape(injection.value("event", nlohmann::json()).dump()),
+                       html_escape(injection.value("issuer", std::string("?"))));
+    }
+    h += "</ul>\n";
+  }
+  return h;
+}
+
 std::string run_details(const nlohmann::json& run) {
   if (!run.contains("theory")) return "";
   const auto& t = run["theory"];
   std::string h = fmt::format("<h3>{}</h3>\n", html_escape(run["label"].get<std::string>()));
+  h += channel_facts(run);
   h += "<table><tr><th>window L</th>";
   for (const auto& w : t["mixing"]["curve"]) h += "<th>" + w["L"].dump() + "</th>";
   h += "</tr><tr><td>max<sub>k</sub> &tau;<sub>1</sub> of the window product</td>";

@@ -49,5 +49,49 @@ TEST(Report, IsSelfContainedAndWordsResultsHonestly) {
   EXPECT_EQ(html.find("diverges"), std::string::npos);  // a failed bound is never "diverges"
 }
 
+/// The report of one analyzed run with `extra` fields merged into its summary entry.
+std::string report_with(const nlohmann::json& extra) {
+  config::testing::TempDir tmp;
+  nlohmann::json run = nlohmann::json::parse(R"({
+    "label": "r", "slug": "r", "outcome": "converging", "mse_initial": 1, "mse_final": 0.1,
+    "decay_rate": -1, "rounds": 3, "transmissions": {"ota": 9, "node_to_node": 12},
+    "theory": {"theorem1": {"status": "not certified", "T_star": null, "T_min": 0.1, "L": 1,
+                            "mu": 0, "reason": "no window mixes"},
+               "theorem2": {"status": "not certified", "min_margin": -1, "rounds_holding": 0,
+                            "rounds": 3, "sigma_min": 0.5, "L": 1, "bound": 0,
+                            "agent_max_sigma_beta": [1]},
+               "mixing": {"curve": []},
+               "tracking": {"agents": [{"agent": 0, "C": 1, "lambda": 1,
+                                        "source": "closed_form"}]}}})");
+  run.update(extra);
+  write_report(tmp.path(), {{"scenario", "s"}, {"mode", "run"}, {"runs", {run}}});
+  std::ifstream f(tmp.path() / "report.html");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+TEST(Report, SaysWhetherAggregatesStayedInTheConvexHull) {
+  EXPECT_NE(report_with({{"hull_excess_max", 1.1e-15}}).find("Every aggregate was a convex "
+                                                             "combination"),
+            std::string::npos);
+  const std::string broken = report_with({{"hull_excess_max", 0.87}});
+  EXPECT_NE(broken.find("Aggregates left the convex hull</b> of what their receivers heard, by up "
+                        "to 0.87 m"),
+            std::string::npos);
+  EXPECT_EQ(broken.find("Every aggregate"), std::string::npos);
+}
+
+TEST(Report, ListsTheInjectionsWithTheRoundsTheyTookEffect) {
+  const std::string html = report_with(nlohmann::json::parse(R"({
+    "channel_events": 2,
+    "injections": [{"issuer": "vm/inject-7", "seq": 1, "applied_round": 131, "applied_t": 13.1,
+                    "event": {"round": 131, "leave": [3]}}]})"));
+  EXPECT_NE(html.find("2 channel events took effect (1 injected while it ran)"), std::string::npos);
+  EXPECT_NE(html.find("round 131 (t = 13.1 s)"), std::string::npos);
+  EXPECT_NE(html.find("vm/inject-7"), std::string::npos);
+  EXPECT_EQ(report_with(nlohmann::json::object()).find("channel event"), std::string::npos);  // older summaries
+}
+
 }  // namespace
 }  // namespace otaform::analysis
