@@ -1,10 +1,11 @@
-# The `otaform` executable: subcommands sim, run, inject, analyze, sweep.
+# The `otaform` executable: subcommands sim, run, inject, analyze, sweep, security.
 add_executable(otaform
   analyze_command.cc
   common_options.cc
   inject_command.cc
   main.cc
   run_command.cc
+  security_command.cc
   sim_command.cc
   sweep_command.cc
 )

@@ -29,6 +29,8 @@ struct InjectOptions {
   std::string transport;
   double timeout_s = 10;
   bool json = false;
+  std::string security;
+  std::string identity = "inject";
 };
 
 std::string read_file(const std::string& path) {
@@ -43,6 +45,8 @@ std::string read_file(const std::string& path) {
 /// $OTAFORM_DOMAIN; the transport defaults to shm, what `otaform run` uses.
 void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
   std::optional<int> domain = opt.domain;
+  req.security_dir = opt.security;
+  req.identity = opt.identity;
   std::string transport = opt.transport;
   if (!opt.deployment.empty()) {
     const std::string file = opt.deployment + "/deployment.json";
@@ -67,6 +71,7 @@ void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
     }
     if (!domain) domain = record["domain"].get<int>();
     if (transport.empty()) transport = record.value("transport", std::string());
+    if (req.security_dir.empty()) req.security_dir = record.value("security", std::string());
   }
   if (!domain) {
     const char* env = std::getenv("OTAFORM_DOMAIN");
@@ -163,6 +168,12 @@ void add_inject_command(CLI::App& app, int& exit_code) {
                   "Seconds to find the channel service, and again for its answer")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", opt->json, "Print the answer as one JSON object");
+  cmd->add_option("--security", opt->security,
+                  "DDS Security directory (default: from --deployment, else "
+                  "$OTAFORM_SECURITY_DIR, else none)")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--identity", opt->identity, "Identity in the security directory")
+      ->capture_default_str();
   cmd->callback([opt, &exit_code]() {
     if (opt->event.empty() && opt->file.empty()) {
       throw CLI::RequiredError("an event (JSON argument) or --file");

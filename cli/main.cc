@@ -4,6 +4,7 @@
 //   otaform inject EVENT   change the channel of a running deployment
 //   otaform analyze DIR    what the paper's theory certifies for an output directory
 //   otaform sweep FILE     a parameter grid in process, in parallel
+//   otaform security init  DDS Security identities and policies for deployments
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -13,6 +14,7 @@
 #include "cli/analyze_command.h"
 #include "cli/inject_command.h"
 #include "cli/run_command.h"
+#include "cli/security_command.h"
 #include "cli/sim_command.h"
 #include "cli/sweep_command.h"
 #include "config/scenario_error.h"
@@ -41,6 +43,7 @@ int main(int argc, char** argv) {
   otaform::cli::add_inject_command(app, exit_code);
   otaform::cli::add_analyze_command(app, exit_code);
   otaform::cli::add_sweep_command(app, exit_code);
+  otaform::cli::add_security_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

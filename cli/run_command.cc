@@ -33,6 +33,10 @@ void add_run_command(CLI::App& app, const std::string& log_level, int& exit_code
                   "(1 = real time; default 0 = lockstep, as fast as rounds complete). Results "
                   "are the same; pacing leaves time to watch or inject")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--security", launch->security_dir,
+                  "DDS Security: the directory of `otaform security init` (every process "
+                  "authenticates with its own identity and may use only its role's topics)")
+      ->check(CLI::ExistingDirectory);
   cmd->callback([common, launch, &log_level, &exit_code]() {
     const core::Scenario s = config::load_scenario(common->scenario, common->seed);
     launch->scenario = common->scenario;

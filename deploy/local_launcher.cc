@@ -128,7 +128,10 @@ void write_deployment_record(const LaunchOptions& opt, int domain) {
                                  {"transport", opt.transport},
                                  {"scenario", std::filesystem::absolute(opt.scenario).string()},
                                  {"launcher_pid", static_cast<long>(getpid())},
-                                 {"host", runtime::host_name()}};
+                                 {"host", runtime::host_name()},
+      {"security", opt.security_dir.empty()
+                       ? std::string()
+                       : std::filesystem::absolute(opt.security_dir).string()}};
   const std::filesystem::path file = opt.out_dir / "deployment.json";
   std::ofstream out(file);
   out << record.dump(2) << "\n";
@@ -159,6 +162,9 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
       "--transport", opt.transport,
       "--log-level", opt.log_level};
   if (opt.seed) common.insert(common.end(), {"--seed", std::to_string(*opt.seed)});
+  if (!opt.security_dir.empty()) {
+    common.insert(common.end(), {"--security", std::filesystem::absolute(opt.security_dir).string()});
+  }
   auto argv_of = [&](const std::string& exe, std::vector<std::string> extra) {
     std::vector<std::string> v{(bin / exe).string()};
     v.insert(v.end(), common.begin(), common.end());
@@ -185,9 +191,16 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   }
   write_deployment_record(opt, domain);
   children.push_back({"orchestrator", spawn(argv_of("otaform-orchestrator", orch_extra), {}), {}});
+  // Fast DDS 2.9's PKI-DH handshake can stall for good between two participants that discover
+  // each other at the same instant (seen in 2 of 8 secured starts of 6 processes, never in 27
+  // with starts 100 ms apart): secured processes start one after the other.
+  const auto stagger = opt.security_dir.empty() ? std::chrono::milliseconds(0)
+                                                : std::chrono::milliseconds(100);
+  std::this_thread::sleep_for(stagger);
   children.push_back({"channel", -1, logs / "channel.log"});
   children.back().pid = spawn(argv_of("otaform-channel", {}), children.back().log);
   for (std::size_t i = 0; i < n; ++i) {
+    std::this_thread::sleep_for(stagger);
     const std::string name = "agent-" + std::to_string(i);
     children.push_back({name, -1, logs / (name + ".log")});
     children.back().pid =

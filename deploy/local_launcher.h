@@ -22,6 +22,7 @@ struct LaunchOptions {
   double discovery_timeout_s = 30;
   double round_timeout_s = 10;
   double real_time_factor = 0;  ///< > 0: paced clock (orchestrator --real-time-factor)
+  std::filesystem::path security_dir;  ///< DDS Security (otaform security init); empty: none
   bool plots = true;
   std::filesystem::path bin_dir;  ///< where otaform-agent & co live (default: beside otaform)
 };

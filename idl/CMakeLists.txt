@@ -25,6 +25,7 @@ add_library(otaform_idl STATIC
   qos.cc
   reader.cc
   receiver_filter.cc
+  security.cc
   traffic_counter.cc
   validate.cc
   writer.cc)

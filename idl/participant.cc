@@ -16,6 +16,7 @@
 
 #include "idl/convert.h"
 #include "idl/qos.h"
+#include "idl/security.h"
 #include "idl/receiver_filter.h"
 #include "otaformTypeObject.h"
 
@@ -42,6 +43,8 @@ ParticipantOptions resolved(ParticipantOptions options) {
                                 ", expected 0 <= domain <= " + std::to_string(kMaxDomain));
   }
   if (!options.transport) options.transport = transport_from_env();
+  if (!options.security_dir) options.security_dir = security_dir_from_env();
+  if (options.security_identity.empty()) options.security_identity = options.name;
   return options;
 }
 
@@ -80,6 +83,13 @@ struct Participant::Impl {
       spdlog::warn("dds: could not delete every entity of participant '{}'", options.name);
     }
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  }
+
+  /// Why Fast DDS may have refused an endpoint: under DDS Security, a topic outside the grant.
+  std::string security_hint() const {
+    if (!options.security_dir || options.security_dir->empty()) return "";
+    return " (DDS Security: is the topic in the grant of '" + options.security_identity + "' in " +
+           *options.security_dir + "/permissions.xml?)";
   }
 
   ParticipantOptions options;
@@ -132,12 +142,15 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
   d.options = resolved(std::move(options));
   // Type objects let the participant parse content filters on these types.
   registerotaformTypes();
-  const std::string where = "the DDS participant '" + d.options.name + "' on domain " +
-                            std::to_string(*d.options.domain) + " (transport " +
-                            transport_name(*d.options.transport) + ")";
+  const bool secure = !d.options.security_dir->empty();
+  const std::string where =
+      "the DDS participant '" + d.options.name + "' on domain " +
+      std::to_string(*d.options.domain) + " (transport " + transport_name(*d.options.transport) +
+      (secure ? ", DDS Security as '" + d.options.security_identity + "'" : std::string()) + ")";
+  dds::DomainParticipantQos qos = participant_qos(d.options.name, *d.options.transport);
+  if (secure) apply_security(*d.options.security_dir, d.options.security_identity, qos);
   d.participant = require(dds::DomainParticipantFactory::get_instance()->create_participant(
-                              static_cast<dds::DomainId_t>(*d.options.domain),
-                              participant_qos(d.options.name, *d.options.transport)),
+                              static_cast<dds::DomainId_t>(*d.options.domain), qos),
                           where);
   d.publisher = require(d.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT), "publisher");
   d.subscriber =
@@ -170,7 +183,7 @@ Writer<Msg>& Participant::create_writer() {
   dds::DataWriter* writer =
       require(d.publisher->create_datawriter(d.topics[topic_index(Msg::kTopic)],
                                              writer_qos(Msg::kTopic, n, *d.options.transport)),
-              "a writer on " + std::string(topic_name(Msg::kTopic)));
+              "a writer on " + std::string(topic_name(Msg::kTopic)) + d.security_hint());
   auto endpoint = std::make_shared<Writer<Msg>>(writer, d.traffic);
   d.endpoints.push_back(endpoint);
   return *endpoint;
@@ -187,7 +200,7 @@ Reader<Msg>& Participant::create_reader(typename Reader<Msg>::Callback on_sample
   endpoint->attach(
       require(d.subscriber->create_datareader(
                   topic, reader_qos(Msg::kTopic, n, *d.options.transport), endpoint->listener()),
-              "a reader on " + std::string(topic_name(Msg::kTopic))));
+              "a reader on " + std::string(topic_name(Msg::kTopic)) + d.security_hint()));
   d.endpoints.push_back(endpoint);
   return *endpoint;
 }

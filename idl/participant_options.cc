@@ -42,6 +42,11 @@ Transport transport_from_env() {
   }
 }
 
+std::string security_dir_from_env() {
+  const char* text = std::getenv("OTAFORM_SECURITY_DIR");
+  return text == nullptr ? std::string() : std::string(text);
+}
+
 const char* transport_name(Transport transport) {
   switch (transport) {
     case Transport::kDefault:

@@ -24,6 +24,11 @@ struct ParticipantOptions {
   std::optional<int> domain;
   /// Unset: $OTAFORM_TRANSPORT ("default", "udp_loopback", "shm"), else kDefault.
   std::optional<Transport> transport;
+  /// DDS Security directory (`otaform security init`). Unset: $OTAFORM_SECURITY_DIR, else none.
+  /// Empty string: explicitly none.
+  std::optional<std::string> security_dir;
+  /// The identity to authenticate as in security_dir; empty: `name`.
+  std::string security_identity;
 };
 
 /// $OTAFORM_DOMAIN, or 0 when unset. Throws std::invalid_argument when it is not 0..232.
@@ -33,5 +38,7 @@ Transport transport_from_env();
 /// "default", "udp_loopback", "shm" -> Transport; throws std::invalid_argument otherwise.
 Transport parse_transport(const std::string& name);
 const char* transport_name(Transport transport);
+/// $OTAFORM_SECURITY_DIR, or "" when unset.
+std::string security_dir_from_env();
 
 }  // namespace otaform::idl

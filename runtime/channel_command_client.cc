@@ -21,6 +21,8 @@ CommandResult send_channel_command(const CommandRequest& req) {
   options.role = "inject";
   options.domain = req.domain;
   options.transport = req.transport;
+  if (!req.security_dir.empty()) options.security_dir = req.security_dir;
+  options.security_identity = req.identity;
   idl::Participant node(options);
   Inbox<idl::ChannelCommandAckMsg> answers;
   node.create_reader<idl::ChannelCommandAckMsg>(

@@ -22,6 +22,8 @@ struct CommandRequest {
   std::string issuer;  ///< empty: "<host>/inject-<pid>"
   std::uint32_t seq = 1;
   std::chrono::milliseconds timeout{10000};  ///< for finding the channel, and for its answer
+  std::string security_dir;                   ///< DDS Security directory; empty: none
+  std::string identity = "inject";            ///< identity in security_dir
 };
 
 enum class CommandStatus {

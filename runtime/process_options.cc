@@ -29,6 +29,10 @@ void ProcessOptions::add_to(CLI::App& app) {
   app.add_option("--transport", transport,
                  "default | udp_loopback | shm (default: $OTAFORM_TRANSPORT, else default)")
       ->check(CLI::IsMember({"default", "udp_loopback", "shm"}));
+  app.add_option("--security", security,
+                 "DDS Security directory of `otaform security init` (default: "
+                 "$OTAFORM_SECURITY_DIR, else none); the process authenticates as its name")
+      ->check(CLI::ExistingDirectory);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 }
@@ -47,6 +51,7 @@ idl::ParticipantOptions ProcessOptions::participant(const core::Scenario& s, std
   p.swarm_size = static_cast<int>(n);
   p.domain = domain;
   if (!transport.empty()) p.transport = idl::parse_transport(transport);
+  if (!security.empty()) p.security_dir = security;
   return p;
 }
 

@@ -19,6 +19,7 @@ struct ProcessOptions {
   std::optional<std::uint64_t> seed;
   std::optional<int> domain;
   std::string transport;  ///< empty: $OTAFORM_TRANSPORT or Fast DDS's default
+  std::string security;   ///< DDS Security directory; empty: $OTAFORM_SECURITY_DIR, else none
   std::string log_level = "info";
 
   void add_to(CLI::App& app);

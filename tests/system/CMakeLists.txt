@@ -77,3 +77,17 @@ target_compile_definitions(runtime_scale_test PRIVATE OTAFORM_BIN_DIR="$<TARGET_
 add_dependencies(runtime_scale_test otaform otaform-agent otaform-channel otaform-orchestrator)
 gtest_discover_tests(runtime_scale_test TEST_PREFIX scale. NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 600 LABELS long RUN_SERIAL TRUE)
+
+# DDS Security (runtime_security_test.cc): `otaform security init`, a secured deployment against
+# the simulator with an unauthenticated rogue on the domain, access control of channel commands.
+# Domains 130..139.
+add_executable(runtime_security_test runtime_security_test.cc)
+target_link_libraries(runtime_security_test PRIVATE GTest::gtest_main
+                                                    nlohmann_json::nlohmann_json otaform_warnings)
+target_compile_definitions(runtime_security_test PRIVATE
+  OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>"
+  RUNTIME_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
+add_dependencies(runtime_security_test otaform otaform-agent otaform-channel otaform-orchestrator
+                 rogue_publisher)
+gtest_discover_tests(runtime_security_test TEST_PREFIX runtime_security. NO_PRETTY_VALUES
+                     PROPERTIES TIMEOUT 120 LABELS system)

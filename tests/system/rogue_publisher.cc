@@ -37,9 +37,11 @@ int main(int argc, char** argv) {
   opt.transport = idl::parse_transport(transport);
   idl::Participant node(opt);
   std::atomic<std::uint32_t> run{0}, round{0};
+  std::atomic<std::uint64_t> ticks{0};
   node.create_reader<idl::TickMsg>([&](const idl::TickMsg& t) {
     run = t.run;
     round = t.round;
+    ++ticks;
   });
   auto& broadcast = node.create_writer<idl::BroadcastMsg>();
   auto& aggregate = node.create_writer<idl::AggregateMsg>();
@@ -104,6 +106,7 @@ int main(int argc, char** argv) {
     sent += 10;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  std::printf("rogue sent %llu hostile samples\n", static_cast<unsigned long long>(sent));
+  std::printf("rogue sent %llu hostile samples and saw %llu ticks\n",
+              static_cast<unsigned long long>(sent), static_cast<unsigned long long>(ticks.load()));
   return 0;
 }

@@ -1,0 +1,135 @@
+/// System tests of DDS Security (`otaform security init`, `--security DIR`): real processes over
+/// Fast DDS with PKI-DH authentication and per-role access control. A secured deployment runs
+/// byte-identical to the simulator; a participant without an identity of the deployment's CA
+/// sees nothing of it (an unsecured rogue saw no tick, an unsecured inject finds no channel); an
+/// identity may only use its role's topics (an agent's identity cannot send channel commands).
+/// Domains 130..139.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "process_harness.h"
+
+namespace {
+
+using namespace otaform::system_test;  // NOLINT(google-build-using-namespace)
+
+const std::string kBin = OTAFORM_BIN_DIR;
+const std::string kScenarios = RUNTIME_SCENARIO_DIR;
+
+/// A security directory for the 4-agent test scenarios.
+fs::path make_security(const TempDir& dir) {
+  const fs::path sec = dir.path() / "security";
+  EXPECT_EQ(run_to_completion({kBin + "/otaform", "security", "init", sec.string(), "--scenario",
+                               kScenarios + "/runtime_short.json"},
+                              dir.path() / "init.log", milliseconds(60000)),
+            0)
+      << read_text(dir.path() / "init.log");
+  return sec;
+}
+
+int sim(const std::string& file, const fs::path& out) {
+  return run_to_completion({kBin + "/otaform", "sim", file, "--out", out.string(), "--no-plots"},
+                           out.string() + ".log", milliseconds(30000));
+}
+
+TEST(RuntimeSecurity, InitWritesTheCaIdentitiesAndSignedPolicies) {
+  TempDir dir("security_init");
+  const fs::path sec = make_security(dir);
+  for (const char* f : {"ca.pem", "governance.p7s", "permissions.p7s"}) {
+    EXPECT_TRUE(fs::is_regular_file(sec / f)) << f;
+  }
+  for (const char* id : {"orchestrator", "channel", "inject", "agent-0", "agent-3"}) {
+    EXPECT_TRUE(fs::is_regular_file(sec / "identities" / (std::string(id) + ".pem"))) << id;
+    EXPECT_TRUE(fs::is_regular_file(sec / "identities" / (std::string(id) + ".key"))) << id;
+  }
+  EXPECT_FALSE(fs::exists(sec / "identities" / "agent-4.pem"));  // n = 4
+  // Each role's grant lists its topics only: an agent may not publish ticks or aggregates.
+  const std::string permissions = read_text(sec / "permissions.xml");
+  const auto agent = permissions.find("<grant name=\"agent-0\">");
+  ASSERT_NE(agent, std::string::npos);
+  const std::string grant = permissions.substr(agent, permissions.find("</grant>", agent) - agent);
+  const std::string publish = grant.substr(grant.find("<publish>"),
+                                           grant.find("</publish>") - grant.find("<publish>"));
+  EXPECT_NE(publish.find("otaform/broadcast"), std::string::npos) << grant;
+  EXPECT_EQ(publish.find("otaform/tick"), std::string::npos) << grant;
+  EXPECT_EQ(publish.find("otaform/aggregate"), std::string::npos) << grant;
+  EXPECT_EQ(publish.find("otaform/channel_command"), std::string::npos) << grant;
+}
+
+TEST(RuntimeSecurity, ASecuredDeploymentMatchesTheSimulatorAndShutsOutstrangers) {
+  constexpr int kDomain = 130;
+  TempDir dir("security_run");
+  const fs::path sec = make_security(dir);
+  const std::string scenario = kScenarios + "/runtime_short.json";
+  ASSERT_EQ(sim(scenario, dir.path() / "sim"), 0);
+  // An unauthenticated rogue floods the domain during the whole run.
+  Child rogue({kBin + "/rogue_publisher", "--domain", std::to_string(kDomain), "--agents", "4",
+               "--seconds", "8", "--transport", "shm"},
+              dir.path() / "rogue.log");
+  const fs::path out = dir.path() / "run";
+  ASSERT_EQ(run_to_completion({kBin + "/otaform", "run", scenario, "--out", out.string(),
+                               "--no-plots", "--domain", std::to_string(kDomain), "--security",
+                               sec.string(), "--discovery-timeout", "30"},
+                              dir.path() / "run.log", milliseconds(90000)),
+            0)
+      << read_text(dir.path() / "run.log");
+  for (const char* slug : {"fixed", "random"}) {
+    SCOPED_TRACE(slug);
+    const std::string agents = read_text(dir.path() / "sim" / slug / "agents.csv");
+    ASSERT_FALSE(agents.empty());
+    EXPECT_TRUE(agents == read_text(out / slug / "agents.csv")) << "agents.csv differs";
+  }
+  EXPECT_EQ(rogue.wait(milliseconds(20000)), 0) << rogue.output();
+  // It sent plenty, and never even saw the deployment's clock.
+  EXPECT_NE(rogue.output().find("hostile samples and saw 0 ticks"), std::string::npos)
+      << rogue.output();
+}
+
+TEST(RuntimeSecurity, CommandsNeedTheInjectIdentity) {
+  constexpr int kDomain = 131;
+  TempDir dir("security_inject");
+  const fs::path sec = make_security(dir);
+  const fs::path out = dir.path() / "run";
+  Child run({kBin + "/otaform", "run", kScenarios + "/runtime_inject.json", "--out", out.string(),
+             "--domain", std::to_string(kDomain), "--no-plots", "--real-time-factor", "2",
+             "--security", sec.string(), "--discovery-timeout", "30"},
+            dir.path() / "run.log");
+  const auto deadline = Clock::now() + milliseconds(40000);
+  while (Clock::now() < deadline && run.running() &&
+         text_lines(read_text(out / "default" / "rounds.csv")).size() < 5) {
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  ASSERT_TRUE(run.running()) << run.output();
+
+  auto inject = [&](std::vector<std::string> extra, const std::string& name) {
+    std::vector<std::string> args = {kBin + "/otaform", "inject", R"({"leave": [2]})",
+                                     "--timeout", "5"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const int code = run_to_completion(args, dir.path() / (name + ".log"), milliseconds(30000));
+    return std::make_pair(code, read_text(dir.path() / (name + ".log")));
+  };
+  // The deployment record names the security directory; the default identity is "inject".
+  const auto ok = inject({"--deployment", out.string()}, "ok");
+  EXPECT_EQ(ok.first, 0) << ok.second;
+  EXPECT_NE(ok.second.find("accepted: takes effect in run 0 from round"), std::string::npos)
+      << ok.second;
+  // Without an identity the channel service is not even discovered.
+  const auto stranger = inject({"--domain", std::to_string(kDomain)}, "stranger");
+  EXPECT_EQ(stranger.first, 3) << stranger.second;
+  // An agent's identity may not take part in channel commands.
+  const auto agent = inject({"--deployment", out.string(), "--identity", "agent-0"}, "agent");
+  EXPECT_EQ(agent.first, 1) << agent.second;
+  EXPECT_NE(agent.second.find("DDS Security: is the topic in the grant of 'agent-0'"),
+            std::string::npos)
+      << agent.second;
+
+  ASSERT_EQ(run.wait(milliseconds(60000)), 0) << run.output();
+  const auto summary = nlohmann::json::parse(read_text(out / "summary.json"));
+  EXPECT_EQ(summary["runs"][0]["injections"].size(), 1u) << summary["runs"][0]["injections"];
+}
+
+}  // namespace
