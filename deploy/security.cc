@@ -64,6 +64,11 @@ void openssl(const std::string& args, const std::string& step) {
 
 std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 
+/// Private keys are readable by their owner only.
+void owner_only(const fs::path& key) {
+  fs::permissions(key, fs::perms::owner_read | fs::perms::owner_write, fs::perm_options::replace);
+}
+
 void write_text(const fs::path& file, const std::string& text) {
   std::ofstream out(file);
   out << text;
@@ -149,6 +154,7 @@ void init_security(const fs::path& dir, int n) {
   const fs::path ca_key = dir / "ca.key", ca = dir / "ca.pem";
   openssl("genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out " + quoted(ca_key),
           "make the CA key");
+  owner_only(ca_key);
   openssl("req -x509 -new -key " + quoted(ca_key) +
               " -sha256 -days 36500 -subj '/O=otaform/CN=otaform CA' -out " + quoted(ca),
           "make the CA certificate");
@@ -159,6 +165,7 @@ void init_security(const fs::path& dir, int n) {
     const fs::path pem = dir / "identities" / (name + ".pem");
     openssl("genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out " + quoted(key),
             "make the key of " + name);
+    owner_only(key);
     openssl("req -new -key " + quoted(key) + " -subj '/O=otaform/CN=" + name + "' -out " +
                 quoted(csr),
             "make the certificate request of " + name);

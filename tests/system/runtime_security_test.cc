@@ -47,6 +47,9 @@ TEST(RuntimeSecurity, InitWritesTheCaIdentitiesAndSignedPolicies) {
     EXPECT_TRUE(fs::is_regular_file(sec / "identities" / (std::string(id) + ".key"))) << id;
   }
   EXPECT_FALSE(fs::exists(sec / "identities" / "agent-4.pem"));  // n = 4
+  // Private keys are the owner's only.
+  const auto perms = fs::status(sec / "identities" / "agent-0.key").permissions();
+  EXPECT_EQ(perms & (fs::perms::group_all | fs::perms::others_all), fs::perms::none);
   // Each role's grant lists its topics only: an agent may not publish ticks or aggregates.
   const std::string permissions = read_text(sec / "permissions.xml");
   const auto agent = permissions.find("<grant name=\"agent-0\">");
