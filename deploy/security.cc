@@ -150,6 +150,10 @@ std::vector<std::string> security_identities(int n) {
 
 void init_security(const fs::path& dir, int n) {
   if (n < 1) throw std::invalid_argument("security init: n = " + std::to_string(n) + ", expected >= 1");
+  if (fs::absolute(dir).string().find('\'') != std::string::npos) {
+    throw std::invalid_argument("security init: DIR = " + dir.string() +
+                                ", expected a path without single quotes (it goes to openssl)");
+  }
   fs::create_directories(dir / "identities");
   const fs::path ca_key = dir / "ca.key", ca = dir / "ca.pem";
   openssl("genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out " + quoted(ca_key),
