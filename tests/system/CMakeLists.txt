@@ -76,7 +76,7 @@ target_link_libraries(runtime_scale_test PRIVATE GTest::gtest_main nlohmann_json
 target_compile_definitions(runtime_scale_test PRIVATE OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>")
 add_dependencies(runtime_scale_test otaform otaform-agent otaform-channel otaform-orchestrator)
 gtest_discover_tests(runtime_scale_test TEST_PREFIX scale. NO_PRETTY_VALUES
-                     PROPERTIES TIMEOUT 600 LABELS long RUN_SERIAL TRUE)
+                     PROPERTIES TIMEOUT 1200 LABELS long RUN_SERIAL TRUE)
 
 # DDS Security (runtime_security_test.cc): `otaform security init`, a secured deployment against
 # the simulator with an unauthenticated rogue on the domain, access control of channel commands.

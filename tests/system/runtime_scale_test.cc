@@ -1,7 +1,9 @@
 /// Scale tests (ctest label `long`, not in the CI suite: `OTAFORM_TEST_ARGS="-L long"
-/// tools/test.sh`): deployments of n = 25, 50 and 100 agent processes over Fast DDS reproduce
-/// `otaform sim` bit for bit and converge. One case per n, on domains 90..99, run serially (a
-/// 100-process deployment needs the whole machine).
+/// tools/test.sh`): deployments of n = 25 and 50 agent processes over shared memory and of 100
+/// over UDP on loopback reproduce `otaform sim` bit for bit and converge. (At n = 100 on 2 cores
+/// Fast DDS 2.9's shared-memory transport aborted an agent with "Interprocess mutex timeout when
+/// locking" during the minutes of discovery; UDP has no such lock.) One case per n, on domains
+/// 90..99, run serially (a 100-process deployment needs the whole machine).
 
 #include <gtest/gtest.h>
 
@@ -34,10 +36,15 @@ json scale_scenario(int n) {
               {"coefficients", {{"kind", "uniform"}, {"xi_min", 0.1}}}}}}}};
 }
 
-class Scale : public ::testing::TestWithParam<int> {};
+struct ScaleCase {
+  int n;
+  const char* transport;
+};
+
+class Scale : public ::testing::TestWithParam<ScaleCase> {};
 
 TEST_P(Scale, ADeploymentOfNAgentProcessesMatchesTheSimulator) {
-  const int n = GetParam();
+  const int n = GetParam().n;
   TempDir dir("scale_" + std::to_string(n));
   const fs::path file = dir.path() / "scale.json";
   std::ofstream(file) << scale_scenario(n).dump(2);
@@ -50,9 +57,10 @@ TEST_P(Scale, ADeploymentOfNAgentProcessesMatchesTheSimulator) {
       << read_text(dir.path() / "sim.log");
   const int domain = n == 25 ? 90 : n == 50 ? 91 : 92;
   ASSERT_EQ(run_to_completion({kBin + "/otaform", "run", file.string(), "--out", run.string(),
-                               "--no-plots", "--domain", std::to_string(domain),
-                               "--discovery-timeout", "240", "--round-timeout", "60"},
-                              dir.path() / "run.log", milliseconds(480000)),
+                               "--no-plots", "--domain", std::to_string(domain), "--transport",
+                               GetParam().transport, "--discovery-timeout", "480",
+                               "--round-timeout", "60"},
+                              dir.path() / "run.log", milliseconds(900000)),
             0)
       << read_text(dir.path() / "run.log");
   const std::string agents = read_text(sim / "default" / "agents.csv");
@@ -66,7 +74,9 @@ TEST_P(Scale, ADeploymentOfNAgentProcessesMatchesTheSimulator) {
               summary["runs"][0]["round_latency_ms"].dump().c_str());
 }
 
-INSTANTIATE_TEST_SUITE_P(Agents, Scale, ::testing::Values(25, 50, 100),
-                         [](const auto& p) { return "n" + std::to_string(p.param); });
+INSTANTIATE_TEST_SUITE_P(Agents, Scale,
+                         ::testing::Values(ScaleCase{25, "shm"}, ScaleCase{50, "shm"},
+                                           ScaleCase{100, "udp_loopback"}),
+                         [](const auto& p) { return "n" + std::to_string(p.param.n); });
 
 }  // namespace
