@@ -32,6 +32,7 @@ AgentNode::AgentNode(const runtime::ProcessOptions& options, int id)
   node_->create_reader<idl::LinkMsg>([this](const idl::LinkMsg& m) { inbox_.push(m); }, own);
   node_->create_reader<idl::ControlMsg>([this](const idl::ControlMsg& m) {
     // Acted on here, not via the inbox: it must also end the start-up wait.
+    if (m.command == "abort") aborted_.store(true);
     if (m.command == "shutdown" || m.command == "abort") shutdown_.store(true);
   });
 }
@@ -42,7 +43,7 @@ int AgentNode::run() {
   node_->publish_status("starting");
   while (!broadcast_writer_->wait_for_readers(1, std::chrono::milliseconds(200)) ||
          !report_writer_->wait_for_readers(1, std::chrono::milliseconds(0))) {
-    if (runtime::stop_requested() || shutdown_.load()) return 0;
+    if (runtime::stop_requested() || shutdown_.load()) return exit_code();
   }
   node_->publish_status("ready");
   spdlog::info("agent {} ready on domain {} ({} runs)", id_, node_->domain(),
@@ -59,7 +60,7 @@ int AgentNode::run() {
   }
   node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
   spdlog::info("agent {} exits ({} messages rejected)", id_, rejected_);
-  return 0;
+  return exit_code();
 }
 
 bool AgentNode::expected(std::uint32_t run, std::uint32_t round, const char* what) const {

@@ -20,6 +20,7 @@
 #include "core/wmac.h"
 #include "idl/messages.h"
 #include "idl/participant.h"
+#include "runtime/exit_codes.h"
 #include "runtime/inbox.h"
 #include "runtime/process_options.h"
 
@@ -28,10 +29,12 @@ namespace otaform::agent {
 class AgentNode {
  public:
   AgentNode(const runtime::ProcessOptions& options, int id);
-  /// Serves until shutdown; returns the process exit code.
+  /// Serves until a shutdown or abort Control (or a signal); returns the process exit code:
+  /// runtime::kExitAborted after "abort", else kExitOk.
   int run();
 
  private:
+  int exit_code() const { return aborted_.load() ? runtime::kExitAborted : runtime::kExitOk; }
   using Event = std::variant<idl::TickMsg, idl::AggregateMsg, idl::LinkMsg>;
 
   void on_tick(const idl::TickMsg& tick);
@@ -56,6 +59,7 @@ class AgentNode {
   std::vector<core::DecodedLink> links_;  ///< node-to-node messages of next_round_
   std::uint64_t rejected_ = 0;
   std::atomic<bool> shutdown_{false};  ///< set by a shutdown/abort Control (DDS thread)
+  std::atomic<bool> aborted_{false};   ///< the Control was "abort": exit with kExitAborted
   // Declared last: its callbacks capture the members above and stop before they go.
   std::unique_ptr<idl::Participant> node_;
   idl::Writer<idl::BroadcastMsg>* broadcast_writer_ = nullptr;

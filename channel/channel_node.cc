@@ -46,6 +46,7 @@ ChannelNode::ChannelNode(const runtime::ProcessOptions& options)
       [this](const idl::ChannelCommandMsg& m) { inbox_.push(m); });
   node_->create_reader<idl::ControlMsg>([this](const idl::ControlMsg& m) {
     // Acted on here, not via the inbox: it must also end the start-up wait.
+    if (m.command == "abort") aborted_.store(true);
     if (m.command == "shutdown" || m.command == "abort") shutdown_.store(true);
   });
 }
@@ -65,7 +66,7 @@ int ChannelNode::run() {
            report_writer_->matched_readers() >= 1;
   };
   while (!matched()) {
-    if (runtime::stop_requested() || shutdown_.load()) return 0;
+    if (runtime::stop_requested() || shutdown_.load()) return exit_code();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   node_->publish_status("ready");
@@ -82,7 +83,7 @@ int ChannelNode::run() {
   }
   node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
   spdlog::info("channel exits ({} messages rejected)", rejected_);
-  return 0;
+  return exit_code();
 }
 
 ChannelNode::PendingRound& ChannelNode::pending(idl::RoundId id) {

@@ -27,6 +27,7 @@
 #include "idl/messages.h"
 #include "idl/participant.h"
 #include "idl/validate.h"
+#include "runtime/exit_codes.h"
 #include "runtime/inbox.h"
 #include "runtime/process_options.h"
 
@@ -35,9 +36,12 @@ namespace otaform::channel {
 class ChannelNode {
  public:
   explicit ChannelNode(const runtime::ProcessOptions& options);
+  /// Serves until a shutdown or abort Control (or a signal); returns the process exit code:
+  /// runtime::kExitAborted after "abort", else kExitOk.
   int run();
 
  private:
+  int exit_code() const { return aborted_.load() ? runtime::kExitAborted : runtime::kExitOk; }
   using Event = std::variant<idl::TickMsg, idl::BroadcastMsg, idl::ChannelCommandMsg>;
   /// An accepted command: its event and how the report names it ({issuer, seq, event}).
   struct Injection {
@@ -77,6 +81,7 @@ class ChannelNode {
   std::map<std::pair<std::uint32_t, std::uint32_t>, PendingRound> pending_;
   std::uint64_t rejected_ = 0;
   std::atomic<bool> shutdown_{false};  ///< set by a shutdown/abort Control (DDS thread)
+  std::atomic<bool> aborted_{false};   ///< the Control was "abort": exit with kExitAborted
   std::unique_ptr<idl::Participant> node_;
   idl::Writer<idl::AggregateMsg>* aggregate_writer_ = nullptr;
   idl::Writer<idl::LinkMsg>* link_writer_ = nullptr;

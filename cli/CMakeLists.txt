@@ -1,8 +1,10 @@
-# The `otaform` executable: subcommands sim, run, inject, analyze, sweep.
+# The `otaform` executable: subcommands sim, run, host, inject, analyze, sweep.
 add_executable(otaform
   analyze_command.cc
   common_options.cc
+  host_command.cc
   inject_command.cc
+  launch_options.cc
   main.cc
   run_command.cc
   sim_command.cc

@@ -1,6 +1,7 @@
 // otaform: the command-line front door.
 //   otaform sim SCENARIO   the reference simulator (one process)
 //   otaform run SCENARIO   the distributed runtime on this machine (one process per agent)
+//   otaform host SCENARIO  this host's part of a deployment over several hosts
 //   otaform inject EVENT   change the channel of a running deployment
 //   otaform analyze DIR    what the paper's theory certifies for an output directory
 //   otaform sweep FILE     a parameter grid in process, in parallel
@@ -11,6 +12,7 @@
 #include <exception>
 
 #include "cli/analyze_command.h"
+#include "cli/host_command.h"
 #include "cli/inject_command.h"
 #include "cli/run_command.h"
 #include "cli/sim_command.h"
@@ -38,6 +40,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   otaform::cli::add_sim_command(app, exit_code);
   otaform::cli::add_run_command(app, log_level, exit_code);
+  otaform::cli::add_host_command(app, log_level, exit_code);
   otaform::cli::add_inject_command(app, exit_code);
   otaform::cli::add_analyze_command(app, exit_code);
   otaform::cli::add_sweep_command(app, exit_code);

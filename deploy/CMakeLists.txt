@@ -1,4 +1,4 @@
-# otaform::deploy: launching a deployment (the local launcher behind `otaform run`).
-add_library(otaform_deploy STATIC local_launcher.cc)
+# otaform::deploy: launching a deployment (the launcher behind `otaform run` and `otaform host`).
+add_library(otaform_deploy STATIC local_launcher.cc role_set.cc)
 add_library(otaform::deploy ALIAS otaform_deploy)
 target_link_libraries(otaform_deploy PUBLIC otaform::core PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json otaform_warnings)

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/prctl.h>
@@ -18,6 +19,8 @@
 #include <stdexcept>
 #include <thread>
 #include <vector>
+
+#include "runtime/exit_codes.h"
 
 namespace otaform::deploy {
 namespace {
@@ -40,7 +43,8 @@ std::filesystem::path self_dir() {
 }
 
 /// fork + exec; the child dies with the launcher and writes to `log` unless it is empty.
-pid_t spawn(const std::vector<std::string>& argv, const std::filesystem::path& log) {
+pid_t spawn(const std::vector<std::string>& argv, const std::filesystem::path& log,
+            const char* tag) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -61,7 +65,7 @@ pid_t spawn(const std::vector<std::string>& argv, const std::filesystem::path& l
     }
   }
   execv(args[0], args.data());
-  std::fprintf(stderr, "otaform run: cannot start %s: %s\n", args[0], std::strerror(errno));
+  std::fprintf(stderr, "otaform %s: cannot start %s: %s\n", tag, args[0], std::strerror(errno));
   _exit(127);
 }
 
@@ -122,15 +126,84 @@ void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
 
 /// DIR/deployment.json: where this deployment runs, for tools that join it (otaform inject).
 void write_deployment_record(const LaunchOptions& opt, int domain) {
-  const nlohmann::json record = {
-      {"domain", domain},
-      {"transport", opt.transport},
-      {"scenario", std::filesystem::absolute(opt.scenario).string()},
-      {"launcher_pid", static_cast<long>(getpid())}};
+  const nlohmann::json record = {{"domain", domain},
+                                 {"transport", opt.transport},
+                                 {"scenario", std::filesystem::absolute(opt.scenario).string()},
+                                 {"launcher_pid", static_cast<long>(getpid())}};
   const std::filesystem::path file = opt.out_dir / "deployment.json";
   std::ofstream out(file);
   out << record.dump(2) << "\n";
-  if (!out) spdlog::warn("run: could not write {}", file.string());
+  if (!out) spdlog::warn("{}: could not write {}", opt.command, file.string());
+}
+
+/// A process other than the orchestrator that failed: any exit but 0 (told to shut down, or a
+/// signal) and, while the orchestrator runs here, but kExitAborted (the orchestrator sent the
+/// abort and will exit with the reason).
+const Child* first_failure(const std::vector<Child>& children, bool orchestrator_here) {
+  for (const Child& c : children) {
+    if (c.name == "orchestrator" || !c.exited || c.code == runtime::kExitOk) continue;
+    if (orchestrator_here && c.code == runtime::kExitAborted) continue;
+    return &c;
+  }
+  return nullptr;
+}
+
+void report_failure(const Child& c, const char* tag) {
+  if (c.code == runtime::kExitAborted) {
+    spdlog::error(
+        "{}: {} (pid {}) was aborted by the orchestrator: the run failed (the "
+        "orchestrator's output says why); log {}",
+        tag, c.name, c.pid, c.log.string());
+  } else {
+    spdlog::error("{}: {} (pid {}) exited early with code {}; log {}:\n{}", tag, c.name, c.pid,
+                  c.code, c.log.string(), tail_of(c.log, 8));
+  }
+}
+
+/// The orchestrator (children.front()) exited with `result`: it told everyone to shut down (or
+/// abort), so give them a moment, then insist. A failed orchestrator may not have reached anyone:
+/// do not wait for long.
+int after_orchestrator(std::vector<Child>& children, int result, const std::filesystem::path& logs,
+                       const char* tag) {
+  stop_all(children, std::chrono::milliseconds(result == 0 ? 5000 : 1000));
+  for (const auto& c : children) {
+    if (c.name != "orchestrator" && c.code != 0 && result == 0) {
+      spdlog::warn("{}: {} exited with code {} (log {})", tag, c.name, c.code, c.log.string());
+    }
+  }
+  if (result != 0) {
+    spdlog::error("{}: failed (orchestrator exit code {}); process logs in {}", tag, result,
+                  logs.string());
+  }
+  return result;
+}
+
+/// With the orchestrator here (children.front()): until it exits, its code is the result. On a
+/// host without it: until every process has exited 0 (its "shutdown" reached them all). Either
+/// way kExitFailed as soon as a process fails, kExitInterrupted on SIGINT / SIGTERM.
+int supervise(std::vector<Child>& children, bool orchestrator_here,
+              const std::filesystem::path& logs, const char* tag) {
+  for (;;) {
+    reap(children);
+    if (g_signal.load() != 0) {
+      spdlog::warn("{}: interrupted; stopping {} processes", tag, children.size());
+      stop_all(children, std::chrono::milliseconds(2000));
+      return runtime::kExitInterrupted;
+    }
+    if (orchestrator_here && children.front().exited) {
+      return after_orchestrator(children, children.front().code, logs, tag);
+    }
+    if (const Child* failed = first_failure(children, orchestrator_here)) {
+      report_failure(*failed, tag);
+      stop_all(children, std::chrono::milliseconds(0));
+      return runtime::kExitFailed;
+    }
+    if (!orchestrator_here && all_exited(children)) {
+      spdlog::info("{}: all {} processes shut down by the orchestrator", tag, children.size());
+      return runtime::kExitOk;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 }  // namespace
@@ -138,9 +211,11 @@ void write_deployment_record(const LaunchOptions& opt, int domain) {
 int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   std::size_t n = 0;
   for (const auto& run : scenario.runs) n = std::max(n, run.agents.size());
+  const std::vector<int> agents = opt.roles.agent_ids(n);
   const std::filesystem::path bin = opt.bin_dir.empty() ? self_dir() : opt.bin_dir;
   const std::filesystem::path logs = opt.out_dir / "logs";
   std::filesystem::create_directories(logs);
+  const char* tag = opt.command.c_str();
 
   int domain = 0;
   if (opt.domain) {
@@ -157,6 +232,9 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
       "--transport", opt.transport,
       "--log-level", opt.log_level};
   if (opt.seed) common.insert(common.end(), {"--seed", std::to_string(*opt.seed)});
+  if (!opt.peers.empty()) {
+    common.insert(common.end(), {"--peers", fmt::format("{}", fmt::join(opt.peers, ","))});
+  }
   auto argv_of = [&](const std::string& exe, std::vector<std::string> extra) {
     std::vector<std::string> v{(bin / exe).string()};
     v.insert(v.end(), common.begin(), common.end());
@@ -166,69 +244,39 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
 
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
+  const std::size_t count =
+      agents.size() + (opt.roles.channel() ? 1 : 0) + (opt.roles.orchestrator() ? 1 : 0);
   spdlog::info(
-      "run: scenario '{}' ({} runs, {} agents): starting {} processes on DDS domain {} ({})",
-      scenario.name, scenario.runs.size(), n, n + 2, domain, opt.transport);
+      "{}: scenario '{}' ({} runs, {} agents): starting {} processes on DDS domain {} ({})", tag,
+      scenario.name, scenario.runs.size(), n, count, domain, opt.transport);
   std::vector<Child> children;
-  std::vector<std::string> orch_extra = {"--out",
-                                         opt.out_dir.string(),
-                                         "--discovery-timeout",
-                                         std::to_string(opt.discovery_timeout_s),
-                                         "--round-timeout",
-                                         std::to_string(opt.round_timeout_s)};
-  if (!opt.plots) orch_extra.push_back("--no-plots");
-  if (opt.real_time_factor > 0) {
-    orch_extra.insert(orch_extra.end(),
-                      {"--real-time-factor", fmt::format("{}", opt.real_time_factor)});
+  if (opt.roles.orchestrator()) {
+    std::vector<std::string> orch_extra = {"--out",
+                                           opt.out_dir.string(),
+                                           "--discovery-timeout",
+                                           std::to_string(opt.discovery_timeout_s),
+                                           "--round-timeout",
+                                           std::to_string(opt.round_timeout_s)};
+    if (!opt.plots) orch_extra.push_back("--no-plots");
+    if (opt.real_time_factor > 0) {
+      orch_extra.insert(orch_extra.end(),
+                        {"--real-time-factor", fmt::format("{}", opt.real_time_factor)});
+    }
+    write_deployment_record(opt, domain);
+    children.push_back(
+        {"orchestrator", spawn(argv_of("otaform-orchestrator", orch_extra), {}, tag), {}});
   }
-  write_deployment_record(opt, domain);
-  children.push_back({"orchestrator", spawn(argv_of("otaform-orchestrator", orch_extra), {}), {}});
-  children.push_back({"channel", -1, logs / "channel.log"});
-  children.back().pid = spawn(argv_of("otaform-channel", {}), children.back().log);
-  for (std::size_t i = 0; i < n; ++i) {
+  if (opt.roles.channel()) {
+    children.push_back({"channel", -1, logs / "channel.log"});
+    children.back().pid = spawn(argv_of("otaform-channel", {}), children.back().log, tag);
+  }
+  for (int i : agents) {
     const std::string name = "agent-" + std::to_string(i);
     children.push_back({name, -1, logs / (name + ".log")});
     children.back().pid =
-        spawn(argv_of("otaform-agent", {"--id", std::to_string(i)}), children.back().log);
+        spawn(argv_of("otaform-agent", {"--id", std::to_string(i)}), children.back().log, tag);
   }
-
-  int result = 0;
-  for (;;) {
-    reap(children);
-    if (g_signal.load() != 0) {
-      spdlog::warn("run: interrupted; stopping {} processes", children.size());
-      stop_all(children, std::chrono::milliseconds(2000));
-      return 130;
-    }
-    const Child& orch = children.front();
-    if (orch.exited) {
-      result = orch.code;
-      break;
-    }
-    // Agents and the channel exit 0 only when told to (shutdown from the orchestrator, or a
-    // signal); any other exit before the orchestrator's is a failure of the deployment.
-    auto early = std::find_if(children.begin() + 1, children.end(),
-                              [](const Child& c) { return c.exited && c.code != 0; });
-    if (early != children.end()) {
-      spdlog::error("run: {} (pid {}) exited early with code {}; log {}:\n{}", early->name,
-                    early->pid, early->code, early->log.string(), tail_of(early->log, 8));
-      stop_all(children, std::chrono::milliseconds(0));
-      return 1;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  // The orchestrator told everyone to shut down (or abort): give them a moment, then insist. A
-  // failed orchestrator may not have reached anyone: do not wait for long.
-  stop_all(children, std::chrono::milliseconds(result == 0 ? 5000 : 1000));
-  for (const auto& c : children) {
-    if (c.name != "orchestrator" && c.code != 0 && result == 0) {
-      spdlog::warn("run: {} exited with code {} (log {})", c.name, c.code, c.log.string());
-    }
-  }
-  if (result != 0)
-    spdlog::error("run: failed (orchestrator exit code {}); process logs in {}", result,
-                  logs.string());
-  return result;
+  return supervise(children, opt.roles.orchestrator(), logs, tag);
 }
 
 }  // namespace otaform::deploy

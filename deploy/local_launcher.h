@@ -1,14 +1,17 @@
 #pragma once
-/// `otaform run`: the whole deployment on this machine. Starts the orchestrator, the channel
-/// service and one agent process per agent, waits for the orchestrator, and cleans up every child
-/// on success, failure and Ctrl-C (children also die with the launcher: PR_SET_PDEATHSIG).
+/// The processes of a deployment that run on this machine: all of them (`otaform run`: the
+/// orchestrator, the channel service and one process per agent) or the roles of this host
+/// (`otaform host --roles`, one launcher per host). Waits for them, and cleans up every child on
+/// success, failure and Ctrl-C (children also die with the launcher: PR_SET_PDEATHSIG).
 
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/scenario.h"
+#include "deploy/role_set.h"
 
 namespace otaform::deploy {
 
@@ -17,7 +20,10 @@ struct LaunchOptions {
   std::filesystem::path out_dir;
   std::optional<std::uint64_t> seed;
   std::optional<int> domain;      ///< unset: $OTAFORM_DOMAIN, else one derived from the pid
-  std::string transport = "shm";  ///< this host only: shm or udp_loopback
+  std::string transport = "shm";  ///< shm, udp_loopback (this host only), udp or default
+  std::vector<std::string> peers;  ///< transport udp: unicast discovery peers (empty: multicast)
+  RoleSet roles = RoleSet::everything();  ///< the processes this host starts
+  std::string command = "run";            ///< names the launcher in its messages: run or host
   std::string log_level = "info";
   double discovery_timeout_s = 30;
   double round_timeout_s = 10;
@@ -26,10 +32,14 @@ struct LaunchOptions {
   std::filesystem::path bin_dir;  ///< where otaform-agent & co live (default: beside otaform)
 };
 
-/// Runs the deployment of `scenario`, already loaded (and so validated: a bad scenario costs no
-/// process) from options.scenario with options.seed; returns the exit code (the orchestrator's,
-/// or 1 when a process failed, 130 on SIGINT / SIGTERM). Process logs go to DIR/logs/<name>.log;
-/// DIR/deployment.json says where the deployment runs ({"domain", "transport", "scenario",
+/// Runs options.roles of the deployment of `scenario`, already loaded (and so validated: a bad
+/// scenario costs no process) from options.scenario with options.seed, and returns the exit code
+/// (runtime/exit_codes.h). With the orchestrator: its code, or 1 when another process failed
+/// first. Without it: 0 once every process has exited 0 (the orchestrator's "shutdown"), 1 as
+/// soon as one failed or was aborted (the orchestrator's "abort"). 130 on SIGINT / SIGTERM.
+/// Throws std::invalid_argument when options.roles names an agent the scenario does not have.
+/// Process logs go to DIR/logs/<name>.log. With the orchestrator, DIR also gets its metrics and
+/// DIR/deployment.json, where the deployment runs ({"domain", "transport", "scenario",
 /// "launcher_pid"}), so that `otaform inject --deployment DIR` finds it.
 int launch_local(const LaunchOptions& options, const core::Scenario& scenario);
 

@@ -42,6 +42,10 @@ ParticipantOptions resolved(ParticipantOptions options) {
                                 ", expected 0 <= domain <= " + std::to_string(kMaxDomain));
   }
   if (!options.transport) options.transport = transport_from_env();
+  if (!options.peers) {
+    options.peers =
+        *options.transport == Transport::kUdp ? peers_from_env() : std::vector<std::string>{};
+  }
   return options;
 }
 
@@ -135,10 +139,10 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
   const std::string where = "the DDS participant '" + d.options.name + "' on domain " +
                             std::to_string(*d.options.domain) + " (transport " +
                             transport_name(*d.options.transport) + ")";
-  d.participant = require(dds::DomainParticipantFactory::get_instance()->create_participant(
-                              static_cast<dds::DomainId_t>(*d.options.domain),
-                              participant_qos(d.options.name, *d.options.transport)),
-                          where);
+  d.participant =
+      require(dds::DomainParticipantFactory::get_instance()->create_participant(
+                  static_cast<dds::DomainId_t>(*d.options.domain), participant_qos(d.options)),
+              where);
   d.publisher = require(d.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT), "publisher");
   d.subscriber =
       require(d.participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT), "subscriber");

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace otaform::idl {
 
@@ -12,6 +13,10 @@ enum class Transport {
   kDefault,       ///< Fast DDS built-ins: shared memory between local processes, UDPv4 otherwise
   kUdpLoopback,   ///< UDPv4 on 127.0.0.1 only, data-sharing off: the network path, this host only
   kSharedMemory,  ///< shared memory only: this host only, no sockets
+  /// UDPv4 on every non-loopback IPv4 interface, no shared memory, data-sharing off: the path
+  /// that crosses a network between hosts, containers or network namespaces (which may share
+  /// /dev/shm, so shared memory must not be on offer to take a shortcut)
+  kUdp,
 };
 
 struct ParticipantOptions {
@@ -22,16 +27,28 @@ struct ParticipantOptions {
   int swarm_size = 1;         ///< n, 1 <= n <= 65535: sizes every per-agent resource limit
   /// DDS domain id, 0 <= d <= 232. Unset: $OTAFORM_DOMAIN, else 0.
   std::optional<int> domain;
-  /// Unset: $OTAFORM_TRANSPORT ("default", "udp_loopback", "shm"), else kDefault.
+  /// Unset: $OTAFORM_TRANSPORT ("default", "udp_loopback", "shm", "udp"), else kDefault.
   std::optional<Transport> transport;
+  /// Unicast discovery peers (kUdp only): IPv4 addresses or host names of the deployment's hosts,
+  /// to which participant announcements go instead of the multicast group. Unset: $OTAFORM_PEERS
+  /// (comma-separated) when the transport is kUdp, else none (multicast discovery).
+  std::optional<std::vector<std::string>> peers;
 };
 
 /// $OTAFORM_DOMAIN, or 0 when unset. Throws std::invalid_argument when it is not 0..232.
 int domain_from_env();
 /// $OTAFORM_TRANSPORT, or kDefault when unset. Throws std::invalid_argument on unknown names.
 Transport transport_from_env();
-/// "default", "udp_loopback", "shm" -> Transport; throws std::invalid_argument otherwise.
+/// "default", "udp_loopback", "shm", "udp" -> Transport; throws std::invalid_argument otherwise.
 Transport parse_transport(const std::string& name);
 const char* transport_name(Transport transport);
+/// "10.0.0.1, host-b" -> {"10.0.0.1", "host-b"}; "" -> {}. Throws std::invalid_argument on an
+/// empty entry ("a,,b").
+std::vector<std::string> parse_peers(const std::string& list);
+/// $OTAFORM_PEERS parsed by parse_peers, or {} when unset.
+std::vector<std::string> peers_from_env();
+/// The IPv4 address of every peer: itself when it is one, else its host name's first IPv4
+/// address. Throws std::invalid_argument naming the peer that has none.
+std::vector<std::string> resolve_peers(const std::vector<std::string>& peers);
 
 }  // namespace otaform::idl

@@ -2,9 +2,12 @@
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPFinder.h>
+#include <fastrtps/utils/IPLocator.h>
 
 #include <algorithm>
 #include <memory>
+#include <stdexcept>
 
 namespace otaform::idl {
 namespace dds = eprosima::fastdds::dds;
@@ -79,7 +82,9 @@ void apply_plan(const TopicPlan& plan, Transport transport, Qos& qos) {
   qos.resource_limits() = resource_limits(plan);
   // Data-sharing (zero-copy between local processes) stays on Fast DDS's automatic choice,
   // except when the caller asked for the UDP path, which must then really be taken.
-  if (transport == Transport::kUdpLoopback) qos.data_sharing().off();
+  if (transport == Transport::kUdpLoopback || transport == Transport::kUdp) {
+    qos.data_sharing().off();
+  }
 }
 
 }  // namespace
@@ -104,13 +109,66 @@ dds::DataReaderQos reader_qos(Topic topic, int n, Transport transport) {
   return qos;
 }
 
-dds::DomainParticipantQos participant_qos(const std::string& name, Transport transport) {
+namespace {
+
+// Transport descriptors live in fastdds::rtps, locators and address helpers in fastrtps::rtps.
+namespace rtps = eprosima::fastdds::rtps;
+namespace net = eprosima::fastrtps::rtps;
+
+/// Every non-loopback IPv4 address of this host (network namespace) on a running interface
+/// (IFF_RUNNING, as Fast DDS's IPFinder reports them): transport udp's interfaces, fixed when the
+/// participant is made.
+std::vector<std::string> network_addresses() {
+  std::vector<net::IPFinder::info_IP> found;
+  net::IPFinder::getIPs(&found, false);
+  std::vector<std::string> addresses;
+  for (const auto& ip : found) {
+    if (ip.type == net::IPFinder::IP4) addresses.push_back(ip.name);
+  }
+  if (addresses.empty()) {
+    throw std::invalid_argument(
+        "transport = 'udp': this host has no non-loopback IPv4 address on a running interface, "
+        "expected at least one interface up, with carrier and an IPv4 address (on a single "
+        "host use udp_loopback or shm)");
+  }
+  return addresses;
+}
+
+/// Announcements go to the peers' and this host's own well-known unicast ports (so that local
+/// processes still find each other), one per participant id that a host may run: Fast DDS's
+/// default range, 4, would miss every process after the fourth on a host.
+void add_peers(const std::vector<std::string>& peers, int swarm_size,
+               rtps::UDPv4TransportDescriptor& udp, dds::DomainParticipantQos& qos) {
+  udp.maxInitialPeersRange = static_cast<std::uint32_t>(swarm_size + kExtraProcesses);
+  std::vector<std::string> addresses = udp.interfaceWhiteList;
+  for (const std::string& address : resolve_peers(peers)) {
+    if (std::find(addresses.begin(), addresses.end(), address) == addresses.end()) {
+      addresses.push_back(address);
+    }
+  }
+  for (const std::string& address : addresses) {
+    net::Locator_t locator;
+    net::IPLocator::setIPv4(locator, address);
+    qos.wire_protocol().builtin.initialPeersList.push_back(locator);
+  }
+}
+
+}  // namespace
+
+dds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
+  const Transport transport = options.transport.value_or(Transport::kDefault);
+  const std::vector<std::string> peers = options.peers.value_or(std::vector<std::string>{});
+  if (!peers.empty() && transport != Transport::kUdp) {
+    throw std::invalid_argument("peers given with transport = '" +
+                                std::string(transport_name(transport)) +
+                                "', expected transport udp (the only one that discovers "
+                                "unicast peers)");
+  }
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
-  qos.name(name);
+  qos.name(options.name);
   // Each participant on a host takes the next free participant id (and its ports); Fast DDS gives
   // up after 100 tries, i.e. at ~100 participants per host and domain. One per agent: raise it.
   qos.wire_protocol().builtin.mutation_tries = 1000;
-  namespace rtps = eprosima::fastdds::rtps;
   switch (transport) {
     case Transport::kDefault:
       break;
@@ -126,6 +184,16 @@ dds::DomainParticipantQos participant_qos(const std::string& name, Transport tra
       qos.transport().user_transports.push_back(
           std::make_shared<rtps::SharedMemTransportDescriptor>());
       break;
+    case Transport::kUdp: {
+      // No shared-memory descriptor at all: processes in two network namespaces (or containers)
+      // that share /dev/shm would otherwise find each other's segments and skip the network.
+      auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
+      udp->interfaceWhiteList = network_addresses();
+      if (!peers.empty()) add_peers(peers, options.swarm_size, *udp, qos);
+      qos.transport().use_builtin_transports = false;
+      qos.transport().user_transports.push_back(udp);
+      break;
+    }
   }
   return qos;
 }

@@ -25,7 +25,9 @@ TopicPlan topic_plan(Topic topic, int n);
 
 eprosima::fastdds::dds::DataWriterQos writer_qos(Topic topic, int n, Transport transport);
 eprosima::fastdds::dds::DataReaderQos reader_qos(Topic topic, int n, Transport transport);
-eprosima::fastdds::dds::DomainParticipantQos participant_qos(const std::string& name,
-                                                             Transport transport);
+/// `options` resolved (transport and peers set). Throws std::invalid_argument when transport udp
+/// finds no non-loopback IPv4 address, when peers are given with another transport, or when a
+/// peer is neither an IPv4 address nor a host name with one.
+eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantOptions& options);
 
 }  // namespace otaform::idl

@@ -9,6 +9,7 @@
 #include "config/scenario_error.h"
 #include "config/scenario_loader.h"
 #include "idl/topics.h"
+#include "runtime/exit_codes.h"
 
 namespace otaform::runtime {
 namespace {
@@ -25,8 +26,12 @@ void ProcessOptions::add_to(CLI::App& app) {
   app.add_option("--domain", domain, "DDS domain id 0..232 (default: $OTAFORM_DOMAIN, else 0)")
       ->check(CLI::Range(0, 232));
   app.add_option("--transport", transport,
-                 "default | udp_loopback | shm (default: $OTAFORM_TRANSPORT, else default)")
-      ->check(CLI::IsMember({"default", "udp_loopback", "shm"}));
+                 "default | udp_loopback | shm | udp (default: $OTAFORM_TRANSPORT, else default)")
+      ->check(CLI::IsMember({"default", "udp_loopback", "shm", "udp"}));
+  app.add_option("--peers", peers,
+                 "Transport udp: unicast discovery peers, the IPv4 addresses or host names of the "
+                 "other hosts, comma-separated (default: $OTAFORM_PEERS, else multicast discovery)")
+      ->delimiter(',');
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 }
@@ -45,6 +50,7 @@ idl::ParticipantOptions ProcessOptions::participant(const core::Scenario& s, std
   p.swarm_size = static_cast<int>(n);
   p.domain = domain;
   if (!transport.empty()) p.transport = idl::parse_transport(transport);
+  if (!peers.empty()) p.peers = peers;
   return p;
 }
 
@@ -76,10 +82,10 @@ int guarded_main(const std::string& process_name, const std::function<int()>& bo
   } catch (const config::ScenarioError& e) {
     spdlog::error("invalid scenario: {}", e.what());
     std::fprintf(stderr, "%s: invalid scenario: %s\n", process_name.c_str(), e.what());
-    return 2;
+    return kExitInvalidScenario;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return kExitFailed;
   }
 }
 

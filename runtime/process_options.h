@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/scenario.h"
 #include "idl/participant_options.h"
@@ -18,7 +19,8 @@ struct ProcessOptions {
   std::string scenario;
   std::optional<std::uint64_t> seed;
   std::optional<int> domain;
-  std::string transport;  ///< empty: $OTAFORM_TRANSPORT or Fast DDS's default
+  std::string transport;           ///< empty: $OTAFORM_TRANSPORT or Fast DDS's default
+  std::vector<std::string> peers;  ///< empty: $OTAFORM_PEERS (transport udp), else multicast
   std::string log_level = "info";
 
   void add_to(CLI::App& app);
@@ -40,8 +42,8 @@ bool stop_requested();
 /// {"<topic>": {"samples": N, "bytes": B}, ...} of what this process sent (topics with traffic).
 nlohmann::json sent_traffic_json(const idl::TrafficCounter& traffic);
 
-/// Runs `body` and turns exceptions into a logged error and exit code: ScenarioError -> 2,
-/// anything else -> 1.
+/// Runs `body` and turns exceptions into a logged error and exit code: ScenarioError ->
+/// kExitInvalidScenario, anything else -> kExitFailed (runtime/exit_codes.h).
 int guarded_main(const std::string& process_name, const std::function<int()>& body);
 
 }  // namespace otaform::runtime

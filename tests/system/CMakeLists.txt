@@ -54,3 +54,16 @@ target_compile_definitions(runtime_inject_test PRIVATE
 add_dependencies(runtime_inject_test otaform otaform-agent otaform-channel otaform-orchestrator)
 gtest_discover_tests(runtime_inject_test TEST_PREFIX runtime_inject. NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 120 LABELS system)
+
+# Several hosts (runtime_multihost_test.cc): network namespaces joined by veths stand in for hosts,
+# `otaform host` runs each host's roles over transport udp. Needs root (CAP_NET_ADMIN +
+# CAP_SYS_ADMIN), else the cases skip. Domains 160..169.
+add_executable(runtime_multihost_test runtime_multihost_test.cc)
+target_link_libraries(runtime_multihost_test PRIVATE GTest::gtest_main
+                                                     nlohmann_json::nlohmann_json otaform_warnings)
+target_compile_definitions(runtime_multihost_test PRIVATE
+  OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>"
+  RUNTIME_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
+add_dependencies(runtime_multihost_test otaform otaform-agent otaform-channel otaform-orchestrator)
+gtest_discover_tests(runtime_multihost_test TEST_PREFIX runtime_multihost. NO_PRETTY_VALUES
+                     PROPERTIES TIMEOUT 60 LABELS system)

@@ -1,6 +1,7 @@
 #pragma once
 /// What the system tests share to drive real processes: a child process with its output in a
-/// file (SIGKILLed if a test leaves it running), a scratch directory, whole-file reads.
+/// file (SIGKILLed if a test leaves it running), a scratch directory, whole-file reads, the
+/// process table.
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -54,15 +55,16 @@ class TempDir {
 /// A child process, stdout and stderr into one file; SIGKILLed if still running at destruction.
 class Child {
  public:
-  /// Starts args[0] with OTAFORM_DOMAIN / OTAFORM_TRANSPORT removed from the environment (tests
-  /// pass domains explicitly) and `extra_env` ("NAME=value") added.
+  /// Starts args[0] with OTAFORM_DOMAIN / OTAFORM_TRANSPORT / OTAFORM_PEERS removed from the
+  /// environment (tests pass them explicitly) and `extra_env` ("NAME=value") added.
   Child(std::vector<std::string> args, const fs::path& log,
         const std::vector<std::string>& extra_env = {})
       : log_(log) {
     std::vector<std::string> env_text;
     for (char** e = environ; *e != nullptr; ++e) {
       const std::string entry(*e);
-      if (entry.rfind("OTAFORM_DOMAIN=", 0) != 0 && entry.rfind("OTAFORM_TRANSPORT=", 0) != 0) {
+      if (entry.rfind("OTAFORM_DOMAIN=", 0) != 0 && entry.rfind("OTAFORM_TRANSPORT=", 0) != 0 &&
+          entry.rfind("OTAFORM_PEERS=", 0) != 0) {
         env_text.push_back(entry);
       }
     }
@@ -128,6 +130,49 @@ class Child {
   bool reaped_ = false;
   int code_ = -3;
 };
+
+/// One entry of the process table.
+struct ProcInfo {
+  pid_t pid;
+  pid_t ppid;
+  char state;
+  std::vector<std::string> argv;
+};
+
+inline std::vector<ProcInfo> list_processes() {
+  std::vector<ProcInfo> found;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator("/proc", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string stat = read_text(entry.path() / "stat");
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 1));
+    ProcInfo info{std::stoi(name), 0, '?', {}};
+    rest >> info.state >> info.ppid;
+    const std::string cmdline = read_text(entry.path() / "cmdline");
+    std::string arg;
+    for (char c : cmdline) {
+      if (c == '\0') {
+        info.argv.push_back(arg);
+        arg.clear();
+      } else {
+        arg += c;
+      }
+    }
+    found.push_back(std::move(info));
+  }
+  return found;
+}
+
+/// Whether the process was started with `--domain D`.
+inline bool has_domain(const ProcInfo& p, int domain) {
+  for (std::size_t i = 0; i + 1 < p.argv.size(); ++i) {
+    if (p.argv[i] == "--domain" && p.argv[i + 1] == std::to_string(domain)) return true;
+  }
+  return false;
+}
 
 /// Runs a command to completion, output into `log`: its exit code, -1 if killed at the timeout.
 inline int run_to_completion(std::vector<std::string> args, const fs::path& log,

@@ -35,48 +35,7 @@ const std::string kScenarios = RUNTIME_SCENARIO_DIR;
 
 std::string scenario(const std::string& name) { return kScenarios + "/" + name; }
 
-// --- /proc scanning -------------------------------------------------------------------------
-
-struct ProcInfo {
-  pid_t pid;
-  pid_t ppid;
-  char state;
-  std::vector<std::string> argv;
-};
-
-std::vector<ProcInfo> list_processes() {
-  std::vector<ProcInfo> found;
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator("/proc", ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
-    const std::string stat = read_text(entry.path() / "stat");
-    const auto close = stat.rfind(')');
-    if (close == std::string::npos) continue;
-    std::istringstream rest(stat.substr(close + 1));
-    ProcInfo info{std::stoi(name), 0, '?', {}};
-    rest >> info.state >> info.ppid;
-    const std::string cmdline = read_text(entry.path() / "cmdline");
-    std::string arg;
-    for (char c : cmdline) {
-      if (c == '\0') {
-        info.argv.push_back(arg);
-        arg.clear();
-      } else {
-        arg += c;
-      }
-    }
-    found.push_back(std::move(info));
-  }
-  return found;
-}
-
-bool has_domain(const ProcInfo& p, int domain) {
-  for (std::size_t i = 0; i + 1 < p.argv.size(); ++i) {
-    if (p.argv[i] == "--domain" && p.argv[i + 1] == std::to_string(domain)) return true;
-  }
-  return false;
-}
+// --- /proc scanning (ProcInfo, list_processes, has_domain: process_harness.h) -----------------
 
 /// Live (non-zombie) processes that are children of `parent` or carry `--domain D`, except `self`.
 std::vector<ProcInfo> leftovers(pid_t parent, int domain, pid_t self = -1) {

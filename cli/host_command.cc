@@ -1,0 +1,104 @@
+#include "cli/host_command.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cli/common_options.h"
+#include "cli/launch_options.h"
+#include "deploy/local_launcher.h"
+#include "deploy/role_set.h"
+#include "idl/participant_options.h"
+
+namespace otaform::cli {
+namespace {
+
+struct HostOptions {
+  std::string roles;
+  std::vector<std::string> peers;
+};
+
+/// --domain, else $OTAFORM_DOMAIN: every host must name the same domain, so there is no default.
+int resolve_domain(const std::optional<int>& domain) {
+  if (domain) return *domain;
+  const char* env = std::getenv("OTAFORM_DOMAIN");
+  if (env == nullptr || *env == '\0') {
+    throw CLI::RequiredError(
+        "--domain (or $OTAFORM_DOMAIN) is required: every host of a "
+        "deployment must join the same DDS domain, 0..232",
+        CLI::ExitCodes::RequiredError);
+  }
+  try {
+    return idl::domain_from_env();
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError("OTAFORM_DOMAIN", e.what());
+  }
+}
+
+}  // namespace
+
+void add_host_command(CLI::App& app, const std::string& log_level, int& exit_code) {
+  auto common = std::make_shared<CommonOptions>();
+  auto host = std::make_shared<HostOptions>();
+  auto launch = std::make_shared<deploy::LaunchOptions>();
+  launch->transport = "udp";
+  launch->command = "host";
+  CLI::App* cmd = app.add_subcommand(
+      "host",
+      "Run this host's part of a deployment over several hosts or containers: the roles given "
+      "(orchestrator, channel service, agents), over a network transport. The host with the "
+      "orchestrator writes the metrics; the others write their process logs");
+  common->add_to(*cmd);
+  cmd->add_option("--roles", host->roles,
+                  "What this host runs, comma-separated: orchestrator, channel, agents (all) or "
+                  "agents=IDS with ids and ranges (e.g. orchestrator,channel or agents=0-2,5)")
+      ->required();
+  cmd->add_option("--domain", launch->domain,
+                  "DDS domain id 0..232, the same on every host (default: $OTAFORM_DOMAIN)")
+      ->check(CLI::Range(0, 232));
+  cmd->add_option("--transport", launch->transport,
+                  "udp (default: UDPv4 on every non-loopback interface, no shared memory), "
+                  "default (Fast DDS's built-ins), or shm / udp_loopback (one machine only)")
+      ->check(CLI::IsMember({"udp", "default", "shm", "udp_loopback"}));
+  cmd->add_option("--peers", host->peers,
+                  "Transport udp: discover these hosts by unicast, comma-separated IPv4 addresses "
+                  "or host names (default: $OTAFORM_PEERS, else multicast discovery)")
+      ->delimiter(',');
+  add_launch_options(*cmd, *launch);
+  cmd->callback([common, host, launch, &log_level, &exit_code]() {
+    // Every option is checked before the launcher starts anything; the errors name the option.
+    try {
+      launch->roles = deploy::RoleSet::parse(host->roles);
+    } catch (const std::invalid_argument& e) {
+      throw CLI::ValidationError(e.what());
+    }
+    launch->domain = resolve_domain(launch->domain);
+    if (!host->peers.empty() && launch->transport != "udp") {
+      throw CLI::ValidationError(
+          "--peers", "given with --transport " + launch->transport + ", expected --transport udp");
+    }
+    try {
+      std::string list;
+      for (const auto& peer : host->peers) list += (list.empty() ? "" : ",") + peer;
+      launch->peers = idl::parse_peers(list);
+      idl::resolve_peers(launch->peers);  // a typo fails here, before any process starts
+    } catch (const std::invalid_argument& e) {
+      throw CLI::ValidationError("--peers", e.what());
+    }
+    const core::Scenario s = prepare_launch(*common, log_level, *launch);
+    std::size_t n = 0;
+    for (const auto& run : s.runs) n = std::max(n, run.agents.size());
+    try {
+      launch->roles.agent_ids(n);
+    } catch (const std::invalid_argument& e) {
+      throw CLI::ValidationError(e.what());
+    }
+    exit_code = deploy::launch_local(*launch, s);
+  });
+}
+
+}  // namespace otaform::cli

@@ -1,0 +1,22 @@
+#pragma once
+/// What `otaform run` and `otaform host` share: the launcher's options and how a command's
+/// options become a deploy::LaunchOptions.
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "cli/common_options.h"
+#include "core/scenario.h"
+#include "deploy/local_launcher.h"
+
+namespace otaform::cli {
+
+/// --discovery-timeout, --round-timeout, --real-time-factor into `launch`.
+void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch);
+
+/// Loads (and so validates) the scenario and sets what `launch` takes from the common options
+/// and the global --log-level. Throws config::ScenarioError.
+core::Scenario prepare_launch(const CommonOptions& common, const std::string& log_level,
+                              deploy::LaunchOptions& launch);
+
+}  // namespace otaform::cli

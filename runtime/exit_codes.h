@@ -1,0 +1,16 @@
+#pragma once
+/// Exit codes of the otaform processes and launchers (README, "Exit codes"). Header only: the
+/// launcher (deploy/) reads its children's codes without linking the runtime.
+
+namespace otaform::runtime {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailed = 1;           ///< the run failed, or a process did
+inline constexpr int kExitInvalidScenario = 2;  ///< the message names field, value, expectation
+inline constexpr int kExitRefused = 3;  ///< orchestrator: a process missing, or a hash differs
+/// An agent or the channel service stopped by the orchestrator's "abort" Control: the run failed
+/// elsewhere. (A "shutdown" Control, or SIGINT / SIGTERM, ends them with kExitOk.)
+inline constexpr int kExitAborted = 4;
+inline constexpr int kExitInterrupted = 130;  ///< a launcher stopped by SIGINT / SIGTERM
+
+}  // namespace otaform::runtime

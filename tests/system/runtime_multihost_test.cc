@@ -1,0 +1,504 @@
+/// A deployment over several hosts, for real: Linux network namespaces stand in for the hosts,
+/// joined by veth pairs, and `otaform host` runs each host's roles inside its namespace
+/// (`ip netns exec`) over transport udp. Uses DDS domains 160..169. Namespaces are named
+/// otaform-mh-<pid>-<test>-<host>, so parallel runs cannot collide, and are deleted at the end of
+/// each test, also when it fails. Traffic only ever goes to loopback or to these namespaces.
+///
+/// Covers: multicast discovery on one LAN (a bridge), where the run reproduces `otaform sim` byte
+/// for byte, its traffic grows the veths' byte counters, no process maps a shared-memory segment
+/// (the namespaces share /dev/shm: shared memory would be a shortcut past the network), and only
+/// the orchestrator's host writes metrics; unicast discovery (--peers) across routed subnets,
+/// which multicast does not cross (without --peers the orchestrator refuses); a host without the
+/// orchestrator failing when the orchestrator aborts the run; bad role specs refused before
+/// anything starts.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "process_harness.h"
+
+namespace {
+
+using namespace otaform::system_test;  // NOLINT(google-build-using-namespace)
+
+const std::string kBin = OTAFORM_BIN_DIR;
+const std::string kScenario = std::string(RUNTIME_SCENARIO_DIR) + "/runtime_short.json";
+const std::vector<std::string> kSlugs = {"fixed", "random"};
+// On the wire every DDS sample costs at least its serialized bytes plus a DATA submessage header.
+constexpr std::uint64_t kDataSubmessageHeader = 24;
+
+std::string find_ip() {
+  for (const char* path : {"/usr/sbin/ip", "/sbin/ip", "/usr/bin/ip", "/bin/ip"}) {
+    if (fs::exists(path)) return path;
+  }
+  return "";
+}
+
+/// Why this process cannot build the test network, or "" when it can: `ip netns add` needs
+/// CAP_SYS_ADMIN (it mounts under /run/netns), veths and addresses need CAP_NET_ADMIN.
+std::string missing_privilege() {
+  constexpr int kCapNetAdmin = 12;
+  constexpr int kCapSysAdmin = 21;
+  std::istringstream status(read_text("/proc/self/status"));
+  std::uint64_t effective = 0;
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("CapEff:", 0) == 0) effective = std::stoull(line.substr(7), nullptr, 16);
+  }
+  const bool net_admin = (effective >> kCapNetAdmin) & 1U;
+  const bool sys_admin = (effective >> kCapSysAdmin) & 1U;
+  if (net_admin && sys_admin) return "";
+  return "creating network namespaces needs CAP_NET_ADMIN and CAP_SYS_ADMIN (run as root); this "
+         "process has CapEff = " +
+         std::to_string(effective) + " (euid " + std::to_string(::geteuid()) + ")";
+}
+
+#define SKIP_WITHOUT_NETNS_PRIVILEGE()                 \
+  do {                                                 \
+    const std::string why = missing_privilege();       \
+    if (!why.empty()) GTEST_SKIP() << why;             \
+    ASSERT_FALSE(find_ip().empty()) << "no ip binary"; \
+  } while (false)
+
+struct ByteCounters {
+  std::uint64_t rx = 0;
+  std::uint64_t tx = 0;
+};
+
+/// Network namespaces standing in for hosts. The destructor deletes every namespace it made.
+class Hosts {
+ public:
+  Hosts(const std::string& test, const fs::path& scratch)
+      : prefix_("otaform-mh-" + std::to_string(::getpid()) + "-" + test + "-"),
+        log_(scratch / "ip.log"),
+        ip_(find_ip()) {}
+  Hosts(const Hosts&) = delete;
+  Hosts& operator=(const Hosts&) = delete;
+  ~Hosts() {
+    for (auto it = made_.rbegin(); it != made_.rend(); ++it) {
+      run_to_completion({ip_, "netns", "del", *it}, log_, milliseconds(10000));
+    }
+  }
+
+  std::string ns(const std::string& host) const { return prefix_ + host; }
+
+  /// Runs `ip ARGS`; on failure, false and the command with its output in error().
+  bool ip(const std::vector<std::string>& args) {
+    std::vector<std::string> argv{ip_};
+    argv.insert(argv.end(), args.begin(), args.end());
+    if (run_to_completion(argv, log_, milliseconds(10000)) == 0) return true;
+    error_ = "failed:";
+    for (const auto& a : argv) error_ += " " + a;
+    error_ += "\n" + read_text(log_);
+    return false;
+  }
+  /// `ip ARGS` inside the host's namespace.
+  bool in(const std::string& host, std::vector<std::string> args) {
+    args.insert(args.begin(), {"-n", ns(host)});
+    return ip(args);
+  }
+  /// A namespace for `host`, its loopback up (local processes talk through it).
+  bool add(const std::string& host) {
+    if (!ip({"netns", "add", ns(host)})) return false;
+    made_.push_back(ns(host));
+    return in(host, {"link", "set", "lo", "up"});
+  }
+  /// A veth pair, created right inside the two namespaces: `name_a` in a, `name_b` in b.
+  bool link(const std::string& a, const std::string& name_a, const std::string& b,
+            const std::string& name_b) {
+    return ip({"link", "add", name_a, "netns", ns(a), "type", "veth", "peer", "name", name_b,
+               "netns", ns(b)});
+  }
+  /// argv running `command` inside the host's namespace.
+  std::vector<std::string> exec(const std::string& host, std::vector<std::string> command) const {
+    command.insert(command.begin(), {ip_, "netns", "exec", ns(host)});
+    return command;
+  }
+  std::optional<ByteCounters> counters(const std::string& host, const std::string& dev) {
+    if (!in(host, {"-s", "-j", "link", "show", "dev", dev})) return std::nullopt;
+    const auto j = nlohmann::json::parse(read_text(log_), nullptr, false);
+    if (!j.is_array() || j.empty() || !j[0].contains("stats64")) {
+      error_ = "ip -s -j link show: unexpected output " + read_text(log_);
+      return std::nullopt;
+    }
+    const auto& stats = j[0]["stats64"];
+    return ByteCounters{stats["rx"]["bytes"].get<std::uint64_t>(),
+                        stats["tx"]["bytes"].get<std::uint64_t>()};
+  }
+  /// Waits until the interface is running (carrier on): the kernel's link watch may report that
+  /// up to a second after `ip link set up`, and transport udp only takes running interfaces.
+  bool wait_running(const std::string& host, const std::string& dev, milliseconds timeout) {
+    const auto deadline = Clock::now() + timeout;
+    std::string state;
+    while (Clock::now() < deadline) {
+      if (!in(host, {"-j", "link", "show", "dev", dev})) return false;
+      const auto j = nlohmann::json::parse(read_text(log_), nullptr, false);
+      state = j.is_array() && !j.empty() ? j[0].value("operstate", "?") : "?";
+      if (state == "UP") return true;
+      std::this_thread::sleep_for(milliseconds(50));
+    }
+    error_ = dev + " in " + ns(host) + " is not running after " + std::to_string(timeout.count()) +
+             " ms (operstate " + state + ")";
+    return false;
+  }
+  const std::string& error() const { return error_; }
+
+ private:
+  std::string prefix_;
+  fs::path log_;
+  std::string ip_;
+  std::vector<std::string> made_;
+  std::string error_;
+};
+
+/// One LAN: a bridge in host "o" (10.77.0.1/24) with hosts "a" (.2) and "b" (.3) on it.
+void build_lan(Hosts& net) {
+  for (const char* host : {"o", "a", "b"}) ASSERT_TRUE(net.add(host)) << net.error();
+  ASSERT_TRUE(net.in("o", {"link", "add", "br0", "type", "bridge"})) << net.error();
+  ASSERT_TRUE(net.in("o", {"addr", "add", "10.77.0.1/24", "dev", "br0"})) << net.error();
+  ASSERT_TRUE(net.in("o", {"link", "set", "br0", "up"})) << net.error();
+  const std::vector<std::pair<std::string, std::string>> members = {{"a", "10.77.0.2/24"},
+                                                                    {"b", "10.77.0.3/24"}};
+  for (const auto& [host, address] : members) {
+    const std::string port = "port-" + host;
+    ASSERT_TRUE(net.link(host, "eth0", "o", port)) << net.error();
+    ASSERT_TRUE(net.in("o", {"link", "set", port, "master", "br0"})) << net.error();
+    ASSERT_TRUE(net.in("o", {"link", "set", port, "up"})) << net.error();
+    ASSERT_TRUE(net.in(host, {"addr", "add", address, "dev", "eth0"})) << net.error();
+    ASSERT_TRUE(net.in(host, {"link", "set", "eth0", "up"})) << net.error();
+  }
+  ASSERT_TRUE(net.wait_running("o", "br0", milliseconds(5000))) << net.error();
+  for (const char* host : {"a", "b"}) {
+    ASSERT_TRUE(net.wait_running(host, "eth0", milliseconds(5000))) << net.error();
+  }
+}
+
+/// Three subnets joined by router "r", which forwards unicast but no multicast: hosts "o"
+/// (10.77.1.2), "a" (10.77.2.2) and "b" (10.77.3.2), each with its default route via the router.
+void build_routed(Hosts& net) {
+  ASSERT_TRUE(net.add("r")) << net.error();
+  const int forwarding = run_to_completion(
+      net.exec("r", {"sysctl", "-qw", "net.ipv4.ip_forward=1"}),
+      fs::path(::testing::TempDir()) / ("otaform_mh_sysctl_" + std::to_string(::getpid())),
+      milliseconds(10000));
+  ASSERT_EQ(forwarding, 0) << "sysctl net.ipv4.ip_forward=1 in the router namespace failed";
+  int subnet = 1;
+  for (const std::string host : {"o", "a", "b"}) {
+    const std::string prefix = "10.77." + std::to_string(subnet++) + ".";
+    const std::string port = "to-" + host;
+    ASSERT_TRUE(net.add(host)) << net.error();
+    ASSERT_TRUE(net.link(host, "eth0", "r", port)) << net.error();
+    ASSERT_TRUE(net.in("r", {"addr", "add", prefix + "1/24", "dev", port})) << net.error();
+    ASSERT_TRUE(net.in("r", {"link", "set", port, "up"})) << net.error();
+    ASSERT_TRUE(net.in(host, {"addr", "add", prefix + "2/24", "dev", "eth0"})) << net.error();
+    ASSERT_TRUE(net.in(host, {"link", "set", "eth0", "up"})) << net.error();
+    ASSERT_TRUE(net.in(host, {"route", "add", "default", "via", prefix + "1"})) << net.error();
+  }
+  for (const char* host : {"o", "a", "b"}) {
+    ASSERT_TRUE(net.wait_running(host, "eth0", milliseconds(5000))) << net.error();
+  }
+}
+
+/// `otaform host` inside a namespace, over transport udp; its output in OUT.log.
+std::unique_ptr<Child> start_host(const Hosts& net, const std::string& host, int domain,
+                                  const std::string& roles, const fs::path& out,
+                                  std::vector<std::string> extra = {}) {
+  std::vector<std::string> command = {kBin + "/otaform",
+                                      "host",
+                                      kScenario,
+                                      "--roles",
+                                      roles,
+                                      "--domain",
+                                      std::to_string(domain),
+                                      "--transport",
+                                      "udp",
+                                      "--out",
+                                      out.string(),
+                                      "--no-plots",
+                                      "--round-timeout",
+                                      "5"};
+  command.insert(command.end(), extra.begin(), extra.end());
+  return std::make_unique<Child>(net.exec(host, command), out.string() + ".log");
+}
+
+/// While a deployment runs: its processes (otaform-* carrying --domain D) seen, and any file
+/// under /dev/shm they map (Fast DDS's shared-memory transport and data-sharing segments).
+struct ShmWatch {
+  int domain;
+  std::set<pid_t> seen;
+  std::set<std::string> mapped;
+
+  void sample() {
+    for (const auto& p : list_processes()) {
+      if (p.state == 'Z' || p.argv.empty() || !has_domain(p, domain)) continue;
+      if (fs::path(p.argv[0]).filename().string().rfind("otaform-", 0) != 0) continue;
+      std::istringstream maps(read_text("/proc/" + std::to_string(p.pid) + "/maps"));
+      bool readable = false;
+      for (std::string line; std::getline(maps, line);) {
+        readable = true;
+        if (line.find("/dev/shm/") != std::string::npos) {
+          mapped.insert(fs::path(p.argv[0]).filename().string() + " (pid " + std::to_string(p.pid) +
+                        "): " + line);
+        }
+      }
+      if (readable) seen.insert(p.pid);
+    }
+  }
+};
+
+/// Waits for `child` up to `timeout`, sampling `watch` (if any) meanwhile: the exit code, -1 if
+/// it had to be killed.
+int wait_watching(Child& child, milliseconds timeout, ShmWatch* watch) {
+  const auto deadline = Clock::now() + timeout;
+  while (child.running() && Clock::now() < deadline) {
+    if (watch != nullptr) watch->sample();
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  return child.wait(milliseconds(0));
+}
+
+/// Processes of `domain` still alive after `grace` (SIGKILLed, so one test cannot poison the
+/// next).
+std::vector<std::string> leftovers(int domain, milliseconds grace) {
+  const auto deadline = Clock::now() + grace;
+  for (;;) {
+    std::vector<std::string> left;
+    std::vector<pid_t> pids;
+    for (const auto& p : list_processes()) {
+      if (p.state == 'Z' || p.pid == ::getpid() || !has_domain(p, domain)) continue;
+      left.push_back(std::to_string(p.pid) + " " + (p.argv.empty() ? "" : p.argv[0]));
+      pids.push_back(p.pid);
+    }
+    if (left.empty() || Clock::now() > deadline) {
+      for (pid_t pid : pids) ::kill(pid, SIGKILL);
+      return left;
+    }
+    std::this_thread::sleep_for(milliseconds(50));
+  }
+}
+
+std::set<std::string> entries(const fs::path& dir) {
+  std::set<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) names.insert(e.path().filename().string());
+  return names;
+}
+
+nlohmann::json read_json(const fs::path& path) {
+  const auto j = nlohmann::json::parse(read_text(path), nullptr, false);
+  if (j.is_discarded()) ADD_FAILURE() << path << " is not JSON";
+  return j;
+}
+
+void run_sim(const fs::path& out) {
+  const int rc =
+      run_to_completion({kBin + "/otaform", "sim", kScenario, "--out", out.string(), "--no-plots"},
+                        out.string() + ".log", milliseconds(15000));
+  ASSERT_EQ(rc, 0) << read_text(out.string() + ".log");
+}
+
+void expect_agents_match_sim(const fs::path& sim, const fs::path& run) {
+  for (const auto& slug : kSlugs) {
+    SCOPED_TRACE(slug);
+    const std::string expected = read_text(sim / slug / "agents.csv");
+    ASSERT_FALSE(expected.empty());
+    EXPECT_TRUE(expected == read_text(run / slug / "agents.csv"))
+        << "agents.csv differs between sim and the multi-host run";
+  }
+}
+
+/// Bytes a topic's samples take on the wire at least, over all runs of a summary.
+std::uint64_t wire_bytes_at_least(const nlohmann::json& summary, const std::string& topic) {
+  std::uint64_t bytes = 0;
+  for (const auto& run : summary["runs"]) {
+    const auto& t = run["dds_traffic"]["by_topic"].value(topic, nlohmann::json::object());
+    bytes += t.value("bytes", std::uint64_t{0}) +
+             kDataSubmessageHeader * t.value("samples", std::uint64_t{0});
+  }
+  return bytes;
+}
+
+// --- one LAN, multicast discovery -----------------------------------------------------------
+
+TEST(RuntimeMultihost, LanRunMatchesSimOverTheVeths) {
+  SKIP_WITHOUT_NETNS_PRIVILEGE();
+  constexpr int kDomain = 160;
+  TempDir dir("multihost_lan");
+  Hosts net("lan", dir.path());
+  ASSERT_NO_FATAL_FAILURE(build_lan(net));
+  ASSERT_NO_FATAL_FAILURE(run_sim(dir.path() / "sim"));
+  const auto a_before = net.counters("a", "eth0");
+  const auto b_before = net.counters("b", "eth0");
+  ASSERT_TRUE(a_before && b_before) << net.error();
+
+  const auto start = Clock::now();
+  auto o = start_host(net, "o", kDomain, "orchestrator,channel", dir.path() / "o",
+                      {"--discovery-timeout", "15"});
+  auto a = start_host(net, "a", kDomain, "agents=0-1", dir.path() / "a");
+  auto b = start_host(net, "b", kDomain, "agents=2-3", dir.path() / "b");
+  ShmWatch watch{kDomain, {}, {}};
+  const int o_rc = wait_watching(*o, milliseconds(40000), &watch);
+  const int a_rc = wait_watching(*a, milliseconds(10000), &watch);
+  const int b_rc = wait_watching(*b, milliseconds(10000), &watch);
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  ASSERT_EQ(o_rc, 0) << o->output();
+  // Hosts without the orchestrator exit 0 once its "shutdown" has reached all their processes.
+  EXPECT_EQ(a_rc, 0) << a->output();
+  EXPECT_EQ(b_rc, 0) << b->output();
+  EXPECT_TRUE(leftovers(kDomain, milliseconds(2000)).empty());
+
+  expect_agents_match_sim(dir.path() / "sim", dir.path() / "o");
+  // Only the orchestrator's host writes metrics; the others write their process logs.
+  EXPECT_TRUE(fs::exists(dir.path() / "o" / "summary.json"));
+  EXPECT_EQ(entries(dir.path() / "o" / "logs"), (std::set<std::string>{"channel.log"}));
+  EXPECT_EQ(entries(dir.path() / "a"), (std::set<std::string>{"logs"}));
+  EXPECT_EQ(entries(dir.path() / "a" / "logs"),
+            (std::set<std::string>{"agent-0.log", "agent-1.log"}));
+  EXPECT_EQ(entries(dir.path() / "b" / "logs"),
+            (std::set<std::string>{"agent-2.log", "agent-3.log"}));
+  for (const auto* host : {o.get(), a.get(), b.get()}) {
+    EXPECT_NE(host->output().find("on DDS domain 160 (udp)"), std::string::npos) << host->output();
+  }
+
+  // The traffic crossed the veths: agents send broadcasts and reports out of a and b, and
+  // receive their aggregates there; at least those samples' bytes grew the counters.
+  const auto summary = read_json(dir.path() / "o" / "summary.json");
+  const auto a_after = net.counters("a", "eth0");
+  const auto b_after = net.counters("b", "eth0");
+  ASSERT_TRUE(a_after && b_after) << net.error();
+  const std::uint64_t tx = (a_after->tx - a_before->tx) + (b_after->tx - b_before->tx);
+  const std::uint64_t rx = (a_after->rx - a_before->rx) + (b_after->rx - b_before->rx);
+  const std::uint64_t sent_by_agents = wire_bytes_at_least(summary, "otaform/broadcast") +
+                                       wire_bytes_at_least(summary, "otaform/agent_report");
+  const std::uint64_t sent_to_agents = wire_bytes_at_least(summary, "otaform/aggregate");
+  EXPECT_GT(sent_by_agents, 0u) << summary.dump();
+  EXPECT_GT(sent_to_agents, 0u) << summary.dump();
+  EXPECT_GE(tx, sent_by_agents);
+  EXPECT_GE(rx, sent_to_agents);
+  EXPECT_GT(a_after->tx, a_before->tx);
+  EXPECT_GT(b_after->tx, b_before->tx);
+  // ... and not through shared memory, which the namespaces share: no process mapped any.
+  EXPECT_GE(watch.seen.size(), 6u) << "the watch saw too few of the 6 processes";
+  EXPECT_TRUE(watch.mapped.empty()) << *watch.mapped.begin();
+
+  ASSERT_EQ(summary["runs"].size(), kSlugs.size());
+  for (const auto& run : summary["runs"]) {
+    const auto& latency = run["round_latency_ms"];
+    EXPECT_GT(latency.value("p50", 0.0), 0.0) << run.dump();
+    std::cout << "[ multihost ] " << run["slug"].get<std::string>() << ": round latency over veth "
+              << "p50 " << latency["p50"] << " ms, p99 " << latency["p99"] << " ms\n";
+  }
+  std::cout << "[ multihost ] 3 hosts: " << seconds << " s; agent hosts sent " << tx
+            << " B and received " << rx << " B over their veths\n";
+}
+
+// --- routed subnets, unicast discovery ------------------------------------------------------
+
+TEST(RuntimeMultihost, RoutedSubnetsDiscoverThroughPeers) {
+  SKIP_WITHOUT_NETNS_PRIVILEGE();
+  constexpr int kNoPeersDomain = 161;
+  constexpr int kPeersDomain = 162;
+  TempDir dir("multihost_routed");
+  Hosts net("routed", dir.path());
+  ASSERT_NO_FATAL_FAILURE(build_routed(net));
+  ASSERT_NO_FATAL_FAILURE(run_sim(dir.path() / "sim"));
+
+  {
+    // Multicast announcements stay on each subnet: without peers nobody finds the agents.
+    auto o = start_host(net, "o", kNoPeersDomain, "orchestrator,channel", dir.path() / "o1",
+                        {"--discovery-timeout", "3"});
+    auto a = start_host(net, "a", kNoPeersDomain, "agents=0-1", dir.path() / "a1");
+    auto b = start_host(net, "b", kNoPeersDomain, "agents=2-3", dir.path() / "b1");
+    const int o_rc = o->wait(milliseconds(15000));
+    EXPECT_EQ(o_rc, 3) << o->output();
+    for (const std::string name : {"agent-0", "agent-1", "agent-2", "agent-3"}) {
+      EXPECT_NE(o->output().find(name), std::string::npos) << name << ":\n" << o->output();
+    }
+    // They never heard the orchestrator's abort either: still waiting for it.
+    EXPECT_TRUE(a->running()) << a->output();
+    EXPECT_TRUE(b->running()) << b->output();
+  }
+  EXPECT_TRUE(leftovers(kNoPeersDomain, milliseconds(5000)).empty());
+
+  // Each host names the others; the router forwards the unicast announcements.
+  auto o = start_host(net, "o", kPeersDomain, "orchestrator,channel", dir.path() / "o2",
+                      {"--discovery-timeout", "15", "--peers", "10.77.2.2,10.77.3.2"});
+  auto a = start_host(net, "a", kPeersDomain, "agents=0-1", dir.path() / "a2",
+                      {"--peers", "10.77.1.2,10.77.3.2"});
+  auto b = start_host(net, "b", kPeersDomain, "agents=2-3", dir.path() / "b2",
+                      {"--peers", "10.77.1.2,10.77.2.2"});
+  ASSERT_EQ(o->wait(milliseconds(40000)), 0) << o->output();
+  EXPECT_EQ(a->wait(milliseconds(10000)), 0) << a->output();
+  EXPECT_EQ(b->wait(milliseconds(10000)), 0) << b->output();
+  EXPECT_TRUE(leftovers(kPeersDomain, milliseconds(2000)).empty());
+  expect_agents_match_sim(dir.path() / "sim", dir.path() / "o2");
+}
+
+// --- exit codes of a host without the orchestrator ------------------------------------------
+
+TEST(RuntimeMultihost, HostWithoutOrchestratorFailsWhenTheRunIsAborted) {
+  SKIP_WITHOUT_NETNS_PRIVILEGE();
+  constexpr int kDomain = 163;
+  TempDir dir("multihost_abort");
+  Hosts net("abort", dir.path());
+  ASSERT_NO_FATAL_FAILURE(build_lan(net));
+  // Agents 2 and 3 never come: the orchestrator refuses the deployment and aborts it.
+  auto o = start_host(net, "o", kDomain, "orchestrator,channel", dir.path() / "o",
+                      {"--discovery-timeout", "3"});
+  auto a = start_host(net, "a", kDomain, "agents=0-1", dir.path() / "a");
+  EXPECT_EQ(o->wait(milliseconds(15000)), 3) << o->output();
+  EXPECT_NE(o->output().find("agent-2"), std::string::npos) << o->output();
+  EXPECT_EQ(a->wait(milliseconds(5000)), 1) << a->output();
+  EXPECT_NE(a->output().find("aborted by the orchestrator"), std::string::npos) << a->output();
+  EXPECT_TRUE(leftovers(kDomain, milliseconds(2000)).empty());
+}
+
+// --- role specs -----------------------------------------------------------------------------
+
+TEST(RuntimeMultihost, BadHostOptionsRefusedBeforeAnythingStarts) {
+  constexpr int kDomain = 164;
+  TempDir dir("multihost_options");
+  struct Case {
+    std::vector<std::string> options;
+    std::string says;
+  };
+  // Transports that stay on this host: should anything start by mistake, it sends nothing out.
+  const std::vector<Case> cases = {
+      {{"--roles", "agents=2-5", "--domain", "164", "--transport", "udp_loopback"},
+       "--roles = 'agents=2-5': agent 4 is out of range, expected 0 <= id < 4"},
+      {{"--roles", "orchestrater", "--domain", "164", "--transport", "udp_loopback"},
+       "'orchestrater' is not a role, expected orchestrator, channel, agents or agents=IDS"},
+      {{"--roles", "channel", "--domain", "164", "--transport", "shm", "--peers", "10.77.0.1"},
+       "--peers: given with --transport shm, expected --transport udp"},
+      {{"--roles", "channel", "--transport", "udp_loopback"}, "--domain (or $OTAFORM_DOMAIN)"},
+  };
+  int index = 0;
+  for (const auto& c : cases) {
+    const fs::path out = dir.path() / std::to_string(index++);
+    SCOPED_TRACE(c.says);
+    std::vector<std::string> argv = {kBin + "/otaform", "host", kScenario, "--out", out.string()};
+    argv.insert(argv.end(), c.options.begin(), c.options.end());
+    const int rc = run_to_completion(argv, out.string() + ".log", milliseconds(10000));
+    const std::string output = read_text(out.string() + ".log");
+    EXPECT_NE(rc, 0) << output;
+    EXPECT_NE(rc, -1) << output;
+    EXPECT_NE(output.find(c.says), std::string::npos) << output;
+    EXPECT_FALSE(fs::exists(out / "logs")) << "the launcher started";
+  }
+  EXPECT_TRUE(leftovers(kDomain, milliseconds(200)).empty());
+}
+
+}  // namespace
