@@ -1,8 +1,10 @@
-# The `otaform` executable: subcommands sim, run, inject, analyze, sweep, security.
+# The `otaform` executable: subcommands sim, run, host, inject, analyze, sweep, security.
 add_executable(otaform
   analyze_command.cc
   common_options.cc
+  host_command.cc
   inject_command.cc
+  launch_options.cc
   main.cc
   run_command.cc
   security_command.cc

@@ -162,8 +162,8 @@ void add_inject_command(CLI::App& app, int& exit_code) {
                   "else $OTAFORM_DOMAIN)")
       ->check(CLI::Range(0, 232));
   cmd->add_option("--transport", opt->transport,
-                  "shm, udp_loopback or default (default: from --deployment, else shm)")
-      ->check(CLI::IsMember({"shm", "udp_loopback", "default"}));
+                  "shm, udp_loopback, udp or default (default: from --deployment, else shm)")
+      ->check(CLI::IsMember({"shm", "udp_loopback", "udp", "default"}));
   cmd->add_option("--timeout", opt->timeout_s,
                   "Seconds to find the channel service, and again for its answer")
       ->check(CLI::PositiveNumber);

@@ -45,6 +45,10 @@ ParticipantOptions resolved(ParticipantOptions options) {
   if (!options.transport) options.transport = transport_from_env();
   if (!options.security_dir) options.security_dir = security_dir_from_env();
   if (options.security_identity.empty()) options.security_identity = options.name;
+  if (!options.peers) {
+    options.peers =
+        *options.transport == Transport::kUdp ? peers_from_env() : std::vector<std::string>{};
+  }
   return options;
 }
 
@@ -147,7 +151,7 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
       "the DDS participant '" + d.options.name + "' on domain " +
       std::to_string(*d.options.domain) + " (transport " + transport_name(*d.options.transport) +
       (secure ? ", DDS Security as '" + d.options.security_identity + "'" : std::string()) + ")";
-  dds::DomainParticipantQos qos = participant_qos(d.options.name, *d.options.transport);
+  dds::DomainParticipantQos qos = participant_qos(d.options);
   if (secure) apply_security(*d.options.security_dir, d.options.security_identity, qos);
   d.participant = require(dds::DomainParticipantFactory::get_instance()->create_participant(
                               static_cast<dds::DomainId_t>(*d.options.domain), qos),

@@ -139,9 +139,9 @@ int OrchestratorNode::run() {
       error = fmt::format("run {} failed: {}", scenario_.runs[r].slug, e.what());
     }
   }
-  send_control(error.empty() ? "shutdown" : "abort");
   out.summary().set("wall_ms", ms_between(start, Clock::now()));
   if (!error.empty()) {
+    send_control("abort");
     spdlog::error("{}", error);
     node_->publish_status("failed", error);
     return kRunFailed;
@@ -160,6 +160,9 @@ int OrchestratorNode::run() {
   } catch (const std::exception& e) {
     spdlog::warn("analysis of {} failed: {}", options_.out_dir.string(), e.what());
   }
+  // Shutdown goes out last, once everything is on disk: a process that fails in its own
+  // teardown cannot cost the run its results (the launcher then only warns).
+  send_control("shutdown");
   node_->publish_status("done");
   spdlog::info("wrote {}", out.summary().path().string());
   return kOk;

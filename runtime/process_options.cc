@@ -11,6 +11,7 @@
 #include "config/scenario_error.h"
 #include "config/scenario_loader.h"
 #include "idl/topics.h"
+#include "runtime/exit_codes.h"
 
 namespace otaform::runtime {
 namespace {
@@ -27,8 +28,12 @@ void ProcessOptions::add_to(CLI::App& app) {
   app.add_option("--domain", domain, "DDS domain id 0..232 (default: $OTAFORM_DOMAIN, else 0)")
       ->check(CLI::Range(0, 232));
   app.add_option("--transport", transport,
-                 "default | udp_loopback | shm (default: $OTAFORM_TRANSPORT, else default)")
-      ->check(CLI::IsMember({"default", "udp_loopback", "shm"}));
+                 "default | udp_loopback | shm | udp (default: $OTAFORM_TRANSPORT, else default)")
+      ->check(CLI::IsMember({"default", "udp_loopback", "shm", "udp"}));
+  app.add_option("--peers", peers,
+                 "Transport udp: unicast discovery peers, the IPv4 addresses or host names of the "
+                 "other hosts, comma-separated (default: $OTAFORM_PEERS, else multicast discovery)")
+      ->delimiter(',');
   app.add_option("--security", security,
                  "DDS Security directory of `otaform security init` (default: "
                  "$OTAFORM_SECURITY_DIR, else none); the process authenticates as its name")
@@ -52,6 +57,7 @@ idl::ParticipantOptions ProcessOptions::participant(const core::Scenario& s, std
   p.domain = domain;
   if (!transport.empty()) p.transport = idl::parse_transport(transport);
   if (!security.empty()) p.security_dir = security;
+  if (!peers.empty()) p.peers = peers;
   return p;
 }
 
@@ -89,10 +95,10 @@ int guarded_main(const std::string& process_name, const std::function<int()>& bo
   } catch (const config::ScenarioError& e) {
     spdlog::error("invalid scenario: {}", e.what());
     std::fprintf(stderr, "%s: invalid scenario: %s\n", process_name.c_str(), e.what());
-    return 2;
+    return kExitInvalidScenario;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return kExitFailed;
   }
 }
 
