@@ -2,7 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
+#include <thread>
 
 #include "core/integrator.h"
 #include "core/overloaded.h"
@@ -26,7 +28,8 @@ AgentNode::AgentNode(const runtime::ProcessOptions& options, int id)
   report_writer_ = &node_->create_writer<idl::AgentReportMsg>();
   idl::ReaderOptions own;
   own.receiver = id;
-  node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); });
+  orchestrator_.emplace(
+      node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); }));
   node_->create_reader<idl::AggregateMsg>([this](const idl::AggregateMsg& m) { inbox_.push(m); },
                                           own);
   node_->create_reader<idl::LinkMsg>([this](const idl::LinkMsg& m) { inbox_.push(m); }, own);
@@ -49,6 +52,16 @@ int AgentNode::run() {
   spdlog::info("agent {} ready on domain {} ({} runs)", id_, node_->domain(),
                scenario_.runs.size());
   while (!shutdown_.load() && !runtime::stop_requested()) {
+    if (orchestrator_->lost()) {
+      // A shutdown or abort written just before the orchestrator left may still be on its way.
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      if (shutdown_.load()) break;
+      spdlog::error(
+          "the orchestrator is gone without shutdown or abort (its tick writer unmatched: it "
+          "crashed, was killed or its host is unreachable); stopping");
+      orphaned_ = true;
+      break;
+    }
     auto event = inbox_.pop_for(std::chrono::milliseconds(100));
     if (!event) continue;
     std::visit(core::Overloaded{
@@ -60,6 +73,12 @@ int AgentNode::run() {
   }
   node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
   spdlog::info("agent {} exits ({} messages rejected)", id_, rejected_);
+  // After a shutdown every agent would leave the domain at the same instant; Fast DDS 2.9 then
+  // hit an assertion in its participant-liveliness check (PDP.cpp: "GUID_t::unknown() !=
+  // remote_participant->m_guid") in a 100-agent deployment. Agents leave 5 ms apart.
+  if (shutdown_.load() && !orphaned_) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5 * std::min(id_, 200)));
+  }
   return exit_code();
 }
 

@@ -39,7 +39,8 @@ ChannelNode::ChannelNode(const runtime::ProcessOptions& options)
   link_writer_ = &node_->create_writer<idl::LinkMsg>();
   report_writer_ = &node_->create_writer<idl::ChannelReportMsg>();
   ack_writer_ = &node_->create_writer<idl::ChannelCommandAckMsg>();
-  node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); });
+  orchestrator_.emplace(
+      node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); }));
   node_->create_reader<idl::BroadcastMsg>([this](const idl::BroadcastMsg& m) { inbox_.push(m); });
   node_->create_reader<idl::ChannelCommandMsg>(
       [this](const idl::ChannelCommandMsg& m) { inbox_.push(m); });
@@ -71,6 +72,16 @@ int ChannelNode::run() {
   node_->publish_status("ready");
   spdlog::info("channel ready on domain {}", node_->domain());
   while (!shutdown_.load() && !runtime::stop_requested()) {
+    if (orchestrator_->lost()) {
+      // A shutdown or abort written just before the orchestrator left may still be on its way.
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      if (shutdown_.load()) break;
+      spdlog::error(
+          "the orchestrator is gone without shutdown or abort (its tick writer unmatched: it "
+          "crashed, was killed or its host is unreachable); stopping");
+      orphaned_ = true;
+      break;
+    }
     auto event = inbox_.pop_for(std::chrono::milliseconds(100));
     if (!event) continue;
     std::visit(core::Overloaded{

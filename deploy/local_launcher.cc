@@ -155,7 +155,12 @@ const Child* first_failure(const std::vector<Child>& children, bool orchestrator
 }
 
 void report_failure(const Child& c, const char* tag) {
-  if (c.code == runtime::kExitAborted) {
+  if (c.code == runtime::kExitOrphaned) {
+    spdlog::error(
+        "{}: {} (pid {}) lost the orchestrator: it vanished without shutdown or abort (crashed, "
+        "killed, or its host is unreachable); log {}",
+        tag, c.name, c.pid, c.log.string());
+  } else if (c.code == runtime::kExitAborted) {
     spdlog::error(
         "{}: {} (pid {}) was aborted by the orchestrator: the run failed (the "
         "orchestrator's output says why); log {}",

@@ -165,6 +165,15 @@ int OrchestratorNode::run() {
   send_control("shutdown");
   node_->publish_status("done");
   spdlog::info("wrote {}", out.summary().path().string());
+  // Leave the domain last, once the others have: Fast DDS 2.9 (Debian builds it with assertions)
+  // aborted this process in its own teardown while it was still removing a hundred departing
+  // participants ("GUID_t::unknown() != remote_participant->m_guid", PDP.cpp). Agents leave a
+  // few ms apart; their tick readers unmatching says they are gone.
+  const auto deadline = Clock::now() + std::chrono::seconds(10);
+  while (tick_writer_->matched_readers() > 0 && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   return kOk;
 }
 

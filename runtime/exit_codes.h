@@ -11,6 +11,9 @@ inline constexpr int kExitRefused = 3;  ///< orchestrator: a process missing, or
 /// An agent or the channel service stopped by the orchestrator's "abort" Control: the run failed
 /// elsewhere. (A "shutdown" Control, or SIGINT / SIGTERM, ends them with kExitOk.)
 inline constexpr int kExitAborted = 4;
+/// An agent or the channel service whose orchestrator vanished without "shutdown" or "abort"
+/// (runtime/orchestrator_watch.h).
+inline constexpr int kExitOrphaned = 5;
 inline constexpr int kExitInterrupted = 130;  ///< a launcher stopped by SIGINT / SIGTERM
 
 }  // namespace otaform::runtime

@@ -466,6 +466,44 @@ TEST(RuntimeMultihost, HostWithoutOrchestratorFailsWhenTheRunIsAborted) {
   EXPECT_TRUE(leftovers(kDomain, milliseconds(2000)).empty());
 }
 
+TEST(RuntimeMultihost, HostWithoutOrchestratorStopsWhenTheOrchestratorVanishes) {
+  // One machine (shm), two launchers: the orchestrator is SIGKILLed mid-run, sends neither
+  // shutdown nor abort, and the agents' host must notice (lease expiry, 20 s) and fail.
+  constexpr int kDomain = 165;
+  TempDir dir("multihost_vanish");
+  const std::string scenario = std::string(RUNTIME_SCENARIO_DIR) + "/runtime_inject.json";
+  auto host = [&](const std::string& roles, const fs::path& out, std::vector<std::string> extra) {
+    std::vector<std::string> args = {kBin + "/otaform", "host", scenario, "--roles", roles,
+                                     "--domain", std::to_string(kDomain), "--transport", "shm",
+                                     "--out", out.string(), "--no-plots"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return std::make_unique<Child>(args, out.string() + ".log");
+  };
+  auto agents = host("channel,agents", dir.path() / "a", {});
+  auto orchestrator = host("orchestrator", dir.path() / "o", {"--real-time-factor", "1"});
+  const fs::path rounds = dir.path() / "o" / "default" / "rounds.csv";
+  const auto deadline = Clock::now() + milliseconds(30000);
+  while (Clock::now() < deadline && orchestrator->running() &&
+         text_lines(read_text(rounds)).size() < 6) {
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  ASSERT_GE(text_lines(read_text(rounds)).size(), 6u) << orchestrator->output();
+  int killed = 0;
+  for (const ProcInfo& p : list_processes()) {
+    if (!p.argv.empty() && p.argv[0].find("otaform-orchestrator") != std::string::npos &&
+        has_domain(p, kDomain) && ::kill(p.pid, SIGKILL) == 0) {
+      ++killed;
+    }
+  }
+  ASSERT_EQ(killed, 1);
+  EXPECT_NE(orchestrator->wait(milliseconds(10000)), 0) << orchestrator->output();
+  EXPECT_EQ(agents->wait(milliseconds(60000)), 1) << agents->output();
+  EXPECT_NE(agents->output().find("lost the orchestrator"), std::string::npos) << agents->output();
+  EXPECT_NE(read_text(dir.path() / "a" / "logs" / "agent-0.log").find("the orchestrator is gone"),
+            std::string::npos);
+  EXPECT_TRUE(leftovers(kDomain, milliseconds(2000)).empty());
+}
+
 // --- role specs -----------------------------------------------------------------------------
 
 TEST(RuntimeMultihost, BadHostOptionsRefusedBeforeAnythingStarts) {
