@@ -170,7 +170,8 @@ void AgentNode::step(std::uint32_t round, double t, double t_next, const core::A
   next_round_ = round + 1;
   // The broadcast first: it is on the round's critical path, the report is not.
   broadcast(round + 1);
-  report(round + 1, t_next, core::step_count(t, t_next, scenario_.runs[*run_].integrator.dt), flow_us);
+  report(round + 1, t_next, core::step_count(t, t_next, scenario_.runs[*run_].integrator.dt),
+         flow_us);
 }
 
 void AgentNode::report(std::uint32_t round, double t, int steps, double flow_us) {

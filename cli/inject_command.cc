@@ -14,6 +14,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "runtime/channel_command_client.h"
 #include "runtime/process_options.h"
@@ -31,6 +32,7 @@ struct InjectOptions {
   bool json = false;
   std::string security;
   std::string identity = "inject";
+  std::vector<std::string> peers;
 };
 
 std::string read_file(const std::string& path) {
@@ -47,6 +49,7 @@ void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
   std::optional<int> domain = opt.domain;
   req.security_dir = opt.security;
   req.identity = opt.identity;
+  req.peers = opt.peers;
   std::string transport = opt.transport;
   if (!opt.deployment.empty()) {
     const std::string file = opt.deployment + "/deployment.json";
@@ -72,6 +75,11 @@ void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
     if (!domain) domain = record["domain"].get<int>();
     if (transport.empty()) transport = record.value("transport", std::string());
     if (req.security_dir.empty()) req.security_dir = record.value("security", std::string());
+    if (req.peers.empty() && record.contains("peers") && record["peers"].is_array()) {
+      for (const auto& peer : record["peers"]) {
+        if (peer.is_string()) req.peers.push_back(peer.get<std::string>());
+      }
+    }
   }
   if (!domain) {
     const char* env = std::getenv("OTAFORM_DOMAIN");
@@ -172,6 +180,10 @@ void add_inject_command(CLI::App& app, int& exit_code) {
                   "DDS Security directory (default: from --deployment, else "
                   "$OTAFORM_SECURITY_DIR, else none)")
       ->check(CLI::ExistingDirectory);
+  cmd->add_option("--peers", opt->peers,
+                  "Transport udp: unicast discovery peers, comma-separated (default: from "
+                  "--deployment, else $OTAFORM_PEERS, else multicast)")
+      ->delimiter(',');
   cmd->add_option("--identity", opt->identity, "Identity in the security directory")
       ->capture_default_str();
   cmd->callback([opt, &exit_code]() {

@@ -127,15 +127,16 @@ void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
 
 /// DIR/deployment.json: where this deployment runs, for tools that join it (otaform inject).
 void write_deployment_record(const LaunchOptions& opt, int domain) {
-  const nlohmann::json record = {{"domain", domain},
-                                 {"transport", opt.transport},
-                                 {"scenario", std::filesystem::absolute(opt.scenario).string()},
-                                 {"launcher_pid", static_cast<long>(getpid())},
-                                 {"host", runtime::host_name()},
-                                 {"security", opt.security_dir.empty()
-                                                  ? std::string()
-                                                  : std::filesystem::absolute(opt.security_dir)
-                                                        .string()}};
+  const nlohmann::json record = {
+      {"domain", domain},
+      {"transport", opt.transport},
+      {"scenario", std::filesystem::absolute(opt.scenario).string()},
+      {"launcher_pid", static_cast<long>(getpid())},
+      {"host", runtime::host_name()},
+      {"peers", opt.peers},
+      {"security", opt.security_dir.empty()
+                       ? std::string()
+                       : std::filesystem::absolute(opt.security_dir).string()}};
   const std::filesystem::path file = opt.out_dir / "deployment.json";
   std::ofstream out(file);
   out << record.dump(2) << "\n";
@@ -298,8 +299,8 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   // Fast DDS 2.9's PKI-DH handshake can stall for good between two participants that discover
   // each other at the same instant (seen in 2 of 8 secured starts of 6 processes, never in 27
   // with starts 100 ms apart): secured processes start one after the other.
-  const auto stagger = opt.security_dir.empty() ? std::chrono::milliseconds(0)
-                                                : std::chrono::milliseconds(100);
+  const auto stagger =
+      opt.security_dir.empty() ? std::chrono::milliseconds(0) : std::chrono::milliseconds(100);
   if (opt.roles.channel()) {
     std::this_thread::sleep_for(stagger);
     children.push_back({"channel", -1, logs / "channel.log"});

@@ -41,7 +41,7 @@ struct LaunchOptions {
 /// Throws std::invalid_argument when options.roles names an agent the scenario does not have.
 /// Process logs go to DIR/logs/<name>.log. With the orchestrator, DIR also gets its metrics and
 /// DIR/deployment.json, where the deployment runs ({"domain", "transport", "scenario",
-/// "launcher_pid", "host", "security"}), so that `otaform inject --deployment DIR` finds it.
+/// "launcher_pid", "host", "security", "peers"}), so that `otaform inject --deployment DIR` finds it.
 /// Secured processes (options.security_dir) start 100 ms apart (Fast DDS 2.9 handshake race).
 int launch_local(const LaunchOptions& options, const core::Scenario& scenario);
 

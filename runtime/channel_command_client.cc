@@ -22,6 +22,7 @@ CommandResult send_channel_command(const CommandRequest& req) {
   options.domain = req.domain;
   options.transport = req.transport;
   if (!req.security_dir.empty()) options.security_dir = req.security_dir;
+  if (!req.peers.empty()) options.peers = req.peers;
   options.security_identity = req.identity;
   idl::Participant node(options);
   Inbox<idl::ChannelCommandAckMsg> answers;

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <string>
+#include <vector>
 
 #include "idl/messages.h"
 #include "idl/participant_options.h"
@@ -22,8 +23,9 @@ struct CommandRequest {
   std::string issuer;  ///< empty: "<host>/inject-<pid>"
   std::uint32_t seq = 1;
   std::chrono::milliseconds timeout{10000};  ///< for finding the channel, and for its answer
-  std::string security_dir;                   ///< DDS Security directory; empty: none
-  std::string identity = "inject";            ///< identity in security_dir
+  std::string security_dir;                  ///< DDS Security directory; empty: none
+  std::string identity = "inject";           ///< identity in security_dir
+  std::vector<std::string> peers;            ///< transport udp: unicast discovery peers
 };
 
 enum class CommandStatus {

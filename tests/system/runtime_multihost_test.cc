@@ -433,18 +433,46 @@ TEST(RuntimeMultihost, RoutedSubnetsDiscoverThroughPeers) {
   }
   EXPECT_TRUE(leftovers(kNoPeersDomain, milliseconds(5000)).empty());
 
-  // Each host names the others; the router forwards the unicast announcements.
-  auto o = start_host(net, "o", kPeersDomain, "orchestrator,channel", dir.path() / "o2",
-                      {"--discovery-timeout", "15", "--peers", "10.77.2.2,10.77.3.2"});
+  // Each host names the others; the router forwards the unicast announcements. Paced (real
+  // time) so that a channel command can be sent from host b, through the router, by peers.
+  auto o = start_host(
+      net, "o", kPeersDomain, "orchestrator,channel", dir.path() / "o2",
+      {"--discovery-timeout", "15", "--peers", "10.77.2.2,10.77.3.2", "--real-time-factor", "1"});
   auto a = start_host(net, "a", kPeersDomain, "agents=0-1", dir.path() / "a2",
                       {"--peers", "10.77.1.2,10.77.3.2"});
   auto b = start_host(net, "b", kPeersDomain, "agents=2-3", dir.path() / "b2",
                       {"--peers", "10.77.1.2,10.77.2.2"});
+  const fs::path rounds = dir.path() / "o2" / "fixed" / "rounds.csv";
+  const auto deadline = Clock::now() + milliseconds(30000);
+  while (Clock::now() < deadline && o->running() && text_lines(read_text(rounds)).size() < 4) {
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  const fs::path inject_log = dir.path() / "inject.log";
+  EXPECT_EQ(run_to_completion(
+                net.exec("b", {kBin + "/otaform", "inject", "--domain",
+                               std::to_string(kPeersDomain), "--transport", "udp", "--peers",
+                               "10.77.1.2", "--timeout", "10", R"({"leave": [1]})"}),
+                inject_log, milliseconds(30000)),
+            0)
+      << read_text(inject_log);
+  EXPECT_NE(read_text(inject_log).find("accepted: takes effect in run"), std::string::npos)
+      << read_text(inject_log);
   ASSERT_EQ(o->wait(milliseconds(40000)), 0) << o->output();
   EXPECT_EQ(a->wait(milliseconds(10000)), 0) << a->output();
   EXPECT_EQ(b->wait(milliseconds(10000)), 0) << b->output();
   EXPECT_TRUE(leftovers(kPeersDomain, milliseconds(2000)).empty());
-  expect_agents_match_sim(dir.path() / "sim", dir.path() / "o2");
+  // The run, injection included, is the simulator's run of what the orchestrator recorded.
+  const auto summary = nlohmann::json::parse(read_text(dir.path() / "o2" / "summary.json"));
+  std::size_t injections = 0;
+  for (const auto& run : summary["runs"]) injections += run["injections"].size();
+  EXPECT_EQ(injections, 1u);
+  ASSERT_EQ(
+      run_to_completion({kBin + "/otaform", "sim", (dir.path() / "o2" / "scenario.json").string(),
+                         "--out", (dir.path() / "replay").string(), "--no-plots"},
+                        dir.path() / "replay.log", milliseconds(30000)),
+      0)
+      << read_text(dir.path() / "replay.log");
+  expect_agents_match_sim(dir.path() / "replay", dir.path() / "o2");
 }
 
 // --- exit codes of a host without the orchestrator ------------------------------------------
@@ -473,9 +501,9 @@ TEST(RuntimeMultihost, HostWithoutOrchestratorStopsWhenTheOrchestratorVanishes) 
   TempDir dir("multihost_vanish");
   const std::string scenario = std::string(RUNTIME_SCENARIO_DIR) + "/runtime_inject.json";
   auto host = [&](const std::string& roles, const fs::path& out, std::vector<std::string> extra) {
-    std::vector<std::string> args = {kBin + "/otaform", "host", scenario, "--roles", roles,
-                                     "--domain", std::to_string(kDomain), "--transport", "shm",
-                                     "--out", out.string(), "--no-plots"};
+    std::vector<std::string> args = {
+        kBin + "/otaform",       "host",        scenario, "--roles", roles,        "--domain",
+        std::to_string(kDomain), "--transport", "shm",    "--out",   out.string(), "--no-plots"};
     args.insert(args.end(), extra.begin(), extra.end());
     return std::make_unique<Child>(args, out.string() + ".log");
   };
