@@ -13,6 +13,7 @@
 #include "core/overloaded.h"
 #include "core/schedule.h"
 #include "core/wmac.h"
+#include "runtime/agent_readers.h"
 
 namespace otaform::channel {
 namespace {
@@ -41,7 +42,9 @@ ChannelNode::ChannelNode(const runtime::ProcessOptions& options)
   ack_writer_ = &node_->create_writer<idl::ChannelCommandAckMsg>();
   orchestrator_.emplace(
       node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); }));
-  node_->create_reader<idl::BroadcastMsg>([this](const idl::BroadcastMsg& m) { inbox_.push(m); });
+  runtime::read_agents<idl::BroadcastMsg>(
+      *node_, core::max_agents(scenario_), [this](const idl::BroadcastMsg& m) { inbox_.push(m); },
+      impostors_);
   node_->create_reader<idl::ChannelCommandMsg>(
       [this](const idl::ChannelCommandMsg& m) { inbox_.push(m); });
   node_->create_reader<idl::ControlMsg>([this](const idl::ControlMsg& m) {
@@ -53,8 +56,7 @@ ChannelNode::ChannelNode(const runtime::ProcessOptions& options)
 
 int ChannelNode::run() {
   node_->publish_status("starting");
-  std::size_t n = 0;
-  for (const auto& run : scenario_.runs) n = std::max(n, run.agents.size());
+  const auto n = static_cast<std::size_t>(core::max_agents(scenario_));
   const bool node_to_node =
       std::any_of(scenario_.runs.begin(), scenario_.runs.end(),
                   [](const auto& r) { return r.channel.protocol == core::Protocol::kNodeToNode; });
@@ -92,7 +94,7 @@ int ChannelNode::run() {
                *event);
   }
   node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
-  spdlog::info("channel exits ({} messages rejected)", rejected_);
+  spdlog::info("channel exits ({} messages rejected)", rejected_ + impostors_.load());
   return exit_code();
 }
 

@@ -92,6 +92,7 @@ class ChannelNode {
   std::filesystem::path base_dir_;  ///< trace files of commands are relative to the scenario
   std::map<std::pair<std::uint32_t, std::uint32_t>, PendingRound> pending_;
   std::uint64_t rejected_ = 0;
+  std::atomic<std::uint64_t> impostors_{0};  ///< samples of one agent written by another
   std::atomic<bool> shutdown_{false};  ///< set by a shutdown/abort Control (DDS thread)
   std::atomic<bool> aborted_{false};   ///< the Control was "abort": exit with kExitAborted
   std::optional<runtime::OrchestratorWatch> orchestrator_;  ///< on the tick reader

@@ -90,8 +90,7 @@ void add_host_command(CLI::App& app, const std::string& log_level, int& exit_cod
       throw CLI::ValidationError("--peers", e.what());
     }
     const core::Scenario s = prepare_launch(*common, log_level, *launch);
-    std::size_t n = 0;
-    for (const auto& run : s.runs) n = std::max(n, run.agents.size());
+    const auto n = static_cast<std::size_t>(core::max_agents(s));
     try {
       launch->roles.agent_ids(n);
     } catch (const std::invalid_argument& e) {

@@ -37,9 +37,7 @@ void add_security_command(CLI::App& app, int& exit_code) {
     if (opt->agents) {
       n = *opt->agents;
     } else if (!opt->scenario.empty()) {
-      for (const auto& run : config::load_scenario(opt->scenario).runs) {
-        n = std::max(n, static_cast<int>(run.agents.size()));
-      }
+      n = core::max_agents(config::load_scenario(opt->scenario));
     } else {
       throw CLI::RequiredError("--scenario F or --agents N");
     }

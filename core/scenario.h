@@ -2,6 +2,7 @@
 /// The resolved description of a run: every generator expanded, every default applied.
 /// config/ builds it from a scenario file; sim/ and the processes consume it. Pure data.
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -155,6 +156,13 @@ struct Scenario {
   std::uint64_t seed = 1;
   std::vector<RunSpec> runs;
 };
+
+/// The largest swarm of the scenario's runs: how many agent processes a deployment has.
+inline int max_agents(const Scenario& scenario) {
+  std::size_t n = 0;
+  for (const RunSpec& run : scenario.runs) n = std::max(n, run.agents.size());
+  return static_cast<int>(n);
+}
 
 }  // namespace otaform::core
 

@@ -235,8 +235,7 @@ int supervise(std::vector<Child>& children, bool orchestrator_here,
 }  // namespace
 
 int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
-  std::size_t n = 0;
-  for (const auto& run : scenario.runs) n = std::max(n, run.agents.size());
+  const auto n = static_cast<std::size_t>(core::max_agents(scenario));
   const std::vector<int> agents = opt.roles.agent_ids(n);
   const std::filesystem::path bin = opt.bin_dir.empty() ? self_dir() : opt.bin_dir;
   const std::filesystem::path logs = opt.out_dir / "logs";

@@ -16,7 +16,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// What each role may publish and subscribe (topic names of idl/topics.h).
+/// What each role may publish and subscribe (topic names of idl/topics.h). It publishes only in
+/// the DDS partition of its own name, where idl::Participant puts its writers: a reader of one
+/// identity's partition knows who wrote a sample (the channel binds Broadcast.agent to it).
 struct Grant {
   std::string identity;
   std::vector<idl::Topic> publish;
@@ -124,8 +126,8 @@ std::string permissions_xml(const std::vector<std::string>& identities) {
       <validity><not_before>2020-01-01T00:00:00</not_before><not_after>2099-12-31T23:59:59</not_after></validity>
       <allow_rule>
         {2}
-        <publish><topics>{3}</topics></publish>
-        <subscribe><topics>{4}</topics></subscribe>
+        <publish><topics>{3}</topics><partitions><partition>{0}</partition></partitions></publish>
+        <subscribe><topics>{4}</topics><partitions><partition>*</partition></partitions></subscribe>
       </allow_rule>
       <default>DENY</default>
     </grant>

@@ -100,6 +100,7 @@ struct Participant::Impl {
   dds::DomainParticipant* participant = nullptr;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
+  std::map<std::string, dds::Subscriber*> identity_subscribers;  // ReaderOptions.from_identity
   std::array<dds::Topic*, kTopicCount> topics{};
   TrafficCounter traffic;
   std::mutex mutex;                              // guards endpoints and filtered_topics
@@ -156,9 +157,16 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
   d.participant = require(dds::DomainParticipantFactory::get_instance()->create_participant(
                               static_cast<dds::DomainId_t>(*d.options.domain), qos),
                           where);
-  d.publisher = require(d.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT), "publisher");
-  d.subscriber =
-      require(d.participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT), "subscriber");
+  // Under security every publisher writes in the partition of its identity (its grant allows no
+  // other), and readers read every partition but those that ask for one identity's.
+  dds::PublisherQos publisher_qos = dds::PUBLISHER_QOS_DEFAULT;
+  dds::SubscriberQos subscriber_qos = dds::SUBSCRIBER_QOS_DEFAULT;
+  if (secure) {
+    publisher_qos.partition().push_back(d.options.security_identity.c_str());
+    subscriber_qos.partition().push_back("*");
+  }
+  d.publisher = require(d.participant->create_publisher(publisher_qos), "publisher");
+  d.subscriber = require(d.participant->create_subscriber(subscriber_qos), "subscriber");
   if (d.participant->register_content_filter_factory(
           kReceiverFilterClass, &ReceiverFilterFactory::instance()) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("Fast DDS could not register the content filter " +
@@ -200,9 +208,20 @@ Reader<Msg>& Participant::create_reader(typename Reader<Msg>::Callback on_sample
   std::lock_guard<std::mutex> lock(d.mutex);
   const int n = d.options.swarm_size;
   dds::TopicDescription* topic = d.reader_topic(Msg::kTopic, options);
+  dds::Subscriber* subscriber = d.subscriber;
+  if (options.from_identity && !d.options.security_dir->empty()) {
+    dds::Subscriber*& own = d.identity_subscribers[*options.from_identity];
+    if (own == nullptr) {
+      dds::SubscriberQos qos = dds::SUBSCRIBER_QOS_DEFAULT;
+      qos.partition().push_back(options.from_identity->c_str());
+      own = require(d.participant->create_subscriber(qos),
+                    "a subscriber for partition " + *options.from_identity);
+    }
+    subscriber = own;
+  }
   auto endpoint = std::make_shared<Reader<Msg>>(std::move(on_sample), d.traffic);
   endpoint->attach(
-      require(d.subscriber->create_datareader(
+      require(subscriber->create_datareader(
                   topic, reader_qos(Msg::kTopic, n, *d.options.transport), endpoint->listener()),
               "a reader on " + std::string(topic_name(Msg::kTopic)) + d.security_hint()));
   d.endpoints.push_back(endpoint);
@@ -259,6 +278,7 @@ const TrafficCounter& Participant::traffic() const { return impl_->traffic; }
 const ParticipantOptions& Participant::options() const { return impl_->options; }
 int Participant::domain() const { return *impl_->options.domain; }
 Transport Participant::transport() const { return *impl_->options.transport; }
+bool Participant::secure() const { return !impl_->options.security_dir->empty(); }
 
 #define OTAFORM_IDL_INSTANTIATE(Msg)                       \
   template Writer<Msg>& Participant::create_writer<Msg>(); \

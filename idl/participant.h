@@ -35,6 +35,11 @@ struct ReaderOptions {
   /// Deliver only the samples whose receiver field equals this id (a ContentFilteredTopic
   /// "receiver = %0", filtered on the writer side). Aggregate and Link topics only.
   std::optional<int> receiver;
+  /// Under DDS Security only: read just what the participants of this identity write (a
+  /// subscriber in the DDS partition named after it; each secured publisher writes in the
+  /// partition of its own identity, and its grant allows no other). Lets a reader bind a sample's
+  /// key to the authenticated identity that wrote it. Ignored without security.
+  std::optional<std::string> from_identity;
 };
 
 class Participant {
@@ -79,6 +84,8 @@ class Participant {
   const ParticipantOptions& options() const;
   int domain() const;
   Transport transport() const;
+  /// True when the participant runs under DDS Security.
+  bool secure() const;
 
  private:
   /// Creates the Status reader behind statuses() and wait_for_statuses(), once.

@@ -13,6 +13,7 @@
 #include "idl/topics.h"
 #include "idl/validate.h"
 #include "output/progress.h"
+#include "runtime/agent_readers.h"
 
 namespace otaform::orchestrator {
 namespace {
@@ -66,17 +67,17 @@ OrchestratorNode::OrchestratorNode(const runtime::ProcessOptions& process,
       process_.participant(scenario_, "orchestrator", idl::kRoleOrchestrator, -1));
   tick_writer_ = &node_->create_writer<idl::TickMsg>();
   control_writer_ = &node_->create_writer<idl::ControlMsg>();
-  node_->create_reader<idl::AgentReportMsg>(
-      [this](const idl::AgentReportMsg& m) { inbox_.push(m); });
+  runtime::read_agents<idl::AgentReportMsg>(
+      *node_, core::max_agents(scenario_), [this](const idl::AgentReportMsg& m) { inbox_.push(m); },
+      impostors_);
   node_->create_reader<idl::ChannelReportMsg>(
       [this](const idl::ChannelReportMsg& m) { inbox_.push(m); });
 }
 
 std::vector<std::string> OrchestratorNode::expected_names() const {
-  std::size_t n = 0;
-  for (const auto& run : scenario_.runs) n = std::max(n, run.agents.size());
+  const int n = core::max_agents(scenario_);
   std::vector<std::string> names;
-  for (std::size_t i = 0; i < n; ++i) names.push_back("agent-" + std::to_string(i));
+  for (int i = 0; i < n; ++i) names.push_back("agent-" + std::to_string(i));
   names.push_back("channel");
   return names;
 }

@@ -12,6 +12,7 @@
 /// Injections (otaform inject) reach it through the ChannelReport of the round where they take
 /// effect: rounds.csv counts them (channel_events), summary.json lists them (injections).
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -73,6 +74,7 @@ class OrchestratorNode {
   core::Scenario ran_;
   runtime::Inbox<Event> inbox_;
   std::uint32_t control_seq_ = 0;
+  std::atomic<std::uint64_t> impostors_{0};  ///< reports of one agent written by another
   std::map<std::string, nlohmann::json> last_traffic_;  ///< cumulative sent traffic per process
   std::unique_ptr<idl::Participant> node_;
   idl::Writer<idl::TickMsg>* tick_writer_ = nullptr;

@@ -51,9 +51,7 @@ idl::ParticipantOptions ProcessOptions::participant(const core::Scenario& s, std
   p.role = std::move(role);
   p.id = id;
   p.scenario_hash = s.hash;
-  std::size_t n = 1;
-  for (const auto& run : s.runs) n = std::max(n, run.agents.size());
-  p.swarm_size = static_cast<int>(n);
+  p.swarm_size = std::max(1, core::max_agents(s));
   p.domain = domain;
   if (!transport.empty()) p.transport = idl::parse_transport(transport);
   if (!security.empty()) p.security_dir = security;

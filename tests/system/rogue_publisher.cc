@@ -22,10 +22,16 @@ int main(int argc, char** argv) {
   int domain = 0, agents = 4;
   double seconds = 5;
   std::string transport = "shm";
+  std::string security, identity;
+  int impersonate = -1;
   app.add_option("--domain", domain)->required();
   app.add_option("--agents", agents)->required();
   app.add_option("--seconds", seconds);
   app.add_option("--transport", transport);
+  app.add_option("--security", security, "Join as an authenticated insider (DDS Security)");
+  app.add_option("--identity", identity, "Its identity, e.g. agent-1");
+  app.add_option("--impersonate", impersonate,
+                 "Only write well-formed Broadcasts under this agent's id, following the ticks");
   CLI11_PARSE(app, argc, argv);
 
   idl::ParticipantOptions opt;
@@ -35,6 +41,10 @@ int main(int argc, char** argv) {
   opt.swarm_size = agents + 8;  // room for its own out-of-range keys on the writer side
   opt.domain = domain;
   opt.transport = idl::parse_transport(transport);
+  if (!security.empty()) {
+    opt.security_dir = security;
+    opt.security_identity = identity;
+  }
   idl::Participant node(opt);
   std::atomic<std::uint32_t> run{0}, round{0};
   std::atomic<std::uint64_t> ticks{0};
@@ -43,6 +53,27 @@ int main(int argc, char** argv) {
     round = t.round;
     ++ticks;
   });
+  if (impersonate >= 0) {
+    // A well-formed Broadcast of another agent for every round it sees, at a far-away position:
+    // taken by the channel, it would pull the formation there.
+    auto& broadcast = node.create_writer<idl::BroadcastMsg>();
+    std::uint64_t sent = 0;
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end) {
+      idl::BroadcastMsg b;
+      b.agent = impersonate;
+      b.run = run;
+      b.round = round;
+      b.slots << 1000.0, 1000.0, 1.0;
+      b.position << 1000.0, 1000.0;
+      if (broadcast.write(b)) ++sent;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    std::printf("rogue sent %llu broadcasts as agent %d and saw %llu ticks\n",
+                static_cast<unsigned long long>(sent), impersonate,
+                static_cast<unsigned long long>(ticks.load()));
+    return 0;
+  }
   auto& broadcast = node.create_writer<idl::BroadcastMsg>();
   auto& aggregate = node.create_writer<idl::AggregateMsg>();
   auto& report = node.create_writer<idl::AgentReportMsg>();

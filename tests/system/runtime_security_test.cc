@@ -2,7 +2,8 @@
 /// Fast DDS with PKI-DH authentication and per-role access control. A secured deployment runs
 /// byte-identical to the simulator; a participant without an identity of the deployment's CA
 /// sees nothing of it (an unsecured rogue saw no tick, an unsecured inject finds no channel); an
-/// identity may only use its role's topics (an agent's identity cannot send channel commands).
+/// identity may only use its role's topics (an agent's identity cannot send channel commands)
+/// and speaks only for itself (agent-1's certificate cannot broadcast as agent 2).
 /// Domains 130..139.
 
 #include <gtest/gtest.h>
@@ -90,6 +91,39 @@ TEST(RuntimeSecurity, ASecuredDeploymentMatchesTheSimulatorAndShutsOutstrangers)
   // It sent plenty, and never even saw the deployment's clock.
   EXPECT_NE(rogue.output().find("hostile samples and saw 0 ticks"), std::string::npos)
       << rogue.output();
+}
+
+TEST(RuntimeSecurity, AnAuthenticatedAgentCannotSpeakForAnother) {
+  constexpr int kDomain = 132;
+  TempDir dir("security_impostor");
+  const fs::path sec = make_security(dir);
+  const std::string scenario = kScenarios + "/runtime_short.json";
+  ASSERT_EQ(sim(scenario, dir.path() / "sim"), 0);
+  // An insider with agent-1's certificate writes well-formed Broadcasts of agent 2 all run long.
+  Child rogue({kBin + "/rogue_publisher", "--domain", std::to_string(kDomain), "--agents", "4",
+               "--seconds", "10", "--transport", "shm", "--security", sec.string(), "--identity",
+               "agent-1", "--impersonate", "2"},
+              dir.path() / "rogue.log");
+  const fs::path out = dir.path() / "run";
+  ASSERT_EQ(run_to_completion({kBin + "/otaform", "run", scenario, "--out", out.string(),
+                               "--no-plots", "--domain", std::to_string(kDomain), "--security",
+                               sec.string(), "--discovery-timeout", "30"},
+                              dir.path() / "run.log", milliseconds(90000)),
+            0)
+      << read_text(dir.path() / "run.log");
+  EXPECT_EQ(rogue.wait(milliseconds(20000)), 0) << rogue.output();
+  // It was heard (it followed the clock and the channel got its samples) ...
+  EXPECT_EQ(rogue.output().find("saw 0 ticks"), std::string::npos) << rogue.output();
+  EXPECT_NE(read_text(out / "logs" / "channel.log")
+                .find("rejected otaform/broadcast of agent 2 written by identity agent-1"),
+            std::string::npos);
+  // ... and changed nothing.
+  for (const char* slug : {"fixed", "random"}) {
+    SCOPED_TRACE(slug);
+    const std::string agents = read_text(dir.path() / "sim" / slug / "agents.csv");
+    ASSERT_FALSE(agents.empty());
+    EXPECT_TRUE(agents == read_text(out / slug / "agents.csv")) << "agents.csv differs";
+  }
 }
 
 TEST(RuntimeSecurity, CommandsNeedTheInjectIdentity) {
