@@ -76,6 +76,7 @@ int AgentNode::run() {
   // After a shutdown every agent would leave the domain at the same instant; Fast DDS 2.9 then
   // hit an assertion in its participant-liveliness check (PDP.cpp: "GUID_t::unknown() !=
   // remote_participant->m_guid") in a 100-agent deployment. Agents leave 5 ms apart.
+  if (exit_code() == runtime::kExitOk) runtime::arm_teardown_guard();
   if (shutdown_.load() && !orphaned_) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5 * std::min(id_, 200)));
   }

@@ -95,6 +95,7 @@ int ChannelNode::run() {
   }
   node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
   spdlog::info("channel exits ({} messages rejected)", rejected_ + impostors_.load());
+  if (exit_code() == runtime::kExitOk) runtime::arm_teardown_guard();
   return exit_code();
 }
 

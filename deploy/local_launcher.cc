@@ -149,6 +149,7 @@ void write_deployment_record(const LaunchOptions& opt, int domain) {
 const Child* first_failure(const std::vector<Child>& children, bool orchestrator_here) {
   for (const Child& c : children) {
     if (c.name == "orchestrator" || !c.exited || c.code == runtime::kExitOk) continue;
+    if (c.code == runtime::kExitTeardownAbort) continue;  // after its work: warned about later
     if (orchestrator_here && c.code == runtime::kExitAborted) continue;
     return &c;
   }
@@ -177,6 +178,12 @@ void report_failure(const Child& c, const char* tag) {
 /// do not wait for long.
 int after_orchestrator(std::vector<Child>& children, int result, const std::filesystem::path& logs,
                        const char* tag) {
+  if (result == runtime::kExitTeardownAbort) {
+    spdlog::warn("{}: the orchestrator aborted while leaving the DDS domain, after writing "
+                 "everything: the run stands",
+                 tag);
+    result = runtime::kExitOk;
+  }
   stop_all(children, std::chrono::milliseconds(result == 0 ? 5000 : 1000));
   for (const auto& c : children) {
     if (c.name != "orchestrator" && c.code != 0 && result == 0) {
@@ -226,6 +233,12 @@ int supervise(std::vector<Child>& children, bool orchestrator_here,
     }
     if (!orchestrator_here && all_exited(children)) {
       spdlog::info("{}: all {} processes shut down by the orchestrator", tag, children.size());
+      for (const Child& c : children) {
+        if (c.code == runtime::kExitTeardownAbort) {
+          spdlog::warn("{}: {} aborted while leaving the DDS domain after its work (log {})",
+                       tag, c.name, c.log.string());
+        }
+      }
       return runtime::kExitOk;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -164,6 +164,7 @@ int OrchestratorNode::run() {
   // Shutdown goes out last, once everything is on disk: a process that fails in its own
   // teardown cannot cost the run its results (the launcher then only warns).
   send_control("shutdown");
+  runtime::arm_teardown_guard();
   node_->publish_status("done");
   spdlog::info("wrote {}", out.summary().path().string());
   // Leave the domain last, once the others have: Fast DDS 2.9 (Debian builds it with assertions)

@@ -14,6 +14,10 @@ inline constexpr int kExitAborted = 4;
 /// An agent or the channel service whose orchestrator vanished without "shutdown" or "abort"
 /// (runtime/orchestrator_watch.h).
 inline constexpr int kExitOrphaned = 5;
+/// A process that aborted while leaving the DDS domain after its part of a run was complete
+/// (Fast DDS 2.9 as Debian builds it asserts in participant teardown at times, seen with 100
+/// agents; runtime/process_options.h, arm_teardown_guard). The results stand: launchers warn.
+inline constexpr int kExitTeardownAbort = 6;
 inline constexpr int kExitInterrupted = 130;  ///< a launcher stopped by SIGINT / SIGTERM
 
 }  // namespace otaform::runtime

@@ -12,6 +12,7 @@
 #include "config/scenario_loader.h"
 #include "idl/topics.h"
 #include "runtime/exit_codes.h"
+#include "runtime/exit_codes.h"
 
 namespace otaform::runtime {
 namespace {
@@ -70,6 +71,18 @@ void install_signal_handlers() {
 }
 
 bool stop_requested() { return g_stop.load(); }
+
+namespace {
+extern "C" void on_teardown_abort(int /*sig*/) {
+  static const char kMessage[] =
+      "aborted while leaving the DDS domain after the run was complete (a Fast DDS assertion in "
+      "participant teardown); the results stand\n";
+  [[maybe_unused]] const auto written = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  ::_exit(kExitTeardownAbort);
+}
+}  // namespace
+
+void arm_teardown_guard() { std::signal(SIGABRT, on_teardown_abort); }
 
 std::string host_name() {
   std::array<char, 256> host{};

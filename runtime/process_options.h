@@ -43,6 +43,11 @@ std::string host_name();
 void install_signal_handlers();
 bool stop_requested();
 
+/// From now on a SIGABRT (a failed assertion inside Fast DDS while this process leaves the
+/// domain) ends the process with kExitTeardownAbort and a line on stderr saying so, instead of a
+/// core dump: call it once the process's part of the run is complete and reported.
+void arm_teardown_guard();
+
 /// {"<topic>": {"samples": N, "bytes": B}, ...} of what this process sent (topics with traffic).
 nlohmann::json sent_traffic_json(const idl::TrafficCounter& traffic);
 

@@ -104,3 +104,9 @@ target_compile_definitions(runtime_multihost_test PRIVATE
 add_dependencies(runtime_multihost_test otaform otaform-agent otaform-channel otaform-orchestrator)
 gtest_discover_tests(runtime_multihost_test TEST_PREFIX runtime_multihost. NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 60 LABELS system)
+
+# The teardown guard of the processes (runtime/process_options.h), in forked children.
+add_executable(teardown_guard_test teardown_guard_test.cc)
+target_link_libraries(teardown_guard_test PRIVATE otaform::runtime GTest::gtest_main
+                                                  otaform_warnings)
+gtest_discover_tests(teardown_guard_test)
