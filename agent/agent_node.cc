@@ -28,16 +28,13 @@ AgentNode::AgentNode(const runtime::ProcessOptions& options, int id)
   report_writer_ = &node_->create_writer<idl::AgentReportMsg>();
   idl::ReaderOptions own;
   own.receiver = id;
-  orchestrator_.emplace(
+  lifecycle_.watch(
       node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); }));
   node_->create_reader<idl::AggregateMsg>([this](const idl::AggregateMsg& m) { inbox_.push(m); },
                                           own);
   node_->create_reader<idl::LinkMsg>([this](const idl::LinkMsg& m) { inbox_.push(m); }, own);
-  node_->create_reader<idl::ControlMsg>([this](const idl::ControlMsg& m) {
-    // Acted on here, not via the inbox: it must also end the start-up wait.
-    if (m.command == "abort") aborted_.store(true);
-    if (m.command == "shutdown" || m.command == "abort") shutdown_.store(true);
-  });
+  node_->create_reader<idl::ControlMsg>(
+      [this](const idl::ControlMsg& m) { lifecycle_.on_control(m); });
 }
 
 int AgentNode::run() {
@@ -46,41 +43,29 @@ int AgentNode::run() {
   node_->publish_status("starting");
   while (!broadcast_writer_->wait_for_readers(1, std::chrono::milliseconds(200)) ||
          !report_writer_->wait_for_readers(1, std::chrono::milliseconds(0))) {
-    if (runtime::stop_requested() || shutdown_.load()) return exit_code();
+    if (lifecycle_.stopping()) return lifecycle_.exit_code();
   }
   node_->publish_status("ready");
   spdlog::info("agent {} ready on domain {} ({} runs)", id_, node_->domain(),
                scenario_.runs.size());
-  while (!shutdown_.load() && !runtime::stop_requested()) {
-    if (orchestrator_->lost()) {
-      // A shutdown or abort written just before the orchestrator left may still be on its way.
-      std::this_thread::sleep_for(std::chrono::milliseconds(500));
-      if (shutdown_.load()) break;
-      spdlog::error(
-          "the orchestrator is gone without shutdown or abort (its tick writer unmatched: it "
-          "crashed, was killed or its host is unreachable); stopping");
-      orphaned_ = true;
-      break;
-    }
-    auto event = inbox_.pop_for(std::chrono::milliseconds(100));
-    if (!event) continue;
+  lifecycle_.serve(inbox_, [this](const Event& event) {
     std::visit(core::Overloaded{
                    [this](const idl::TickMsg& m) { on_tick(m); },
                    [this](const idl::AggregateMsg& m) { on_aggregate(m); },
                    [this](const idl::LinkMsg& m) { on_link(m); },
                },
-               *event);
-  }
+               event);
+  });
   node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
   spdlog::info("agent {} exits ({} messages rejected)", id_, rejected_);
   // After a shutdown every agent would leave the domain at the same instant; Fast DDS 2.9 then
   // hit an assertion in its participant-liveliness check (PDP.cpp: "GUID_t::unknown() !=
   // remote_participant->m_guid") in a 100-agent deployment. Agents leave 5 ms apart.
-  if (exit_code() == runtime::kExitOk) runtime::arm_teardown_guard();
-  if (shutdown_.load() && !orphaned_) {
+  if (lifecycle_.exit_code() == runtime::kExitOk) runtime::arm_teardown_guard();
+  if (lifecycle_.shut_down() && lifecycle_.exit_code() != runtime::kExitOrphaned) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5 * std::min(id_, 200)));
   }
-  return exit_code();
+  return lifecycle_.exit_code();
 }
 
 bool AgentNode::expected(std::uint32_t run, std::uint32_t round, const char* what) const {

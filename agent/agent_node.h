@@ -22,7 +22,7 @@
 #include "idl/participant.h"
 #include "runtime/exit_codes.h"
 #include "runtime/inbox.h"
-#include "runtime/orchestrator_watch.h"
+#include "runtime/lifecycle.h"
 #include "runtime/process_options.h"
 
 namespace otaform::agent {
@@ -35,10 +35,6 @@ class AgentNode {
   int run();
 
  private:
-  int exit_code() const {
-    if (orphaned_) return runtime::kExitOrphaned;
-    return aborted_.load() ? runtime::kExitAborted : runtime::kExitOk;
-  }
   using Event = std::variant<idl::TickMsg, idl::AggregateMsg, idl::LinkMsg>;
 
   void on_tick(const idl::TickMsg& tick);
@@ -62,11 +58,8 @@ class AgentNode {
   std::unique_ptr<core::FormationAgent> agent_;
   std::vector<core::DecodedLink> links_;  ///< node-to-node messages of next_round_
   std::uint64_t rejected_ = 0;
-  std::atomic<bool> shutdown_{false};  ///< set by a shutdown/abort Control (DDS thread)
-  std::atomic<bool> aborted_{false};   ///< the Control was "abort": exit with kExitAborted
+  runtime::Lifecycle lifecycle_;  ///< Control, signals, the orchestrator's watch: the exit code
   // Declared last: its callbacks capture the members above and stop before they go.
-  std::optional<runtime::OrchestratorWatch> orchestrator_;  ///< on the tick reader
-  bool orphaned_ = false;  ///< the orchestrator vanished: exit kExitOrphaned
   std::unique_ptr<idl::Participant> node_;
   idl::Writer<idl::BroadcastMsg>* broadcast_writer_ = nullptr;
   idl::Writer<idl::AgentReportMsg>* report_writer_ = nullptr;

@@ -15,4 +15,5 @@ target_compile_definitions(otaform_bench
 # scale_bench: `otaform run` at several swarm sizes, latency and traffic per round side by side.
 add_executable(scale_bench scale_bench.cc)
 target_link_libraries(scale_bench PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json otaform_warnings)
+target_include_directories(scale_bench PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(scale_bench otaform otaform-agent otaform-channel otaform-orchestrator)

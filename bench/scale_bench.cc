@@ -17,26 +17,12 @@
 #include <string>
 #include <vector>
 
+#include "bench/scale_scenario.h"
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-json scenario(int n, int rounds) {
-  return {{"name", "scale-" + std::to_string(n)},
-          {"seed", 5},
-          {"base",
-           {{"agents",
-             {{"count", n},
-              {"formation", {{"polygon", {{"radius", n / 2.0}}}}},
-              {"initial_position", {{"uniform_box", {{"x", {-10, 10}}, {"y", {-10, 10}}}}}},
-              {"dynamics", {{"model", "single_integrator"}, {"k", 2}}}}},
-            {"timing", {{"T", 0.1}, {"horizon", 0.1 * rounds}}},
-            {"integrator", {{"method", "rk4"}, {"dt", 0.01}}},
-            {"channel",
-             {{"topology", {{"kind", "erdos_renyi"}, {"p", std::min(1.0, 4.0 / n)}}},
-              {"coefficients", {{"kind", "uniform"}, {"xi_min", 0.1}}}}}}}};
-}
 
 std::string self_dir() { return fs::canonical("/proc/self/exe").parent_path().string(); }
 
@@ -64,7 +50,7 @@ int main(int argc, char** argv) {
   for (int n : sizes) {
     const fs::path file = work / ("scale" + std::to_string(n) + ".json");
     const fs::path out = work / ("out" + std::to_string(n));
-    std::ofstream(file) << scenario(n, rounds).dump(2);
+    std::ofstream(file) << otaform::bench::scale_scenario(n, rounds).dump(2);
     const std::string cmd = "'" + self_dir() + "/otaform' --log-level warn run '" + file.string() +
                             "' --out '" + out.string() + "' --no-plots --domain " +
                             std::to_string(domain) + " --transport " + transport +

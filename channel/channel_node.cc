@@ -40,18 +40,15 @@ ChannelNode::ChannelNode(const runtime::ProcessOptions& options)
   link_writer_ = &node_->create_writer<idl::LinkMsg>();
   report_writer_ = &node_->create_writer<idl::ChannelReportMsg>();
   ack_writer_ = &node_->create_writer<idl::ChannelCommandAckMsg>();
-  orchestrator_.emplace(
+  lifecycle_.watch(
       node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); }));
   runtime::read_agents<idl::BroadcastMsg>(
       *node_, core::max_agents(scenario_), [this](const idl::BroadcastMsg& m) { inbox_.push(m); },
       impostors_);
   node_->create_reader<idl::ChannelCommandMsg>(
       [this](const idl::ChannelCommandMsg& m) { inbox_.push(m); });
-  node_->create_reader<idl::ControlMsg>([this](const idl::ControlMsg& m) {
-    // Acted on here, not via the inbox: it must also end the start-up wait.
-    if (m.command == "abort") aborted_.store(true);
-    if (m.command == "shutdown" || m.command == "abort") shutdown_.store(true);
-  });
+  node_->create_reader<idl::ControlMsg>(
+      [this](const idl::ControlMsg& m) { lifecycle_.on_control(m); });
 }
 
 int ChannelNode::run() {
@@ -68,35 +65,23 @@ int ChannelNode::run() {
            report_writer_->matched_readers() >= 1;
   };
   while (!matched()) {
-    if (runtime::stop_requested() || shutdown_.load()) return exit_code();
+    if (lifecycle_.stopping()) return lifecycle_.exit_code();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   node_->publish_status("ready");
   spdlog::info("channel ready on domain {}", node_->domain());
-  while (!shutdown_.load() && !runtime::stop_requested()) {
-    if (orchestrator_->lost()) {
-      // A shutdown or abort written just before the orchestrator left may still be on its way.
-      std::this_thread::sleep_for(std::chrono::milliseconds(500));
-      if (shutdown_.load()) break;
-      spdlog::error(
-          "the orchestrator is gone without shutdown or abort (its tick writer unmatched: it "
-          "crashed, was killed or its host is unreachable); stopping");
-      orphaned_ = true;
-      break;
-    }
-    auto event = inbox_.pop_for(std::chrono::milliseconds(100));
-    if (!event) continue;
+  lifecycle_.serve(inbox_, [this](const Event& event) {
     std::visit(core::Overloaded{
                    [this](const idl::TickMsg& m) { on_tick(m); },
                    [this](const idl::BroadcastMsg& m) { on_broadcast(m); },
                    [this](const idl::ChannelCommandMsg& m) { on_command(m); },
                },
-               *event);
-  }
+               event);
+  });
   node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
   spdlog::info("channel exits ({} messages rejected)", rejected_ + impostors_.load());
-  if (exit_code() == runtime::kExitOk) runtime::arm_teardown_guard();
-  return exit_code();
+  if (lifecycle_.exit_code() == runtime::kExitOk) runtime::arm_teardown_guard();
+  return lifecycle_.exit_code();
 }
 
 ChannelNode::PendingRound& ChannelNode::pending(idl::RoundId id) {

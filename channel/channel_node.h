@@ -30,7 +30,7 @@
 #include "idl/validate.h"
 #include "runtime/exit_codes.h"
 #include "runtime/inbox.h"
-#include "runtime/orchestrator_watch.h"
+#include "runtime/lifecycle.h"
 #include "runtime/process_options.h"
 
 namespace otaform::channel {
@@ -43,10 +43,6 @@ class ChannelNode {
   int run();
 
  private:
-  int exit_code() const {
-    if (orphaned_) return runtime::kExitOrphaned;
-    return aborted_.load() ? runtime::kExitAborted : runtime::kExitOk;
-  }
   using Event = std::variant<idl::TickMsg, idl::BroadcastMsg, idl::ChannelCommandMsg>;
   /// An accepted command: its event and how the report names it ({issuer, seq, event}).
   struct Injection {
@@ -93,10 +89,7 @@ class ChannelNode {
   std::map<std::pair<std::uint32_t, std::uint32_t>, PendingRound> pending_;
   std::uint64_t rejected_ = 0;
   std::atomic<std::uint64_t> impostors_{0};  ///< samples of one agent written by another
-  std::atomic<bool> shutdown_{false};  ///< set by a shutdown/abort Control (DDS thread)
-  std::atomic<bool> aborted_{false};   ///< the Control was "abort": exit with kExitAborted
-  std::optional<runtime::OrchestratorWatch> orchestrator_;  ///< on the tick reader
-  bool orphaned_ = false;  ///< the orchestrator vanished: exit kExitOrphaned
+  runtime::Lifecycle lifecycle_;  ///< Control, signals, the orchestrator's watch: the exit code
   std::unique_ptr<idl::Participant> node_;
   idl::Writer<idl::AggregateMsg>* aggregate_writer_ = nullptr;
   idl::Writer<idl::LinkMsg>* link_writer_ = nullptr;

@@ -21,89 +21,58 @@ set_tests_properties(dds_convert_test PROPERTIES TIMEOUT 60 LABELS system)
 # processes over Fast DDS (runtime_test.cc). Each case uses its own domain in 140..149.
 add_executable(rogue_publisher rogue_publisher.cc)
 target_link_libraries(rogue_publisher PRIVATE otaform::idl CLI11::CLI11 otaform_warnings)
-add_executable(runtime_test runtime_test.cc)
-target_link_libraries(runtime_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
-                                           otaform_warnings)
-target_compile_definitions(runtime_test PRIVATE
-  OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>"
-  RUNTIME_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
-add_dependencies(runtime_test otaform otaform-agent otaform-channel otaform-orchestrator
-                 rogue_publisher)
-gtest_discover_tests(runtime_test TEST_PREFIX runtime. NO_PRETTY_VALUES
-                     PROPERTIES TIMEOUT 60 LABELS system)
+# A test executable that drives the real otaform binaries: <name>.cc, OTAFORM_BIN_DIR and
+# RUNTIME_SCENARIO_DIR defined, rebuilt with the processes, discovered with TEST_PREFIX.
+#   otaform_process_test(NAME PREFIX TIMEOUT LABEL [RUN_SERIAL] [DEFINES ...] [DEPENDS ...])
+function(otaform_process_test name prefix timeout label)
+  cmake_parse_arguments(ARG "RUN_SERIAL" "" "DEFINES;DEPENDS" ${ARGN})
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
+                                        otaform_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # e.g. bench/scale_scenario.h
+  target_compile_definitions(${name} PRIVATE
+    OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>"
+    RUNTIME_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
+    ${ARG_DEFINES})
+  add_dependencies(${name} otaform otaform-agent otaform-channel otaform-orchestrator
+                   ${ARG_DEPENDS})
+  set(serial)
+  if(ARG_RUN_SERIAL)
+    set(serial RUN_SERIAL TRUE)
+  endif()
+  gtest_discover_tests(${name} TEST_PREFIX ${prefix}. NO_PRETTY_VALUES
+                       PROPERTIES TIMEOUT ${timeout} LABELS ${label} ${serial})
+endfunction()
+
+otaform_process_test(runtime_test runtime 60 system DEPENDS rogue_publisher)
 
 # Channel models in the distributed runtime (runtime_channel_test.cc): sim/run agreement under
 # every channel family, node-to-node under dropout and timelines. Domains 120..129.
-add_executable(runtime_channel_test runtime_channel_test.cc)
-target_link_libraries(runtime_channel_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
-                                                   otaform_warnings)
-target_compile_definitions(runtime_channel_test PRIVATE
-  OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>"
+otaform_process_test(runtime_channel_test runtime_channel 120 system DEFINES
   RUNTIME_CHANNEL_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/runtime_channel_scenarios")
-add_dependencies(runtime_channel_test otaform otaform-agent otaform-channel otaform-orchestrator)
-gtest_discover_tests(runtime_channel_test TEST_PREFIX runtime_channel. NO_PRETTY_VALUES
-                     PROPERTIES TIMEOUT 120 LABELS system)
 
 # Runtime injection (runtime_inject_test.cc): `otaform inject` into a paced `otaform run`, the
 # round the metrics name, the replay in the simulator, refusals. Domains 150..159.
-add_executable(runtime_inject_test runtime_inject_test.cc)
-target_link_libraries(runtime_inject_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
-                                                  otaform_warnings)
-target_compile_definitions(runtime_inject_test PRIVATE
-  OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>"
-  RUNTIME_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
-add_dependencies(runtime_inject_test otaform otaform-agent otaform-channel otaform-orchestrator)
-gtest_discover_tests(runtime_inject_test TEST_PREFIX runtime_inject. NO_PRETTY_VALUES
-                     PROPERTIES TIMEOUT 120 LABELS system)
+otaform_process_test(runtime_inject_test runtime_inject 120 system)
 
 # Every ready scenario of scenarios/ under `otaform run` against `otaform sim`
 # (ready_scenarios_test.cc). One case per file, domains 100..119.
-add_executable(ready_scenarios_test ready_scenarios_test.cc)
-target_link_libraries(ready_scenarios_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
-                                                   otaform_warnings)
-target_compile_definitions(ready_scenarios_test PRIVATE
-  OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>"
+otaform_process_test(ready_scenarios_test ready 180 system DEFINES
   OTAFORM_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
-add_dependencies(ready_scenarios_test otaform otaform-agent otaform-channel otaform-orchestrator)
-gtest_discover_tests(ready_scenarios_test TEST_PREFIX ready. NO_PRETTY_VALUES
-                     PROPERTIES TIMEOUT 180 LABELS system)
 
 # Scale (runtime_scale_test.cc): n = 25, 50, 100 agent processes against the simulator. Label
 # `long`: not in the CI suite; run with OTAFORM_TEST_ARGS="-L long" tools/test.sh. Domains 90..99.
-add_executable(runtime_scale_test runtime_scale_test.cc)
-target_link_libraries(runtime_scale_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
-                                                 otaform_warnings)
-target_compile_definitions(runtime_scale_test PRIVATE OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>")
-add_dependencies(runtime_scale_test otaform otaform-agent otaform-channel otaform-orchestrator)
-gtest_discover_tests(runtime_scale_test TEST_PREFIX scale. NO_PRETTY_VALUES
-                     PROPERTIES TIMEOUT 1200 LABELS long RUN_SERIAL TRUE)
+otaform_process_test(runtime_scale_test scale 1200 long RUN_SERIAL)
 
 # DDS Security (runtime_security_test.cc): `otaform security init`, a secured deployment against
-# the simulator with an unauthenticated rogue on the domain, access control of channel commands.
-# Domains 130..139.
-add_executable(runtime_security_test runtime_security_test.cc)
-target_link_libraries(runtime_security_test PRIVATE GTest::gtest_main
-                                                    nlohmann_json::nlohmann_json otaform_warnings)
-target_compile_definitions(runtime_security_test PRIVATE
-  OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>"
-  RUNTIME_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
-add_dependencies(runtime_security_test otaform otaform-agent otaform-channel otaform-orchestrator
-                 rogue_publisher)
-gtest_discover_tests(runtime_security_test TEST_PREFIX runtime_security. NO_PRETTY_VALUES
-                     PROPERTIES TIMEOUT 120 LABELS system)
+# the simulator with an unauthenticated rogue on the domain, an insider speaking for another
+# agent, access control of channel commands. Domains 130..139.
+otaform_process_test(runtime_security_test runtime_security 120 system DEPENDS rogue_publisher)
 
 # Several hosts (runtime_multihost_test.cc): network namespaces joined by veths stand in for hosts,
 # `otaform host` runs each host's roles over transport udp. Needs root (CAP_NET_ADMIN +
 # CAP_SYS_ADMIN), else the cases skip. Domains 160..169.
-add_executable(runtime_multihost_test runtime_multihost_test.cc)
-target_link_libraries(runtime_multihost_test PRIVATE GTest::gtest_main
-                                                     nlohmann_json::nlohmann_json otaform_warnings)
-target_compile_definitions(runtime_multihost_test PRIVATE
-  OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>"
-  RUNTIME_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
-add_dependencies(runtime_multihost_test otaform otaform-agent otaform-channel otaform-orchestrator)
-gtest_discover_tests(runtime_multihost_test TEST_PREFIX runtime_multihost. NO_PRETTY_VALUES
-                     PROPERTIES TIMEOUT 60 LABELS system)
+otaform_process_test(runtime_multihost_test runtime_multihost 60 system)
 
 # The teardown guard of the processes (runtime/process_options.h), in forked children.
 add_executable(teardown_guard_test teardown_guard_test.cc)

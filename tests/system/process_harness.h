@@ -71,6 +71,18 @@ inline std::vector<std::vector<std::string>> read_rounds_without_latency(const f
   return rows;
 }
 
+/// For every run slug: DIR/<slug>/agents.csv of `actual` is byte-identical to `expected`'s
+/// (and not empty): a distributed run reproduced the simulator.
+inline void expect_same_agents(const fs::path& expected, const fs::path& actual,
+                               const std::vector<std::string>& slugs) {
+  for (const auto& slug : slugs) {
+    SCOPED_TRACE(slug);
+    const std::string want = read_text(expected / slug / "agents.csv");
+    ASSERT_FALSE(want.empty()) << expected / slug / "agents.csv";
+    EXPECT_TRUE(want == read_text(actual / slug / "agents.csv")) << "agents.csv differs";
+  }
+}
+
 /// A fresh directory per test, removed afterwards.
 class TempDir {
  public:

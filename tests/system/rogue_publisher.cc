@@ -5,7 +5,6 @@
 // well-formed samples under another agent's key is an authentication problem: DDS Security's
 // permissions, not validation, stop it.)
 #include <CLI/CLI.hpp>
-
 #include <atomic>
 #include <chrono>
 #include <cmath>

@@ -310,16 +310,6 @@ void run_sim(const fs::path& out) {
   ASSERT_EQ(rc, 0) << read_text(out.string() + ".log");
 }
 
-void expect_agents_match_sim(const fs::path& sim, const fs::path& run) {
-  for (const auto& slug : kSlugs) {
-    SCOPED_TRACE(slug);
-    const std::string expected = read_text(sim / slug / "agents.csv");
-    ASSERT_FALSE(expected.empty());
-    EXPECT_TRUE(expected == read_text(run / slug / "agents.csv"))
-        << "agents.csv differs between sim and the multi-host run";
-  }
-}
-
 /// Bytes a topic's samples take on the wire at least, over all runs of a summary.
 std::uint64_t wire_bytes_at_least(const nlohmann::json& summary, const std::string& topic) {
   std::uint64_t bytes = 0;
@@ -360,7 +350,7 @@ TEST(RuntimeMultihost, LanRunMatchesSimOverTheVeths) {
   EXPECT_EQ(b_rc, 0) << b->output();
   EXPECT_TRUE(leftovers(kDomain, milliseconds(2000)).empty());
 
-  expect_agents_match_sim(dir.path() / "sim", dir.path() / "o");
+  expect_same_agents(dir.path() / "sim", dir.path() / "o", kSlugs);
   // Only the orchestrator's host writes metrics; the others write their process logs.
   EXPECT_TRUE(fs::exists(dir.path() / "o" / "summary.json"));
   EXPECT_EQ(entries(dir.path() / "o" / "logs"), (std::set<std::string>{"channel.log"}));
@@ -472,7 +462,7 @@ TEST(RuntimeMultihost, RoutedSubnetsDiscoverThroughPeers) {
                         dir.path() / "replay.log", milliseconds(30000)),
       0)
       << read_text(dir.path() / "replay.log");
-  expect_agents_match_sim(dir.path() / "replay", dir.path() / "o2");
+  expect_same_agents(dir.path() / "replay", dir.path() / "o2", kSlugs);
 }
 
 // --- exit codes of a host without the orchestrator ------------------------------------------

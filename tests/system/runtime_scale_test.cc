@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "bench/scale_scenario.h"
 #include "process_harness.h"
 
 namespace {
@@ -18,23 +19,6 @@ using namespace otaform::system_test;  // NOLINT(google-build-using-namespace)
 using nlohmann::json;
 
 const std::string kBin = OTAFORM_BIN_DIR;
-
-/// n single integrators and unicycles on a circle, 20 rounds over Erdos-Renyi with p = 4/n.
-json scale_scenario(int n) {
-  return {{"name", "scale-" + std::to_string(n)},
-          {"seed", 5},
-          {"base",
-           {{"agents",
-             {{"count", n},
-              {"formation", {{"polygon", {{"radius", n / 2.0}}}}},
-              {"initial_position", {{"uniform_box", {{"x", {-10, 10}}, {"y", {-10, 10}}}}}},
-              {"dynamics", {{"model", "single_integrator"}, {"k", 2}}}}},
-            {"timing", {{"T", 0.1}, {"horizon", 2}}},
-            {"integrator", {{"method", "rk4"}, {"dt", 0.01}}},
-            {"channel",
-             {{"topology", {{"kind", "erdos_renyi"}, {"p", 4.0 / n}}},
-              {"coefficients", {{"kind", "uniform"}, {"xi_min", 0.1}}}}}}}};
-}
 
 struct ScaleCase {
   int n;
@@ -47,7 +31,7 @@ TEST_P(Scale, ADeploymentOfNAgentProcessesMatchesTheSimulator) {
   const int n = GetParam().n;
   TempDir dir("scale_" + std::to_string(n));
   const fs::path file = dir.path() / "scale.json";
-  std::ofstream(file) << scale_scenario(n).dump(2);
+  std::ofstream(file) << otaform::bench::scale_scenario(n, 20).dump(2);
   const fs::path sim = dir.path() / "sim";
   const fs::path run = dir.path() / "run";
   ASSERT_EQ(run_to_completion(
@@ -56,11 +40,11 @@ TEST_P(Scale, ADeploymentOfNAgentProcessesMatchesTheSimulator) {
             0)
       << read_text(dir.path() / "sim.log");
   const int domain = n == 25 ? 90 : n == 50 ? 91 : 92;
-  ASSERT_EQ(run_to_completion({kBin + "/otaform", "run", file.string(), "--out", run.string(),
-                               "--no-plots", "--domain", std::to_string(domain), "--transport",
-                               GetParam().transport, "--discovery-timeout", "480",
-                               "--round-timeout", "60"},
-                              dir.path() / "run.log", milliseconds(900000)),
+  ASSERT_EQ(run_to_completion(
+                {kBin + "/otaform", "run", file.string(), "--out", run.string(), "--no-plots",
+                 "--domain", std::to_string(domain), "--transport", GetParam().transport,
+                 "--discovery-timeout", "480", "--round-timeout", "60"},
+                dir.path() / "run.log", milliseconds(900000)),
             0)
       << read_text(dir.path() / "run.log");
   const std::string agents = read_text(sim / "default" / "agents.csv");

@@ -56,8 +56,8 @@ TEST(RuntimeSecurity, InitWritesTheCaIdentitiesAndSignedPolicies) {
   const auto agent = permissions.find("<grant name=\"agent-0\">");
   ASSERT_NE(agent, std::string::npos);
   const std::string grant = permissions.substr(agent, permissions.find("</grant>", agent) - agent);
-  const std::string publish = grant.substr(grant.find("<publish>"),
-                                           grant.find("</publish>") - grant.find("<publish>"));
+  const std::string publish =
+      grant.substr(grant.find("<publish>"), grant.find("</publish>") - grant.find("<publish>"));
   EXPECT_NE(publish.find("otaform/broadcast"), std::string::npos) << grant;
   EXPECT_EQ(publish.find("otaform/tick"), std::string::npos) << grant;
   EXPECT_EQ(publish.find("otaform/aggregate"), std::string::npos) << grant;
@@ -81,12 +81,7 @@ TEST(RuntimeSecurity, ASecuredDeploymentMatchesTheSimulatorAndShutsOutstrangers)
                               dir.path() / "run.log", milliseconds(90000)),
             0)
       << read_text(dir.path() / "run.log");
-  for (const char* slug : {"fixed", "random"}) {
-    SCOPED_TRACE(slug);
-    const std::string agents = read_text(dir.path() / "sim" / slug / "agents.csv");
-    ASSERT_FALSE(agents.empty());
-    EXPECT_TRUE(agents == read_text(out / slug / "agents.csv")) << "agents.csv differs";
-  }
+  expect_same_agents(dir.path() / "sim", out, {"fixed", "random"});
   EXPECT_EQ(rogue.wait(milliseconds(20000)), 0) << rogue.output();
   // It sent plenty, and never even saw the deployment's clock.
   EXPECT_NE(rogue.output().find("hostile samples and saw 0 ticks"), std::string::npos)
@@ -118,12 +113,7 @@ TEST(RuntimeSecurity, AnAuthenticatedAgentCannotSpeakForAnother) {
                 .find("rejected otaform/broadcast of agent 2 written by identity agent-1"),
             std::string::npos);
   // ... and changed nothing.
-  for (const char* slug : {"fixed", "random"}) {
-    SCOPED_TRACE(slug);
-    const std::string agents = read_text(dir.path() / "sim" / slug / "agents.csv");
-    ASSERT_FALSE(agents.empty());
-    EXPECT_TRUE(agents == read_text(out / slug / "agents.csv")) << "agents.csv differs";
-  }
+  expect_same_agents(dir.path() / "sim", out, {"fixed", "random"});
 }
 
 TEST(RuntimeSecurity, CommandsNeedTheInjectIdentity) {
@@ -143,8 +133,8 @@ TEST(RuntimeSecurity, CommandsNeedTheInjectIdentity) {
   ASSERT_TRUE(run.running()) << run.output();
 
   auto inject = [&](std::vector<std::string> extra, const std::string& name) {
-    std::vector<std::string> args = {kBin + "/otaform", "inject", R"({"leave": [2]})",
-                                     "--timeout", "5"};
+    std::vector<std::string> args = {kBin + "/otaform", "inject", R"({"leave": [2]})", "--timeout",
+                                     "5"};
     args.insert(args.end(), extra.begin(), extra.end());
     const int code = run_to_completion(args, dir.path() / (name + ".log"), milliseconds(30000));
     return std::make_pair(code, read_text(dir.path() / (name + ".log")));

@@ -1,0 +1,78 @@
+#pragma once
+/// How an agent or the channel service ends, in one place: the orchestrator's Control
+/// ("shutdown", or "abort" -> kExitAborted), a signal, or the orchestrator vanishing without a
+/// word (kExitOrphaned): its Tick writer was matched and no longer is (it crashed, was killed, or
+/// its host dropped off the network; Fast DDS notices a vanished participant when its lease, 20 s
+/// by default, expires). Without the watch such a process would wait for ticks forever.
+
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "idl/messages.h"
+#include "idl/reader.h"
+#include "runtime/exit_codes.h"
+#include "runtime/inbox.h"
+#include "runtime/process_options.h"
+
+namespace otaform::runtime {
+
+class Lifecycle {
+ public:
+  /// The Control callback: acted on in the DDS thread, not via the inbox, so that it also ends
+  /// start-up waits.
+  void on_control(const idl::ControlMsg& m) {
+    if (m.command == "abort") aborted_.store(true);
+    if (m.command == "shutdown" || m.command == "abort") shutdown_.store(true);
+  }
+  /// Watch the orchestrator through this process's Tick reader.
+  void watch(const idl::Reader<idl::TickMsg>& ticks) { ticks_ = &ticks; }
+
+  /// A shutdown or abort came, or a signal.
+  bool stopping() const { return shut_down() || stop_requested(); }
+  bool shut_down() const { return shutdown_.load(); }
+
+  /// Hands every event of `inbox` to `handle` until stopping() or the orchestrator is lost.
+  template <class Event, class Handle>
+  void serve(Inbox<Event>& inbox, Handle&& handle) {
+    while (!stopping()) {
+      if (orchestrator_lost()) {
+        // A shutdown or abort written just before the orchestrator left may still be on its way.
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
+        if (shut_down()) return;
+        spdlog::error(
+            "the orchestrator is gone without shutdown or abort (its tick writer unmatched: it "
+            "crashed, was killed or its host is unreachable); stopping");
+        orphaned_ = true;
+        return;
+      }
+      auto event = inbox.pop_for(std::chrono::milliseconds(100));
+      if (event) handle(*event);
+    }
+  }
+
+  /// kExitOrphaned, kExitAborted or kExitOk.
+  int exit_code() const {
+    if (orphaned_) return kExitOrphaned;
+    return aborted_.load() ? kExitAborted : kExitOk;
+  }
+
+ private:
+  /// True once a Tick writer has been matched and none is now.
+  bool orchestrator_lost() {
+    if (ticks_ == nullptr) return false;
+    const int writers = ticks_->matched_writers();
+    if (writers > 0) seen_ = true;
+    return seen_ && writers == 0;
+  }
+
+  std::atomic<bool> shutdown_{false};
+  std::atomic<bool> aborted_{false};
+  const idl::Reader<idl::TickMsg>* ticks_ = nullptr;
+  bool seen_ = false;
+  bool orphaned_ = false;
+};
+
+}  // namespace otaform::runtime
