@@ -12,7 +12,7 @@ inline constexpr int kExitRefused = 3;  ///< orchestrator: a process missing, or
 /// elsewhere. (A "shutdown" Control, or SIGINT / SIGTERM, ends them with kExitOk.)
 inline constexpr int kExitAborted = 4;
 /// An agent or the channel service whose orchestrator vanished without "shutdown" or "abort"
-/// (runtime/orchestrator_watch.h).
+/// (runtime/lifecycle.h).
 inline constexpr int kExitOrphaned = 5;
 /// A process that aborted while leaving the DDS domain after its part of a run was complete
 /// (Fast DDS 2.9 as Debian builds it asserts in participant teardown at times, seen with 100
