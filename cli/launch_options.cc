@@ -1,6 +1,7 @@
 #include "cli/launch_options.h"
 
 #include "config/scenario_loader.h"
+#include "runtime/process_options.h"
 
 namespace otaform::cli {
 
@@ -15,7 +16,8 @@ void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch) {
                  "Pace the sampling clock against the wall clock: t_k at start + t_k / factor "
                  "(1 = real time; default 0 = lockstep, as fast as rounds complete). Results "
                  "are the same; pacing leaves time to watch or inject")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(
+          [](std::string& v) { return otaform::runtime::real_time_factor_error(v); }, "FACTOR"));
   cmd.add_option("--security", launch.security_dir,
                  "DDS Security: the directory of `otaform security init` (every process "
                  "authenticates with its own identity and may use only its role's topics)")

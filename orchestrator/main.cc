@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--real-time-factor", real_time_factor,
                  "Pace the clock: Tick(k) no earlier than start + t_k / factor (0: lockstep)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(
+          [](std::string& v) { return otaform::runtime::real_time_factor_error(v); }, "FACTOR"));
   app.add_flag("--no-plots", no_plots, "Skip the PNG figures");
   app.add_flag("--no-progress", no_progress, "No progress bar");
   CLI11_PARSE(app, argc, argv);

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
+#include <cstdlib>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -71,6 +73,13 @@ void install_signal_handlers() {
 }
 
 bool stop_requested() { return g_stop.load(); }
+
+std::string real_time_factor_error(const std::string& text) {
+  char* end = nullptr;
+  const double f = std::strtod(text.c_str(), &end);
+  if (!text.empty() && *end == '\0' && std::isfinite(f) && f >= 0.0) return "";
+  return "--real-time-factor = " + text + ", expected a number >= 0 (0: lockstep, 1: real time)";
+}
 
 namespace {
 extern "C" void on_teardown_abort(int /*sig*/) {

@@ -32,6 +32,10 @@ struct ProcessOptions {
                                       int id) const;
 };
 
+/// Checks a --real-time-factor: empty when it is a number >= 0, else "--real-time-factor = -1,
+/// expected a number >= 0 (0: lockstep, 1: real time)".
+std::string real_time_factor_error(const std::string& text);
+
 /// spdlog with the process name in every line, at `level`.
 void setup_logging(const std::string& process_name, const std::string& level);
 

@@ -74,8 +74,9 @@ otaform_process_test(runtime_security_test runtime_security 120 system DEPENDS r
 # CAP_SYS_ADMIN), else the cases skip. Domains 160..169.
 otaform_process_test(runtime_multihost_test runtime_multihost 60 system)
 
-# The teardown guard of the processes (runtime/process_options.h), in forked children.
-add_executable(teardown_guard_test teardown_guard_test.cc)
-target_link_libraries(teardown_guard_test PRIVATE otaform::runtime GTest::gtest_main
-                                                  otaform_warnings)
-gtest_discover_tests(teardown_guard_test)
+# What the processes share (runtime/process_options.h): the teardown guard, in forked children,
+# and option checks.
+add_executable(runtime_unit_test teardown_guard_test.cc real_time_factor_test.cc)
+target_link_libraries(runtime_unit_test PRIVATE otaform::runtime GTest::gtest_main
+                                                otaform_warnings)
+gtest_discover_tests(runtime_unit_test)
