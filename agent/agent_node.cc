@@ -148,7 +148,7 @@ void AgentNode::on_link(const idl::LinkMsg& msg) {
 }
 
 void AgentNode::step(std::uint32_t round, double t, double t_next, const core::Aggregate& a) {
-  if (a.valid) agent_->jump(a.zeta);
+  agent_->receive(a);
   const auto start = std::chrono::steady_clock::now();
   agent_->flow(t, t_next);
   const double flow_us =

@@ -1,6 +1,6 @@
 /// otaform_bench: Google Benchmark timings of the in-process simulator's hot paths.
 ///   bm_unicycle_rk4_interval   one RK4 flow interval (T = 0.1 s, dt = 1e-3) of a core::Unicycle
-///   bm_superpose/n           core::superpose over a RandomGraphChannel realisation, n agents
+///   bm_superpose/n           core::superpose over a SettingChannel realisation, n agents
 ///   bm_paper_experiment       scenarios/paper.json, every run through sim::simulate_run into an
 ///                            output::RunRecorder writing CSVs to a temporary directory
 
@@ -51,7 +51,7 @@ BENCHMARK(bm_unicycle_rk4_interval);
 void bm_superpose(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   core::ChannelSpec spec;  // over-the-air, directed Erdos-Renyi p = 0.2, xi ~ U(0, 1]
-  const core::RandomGraphChannel channel(spec, n, 42);
+  const core::SettingChannel channel(spec, n, 42);
   std::vector<core::Vec2> positions(static_cast<std::size_t>(n), core::Vec2::Zero());
   core::ChannelRealisation realisation;
   channel.realise(0, positions, realisation);

@@ -9,10 +9,8 @@
 #include "config/channel_command.h"
 #include "config/scenario_document.h"
 #include "config/scenario_error.h"
-#include "core/metrics.h"
 #include "core/overloaded.h"
 #include "core/schedule.h"
-#include "core/wmac.h"
 #include "runtime/agent_readers.h"
 
 namespace otaform::channel {
@@ -201,7 +199,7 @@ idl::ChannelCommandAckMsg ChannelNode::apply_command(const idl::ChannelCommandMs
       {event, {{"issuer", msg.issuer}, {"seq", msg.seq}, {"event", document}}});
   // The model of the run in progress is rebuilt with the event in its timeline; the rounds
   // before event.round draw exactly what they drew (the model is a function of the round).
-  if (model_run_ && *model_run_ == current_.run) start_run(current_.run);
+  if (round_run_ && *round_run_ == current_.run) start_run(current_.run);
   spdlog::info("channel: command {} #{} accepted: {} from run {} round {} (t = {})", msg.issuer,
                msg.seq, ack.event, ack.run, ack.applied_round, ack.applied_t);
   return ack;
@@ -209,13 +207,15 @@ idl::ChannelCommandAckMsg ChannelNode::apply_command(const idl::ChannelCommandMs
 
 void ChannelNode::start_run(std::uint32_t run) {
   const core::RunSpec& spec = scenario_.runs[run];
-  live_channel_ = spec.channel;
-  for (const Injection& injection : injections_[run]) {
-    live_channel_.timeline.push_back(injection.event);
+  if (!round_run_ || *round_run_ != run) {
+    round_ = std::make_unique<core::ChannelRound>(spec);
+    round_run_ = run;
+    spdlog::debug("channel: run {} ({}) starts", run, spec.slug);
   }
-  model_ = core::make_channel_model(live_channel_, static_cast<int>(spec.agents.size()), spec.seed);
-  model_run_ = run;
-  spdlog::debug("channel: run {} ({}) starts", run, spec.slug);
+  if (injections_[run].empty()) return;
+  core::ChannelSpec channel = spec.channel;  // the run's timeline, every injection added
+  for (const Injection& injection : injections_[run]) channel.timeline.push_back(injection.event);
+  round_->reset(channel);
 }
 
 void ChannelNode::advance() {
@@ -225,7 +225,7 @@ void ChannelNode::advance() {
     PendingRound& round = it->second;
     if (!round.tick || round.received < static_cast<int>(round.broadcasts.size())) return;
     const idl::TickMsg tick = *round.tick;
-    if (!model_run_ || *model_run_ != tick.run) start_run(tick.run);
+    if (!round_run_ || *round_run_ != tick.run) start_run(tick.run);
     if (tick.final) {
       nlohmann::json detail = {{"run", tick.run},
                                {"traffic", runtime::sent_traffic_json(node_->traffic())}};
@@ -242,25 +242,17 @@ void ChannelNode::advance() {
 
 void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& round) {
   const int n = static_cast<int>(round.broadcasts.size());
-  std::vector<core::SlotVector> amplitudes(n);
-  std::vector<core::Vec2> positions(n);
+  core::RoundInput input;
+  input.amplitudes.resize(n);
+  input.positions.resize(n);
   for (int j = 0; j < n; ++j) {
-    amplitudes[j] = round.broadcasts[j]->slots;
-    positions[j] = round.broadcasts[j]->position;
+    input.amplitudes[j] = round.broadcasts[j]->slots;
+    input.positions[j] = round.broadcasts[j]->position;
   }
-  core::ChannelRealisation realisation;
-  model_->realise(static_cast<int>(tick.round), positions, realisation);
-  const std::vector<char>& transmitted = realisation.transmitted;  // dropout, agents out
-  const bool node_to_node =
-      scenario_.runs[tick.run].channel.protocol == core::Protocol::kNodeToNode;
-  int contributors = 0;
-  std::vector<core::Aggregate> aggregates;
-  if (node_to_node) {
-    aggregates.resize(n);
+  round_->run(static_cast<int>(tick.round), input, outcome_);
+  if (round_->spec().protocol == core::Protocol::kNodeToNode) {
     for (int i = 0; i < n; ++i) {
-      auto links = core::decode_links(realisation, amplitudes, transmitted, i);
-      contributors += static_cast<int>(links.size());
-      aggregates[i] = core::combine_decoded(links);  // what receiver i will compute (metrics)
+      std::vector<core::DecodedLink> links = outcome_.links[i];
       // A receiver that decoded nothing (its own broadcast dropped, no neighbour heard) still
       // gets one message, of weight 0, so that it completes the round holding its reference.
       if (links.empty()) links.push_back({i, core::SlotVector(0.0, 0.0, 1.0), 0.0});
@@ -274,32 +266,25 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
       }
     }
   } else {
-    core::superpose(realisation, amplitudes, transmitted, aggregates);
     for (int i = 0; i < n; ++i) {
+      const core::Aggregate& a = outcome_.aggregates[i];
       idl::AggregateMsg m = addressed<idl::AggregateMsg>(i, tick);
-      m.nu = aggregates[i].nu;
-      m.zeta = aggregates[i].zeta;
-      m.contributors = aggregates[i].contributors;
-      m.valid = aggregates[i].valid;
-      contributors += m.contributors;
+      m.nu = a.nu;
+      m.zeta = a.zeta;
+      m.contributors = a.contributors;
+      m.valid = a.valid;
       aggregate_writer_->write(m);
     }
   }
   idl::ChannelReportMsg report;
   report.run = tick.run;
   report.round = tick.round;
-  const int links = core::delivered_links(realisation);
-  report.active_links = static_cast<std::uint32_t>(links);
-  // Radio slots used: OTA one per slot for the whole swarm; node-to-node one per link and
-  // component.
-  report.slot_uses =
-      static_cast<std::uint32_t>(node_to_node ? core::round_transmissions(links).node_to_node
-                                              : core::round_transmissions(links).ota);
-  report.contributors_total = static_cast<std::uint32_t>(contributors);
-  report.h = core::realised_weights(realisation, transmitted);
-  report.hull_excess = core::hull_excess(realisation, amplitudes, transmitted, aggregates);
-  report.events = static_cast<std::uint32_t>(
-      core::channel_events_at(live_channel_, static_cast<int>(tick.round)));
+  report.active_links = static_cast<std::uint32_t>(outcome_.active_links);
+  report.slot_uses = static_cast<std::uint32_t>(outcome_.slot_uses);
+  report.contributors_total = static_cast<std::uint32_t>(outcome_.contributors);
+  report.h = outcome_.weights;
+  report.hull_excess = outcome_.hull_excess;
+  report.events = static_cast<std::uint32_t>(outcome_.channel_events);
   nlohmann::json injected = nlohmann::json::array();
   for (const Injection& injection : injections_[tick.run]) {
     if (injection.event.round == static_cast<int>(tick.round)) injected.push_back(injection.record);

@@ -23,7 +23,7 @@
 #include <variant>
 #include <vector>
 
-#include "core/channel_model.h"
+#include "core/channel_round.h"
 #include "core/scenario.h"
 #include "idl/messages.h"
 #include "idl/participant.h"
@@ -73,9 +73,10 @@ class ChannelNode {
   core::Scenario scenario_;
   runtime::Inbox<Event> inbox_;
   idl::RoundId current_{};  ///< the next round to run
-  std::optional<std::uint32_t> model_run_;
-  std::unique_ptr<core::ChannelModel> model_;
-  core::ChannelSpec live_channel_;  ///< run model_run_'s channel, its injections included
+  std::optional<std::uint32_t> round_run_;  ///< the run round_ belongs to
+  /// The channel round (core/channel_round.h) of run round_run_, its injections included.
+  std::unique_ptr<core::ChannelRound> round_;
+  core::RoundOutcome outcome_;  ///< the last round's, its storage reused
   std::map<std::uint32_t, std::vector<Injection>> injections_;  ///< accepted, by run
   /// Answers by (issuer, seq), the oldest forgotten beyond kAnswersKept (bounded memory under a
   /// flood of commands; a repeat older than that is answered anew, and refused if it was applied

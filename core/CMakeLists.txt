@@ -2,6 +2,7 @@
 add_library(otaform_core STATIC
   car_like.cc
   channel_model.cc
+  channel_round.cc
   convex_hull.cc
   differential_drive.cc
   double_integrator.cc

@@ -46,9 +46,6 @@ class SettingChannel final : public ChannelModel {
   mutable std::optional<GilbertElliott> outages_;  ///< a cache: states are functions of round
 };
 
-/// The name the single-setting model had before timelines (random graphs with fading).
-using RandomGraphChannel = SettingChannel;
-
 /// The run's channel: spec with its timeline (core/timeline_channel.h).
 std::unique_ptr<ChannelModel> make_channel_model(const ChannelSpec& spec, int n,
                                                  std::uint64_t seed);

@@ -8,6 +8,7 @@
 #include "core/scenario.h"
 #include "core/tracking_system.h"
 #include "core/types.h"
+#include "core/wmac.h"
 
 namespace otaform::core {
 
@@ -30,6 +31,12 @@ class FormationAgent {
   SlotVector broadcast() const;
   /// r_i,k+ = d_i + zeta_i,k.
   void jump(const Vec2& zeta) { reference_ = displacement_ + zeta; }
+  /// Takes round k's aggregate: jumps when it is valid, else holds the reference (nothing
+  /// arrived, or the normalization slot summed to 0). Returns whether it jumped.
+  bool receive(const Aggregate& aggregate) {
+    if (aggregate.valid) jump(aggregate.zeta);
+    return aggregate.valid;
+  }
   /// Tracks the held reference over (t0, t1].
   void flow(double t0, double t1);
 

@@ -11,13 +11,12 @@ void ChannelRealisation::set_all_slots(const Matrix& coefficients) {
   for (auto& slot : xi) slot = coefficients;
 }
 
-int delivered_links(const ChannelRealisation& channel) {
+int delivered_links(const ChannelRealisation& channel, const std::vector<char>& transmitted) {
   const Matrix& xi = channel.links();
   int count = 0;
   for (int i = 0; i < xi.rows(); ++i) {
     for (int j = 0; j < xi.cols(); ++j) {
-      const bool sent = channel.transmitted.empty() || channel.transmitted[j];
-      count += i != j && sent && xi(i, j) > 0.0;
+      count += i != j && transmitted[j] && xi(i, j) > 0.0;
     }
   }
   return count;

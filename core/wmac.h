@@ -27,9 +27,9 @@ struct ChannelRealisation {
   void set_all_slots(const Matrix& coefficients);
 };
 
-/// Directed links j -> i (i != j) with a coefficient whose transmitter sent: the links that
-/// carried something this round.
-int delivered_links(const ChannelRealisation& channel);
+/// Directed links j -> i (i != j) with a coefficient whose transmitter sent (transmitted[j]):
+/// the links that carried something this round.
+int delivered_links(const ChannelRealisation& channel, const std::vector<char>& transmitted);
 
 /// What receiver i decodes from one round.
 struct Aggregate {

@@ -2,6 +2,7 @@
 add_executable(otaform_core_tests
   car_like_test.cc
   channel_model_test.cc
+  channel_round_test.cc
   convex_hull_test.cc
   determinism_test.cc
   differential_drive_test.cc

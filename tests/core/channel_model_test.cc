@@ -47,7 +47,7 @@ std::shared_ptr<const CoefficientTrace> hand_trace() {
 TEST(ChannelModel, UniformCoefficientsLieInRangeOnLinksAndVanishOffLinks) {
   for (double xi_min : {0.0, 0.3}) {
     const ChannelSpec spec = paper_channel(xi_min);
-    const RandomGraphChannel channel(spec, kN, 77);
+    const SettingChannel channel(spec, kN, 77);
     for (int round = 0; round < 50; ++round) {
       ChannelRealisation out;
 
@@ -71,7 +71,7 @@ TEST(ChannelModel, UniformCoefficientsLieInRangeOnLinksAndVanishOffLinks) {
 }
 
 TEST(ChannelModel, UniformCoefficientsAreEqualInAllSlotsWithoutNoise) {
-  const RandomGraphChannel channel(paper_channel(0.0), kN, 3);
+  const SettingChannel channel(paper_channel(0.0), kN, 3);
   ChannelRealisation out;
   out.noise = Matrix::Ones(kN, kSlots);  // stale noise from a previous use must be cleared
 
@@ -83,7 +83,7 @@ TEST(ChannelModel, UniformCoefficientsAreEqualInAllSlotsWithoutNoise) {
 
 TEST(ChannelModel, UniformCoefficientsSpreadOverTheirRange) {
   // xi ~ U(0.3, 1]: mean 0.65 over the ~16 links (self-loops included) of each of 300 rounds.
-  const RandomGraphChannel channel(paper_channel(0.3), kN, 5);
+  const SettingChannel channel(paper_channel(0.3), kN, 5);
   double sum = 0.0;
   int count = 0;
   for (int round = 0; round < 300; ++round) {
@@ -106,7 +106,7 @@ TEST(ChannelModel, UniformCoefficientsAreDrawnPerLink) {
   // i.i.d. per link: within a round no two links share a value, and xi_ij is not xi_ji.
   ChannelSpec spec = paper_channel(0.0);
   spec.topology.kind = TopologyKind::kComplete;
-  const RandomGraphChannel channel(spec, kN, 6);
+  const SettingChannel channel(spec, kN, 6);
   for (int round = 0; round < 20; ++round) {
     ChannelRealisation out;
 
@@ -168,7 +168,7 @@ TEST(ChannelModel, FactoryModelReplaysTracesAndDrawsTheRest) {
 
   uniform->realise(2, kPositions, drawn);
   replay->realise(1, std::vector<Vec2>(3, Vec2::Zero()), replayed);
-  RandomGraphChannel(paper_channel(0.0), kN, 1).realise(2, kPositions, direct);
+  SettingChannel(paper_channel(0.0), kN, 1).realise(2, kPositions, direct);
 
   EXPECT_EQ(replayed.links(), hand_trace()->rounds[1]);
   EXPECT_EQ(drawn.links(), direct.links());
@@ -178,7 +178,7 @@ TEST(ChannelModel, FactoryModelReplaysTracesAndDrawsTheRest) {
 TEST(ChannelModel, CompleteTopologyGivesEveryLinkACoefficient) {
   ChannelSpec spec = paper_channel(0.0);
   spec.topology.kind = TopologyKind::kComplete;
-  const RandomGraphChannel channel(spec, kN, 8);
+  const SettingChannel channel(spec, kN, 8);
   ChannelRealisation out;
 
   channel.realise(0, kPositions, out);

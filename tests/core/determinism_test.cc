@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "core/channel_model.h"
+#include "core/channel_round.h"
 #include "core/formation_agent.h"
 #include "core/random_stream.h"
 #include "core/schedule.h"
-#include "core/wmac.h"
 
 namespace otaform::core {
 namespace {
@@ -38,26 +38,26 @@ RunSpec small_run(std::uint64_t seed) {
   return run;
 }
 
-/// Every agent's state at every instant, flattened.
+/// Every agent's state at every instant, flattened: the simulator's loop in miniature, around the
+/// one channel round (core/channel_round.h).
 std::vector<double> run_trajectory(const RunSpec& run) {
   std::vector<FormationAgent> agents;
   for (const AgentSpec& spec : run.agents) agents.emplace_back(spec, run.integrator);
   const Schedule schedule(run.timing, run.seed);
-  const auto channel = make_channel_model(run.channel, kN, run.seed);
-  ChannelRealisation realisation;
-  std::vector<Vec2> positions(kN);
-  std::vector<SlotVector> amplitudes(kN);
-  std::vector<Aggregate> aggregates;
+  ChannelRound channel(run);
+  RoundInput input;
+  input.positions.resize(kN);
+  input.amplitudes.resize(kN);
+  RoundOutcome round;
   std::vector<double> trace;
   for (int k = 0; k < schedule.rounds(); ++k) {
     for (int i = 0; i < kN; ++i) {
-      positions[i] = agents[i].position();
-      amplitudes[i] = agents[i].broadcast();
+      input.positions[i] = agents[i].position();
+      input.amplitudes[i] = agents[i].broadcast();
     }
-    channel->realise(k, positions, realisation);
-    superpose(realisation, amplitudes, std::vector<char>(kN, 1), aggregates);
+    channel.run(k, input, round);
     for (int i = 0; i < kN; ++i) {
-      agents[i].jump(aggregates[i].zeta);
+      agents[i].receive(round.aggregates[i]);
       agents[i].flow(schedule.t(k), schedule.t(k + 1));
       for (int s = 0; s < agents[i].state().size(); ++s) trace.push_back(agents[i].state()(s));
     }
@@ -85,8 +85,8 @@ TEST(Determinism, ChannelRealisationDoesNotDependOnCallOrder) {
   // Counter-based streams: drawing rounds backwards, or from a second model instance, gives the
   // same channels as drawing them forwards.
   const ChannelSpec spec;
-  const RandomGraphChannel forward(spec, kN, 99);
-  const RandomGraphChannel backward(spec, kN, 99);
+  const SettingChannel forward(spec, kN, 99);
+  const SettingChannel backward(spec, kN, 99);
   const std::vector<Vec2> positions(kN, Vec2::Zero());
   std::vector<ChannelRealisation> first(20);
   std::vector<ChannelRealisation> second(20);
@@ -99,8 +99,8 @@ TEST(Determinism, ChannelRealisationDoesNotDependOnCallOrder) {
 
 TEST(Determinism, DifferentSeedGivesDifferentChannels) {
   const ChannelSpec spec;
-  const RandomGraphChannel a(spec, kN, 1);
-  const RandomGraphChannel b(spec, kN, 2);
+  const SettingChannel a(spec, kN, 1);
+  const SettingChannel b(spec, kN, 2);
   const std::vector<Vec2> positions(kN, Vec2::Zero());
   int different = 0;
 

@@ -38,6 +38,20 @@ TEST(FormationAgent, JumpSetsReferenceToDisplacementPlusZetaAndKeepsPosition) {
   EXPECT_EQ(agent.position(), Vec2(1.0, 2.0));
 }
 
+TEST(FormationAgent, ReceiveJumpsOnAValidAggregateAndHoldsOnAnInvalidOne) {
+  FormationAgent agent(single_integrator_agent(1.0), IntegratorSpec{});
+  Aggregate heard;
+  heard.zeta = Vec2(-1.0, 3.0);
+  heard.valid = true;
+  Aggregate nothing;  // nu' = 0: nothing arrived
+  nothing.zeta = Vec2(100.0, 100.0);
+
+  EXPECT_TRUE(agent.receive(heard));
+  EXPECT_EQ(agent.reference(), Vec2(4.0, 3.0));
+  EXPECT_FALSE(agent.receive(nothing));
+  EXPECT_EQ(agent.reference(), Vec2(4.0, 3.0));
+}
+
 TEST(FormationAgent, RestsAtInitialPositionBeforeFirstJump) {
   FormationAgent agent(single_integrator_agent(2.0), IntegratorSpec{});
 

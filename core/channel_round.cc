@@ -1,0 +1,88 @@
+#include "core/channel_round.h"
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "core/metrics.h"
+
+namespace otaform::core {
+
+namespace {
+
+std::vector<Vec2> initial_positions(const RunSpec& run) {
+  std::vector<Vec2> positions;
+  positions.reserve(run.agents.size());
+  for (const AgentSpec& agent : run.agents) positions.push_back(agent.position);
+  return positions;
+}
+
+}  // namespace
+
+ChannelRound::ChannelRound(const RunSpec& run)
+    : ChannelRound(run.channel, static_cast<int>(run.agents.size()), run.seed,
+                   initial_positions(run)) {}
+
+ChannelRound::ChannelRound(const ChannelSpec& spec, int n, std::uint64_t seed,
+                           std::vector<Vec2> initial_positions)
+    : spec_(spec),
+      n_(n),
+      seed_(seed),
+      model_(make_channel_model(spec, n, seed)),
+      last_positions_(std::move(initial_positions)) {
+  if (last_positions_.empty()) last_positions_.assign(static_cast<std::size_t>(n), Vec2::Zero());
+  if (static_cast<int>(last_positions_.size()) != n) {
+    throw std::invalid_argument("ChannelRound: " + std::to_string(n) +
+                                " initial positions expected, got " +
+                                std::to_string(last_positions_.size()));
+  }
+}
+
+void ChannelRound::reset(const ChannelSpec& spec) {
+  spec_ = spec;
+  model_ = make_channel_model(spec_, n_, seed_);
+}
+
+void ChannelRound::run(int round, const RoundInput& input, RoundOutcome& out) {
+  const auto n = static_cast<std::size_t>(n_);
+  if (input.amplitudes.size() != n || input.positions.size() != n ||
+      (!input.present.empty() && input.present.size() != n)) {
+    throw std::invalid_argument("ChannelRound::run: round " + std::to_string(round) + " needs " +
+                                std::to_string(n) + " amplitudes, positions (and presences)");
+  }
+  const auto present = [&](std::size_t j) { return input.present.empty() || input.present[j]; };
+  out.present_count = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    if (!present(j)) continue;
+    last_positions_[j] = input.positions[j];
+    ++out.present_count;
+  }
+
+  model_->realise(round, last_positions_, out.realisation);
+  out.transmitted = out.realisation.transmitted;
+  for (std::size_t j = 0; j < n; ++j) out.transmitted[j] = out.transmitted[j] && present(j);
+
+  const bool node_to_node = spec_.protocol == Protocol::kNodeToNode;
+  out.links.clear();
+  if (node_to_node) {
+    out.links.resize(n);
+    out.aggregates.resize(n);
+    for (int i = 0; i < n_; ++i) {
+      out.links[i] = decode_links(out.realisation, input.amplitudes, out.transmitted, i);
+      out.aggregates[i] = combine_decoded(out.links[i]);
+    }
+  } else {
+    superpose(out.realisation, input.amplitudes, out.transmitted, out.aggregates);
+  }
+  out.contributors = 0;
+  for (const Aggregate& a : out.aggregates) out.contributors += a.contributors;
+  out.weights = realised_weights(out.realisation, out.transmitted);
+  out.active_links = delivered_links(out.realisation, out.transmitted);
+  const TransmissionCount slots = round_transmissions(out.active_links);
+  out.slot_uses = static_cast<int>(node_to_node ? slots.node_to_node : slots.ota);
+  out.hull_excess =
+      hull_excess(out.realisation, input.amplitudes, out.transmitted, out.aggregates);
+  out.channel_events = channel_events_at(spec_, round);
+}
+
+}  // namespace otaform::core

@@ -1,0 +1,260 @@
+#include "core/channel_round.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "core/channel_model.h"
+#include "core/metrics.h"
+
+namespace otaform::core {
+namespace {
+
+constexpr int kN = 6;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+RoundInput input_at(double scale) {
+  RoundInput in;
+  for (int j = 0; j < kN; ++j) {
+    const Vec2 p(scale * std::cos(j), scale * std::sin(2.0 * j));
+    in.amplitudes.push_back(SlotVector(p.x(), p.y(), 1.0));
+    in.positions.push_back(p);
+  }
+  return in;
+}
+
+ChannelSpec node_to_node(ChannelSpec spec) {
+  spec.protocol = Protocol::kNodeToNode;
+  return spec;
+}
+
+TEST(ChannelRound, EveryoneHeardIsTheModelsRealisationSuperposed) {
+  const ChannelSpec spec;  // the paper's: Erdos-Renyi p = 0.2, xi ~ U(0, 1]
+  ChannelRound channel(spec, kN, 7);
+  const auto model = make_channel_model(spec, kN, 7);
+  const RoundInput in = input_at(3.0);
+  for (int k = 0; k < 20; ++k) {
+    RoundOutcome out;
+    ChannelRealisation direct;
+    std::vector<Aggregate> expected;
+
+    channel.run(k, in, out);
+    model->realise(k, in.positions, direct);
+    superpose(direct, in.amplitudes, direct.transmitted, expected);
+
+    ASSERT_EQ(out.aggregates.size(), static_cast<std::size_t>(kN));
+    for (int i = 0; i < kN; ++i) {
+      EXPECT_EQ(out.aggregates[i].nu, expected[i].nu) << "round " << k << " receiver " << i;
+      EXPECT_EQ(out.aggregates[i].zeta, expected[i].zeta);
+      EXPECT_TRUE(out.aggregates[i].valid);
+    }
+    EXPECT_EQ(out.weights, realised_weights(direct, direct.transmitted));
+    EXPECT_EQ(out.active_links, delivered_links(direct, direct.transmitted));
+    EXPECT_EQ(out.slot_uses, kSlots);
+    EXPECT_EQ(out.present_count, kN);
+    EXPECT_TRUE(out.links.empty());
+    EXPECT_LT(out.hull_excess, 1e-12);
+  }
+}
+
+TEST(ChannelRound, NodeToNodeGivesTheSameAggregatesAndCountsTwoSlotsPerLink) {
+  ChannelRound ota(ChannelSpec{}, kN, 11);
+  ChannelRound n2n(node_to_node(ChannelSpec{}), kN, 11);
+  const RoundInput in = input_at(2.0);
+  for (int k = 0; k < 10; ++k) {
+    RoundOutcome a;
+    RoundOutcome b;
+
+    ota.run(k, in, a);
+    n2n.run(k, in, b);
+
+    ASSERT_EQ(b.links.size(), static_cast<std::size_t>(kN));
+    int messages = 0;
+    for (int i = 0; i < kN; ++i) {
+      EXPECT_EQ(a.aggregates[i].zeta, b.aggregates[i].zeta) << "round " << k << " receiver " << i;
+      EXPECT_EQ(static_cast<int>(b.links[i].size()), b.aggregates[i].contributors);
+      messages += static_cast<int>(b.links[i].size());
+    }
+    EXPECT_EQ(messages, b.contributors);
+    EXPECT_EQ(b.active_links, a.active_links);
+    EXPECT_EQ(b.slot_uses, round_transmissions(b.active_links).node_to_node);
+    EXPECT_EQ(a.weights, b.weights);
+  }
+}
+
+TEST(ChannelRound, AnAbsentTransmitterIsInNoSumNorInTheNormalizationSlot) {
+  ChannelSpec spec;
+  spec.topology.kind = TopologyKind::kComplete;  // everyone hears agent 2 when it is there
+  ChannelRound channel(spec, kN, 3);
+  RoundInput in = input_at(4.0);
+  in.present.assign(kN, 1);
+  in.present[2] = 0;
+  RoundOutcome out;
+
+  channel.run(0, in, out);
+
+  EXPECT_EQ(out.present_count, kN - 1);
+  EXPECT_EQ(out.transmitted[2], 0);
+  ChannelRealisation silent = out.realisation;  // the same draw with agent 2 silent
+  std::vector<char> sent(kN, 1);
+  sent[2] = 0;
+  std::vector<Aggregate> expected;
+  superpose(silent, in.amplitudes, sent, expected);
+  for (int i = 0; i < kN; ++i) {
+    double normalization = 0.0;
+    for (int j = 0; j < kN; ++j) normalization += j == 2 ? 0.0 : out.realisation.links()(i, j);
+    EXPECT_DOUBLE_EQ(out.aggregates[i].normalization(), normalization) << "receiver " << i;
+    EXPECT_EQ(out.aggregates[i].nu, expected[i].nu);
+    EXPECT_EQ(out.aggregates[i].contributors, kN - 1);  // all but agent 2 (agent 2: all but itself)
+    EXPECT_EQ(out.weights(i, 2), 0.0);
+  }
+  // Agent 2 still receives what the others sent: a complete graph without its own term.
+  EXPECT_TRUE(out.aggregates[2].valid);
+  // Links from the absent transmitter carry nothing: n(n-1) less its n-1 outgoing links.
+  EXPECT_EQ(out.active_links, kN * (kN - 1) - (kN - 1));
+}
+
+TEST(ChannelRound, WhatAnAbsentTransmitterWouldHaveSentIsNeverRead) {
+  // A broadcast that missed its slot may be garbage (or absent altogether): NaN in its slots
+  // and position changes nothing, with positions mattering (a geometric topology).
+  ChannelSpec spec;
+  spec.topology.kind = TopologyKind::kGeometric;
+  spec.topology.radius = 3.0;
+  ChannelRound clean(spec, kN, 5);
+  ChannelRound dirty(spec, kN, 5);
+  RoundInput in = input_at(2.5);
+  in.present.assign(kN, 1);
+  in.present[4] = 0;
+  RoundInput garbage = in;
+  garbage.amplitudes[4] = SlotVector(kNaN, kNaN, kNaN);
+  garbage.positions[4] = Vec2(kNaN, 1e300);
+  RoundOutcome a;
+  RoundOutcome b;
+
+  clean.run(0, in, a);
+  dirty.run(0, garbage, b);
+
+  EXPECT_EQ(a.realisation.links(), b.realisation.links());
+  EXPECT_EQ(a.weights, b.weights);
+  for (int i = 0; i < kN; ++i) {
+    EXPECT_EQ(a.aggregates[i].nu, b.aggregates[i].nu) << "receiver " << i;
+    EXPECT_TRUE(b.aggregates[i].nu.allFinite());
+  }
+}
+
+TEST(ChannelRound, AnAbsentTransmitterCountsWhereItLastBroadcast) {
+  ChannelSpec spec;
+  spec.topology.kind = TopologyKind::kGeometric;
+  spec.topology.radius = 3.0;
+  ChannelRound channel(spec, kN, 5);
+  RoundInput first = input_at(2.5);
+  RoundOutcome out;
+  channel.run(0, first, out);
+  RoundInput second = input_at(2.0);  // everyone moved
+  second.present.assign(kN, 1);
+  second.present[1] = 0;
+  second.positions[1] = Vec2(100.0, 100.0);  // not read: agent 1 is absent
+  RoundInput expected_positions = second;
+  expected_positions.present.clear();
+  expected_positions.positions[1] = first.positions[1];
+  ChannelRound reference(spec, kN, 5);
+  RoundOutcome expected;
+
+  channel.run(1, second, out);
+  reference.run(1, expected_positions, expected);
+
+  EXPECT_EQ(out.realisation.links(), expected.realisation.links());
+}
+
+TEST(ChannelRound, BeforeItsFirstBroadcastAnAbsentTransmitterCountsAtItsInitialPosition) {
+  RunSpec run;
+  run.seed = 9;
+  run.channel.topology.kind = TopologyKind::kGeometric;
+  run.channel.topology.radius = 1.5;
+  for (int i = 0; i < kN; ++i) {
+    AgentSpec agent;
+    agent.id = i;
+    agent.position = Vec2(static_cast<double>(i), 0.0);  // a line: neighbours 1 m apart
+    run.agents.push_back(agent);
+  }
+  ChannelRound channel(run);
+  RoundInput in = input_at(1.0);
+  for (int i = 0; i < kN; ++i) in.positions[i] = run.agents[i].position;
+  in.present.assign(kN, 1);
+  in.present[0] = 0;
+  in.positions[0] = Vec2(50.0, 50.0);
+  RoundOutcome out;
+
+  channel.run(0, in, out);
+
+  EXPECT_GT(out.realisation.links()(1, 0), 0.0);  // agent 1 is within 1.5 m of agent 0's start
+  EXPECT_EQ(out.realisation.links()(2, 0), 0.0);
+  EXPECT_EQ(out.weights(1, 0), 0.0);  // but agent 0 sent nothing
+}
+
+TEST(ChannelRound, CountsTheTimelineEventsOfTheRound) {
+  ChannelSpec spec;
+  ChannelEvent leave;
+  leave.round = 3;
+  leave.leave = {1};
+  ChannelEvent join;
+  join.round = 3;
+  join.join = {2};
+  spec.timeline = {leave, join};
+  ChannelRound channel(spec, kN, 1);
+  const RoundInput in = input_at(1.0);
+  RoundOutcome out;
+
+  channel.run(2, in, out);
+  EXPECT_EQ(out.channel_events, 0);
+  channel.run(3, in, out);
+  EXPECT_EQ(out.channel_events, 2);
+  EXPECT_EQ(out.transmitted[1], 0);        // out of the channel: no transmission
+  EXPECT_FALSE(out.aggregates[1].valid);   // and no reception
+  EXPECT_EQ(out.present_count, kN);        // although its broadcast was there
+}
+
+TEST(ChannelRound, AResetChangesTheRoundsFromItsEventOnOnly) {
+  ChannelSpec base;
+  ChannelRound channel(base, kN, 21);
+  ChannelRound untouched(base, kN, 21);
+  const RoundInput in = input_at(1.0);
+  RoundOutcome a;
+  RoundOutcome b;
+  ChannelSpec injected = base;
+  ChannelEvent complete;
+  complete.round = 5;
+  complete.topology = TopologySpec{};
+  complete.topology->kind = TopologyKind::kComplete;
+  injected.timeline.push_back(complete);
+
+  channel.reset(injected);
+
+  for (int k = 0; k < 5; ++k) {
+    channel.run(k, in, a);
+    untouched.run(k, in, b);
+    EXPECT_EQ(a.weights, b.weights) << "round " << k;
+  }
+  channel.run(5, in, a);
+  EXPECT_EQ(a.active_links, kN * (kN - 1));
+  EXPECT_EQ(a.channel_events, 1);
+}
+
+TEST(ChannelRound, RefusesAnInputOfTheWrongSize) {
+  ChannelRound channel(ChannelSpec{}, kN, 1);
+  RoundInput in = input_at(1.0);
+  in.amplitudes.pop_back();
+  RoundOutcome out;
+
+  EXPECT_THROW(channel.run(0, in, out), std::invalid_argument);
+  in = input_at(1.0);
+  in.present.assign(kN - 1, 1);
+  EXPECT_THROW(channel.run(0, in, out), std::invalid_argument);
+  EXPECT_THROW(ChannelRound(ChannelSpec{}, kN, 1, std::vector<Vec2>(2)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace otaform::core
