@@ -9,6 +9,7 @@
 #include "analysis/report.h"
 #include "analysis/run_data.h"
 #include "analysis/scenario_record.h"
+#include "output/file_io.h"
 
 namespace otaform::analysis {
 namespace {
@@ -24,13 +25,7 @@ nlohmann::json read_summary(const std::filesystem::path& path) {
 }
 
 void write_summary(const std::filesystem::path& path, const nlohmann::json& doc) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw std::runtime_error("cannot write " + tmp.string());
-    f << doc.dump(2) << '\n';
-  }
-  std::filesystem::rename(tmp, path);
+  output::write_file_atomically(path, doc.dump(2) + '\n');
 }
 
 const core::RunSpec& find_run(const core::Scenario& scenario, const std::string& slug,

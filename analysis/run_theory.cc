@@ -10,6 +10,7 @@
 
 #include "core/dynamics_factory.h"
 #include "core/stochastic.h"
+#include "output/file_io.h"
 
 namespace otaform::analysis {
 namespace {
@@ -161,10 +162,7 @@ nlohmann::json theory_json(const RunTheory& t, const core::RunSpec& run) {
 void write_theory_tables(const std::filesystem::path& run_dir, const RunTheory& t,
                          const RunData& data) {
   const auto write = [](const std::filesystem::path& path, const std::string& text) {
-    std::FILE* f = std::fopen(path.c_str(), "w");
-    if (f == nullptr) throw std::runtime_error("cannot write " + path.string());
-    std::fputs(text.c_str(), f);
-    std::fclose(f);
+    output::write_file(path, text);
   };
   std::string rows = "k,t,tau1,tau1_window,sigma_beta,worst_agent,bound,margin\n";
   for (std::size_t k = 0; k < t.theorem2.margin.size(); ++k) {

@@ -6,6 +6,7 @@
 #include "config/json_file.h"
 #include "config/scenario_document.h"
 #include "config/scenario_loader.h"
+#include "output/file_io.h"
 
 namespace otaform::analysis {
 namespace {
@@ -31,10 +32,7 @@ void write_scenario_record(const std::filesystem::path& dir, const core::Scenari
   nlohmann::json doc = config::resolved_document(scenario);
   absolute_trace_paths(doc);
   std::filesystem::create_directories(dir);
-  const auto path = dir / "scenario.json";
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path.string());
-  f << doc.dump(2) << '\n';
+  output::write_file_atomically(dir / "scenario.json", doc.dump(2) + '\n');
 }
 
 core::Scenario read_scenario_record(const std::filesystem::path& dir) {

@@ -22,6 +22,7 @@
 #include "output/gnuplot.h"
 #include "output/run_recorder.h"
 #include "sim/simulator.h"
+#include "output/file_io.h"
 
 namespace otaform::analysis {
 
@@ -255,20 +256,22 @@ SweepResult run_sweep(const SweepSpec& spec, const std::filesystem::path& out, i
 void write_sweep_csv(const std::filesystem::path& out, const SweepSpec& spec,
                      const SweepResult& result) {
   std::filesystem::create_directories(out);
-  std::ofstream f(out / "sweep.csv");
-  if (!f) throw std::runtime_error("cannot write " + (out / "sweep.csv").string());
+  std::ostringstream f;
   for (const auto& axis : spec.axes) f << axis.path << ',';
   f << "seed,outcome,decay_rate,mse_final,T_min,theorem1_T_star,theorem1,theorem2_min_margin,"
        "theorem2,wall_ms,error\n";
   for (const SweepRow& r : result.rows) {
     for (double v : r.values) f << fmt::format("{:.17g},", v);
-    std::string error = r.error;
+    std::string error = r.error;  // one CSV field: no separators, no line breaks
     std::replace(error.begin(), error.end(), ',', ';');
+    std::replace_if(
+        error.begin(), error.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
     f << fmt::format("{},{},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{},{:.3f},{}\n", r.seed,
                      r.error.empty() ? r.outcome : "failed", r.decay_rate, r.mse_final, r.t_min,
                      r.t_star, status_word(r.theorem1), r.theorem2_margin, status_word(r.theorem2),
                      r.wall_ms, error);
   }
+  output::write_file(out / "sweep.csv", f.str());
 }
 
 std::string plot_heatmap(const std::filesystem::path& out, const SweepSpec& spec,
@@ -353,7 +356,7 @@ std::string plot_heatmap(const std::filesystem::path& out, const SweepSpec& spec
   for (int s = 0; s < 3; ++s) gp << "$" << names[s] << " << EOD\n" << data[s].str() << "EOD\n";
   gp << "$tstar << EOD\n" << curve.str() << "EOD\n$marks << EOD\n";
   for (const auto& m : spec.marks) {
-    if (m.at.size() == 2) gp << fmt::format("{} {} {}\n", m.at[0], m.at[1], gnuplot_quote(m.label));
+    if (m.at.size() == 2) gp << fmt::format("{} {} {}\n", m.at[0], m.at[1], output::gnuplot_data_text(m.label));
   }
   gp << "EOD\nplot $boxes using 1:2:3:4:5:6:7 with boxxyerror fs solid 1.0 noborder lc palette "
         "notitle";
@@ -376,7 +379,7 @@ std::string plot_heatmap(const std::filesystem::path& out, const SweepSpec& spec
           "notitle";
   }
   gp << "\n";
-  std::ofstream(out / "heatmap.dat") << boxes.str();
+  output::write_file(out / "heatmap.dat", boxes.str());
   return run_gnuplot_script(out / "heatmap.gp", gp.str());
 }
 

@@ -2,4 +2,4 @@
 # and setting up its DDS Security.
 add_library(otaform_deploy STATIC local_launcher.cc role_set.cc security.cc)
 add_library(otaform::deploy ALIAS otaform_deploy)
-target_link_libraries(otaform_deploy PUBLIC otaform::core PRIVATE otaform::runtime otaform::idl fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json otaform_warnings)
+target_link_libraries(otaform_deploy PUBLIC otaform::core PRIVATE otaform::output otaform::runtime otaform::idl fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json otaform_warnings)

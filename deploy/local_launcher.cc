@@ -22,6 +22,7 @@
 
 #include "runtime/exit_codes.h"
 #include "runtime/process_options.h"
+#include "output/file_io.h"
 
 namespace otaform::deploy {
 namespace {
@@ -137,10 +138,9 @@ void write_deployment_record(const LaunchOptions& opt, int domain) {
       {"security", opt.security_dir.empty()
                        ? std::string()
                        : std::filesystem::absolute(opt.security_dir).string()}};
-  const std::filesystem::path file = opt.out_dir / "deployment.json";
-  std::ofstream out(file);
-  out << record.dump(2) << "\n";
-  if (!out) spdlog::warn("{}: could not write {}", opt.command, file.string());
+  // otaform inject finds the deployment through it: a record that cannot be written ends the
+  // launch before any process starts (WriteError names the file).
+  output::write_file_atomically(opt.out_dir / "deployment.json", record.dump(2) + "\n");
 }
 
 /// A process other than the orchestrator that failed: any exit but 0 (told to shut down, or a

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "idl/topics.h"
+#include "output/file_io.h"
 
 namespace otaform::deploy {
 namespace {
@@ -72,9 +73,11 @@ void owner_only(const fs::path& key) {
 }
 
 void write_text(const fs::path& file, const std::string& text) {
-  std::ofstream out(file);
-  out << text;
-  if (!out) throw std::runtime_error("security init: cannot write " + file.string());
+  try {
+    output::write_file(file, text);
+  } catch (const output::WriteError& e) {
+    throw std::runtime_error(std::string("security init: ") + e.what());
+  }
 }
 
 constexpr const char* kDomains = "<domains><id_range><min>0</min><max>232</max></id_range></domains>";

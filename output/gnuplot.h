@@ -9,9 +9,15 @@ namespace otaform::output {
 
 /// gnuplot is on the PATH (looked up once per process).
 bool have_gnuplot();
-/// A gnuplot string literal: "..." with " and \ escaped.
+/// A gnuplot string that gnuplot takes as plain text wherever a string goes (titles, labels,
+/// file names): single-quoted (no `command` substitution, no backslash escapes), a quote inside
+/// as a concatenated "'" piece, control characters (line breaks) as spaces.
 std::string gnuplot_quote(const std::string& s);
-/// Writes `text` to `script` and runs it; an empty string on success, else the reason.
+/// A text column of an inline data block ($data << EOD): "..." with " as ' and control
+/// characters as spaces (data lines are read literally, one line each).
+std::string gnuplot_data_text(const std::string& s);
+/// Writes `text` to `script` and runs `gnuplot script` (no shell); an empty string on success,
+/// else the reason. Throws WriteError when the script cannot be written.
 std::string run_gnuplot_script(const std::filesystem::path& script, const std::string& text);
 
 }  // namespace otaform::output

@@ -23,6 +23,7 @@ RunRecorder& OutputDirectory::begin_run(const core::RunSpec& run) {
 
 nlohmann::json OutputDirectory::end_run(const nlohmann::json& extra) {
   if (!current_) throw std::logic_error("OutputDirectory::end_run without begin_run");
+  current_->close();  // checked: the run's rows are on disk before its summary says so
   nlohmann::json run = current_->summary(extra);
   current_.reset();
   summary_.add_run(run);

@@ -3,24 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <stdexcept>
+#include <iterator>
 
 #include "core/outcome.h"
 #include "core/stochastic.h"
 
 namespace otaform::output {
 namespace {
-
-std::FILE* open_for_writing(const std::filesystem::path& path) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) {
-    throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
-  }
-  return f;
-}
 
 /// Linear-interpolated percentile q in [0, 100].
 double percentile(std::vector<double> v, double q) {
@@ -46,24 +36,29 @@ std::string protocol_name(core::Protocol protocol) {
 RunRecorder::RunRecorder(const std::filesystem::path& out_dir, const core::RunSpec& run)
     : run_(run), dir_(out_dir / run.slug) {
   std::filesystem::create_directories(dir_);
-  rounds_ = open_for_writing(dir_ / "rounds.csv");
-  agents_ = open_for_writing(dir_ / "agents.csv");
-  weights_ = open_for_writing(dir_ / "weights.csv");
-  std::fputs(
+  rounds_ = std::make_unique<OutputFile>(dir_ / "rounds.csv");
+  agents_ = std::make_unique<OutputFile>(dir_ / "agents.csv");
+  weights_ = std::make_unique<OutputFile>(dir_ / "weights.csv");
+  rounds_->write(
       "k,t,mse,disagreement,tau1,active_links,ota_transmissions,node_to_node_transmissions,"
-      "ota_cumulative,node_to_node_cumulative,hull_excess,channel_events,latency_ms\n",
-      rounds_);
-  std::fputs("k,t,agent,x,y,heading,ref_x,ref_y,shifted_x,shifted_y\n", agents_);
-  std::fputs("k,i,j,h\n", weights_);
-  std::fflush(rounds_);
-  std::fflush(agents_);
-  std::fflush(weights_);
+      "ota_cumulative,node_to_node_cumulative,hull_excess,channel_events,latency_ms\n");
+  agents_->write("k,t,agent,x,y,heading,ref_x,ref_y,shifted_x,shifted_y\n");
+  weights_->write("k,i,j,h\n");
+  flush();
 }
 
-RunRecorder::~RunRecorder() {
-  if (rounds_ != nullptr) std::fclose(rounds_);
-  if (agents_ != nullptr) std::fclose(agents_);
-  if (weights_ != nullptr) std::fclose(weights_);
+RunRecorder::~RunRecorder() = default;
+
+void RunRecorder::flush() {
+  rounds_->flush();
+  agents_->flush();
+  weights_->flush();
+}
+
+void RunRecorder::close() {
+  rounds_->close();
+  agents_->close();
+  weights_->close();
 }
 
 void RunRecorder::record(const InstantRecord& in) {
@@ -88,26 +83,31 @@ void RunRecorder::record(const InstantRecord& in) {
   const std::string tau = is_round ? fmt::format("{:.17g}", core::tau1(in.weights)) : "nan";
   const std::string hull = is_round ? fmt::format("{:.17g}", in.hull_excess) : "nan";
   const std::string latency = in.latency_ms >= 0.0 ? fmt::format("{:.6f}", in.latency_ms) : "";
-  fmt::print(rounds_, "{},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{},{}\n", in.k, in.t, mse,
-             core::disagreement(shifted), tau, in.active_links, round.ota, round.node_to_node,
-             total_.ota, total_.node_to_node, hull, in.channel_events, latency);
+  rounds_->write(fmt::format("{},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{},{}\n", in.k,
+                             in.t, mse, core::disagreement(shifted), tau, in.active_links,
+                             round.ota, round.node_to_node, total_.ota, total_.node_to_node,
+                             hull, in.channel_events, latency));
+  fmt::memory_buffer rows;
   for (std::size_t i = 0; i < in.agents.size(); ++i) {
     const AgentSample& a = in.agents[i];
-    fmt::print(agents_, "{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",
-               in.k, in.t, i, a.position.x(), a.position.y(), a.heading, a.reference.x(),
-               a.reference.y(), shifted[i].x(), shifted[i].y());
+    fmt::format_to(std::back_inserter(rows),
+                   "{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", in.k,
+                   in.t, i, a.position.x(), a.position.y(), a.heading, a.reference.x(),
+                   a.reference.y(), shifted[i].x(), shifted[i].y());
   }
+  agents_->write({rows.data(), rows.size()});
   // h_ij,k of receiver i from transmitter j, nonzero entries only.
+  rows.clear();
   for (Eigen::Index i = 0; i < in.weights.rows(); ++i) {
     for (Eigen::Index j = 0; j < in.weights.cols(); ++j) {
       if (in.weights(i, j) != 0.0) {
-        fmt::print(weights_, "{},{},{},{:.17g}\n", in.k, i, j, in.weights(i, j));
+        fmt::format_to(std::back_inserter(rows), "{},{},{},{:.17g}\n", in.k, i, j,
+                       in.weights(i, j));
       }
     }
   }
-  std::fflush(rounds_);
-  std::fflush(agents_);
-  std::fflush(weights_);
+  weights_->write({rows.data(), rows.size()});
+  flush();
 }
 
 nlohmann::json RunRecorder::summary(const nlohmann::json& extra) const {

@@ -2,7 +2,6 @@
 /// Writes one run's DIR/<slug>/rounds.csv, agents.csv and weights.csv (the realised H_k, for
 /// products over windows offline), flushed instant by instant, and keeps what the summary needs.
 
-#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -11,21 +10,25 @@
 
 #include "core/metrics.h"
 #include "core/scenario.h"
+#include "output/file_io.h"
 #include "output/run_record.h"
 
 namespace otaform::output {
 
 class RunRecorder {
  public:
-  /// Creates DIR/<slug>/ and writes the CSV headers. Throws std::runtime_error naming the path
-  /// when a file cannot be opened.
+  /// Creates DIR/<slug>/ and writes the CSV headers. Throws WriteError (output/file_io.h) naming
+  /// the file when one cannot be opened or written.
   RunRecorder(const std::filesystem::path& out_dir, const core::RunSpec& run);
   ~RunRecorder();
   RunRecorder(const RunRecorder&) = delete;
   RunRecorder& operator=(const RunRecorder&) = delete;
 
-  /// Computes the instant's metrics, appends its rows and flushes both files.
+  /// Computes the instant's metrics, appends its rows and flushes the files; throws WriteError
+  /// when they cannot be written (a full disk, an I/O error).
   void record(const InstantRecord& instant);
+  /// Closes the files, checked (the run's rows are all on disk when it returns).
+  void close();
 
   /// summary.json entry for this run; `extra` fields (e.g. DDS traffic) are merged in.
   nlohmann::json summary(const nlohmann::json& extra = nlohmann::json::object()) const;
@@ -38,9 +41,10 @@ class RunRecorder {
  private:
   const core::RunSpec& run_;
   std::filesystem::path dir_;
-  std::FILE* rounds_ = nullptr;
-  std::FILE* agents_ = nullptr;
-  std::FILE* weights_ = nullptr;
+  void flush();
+  std::unique_ptr<OutputFile> rounds_;
+  std::unique_ptr<OutputFile> agents_;
+  std::unique_ptr<OutputFile> weights_;
   std::vector<double> times_;
   std::vector<double> mse_;
   std::vector<double> latencies_ms_;

@@ -1,7 +1,6 @@
 #include "output/summary_writer.h"
 
-#include <fstream>
-#include <stdexcept>
+#include "output/file_io.h"
 
 namespace otaform::output {
 
@@ -22,14 +21,6 @@ void SummaryWriter::set(const std::string& key, nlohmann::json value) {
   write();
 }
 
-void SummaryWriter::write() const {
-  const std::filesystem::path tmp = path().string() + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw std::runtime_error("cannot write " + tmp.string());
-    f << doc_.dump(2) << '\n';
-  }
-  std::filesystem::rename(tmp, path());
-}
+void SummaryWriter::write() const { write_file_atomically(path(), doc_.dump(2) + '\n'); }
 
 }  // namespace otaform::output

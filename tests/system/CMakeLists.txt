@@ -80,3 +80,8 @@ add_executable(runtime_unit_test teardown_guard_test.cc real_time_factor_test.cc
 target_link_libraries(runtime_unit_test PRIVATE otaform::runtime GTest::gtest_main
                                                 otaform_warnings)
 gtest_discover_tests(runtime_unit_test)
+
+# Output failures (output_failure_test.cc): a full disk (a small tmpfs; needs root, else the cases
+# skip) ends `otaform sim` and `otaform run` with an error naming the file. Domains 180..189.
+otaform_process_test(output_failure_test output_failure 120 system DEFINES
+  OTAFORM_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")

@@ -1,0 +1,125 @@
+/// Text from a scenario (run labels, sweep labels, paths) reaches gnuplot scripts: it must be
+/// drawn as text, never run. Needs gnuplot (tools/setup.sh installs it).
+
+#include "output/gnuplot.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "output/plots.h"
+
+namespace otaform::output {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("otaform_gnuplot_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+/// Hostile texts, each of which would run `touch MARKER` (or break the script) if gnuplot took
+/// it as anything but text.
+std::vector<std::string> hostile(const fs::path& marker) {
+  const std::string m = marker.string();
+  return {
+      "x`touch " + m + "`",
+      "\"; system(\"touch " + m + "\"); \"",
+      "'; system('touch " + m + "'); '",
+      "a\nsystem('touch " + m + "')\n",
+      "@cmd `touch " + m + "` \\\" \\",
+      "$(touch " + m + ") EOD\nEOD\nsystem('touch " + m + "')",
+  };
+}
+
+std::string printable(std::string s) {
+  for (char& c : s) {
+    if (static_cast<unsigned char>(c) < 0x20) c = ' ';
+  }
+  return s;
+}
+
+TEST(GnuplotQuote, HostileTextIsPrintedLiterallyAndRunsNothing) {
+  ASSERT_TRUE(have_gnuplot()) << "gnuplot is not installed (tools/setup.sh installs it)";
+  const fs::path dir = temp_dir("quote");
+  const fs::path marker = dir / "PWNED";
+  int k = 0;
+  for (const std::string& text : hostile(marker)) {
+    const fs::path printed = dir / ("printed" + std::to_string(k) + ".txt");
+    const std::string script = "set print " + gnuplot_quote(printed.string()) + "\nprint " +
+                               gnuplot_quote(text) + "\n";
+
+    EXPECT_EQ(run_gnuplot_script(dir / ("q" + std::to_string(k++) + ".gp"), script), "") << text;
+
+    EXPECT_FALSE(fs::exists(marker)) << "gnuplot ran a command from: " << text;
+    EXPECT_EQ(slurp(printed), printable(text) + "\n");
+  }
+}
+
+TEST(GnuplotScript, APathWithShellCharactersIsNotAShellCommand) {
+  ASSERT_TRUE(have_gnuplot());
+  const fs::path base = temp_dir("path");
+  const fs::path marker = base / "PWNED";
+  const fs::path dir = base / ("x $(touch " + marker.string() + ") `touch " + marker.string() +
+                               "` ; touch " + marker.string());
+  fs::create_directories(dir);
+  const fs::path printed = base / "ok.txt";
+
+  EXPECT_EQ(run_gnuplot_script(dir / "a.gp",
+                               "set print " + gnuplot_quote(printed.string()) + "\nprint 'ok'\n"),
+            "");
+
+  EXPECT_FALSE(fs::exists(marker));
+  EXPECT_EQ(slurp(printed), "ok\n");
+}
+
+TEST(GnuplotScript, AFailingScriptSaysSo) {
+  ASSERT_TRUE(have_gnuplot());
+  const fs::path dir = temp_dir("fail");
+
+  const std::string err = run_gnuplot_script(dir / "bad.gp", "this is not gnuplot\n");
+
+  EXPECT_NE(err.find("gnuplot failed on"), std::string::npos) << err;
+  EXPECT_NE(err.find("bad.gp"), std::string::npos) << err;
+}
+
+TEST(Plots, HostileRunLabelsAreDrawnAsText) {
+  ASSERT_TRUE(have_gnuplot());
+  const fs::path dir = temp_dir("plots");
+  const fs::path marker = dir / "PWNED";
+  std::vector<PlottedRun> runs;
+  int k = 0;
+  for (const std::string& label : hostile(marker)) {
+    const std::string slug = "run" + std::to_string(k++);
+    fs::create_directories(dir / slug);
+    std::ofstream(dir / slug / "rounds.csv") << "k,t,mse\n0,0,4\n1,0.1,2\n2,0.2,1\n";
+    std::ofstream(dir / slug / "agents.csv")
+        << "k,t,agent,x,y,heading,ref_x,ref_y,shifted_x,shifted_y\n"
+        << "0,0,0,0,0,0,0,0,0,0\n0,0,1,1,1,0,0,0,1,1\n1,0.1,0,0.5,0.5,0,0,0,0.5,0.5\n"
+        << "1,0.1,1,0.6,0.6,0,0,0,0.6,0.6\n";
+    runs.push_back({label, slug});
+  }
+
+  EXPECT_EQ(plot_all(dir, runs), "");
+
+  EXPECT_FALSE(fs::exists(marker));
+  EXPECT_TRUE(fs::exists(dir / "mse.png"));
+  for (const PlottedRun& run : runs) EXPECT_TRUE(fs::exists(dir / run.slug / "trajectories.png"));
+}
+
+}  // namespace
+}  // namespace otaform::output
