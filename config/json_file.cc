@@ -1,37 +1,216 @@
 #include "config/json_file.h"
 
 #include <fstream>
-#include <regex>
-#include <sstream>
 #include <string>
+#include <unordered_set>
+#include <utility>
+#include <vector>
 
+#include "config/json_path.h"
 #include "config/scenario_error.h"
 
 namespace otaform::config {
+namespace {
 
-nlohmann::json read_json_file(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ScenarioError(file.string(), "", "cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_json_text(text.str(), file.string());
+using nlohmann::json;
+
+std::string size_text(std::size_t bytes) {
+  return bytes % (1 << 20) == 0 ? std::to_string(bytes >> 20) + " MiB"
+                                : std::to_string(bytes) + " bytes";
 }
 
-nlohmann::json parse_json_text(const std::string& text, const std::string& where) {
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // nlohmann: "[json.exception.parse_error.101] parse error at line 3, column 5: <detail>".
-    static const std::regex kPosition("parse error at line ([0-9]+), column ([0-9]+): (.*)");
-    std::smatch m;
-    const std::string what = e.what();
-    const std::string expectation = std::regex_search(what, m, kPosition)
-                                        ? "invalid JSON at line " + m.str(1) + ", column " +
-                                              m.str(2) + " (byte " + std::to_string(e.byte) +
-                                              "): " + m.str(3)
-                                        : "invalid JSON: " + what;
-    throw ScenarioError(where, "", expectation);
+/// Line and column (1-based) of byte `offset` of `text`.
+std::pair<std::size_t, std::size_t> line_column(const std::string& text, std::size_t offset) {
+  std::size_t line = 1;
+  std::size_t column = 1;
+  for (std::size_t k = 0; k < offset && k < text.size(); ++k) {
+    if (text[k] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
   }
+  return {line, column};
+}
+
+/// At most ~120 characters of a message that may quote the input.
+std::string shortened(std::string s) {
+  constexpr std::size_t kMax = 120;
+  if (s.size() > kMax) s = s.substr(0, kMax) + "...";
+  for (char& c : s) {
+    if (static_cast<unsigned char>(c) < 0x20) c = ' ';
+  }
+  return s;
+}
+
+/// nlohmann's SAX events built into a document, with the checks above and the field path of
+/// every error.
+class CheckedBuilder {
+ public:
+  using number_integer_t = json::number_integer_t;
+  using number_unsigned_t = json::number_unsigned_t;
+  using number_float_t = json::number_float_t;
+  using string_t = json::string_t;
+  using binary_t = json::binary_t;
+
+  CheckedBuilder(json& root, const std::string& text, std::string where)
+      : root_(root), text_(text), where_(std::move(where)) {}
+
+  bool null() { return add(nullptr); }
+  bool boolean(bool v) { return add(v); }
+  bool number_integer(number_integer_t v) { return add(v); }
+  bool number_unsigned(number_unsigned_t v) { return add(v); }
+  bool number_float(number_float_t v, const string_t& /*text*/) { return add(v); }
+  bool string(string_t& v) { return add(std::move(v)); }
+  bool binary(binary_t& v) { return add(json::binary(std::move(v))); }
+
+  bool start_object(std::size_t /*size*/) { return open(json::object(), false); }
+  bool start_array(std::size_t /*size*/) { return open(json::array(), true); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+
+  bool key(string_t& k) {
+    Frame& frame = frames_.back();
+    if (!frame.keys.insert(k).second) {
+      throw ScenarioError(location(), "",
+                          "duplicate field '" + shortened(k) +
+                              "' (a field may appear once in an object; the copies would "
+                              "silently override each other)");
+    }
+    frame.key = k;
+    slot_ = &(*frame.container)[k];
+    return true;
+  }
+
+  bool parse_error(std::size_t byte, const std::string& last_token,
+                   const nlohmann::detail::exception& e) {
+    const auto [line, column] = line_column(text_, byte > 0 ? byte - 1 : 0);
+    const std::string at = "line " + std::to_string(line) + ", column " + std::to_string(column) +
+                           " (byte " + std::to_string(byte) + ")";
+    if (e.id == 406) {  // out_of_range: number overflow parsing '1e999'
+      throw ScenarioError(location(), shortened(last_token),
+                          "expected a number within +-1.7976931348623157e308 (at " + at + ")");
+    }
+    // "[json.exception.parse_error.101] parse error at line 3, column 5: <what>": keep <what>.
+    std::string what = e.what();
+    if (const auto p = what.find("column "); p != std::string::npos) {
+      if (const auto colon = what.find(": ", p); colon != std::string::npos) {
+        what = what.substr(colon + 2);
+      }
+    }
+    throw ScenarioError(where_, "", "invalid JSON at " + at + ": " + shortened(what));
+  }
+
+ private:
+  struct Frame {
+    json* container;
+    bool array;
+    std::size_t index = 0;  ///< arrays: the element being read
+    std::string key;        ///< objects: the member being read
+    std::unordered_set<std::string> keys;
+  };
+
+  /// "<where>: runs[1].timing.T", the member or element being read.
+  std::string location() const {
+    JsonPath path;
+    for (const Frame& f : frames_) {
+      if (f.array) {
+        path = path[f.index];
+      } else if (!f.keys.empty()) {  // a member has been named
+        path = path / f.key;
+      }
+    }
+    return path.empty() ? where_ : where_ + ": " + path.str();
+  }
+
+  template <class Value>
+  json* place(Value&& value) {
+    if (frames_.empty()) {
+      root_ = json(std::forward<Value>(value));
+      return &root_;
+    }
+    Frame& frame = frames_.back();
+    if (frame.array) {
+      frame.container->push_back(json(std::forward<Value>(value)));
+      return &frame.container->back();
+    }
+    *slot_ = json(std::forward<Value>(value));
+    return slot_;
+  }
+
+  template <class Value>
+  bool add(Value&& value) {
+    place(std::forward<Value>(value));
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return true;
+  }
+
+  bool open(json empty, bool array) {
+    if (static_cast<int>(frames_.size()) >= kMaxJsonDepth) {
+      throw ScenarioError(location(), "",
+                          "nesting deeper than " + std::to_string(kMaxJsonDepth) +
+                              " levels of arrays and objects (otaform reads no such document)");
+    }
+    json* container = place(std::move(empty));
+    frames_.push_back({container, array});
+    return true;
+  }
+
+  bool close() {
+    frames_.pop_back();
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return true;
+  }
+
+  json& root_;
+  const std::string& text_;
+  std::string where_;
+  std::vector<Frame> frames_;
+  json* slot_ = nullptr;  ///< the object member the next value goes into
+};
+
+}  // namespace
+
+nlohmann::json read_json_file(const std::filesystem::path& file, std::size_t max_bytes) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(file, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    throw ScenarioError(file.string(), "", "cannot open the file (it does not exist)");
+  }
+  if (!std::filesystem::is_regular_file(status)) {
+    throw ScenarioError(file.string(), "",
+                        "expected a regular file (not a directory, FIFO, socket or device)");
+  }
+  const auto size = std::filesystem::file_size(file, ec);
+  if (!ec && size > max_bytes) {
+    throw ScenarioError(file.string(), "",
+                        "expected a file of at most " + size_text(max_bytes) + ", it has " +
+                            std::to_string(size) + " bytes");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ScenarioError(file.string(), "", "cannot open the file");
+  std::string text;
+  if (!ec) text.reserve(static_cast<std::size_t>(size));
+  std::vector<char> chunk(std::size_t{1} << 16);
+  while (in && text.size() <= max_bytes) {  // bounded even if the file grows while it is read
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  if (in.bad()) throw ScenarioError(file.string(), "", "cannot read the file");
+  return parse_json_text(text, file.string(), max_bytes);
+}
+
+nlohmann::json parse_json_text(const std::string& text, const std::string& where,
+                               std::size_t max_bytes) {
+  if (text.size() > max_bytes) {
+    throw ScenarioError(where, "",
+                        "expected at most " + size_text(max_bytes) + " of JSON, got more");
+  }
+  json root;
+  CheckedBuilder builder(root, text, where);
+  json::sax_parse(text, &builder, json::input_format_t::json, /*strict=*/true);
+  return root;
 }
 
 }  // namespace otaform::config

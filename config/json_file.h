@@ -1,18 +1,36 @@
 #pragma once
-/// Reading a JSON file with errors that name the file and, for syntax errors, line, column and
-/// byte.
+/// Reading JSON that may be hostile: scenario files, trace files, channel commands (otaform
+/// inject). Errors name the file and, where they can, the field path, line and column. Refused
+/// before anything else reads them (docs/limits.md):
+///   - more than max_bytes (a file that is not a regular file: a FIFO, /dev/zero, a directory);
+///   - nesting deeper than kMaxJsonDepth (what reads the document later recurses over it);
+///   - a field twice in one object (the last one would win silently: "T": 0.1, "T": 0.2);
+///   - a number beyond the range of a double (1e999);
+///   - anything that is not JSON.
 
+#include <cstddef>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
 namespace otaform::config {
 
-/// Throws ScenarioError (field path = the file name) when the file cannot be read or parsed.
-nlohmann::json read_json_file(const std::filesystem::path& file);
+/// Deepest nesting of arrays and objects accepted (scenario files need about 8).
+inline constexpr int kMaxJsonDepth = 64;
+/// Largest scenario file (and scenario.json record) read.
+inline constexpr std::size_t kMaxScenarioBytes = std::size_t{16} << 20;
+/// Largest coefficient trace file read (n x n matrices for every round).
+inline constexpr std::size_t kMaxTraceBytes = std::size_t{512} << 20;
 
-/// Parses JSON text; syntax errors throw ScenarioError at field path `where` ("invalid JSON at
-/// line L, column C (byte B): ...").
-nlohmann::json parse_json_text(const std::string& text, const std::string& where);
+/// Throws ScenarioError (field path = the file name) when the file cannot be read, is not a
+/// regular file, is larger than max_bytes or is not acceptable JSON (see above).
+nlohmann::json read_json_file(const std::filesystem::path& file,
+                              std::size_t max_bytes = kMaxScenarioBytes);
+
+/// Parses JSON text; errors throw ScenarioError at field path `where` (+ ": " + the path inside
+/// the document where there is one): "invalid JSON at line L, column C (byte B): ...",
+/// "duplicate field 'T'", "nesting deeper than 64 levels", "a number within +-1.8e308".
+nlohmann::json parse_json_text(const std::string& text, const std::string& where,
+                               std::size_t max_bytes = kMaxScenarioBytes);
 
 }  // namespace otaform::config

@@ -1,5 +1,7 @@
 #include "config/scenario_loader.h"
 
+#include <algorithm>
+
 #include <map>
 #include <string>
 #include <utility>
@@ -32,10 +34,26 @@ core::RunSpec resolve_checked(json run, const RunContext& context, TraceCache& t
   return spec;
 }
 
-void check_unique_slugs(const json& runs) {
+/// Slugs name folders: letters, digits, '.', '_', '-', not "." or "..", at most 100 characters
+/// (the schema bounds the length; the characters are checked here, without std::regex, whose
+/// recursion a long string overflows).
+bool file_system_safe(const std::string& slug) {
+  if (slug.empty() || slug.size() > 100 || slug == "." || slug == "..") return false;
+  return std::all_of(slug.begin(), slug.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+           c == '.' || c == '_' || c == '-';
+  });
+}
+
+void check_slugs(const json& runs) {
   std::map<std::string, std::size_t> first_run;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const json& slug = runs[k].at("slug");
+    if (!file_system_safe(slug.get<std::string>())) {
+      throw_at(JsonPath("runs")[k] / "slug", slug,
+               "expected a file-system safe name of at most 100 characters: letters, digits, "
+               "'.', '_' or '-' (not '.' or '..')");
+    }
     const auto [first, inserted] = first_run.emplace(slug.get<std::string>(), k);
     if (!inserted) {
       throw_at(JsonPath("runs")[k] / "slug", slug,
@@ -65,7 +83,7 @@ core::Scenario parse_scenario(const nlohmann::json& doc, const std::filesystem::
     scenario.runs.push_back(std::move(run));
   } else {
     const json& runs = checked.at("runs");
-    check_unique_slugs(runs);
+    check_slugs(runs);
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const json& entry = runs[k];
       json merged = base;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <optional>
-#include <regex>
 #include <stdexcept>
 #include <utility>
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
@@ -111,8 +110,8 @@ std::string keyword_failure(const std::string& keyword, const json& argument, co
     if (keyword == "minLength" && s.size() < argument.get<std::size_t>()) {
       return "a string of at least " + argument.dump() + " characters";
     }
-    if (keyword == "pattern" && !std::regex_search(s, std::regex(argument.get<std::string>()))) {
-      return "a string matching " + argument.get<std::string>();
+    if (keyword == "maxLength" && s.size() > argument.get<std::size_t>()) {
+      return "a string of at most " + argument.dump() + " characters";
     }
   }
   if (value.is_array()) {

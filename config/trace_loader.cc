@@ -52,7 +52,7 @@ core::CoefficientTrace parse_trace(const nlohmann::json& doc, const std::string&
 }
 
 core::CoefficientTrace load_trace(const std::filesystem::path& file) {
-  return parse_trace(read_json_file(file), file.string());
+  return parse_trace(read_json_file(file, kMaxTraceBytes), file.string());
 }
 
 }  // namespace otaform::config

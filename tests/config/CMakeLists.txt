@@ -8,6 +8,7 @@ add_executable(otaform_config_tests
   platforms_test.cc
   channel_command_test.cc
   channel_config_test.cc
+  json_file_test.cc
   scenario_document_test.cc
   scenario_hash_test.cc
   scenario_loader_test.cc

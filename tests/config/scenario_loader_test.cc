@@ -343,14 +343,21 @@ TEST(ScenarioErrors, DuplicateSlugNamesBothRuns) {
 }
 
 TEST(ScenarioErrors, SlugMustBeFileSystemSafe) {
-  for (const char* slug : {"a b", "a/b", "..", ""}) {
+  const std::string too_long(101, 'a');
+  const std::string huge(200000, 'a');  // std::regex over it would overflow the stack
+  for (const std::string& slug : {std::string("a b"), std::string("a/b"), std::string(".."),
+                                  std::string(""), std::string("a\x01b"), too_long, huge}) {
     json doc = generator_scenario();
     doc["runs"] = json::array({{{"slug", slug}}});
     EXPECT_EQ(error_of([&] { parse_scenario(doc, "."); }),
-              "runs[0].slug = " + json(slug).dump() +
-                  ", expected a file-system safe name: letters, digits, '.', '_' or '-' (not "
-                  "'.' or '..')");
+              "runs[0].slug = " + error_value_text(json(slug)) +
+                  ", expected a file-system safe name of at most 100 characters: letters, "
+                  "digits, '.', '_' or '-' (not '.' or '..')")
+        << slug.substr(0, 20);
   }
+  json doc = generator_scenario();
+  doc["runs"] = json::array({{{"slug", std::string(100, 'b')}}});
+  EXPECT_NO_THROW(parse_scenario(doc, "."));
 }
 
 TEST(ScenarioErrors, MissingTraceFileNamesTheFieldAndWhereItLooked) {
@@ -496,7 +503,7 @@ TEST(ScenarioErrors, MissingScenarioFileIsNamed) {
   const TempDir dir;
 
   EXPECT_EQ(error_of([&] { load_scenario(dir.path() / "none.json"); }),
-            (dir.path() / "none.json").string() + ": cannot open the file");
+            (dir.path() / "none.json").string() + ": cannot open the file (it does not exist)");
 }
 
 TEST(ScenarioErrors, SeedMustBeANonNegativeInteger) {

@@ -27,6 +27,28 @@ TEST(EmbeddedSchemas, AreTheSourceFiles) {
   EXPECT_EQ(trace_schema_text(), source_text("trace.schema.json"));
 }
 
+/// The keywords valijson checks with std::regex, whose recursion a long enough string (a
+/// 200000-character slug) overflows: the schemas must not use them (checks go in C++ instead).
+void expect_no_regex_keywords(const json& node, const std::string& where) {
+  if (node.is_object()) {
+    for (const auto& [key, value] : node.items()) {
+      EXPECT_NE(key, "pattern") << where;
+      EXPECT_NE(key, "patternProperties") << where;
+      EXPECT_NE(key, "format") << where;
+      expect_no_regex_keywords(value, where + "/" + key);
+    }
+  } else if (node.is_array()) {
+    for (std::size_t k = 0; k < node.size(); ++k) {
+      expect_no_regex_keywords(node[k], where + "/" + std::to_string(k));
+    }
+  }
+}
+
+TEST(EmbeddedSchemas, UseNoKeywordThatRunsARegex) {
+  expect_no_regex_keywords(json::parse(scenario_schema_text()), "scenario.schema.json");
+  expect_no_regex_keywords(json::parse(trace_schema_text()), "trace.schema.json");
+}
+
 const json kSchema = json::parse(R"({
   "type": "object",
   "required": ["kind"],
