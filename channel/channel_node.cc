@@ -189,6 +189,11 @@ idl::ChannelCommandAckMsg ChannelNode::apply_command(const idl::ChannelCommandMs
     ack.reason = e.what();
     spdlog::warn("channel: refused command {} #{}: {}", msg.issuer, msg.seq, ack.reason);
     return ack;
+  } catch (const std::exception& e) {
+    // Whatever else a malformed command trips over, it is refused: the run goes on.
+    ack.reason = std::string("command: not a channel event this run can take (") + e.what() + ")";
+    spdlog::warn("channel: refused command {} #{}: {}", msg.issuer, msg.seq, ack.reason);
+    return ack;
   }
   const nlohmann::json document = config::event_document(event);
   ack.accepted = true;
