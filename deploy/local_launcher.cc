@@ -20,9 +20,10 @@
 #include <thread>
 #include <vector>
 
+#include "deploy/shm_cleanup.h"
+#include "output/file_io.h"
 #include "runtime/exit_codes.h"
 #include "runtime/process_options.h"
-#include "output/file_io.h"
 
 namespace otaform::deploy {
 namespace {
@@ -254,6 +255,9 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   const std::filesystem::path logs = opt.out_dir / "logs";
   std::filesystem::create_directories(logs);
   const char* tag = opt.command.c_str();
+  // Shared-memory files of this deployment are those written from now on (a second of slack for
+  // coarse file-system clocks).
+  const auto started = std::filesystem::file_time_type::clock::now() - std::chrono::seconds(1);
 
   int domain = 0;
   if (opt.domain) {
@@ -325,7 +329,14 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
     children.back().pid =
         spawn(argv_of("otaform-agent", {"--id", std::to_string(i)}), children.back().log, tag);
   }
-  return supervise(children, opt.roles.orchestrator(), logs, tag);
+  const int result = supervise(children, opt.roles.orchestrator(), logs, tag);
+  // Every child has exited (supervise reaps them all on every path): what a killed or crashed one
+  // left in /dev/shm is no one's any more.
+  if (const int removed = remove_abandoned_shm_files(started); removed > 0) {
+    spdlog::info("{}: removed {} shared-memory file(s) left in /dev/shm by exited processes", tag,
+                 removed);
+  }
+  return result;
 }
 
 }  // namespace otaform::deploy

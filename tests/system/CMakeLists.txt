@@ -45,6 +45,7 @@ function(otaform_process_test name prefix timeout label)
 endfunction()
 
 otaform_process_test(runtime_test runtime 60 system DEPENDS rogue_publisher)
+target_link_libraries(runtime_test PRIVATE otaform::deploy)  # deploy/shm_cleanup.h
 
 # Channel models in the distributed runtime (runtime_channel_test.cc): sim/run agreement under
 # every channel family, node-to-node under dropout and timelines. Domains 120..129.

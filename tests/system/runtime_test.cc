@@ -24,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#include "deploy/shm_cleanup.h"
 #include "process_harness.h"
 
 namespace {
@@ -347,8 +348,22 @@ TEST(RuntimeHandshake, MissingAgentRefused) {
 
 // --- 5. the launcher leaves nothing behind --------------------------------------------------
 
+/// Fast DDS files in /dev/shm written since `since` that no live process holds: what a
+/// deployment that ended left behind. Another test's deployment that lost a process a moment ago
+/// may have some until its launcher removes them: wait a few seconds for those to go.
+std::string abandoned_shm(fs::file_time_type since) {
+  const auto deadline = Clock::now() + milliseconds(5000);
+  for (;;) {
+    std::string text;
+    for (const auto& f : otaform::deploy::abandoned_shm_files(since)) text += f.string() + "\n";
+    if (text.empty() || Clock::now() > deadline) return text;
+    std::this_thread::sleep_for(milliseconds(100));
+  }
+}
+
 TEST(RuntimeLauncher, NothingLeftAfterSuccess) {
   constexpr int kDomain = 145;
+  const auto since = fs::file_time_type::clock::now();
   TempDir dir("success");
   Child launcher(common_run_args("runtime_short.json", dir.path() / "out", kDomain),
                  dir.path() / "launcher.log");
@@ -363,6 +378,7 @@ TEST(RuntimeLauncher, NothingLeftAfterSuccess) {
   const auto left = wait_no_leftovers(pid, kDomain, milliseconds(1000));
   EXPECT_TRUE(left.empty()) << describe(left);
   EXPECT_TRUE(still_alive(seen).empty());
+  EXPECT_EQ(abandoned_shm(since), "");
 }
 
 /// The long-horizon scenario under `otaform run` with all 6 children seen and rounds flowing.
@@ -387,6 +403,7 @@ struct LongRun {
 
 TEST(RuntimeLauncher, NothingLeftAfterAgentKilled) {
   constexpr int kDomain = 146;
+  const auto since = fs::file_time_type::clock::now();
   TempDir dir("killed");
   LongRun run(dir, kDomain);
   Child& launcher = run.launcher;
@@ -406,10 +423,15 @@ TEST(RuntimeLauncher, NothingLeftAfterAgentKilled) {
   const auto left = wait_no_leftovers(launcher.pid(), kDomain, milliseconds(1000));
   EXPECT_TRUE(left.empty()) << describe(left);
   EXPECT_TRUE(still_alive(run.seen).empty());
+  // The killed agent could not leave the domain: the launcher removed its segments.
+  EXPECT_EQ(abandoned_shm(since), "");
+  EXPECT_NE(launcher.output().find("shared-memory file(s) left in /dev/shm"), std::string::npos)
+      << launcher.output();
 }
 
 TEST(RuntimeLauncher, NothingLeftAfterSigint) {
   constexpr int kDomain = 147;
+  const auto since = fs::file_time_type::clock::now();
   TempDir dir("sigint");
   LongRun run(dir, kDomain);
   Child& launcher = run.launcher;
@@ -421,6 +443,7 @@ TEST(RuntimeLauncher, NothingLeftAfterSigint) {
   const auto left = wait_no_leftovers(launcher.pid(), kDomain, milliseconds(1000));
   EXPECT_TRUE(left.empty()) << describe(left);
   EXPECT_TRUE(still_alive(run.seen).empty());
+  EXPECT_EQ(abandoned_shm(since), "");
 }
 
 // --- bad scenario ---------------------------------------------------------------------------
