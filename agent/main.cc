@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
   int id = -1;
   options.add_to(app);
   app.add_option("--id", id, "This agent's id, 0..n-1")->required();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = otaform::runtime::parse_command_line(app, argc, argv)) return *code;
   const std::string name = "agent-" + std::to_string(id);
   otaform::runtime::setup_logging(name, options.log_level);
   otaform::runtime::install_signal_handlers();

@@ -8,7 +8,7 @@ int main(int argc, char** argv) {
   CLI::App app{"otaform-channel: the WMAC model as a Fast DDS service"};
   otaform::runtime::ProcessOptions options;
   options.add_to(app);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = otaform::runtime::parse_command_line(app, argc, argv)) return *code;
   otaform::runtime::setup_logging("channel", options.log_level);
   otaform::runtime::install_signal_handlers();
   return otaform::runtime::guarded_main("channel", [&] {

@@ -1,7 +1,6 @@
 #include "cli/host_command.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -13,6 +12,7 @@
 #include "deploy/local_launcher.h"
 #include "deploy/role_set.h"
 #include "idl/participant_options.h"
+#include "runtime/process_options.h"
 
 namespace otaform::cli {
 namespace {
@@ -23,20 +23,12 @@ struct HostOptions {
 };
 
 /// --domain, else $OTAFORM_DOMAIN: every host must name the same domain, so there is no default.
-int resolve_domain(const std::optional<int>& domain) {
-  if (domain) return *domain;
-  const char* env = std::getenv("OTAFORM_DOMAIN");
-  if (env == nullptr || *env == '\0') {
-    throw CLI::RequiredError(
-        "--domain (or $OTAFORM_DOMAIN) is required: every host of a "
-        "deployment must join the same DDS domain, 0..232",
-        CLI::ExitCodes::RequiredError);
-  }
-  try {
-    return idl::domain_from_env();
-  } catch (const std::invalid_argument& e) {
-    throw CLI::ValidationError("OTAFORM_DOMAIN", e.what());
-  }
+int required_domain(const std::optional<int>& domain) {
+  if (const auto resolved = runtime::resolve_domain(domain)) return *resolved;
+  throw CLI::RequiredError(
+      "--domain (or $OTAFORM_DOMAIN) is required: every host of a deployment must join the same "
+      "DDS domain, 0..232",
+      CLI::ExitCodes::RequiredError);  // the two-argument form: the message as it is
 }
 
 }  // namespace
@@ -76,7 +68,7 @@ void add_host_command(CLI::App& app, const std::string& log_level, int& exit_cod
     } catch (const std::invalid_argument& e) {
       throw CLI::ValidationError(e.what());
     }
-    launch->domain = resolve_domain(launch->domain);
+    launch->domain = required_domain(launch->domain);
     if (!host->peers.empty() && launch->transport != "udp") {
       throw CLI::ValidationError(
           "--peers", "given with --transport " + launch->transport + ", expected --transport udp");

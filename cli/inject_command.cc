@@ -7,7 +7,6 @@
 
 #include <cerrno>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -17,6 +16,7 @@
 #include <vector>
 
 #include "runtime/channel_command_client.h"
+#include "runtime/exit_codes.h"
 #include "runtime/process_options.h"
 
 namespace otaform::cli {
@@ -81,13 +81,12 @@ void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
       }
     }
   }
+  if (!domain) domain = runtime::resolve_domain(std::nullopt);
   if (!domain) {
-    const char* env = std::getenv("OTAFORM_DOMAIN");
-    if (env == nullptr || *env == '\0') {
-      throw std::runtime_error(
-          "which deployment? give --deployment DIR (the --out of `otaform run`) or --domain D");
-    }
-    domain = idl::domain_from_env();
+    throw CLI::RequiredError(
+        "which deployment? give --deployment DIR (the --out of `otaform run`) or --domain D (or "
+        "$OTAFORM_DOMAIN)",
+        CLI::ExitCodes::RequiredError);
   }
   req.domain = *domain;
   req.transport = idl::parse_transport(transport.empty() ? "shm" : transport);
@@ -126,24 +125,24 @@ int report(const InjectOptions& opt, const runtime::CommandRequest& req,
         std::printf("accepted: takes effect in run %u from round %u (t = %g s): %s\n", r.ack.run,
                     r.ack.applied_round, r.ack.applied_t, r.ack.event.c_str());
       }
-      return 0;
+      return runtime::kExitOk;
     case CommandStatus::kRefused:
       std::fprintf(stderr, "otaform inject: refused by the channel service: %s\n",
                    r.ack.reason.c_str());
-      return 1;
+      return runtime::kExitFailed;
     case CommandStatus::kNoChannel:
       std::fprintf(stderr,
                    "otaform inject: no channel service on DDS domain %d (transport %s) within "
                    "%g s: is the deployment running, on this domain and transport?\n",
                    req.domain, idl::transport_name(req.transport), opt.timeout_s);
-      return 3;
+      return runtime::kExitRefused;
     case CommandStatus::kNoAnswer:
       std::fprintf(stderr,
                    "otaform inject: the channel service on domain %d did not answer within %g s\n",
                    req.domain, opt.timeout_s);
-      return 3;
+      return runtime::kExitRefused;
   }
-  return 1;
+  return runtime::kExitFailed;
 }
 
 }  // namespace

@@ -20,6 +20,8 @@
 #include "cli/sim_command.h"
 #include "cli/sweep_command.h"
 #include "config/scenario_error.h"
+#include "runtime/exit_codes.h"
+#include "runtime/process_options.h"
 
 namespace {
 
@@ -39,7 +41,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   app.parse_complete_callback([&] { set_log_level(log_level); });
 
-  int exit_code = 0;
+  int exit_code = otaform::runtime::kExitOk;
   otaform::cli::add_sim_command(app, exit_code);
   otaform::cli::add_run_command(app, log_level, exit_code);
   otaform::cli::add_host_command(app, log_level, exit_code);
@@ -50,14 +52,14 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+  } catch (const CLI::ParseError& e) {  // also what a subcommand's checks throw
+    return otaform::runtime::usage_exit_code(app, e);
   } catch (const otaform::config::ScenarioError& e) {
     std::fprintf(stderr, "otaform: invalid scenario: %s\n", e.what());
-    return 2;
+    return otaform::runtime::kExitInvalidScenario;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "otaform: error: %s\n", e.what());
-    return 1;
+    return otaform::runtime::kExitFailed;
   }
   return exit_code;
 }

@@ -5,6 +5,7 @@
 #include "cli/common_options.h"
 #include "cli/launch_options.h"
 #include "deploy/local_launcher.h"
+#include "runtime/process_options.h"
 
 namespace otaform::cli {
 
@@ -24,6 +25,7 @@ void add_run_command(CLI::App& app, const std::string& log_level, int& exit_code
       ->check(CLI::IsMember({"shm", "udp_loopback"}));
   add_launch_options(*cmd, *launch);
   cmd->callback([common, launch, &log_level, &exit_code]() {
+    launch->domain = runtime::resolve_domain(launch->domain);  // unset: the launcher picks one
     const core::Scenario s = prepare_launch(*common, log_level, *launch);
     exit_code = deploy::launch_local(*launch, s);
   });

@@ -8,6 +8,7 @@
 
 #include "config/scenario_loader.h"
 #include "deploy/security.h"
+#include "runtime/exit_codes.h"
 
 namespace otaform::cli {
 
@@ -42,7 +43,7 @@ void add_security_command(CLI::App& app, int& exit_code) {
       throw CLI::RequiredError("--scenario F or --agents N");
     }
     deploy::init_security(opt->dir, n);
-    exit_code = 0;
+    exit_code = runtime::kExitOk;
   });
 }
 

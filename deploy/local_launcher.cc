@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "idl/participant_options.h"
 #include "runtime/exit_codes.h"
 #include "runtime/process_options.h"
 
@@ -251,18 +252,14 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   const auto n = static_cast<std::size_t>(core::max_agents(scenario));
   const std::vector<int> agents = opt.roles.agent_ids(n);
   const std::filesystem::path bin = opt.bin_dir.empty() ? self_dir() : opt.bin_dir;
+  // Before anything is created: a bad $OTAFORM_DOMAIN throws here (the CLI checks it earlier).
+  // Unset, concurrent launches rarely collide on a domain derived from the pid.
+  const int domain = opt.domain
+                         ? *opt.domain
+                         : idl::domain_from_env().value_or(1 + static_cast<int>(getpid() % 200));
   const std::filesystem::path logs = opt.out_dir / "logs";
   std::filesystem::create_directories(logs);
   const char* tag = opt.command.c_str();
-
-  int domain = 0;
-  if (opt.domain) {
-    domain = *opt.domain;
-  } else if (const char* env = std::getenv("OTAFORM_DOMAIN"); env != nullptr && *env != '\0') {
-    domain = std::stoi(env);
-  } else {
-    domain = 1 + static_cast<int>(getpid() % 200);  // concurrent launches rarely collide
-  }
 
   std::vector<std::string> common = {
       "--scenario",  std::filesystem::absolute(opt.scenario).string(),

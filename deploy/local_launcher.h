@@ -19,7 +19,7 @@ struct LaunchOptions {
   std::filesystem::path scenario;
   std::filesystem::path out_dir;
   std::optional<std::uint64_t> seed;
-  std::optional<int> domain;      ///< unset: $OTAFORM_DOMAIN, else one derived from the pid
+  std::optional<int> domain;  ///< unset: $OTAFORM_DOMAIN (idl::domain_from_env), else from the pid
   std::string transport = "shm";  ///< shm, udp_loopback (this host only), udp or default
   std::vector<std::string> peers;  ///< transport udp: unicast discovery peers (empty: multicast)
   RoleSet roles = RoleSet::everything();  ///< the processes this host starts
@@ -38,7 +38,8 @@ struct LaunchOptions {
 /// (runtime/exit_codes.h). With the orchestrator: its code, or 1 when another process failed
 /// first. Without it: 0 once every process has exited 0 (the orchestrator's "shutdown"), 1 as
 /// soon as one failed or was aborted (the orchestrator's "abort"). 130 on SIGINT / SIGTERM.
-/// Throws std::invalid_argument when options.roles names an agent the scenario does not have.
+/// Throws std::invalid_argument, before it creates or starts anything, when options.roles names an
+/// agent the scenario does not have or $OTAFORM_DOMAIN is needed and not 0..232.
 /// Process logs go to DIR/logs/<name>.log. With the orchestrator, DIR also gets its metrics and
 /// DIR/deployment.json, where the deployment runs ({"domain", "transport", "scenario",
 /// "launcher_pid", "host", "security", "peers"}), so that `otaform inject --deployment DIR` finds it.

@@ -26,7 +26,6 @@ namespace dds = eprosima::fastdds::dds;
 namespace {
 
 constexpr int kMaxSwarm = 65535;  // ids travel as uint16
-constexpr int kMaxDomain = 232;
 
 ParticipantOptions resolved(ParticipantOptions options) {
   if (options.name.empty()) {
@@ -37,7 +36,7 @@ ParticipantOptions resolved(ParticipantOptions options) {
         "ParticipantOptions.swarm_size = " + std::to_string(options.swarm_size) +
         ", expected 1 <= n <= " + std::to_string(kMaxSwarm));
   }
-  if (!options.domain) options.domain = domain_from_env();
+  if (!options.domain) options.domain = domain_from_env().value_or(0);
   if (*options.domain < 0 || *options.domain > kMaxDomain) {
     throw std::invalid_argument("ParticipantOptions.domain = " + std::to_string(*options.domain) +
                                 ", expected 0 <= domain <= " + std::to_string(kMaxDomain));

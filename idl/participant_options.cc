@@ -4,29 +4,30 @@
 #include <netdb.h>
 #include <sys/socket.h>
 
+#include <charconv>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
 namespace otaform::idl {
-namespace {
-
-/// Fast DDS maps domain d to UDP ports 7400 + 250 d + ...: 232 is the last domain below 65535.
-constexpr int kMaxDomain = 232;
-
-}  // namespace
-
-int domain_from_env() {
-  const char* text = std::getenv("OTAFORM_DOMAIN");
-  if (text == nullptr || *text == '\0') return 0;
-  char* end = nullptr;
-  const long domain = std::strtol(text, &end, 10);
-  if (*end != '\0' || domain < 0 || domain > kMaxDomain) {
+int parse_domain(std::string_view text, std::string_view source) {
+  long long domain = -1;
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(text.data(), end, domain);
+  // from_chars takes a leading '-' and reports an overflow of long long: both are out of range.
+  if (text.empty() || text.front() == '-' || stop != end || error != std::errc() || domain < 0 ||
+      domain > kMaxDomain) {
     throw std::invalid_argument(
-        "OTAFORM_DOMAIN = '" + std::string(text) +
+        std::string(source) + " = '" + std::string(text) +
         "', expected an integer 0 <= domain <= " + std::to_string(kMaxDomain));
   }
   return static_cast<int>(domain);
+}
+
+std::optional<int> domain_from_env() {
+  const char* text = std::getenv("OTAFORM_DOMAIN");
+  if (text == nullptr || *text == '\0') return std::nullopt;
+  return parse_domain(text, "OTAFORM_DOMAIN");
 }
 
 Transport parse_transport(const std::string& name) {

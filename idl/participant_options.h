@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace otaform::idl {
@@ -40,8 +41,15 @@ struct ParticipantOptions {
   std::optional<std::vector<std::string>> peers;
 };
 
-/// $OTAFORM_DOMAIN, or 0 when unset. Throws std::invalid_argument when it is not 0..232.
-int domain_from_env();
+/// The last DDS domain id: Fast DDS maps domain d to UDP ports 7400 + 250 d + ..., below 65535.
+inline constexpr int kMaxDomain = 232;
+/// A domain id as text: a decimal integer 0 <= d <= kMaxDomain (no sign, blanks or suffix).
+/// Throws std::invalid_argument naming `source`, the text and the range:
+/// "OTAFORM_DOMAIN = 'abc', expected an integer 0 <= domain <= 232".
+int parse_domain(std::string_view text, std::string_view source);
+/// $OTAFORM_DOMAIN by parse_domain, or nullopt when it is unset or empty. The one place that
+/// reads it: the launchers and the processes call it before anything starts.
+std::optional<int> domain_from_env();
 /// $OTAFORM_TRANSPORT, or kDefault when unset. Throws std::invalid_argument on unknown names.
 Transport transport_from_env();
 /// "default", "udp_loopback", "shm", "udp" -> Transport; throws std::invalid_argument otherwise.

@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
           [](std::string& v) { return otaform::runtime::real_time_factor_error(v); }, "FACTOR"));
   app.add_flag("--no-plots", no_plots, "Skip the PNG figures");
   app.add_flag("--no-progress", no_progress, "No progress bar");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = otaform::runtime::parse_command_line(app, argc, argv)) return *code;
   otaform::runtime::setup_logging("orchestrator", options.log_level);
   otaform::runtime::install_signal_handlers();
   return otaform::runtime::guarded_main("orchestrator", [&] {

@@ -18,6 +18,10 @@ inline constexpr int kExitOrphaned = 5;
 /// (Fast DDS 2.9 as Debian builds it asserts in participant teardown at times, seen with 100
 /// agents; runtime/process_options.h, arm_teardown_guard). The results stand: launchers warn.
 inline constexpr int kExitTeardownAbort = 6;
+/// A bad command-line option or environment variable (e.g. $OTAFORM_DOMAIN), refused before
+/// anything runs; the message names the option or variable, the value and what was expected
+/// (sysexits.h EX_USAGE). --help and --version exit kExitOk.
+inline constexpr int kExitUsage = 64;
 inline constexpr int kExitInterrupted = 130;  ///< a launcher stopped by SIGINT / SIGTERM
 
 }  // namespace otaform::runtime

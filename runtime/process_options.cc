@@ -4,16 +4,16 @@
 #include <unistd.h>
 
 #include <array>
-#include <cmath>
-#include <cstdlib>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
 
 #include "config/scenario_error.h"
 #include "config/scenario_loader.h"
 #include "idl/topics.h"
-#include "runtime/exit_codes.h"
 #include "runtime/exit_codes.h"
 
 namespace otaform::runtime {
@@ -43,6 +43,32 @@ void ProcessOptions::add_to(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.parse_complete_callback([this] { domain = resolve_domain(domain); });
+}
+
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return usage_exit_code(app, e);
+  }
+  return std::nullopt;
+}
+
+int usage_exit_code(const CLI::App& app, const CLI::ParseError& e) {
+  const int cli11 = app.exit(e);
+  // CLI::Success and the help / version requests are 0; CLI::RuntimeError carries its own code.
+  if (cli11 == 0) return kExitOk;
+  return e.get_name() == "RuntimeError" ? cli11 : kExitUsage;
+}
+
+std::optional<int> resolve_domain(const std::optional<int>& domain) {
+  if (domain) return domain;
+  try {
+    return idl::domain_from_env();
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError(e.what());
+  }
 }
 
 core::Scenario ProcessOptions::load() const { return config::load_scenario(scenario, seed); }

@@ -24,6 +24,8 @@ struct ProcessOptions {
   std::string security;            ///< DDS Security directory; empty: $OTAFORM_SECURITY_DIR, else none
   std::string log_level = "info";
 
+  /// Adds the options to `app` and, once it has parsed them, takes the domain from
+  /// $OTAFORM_DOMAIN when --domain is not given (resolve_domain: a bad value is a usage error).
   void add_to(CLI::App& app);
   /// Loads and validates the scenario (throws config::ScenarioError).
   core::Scenario load() const;
@@ -31,6 +33,18 @@ struct ProcessOptions {
   idl::ParticipantOptions participant(const core::Scenario& s, std::string name, std::string role,
                                       int id) const;
 };
+
+/// Parses the command line of an otaform executable: nullopt to go on, else the exit code once
+/// CLI11 has printed what it had to (usage_exit_code).
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
+/// Prints a CLI11 parse error (CLI::App::exit) and returns the exit code: kExitOk after --help
+/// and --version, kExitUsage for a bad option or environment variable (runtime/exit_codes.h).
+int usage_exit_code(const CLI::App& app, const CLI::ParseError& e);
+
+/// `domain` (a --domain option) when given, else $OTAFORM_DOMAIN (idl::domain_from_env), else
+/// nullopt. Throws CLI::ValidationError (a usage error) when $OTAFORM_DOMAIN is not 0..232:
+/// "OTAFORM_DOMAIN = 'abc', expected an integer 0 <= domain <= 232".
+std::optional<int> resolve_domain(const std::optional<int>& domain);
 
 /// Checks a --real-time-factor: empty when it is a number >= 0, else "--real-time-factor = -1,
 /// expected a number >= 0 (0: lockstep, 1: real time)".
