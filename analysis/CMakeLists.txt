@@ -5,6 +5,7 @@ find_package(Threads REQUIRED)
 add_library(otaform_analysis STATIC
   analyze.cc
   figures.cc
+  finish_output.cc
   report.cc
   run_data.cc
   run_theory.cc
@@ -14,4 +15,4 @@ add_library(otaform_analysis STATIC
 add_library(otaform::analysis ALIAS otaform_analysis)
 target_link_libraries(otaform_analysis
   PUBLIC otaform::core otaform::config otaform::output otaform::sim nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt Threads::Threads otaform_warnings)
+  PRIVATE fmt::fmt spdlog::spdlog Threads::Threads otaform_warnings)

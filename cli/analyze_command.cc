@@ -5,16 +5,10 @@
 #include <memory>
 
 #include "analysis/analyze.h"
-#include "cli/common_options.h"
+#include "analysis/finish_output.h"
+#include "runtime/exit_codes.h"
 
 namespace otaform::cli {
-
-void log_theory(const nlohmann::json& summary, const std::string& warnings) {
-  for (const auto& run : summary["runs"]) {
-    if (run.contains("theory")) spdlog::info("theory: {}", analysis::theory_line(run));
-  }
-  warn_plot_failures(warnings);
-}
 
 void add_analyze_command(CLI::App& app, int& exit_code) {
   struct Options {
@@ -38,9 +32,9 @@ void add_analyze_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("!--no-plots", opt->analyze.plots, "Skip the PNG figures");
   cmd->callback([opt, &exit_code]() {
     const auto result = analysis::analyze_directory(opt->dir, opt->analyze);
-    log_theory(result.summary, result.warnings);
+    analysis::log_theory(result.summary, result.warnings);
     spdlog::info("analyze: wrote {}/summary.json and report.html", opt->dir);
-    exit_code = 0;
+    exit_code = runtime::kExitOk;
   });
 }
 

@@ -1,9 +1,5 @@
 #include "cli/common_options.h"
 
-#include <spdlog/spdlog.h>
-
-#include <sstream>
-
 #include "config/scenario_loader.h"
 
 namespace otaform::cli {
@@ -20,21 +16,6 @@ void CommonOptions::add_to(CLI::App& cmd) {
 
 std::filesystem::path CommonOptions::out_dir(const core::Scenario& s) const {
   return out.empty() ? std::filesystem::path("out") / s.name : std::filesystem::path(out);
-}
-
-void log_run_summary(const nlohmann::json& run) {
-  spdlog::info("{}: {} (MSE {:.3e} -> {:.3e}), {} rounds, transmissions OTA {} vs node-to-node {}",
-               run["slug"].get<std::string>(), run["outcome"].get<std::string>(),
-               run["mse_initial"].get<double>(), run["mse_final"].get<double>(),
-               run["rounds"].get<int>(), run["transmissions"]["ota"].get<long long>(),
-               run["transmissions"]["node_to_node"].get<long long>());
-}
-
-void warn_plot_failures(const std::string& errors) {
-  std::istringstream lines(errors);
-  for (std::string line; std::getline(lines, line);) {
-    if (!line.empty()) spdlog::warn("plots: {}", line);
-  }
 }
 
 }  // namespace otaform::cli

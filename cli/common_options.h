@@ -4,7 +4,6 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -22,10 +21,5 @@ struct CommonOptions {
   /// --out, or out/<scenario name> by default.
   std::filesystem::path out_dir(const core::Scenario& s) const;
 };
-
-/// One log line per finished run: outcome, MSE change, transmissions.
-void log_run_summary(const nlohmann::json& run);
-/// Logs each plotting failure as a warning (plots are optional; the data files are written).
-void warn_plot_failures(const std::string& errors);
 
 }  // namespace otaform::cli

@@ -5,13 +5,13 @@
 #include <chrono>
 #include <memory>
 
-#include "analysis/analyze.h"
-#include "cli/analyze_command.h"
+#include "analysis/finish_output.h"
 #include "cli/common_options.h"
 #include "config/scenario_loader.h"
 #include "core/schedule.h"
 #include "output/output_directory.h"
 #include "output/progress.h"
+#include "runtime/exit_codes.h"
 #include "sim/simulator.h"
 
 namespace otaform::cli {
@@ -34,20 +34,14 @@ int run_sim(const CommonOptions& opt) {
             .count();
     const auto summary = out.end_run({{"wall_ms", ms}});
     progress.finish(summary["outcome"].get<std::string>());
-    log_run_summary(summary);
+    analysis::log_run_summary(summary);
   }
   const double total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   out.summary().set("wall_ms", total_ms);
-  warn_plot_failures(out.finish(opt.plots));
-  try {  // the theory is an addition: its failure must not fail a finished run
-    const auto analyzed = analysis::finish_analysis(out_dir, scenario, opt.plots);
-    log_theory(analyzed.summary, analyzed.warnings);
-  } catch (const std::exception& e) {
-    spdlog::warn("analysis of {} failed: {}", out_dir.string(), e.what());
-  }
-  spdlog::info("sim: done in {:.1f} ms; wrote {}", total_ms, out.summary().path().string());
-  return 0;
+  spdlog::info("sim: {} runs in {:.1f} ms", scenario.runs.size(), total_ms);
+  analysis::finish_output(out, scenario, opt.plots);
+  return runtime::kExitOk;
 }
 
 }  // namespace

@@ -5,9 +5,10 @@
 #include <memory>
 #include <thread>
 
+#include "analysis/finish_output.h"
 #include "analysis/sweep.h"
-#include "cli/common_options.h"
 #include "output/progress.h"
+#include "runtime/exit_codes.h"
 
 namespace otaform::cli {
 namespace {
@@ -41,14 +42,14 @@ int run_sweep_command(const SweepOptions& opt) {
       spdlog::warn("sweep point failed: {}", row.error);
     }
   }
-  if (opt.plots) warn_plot_failures(analysis::plot_heatmap(out, spec, result));
+  if (opt.plots) analysis::warn_plot_failures(analysis::plot_heatmap(out, spec, result));
   spdlog::info(
       "sweep: {} points in {:.2f} s wall on {} threads; the points' own times sum to {:.2f} s "
       "(parallel efficiency: {:.2f}x of one thread's work per wall second)",
       result.rows.size(), result.wall_s, result.threads, result.job_s,
       result.wall_s > 0 ? result.job_s / result.wall_s : 0.0);
   spdlog::info("sweep: wrote {}/sweep.csv{}", out.string(), opt.plots ? " and heatmap.png" : "");
-  return failed == 0 ? 0 : 1;
+  return failed == 0 ? runtime::kExitOk : runtime::kExitFailed;
 }
 
 }  // namespace
