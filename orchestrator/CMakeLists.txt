@@ -1,2 +1,10 @@
+# otaform::orchestrator: the round loop's parts without DDS (the clock, the instant assembler),
+# unit-tested in tests/orchestrator; otaform-orchestrator adds the DDS node around them.
+add_library(otaform_orchestrator STATIC instant_assembler.cc tick_clock.cc)
+add_library(otaform::orchestrator ALIAS otaform_orchestrator)
+target_link_libraries(otaform_orchestrator
+  PUBLIC otaform::core otaform::output nlohmann_json::nlohmann_json
+  PRIVATE fmt::fmt otaform_warnings)
+
 add_executable(otaform-orchestrator main.cc orchestrator_node.cc)
-target_link_libraries(otaform-orchestrator PRIVATE otaform::runtime otaform::output otaform::analysis fmt::fmt otaform_warnings)
+target_link_libraries(otaform-orchestrator PRIVATE otaform::orchestrator otaform::runtime otaform::output otaform::analysis fmt::fmt otaform_warnings)

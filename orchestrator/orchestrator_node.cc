@@ -4,16 +4,19 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <sstream>
+#include <optional>
 #include <thread>
+#include <variant>
 
-#include "analysis/analyze.h"
+#include "analysis/finish_output.h"
 #include "config/channel_command.h"
-#include "core/overloaded.h"
 #include "idl/topics.h"
 #include "idl/validate.h"
+#include "orchestrator/instant_assembler.h"
+#include "orchestrator/tick_clock.h"
 #include "output/progress.h"
 #include "runtime/agent_readers.h"
+#include "runtime/exit_codes.h"
 
 namespace otaform::orchestrator {
 namespace {
@@ -23,32 +26,41 @@ double ms_between(std::chrono::steady_clock::time_point a,
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-/// What the orchestrator holds of one instant until it can record it.
-struct InstantData {
-  std::vector<std::optional<idl::AgentReportMsg>> reports;  ///< AgentReport(k) per agent
-  int received = 0;
-  std::optional<idl::ChannelReportMsg> report;
-  std::chrono::steady_clock::time_point tick_sent{};
-  double latency_ms = -1.0;
-};
-
-/// Appends the injections a ChannelReport carries (JSON array text, empty for none) to `out`,
-/// each with the round and time at which it took effect.
-void record_injections(const std::string& injected, int k, double t, nlohmann::json& out) {
-  if (injected.empty()) return;
-  const auto list = nlohmann::json::parse(injected, nullptr, false);
-  if (!list.is_array()) {
-    spdlog::warn("round {}: unreadable injection record from the channel: {}", k, injected);
-    return;
+/// Validates a report (a rejection is logged) and hands it to `assembler`. Returns k when it is
+/// a new ChannelReport(k): round k is complete.
+std::optional<int> take_in(const idl::AgentReportMsg& m, InstantAssembler& assembler,
+                           const idl::ReceiveContext& context,
+                           std::chrono::steady_clock::time_point) {
+  if (auto why = idl::reject_reason(m, context)) {
+    spdlog::warn("rejected agent report: {}", *why);
+  } else {
+    assembler.add(m);
   }
-  for (nlohmann::json entry : list) {
-    if (!entry.is_object()) continue;
-    entry["applied_round"] = k;
-    entry["applied_t"] = t;
-    spdlog::info("round {} (t = {}): injection {} #{} took effect: {}", k, t,
+  return std::nullopt;
+}
+
+std::optional<int> take_in(const idl::ChannelReportMsg& m, InstantAssembler& assembler,
+                           const idl::ReceiveContext& context,
+                           std::chrono::steady_clock::time_point now) {
+  if (auto why = idl::reject_reason(m, context)) {
+    spdlog::warn("rejected channel report: {}", *why);
+    return std::nullopt;
+  }
+  if (assembler.add(m, now) != InstantAssembler::Added::kNew) return std::nullopt;
+  return static_cast<int>(m.round);
+}
+
+/// Logs what otaform inject changed in instant k (the record of it goes to summary.json).
+void log_injections(const AssembledInstant& ready) {
+  const output::InstantRecord& rec = ready.record;
+  if (!ready.unreadable_injections.empty()) {
+    spdlog::warn("round {}: unreadable injection record from the channel: {}", rec.k,
+                 ready.unreadable_injections);
+  }
+  for (const nlohmann::json& entry : ready.injections) {
+    spdlog::info("round {} (t = {}): injection {} #{} took effect: {}", rec.k, rec.t,
                  entry.value("issuer", std::string("?")), entry.value("seq", 0),
                  entry.value("event", nlohmann::json()).dump());
-    out.push_back(std::move(entry));
   }
 }
 
@@ -128,7 +140,7 @@ int OrchestratorNode::run() {
     spdlog::error("{}", err);
     node_->publish_status("failed", err);
     send_control("abort");  // whoever did come up goes home
-    return kHandshakeFailed;
+    return runtime::kExitRefused;
   }
   const auto start = Clock::now();
   output::OutputDirectory out(options_.out_dir, scenario_, "run");
@@ -145,28 +157,14 @@ int OrchestratorNode::run() {
     send_control("abort");
     spdlog::error("{}", error);
     node_->publish_status("failed", error);
-    return kRunFailed;
+    return runtime::kExitFailed;
   }
-  {
-    std::istringstream lines(out.finish(options_.plots));
-    for (std::string line; std::getline(lines, line);) {
-      if (!line.empty()) spdlog::warn("plots: {}", line);
-    }
-  }
-  try {  // the theory is an addition: its failure must not fail a finished run
-    const auto analyzed = analysis::finish_analysis(options_.out_dir, ran_, options_.plots);
-    for (const auto& run : analyzed.summary["runs"]) {
-      spdlog::info("theory: {}", analysis::theory_line(run));
-    }
-  } catch (const std::exception& e) {
-    spdlog::warn("analysis of {} failed: {}", options_.out_dir.string(), e.what());
-  }
+  analysis::finish_output(out, ran_, options_.plots);
   // Shutdown goes out last, once everything is on disk: a process that fails in its own
   // teardown cannot cost the run its results (the launcher then only warns).
   send_control("shutdown");
   runtime::arm_teardown_guard();
   node_->publish_status("done");
-  spdlog::info("wrote {}", out.summary().path().string());
   // Leave the domain last, once the others have: Fast DDS 2.9 (Debian builds it with assertions)
   // aborted this process in its own teardown while it was still removing a hundred departing
   // participants ("GUID_t::unknown() != remote_participant->m_guid", PDP.cpp). Agents leave a
@@ -176,7 +174,7 @@ int OrchestratorNode::run() {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  return kOk;
+  return runtime::kExitOk;
 }
 
 void OrchestratorNode::send_control(const std::string& command) {
@@ -202,148 +200,60 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
   const core::RunSpec& spec = scenario_.runs[index];
   const int n = static_cast<int>(spec.agents.size());
   const core::Schedule schedule(spec.timing, spec.seed);
-  const int rounds = schedule.rounds();
   output::RunRecorder& recorder = out.begin_run(spec);
-  output::Progress progress(spec.slug, rounds, false);
-  nlohmann::json injections = nlohmann::json::array();
+  output::Progress progress(spec.slug, schedule.rounds(), false);
   if (!options_.progress) progress.finish();
+  InstantAssembler assembler(spec, index, schedule);
+  TickClock clock(schedule, options_.real_time_factor);
 
-  std::map<int, InstantData> instants;
-  auto instant = [&](int k) -> InstantData& {
-    auto [it, fresh] = instants.try_emplace(k);
-    if (fresh) it->second.reports.resize(static_cast<std::size_t>(n));
-    return it->second;
-  };
-  int next_record = 0;
   const auto run_start = Clock::now();
   auto last_progress = run_start;
-  // Tick(k) of a paced run waits for start + t_k / factor (lockstep: it goes out at once).
-  int due_tick = -1;  ///< a paced tick waiting for its time, -1 = none
-  auto due_at = [&](int k) {
-    return run_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                           (schedule.t(k) - schedule.t(0)) / options_.real_time_factor));
-  };
-  auto send_tick = [&](int k) {
-    instant(k).tick_sent = Clock::now();
-    publish_tick(index, schedule, k);
-    last_progress = instant(k).tick_sent;
-  };
-  send_tick(0);
-
-  auto complete = [&](int k) {
-    auto it = instants.find(k);
-    return it != instants.end() && it->second.received == n;
-  };
-  auto record_ready = [&]() {
-    while (next_record <= rounds) {
-      const int k = next_record;
-      const bool last = k == rounds;
-      if (!complete(k) || (!last && (!complete(k + 1) || !instants[k].report))) return;
-      InstantData& d = instants[k];
-      const InstantData* next = last ? &d : &instants[k + 1];
-      output::InstantRecord rec;
-      rec.k = k;
-      rec.t = schedule.t(k);
-      for (int i = 0; i < n; ++i) {
-        const idl::AgentReportMsg& b = *d.reports[i];
-        rec.agents.push_back({b.position, b.heading, next->reports[i]->reference,
-                              spec.agents[static_cast<std::size_t>(i)].displacement});
-      }
-      if (!last) {
-        rec.weights = d.report->h;
-        rec.active_links = static_cast<int>(d.report->active_links);
-        rec.hull_excess = d.report->hull_excess;
-        rec.channel_events = static_cast<int>(d.report->events);
-        rec.latency_ms = d.latency_ms;
-        record_injections(d.report->injected, k, rec.t, injections);
-      }
-      recorder.record(rec);
-      instants.erase(k);
-      ++next_record;
-      progress.update(std::min(next_record, rounds));
+  clock.start(run_start);
+  auto send_due_ticks = [&] {
+    while (const auto k = clock.take_due(Clock::now())) {
+      last_progress = Clock::now();
+      assembler.tick_sent(*k, last_progress);
+      publish_tick(index, schedule, *k);
     }
   };
-
-  while (next_record <= rounds) {
+  // Until every instant is recorded and the last tick (a paced one may wait for its time) is out.
+  while (!assembler.done() || !clock.all_sent()) {
     if (runtime::stop_requested()) return "interrupted";
+    send_due_ticks();
     auto wait = std::chrono::duration_cast<Clock::duration>(std::chrono::milliseconds(50));
-    if (due_tick >= 0) {
-      const auto until = due_at(due_tick) - Clock::now();
-      if (until <= Clock::duration::zero()) {
-        send_tick(due_tick);
-        due_tick = -1;
-      } else {
-        wait = std::min(wait, until);
-      }
-    }
-    auto event = inbox_.pop_for(std::chrono::duration_cast<std::chrono::milliseconds>(wait));
+    if (const auto due = clock.next_due()) wait = std::clamp(*due - Clock::now(), {}, wait);
+    const auto event = inbox_.pop_for(std::chrono::duration_cast<std::chrono::milliseconds>(wait));
     const auto now = Clock::now();
     if (!event) {
-      if (due_tick >= 0) continue;  // pacing, not a stall
-      if (now - last_progress < options_.round_timeout) continue;
-      std::vector<std::string> missing;
-      auto it = instants.find(next_record);
-      for (int i = 0; i < n; ++i) {
-        if (it == instants.end() || !it->second.reports[i])
-          missing.push_back("agent-" + std::to_string(i));
-      }
-      return fmt::format("run {} stalled at instant {}: nothing for {} s; no report from [{}]{}",
-                         spec.slug, next_record, options_.round_timeout.count() / 1000.0,
-                         join(missing), missing.empty() ? " (channel report missing)" : "");
+      if (clock.next_due() || now - last_progress < options_.round_timeout) continue;
+      return fmt::format("run {} stalled at instant {}: nothing for {} s; {}", spec.slug,
+                         assembler.next_instant(), options_.round_timeout.count() / 1000.0,
+                         assembler.missing());
     }
     last_progress = now;
-    std::visit(core::Overloaded{
-                   [&](const idl::AgentReportMsg& m) {
-                     if (auto why = idl::reject_reason(
-                             m, {n, {index, static_cast<std::uint32_t>(next_record)}, -1})) {
-                       spdlog::warn("rejected agent report: {}", *why);
-                       return;
-                     }
-                     if (m.run != index || static_cast<int>(m.round) > rounds) return;
-                     InstantData& d = instant(static_cast<int>(m.round));
-                     if (d.reports[m.agent]) return;  // duplicate
-                     d.reports[m.agent] = m;
-                     ++d.received;
-                   },
-                   [&](const idl::ChannelReportMsg& m) {
-                     if (auto why = idl::reject_reason(
-                             m, {n, {index, static_cast<std::uint32_t>(next_record)}, -1})) {
-                       spdlog::warn("rejected channel report: {}", *why);
-                       return;
-                     }
-                     if (m.run != index || static_cast<int>(m.round) >= rounds) return;
-                     const int k = static_cast<int>(m.round);
-                     InstantData& d = instant(k);
-                     if (d.report) return;
-                     d.report = m;
-                     d.latency_ms = ms_between(d.tick_sent, now);
-                     if (options_.real_time_factor > 0.0 && due_at(k + 1) > now) {
-                       due_tick = k + 1;
-                     } else {
-                       send_tick(k + 1);
-                     }
-                   },
-               },
-               *event);
-    record_ready();
-  }
-  // The last instant is recorded from the agents' reports; a paced final tick may still wait.
-  if (due_tick >= 0) {
-    std::this_thread::sleep_until(due_at(due_tick));
-    send_tick(due_tick);
+    const idl::ReceiveContext context{
+        n, {index, static_cast<std::uint32_t>(assembler.next_instant())}, -1};
+    const auto complete =
+        std::visit([&](const auto& m) { return take_in(m, assembler, context, now); }, *event);
+    if (complete) {
+      clock.round_complete(*complete);
+      send_due_ticks();  // Tick(k+1) first: the agents integrate while instant k is written
+    }
+    while (const auto ready = assembler.pop_ready()) {
+      log_injections(*ready);
+      recorder.record(ready->record);
+      progress.update(std::min(assembler.next_instant(), schedule.rounds()));
+    }
   }
   progress.finish();
   const double wall_ms = ms_between(run_start, Clock::now());
-  nlohmann::json extra = {
-      {"wall_ms", wall_ms}, {"dds_traffic", collect_traffic(index)}, {"injections", injections}};
+  nlohmann::json extra = {{"wall_ms", wall_ms},
+                          {"dds_traffic", collect_traffic(index)},
+                          {"injections", assembler.injections()}};
   if (options_.real_time_factor > 0.0) extra["real_time_factor"] = options_.real_time_factor;
   const nlohmann::json summary = out.end_run(extra);
-  add_to_record(index, injections);
-  spdlog::info("{}: {} (MSE {:.3e} -> {:.3e}), {} rounds in {:.0f} ms, OTA {} vs node-to-node {}",
-               spec.slug, summary["outcome"].get<std::string>(),
-               summary["mse_initial"].get<double>(), summary["mse_final"].get<double>(), rounds,
-               wall_ms, summary["transmissions"]["ota"].get<long long>(),
-               summary["transmissions"]["node_to_node"].get<long long>());
+  add_to_record(index, assembler.injections());
+  analysis::log_run_summary(summary);
   return "";
 }
 

@@ -11,6 +11,8 @@
 /// AgentReport(k+1) (which carries r_k+, the reference held over (t_k, t_{k+1}]) are in.
 /// Injections (otaform inject) reach it through the ChannelReport of the round where they take
 /// effect: rounds.csv counts them (channel_events), summary.json lists them (injections).
+/// The round loop here does the DDS I/O only: TickClock says when Tick(k) is due, InstantAssembler
+/// turns the reports into records and names what a stalled round waits for.
 
 #include <atomic>
 #include <chrono>
@@ -44,12 +46,11 @@ struct OrchestratorOptions {
   double real_time_factor = 0.0;
 };
 
-/// Exit codes of the orchestrator (and of `otaform run`).
-enum ExitCode : int { kOk = 0, kRunFailed = 1, kBadScenario = 2, kHandshakeFailed = 3 };
-
 class OrchestratorNode {
  public:
   OrchestratorNode(const runtime::ProcessOptions& process, OrchestratorOptions options);
+  /// Every run of the scenario; the exit code (runtime/exit_codes.h): kExitOk, kExitRefused when
+  /// the handshake fails, kExitFailed when a run does.
   int run();
 
  private:

@@ -1,11 +1,13 @@
 /// System tests of the distributed runtime: real otaform / otaform-* processes over real Fast DDS.
-/// Every test uses its own DDS domain (140..169 are reserved for runtime_* tests) so that
-/// ctest -j can run them side by side. Scenarios live in tests/system/scenarios/runtime_*.json.
+/// Every test uses its own DDS domain (140..169 are reserved for runtime_* tests; 190 and 191 are
+/// this file's too) so that ctest -j can run them side by side. Scenarios live in
+/// tests/system/scenarios/runtime_*.json.
 ///
 /// Covers: sim/run equivalence on a short horizon (mixed models, fixed and random T), node-to-node
 /// equivalence, the orchestrator refusing a scenario-hash mismatch and a missing agent inside its
 /// discovery timeout, the launcher leaving no process behind after success, a killed child and
-/// SIGINT, and a bad scenario refused before any process starts.
+/// SIGINT, a bad scenario, a bad $OTAFORM_DOMAIN and bad options refused before any process
+/// starts (exit 64), and a stalled round naming the agent it waits for.
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -444,6 +446,150 @@ TEST(RuntimeLauncher, BadScenarioExits2WithoutStartingProcesses) {
   EXPECT_FALSE(child_seen);
   EXPECT_FALSE(fs::exists(dir.path() / "out" / "logs"));
   EXPECT_TRUE(wait_no_leftovers(launcher.pid(), kDomain, milliseconds(200)).empty());
+}
+
+// --- bad command lines and environments -----------------------------------------------------
+
+constexpr int kExitUsage = 64;  // runtime/exit_codes.h
+
+/// Runs `args` with `env` to completion while watching for children: its exit code and output,
+/// and whether it ever had a child process.
+struct Refusal {
+  int code = 0;
+  std::string output;
+  bool child_seen = false;
+};
+Refusal refused(std::vector<std::string> args, const fs::path& log,
+                const std::vector<std::string>& env = {}) {
+  Child child(std::move(args), log, env);
+  Refusal r;
+  const auto deadline = Clock::now() + milliseconds(10000);
+  while (child.running() && Clock::now() < deadline) {
+    if (!children_of(child.pid()).empty()) r.child_seen = true;
+    std::this_thread::sleep_for(milliseconds(5));
+  }
+  r.code = child.wait(milliseconds(1000));
+  r.output = child.output();
+  return r;
+}
+
+TEST(RuntimeLauncher, BadDomainEnvironmentRefusedBeforeAnyProcessStarts) {
+  TempDir dir("domain_env");
+  for (const std::string value : {"abc", "500", "-1", "4294967297"}) {
+    SCOPED_TRACE("OTAFORM_DOMAIN=" + value);
+    const fs::path out = dir.path() / ("out_" + value);
+    // No --domain: the launcher takes $OTAFORM_DOMAIN.
+    const Refusal r = refused({kBin + "/otaform", "run", scenario("runtime_short.json"), "--out",
+                               out.string(), "--transport", "shm", "--no-plots"},
+                              out.string() + ".log", {"OTAFORM_DOMAIN=" + value});
+    EXPECT_EQ(r.code, kExitUsage) << r.output;
+    EXPECT_NE(
+        r.output.find("OTAFORM_DOMAIN = '" + value + "', expected an integer 0 <= domain <= 232"),
+        std::string::npos)
+        << r.output;
+    EXPECT_FALSE(r.child_seen) << r.output;
+    EXPECT_FALSE(fs::exists(out / "logs")) << "the launcher started";
+    EXPECT_FALSE(fs::exists(out / "deployment.json"));
+  }
+  // --domain wins over the environment, which is then not read: the run goes ahead.
+  const fs::path out = dir.path() / "given";
+  auto args = common_run_args("runtime_short.json", out, 191);
+  const Refusal ok = refused(args, out.string() + ".log", {"OTAFORM_DOMAIN=abc"});
+  EXPECT_EQ(ok.code, 0) << ok.output;
+}
+
+TEST(RuntimeLauncher, EveryEntryPointRefusesABadDomainEnvironment) {
+  TempDir dir("domain_env_all");
+  const std::string file = scenario("runtime_short.json");
+  const std::string out = (dir.path() / "out").string();
+  const std::vector<std::vector<std::string>> commands = {
+      {kBin + "/otaform", "host", file, "--roles", "channel", "--transport", "shm", "--out", out},
+      {kBin + "/otaform", "inject", R"({"coefficients": {"kind": "rayleigh"}})", "--timeout", "1"},
+      {kBin + "/otaform-agent", "--scenario", file, "--id", "0", "--transport", "shm"},
+      {kBin + "/otaform-channel", "--scenario", file, "--transport", "shm"},
+      {kBin + "/otaform-orchestrator", "--scenario", file, "--out", out, "--transport", "shm"},
+  };
+  int index = 0;
+  for (const auto& command : commands) {
+    SCOPED_TRACE(command[0] + " " + command[1]);
+    const Refusal r =
+        refused(command, dir.path() / (std::to_string(index++) + ".log"), {"OTAFORM_DOMAIN=500"});
+    EXPECT_EQ(r.code, kExitUsage) << r.output;
+    EXPECT_NE(r.output.find("OTAFORM_DOMAIN = '500', expected an integer 0 <= domain <= 232"),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(r.child_seen) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "out" / "logs"));
+}
+
+TEST(RuntimeLauncher, BadOptionsExitWithTheUsageCode) {
+  TempDir dir("usage");
+  const std::string file = scenario("runtime_short.json");
+  struct Case {
+    std::vector<std::string> args;
+    int code;
+  };
+  const std::vector<Case> cases = {
+      {{kBin + "/otaform", "run", file, "--seed", "-1"}, kExitUsage},
+      {{kBin + "/otaform", "run", file, "--domain", "233"}, kExitUsage},
+      {{kBin + "/otaform", "no-such-command"}, kExitUsage},
+      {{kBin + "/otaform", "inject"}, kExitUsage},                  // no event
+      {{kBin + "/otaform-agent", "--scenario", file}, kExitUsage},  // no --id
+      {{kBin + "/otaform-channel", "--scenario", file, "--transport", "carrier-pigeon"},
+       kExitUsage},
+      {{kBin + "/otaform-orchestrator", "--scenario", file, "--out", (dir.path() / "o").string(),
+        "--real-time-factor", "-1"},
+       kExitUsage},
+      {{kBin + "/otaform", "--help"}, 0},
+      {{kBin + "/otaform", "run", "--help"}, 0},
+      {{kBin + "/otaform-agent", "--help"}, 0},
+  };
+  int index = 0;
+  for (const auto& c : cases) {
+    std::string line;
+    for (const auto& a : c.args) line += " " + a;
+    SCOPED_TRACE(line);
+    const Refusal r = refused(c.args, dir.path() / (std::to_string(index++) + ".log"));
+    EXPECT_EQ(r.code, c.code) << r.output;
+    EXPECT_FALSE(r.child_seen) << r.output;
+  }
+}
+
+// --- a stalled round ------------------------------------------------------------------------
+
+TEST(RuntimeLauncher, StalledRoundNamesTheStoppedAgent) {
+  constexpr int kDomain = 190;
+  TempDir dir("stopped");
+  LongRun run(dir, kDomain);
+  Child& launcher = run.launcher;
+  ASSERT_EQ(run.kids.size(), 6u) << describe(run.kids) << launcher.output();
+  ASSERT_TRUE(fs::exists(run.rounds)) << "run never started\n" << launcher.output();
+  pid_t victim = -1;
+  for (const auto& p : run.kids) {
+    for (std::size_t i = 0; i + 1 < p.argv.size(); ++i) {
+      if (p.argv[i] == "--id" && p.argv[i + 1] == "1") victim = p.pid;
+    }
+  }
+  ASSERT_GT(victim, 0) << describe(run.kids);
+  // Stopped, not gone: its DDS participant stays matched, only its reports stop.
+  ASSERT_EQ(::kill(victim, SIGSTOP), 0);
+  const auto stopped = Clock::now();
+  const int rc = launcher.wait(milliseconds(20000));
+  const double elapsed = std::chrono::duration<double>(Clock::now() - stopped).count();
+  ::kill(victim, SIGKILL);  // in case the launcher left it
+  const std::string out = launcher.output();
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_GE(elapsed, 5.0 - 0.5) << out;  // --round-timeout 5
+  const auto stall = out.find("stalled at instant");
+  ASSERT_NE(stall, std::string::npos) << out;
+  const std::string message = out.substr(stall, out.find('\n', stall) - stall);
+  EXPECT_NE(message.find("from agent-1"), std::string::npos) << message;
+  EXPECT_EQ(message.find("agent-0"), std::string::npos) << message;
+  EXPECT_EQ(message.find("ChannelReport"), std::string::npos) << message;
+  const auto left = wait_no_leftovers(launcher.pid(), kDomain, milliseconds(1000));
+  EXPECT_TRUE(left.empty()) << describe(left);
+  EXPECT_TRUE(still_alive(run.seen).empty());
 }
 
 }  // namespace

@@ -1,0 +1,139 @@
+#include "orchestrator/instant_assembler.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <utility>
+
+namespace otaform::orchestrator {
+
+InstantAssembler::InstantAssembler(const core::RunSpec& spec, std::uint32_t run,
+                                   const core::Schedule& schedule)
+    : spec_(spec),
+      run_(run),
+      schedule_(schedule),
+      n_(static_cast<int>(spec.agents.size())),
+      rounds_(schedule.rounds()) {}
+
+InstantAssembler::Pending& InstantAssembler::pending(int k) {
+  auto [it, fresh] = pending_.try_emplace(k);
+  if (fresh) it->second.reports.resize(static_cast<std::size_t>(n_));
+  return it->second;
+}
+
+void InstantAssembler::tick_sent(int k, Clock::time_point at) {
+  if (k >= next_ && k <= rounds_) pending(k).tick_sent = at;
+}
+
+InstantAssembler::Added InstantAssembler::add(const idl::AgentReportMsg& report) {
+  const int k = static_cast<int>(report.round);
+  if (report.run != run_ || k < next_ || k > rounds_ || report.agent < 0 || report.agent >= n_) {
+    return Added::kIgnored;
+  }
+  Pending& p = pending(k);
+  auto& slot = p.reports[static_cast<std::size_t>(report.agent)];
+  if (slot) return Added::kDuplicate;
+  slot = report;
+  ++p.received;
+  return Added::kNew;
+}
+
+InstantAssembler::Added InstantAssembler::add(const idl::ChannelReportMsg& report,
+                                              Clock::time_point at) {
+  const int k = static_cast<int>(report.round);
+  if (report.run != run_ || k < next_ || k >= rounds_) return Added::kIgnored;
+  Pending& p = pending(k);
+  if (p.channel) return Added::kDuplicate;
+  p.channel = report;
+  if (p.tick_sent)
+    p.latency_ms = std::chrono::duration<double, std::milli>(at - *p.tick_sent).count();
+  return Added::kNew;
+}
+
+bool InstantAssembler::agents_complete(int k) const {
+  const auto it = pending_.find(k);
+  return it != pending_.end() && it->second.received == n_;
+}
+
+std::optional<AssembledInstant> InstantAssembler::pop_ready() {
+  if (done()) return std::nullopt;
+  const int k = next_;
+  const bool last = k == rounds_;
+  if (!agents_complete(k)) return std::nullopt;
+  if (!last && (!pending_.at(k).channel || !agents_complete(k + 1))) return std::nullopt;
+  AssembledInstant ready = assemble(k);
+  pending_.erase(k);
+  ++next_;
+  return ready;
+}
+
+AssembledInstant InstantAssembler::assemble(int k) {
+  const bool last = k == rounds_;
+  const Pending& d = pending_.at(k);
+  const Pending& next = last ? d : pending_.at(k + 1);  // r_k+ comes with AgentReport(k+1)
+  AssembledInstant out;
+  output::InstantRecord& rec = out.record;
+  rec.k = k;
+  rec.t = schedule_.t(k);
+  rec.agents.reserve(static_cast<std::size_t>(n_));
+  for (std::size_t i = 0; i < static_cast<std::size_t>(n_); ++i) {
+    const idl::AgentReportMsg& at_k = *d.reports[i];
+    rec.agents.push_back(
+        {at_k.position, at_k.heading, next.reports[i]->reference, spec_.agents[i].displacement});
+  }
+  if (last) return out;
+  const idl::ChannelReportMsg& channel = *d.channel;
+  rec.weights = channel.h;
+  rec.active_links = static_cast<int>(channel.active_links);
+  rec.hull_excess = channel.hull_excess;
+  rec.channel_events = static_cast<int>(channel.events);
+  rec.latency_ms = d.latency_ms;
+  if (channel.injected.empty()) return out;
+  const auto list = nlohmann::json::parse(channel.injected, nullptr, false);
+  if (!list.is_array()) {
+    out.unreadable_injections = channel.injected;
+    return out;
+  }
+  for (nlohmann::json entry : list) {
+    if (!entry.is_object()) continue;
+    entry["applied_round"] = k;
+    entry["applied_t"] = rec.t;
+    out.injections.push_back(entry);
+    injections_.push_back(std::move(entry));
+  }
+  return out;
+}
+
+std::string InstantAssembler::agents_missing(int k) const {
+  const auto it = pending_.find(k);
+  std::vector<std::string> names;
+  for (int i = 0; i < n_; ++i) {
+    if (it == pending_.end() || !it->second.reports[static_cast<std::size_t>(i)]) {
+      names.push_back("agent-" + std::to_string(i));
+    }
+  }
+  if (n_ > 1 && static_cast<int>(names.size()) == n_) {
+    return fmt::format("any of the {} agents", n_);
+  }
+  return fmt::format("{}", fmt::join(names, ", "));
+}
+
+std::string InstantAssembler::missing() const {
+  if (done()) return "";
+  const int k = next_;
+  if (!agents_complete(k)) return fmt::format("no AgentReport({}) from {}", k, agents_missing(k));
+  if (k == rounds_) return "";  // complete: pop_ready() has it
+  if (!pending_.at(k).channel) {
+    return fmt::format(
+        "no ChannelReport({0}) from the channel service (every AgentReport({0}) "
+        "is in)",
+        k);
+  }
+  if (!agents_complete(k + 1)) {
+    return fmt::format("no AgentReport({}) from {} (it carries the reference held after t_{})",
+                       k + 1, agents_missing(k + 1), k);
+  }
+  return "";
+}
+
+}  // namespace otaform::orchestrator

@@ -1,0 +1,94 @@
+#pragma once
+/// Turns the reports of one run into output::InstantRecords, in order of k, apart from DDS: the
+/// orchestrator's round loop hands it every report that passed idl/validate.h and records what
+/// it gives back.
+///
+/// Instant k < K is complete with AgentReport(k) of every agent (p_i,k, th_i,k), ChannelReport(k)
+/// (H_k, active links, hull excess, channel events, injections) and AgentReport(k+1) of every
+/// agent, which carries r_i,k+, the reference held over (t_k, t_{k+1}]. The final instant K is
+/// complete with AgentReport(K) of every agent (no round follows it).
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/scenario.h"
+#include "core/schedule.h"
+#include "idl/messages.h"
+#include "output/run_record.h"
+
+namespace otaform::orchestrator {
+
+/// An instant ready to record, with the injections (otaform inject) that took effect in it.
+struct AssembledInstant {
+  output::InstantRecord record;
+  /// ChannelReport(k).injected, each entry with applied_round = k and applied_t = t_k added.
+  nlohmann::json injections = nlohmann::json::array();
+  /// ChannelReport(k).injected when it is not a JSON array (then left out), else empty.
+  std::string unreadable_injections;
+};
+
+class InstantAssembler {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  /// What add() did with a report.
+  enum class Added {
+    kNew,        ///< kept for its instant
+    kDuplicate,  ///< that agent's (or the channel's) report of that round is already in
+    kIgnored,    ///< another run, a round out of 0..K (0..K-1 for the channel), one already
+                 ///< recorded, or an agent id out of 0..n-1
+  };
+
+  /// Run `run` of a scenario; `spec` and `schedule` (K = schedule.rounds()) must outlive this.
+  InstantAssembler(const core::RunSpec& spec, std::uint32_t run, const core::Schedule& schedule);
+
+  /// Tick(k) went out at `at`: round k's latency runs from there to ChannelReport(k).
+  void tick_sent(int k, Clock::time_point at);
+  Added add(const idl::AgentReportMsg& report);
+  /// `at`: when it arrived (InstantRecord::latency_ms = at - tick_sent(k)).
+  Added add(const idl::ChannelReportMsg& report, Clock::time_point at);
+
+  /// The next complete instant, once: instants come out in order of k, 0..K.
+  std::optional<AssembledInstant> pop_ready();
+
+  /// The instant to record next (K + 1 once done()).
+  int next_instant() const { return next_; }
+  bool done() const { return next_ > rounds_; }
+  /// What next_instant() waits for, first things first: "no AgentReport(5) from agent-1,
+  /// agent-3"; when every AgentReport(5) is in, "no ChannelReport(5) (...)"; then "no
+  /// AgentReport(6) from agent-2 (...)". Empty once done().
+  std::string missing() const;
+  /// Every injection of the instants popped so far (summary.json `injections` of the run).
+  const nlohmann::json& injections() const { return injections_; }
+
+ private:
+  struct Pending {
+    std::vector<std::optional<idl::AgentReportMsg>> reports;  ///< AgentReport(k) per agent
+    int received = 0;
+    std::optional<idl::ChannelReportMsg> channel;  ///< ChannelReport(k)
+    std::optional<Clock::time_point> tick_sent;
+    double latency_ms = -1.0;
+  };
+
+  Pending& pending(int k);
+  bool agents_complete(int k) const;
+  /// "agent-1, agent-3" for the agents whose AgentReport(k) is not in.
+  std::string agents_missing(int k) const;
+  AssembledInstant assemble(int k);
+
+  const core::RunSpec& spec_;
+  std::uint32_t run_;
+  const core::Schedule& schedule_;
+  int n_;
+  int rounds_;
+  int next_ = 0;
+  std::map<int, Pending> pending_;
+  nlohmann::json injections_ = nlohmann::json::array();
+};
+
+}  // namespace otaform::orchestrator
