@@ -184,9 +184,10 @@ TEST(RuntimeInject, WithoutADeploymentInjectSaysWhereItLooked) {
   EXPECT_NE(read_text(log).find("no channel service on DDS domain 159 (transport shm) within 1 s"),
             std::string::npos)
       << read_text(log);
+  // Neither --deployment nor --domain nor $OTAFORM_DOMAIN: a usage error (64), before anything.
   EXPECT_EQ(run_to_completion({kBin + "/otaform", "inject", R"({"leave": [0]})"},
                               dir.path() / "which.log", milliseconds(20000)),
-            1);
+            64);
   EXPECT_NE(read_text(dir.path() / "which.log").find("give --deployment DIR"), std::string::npos)
       << read_text(dir.path() / "which.log");
 }
