@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "analysis/analyze.h"
+#include "analysis/scenario_record.h"
+#include "output/file_io.h"
 
 namespace otaform::analysis {
 
@@ -14,10 +16,22 @@ void finish_output(output::OutputDirectory& out, const core::Scenario& ran, bool
   try {
     const AnalyzeResult analyzed = finish_analysis(out.dir(), ran, plots);
     log_theory(analyzed.summary, analyzed.warnings);
+  } catch (const output::WriteError&) {
+    throw;  // a file that cannot be written (a full disk) fails the run, with its name
   } catch (const std::exception& e) {
     spdlog::warn("analysis of {} failed: {}", out.dir().string(), e.what());
   }
   spdlog::info("wrote {}", out.summary().path().string());
+}
+
+void record_failure(output::OutputDirectory& out, const core::Scenario& ran,
+                    const std::string& status, const nlohmann::json& failure) {
+  try {
+    out.fail(status, failure);
+    write_scenario_record(out.dir(), ran);
+  } catch (const std::exception& e) {
+    spdlog::error("could not record the failure in {}: {}", out.dir().string(), e.what());
+  }
 }
 
 void log_run_summary(const nlohmann::json& run) {

@@ -217,6 +217,16 @@ void write_report(const std::filesystem::path& dir, const nlohmann::json& summar
       html_escape(summary.value("scenario", "")), html_escape(summary.value("mode", "")),
       summary.value("seed", nlohmann::json()).dump(),
       html_escape(summary.value("scenario_hash", "")), runs.size());
+  if (const std::string status = summary.value("status", "complete"); status != "complete") {
+    const nlohmann::json failure = summary.value("failure", nlohmann::json::object());
+    h << fmt::format(
+        "<p class=note><b>This deployment did not finish ({}).</b> {} &middot; process "
+        "<code>{}</code> &middot; run <code>{}</code> broke off after instant {}; what follows is "
+        "what was recorded up to then.</p>\n",
+        html_escape(status), html_escape(failure.value("reason", "no reason recorded")),
+        html_escape(failure.value("process", "?")), html_escape(failure.value("run", "?")),
+        failure.value("last_instant", nlohmann::json()).dump());
+  }
   h << "<p class=note><b>How to read the theory columns.</b> The paper gives two "
        "<i>sufficient</i> conditions. <b>certified</b>: the condition holds for this realised run "
        "(Theorem 1: the shortest period T<sub>min</sub> exceeds T*, from the agents' (C, &lambda;) "

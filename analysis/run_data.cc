@@ -56,6 +56,9 @@ RunData load_run_data(const std::filesystem::path& run_dir) {
   for (const auto& row : weights.rows()) {
     const int k = static_cast<int>(row[c[0]]), i = static_cast<int>(row[c[1]]),
               j = static_cast<int>(row[c[2]]);
+    // A run that broke off (summary.json: "incomplete") ends on a round's instant: its H_k is
+    // recorded but the interval after it never was. Its rounds are those before.
+    if (k == data.rounds()) continue;
     if (k < 0 || k >= data.rounds() || i < 0 || i >= data.n_agents || j < 0 || j >= data.n_agents) {
       throw std::runtime_error(weights_path.string() + ": entry (k, i, j) = (" + std::to_string(k) +
                                ", " + std::to_string(i) + ", " + std::to_string(j) +

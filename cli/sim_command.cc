@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "analysis/finish_output.h"
+#include "analysis/scenario_record.h"
 #include "cli/common_options.h"
 #include "config/scenario_loader.h"
 #include "core/schedule.h"
@@ -23,18 +24,25 @@ int run_sim(const CommonOptions& opt) {
   spdlog::info("sim: scenario '{}' ({} runs, seed {}) -> {}", scenario.name, scenario.runs.size(),
                scenario.seed, out_dir.string());
   output::OutputDirectory out(out_dir, scenario, "sim");
+  analysis::write_scenario_record(out_dir, scenario);  // what runs, before anything ran
   const auto start = std::chrono::steady_clock::now();
   for (const auto& run : scenario.runs) {
-    auto& recorder = out.begin_run(run);
-    output::Progress progress(run.slug, core::Schedule(run.timing, run.seed).rounds());
-    const auto run_start = std::chrono::steady_clock::now();
-    sim::simulate_run(run, recorder, [&](int done, int /*total*/) { progress.update(done); });
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - run_start)
-            .count();
-    const auto summary = out.end_run({{"wall_ms", ms}});
-    progress.finish(summary["outcome"].get<std::string>());
-    analysis::log_run_summary(summary);
+    try {
+      auto& recorder = out.begin_run(run);
+      output::Progress progress(run.slug, core::Schedule(run.timing, run.seed).rounds());
+      const auto run_start = std::chrono::steady_clock::now();
+      sim::simulate_run(run, recorder, [&](int done, int /*total*/) { progress.update(done); });
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - run_start)
+              .count();
+      const auto summary = out.end_run({{"wall_ms", ms}});
+      progress.finish(summary["outcome"].get<std::string>());
+      analysis::log_run_summary(summary);
+    } catch (const std::exception& e) {
+      analysis::record_failure(out, scenario, "failed",
+                               {{"reason", e.what()}, {"process", "otaform sim"}});
+      throw;
+    }
   }
   const double total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

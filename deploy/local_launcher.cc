@@ -14,7 +14,9 @@
 #include <chrono>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <thread>
@@ -38,7 +40,22 @@ struct Child {
   std::filesystem::path log;  ///< empty: inherits the terminal
   bool exited = false;
   int code = 0;
+  int signal = 0;  ///< the signal that ended it, 0 if it exited
 };
+
+/// What ended a deployment that failed, as the launcher saw it (for DIR/summary.json).
+struct Failure {
+  std::string process;
+  std::string reason;
+};
+
+/// "exited with code 3", "was killed by signal 9 (Killed)".
+std::string how_it_ended(const Child& c) {
+  if (c.signal != 0) {
+    return "was killed by signal " + std::to_string(c.signal) + " (" + strsignal(c.signal) + ")";
+  }
+  return "exited with code " + std::to_string(c.code);
+}
 
 std::filesystem::path self_dir() {
   std::error_code ec;
@@ -95,6 +112,7 @@ void reap(std::vector<Child>& children) {
       if (c.pid != pid) continue;
       c.exited = true;
       c.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      c.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
     }
   }
 }
@@ -158,7 +176,7 @@ const Child* first_failure(const std::vector<Child>& children, bool orchestrator
   return nullptr;
 }
 
-void report_failure(const Child& c, const char* tag) {
+Failure report_failure(const Child& c, const char* tag) {
   if (c.code == runtime::kExitOrphaned) {
     spdlog::error(
         "{}: {} (pid {}) lost the orchestrator: it vanished without shutdown or abort (crashed, "
@@ -170,16 +188,25 @@ void report_failure(const Child& c, const char* tag) {
         "orchestrator's output says why); log {}",
         tag, c.name, c.pid, c.log.string());
   } else {
-    spdlog::error("{}: {} (pid {}) exited early with code {}; log {}:\n{}", tag, c.name, c.pid,
-                  c.code, c.log.string(), tail_of(c.log, 8));
+    spdlog::error("{}: {} (pid {}) {} early; log {}:\n{}", tag, c.name, c.pid, how_it_ended(c),
+                  c.log.string(), tail_of(c.log, 8));
   }
+  return {c.name, c.name + " (pid " + std::to_string(c.pid) + ") " + how_it_ended(c) +
+                      (c.code == runtime::kExitOrphaned ? ": it lost the orchestrator" : "")};
 }
 
 /// The orchestrator (children.front()) exited with `result`: it told everyone to shut down (or
 /// abort), so give them a moment, then insist. A failed orchestrator may not have reached anyone:
 /// do not wait for long.
 int after_orchestrator(std::vector<Child>& children, int result, const std::filesystem::path& logs,
-                       const char* tag) {
+                       const char* tag, Failure& failure) {
+  const Child& orchestrator = children.front();
+  if (orchestrator.signal != 0) {
+    failure = {"orchestrator", "the orchestrator (pid " + std::to_string(orchestrator.pid) + ") " +
+                                   how_it_ended(orchestrator)};
+    spdlog::error("{}: {}", tag, failure.reason);
+    result = runtime::kExitFailed;
+  }
   if (result == runtime::kExitTeardownAbort) {
     spdlog::warn("{}: the orchestrator aborted while leaving the DDS domain, after writing "
                  "everything: the run stands",
@@ -204,16 +231,19 @@ int after_orchestrator(std::vector<Child>& children, int result, const std::file
 /// host without it: until every process has exited 0 (its "shutdown" reached them all). Either
 /// way kExitFailed as soon as a process fails, kExitInterrupted on SIGINT / SIGTERM.
 int supervise(std::vector<Child>& children, bool orchestrator_here,
-              const std::filesystem::path& logs, const char* tag) {
+              const std::filesystem::path& logs, const char* tag, Failure& failure) {
   for (;;) {
     reap(children);
-    if (g_signal.load() != 0) {
+    if (const int sig = g_signal.load(); sig != 0) {
       spdlog::warn("{}: interrupted; stopping {} processes", tag, children.size());
+      failure = {std::string("otaform ") + tag,
+                 std::string("otaform ") + tag + " was interrupted by signal " +
+                     std::to_string(sig) + " (" + strsignal(sig) + ")"};
       stop_all(children, std::chrono::milliseconds(2000));
       return runtime::kExitInterrupted;
     }
     if (orchestrator_here && children.front().exited) {
-      return after_orchestrator(children, children.front().code, logs, tag);
+      return after_orchestrator(children, children.front().code, logs, tag, failure);
     }
     if (const Child* failed = first_failure(children, orchestrator_here)) {
       // A process that fails while the orchestrator is exiting (it sends "shutdown" last, once
@@ -226,10 +256,10 @@ int supervise(std::vector<Child>& children, bool orchestrator_here,
           reap(children);
         }
         if (children.front().exited && children.front().code == runtime::kExitOk) {
-          return after_orchestrator(children, children.front().code, logs, tag);
+          return after_orchestrator(children, children.front().code, logs, tag, failure);
         }
       }
-      report_failure(*failed, tag);
+      failure = report_failure(*failed, tag);
       stop_all(children, std::chrono::milliseconds(0));
       return runtime::kExitFailed;
     }
@@ -244,6 +274,65 @@ int supervise(std::vector<Child>& children, bool orchestrator_here,
       return runtime::kExitOk;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+/// The last complete instant k of DIR/<slug>/rounds.csv (its last line that ends in a newline),
+/// -1 if there is none.
+int last_recorded_instant(const std::filesystem::path& rounds) {
+  std::ifstream in(rounds, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.empty() || text.back() != '\n') {
+    const auto cut = text.rfind('\n');
+    text.resize(cut == std::string::npos ? 0 : cut + 1);
+  }
+  if (text.size() < 2) return -1;
+  const auto start = text.rfind('\n', text.size() - 2);
+  const std::string line = text.substr(start == std::string::npos ? 0 : start + 1);
+  try {
+    return std::stoi(line);  // "k,t,..." (the header line is not a number)
+  } catch (const std::exception&) {
+    return -1;
+  }
+}
+
+/// What the launcher saw of a failed deployment, added to DIR/summary.json: the orchestrator may
+/// have recorded the failure itself (it is told to stop when another process dies: it then says
+/// "interrupted"), or have died without a word. The process that failed and how is the
+/// launcher's to say; a run the orchestrator could not close is found by its rounds.csv.
+void record_failure(const std::filesystem::path& out_dir, const core::Scenario& scenario,
+                    const Failure& failure, bool interrupted) {
+  const std::filesystem::path path = out_dir / "summary.json";
+  std::ifstream in(path);
+  if (!in) return;  // the orchestrator never got as far as the output directory
+  nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
+  if (!doc.is_object() || doc.value("status", "") == "complete") return;
+  nlohmann::json record = doc.value("failure", nlohmann::json::object());
+  if (record.contains("reason") && record["reason"] != failure.reason) {
+    record["orchestrator_reason"] = record["reason"];
+  }
+  record["reason"] = failure.reason;
+  record["process"] = failure.process;
+  if (!record.contains("run")) {  // the orchestrator did not record it: the first run not done
+    std::set<std::string> done;
+    for (const auto& run : doc.value("runs", nlohmann::json::array())) {
+      if (run.is_object()) done.insert(run.value("slug", ""));
+    }
+    for (const core::RunSpec& run : scenario.runs) {
+      if (done.count(run.slug) != 0) continue;
+      if (std::filesystem::exists(out_dir / run.slug / "rounds.csv")) {
+        record["run"] = run.slug;
+        record["last_instant"] = last_recorded_instant(out_dir / run.slug / "rounds.csv");
+      }
+      break;
+    }
+  }
+  doc["failure"] = record;
+  doc["status"] = interrupted ? "interrupted" : "failed";
+  try {
+    output::write_file_atomically(path, doc.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    spdlog::error("could not record the failure in {}: {}", path.string(), e.what());
   }
 }
 
@@ -326,7 +415,11 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
     children.back().pid =
         spawn(argv_of("otaform-agent", {"--id", std::to_string(i)}), children.back().log, tag);
   }
-  const int result = supervise(children, opt.roles.orchestrator(), logs, tag);
+  Failure failure;
+  const int result = supervise(children, opt.roles.orchestrator(), logs, tag, failure);
+  if (result != runtime::kExitOk && opt.roles.orchestrator() && !failure.reason.empty()) {
+    record_failure(opt.out_dir, scenario, failure, result == runtime::kExitInterrupted);
+  }
   // Every child has exited (supervise reaps them all on every path): what a killed or crashed one
   // left in /dev/shm is no one's any more.
   if (const int removed = remove_abandoned_shm_files(started); removed > 0) {

@@ -9,6 +9,7 @@
 #include <variant>
 
 #include "analysis/finish_output.h"
+#include "analysis/scenario_record.h"
 #include "config/channel_command.h"
 #include "idl/topics.h"
 #include "idl/validate.h"
@@ -144,6 +145,7 @@ int OrchestratorNode::run() {
   }
   const auto start = Clock::now();
   output::OutputDirectory out(options_.out_dir, scenario_, "run");
+  analysis::write_scenario_record(options_.out_dir, scenario_);  // what runs, before it runs
   std::string error;
   for (std::uint32_t r = 0; r < scenario_.runs.size() && error.empty(); ++r) {
     try {
@@ -157,7 +159,9 @@ int OrchestratorNode::run() {
     send_control("abort");
     spdlog::error("{}", error);
     node_->publish_status("failed", error);
-    return runtime::kExitFailed;
+    analysis::record_failure(out, ran_, interrupted_ ? "interrupted" : "failed",
+                             {{"reason", error}, {"process", "orchestrator"}});
+    return interrupted_ ? runtime::kExitInterrupted : runtime::kExitFailed;
   }
   analysis::finish_output(out, ran_, options_.plots);
   // Shutdown goes out last, once everything is on disk: a process that fails in its own
@@ -218,7 +222,11 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
   };
   // Until every instant is recorded and the last tick (a paced one may wait for its time) is out.
   while (!assembler.done() || !clock.all_sent()) {
-    if (runtime::stop_requested()) return "interrupted";
+    if (runtime::stop_requested()) {
+      interrupted_ = true;
+      return "run " + spec.slug + " interrupted (SIGINT or SIGTERM) at instant " +
+             std::to_string(assembler.next_instant());
+    }
     send_due_ticks();
     auto wait = std::chrono::duration_cast<Clock::duration>(std::chrono::milliseconds(50));
     if (const auto due = clock.next_due()) wait = std::clamp(*due - Clock::now(), {}, wait);

@@ -12,7 +12,8 @@ OutputDirectory::OutputDirectory(std::filesystem::path dir, const core::Scenario
       summary_(dir_, {{"scenario", scenario.name},
                       {"seed", scenario.seed},
                       {"scenario_hash", scenario.hash},
-                      {"mode", std::move(mode)}}) {}
+                      {"mode", std::move(mode)},
+                      {"status", "running"}}) {}
 
 RunRecorder& OutputDirectory::begin_run(const core::RunSpec& run) {
   current_ = std::make_unique<RunRecorder>(dir_, run);
@@ -25,6 +26,7 @@ nlohmann::json OutputDirectory::end_run(const nlohmann::json& extra) {
   if (!current_) throw std::logic_error("OutputDirectory::end_run without begin_run");
   current_->close();  // checked: the run's rows are on disk before its summary says so
   nlohmann::json run = current_->summary(extra);
+  run["status"] = "complete";
   current_.reset();
   summary_.add_run(run);
   return run;
@@ -75,7 +77,29 @@ std::string OutputDirectory::finish(bool plots) {
     }
   }
   if (!comparisons.empty()) summary_.set("protocol_comparison", comparisons);
+  summary_.set("status", "complete");
   return plots ? plot_all(dir_, plotted_) : std::string();
+}
+
+void OutputDirectory::fail(const std::string& status, nlohmann::json failure) {
+  if (current_) {
+    nlohmann::json run = current_->summary();
+    run["status"] = "incomplete";
+    run["last_instant"] = current_->last_instant();
+    failure["run"] = run["slug"];
+    failure["last_instant"] = run["last_instant"];
+    try {
+      current_->close();
+    } catch (const WriteError&) {
+      current_.reset();
+      summary_.set("failure", failure);  // may throw too: then nothing more can be written
+      throw;
+    }
+    current_.reset();
+    summary_.add_run(std::move(run));
+  }
+  summary_.set("failure", std::move(failure));
+  summary_.set("status", status);
 }
 
 }  // namespace otaform::output

@@ -17,16 +17,23 @@ namespace otaform::output {
 
 class OutputDirectory {
  public:
-  /// `mode` is "sim" or "run"; written to summary.json with the scenario's name, seed and hash.
+  /// `mode` is "sim" or "run"; written to summary.json with the scenario's name, seed and hash
+  /// and "status": "running" until finish() or fail().
   OutputDirectory(std::filesystem::path dir, const core::Scenario& scenario, std::string mode);
 
   RunRecorder& begin_run(const core::RunSpec& run);
   /// Closes the current run's files and appends its summary (with `extra` merged in).
   nlohmann::json end_run(const nlohmann::json& extra = nlohmann::json::object());
   /// Adds `protocol_comparison` to summary.json (every pair of runs of the same system under OTA
-  /// and node-to-node, side by side) and draws the figures; returns the reasons of any figure
-  /// that could not be drawn.
+  /// and node-to-node, side by side), sets "status": "complete" and draws the figures; returns
+  /// the reasons of any figure that could not be drawn.
   std::string finish(bool plots = true);
+  /// The runs cannot go on: the run in progress (if any) is closed, its rows kept, and added to
+  /// summary.json with "status": "incomplete" and "last_instant" (the last instant recorded,
+  /// -1 for none); summary.json gets `status` ("failed", "interrupted") and "failure": `failure`
+  /// (e.g. {"reason", "process"}) with the run's slug and last instant added. Throws WriteError
+  /// when even that cannot be written.
+  void fail(const std::string& status, nlohmann::json failure);
 
   SummaryWriter& summary() { return summary_; }
   const std::filesystem::path& dir() const { return dir_; }

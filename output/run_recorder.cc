@@ -108,6 +108,7 @@ void RunRecorder::record(const InstantRecord& in) {
   }
   weights_->write({rows.data(), rows.size()});
   flush();
+  last_k_ = in.k;  // on disk
 }
 
 nlohmann::json RunRecorder::summary(const nlohmann::json& extra) const {

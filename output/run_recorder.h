@@ -35,6 +35,8 @@ class RunRecorder {
 
   const std::filesystem::path& dir() const { return dir_; }
   const std::vector<double>& mse_history() const { return mse_; }
+  /// k of the last instant recorded; -1 before the first.
+  int last_instant() const { return last_k_; }
   const std::vector<double>& times() const { return times_; }
   const core::TransmissionCount& transmissions() const { return total_; }
 
@@ -50,6 +52,7 @@ class RunRecorder {
   std::vector<double> latencies_ms_;
   core::TransmissionCount total_;
   int rounds_done_ = 0;
+  int last_k_ = -1;
   int links_total_ = 0;
   double hull_excess_max_ = 0.0;
   int channel_events_ = 0;

@@ -403,6 +403,27 @@ struct LongRun {
   }
 };
 
+/// DIR/summary.json of a deployment that did not finish says so: its status, the process and
+/// reason, the run that broke off with its last complete instant (a row of its rounds.csv); the
+/// resolved scenario is on disk and `otaform analyze` works on what was recorded.
+void expect_failure_record(const fs::path& out, const std::string& status,
+                           const std::string& process, const std::string& reason) {
+  const nlohmann::json summary = read_json(out / "summary.json");
+  EXPECT_EQ(summary.value("status", ""), status) << summary.dump(2);
+  const nlohmann::json failure = summary.value("failure", nlohmann::json::object());
+  EXPECT_EQ(failure.value("process", ""), process) << summary.dump(2);
+  EXPECT_NE(failure.value("reason", "").find(reason), std::string::npos) << summary.dump(2);
+  ASSERT_EQ(failure.value("run", ""), "default") << summary.dump(2);
+  const int last = failure.value("last_instant", -1);
+  EXPECT_GE(last, 1) << summary.dump(2);
+  const auto rows = read_csv(out / "default" / "rounds.csv");
+  ASSERT_GE(rows.size(), 2u);
+  EXPECT_GE(std::stoi(rows.back().front()), last) << "last_instant is not a recorded row";
+  EXPECT_TRUE(fs::exists(out / "scenario.json"));
+  Child analyze({kBin + "/otaform", "analyze", out.string(), "--no-plots"}, out.string() + ".an");
+  EXPECT_EQ(analyze.wait(milliseconds(30000)), 0) << analyze.output();
+}
+
 TEST(RuntimeLauncher, NothingLeftAfterAgentKilled) {
   constexpr int kDomain = 146;
   const auto since = fs::file_time_type::clock::now();
@@ -429,6 +450,32 @@ TEST(RuntimeLauncher, NothingLeftAfterAgentKilled) {
   EXPECT_EQ(abandoned_shm(since), "");
   EXPECT_NE(launcher.output().find("shared-memory file(s) left in /dev/shm"), std::string::npos)
       << launcher.output();
+  expect_failure_record(dir.path() / "out", "failed", "agent-1", "was killed by signal 9");
+}
+
+TEST(RuntimeLauncher, AKilledOrchestratorIsRecordedAndExitsOne) {
+  constexpr int kDomain = 192;
+  const auto since = fs::file_time_type::clock::now();
+  TempDir dir("orchestrator_killed");
+  LongRun run(dir, kDomain);
+  Child& launcher = run.launcher;
+  ASSERT_EQ(run.kids.size(), 6u) << describe(run.kids) << launcher.output();
+  pid_t orchestrator = -1;
+  for (const auto& p : run.kids) {
+    if (p.argv[0].find("otaform-orchestrator") != std::string::npos) orchestrator = p.pid;
+  }
+  ASSERT_GT(orchestrator, 0) << describe(run.kids);
+  ASSERT_EQ(::kill(orchestrator, SIGKILL), 0);
+  const int rc = launcher.wait(milliseconds(15000));
+  EXPECT_EQ(rc, 1) << launcher.output();
+  EXPECT_NE(launcher.output().find("the orchestrator (pid " + std::to_string(orchestrator) +
+                                   ") was killed by signal 9"),
+            std::string::npos)
+      << launcher.output();
+  const auto left = wait_no_leftovers(launcher.pid(), kDomain, milliseconds(1000));
+  EXPECT_TRUE(left.empty()) << describe(left);
+  EXPECT_EQ(abandoned_shm(since), "");
+  expect_failure_record(dir.path() / "out", "failed", "orchestrator", "was killed by signal 9");
 }
 
 TEST(RuntimeLauncher, NothingLeftAfterSigint) {
@@ -446,6 +493,7 @@ TEST(RuntimeLauncher, NothingLeftAfterSigint) {
   EXPECT_TRUE(left.empty()) << describe(left);
   EXPECT_TRUE(still_alive(run.seen).empty());
   EXPECT_EQ(abandoned_shm(since), "");
+  expect_failure_record(dir.path() / "out", "interrupted", "otaform run", "interrupted by signal 2");
 }
 
 // --- bad scenario ---------------------------------------------------------------------------
