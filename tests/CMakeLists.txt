@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Unit tests mirror the sources; system tests start real processes over real Fast DDS.
-foreach(suite core config output sim analysis deploy system)
+foreach(suite core config output sim analysis idl runtime deploy system)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

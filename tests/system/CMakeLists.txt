@@ -10,9 +10,10 @@ target_compile_definitions(dds_wire_test PRIVATE DDS_ECHO_PATH="$<TARGET_FILE:dd
 add_dependencies(dds_wire_test dds_echo)
 gtest_discover_tests(dds_wire_test NO_PRETTY_VALUES PROPERTIES TIMEOUT 120 LABELS system)
 
-# Wire layer in one process: every message type through real DDS, the receive-side checks.
-# One ctest entry (not one per case): its cases share domain 176 and must not run side by side.
-add_executable(dds_convert_test dds_convert_test.cc dds_validate_test.cc)
+# Wire layer in one process: every message type through real DDS (the checks that need no
+# domain: tests/idl). One ctest entry (not one per case): its cases share domain 176 and must not
+# run side by side.
+add_executable(dds_convert_test dds_convert_test.cc)
 target_link_libraries(dds_convert_test PRIVATE otaform::idl GTest::gtest_main otaform_warnings)
 add_test(NAME dds_convert_test COMMAND dds_convert_test)
 set_tests_properties(dds_convert_test PROPERTIES TIMEOUT 60 LABELS system)
@@ -73,10 +74,3 @@ otaform_process_test(runtime_security_test runtime_security 120 system DEPENDS r
 # `otaform host` runs each host's roles over transport udp. Needs root (CAP_NET_ADMIN +
 # CAP_SYS_ADMIN), else the cases skip. Domains 160..169.
 otaform_process_test(runtime_multihost_test runtime_multihost 60 system)
-
-# What the processes share (runtime/process_options.h): the teardown guard, in forked children,
-# and option checks.
-add_executable(runtime_unit_test teardown_guard_test.cc real_time_factor_test.cc)
-target_link_libraries(runtime_unit_test PRIVATE otaform::runtime GTest::gtest_main
-                                                otaform_warnings)
-gtest_discover_tests(runtime_unit_test)

@@ -1,0 +1,5 @@
+# Unit tests of otaform::idl that need no DDS domain: the receive-side checks (validate.h) and
+# the participant options. The round trips through real DDS are tests/system/dds_convert_test.
+add_executable(otaform_idl_tests participant_options_test.cc validate_test.cc)
+target_link_libraries(otaform_idl_tests PRIVATE otaform::idl GTest::gtest_main otaform_warnings)
+gtest_discover_tests(otaform_idl_tests)
