@@ -23,10 +23,13 @@ set_tests_properties(dds_convert_test PROPERTIES TIMEOUT 60 LABELS system)
 add_executable(rogue_publisher rogue_publisher.cc)
 target_link_libraries(rogue_publisher PRIVATE otaform::idl CLI11::CLI11 otaform_warnings)
 # A test executable that drives the real otaform binaries: <name>.cc, OTAFORM_BIN_DIR and
-# RUNTIME_SCENARIO_DIR defined, rebuilt with the processes, discovered with TEST_PREFIX.
-#   otaform_process_test(NAME PREFIX TIMEOUT LABEL [RUN_SERIAL] [DEFINES ...] [DEPENDS ...])
+# RUNTIME_SCENARIO_DIR defined, rebuilt with the processes, discovered with TEST_PREFIX; with
+# ONE_PROCESS a single ctest entry PREFIX runs every case in one process (cases that share a
+# deployment set up once per process).
+#   otaform_process_test(NAME PREFIX TIMEOUT LABEL [RUN_SERIAL] [ONE_PROCESS] [DEFINES ...]
+#                        [DEPENDS ...])
 function(otaform_process_test name prefix timeout label)
-  cmake_parse_arguments(ARG "RUN_SERIAL" "" "DEFINES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "RUN_SERIAL;ONE_PROCESS" "" "DEFINES;DEPENDS" ${ARGN})
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
                                         otaform_warnings)
@@ -41,8 +44,13 @@ function(otaform_process_test name prefix timeout label)
   if(ARG_RUN_SERIAL)
     set(serial RUN_SERIAL TRUE)
   endif()
-  gtest_discover_tests(${name} TEST_PREFIX ${prefix}. NO_PRETTY_VALUES
-                       PROPERTIES TIMEOUT ${timeout} LABELS ${label} ${serial})
+  if(ARG_ONE_PROCESS)
+    add_test(NAME ${prefix} COMMAND ${name})
+    set_tests_properties(${prefix} PROPERTIES TIMEOUT ${timeout} LABELS ${label} ${serial})
+  else()
+    gtest_discover_tests(${name} TEST_PREFIX ${prefix}. NO_PRETTY_VALUES
+                         PROPERTIES TIMEOUT ${timeout} LABELS ${label} ${serial})
+  endif()
 endfunction()
 
 otaform_process_test(runtime_test runtime 60 system DEPENDS rogue_publisher)
@@ -53,8 +61,9 @@ otaform_process_test(runtime_channel_test runtime_channel 120 system DEFINES
   RUNTIME_CHANNEL_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/runtime_channel_scenarios")
 
 # Runtime injection (runtime_inject_test.cc): `otaform inject` into a paced `otaform run`, the
-# round the metrics name, the replay in the simulator, refusals. Domains 150..159.
-otaform_process_test(runtime_inject_test runtime_inject 120 system)
+# round the metrics name, the replay in the simulator, refusals. Domains 150..159. One process:
+# its cases check one shared 10 s deployment.
+otaform_process_test(runtime_inject_test runtime_inject 180 system ONE_PROCESS)
 
 # Every ready scenario of scenarios/ under `otaform run` against `otaform sim`
 # (ready_scenarios_test.cc). One case per file, domains 100..119.

@@ -3,9 +3,13 @@
 /// its ack names, rounds.csv and summary.json record that round, and the run is exactly the
 /// simulator's run of the scenario with the event in its timeline; malformed or late commands
 /// are refused with their reason and change nothing. Domains 150..159.
+///
+/// The RuntimeInject cases share one deployment (a run paced to 10 s, set up once per process:
+/// ctest runs this file as one entry) and each checks one thing about it.
 
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -39,6 +43,7 @@ json answer_of(const std::string& output) {
 struct Injected {
   int code = 0;
   std::string output;
+  json answer;  ///< the --json line, null if none
 };
 
 Injected inject(const fs::path& deployment, const std::string& event, const fs::path& log) {
@@ -47,6 +52,7 @@ Injected inject(const fs::path& deployment, const std::string& event, const fs::
                               "--timeout", "20", "--json", event},
                              log, milliseconds(45000));
   r.output = read_text(log);
+  r.answer = answer_of(r.output);
   return r;
 }
 
@@ -60,121 +66,193 @@ bool wait_for_rows(const fs::path& rounds, std::size_t rows, Child& run) {
   return false;
 }
 
-TEST(RuntimeInject, CommandsTakeEffectAtTheRoundTheMetricsNameAndRefusalsChangeNothing) {
-  TempDir dir("inject");
-  const fs::path out = dir.path() / "run";
-  // Paced at twice real time: 200 rounds of 0.1 s take 10 s, time enough to inject.
-  Child run({kBin + "/otaform", "run", kScenario, "--out", out.string(), "--domain", "150",
-             "--no-plots", "--real-time-factor", "2", "--discovery-timeout", "20"},
-            dir.path() / "run.log");
-  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 11, run)) << run.output();
+/// `otaform sim` of `scenario` into `out`; its exit code.
+int simulate(const fs::path& scenario, const fs::path& out, std::string& log_text) {
+  const fs::path log = out.string() + ".log";
+  const int code = run_to_completion(
+      {kBin + "/otaform", "sim", scenario.string(), "--out", out.string(), "--no-plots"}, log,
+      milliseconds(30000));
+  log_text = read_text(log);
+  return code;
+}
 
-  // At the next round boundary: the ack names the round.
-  const Injected now =
-      inject(out, R"({"coefficients": {"kind": "rayleigh"}})", dir.path() / "now.log");
-  ASSERT_EQ(now.code, 0) << now.output;
-  const json a = answer_of(now.output);
-  ASSERT_TRUE(a.value("accepted", false)) << now.output;
-  const int round_a = a["applied_round"].get<int>();
-  EXPECT_GE(round_a, 11);
-  EXPECT_LT(round_a, 150);
-  EXPECT_EQ(a["event"]["coefficients"]["kind"], "rayleigh");
+/// The deployment the cases share: `otaform run` of runtime_inject.json paced at twice real time
+/// (200 rounds of 0.1 s take 10 s, time enough to inject) and, while it runs, a command for the
+/// next round boundary, one for round 150, three that must be refused; one more once it ended.
+struct InjectedDeployment {
+  TempDir dir{"inject"};
+  fs::path out = dir.path() / "run";
+  std::string not_driven;  ///< why the commands could not be sent, "" when they were
+  int run_code = -1;
+  std::string run_output;
+  Injected now, later, bad_id, past, garbled, after;
 
-  // At a named later round.
-  const Injected later = inject(out, R"({"leave": [1], "round": 150})", dir.path() / "later.log");
-  ASSERT_EQ(later.code, 0) << later.output;
-  const json b = answer_of(later.output);
-  ASSERT_TRUE(b.value("accepted", false)) << later.output;
-  EXPECT_EQ(b["applied_round"], 150);
-  EXPECT_NEAR(b["applied_t"].get<double>(), 15.0, 1e-9);
+  InjectedDeployment() {
+    Child run({kBin + "/otaform", "run", kScenario, "--out", out.string(), "--domain", "150",
+               "--no-plots", "--real-time-factor", "2", "--discovery-timeout", "20"},
+              dir.path() / "run.log");
+    if (!wait_for_rows(out / "default" / "rounds.csv", 11, run)) {
+      not_driven = "the run recorded no 11 instants within 30 s:\n" + run.output();
+      return;
+    }
+    now = inject(out, R"({"coefficients": {"kind": "rayleigh"}})", dir.path() / "now.log");
+    later = inject(out, R"({"leave": [1], "round": 150})", dir.path() / "later.log");
+    bad_id = inject(out, R"({"leave": [7]})", dir.path() / "bad_id.log");
+    past = inject(out, R"({"join": [1], "round": 2})", dir.path() / "past.log");
+    garbled = inject(out, R"({"leave": [1)", dir.path() / "garbled.log");
+    run_code = run.wait(milliseconds(60000));
+    run_output = run.output();
+    after = inject(out, R"({"leave": [1]})", dir.path() / "after.log");
+  }
+};
 
-  // Refused, each with its reason.
-  const Injected bad_id = inject(out, R"({"leave": [7]})", dir.path() / "bad_id.log");
-  EXPECT_EQ(bad_id.code, 1) << bad_id.output;
-  EXPECT_NE(bad_id.output.find("refused by the channel service: command.leave[0] = 7, expected "
-                               "an agent id in 0..3 (of 4 agents)"),
+class RuntimeInject : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { deployment_ = std::make_unique<InjectedDeployment>(); }
+  static void TearDownTestSuite() { deployment_.reset(); }
+  void SetUp() override {
+    ASSERT_NE(deployment_, nullptr) << "the shared deployment could not be set up";
+    ASSERT_EQ(deployment_->not_driven, "") << "the shared deployment";
+  }
+
+  static const InjectedDeployment& d() { return *deployment_; }
+  /// Preconditions of the cases that read the run's output directory: the run completed and
+  /// both commands were accepted.
+  static void require_completed_run() {
+    ASSERT_EQ(d().run_code, 0) << d().run_output;
+    ASSERT_TRUE(d().now.answer.value("accepted", false)) << d().now.output;
+    ASSERT_TRUE(d().later.answer.value("accepted", false)) << d().later.output;
+  }
+  /// The round the command without a round was applied at (after require_completed_run).
+  static int round_a() { return d().now.answer.at("applied_round").get<int>(); }
+  /// Both accepted events, in the order they were applied (after require_completed_run).
+  static json events() {
+    return json::array({d().now.answer.at("event"), d().later.answer.at("event")});
+  }
+
+ private:
+  static std::unique_ptr<InjectedDeployment> deployment_;
+};
+std::unique_ptr<InjectedDeployment> RuntimeInject::deployment_;
+
+TEST_F(RuntimeInject, WithoutARoundTheCommandIsAppliedAtTheNextRoundBoundaryTheAckNames) {
+  ASSERT_EQ(d().now.code, 0) << d().now.output;
+  const json& a = d().now.answer;
+  ASSERT_TRUE(a.value("accepted", false)) << d().now.output;
+  EXPECT_GE(a.at("applied_round").get<int>(), 11);  // the run had recorded 11 instants
+  EXPECT_LT(a.at("applied_round").get<int>(), 150);
+  EXPECT_EQ(a.at("event").at("coefficients").at("kind"), "rayleigh");
+}
+
+TEST_F(RuntimeInject, ACommandForALaterRoundIsAppliedAtThatRoundAndItsTime) {
+  ASSERT_EQ(d().later.code, 0) << d().later.output;
+  const json& b = d().later.answer;
+  ASSERT_TRUE(b.value("accepted", false)) << d().later.output;
+  EXPECT_EQ(b.at("applied_round"), 150);
+  EXPECT_NEAR(b.at("applied_t").get<double>(), 15.0, 1e-9);
+}
+
+TEST_F(RuntimeInject, AnUnknownAgentIsRefusedNamingTheIdAndTheRange) {
+  EXPECT_EQ(d().bad_id.code, 1) << d().bad_id.output;
+  EXPECT_NE(d().bad_id.output.find("refused by the channel service: command.leave[0] = 7, "
+                                   "expected an agent id in 0..3 (of 4 agents)"),
             std::string::npos)
-      << bad_id.output;
-  const Injected past = inject(out, R"({"join": [1], "round": 2})", dir.path() / "past.log");
-  EXPECT_EQ(past.code, 1) << past.output;
-  EXPECT_NE(past.output.find("command.round = 2, expected a round >= "), std::string::npos)
-      << past.output;
-  const Injected garbled = inject(out, R"({"leave": [1)", dir.path() / "garbled.log");
-  EXPECT_EQ(garbled.code, 1) << garbled.output;
-  EXPECT_NE(garbled.output.find("command: invalid JSON at line 1"), std::string::npos)
-      << garbled.output;
+      << d().bad_id.output;
+}
 
-  ASSERT_EQ(run.wait(milliseconds(60000)), 0) << run.output();
-  // Once the deployment is over, its record says so at once.
-  const Injected after = inject(out, R"({"leave": [1]})", dir.path() / "after.log");
-  EXPECT_EQ(after.code, 1);
-  EXPECT_NE(after.output.find("that deployment has ended (its launcher, pid "), std::string::npos)
-      << after.output;
+TEST_F(RuntimeInject, ARoundAlreadyPastIsRefused) {
+  EXPECT_EQ(d().past.code, 1) << d().past.output;
+  EXPECT_NE(d().past.output.find("command.round = 2, expected a round >= "), std::string::npos)
+      << d().past.output;
+}
 
-  // The metrics name the rounds: rounds.csv counts one channel event at each, none elsewhere...
-  const auto rounds = read_rounds_without_latency(out / "default" / "rounds.csv");
+TEST_F(RuntimeInject, MalformedJsonIsRefusedNamingWhere) {
+  EXPECT_EQ(d().garbled.code, 1) << d().garbled.output;
+  EXPECT_NE(d().garbled.output.find("command: invalid JSON at line 1"), std::string::npos)
+      << d().garbled.output;
+}
+
+TEST_F(RuntimeInject, TheRunCompletesWithTheCommandsInjected) {
+  EXPECT_EQ(d().run_code, 0) << d().run_output;
+}
+
+TEST_F(RuntimeInject, OnceTheDeploymentHasEndedItsRecordSaysSoAtOnce) {
+  EXPECT_EQ(d().after.code, 1) << d().after.output;
+  EXPECT_NE(d().after.output.find("that deployment has ended (its launcher, pid "),
+            std::string::npos)
+      << d().after.output;
+}
+
+TEST_F(RuntimeInject, RoundsCsvCountsOneChannelEventAtEachAppliedRoundAndNoneElsewhere) {
+  ASSERT_NO_FATAL_FAILURE(require_completed_run());
+  const int applied_a = round_a();
+  const auto rounds = read_rounds_without_latency(d().out / "default" / "rounds.csv");
   ASSERT_EQ(rounds.size(), 202u);  // header, instants 0..200
   const std::size_t events = column(rounds, "channel_events");
   for (std::size_t r = 1; r < rounds.size(); ++r) {
     const int k = std::stoi(rounds[r][0]);
-    EXPECT_EQ(rounds[r][events], (k == round_a || k == 150) ? "1" : "0") << "instant " << k;
+    EXPECT_EQ(rounds[r][events], (k == applied_a || k == 150) ? "1" : "0") << "instant " << k;
   }
-  // ... and summary.json lists the accepted commands (only those) with their rounds.
-  const json summary = json::parse(read_text(out / "summary.json"));
+}
+
+TEST_F(RuntimeInject, SummaryListsTheAcceptedCommandsOnlyWithTheirRounds) {
+  ASSERT_NO_FATAL_FAILURE(require_completed_run());
+  const json summary = json::parse(read_text(d().out / "summary.json"));
   const json& injections = summary["runs"][0]["injections"];
   ASSERT_EQ(injections.size(), 2u) << injections.dump();
-  EXPECT_EQ(injections[0]["applied_round"], round_a);
-  EXPECT_EQ(injections[0]["event"], a["event"]);
+  EXPECT_EQ(injections[0]["applied_round"], round_a());
+  EXPECT_EQ(injections[0]["event"], events()[0]);
   EXPECT_EQ(injections[1]["applied_round"], 150);
-  EXPECT_EQ(injections[1]["event"], b["event"]);
+  EXPECT_EQ(injections[1]["event"], events()[1]);
   EXPECT_EQ(summary["runs"][0]["channel_events"], 2);
+}
 
-  // The run is the simulator's run of the scenario with the two events in its timeline: the
-  // injections took effect exactly where the metrics say, and the refusals changed nothing.
+// The injections took effect exactly where the metrics say, and the refusals changed nothing.
+TEST_F(RuntimeInject, TheRunIsTheSimulatorsRunWithTheAcceptedEventsInItsTimeline) {
+  ASSERT_NO_FATAL_FAILURE(require_completed_run());
   json replay = json::parse(read_text(kScenario));
-  replay["base"]["channel"]["timeline"] = json::array({a["event"], b["event"]});
-  const fs::path replay_file = dir.path() / "replay.json";
+  replay["base"]["channel"]["timeline"] = events();
+  const fs::path replay_file = d().dir.path() / "replay.json";
   std::ofstream(replay_file) << replay.dump(2);
-  const fs::path sim = dir.path() / "sim";
-  ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", replay_file.string(), "--out",
-                               sim.string(), "--no-plots"},
-                              dir.path() / "sim.log", milliseconds(30000)),
-            0)
-      << read_text(dir.path() / "sim.log");
-  const std::string run_agents = read_text(out / "default" / "agents.csv");
-  EXPECT_TRUE(read_text(sim / "default" / "agents.csv") == run_agents)
+  const fs::path sim = d().dir.path() / "replay";
+  std::string log;
+  ASSERT_EQ(simulate(replay_file, sim, log), 0) << log;
+  EXPECT_TRUE(read_text(sim / "default" / "agents.csv") ==
+              read_text(d().out / "default" / "agents.csv"))
       << "agents.csv differs from the replay";
-  EXPECT_EQ(read_rounds_without_latency(sim / "default" / "rounds.csv"), rounds);
+  EXPECT_EQ(read_rounds_without_latency(sim / "default" / "rounds.csv"),
+            read_rounds_without_latency(d().out / "default" / "rounds.csv"));
+}
 
-  // DIR/scenario.json records what ran, injections included: it replays the deployment too.
-  const fs::path record = dir.path() / "record";
-  ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", (out / "scenario.json").string(), "--out",
-                               record.string(), "--no-plots"},
-                              dir.path() / "record.log", milliseconds(30000)),
-            0)
-      << read_text(dir.path() / "record.log");
-  EXPECT_TRUE(read_text(record / "default" / "agents.csv") == run_agents)
+TEST_F(RuntimeInject, TheRecordedScenarioWithItsInjectionsReplaysTheDeployment) {
+  ASSERT_NO_FATAL_FAILURE(require_completed_run());
+  const fs::path record = d().dir.path() / "record";
+  std::string log;
+  ASSERT_EQ(simulate(d().out / "scenario.json", record, log), 0) << log;
+  EXPECT_TRUE(read_text(record / "default" / "agents.csv") ==
+              read_text(d().out / "default" / "agents.csv"))
       << "agents.csv differs from the run of DIR/scenario.json";
+}
 
-  // Without the injections the run would have been another one, identical up to round_a.
-  const fs::path plain = dir.path() / "plain";
-  ASSERT_EQ(run_to_completion(
-                {kBin + "/otaform", "sim", kScenario, "--out", plain.string(), "--no-plots"},
-                dir.path() / "plain.log", milliseconds(30000)),
-            0);
+TEST_F(RuntimeInject, WithoutTheCommandsTheRunIsTheSameUpToTheFirstAppliedRoundOnly) {
+  ASSERT_NO_FATAL_FAILURE(require_completed_run());
+  const int applied_a = round_a();
+  const fs::path plain = d().dir.path() / "plain";
+  std::string log;
+  ASSERT_EQ(simulate(kScenario, plain, log), 0) << log;
   const auto plain_rows = text_lines(read_text(plain / "default" / "agents.csv"));
-  const auto run_rows = text_lines(run_agents);
+  const auto run_rows = text_lines(read_text(d().out / "default" / "agents.csv"));
   ASSERT_EQ(plain_rows.size(), run_rows.size());
   for (std::size_t r = 1; r < run_rows.size(); ++r) {
     const int k = std::stoi(csv_cells(run_rows[r])[0]);
-    if (k < round_a) {
+    if (k < applied_a) {
       EXPECT_EQ(plain_rows[r], run_rows[r]) << "agents.csv row " << r;
     }
   }
   EXPECT_NE(plain_rows.back(), run_rows.back());
 }
 
-TEST(RuntimeInject, WithoutADeploymentInjectSaysWhereItLooked) {
+TEST(InjectWithoutADeployment, NoChannelServiceOnTheDomainSaysWhereItLooked) {
   TempDir dir("inject_none");
   const fs::path log = dir.path() / "none.log";
   EXPECT_EQ(run_to_completion({kBin + "/otaform", "inject", "--domain", "159", "--timeout", "1",
@@ -184,11 +262,15 @@ TEST(RuntimeInject, WithoutADeploymentInjectSaysWhereItLooked) {
   EXPECT_NE(read_text(log).find("no channel service on DDS domain 159 (transport shm) within 1 s"),
             std::string::npos)
       << read_text(log);
-  EXPECT_EQ(run_to_completion({kBin + "/otaform", "inject", R"({"leave": [0]})"},
-                              dir.path() / "which.log", milliseconds(20000)),
+}
+
+TEST(InjectWithoutADeployment, NeitherDeploymentNorDomainAsksForTheDeployment) {
+  TempDir dir("inject_which");
+  const fs::path log = dir.path() / "which.log";
+  EXPECT_EQ(run_to_completion({kBin + "/otaform", "inject", R"({"leave": [0]})"}, log,
+                              milliseconds(20000)),
             1);
-  EXPECT_NE(read_text(dir.path() / "which.log").find("give --deployment DIR"), std::string::npos)
-      << read_text(dir.path() / "which.log");
+  EXPECT_NE(read_text(log).find("give --deployment DIR"), std::string::npos) << read_text(log);
 }
 
 }  // namespace
