@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
 # Sets up whatever is missing on a Debian 12 machine and builds otaform.
-#   tools/setup.sh            install missing packages (as root), configure, build into build/
+#   tools/setup.sh            install missing packages (as root), configure, build all into build/
+#   tools/setup.sh TARGET...  the same, building only these CMake targets (and what they need),
+#                             e.g. otaform_programs: otaform and the processes it launches
 #   OTAFORM_BUILD_DIR=dir     build somewhere else
 #   OTAFORM_BUILD_TYPE=Debug  another CMake build type (default Release)
+# The configuration is the same whatever is built, so a later full build in the same folder
+# builds just the rest.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -37,4 +41,6 @@ fi
 
 jobs="$(nproc 2>/dev/null || echo 2)"
 cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" >/dev/null
-cmake --build "$build_dir" -j "$jobs"
+targets=()
+for t in "$@"; do targets+=(--target "$t"); done
+cmake --build "$build_dir" -j "$jobs" ${targets[@]+"${targets[@]}"}

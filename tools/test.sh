@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Sets up whatever is missing (tools/setup.sh), then runs the whole test suite.
+# Sets up whatever is missing (tools/setup.sh, building everything: after tools/paper.sh in the
+# same build folder, just the tests and benchmarks), then runs the whole test suite.
 #   tools/test.sh                 unit + system tests (the CI suite)
 #   OTAFORM_TEST_ARGS="-L long"   extra ctest arguments, e.g. the long scale tests
 set -euo pipefail
