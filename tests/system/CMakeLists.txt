@@ -10,9 +10,10 @@ target_compile_definitions(dds_wire_test PRIVATE DDS_ECHO_PATH="$<TARGET_FILE:dd
 add_dependencies(dds_wire_test dds_echo)
 gtest_discover_tests(dds_wire_test NO_PRETTY_VALUES PROPERTIES TIMEOUT 120 LABELS system)
 
-# Wire layer in one process: every message type through real DDS, the receive-side checks.
-# One ctest entry (not one per case): its cases share domain 176 and must not run side by side.
-add_executable(dds_convert_test dds_convert_test.cc dds_validate_test.cc)
+# Wire layer in one process: every message type through real DDS (the checks that need no
+# domain: tests/idl). One ctest entry (not one per case): its cases share domain 176 and must not
+# run side by side.
+add_executable(dds_convert_test dds_convert_test.cc)
 target_link_libraries(dds_convert_test PRIVATE otaform::idl GTest::gtest_main otaform_warnings)
 add_test(NAME dds_convert_test COMMAND dds_convert_test)
 set_tests_properties(dds_convert_test PROPERTIES TIMEOUT 60 LABELS system)
@@ -22,10 +23,13 @@ set_tests_properties(dds_convert_test PROPERTIES TIMEOUT 60 LABELS system)
 add_executable(rogue_publisher rogue_publisher.cc)
 target_link_libraries(rogue_publisher PRIVATE otaform::idl CLI11::CLI11 otaform_warnings)
 # A test executable that drives the real otaform binaries: <name>.cc, OTAFORM_BIN_DIR and
-# RUNTIME_SCENARIO_DIR defined, rebuilt with the processes, discovered with TEST_PREFIX.
-#   otaform_process_test(NAME PREFIX TIMEOUT LABEL [RUN_SERIAL] [DEFINES ...] [DEPENDS ...])
+# RUNTIME_SCENARIO_DIR defined, rebuilt with the processes, discovered with TEST_PREFIX; with
+# ONE_PROCESS a single ctest entry PREFIX runs every case in one process (cases that share a
+# deployment set up once per process).
+#   otaform_process_test(NAME PREFIX TIMEOUT LABEL [RUN_SERIAL] [ONE_PROCESS] [DEFINES ...]
+#                        [DEPENDS ...])
 function(otaform_process_test name prefix timeout label)
-  cmake_parse_arguments(ARG "RUN_SERIAL" "" "DEFINES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "RUN_SERIAL;ONE_PROCESS" "" "DEFINES;DEPENDS" ${ARGN})
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
                                         otaform_warnings)
@@ -40,8 +44,13 @@ function(otaform_process_test name prefix timeout label)
   if(ARG_RUN_SERIAL)
     set(serial RUN_SERIAL TRUE)
   endif()
-  gtest_discover_tests(${name} TEST_PREFIX ${prefix}. NO_PRETTY_VALUES
-                       PROPERTIES TIMEOUT ${timeout} LABELS ${label} ${serial})
+  if(ARG_ONE_PROCESS)
+    add_test(NAME ${prefix} COMMAND ${name})
+    set_tests_properties(${prefix} PROPERTIES TIMEOUT ${timeout} LABELS ${label} ${serial})
+  else()
+    gtest_discover_tests(${name} TEST_PREFIX ${prefix}. NO_PRETTY_VALUES
+                         PROPERTIES TIMEOUT ${timeout} LABELS ${label} ${serial})
+  endif()
 endfunction()
 
 otaform_process_test(runtime_test runtime 60 system DEPENDS rogue_publisher)
@@ -53,8 +62,9 @@ otaform_process_test(runtime_channel_test runtime_channel 120 system DEFINES
   RUNTIME_CHANNEL_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/runtime_channel_scenarios")
 
 # Runtime injection (runtime_inject_test.cc): `otaform inject` into a paced `otaform run`, the
-# round the metrics name, the replay in the simulator, refusals. Domains 150..159.
-otaform_process_test(runtime_inject_test runtime_inject 120 system)
+# round the metrics name, the replay in the simulator, refusals. Domains 150..159. One process:
+# its cases check one shared 10 s deployment.
+otaform_process_test(runtime_inject_test runtime_inject 180 system ONE_PROCESS)
 
 # Every ready scenario of scenarios/ under `otaform run` against `otaform sim`
 # (ready_scenarios_test.cc). One case per file, domains 100..119.
@@ -74,13 +84,6 @@ otaform_process_test(runtime_security_test runtime_security 120 system DEPENDS r
 # `otaform host` runs each host's roles over transport udp. Needs root (CAP_NET_ADMIN +
 # CAP_SYS_ADMIN), else the cases skip. Domains 160..169.
 otaform_process_test(runtime_multihost_test runtime_multihost 60 system)
-
-# What the processes share (runtime/process_options.h): the teardown guard, in forked children,
-# and option checks.
-add_executable(runtime_unit_test teardown_guard_test.cc real_time_factor_test.cc)
-target_link_libraries(runtime_unit_test PRIVATE otaform::runtime GTest::gtest_main
-                                                otaform_warnings)
-gtest_discover_tests(runtime_unit_test)
 
 # Output failures (output_failure_test.cc): a full disk (a small tmpfs; needs root, else the cases
 # skip) ends `otaform sim` and `otaform run` with an error naming the file. Domains 180..189.
