@@ -1,5 +1,6 @@
 #include "cli/common_options.h"
 
+#include "config/scenario_error.h"
 #include "config/scenario_loader.h"
 
 namespace otaform::cli {
@@ -15,7 +16,16 @@ void CommonOptions::add_to(CLI::App& cmd) {
 }
 
 std::filesystem::path CommonOptions::out_dir(const core::Scenario& s) const {
-  return out.empty() ? std::filesystem::path("out") / s.name : std::filesystem::path(out);
+  if (!out.empty()) return out;
+  // out/<name> must stay inside out/: "../../x" or "/etc" would not.
+  if (!config::file_system_safe(s.name)) {
+    throw config::ScenarioError(
+        "name", config::error_value_text(s.name),
+        "expected a file-system safe name of at most 100 characters (letters, digits, '.', '_' "
+        "or '-') to name the default output folder out/<name>; rename the scenario or give "
+        "--out DIR");
+  }
+  return std::filesystem::path("out") / s.name;
 }
 
 }  // namespace otaform::cli

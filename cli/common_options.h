@@ -18,7 +18,8 @@ struct CommonOptions {
   bool plots = true;
 
   void add_to(CLI::App& cmd);
-  /// --out, or out/<scenario name> by default.
+  /// --out, or out/<scenario name> by default; throws config::ScenarioError (before anything is
+  /// written) when the name cannot be a folder of out/.
   std::filesystem::path out_dir(const core::Scenario& s) const;
 };
 

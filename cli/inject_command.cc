@@ -173,7 +173,8 @@ void add_inject_command(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"shm", "udp_loopback", "udp", "default"}));
   cmd->add_option("--timeout", opt->timeout_s,
                   "Seconds to find the channel service, and again for its answer")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](std::string& v) { return runtime::seconds_error("--timeout", v); }, "SECONDS"));
   cmd->add_flag("--json", opt->json, "Print the answer as one JSON object");
   cmd->add_option("--security", opt->security,
                   "DDS Security directory (default: from --deployment, else "

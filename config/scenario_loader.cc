@@ -34,9 +34,8 @@ core::RunSpec resolve_checked(json run, const RunContext& context, TraceCache& t
   return spec;
 }
 
-/// Slugs name folders: letters, digits, '.', '_', '-', not "." or "..", at most 100 characters
-/// (the schema bounds the length; the characters are checked here, without std::regex, whose
-/// recursion a long string overflows).
+}  // namespace
+
 bool file_system_safe(const std::string& slug) {
   if (slug.empty() || slug.size() > 100 || slug == "." || slug == "..") return false;
   return std::all_of(slug.begin(), slug.end(), [](char c) {
@@ -44,6 +43,8 @@ bool file_system_safe(const std::string& slug) {
            c == '.' || c == '_' || c == '-';
   });
 }
+
+namespace {
 
 void check_slugs(const json& runs) {
   std::map<std::string, std::size_t> first_run;

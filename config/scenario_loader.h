@@ -14,6 +14,11 @@
 
 namespace otaform::config {
 
+/// A name that can be a folder of its own: 1 to 100 letters, digits, '.', '_' or '-', not "." or
+/// ".." (run slugs; the scenario name when it names the default output folder). Checked without
+/// std::regex, whose recursion a long string overflows.
+bool file_system_safe(const std::string& name);
+
 /// Reads, validates and resolves a scenario file; trace files are looked up relative to it.
 /// `seed_override` replaces the scenario's seed and every run's seed. Sets Scenario::hash.
 /// Throws ScenarioError: "runs[1].agents[3].dynamics.kappa = 1.2, expected 0 < kappa < 1"

@@ -386,13 +386,13 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
     std::vector<std::string> orch_extra = {"--out",
                                            opt.out_dir.string(),
                                            "--discovery-timeout",
-                                           std::to_string(opt.discovery_timeout_s),
+                                           fmt::format("{}", opt.clock.discovery_timeout_s),
                                            "--round-timeout",
-                                           std::to_string(opt.round_timeout_s)};
+                                           fmt::format("{}", opt.clock.round_timeout_s)};
     if (!opt.plots) orch_extra.push_back("--no-plots");
-    if (opt.real_time_factor > 0) {
+    if (opt.clock.real_time_factor > 0) {
       orch_extra.insert(orch_extra.end(),
-                        {"--real-time-factor", fmt::format("{}", opt.real_time_factor)});
+                        {"--real-time-factor", fmt::format("{}", opt.clock.real_time_factor)});
     }
     write_deployment_record(opt, domain);
     children.push_back(

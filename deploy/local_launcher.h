@@ -12,6 +12,7 @@
 
 #include "core/scenario.h"
 #include "deploy/role_set.h"
+#include "runtime/process_options.h"
 
 namespace otaform::deploy {
 
@@ -25,9 +26,7 @@ struct LaunchOptions {
   RoleSet roles = RoleSet::everything();  ///< the processes this host starts
   std::string command = "run";            ///< names the launcher in its messages: run or host
   std::string log_level = "info";
-  double discovery_timeout_s = 30;
-  double round_timeout_s = 10;
-  double real_time_factor = 0;  ///< > 0: paced clock (orchestrator --real-time-factor)
+  runtime::ClockOptions clock;  ///< passed to the orchestrator as they were checked
   std::filesystem::path security_dir;  ///< DDS Security (otaform security init); empty: none
   bool plots = true;
   std::filesystem::path bin_dir;  ///< where otaform-agent & co live (default: beside otaform)

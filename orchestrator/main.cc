@@ -9,18 +9,10 @@ int main(int argc, char** argv) {
   otaform::runtime::ProcessOptions options;
   options.add_to(app);
   std::string out;
-  double discovery_s = 30, round_s = 10;
-  double real_time_factor = 0;
+  otaform::runtime::ClockOptions clock;
   bool no_plots = false, no_progress = false;
   app.add_option("--out", out, "Output directory")->required();
-  app.add_option("--discovery-timeout", discovery_s, "Seconds to wait for every process")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--round-timeout", round_s, "Seconds without progress before a run is failed")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--real-time-factor", real_time_factor,
-                 "Pace the clock: Tick(k) no earlier than start + t_k / factor (0: lockstep)")
-      ->check(CLI::Validator(
-          [](std::string& v) { return otaform::runtime::real_time_factor_error(v); }, "FACTOR"));
+  clock.add_to(app);
   app.add_flag("--no-plots", no_plots, "Skip the PNG figures");
   app.add_flag("--no-progress", no_progress, "No progress bar");
   if (const auto code = otaform::runtime::parse_command_line(app, argc, argv)) return *code;
@@ -29,10 +21,10 @@ int main(int argc, char** argv) {
   return otaform::runtime::guarded_main("orchestrator", [&] {
     otaform::orchestrator::OrchestratorOptions o;
     o.out_dir = out;
-    o.discovery_timeout = std::chrono::milliseconds(static_cast<long>(discovery_s * 1000));
-    o.round_timeout = std::chrono::milliseconds(static_cast<long>(round_s * 1000));
+    o.discovery_timeout = std::chrono::milliseconds(static_cast<long>(clock.discovery_timeout_s * 1000));
+    o.round_timeout = std::chrono::milliseconds(static_cast<long>(clock.round_timeout_s * 1000));
     o.plots = !no_plots;
-    o.real_time_factor = real_time_factor;
+    o.real_time_factor = clock.real_time_factor;
     o.progress = !no_progress;
     otaform::orchestrator::OrchestratorNode node(options, o);
     return node.run();

@@ -1,5 +1,8 @@
 #include "runtime/process_options.h"
 
+#include <cctype>
+#include <cerrno>
+
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -100,11 +103,53 @@ void install_signal_handlers() {
 
 bool stop_requested() { return g_stop.load(); }
 
-std::string real_time_factor_error(const std::string& text) {
+namespace {
+
+/// The whole of `text` as a finite number, or nullopt.
+std::optional<double> number(const std::string& text) {
   char* end = nullptr;
-  const double f = std::strtod(text.c_str(), &end);
-  if (!text.empty() && *end == '\0' && std::isfinite(f) && f >= 0.0) return "";
-  return "--real-time-factor = " + text + ", expected a number >= 0 (0: lockstep, 1: real time)";
+  errno = 0;
+  const double x = std::strtod(text.c_str(), &end);
+  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front())) != 0 ||
+      *end != '\0' || errno == ERANGE || !std::isfinite(x)) {
+    return std::nullopt;
+  }
+  return x;
+}
+
+}  // namespace
+
+std::string seconds_error(const std::string& option, const std::string& text) {
+  const auto s = number(text);
+  if (s && *s >= ClockOptions::kMinSeconds && *s <= ClockOptions::kMaxSeconds) return "";
+  return option + " = " + text + ", expected a number of seconds in [0.1, 86400]";
+}
+
+std::string real_time_factor_error(const std::string& text) {
+  const auto f = number(text);
+  if (f && (*f == 0.0 || (*f >= ClockOptions::kMinFactor && *f <= ClockOptions::kMaxFactor))) {
+    return "";
+  }
+  return "--real-time-factor = " + text +
+         ", expected 0 (lockstep) or a factor in [0.001, 1e6] (1: real time)";
+}
+
+void ClockOptions::add_to(CLI::App& app) {
+  const auto seconds = [](const std::string& option) {
+    return CLI::Validator([option](std::string& v) { return seconds_error(option, v); },
+                          "SECONDS");
+  };
+  app.add_option("--discovery-timeout", discovery_timeout_s,
+                 "Seconds to wait for every process (default 30)")
+      ->check(seconds("--discovery-timeout"));
+  app.add_option("--round-timeout", round_timeout_s,
+                 "Seconds without progress before a run fails (default 10)")
+      ->check(seconds("--round-timeout"));
+  app.add_option("--real-time-factor", real_time_factor,
+                 "Pace the sampling clock against the wall clock: t_k at start + t_k / factor "
+                 "(1 = real time; default 0 = lockstep, as fast as rounds complete). Results "
+                 "are the same; pacing leaves time to watch or inject")
+      ->check(CLI::Validator([](std::string& v) { return real_time_factor_error(v); }, "FACTOR"));
 }
 
 namespace {

@@ -46,8 +46,25 @@ int usage_exit_code(const CLI::App& app, const CLI::ParseError& e);
 /// "OTAFORM_DOMAIN = 'abc', expected an integer 0 <= domain <= 232".
 std::optional<int> resolve_domain(const std::optional<int>& domain);
 
-/// Checks a --real-time-factor: empty when it is a number >= 0, else "--real-time-factor = -1,
-/// expected a number >= 0 (0: lockstep, 1: real time)".
+/// The clock options of a deployment, shared by `otaform run`, `otaform host` and
+/// otaform-orchestrator so that each is checked once, in one place (docs/limits.md).
+struct ClockOptions {
+  double discovery_timeout_s = 30;  ///< [0.1, 86400]
+  double round_timeout_s = 10;      ///< [0.1, 86400]
+  double real_time_factor = 0;      ///< 0 (lockstep) or [1e-3, 1e6]
+  static constexpr double kMinSeconds = 0.1;
+  static constexpr double kMaxSeconds = 86400;
+  static constexpr double kMinFactor = 1e-3;
+  static constexpr double kMaxFactor = 1e6;
+  /// Adds --discovery-timeout, --round-timeout and --real-time-factor with their checks.
+  void add_to(CLI::App& app);
+};
+
+/// Checks a --discovery-timeout / --round-timeout: empty when it is a number of seconds in
+/// [0.1, 86400], else "--round-timeout = 1e-9, expected a number of seconds in [0.1, 86400]".
+std::string seconds_error(const std::string& option, const std::string& text);
+/// Checks a --real-time-factor: empty when it is 0 or in [0.001, 1e6], else
+/// "--real-time-factor = -1, expected 0 (lockstep) or a factor in [0.001, 1e6] (1: real time)".
 std::string real_time_factor_error(const std::string& text);
 
 /// spdlog with the process name in every line, at `level`.

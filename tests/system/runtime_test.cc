@@ -612,6 +612,14 @@ TEST(RuntimeLauncher, BadOptionsExitWithTheUsageCode) {
       {{kBin + "/otaform-orchestrator", "--scenario", file, "--out", (dir.path() / "o").string(),
         "--real-time-factor", "-1"},
        kExitUsage},
+      // Checked once, where the option is read: not by the orchestrator after 8 processes started.
+      {{kBin + "/otaform", "run", file, "--round-timeout", "1e-9"}, kExitUsage},
+      {{kBin + "/otaform", "run", file, "--discovery-timeout", "1e308"}, kExitUsage},
+      {{kBin + "/otaform", "run", file, "--real-time-factor", "1e-300"}, kExitUsage},
+      {{kBin + "/otaform", "host", file, "--roles", "channel", "--domain", "3", "--round-timeout",
+        "0"},
+       kExitUsage},
+      {{kBin + "/otaform", "inject", "--domain", "3", "--timeout", "1e308", "{}"}, kExitUsage},
       {{kBin + "/otaform", "--help"}, 0},
       {{kBin + "/otaform", "run", "--help"}, 0},
       {{kBin + "/otaform-agent", "--help"}, 0},
@@ -625,6 +633,31 @@ TEST(RuntimeLauncher, BadOptionsExitWithTheUsageCode) {
     EXPECT_EQ(r.code, c.code) << r.output;
     EXPECT_FALSE(r.child_seen) << r.output;
   }
+}
+
+TEST(RuntimeLauncher, ANameThatWouldLeaveOutIsRefusedBeforeAnythingIsWritten) {
+  TempDir dir("name");
+  nlohmann::json doc = nlohmann::json::parse(read_text(scenario("runtime_short.json")));
+  for (const std::string name : {"../../escaped", "/tmp/otaform-absolute-name", "a b"}) {
+    SCOPED_TRACE(name);
+    doc["name"] = name;
+    const fs::path file = dir.path() / "named.json";
+    std::ofstream(file) << doc.dump();
+    const fs::path cwd = dir.path() / "cwd";
+    fs::create_directories(cwd);
+    for (const char* command : {"sim", "run"}) {
+      const std::string line = "cd '" + cwd.string() + "' && '" + kBin + "/otaform' " + command +
+                               " '" + file.string() + "' --no-plots";
+      Child child({"/bin/sh", "-c", line}, dir.path() / "name.log");
+      EXPECT_EQ(child.wait(milliseconds(20000)), 2) << child.output();
+      EXPECT_NE(child.output().find("to name the default output folder out/<name>"),
+                std::string::npos)
+          << child.output();
+      EXPECT_TRUE(fs::is_empty(cwd)) << "something was written";
+    }
+  }
+  EXPECT_FALSE(fs::exists("/tmp/otaform-absolute-name"));
+  EXPECT_FALSE(fs::exists(dir.path() / "escaped"));
 }
 
 // --- a stalled round ------------------------------------------------------------------------
