@@ -199,7 +199,7 @@ idl::ChannelCommandAckMsg ChannelNode::apply_command(const idl::ChannelCommandMs
   ack.accepted = true;
   ack.applied_round = static_cast<std::uint32_t>(event.round);
   ack.applied_t = core::Schedule(spec.timing, spec.seed).t(event.round);
-  ack.event = document.dump();
+  ack.event = document.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   injections_[current_.run].push_back(
       {event, {{"issuer", msg.issuer}, {"seq", msg.seq}, {"event", document}}});
   // The model of the run in progress is rebuilt with the event in its timeline; the rounds
@@ -294,7 +294,10 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
   for (const Injection& injection : injections_[tick.run]) {
     if (injection.event.round == static_cast<int>(tick.round)) injected.push_back(injection.record);
   }
-  if (!injected.empty()) report.injected = injected.dump();
+  // The issuer is whatever a command's sender wrote: bytes that are not UTF-8 are replaced.
+  if (!injected.empty()) {
+    report.injected = injected.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
   report_writer_->write(report);
 }
 

@@ -117,7 +117,7 @@ int report(const InjectOptions& opt, const runtime::CommandRequest& req,
         j["error"] = "no answer";
         break;
     }
-    std::printf("%s\n", j.dump().c_str());
+    std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   }
   switch (r.status) {
     case CommandStatus::kAccepted:

@@ -34,14 +34,16 @@ std::pair<std::size_t, std::size_t> line_column(const std::string& text, std::si
   return {line, column};
 }
 
-/// At most ~120 characters of a message that may quote the input.
+/// At most ~120 characters of a message that may quote the input, as printable ASCII (control
+/// characters and bytes that are not UTF-8 escaped the JSON way: the message is shown, logged and
+/// sent back over DDS, where such bytes would break whatever prints it).
 std::string shortened(std::string s) {
   constexpr std::size_t kMax = 120;
-  if (s.size() > kMax) s = s.substr(0, kMax) + "...";
-  for (char& c : s) {
-    if (static_cast<unsigned char>(c) < 0x20) c = ' ';
-  }
-  return s;
+  const bool cut = s.size() > kMax;
+  if (cut) s.resize(kMax);
+  std::string text = json(s).dump(-1, ' ', true, json::error_handler_t::replace);
+  text = text.substr(1, text.size() - 2);  // without the quotes of the JSON string
+  return cut ? text + "..." : text;
 }
 
 /// nlohmann's SAX events built into a document, with the checks above and the field path of
@@ -121,7 +123,10 @@ class CheckedBuilder {
         path = path / f.key;
       }
     }
-    return path.empty() ? where_ : where_ + ": " + path.str();
+    if (path.empty()) return where_;
+    std::string text = path.str();
+    if (text.size() > 80) text = text.substr(0, 60) + "...";  // deep documents: the beginning
+    return where_ + ": " + text;
   }
 
   template <class Value>

@@ -21,6 +21,11 @@ void SummaryWriter::set(const std::string& key, nlohmann::json value) {
   write();
 }
 
-void SummaryWriter::write() const { write_file_atomically(path(), doc_.dump(2) + '\n'); }
+void SummaryWriter::write() const {
+  // Text that came from other processes (issuers of injections) may hold bytes that are not UTF-8:
+  // replaced, never a reason to lose the summary.
+  write_file_atomically(path(),
+                        doc_.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + '\n');
+}
 
 }  // namespace otaform::output
