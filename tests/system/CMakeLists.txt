@@ -89,3 +89,7 @@ otaform_process_test(runtime_multihost_test runtime_multihost 60 system)
 # skip) ends `otaform sim` and `otaform run` with an error naming the file. Domains 180..189.
 otaform_process_test(output_failure_test output_failure 120 system DEFINES
   OTAFORM_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+
+# Hostile channel commands (runtime_hostile_inject_test.cc): refused with their reasons while a
+# paced deployment runs on; it then matches the simulator. Domain 186.
+otaform_process_test(runtime_hostile_inject_test runtime_hostile_inject 120 system)
