@@ -32,7 +32,7 @@ namespace fs = std::filesystem;
 namespace {
 
 void bm_unicycle_rk4_interval(benchmark::State& state) {
-  const core::UnicycleParams params{1.0, 0.5, 0.9};
+  const core::UnicycleParams params{{1.0, 0.5, 0.9}};
   const core::Unicycle system(params);
   const core::IntegratorSpec spec{core::IntegratorMethod::kRk4, 1e-3};
   const core::Vec2 r(1.0, 2.0);

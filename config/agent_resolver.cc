@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <string>
+#include <type_traits>
+#include <variant>
 
+#include "config/core_json.h"
 #include "config/scenario_error.h"
 #include "core/random_stream.h"
 
@@ -51,42 +54,22 @@ double resolve_value(const json& spec, const JsonPath& path, RandomStream stream
   return c / *fixed_T;
 }
 
+/// The model the table names, each parameter a number or its own per-agent draw (the table's
+/// draw index j keys the stream).
 core::DynamicsSpec resolve_dynamics(const json& dynamics, const JsonPath& path, std::uint64_t seed,
                                     std::uint64_t agent, std::optional<double> fixed_T) {
-  const auto param = [&](const char* name, std::uint64_t j) {
-    return resolve_value(dynamics.at(name), path / name,
-                         RandomStream(seed, StreamPurpose::kGain, 0, agent, j), fixed_T);
-  };
-  const std::string model = dynamics.at("model").get<std::string>();
-  if (model == "single_integrator") {
-    core::SingleIntegratorParams p;
-    p.k = param("k", 0);
-    return p;
-  }
-  // The headway law's gamma, mu, kappa take draw indices 0, 1, 2 wherever a model uses it.
-  const auto law = [&] {
-    return core::UnicycleParams{param("gamma", 0), param("mu", 1), param("kappa", 2)};
-  };
-  if (model == "unicycle") return law();
-  if (model == "differential_drive") {
-    core::DifferentialDriveParams p;
-    p.law = law();
-    p.wheel_radius = param("wheel_radius", 3);
-    p.axle_length = param("axle_length", 4);
-    p.max_wheel_speed = param("max_wheel_speed", 5);
-    return p;
-  }
-  if (model == "car_like") {
-    core::CarLikeParams p;
-    p.gamma = param("gamma", 0);
-    p.wheelbase = param("wheelbase", 1);
-    p.max_steering = param("max_steering", 2);
-    return p;
-  }
-  core::DoubleIntegratorParams p;  // the schema admits no other model
-  p.kp = param("kp", 0);
-  p.kd = param("kd", 1);
-  return p;
+  core::DynamicsSpec spec = named_model<core::DynamicsSpec>(dynamics.at("model"), path / "model");
+  std::visit(
+      [&](auto& params) {
+        for (const auto& param : core::params_of<std::decay_t<decltype(params)>>()) {
+          const RandomStream stream(seed, StreamPurpose::kGain, 0, agent,
+                                    static_cast<std::uint64_t>(param.draw));
+          param.ref(params) =
+              resolve_value(dynamics.at(param.name), path / param.name, stream, fixed_T);
+        }
+      },
+      spec);
+  return spec;
 }
 
 core::Vec2 vec2(const json& value) {

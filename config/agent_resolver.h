@@ -5,12 +5,8 @@
 /// Draws (counter-based, so they depend only on the seed and the agent index i, never on order):
 ///   position   RandomStream(seed, kInitialPosition, 0, i): x, then y, uniform in the box
 ///   heading    RandomStream(seed, kInitialHeading, 0, i)
-///   parameter  RandomStream(seed, kGain, 0, i, j), j = the parameter's index in its model:
-///              single_integrator k: 0; unicycle gamma: 0, mu: 1, kappa: 2;
-///              double_integrator kp: 0, kd: 1;
-///              differential_drive gamma: 0, mu: 1, kappa: 2, wheel_radius: 3,
-///              axle_length: 4, max_wheel_speed: 5; car_like gamma: 0, wheelbase: 1,
-///              max_steering: 2
+///   parameter  RandomStream(seed, kGain, 0, i, j), j = the parameter's draw index in its
+///              model's table entry (core/dynamics_models.h; listed in docs/platforms.md)
 /// In an explicit list the agent index i is the agent's id.
 
 #include <cstdint>
@@ -25,7 +21,7 @@ namespace otaform::config {
 
 /// `agents` is the "agents" value of a validated, defaulted run document at `path`. `fixed_T`
 /// is the period when it is fixed (for mu = {"over_T": c}). Throws ScenarioError for ids other
-/// than 0..n-1, intervals with lo > hi and over_T with a random T.
+/// than 0..n-1, intervals with lo > hi, over_T with a random T and a model no table entry has.
 std::vector<core::AgentSpec> resolve_agents(const nlohmann::json& agents, const JsonPath& path,
                                             std::uint64_t seed, std::optional<double> fixed_T);
 

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <variant>
 
 #include "config/agent_resolver.h"
 #include "config/core_json.h"
 #include "config/scenario_error.h"
+#include "core/overloaded.h"
 #include "core/schedule.h"
 #include "core/topology.h"
 
@@ -48,17 +50,17 @@ core::IntegratorSpec resolve_integrator(const json& integrator, const JsonPath& 
   return spec;
 }
 
-core::CoefficientSpec trace_coefficients(const json& name, const JsonPath& path,
-                                         const core::RunSpec& run,
-                                         const std::filesystem::path& base_dir,
-                                         TraceCache& traces) {
+/// The trace file `name` (relative to the scenario file), loaded and checked against the run.
+core::TraceCoefficients trace_coefficients(const json& name, const JsonPath& path,
+                                           const core::RunSpec& run,
+                                           const std::filesystem::path& base_dir,
+                                           TraceCache& traces) {
   const std::filesystem::path file = (base_dir / name.get<std::string>()).lexically_normal();
   if (!std::filesystem::is_regular_file(file)) {
     throw_at(path, name, "expected an existing trace file (looked for " + file.string() + ")");
   }
-  core::CoefficientSpec spec;
-  spec.kind = core::CoefficientKind::kTrace;
-  spec.trace_path = file.string();
+  core::TraceCoefficients spec;
+  spec.path = file.string();
   spec.trace = traces.get(file);
   if (static_cast<std::size_t>(spec.trace->n) != run.agents.size()) {
     throw_at(path, name,
@@ -138,33 +140,22 @@ core::TopologySpec resolve_topology(const json& topology, const JsonPath& path, 
   return spec;
 }
 
+/// The model the table names with its parameters; a trace is loaded from its file.
 core::CoefficientSpec resolve_coefficients(const json& coefficients, const JsonPath& path,
                                            const core::RunSpec& run,
                                            const std::filesystem::path& base_dir,
                                            TraceCache& traces) {
-  core::CoefficientSpec spec;
-  spec.kind = coefficients.at("kind").get<core::CoefficientKind>();
-  switch (spec.kind) {
-    case core::CoefficientKind::kTrace:
-      return trace_coefficients(coefficients.at("file"), path / "file", run, base_dir, traces);
-    case core::CoefficientKind::kUniform:
-    case core::CoefficientKind::kStatic:
-      spec.xi_min = coefficients.at("xi_min").get<double>();
-      break;
-    case core::CoefficientKind::kRician:
-      spec.k_factor = coefficients.at("k_factor").get<double>();
-      [[fallthrough]];
-    case core::CoefficientKind::kRayleigh:
-      spec.saturation = coefficients.at("saturation").get<double>();
-      spec.floor = coefficients.at("floor").get<double>();
-      break;
-    case core::CoefficientKind::kPathLoss:
-      spec.exponent = coefficients.at("exponent").get<double>();
-      spec.reference_distance = coefficients.at("reference_distance").get<double>();
-      spec.shadowing_db = coefficients.at("shadowing_db").get<double>();
-      spec.floor = coefficients.at("floor").get<double>();
-      break;
-  }
+  core::CoefficientSpec spec =
+      named_model<core::CoefficientSpec>(coefficients.at("kind"), path / "kind");
+  std::visit(core::Overloaded{
+                 [&](core::TraceCoefficients& trace) {
+                   const char* file = core::ModelTraits<core::TraceCoefficients>::kFileField;
+                   trace = trace_coefficients(coefficients.at(file), path / file, run, base_dir,
+                                              traces);
+                 },
+                 [&](auto& params) { read_params(coefficients, params); },
+             },
+             spec);
   return spec;
 }
 

@@ -4,6 +4,7 @@
 #include <variant>
 
 #include "config/core_json.h"
+#include "core/overloaded.h"
 
 namespace otaform::config {
 namespace {
@@ -12,32 +13,9 @@ using nlohmann::json;
 
 json vec2(const core::Vec2& v) { return json::array({v.x(), v.y()}); }
 
-/// The headway law's parameters, as the unicycle and the differential drive write them.
-void write_law(const core::UnicycleParams& law, json& doc) {
-  doc["gamma"] = law.gamma;
-  doc["mu"] = law.mu;
-  doc["kappa"] = law.kappa;
-}
-
 json dynamics_document(const core::DynamicsSpec& dynamics) {
-  json doc = {{"model", model_name(dynamics)}};
-  if (const auto* s = std::get_if<core::SingleIntegratorParams>(&dynamics)) {
-    doc["k"] = s->k;
-  } else if (const auto* u = std::get_if<core::UnicycleParams>(&dynamics)) {
-    write_law(*u, doc);
-  } else if (const auto* d = std::get_if<core::DoubleIntegratorParams>(&dynamics)) {
-    doc["kp"] = d->kp;
-    doc["kd"] = d->kd;
-  } else if (const auto* w = std::get_if<core::DifferentialDriveParams>(&dynamics)) {
-    write_law(w->law, doc);
-    doc["wheel_radius"] = w->wheel_radius;
-    doc["axle_length"] = w->axle_length;
-    doc["max_wheel_speed"] = w->max_wheel_speed;
-  } else if (const auto* c = std::get_if<core::CarLikeParams>(&dynamics)) {
-    doc["gamma"] = c->gamma;
-    doc["wheelbase"] = c->wheelbase;
-    doc["max_steering"] = c->max_steering;
-  }
+  json doc = {{"model", std::string(core::model_name(dynamics))}};
+  std::visit([&doc](const auto& params) { write_params(params, doc); }, dynamics);
   return doc;
 }
 
@@ -89,30 +67,15 @@ json topology_document(const core::TopologySpec& topology) {
   return doc;
 }
 
-json coefficients_document(const core::CoefficientSpec& c) {
-  json doc = {{"kind", c.kind}};
-  switch (c.kind) {
-    case core::CoefficientKind::kTrace:
-      doc["file"] = c.trace_path;
-      break;
-    case core::CoefficientKind::kUniform:
-    case core::CoefficientKind::kStatic:
-      doc["xi_min"] = c.xi_min;
-      break;
-    case core::CoefficientKind::kRician:
-      doc["k_factor"] = c.k_factor;
-      [[fallthrough]];
-    case core::CoefficientKind::kRayleigh:
-      doc["saturation"] = c.saturation;
-      doc["floor"] = c.floor;
-      break;
-    case core::CoefficientKind::kPathLoss:
-      doc["exponent"] = c.exponent;
-      doc["reference_distance"] = c.reference_distance;
-      doc["shadowing_db"] = c.shadowing_db;
-      doc["floor"] = c.floor;
-      break;
-  }
+json coefficients_document(const core::CoefficientSpec& coefficients) {
+  json doc = {{"kind", std::string(core::model_name(coefficients))}};
+  std::visit(core::Overloaded{
+                 [&doc](const core::TraceCoefficients& trace) {
+                   doc[core::ModelTraits<core::TraceCoefficients>::kFileField] = trace.path;
+                 },
+                 [&doc](const auto& params) { write_params(params, doc); },
+             },
+             coefficients);
   return doc;
 }
 
@@ -157,13 +120,6 @@ nlohmann::json event_document(const core::ChannelEvent& event) {
   if (!event.leave.empty()) doc["leave"] = event.leave;
   if (!event.join.empty()) doc["join"] = event.join;
   return doc;
-}
-
-std::string model_name(const core::DynamicsSpec& dynamics) {
-  constexpr const char* kNames[] = {"single_integrator", "unicycle", "double_integrator",
-                                    "differential_drive", "car_like"};
-  static_assert(std::size(kNames) == std::variant_size_v<core::DynamicsSpec>);
-  return kNames[dynamics.index()];
 }
 
 nlohmann::json run_document(const core::RunSpec& run) {

@@ -10,7 +10,7 @@
 namespace otaform::config {
 
 /// The run as a run document: explicit agents sorted by id, numbers only, every default written
-/// out. Valid against the schema's "run" definition. A trace is referred to by trace_path.
+/// out. Valid against the schema's "run" definition. A trace is referred to by its path.
 nlohmann::json run_document(const core::RunSpec& run);
 
 /// A timeline event as a scenario file writes it: {"round": k, ...} with only what it changes.

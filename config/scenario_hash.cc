@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <variant>
 
 #include "config/scenario_document.h"
 
@@ -31,9 +32,10 @@ std::uint64_t fnv1a64(std::string_view bytes) {
 namespace {
 
 void digest_trace(const core::CoefficientSpec& spec, nlohmann::json& coefficients) {
-  if (!spec.trace) return;
-  coefficients.erase("file");
-  coefficients["trace_fnv1a64"] = hex64(fnv1a64(trace_document(*spec.trace).dump()));
+  const auto* replayed = std::get_if<core::TraceCoefficients>(&spec);
+  if (!replayed || !replayed->trace) return;
+  coefficients.erase(core::ModelTraits<core::TraceCoefficients>::kFileField);
+  coefficients["trace_fnv1a64"] = hex64(fnv1a64(trace_document(*replayed->trace).dump()));
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "core/unicycle.h"
 
@@ -63,6 +64,10 @@ double CarLike::steering(const State& x, const Vec2& r) const {
 void CarLike::derivative(const State& x, const Vec2& r, State& dx) const {
   const Vec2 u = control(x, r);
   unicycle_rates(x(2), Vec2(u(0), u(0) * u(1)), dx);  // th' = v c = v tan(delta) / Lw
+}
+
+std::unique_ptr<TrackingSystem> ModelTraits<CarLikeParams>::build(const CarLikeParams& params) {
+  return std::make_unique<CarLike>(params);
 }
 
 }  // namespace otaform::core

@@ -1,5 +1,5 @@
 #pragma once
-#include "core/scenario.h"
+#include "core/dynamics_models.h"
 #include "core/tracking_system.h"
 
 namespace otaform::core {
@@ -33,7 +33,7 @@ class CarLike final : public TrackingSystem {
  public:
   explicit CarLike(const CarLikeParams& params);
 
-  std::string_view name() const override { return "car_like"; }
+  std::string_view name() const override { return ModelTraits<CarLikeParams>::kName; }
   int state_dim() const override { return 3; }
   State initial_state(const Vec2& p, double heading) const override;
   void derivative(const State& x, const Vec2& r, State& dx) const override;

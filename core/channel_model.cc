@@ -14,7 +14,8 @@ namespace otaform::core {
 SettingChannel::SettingChannel(const ChannelSpec& spec, int n, std::uint64_t seed, int first_round)
     : spec_(spec), n_(n), seed_(seed), origin_(static_cast<std::size_t>(n), Vec2::Zero()) {
   spec_.timeline.clear();
-  if (spec_.coefficients.kind == CoefficientKind::kTrace && !spec_.coefficients.trace) {
+  if (const auto* replayed = std::get_if<TraceCoefficients>(&spec_.coefficients);
+      replayed && !replayed->trace) {
     throw std::invalid_argument("SettingChannel: no trace loaded");
   }
   if (spec_.impairments.outages.enabled()) {
@@ -24,15 +25,15 @@ SettingChannel::SettingChannel(const ChannelSpec& spec, int n, std::uint64_t see
 
 Matrix SettingChannel::coefficients(int round, const std::vector<Vec2>& positions) const {
   const CoefficientSpec& c = spec_.coefficients;
-  if (c.kind == CoefficientKind::kTrace) {
-    if (round < 0 || round >= static_cast<int>(c.trace->rounds.size())) {
-      throw std::out_of_range("trace has " + std::to_string(c.trace->rounds.size()) +
+  if (const auto* replayed = std::get_if<TraceCoefficients>(&c)) {
+    const CoefficientTrace& trace = *replayed->trace;
+    if (round < 0 || round >= static_cast<int>(trace.rounds.size())) {
+      throw std::out_of_range("trace has " + std::to_string(trace.rounds.size()) +
                               " rounds, round " + std::to_string(round) + " requested");
     }
-    return c.trace->rounds[static_cast<std::size_t>(round)];
+    return trace.rounds[static_cast<std::size_t>(round)];
   }
-  const bool geometric =
-      spec_.topology.kind == TopologyKind::kGeometric || c.kind == CoefficientKind::kPathLoss;
+  const bool geometric = spec_.topology.kind == TopologyKind::kGeometric || needs_positions(c);
   const bool located = positions.size() == static_cast<std::size_t>(n_);
   if (geometric && !located) {
     throw std::invalid_argument("channel: " + std::to_string(n_) + " positions expected, got " +

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -52,7 +53,7 @@ TrackingBound DifferentialDrive::bound_within(double max_distance) const {
     throw std::invalid_argument("DifferentialDrive::bound_within: max_distance = " +
                                 std::to_string(max_distance) + ", expected >= 0");
   }
-  const UnicycleParams& law = params_.law;
+  const HeadwayLaw& law = params_.law;
   const double k = law.kappa;
   TrackingBound bound = headway_bound(law);
   const double G = std::hypot(law.gamma, law.mu);
@@ -60,6 +61,11 @@ TrackingBound DifferentialDrive::bound_within(double max_distance) const {
                    (bound.C * max_distance / (1.0 - k) + params_.axle_length / (2.0 * k));
   bound.lambda = law.gamma * std::min(1.0, params_.max_wheel_speed / W);
   return bound;
+}
+
+std::unique_ptr<TrackingSystem> ModelTraits<DifferentialDriveParams>::build(
+    const DifferentialDriveParams& params) {
+  return std::make_unique<DifferentialDrive>(params);
 }
 
 }  // namespace otaform::core

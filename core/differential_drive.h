@@ -1,5 +1,5 @@
 #pragma once
-#include "core/scenario.h"
+#include "core/dynamics_models.h"
 #include "core/tracking_system.h"
 
 namespace otaform::core {
@@ -22,7 +22,7 @@ class DifferentialDrive final : public TrackingSystem {
  public:
   explicit DifferentialDrive(const DifferentialDriveParams& params);
 
-  std::string_view name() const override { return "differential_drive"; }
+  std::string_view name() const override { return ModelTraits<DifferentialDriveParams>::kName; }
   int state_dim() const override { return 3; }
   State initial_state(const Vec2& p, double heading) const override;
   void derivative(const State& x, const Vec2& r, State& dx) const override;

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <cmath>
+#include <memory>
 
 namespace otaform::core {
 namespace {
@@ -39,6 +40,11 @@ std::optional<double> DoubleIntegrator::heading(const State& x) const {
   const Vec2 v = x.segment<2>(2);
   if (v.squaredNorm() <= 1e-24) return std::nullopt;
   return std::atan2(v.y(), v.x());
+}
+
+std::unique_ptr<TrackingSystem> ModelTraits<DoubleIntegratorParams>::build(
+    const DoubleIntegratorParams& params) {
+  return std::make_unique<DoubleIntegrator>(params);
 }
 
 }  // namespace otaform::core

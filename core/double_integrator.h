@@ -1,5 +1,5 @@
 #pragma once
-#include "core/scenario.h"
+#include "core/dynamics_models.h"
 #include "core/tracking_system.h"
 
 namespace otaform::core {
@@ -14,7 +14,7 @@ class DoubleIntegrator final : public TrackingSystem {
  public:
   explicit DoubleIntegrator(const DoubleIntegratorParams& params);
 
-  std::string_view name() const override { return "double_integrator"; }
+  std::string_view name() const override { return ModelTraits<DoubleIntegratorParams>::kName; }
   int state_dim() const override { return 4; }
   State initial_state(const Vec2& p, double heading) const override;
   void derivative(const State& x, const Vec2& r, State& dx) const override;

@@ -1,51 +1,16 @@
 #include "core/scenario.h"
 
-#include <type_traits>
-#include <variant>
-
 namespace otaform::core {
 namespace {
 
-bool same_law(const UnicycleParams& x, const UnicycleParams& y) {
-  return x.gamma == y.gamma && x.mu == y.mu && x.kappa == y.kappa;
-}
-
-bool same_params(const SingleIntegratorParams& x, const SingleIntegratorParams& y) {
-  return x.k == y.k;
-}
-bool same_params(const UnicycleParams& x, const UnicycleParams& y) { return same_law(x, y); }
-bool same_params(const DoubleIntegratorParams& x, const DoubleIntegratorParams& y) {
-  return x.kp == y.kp && x.kd == y.kd;
-}
-bool same_params(const DifferentialDriveParams& x, const DifferentialDriveParams& y) {
-  return same_law(x.law, y.law) && x.wheel_radius == y.wheel_radius &&
-         x.axle_length == y.axle_length && x.max_wheel_speed == y.max_wheel_speed;
-}
-bool same_params(const CarLikeParams& x, const CarLikeParams& y) {
-  return x.gamma == y.gamma && x.wheelbase == y.wheelbase && x.max_steering == y.max_steering;
-}
-
-bool same_dynamics(const DynamicsSpec& a, const DynamicsSpec& b) {
-  if (a.index() != b.index()) return false;
-  return std::visit(
-      [&b](const auto& x) { return same_params(x, std::get<std::decay_t<decltype(x)>>(b)); }, a);
-}
-
 bool same_agent(const AgentSpec& a, const AgentSpec& b) {
   return a.id == b.id && a.displacement == b.displacement && a.position == b.position &&
-         a.heading == b.heading && same_dynamics(a.dynamics, b.dynamics);
+         a.heading == b.heading && same_model(a.dynamics, b.dynamics);
 }
 
 bool same_topology(const TopologySpec& a, const TopologySpec& b) {
   return a.kind == b.kind && a.edge_probability == b.edge_probability && a.radius == b.radius &&
          a.period == b.period && a.sequence == b.sequence;
-}
-
-bool same_coefficients(const CoefficientSpec& a, const CoefficientSpec& b) {
-  return a.kind == b.kind && a.xi_min == b.xi_min && a.trace == b.trace &&
-         a.trace_path == b.trace_path && a.k_factor == b.k_factor &&
-         a.saturation == b.saturation && a.floor == b.floor && a.exponent == b.exponent &&
-         a.reference_distance == b.reference_distance && a.shadowing_db == b.shadowing_db;
 }
 
 bool same_impairments(const ImpairmentSpec& a, const ImpairmentSpec& b) {
@@ -61,7 +26,7 @@ bool same_optional(const std::optional<T>& a, const std::optional<T>& b, Same sa
 
 bool same_event(const ChannelEvent& a, const ChannelEvent& b) {
   return a.round == b.round && same_optional(a.topology, b.topology, same_topology) &&
-         same_optional(a.coefficients, b.coefficients, same_coefficients) &&
+         same_optional(a.coefficients, b.coefficients, same_model<CoefficientSpec>) &&
          same_optional(a.impairments, b.impairments, same_impairments) && a.leave == b.leave &&
          a.join == b.join;
 }
@@ -72,8 +37,7 @@ bool same_channel_model(const ChannelSpec& a, const ChannelSpec& b) {
   for (std::size_t k = 0; k < a.timeline.size(); ++k) {
     if (!same_event(a.timeline[k], b.timeline[k])) return false;
   }
-  return same_topology(a.topology, b.topology) &&
-         same_coefficients(a.coefficients, b.coefficients) &&
+  return same_topology(a.topology, b.topology) && same_model(a.coefficients, b.coefficients) &&
          same_impairments(a.impairments, b.impairments);
 }
 

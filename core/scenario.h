@@ -10,42 +10,14 @@
 #include <variant>
 #include <vector>
 
+#include "core/coefficient_models.h"
+#include "core/dynamics_models.h"
 #include "core/types.h"
 
 namespace otaform::core {
 
-/// u = -k (p - r).
-struct SingleIntegratorParams {
-  double k = 1.0;
-};
-/// The paper's headway feedback-linearization law: F(z) = -gamma z + mu J z, eps = kappa ||p - r||.
-struct UnicycleParams {
-  double gamma = 1.0;
-  double mu = 0.0;
-  double kappa = 0.9;
-};
-/// p'' = -kp (p - r) - kd p'.
-struct DoubleIntegratorParams {
-  double kp = 1.0;
-  double kd = 2.0;
-};
-/// A differential-drive base driven by the headway law; wheel speeds wl, wr (rad/s) saturated at
-/// max_wheel_speed with their ratio kept (core/differential_drive.h).
-struct DifferentialDriveParams {
-  UnicycleParams law;
-  double wheel_radius = 0.1;     ///< R, m
-  double axle_length = 0.5;      ///< L, distance between the wheels, m
-  double max_wheel_speed = 20.0; ///< w_max, rad/s
-};
-/// A kinematic bicycle (rear-axle position) with steering |delta| <= max_steering, tracking by
-/// pure pursuit with speed gamma x (remaining arc length) (core/car_like.h).
-struct CarLikeParams {
-  double gamma = 1.0;         ///< rate of the arc-length decay, 1/s
-  double wheelbase = 0.5;     ///< Lw, m
-  double max_steering = 0.6;  ///< delta_max, rad, 0 < delta_max < pi/2
-};
-using DynamicsSpec = std::variant<SingleIntegratorParams, UnicycleParams, DoubleIntegratorParams,
-                                  DifferentialDriveParams, CarLikeParams>;
+/// The models of a platform's dynamics (DynamicsSpec) and of the channel's coefficients
+/// (CoefficientSpec) are in their tables, core/dynamics_models.h and core/coefficient_models.h.
 
 struct AgentSpec {
   int id = 0;
@@ -79,28 +51,6 @@ struct TopologySpec {
   /// which, in round k, receivers i = k (mod L) hear every transmitter and the others only
   /// themselves (core/topology.h).
   std::vector<Matrix> sequence;
-};
-
-/// xi[i][j] per round: coefficient from transmitter j to receiver i (0 = no link).
-struct CoefficientTrace {
-  int n = 0;
-  std::vector<Matrix> rounds;
-};
-
-/// How the coefficient of an active link is drawn (docs/channels.md). Fading power gains g have
-/// unit mean and map into (0, 1] as xi = min(1, max(floor, g / saturation)).
-enum class CoefficientKind { kUniform, kTrace, kStatic, kRayleigh, kRician, kPathLoss };
-struct CoefficientSpec {
-  CoefficientKind kind = CoefficientKind::kUniform;
-  double xi_min = 0.0;  ///< uniform, static: xi ~ U(xi_min, 1]
-  std::string trace_path;
-  std::shared_ptr<const CoefficientTrace> trace;  ///< loaded by config/ when kind == kTrace
-  double k_factor = 0.0;    ///< rician: K = LOS power / scattered power
-  double saturation = 3.0;  ///< rayleigh, rician: the power gain mapped to xi = 1
-  double floor = 1e-3;      ///< rayleigh, rician, path_loss: smallest xi of an active link
-  double exponent = 3.0;    ///< path_loss: eta in g = (d0 / max(d, d0))^eta 10^(X / 10)
-  double reference_distance = 1.0;  ///< path_loss: d0 > 0
-  double shadowing_db = 4.0;        ///< path_loss: X ~ N(0, sigma^2) in dB, per link and round
 };
 
 /// Gilbert-Elliott outages: per directed link j -> i (i != j) a two-state Markov chain,

@@ -1,5 +1,5 @@
 #pragma once
-#include "core/scenario.h"
+#include "core/dynamics_models.h"
 #include "core/tracking_system.h"
 
 namespace otaform::core {
@@ -9,7 +9,7 @@ class SingleIntegrator final : public TrackingSystem {
  public:
   explicit SingleIntegrator(const SingleIntegratorParams& params);
 
-  std::string_view name() const override { return "single_integrator"; }
+  std::string_view name() const override { return ModelTraits<SingleIntegratorParams>::kName; }
   int state_dim() const override { return 2; }
   State initial_state(const Vec2& p, double heading) const override;
   void derivative(const State& x, const Vec2& r, State& dx) const override;

@@ -1,21 +1,21 @@
 #pragma once
-#include "core/scenario.h"
+#include "core/dynamics_models.h"
 #include "core/tracking_system.h"
 
 namespace otaform::core {
 
 /// Headway point q = p + kappa ||p - r|| e(th), e(th) = [cos th, sin th].
-Vec2 headway_point(const UnicycleParams& params, const Vec2& p, double th, const Vec2& r);
+Vec2 headway_point(const HeadwayLaw& law, const Vec2& p, double th, const Vec2& r);
 /// F(z) = -gamma z + mu J z.
-Vec2 headway_field(const UnicycleParams& params, const Vec2& z);
+Vec2 headway_field(const HeadwayLaw& law, const Vec2& z);
 /// Assumption 1 of the unsaturated law: C = (1+kappa)/(1-kappa), lambda = gamma.
-TrackingBound headway_bound(const UnicycleParams& params);
+TrackingBound headway_bound(const HeadwayLaw& law);
 
 /// The paper's headway law for a unicycle-like base at position p with heading th, reference r:
 /// the inputs (v, omega) below (eps = kappa ||p - r||), giving q' = F(z) for q = p + eps e(th).
 /// q' is linear in (v, omega): scaling both by s gives q' = s F(z). Shared by every platform
 /// driven by the law (Unicycle, DifferentialDrive, CarLike). At p = r: (0, 0).
-Vec2 headway_control(const UnicycleParams& params, const Vec2& p, double th, const Vec2& r);
+Vec2 headway_control(const HeadwayLaw& law, const Vec2& p, double th, const Vec2& r);
 
 /// Unicycle kinematics with inputs u = (v, omega): dx = (v cos th, v sin th, omega), dx sized 3.
 void unicycle_rates(double th, const Vec2& u, State& dx);
@@ -30,7 +30,7 @@ class Unicycle final : public TrackingSystem {
  public:
   explicit Unicycle(const UnicycleParams& params);
 
-  std::string_view name() const override { return "unicycle"; }
+  std::string_view name() const override { return ModelTraits<UnicycleParams>::kName; }
   int state_dim() const override { return 3; }
   State initial_state(const Vec2& p, double heading) const override;
   void derivative(const State& x, const Vec2& r, State& dx) const override;
@@ -46,7 +46,7 @@ class Unicycle final : public TrackingSystem {
   Vec2 headway_field(const Vec2& z) const;
 
  private:
-  UnicycleParams params_;
+  HeadwayLaw law_;
 };
 
 }  // namespace otaform::core

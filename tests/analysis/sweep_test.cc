@@ -46,7 +46,8 @@ TEST(LoadSweep, ANumberOnThePathBecomesAnObject) {
   const auto spec = load_sweep(file);
   ASSERT_EQ(spec.points.size(), 1u);  // seeds default to [1]
   // mu = 0 turned into {"over_T": 1}: mu = 1 / T = 2.
-  EXPECT_DOUBLE_EQ(std::get<core::UnicycleParams>(spec.points[0].run.agents[0].dynamics).mu, 2.0);
+  EXPECT_DOUBLE_EQ(std::get<core::UnicycleParams>(spec.points[0].run.agents[0].dynamics).law.mu,
+                   2.0);
 }
 
 TEST(LoadSweep, InvalidPointIsRejectedUpFront) {

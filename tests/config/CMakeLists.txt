@@ -8,6 +8,8 @@ add_executable(otaform_config_tests
   platforms_test.cc
   channel_command_test.cc
   channel_config_test.cc
+  core_json_test.cc
+  model_schema_test.cc
   scenario_document_test.cc
   scenario_hash_test.cc
   scenario_loader_test.cc

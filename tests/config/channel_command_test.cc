@@ -33,11 +33,12 @@ TEST(ChannelCommand, WithoutRoundOrTimeItAppliesAtTheNextRoundBoundary) {
   const core::ChannelEvent e = command(R"({"coefficients": {"kind": "rayleigh"}})", 7);
   EXPECT_EQ(e.round, 7);
   ASSERT_TRUE(e.coefficients);
-  EXPECT_EQ(e.coefficients->kind, core::CoefficientKind::kRayleigh);
+  ASSERT_TRUE(std::holds_alternative<core::RayleighCoefficients>(*e.coefficients));
   EXPECT_FALSE(e.topology);
   // The schema's defaults are filled in, as for a timeline entry, and the event document is
   // what a timeline would hold to replay it.
-  EXPECT_EQ(e.coefficients->floor, core::CoefficientSpec{}.floor);
+  EXPECT_EQ(std::get<core::RayleighCoefficients>(*e.coefficients).floor,
+            core::RayleighCoefficients{}.floor);
   EXPECT_EQ(event_document(e)["round"], 7);
   EXPECT_EQ(event_document(e)["coefficients"]["kind"], "rayleigh");
 }

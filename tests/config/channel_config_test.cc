@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <variant>
+
 #include "config/scenario_document.h"
 #include "config/scenario_loader.h"
 #include "core/scenario.h"
@@ -36,7 +38,8 @@ std::string channel_error(const json& channel) {
 TEST(ChannelConfig, WithoutNewFieldsTheChannelIsThePapers) {
   const core::ChannelSpec spec = channel_of(json::object());
   EXPECT_EQ(spec.topology.kind, core::TopologyKind::kErdosRenyi);
-  EXPECT_EQ(spec.coefficients.kind, core::CoefficientKind::kUniform);
+  ASSERT_TRUE(std::holds_alternative<core::UniformCoefficients>(spec.coefficients));
+  EXPECT_EQ(std::get<core::UniformCoefficients>(spec.coefficients).xi_min, 0.0);
   EXPECT_FALSE(spec.impairments.outages.enabled());
   EXPECT_EQ(spec.impairments.dropout, 0.0);
   EXPECT_EQ(spec.impairments.slot_drift, 0.0);
@@ -49,29 +52,30 @@ TEST(ChannelConfig, WithoutNewFieldsTheChannelIsThePapers) {
 }
 
 TEST(ChannelConfig, FadingKindsTakeTheirParametersAndSchemaDefaults) {
-  const auto rayleigh = channel_of({{"coefficients", {{"kind", "rayleigh"}}}}).coefficients;
-  EXPECT_EQ(rayleigh.kind, core::CoefficientKind::kRayleigh);
-  EXPECT_EQ(rayleigh.saturation, core::CoefficientSpec{}.saturation);
-  EXPECT_EQ(rayleigh.floor, core::CoefficientSpec{}.floor);
+  const auto rayleigh = std::get<core::RayleighCoefficients>(
+      channel_of({{"coefficients", {{"kind", "rayleigh"}}}}).coefficients);
+  EXPECT_EQ(rayleigh.saturation, core::RayleighCoefficients{}.saturation);
+  EXPECT_EQ(rayleigh.floor, core::RayleighCoefficients{}.floor);
 
-  const auto rician =
+  const auto rician = std::get<core::RicianCoefficients>(
       channel_of({{"coefficients", {{"kind", "rician"}, {"k_factor", 6}, {"saturation", 2}}}})
-          .coefficients;
-  EXPECT_EQ(rician.kind, core::CoefficientKind::kRician);
+          .coefficients);
   EXPECT_EQ(rician.k_factor, 6.0);
   EXPECT_EQ(rician.saturation, 2.0);
+  EXPECT_EQ(rician.floor, core::RicianCoefficients{}.floor);
 
-  const auto path = channel_of({{"coefficients",
-                                 {{"kind", "path_loss"}, {"exponent", 2.5}, {"shadowing_db", 6}}}})
-                        .coefficients;
-  EXPECT_EQ(path.kind, core::CoefficientKind::kPathLoss);
+  const auto path = std::get<core::PathLossCoefficients>(
+      channel_of(
+          {{"coefficients", {{"kind", "path_loss"}, {"exponent", 2.5}, {"shadowing_db", 6}}}})
+          .coefficients);
   EXPECT_EQ(path.exponent, 2.5);
   EXPECT_EQ(path.shadowing_db, 6.0);
   EXPECT_EQ(path.reference_distance, 1.0);
+  EXPECT_EQ(path.floor, core::PathLossCoefficients{}.floor);
 
-  const auto fixed = channel_of({{"coefficients", {{"kind", "static"}, {"xi_min", 0.2}}}});
-  EXPECT_EQ(fixed.coefficients.kind, core::CoefficientKind::kStatic);
-  EXPECT_EQ(fixed.coefficients.xi_min, 0.2);
+  const auto fixed = std::get<core::StaticCoefficients>(
+      channel_of({{"coefficients", {{"kind", "static"}, {"xi_min", 0.2}}}}).coefficients);
+  EXPECT_EQ(fixed.xi_min, 0.2);
 }
 
 TEST(ChannelConfig, GeometricAndSwitchingTopologiesResolve) {
@@ -125,8 +129,9 @@ TEST(ChannelConfig, TimelineEventsAtRoundsAndTimesAreSortedByRound) {
   EXPECT_EQ(events[1].impairments->dropout, 0.1);
   EXPECT_EQ(events[2].round, 5);  // t_5 = 0.5 is the first instant >= 0.45
   ASSERT_TRUE(events[2].coefficients);
-  EXPECT_EQ(events[2].coefficients->kind, core::CoefficientKind::kRayleigh);
-  EXPECT_EQ(events[2].coefficients->saturation, 3.0);  // defaults inside events too
+  ASSERT_TRUE(std::holds_alternative<core::RayleighCoefficients>(*events[2].coefficients));
+  // defaults inside events too
+  EXPECT_EQ(std::get<core::RayleighCoefficients>(*events[2].coefficients).saturation, 3.0);
   EXPECT_FALSE(events[2].topology);
   EXPECT_EQ(events[3].round, 7);
   ASSERT_TRUE(events[3].topology);

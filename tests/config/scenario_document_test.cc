@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <type_traits>
+
 #include "config/scenario_loader.h"
 #include "scenario_samples.h"
 
@@ -9,6 +11,14 @@ namespace otaform::config {
 namespace {
 
 using nlohmann::json;
+
+/// The "dynamics" object run_document writes for an agent with `dynamics`.
+json run_document_dynamics(const core::DynamicsSpec& dynamics) {
+  core::RunSpec run;
+  run.agents.resize(1);
+  run.agents[0].dynamics = dynamics;
+  return run_document(run)["agents"][0]["dynamics"];
+}
 
 TEST(ResolvedDocument, LoadsBackToTheSameRuns) {
   const core::Scenario paper =
@@ -32,6 +42,48 @@ TEST(ResolvedDocument, WritesEveryAgentExplicitly) {
   EXPECT_EQ(run["agents"][2]["dynamics"]["kappa"], 0.9);
   EXPECT_EQ(run["integrator"], json::parse(R"({"method": "rk4", "dt": 0.001})"));
   EXPECT_EQ(run["channel"]["topology"], json::parse(R"({"kind": "erdos_renyi", "p": 0.2})"));
+}
+
+/// Every parameter moved off its default, within the schema's ranges.
+template <class P>
+P off_default() {
+  P params;
+  for (const auto& param : core::params_of<P>()) {
+    double& x = param.ref(params);
+    x = x == 0.0 ? 0.5 : 0.75 * x;
+  }
+  return params;
+}
+
+TEST(ResolvedDocument, EveryModelLoadsBackWithAllItsParameters) {
+  // Through the tables both ways: the writer and the resolver see the same fields, so the
+  // document (which the scenario hash digests) holds every parameter of every model.
+  core::for_each_model<core::DynamicsSpec>([](const auto& defaults) {
+    using P = std::decay_t<decltype(defaults)>;
+    const core::DynamicsSpec spec = off_default<P>();
+    json doc = testing::explicit_scenario();
+    doc["base"]["agents"][0]["dynamics"] = run_document_dynamics(spec);
+
+    const core::Scenario scenario = parse_scenario(doc, ".");
+
+    const core::DynamicsSpec& again = scenario.runs.at(0).agents.at(2).dynamics;
+    EXPECT_TRUE(core::same_model(again, spec)) << core::ModelTraits<P>::kName;
+  });
+  core::for_each_model<core::CoefficientSpec>([](const auto& defaults) {
+    using P = std::decay_t<decltype(defaults)>;
+    if constexpr (!std::is_same_v<P, core::TraceCoefficients>) {  // TraceReplay tests it
+      const core::CoefficientSpec spec = off_default<P>();
+      json doc = testing::explicit_scenario();
+      core::RunSpec run;
+      run.channel.coefficients = spec;
+      doc["base"]["channel"] = {{"coefficients", run_document(run)["channel"]["coefficients"]}};
+
+      const core::Scenario scenario = parse_scenario(doc, ".");
+
+      EXPECT_TRUE(core::same_model(scenario.runs.at(0).channel.coefficients, spec))
+          << core::ModelTraits<P>::kName;
+    }
+  });
 }
 
 TEST(MergeDiff, IsUndoneByMergePatch) {

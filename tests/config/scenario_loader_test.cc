@@ -27,8 +27,9 @@ constexpr double kPi = 3.14159265358979323846;
 const std::filesystem::path kPaper =
     std::filesystem::path(OTAFORM_REPO_DIR) / "scenarios/paper.json";
 
-const core::UnicycleParams& unicycle(const core::AgentSpec& agent) {
-  return std::get<core::UnicycleParams>(agent.dynamics);
+/// The headway law of a unicycle agent.
+const core::HeadwayLaw& unicycle(const core::AgentSpec& agent) {
+  return std::get<core::UnicycleParams>(agent.dynamics).law;
 }
 
 /// One run of `doc` with `patch` as its override.
@@ -118,8 +119,8 @@ TEST(PaperScenario, UsesThePapersChannelTimingAndIntegrator) {
     EXPECT_EQ(run.channel.protocol, core::Protocol::kOverTheAir);
     EXPECT_EQ(run.channel.topology.kind, core::TopologyKind::kErdosRenyi);
     EXPECT_EQ(run.channel.topology.edge_probability, 0.2);
-    EXPECT_EQ(run.channel.coefficients.kind, core::CoefficientKind::kUniform);
-    EXPECT_EQ(run.channel.coefficients.xi_min, 0.0);
+    ASSERT_TRUE(std::holds_alternative<core::UniformCoefficients>(run.channel.coefficients));
+    EXPECT_EQ(std::get<core::UniformCoefficients>(run.channel.coefficients).xi_min, 0.0);
   }
 }
 
@@ -147,7 +148,7 @@ TEST(ExplicitAgents, AreSortedByIdWithTheirOwnModels) {
     EXPECT_EQ(agents[i].id, i);
     EXPECT_EQ(agents[i].position, core::Vec2(i, 0));
   }
-  const auto& u = std::get<core::UnicycleParams>(agents[0].dynamics);
+  const auto& u = unicycle(agents[0]);
   EXPECT_EQ(u.gamma, 2.0);
   EXPECT_EQ(u.mu, -1.0);
   EXPECT_EQ(u.kappa, 0.5);
@@ -173,17 +174,18 @@ TEST(ExplicitAgents, OmittedFieldsTakeTheSchemaDefaultsWhichAreCoreDefaults) {
   EXPECT_EQ(run.channel.protocol, defaults.channel.protocol);
   EXPECT_EQ(run.channel.topology.kind, defaults.channel.topology.kind);
   EXPECT_EQ(run.channel.topology.edge_probability, defaults.channel.topology.edge_probability);
-  EXPECT_EQ(run.channel.coefficients.kind, defaults.channel.coefficients.kind);
-  EXPECT_EQ(run.channel.coefficients.xi_min, defaults.channel.coefficients.xi_min);
+  EXPECT_EQ(run.channel.coefficients.index(), defaults.channel.coefficients.index());
+  EXPECT_EQ(std::get<core::UniformCoefficients>(run.channel.coefficients).xi_min,
+            std::get<core::UniformCoefficients>(defaults.channel.coefficients).xi_min);
   EXPECT_EQ(scenario.seed, core::Scenario{}.seed);
 
   json unicycle_only = generator_scenario();
   unicycle_only["base"]["agents"]["dynamics"] = {{"model", "unicycle"}};
   const core::Scenario defaulted = parse_scenario(unicycle_only, ".");
   const auto& u = unicycle(defaulted.runs[0].agents[0]);
-  EXPECT_EQ(u.gamma, core::UnicycleParams{}.gamma);
-  EXPECT_EQ(u.mu, core::UnicycleParams{}.mu);
-  EXPECT_EQ(u.kappa, core::UnicycleParams{}.kappa);
+  EXPECT_EQ(u.gamma, core::HeadwayLaw{}.gamma);
+  EXPECT_EQ(u.mu, core::HeadwayLaw{}.mu);
+  EXPECT_EQ(u.kappa, core::HeadwayLaw{}.kappa);
 }
 
 TEST(Runs, WithoutARunsArrayTheBaseIsTheSingleDefaultRun) {
@@ -391,11 +393,12 @@ TEST(TraceReplay, LoadsTheTraceRelativeToTheScenario) {
 
   const core::RunSpec run = parse_scenario(trace_run("traces/t.json"), dir.path()).runs.at(0);
 
-  EXPECT_EQ(run.channel.coefficients.kind, core::CoefficientKind::kTrace);
-  ASSERT_NE(run.channel.coefficients.trace, nullptr);
-  EXPECT_EQ(run.channel.coefficients.trace->n, 4);
-  EXPECT_EQ(run.channel.coefficients.trace->rounds.size(), 10u);
-  EXPECT_EQ(run.channel.coefficients.trace_path, (dir.path() / "traces/t.json").string());
+  const auto* replayed = std::get_if<core::TraceCoefficients>(&run.channel.coefficients);
+  ASSERT_NE(replayed, nullptr);
+  ASSERT_NE(replayed->trace, nullptr);
+  EXPECT_EQ(replayed->trace->n, 4);
+  EXPECT_EQ(replayed->trace->rounds.size(), 10u);
+  EXPECT_EQ(replayed->path, (dir.path() / "traces/t.json").string());
 }
 
 TEST(ScenarioErrors, TraceForAnotherSwarmSizeIsRejected) {

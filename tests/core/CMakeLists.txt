@@ -13,6 +13,7 @@ add_executable(otaform_core_tests
   impairments_test.cc
   integrator_test.cc
   metrics_test.cc
+  model_table_test.cc
   outcome_test.cc
   random_stream_test.cc
   schedule_test.cc

@@ -17,8 +17,7 @@ constexpr int kN = 6;
 ChannelSpec paper_channel(double xi_min) {
   ChannelSpec spec;
   spec.topology = TopologySpec{TopologyKind::kErdosRenyi, 0.2};
-  spec.coefficients.kind = CoefficientKind::kUniform;
-  spec.coefficients.xi_min = xi_min;
+  spec.coefficients = UniformCoefficients{xi_min};
   return spec;
 }
 
@@ -26,8 +25,7 @@ const std::vector<Vec2> kPositions(kN, Vec2::Zero());
 
 ChannelSpec trace_spec(std::shared_ptr<const CoefficientTrace> trace) {
   ChannelSpec spec;
-  spec.coefficients.kind = CoefficientKind::kTrace;
-  spec.coefficients.trace = std::move(trace);
+  spec.coefficients = TraceCoefficients{"", std::move(trace)};
   return spec;
 }
 

@@ -32,7 +32,7 @@ RunSpec small_run(std::uint64_t seed) {
     agent.displacement = 5.0 * Vec2(std::cos(2 * kPi * i / kN), std::sin(2 * kPi * i / kN));
     agent.position = Vec2(position.uniform(-5.0, 5.0), position.uniform(-5.0, 5.0));
     agent.heading = heading.uniform(0.0, 2 * kPi);
-    agent.dynamics = UnicycleParams{-10.0 * std::log(gain.uniform(0.4, 1.0)), 0.0, 0.9};
+    agent.dynamics = UnicycleParams{{-10.0 * std::log(gain.uniform(0.4, 1.0)), 0.0, 0.9}};
     run.agents.push_back(agent);
   }
   return run;

@@ -19,7 +19,7 @@ const Vec2 kReference(0.5, -1.0);
 
 DifferentialDriveParams params(double max_wheel_speed, double mu = 0.0, double kappa = 0.9) {
   DifferentialDriveParams p;
-  p.law = UnicycleParams{2.0, mu, kappa};
+  p.law = HeadwayLaw{2.0, mu, kappa};
   p.wheel_radius = 0.1;
   p.axle_length = 0.5;
   p.max_wheel_speed = max_wheel_speed;
@@ -50,7 +50,7 @@ Vec2 headway_velocity(const State& x, const State& dx, const Vec2& r, double kap
 TEST(DifferentialDrive, UnsaturatedItIsThePapersUnicycle) {
   const DifferentialDriveParams p = params(1e9, 1.3, 0.7);
   const DifferentialDrive drive(p);
-  const Unicycle unicycle(p.law);
+  const Unicycle unicycle(UnicycleParams{p.law});
   for (const State& x : random_states(1, 50)) {
     State dx_drive;
     State dx_unicycle;

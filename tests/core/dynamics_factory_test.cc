@@ -14,7 +14,7 @@ TEST(DynamicsFactory, SingleIntegratorSpecGivesSingleIntegrator) {
 }
 
 TEST(DynamicsFactory, UnicycleSpecGivesUnicycleWithItsParameters) {
-  const auto system = make_tracking_system(UnicycleParams{4.0, 1.0, 0.5});
+  const auto system = make_tracking_system(UnicycleParams{HeadwayLaw{4.0, 1.0, 0.5}});
 
   EXPECT_EQ(system->name(), "unicycle");
   EXPECT_EQ(system->state_dim(), 3);
@@ -44,6 +44,15 @@ TEST(DynamicsFactory, CarLikeSpecGivesCarLike) {
   EXPECT_EQ(system->name(), "car_like");
   EXPECT_EQ(system->state_dim(), 3);
   EXPECT_FALSE(system->bound().has_value());
+}
+
+TEST(DynamicsFactory, EveryModelBuildsTheSystemItsTableEntryNames) {
+  for_each_model<DynamicsSpec>([](const auto& params) {
+    const auto system = make_tracking_system(params);
+
+    ASSERT_NE(system, nullptr);
+    EXPECT_EQ(system->name(), model_name(DynamicsSpec(params)));
+  });
 }
 
 TEST(DynamicsFactory, InitialStateSizeMatchesStateDimension) {

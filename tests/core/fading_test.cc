@@ -60,17 +60,16 @@ TEST(Fading, FadingCoefficientIsClippedIntoFloorOne) {
   EXPECT_EQ(fading_coefficient(7.0, 3.0, 1e-3), 1.0);
 }
 
-ChannelSpec complete_with(CoefficientKind kind) {
+ChannelSpec complete_with(const CoefficientSpec& coefficients) {
   ChannelSpec spec;
   spec.topology.kind = TopologyKind::kComplete;
-  spec.coefficients.kind = kind;
+  spec.coefficients = coefficients;
   return spec;
 }
 
 TEST(Fading, RayleighCoefficientsHaveTheClosedFormMean) {
   // E[min(1, g / s)] = (1 - e^-s) / s for g ~ Exp(1); the floor 1e-3 adds < 1e-5.
-  ChannelSpec spec = complete_with(CoefficientKind::kRayleigh);
-  spec.coefficients.saturation = 3.0;
+  const ChannelSpec spec = complete_with(RayleighCoefficients{3.0, 1e-3});
   const SettingChannel channel(spec, 6, 21);
   const std::vector<Vec2> positions(6, Vec2::Zero());
   double sum = 0.0;
@@ -88,11 +87,12 @@ TEST(Fading, RayleighCoefficientsHaveTheClosedFormMean) {
 TEST(Fading, PathLossFollowsLogDistanceWithLogNormalShadowing) {
   // Receiver 0 at the origin, transmitters at 5, 10, 20 m: mean gain -10 eta log10(d / d0) dB,
   // spread sigma dB (no clipping at these distances with a tiny floor).
-  ChannelSpec spec = complete_with(CoefficientKind::kPathLoss);
-  spec.coefficients.exponent = 3.0;
-  spec.coefficients.reference_distance = 1.0;
-  spec.coefficients.shadowing_db = 4.0;
-  spec.coefficients.floor = 1e-12;
+  PathLossCoefficients path_loss;
+  path_loss.exponent = 3.0;
+  path_loss.reference_distance = 1.0;
+  path_loss.shadowing_db = 4.0;
+  path_loss.floor = 1e-12;
+  const ChannelSpec spec = complete_with(path_loss);
   const std::vector<Vec2> positions = {Vec2(0, 0), Vec2(5, 0), Vec2(0, 10), Vec2(-20, 0)};
   const SettingChannel channel(spec, 4, 31);
   const int rounds = 20000;
@@ -124,8 +124,7 @@ TEST(Fading, PathLossGainIsOneWithinTheReferenceDistance) {
 }
 
 TEST(Fading, StaticCoefficientsAreDrawnOnceAndHeld) {
-  ChannelSpec spec = complete_with(CoefficientKind::kStatic);
-  spec.coefficients.xi_min = 0.2;
+  const ChannelSpec spec = complete_with(StaticCoefficients{0.2});
   const SettingChannel channel(spec, 5, 41);
   const std::vector<Vec2> positions(5, Vec2::Zero());
   ChannelRealisation first;
@@ -152,7 +151,7 @@ TEST(Fading, UniformDrawsArePapersStreams) {
 }
 
 TEST(Fading, PathLossWithoutPositionsIsRejected) {
-  ChannelSpec spec = complete_with(CoefficientKind::kPathLoss);
+  const ChannelSpec spec = complete_with(PathLossCoefficients{});
   const SettingChannel channel(spec, 3, 1);
   ChannelRealisation out;
   EXPECT_THROW(channel.realise(0, {}, out), std::invalid_argument);

@@ -60,7 +60,7 @@ TEST(FormationAgent, FlowTracksReferenceAlongClosedForm) {
 
 TEST(FormationAgent, UnicycleFlowMovesTowardReference) {
   AgentSpec spec = single_integrator_agent(1.0);
-  spec.dynamics = UnicycleParams{2.0, 0.0, 0.9};
+  spec.dynamics = UnicycleParams{{2.0, 0.0, 0.9}};
   FormationAgent agent(spec, IntegratorSpec{});
   agent.jump(Vec2(0.0, -4.0));  // r = (5, -4)
   const double before = (agent.position() - agent.reference()).norm();

@@ -85,7 +85,7 @@ TEST(Assumption2, RunUnderSwitchingTopologyWithLThreeConverges) {
   run.seed = 5;
   run.timing = {0.5, 0.5, 40.0};
   run.channel.topology = switching(3);
-  run.channel.coefficients.xi_min = 0.1;
+  run.channel.coefficients = UniformCoefficients{0.1};
   for (int i = 0; i < kN; ++i) {
     AgentSpec agent;
     agent.id = i;

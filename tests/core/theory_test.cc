@@ -79,7 +79,7 @@ TEST(SegmentDeviation, ZeroForStraightLineSingleIntegratorMotion) {
 }
 
 TEST(SegmentDeviation, PositiveForACurvedUnicyclePath) {
-  Unicycle u(UnicycleParams{2.0, 0.0, 0.9});
+  Unicycle u(UnicycleParams{{2.0, 0.0, 0.9}});
   const Vec2 p0(0, 0), r(4, 0);
   State x = u.initial_state(p0, kPi / 2);  // heading across the segment: the path bends
   integrate(u, r, 0.0, 0.5, IntegratorSpec{IntegratorMethod::kRk4, 1e-3}, x);
@@ -231,7 +231,7 @@ TEST(StepResponseFit, BoundsACriticallyDampedDoubleIntegrator) {
 }
 
 TEST(StepResponseFit, UnicycleEstimateIsWithinItsClosedForm) {
-  Unicycle u(UnicycleParams{1.0, 0.0, 0.5});
+  Unicycle u(UnicycleParams{{1.0, 0.0, 0.5}});
   const TrackingFit fit = estimate_tracking_bound(u, {4, 4, 0.01, 1e-3, 30.0, 1e-9});
   EXPECT_EQ(fit.responses, 16);
   EXPECT_LE(fit.bound.C, u.bound()->C + 1e-9);  // (1 + kappa) / (1 - kappa) = 3 holds everywhere

@@ -28,8 +28,7 @@ TEST(Timeline, AModelSwitchedInAtARoundDrawsWhatItWouldHaveDrawnFromTheStart) {
   ChannelEvent event;
   event.round = 4;
   event.topology = TopologySpec{TopologyKind::kComplete};
-  event.coefficients = CoefficientSpec{};
-  event.coefficients->kind = CoefficientKind::kRayleigh;
+  event.coefficients = RayleighCoefficients{};
   spec.timeline = {event};
   ChannelSpec after;
   after.topology = *event.topology;
@@ -97,8 +96,7 @@ TEST(Timeline, AnEventAddedLaterLeavesTheRoundsBeforeItAsTheyWere) {
   ChannelSpec injected = spec;
   ChannelEvent event;
   event.round = 6;
-  event.coefficients = CoefficientSpec{};
-  event.coefficients->kind = CoefficientKind::kRayleigh;
+  event.coefficients = RayleighCoefficients{};
   event.leave = {2};
   injected.timeline.push_back(event);
   const TimelineChannel before(spec, kN, 21);

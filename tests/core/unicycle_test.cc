@@ -40,7 +40,7 @@ std::vector<State> random_states(const Unicycle& system, std::uint64_t seed, int
 const Vec2 kReference(0.5, -1.0);
 
 TEST(Unicycle, BoundIsPaperConstants) {
-  const Unicycle system(UnicycleParams{3.0, 1.0, 0.6});
+  const Unicycle system(UnicycleParams{{3.0, 1.0, 0.6}});
 
   const auto bound = system.bound();
 
@@ -50,7 +50,7 @@ TEST(Unicycle, BoundIsPaperConstants) {
 }
 
 TEST(Unicycle, HeadwayPointLiesKappaDistanceAheadAlongHeading) {
-  const Unicycle system(UnicycleParams{1.0, 0.0, 0.5});
+  const Unicycle system(UnicycleParams{{1.0, 0.0, 0.5}});
   // p - r = (3, 4), ||p - r|| = 5, heading pi/2: q = p + 2.5 (0, 1).
   const State x = system.initial_state(Vec2(3.5, 3.0), kPi / 2.0);
 
@@ -61,7 +61,7 @@ TEST(Unicycle, HeadwayPointLiesKappaDistanceAheadAlongHeading) {
 }
 
 TEST(Unicycle, HeadwayFieldIsContractionPlusRotation) {
-  const Unicycle system(UnicycleParams{2.0, 3.0, 0.9});
+  const Unicycle system(UnicycleParams{{2.0, 3.0, 0.9}});
 
   const Vec2 f = system.headway_field(Vec2(1.0, 2.0));
 
@@ -73,7 +73,7 @@ TEST(Unicycle, HeadwayFieldIsContractionPlusRotation) {
 TEST(Unicycle, HeadwayPointMovesWithFieldOfItsError) {
   for (double kappa : {0.2, 0.5, 0.9}) {
     for (double mu : {0.0, 1.3, kPi / (2.0 * 0.1)}) {
-      const Unicycle system(UnicycleParams{2.2, mu, kappa});
+      const Unicycle system(UnicycleParams{{2.2, mu, kappa}});
       for (const State& x : random_states(system, 11, 50)) {
         State dx;
         system.derivative(x, kReference, dx);
@@ -89,7 +89,7 @@ TEST(Unicycle, HeadwayPointMovesWithFieldOfItsError) {
 
 TEST(Unicycle, HeadwayPointVelocityAlongFlowMatchesField) {
   const double kappa = 0.9;
-  const Unicycle system(UnicycleParams{1.5, kPi / (2.0 * 0.1), kappa});
+  const Unicycle system(UnicycleParams{{1.5, kPi / (2.0 * 0.1), kappa}});
   const double h = 1e-4;
   const IntegratorSpec fine{IntegratorMethod::kRk4, 1e-6};
   for (const State& start : random_states(system, 12, 10)) {
@@ -112,7 +112,7 @@ TEST(Unicycle, HeadwayPointVelocityAlongFlowMatchesField) {
 
 TEST(Unicycle, PaperPrintedOmegaWouldNotGiveHeadwayDynamics) {
   const double kappa = 0.7;
-  const Unicycle system(UnicycleParams{2.0, 1.0, kappa});
+  const Unicycle system(UnicycleParams{{2.0, 1.0, kappa}});
   int clearly_wrong = 0;
   const auto states = random_states(system, 13, 50);
   for (const State& x : states) {
@@ -136,7 +136,7 @@ TEST(Unicycle, PaperPrintedOmegaWouldNotGiveHeadwayDynamics) {
 }
 
 TEST(Unicycle, InputsVanishAtReference) {
-  const Unicycle system(UnicycleParams{2.0, 5.0, 0.9});
+  const Unicycle system(UnicycleParams{{2.0, 5.0, 0.9}});
   const State x = system.initial_state(kReference, 1.0);
   State dx;
 
@@ -169,7 +169,7 @@ class UnicycleTracking : public ::testing::TestWithParam<TrackingCase> {};
 
 TEST_P(UnicycleTracking, StaysWithinExponentialBound) {
   const double gamma = -10.0 * std::log(0.8);  // the paper's gamma_i = -10 ln a_i
-  const Unicycle system(UnicycleParams{gamma, GetParam().mu, GetParam().kappa});
+  const Unicycle system(UnicycleParams{{gamma, GetParam().mu, GetParam().kappa}});
   const auto bound = system.bound();
   ASSERT_TRUE(bound.has_value());
   for (const State& x0 : random_states(system, 21, 6)) {
@@ -182,7 +182,7 @@ TEST_P(UnicycleTracking, StaysWithinExponentialBound) {
 
 TEST_P(UnicycleTracking, HeadwayErrorDecaysExactlyAtGamma) {
   const double gamma = 2.5;
-  const Unicycle system(UnicycleParams{gamma, GetParam().mu, GetParam().kappa});
+  const Unicycle system(UnicycleParams{{gamma, GetParam().mu, GetParam().kappa}});
   for (const State& x0 : random_states(system, 22, 6)) {
     State x = x0;
     const double z0 = (system.headway_point(x0, kReference) - kReference).norm();

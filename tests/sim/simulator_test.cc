@@ -32,7 +32,7 @@ core::RunSpec small_run(std::uint64_t seed, core::Protocol protocol = core::Prot
     a.displacement = core::Vec2(3.0 * std::cos(phi), 3.0 * std::sin(phi));
     a.position = core::Vec2(0.7 * i - 1.0, 1.3 - 0.4 * i * i);
     a.heading = 0.5 * i;
-    a.dynamics = core::UnicycleParams{2.0 + 0.3 * i, 0.0, 0.9};
+    a.dynamics = core::UnicycleParams{{2.0 + 0.3 * i, 0.0, 0.9}};
     run.agents.push_back(a);
   }
   return run;
