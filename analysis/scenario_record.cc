@@ -14,9 +14,10 @@ namespace {
 void absolute_trace_paths(nlohmann::json& j) {
   if (j.is_object()) {
     for (auto& [key, value] : j.items()) {
-      if (key == "coefficients" && value.is_object() && value.contains("file") &&
-          value["file"].is_string()) {
-        value["file"] = std::filesystem::absolute(value["file"].get<std::string>()).string();
+      constexpr const char* kFile = core::ModelTraits<core::TraceCoefficients>::kFileField;
+      if (key == "coefficients" && value.is_object() && value.contains(kFile) &&
+          value[kFile].is_string()) {
+        value[kFile] = std::filesystem::absolute(value[kFile].get<std::string>()).string();
       }
       absolute_trace_paths(value);
     }

@@ -71,10 +71,10 @@ struct Param {
 /// member missing from the table -- never read, written back or compared -- does not compile.
 template <class P>
 constexpr const auto& params_of() {
-  constexpr const auto& params = ModelTraits<P>::kParams;
-  static_assert(sizeof(P) == params.size() * sizeof(double),
+  constexpr const auto& kParams = ModelTraits<P>::kParams;
+  static_assert(sizeof(P) == kParams.size() * sizeof(double),
                 "every member of a model's parameters must be a double listed in its kParams");
-  return params;
+  return kParams;
 }
 
 namespace detail {
@@ -95,9 +95,9 @@ template <class Variant, std::size_t... I>
 std::optional<Variant> named(std::string_view name, std::index_sequence<I...>) {
   std::optional<Variant> out;
   const auto take = [&](auto index) {
-    constexpr std::size_t k = decltype(index)::value;
-    if (name != ModelTraits<std::variant_alternative_t<k, Variant>>::kName) return false;
-    out.emplace(std::in_place_index<k>);
+    constexpr std::size_t kIndex = decltype(index)::value;
+    if (name != ModelTraits<std::variant_alternative_t<kIndex, Variant>>::kName) return false;
+    out.emplace(std::in_place_index<kIndex>);
     return true;
   };
   (take(std::integral_constant<std::size_t, I>()) || ...);
