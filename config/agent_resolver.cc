@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "config/core_json.h"
+#include "config/limits.h"
 #include "config/scenario_error.h"
 #include "core/random_stream.h"
 
@@ -79,18 +80,20 @@ core::Vec2 vec2(const json& value) {
 std::vector<core::AgentSpec> explicit_agents(const json& list, const JsonPath& path,
                                              std::uint64_t seed, std::optional<double> fixed_T) {
   const std::size_t n = list.size();
+  if (n > static_cast<std::size_t>(kMaxAgents)) {
+    throw ScenarioError(path.str(), "",
+                        "has " + std::to_string(n) + " agents, expected at most " +
+                            std::to_string(kMaxAgents) + " (docs/limits.md)");
+  }
   std::vector<core::AgentSpec> agents(n);
   std::vector<std::optional<std::size_t>> seen_at(n);  // id -> position in the list
   const std::string ids = "0.." + std::to_string(n - 1);
   for (std::size_t k = 0; k < n; ++k) {
     const json& entry = list.at(k);
     const JsonPath where = path[k];
-    const auto id = entry.at("id").get<std::size_t>();
-    if (id >= n) {
-      throw_at(
-          where / "id", entry.at("id"),
-          "expected an id in " + ids + " (the ids of " + std::to_string(n) + " agents are 0..n-1)");
-    }
+    const auto id = static_cast<std::size_t>(checked_integer(
+        entry.at("id"), where / "id", 0, static_cast<std::int64_t>(n) - 1,
+        "expected an id in " + ids + " (the ids of " + std::to_string(n) + " agents are 0..n-1)"));
     if (seen_at[id]) {
       throw_at(where / "id", entry.at("id"),
                "expected each id in " + ids + " once (" + (path[*seen_at[id]] / "id").str() +
@@ -109,7 +112,10 @@ std::vector<core::AgentSpec> explicit_agents(const json& list, const JsonPath& p
 
 std::vector<core::AgentSpec> generated_agents(const json& generator, const JsonPath& path,
                                               std::uint64_t seed, std::optional<double> fixed_T) {
-  const auto n = generator.at("count").get<std::size_t>();
+  const auto n = static_cast<std::size_t>(
+      checked_integer(generator.at("count"), path / "count", 2, kMaxAgents,
+                      "expected an integer count in 2.." + std::to_string(kMaxAgents) +
+                          " (docs/limits.md)"));
   const json& polygon = generator.at("formation").at("polygon");
   const double radius = polygon.at("radius").get<double>();
   const double phase = polygon.at("phase").get<double>();

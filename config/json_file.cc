@@ -1,6 +1,8 @@
 #include "config/json_file.h"
 
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <unordered_set>
 #include <utility>
@@ -62,7 +64,15 @@ class CheckedBuilder {
   bool null() { return add(nullptr); }
   bool boolean(bool v) { return add(v); }
   bool number_integer(number_integer_t v) { return add(v); }
-  bool number_unsigned(number_unsigned_t v) { return add(v); }
+  bool number_unsigned(number_unsigned_t v) {
+    // No field takes an integer beyond int64 (seeds stop at 2^63): refused here, where the path is
+    // known, instead of read as a negative number or reported as a confusing minimum.
+    if (v > static_cast<number_unsigned_t>(std::numeric_limits<std::int64_t>::max())) {
+      throw ScenarioError(location(), std::to_string(v),
+                          "expected an integer below 2^63 = 9223372036854775808");
+    }
+    return add(v);
+  }
   bool number_float(number_float_t v, const string_t& /*text*/) { return add(v); }
   bool string(string_t& v) { return add(std::move(v)); }
   bool binary(binary_t& v) { return add(json::binary(std::move(v))); }

@@ -8,6 +8,7 @@
 
 #include "config/agent_resolver.h"
 #include "config/core_json.h"
+#include "config/limits.h"
 #include "config/scenario_error.h"
 #include "core/overloaded.h"
 #include "core/schedule.h"
@@ -35,6 +36,13 @@ core::TimingSpec resolve_timing(const json& timing, const JsonPath& path) {
     throw_at(path / "horizon", timing.at("horizon"),
              "expected horizon >= T_max = " + number(spec.T_max) + " (at least one round)");
   }
+  // Before anything counts the rounds (a random schedule draws them one by one).
+  if (spec.horizon / spec.T_min > static_cast<double>(kMaxRounds)) {
+    throw_at(path / "horizon", timing.at("horizon"),
+             "expected at most " + std::to_string(kMaxRounds) +
+                 " rounds, horizon / T_min = " + number(spec.horizon / spec.T_min) +
+                 " (docs/limits.md)");
+  }
   return spec;
 }
 
@@ -46,6 +54,20 @@ core::IntegratorSpec resolve_integrator(const json& integrator, const JsonPath& 
   if (spec.dt > timing.T_min) {
     throw_at(path / "dt", integrator.at("dt"),
              "expected dt <= T_min = " + number(timing.T_min) + " (a step fits in every interval)");
+  }
+  const double per_interval = std::ceil(timing.T_max / spec.dt);
+  if (per_interval > static_cast<double>(kMaxStepsPerInterval)) {
+    throw_at(path / "dt", integrator.at("dt"),
+             "expected at most " + std::to_string(kMaxStepsPerInterval) +
+                 " steps per interval, T_max / dt = " + number(per_interval) +
+                 " (docs/limits.md)");
+  }
+  const double per_run = per_interval * std::floor(timing.horizon / timing.T_min);
+  if (per_run > static_cast<double>(kMaxStepsPerRun)) {
+    throw_at(path / "dt", integrator.at("dt"),
+             "expected at most " + std::to_string(kMaxStepsPerRun) +
+                 " integrator steps per agent and run, (T_max / dt) x (horizon / T_min) = " +
+                 number(per_run) + " (docs/limits.md)");
   }
   return spec;
 }
@@ -79,18 +101,18 @@ core::TraceCoefficients trace_coefficients(const json& name, const JsonPath& pat
 }
 
 /// n x n 0/1 adjacency with self-loops from [transmitter, receiver] links.
+std::string agent_id_expectation(int n) {
+  return "expected an agent id in 0.." + std::to_string(n - 1) + " (of " + std::to_string(n) +
+         " agents)";
+}
+
 core::Matrix edge_graph(const json& edges, const JsonPath& path, int n) {
   core::Matrix a = core::Matrix::Identity(n, n);
   for (std::size_t e = 0; e < edges.size(); ++e) {
     for (std::size_t end = 0; end < 2; ++end) {
-      const json& id = edges[e][end];
-      if (id.get<int>() >= n) {
-        throw_at(path[e][end], id,
-                 "expected an agent id in 0.." + std::to_string(n - 1) + " (of " +
-                     std::to_string(n) + " agents)");
-      }
+      checked_integer(edges[e][end], path[e][end], 0, n - 1, agent_id_expectation(n));
     }
-    a(edges[e][1].get<int>(), edges[e][0].get<int>()) = 1.0;
+    a(edges[e][1].get<int>(), edges[e][0].get<int>()) = 1.0;  // checked above
   }
   return a;
 }
@@ -106,7 +128,11 @@ core::TopologySpec resolve_topology(const json& topology, const JsonPath& path, 
       spec.radius = topology.at("radius").get<double>();
       break;
     case core::TopologyKind::kSwitching:
-      spec.period = topology.value("period", spec.period);  // no schema default: see graphs
+      if (topology.contains("period")) {  // no schema default: see graphs
+        spec.period = static_cast<int>(checked_integer(
+            topology.at("period"), path / "period", 2, kMaxRounds,
+            "expected an integer period 2 <= L <= " + std::to_string(kMaxRounds)));
+      }
       break;
     case core::TopologyKind::kComplete:
     case core::TopologyKind::kRing:
@@ -122,7 +148,7 @@ core::TopologySpec resolve_topology(const json& topology, const JsonPath& path, 
     }
     return spec;
   }
-  if (topology.contains("period") && topology.at("period").get<std::size_t>() != graphs->size()) {
+  if (topology.contains("period") && static_cast<std::size_t>(spec.period) != graphs->size()) {
     throw_at(path / "period", topology.at("period"),
              "expected period = " + std::to_string(graphs->size()) + " (the number of graphs)");
   }
@@ -177,13 +203,8 @@ core::ImpairmentSpec resolve_impairments(const json& impairments) {
 std::vector<int> agent_ids(const json& ids, const JsonPath& path, int n) {
   std::vector<int> out;
   for (std::size_t k = 0; k < ids.size(); ++k) {
-    const int id = ids[k].get<int>();
-    if (id >= n) {
-      throw_at(path[k], ids[k],
-               "expected an agent id in 0.." + std::to_string(n - 1) + " (of " + std::to_string(n) +
-                   " agents)");
-    }
-    out.push_back(id);
+    out.push_back(static_cast<int>(checked_integer(ids[k], path[k], 0, n - 1,
+                                                   agent_id_expectation(n))));
   }
   return out;
 }
@@ -197,12 +218,10 @@ int event_round(const json& event, const JsonPath& path, const core::RunSpec& ru
   const core::Schedule schedule(run.timing, run.seed);
   const int rounds = schedule.rounds();
   if (by_round) {
-    const int k = event.at("round").get<int>();
-    if (k >= rounds) {
-      throw_at(path / "round", event.at("round"),
-               "expected a round < " + std::to_string(rounds) + " (the run's rounds)");
-    }
-    return k;
+    return static_cast<int>(
+        checked_integer(event.at("round"), path / "round", 0, rounds - 1,
+                        "expected a round in 0.." + std::to_string(rounds - 1) +
+                            " (the run's " + std::to_string(rounds) + " rounds)"));
   }
   const double t = event.at("time").get<double>();
   for (int k = 0; k < rounds; ++k) {
@@ -217,6 +236,11 @@ std::vector<core::ChannelEvent> resolve_timeline(const json& timeline, const Jso
                                                  const core::RunSpec& run,
                                                  const std::filesystem::path& base_dir,
                                                  TraceCache& traces) {
+  if (timeline.size() > static_cast<std::size_t>(kMaxTimelineEvents)) {
+    throw ScenarioError(path.str(), "",
+                        "has " + std::to_string(timeline.size()) + " events, expected at most " +
+                            std::to_string(kMaxTimelineEvents) + " (docs/limits.md)");
+  }
   std::vector<core::ChannelEvent> events;
   for (std::size_t e = 0; e < timeline.size(); ++e) {
     events.push_back(resolve_channel_event(timeline[e], path[e], run, base_dir, traces));

@@ -37,4 +37,20 @@ ScenarioError in_file(const ScenarioError& error, const std::string& file) {
   return ScenarioError(where, error.value(), error.expectation());
 }
 
+std::int64_t checked_integer(const nlohmann::json& value, const JsonPath& path, std::int64_t lo,
+                             std::int64_t hi, const std::string& expectation) {
+  bool ok = false;
+  std::int64_t x = 0;
+  if (value.is_number_unsigned()) {
+    const auto u = value.get<std::uint64_t>();
+    ok = u <= static_cast<std::uint64_t>(hi) && static_cast<std::int64_t>(u) >= lo;
+    x = ok ? static_cast<std::int64_t>(u) : 0;
+  } else if (value.is_number_integer()) {
+    x = value.get<std::int64_t>();
+    ok = x >= lo && x <= hi;
+  }
+  if (!ok) throw_at(path, value, expectation);
+  return x;
+}
+
 }  // namespace otaform::config

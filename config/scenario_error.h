@@ -3,6 +3,7 @@
 /// offending field, its value and what was expected.
 
 #include <nlohmann/json.hpp>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -37,6 +38,12 @@ std::string error_value_text(const nlohmann::json& value);
 /// Throws ScenarioError(path, error_value_text(value), expectation).
 [[noreturn]] void throw_at(const JsonPath& path, const nlohmann::json& value,
                            std::string expectation);
+
+/// `value` (a JSON integer) read at its full width when it lies in [lo, hi]; else ScenarioError
+/// at `path` with `expectation` (e.g. "expected an agent id in 0..5"): 4294967296 is out of range,
+/// never 0 after a cut to 32 bits.
+std::int64_t checked_integer(const nlohmann::json& value, const JsonPath& path, std::int64_t lo,
+                             std::int64_t hi, const std::string& expectation);
 
 /// The same error located in `file`: field path "<file>: <field path>" (or just "<file>").
 ScenarioError in_file(const ScenarioError& error, const std::string& file);

@@ -8,6 +8,7 @@
 
 #include "config/embedded_schemas.h"
 #include "config/json_file.h"
+#include "config/limits.h"
 #include "config/run_resolver.h"
 #include "config/scenario_document.h"
 #include "config/scenario_error.h"
@@ -47,6 +48,11 @@ bool file_system_safe(const std::string& slug) {
 namespace {
 
 void check_slugs(const json& runs) {
+  if (runs.size() > static_cast<std::size_t>(kMaxRuns)) {
+    throw ScenarioError("runs", "",
+                        "has " + std::to_string(runs.size()) + " runs, expected at most " +
+                            std::to_string(kMaxRuns) + " (docs/limits.md)");
+  }
   std::map<std::string, std::size_t> first_run;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const json& slug = runs[k].at("slug");

@@ -2,6 +2,7 @@
 
 #include "config/embedded_schemas.h"
 #include "config/json_file.h"
+#include "config/limits.h"
 #include "config/scenario_error.h"
 
 namespace otaform::config {
@@ -39,7 +40,10 @@ core::CoefficientTrace parse_trace(const nlohmann::json& doc, const std::string&
   try {
     trace_file_validator().validate(doc, JsonPath());
     core::CoefficientTrace trace;
-    trace.n = doc.at("n").get<int>();
+    trace.n = static_cast<int>(checked_integer(
+        doc.at("n"), JsonPath("n"), 1, kMaxAgents,
+        "expected an integer agent count in 1.." + std::to_string(kMaxAgents) +
+            " (docs/limits.md)"));
     const JsonPath rounds("rounds");
     for (std::size_t k = 0; k < doc.at("rounds").size(); ++k) {
       trace.rounds.push_back(

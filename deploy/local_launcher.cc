@@ -347,6 +347,15 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   const int domain = opt.domain
                          ? *opt.domain
                          : idl::domain_from_env().value_or(1 + static_cast<int>(getpid() % 200));
+  const std::size_t processes =
+      agents.size() + (opt.roles.channel() ? 1 : 0) + (opt.roles.orchestrator() ? 1 : 0);
+  if (processes > static_cast<std::size_t>(kMaxProcessesPerHost)) {
+    throw std::invalid_argument(
+        "otaform " + opt.command + ": " + std::to_string(processes) +
+        " processes on this host, expected at most " + std::to_string(kMaxProcessesPerHost) +
+        " (one Fast DDS participant each; docs/limits.md): spread the agents over several hosts "
+        "with `otaform host --roles agents=...`");
+  }
   const std::filesystem::path logs = opt.out_dir / "logs";
   std::filesystem::create_directories(logs);
   const char* tag = opt.command.c_str();
@@ -374,10 +383,10 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
     return v;
   };
 
-  signal(SIGINT, on_launcher_signal);
-  signal(SIGTERM, on_launcher_signal);
   const std::size_t count =
       agents.size() + (opt.roles.channel() ? 1 : 0) + (opt.roles.orchestrator() ? 1 : 0);
+  signal(SIGINT, on_launcher_signal);
+  signal(SIGTERM, on_launcher_signal);
   spdlog::info(
       "{}: scenario '{}' ({} runs, {} agents): starting {} processes on DDS domain {} ({})", tag,
       scenario.name, scenario.runs.size(), n, count, domain, opt.transport);

@@ -16,6 +16,10 @@
 
 namespace otaform::deploy {
 
+/// Processes one launcher starts on its host (each is a Fast DDS participant; Fast DDS finds ports
+/// for about 100-120 participants per host and domain by default).
+inline constexpr int kMaxProcessesPerHost = 200;
+
 struct LaunchOptions {
   std::filesystem::path scenario;
   std::filesystem::path out_dir;

@@ -141,6 +141,12 @@ int OrchestratorNode::run() {
     spdlog::error("{}", err);
     node_->publish_status("failed", err);
     send_control("abort");  // whoever did come up goes home
+    try {  // the output directory says so too
+      output::OutputDirectory refused(options_.out_dir, scenario_, "run");
+      refused.fail("refused", {{"reason", err}, {"process", "orchestrator"}});
+    } catch (const std::exception& e) {
+      spdlog::error("could not record the refusal in {}: {}", options_.out_dir.string(), e.what());
+    }
     return runtime::kExitRefused;
   }
   const auto start = Clock::now();

@@ -11,6 +11,7 @@ add_executable(otaform_config_tests
   core_json_test.cc
   model_schema_test.cc
   json_file_test.cc
+  limits_test.cc
   scenario_document_test.cc
   scenario_hash_test.cc
   scenario_loader_test.cc

@@ -70,7 +70,7 @@ TEST(ChannelCommand, MalformedCommandsNameTheFieldAndTheExpectation) {
   EXPECT_EQ(refusal(R"({"leave": [4]})"),
             "command.leave[0] = 4, expected an agent id in 0..3 (of 4 agents)");
   EXPECT_THAT(refusal(R"({"leave": [1], "round": 10})"),
-              HasSubstr("command.round = 10, expected a round < 10"));
+              HasSubstr("command.round = 10, expected a round in 0..9 (the run's 10 rounds)"));
   EXPECT_THAT(refusal(R"({"leave": [1], "colour": "red"})"), HasSubstr("colour"));
   EXPECT_THAT(refusal(R"({"leave": [1)"), HasSubstr("command: invalid JSON at line 1"));
   EXPECT_THAT(refusal(R"([1, 2])"), HasSubstr("expected a channel event object"));

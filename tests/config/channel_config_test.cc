@@ -232,7 +232,7 @@ TEST(ChannelConfigErrors, EventNeedsExactlyOneOfRoundAndTime) {
 
 TEST(ChannelConfigErrors, EventsBeyondTheRunAreRejected) {
   EXPECT_EQ(channel_error({{"timeline", json::array({{{"round", 10}, {"leave", {0}}}})}}),
-            "base.channel.timeline[0].round = 10, expected a round < 10 (the run's rounds)");
+            "base.channel.timeline[0].round = 10, expected a round in 0..9 (the run's 10 rounds)");
   EXPECT_THAT(channel_error({{"timeline", json::array({{{"time", 0.95}, {"leave", {0}}}})}}),
               HasSubstr("base.channel.timeline[0].time = 0.95, expected a time <= t_9"));
 }

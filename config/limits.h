@@ -1,0 +1,22 @@
+#pragma once
+/// What a scenario may ask for (docs/limits.md): checked when it is loaded, before anything runs
+/// or is written, so a typo cannot run for hours, exhaust memory or wrap an integer around.
+
+#include <cstdint>
+
+namespace otaform::config {
+
+/// Agents in one run (every round holds three n x n coefficient matrices).
+inline constexpr int kMaxAgents = 2048;
+/// Runs in one scenario.
+inline constexpr int kMaxRuns = 1000;
+/// Communication rounds in one run: floor(horizon / T_min).
+inline constexpr std::int64_t kMaxRounds = 10'000'000;
+/// Integrator steps in one interval: ceil(T_max / dt).
+inline constexpr std::int64_t kMaxStepsPerInterval = 10'000'000;
+/// Integrator steps of one agent over a run: rounds x steps per interval.
+inline constexpr std::int64_t kMaxStepsPerRun = 10'000'000'000;
+/// Events in one run's channel timeline (each builds a channel segment).
+inline constexpr int kMaxTimelineEvents = 4096;
+
+}  // namespace otaform::config
