@@ -1,5 +1,5 @@
 #pragma once
-/// What the paper's conditions certify for one realised run (DESIGN.md §1 Theory; formulas in
+/// What the paper's conditions certify for one realised run (docs/design.md §1 Theory; formulas in
 /// core/theory.h, method and wording in docs/theory.md).
 
 #include <filesystem>

@@ -1,5 +1,5 @@
 #pragma once
-/// The paper's sufficient conditions for the formation to be reached (DESIGN.md §1 Theory),
+/// The paper's sufficient conditions for the formation to be reached (docs/design.md §1 Theory),
 /// evaluated on given constants or on a realised run. Pure: Eigen and the standard library.
 ///
 ///   Assumption 2:  tau_1(H_{k+L-1} ... H_k) <= 1 - mu            for every window start k

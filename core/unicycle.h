@@ -23,7 +23,7 @@ void unicycle_rates(double th, const Vec2& u, State& dx);
 /// Unicycle p' = v e(th), th' = omega, e = [cos th, sin th], driven by the paper's headway law:
 ///   eps = kappa ||p - r||, q = p + eps e, z = q - r, F(z) = -gamma z + mu J z, J = [[0,-1],[1,0]],
 ///   v = e.F / (1 + kappa e.(p-r)/||p-r||),  omega = (J e).F / eps.
-/// The paper prints omega = e.F / eps; only (J e).F gives q' = F(z) (DESIGN.md). Then
+/// The paper prints omega = e.F / eps; only (J e).F gives q' = F(z) (docs/design.md §1). Then
 /// ||z(t)|| = e^{-gamma t} ||z(0)|| and (1-kappa)||p-r|| <= ||z|| <= (1+kappa)||p-r|| give
 /// Assumption 1 with C = (1+kappa)/(1-kappa), lambda = gamma. At p = r: v = omega = 0.
 class Unicycle final : public TrackingSystem {

@@ -1,4 +1,4 @@
-# The layering rules of DESIGN §3, checked on the #include lines of every C++ source and header:
+# The layering rules of docs/design.md §4, checked on the #include lines of every C++ source and header:
 #   cmake -P tools/check_layering.cmake                 this repository
 #   cmake -DROOT=dir -P tools/check_layering.cmake      another tree (the tests' fixture)
 # Prints one line per broken rule, "file:line: #include X breaks RULE: why", and fails when

@@ -1,4 +1,4 @@
-# The layering rules of DESIGN §3 (tools/check_layering.cmake), read from the #include lines:
+# The layering rules of docs/design.md §4 (tools/check_layering.cmake), read from the #include lines:
 # the tree holds them, and the checker fails on a tree that breaks each of them (fixture/),
 # naming file, line, include and rule. Plain CMake scripts: nothing to build.
 set(checker ${PROJECT_SOURCE_DIR}/tools/check_layering.cmake)
