@@ -8,24 +8,15 @@
 #include <sstream>
 #include <string>
 
+#include "test_files.h"
+
 namespace otaform::output {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("otaform_file_io_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path temp_dir(const std::string& name) { return testing::temp_dir("file_io_" + name); }
 
 TEST(FileIo, AFullDeviceIsAnErrorNamingTheFileAndTheReason) {
   // /dev/full accepts the open and fails every write with ENOSPC, as a full disk does.
@@ -36,8 +27,7 @@ TEST(FileIo, AFullDeviceIsAnErrorNamingTheFileAndTheReason) {
     EXPECT_EQ(e.error(), ENOSPC);
     EXPECT_EQ(e.path(), fs::path("/dev/full"));
     EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
   }
 }
 

@@ -12,25 +12,15 @@
 #include <vector>
 
 #include "output/plots.h"
+#include "test_files.h"
 
 namespace otaform::output {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("otaform_gnuplot_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path temp_dir(const std::string& name) { return testing::temp_dir("gnuplot_" + name); }
 
 /// Hostile texts, each of which would run `touch MARKER` (or break the script) if gnuplot took
 /// it as anything but text.
@@ -60,8 +50,8 @@ TEST(GnuplotQuote, HostileTextIsPrintedLiterallyAndRunsNothing) {
   int k = 0;
   for (const std::string& text : hostile(marker)) {
     const fs::path printed = dir / ("printed" + std::to_string(k) + ".txt");
-    const std::string script = "set print " + gnuplot_quote(printed.string()) + "\nprint " +
-                               gnuplot_quote(text) + "\n";
+    const std::string script =
+        "set print " + gnuplot_quote(printed.string()) + "\nprint " + gnuplot_quote(text) + "\n";
 
     EXPECT_EQ(run_gnuplot_script(dir / ("q" + std::to_string(k++) + ".gp"), script), "") << text;
 

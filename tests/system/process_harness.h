@@ -224,6 +224,17 @@ inline bool has_domain(const ProcInfo& p, int domain) {
   return false;
 }
 
+/// Waits until `rounds` (a run's rounds.csv) has `rows` data rows while `run` runs, for at most
+/// 30 s: whether it got there.
+inline bool wait_for_rows(const fs::path& rounds, std::size_t rows, Child& run) {
+  const auto deadline = Clock::now() + milliseconds(30000);
+  while (Clock::now() < deadline && run.running()) {
+    if (text_lines(read_text(rounds)).size() >= rows + 1) return true;
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  return false;
+}
+
 /// Runs a command to completion, output into `log`: its exit code, -1 if killed at the timeout.
 inline int run_to_completion(std::vector<std::string> args, const fs::path& log,
                              milliseconds timeout) {

@@ -44,16 +44,6 @@ std::vector<Hostile> hostile_commands() {
   };
 }
 
-/// Waits until the run has recorded `rows` instants (rounds.csv data rows).
-bool wait_for_rows(const fs::path& rounds, std::size_t rows, Child& run) {
-  const auto deadline = Clock::now() + milliseconds(30000);
-  while (Clock::now() < deadline && run.running()) {
-    if (text_lines(read_text(rounds)).size() >= rows + 1) return true;
-    std::this_thread::sleep_for(milliseconds(20));
-  }
-  return false;
-}
-
 TEST(RuntimeHostileInject, EveryHostileCommandIsRefusedAndTheRunStillMatchesTheSimulator) {
   TempDir dir("hostile_inject");
   const fs::path out = dir.path() / "run";

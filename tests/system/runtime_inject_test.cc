@@ -56,16 +56,6 @@ Injected inject(const fs::path& deployment, const std::string& event, const fs::
   return r;
 }
 
-/// Waits until the run has recorded `rows` instants (rounds.csv data rows).
-bool wait_for_rows(const fs::path& rounds, std::size_t rows, Child& run) {
-  const auto deadline = Clock::now() + milliseconds(30000);
-  while (Clock::now() < deadline && run.running()) {
-    if (text_lines(read_text(rounds)).size() >= rows + 1) return true;
-    std::this_thread::sleep_for(milliseconds(20));
-  }
-  return false;
-}
-
 /// `otaform sim` of `scenario` into `out`; its exit code.
 int simulate(const fs::path& scenario, const fs::path& out, std::string& log_text) {
   const fs::path log = out.string() + ".log";

@@ -424,6 +424,14 @@ void expect_failure_record(const fs::path& out, const std::string& status,
   EXPECT_EQ(analyze.wait(milliseconds(30000)), 0) << analyze.output();
 }
 
+/// After the launcher of `run` exited: no process of it is left, and no shared-memory file.
+void expect_nothing_left(LongRun& run, int domain, fs::file_time_type since) {
+  const auto left = wait_no_leftovers(run.launcher.pid(), domain, milliseconds(1000));
+  EXPECT_TRUE(left.empty()) << describe(left);
+  EXPECT_TRUE(still_alive(run.seen).empty());
+  EXPECT_EQ(abandoned_shm(since), "");
+}
+
 TEST(RuntimeLauncher, NothingLeftAfterAgentKilled) {
   constexpr int kDomain = 146;
   const auto since = fs::file_time_type::clock::now();
@@ -443,11 +451,8 @@ TEST(RuntimeLauncher, NothingLeftAfterAgentKilled) {
   const int rc = launcher.wait(milliseconds(15000));
   EXPECT_NE(rc, 0) << launcher.output();
   EXPECT_NE(rc, -1) << "launcher did not exit after a child was killed\n" << launcher.output();
-  const auto left = wait_no_leftovers(launcher.pid(), kDomain, milliseconds(1000));
-  EXPECT_TRUE(left.empty()) << describe(left);
-  EXPECT_TRUE(still_alive(run.seen).empty());
   // The killed agent could not leave the domain: the launcher removed its segments.
-  EXPECT_EQ(abandoned_shm(since), "");
+  expect_nothing_left(run, kDomain, since);
   EXPECT_NE(launcher.output().find("shared-memory file(s) left in /dev/shm"), std::string::npos)
       << launcher.output();
   expect_failure_record(dir.path() / "out", "failed", "agent-1", "was killed by signal 9");
@@ -472,9 +477,7 @@ TEST(RuntimeLauncher, AKilledOrchestratorIsRecordedAndExitsOne) {
                                    ") was killed by signal 9"),
             std::string::npos)
       << launcher.output();
-  const auto left = wait_no_leftovers(launcher.pid(), kDomain, milliseconds(1000));
-  EXPECT_TRUE(left.empty()) << describe(left);
-  EXPECT_EQ(abandoned_shm(since), "");
+  expect_nothing_left(run, kDomain, since);
   expect_failure_record(dir.path() / "out", "failed", "orchestrator", "was killed by signal 9");
 }
 
@@ -489,10 +492,7 @@ TEST(RuntimeLauncher, NothingLeftAfterSigint) {
   ASSERT_EQ(::kill(launcher.pid(), SIGINT), 0);
   const int rc = launcher.wait(milliseconds(10000));
   EXPECT_EQ(rc, 130) << launcher.output();
-  const auto left = wait_no_leftovers(launcher.pid(), kDomain, milliseconds(1000));
-  EXPECT_TRUE(left.empty()) << describe(left);
-  EXPECT_TRUE(still_alive(run.seen).empty());
-  EXPECT_EQ(abandoned_shm(since), "");
+  expect_nothing_left(run, kDomain, since);
   expect_failure_record(dir.path() / "out", "interrupted", "otaform run", "interrupted by signal 2");
 }
 
