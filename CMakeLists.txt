@@ -13,6 +13,26 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(OTAFORM_BUILD_TESTS "Build the unit and system tests" ON)
 option(OTAFORM_BUILD_BENCH "Build the benchmarks" ON)
+# docs/fuzzing.md. OTAFORM_SANITIZE: everything built with ASan + UBSan (any compiler).
+# OTAFORM_FUZZ: only the libFuzzer targets of fuzz/ and the libraries they test, instrumented
+# (clang, a build folder of its own: tools/fuzz.sh).
+option(OTAFORM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(OTAFORM_FUZZ "Build only the libFuzzer targets (fuzz/); needs clang" OFF)
+
+set(otaform_sanitizers -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all)
+if(OTAFORM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "OTAFORM_FUZZ=ON needs clang (libFuzzer): CC=clang CXX=clang++ cmake ...")
+  endif()
+  # fuzzer-no-link: coverage for libFuzzer in the libraries; the targets link -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link ${otaform_sanitizers} -fno-omit-frame-pointer -g)
+  add_link_options(${otaform_sanitizers})
+  set(OTAFORM_BUILD_TESTS OFF)
+  set(OTAFORM_BUILD_BENCH OFF)
+elseif(OTAFORM_SANITIZE)
+  add_compile_options(${otaform_sanitizers} -fno-omit-frame-pointer -g)
+  add_link_options(${otaform_sanitizers})
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -24,7 +44,11 @@ find_package(fastrtps REQUIRED)
 add_library(otaform_warnings INTERFACE)
 target_compile_options(otaform_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
 
-foreach(component core config output sim analysis idl runtime agent channel orchestrator deploy cli)
+set(otaform_components core config output sim analysis idl runtime agent channel orchestrator deploy cli)
+if(OTAFORM_FUZZ)
+  set(otaform_components core config idl)  # what the fuzz targets test
+endif()
+foreach(component ${otaform_components})
   if(EXISTS ${PROJECT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()
@@ -35,6 +59,11 @@ if(OTAFORM_BUILD_TESTS)
   if(EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
     add_subdirectory(tests)
   endif()
+endif()
+# Fuzz targets: libFuzzer runs (OTAFORM_FUZZ) or replays of their corpus as unit tests.
+if(OTAFORM_FUZZ OR OTAFORM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()
 if(OTAFORM_BUILD_BENCH)
   if(EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)

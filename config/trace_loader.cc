@@ -20,10 +20,12 @@ void check_size(const json& value, const JsonPath& path, std::size_t n, const ch
 core::Matrix parse_round(const json& xi, const JsonPath& path, int n) {
   const auto size = static_cast<std::size_t>(n);
   check_size(xi, path, size, "rows");
+  // Every row's size before the n x n matrix is allocated: a short file of n empty rows must not
+  // allocate n^2 coefficients.
+  for (int i = 0; i < n; ++i) check_size(xi.at(i), path[i], size, "coefficients");
   core::Matrix matrix(n, n);
   for (int i = 0; i < n; ++i) {
     const json& row = xi.at(i);
-    check_size(row, path[i], size, "coefficients");
     for (int j = 0; j < n; ++j) matrix(i, j) = row.at(j).get<double>();
     if (!(matrix(i, i) > 0.0)) {
       throw_at(path[i][i], row.at(i),

@@ -36,3 +36,10 @@ target_include_directories(otaform_idl SYSTEM PRIVATE ${gen_dir})
 target_link_libraries(otaform_idl
   PUBLIC otaform::core fastrtps fastcdr
   PRIVATE spdlog::spdlog otaform_warnings)
+
+# The generated types' headers for code that tests idl/convert.h directly (fuzz/wire_fuzzer.cc);
+# the processes never link this.
+add_library(otaform_idl_generated INTERFACE)
+add_library(otaform::idl_generated ALIAS otaform_idl_generated)
+target_include_directories(otaform_idl_generated SYSTEM INTERFACE ${gen_dir})
+target_link_libraries(otaform_idl_generated INTERFACE otaform_idl)

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 
+#include "idl/checked_type.h"
 #include "idl/messages.h"
 #include "otaform.h"
 #include "otaformPubSubTypes.h"
@@ -45,59 +46,59 @@ std::uint32_t serialized_size(const Wire& sample) {
   return static_cast<std::uint32_t>(Wire::getCdrSerializedSize(sample)) + 4U;
 }
 
-/// The generated wire type and its TopicDataType for each message.
+/// The generated wire type and its TopicDataType for each message (deserialize never throws).
 template <class Msg>
 struct WireTraits;
 template <>
 struct WireTraits<TickMsg> {
   using Wire = wire::Tick;
-  using PubSub = wire::TickPubSubType;
+  using PubSub = CheckedType<wire::TickPubSubType>;
 };
 template <>
 struct WireTraits<BroadcastMsg> {
   using Wire = wire::Broadcast;
-  using PubSub = wire::BroadcastPubSubType;
+  using PubSub = CheckedType<wire::BroadcastPubSubType>;
 };
 template <>
 struct WireTraits<AgentReportMsg> {
   using Wire = wire::AgentReport;
-  using PubSub = wire::AgentReportPubSubType;
+  using PubSub = CheckedType<wire::AgentReportPubSubType>;
 };
 template <>
 struct WireTraits<AggregateMsg> {
   using Wire = wire::Aggregate;
-  using PubSub = wire::AggregatePubSubType;
+  using PubSub = CheckedType<wire::AggregatePubSubType>;
 };
 template <>
 struct WireTraits<LinkMsg> {
   using Wire = wire::LinkMessage;
-  using PubSub = wire::LinkMessagePubSubType;
+  using PubSub = CheckedType<wire::LinkMessagePubSubType>;
 };
 template <>
 struct WireTraits<ChannelReportMsg> {
   using Wire = wire::ChannelReport;
-  using PubSub = wire::ChannelReportPubSubType;
+  using PubSub = CheckedType<wire::ChannelReportPubSubType>;
 };
 template <>
 struct WireTraits<StatusMsg> {
   using Wire = wire::Status;
-  using PubSub = wire::StatusPubSubType;
+  using PubSub = CheckedType<wire::StatusPubSubType>;
 };
 template <>
 struct WireTraits<ControlMsg> {
   using Wire = wire::Control;
-  using PubSub = wire::ControlPubSubType;
+  using PubSub = CheckedType<wire::ControlPubSubType>;
 };
 
 template <>
 struct WireTraits<ChannelCommandMsg> {
   using Wire = wire::ChannelCommand;
-  using PubSub = wire::ChannelCommandPubSubType;
+  using PubSub = CheckedType<wire::ChannelCommandPubSubType>;
 };
 template <>
 struct WireTraits<ChannelCommandAckMsg> {
   using Wire = wire::ChannelCommandAck;
-  using PubSub = wire::ChannelCommandAckPubSubType;
+  using PubSub = CheckedType<wire::ChannelCommandAckPubSubType>;
 };
 
 }  // namespace otaform::idl

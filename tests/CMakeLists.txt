@@ -2,7 +2,12 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Unit tests mirror the sources; system tests start real processes over real Fast DDS.
-foreach(suite core config output sim analysis deploy system)
+set(otaform_test_suites core config output sim analysis deploy system)
+if(OTAFORM_SANITIZE)
+  # The sanitizer build (tools/sanitize.sh) runs the unit tests, not the processes.
+  list(REMOVE_ITEM otaform_test_suites system)
+endif()
+foreach(suite ${otaform_test_suites})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

@@ -75,6 +75,23 @@ TEST(TraceLoader, RejectsAMissingCount) {
   EXPECT_EQ(error_of([&] { parse_trace(doc, "t.json"); }), "t.json: missing required field 'n'");
 }
 
+TEST(TraceLoader, RejectsACountBeyondTheLargestSwarm) {
+  json doc = two_round_trace();
+  doc["n"] = 4294967297;  // 2^32 + 1: read as an int it would be 1
+
+  EXPECT_EQ(error_of([&] { parse_trace(doc, "t.json"); }),
+            "t.json: n = 4294967297, expected an integer agent count 1 <= n <= 65535");
+}
+
+TEST(TraceLoader, ChecksEveryRowBeforeAllocatingTheMatrix) {
+  // 60000 empty rows: 180 kB of JSON that would otherwise allocate a 60000 x 60000 matrix (29 GB).
+  json doc = {{"n", 60000}, {"rounds", json::array({{{"xi", json::array()}}})}};
+  for (int i = 0; i < 60000; ++i) doc["rounds"][0]["xi"].push_back(json::array());
+
+  EXPECT_EQ(error_of([&] { parse_trace(doc, "t.json"); }),
+            "t.json: rounds[0].xi[0] = [], expected n = 60000 coefficients, found 0");
+}
+
 TEST(TraceLoader, MalformedJsonNamesTheFileAndLine) {
   const TempDir dir;
   const auto file = dir.write("t.json", "{\"n\": 3,\n \"rounds\": [}");

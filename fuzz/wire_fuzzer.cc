@@ -1,0 +1,135 @@
+/// Fuzz target: wire samples. The bytes are taken as a received sample (encapsulation header +
+/// CDR) of every message type in turn and deserialized by the TopicDataType that
+/// idl::Participant registers; a sample that deserializes is converted (idl/convert.h) and checked
+/// (idl/validate.h) in several receiving contexts. Properties:
+///   - deserialization refuses (returns false) or succeeds; it never throws (it runs inside
+///     DataReader::take_next_sample, on a DDS thread);
+///   - converting back (to_wire) serializes to the same bytes as the sample received;
+///   - a message that reject_reason accepts is what validate.h promises: ids < n, the receiver
+///     asked for, not stale, every number finite (NaN and Inf rejected), t <= t_next, the
+///     normalization slot 1, H_k empty or n x n, counts in range.
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "fuzz/fuzz_target.h"
+#include "fuzz/wire_samples.h"
+#include "idl/validate.h"
+
+namespace {
+
+namespace idl = otaform::idl;
+using otaform::fuzz::finding;
+
+const idl::ReceiveContext kContexts[] = {
+    {4, {0, 0}, -1},
+    {4, {1, 3}, 2},
+    {1, {0, 1}, 0},
+    {65535, {0, 0}, -1},
+};
+
+template <class Vec>
+bool finite(const Vec& v) {
+  return v.allFinite();
+}
+bool finite(double v) { return std::isfinite(v); }
+
+void expect(bool promise, const char* type, const char* what) {
+  if (!promise) finding(std::string(type) + " accepted by reject_reason although " + what);
+}
+
+bool id_ok(int id, const idl::ReceiveContext& ctx) { return id >= 0 && id < ctx.swarm_size; }
+bool receiver_ok(int id, const idl::ReceiveContext& ctx) {
+  return id_ok(id, ctx) && (ctx.receiver < 0 || id == ctx.receiver);
+}
+template <class Msg>
+bool fresh(const Msg& msg, const idl::ReceiveContext& ctx) {
+  return !(idl::round_of(msg) < ctx.oldest);
+}
+
+void check_accepted(const idl::TickMsg& m, const idl::ReceiveContext& ctx) {
+  expect(fresh(m, ctx), "Tick", "stale");
+  expect(finite(m.t) && finite(m.t_next) && m.t <= m.t_next, "Tick", "t, t_next bad");
+}
+
+void check_accepted(const idl::BroadcastMsg& m, const idl::ReceiveContext& ctx) {
+  expect(id_ok(m.agent, ctx) && fresh(m, ctx), "Broadcast", "id or round bad");
+  expect(finite(m.slots) && finite(m.position) && finite(m.heading) && finite(m.reference),
+         "Broadcast", "not finite");
+  expect(m.slots(otaform::core::kNormalizationSlot) == 1.0, "Broadcast", "normalization != 1");
+}
+
+void check_accepted(const idl::AgentReportMsg& m, const idl::ReceiveContext& ctx) {
+  expect(id_ok(m.agent, ctx) && fresh(m, ctx), "AgentReport", "id or round bad");
+  expect(finite(m.t) && finite(m.position) && finite(m.heading) && finite(m.reference) &&
+             finite(m.flow_us),
+         "AgentReport", "not finite");
+}
+
+void check_accepted(const idl::AggregateMsg& m, const idl::ReceiveContext& ctx) {
+  expect(receiver_ok(m.receiver, ctx) && fresh(m, ctx), "Aggregate", "receiver or round bad");
+  expect(finite(m.t) && finite(m.t_next) && m.t <= m.t_next && finite(m.nu) && finite(m.zeta),
+         "Aggregate", "not finite or t > t_next");
+  expect(m.contributors >= 0 && m.contributors <= ctx.swarm_size, "Aggregate", "contributors bad");
+  expect(m.valid || m.zeta.isZero(0.0), "Aggregate", "invalid with zeta != 0");
+}
+
+void check_accepted(const idl::LinkMsg& m, const idl::ReceiveContext& ctx) {
+  expect(receiver_ok(m.receiver, ctx) && id_ok(m.transmitter, ctx) && fresh(m, ctx), "LinkMessage",
+         "ids or round bad");
+  expect(finite(m.t) && finite(m.t_next) && m.t <= m.t_next && finite(m.value) &&
+             finite(m.weight) && m.weight >= 0.0,
+         "LinkMessage", "not finite, t > t_next or weight < 0");
+  expect(m.link_count >= 1 && m.link_count <= ctx.swarm_size, "LinkMessage", "link_count bad");
+}
+
+void check_accepted(const idl::ChannelReportMsg& m, const idl::ReceiveContext& ctx) {
+  const long long n = ctx.swarm_size;
+  expect(fresh(m, ctx), "ChannelReport", "stale");
+  expect(m.h.size() == 0 || (m.h.rows() == n && m.h.cols() == n), "ChannelReport", "h not n x n");
+  expect(finite(m.h) && finite(m.hull_excess) && m.hull_excess >= 0.0, "ChannelReport",
+         "not finite or hull_excess < 0");
+  expect(m.contributors_total <= n * n, "ChannelReport", "contributors_total > n * n");
+}
+
+/// Messages that validate.h does not check (Status, Control, commands: strings and counters).
+template <class Msg>
+auto check_received(const Msg& msg, int)
+    -> decltype(idl::reject_reason(msg, kContexts[0]), void()) {
+  for (const idl::ReceiveContext& ctx : kContexts) {
+    const idl::Rejection why = idl::reject_reason(msg, ctx);
+    if (why && why->empty()) finding("reject_reason gave an empty reason");
+    if (!why) check_accepted(msg, ctx);
+  }
+}
+template <class Msg>
+void check_received(const Msg&, long) {}
+
+template <class Msg>
+void receive_as(const std::uint8_t* data, std::size_t size) {
+  using Traits = idl::WireTraits<Msg>;
+  static typename Traits::PubSub type;  // made once: the fuzzer runs millions of inputs
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
+  if (size > 0) std::memcpy(payload.data, data, size);
+  payload.length = static_cast<std::uint32_t>(size);
+  typename Traits::Wire sample;
+  if (!type.deserialize(&payload, &sample)) return;  // refused, as DDS drops it
+  (void)idl::serialized_size(sample);                // what the traffic counter adds
+  Msg msg;
+  idl::from_wire(sample, msg);
+  typename Traits::Wire again;
+  idl::to_wire(msg, again);
+  if (otaform::fuzz::serialize_wire<Msg>(again) != otaform::fuzz::serialize_wire<Msg>(sample)) {
+    finding(std::string(idl::topic_name(Msg::kTopic)) +
+            ": from_wire then to_wire does not give the sample back");
+  }
+  check_received(msg, 0);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  otaform::fuzz::for_each_message_type([&](auto none) { receive_as<decltype(none)>(data, size); });
+  return 0;
+}
