@@ -21,9 +21,13 @@ core::ChannelEvent parse_channel_command(const std::string& body, const core::Ru
   if (!event.is_object()) {
     throw_at(path, event, "expected a channel event object, e.g. {\"coefficients\": {...}}");
   }
+  // An empty "leave" or "join" changes nothing either: accepted, it would count as an event of
+  // its round, and its event_document ({"round": k}) would not read back as a command.
   bool changes = false;
-  for (const auto& [key, value] : event.items())
-    changes = changes || (key != "round" && key != "time");
+  for (const auto& [key, value] : event.items()) {
+    const bool empty_list = (key == "leave" || key == "join") && value.is_array() && value.empty();
+    changes = changes || (key != "round" && key != "time" && !empty_list);
+  }
   if (!changes) {
     throw_at(path, event,
              "expected at least one of \"topology\", \"coefficients\", \"impairments\", "

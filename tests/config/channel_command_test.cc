@@ -50,6 +50,15 @@ TEST(ChannelCommand, ALaterRoundOrTimeIsKept) {
   EXPECT_EQ(command(R"({"topology": {"kind": "ring"}})").topology->kind, core::TopologyKind::kRing);
 }
 
+TEST(ChannelCommand, AnAcceptedCommandReadsBackFromItsEventDocument) {
+  // What the orchestrator does for DIR/scenario.json: the resolved event, read as a command.
+  for (const char* body : {R"({"leave": [1], "join": [], "round": 5})",
+                           R"({"coefficients": {"kind": "rayleigh"}})", R"({"join": [2]})"}) {
+    const json document = event_document(command(body));
+    EXPECT_EQ(event_document(command(document.dump())), document) << body;
+  }
+}
+
 TEST(ChannelCommand, ARoundThatHasBeenRunIsRefused) {
   EXPECT_EQ(refusal(R"({"leave": [1], "round": 2})", 3),
             "command.round = 2, expected a round >= 3 (rounds before it have been run)");
@@ -74,6 +83,8 @@ TEST(ChannelCommand, MalformedCommandsNameTheFieldAndTheExpectation) {
   EXPECT_THAT(refusal(R"({"leave": [1)"), HasSubstr("command: invalid JSON at line 1"));
   EXPECT_THAT(refusal(R"([1, 2])"), HasSubstr("expected a channel event object"));
   EXPECT_THAT(refusal(R"({"round": 5})"),
+              HasSubstr("expected at least one of \"topology\", \"coefficients\""));
+  EXPECT_THAT(refusal(R"({"leave": [], "join": [], "round": 5})"),
               HasSubstr("expected at least one of \"topology\", \"coefficients\""));
   EXPECT_THAT(refusal(std::string(kMaxCommandBytes + 1, ' ')),
               HasSubstr("bytes, expected at most 65536"));
