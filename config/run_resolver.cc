@@ -21,6 +21,10 @@ using nlohmann::json;
 
 std::string number(double x) { return json(x).dump(); }
 
+/// The least chance a draw may have of giving every agent an in-neighbour (a necessary condition
+/// for a strongly connected Erdos-Renyi graph; core::erdos_renyi_connectivity_bound).
+constexpr double kMinConnectivity = 0.01;
+
 core::TimingSpec resolve_timing(const json& timing, const JsonPath& path) {
   core::TimingSpec spec;
   const json& period = timing.at("T");
@@ -39,9 +43,8 @@ core::TimingSpec resolve_timing(const json& timing, const JsonPath& path) {
   // Before anything counts the rounds (a random schedule draws them one by one).
   if (spec.horizon / spec.T_min > static_cast<double>(kMaxRounds)) {
     throw_at(path / "horizon", timing.at("horizon"),
-             "expected at most " + std::to_string(kMaxRounds) +
-                 " rounds, horizon / T_min = " + number(spec.horizon / spec.T_min) +
-                 " (docs/limits.md)");
+             "expected at most " + std::to_string(kMaxRounds) + " rounds, horizon / T_min = " +
+                 number(spec.horizon / spec.T_min) + " (docs/limits.md)");
   }
   return spec;
 }
@@ -59,8 +62,7 @@ core::IntegratorSpec resolve_integrator(const json& integrator, const JsonPath& 
   if (per_interval > static_cast<double>(kMaxStepsPerInterval)) {
     throw_at(path / "dt", integrator.at("dt"),
              "expected at most " + std::to_string(kMaxStepsPerInterval) +
-                 " steps per interval, T_max / dt = " + number(per_interval) +
-                 " (docs/limits.md)");
+                 " steps per interval, T_max / dt = " + number(per_interval) + " (docs/limits.md)");
   }
   const double per_run = per_interval * std::floor(timing.horizon / timing.T_min);
   if (per_run > static_cast<double>(kMaxStepsPerRun)) {
@@ -123,15 +125,26 @@ core::TopologySpec resolve_topology(const json& topology, const JsonPath& path, 
   switch (spec.kind) {
     case core::TopologyKind::kErdosRenyi:
       spec.edge_probability = topology.at("p").get<double>();
+      // Rounds resample until the graph is strongly connected: refuse a p for which that
+      // practically never happens (the round would resample 10^5 times and fail).
+      if (core::erdos_renyi_connectivity_bound(n, spec.edge_probability) < kMinConnectivity) {
+        throw_at(path / "p", topology.at("p"),
+                 "expected a p >= " +
+                     number(std::ceil(core::erdos_renyi_min_p(n, kMinConnectivity) * 1e4) / 1e4) +
+                     " for " + std::to_string(n) +
+                     " agents: with a smaller p, fewer than 1 draw in 100 gives every agent "
+                     "someone to hear, and each round resamples until its graph is strongly "
+                     "connected");
+      }
       break;
     case core::TopologyKind::kGeometric:
       spec.radius = topology.at("radius").get<double>();
       break;
     case core::TopologyKind::kSwitching:
       if (topology.contains("period")) {  // no schema default: see graphs
-        spec.period = static_cast<int>(checked_integer(
-            topology.at("period"), path / "period", 2, kMaxRounds,
-            "expected an integer period 2 <= L <= " + std::to_string(kMaxRounds)));
+        spec.period = static_cast<int>(
+            checked_integer(topology.at("period"), path / "period", 2, kMaxRounds,
+                            "expected an integer period 2 <= L <= " + std::to_string(kMaxRounds)));
       }
       break;
     case core::TopologyKind::kComplete:
@@ -203,8 +216,8 @@ core::ImpairmentSpec resolve_impairments(const json& impairments) {
 std::vector<int> agent_ids(const json& ids, const JsonPath& path, int n) {
   std::vector<int> out;
   for (std::size_t k = 0; k < ids.size(); ++k) {
-    out.push_back(static_cast<int>(checked_integer(ids[k], path[k], 0, n - 1,
-                                                   agent_id_expectation(n))));
+    out.push_back(
+        static_cast<int>(checked_integer(ids[k], path[k], 0, n - 1, agent_id_expectation(n))));
   }
   return out;
 }
@@ -218,10 +231,10 @@ int event_round(const json& event, const JsonPath& path, const core::RunSpec& ru
   const core::Schedule schedule(run.timing, run.seed);
   const int rounds = schedule.rounds();
   if (by_round) {
-    return static_cast<int>(
-        checked_integer(event.at("round"), path / "round", 0, rounds - 1,
-                        "expected a round in 0.." + std::to_string(rounds - 1) +
-                            " (the run's " + std::to_string(rounds) + " rounds)"));
+    return static_cast<int>(checked_integer(event.at("round"), path / "round", 0, rounds - 1,
+                                            "expected a round in 0.." + std::to_string(rounds - 1) +
+                                                " (the run's " + std::to_string(rounds) +
+                                                " rounds)"));
   }
   const double t = event.at("time").get<double>();
   for (int k = 0; k < rounds; ++k) {

@@ -1,6 +1,7 @@
 #include "core/topology.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -59,6 +60,21 @@ Matrix ring_topology(int n) {
 }
 
 Matrix complete_topology(int n) { return Matrix::Ones(n, n); }
+
+double erdos_renyi_connectivity_bound(int n, double p) {
+  if (n <= 1) return 1.0;
+  return std::pow(1.0 - std::pow(1.0 - p, n - 1), n);
+}
+
+double erdos_renyi_min_p(int n, double bound) {
+  double lo = 0.0;
+  double hi = 1.0;
+  while (hi - lo > 1e-6) {  // the bound grows with p
+    const double mid = 0.5 * (lo + hi);
+    (erdos_renyi_connectivity_bound(n, mid) >= bound ? hi : lo) = mid;
+  }
+  return hi;
+}
 
 Matrix geometric_topology(const std::vector<Vec2>& positions, double radius) {
   const int n = static_cast<int>(positions.size());

@@ -19,6 +19,14 @@ bool is_strongly_connected(const Matrix& adjacency);
 /// connected. Throws std::runtime_error if no strongly connected draw appears in max_attempts.
 /// Geometric: j -> i when ||p_i - p_j|| <= radius (symmetric; may be disconnected). Switching:
 /// switching_topology. Throws std::invalid_argument for a geometric spec without n positions.
+/// An upper bound on the probability that a directed Erdos-Renyi graph of n nodes with edge
+/// probability p is strongly connected: every node needs an in-neighbour, which happens with
+/// probability (1 - (1 - p)^(n-1))^n (the in-edges of different nodes are independent). A p for
+/// which it is small makes draw_topology resample for long and then throw.
+double erdos_renyi_connectivity_bound(int n, double p);
+/// The smallest p (to 1e-6) with erdos_renyi_connectivity_bound(n, p) >= bound.
+double erdos_renyi_min_p(int n, double bound);
+
 Matrix draw_topology(const TopologySpec& spec, const std::vector<Vec2>& positions,
                      std::uint64_t seed, int round, int max_attempts = 100000);
 /// The same for kinds that do not depend on positions (throws std::invalid_argument for

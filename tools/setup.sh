@@ -13,13 +13,15 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${OTAFORM_BUILD_DIR:-$root/build}"
 build_type="${OTAFORM_BUILD_TYPE:-Release}"
 
-# Every Debian package the build, the tests and the plots use.
+# Every Debian package the build, the tests and the plots use (clang, libclang-rt-14-dev and
+# llvm: the libFuzzer build of tools/fuzz.sh, run by tools/test.sh).
 packages=(
   build-essential cmake pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libvalijson-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox procps iproute2 openssl
+  clang libclang-rt-14-dev llvm
 )
 
 missing=()

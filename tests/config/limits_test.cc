@@ -115,6 +115,25 @@ TEST(Limits, TooManyRoundsOrStepsAreRefusedBeforeAnythingCountsThem) {
             "<no error>");
 }
 
+TEST(Limits, AnErdosRenyiPThatPracticallyNeverConnectsIsRefused) {
+  EXPECT_THAT(error_with({{"channel", {{"topology", {{"kind", "erdos_renyi"}, {"p", 1e-300}}}}}}),
+              HasSubstr("base.channel.topology.p = 1e-300, expected a p >= 0.1191 for 4 agents"));
+  EXPECT_EQ(error_with({{"channel", {{"topology", {{"kind", "erdos_renyi"}, {"p", 0.3}}}}}}),
+            "<no error>");
+}
+
+TEST(Limits, ValuesWhoseSumsWouldOverflowAreRefused) {
+  EXPECT_THAT(error_with({{"channel", {{"impairments", {{"noise", {{"snr_db", -1e308}}}}}}}}),
+              HasSubstr("snr_db = -1e+308, expected an SNR in dB, -100 <= snr_db <= 300"));
+  EXPECT_THAT(
+      error_with({{"agents", {{"initial_position", {{"uniform_box", {{"x", {-1e308, 1e308}}}}}}}}}),
+      HasSubstr("uniform_box.x[0] = -1e+308, expected a number within +-1e9"));
+  json listed = explicit_scenario();
+  listed["base"]["agents"][0]["position"] = {0, 2e9};
+  EXPECT_THAT(error_of([&] { parse_scenario(listed, "."); }),
+              HasSubstr("agents[0].position[1] = 2000000000.0, expected a number within +-1e9"));
+}
+
 TEST(Limits, AnInjectedCommandIsCheckedTheSameWay) {
   const core::Scenario scenario = parse_scenario(generator_scenario(), ".");
   const core::RunSpec& run = scenario.runs.front();
@@ -127,6 +146,10 @@ TEST(Limits, AnInjectedCommandIsCheckedTheSameWay) {
   EXPECT_THAT(command(R"({"leave": [4294967296]})"), HasSubstr("expected an agent id in 0..3"));
   EXPECT_THAT(command(R"({"leave": [1], "leave": [2]})"), HasSubstr("duplicate field 'leave'"));
   EXPECT_THAT(command(R"({"time": 1e999})"), HasSubstr("expected a number within"));
+  EXPECT_THAT(command(R"({"topology": {"kind": "erdos_renyi", "p": 1e-9}})"),
+              HasSubstr("command.topology.p = 1e-09, expected a p >="));
+  EXPECT_THAT(command(R"({"impairments": {"noise": {"snr_db": -1e308}}})"),
+              HasSubstr("-100 <= snr_db <= 300"));
 }
 
 }  // namespace

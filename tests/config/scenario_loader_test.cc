@@ -299,7 +299,7 @@ TEST(ScenarioErrors, WrongTypeSaysWhatTypeWasExpected) {
   doc = explicit_scenario();
   doc["base"]["agents"][1]["position"] = json::array({0, "a"});
   EXPECT_EQ(error_of([&] { parse_scenario(doc, "."); }),
-            "base.agents[1].position[1] = \"a\", expected a number");
+            "base.agents[1].position[1] = \"a\", expected a number within +-1e9");
 }
 
 TEST(ScenarioErrors, MissingFieldIsNamed) {

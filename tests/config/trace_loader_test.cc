@@ -80,16 +80,16 @@ TEST(TraceLoader, RejectsACountBeyondTheLargestSwarm) {
   doc["n"] = 4294967297;  // 2^32 + 1: read as an int it would be 1
 
   EXPECT_EQ(error_of([&] { parse_trace(doc, "t.json"); }),
-            "t.json: n = 4294967297, expected an integer agent count 1 <= n <= 65535");
+            "t.json: n = 4294967297, expected an integer agent count 1 <= n <= 2048 (docs/limits.md)");
 }
 
 TEST(TraceLoader, ChecksEveryRowBeforeAllocatingTheMatrix) {
-  // 60000 empty rows: 180 kB of JSON that would otherwise allocate a 60000 x 60000 matrix (29 GB).
-  json doc = {{"n", 60000}, {"rounds", json::array({{{"xi", json::array()}}})}};
-  for (int i = 0; i < 60000; ++i) doc["rounds"][0]["xi"].push_back(json::array());
+  // 2048 empty rows: 6 kB of JSON that would otherwise allocate a 2048 x 2048 matrix per round.
+  json doc = {{"n", 2048}, {"rounds", json::array({{{"xi", json::array()}}})}};
+  for (int i = 0; i < 2048; ++i) doc["rounds"][0]["xi"].push_back(json::array());
 
   EXPECT_EQ(error_of([&] { parse_trace(doc, "t.json"); }),
-            "t.json: rounds[0].xi[0] = [], expected n = 60000 coefficients, found 0");
+            "t.json: rounds[0].xi[0] = [], expected n = 2048 coefficients, found 0");
 }
 
 TEST(TraceLoader, MalformedJsonNamesTheFileAndLine) {

@@ -126,5 +126,33 @@ TEST(Topology, SingleNodeIsStronglyConnected) {
   EXPECT_EQ(ring_topology(1), Matrix::Ones(1, 1));
 }
 
+TEST(ErdosRenyiConnectivityBound, BoundsTheStronglyConnectedShareOfDraws) {
+  // n = 2: strongly connected means both links, probability p^2: the bound is exact.
+  EXPECT_DOUBLE_EQ(erdos_renyi_connectivity_bound(2, 0.3), 0.09);
+  EXPECT_DOUBLE_EQ(erdos_renyi_connectivity_bound(5, 1.0), 1.0);
+  EXPECT_DOUBLE_EQ(erdos_renyi_connectivity_bound(5, 0.0), 0.0);
+  // An upper bound on what draw_topology meets: count the strongly connected among independent
+  // draws of n = 6, p = 0.2 (a draw allowed one attempt throws when it is not).
+  TopologySpec spec;
+  spec.edge_probability = 0.2;
+  int connected = 0;
+  constexpr int kDraws = 4000;
+  for (int k = 0; k < kDraws; ++k) {
+    try {
+      draw_topology(spec, 6, 7, k, 1);
+      ++connected;
+    } catch (const std::runtime_error&) {
+    }
+  }
+  EXPECT_LE(static_cast<double>(connected) / kDraws, erdos_renyi_connectivity_bound(6, 0.2) + 0.01);
+  EXPECT_GT(connected, 0);
+}
+
+TEST(ErdosRenyiConnectivityBound, TheSmallestPReachesTheBound) {
+  const double p = erdos_renyi_min_p(6, 0.01);
+  EXPECT_GE(erdos_renyi_connectivity_bound(6, p), 0.01);
+  EXPECT_LT(erdos_renyi_connectivity_bound(6, p - 1e-5), 0.01);
+}
+
 }  // namespace
 }  // namespace otaform::core
