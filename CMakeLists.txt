@@ -56,8 +56,10 @@ endforeach()
 
 # What `otaform` needs at run time, and no more: the front door and the three processes it
 # launches from its own folder. tools/paper.sh builds only this; tools/test.sh builds everything.
-add_custom_target(otaform_programs)
-add_dependencies(otaform_programs otaform otaform-agent otaform-channel otaform-orchestrator)
+if(NOT OTAFORM_FUZZ)
+  add_custom_target(otaform_programs)
+  add_dependencies(otaform_programs otaform otaform-agent otaform-channel otaform-orchestrator)
+endif()
 
 if(OTAFORM_BUILD_TESTS)
   enable_testing()
