@@ -93,3 +93,9 @@ otaform_process_test(output_failure_test output_failure 120 system DEFINES
 # Hostile channel commands (runtime_hostile_inject_test.cc): refused with their reasons while a
 # paced deployment runs on; it then matches the simulator. Domain 186.
 otaform_process_test(runtime_hostile_inject_test runtime_hostile_inject 120 system)
+
+# Hostile scenario files (hostile_scenario_test.cc): `otaform sim` refuses each with exit 2 and a
+# message naming the field and the limit, writing nothing; a FIFO and /dev/zero are refused at
+# once; a label with a command substitution runs without running it. No DDS.
+otaform_process_test(hostile_scenario_test hostile_scenario 60 system DEFINES
+  OTAFORM_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
