@@ -79,6 +79,13 @@ core::Scenario parse_scenario(const nlohmann::json& doc, const std::filesystem::
 
   core::Scenario scenario;
   scenario.name = checked.at("name").get<std::string>();
+  // The name reaches terminals and logs as it is (a label reaches only escaped figures and HTML).
+  if (std::any_of(scenario.name.begin(), scenario.name.end(), [](char c) {
+        return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+      })) {
+    throw_at(JsonPath("name"), checked.at("name"),
+             "expected text without control characters (tabs, newlines, escape sequences)");
+  }
   scenario.seed = seed_override.value_or(checked.at("seed").get<std::uint64_t>());
   TraceCache traces;
   // Runs merge over the base as written: base's defaults would otherwise survive a change of

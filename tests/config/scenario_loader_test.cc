@@ -344,6 +344,38 @@ TEST(ScenarioErrors, DuplicateSlugNamesBothRuns) {
             "runs[2].slug = \"a\", expected a unique slug (runs[0] has it too)");
 }
 
+TEST(ScenarioErrors, TheNameIsBoundedTextWithoutControlCharacters) {
+  // The name reaches terminals and logs unescaped: no escape sequences, no 200000-character line.
+  for (const std::string& name : {std::string("a\x1b[2Jb"), std::string("two\nlines"),
+                                  std::string("tab\there"), std::string("del\x7f")}) {
+    json doc = generator_scenario();
+    doc["name"] = name;
+    EXPECT_EQ(error_of([&] { parse_scenario(doc, "."); }),
+              "name = " + error_value_text(json(name)) +
+                  ", expected text without control characters (tabs, newlines, escape sequences)")
+        << name;
+  }
+  json doc = generator_scenario();
+  doc["name"] = std::string(201, 'n');
+  EXPECT_EQ(error_of([&] { parse_scenario(doc, "."); }),
+            "name = " + error_value_text(json(std::string(201, 'n'))) +
+                ", expected a non-empty string of at most 200 characters, no control characters");
+  doc["name"] = std::string(200, 'n');
+  EXPECT_NO_THROW(parse_scenario(doc, "."));
+  doc["name"] = "Formation: mu = pi/(2T), \u00e9t\u00e9";  // printable, any script
+  EXPECT_NO_THROW(parse_scenario(doc, "."));
+}
+
+TEST(ScenarioErrors, ALabelIsAtMost200Characters) {
+  json doc = generator_scenario();
+  doc["runs"] = json::array({{{"slug", "a"}, {"label", std::string(201, 'l')}}});
+  EXPECT_EQ(error_of([&] { parse_scenario(doc, "."); }),
+            "runs[0].label = " + error_value_text(json(std::string(201, 'l'))) +
+                ", expected a human label of at most 200 characters (defaults to the slug)");
+  doc["runs"][0]["label"] = "x`touch PWNED`\n";  // text for figures: quoted there, not refused
+  EXPECT_NO_THROW(parse_scenario(doc, "."));
+}
+
 TEST(ScenarioErrors, SlugMustBeFileSystemSafe) {
   const std::string too_long(101, 'a');
   const std::string huge(200000, 'a');  // std::regex over it would overflow the stack
