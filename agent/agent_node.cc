@@ -30,6 +30,7 @@ AgentNode::AgentNode(const runtime::ProcessOptions& options, int id)
   own.receiver = id;
   lifecycle_.watch(
       node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); }));
+  lifecycle_.watch_name(*node_);
   node_->create_reader<idl::AggregateMsg>([this](const idl::AggregateMsg& m) { inbox_.push(m); },
                                           own);
   node_->create_reader<idl::LinkMsg>([this](const idl::LinkMsg& m) { inbox_.push(m); }, own);
@@ -40,11 +41,16 @@ AgentNode::AgentNode(const runtime::ProcessOptions& options, int id)
 int AgentNode::run() {
   // Ready once the channel and the orchestrator read this agent's broadcasts: a sample written
   // before its reader matched would be lost (volatile topic) and stall round 0.
+  // A second agent-<id> of this deployment (a stray started by hand) steps back, before it takes
+  // part if it can tell by then (the participants already on the domain are usually discovered
+  // by the time the writers match), else as soon as it can (Lifecycle::serve).
   node_->publish_status("starting");
   while (!broadcast_writer_->wait_for_readers(1, std::chrono::milliseconds(200)) ||
          !report_writer_->wait_for_readers(1, std::chrono::milliseconds(0))) {
     if (lifecycle_.stopping()) return lifecycle_.exit_code();
+    if (lifecycle_.name_taken()) return runtime::kExitRefused;
   }
+  if (lifecycle_.name_taken()) return runtime::kExitRefused;
   node_->publish_status("ready");
   spdlog::info("agent {} ready on domain {} ({} runs)", id_, node_->domain(),
                scenario_.runs.size());
@@ -56,6 +62,8 @@ int AgentNode::run() {
                },
                event);
   });
+  // A stray says no more under the name it does not hold.
+  if (lifecycle_.exit_code() == runtime::kExitRefused) return runtime::kExitRefused;
   node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
   spdlog::info("agent {} exits ({} messages rejected)", id_, rejected_);
   // After a shutdown every agent would leave the domain at the same instant; Fast DDS 2.9 then

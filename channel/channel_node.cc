@@ -40,6 +40,7 @@ ChannelNode::ChannelNode(const runtime::ProcessOptions& options)
   ack_writer_ = &node_->create_writer<idl::ChannelCommandAckMsg>();
   lifecycle_.watch(
       node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); }));
+  lifecycle_.watch_name(*node_);
   runtime::read_agents<idl::BroadcastMsg>(
       *node_, core::max_agents(scenario_), [this](const idl::BroadcastMsg& m) { inbox_.push(m); },
       impostors_);
@@ -62,10 +63,13 @@ int ChannelNode::run() {
            (!node_to_node || link_writer_->matched_readers() >= static_cast<int>(n)) &&
            report_writer_->matched_readers() >= 1;
   };
+  // A second channel service of this deployment steps back (as agents do: AgentNode::run).
   while (!matched()) {
     if (lifecycle_.stopping()) return lifecycle_.exit_code();
+    if (lifecycle_.name_taken()) return runtime::kExitRefused;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  if (lifecycle_.name_taken()) return runtime::kExitRefused;
   node_->publish_status("ready");
   spdlog::info("channel ready on domain {}", node_->domain());
   lifecycle_.serve(inbox_, [this](const Event& event) {
@@ -76,6 +80,7 @@ int ChannelNode::run() {
                },
                event);
   });
+  if (lifecycle_.exit_code() == runtime::kExitRefused) return runtime::kExitRefused;
   node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
   spdlog::info("channel exits ({} messages rejected)", rejected_ + impostors_.load());
   if (lifecycle_.exit_code() == runtime::kExitOk) runtime::arm_teardown_guard();

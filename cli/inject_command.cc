@@ -33,6 +33,7 @@ struct InjectOptions {
   std::string security;
   std::string identity = "inject";
   std::vector<std::string> peers;
+  std::optional<idl::DeploymentId> deployment_id;
 };
 
 std::string read_file(const std::string& path) {
@@ -43,10 +44,12 @@ std::string read_file(const std::string& path) {
   return text.str();
 }
 
-/// Domain and transport: --domain / --transport win over DIR/deployment.json, then
-/// $OTAFORM_DOMAIN; the transport defaults to shm, what `otaform run` uses.
+/// Domain, transport and deployment id: --domain / --transport / --deployment-id win over
+/// DIR/deployment.json, then $OTAFORM_DOMAIN; the transport defaults to shm, what `otaform run`
+/// uses; without an id the one deployment with a channel service on the domain is found.
 void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
   std::optional<int> domain = opt.domain;
+  req.deployment = opt.deployment_id;
   req.security_dir = opt.security;
   req.identity = opt.identity;
   req.peers = opt.peers;
@@ -73,6 +76,15 @@ void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
                                std::to_string(launcher) + ", is gone)");
     }
     if (!domain) domain = record["domain"].get<int>();
+    if (!req.deployment && record.contains("deployment_id")) {
+      const auto& id = record["deployment_id"];
+      if (!id.is_string()) throw std::runtime_error(file + ": deployment_id is not a string");
+      try {
+        req.deployment = idl::parse_deployment_id(id.get<std::string>(), file + ": deployment_id");
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(e.what());
+      }
+    }
     if (transport.empty()) transport = record.value("transport", std::string());
     if (req.security_dir.empty()) req.security_dir = record.value("security", std::string());
     if (req.peers.empty() && record.contains("peers") && record["peers"].is_array()) {
@@ -92,11 +104,26 @@ void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
   req.transport = idl::parse_transport(transport.empty() ? "shm" : transport);
 }
 
+/// "; on the domain: the channel of deployment 00c0ffee00c0ffee (pid 42 on host h), ...".
+std::string channels_seen(const runtime::CommandResult& r, const char* lead) {
+  std::string text;
+  for (const idl::PeerIdentity& c : r.other_channels) {
+    text += (text.empty() ? lead : ", ") + std::string("the channel of deployment ") +
+            idl::deployment_id_hex(c.deployment) + " (pid " + std::to_string(c.pid) +
+            " on host " + c.host + ")";
+  }
+  return text;
+}
+
 int report(const InjectOptions& opt, const runtime::CommandRequest& req,
            const runtime::CommandResult& r) {
   using runtime::CommandStatus;
+  const std::string which =
+      req.deployment ? " of deployment " + idl::deployment_id_hex(*req.deployment) : "";
   if (opt.json) {
-    nlohmann::json j = {{"issuer", r.issuer}, {"domain", req.domain}};
+    nlohmann::json j = {{"issuer", r.issuer},
+                        {"domain", req.domain},
+                        {"deployment", idl::deployment_id_hex(r.deployment)}};
     switch (r.status) {
       case CommandStatus::kAccepted:
       case CommandStatus::kRefused:
@@ -116,6 +143,10 @@ int report(const InjectOptions& opt, const runtime::CommandRequest& req,
       case CommandStatus::kNoAnswer:
         j["error"] = "no answer";
         break;
+      case CommandStatus::kAmbiguous:
+        j["error"] = "several deployments";
+        j.erase("deployment");
+        break;
     }
     std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   }
@@ -132,14 +163,22 @@ int report(const InjectOptions& opt, const runtime::CommandRequest& req,
       return runtime::kExitFailed;
     case CommandStatus::kNoChannel:
       std::fprintf(stderr,
-                   "otaform inject: no channel service on DDS domain %d (transport %s) within "
-                   "%g s: is the deployment running, on this domain and transport?\n",
-                   req.domain, idl::transport_name(req.transport), opt.timeout_s);
+                   "otaform inject: no channel service%s on DDS domain %d (transport %s) within "
+                   "%g s: is the deployment running, on this domain and transport?%s\n",
+                   which.c_str(), req.domain, idl::transport_name(req.transport), opt.timeout_s,
+                   channels_seen(r, " On the domain: ").c_str());
       return runtime::kExitRefused;
     case CommandStatus::kNoAnswer:
       std::fprintf(stderr,
-                   "otaform inject: the channel service on domain %d did not answer within %g s\n",
-                   req.domain, opt.timeout_s);
+                   "otaform inject: the channel service%s on domain %d did not answer within "
+                   "%g s\n",
+                   which.c_str(), req.domain, opt.timeout_s);
+      return runtime::kExitRefused;
+    case CommandStatus::kAmbiguous:
+      std::fprintf(stderr,
+                   "otaform inject: several deployments have a channel service on DDS domain %d: "
+                   "%s; give --deployment DIR (the --out of the one meant) or --deployment-id\n",
+                   req.domain, channels_seen(r, "").c_str());
       return runtime::kExitRefused;
   }
   return runtime::kExitFailed;
@@ -162,7 +201,7 @@ void add_inject_command(CLI::App& app, int& exit_code) {
   event->excludes(file);
   cmd->add_option("--deployment", opt->deployment,
                   "Output directory of the running `otaform run` (its deployment.json names the "
-                  "domain and transport)")
+                  "deployment id, domain and transport)")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--domain", opt->domain,
                   "DDS domain id 0..232 (default: from --deployment, "
@@ -186,6 +225,10 @@ void add_inject_command(CLI::App& app, int& exit_code) {
       ->delimiter(',');
   cmd->add_option("--identity", opt->identity, "Identity in the security directory")
       ->capture_default_str();
+  runtime::add_deployment_id_option(
+      *cmd, opt->deployment_id,
+      "The deployment whose channel service gets the event (default: from --deployment, else "
+      "the one deployment with a channel service on the domain)");
   cmd->callback([opt, &exit_code]() {
     if (opt->event.empty() && opt->file.empty()) {
       throw CLI::RequiredError("an event (JSON argument) or --file");
@@ -194,8 +237,10 @@ void add_inject_command(CLI::App& app, int& exit_code) {
     resolve_target(*opt, req);
     req.body = opt->file.empty() ? opt->event : read_file(opt->file);
     req.timeout = std::chrono::milliseconds(static_cast<long>(opt->timeout_s * 1000));
-    spdlog::debug("inject: domain {}, transport {}: {}", req.domain,
-                  idl::transport_name(req.transport), req.body);
+    spdlog::debug("inject: domain {}, transport {}, deployment {}: {}", req.domain,
+                  idl::transport_name(req.transport),
+                  req.deployment ? idl::deployment_id_hex(*req.deployment) : "to be found",
+                  req.body);
     exit_code = report(*opt, req, runtime::send_channel_command(req));
   });
 }

@@ -11,11 +11,13 @@
 
 namespace otaform::cli {
 
-/// --discovery-timeout, --round-timeout, --real-time-factor, --security into `launch`.
+/// --discovery-timeout, --round-timeout, --real-time-factor, --security, --deployment-id into
+/// `launch`.
 void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch);
 
 /// Loads (and so validates) the scenario and sets what `launch` takes from the common options
-/// and the global --log-level. Throws config::ScenarioError.
+/// and the global --log-level; a --deployment-id given shares the domain on purpose
+/// (launch.share_domain). Throws config::ScenarioError.
 core::Scenario prepare_launch(const CommonOptions& common, const std::string& log_level,
                               deploy::LaunchOptions& launch);
 

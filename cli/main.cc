@@ -20,6 +20,7 @@
 #include "cli/sim_command.h"
 #include "cli/sweep_command.h"
 #include "config/scenario_error.h"
+#include "output/directory_lock.h"
 #include "runtime/exit_codes.h"
 #include "runtime/process_options.h"
 
@@ -57,6 +58,9 @@ int main(int argc, char** argv) {
   } catch (const otaform::config::ScenarioError& e) {
     std::fprintf(stderr, "otaform: invalid scenario: %s\n", e.what());
     return otaform::runtime::kExitInvalidScenario;
+  } catch (const otaform::output::DirectoryBusy& e) {
+    std::fprintf(stderr, "otaform: refusing to start: %s\n", e.what());
+    return otaform::runtime::kExitRefused;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "otaform: error: %s\n", e.what());
     return otaform::runtime::kExitFailed;

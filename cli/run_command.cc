@@ -5,6 +5,7 @@
 #include "cli/common_options.h"
 #include "cli/launch_options.h"
 #include "deploy/local_launcher.h"
+#include "idl/deployment.h"
 #include "runtime/process_options.h"
 
 namespace otaform::cli {
@@ -27,6 +28,8 @@ void add_run_command(CLI::App& app, const std::string& log_level, int& exit_code
   cmd->callback([common, launch, &log_level, &exit_code]() {
     launch->domain = runtime::resolve_domain(launch->domain);  // unset: the launcher picks one
     const core::Scenario s = prepare_launch(*common, log_level, *launch);
+    // A fresh deployment per launch: two runs on one domain never take each other's samples.
+    if (!launch->deployment_id) launch->deployment_id = idl::random_deployment_id();
     exit_code = deploy::launch_local(*launch, s);
   });
 }

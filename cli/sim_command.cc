@@ -10,6 +10,7 @@
 #include "cli/common_options.h"
 #include "config/scenario_loader.h"
 #include "core/schedule.h"
+#include "output/directory_lock.h"
 #include "output/output_directory.h"
 #include "output/progress.h"
 #include "runtime/exit_codes.h"
@@ -23,6 +24,7 @@ int run_sim(const CommonOptions& opt) {
   const auto out_dir = opt.out_dir(scenario);
   spdlog::info("sim: scenario '{}' ({} runs, seed {}) -> {}", scenario.name, scenario.runs.size(),
                scenario.seed, out_dir.string());
+  const output::DirectoryLock lock(out_dir, "otaform sim");  // before anything is written
   output::OutputDirectory out(out_dir, scenario, "sim");
   analysis::write_scenario_record(out_dir, scenario);  // what runs, before anything ran
   const auto start = std::chrono::steady_clock::now();

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <set>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -23,7 +24,9 @@
 #include <vector>
 
 #include "deploy/shm_cleanup.h"
+#include "idl/deployment.h"
 #include "idl/participant_options.h"
+#include "output/directory_lock.h"
 #include "output/file_io.h"
 #include "runtime/exit_codes.h"
 #include "runtime/process_options.h"
@@ -147,8 +150,9 @@ void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
 }
 
 /// DIR/deployment.json: where this deployment runs, for tools that join it (otaform inject).
-void write_deployment_record(const LaunchOptions& opt, int domain) {
+void write_deployment_record(const LaunchOptions& opt, int domain, idl::DeploymentId id) {
   const nlohmann::json record = {
+      {"deployment_id", idl::deployment_id_hex(id)},
       {"domain", domain},
       {"transport", opt.transport},
       {"scenario", std::filesystem::absolute(opt.scenario).string()},
@@ -248,8 +252,10 @@ int supervise(std::vector<Child>& children, bool orchestrator_here,
     if (const Child* failed = first_failure(children, orchestrator_here)) {
       // A process that fails while the orchestrator is exiting (it sends "shutdown" last, once
       // everything is written) failed in its own teardown: the run stands, after_orchestrator
-      // warns about it. Otherwise the deployment has failed.
-      if (orchestrator_here) {
+      // warns about it. Otherwise the deployment has failed. A process that stepped back
+      // (kExitRefused: another process holds its name) never took part: whatever the
+      // orchestrator does next runs with somebody else's process, so the launch is refused now.
+      if (orchestrator_here && failed->code != runtime::kExitRefused) {
         const auto grace = std::chrono::steady_clock::now() + std::chrono::seconds(1);
         while (!children.front().exited && std::chrono::steady_clock::now() < grace) {
           std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -260,8 +266,10 @@ int supervise(std::vector<Child>& children, bool orchestrator_here,
         }
       }
       failure = report_failure(*failed, tag);
+      const int code =
+          failed->code == runtime::kExitRefused ? runtime::kExitRefused : runtime::kExitFailed;
       stop_all(children, std::chrono::milliseconds(0));
-      return runtime::kExitFailed;
+      return code;
     }
     if (!orchestrator_here && all_exited(children)) {
       spdlog::info("{}: all {} processes shut down by the orchestrator", tag, children.size());
@@ -356,6 +364,12 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
         " (one Fast DDS participant each; docs/limits.md): spread the agents over several hosts "
         "with `otaform host --roles agents=...`");
   }
+  const idl::DeploymentId deployment =
+      opt.deployment_id.value_or(idl::derived_deployment_id(scenario.hash, domain));
+  // The orchestrator's group writes the metrics: one such run per output directory (its children
+  // share the lock; agent-only hosts write only their logs).
+  std::optional<output::DirectoryLock> lock;
+  if (opt.roles.orchestrator()) lock.emplace(opt.out_dir, "otaform " + opt.command);
   const std::filesystem::path logs = opt.out_dir / "logs";
   std::filesystem::create_directories(logs);
   const char* tag = opt.command.c_str();
@@ -367,6 +381,7 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
       "--scenario",  std::filesystem::absolute(opt.scenario).string(),
       "--domain",    std::to_string(domain),
       "--transport", opt.transport,
+      "--deployment-id", idl::deployment_id_hex(deployment),
       "--log-level", opt.log_level};
   if (opt.seed) common.insert(common.end(), {"--seed", std::to_string(*opt.seed)});
   if (!opt.security_dir.empty()) {
@@ -388,8 +403,10 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   signal(SIGINT, on_launcher_signal);
   signal(SIGTERM, on_launcher_signal);
   spdlog::info(
-      "{}: scenario '{}' ({} runs, {} agents): starting {} processes on DDS domain {} ({})", tag,
-      scenario.name, scenario.runs.size(), n, count, domain, opt.transport);
+      "{}: scenario '{}' ({} runs, {} agents): starting {} processes on DDS domain {} ({}), "
+      "deployment {}",
+      tag, scenario.name, scenario.runs.size(), n, count, domain, opt.transport,
+      idl::deployment_id_hex(deployment));
   std::vector<Child> children;
   if (opt.roles.orchestrator()) {
     std::vector<std::string> orch_extra = {"--out",
@@ -399,11 +416,12 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
                                            "--round-timeout",
                                            fmt::format("{}", opt.clock.round_timeout_s)};
     if (!opt.plots) orch_extra.push_back("--no-plots");
+    if (opt.share_domain) orch_extra.push_back("--share-domain");
     if (opt.clock.real_time_factor > 0) {
       orch_extra.insert(orch_extra.end(),
                         {"--real-time-factor", fmt::format("{}", opt.clock.real_time_factor)});
     }
-    write_deployment_record(opt, domain);
+    write_deployment_record(opt, domain, deployment);
     children.push_back(
         {"orchestrator", spawn(argv_of("otaform-orchestrator", orch_extra), {}, tag), {}});
   }

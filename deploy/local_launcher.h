@@ -32,6 +32,13 @@ struct LaunchOptions {
   std::string log_level = "info";
   runtime::ClockOptions clock;  ///< passed to the orchestrator as they were checked
   std::filesystem::path security_dir;  ///< DDS Security (otaform security init); empty: none
+  /// The deployment id passed to every process (idl/deployment.h). Unset: derived from the
+  /// scenario hash and the domain, what `otaform host` on every host and hand-started processes
+  /// agree on (`otaform run` draws a random one per launch instead).
+  std::optional<std::uint64_t> deployment_id;
+  /// The orchestrator starts beside another deployment's orchestrator on the domain instead of
+  /// refusing (set when the user gave --deployment-id: sharing the domain on purpose).
+  bool share_domain = false;
   bool plots = true;
   std::filesystem::path bin_dir;  ///< where otaform-agent & co live (default: beside otaform)
 };
@@ -44,8 +51,10 @@ struct LaunchOptions {
 /// Throws std::invalid_argument, before it creates or starts anything, when options.roles names an
 /// agent the scenario does not have or $OTAFORM_DOMAIN is needed and not 0..232.
 /// Process logs go to DIR/logs/<name>.log. With the orchestrator, DIR also gets its metrics and
-/// DIR/deployment.json, where the deployment runs ({"domain", "transport", "scenario",
-/// "launcher_pid", "host", "security", "peers"}), so that `otaform inject --deployment DIR` finds it.
+/// DIR/deployment.json, where the deployment runs ({"deployment_id", "domain", "transport",
+/// "scenario", "launcher_pid", "host", "security", "peers"}), so that `otaform inject --deployment
+/// DIR` finds it. A process refused at start-up (kExitRefused: e.g. an agent whose name a stray
+/// process of the deployment holds) makes the launch kExitRefused too.
 /// Secured processes (options.security_dir) start 100 ms apart (Fast DDS 2.9 handshake race).
 int launch_local(const LaunchOptions& options, const core::Scenario& scenario);
 

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "idl/deployment.h"
 #include "idl/topics.h"
 #include "output/file_io.h"
 
@@ -18,8 +19,9 @@ namespace {
 namespace fs = std::filesystem;
 
 /// What each role may publish and subscribe (topic names of idl/topics.h). It publishes only in
-/// the DDS partition of its own name, where idl::Participant puts its writers: a reader of one
-/// identity's partition knows who wrote a sample (the channel binds Broadcast.agent to it).
+/// the DDS partitions of its own name, "otaform/<deployment>/<name>" for any deployment, where
+/// idl::Participant puts its writers: a reader of one identity's partition knows who wrote a
+/// sample (the channel binds Broadcast.agent to it).
 struct Grant {
   std::string identity;
   std::vector<idl::Topic> publish;
@@ -129,14 +131,14 @@ std::string permissions_xml(const std::vector<std::string>& identities) {
       <validity><not_before>2020-01-01T00:00:00</not_before><not_after>2099-12-31T23:59:59</not_after></validity>
       <allow_rule>
         {2}
-        <publish><topics>{3}</topics><partitions><partition>{0}</partition></partitions></publish>
+        <publish><topics>{3}</topics><partitions><partition>{5}</partition></partitions></publish>
         <subscribe><topics>{4}</topics><partitions><partition>*</partition></partitions></subscribe>
       </allow_rule>
       <default>DENY</default>
     </grant>
 )",
                           identity, subject(identity), kDomains, topics_xml(g.publish),
-                          topics_xml(g.subscribe));
+                          topics_xml(g.subscribe), idl::kSecurePublishPartitionPrefix + identity);
   }
   return R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">

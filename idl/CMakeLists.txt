@@ -20,6 +20,7 @@ set_source_files_properties(${gen_sources} PROPERTIES COMPILE_OPTIONS "-w")
 
 add_library(otaform_idl STATIC
   convert.cc
+  deployment.cc
   participant.cc
   participant_options.cc
   qos.cc
@@ -35,7 +36,7 @@ target_include_directories(otaform_idl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(otaform_idl SYSTEM PRIVATE ${gen_dir})
 target_link_libraries(otaform_idl
   PUBLIC otaform::core fastrtps fastcdr
-  PRIVATE spdlog::spdlog otaform_warnings)
+  PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json otaform_warnings)
 
 # The generated types' headers for code that tests idl/convert.h directly (fuzz/wire_fuzzer.cc);
 # the processes never link this.

@@ -3,15 +3,20 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <condition_variable>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <array>
+#include <atomic>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 
 #include "idl/convert.h"
@@ -40,6 +45,9 @@ ParticipantOptions resolved(ParticipantOptions options) {
   if (*options.domain < 0 || *options.domain > kMaxDomain) {
     throw std::invalid_argument("ParticipantOptions.domain = " + std::to_string(*options.domain) +
                                 ", expected 0 <= domain <= " + std::to_string(kMaxDomain));
+  }
+  if (!options.deployment) {
+    options.deployment = derived_deployment_id(options.scenario_hash, *options.domain);
   }
   if (!options.transport) options.transport = transport_from_env();
   if (!options.security_dir) options.security_dir = security_dir_from_env();
@@ -72,6 +80,148 @@ struct StatusBoard {
   }
 };
 
+std::string hex_of(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string text;
+  for (const auto octet : prefix.value) {
+    text += kDigits[octet >> 4];
+    text += kDigits[octet & 0xf];
+  }
+  return text;
+}
+
+std::string this_host() {
+  std::array<char, 256> host{};
+  if (gethostname(host.data(), host.size() - 1) != 0) return "";
+  return host.data();
+}
+
+/// The other otaform participants on the domain, fed by participant discovery (their user_data).
+/// Every deployment other than this one is logged once: its samples never reach this one (other
+/// partition), but a user who meant to run alone on the domain wants to know. Under DDS Security
+/// a participant counts only once it has authenticated: anyone can announce anything in
+/// discovery (participant announcements are not protected), and a stranger claiming to be an
+/// older agent-1 or another deployment's orchestrator must not make ours step back or refuse.
+class PeerBoard : public dds::DomainParticipantListener {
+ public:
+  PeerBoard(PeerIdentity self, int domain, bool secure)
+      : self_(std::move(self)), domain_(domain), secure_(secure) {}
+
+  /// The participant's own guid, known once Fast DDS has made it (discovery may be under way).
+  void set_guid(const std::string& guid) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    self_.guid = guid;
+  }
+
+  void on_participant_discovery(dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    const std::string guid = hex_of(info.info.m_guid.guidPrefix);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+      const auto same = [&](const PeerIdentity& p) { return p.guid == guid; };
+      peers_.erase(std::remove_if(peers_.begin(), peers_.end(), same), peers_.end());
+      announced_.erase(std::remove_if(announced_.begin(), announced_.end(), same),
+                       announced_.end());
+      authenticated_.erase(guid);
+      return;
+    }
+    if (info.status != Status::DISCOVERED_PARTICIPANT &&
+        info.status != Status::CHANGED_QOS_PARTICIPANT) {
+      return;
+    }
+    auto peer = decode_identity(info.info.m_userData.dataVec());
+    if (!peer) return;  // not an otaform participant: nothing of ours matches it either
+    peer->guid = guid;
+    if (auto known = find(peers_, guid); known != peers_.end()) {
+      *known = *peer;
+      return;
+    }
+    if (secure_ && authenticated_.count(guid) == 0) {  // admitted once it authenticates
+      if (auto known = find(announced_, guid); known != announced_.end()) {
+        *known = *peer;
+      } else {
+        announced_.push_back(*peer);
+      }
+      return;
+    }
+    admit(*peer);
+  }
+
+  void onParticipantAuthentication(
+      dds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHENTICATION_STATUS;
+    if (info.status != Status::AUTHORIZED_PARTICIPANT) return;
+    const std::string guid = hex_of(info.guid.guidPrefix);
+    std::lock_guard<std::mutex> lock(mutex_);
+    authenticated_.insert(guid);
+    if (auto known = find(announced_, guid); known != announced_.end()) {
+      const PeerIdentity peer = *known;
+      announced_.erase(known);
+      admit(peer);
+    }
+  }
+
+  std::vector<PeerIdentity> peers() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return peers_;
+  }
+  std::vector<PeerIdentity> foreign() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return foreign_;
+  }
+  std::uint64_t foreign_participants() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return foreign_participants_;
+  }
+  bool older_namesake_seen() const { return older_namesake_seen_.load(); }
+
+ private:
+  static std::vector<PeerIdentity>::iterator find(std::vector<PeerIdentity>& list,
+                                                  const std::string& guid) {
+    return std::find_if(list.begin(), list.end(),
+                        [&](const PeerIdentity& p) { return p.guid == guid; });
+  }
+
+  /// A participant that counts (mutex_ held): listed, and logged when it matters.
+  void admit(const PeerIdentity& peer) {
+    peers_.push_back(peer);
+    if (peer.deployment == self_.deployment) {
+      if (peer.name != self_.name) return;
+      if (joined_before(peer, self_)) {
+        older_namesake_seen_.store(true);
+      } else {
+        spdlog::warn("dds: {} joined deployment {} on domain {} under this process's name, after "
+                     "it: the later one must step back",
+                     describe(peer), deployment_id_hex(self_.deployment), domain_);
+      }
+      return;
+    }
+    ++foreign_participants_;
+    const bool fresh = std::none_of(foreign_.begin(), foreign_.end(), [&](const PeerIdentity& p) {
+      return p.deployment == peer.deployment;
+    });
+    if (!fresh) return;
+    foreign_.push_back(peer);
+    spdlog::info("dds: ignoring deployment {} on domain {} (first seen: {}, pid {} on host {}, "
+                 "scenario hash {}): its samples do not reach deployment {}",
+                 deployment_id_hex(peer.deployment), domain_, peer.name, peer.pid, peer.host,
+                 peer.scenario_hash, deployment_id_hex(self_.deployment));
+  }
+
+  PeerIdentity self_;
+  const int domain_;
+  const bool secure_;
+  mutable std::mutex mutex_;
+  std::vector<PeerIdentity> peers_;      // present now and counted, in discovery order
+  std::vector<PeerIdentity> announced_;  // secure: discovered, not (yet) authenticated
+  std::set<std::string> authenticated_;  // secure: guids that authenticated
+  std::vector<PeerIdentity> foreign_;    // the first seen of each other deployment
+  std::uint64_t foreign_participants_ = 0;
+  std::atomic<bool> older_namesake_seen_{false};
+};
+
 }  // namespace
 
 struct Participant::Impl {
@@ -96,6 +246,8 @@ struct Participant::Impl {
   }
 
   ParticipantOptions options;
+  PeerIdentity self;
+  std::unique_ptr<PeerBoard> peer_board;  // the participant's listener: outlives it
   dds::DomainParticipant* participant = nullptr;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
@@ -153,16 +305,37 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
       (secure ? ", DDS Security as '" + d.options.security_identity + "'" : std::string()) + ")";
   dds::DomainParticipantQos qos = participant_qos(d.options);
   if (secure) apply_security(*d.options.security_dir, d.options.security_identity, qos);
-  d.participant = require(dds::DomainParticipantFactory::get_instance()->create_participant(
-                              static_cast<dds::DomainId_t>(*d.options.domain), qos),
-                          where);
-  // Under security every publisher writes in the partition of its identity (its grant allows no
-  // other), and readers read every partition but those that ask for one identity's.
+  const DeploymentId deployment = *d.options.deployment;
+  d.self.deployment = deployment;
+  d.self.name = d.options.name;
+  d.self.role = d.options.role;
+  d.self.pid = static_cast<std::uint32_t>(::getpid());
+  d.self.host = this_host();
+  d.self.scenario_hash = d.options.scenario_hash;
+  d.self.joined_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                         std::chrono::system_clock::now().time_since_epoch())
+                         .count();
+  qos.user_data().data_vec(encode_identity(d.self));
+  d.peer_board = std::make_unique<PeerBoard>(d.self, *d.options.domain, secure);
+  d.participant = require(
+      dds::DomainParticipantFactory::get_instance()->create_participant(
+          static_cast<dds::DomainId_t>(*d.options.domain), qos, d.peer_board.get(),
+          dds::StatusMask::none()),
+      where);
+  d.self.guid = hex_of(d.participant->guid().guidPrefix);
+  d.peer_board->set_guid(d.self.guid);
+  // Every endpoint is in its deployment's partition: another deployment's never match. Under
+  // security every publisher writes in the partition of its identity within it (its grant allows
+  // no other), and readers read every identity's but those that ask for one identity's.
   dds::PublisherQos publisher_qos = dds::PUBLISHER_QOS_DEFAULT;
   dds::SubscriberQos subscriber_qos = dds::SUBSCRIBER_QOS_DEFAULT;
   if (secure) {
-    publisher_qos.partition().push_back(d.options.security_identity.c_str());
-    subscriber_qos.partition().push_back("*");
+    publisher_qos.partition().push_back(
+        deployment_partition(deployment, d.options.security_identity).c_str());
+    subscriber_qos.partition().push_back(deployment_partition(deployment, "*").c_str());
+  } else {
+    publisher_qos.partition().push_back(deployment_partition(deployment).c_str());
+    subscriber_qos.partition().push_back(deployment_partition(deployment).c_str());
   }
   d.publisher = require(d.participant->create_publisher(publisher_qos), "publisher");
   d.subscriber = require(d.participant->create_subscriber(subscriber_qos), "subscriber");
@@ -212,7 +385,8 @@ Reader<Msg>& Participant::create_reader(typename Reader<Msg>::Callback on_sample
     dds::Subscriber*& own = d.identity_subscribers[*options.from_identity];
     if (own == nullptr) {
       dds::SubscriberQos qos = dds::SUBSCRIBER_QOS_DEFAULT;
-      qos.partition().push_back(options.from_identity->c_str());
+      qos.partition().push_back(
+          deployment_partition(*d.options.deployment, *options.from_identity).c_str());
       own = require(d.participant->create_subscriber(qos),
                     "a subscriber for partition " + *options.from_identity);
     }
@@ -273,10 +447,20 @@ std::map<std::string, StatusMsg> Participant::statuses() {
   return board.latest;
 }
 
+const PeerIdentity& Participant::identity() const { return impl_->self; }
+std::vector<PeerIdentity> Participant::peers() const { return impl_->peer_board->peers(); }
+std::vector<PeerIdentity> Participant::foreign_deployments() const {
+  return impl_->peer_board->foreign();
+}
+std::uint64_t Participant::foreign_participants() const {
+  return impl_->peer_board->foreign_participants();
+}
+bool Participant::older_namesake_seen() const { return impl_->peer_board->older_namesake_seen(); }
 const TrafficCounter& Participant::traffic() const { return impl_->traffic; }
 const ParticipantOptions& Participant::options() const { return impl_->options; }
 int Participant::domain() const { return *impl_->options.domain; }
 Transport Participant::transport() const { return *impl_->options.transport; }
+DeploymentId Participant::deployment() const { return *impl_->options.deployment; }
 bool Participant::secure() const { return !impl_->options.security_dir->empty(); }
 
 #define OTAFORM_IDL_INSTANTIATE(Msg)                       \

@@ -12,10 +12,17 @@
 ///   node.create_reader<idl::AggregateMsg>(on_aggregate, own);
 ///   node.publish_status("ready");
 ///
+/// Deployments: every endpoint is in the DDS partition of the participant's deployment
+/// (idl/deployment.h), so endpoints of two deployments on one domain never match and none sees
+/// the other's samples. The participant's identity (deployment, name, role, pid, host) travels in
+/// its user_data QoS: peers() lists every otaform participant on the domain, of any deployment,
+/// for the start-up checks of runtime/deployment_check.h; each other deployment is logged once.
+///
 /// Start-up errors throw (bad options: std::invalid_argument; Fast DDS refusing an entity:
 /// std::runtime_error). After that nothing throws: writes return false, callbacks are guarded.
 
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -23,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "idl/deployment.h"
 #include "idl/messages.h"
 #include "idl/participant_options.h"
 #include "idl/reader.h"
@@ -77,6 +85,21 @@ class Participant {
   /// The latest Status of every process heard so far, by name (this process's own included).
   std::map<std::string, StatusMsg> statuses();
 
+  /// This participant as the others see it (guid included).
+  const PeerIdentity& identity() const;
+  /// Every other otaform participant on the domain now, of this deployment and of others, in
+  /// the order they were discovered (those that left or lost their lease are gone).
+  std::vector<PeerIdentity> peers() const;
+  /// Every other deployment seen on the domain since this participant joined, each once, by the
+  /// first of its participants that was seen.
+  std::vector<PeerIdentity> foreign_deployments() const;
+  /// Participants of other deployments discovered since this participant joined.
+  std::uint64_t foreign_participants() const;
+  /// True once a participant of this deployment with this name that joined before this one has
+  /// been discovered (runtime/deployment_check.h: this one must step back). Lock-free: cheap
+  /// enough for every turn of a round loop.
+  bool older_namesake_seen() const;
+
   /// What this process sent and received, per topic.
   const TrafficCounter& traffic() const;
 
@@ -84,6 +107,7 @@ class Participant {
   const ParticipantOptions& options() const;
   int domain() const;
   Transport transport() const;
+  DeploymentId deployment() const;
   /// True when the participant runs under DDS Security.
   bool secure() const;
 

@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "idl/deployment.h"
+
 namespace otaform::idl {
 
 /// Which transports the participant uses.
@@ -24,7 +26,11 @@ struct ParticipantOptions {
   std::string name;           ///< unique per process, e.g. "agent-3": participant and Status key
   std::string role;           ///< "agent", "channel" or "orchestrator" (see messages.h)
   int id = -1;                ///< agent id, -1 for the other roles
-  std::string scenario_hash;  ///< carried in this process's Status
+  std::string scenario_hash;  ///< carried in this process's Status and identity
+  /// The deployment this process belongs to (idl/deployment.h): its endpoints match only those of
+  /// the same deployment. Unset: derived_deployment_id(scenario_hash, domain), the default that
+  /// hand-started processes and `otaform host` agree on.
+  std::optional<DeploymentId> deployment;
   int swarm_size = 1;         ///< n, 1 <= n <= 65535: sizes every per-agent resource limit
   /// DDS domain id, 0 <= d <= 232. Unset: $OTAFORM_DOMAIN, else 0.
   std::optional<int> domain;

@@ -1,6 +1,10 @@
 #include "idl/security.h"
 
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
+
+#include "idl/deployment.h"
 
 namespace otaform::idl {
 
@@ -16,6 +20,20 @@ void apply_security(const std::filesystem::path& dir, const std::string& identit
     throw std::invalid_argument("security: no identity '" + identity + "' in " + root.string() +
                                 " (" + file.string() + " missing; run `otaform security init " +
                                 root.string() + " --scenario F`)");
+  }
+  // The signed document carries the XML as clear text (S/MIME, -text): a grant of this identity's
+  // partitions in any deployment is there, or the directory is older than deployment ids.
+  std::ifstream in(root / "permissions.p7s", std::ios::binary);
+  const std::string signed_permissions((std::istreambuf_iterator<char>(in)),
+                                       std::istreambuf_iterator<char>());
+  const std::string grant = "<partition>" + std::string(kSecurePublishPartitionPrefix) + identity +
+                            "</partition>";
+  if (signed_permissions.find(grant) == std::string::npos) {
+    throw std::invalid_argument(
+        "security: " + (root / "permissions.p7s").string() + " grants '" + identity +
+        "' no partition " + std::string(kSecurePublishPartitionPrefix) + identity +
+        " (made by an otaform older than deployment ids, or not by `otaform security init`): run "
+        "`otaform security init " + root.string() + " --scenario F` again");
   }
   auto uri = [](const fs::path& p) { return "file://" + p.string(); };
   auto& props = qos.properties().properties();

@@ -1,7 +1,12 @@
 // otaform-orchestrator --scenario FILE --out DIR: drives the clock and writes the metrics.
+#include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
+#include <optional>
 
 #include "orchestrator/orchestrator_node.h"
+#include "output/directory_lock.h"
+#include "runtime/exit_codes.h"
 #include "runtime/process_options.h"
 
 int main(int argc, char** argv) {
@@ -10,11 +15,14 @@ int main(int argc, char** argv) {
   options.add_to(app);
   std::string out;
   otaform::runtime::ClockOptions clock;
-  bool no_plots = false, no_progress = false;
+  bool no_plots = false, no_progress = false, share_domain = false;
   app.add_option("--out", out, "Output directory")->required();
   clock.add_to(app);
   app.add_flag("--no-plots", no_plots, "Skip the PNG figures");
   app.add_flag("--no-progress", no_progress, "No progress bar");
+  app.add_flag("--share-domain", share_domain,
+               "Start beside another deployment's orchestrator on the domain instead of refusing "
+               "(the deployments never see each other's samples)");
   if (const auto code = otaform::runtime::parse_command_line(app, argc, argv)) return *code;
   otaform::runtime::setup_logging("orchestrator", options.log_level);
   otaform::runtime::install_signal_handlers();
@@ -26,6 +34,15 @@ int main(int argc, char** argv) {
     o.plots = !no_plots;
     o.real_time_factor = clock.real_time_factor;
     o.progress = !no_progress;
+    o.share_domain = share_domain;
+    // One run per output directory; under `otaform run` the launcher holds the lock for it.
+    std::optional<otaform::output::DirectoryLock> lock;
+    try {
+      lock.emplace(out, "otaform-orchestrator");
+    } catch (const otaform::output::DirectoryBusy& e) {
+      spdlog::error("refusing to start: {}", e.what());
+      return otaform::runtime::kExitRefused;
+    }
     otaform::orchestrator::OrchestratorNode node(options, o);
     return node.run();
   });

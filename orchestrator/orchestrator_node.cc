@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <optional>
+#include <set>
 #include <thread>
 #include <variant>
 
@@ -78,6 +79,7 @@ OrchestratorNode::OrchestratorNode(const runtime::ProcessOptions& process,
     : process_(process), options_(std::move(options)), scenario_(process.load()), ran_(scenario_) {
   node_ = std::make_unique<idl::Participant>(
       process_.participant(scenario_, "orchestrator", idl::kRoleOrchestrator, -1));
+  joined_ = Clock::now();
   tick_writer_ = &node_->create_writer<idl::TickMsg>();
   control_writer_ = &node_->create_writer<idl::ControlMsg>();
   runtime::read_agents<idl::AgentReportMsg>(
@@ -95,13 +97,61 @@ std::vector<std::string> OrchestratorNode::expected_names() const {
   return names;
 }
 
-std::string OrchestratorNode::handshake() {
+std::vector<std::string> OrchestratorNode::discover(const std::vector<std::string>& names,
+                                                    std::optional<runtime::Refusal>& conflict) {
+  // Participants already on the domain announce themselves within a few ms of our joining; give
+  // them that before concluding that no one else is here (it costs nothing while the processes
+  // of this deployment start).
+  constexpr auto kSettle = std::chrono::milliseconds(250);
+  const idl::PeerIdentity& self = node_->identity();
+  const auto deadline = Clock::now() + options_.discovery_timeout;
+  std::set<std::string> told;  // namesakes elsewhere already logged
+  for (;;) {
+    std::vector<std::string> missing =
+        node_->wait_for_statuses(names, std::chrono::milliseconds(50));
+    const auto peers = node_->peers();
+    conflict = runtime::orchestrator_refusal(self, peers, node_->domain(), options_.share_domain);
+    if (conflict) return missing;
+    for (const std::string& name : names) {  // a Status, and the participant's identity too
+      const bool here = std::any_of(peers.begin(), peers.end(), [&](const idl::PeerIdentity& p) {
+        return p.deployment == self.deployment && p.name == name;
+      });
+      if (!here && std::find(missing.begin(), missing.end(), name) == missing.end()) {
+        missing.push_back(name);
+      }
+    }
+    if (missing.empty() && Clock::now() - joined_ >= kSettle) return missing;
+    if (Clock::now() >= deadline || runtime::stop_requested()) return missing;
+    if (!options_.share_domain) {
+      for (const idl::PeerIdentity& p : runtime::namesakes_elsewhere(self, peers, missing)) {
+        if (!told.insert(p.name).second) continue;
+        spdlog::warn("{} is on the domain in another deployment (scenario hash {}): started with "
+                     "another scenario or --deployment-id? Waiting for this deployment's {}",
+                     idl::describe(p), p.scenario_hash, p.name);
+      }
+    }
+    if (missing.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+std::optional<runtime::Refusal> OrchestratorNode::handshake() {
   const auto names = expected_names();
-  spdlog::info("waiting for {} processes (timeout {} s) on domain {}", names.size(),
-               options_.discovery_timeout.count() / 1000.0, node_->domain());
-  const auto missing = node_->wait_for_statuses(names, options_.discovery_timeout);
+  const idl::PeerIdentity& self = node_->identity();
+  spdlog::info("waiting for {} processes (timeout {} s) on domain {}, deployment {}", names.size(),
+               options_.discovery_timeout.count() / 1000.0, node_->domain(),
+               idl::deployment_id_hex(self.deployment));
+  const auto refused = [](const std::string& why, bool abort = true) {
+    return runtime::Refusal{"refusing to start: " + why, abort};
+  };
+  std::optional<runtime::Refusal> conflict;
+  const auto missing = discover(names, conflict);
+  if (conflict) return refused(conflict->reason, conflict->abort_deployment);
+  if (runtime::stop_requested()) {  // e.g. the launcher stops it: a process stepped back
+    return refused("interrupted during the start-up handshake (" +
+                   std::to_string(missing.size()) + " process(es) not ready yet)");
+  }
   auto statuses = node_->statuses();
-  std::vector<std::string> mismatched;
+  std::vector<std::string> mismatched, other_deployment, not_discovered;
   for (const auto& name : names) {
     auto it = statuses.find(name);
     if (it != statuses.end() && it->second.scenario_hash != scenario_.hash) {
@@ -109,48 +159,108 @@ std::string OrchestratorNode::handshake() {
                                        it->second.scenario_hash));
     }
   }
+  // Missing here but on the domain in another deployment: started with another scenario file
+  // (its hash derives another deployment id) or another --deployment-id. (Not when the domain is
+  // shared on purpose: the other deployment has namesakes of its own.)
+  const auto elsewhere = options_.share_domain
+                             ? std::vector<idl::PeerIdentity>{}
+                             : runtime::namesakes_elsewhere(self, node_->peers(), missing);
+  for (const auto& name : missing) {
+    auto it = std::find_if(elsewhere.begin(), elsewhere.end(),
+                           [&](const idl::PeerIdentity& p) { return p.name == name; });
+    if (it == elsewhere.end()) {
+      // A Status without the participant's identity would be a discovery that did not finish.
+      not_discovered.push_back(statuses.count(name) == 0
+                                   ? name
+                                   : name + " (its Status came, its participant's identity not)");
+    } else if (it->scenario_hash != scenario_.hash) {
+      mismatched.push_back(fmt::format("{} has scenario hash {} (so it is in deployment {})",
+                                       idl::describe(*it), it->scenario_hash,
+                                       idl::deployment_id_hex(it->deployment)));
+    } else {
+      other_deployment.push_back(idl::describe(*it));
+    }
+  }
   std::vector<std::string> problems;
   if (!mismatched.empty()) {
     problems.push_back(fmt::format("scenario hash mismatch, expected {} ({}): {}", scenario_.hash,
                                    process_.scenario, join(mismatched)));
   }
-  if (!missing.empty()) {
-    problems.push_back(fmt::format("{} of {} processes not discovered within {} s: {}",
-                                   missing.size(), names.size(),
-                                   options_.discovery_timeout.count() / 1000.0, join(missing)));
+  if (!other_deployment.empty()) {
+    problems.push_back(fmt::format(
+        "in another deployment than {}: {} (give every process of a deployment the same "
+        "--deployment-id)",
+        idl::deployment_id_hex(self.deployment), join(other_deployment)));
   }
-  if (!problems.empty()) return "refusing to start: " + join(problems);
+  if (!not_discovered.empty()) {
+    problems.push_back(fmt::format("{} of {} processes not discovered within {} s: {}",
+                                   not_discovered.size(), names.size(),
+                                   options_.discovery_timeout.count() / 1000.0,
+                                   join(not_discovered)));
+  }
+  if (!problems.empty()) return refused(join(problems));
   const auto not_ready =
       node_->wait_for_statuses(names, options_.discovery_timeout,
                                [](const idl::StatusMsg& s) { return s.state == "ready"; });
   if (!not_ready.empty()) {
-    return fmt::format("refusing to start: not ready within {} s: {}",
-                       options_.discovery_timeout.count() / 1000.0, join(not_ready));
+    return refused(fmt::format("not ready within {} s: {}",
+                               options_.discovery_timeout.count() / 1000.0, join(not_ready)));
   }
   if (!tick_writer_->wait_for_readers(static_cast<int>(names.size()), options_.discovery_timeout)) {
-    return fmt::format("refusing to start: the tick topic matched {} of {} readers",
-                       tick_writer_->matched_readers(), names.size());
+    return refused(fmt::format("the tick topic matched {} of {} readers",
+                               tick_writer_->matched_readers(), names.size()));
+  }
+  // Whoever joined while this deployment got ready (the check above ran before).
+  if (auto late = runtime::orchestrator_refusal(self, node_->peers(), node_->domain(),
+                                                options_.share_domain)) {
+    return refused(late->reason, late->abort_deployment);
+  }
+  for (const idl::PeerIdentity& other : runtime::other_deployments(self, node_->peers())) {
+    spdlog::warn("sharing DDS domain {} with deployment {} ({}): neither sees the other's samples",
+                 node_->domain(), idl::deployment_id_hex(other.deployment), idl::describe(other));
   }
   spdlog::info("all {} processes ready, scenario hash {}", names.size(), scenario_.hash);
-  return "";
+  return std::nullopt;
+}
+
+nlohmann::json OrchestratorNode::deployment_record() const {
+  nlohmann::json others = nlohmann::json::array();
+  for (const idl::PeerIdentity& p : node_->foreign_deployments()) {
+    others.push_back({{"deployment", idl::deployment_id_hex(p.deployment)},
+                      {"seen", p.name},
+                      {"role", p.role},
+                      {"pid", p.pid},
+                      {"host", p.host},
+                      {"scenario_hash", p.scenario_hash}});
+  }
+  return {{"id", idl::deployment_id_hex(node_->deployment())},
+          {"domain", node_->domain()},
+          {"other_deployments", others},
+          {"foreign_participants", node_->foreign_participants()}};
 }
 
 int OrchestratorNode::run() {
   node_->publish_status("ready");
-  if (const std::string err = handshake(); !err.empty()) {
-    spdlog::error("{}", err);
-    node_->publish_status("failed", err);
-    send_control("abort");  // whoever did come up goes home
-    try {  // the output directory says so too
-      output::OutputDirectory refused(options_.out_dir, scenario_, "run");
-      refused.fail("refused", {{"reason", err}, {"process", "orchestrator"}});
-    } catch (const std::exception& e) {
-      spdlog::error("could not record the refusal in {}: {}", options_.out_dir.string(), e.what());
+  if (const auto refusal = handshake()) {
+    spdlog::error("{}", refusal->reason);
+    // Whoever of this deployment did come up goes home; but not when the deployment belongs to
+    // an orchestrator that came first: its processes are running its run.
+    if (refusal->abort_deployment) {
+      node_->publish_status("failed", refusal->reason);
+      send_control("abort");
+      try {  // the output directory says so too
+        output::OutputDirectory refused(options_.out_dir, scenario_, "run");
+        refused.fail("refused", {{"reason", refusal->reason}, {"process", "orchestrator"}});
+      } catch (const std::exception& e) {
+        spdlog::error("could not record the refusal in {}: {}", options_.out_dir.string(),
+                      e.what());
+      }
     }
     return runtime::kExitRefused;
   }
   const auto start = Clock::now();
   output::OutputDirectory out(options_.out_dir, scenario_, "run");
+  out.summary().set("deployment", deployment_record());
   analysis::write_scenario_record(options_.out_dir, scenario_);  // what runs, before it runs
   std::string error;
   for (std::uint32_t r = 0; r < scenario_.runs.size() && error.empty(); ++r) {
@@ -161,6 +271,7 @@ int OrchestratorNode::run() {
     }
   }
   out.summary().set("wall_ms", ms_between(start, Clock::now()));
+  out.summary().set("deployment", deployment_record());  // the others seen while it ran too
   if (!error.empty()) {
     send_control("abort");
     spdlog::error("{}", error);

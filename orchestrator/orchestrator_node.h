@@ -4,7 +4,8 @@
 ///
 /// Start-up: waits until every expected process (agent-0..n-1, channel) has said hello, refuses
 /// to start when one is missing after --discovery-timeout (naming it) or reports another scenario
-/// hash (naming it and both hashes).
+/// hash (naming it and both hashes), when another deployment's orchestrator came first on the
+/// domain, or when two processes of this deployment claim one name (naming both).
 /// Per round, the critical path is two DDS hops (Broadcast agent -> channel, Aggregate channel ->
 /// agent); the orchestrator runs beside it: on ChannelReport(k) it publishes Tick(k+1) while the
 /// agents integrate, and records instant k once AgentReport(k), ChannelReport(k) and
@@ -28,6 +29,7 @@
 #include "idl/messages.h"
 #include "idl/participant.h"
 #include "output/output_directory.h"
+#include "runtime/deployment_check.h"
 #include "runtime/inbox.h"
 #include "runtime/process_options.h"
 
@@ -44,6 +46,9 @@ struct OrchestratorOptions {
   /// as rounds complete. The results are the same either way; pacing gives a live deployment
   /// real time, e.g. to watch it or to change its channel (otaform inject) while it runs.
   double real_time_factor = 0.0;
+  /// Start beside another deployment's orchestrator on the domain instead of refusing: the two
+  /// never see each other's samples (deployment ids), so a user may share a domain on purpose.
+  bool share_domain = false;
 };
 
 class OrchestratorNode {
@@ -57,8 +62,16 @@ class OrchestratorNode {
   using Event = std::variant<idl::AgentReportMsg, idl::ChannelReportMsg>;
   using Clock = std::chrono::steady_clock;
 
-  /// Hello, hashes, matching. Returns an error message, empty when all is well.
-  std::string handshake();
+  /// Hello, hashes, matching, the domain's other deployments and duplicate names
+  /// (runtime/deployment_check.h). nullopt when all is well.
+  std::optional<runtime::Refusal> handshake();
+  /// Waits until every expected process has said hello and is on the domain as a participant of
+  /// this deployment, or a conflict is found, or the discovery timeout. Returns the names still
+  /// missing.
+  std::vector<std::string> discover(const std::vector<std::string>& names,
+                                    std::optional<runtime::Refusal>& conflict);
+  /// summary.json's "deployment": id, domain, the other deployments seen on the domain.
+  nlohmann::json deployment_record() const;
   /// One run of the scenario; returns an error message, empty on success.
   std::string run_one(std::uint32_t index, output::OutputDirectory& out);
   void send_control(const std::string& command);
@@ -79,6 +92,7 @@ class OrchestratorNode {
   std::atomic<std::uint64_t> impostors_{0};  ///< reports of one agent written by another
   std::map<std::string, nlohmann::json> last_traffic_;  ///< cumulative sent traffic per process
   std::unique_ptr<idl::Participant> node_;
+  Clock::time_point joined_;  ///< when node_ joined the domain
   idl::Writer<idl::TickMsg>* tick_writer_ = nullptr;
   idl::Writer<idl::ControlMsg>* control_writer_ = nullptr;
 };

@@ -2,6 +2,7 @@
 find_package(fmt REQUIRED)
 add_library(otaform_output STATIC
   csv_table.cc
+  directory_lock.cc
   file_io.cc
   gnuplot.cc
   output_directory.cc

@@ -2,6 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <thread>
+
 #include "idl/participant.h"
 #include "runtime/inbox.h"
 #include "runtime/process_options.h"
@@ -9,28 +12,87 @@
 namespace otaform::runtime {
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
 std::string default_issuer() { return host_name() + "/inject-" + std::to_string(getpid()); }
+
+idl::ParticipantOptions client_options(const CommandRequest& req, const std::string& issuer,
+                                       idl::DeploymentId deployment) {
+  idl::ParticipantOptions options;
+  options.name = issuer;
+  options.role = "inject";
+  options.domain = req.domain;
+  options.transport = req.transport;
+  options.deployment = deployment;
+  if (!req.security_dir.empty()) options.security_dir = req.security_dir;
+  if (!req.peers.empty()) options.peers = req.peers;
+  options.security_identity = req.identity;
+  return options;
+}
+
+/// The channel services on the domain that node sees, of every deployment but `except`.
+std::vector<idl::PeerIdentity> channels(const idl::Participant& node,
+                                        std::optional<idl::DeploymentId> except) {
+  std::vector<idl::PeerIdentity> found;
+  for (const idl::PeerIdentity& p : node.peers()) {
+    if (p.role == idl::kRoleChannel && p.deployment != except) found.push_back(p);
+  }
+  std::sort(found.begin(), found.end(), idl::joined_before);
+  return found;
+}
+
+/// No deployment given: who has a channel service on the domain? A participant of no deployment
+/// (an id of its own: none of its endpoints would match anyone's) watches discovery until one
+/// shows up, then a moment longer for the others.
+std::vector<idl::PeerIdentity> scout_channels(const CommandRequest& req, const std::string& issuer,
+                                              Clock::time_point deadline) {
+  idl::Participant scout(client_options(req, issuer, idl::random_deployment_id()));
+  std::optional<Clock::time_point> first;
+  for (;;) {
+    const auto found = channels(scout, std::nullopt);
+    const auto now = Clock::now();
+    if (!found.empty() && !first) first = now;
+    if ((first && now - *first >= std::chrono::milliseconds(250)) || now >= deadline) {
+      return found;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
 
 }  // namespace
 
 CommandResult send_channel_command(const CommandRequest& req) {
   CommandResult result;
   result.issuer = req.issuer.empty() ? default_issuer() : req.issuer;
-  idl::ParticipantOptions options;
-  options.name = result.issuer;
-  options.role = "inject";
-  options.domain = req.domain;
-  options.transport = req.transport;
-  if (!req.security_dir.empty()) options.security_dir = req.security_dir;
-  if (!req.peers.empty()) options.peers = req.peers;
-  options.security_identity = req.identity;
-  idl::Participant node(options);
+  const auto deadline = Clock::now() + req.timeout;
+  if (req.deployment) {
+    result.deployment = *req.deployment;
+  } else {
+    const auto found = scout_channels(req, result.issuer, deadline);
+    std::vector<idl::DeploymentId> ids;
+    for (const auto& c : found) {
+      if (std::find(ids.begin(), ids.end(), c.deployment) == ids.end()) ids.push_back(c.deployment);
+    }
+    if (ids.size() != 1) {
+      result.status = ids.empty() ? CommandStatus::kNoChannel : CommandStatus::kAmbiguous;
+      result.other_channels = found;
+      return result;
+    }
+    result.deployment = ids.front();
+  }
+  idl::Participant node(client_options(req, result.issuer, result.deployment));
   Inbox<idl::ChannelCommandAckMsg> answers;
   node.create_reader<idl::ChannelCommandAckMsg>(
       [&answers](const idl::ChannelCommandAckMsg& ack) { answers.push(ack); });
   auto& writer = node.create_writer<idl::ChannelCommandMsg>();
-  const auto deadline = std::chrono::steady_clock::now() + req.timeout;
-  if (!writer.wait_for_readers(1, req.timeout)) return result;  // kNoChannel
+  const auto left = [&] {
+    return std::max(std::chrono::milliseconds(0),
+                    std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()));
+  };
+  if (!writer.wait_for_readers(1, left())) {  // kNoChannel: name the channels that are there
+    result.other_channels = channels(node, result.deployment);
+    return result;
+  }
 
   idl::ChannelCommandMsg command;
   command.issuer = result.issuer;
@@ -39,10 +101,8 @@ CommandResult send_channel_command(const CommandRequest& req) {
   writer.write(command);
   result.status = CommandStatus::kNoAnswer;
   for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-        deadline - std::chrono::steady_clock::now());
-    if (left.count() <= 0) return result;
-    auto ack = answers.pop_for(left);
+    if (left().count() <= 0) return result;
+    auto ack = answers.pop_for(left());
     // Acks are transient-local: other issuers' (and earlier) answers arrive too.
     if (!ack || ack->issuer != command.issuer || ack->seq != command.seq) continue;
     result.ack = *ack;

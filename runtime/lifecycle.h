@@ -1,9 +1,11 @@
 #pragma once
 /// How an agent or the channel service ends, in one place: the orchestrator's Control
-/// ("shutdown", or "abort" -> kExitAborted), a signal, or the orchestrator vanishing without a
+/// ("shutdown", or "abort" -> kExitAborted), a signal, the orchestrator vanishing without a
 /// word (kExitOrphaned): its Tick writer was matched and no longer is (it crashed, was killed, or
 /// its host dropped off the network; Fast DDS notices a vanished participant when its lease, 20 s
-/// by default, expires). Without the watch such a process would wait for ticks forever.
+/// by default, expires; without the watch such a process would wait for ticks forever), or a
+/// process of its deployment with its name that joined first (kExitRefused: this one, a stray,
+/// steps back; runtime/deployment_check.h).
 
 #include <spdlog/spdlog.h>
 
@@ -12,7 +14,9 @@
 #include <thread>
 
 #include "idl/messages.h"
+#include "idl/participant.h"
 #include "idl/reader.h"
+#include "runtime/deployment_check.h"
 #include "runtime/exit_codes.h"
 #include "runtime/inbox.h"
 #include "runtime/process_options.h"
@@ -29,6 +33,24 @@ class Lifecycle {
   }
   /// Watch the orchestrator through this process's Tick reader.
   void watch(const idl::Reader<idl::TickMsg>& ticks) { ticks_ = &ticks; }
+  /// Watch for an older namesake in this process's deployment through its participant.
+  void watch_name(const idl::Participant& node) { node_ = &node; }
+
+  /// True (logged once, and exit_code() kExitRefused from now on) when a participant of this
+  /// deployment with this process's name joined before it: this one must not take part.
+  bool name_taken() {
+    if (refused_) return true;
+    if (node_ == nullptr) return false;
+    auto why = step_back_reason(node_->identity(), node_->peers(), node_->domain());
+    if (!why && node_->older_namesake_seen()) {  // seen, and gone again since
+      why = "refusing to take part as " + node_->identity().name + ": a process of deployment " +
+            idl::deployment_id_hex(node_->deployment()) + " with that name joined first";
+    }
+    if (!why) return false;
+    spdlog::error("{}", *why);
+    refused_ = true;
+    return true;
+  }
 
   /// A shutdown or abort came, or a signal.
   bool stopping() const { return shut_down() || stop_requested(); }
@@ -38,6 +60,8 @@ class Lifecycle {
   template <class Event, class Handle>
   void serve(Inbox<Event>& inbox, Handle&& handle) {
     while (!stopping()) {
+      // The flag is lock-free; the details are looked up only once it is set.
+      if (node_ != nullptr && node_->older_namesake_seen() && name_taken()) return;
       if (orchestrator_lost()) {
         // A shutdown or abort written just before the orchestrator left may still be on its way.
         std::this_thread::sleep_for(std::chrono::milliseconds(500));
@@ -53,8 +77,9 @@ class Lifecycle {
     }
   }
 
-  /// kExitOrphaned, kExitAborted or kExitOk.
+  /// kExitRefused, kExitOrphaned, kExitAborted or kExitOk.
   int exit_code() const {
+    if (refused_) return kExitRefused;
     if (orphaned_) return kExitOrphaned;
     return aborted_.load() ? kExitAborted : kExitOk;
   }
@@ -71,7 +96,9 @@ class Lifecycle {
   std::atomic<bool> shutdown_{false};
   std::atomic<bool> aborted_{false};
   const idl::Reader<idl::TickMsg>* ticks_ = nullptr;
+  const idl::Participant* node_ = nullptr;
   bool seen_ = false;
+  bool refused_ = false;
   bool orphaned_ = false;
 };
 

@@ -44,9 +44,33 @@ void ProcessOptions::add_to(CLI::App& app) {
                  "DDS Security directory of `otaform security init` (default: "
                  "$OTAFORM_SECURITY_DIR, else none); the process authenticates as its name")
       ->check(CLI::ExistingDirectory);
+  add_deployment_id_option(
+      app, deployment_id,
+      "The deployment this process belongs to, 1 to 16 hex digits: it sees only the samples of "
+      "processes of the same deployment (default: derived from the scenario hash and the domain, "
+      "what every hand-started process of the scenario agrees on)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   app.parse_complete_callback([this] { domain = resolve_domain(domain); });
+}
+
+std::string deployment_id_error(const std::string& text) {
+  try {
+    idl::parse_deployment_id(text, "--deployment-id");
+    return "";
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+}
+
+void add_deployment_id_option(CLI::App& app, std::optional<idl::DeploymentId>& id,
+                              const std::string& help) {
+  app.add_option_function<std::string>(
+         "--deployment-id",
+         [&id](const std::string& text) { id = idl::parse_deployment_id(text, "--deployment-id"); },
+         help)
+      ->type_name("HEX")
+      ->check(CLI::Validator([](std::string& v) { return deployment_id_error(v); }, "HEX"));
 }
 
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
@@ -88,6 +112,7 @@ idl::ParticipantOptions ProcessOptions::participant(const core::Scenario& s, std
   if (!transport.empty()) p.transport = idl::parse_transport(transport);
   if (!security.empty()) p.security_dir = security;
   if (!peers.empty()) p.peers = peers;
+  p.deployment = deployment_id;
   return p;
 }
 

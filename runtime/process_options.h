@@ -22,6 +22,9 @@ struct ProcessOptions {
   std::string transport;           ///< empty: $OTAFORM_TRANSPORT or Fast DDS's default
   std::vector<std::string> peers;  ///< empty: $OTAFORM_PEERS (transport udp), else multicast
   std::string security;            ///< DDS Security directory; empty: $OTAFORM_SECURITY_DIR, else none
+  /// --deployment-id: the deployment this process joins. Unset: derived from the scenario hash
+  /// and the domain (idl::derived_deployment_id), what every hand-started process agrees on.
+  std::optional<idl::DeploymentId> deployment_id;
   std::string log_level = "info";
 
   /// Adds the options to `app` and, once it has parsed them, takes the domain from
@@ -45,6 +48,13 @@ int usage_exit_code(const CLI::App& app, const CLI::ParseError& e);
 /// nullopt. Throws CLI::ValidationError (a usage error) when $OTAFORM_DOMAIN is not 0..232:
 /// "OTAFORM_DOMAIN = 'abc', expected an integer 0 <= domain <= 232".
 std::optional<int> resolve_domain(const std::optional<int>& domain);
+
+/// Checks a --deployment-id: empty when it is 1 to 16 hex digits, else
+/// "--deployment-id = 'xyz', expected 1 to 16 hexadecimal digits".
+std::string deployment_id_error(const std::string& text);
+/// Adds `--deployment-id HEX` to `app`, parsed into `id` (CLI11 checks it before anything runs).
+void add_deployment_id_option(CLI::App& app, std::optional<idl::DeploymentId>& id,
+                              const std::string& help);
 
 /// The clock options of a deployment, shared by `otaform run`, `otaform host` and
 /// otaform-orchestrator so that each is checked once, in one place (docs/limits.md).

@@ -7,11 +7,13 @@
 #                           logging (spdlog), no JSON (nlohmann), no middleware, no I/O headers.
 #   dds-at-the-edge         Fast DDS (fastdds/, fastrtps/, fastcdr/) only in idl/ and the three
 #                           processes (agent/, channel/, orchestrator/); of the tests and
-#                           benchmarks, only those of the wire (tests/idl/, tests/system/, bench/).
+#                           benchmarks, only those of the wire (tests/idl/, tests/system/, bench/,
+#                           and the wire-sample fuzz target in fuzz/).
 #                           runtime/, deploy/, cli/, config/, output/, sim/, analysis/ and any
 #                           new folder reach DDS only through idl/'s own API.
-#   generated-stays-in-idl  fastddsgen's headers (named after idl/*.idl) only in idl/: not in
-#                           the processes, the tests or the benchmarks either.
+#   generated-stays-in-idl  fastddsgen's headers (named after idl/*.idl) only in idl/ and fuzz/
+#                           (whose wire target feeds malformed samples of the generated types to
+#                           idl/convert.h): not in the processes, the tests or the benchmarks.
 # Includes are followed through the tree's own headers: including an idl/ header that includes
 # Fast DDS is including Fast DDS. Includes inside block comments and #if 0 are not told apart.
 cmake_minimum_required(VERSION 3.22)
@@ -25,11 +27,11 @@ if(NOT DEFINED EXCLUDE)
   set(EXCLUDE tests/layering/fixture)
 endif()
 
-set(dds_allowed idl agent channel orchestrator tests/idl tests/system bench)
-set(generated_allowed idl)
+set(dds_allowed idl agent channel orchestrator tests/idl tests/system bench fuzz)
+set(generated_allowed idl fuzz)
 set(dds_why "only idl/, the processes (agent/ channel/ orchestrator/) and the wire's tests and \
-benchmarks (tests/idl/ tests/system/ bench/) include Fast DDS, everything else uses idl/'s API")
-set(generated_why "fastddsgen's headers stay inside idl/ (idl/ exposes messages.h and \
+benchmarks (tests/idl/ tests/system/ bench/ fuzz/) include Fast DDS, everything else uses idl/'s API")
+set(generated_why "fastddsgen's headers stay inside idl/ and its fuzz target (idl/ exposes messages.h and \
 participant.h instead)")
 set(core_why "core/ includes only core/, Eigen and the C++ standard library")
 

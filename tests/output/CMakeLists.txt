@@ -1,3 +1,3 @@
-add_executable(otaform_output_tests file_io_test.cc gnuplot_test.cc run_recorder_test.cc)
+add_executable(otaform_output_tests directory_lock_test.cc file_io_test.cc gnuplot_test.cc run_recorder_test.cc)
 target_link_libraries(otaform_output_tests PRIVATE otaform::output GTest::gtest_main otaform_warnings)
 gtest_discover_tests(otaform_output_tests)

@@ -1,6 +1,8 @@
 # Unit tests of otaform::runtime (what the three processes share, runtime/process_options.h):
-# the teardown guard, in forked children, and option checks.
-add_executable(otaform_runtime_tests clock_options_test.cc teardown_guard_test.cc)
+# the teardown guard, in forked children, option checks, and who steps back when deployments or
+# names collide on a domain (runtime/deployment_check.h).
+add_executable(otaform_runtime_tests clock_options_test.cc deployment_check_test.cc
+                                     teardown_guard_test.cc)
 target_link_libraries(otaform_runtime_tests PRIVATE otaform::runtime GTest::gtest_main
                                                     otaform_warnings)
 gtest_discover_tests(otaform_runtime_tests)

@@ -99,3 +99,10 @@ otaform_process_test(runtime_hostile_inject_test runtime_hostile_inject 120 syst
 # once; a label with a command substitution runs without running it. No DDS.
 otaform_process_test(hostile_scenario_test hostile_scenario 60 system DEFINES
   OTAFORM_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+
+# Several deployments on one domain (runtime_deployments_test.cc): deployment ids keep their
+# samples apart; a second orchestrator or a stray agent is refused naming who came first, and the
+# first deployment runs on as the simulator does; a second run into a running one's output
+# directory is refused. Domains 193..199.
+otaform_process_test(runtime_deployments_test runtime_deployments 120 system DEFINES
+  OTAFORM_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")

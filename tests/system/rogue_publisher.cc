@@ -1,5 +1,6 @@
 // rogue_publisher: a faulty or hostile participant for the system tests. It joins a deployment's
-// DDS domain, follows its ticks, and floods every topic the agents, the channel and the
+// DDS domain and deployment (--deployment-id: the id is no secret, every participant announces
+// it), follows its ticks, and floods every topic the agents, the channel and the
 // orchestrator read with samples that must be rejected: unknown ids, NaN/Inf, a normalization
 // slot other than 1, stale rounds, rounds far ahead, impossible counts. (A rogue that publishes
 // well-formed samples under another agent's key is an authentication problem: DDS Security's
@@ -23,7 +24,10 @@ int main(int argc, char** argv) {
   std::string transport = "shm";
   std::string security, identity;
   int impersonate = -1;
+  std::string deployment;
   app.add_option("--domain", domain)->required();
+  app.add_option("--deployment-id", deployment,
+                 "The deployment to join (hex; default: its own, which reaches no one)");
   app.add_option("--agents", agents)->required();
   app.add_option("--seconds", seconds);
   app.add_option("--transport", transport);
@@ -40,6 +44,7 @@ int main(int argc, char** argv) {
   opt.swarm_size = agents + 8;  // room for its own out-of-range keys on the writer side
   opt.domain = domain;
   opt.transport = idl::parse_transport(transport);
+  if (!deployment.empty()) opt.deployment = idl::parse_deployment_id(deployment, "--deployment-id");
   if (!security.empty()) {
     opt.security_dir = security;
     opt.security_identity = identity;

@@ -20,6 +20,9 @@ using namespace otaform::system_test;  // NOLINT(google-build-using-namespace)
 
 const std::string kBin = OTAFORM_BIN_DIR;
 const std::string kScenarios = RUNTIME_SCENARIO_DIR;
+/// The deployment of the secured runs, given to the rogues too: an id is no secret (every
+/// participant announces its own), so what keeps them out must be DDS Security.
+const std::string kDeployment = "5ec0005ec0005ec0";
 
 /// A security directory for the 4-agent test scenarios.
 fs::path make_security(const TempDir& dir) {
@@ -70,14 +73,16 @@ TEST(RuntimeSecurity, ASecuredDeploymentMatchesTheSimulatorAndShutsOutstrangers)
   const fs::path sec = make_security(dir);
   const std::string scenario = kScenarios + "/runtime_short.json";
   ASSERT_EQ(sim(scenario, dir.path() / "sim"), 0);
-  // An unauthenticated rogue floods the domain during the whole run.
+  // An unauthenticated rogue floods the domain during the whole run, in the deployment's own
+  // partitions (the deployment id is no secret): only DDS Security keeps it out.
   Child rogue({kBin + "/rogue_publisher", "--domain", std::to_string(kDomain), "--agents", "4",
-               "--seconds", "8", "--transport", "shm"},
+               "--seconds", "8", "--transport", "shm", "--deployment-id", kDeployment},
               dir.path() / "rogue.log");
   const fs::path out = dir.path() / "run";
   ASSERT_EQ(run_to_completion({kBin + "/otaform", "run", scenario, "--out", out.string(),
                                "--no-plots", "--domain", std::to_string(kDomain), "--security",
-                               sec.string(), "--discovery-timeout", "30"},
+                               sec.string(), "--discovery-timeout", "30", "--deployment-id",
+                               kDeployment},
                               dir.path() / "run.log", milliseconds(90000)),
             0)
       << read_text(dir.path() / "run.log");
@@ -97,12 +102,13 @@ TEST(RuntimeSecurity, AnAuthenticatedAgentCannotSpeakForAnother) {
   // An insider with agent-1's certificate writes well-formed Broadcasts of agent 2 all run long.
   Child rogue({kBin + "/rogue_publisher", "--domain", std::to_string(kDomain), "--agents", "4",
                "--seconds", "10", "--transport", "shm", "--security", sec.string(), "--identity",
-               "agent-1", "--impersonate", "2"},
+               "agent-1", "--impersonate", "2", "--deployment-id", kDeployment},
               dir.path() / "rogue.log");
   const fs::path out = dir.path() / "run";
   ASSERT_EQ(run_to_completion({kBin + "/otaform", "run", scenario, "--out", out.string(),
                                "--no-plots", "--domain", std::to_string(kDomain), "--security",
-                               sec.string(), "--discovery-timeout", "30"},
+                               sec.string(), "--discovery-timeout", "30", "--deployment-id",
+                               kDeployment},
                               dir.path() / "run.log", milliseconds(90000)),
             0)
       << read_text(dir.path() / "run.log");

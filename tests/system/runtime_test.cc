@@ -705,14 +705,19 @@ TEST(RuntimeHostile, RoguePublisherCannotPoisonTheRun) {
   TempDir dir("rogue");
   std::string sim_out;
   ASSERT_EQ(run_sim("runtime_short.json", dir.path() / "sim", &sim_out), 0) << sim_out;
-  // The rogue floods every topic of the run's domain while the deployment runs.
+  // The rogue floods every topic of the run's domain and deployment while the deployment runs
+  // (a deployment id is no secret: every participant announces its own).
+  const std::string deployment = "0bad0bad0bad0bad";
   Child rogue({kBin + "/rogue_publisher", "--domain", std::to_string(kDomain), "--agents", "4",
-               "--seconds", "6", "--transport", "shm"},
+               "--seconds", "6", "--transport", "shm", "--deployment-id", deployment},
               dir.path() / "rogue.log");
   std::this_thread::sleep_for(milliseconds(300));
-  std::string run_out;
-  ASSERT_EQ(run_launcher("runtime_short.json", dir.path() / "run", kDomain, &run_out), 0)
-      << run_out;
+  auto args = common_run_args("runtime_short.json", dir.path() / "run", kDomain);
+  args.insert(args.end(), {"--deployment-id", deployment});
+  Child launcher(args, dir.path().string() + "/run.log");
+  const int rc = launcher.wait(milliseconds(20000));
+  const std::string run_out = launcher.output();
+  ASSERT_EQ(rc, 0) << run_out;
   EXPECT_EQ(rogue.wait(milliseconds(15000)), 0) << rogue.output();
   EXPECT_NE(rogue.output().find("hostile samples"), std::string::npos) << rogue.output();
 

@@ -1,0 +1,123 @@
+#include "runtime/deployment_check.h"
+
+#include <algorithm>
+#include <map>
+
+#include "idl/messages.h"
+
+namespace otaform::runtime {
+namespace {
+
+using idl::PeerIdentity;
+
+std::vector<PeerIdentity> in_join_order(std::vector<PeerIdentity> peers) {
+  std::sort(peers.begin(), peers.end(), idl::joined_before);
+  return peers;
+}
+
+std::string host_of(const PeerIdentity& p) { return p.host.empty() ? "?" : p.host; }
+
+/// "pid 4242 on host lab-3".
+std::string where(const PeerIdentity& p) {
+  return "pid " + std::to_string(p.pid) + " on host " + host_of(p);
+}
+
+}  // namespace
+
+std::optional<PeerIdentity> older_namesake(const PeerIdentity& self,
+                                           const std::vector<PeerIdentity>& peers) {
+  for (const PeerIdentity& p : in_join_order(peers)) {
+    if (p.deployment == self.deployment && p.name == self.name && idl::joined_before(p, self)) {
+      return p;
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> step_back_reason(const PeerIdentity& self,
+                                            const std::vector<PeerIdentity>& peers, int domain) {
+  const auto older = older_namesake(self, peers);
+  if (!older) return std::nullopt;
+  return "refusing to join deployment " + idl::deployment_id_hex(self.deployment) +
+         " on DDS domain " + std::to_string(domain) + " as " + self.name + ": " +
+         idl::describe(*older) +
+         " joined first. Stop one of the two, or start this one in another deployment (--domain "
+         "or --deployment-id)";
+}
+
+std::optional<Refusal> orchestrator_refusal(const PeerIdentity& self,
+                                            const std::vector<PeerIdentity>& peers, int domain,
+                                            bool share_domain) {
+  const std::string d = std::to_string(domain);
+  const std::string own = idl::deployment_id_hex(self.deployment);
+  for (const PeerIdentity& p : in_join_order(peers)) {
+    if (p.role != idl::kRoleOrchestrator || !idl::joined_before(p, self)) continue;
+    if (p.deployment == self.deployment) {
+      return Refusal{"another orchestrator of deployment " + own + " (" + where(p) +
+                         ") joined DDS domain " + d +
+                         " first: its processes are this deployment's. Start the second "
+                         "deployment on another --domain, or give it its own --deployment-id",
+                     false};
+    }
+    if (!share_domain) {
+      return Refusal{"DDS domain " + d + " is in use by another deployment: its orchestrator (" +
+                         where(p) + ", deployment " + idl::deployment_id_hex(p.deployment) +
+                         ", scenario hash " + p.scenario_hash +
+                         ") joined first. Pick another --domain (or give this deployment its own "
+                         "--deployment-id to share the domain on purpose)",
+                     true};
+    }
+  }
+  std::map<std::string, std::vector<PeerIdentity>> by_name;
+  for (const PeerIdentity& p : in_join_order(peers)) {
+    if (p.deployment == self.deployment && p.role != "inject") by_name[p.name].push_back(p);
+  }
+  std::string duplicates;
+  for (const auto& [name, claimants] : by_name) {
+    if (claimants.size() < 2) continue;
+    std::string list;
+    for (std::size_t i = 0; i < claimants.size(); ++i) {
+      list += (i == 0                      ? ""
+               : i + 1 == claimants.size() ? " and "
+                                           : ", ") +
+              where(claimants[i]) + (i == 0 ? " (joined first)" : "");
+    }
+    duplicates += (duplicates.empty() ? "" : "; ") + std::to_string(claimants.size()) +
+                  " processes claim " + name + ": " + list;
+  }
+  if (!duplicates.empty()) {
+    return Refusal{"deployment " + own + " on DDS domain " + d + ": " + duplicates +
+                       ". Stop the stray process (or start it in another deployment: --domain "
+                       "or --deployment-id)",
+                   true};
+  }
+  return std::nullopt;
+}
+
+std::vector<PeerIdentity> namesakes_elsewhere(const PeerIdentity& self,
+                                              const std::vector<PeerIdentity>& peers,
+                                              const std::vector<std::string>& missing) {
+  std::vector<PeerIdentity> found;
+  for (const PeerIdentity& p : in_join_order(peers)) {
+    if (p.deployment == self.deployment || p.role == "inject") continue;
+    if (std::find(missing.begin(), missing.end(), p.name) != missing.end()) found.push_back(p);
+  }
+  return found;
+}
+
+std::vector<PeerIdentity> other_deployments(const PeerIdentity& self,
+                                            const std::vector<PeerIdentity>& peers) {
+  std::map<idl::DeploymentId, PeerIdentity> first;
+  for (const PeerIdentity& p : in_join_order(peers)) {
+    if (p.deployment == self.deployment) continue;
+    auto [it, fresh] = first.try_emplace(p.deployment, p);
+    if (!fresh && it->second.role != idl::kRoleOrchestrator && p.role == idl::kRoleOrchestrator) {
+      it->second = p;
+    }
+  }
+  std::vector<PeerIdentity> out;
+  for (const auto& [id, p] : first) out.push_back(p);
+  return in_join_order(out);
+}
+
+}  // namespace otaform::runtime

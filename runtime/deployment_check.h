@@ -1,0 +1,59 @@
+#pragma once
+/// What a process that joins a DDS domain must do about the participants already there (pure:
+/// `self` and `peers` are what idl::Participant::identity() and peers() report). Deployments are
+/// kept apart on the wire by their ids (idl/deployment.h); these rules turn the user errors that
+/// ids cannot fix into clear refusals at start-up, without disturbing whoever came first:
+///  - two processes of one deployment that claim one name (a stray `otaform-agent --id 1`): the one
+///    that joined later steps back, and an orchestrator still in its handshake refuses;
+///  - a second orchestrator on the domain: of the same deployment (two identical `otaform host`
+///    groups), it steps back without a word to the first one's processes; of another deployment
+///    (two `otaform run` on one domain), it refuses unless told to share the domain.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "idl/deployment.h"
+
+namespace otaform::runtime {
+
+/// A participant of self's deployment with self's name that joined before self: self must not
+/// take part (two agent-1 would answer every round twice). nullopt: the name is self's alone.
+std::optional<idl::PeerIdentity> older_namesake(const idl::PeerIdentity& self,
+                                                const std::vector<idl::PeerIdentity>& peers);
+
+/// What an agent or the channel service says and does (exit kExitRefused, before it takes part)
+/// when older_namesake finds its name taken: "refusing to join deployment D on DDS domain 7 as
+/// agent-1: agent-1 (pid 4242 on host lab-3, ...) joined first; ...". nullopt: go on.
+std::optional<std::string> step_back_reason(const idl::PeerIdentity& self,
+                                            const std::vector<idl::PeerIdentity>& peers,
+                                            int domain);
+
+/// Why an orchestrator refuses to start, and whether it should tell its deployment's processes
+/// to abort: not when the deployment belongs to an orchestrator that came first.
+struct Refusal {
+  std::string reason;
+  bool abort_deployment = true;
+};
+
+/// The orchestrator's check, in its handshake on domain `domain`: an orchestrator that joined
+/// first, of this deployment or (unless `share_domain`) of another; then every name of this
+/// deployment claimed by two participants or more, naming each (pid, host), first come first.
+/// nullopt: start.
+std::optional<Refusal> orchestrator_refusal(const idl::PeerIdentity& self,
+                                            const std::vector<idl::PeerIdentity>& peers, int domain,
+                                            bool share_domain);
+
+/// Participants of other deployments named like one of `missing` (processes this deployment
+/// waits for), joined order: e.g. an agent started with another scenario file, whose hash derived
+/// another deployment id. Inject clients are not counted.
+std::vector<idl::PeerIdentity> namesakes_elsewhere(const idl::PeerIdentity& self,
+                                                   const std::vector<idl::PeerIdentity>& peers,
+                                                   const std::vector<std::string>& missing);
+
+/// The deployments other than self's on the domain, each once, by the participant to name it by
+/// (its orchestrator when it has one on the domain, else the first that joined).
+std::vector<idl::PeerIdentity> other_deployments(const idl::PeerIdentity& self,
+                                                 const std::vector<idl::PeerIdentity>& peers);
+
+}  // namespace otaform::runtime
