@@ -1,11 +1,12 @@
 #include "analysis/report.h"
-#include "output/file_io.h"
 
 #include <fmt/format.h>
 
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "output/file_io.h"
 
 namespace otaform::analysis {
 namespace {

@@ -19,10 +19,10 @@
 #include "config/scenario_error.h"
 #include "config/scenario_loader.h"
 #include "core/outcome.h"
+#include "output/file_io.h"
 #include "output/gnuplot.h"
 #include "output/run_recorder.h"
 #include "sim/simulator.h"
-#include "output/file_io.h"
 
 namespace otaform::analysis {
 
@@ -356,7 +356,8 @@ std::string plot_heatmap(const std::filesystem::path& out, const SweepSpec& spec
   for (int s = 0; s < 3; ++s) gp << "$" << names[s] << " << EOD\n" << data[s].str() << "EOD\n";
   gp << "$tstar << EOD\n" << curve.str() << "EOD\n$marks << EOD\n";
   for (const auto& m : spec.marks) {
-    if (m.at.size() == 2) gp << fmt::format("{} {} {}\n", m.at[0], m.at[1], output::gnuplot_data_text(m.label));
+    if (m.at.size() == 2)
+      gp << fmt::format("{} {} {}\n", m.at[0], m.at[1], output::gnuplot_data_text(m.label));
   }
   gp << "EOD\nplot $boxes using 1:2:3:4:5:6:7 with boxxyerror fs solid 1.0 noborder lc palette "
         "notitle";

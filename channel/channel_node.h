@@ -72,7 +72,7 @@ class ChannelNode {
 
   core::Scenario scenario_;
   runtime::Inbox<Event> inbox_;
-  idl::RoundId current_{};  ///< the next round to run
+  idl::RoundId current_{};                  ///< the next round to run
   std::optional<std::uint32_t> round_run_;  ///< the run round_ belongs to
   /// The channel round (core/channel_round.h) of run round_run_, its injections included.
   std::unique_ptr<core::ChannelRound> round_;

@@ -109,8 +109,8 @@ std::string channels_seen(const runtime::CommandResult& r, const char* lead) {
   std::string text;
   for (const idl::PeerIdentity& c : r.other_channels) {
     text += (text.empty() ? lead : ", ") + std::string("the channel of deployment ") +
-            idl::deployment_id_hex(c.deployment) + " (pid " + std::to_string(c.pid) +
-            " on host " + c.host + ")";
+            idl::deployment_id_hex(c.deployment) + " (pid " + std::to_string(c.pid) + " on host " +
+            c.host + ")";
   }
   return text;
 }
@@ -212,8 +212,8 @@ void add_inject_command(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"shm", "udp_loopback", "udp", "default"}));
   cmd->add_option("--timeout", opt->timeout_s,
                   "Seconds to find the channel service, and again for its answer")
-      ->check(CLI::Validator(
-          [](std::string& v) { return runtime::seconds_error("--timeout", v); }, "SECONDS"));
+      ->check(CLI::Validator([](std::string& v) { return runtime::seconds_error("--timeout", v); },
+                             "SECONDS"));
   cmd->add_flag("--json", opt->json, "Print the answer as one JSON object");
   cmd->add_option("--security", opt->security,
                   "DDS Security directory (default: from --deployment, else "

@@ -112,10 +112,9 @@ std::vector<core::AgentSpec> explicit_agents(const json& list, const JsonPath& p
 
 std::vector<core::AgentSpec> generated_agents(const json& generator, const JsonPath& path,
                                               std::uint64_t seed, std::optional<double> fixed_T) {
-  const auto n = static_cast<std::size_t>(
-      checked_integer(generator.at("count"), path / "count", 2, kMaxAgents,
-                      "expected an integer count in 2.." + std::to_string(kMaxAgents) +
-                          " (docs/limits.md)"));
+  const auto n = static_cast<std::size_t>(checked_integer(
+      generator.at("count"), path / "count", 2, kMaxAgents,
+      "expected an integer count in 2.." + std::to_string(kMaxAgents) + " (docs/limits.md)"));
   const json& polygon = generator.at("formation").at("polygon");
   const double radius = polygon.at("radius").get<double>();
   const double phase = polygon.at("phase").get<double>();

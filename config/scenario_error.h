@@ -2,8 +2,8 @@
 /// The one error type of config/: a scenario (or trace) file that cannot be run, named by the
 /// offending field, its value and what was expected.
 
-#include <nlohmann/json.hpp>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 

@@ -1,7 +1,6 @@
 #include "config/scenario_loader.h"
 
 #include <algorithm>
-
 #include <map>
 #include <string>
 #include <utility>
@@ -40,8 +39,8 @@ core::RunSpec resolve_checked(json run, const RunContext& context, TraceCache& t
 bool file_system_safe(const std::string& slug) {
   if (slug.empty() || slug.size() > 100 || slug == "." || slug == "..") return false;
   return std::all_of(slug.begin(), slug.end(), [](char c) {
-    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-           c == '.' || c == '_' || c == '-';
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' ||
+           c == '_' || c == '-';
   });
 }
 
@@ -80,9 +79,8 @@ core::Scenario parse_scenario(const nlohmann::json& doc, const std::filesystem::
   core::Scenario scenario;
   scenario.name = checked.at("name").get<std::string>();
   // The name reaches terminals and logs as it is (a label reaches only escaped figures and HTML).
-  if (std::any_of(scenario.name.begin(), scenario.name.end(), [](char c) {
-        return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
-      })) {
+  if (std::any_of(scenario.name.begin(), scenario.name.end(),
+                  [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
     throw_at(JsonPath("name"), checked.at("name"),
              "expected text without control characters (tabs, newlines, escape sequences)");
   }

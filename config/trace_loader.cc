@@ -42,10 +42,10 @@ core::CoefficientTrace parse_trace(const nlohmann::json& doc, const std::string&
   try {
     trace_file_validator().validate(doc, JsonPath());
     core::CoefficientTrace trace;
-    trace.n = static_cast<int>(checked_integer(
-        doc.at("n"), JsonPath("n"), 1, kMaxAgents,
-        "expected an integer agent count in 1.." + std::to_string(kMaxAgents) +
-            " (docs/limits.md)"));
+    trace.n =
+        static_cast<int>(checked_integer(doc.at("n"), JsonPath("n"), 1, kMaxAgents,
+                                         "expected an integer agent count in 1.." +
+                                             std::to_string(kMaxAgents) + " (docs/limits.md)"));
     const JsonPath rounds("rounds");
     for (std::size_t k = 0; k < doc.at("rounds").size(); ++k) {
       trace.rounds.push_back(

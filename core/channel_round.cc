@@ -80,8 +80,7 @@ void ChannelRound::run(int round, const RoundInput& input, RoundOutcome& out) {
   out.active_links = delivered_links(out.realisation, out.transmitted);
   const TransmissionCount slots = round_transmissions(out.active_links);
   out.slot_uses = static_cast<int>(node_to_node ? slots.node_to_node : slots.ota);
-  out.hull_excess =
-      hull_excess(out.realisation, input.amplitudes, out.transmitted, out.aggregates);
+  out.hull_excess = hull_excess(out.realisation, input.amplitudes, out.transmitted, out.aggregates);
   out.channel_events = channel_events_at(spec_, round);
 }
 

@@ -16,9 +16,9 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -212,9 +212,10 @@ int after_orchestrator(std::vector<Child>& children, int result, const std::file
     result = runtime::kExitFailed;
   }
   if (result == runtime::kExitTeardownAbort) {
-    spdlog::warn("{}: the orchestrator aborted while leaving the DDS domain, after writing "
-                 "everything: the run stands",
-                 tag);
+    spdlog::warn(
+        "{}: the orchestrator aborted while leaving the DDS domain, after writing "
+        "everything: the run stands",
+        tag);
     result = runtime::kExitOk;
   }
   stop_all(children, std::chrono::milliseconds(result == 0 ? 5000 : 1000));
@@ -275,8 +276,8 @@ int supervise(std::vector<Child>& children, bool orchestrator_here,
       spdlog::info("{}: all {} processes shut down by the orchestrator", tag, children.size());
       for (const Child& c : children) {
         if (c.code == runtime::kExitTeardownAbort) {
-          spdlog::warn("{}: {} aborted while leaving the DDS domain after its work (log {})",
-                       tag, c.name, c.log.string());
+          spdlog::warn("{}: {} aborted while leaving the DDS domain after its work (log {})", tag,
+                       c.name, c.log.string());
         }
       }
       return runtime::kExitOk;
@@ -378,11 +379,11 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   const auto started = std::filesystem::file_time_type::clock::now() - std::chrono::seconds(1);
 
   std::vector<std::string> common = {
-      "--scenario",  std::filesystem::absolute(opt.scenario).string(),
-      "--domain",    std::to_string(domain),
-      "--transport", opt.transport,
+      "--scenario",      std::filesystem::absolute(opt.scenario).string(),
+      "--domain",        std::to_string(domain),
+      "--transport",     opt.transport,
       "--deployment-id", idl::deployment_id_hex(deployment),
-      "--log-level", opt.log_level};
+      "--log-level",     opt.log_level};
   if (opt.seed) common.insert(common.end(), {"--seed", std::to_string(*opt.seed)});
   if (!opt.security_dir.empty()) {
     common.insert(common.end(),

@@ -25,12 +25,12 @@ struct LaunchOptions {
   std::filesystem::path out_dir;
   std::optional<std::uint64_t> seed;
   std::optional<int> domain;  ///< unset: $OTAFORM_DOMAIN (idl::domain_from_env), else from the pid
-  std::string transport = "shm";  ///< shm, udp_loopback (this host only), udp or default
+  std::string transport = "shm";   ///< shm, udp_loopback (this host only), udp or default
   std::vector<std::string> peers;  ///< transport udp: unicast discovery peers (empty: multicast)
   RoleSet roles = RoleSet::everything();  ///< the processes this host starts
   std::string command = "run";            ///< names the launcher in its messages: run or host
   std::string log_level = "info";
-  runtime::ClockOptions clock;  ///< passed to the orchestrator as they were checked
+  runtime::ClockOptions clock;         ///< passed to the orchestrator as they were checked
   std::filesystem::path security_dir;  ///< DDS Security (otaform security init); empty: none
   /// The deployment id passed to every process (idl/deployment.h). Unset: derived from the
   /// scenario hash and the domain, what `otaform host` on every host and hand-started processes

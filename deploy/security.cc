@@ -36,11 +36,11 @@ Grant grant_of(const std::string& identity) {
             {Topic::kAgentReport, Topic::kChannelReport, Topic::kStatus}};
   }
   if (identity == "channel") {
-    return {identity,
-            {Topic::kAggregate, Topic::kLink, Topic::kChannelReport, Topic::kChannelCommandAck,
-             Topic::kStatus},
-            {Topic::kTick, Topic::kBroadcast, Topic::kControl, Topic::kChannelCommand,
-             Topic::kStatus}};
+    return {
+        identity,
+        {Topic::kAggregate, Topic::kLink, Topic::kChannelReport, Topic::kChannelCommandAck,
+         Topic::kStatus},
+        {Topic::kTick, Topic::kBroadcast, Topic::kControl, Topic::kChannelCommand, Topic::kStatus}};
   }
   if (identity == "inject") {
     return {identity, {Topic::kChannelCommand}, {Topic::kChannelCommandAck}};
@@ -82,7 +82,8 @@ void write_text(const fs::path& file, const std::string& text) {
   }
 }
 
-constexpr const char* kDomains = "<domains><id_range><min>0</min><max>232</max></id_range></domains>";
+constexpr const char* kDomains =
+    "<domains><id_range><min>0</min><max>232</max></id_range></domains>";
 
 std::string governance_xml() {
   // Join access control: only authenticated participants of the CA take part. Read and write
@@ -156,7 +157,8 @@ std::vector<std::string> security_identities(int n) {
 }
 
 void init_security(const fs::path& dir, int n) {
-  if (n < 1) throw std::invalid_argument("security init: n = " + std::to_string(n) + ", expected >= 1");
+  if (n < 1)
+    throw std::invalid_argument("security init: n = " + std::to_string(n) + ", expected >= 1");
   if (fs::absolute(dir).string().find('\'') != std::string::npos) {
     throw std::invalid_argument("security init: DIR = " + dir.string() +
                                 ", expected a path without single quotes (it goes to openssl)");
@@ -177,9 +179,9 @@ void init_security(const fs::path& dir, int n) {
     openssl("genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out " + quoted(key),
             "make the key of " + name);
     owner_only(key);
-    openssl("req -new -key " + quoted(key) + " -subj '/O=otaform/CN=" + name + "' -out " +
-                quoted(csr),
-            "make the certificate request of " + name);
+    openssl(
+        "req -new -key " + quoted(key) + " -subj '/O=otaform/CN=" + name + "' -out " + quoted(csr),
+        "make the certificate request of " + name);
     openssl("x509 -req -in " + quoted(csr) + " -CA " + quoted(ca) + " -CAkey " + quoted(ca_key) +
                 " -CAcreateserial -sha256 -days 36500 -out " + quoted(pem),
             "sign the certificate of " + name);
@@ -189,8 +191,8 @@ void init_security(const fs::path& dir, int n) {
   write_text(dir / "permissions.xml", permissions_xml(identities));
   for (const char* doc : {"governance", "permissions"}) {
     openssl("smime -sign -text -in " + quoted(dir / (std::string(doc) + ".xml")) + " -out " +
-                quoted(dir / (std::string(doc) + ".p7s")) + " -signer " + quoted(ca) +
-                " -inkey " + quoted(ca_key),
+                quoted(dir / (std::string(doc) + ".p7s")) + " -signer " + quoted(ca) + " -inkey " +
+                quoted(ca_key),
             std::string("sign ") + doc + ".xml");
   }
   spdlog::info("security: {} identities under {} (CA {})", identities.size(),

@@ -16,8 +16,7 @@ namespace otaform::deploy {
 /// Fast DDS's files in `dir` (fastrtps_*, fast_datasharing_*, sem.fastrtps_*) modified at or
 /// after `since` that no live process has open or mapped.
 std::vector<std::filesystem::path> abandoned_shm_files(
-    std::filesystem::file_time_type since,
-    const std::filesystem::path& dir = "/dev/shm");
+    std::filesystem::file_time_type since, const std::filesystem::path& dir = "/dev/shm");
 
 /// Removes abandoned_shm_files(since, dir); returns how many were removed.
 int remove_abandoned_shm_files(std::filesystem::file_time_type since,

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <condition_variable>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -13,16 +15,14 @@
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <array>
-#include <atomic>
 #include <mutex>
 #include <set>
 #include <stdexcept>
 
 #include "idl/convert.h"
 #include "idl/qos.h"
-#include "idl/security.h"
 #include "idl/receiver_filter.h"
+#include "idl/security.h"
 #include "otaformTypeObject.h"
 
 namespace otaform::idl {
@@ -113,8 +113,8 @@ class PeerBoard : public dds::DomainParticipantListener {
     self_.guid = guid;
   }
 
-  void on_participant_discovery(dds::DomainParticipant*,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+  void on_participant_discovery(
+      dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
     const std::string guid = hex_of(info.info.m_guid.guidPrefix);
     std::lock_guard<std::mutex> lock(mutex_);
@@ -192,9 +192,10 @@ class PeerBoard : public dds::DomainParticipantListener {
       if (joined_before(peer, self_)) {
         older_namesake_seen_.store(true);
       } else {
-        spdlog::warn("dds: {} joined deployment {} on domain {} under this process's name, after "
-                     "it: the later one must step back",
-                     describe(peer), deployment_id_hex(self_.deployment), domain_);
+        spdlog::warn(
+            "dds: {} joined deployment {} on domain {} under this process's name, after "
+            "it: the later one must step back",
+            describe(peer), deployment_id_hex(self_.deployment), domain_);
       }
       return;
     }
@@ -204,10 +205,11 @@ class PeerBoard : public dds::DomainParticipantListener {
     });
     if (!fresh) return;
     foreign_.push_back(peer);
-    spdlog::info("dds: ignoring deployment {} on domain {} (first seen: {}, pid {} on host {}, "
-                 "scenario hash {}): its samples do not reach deployment {}",
-                 deployment_id_hex(peer.deployment), domain_, peer.name, peer.pid, peer.host,
-                 peer.scenario_hash, deployment_id_hex(self_.deployment));
+    spdlog::info(
+        "dds: ignoring deployment {} on domain {} (first seen: {}, pid {} on host {}, "
+        "scenario hash {}): its samples do not reach deployment {}",
+        deployment_id_hex(peer.deployment), domain_, peer.name, peer.pid, peer.host,
+        peer.scenario_hash, deployment_id_hex(self_.deployment));
   }
 
   PeerIdentity self_;
@@ -317,11 +319,10 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
                          .count();
   qos.user_data().data_vec(encode_identity(d.self));
   d.peer_board = std::make_unique<PeerBoard>(d.self, *d.options.domain, secure);
-  d.participant = require(
-      dds::DomainParticipantFactory::get_instance()->create_participant(
-          static_cast<dds::DomainId_t>(*d.options.domain), qos, d.peer_board.get(),
-          dds::StatusMask::none()),
-      where);
+  d.participant = require(dds::DomainParticipantFactory::get_instance()->create_participant(
+                              static_cast<dds::DomainId_t>(*d.options.domain), qos,
+                              d.peer_board.get(), dds::StatusMask::none()),
+                          where);
   d.self.guid = hex_of(d.participant->guid().guidPrefix);
   d.peer_board->set_guid(d.self.guid);
   // Every endpoint is in its deployment's partition: another deployment's never match. Under
@@ -394,8 +395,8 @@ Reader<Msg>& Participant::create_reader(typename Reader<Msg>::Callback on_sample
   }
   auto endpoint = std::make_shared<Reader<Msg>>(std::move(on_sample), d.traffic);
   endpoint->attach(
-      require(subscriber->create_datareader(
-                  topic, reader_qos(Msg::kTopic, n, *d.options.transport), endpoint->listener()),
+      require(subscriber->create_datareader(topic, reader_qos(Msg::kTopic, n, *d.options.transport),
+                                            endpoint->listener()),
               "a reader on " + std::string(topic_name(Msg::kTopic)) + d.security_hint()));
   d.endpoints.push_back(endpoint);
   return *endpoint;

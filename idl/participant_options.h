@@ -31,7 +31,7 @@ struct ParticipantOptions {
   /// the same deployment. Unset: derived_deployment_id(scenario_hash, domain), the default that
   /// hand-started processes and `otaform host` agree on.
   std::optional<DeploymentId> deployment;
-  int swarm_size = 1;         ///< n, 1 <= n <= 65535: sizes every per-agent resource limit
+  int swarm_size = 1;  ///< n, 1 <= n <= 65535: sizes every per-agent resource limit
   /// DDS domain id, 0 <= d <= 232. Unset: $OTAFORM_DOMAIN, else 0.
   std::optional<int> domain;
   /// Unset: $OTAFORM_TRANSPORT ("default", "udp_loopback", "shm", "udp"), else kDefault.

@@ -14,8 +14,8 @@ void apply_security(const std::filesystem::path& dir, const std::string& identit
   const fs::path root = fs::absolute(dir);
   const fs::path cert = root / "identities" / (identity + ".pem");
   const fs::path key = root / "identities" / (identity + ".key");
-  for (const fs::path& file : {root / "ca.pem", root / "governance.p7s", root / "permissions.p7s",
-                               cert, key}) {
+  for (const fs::path& file :
+       {root / "ca.pem", root / "governance.p7s", root / "permissions.p7s", cert, key}) {
     if (fs::is_regular_file(file)) continue;
     throw std::invalid_argument("security: no identity '" + identity + "' in " + root.string() +
                                 " (" + file.string() + " missing; run `otaform security init " +
@@ -26,14 +26,15 @@ void apply_security(const std::filesystem::path& dir, const std::string& identit
   std::ifstream in(root / "permissions.p7s", std::ios::binary);
   const std::string signed_permissions((std::istreambuf_iterator<char>(in)),
                                        std::istreambuf_iterator<char>());
-  const std::string grant = "<partition>" + std::string(kSecurePublishPartitionPrefix) + identity +
-                            "</partition>";
+  const std::string grant =
+      "<partition>" + std::string(kSecurePublishPartitionPrefix) + identity + "</partition>";
   if (signed_permissions.find(grant) == std::string::npos) {
     throw std::invalid_argument(
         "security: " + (root / "permissions.p7s").string() + " grants '" + identity +
         "' no partition " + std::string(kSecurePublishPartitionPrefix) + identity +
         " (made by an otaform older than deployment ids, or not by `otaform security init`): run "
-        "`otaform security init " + root.string() + " --scenario F` again");
+        "`otaform security init " +
+        root.string() + " --scenario F` again");
   }
   auto uri = [](const fs::path& p) { return "file://" + p.string(); };
   auto& props = qos.properties().properties();

@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
   return otaform::runtime::guarded_main("orchestrator", [&] {
     otaform::orchestrator::OrchestratorOptions o;
     o.out_dir = out;
-    o.discovery_timeout = std::chrono::milliseconds(static_cast<long>(clock.discovery_timeout_s * 1000));
+    o.discovery_timeout =
+        std::chrono::milliseconds(static_cast<long>(clock.discovery_timeout_s * 1000));
     o.round_timeout = std::chrono::milliseconds(static_cast<long>(clock.round_timeout_s * 1000));
     o.plots = !no_plots;
     o.real_time_factor = clock.real_time_factor;

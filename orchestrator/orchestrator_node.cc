@@ -125,9 +125,10 @@ std::vector<std::string> OrchestratorNode::discover(const std::vector<std::strin
     if (!options_.share_domain) {
       for (const idl::PeerIdentity& p : runtime::namesakes_elsewhere(self, peers, missing)) {
         if (!told.insert(p.name).second) continue;
-        spdlog::warn("{} is on the domain in another deployment (scenario hash {}): started with "
-                     "another scenario or --deployment-id? Waiting for this deployment's {}",
-                     idl::describe(p), p.scenario_hash, p.name);
+        spdlog::warn(
+            "{} is on the domain in another deployment (scenario hash {}): started with "
+            "another scenario or --deployment-id? Waiting for this deployment's {}",
+            idl::describe(p), p.scenario_hash, p.name);
       }
     }
     if (missing.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -147,8 +148,8 @@ std::optional<runtime::Refusal> OrchestratorNode::handshake() {
   const auto missing = discover(names, conflict);
   if (conflict) return refused(conflict->reason, conflict->abort_deployment);
   if (runtime::stop_requested()) {  // e.g. the launcher stops it: a process stepped back
-    return refused("interrupted during the start-up handshake (" +
-                   std::to_string(missing.size()) + " process(es) not ready yet)");
+    return refused("interrupted during the start-up handshake (" + std::to_string(missing.size()) +
+                   " process(es) not ready yet)");
   }
   auto statuses = node_->statuses();
   std::vector<std::string> mismatched, other_deployment, not_discovered;
@@ -193,10 +194,9 @@ std::optional<runtime::Refusal> OrchestratorNode::handshake() {
         idl::deployment_id_hex(self.deployment), join(other_deployment)));
   }
   if (!not_discovered.empty()) {
-    problems.push_back(fmt::format("{} of {} processes not discovered within {} s: {}",
-                                   not_discovered.size(), names.size(),
-                                   options_.discovery_timeout.count() / 1000.0,
-                                   join(not_discovered)));
+    problems.push_back(fmt::format(
+        "{} of {} processes not discovered within {} s: {}", not_discovered.size(), names.size(),
+        options_.discovery_timeout.count() / 1000.0, join(not_discovered)));
   }
   if (!problems.empty()) return refused(join(problems));
   const auto not_ready =

@@ -88,8 +88,8 @@ class OrchestratorNode {
   core::Scenario ran_;
   runtime::Inbox<Event> inbox_;
   std::uint32_t control_seq_ = 0;
-  bool interrupted_ = false;  ///< the run ended on SIGINT / SIGTERM
-  std::atomic<std::uint64_t> impostors_{0};  ///< reports of one agent written by another
+  bool interrupted_ = false;                            ///< the run ended on SIGINT / SIGTERM
+  std::atomic<std::uint64_t> impostors_{0};             ///< reports of one agent written by another
   std::map<std::string, nlohmann::json> last_traffic_;  ///< cumulative sent traffic per process
   std::unique_ptr<idl::Participant> node_;
   Clock::time_point joined_;  ///< when node_ joined the domain

@@ -68,14 +68,13 @@ DirectoryLock::DirectoryLock(const std::filesystem::path& dir, const std::string
     throw DirectoryBusy("output directory " + dir.string() + " is in use by " + who +
                         ": wait for it to finish, or give this run another --out");
   }
-  const std::string line =
-      std::to_string(::getpid()) + " " + holder + " " +
-      std::to_string(std::chrono::duration_cast<std::chrono::seconds>(
-                         std::chrono::system_clock::now().time_since_epoch())
-                         .count()) +
-      "\n";
-  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, line.data(), line.size(), 0) !=
-                                     static_cast<ssize_t>(line.size())) {
+  const std::string line = std::to_string(::getpid()) + " " + holder + " " +
+                           std::to_string(std::chrono::duration_cast<std::chrono::seconds>(
+                                              std::chrono::system_clock::now().time_since_epoch())
+                                              .count()) +
+                           "\n";
+  if (::ftruncate(fd, 0) != 0 ||
+      ::pwrite(fd, line.data(), line.size(), 0) != static_cast<ssize_t>(line.size())) {
     const int error = errno;
     ::close(fd);
     throw WriteError(path, error);

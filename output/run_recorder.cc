@@ -83,10 +83,10 @@ void RunRecorder::record(const InstantRecord& in) {
   const std::string tau = is_round ? fmt::format("{:.17g}", core::tau1(in.weights)) : "nan";
   const std::string hull = is_round ? fmt::format("{:.17g}", in.hull_excess) : "nan";
   const std::string latency = in.latency_ms >= 0.0 ? fmt::format("{:.6f}", in.latency_ms) : "";
-  rounds_->write(fmt::format("{},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{},{}\n", in.k,
-                             in.t, mse, core::disagreement(shifted), tau, in.active_links,
-                             round.ota, round.node_to_node, total_.ota, total_.node_to_node,
-                             hull, in.channel_events, latency));
+  rounds_->write(fmt::format("{},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{},{}\n", in.k, in.t,
+                             mse, core::disagreement(shifted), tau, in.active_links, round.ota,
+                             round.node_to_node, total_.ota, total_.node_to_node, hull,
+                             in.channel_events, latency));
   fmt::memory_buffer rows;
   for (std::size_t i = 0; i < in.agents.size(); ++i) {
     const AgentSample& a = in.agents[i];

@@ -44,8 +44,8 @@ enum class CommandStatus {
 
 struct CommandResult {
   CommandStatus status = CommandStatus::kNoChannel;
-  idl::ChannelCommandAckMsg ack;  ///< valid for kAccepted and kRefused
-  std::string issuer;             ///< the issuer the command went out under
+  idl::ChannelCommandAckMsg ack;     ///< valid for kAccepted and kRefused
+  std::string issuer;                ///< the issuer the command went out under
   idl::DeploymentId deployment = 0;  ///< the deployment it went to (or looked for)
   /// The channel services of other deployments seen on the domain (kNoChannel: one of them may
   /// be the one meant; kAmbiguous: every candidate), joined order.

@@ -1,13 +1,12 @@
 #include "runtime/process_options.h"
 
-#include <cctype>
-#include <cerrno>
-
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <array>
 #include <atomic>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -135,8 +134,8 @@ std::optional<double> number(const std::string& text) {
   char* end = nullptr;
   errno = 0;
   const double x = std::strtod(text.c_str(), &end);
-  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front())) != 0 ||
-      *end != '\0' || errno == ERANGE || !std::isfinite(x)) {
+  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front())) != 0 || *end != '\0' ||
+      errno == ERANGE || !std::isfinite(x)) {
     return std::nullopt;
   }
   return x;
@@ -161,8 +160,7 @@ std::string real_time_factor_error(const std::string& text) {
 
 void ClockOptions::add_to(CLI::App& app) {
   const auto seconds = [](const std::string& option) {
-    return CLI::Validator([option](std::string& v) { return seconds_error(option, v); },
-                          "SECONDS");
+    return CLI::Validator([option](std::string& v) { return seconds_error(option, v); }, "SECONDS");
   };
   app.add_option("--discovery-timeout", discovery_timeout_s,
                  "Seconds to wait for every process (default 30)")

@@ -21,7 +21,7 @@ struct ProcessOptions {
   std::optional<int> domain;
   std::string transport;           ///< empty: $OTAFORM_TRANSPORT or Fast DDS's default
   std::vector<std::string> peers;  ///< empty: $OTAFORM_PEERS (transport udp), else multicast
-  std::string security;            ///< DDS Security directory; empty: $OTAFORM_SECURITY_DIR, else none
+  std::string security;  ///< DDS Security directory; empty: $OTAFORM_SECURITY_DIR, else none
   /// --deployment-id: the deployment this process joins. Unset: derived from the scenario hash
   /// and the domain (idl::derived_deployment_id), what every hand-started process agrees on.
   std::optional<idl::DeploymentId> deployment_id;

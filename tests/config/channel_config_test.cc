@@ -115,11 +115,11 @@ TEST(ChannelConfig, ImpairmentsResolve) {
 }
 
 TEST(ChannelConfig, TimelineEventsAtRoundsAndTimesAreSortedByRound) {
-  const json timeline = json::array(
-      {{{"time", 0.45}, {"coefficients", {{"kind", "rayleigh"}}}},
-       {{"round", 2}, {"leave", {1, 3}}},
-       {{"round", 7}, {"join", {1}}, {"topology", {{"kind", "ring"}}}},
-       {{"round", 3}, {"impairments", {{"dropout", 0.1}}}}});
+  const json timeline =
+      json::array({{{"time", 0.45}, {"coefficients", {{"kind", "rayleigh"}}}},
+                   {{"round", 2}, {"leave", {1, 3}}},
+                   {{"round", 7}, {"join", {1}}, {"topology", {{"kind", "ring"}}}},
+                   {{"round", 3}, {"impairments", {{"dropout", 0.1}}}}});
   const auto events = channel_of({{"timeline", timeline}}).timeline;
   ASSERT_EQ(events.size(), 4u);
   EXPECT_EQ(events[0].round, 2);
@@ -140,15 +140,18 @@ TEST(ChannelConfig, TimelineEventsAtRoundsAndTimesAreSortedByRound) {
 
 TEST(ChannelConfig, ResolvedDocumentLoadsBackToTheSameSystemAndHash) {
   const json channel = {
-      {"topology", {{"kind", "switching"}, {"graphs", json::array({json::array({{0, 1}, {1, 2}}),
-                                                                  json::array({{2, 3}, {3, 0}})})}}},
+      {"topology",
+       {{"kind", "switching"},
+        {"graphs", json::array({json::array({{0, 1}, {1, 2}}), json::array({{2, 3}, {3, 0}})})}}},
       {"coefficients", {{"kind", "rician"}, {"k_factor", 2}}},
-      {"impairments", {{"outages", {{"p_good_bad", 0.1}, {"p_bad_good", 0.4}}},
-                       {"noise", {{"snr_db", 20}}}}},
-      {"timeline", json::array({{{"time", 0.3}, {"topology", {{"kind", "geometric"}, {"radius", 2}}},
-                                 {"coefficients", {{"kind", "path_loss"}}}},
-                                {{"round", 1}, {"leave", {2}}},
-                                {{"round", 4}, {"join", {2}}, {"impairments", {{"dropout", 0.2}}}}})}};
+      {"impairments",
+       {{"outages", {{"p_good_bad", 0.1}, {"p_bad_good", 0.4}}}, {"noise", {{"snr_db", 20}}}}},
+      {"timeline",
+       json::array({{{"time", 0.3},
+                     {"topology", {{"kind", "geometric"}, {"radius", 2}}},
+                     {"coefficients", {{"kind", "path_loss"}}}},
+                    {{"round", 1}, {"leave", {2}}},
+                    {{"round", 4}, {"join", {2}}, {"impairments", {{"dropout", 0.2}}}}})}};
   const core::Scenario original = parse_scenario(with_channel(channel), ".");
   const core::Scenario reloaded = parse_scenario(resolved_document(original), ".");
   ASSERT_EQ(reloaded.runs.size(), 1u);
@@ -204,12 +207,15 @@ TEST(ChannelConfigErrors, SwitchingGraphsMustUniteIntoAStronglyConnectedGraph) {
   EXPECT_THAT(channel_error({{"topology", {{"kind", "switching"}, {"graphs", graphs}}}}),
               HasSubstr("expected graphs whose union is strongly connected"));
   const json bad_id = json::array({json::array({{0, 9}}), json::array({{1, 2}})});
-  EXPECT_EQ(channel_error({{"topology", {{"kind", "switching"}, {"graphs", bad_id}}}}),
-            "base.channel.topology.graphs[0][0][1] = 9, expected an agent id in 0..3 (of 4 agents)");
-  EXPECT_THAT(channel_error({{"topology", {{"kind", "switching"}, {"period", 3},
-                                           {"graphs", json::array({json::array({{0, 1}}),
-                                                                   json::array({{1, 0}})})}}}}),
-              HasSubstr("base.channel.topology.period = 3, expected period = 2"));
+  EXPECT_EQ(
+      channel_error({{"topology", {{"kind", "switching"}, {"graphs", bad_id}}}}),
+      "base.channel.topology.graphs[0][0][1] = 9, expected an agent id in 0..3 (of 4 agents)");
+  EXPECT_THAT(
+      channel_error({{"topology",
+                      {{"kind", "switching"},
+                       {"period", 3},
+                       {"graphs", json::array({json::array({{0, 1}}), json::array({{1, 0}})})}}}}),
+      HasSubstr("base.channel.topology.period = 3, expected period = 2"));
 }
 
 TEST(ChannelConfigErrors, ImpairmentRangesAreChecked) {
@@ -223,9 +229,9 @@ TEST(ChannelConfigErrors, ImpairmentRangesAreChecked) {
 }
 
 TEST(ChannelConfigErrors, EventNeedsExactlyOneOfRoundAndTime) {
-  EXPECT_THAT(channel_error({{"timeline", json::array({{{"round", 1}, {"time", 0.1},
-                                                         {"leave", {0}}}})}}),
-              HasSubstr("base.channel.timeline[0] = "));
+  EXPECT_THAT(
+      channel_error({{"timeline", json::array({{{"round", 1}, {"time", 0.1}, {"leave", {0}}}})}}),
+      HasSubstr("base.channel.timeline[0] = "));
   EXPECT_THAT(channel_error({{"timeline", json::array({{{"leave", {0}}, {"join", {1}}}})}}),
               HasSubstr("expected exactly one of \"round\" and \"time\""));
 }
@@ -248,15 +254,16 @@ TEST(ChannelConfigErrors, EventWithNothingToDoIsRejected) {
 }
 
 TEST(ChannelConfigErrors, EventModelsAreCheckedLikeTheBaseChannel) {
-  EXPECT_EQ(channel_error({{"timeline", json::array({{{"round", 1},
-                                                       {"coefficients", {{"kind", "rician"}}}}})}}),
-            "base.channel.timeline[0].coefficients: missing required field 'k_factor'");
+  EXPECT_EQ(
+      channel_error(
+          {{"timeline", json::array({{{"round", 1}, {"coefficients", {{"kind", "rician"}}}}})}}),
+      "base.channel.timeline[0].coefficients: missing required field 'k_factor'");
 }
 
 TEST(ChannelConfig, ReadyScenariosLoad) {
-  for (const char* name : {"static.json", "rayleigh.json", "rician.json", "path_loss.json",
-                           "outages.json", "dropout.json", "slot_impairments.json",
-                           "switching.json", "timeline.json"}) {
+  for (const char* name :
+       {"static.json", "rayleigh.json", "rician.json", "path_loss.json", "outages.json",
+        "dropout.json", "slot_impairments.json", "switching.json", "timeline.json"}) {
     SCOPED_TRACE(name);
     EXPECT_NO_THROW(load_scenario(std::filesystem::path(OTAFORM_REPO_DIR) / "scenarios" / name));
   }

@@ -19,8 +19,8 @@ namespace {
 
 using nlohmann::json;
 using testing::error_of;
-using testing::TempDir;
 using ::testing::HasSubstr;
+using testing::TempDir;
 
 std::string parse_error(const std::string& text) {
   return error_of([&] { parse_json_text(text, "doc.json"); });
@@ -90,8 +90,7 @@ TEST(JsonFile, RefusesWhatIsNotARegularFileOrTooLarge) {
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
 
   EXPECT_THAT(error_of([&] { read_json_file(fifo); }), HasSubstr("expected a regular file"));
-  EXPECT_THAT(error_of([&] { read_json_file("/dev/zero"); }),
-              HasSubstr("expected a regular file"));
+  EXPECT_THAT(error_of([&] { read_json_file("/dev/zero"); }), HasSubstr("expected a regular file"));
   EXPECT_THAT(error_of([&] { read_json_file(dir.path()); }), HasSubstr("expected a regular file"));
   const auto big = dir.write("big.json", "[" + std::string(2000, ' ') + "]");
   EXPECT_THAT(error_of([&] { read_json_file(big, 1000); }),

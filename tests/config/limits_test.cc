@@ -46,18 +46,16 @@ TEST(Limits, IntegersAreCheckedAtTheirFullWidth) {
               HasSubstr("expected a round in 0..9"));
   EXPECT_THAT(error_with(timeline_event({{"round", 1}, {"leave", {4294967296ULL}}})),
               HasSubstr("timeline[0].leave[0] = 4294967296, expected an agent id in 0..3"));
-  EXPECT_THAT(
-      error_with(timeline_event({{"round", 1}, {"join", {4294967297ULL}}})),
-      HasSubstr("join[0] = 4294967297, expected an agent id in 0..3"));
+  EXPECT_THAT(error_with(timeline_event({{"round", 1}, {"join", {4294967297ULL}}})),
+              HasSubstr("join[0] = 4294967297, expected an agent id in 0..3"));
   EXPECT_THAT(error_with({{"channel",
                            {{"topology",
                              {{"kind", "switching"},
-                              {"graphs",
-                               {{{0, 1}, {1, 2}}, {{2, 3}, {4294967296ULL, 0}}}}}}}}}),
+                              {"graphs", {{{0, 1}, {1, 2}}, {{2, 3}, {4294967296ULL, 0}}}}}}}}}),
               HasSubstr("graphs[1][1][0] = 4294967296, expected an agent id in 0..3"));
-  EXPECT_THAT(error_with({{"channel",
-                           {{"topology", {{"kind", "switching"}, {"period", 4294967298ULL}}}}}}),
-              HasSubstr("period = 4294967298, expected an integer period"));
+  EXPECT_THAT(
+      error_with({{"channel", {{"topology", {{"kind", "switching"}, {"period", 4294967298ULL}}}}}}),
+      HasSubstr("period = 4294967298, expected an integer period"));
   json listed = explicit_scenario();
   listed["base"]["agents"][0]["id"] = 4294967298ULL;
   EXPECT_THAT(error_of([&] { parse_scenario(listed, "."); }),
@@ -106,13 +104,16 @@ TEST(Limits, TooManyRoundsOrStepsAreRefusedBeforeAnythingCountsThem) {
   EXPECT_THAT(error_with({{"timing", {{"T", {{"min", 0.1}, {"max", 0.2}}}, {"horizon", 1e308}}}}),
               HasSubstr("expected at most 10000000 rounds"));
   // dt = 1e-12: 1e11 steps per interval used to wrap around to one RK4 step.
-  EXPECT_THAT(error_with({{"integrator", {{"dt", 1e-12}}}}),
-              HasSubstr("base.integrator.dt = 1e-12, expected at most 10000000 steps per interval"));
-  EXPECT_THAT(error_with({{"timing", {{"T", 1.0}, {"horizon", 1e6}}}, {"integrator", {{"dt", 1e-6}}}}),
-              HasSubstr("expected at most 10000000000 integrator steps per agent and run"));
+  EXPECT_THAT(
+      error_with({{"integrator", {{"dt", 1e-12}}}}),
+      HasSubstr("base.integrator.dt = 1e-12, expected at most 10000000 steps per interval"));
+  EXPECT_THAT(
+      error_with({{"timing", {{"T", 1.0}, {"horizon", 1e6}}}, {"integrator", {{"dt", 1e-6}}}}),
+      HasSubstr("expected at most 10000000000 integrator steps per agent and run"));
   // At the limits: accepted.
-  EXPECT_EQ(error_with({{"timing", {{"T", 1.0}, {"horizon", 1e4}}}, {"integrator", {{"dt", 1e-6}}}}),
-            "<no error>");
+  EXPECT_EQ(
+      error_with({{"timing", {{"T", 1.0}, {"horizon", 1e4}}}, {"integrator", {{"dt", 1e-6}}}}),
+      "<no error>");
 }
 
 TEST(Limits, AnErdosRenyiPThatPracticallyNeverConnectsIsRefused) {

@@ -79,8 +79,9 @@ TEST(TraceLoader, RejectsACountBeyondTheLargestSwarm) {
   json doc = two_round_trace();
   doc["n"] = 4294967297;  // 2^32 + 1: read as an int it would be 1
 
-  EXPECT_EQ(error_of([&] { parse_trace(doc, "t.json"); }),
-            "t.json: n = 4294967297, expected an integer agent count 1 <= n <= 2048 (docs/limits.md)");
+  EXPECT_EQ(
+      error_of([&] { parse_trace(doc, "t.json"); }),
+      "t.json: n = 4294967297, expected an integer agent count 1 <= n <= 2048 (docs/limits.md)");
 }
 
 TEST(TraceLoader, ChecksEveryRowBeforeAllocatingTheMatrix) {

@@ -212,9 +212,9 @@ TEST(ChannelRound, CountsTheTimelineEventsOfTheRound) {
   EXPECT_EQ(out.channel_events, 0);
   channel.run(3, in, out);
   EXPECT_EQ(out.channel_events, 2);
-  EXPECT_EQ(out.transmitted[1], 0);        // out of the channel: no transmission
-  EXPECT_FALSE(out.aggregates[1].valid);   // and no reception
-  EXPECT_EQ(out.present_count, kN);        // although its broadcast was there
+  EXPECT_EQ(out.transmitted[1], 0);       // out of the channel: no transmission
+  EXPECT_FALSE(out.aggregates[1].valid);  // and no reception
+  EXPECT_EQ(out.present_count, kN);       // although its broadcast was there
 }
 
 TEST(ChannelRound, AResetChangesTheRoundsFromItsEventOnOnly) {

@@ -33,13 +33,13 @@ TEST(ShmCleanup, FindsOnlyFastDdsFilesWrittenSinceThatNoProcessHolds) {
   fs::last_write_time(dir / "fastrtps_0123456789abcdef",
                       fs::file_time_type::clock::now() - std::chrono::hours(1));
   const auto since = fs::file_time_type::clock::now() - std::chrono::seconds(1);
-  touch("fastrtps_fedcba9876543210");      // abandoned
-  touch("fastrtps_fedcba9876543210_el");   // abandoned
+  touch("fastrtps_fedcba9876543210");          // abandoned
+  touch("fastrtps_fedcba9876543210_el");       // abandoned
   touch("fast_datasharing_01.0f.aa_0.0.3.4");  // abandoned
-  touch("sem.fastrtps_port7410_mutex");    // abandoned
-  touch("fastrtps_port7411");              // open below
-  touch("fastrtps_port7412");              // mapped below
-  touch("not_fast_dds");                   // someone else's
+  touch("sem.fastrtps_port7410_mutex");        // abandoned
+  touch("fastrtps_port7411");                  // open below
+  touch("fastrtps_port7412");                  // mapped below
+  touch("not_fast_dds");                       // someone else's
   const int fd = ::open((dir / "fastrtps_port7411").c_str(), O_RDONLY);
   ASSERT_GE(fd, 0);
   const int mapped_fd = ::open((dir / "fastrtps_port7412").c_str(), O_RDONLY);
@@ -50,10 +50,9 @@ TEST(ShmCleanup, FindsOnlyFastDdsFilesWrittenSinceThatNoProcessHolds) {
 
   const auto found = names(abandoned_shm_files(since, dir));
 
-  EXPECT_EQ(found, (std::vector<std::string>{"fast_datasharing_01.0f.aa_0.0.3.4",
-                                             "fastrtps_fedcba9876543210",
-                                             "fastrtps_fedcba9876543210_el",
-                                             "sem.fastrtps_port7410_mutex"}));
+  EXPECT_EQ(found, (std::vector<std::string>{
+                       "fast_datasharing_01.0f.aa_0.0.3.4", "fastrtps_fedcba9876543210",
+                       "fastrtps_fedcba9876543210_el", "sem.fastrtps_port7410_mutex"}));
   EXPECT_EQ(remove_abandoned_shm_files(since, dir), 4);
   EXPECT_TRUE(fs::exists(dir / "fastrtps_port7411"));
   EXPECT_TRUE(fs::exists(dir / "fastrtps_port7412"));

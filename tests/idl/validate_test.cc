@@ -1,11 +1,11 @@
 /// The receive-side checks of idl/validate.h: each rejection names the field, what arrived and
 /// what was expected; current and future rounds pass, older ones are stale.
 
+#include "idl/validate.h"
+
 #include <gtest/gtest.h>
 
 #include <limits>
-
-#include "idl/validate.h"
 
 namespace idl = otaform::idl;
 

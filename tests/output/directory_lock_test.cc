@@ -64,8 +64,9 @@ TEST(DirectoryLock, ASecondWriterIsRefusedNamingTheFirstAndTheLockGoesWithItsHol
   kill_and_reap(holder);
   const DirectoryLock after(dir, "otaform sim");
   EXPECT_FALSE(after.shared_with_parent());
-  EXPECT_EQ(testing::slurp(dir / ".otaform.lock").rfind(std::to_string(::getpid()) + " otaform sim ", 0),
-            0u);
+  EXPECT_EQ(
+      testing::slurp(dir / ".otaform.lock").rfind(std::to_string(::getpid()) + " otaform sim ", 0),
+      0u);
 }
 
 TEST(DirectoryLock, AChildOfTheHolderSharesItsLock) {

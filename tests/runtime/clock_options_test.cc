@@ -51,7 +51,7 @@ TEST(ClockOptions, TheCommandLineTakesThemChecked) {
   CLI::App app;
   ClockOptions clock;
   clock.add_to(app);
-  std::vector<std::string> args = {"--real-time-factor", "10", "--round-timeout", "2.5",
+  std::vector<std::string> args = {"--real-time-factor",  "10", "--round-timeout", "2.5",
                                    "--discovery-timeout", "60"};
   std::reverse(args.begin(), args.end());  // CLI11 takes the arguments back to front
 

@@ -68,9 +68,8 @@ void expect_full_disk_reported(int code, const std::string& output, const fs::pa
   EXPECT_NE(output.find("cannot write " + disk.string()), std::string::npos)
       << "the message names no file on the full disk:\n"
       << output;
-  EXPECT_EQ(output.find("wrote " + disk.string()), std::string::npos)
-      << "claims success:\n"
-      << output;
+  EXPECT_EQ(output.find("wrote " + disk.string()), std::string::npos) << "claims success:\n"
+                                                                      << output;
 }
 
 TEST(FullDisk, SimEndsWithAnErrorNamingTheFile) {
@@ -91,9 +90,9 @@ TEST(FullDisk, ADeploymentEndsWithAnErrorNamingTheFile) {
   if (!disk.mounted()) GTEST_SKIP() << disk.why();
   const fs::path out = disk.path() / "out";
 
-  Child run({kBin + "/otaform", "run", kPaper, "--out", out.string(), "--no-plots", "--domain",
-             "180"},
-            disk.scratch() / "run.log");
+  Child run(
+      {kBin + "/otaform", "run", kPaper, "--out", out.string(), "--no-plots", "--domain", "180"},
+      disk.scratch() / "run.log");
   const int code = run.wait(std::chrono::seconds(90));
 
   expect_full_disk_reported(code, run.output(), disk.path());

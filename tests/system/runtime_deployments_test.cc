@@ -203,8 +203,9 @@ TEST(Deployments, ASecondRunIntoARunningDeploymentsOutputDirectoryIsRefusedBefor
   auto a = launch("run", kInject, out, kDomain, {"--real-time-factor", "2"});
   ASSERT_TRUE(wait_for_rows(*a, out, "default", 10)) << a->output();
   const std::string a_record = read_text(out / "deployment.json");
-  const std::string in_use = "output directory " + out.string() + " is in use by otaform run (pid " +
-                             std::to_string(a->pid()) + "), started ";
+  const std::string in_use = "output directory " + out.string() +
+                             " is in use by otaform run (pid " + std::to_string(a->pid()) +
+                             "), started ";
   // Another domain, so only the directory is shared; and the simulator.
   auto b = launch("run", kInject, out, kDomain + 1);
   EXPECT_EQ(b->wait(milliseconds(20000)), 3) << b->output();

@@ -79,12 +79,12 @@ TEST(RuntimeSecurity, ASecuredDeploymentMatchesTheSimulatorAndShutsOutstrangers)
                "--seconds", "8", "--transport", "shm", "--deployment-id", kDeployment},
               dir.path() / "rogue.log");
   const fs::path out = dir.path() / "run";
-  ASSERT_EQ(run_to_completion({kBin + "/otaform", "run", scenario, "--out", out.string(),
-                               "--no-plots", "--domain", std::to_string(kDomain), "--security",
-                               sec.string(), "--discovery-timeout", "30", "--deployment-id",
-                               kDeployment},
-                              dir.path() / "run.log", milliseconds(90000)),
-            0)
+  ASSERT_EQ(
+      run_to_completion({kBin + "/otaform", "run", scenario, "--out", out.string(), "--no-plots",
+                         "--domain", std::to_string(kDomain), "--security", sec.string(),
+                         "--discovery-timeout", "30", "--deployment-id", kDeployment},
+                        dir.path() / "run.log", milliseconds(90000)),
+      0)
       << read_text(dir.path() / "run.log");
   expect_same_agents(dir.path() / "sim", out, {"fixed", "random"});
   EXPECT_EQ(rogue.wait(milliseconds(20000)), 0) << rogue.output();
@@ -105,12 +105,12 @@ TEST(RuntimeSecurity, AnAuthenticatedAgentCannotSpeakForAnother) {
                "agent-1", "--impersonate", "2", "--deployment-id", kDeployment},
               dir.path() / "rogue.log");
   const fs::path out = dir.path() / "run";
-  ASSERT_EQ(run_to_completion({kBin + "/otaform", "run", scenario, "--out", out.string(),
-                               "--no-plots", "--domain", std::to_string(kDomain), "--security",
-                               sec.string(), "--discovery-timeout", "30", "--deployment-id",
-                               kDeployment},
-                              dir.path() / "run.log", milliseconds(90000)),
-            0)
+  ASSERT_EQ(
+      run_to_completion({kBin + "/otaform", "run", scenario, "--out", out.string(), "--no-plots",
+                         "--domain", std::to_string(kDomain), "--security", sec.string(),
+                         "--discovery-timeout", "30", "--deployment-id", kDeployment},
+                        dir.path() / "run.log", milliseconds(90000)),
+      0)
       << read_text(dir.path() / "run.log");
   EXPECT_EQ(rogue.wait(milliseconds(20000)), 0) << rogue.output();
   // It was heard (it followed the clock and the channel got its samples) ...

@@ -493,7 +493,8 @@ TEST(RuntimeLauncher, NothingLeftAfterSigint) {
   const int rc = launcher.wait(milliseconds(10000));
   EXPECT_EQ(rc, 130) << launcher.output();
   expect_nothing_left(run, kDomain, since);
-  expect_failure_record(dir.path() / "out", "interrupted", "otaform run", "interrupted by signal 2");
+  expect_failure_record(dir.path() / "out", "interrupted", "otaform run",
+                        "interrupted by signal 2");
 }
 
 // --- bad scenario ---------------------------------------------------------------------------
