@@ -22,6 +22,14 @@ SlotVector FormationAgent::broadcast() const {
   return s;
 }
 
+void FormationAgent::jump(const Vec2& zeta) {
+  reference_ = displacement_ + zeta;
+  const Vec2 p = position();
+  const double scale = 1.0 + displacement_.lpNorm<Eigen::Infinity>() +
+                       zeta.lpNorm<Eigen::Infinity>() + p.lpNorm<Eigen::Infinity>();
+  if ((reference_ - p).lpNorm<Eigen::Infinity>() <= kReferenceRoundOff * scale) reference_ = p;
+}
+
 void FormationAgent::flow(double t0, double t1) {
   integrate(*system_, reference_, t0, t1, integrator_, x_);
 }

@@ -12,6 +12,10 @@
 
 namespace otaform::core {
 
+/// |r - p| (max norm) at or below this times (1 + |d| + |zeta| + |p|) is round-off: r = p.
+/// 16 ulps of the largest magnitude in r = d + (h p~) / h, p~ = p - d (each step rounds once).
+inline constexpr double kReferenceRoundOff = 16.0 * 2.220446049250313e-16;
+
 class FormationAgent {
  public:
   FormationAgent(const AgentSpec& spec, const IntegratorSpec& integrator);
@@ -29,8 +33,12 @@ class FormationAgent {
   Vec2 shifted_position() const { return position() - displacement_; }
   /// Slot amplitudes of this agent's broadcast: [p~_x, p~_y, 1] (1 in the normalization slot).
   SlotVector broadcast() const;
-  /// r_i,k+ = d_i + zeta_i,k.
-  void jump(const Vec2& zeta) { reference_ = displacement_ + zeta; }
+  /// r_i,k+ = d_i + zeta_i,k, except that a reference equal to the agent's position up to the
+  /// round-off of computing it is its position exactly (kReferenceRoundOff): a receiver that heard
+  /// only itself gets zeta = (h p~) / h and d + zeta = p within a few ulps, and a headway-law
+  /// platform (unicycle, differential drive, car-like) must then rest, not turn at O(gamma/kappa)
+  /// rad/s in a direction set by the round-off (docs/design.md, "At the reference").
+  void jump(const Vec2& zeta);
   /// Takes round k's aggregate: jumps when it is valid, else holds the reference (nothing
   /// arrived, or the normalization slot summed to 0). Returns whether it jumped.
   bool receive(const Aggregate& aggregate) {

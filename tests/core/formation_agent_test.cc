@@ -3,6 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <type_traits>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "core/dynamics_models.h"
+#include "core/wmac.h"
 
 namespace otaform::core {
 namespace {
@@ -113,6 +120,72 @@ TEST(FormationAgent, BuildsTheSystemItsSpecNames) {
   EXPECT_EQ(agent.system().name(), "unicycle");
   EXPECT_EQ(agent.state().size(), 3);
   EXPECT_EQ(agent.heading(), 0.3);
+}
+
+template <class P, class = void>
+struct HasHeadwayLaw : std::false_type {};
+template <class P>
+struct HasHeadwayLaw<P, std::void_t<decltype(std::declval<P&>().law)>> : std::true_type {};
+
+/// An agent of platform `params` (defaults, with the headway law's mu != 0 where it has one) at
+/// an awkward pose, hearing only itself through fading h (its partner is silent this round):
+/// zeta = (h p~) / h is p~ up to round-off, and the agent must rest exactly for a whole period.
+template <class Params>
+void expect_rest_when_it_hears_only_itself(double h) {
+  AgentSpec spec;
+  spec.id = 0;
+  spec.displacement = Vec2(5.1, -2.9);
+  spec.position = Vec2(1.3, 0.7);
+  spec.heading = 0.4;
+  Params params{};
+  if constexpr (HasHeadwayLaw<Params>::value) params.law.mu = 0.5;
+  spec.dynamics = params;
+  FormationAgent agent(spec, IntegratorSpec{});
+  AgentSpec partner = spec;
+  partner.id = 1;
+  partner.position = Vec2(-3.0, 4.0);
+  const FormationAgent other(partner, IntegratorSpec{});
+  ChannelRealisation channel;
+  Matrix xi(2, 2);
+  xi << h, 0.8, 0.6, 1.0;
+  channel.set_all_slots(xi);
+  std::vector<Aggregate> out;
+  superpose(channel, {agent.broadcast(), other.broadcast()}, {1, 0}, out);
+  ASSERT_TRUE(out[0].valid);
+  ASSERT_EQ(out[0].contributors, 1);
+  const Vec2 p = agent.position();
+  const double heading = agent.heading();
+
+  ASSERT_TRUE(agent.receive(out[0]));
+  agent.flow(0.0, 1.0);
+
+  EXPECT_EQ(agent.reference(), p) << "h = " << h;
+  EXPECT_EQ(agent.position(), p) << "h = " << h;
+  EXPECT_EQ(agent.heading(), heading) << "h = " << h << ": it turned in place";
+}
+
+template <std::size_t... I>
+void expect_every_platform_rests(double h, std::index_sequence<I...>) {
+  (expect_rest_when_it_hears_only_itself<std::variant_alternative_t<I, DynamicsSpec>>(h), ...);
+}
+
+TEST(FormationAgent, EveryPlatformRestsWhenItHearsOnlyItself) {
+  // Every entry of the dynamics table: a new platform is covered without touching this test.
+  for (const double h : {0.37, 1.9, 0.113, 3.0e-3, 7.77}) {
+    expect_every_platform_rests(h, std::make_index_sequence<std::variant_size_v<DynamicsSpec>>());
+  }
+}
+
+TEST(FormationAgent, AReferenceBeyondRoundOffIsKeptAsComputed) {
+  // 1e-9 m away is a real target, not round-off: the jump keeps it and the agent moves.
+  FormationAgent agent(single_integrator_agent(1.0), IntegratorSpec{});
+  const Vec2 zeta = agent.shifted_position() + Vec2(1e-9, 0.0);
+
+  agent.jump(zeta);
+  agent.flow(0.0, 1.0);
+
+  EXPECT_EQ(agent.reference(), agent.displacement() + zeta);
+  EXPECT_NE(agent.position(), Vec2(1.0, 2.0));
 }
 
 }  // namespace
