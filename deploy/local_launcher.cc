@@ -236,9 +236,18 @@ int after_orchestrator(std::vector<Child>& children, int result, const std::file
 /// host without it: until every process has exited 0 (its "shutdown" reached them all). Either
 /// way kExitFailed as soon as a process fails, kExitInterrupted on SIGINT / SIGTERM.
 int supervise(std::vector<Child>& children, bool orchestrator_here,
-              const std::filesystem::path& logs, const char* tag, Failure& failure) {
+              const std::filesystem::path& logs, const char* tag, Failure& failure,
+              ShmFootprint& footprint) {
+  auto next_look = std::chrono::steady_clock::now();
   for (;;) {
     reap(children);
+    if (const auto now = std::chrono::steady_clock::now(); now >= next_look) {
+      // What the deployment holds in /dev/shm, to clean up after a kill or a crash.
+      for (const Child& c : children) {
+        if (!c.exited) footprint.observe(c.pid);
+      }
+      next_look = now + std::chrono::milliseconds(250);
+    }
     if (const int sig = g_signal.load(); sig != 0) {
       spdlog::warn("{}: interrupted; stopping {} processes", tag, children.size());
       failure = {std::string("otaform ") + tag,
@@ -444,13 +453,15 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
         spawn(argv_of("otaform-agent", {"--id", std::to_string(i)}), children.back().log, tag);
   }
   Failure failure;
-  const int result = supervise(children, opt.roles.orchestrator(), logs, tag, failure);
+  ShmFootprint footprint(domain);
+  const int result =
+      supervise(children, opt.roles.orchestrator(), logs, tag, failure, footprint);
   if (result != runtime::kExitOk && opt.roles.orchestrator() && !failure.reason.empty()) {
     record_failure(opt.out_dir, scenario, failure, result == runtime::kExitInterrupted);
   }
   // Every child has exited (supervise reaps them all on every path): what a killed or crashed one
-  // left in /dev/shm is no one's any more.
-  if (const int removed = remove_abandoned_shm_files(started); removed > 0) {
+  // left in /dev/shm is no one's any more (and only the deployment's own is touched).
+  if (const int removed = remove_abandoned_shm_files(footprint, started); removed > 0) {
     spdlog::info("{}: removed {} shared-memory file(s) left in /dev/shm by exited processes", tag,
                  removed);
   }

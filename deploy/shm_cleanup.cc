@@ -4,6 +4,7 @@
 #include <set>
 #include <string>
 #include <system_error>
+#include <utility>
 
 namespace otaform::deploy {
 namespace {
@@ -17,47 +18,89 @@ bool fast_dds_file(const std::string& name) {
   return false;
 }
 
-/// Every file under `dir` that some live process has open (fd) or mapped (maps).
+/// The files under `dir` that process directory `proc` (/proc/<pid>) has open (fd) or mapped
+/// (maps), added to `out`.
+void files_held_by(const fs::path& proc, const fs::path& dir, std::set<fs::path>& out) {
+  const std::string prefix = dir.string() + "/";
+  std::ifstream maps(proc / "maps");
+  for (std::string line; std::getline(maps, line);) {
+    const auto at = line.find(prefix);
+    if (at == std::string::npos) continue;
+    std::string file = line.substr(at);
+    if (const auto deleted = file.find(" (deleted)"); deleted != std::string::npos) {
+      file.resize(deleted);
+    }
+    out.insert(file);
+  }
+  std::error_code fd_ec;
+  for (const auto& fd : fs::directory_iterator(proc / "fd", fd_ec)) {
+    std::error_code link_ec;
+    const fs::path target = fs::read_symlink(fd.path(), link_ec);
+    if (!link_ec && target.string().rfind(prefix, 0) == 0) out.insert(target);
+  }
+}
+
+/// Every file under `dir` that some live process has open or mapped.
 std::set<fs::path> files_in_use(const fs::path& dir) {
   std::set<fs::path> used;
-  const std::string prefix = dir.string() + "/";
   std::error_code ec;
   for (const auto& proc : fs::directory_iterator("/proc", ec)) {
     const std::string pid = proc.path().filename().string();
     if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream maps(proc.path() / "maps");
-    for (std::string line; std::getline(maps, line);) {
-      const auto at = line.find(prefix);
-      if (at == std::string::npos) continue;
-      std::string file = line.substr(at);
-      if (const auto deleted = file.find(" (deleted)"); deleted != std::string::npos) {
-        file.resize(deleted);
-      }
-      used.insert(file);
-    }
-    std::error_code fd_ec;
-    for (const auto& fd : fs::directory_iterator(proc.path() / "fd", fd_ec)) {
-      std::error_code link_ec;
-      const fs::path target = fs::read_symlink(fd.path(), link_ec);
-      if (!link_ec && target.string().rfind(prefix, 0) == 0) used.insert(target);
-    }
+    files_held_by(proc.path(), dir, used);
   }
   return used;
 }
 
+/// The port P of "fastrtps_port<P>", "fastrtps_port<P>_el", "fastrtps_port<P>_sl" or
+/// "sem.fastrtps_port<P>_mutex"; -1 for any other name.
+long port_of(const std::string& name) {
+  std::string rest;
+  for (const char* prefix : {"fastrtps_port", "sem.fastrtps_port"}) {
+    if (name.rfind(prefix, 0) == 0) rest = name.substr(std::string(prefix).size());
+  }
+  const auto digits = rest.find_first_not_of("0123456789");
+  if (digits == 0 || rest.empty()) return -1;
+  const std::string tail = digits == std::string::npos ? "" : rest.substr(digits);
+  if (!tail.empty() && tail != "_el" && tail != "_sl" && tail != "_mutex") return -1;
+  if (rest.size() - tail.size() > 6) return -1;
+  return std::stol(rest.substr(0, rest.size() - tail.size()));
+}
+
 }  // namespace
 
-std::vector<fs::path> abandoned_shm_files(fs::file_time_type since, const fs::path& dir) {
+ShmFootprint::ShmFootprint(int domain, fs::path dir) : domain_(domain), dir_(std::move(dir)) {}
+
+void ShmFootprint::observe(pid_t pid) {
+  std::set<fs::path> held;
+  files_held_by(fs::path("/proc") / std::to_string(pid), dir_, held);
+  for (const fs::path& file : held) {
+    if (fast_dds_file(file.filename().string())) observed_.insert(file);
+  }
+}
+
+bool ShmFootprint::owns(const fs::path& file) const {
+  if (observed_.count(file) != 0) return true;
+  // Fast DDS's ports of domain d: 7400 + 250 d + offsets below 250 (participant ids included).
+  const long port = port_of(file.filename().string());
+  const long first = 7400L + 250L * domain_;
+  return port >= first && port < first + 250;
+}
+
+std::vector<fs::path> abandoned_shm_files(const ShmFootprint& footprint,
+                                          fs::file_time_type since) {
   std::vector<fs::path> candidates;
   std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    if (!fast_dds_file(entry.path().filename().string())) continue;
+  for (const auto& entry : fs::directory_iterator(footprint.dir(), ec)) {
+    if (!fast_dds_file(entry.path().filename().string()) || !footprint.owns(entry.path())) {
+      continue;
+    }
     std::error_code time_ec;
     const auto written = fs::last_write_time(entry.path(), time_ec);
     if (!time_ec && written >= since) candidates.push_back(entry.path());
   }
   if (candidates.empty()) return candidates;
-  const std::set<fs::path> used = files_in_use(dir);
+  const std::set<fs::path> used = files_in_use(footprint.dir());
   std::vector<fs::path> abandoned;
   for (const fs::path& file : candidates) {
     if (used.count(file) == 0) abandoned.push_back(file);
@@ -65,9 +108,9 @@ std::vector<fs::path> abandoned_shm_files(fs::file_time_type since, const fs::pa
   return abandoned;
 }
 
-int remove_abandoned_shm_files(fs::file_time_type since, const fs::path& dir) {
+int remove_abandoned_shm_files(const ShmFootprint& footprint, fs::file_time_type since) {
   int removed = 0;
-  for (const fs::path& file : abandoned_shm_files(since, dir)) {
+  for (const fs::path& file : abandoned_shm_files(footprint, since)) {
     std::error_code ec;
     removed += fs::remove(file, ec) ? 1 : 0;
   }

@@ -1,25 +1,57 @@
 #pragma once
 /// Fast DDS's shared-memory transport keeps its segments, ports and their locks as files in
 /// /dev/shm; a process that dies without leaving the domain (kill -9, a crash, an abort) leaves
-/// them behind (14-22 files per fault, measured). The launcher knows when its deployment started:
-/// after its processes are gone it removes the Fast DDS files that changed since then and that no
-/// live process has open or mapped (what `fastdds shm clean` does, also for data-sharing segments
-/// and port files without a lock file).
+/// them behind (14-22 files per fault, measured). The launcher removes what its own deployment
+/// left, and nothing of anybody else's (another deployment on this machine may be running, or
+/// crashing, at the same time):
+///   - the files its processes were seen holding while they ran (ShmFootprint::observe, every
+///     250 ms of the launcher's supervision: segments are named at random, so seeing them held is
+///     the only way to know whose they are), and
+///   - the port files of its DDS domain (fastrtps_port<P>, P in 7400 + 250 d .. + 249: Fast DDS's
+///     port formula),
+/// that changed since the launch and that no live process has open or mapped (what `fastdds shm
+/// clean` does, also for data-sharing segments and port files without a lock file).
+///
+///   ShmFootprint footprint(domain);
+///   while (running) footprint.observe(child_pid);
+///   remove_abandoned_shm_files(footprint, started);
+
+#include <sys/types.h>
 
 #include <chrono>
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
 namespace otaform::deploy {
 
-/// Fast DDS's files in `dir` (fastrtps_*, fast_datasharing_*, sem.fastrtps_*) modified at or
-/// after `since` that no live process has open or mapped.
-std::vector<std::filesystem::path> abandoned_shm_files(
-    std::filesystem::file_time_type since, const std::filesystem::path& dir = "/dev/shm");
+/// The files in /dev/shm (or `dir`) that belong to one deployment on DDS domain `domain`.
+class ShmFootprint {
+ public:
+  explicit ShmFootprint(int domain, std::filesystem::path dir = "/dev/shm");
 
-/// Removes abandoned_shm_files(since, dir); returns how many were removed.
-int remove_abandoned_shm_files(std::filesystem::file_time_type since,
-                               const std::filesystem::path& dir = "/dev/shm");
+  /// Adds the Fast DDS files that process `pid` has open or mapped now (none if it is gone).
+  void observe(pid_t pid);
+  /// A file seen held by one of the deployment's processes, or a port file of its domain.
+  bool owns(const std::filesystem::path& file) const;
+
+  const std::filesystem::path& dir() const { return dir_; }
+  const std::set<std::filesystem::path>& observed() const { return observed_; }
+
+ private:
+  int domain_;
+  std::filesystem::path dir_;
+  std::set<std::filesystem::path> observed_;
+};
+
+/// Fast DDS's files in footprint.dir() (fastrtps_*, fast_datasharing_*, sem.fastrtps_*) that the
+/// footprint owns, modified at or after `since`, that no live process has open or mapped.
+std::vector<std::filesystem::path> abandoned_shm_files(const ShmFootprint& footprint,
+                                                       std::filesystem::file_time_type since);
+
+/// Removes abandoned_shm_files(footprint, since); returns how many were removed.
+int remove_abandoned_shm_files(const ShmFootprint& footprint,
+                               std::filesystem::file_time_type since);
 
 }  // namespace otaform::deploy

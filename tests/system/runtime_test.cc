@@ -350,17 +350,16 @@ TEST(RuntimeHandshake, MissingAgentRefused) {
 
 // --- 5. the launcher leaves nothing behind --------------------------------------------------
 
-/// Fast DDS files in /dev/shm written since `since` that no live process holds: what a
-/// deployment that ended left behind. Another test's deployment that lost a process a moment ago
-/// may have some until its launcher removes them: wait a few seconds for those to go.
-std::string abandoned_shm(fs::file_time_type since) {
-  const auto deadline = Clock::now() + milliseconds(5000);
-  for (;;) {
-    std::string text;
-    for (const auto& f : otaform::deploy::abandoned_shm_files(since)) text += f.string() + "\n";
-    if (text.empty() || Clock::now() > deadline) return text;
-    std::this_thread::sleep_for(milliseconds(100));
+/// The Fast DDS files in /dev/shm of the deployment whose processes `footprint` watched (and the
+/// port files of its domain), written since `since`, that no live process holds: what it left
+/// behind. Other tests' deployments, running or crashing beside it, are not in its footprint.
+std::string abandoned_shm(const otaform::deploy::ShmFootprint& footprint,
+                          fs::file_time_type since) {
+  std::string text;
+  for (const auto& f : otaform::deploy::abandoned_shm_files(footprint, since)) {
+    text += f.string() + "\n";
   }
+  return text;
 }
 
 TEST(RuntimeLauncher, NothingLeftAfterSuccess) {
@@ -370,9 +369,13 @@ TEST(RuntimeLauncher, NothingLeftAfterSuccess) {
   Child launcher(common_run_args("runtime_short.json", dir.path() / "out", kDomain),
                  dir.path() / "launcher.log");
   std::set<pid_t> seen;
+  otaform::deploy::ShmFootprint footprint(kDomain);
   const auto deadline = Clock::now() + milliseconds(20000);
   while (launcher.running() && Clock::now() < deadline) {
-    for (const auto& p : children_of(launcher.pid())) seen.insert(p.pid);
+    for (const auto& p : children_of(launcher.pid())) {
+      seen.insert(p.pid);
+      footprint.observe(p.pid);
+    }
     std::this_thread::sleep_for(milliseconds(20));
   }
   const pid_t pid = launcher.pid();
@@ -380,7 +383,8 @@ TEST(RuntimeLauncher, NothingLeftAfterSuccess) {
   const auto left = wait_no_leftovers(pid, kDomain, milliseconds(1000));
   EXPECT_TRUE(left.empty()) << describe(left);
   EXPECT_TRUE(still_alive(seen).empty());
-  EXPECT_EQ(abandoned_shm(since), "");
+  EXPECT_FALSE(footprint.observed().empty()) << "the deployment was never seen holding a file";
+  EXPECT_EQ(abandoned_shm(footprint, since), "");
 }
 
 /// The long-horizon scenario under `otaform run` with all 6 children seen and rounds flowing.
@@ -389,17 +393,20 @@ struct LongRun {
   std::vector<ProcInfo> kids;
   std::set<pid_t> seen;
   fs::path rounds;
+  otaform::deploy::ShmFootprint footprint;  ///< what the kids hold in /dev/shm once rounds flow
 
   LongRun(const TempDir& dir, int domain)
       : launcher(common_run_args("runtime_long.json", dir.path() / "out", domain),
                  dir.path() / "launcher.log"),
         kids(wait_children(launcher.pid(), 6, milliseconds(5000))),
-        rounds(dir.path() / "out" / "default" / "rounds.csv") {
+        rounds(dir.path() / "out" / "default" / "rounds.csv"),
+        footprint(domain) {
     for (const auto& p : kids) seen.insert(p.pid);
     const auto started = Clock::now() + milliseconds(8000);
     while (Clock::now() < started && (!fs::exists(rounds) || fs::file_size(rounds) < 2000)) {
       std::this_thread::sleep_for(milliseconds(50));
     }
+    for (const auto& p : kids) footprint.observe(p.pid);
   }
 };
 
@@ -429,7 +436,8 @@ void expect_nothing_left(LongRun& run, int domain, fs::file_time_type since) {
   const auto left = wait_no_leftovers(run.launcher.pid(), domain, milliseconds(1000));
   EXPECT_TRUE(left.empty()) << describe(left);
   EXPECT_TRUE(still_alive(run.seen).empty());
-  EXPECT_EQ(abandoned_shm(since), "");
+  EXPECT_FALSE(run.footprint.observed().empty()) << "the deployment was never seen holding a file";
+  EXPECT_EQ(abandoned_shm(run.footprint, since), "");
 }
 
 TEST(RuntimeLauncher, NothingLeftAfterAgentKilled) {
