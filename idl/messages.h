@@ -103,6 +103,10 @@ struct ChannelReportMsg {
 inline constexpr const char* kRoleAgent = "agent";
 inline constexpr const char* kRoleChannel = "channel";
 inline constexpr const char* kRoleOrchestrator = "orchestrator";
+/// `otaform inject`'s participants (runtime/channel_command_client.h): passers-by, not a
+/// deployment's processes; its scout, which looks for the deployment to talk to, has an id of
+/// its own and is not another deployment either.
+inline constexpr const char* kRoleInject = "inject";
 
 /// Hello / status of a process. name is the key (unique per process, e.g. "agent-3");
 /// id = agent id, -1 for the channel and the orchestrator; state e.g. "ready", "failed", "done".

@@ -199,6 +199,9 @@ class PeerBoard : public dds::DomainParticipantListener {
       }
       return;
     }
+    // An inject client's scout has an id of its own (it looks for the deployment to talk to):
+    // a passer-by, not another deployment on the domain.
+    if (peer.role == kRoleInject) return;
     ++foreign_participants_;
     const bool fresh = std::none_of(foreign_.begin(), foreign_.end(), [&](const PeerIdentity& p) {
       return p.deployment == peer.deployment;

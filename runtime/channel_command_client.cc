@@ -20,7 +20,7 @@ idl::ParticipantOptions client_options(const CommandRequest& req, const std::str
                                        idl::DeploymentId deployment) {
   idl::ParticipantOptions options;
   options.name = issuer;
-  options.role = "inject";
+  options.role = idl::kRoleInject;
   options.domain = req.domain;
   options.transport = req.transport;
   options.deployment = deployment;

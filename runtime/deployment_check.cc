@@ -70,7 +70,7 @@ std::optional<Refusal> orchestrator_refusal(const PeerIdentity& self,
   }
   std::map<std::string, std::vector<PeerIdentity>> by_name;
   for (const PeerIdentity& p : in_join_order(peers)) {
-    if (p.deployment == self.deployment && p.role != "inject") by_name[p.name].push_back(p);
+    if (p.deployment == self.deployment && p.role != idl::kRoleInject) by_name[p.name].push_back(p);
   }
   std::string duplicates;
   for (const auto& [name, claimants] : by_name) {
@@ -99,7 +99,7 @@ std::vector<PeerIdentity> namesakes_elsewhere(const PeerIdentity& self,
                                               const std::vector<std::string>& missing) {
   std::vector<PeerIdentity> found;
   for (const PeerIdentity& p : in_join_order(peers)) {
-    if (p.deployment == self.deployment || p.role == "inject") continue;
+    if (p.deployment == self.deployment || p.role == idl::kRoleInject) continue;
     if (std::find(missing.begin(), missing.end(), p.name) != missing.end()) found.push_back(p);
   }
   return found;
@@ -109,7 +109,7 @@ std::vector<PeerIdentity> other_deployments(const PeerIdentity& self,
                                             const std::vector<PeerIdentity>& peers) {
   std::map<idl::DeploymentId, PeerIdentity> first;
   for (const PeerIdentity& p : in_join_order(peers)) {
-    if (p.deployment == self.deployment) continue;
+    if (p.deployment == self.deployment || p.role == idl::kRoleInject) continue;
     auto [it, fresh] = first.try_emplace(p.deployment, p);
     if (!fresh && it->second.role != idl::kRoleOrchestrator && p.role == idl::kRoleOrchestrator) {
       it->second = p;

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "idl/messages.h"
+
 namespace {
 
 using otaform::idl::PeerIdentity;
@@ -139,6 +141,14 @@ TEST(NamesakesElsewhere, MissingProcessesOfOtherDeploymentsInJoinOrder) {
   ASSERT_EQ(found.size(), 2u);
   EXPECT_EQ(found[0].pid, 2u);
   EXPECT_EQ(found[1].pid, 3u);
+}
+
+TEST(OtherDeployments, AnInjectScoutIsNoDeployment) {
+  // `otaform inject` without a deployment id looks around under an id of its own.
+  const PeerIdentity self = peer(kOurs, "orchestrator", 100, 1);
+  PeerIdentity scout = peer(0x5c07, "vm/inject-42", 120, 6);
+  scout.role = otaform::idl::kRoleInject;
+  EXPECT_TRUE(other_deployments(self, {scout, peer(kOurs, "agent-0", 70, 4)}).empty());
 }
 
 TEST(OtherDeployments, EachOnceByItsOrchestratorWhenItHasOne) {

@@ -181,10 +181,12 @@ TEST(Deployments, ADeploymentStartedWhileAPacedOneRunsIsRefusedAndItsAbortLeaves
             std::string::npos)
       << b->output();
   // A hand-started orchestrator of another scenario (a deployment of its own): it is refused too
-  // and sends its "abort", which must reach only its own deployment's processes.
+  // and sends its "abort", which must reach only its own deployment's processes. It refuses as
+  // soon as it has discovered A's orchestrator; the timeout only has to outlast that discovery
+  // on a loaded machine (with 1 s it sometimes gave up first, naming its missing processes).
   Child c({kBin + "/otaform-orchestrator", "--scenario", kShort, "--out",
            (dir.path() / "c").string(), "--domain", std::to_string(kDomain), "--transport", "shm",
-           "--discovery-timeout", "1", "--no-plots", "--no-progress"},
+           "--discovery-timeout", "15", "--no-plots", "--no-progress"},
           dir.path() / "c.log");
   EXPECT_EQ(c.wait(milliseconds(20000)), 3) << c.output();
   EXPECT_NE(c.output().find("its orchestrator (pid " + std::to_string(a_orchestrator)),
