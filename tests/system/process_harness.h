@@ -171,6 +171,12 @@ class Child {
     return code_;
   }
 
+  /// SIGTERM (if it still runs), then wait(timeout): for a process that runs until told to stop.
+  int stop(milliseconds timeout) {
+    if (running()) ::kill(pid_, SIGTERM);
+    return wait(timeout);
+  }
+
   std::string output() const { return read_text(log_); }
 
  private:

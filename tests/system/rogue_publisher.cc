@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <limits>
 #include <thread>
@@ -16,6 +17,13 @@
 #include "idl/participant.h"
 
 namespace idl = otaform::idl;
+
+namespace {
+/// SIGTERM or SIGINT: stop flooding, say what was sent and seen, exit 0. The tests stop the rogue
+/// once the run is over, so that it floods the whole run however long a loaded machine makes it.
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_stop(int) { g_stop = 1; }
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"rogue_publisher: hostile samples for the runtime's system tests"};
@@ -29,13 +37,15 @@ int main(int argc, char** argv) {
   app.add_option("--deployment-id", deployment,
                  "The deployment to join (hex; default: its own, which reaches no one)");
   app.add_option("--agents", agents)->required();
-  app.add_option("--seconds", seconds);
+  app.add_option("--seconds", seconds, "Flood for at most this long (SIGTERM stops it earlier)");
   app.add_option("--transport", transport);
   app.add_option("--security", security, "Join as an authenticated insider (DDS Security)");
   app.add_option("--identity", identity, "Its identity, e.g. agent-1");
   app.add_option("--impersonate", impersonate,
                  "Only write well-formed Broadcasts under this agent's id, following the ticks");
   CLI11_PARSE(app, argc, argv);
+  std::signal(SIGTERM, on_stop);
+  std::signal(SIGINT, on_stop);
 
   idl::ParticipantOptions opt;
   opt.name = "rogue";
@@ -63,7 +73,7 @@ int main(int argc, char** argv) {
     auto& broadcast = node.create_writer<idl::BroadcastMsg>();
     std::uint64_t sent = 0;
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    while (std::chrono::steady_clock::now() < end) {
+    while (std::chrono::steady_clock::now() < end && g_stop == 0) {
       idl::BroadcastMsg b;
       b.agent = impersonate;
       b.run = run;
@@ -87,7 +97,7 @@ int main(int argc, char** argv) {
 
   std::uint64_t sent = 0;
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < end) {
+  while (std::chrono::steady_clock::now() < end && g_stop == 0) {
     const std::uint32_t r = run, k = round;
     idl::BroadcastMsg b;
     b.run = r;

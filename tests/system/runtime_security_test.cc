@@ -74,9 +74,10 @@ TEST(RuntimeSecurity, ASecuredDeploymentMatchesTheSimulatorAndShutsOutstrangers)
   const std::string scenario = kScenarios + "/runtime_short.json";
   ASSERT_EQ(sim(scenario, dir.path() / "sim"), 0);
   // An unauthenticated rogue floods the domain during the whole run, in the deployment's own
-  // partitions (the deployment id is no secret): only DDS Security keeps it out.
+  // partitions (the deployment id is no secret): only DDS Security keeps it out. It floods until
+  // the run is over (Child::stop), however long a loaded machine makes the secured handshake.
   Child rogue({kBin + "/rogue_publisher", "--domain", std::to_string(kDomain), "--agents", "4",
-               "--seconds", "8", "--transport", "shm", "--deployment-id", kDeployment},
+               "--seconds", "300", "--transport", "shm", "--deployment-id", kDeployment},
               dir.path() / "rogue.log");
   const fs::path out = dir.path() / "run";
   ASSERT_EQ(
@@ -87,7 +88,7 @@ TEST(RuntimeSecurity, ASecuredDeploymentMatchesTheSimulatorAndShutsOutstrangers)
       0)
       << read_text(dir.path() / "run.log");
   expect_same_agents(dir.path() / "sim", out, {"fixed", "random"});
-  EXPECT_EQ(rogue.wait(milliseconds(20000)), 0) << rogue.output();
+  EXPECT_EQ(rogue.stop(milliseconds(20000)), 0) << rogue.output();
   // It sent plenty, and never even saw the deployment's clock.
   EXPECT_NE(rogue.output().find("hostile samples and saw 0 ticks"), std::string::npos)
       << rogue.output();
@@ -99,9 +100,10 @@ TEST(RuntimeSecurity, AnAuthenticatedAgentCannotSpeakForAnother) {
   const fs::path sec = make_security(dir);
   const std::string scenario = kScenarios + "/runtime_short.json";
   ASSERT_EQ(sim(scenario, dir.path() / "sim"), 0);
-  // An insider with agent-1's certificate writes well-formed Broadcasts of agent 2 all run long.
+  // An insider with agent-1's certificate writes well-formed Broadcasts of agent 2 all run long
+  // (until Child::stop: a fixed 10 s ended before a slow secured start had run a round).
   Child rogue({kBin + "/rogue_publisher", "--domain", std::to_string(kDomain), "--agents", "4",
-               "--seconds", "10", "--transport", "shm", "--security", sec.string(), "--identity",
+               "--seconds", "300", "--transport", "shm", "--security", sec.string(), "--identity",
                "agent-1", "--impersonate", "2", "--deployment-id", kDeployment},
               dir.path() / "rogue.log");
   const fs::path out = dir.path() / "run";
@@ -112,7 +114,7 @@ TEST(RuntimeSecurity, AnAuthenticatedAgentCannotSpeakForAnother) {
                         dir.path() / "run.log", milliseconds(90000)),
       0)
       << read_text(dir.path() / "run.log");
-  EXPECT_EQ(rogue.wait(milliseconds(20000)), 0) << rogue.output();
+  EXPECT_EQ(rogue.stop(milliseconds(20000)), 0) << rogue.output();
   // It was heard (it followed the clock and the channel got its samples) ...
   EXPECT_EQ(rogue.output().find("saw 0 ticks"), std::string::npos) << rogue.output();
   EXPECT_NE(read_text(out / "logs" / "channel.log")

@@ -718,7 +718,7 @@ TEST(RuntimeHostile, RoguePublisherCannotPoisonTheRun) {
   // (a deployment id is no secret: every participant announces its own).
   const std::string deployment = "0bad0bad0bad0bad";
   Child rogue({kBin + "/rogue_publisher", "--domain", std::to_string(kDomain), "--agents", "4",
-               "--seconds", "6", "--transport", "shm", "--deployment-id", deployment},
+               "--seconds", "300", "--transport", "shm", "--deployment-id", deployment},
               dir.path() / "rogue.log");
   std::this_thread::sleep_for(milliseconds(300));
   auto args = common_run_args("runtime_short.json", dir.path() / "run", kDomain);
@@ -727,7 +727,7 @@ TEST(RuntimeHostile, RoguePublisherCannotPoisonTheRun) {
   const int rc = launcher.wait(milliseconds(20000));
   const std::string run_out = launcher.output();
   ASSERT_EQ(rc, 0) << run_out;
-  EXPECT_EQ(rogue.wait(milliseconds(15000)), 0) << rogue.output();
+  EXPECT_EQ(rogue.stop(milliseconds(15000)), 0) << rogue.output();  // it flooded the whole run
   EXPECT_NE(rogue.output().find("hostile samples"), std::string::npos) << rogue.output();
 
   for (const auto& slug : kSlugs) {
