@@ -71,6 +71,12 @@ long port_of(const std::string& name) {
 
 ShmFootprint::ShmFootprint(int domain, fs::path dir) : domain_(domain), dir_(std::move(dir)) {}
 
+ShmFootprint ShmFootprint::everything(fs::path dir) {
+  ShmFootprint all(-1, std::move(dir));
+  all.everything_ = true;
+  return all;
+}
+
 void ShmFootprint::observe(pid_t pid) {
   std::set<fs::path> held;
   files_held_by(fs::path("/proc") / std::to_string(pid), dir_, held);
@@ -80,15 +86,14 @@ void ShmFootprint::observe(pid_t pid) {
 }
 
 bool ShmFootprint::owns(const fs::path& file) const {
-  if (observed_.count(file) != 0) return true;
+  if (everything_ || observed_.count(file) != 0) return true;
   // Fast DDS's ports of domain d: 7400 + 250 d + offsets below 250 (participant ids included).
   const long port = port_of(file.filename().string());
   const long first = 7400L + 250L * domain_;
   return port >= first && port < first + 250;
 }
 
-std::vector<fs::path> abandoned_shm_files(const ShmFootprint& footprint,
-                                          fs::file_time_type since) {
+std::vector<fs::path> abandoned_shm_files(const ShmFootprint& footprint, fs::file_time_type since) {
   std::vector<fs::path> candidates;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(footprint.dir(), ec)) {

@@ -30,6 +30,10 @@ namespace otaform::deploy {
 class ShmFootprint {
  public:
   explicit ShmFootprint(int domain, std::filesystem::path dir = "/dev/shm");
+  /// Every Fast DDS file in `dir`, whoever's: for the system tests' executables, whose processes
+  /// (hand-started or killed, beside the launchers) leave files no launcher knows of. Safe beside
+  /// running deployments all the same: a file some live process holds is never abandoned.
+  static ShmFootprint everything(std::filesystem::path dir = "/dev/shm");
 
   /// Adds the Fast DDS files that process `pid` has open or mapped now (none if it is gone).
   void observe(pid_t pid);
@@ -41,6 +45,7 @@ class ShmFootprint {
 
  private:
   int domain_;
+  bool everything_ = false;
   std::filesystem::path dir_;
   std::set<std::filesystem::path> observed_;
 };

@@ -30,9 +30,10 @@ target_link_libraries(rogue_publisher PRIVATE otaform::idl CLI11::CLI11 otaform_
 #                        [DEPENDS ...])
 function(otaform_process_test name prefix timeout label)
   cmake_parse_arguments(ARG "RUN_SERIAL;ONE_PROCESS" "" "DEFINES;DEPENDS" ${ARGN})
-  add_executable(${name} ${name}.cc)
+  # shm_leftovers.cc: what the test's processes left in /dev/shm goes when it ends.
+  add_executable(${name} ${name}.cc shm_leftovers.cc)
   target_link_libraries(${name} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
-                                        otaform_warnings)
+                                        otaform::deploy otaform_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # e.g. bench/scale_scenario.h
   target_compile_definitions(${name} PRIVATE
     OTAFORM_BIN_DIR="$<TARGET_FILE_DIR:otaform>"
@@ -54,7 +55,6 @@ function(otaform_process_test name prefix timeout label)
 endfunction()
 
 otaform_process_test(runtime_test runtime 60 system DEPENDS rogue_publisher)
-target_link_libraries(runtime_test PRIVATE otaform::deploy)  # deploy/shm_cleanup.h
 
 # Channel models in the distributed runtime (runtime_channel_test.cc): sim/run agreement under
 # every channel family, node-to-node under dropout and timelines. Domains 120..129.

@@ -46,14 +46,29 @@ struct Injected {
   json answer;  ///< the --json line, null if none
 };
 
+/// `otaform inject --json EVENT` into the deployment, started now; finish() waits for it.
+struct PendingInject {
+  fs::path log;
+  std::unique_ptr<Child> child;
+
+  PendingInject(const fs::path& deployment, const std::string& event, fs::path log_file)
+      : log(std::move(log_file)),
+        child(std::make_unique<Child>(
+            std::vector<std::string>{kBin + "/otaform", "inject", "--deployment",
+                                     deployment.string(), "--timeout", "20", "--json", event},
+            log)) {}
+
+  Injected finish() {
+    Injected r;
+    r.code = child->wait(milliseconds(45000));
+    r.output = read_text(log);
+    r.answer = answer_of(r.output);
+    return r;
+  }
+};
+
 Injected inject(const fs::path& deployment, const std::string& event, const fs::path& log) {
-  Injected r;
-  r.code = run_to_completion({kBin + "/otaform", "inject", "--deployment", deployment.string(),
-                              "--timeout", "20", "--json", event},
-                             log, milliseconds(45000));
-  r.output = read_text(log);
-  r.answer = answer_of(r.output);
-  return r;
+  return PendingInject(deployment, event, log).finish();
 }
 
 /// `otaform sim` of `scenario` into `out`; its exit code.
@@ -85,11 +100,19 @@ struct InjectedDeployment {
       not_driven = "the run recorded no 11 instants within 30 s:\n" + run.output();
       return;
     }
-    now = inject(out, R"({"coefficients": {"kind": "rayleigh"}})", dir.path() / "now.log");
-    later = inject(out, R"({"leave": [1], "round": 150})", dir.path() / "later.log");
-    bad_id = inject(out, R"({"leave": [7]})", dir.path() / "bad_id.log");
-    past = inject(out, R"({"join": [1], "round": 2})", dir.path() / "past.log");
-    garbled = inject(out, R"({"leave": [1)", dir.path() / "garbled.log");
+    // All five at once: one after another, each client's discovery on a loaded machine added up
+    // to more than the paced run lasts, and the last ones found the run over.
+    PendingInject pending_now(out, R"({"coefficients": {"kind": "rayleigh"}})",
+                              dir.path() / "now.log");
+    PendingInject pending_later(out, R"({"leave": [1], "round": 150})", dir.path() / "later.log");
+    PendingInject pending_bad_id(out, R"({"leave": [7]})", dir.path() / "bad_id.log");
+    PendingInject pending_past(out, R"({"join": [1], "round": 2})", dir.path() / "past.log");
+    PendingInject pending_garbled(out, R"({"leave": [1)", dir.path() / "garbled.log");
+    now = pending_now.finish();
+    later = pending_later.finish();
+    bad_id = pending_bad_id.finish();
+    past = pending_past.finish();
+    garbled = pending_garbled.finish();
     run_code = run.wait(milliseconds(60000));
     run_output = run.output();
     after = inject(out, R"({"leave": [1]})", dir.path() / "after.log");
