@@ -210,8 +210,10 @@ void add_inject_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--transport", opt->transport,
                   "shm, udp_loopback, udp or default (default: from --deployment, else shm)")
       ->check(CLI::IsMember({"shm", "udp_loopback", "udp", "default"}));
-  cmd->add_option("--timeout", opt->timeout_s,
-                  "Seconds to find the channel service, and again for its answer")
+  cmd->add_option(
+         "--timeout", opt->timeout_s,
+         "Seconds for each step: to find the deployment (without an id), to find its channel "
+         "service, and again for its answer")
       ->check(CLI::Validator([](std::string& v) { return runtime::seconds_error("--timeout", v); },
                              "SECONDS"));
   cmd->add_flag("--json", opt->json, "Print the answer as one JSON object");

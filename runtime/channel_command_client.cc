@@ -64,7 +64,10 @@ std::vector<idl::PeerIdentity> scout_channels(const CommandRequest& req, const s
 CommandResult send_channel_command(const CommandRequest& req) {
   CommandResult result;
   result.issuer = req.issuer.empty() ? default_issuer() : req.issuer;
-  const auto deadline = Clock::now() + req.timeout;
+  // The timeout is per step: finding the deployment (without an id), then its channel's answer.
+  // One budget for both made a client without an id wait for two discoveries in the time one
+  // used to take.
+  auto deadline = Clock::now() + req.timeout;
   if (req.deployment) {
     result.deployment = *req.deployment;
   } else {
@@ -79,6 +82,7 @@ CommandResult send_channel_command(const CommandRequest& req) {
       return result;
     }
     result.deployment = ids.front();
+    deadline = Clock::now() + req.timeout;
   }
   idl::Participant node(client_options(req, result.issuer, result.deployment));
   Inbox<idl::ChannelCommandAckMsg> answers;

@@ -24,7 +24,7 @@ struct CommandRequest {
   std::string body;    ///< one timeline event as JSON (config/channel_command.h)
   std::string issuer;  ///< empty: "<host>/inject-<pid>"
   std::uint32_t seq = 1;
-  std::chrono::milliseconds timeout{10000};  ///< for finding the channel, and for its answer
+  std::chrono::milliseconds timeout{10000};  ///< per step: finding the deployment (no id), then the channel and its answer
   std::string security_dir;                  ///< DDS Security directory; empty: none
   std::string identity = "inject";           ///< identity in security_dir
   std::vector<std::string> peers;            ///< transport udp: unicast discovery peers
