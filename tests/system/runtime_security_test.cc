@@ -8,8 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "process_harness.h"
@@ -130,7 +132,7 @@ TEST(RuntimeSecurity, CommandsNeedTheInjectIdentity) {
   const fs::path sec = make_security(dir);
   const fs::path out = dir.path() / "run";
   Child run({kBin + "/otaform", "run", kScenarios + "/runtime_inject.json", "--out", out.string(),
-             "--domain", std::to_string(kDomain), "--no-plots", "--real-time-factor", "2",
+             "--domain", std::to_string(kDomain), "--no-plots", "--real-time-factor", "1",
              "--security", sec.string(), "--discovery-timeout", "30"},
             dir.path() / "run.log");
   const auto deadline = Clock::now() + milliseconds(40000);
@@ -140,23 +142,38 @@ TEST(RuntimeSecurity, CommandsNeedTheInjectIdentity) {
   }
   ASSERT_TRUE(run.running()) << run.output();
 
-  auto inject = [&](std::vector<std::string> extra, const std::string& name) {
+  // The three commands run at once, so that a slow secured discovery on a loaded machine (several
+  // seconds for each handshake) does not outlast the paced run; each has its own time budget.
+  struct Pending {
+    fs::path log;
+    std::unique_ptr<Child> child;
+    std::pair<int, std::string> finish() {
+      const int code = child->wait(milliseconds(45000));
+      return {code, read_text(log)};
+    }
+  };
+  auto inject = [&](std::vector<std::string> extra, const std::string& name,
+                    const std::string& timeout) {
     std::vector<std::string> args = {kBin + "/otaform", "inject", R"({"leave": [2]})", "--timeout",
-                                     "5"};
+                                     timeout};
     args.insert(args.end(), extra.begin(), extra.end());
-    const int code = run_to_completion(args, dir.path() / (name + ".log"), milliseconds(30000));
-    return std::make_pair(code, read_text(dir.path() / (name + ".log")));
+    const fs::path log = dir.path() / (name + ".log");
+    return Pending{log, std::make_unique<Child>(args, log)};
   };
   // The deployment record names the security directory; the default identity is "inject".
-  const auto ok = inject({"--deployment", out.string()}, "ok");
+  Pending pending_ok = inject({"--deployment", out.string()}, "ok", "25");
+  // Without an identity the channel service is not even discovered (5 s of trying suffice).
+  Pending pending_stranger = inject({"--domain", std::to_string(kDomain)}, "stranger", "5");
+  // An agent's identity may not take part in channel commands.
+  Pending pending_agent =
+      inject({"--deployment", out.string(), "--identity", "agent-0"}, "agent", "25");
+  const auto ok = pending_ok.finish();
   EXPECT_EQ(ok.first, 0) << ok.second;
   EXPECT_NE(ok.second.find("accepted: takes effect in run 0 from round"), std::string::npos)
       << ok.second;
-  // Without an identity the channel service is not even discovered.
-  const auto stranger = inject({"--domain", std::to_string(kDomain)}, "stranger");
+  const auto stranger = pending_stranger.finish();
   EXPECT_EQ(stranger.first, 3) << stranger.second;
-  // An agent's identity may not take part in channel commands.
-  const auto agent = inject({"--deployment", out.string(), "--identity", "agent-0"}, "agent");
+  const auto agent = pending_agent.finish();
   EXPECT_EQ(agent.first, 1) << agent.second;
   EXPECT_NE(agent.second.find("DDS Security: is the topic in the grant of 'agent-0'"),
             std::string::npos)
