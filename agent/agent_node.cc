@@ -65,7 +65,8 @@ int AgentNode::run() {
   // A stray says no more under the name it does not hold.
   if (lifecycle_.exit_code() == runtime::kExitRefused) return runtime::kExitRefused;
   node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
-  spdlog::info("agent {} exits ({} messages rejected)", id_, rejected_);
+  spdlog::info("agent {} exits ({} messages rejected); {} aggregates came after it held", id_,
+               rejected_, late_aggregates_);
   // After a shutdown every agent would leave the domain at the same instant; Fast DDS 2.9 then
   // hit an assertion in its participant-liveliness check (PDP.cpp: "GUID_t::unknown() !=
   // remote_participant->m_guid") in a 100-agent deployment. Agents leave 5 ms apart.
@@ -99,12 +100,22 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
     const core::RunSpec& spec = scenario_.runs[tick.run];
     agent_ = std::make_unique<core::FormationAgent>(spec.agents[static_cast<std::size_t>(id_)],
                                                     spec.integrator);
+    schedule_ = std::make_unique<core::Schedule>(spec.timing, spec.seed);
     run_ = tick.run;
     next_round_ = 0;
     links_.clear();
     spdlog::debug("agent {}: run {} ({}) starts", id_, tick.run, spec.slug);
     report(0, tick.t, 0, 0.0);
     broadcast(0);
+  }
+  // Deadline clock: the rounds before this tick whose aggregate has not come are over.
+  if (tick.slot_deadline > 0.0 && run_ && *run_ == tick.run) {
+    while (next_round_ < tick.round) {
+      const auto k = static_cast<int>(next_round_);
+      spdlog::debug("agent {}: no aggregate of round {} by tick {}: holding", id_, k, tick.round);
+      links_.clear();
+      step(next_round_, schedule_->t(k), schedule_->t(k + 1), nullptr);
+    }
   }
   if (tick.final && run_ && *run_ == tick.run) {
     nlohmann::json detail = {{"run", tick.run},
@@ -116,6 +127,13 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
 template <class Msg>
 bool AgentNode::accept(const Msg& msg, const char* what) {
   const int n = static_cast<int>(scenario_.runs[run_.value_or(0)].agents.size());
+  if (run_ && msg.run == *run_ && msg.round < next_round_ &&
+      !idl::reject_reason(msg, {n, {}, id_})) {
+    // Well-formed, of a round already over: it came after this agent held (deadline clock).
+    ++late_aggregates_;
+    spdlog::debug("agent {}: {} of round {} came after the round was over", id_, what, msg.round);
+    return false;
+  }
   if (auto why = idl::reject_reason(msg, {n, {run_.value_or(0), next_round_}, id_})) {
     ++rejected_;
     spdlog::warn("agent {}: rejected {}: {}", id_, what, *why);
@@ -131,7 +149,7 @@ void AgentNode::on_aggregate(const idl::AggregateMsg& msg) {
   a.zeta = msg.zeta;
   a.contributors = msg.contributors;
   a.valid = msg.valid;
-  step(msg.round, msg.t, msg.t_next, a);
+  step(msg.round, msg.t, msg.t_next, &a);
 }
 
 void AgentNode::on_link(const idl::LinkMsg& msg) {
@@ -152,11 +170,11 @@ void AgentNode::on_link(const idl::LinkMsg& msg) {
   if (static_cast<int>(links_.size()) < msg.link_count) return;
   const core::Aggregate a = core::combine_decoded(links_);
   links_.clear();
-  step(msg.round, msg.t, msg.t_next, a);
+  step(msg.round, msg.t, msg.t_next, &a);
 }
 
-void AgentNode::step(std::uint32_t round, double t, double t_next, const core::Aggregate& a) {
-  agent_->receive(a);
+void AgentNode::step(std::uint32_t round, double t, double t_next, const core::Aggregate* a) {
+  if (a != nullptr) agent_->receive(*a);
   const auto start = std::chrono::steady_clock::now();
   agent_->flow(t, t_next);
   const double flow_us =
@@ -165,10 +183,10 @@ void AgentNode::step(std::uint32_t round, double t, double t_next, const core::A
   // The broadcast first: it is on the round's critical path, the report is not.
   broadcast(round + 1);
   report(round + 1, t_next, core::step_count(t, t_next, scenario_.runs[*run_].integrator.dt),
-         flow_us);
+         flow_us, a == nullptr);
 }
 
-void AgentNode::report(std::uint32_t round, double t, int steps, double flow_us) {
+void AgentNode::report(std::uint32_t round, double t, int steps, double flow_us, bool held) {
   idl::AgentReportMsg m;
   m.agent = id_;
   m.run = *run_;
@@ -180,6 +198,7 @@ void AgentNode::report(std::uint32_t round, double t, int steps, double flow_us)
   m.steps = static_cast<std::uint32_t>(steps);
   m.flow_us = flow_us;
   m.rejected = static_cast<std::uint32_t>(rejected_);
+  m.held = held;
   if (!report_writer_->write(m)) spdlog::warn("agent {}: report of round {} failed", id_, round);
 }
 

@@ -7,6 +7,10 @@
 ///   LinkMessage(k)    node-to-node: collect the round's link messages, combine, then as above
 ///   Tick(final)       report this run's DDS traffic in the Status ("run-done")
 ///   Control shutdown  exit
+/// Deadline clock (Tick.slot_deadline > 0): a Tick(k') that arrives while the aggregate of an
+/// earlier round k < k' is still awaited ends round k without it: the agent holds its reference,
+/// flows over (t_k, t_{k+1}] and reports the round as held (AgentReport(k+1).held); an aggregate
+/// that comes after that is dropped.
 
 #include <atomic>
 #include <map>
@@ -17,6 +21,7 @@
 
 #include "core/formation_agent.h"
 #include "core/scenario.h"
+#include "core/schedule.h"
 #include "core/wmac.h"
 #include "idl/messages.h"
 #include "idl/participant.h"
@@ -40,11 +45,12 @@ class AgentNode {
   void on_tick(const idl::TickMsg& tick);
   void on_aggregate(const idl::AggregateMsg& msg);
   void on_link(const idl::LinkMsg& msg);
-  /// Jump with zeta (when valid), flow over (t, t_next], broadcast round + 1.
-  void step(std::uint32_t round, double t, double t_next, const core::Aggregate& aggregate);
+  /// Jump with zeta (when valid; nullptr: hold, the aggregate came too late), flow over
+  /// (t, t_next], broadcast round + 1.
+  void step(std::uint32_t round, double t, double t_next, const core::Aggregate* aggregate);
   void broadcast(std::uint32_t round);
   /// End-of-interval report of instant `round` at time t.
-  void report(std::uint32_t round, double t, int steps, double flow_us);
+  void report(std::uint32_t round, double t, int steps, double flow_us, bool held = false);
   bool expected(std::uint32_t run, std::uint32_t round, const char* what) const;
   /// Valid (idl/validate.h) and of the awaited round; logs and counts what it drops.
   template <class Msg>
@@ -56,6 +62,8 @@ class AgentNode {
   std::optional<std::uint32_t> run_;  ///< run in progress
   std::uint32_t next_round_ = 0;      ///< round whose aggregate is awaited
   std::unique_ptr<core::FormationAgent> agent_;
+  std::unique_ptr<core::Schedule> schedule_;  ///< t_k of the run in progress
+  std::uint64_t late_aggregates_ = 0;         ///< aggregates that came after the agent held
   std::vector<core::DecodedLink> links_;  ///< node-to-node messages of next_round_
   std::uint64_t rejected_ = 0;
   runtime::Lifecycle lifecycle_;  ///< Control, signals, the orchestrator's watch: the exit code

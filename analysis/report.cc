@@ -144,11 +144,50 @@ std::string channel_facts(const nlohmann::json& run) {
   return h;
 }
 
+/// How the run's clock kept time: the clock, the tick jitter against the wall clock and what
+/// missed its slot (deadline clock), per agent. Empty for a lockstep run that missed nothing.
+std::string clock_facts(const nlohmann::json& run) {
+  std::string h;
+  const std::string clock = run.value("clock", std::string());
+  if (run.contains("tick_jitter_ms") && run["tick_jitter_ms"].contains("p50")) {
+    const auto& j = run["tick_jitter_ms"];
+    h += fmt::format(
+        "<p>Clock <b>{}</b> at {} &times; real time: ticks went out {} ms (p50), {} ms (p99), {} "
+        "ms (max) after they were due.</p>\n",
+        html_escape(clock), number(run.value("real_time_factor", nlohmann::json())),
+        number(j["p50"], "{:.3g}"), number(j["p99"], "{:.3g}"), number(j["max"], "{:.3g}"));
+  }
+  const long long late = run.value("late_broadcasts", 0LL);
+  const long long held = run.value("held_references", 0LL);
+  if (late == 0 && held == 0) {
+    if (clock == "deadline") h += "<p>Every broadcast made its slot; no reference was held.</p>\n";
+    return h;
+  }
+  h += fmt::format(
+      "<p><b>{} broadcast{} missed {} slot</b> (deadline-miss rate {}) and {} reference{} "
+      "{} held (rounds.csv <code>late</code>, <code>held</code>; the replay is in "
+      "scenario.json).</p>\n",
+      late, late == 1 ? "" : "s", late == 1 ? "its" : "their",
+      number(run.value("deadline_miss_rate", nlohmann::json()), "{:.3g}"), held,
+      held == 1 ? "" : "s", held == 1 ? "was" : "were");
+  if (run.contains("agents")) {
+    h += "<table><tr><th>agent</th><th>slots missed</th><th>references held</th></tr>\n";
+    for (const auto& a : run["agents"]) {
+      h += fmt::format("<tr><td>{}</td><td class=n>{}</td><td class=n>{}</td></tr>\n",
+                       a.value("agent", -1), a.value("slots_missed", 0),
+                       a.value("references_held", 0));
+    }
+    h += "</table>\n";
+  }
+  return h;
+}
+
 std::string run_details(const nlohmann::json& run) {
   if (!run.contains("theory")) return "";
   const auto& t = run["theory"];
   std::string h = fmt::format("<h3>{}</h3>\n", html_escape(run["label"].get<std::string>()));
   h += channel_facts(run);
+  h += clock_facts(run);
   h += "<table><tr><th>window L</th>";
   for (const auto& w : t["mixing"]["curve"]) h += "<th>" + w["L"].dump() + "</th>";
   h += "</tr><tr><td>max<sub>k</sub> &tau;<sub>1</sub> of the window product</td>";

@@ -17,3 +17,13 @@ add_executable(scale_bench scale_bench.cc)
 target_link_libraries(scale_bench PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json otaform_warnings)
 target_include_directories(scale_bench PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(scale_bench otaform otaform-agent otaform-channel otaform-orchestrator)
+
+# deadline_bench: `otaform run --clock deadline` at several real-time factors: deadline-miss rate,
+# held references and tick jitter, and the fastest factor without a miss at each swarm size.
+add_executable(deadline_bench deadline_bench.cc)
+target_link_libraries(deadline_bench
+  PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json otaform_warnings)
+target_include_directories(deadline_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(deadline_bench
+  PRIVATE OTAFORM_BENCH_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/scenarios/paper.json")
+add_dependencies(deadline_bench otaform otaform-agent otaform-channel otaform-orchestrator)

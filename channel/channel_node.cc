@@ -72,19 +72,35 @@ int ChannelNode::run() {
   if (lifecycle_.name_taken()) return runtime::kExitRefused;
   node_->publish_status("ready");
   spdlog::info("channel ready on domain {}", node_->domain());
-  lifecycle_.serve(inbox_, [this](const Event& event) {
-    std::visit(core::Overloaded{
-                   [this](const idl::TickMsg& m) { on_tick(m); },
-                   [this](const idl::BroadcastMsg& m) { on_broadcast(m); },
-                   [this](const idl::ChannelCommandMsg& m) { on_command(m); },
-               },
-               event);
-  });
+  lifecycle_.serve(
+      inbox_,
+      [this](const Event& event) {
+        std::visit(core::Overloaded{
+                       [this](const idl::TickMsg& m) { on_tick(m); },
+                       [this](const idl::BroadcastMsg& m) { on_broadcast(m); },
+                       [this](const idl::ChannelCommandMsg& m) { on_command(m); },
+                   },
+                   event);
+      },
+      [this] {
+        advance();  // a slot whose deadline has passed closes
+        return next_close();
+      });
   if (lifecycle_.exit_code() == runtime::kExitRefused) return runtime::kExitRefused;
   node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
-  spdlog::info("channel exits ({} messages rejected)", rejected_ + impostors_.load());
+  spdlog::info("channel exits ({} messages rejected); {} broadcasts came after their slot closed",
+               rejected_ + impostors_.load(), late_arrivals_);
   if (lifecycle_.exit_code() == runtime::kExitOk) runtime::arm_teardown_guard();
   return lifecycle_.exit_code();
+}
+
+const core::Schedule& ChannelNode::schedule_of(std::uint32_t run) {
+  if (!schedule_ || schedule_run_ != run) {
+    const core::RunSpec& spec = scenario_.runs[run];
+    schedule_ = std::make_unique<core::Schedule>(spec.timing, spec.seed);
+    schedule_run_ = run;
+  }
+  return *schedule_;
 }
 
 ChannelNode::PendingRound& ChannelNode::pending(idl::RoundId id) {
@@ -105,9 +121,32 @@ void ChannelNode::on_tick(const idl::TickMsg& tick) {
                  scenario_.runs.size());
     return;
   }
+  if (const int rounds = schedule_of(tick.run).rounds();
+      tick.round > static_cast<std::uint32_t>(rounds)) {
+    ++rejected_;
+    spdlog::warn("channel: tick of run {} round {}, the run has {} rounds", tick.run, tick.round,
+                 rounds);
+    return;
+  }
+  if (tick.slot_deadline > 0.0) {
+    close_skipped(idl::round_of(tick), tick.slot_deadline);
+    advance();
+  }
   if (tick.round == 0 && current_ < idl::RoundId{tick.run, 0}) current_ = {tick.run, 0};
-  if (too_far_ahead(idl::round_of(tick), "tick")) return;
-  pending(idl::round_of(tick)).tick = tick;
+  if (tick.slot_deadline <= 0.0 && too_far_ahead(idl::round_of(tick), "tick")) return;
+  PendingRound& round = pending(idl::round_of(tick));
+  if (round.tick) {
+    ++rejected_;
+    spdlog::warn("channel: duplicate tick of run {} round {}", tick.run, tick.round);
+    return;
+  }
+  round.tick = tick;
+  deadline_ = tick.slot_deadline > 0.0;
+  if (deadline_) {
+    round.closes_at = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                         std::chrono::duration<double>(tick.slot_deadline));
+  }
+  if (!latest_tick_ || *latest_tick_ < idl::round_of(tick)) latest_tick_ = idl::round_of(tick);
   advance();
 }
 
@@ -119,9 +158,22 @@ void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
     return;
   }
   const int n = static_cast<int>(scenario_.runs[msg.run].agents.size());
-  if (auto why = idl::reject_reason(msg, {n, current_, -1})) {
+  if (auto why = idl::reject_reason(msg, {n, {}, -1})) {
     ++rejected_;
     spdlog::warn("channel: rejected broadcast: {}", *why);
+    return;
+  }
+  if (idl::round_of(msg) < current_) {
+    // Its round has been run: after its slot closed (deadline clock), or a stale sample.
+    if (deadline_) {
+      ++late_arrivals_;
+      spdlog::debug("channel: broadcast of agent {} in run {} round {} came after its slot closed",
+                    msg.agent, msg.run, msg.round);
+      return;
+    }
+    ++rejected_;
+    spdlog::warn("channel: rejected broadcast: {}",
+                 *idl::reject_reason(msg, {n, current_, -1}));
     return;
   }
   if (too_far_ahead(idl::round_of(msg), "broadcast")) return;
@@ -138,16 +190,41 @@ void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
   advance();
 }
 
+void ChannelNode::close_skipped(idl::RoundId next, double slot_deadline) {
+  if (!(current_ < next) || current_.run >= scenario_.runs.size()) return;
+  const std::uint32_t run = current_.run;
+  const core::Schedule& schedule = schedule_of(run);
+  const auto rounds = static_cast<std::uint32_t>(schedule.rounds());
+  // This run's rounds before `next`; when `next` is of a later run, all of them, the final too.
+  const std::uint32_t end = next.run == run ? next.round : rounds + 1;
+  for (std::uint32_t r = current_.round; r < end; ++r) {
+    PendingRound& skipped = pending({run, r});
+    if (skipped.tick) continue;
+    idl::TickMsg missing;
+    missing.run = run;
+    missing.round = r;
+    missing.t = schedule.t(static_cast<int>(r));
+    missing.final = r == rounds;
+    missing.t_next = missing.final ? missing.t : schedule.t(static_cast<int>(r) + 1);
+    missing.slot_deadline = slot_deadline;
+    skipped.tick = missing;
+    skipped.closes_at = Clock::now();
+  }
+}
+
 bool ChannelNode::too_far_ahead(idl::RoundId id, const char* what) {
   // Lockstep keeps at most the current and the next round in flight; anything further ahead is
   // a faulty or hostile sender, and buffering it would let it grow this process without bound.
+  // Under a deadline clock the agents follow the ticks, not this process, which may lag behind
+  // them by as many rounds as it was stopped or starved for: a wider, still bounded, window.
+  const std::uint32_t lookahead = deadline_ ? kDeadlineLookahead : kLookahead;
   const bool ahead = id.run == current_.run
-                         ? id.round > current_.round + kLookahead
-                         : !(id.run == current_.run + 1 && id.round <= kLookahead);
+                         ? id.round > current_.round + lookahead
+                         : !(id.run == current_.run + 1 && id.round <= lookahead);
   if (!ahead) return false;
   ++rejected_;
   spdlog::warn("channel: rejected {} of run {} round {}: expected run {} round {}..{}", what,
-               id.run, id.round, current_.run, current_.round, current_.round + kLookahead);
+               id.run, id.round, current_.run, current_.round, current_.round + lookahead);
   return true;
 }
 
@@ -228,12 +305,25 @@ void ChannelNode::start_run(std::uint32_t run) {
   round_->reset(channel);
 }
 
+bool ChannelNode::closed(const PendingRound& round, Clock::time_point now) const {
+  if (!round.tick) return false;
+  if (round.received == static_cast<int>(round.broadcasts.size())) return true;
+  if (!round.closes_at) return false;  // lockstep: every broadcast
+  return now >= *round.closes_at || (latest_tick_ && idl::round_of(*round.tick) < *latest_tick_);
+}
+
+std::optional<ChannelNode::Clock::time_point> ChannelNode::next_close() const {
+  const auto it = pending_.find({current_.run, current_.round});
+  if (it == pending_.end() || !it->second.tick) return std::nullopt;
+  return it->second.closes_at;
+}
+
 void ChannelNode::advance() {
   for (;;) {
     auto it = pending_.find({current_.run, current_.round});
     if (it == pending_.end()) return;
     PendingRound& round = it->second;
-    if (!round.tick || round.received < static_cast<int>(round.broadcasts.size())) return;
+    if (!closed(round, Clock::now())) return;
     const idl::TickMsg tick = *round.tick;
     if (!round_run_ || *round_run_ != tick.run) start_run(tick.run);
     if (tick.final) {
@@ -253,9 +343,14 @@ void ChannelNode::advance() {
 void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& round) {
   const int n = static_cast<int>(round.broadcasts.size());
   core::RoundInput input;
-  input.amplitudes.resize(n);
-  input.positions.resize(n);
+  input.amplitudes.assign(n, core::SlotVector::Zero());
+  input.positions.assign(n, core::Vec2::Zero());
+  input.present.assign(n, 1);
   for (int j = 0; j < n; ++j) {
+    if (!round.broadcasts[j]) {  // the slot closed without it (deadline clock)
+      input.present[j] = 0;
+      continue;
+    }
     input.amplitudes[j] = round.broadcasts[j]->slots;
     input.positions[j] = round.broadcasts[j]->position;
   }
@@ -295,6 +390,15 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
   report.h = outcome_.weights;
   report.hull_excess = outcome_.hull_excess;
   report.events = static_cast<std::uint32_t>(outcome_.channel_events);
+  report.transmitters = static_cast<std::uint32_t>(outcome_.transmitter_count);
+  for (int j = 0; j < n; ++j) {
+    if (outcome_.late[j]) report.late.push_back(j);
+    if (outcome_.held[j]) report.held.push_back(j);
+  }
+  if (round.received < n) {
+    spdlog::debug("channel: run {} round {} closed with {} of {} broadcasts", tick.run, tick.round,
+                  round.received, n);
+  }
   nlohmann::json injected = nlohmann::json::array();
   for (const Injection& injection : injections_[tick.run]) {
     if (injection.event.round == static_cast<int>(tick.round)) injected.push_back(injection.record);

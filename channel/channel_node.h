@@ -10,8 +10,16 @@
 /// has not yet drawn (or the later round it names), and answered with a ChannelCommandAck; the
 /// ChannelReport of the round where it takes effect carries it, so the metrics name that round.
 /// The run is then exactly the run of the scenario with that event in its timeline.
+///
+/// Deadline clock (Tick.slot_deadline > 0): a round's slot closes once every broadcast is in, or
+/// slot_deadline after its tick arrived, or when a later tick arrives, whichever comes first; the
+/// broadcasts not in by then are absent from the round (core::ChannelRound's presence input),
+/// and the ChannelReport names them (late). One that arrives after the close is dropped and
+/// counted, never applied to a later round. A tick that skips rounds (the ones between were lost
+/// while this process was stopped) closes them at once: their slots are over.
 
 #include <atomic>
+#include <chrono>
 #include <deque>
 #include <filesystem>
 #include <map>
@@ -25,6 +33,7 @@
 
 #include "core/channel_round.h"
 #include "core/scenario.h"
+#include "core/schedule.h"
 #include "idl/messages.h"
 #include "idl/participant.h"
 #include "idl/validate.h"
@@ -49,10 +58,12 @@ class ChannelNode {
     core::ChannelEvent event;
     nlohmann::json record;
   };
+  using Clock = std::chrono::steady_clock;
   struct PendingRound {
     std::optional<idl::TickMsg> tick;
     std::vector<std::optional<idl::BroadcastMsg>> broadcasts;
     int received = 0;
+    std::optional<Clock::time_point> closes_at;  ///< deadline clock: when the slot closes
   };
 
   void on_tick(const idl::TickMsg& tick);
@@ -62,11 +73,23 @@ class ChannelNode {
   /// adds it to that run's timeline.
   idl::ChannelCommandAckMsg apply_command(const idl::ChannelCommandMsg& msg);
   PendingRound& pending(idl::RoundId id);
+  /// t_0..t_K of run `run` (kept for the latest run asked for).
+  const core::Schedule& schedule_of(std::uint32_t run);
   /// True (logged, counted) for a round beyond what lockstep can have in flight.
   bool too_far_ahead(idl::RoundId id, const char* what);
   static constexpr std::uint32_t kLookahead = 2;
-  /// Runs every round whose tick and broadcasts are all in, in order.
+  static constexpr std::uint32_t kDeadlineLookahead = 256;
+  /// Deadline clock, a tick of round `next` in: the rounds of the current run before it whose
+  /// ticks never came (lost while this process was stopped or starved: the tick history keeps
+  /// only the latest) get their tick from the schedule, their slots closed at once. When `next`
+  /// is of a later run, that is every round left, the final one included.
+  void close_skipped(idl::RoundId next, double slot_deadline);
+  /// Runs every round whose tick and broadcasts are all in (or whose slot has closed), in order.
   void advance();
+  /// Whether the slot of `round` (its tick in) is closed at `now`.
+  bool closed(const PendingRound& round, Clock::time_point now) const;
+  /// When the slot of the current round closes (nullopt: no deadline is running).
+  std::optional<Clock::time_point> next_close() const;
   void start_run(std::uint32_t run);
   void superpose_round(const idl::TickMsg& tick, const PendingRound& round);
 
@@ -88,7 +111,12 @@ class ChannelNode {
   static constexpr std::size_t kMaxInjectionsPerRun = 256;
   std::filesystem::path base_dir_;  ///< trace files of commands are relative to the scenario
   std::map<std::pair<std::uint32_t, std::uint32_t>, PendingRound> pending_;
+  std::unique_ptr<core::Schedule> schedule_;
+  std::uint32_t schedule_run_ = 0;
+  std::optional<idl::RoundId> latest_tick_;  ///< the latest tick that arrived
+  bool deadline_ = false;                     ///< the latest tick carried a slot deadline
   std::uint64_t rejected_ = 0;
+  std::uint64_t late_arrivals_ = 0;  ///< broadcasts that came after their slot closed
   std::atomic<std::uint64_t> impostors_{0};  ///< samples of one agent written by another
   runtime::Lifecycle lifecycle_;  ///< Control, signals, the orchestrator's watch: the exit code
   std::unique_ptr<idl::Participant> node_;

@@ -21,6 +21,9 @@ void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch) {
 
 core::Scenario prepare_launch(const CommonOptions& common, const std::string& log_level,
                               deploy::LaunchOptions& launch) {
+  if (const std::string why = launch.clock.conflict(); !why.empty()) {
+    throw CLI::ValidationError(why);
+  }
   core::Scenario s = config::load_scenario(common.scenario, common.seed);
   launch.scenario = common.scenario;
   launch.seed = common.seed;

@@ -17,7 +17,8 @@ void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch);
 
 /// Loads (and so validates) the scenario and sets what `launch` takes from the common options
 /// and the global --log-level; a --deployment-id given shares the domain on purpose
-/// (launch.share_domain). Throws config::ScenarioError.
+/// (launch.share_domain). Throws CLI::ValidationError when the clock options conflict, and
+/// config::ScenarioError.
 core::Scenario prepare_launch(const CommonOptions& common, const std::string& log_level,
                               deploy::LaunchOptions& launch);
 

@@ -25,13 +25,14 @@ core::ChannelEvent parse_channel_command(const std::string& body, const core::Ru
   // its round, and its event_document ({"round": k}) would not read back as a command.
   bool changes = false;
   for (const auto& [key, value] : event.items()) {
-    const bool empty_list = (key == "leave" || key == "join") && value.is_array() && value.empty();
+    const bool empty_list = (key == "leave" || key == "join" || key == "late" || key == "held") &&
+                            value.is_array() && value.empty();
     changes = changes || (key != "round" && key != "time" && !empty_list);
   }
   if (!changes) {
     throw_at(path, event,
              "expected at least one of \"topology\", \"coefficients\", \"impairments\", "
-             "\"leave\", \"join\"");
+             "\"leave\", \"join\", \"late\", \"held\"");
   }
   const int rounds = core::Schedule(run.timing, run.seed).rounds();
   if (next_round >= rounds) {

@@ -305,6 +305,12 @@ core::ChannelEvent resolve_channel_event(const nlohmann::json& entry, const Json
   if (const auto j = entry.find("join"); j != entry.end()) {
     event.join = agent_ids(*j, where / "join", n);
   }
+  if (const auto l = entry.find("late"); l != entry.end()) {
+    event.late = agent_ids(*l, where / "late", n);
+  }
+  if (const auto h = entry.find("held"); h != entry.end()) {
+    event.held = agent_ids(*h, where / "held", n);
+  }
   return event;
 }
 

@@ -119,6 +119,8 @@ nlohmann::json event_document(const core::ChannelEvent& event) {
   if (event.impairments) doc["impairments"] = impairments_document(*event.impairments);
   if (!event.leave.empty()) doc["leave"] = event.leave;
   if (!event.join.empty()) doc["join"] = event.join;
+  if (!event.late.empty()) doc["late"] = event.late;
+  if (!event.held.empty()) doc["held"] = event.held;
   return doc;
 }
 

@@ -51,7 +51,8 @@ std::unique_ptr<ChannelModel> make_channel_model(const ChannelSpec& spec, int n,
                                                  std::uint64_t seed);
 
 /// How many of spec's timeline events take effect in round k (the rounds.csv column
-/// channel_events: where a scheduled or injected change of the channel happened).
+/// channel_events: where a scheduled or injected change of the channel happened). An event that
+/// only records slot outcomes (late, held) is not one.
 int channel_events_at(const ChannelSpec& spec, int round);
 
 }  // namespace otaform::core

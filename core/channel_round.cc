@@ -1,5 +1,6 @@
 #include "core/channel_round.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -50,13 +51,24 @@ void ChannelRound::run(int round, const RoundInput& input, RoundOutcome& out) {
     throw std::invalid_argument("ChannelRound::run: round " + std::to_string(round) + " needs " +
                                 std::to_string(n) + " amplitudes, positions (and presences)");
   }
-  const auto present = [&](std::size_t j) { return input.present.empty() || input.present[j]; };
+  out.late.assign(n, 0);
+  out.held.assign(n, 0);
+  for (const ChannelEvent& event : spec_.timeline) {
+    if (event.round != round) continue;
+    for (int j : event.late) out.late[static_cast<std::size_t>(j)] = 1;
+    for (int i : event.held) out.held[static_cast<std::size_t>(i)] = 1;
+  }
+  for (std::size_t j = 0; j < n; ++j) {
+    if (!input.present.empty() && !input.present[j]) out.late[j] = 1;
+  }
+  const auto present = [&](std::size_t j) { return out.late[j] == 0; };
   out.present_count = 0;
   for (std::size_t j = 0; j < n; ++j) {
     if (!present(j)) continue;
     last_positions_[j] = input.positions[j];
     ++out.present_count;
   }
+  out.late_count = n_ - out.present_count;
 
   model_->realise(round, last_positions_, out.realisation);
   out.transmitted = out.realisation.transmitted;
@@ -82,6 +94,16 @@ void ChannelRound::run(int round, const RoundInput& input, RoundOutcome& out) {
   out.slot_uses = static_cast<int>(node_to_node ? slots.node_to_node : slots.ota);
   out.hull_excess = hull_excess(out.realisation, input.amplitudes, out.transmitted, out.aggregates);
   out.channel_events = channel_events_at(spec_, round);
+  out.transmitter_count = static_cast<int>(std::count(out.transmitted.begin(), out.transmitted.end(), 1));
+  // Held receivers last: the metrics above are those of what the channel delivered.
+  out.held_count = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!out.held[i]) continue;
+    ++out.held_count;
+    out.aggregates[i].valid = false;
+    out.aggregates[i].zeta.setZero();
+    if (node_to_node) out.links[i].clear();
+  }
 }
 
 }  // namespace otaform::core

@@ -15,6 +15,12 @@
 /// channel depends on positions (geometric topologies, path loss) an absent transmitter counts at
 /// the last position it broadcast (its initial position before that): the round never depends on
 /// what the caller passes for it, so the simulator and the channel service agree.
+///
+/// Slot outcomes of the timeline (ChannelEvent::late, ::held, recorded by a deadline-mode
+/// deployment): a transmitter late in round k is absent from it like one the caller marks absent;
+/// a receiver held in round k gets an invalid aggregate (no link message, node to node) and
+/// holds its reference. The round's metrics (H_k, links, hull excess) are those of what the
+/// channel delivered, so a replay records the numbers the deployment recorded.
 
 #include <cstdint>
 #include <memory>
@@ -51,6 +57,13 @@ struct RoundOutcome {
   double hull_excess = 0.0;  ///< core::hull_excess of the round
   int channel_events = 0;    ///< timeline events taking effect this round
   int present_count = 0;     ///< transmitters whose broadcast was here
+  /// late[j] == 1: j's broadcast missed the slot (absent in the input or late by the timeline).
+  std::vector<char> late;
+  /// held[i] == 1: the timeline holds receiver i in this round (its aggregate is invalid).
+  std::vector<char> held;
+  int late_count = 0;          ///< transmitters late
+  int held_count = 0;          ///< receivers held
+  int transmitter_count = 0;   ///< transmitters in the sums (transmitted)
 };
 
 class ChannelRound {

@@ -28,7 +28,7 @@ bool same_event(const ChannelEvent& a, const ChannelEvent& b) {
   return a.round == b.round && same_optional(a.topology, b.topology, same_topology) &&
          same_optional(a.coefficients, b.coefficients, same_model<CoefficientSpec>) &&
          same_optional(a.impairments, b.impairments, same_impairments) && a.leave == b.leave &&
-         a.join == b.join;
+         a.join == b.join && a.late == b.late && a.held == b.held;
 }
 
 /// Everything of the channel but the protocol.

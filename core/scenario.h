@@ -71,7 +71,9 @@ struct ImpairmentSpec {
 };
 
 /// A timeline event at round `round`: replace the topology, coefficient model or impairments
-/// from that round on, and take agents out of the channel or bring them back.
+/// from that round on, and take agents out of the channel or bring them back. `late` and `held`
+/// are slot outcomes of that one round (what a deadline-mode deployment records, so that the
+/// simulator replays it): they change no later round and are not counted as channel events.
 struct ChannelEvent {
   int round = 0;
   std::optional<TopologySpec> topology;
@@ -79,6 +81,16 @@ struct ChannelEvent {
   std::optional<ImpairmentSpec> impairments;
   std::vector<int> leave;  ///< out: neither transmit nor receive until they join
   std::vector<int> join;
+  /// Transmitters whose broadcast missed this round's slot: in no sum and not in the
+  /// normalization slot, exactly as if they had been silent.
+  std::vector<int> late;
+  /// Receivers whose aggregate of this round did not reach them in time: they hold their
+  /// reference (the round's metrics are those of what the channel delivered).
+  std::vector<int> held;
+  /// True when the event changes the channel (not only this round's slot outcomes).
+  bool changes_channel() const {
+    return topology || coefficients || impairments || !leave.empty() || !join.empty();
+  }
 };
 
 enum class Protocol { kOverTheAir, kNodeToNode };

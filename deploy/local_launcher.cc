@@ -419,18 +419,11 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
       idl::deployment_id_hex(deployment));
   std::vector<Child> children;
   if (opt.roles.orchestrator()) {
-    std::vector<std::string> orch_extra = {"--out",
-                                           opt.out_dir.string(),
-                                           "--discovery-timeout",
-                                           fmt::format("{}", opt.clock.discovery_timeout_s),
-                                           "--round-timeout",
-                                           fmt::format("{}", opt.clock.round_timeout_s)};
+    std::vector<std::string> orch_extra = {"--out", opt.out_dir.string()};
+    const std::vector<std::string> clock = opt.clock.orchestrator_args();
+    orch_extra.insert(orch_extra.end(), clock.begin(), clock.end());
     if (!opt.plots) orch_extra.push_back("--no-plots");
     if (opt.share_domain) orch_extra.push_back("--share-domain");
-    if (opt.clock.real_time_factor > 0) {
-      orch_extra.insert(orch_extra.end(),
-                        {"--real-time-factor", fmt::format("{}", opt.clock.real_time_factor)});
-    }
     write_deployment_record(opt, domain, deployment);
     children.push_back(
         {"orchestrator", spawn(argv_of("otaform-orchestrator", orch_extra), {}, tag), {}});

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "fuzz/fuzz_target.h"
 #include "fuzz/wire_samples.h"
@@ -51,6 +52,9 @@ bool fresh(const Msg& msg, const idl::ReceiveContext& ctx) {
 void check_accepted(const idl::TickMsg& m, const idl::ReceiveContext& ctx) {
   expect(fresh(m, ctx), "Tick", "stale");
   expect(finite(m.t) && finite(m.t_next) && m.t <= m.t_next, "Tick", "t, t_next bad");
+  expect(finite(m.slot_deadline) && m.slot_deadline >= 0.0 &&
+             m.slot_deadline <= idl::kMaxSlotDeadline,
+         "Tick", "slot_deadline bad");
 }
 
 void check_accepted(const idl::BroadcastMsg& m, const idl::ReceiveContext& ctx) {
@@ -91,6 +95,14 @@ void check_accepted(const idl::ChannelReportMsg& m, const idl::ReceiveContext& c
   expect(finite(m.h) && finite(m.hull_excess) && m.hull_excess >= 0.0, "ChannelReport",
          "not finite or hull_excess < 0");
   expect(m.contributors_total <= n * n, "ChannelReport", "contributors_total > n * n");
+  expect(m.transmitters <= n, "ChannelReport", "transmitters > n");
+  for (const auto* ids : {&m.late, &m.held}) {
+    std::vector<char> seen(static_cast<std::size_t>(n), 0);
+    for (int id : *ids) {
+      expect(id >= 0 && id < n, "ChannelReport", "late or held id out of 0..n-1");
+      expect(!seen[static_cast<std::size_t>(id)]++, "ChannelReport", "late or held id twice");
+    }
+  }
 }
 
 /// Messages that validate.h does not check (Status, Control, commands: strings and counters).

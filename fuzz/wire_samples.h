@@ -50,6 +50,7 @@ inline constexpr double kInf = std::numeric_limits<double>::infinity();
 template <>
 inline std::vector<std::pair<std::string, idl::TickMsg>> sample_messages() {
   return {{"ok", {0, 3, 0.3, 0.4, false}},
+          {"deadline", {0, 4, 0.4, 0.5, false, 0.05}},
           {"final", {1, 300, 30.0, 30.0, true}},
           {"nan", {0, 1, kNaN, 0.2, false}},
           {"backwards", {0, 1, 0.5, 0.2, false}}};
@@ -135,6 +136,9 @@ inline std::vector<std::pair<std::string, idl::ChannelReportMsg>> sample_message
   ok.events = 1;
   ok.injected = R"([{"issuer":"inject-1","seq":1,"event":{"round":9,"leave":[1]}}])";
   ok.h = core::Matrix::Identity(4, 4);
+  ok.transmitters = 3;
+  ok.late = {2};
+  ok.held = {0, 3};
   idl::ChannelReportMsg no_h = ok;
   no_h.h.resize(0, 0);
   no_h.injected.clear();

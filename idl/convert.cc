@@ -28,6 +28,7 @@ void to_wire(const TickMsg& msg, wire::Tick& out) {
   out.t(msg.t);
   out.t_next(msg.t_next);
   out.final(msg.final);
+  out.slot_deadline(msg.slot_deadline);
 }
 
 void from_wire(const wire::Tick& in, TickMsg& out) {
@@ -36,6 +37,7 @@ void from_wire(const wire::Tick& in, TickMsg& out) {
   out.t = in.t();
   out.t_next = in.t_next();
   out.final = in.final();
+  out.slot_deadline = in.slot_deadline();
 }
 
 void to_wire(const BroadcastMsg& msg, wire::Broadcast& out) {
@@ -69,6 +71,7 @@ void to_wire(const AgentReportMsg& msg, wire::AgentReport& out) {
   out.steps(msg.steps);
   out.flow_us(msg.flow_us);
   out.rejected(msg.rejected);
+  out.held(msg.held);
 }
 
 void from_wire(const wire::AgentReport& in, AgentReportMsg& out) {
@@ -82,6 +85,7 @@ void from_wire(const wire::AgentReport& in, AgentReportMsg& out) {
   out.steps = in.steps();
   out.flow_us = in.flow_us();
   out.rejected = in.rejected();
+  out.held = in.held();
 }
 
 void to_wire(const AggregateMsg& msg, wire::Aggregate& out) {
@@ -148,6 +152,11 @@ void to_wire(const ChannelReportMsg& msg, wire::ChannelReport& out) {
   for (Eigen::Index i = 0; i < msg.h.rows(); ++i) {
     for (Eigen::Index j = 0; j < msg.h.cols(); ++j) h[at++] = msg.h(i, j);
   }
+  out.transmitters(msg.transmitters);
+  out.late().assign(msg.late.size(), 0);
+  for (std::size_t i = 0; i < msg.late.size(); ++i) out.late()[i] = to_id(msg.late[i]);
+  out.held().assign(msg.held.size(), 0);
+  for (std::size_t i = 0; i < msg.held.size(); ++i) out.held()[i] = to_id(msg.held[i]);
 }
 
 void from_wire(const wire::ChannelReport& in, ChannelReportMsg& out) {
@@ -168,6 +177,9 @@ void from_wire(const wire::ChannelReport& in, ChannelReportMsg& out) {
   for (Eigen::Index i = 0; i < out.h.rows(); ++i) {
     for (Eigen::Index j = 0; j < out.h.cols(); ++j) out.h(i, j) = h[at++];
   }
+  out.transmitters = in.transmitters();
+  out.late.assign(in.late().begin(), in.late().end());
+  out.held.assign(in.held().begin(), in.held().end());
 }
 
 void to_wire(const StatusMsg& msg, wire::Status& out) {

@@ -20,6 +20,8 @@ struct TickMsg {
   double t = 0.0;
   double t_next = 0.0;
   bool final = false;
+  /// Wall-clock seconds after its arrival that the channel closes the slot; 0: lockstep.
+  double slot_deadline = 0.0;
 };
 
 /// Agent `agent`'s broadcast of round k: slots = [p~_x, p~_y, 1] (normalization slot last).
@@ -50,6 +52,7 @@ struct AgentReportMsg {
   std::uint32_t steps = 0;
   double flow_us = 0.0;
   std::uint32_t rejected = 0;
+  bool held = false;  ///< round - 1's aggregate came too late: the reference was held
 };
 
 /// What receiver `receiver` gets in round k: nu = superposed slots (nu[kNormalizationSlot] = nu'),
@@ -97,6 +100,9 @@ struct ChannelReportMsg {
   std::uint32_t events = 0;
   std::string injected;
   core::Matrix h;
+  std::uint32_t transmitters = 0;  ///< transmitters in the sums
+  std::vector<int> late;           ///< transmitters whose broadcast missed the slot
+  std::vector<int> held;           ///< receivers the timeline holds in this round
 };
 
 /// Process roles, as carried in StatusMsg::role.

@@ -19,6 +19,14 @@ namespace {
 // KEEP_LAST never drops the newest samples, so a depth of 8 rounds per instance leaves a
 // 4x margin for repairs of lost samples (and the run-boundary pair: final Tick, Tick(run+1, 0)).
 constexpr int kRoundDepth = 8;
+// The orchestrator must get every report of every round, and under the deadline clock reports come
+// in bursts: an agent or the channel that was stopped or starved catches up by sending one report
+// per round it missed, and a fast clock outruns a loaded orchestrator. KEEP_LAST drops the oldest
+// unacknowledged samples beyond any depth (a 256-deep history lost ChannelReport(0) at 1000x real
+// time), so the report topics are KEEP_ALL: a writer 256 rounds ahead of the orchestrator waits
+// for it. The ChannelReport's H_k (n * n doubles) caps its history at about 32 MB.
+constexpr int kReportDepth = 256;
+constexpr double kChannelReportHistoryBytes = 32.0 * 1024 * 1024;
 // Statuses: only the latest state of a process matters; a few are kept so that a quick
 // "ready" -> "failed" sequence reaches a late joiner in order.
 constexpr int kStatusDepth = 4;
@@ -36,15 +44,20 @@ TopicPlan topic_plan(Topic topic, int n) {
     // samples the reader then rejects (found by the rogue-publisher system test). Headroom
     // keeps the real agents' slots; validate.h drops the unknown ids themselves.
     case Topic::kBroadcast:  // one instance per agent, one sample per instance per round
-    case Topic::kAgentReport:
     case Topic::kAggregate:  // one instance per receiver, one sample per instance per round
       return {true, kRoundDepth, n + kExtraProcesses};
+    case Topic::kAgentReport:
+      return {true, kReportDepth, n + kExtraProcesses, true};
+    case Topic::kChannelReport: {
+      const double bytes = 8.0 * static_cast<double>(n) * static_cast<double>(n);
+      const int fits = static_cast<int>(std::min(1e6, kChannelReportHistoryBytes / bytes));
+      return {false, std::clamp(fits, 2 * kRoundDepth, kReportDepth), 1, true};
+    }
     case Topic::kLink:  // keyed by receiver: up to n link messages per instance per round
       return {true, std::max(kRoundDepth, 4 * n), n + kExtraProcesses};
     case Topic::kStatus:
       return {true, kStatusDepth, n + kExtraProcesses};
     case Topic::kTick:  // one writer, one sample per round (two at a run boundary)
-    case Topic::kChannelReport:
     case Topic::kControl:
     // Commands and their answers: unkeyed, a handful per run; every reader takes each sample
     // as it arrives, the history only covers a reader that matches late.
@@ -77,7 +90,7 @@ void apply_plan(const TopicPlan& plan, Transport transport, Qos& qos) {
   // the orchestrator sees every hello. Costs nothing in steady state: a reliable KEEP_LAST writer
   // keeps these samples in its history anyway. validate.h drops the stale rounds this replays.
   qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().kind = plan.keep_all ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = plan.depth;
   qos.resource_limits() = resource_limits(plan);
   // Data-sharing (zero-copy between local processes) stays on Fast DDS's automatic choice,
@@ -100,6 +113,9 @@ dds::DataWriterQos writer_qos(Topic topic, int n, Transport transport) {
   // and Link writers have one filtered reader per agent.
   qos.writer_resource_limits().reader_filters_allocation.maximum =
       static_cast<std::size_t>(std::max(kDefaultReaderFilters, n + kExtraProcesses));
+  if (topic_plan(topic, n).keep_all) {
+    qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(kKeepAllBlockingSeconds, 0);
+  }
   return qos;
 }
 

@@ -16,9 +16,15 @@ namespace otaform::idl {
 /// History and resource sizes of one topic for a swarm of n agents.
 struct TopicPlan {
   bool keyed = false;
-  int depth = 1;          ///< KEEP_LAST depth per instance
+  int depth = 1;          ///< KEEP_LAST depth per instance (KEEP_ALL: samples per instance)
   int max_instances = 1;  ///< instances a reader or writer may hold
+  /// KEEP_ALL: no sample is dropped; a writer whose history is full of samples not yet
+  /// acknowledged waits (up to kKeepAllBlocking) for the readers to catch up.
+  bool keep_all = false;
 };
+
+/// How long a KEEP_ALL writer waits for room in its history before write() fails.
+inline constexpr int kKeepAllBlockingSeconds = 10;
 
 /// n = swarm size, 1 <= n <= 65535.
 TopicPlan topic_plan(Topic topic, int n);

@@ -1,5 +1,6 @@
 #include "idl/validate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -57,6 +58,19 @@ Rejection out_of_range(const std::string& field, long long value, long long lo, 
          " <= " + field.substr(field.find('.') + 1) + " <= " + std::to_string(hi);
 }
 
+/// A list of agent ids: each in 0..n-1, each once.
+Rejection bad_ids(const std::string& field, const std::vector<int>& ids, const ReceiveContext& ctx) {
+  std::vector<char> seen(static_cast<std::size_t>(std::max(ctx.swarm_size, 0)), 0);
+  for (std::size_t s = 0; s < ids.size(); ++s) {
+    const std::string at = field + "[" + std::to_string(s) + "]";
+    if (auto why = bad_id(at, ids[s], ctx)) return why;
+    if (seen[static_cast<std::size_t>(ids[s])]++) {
+      return at + " = " + std::to_string(ids[s]) + ", expected each agent once";
+    }
+  }
+  return std::nullopt;
+}
+
 /// The first rejection of a list of checks, evaluated in order.
 template <class... Checks>
 Rejection first_of(Checks&&... checks) {
@@ -69,7 +83,16 @@ Rejection first_of(Checks&&... checks) {
 
 Rejection reject_reason(const TickMsg& msg, const ReceiveContext& ctx) {
   return first_of([&] { return stale("Tick", round_of(msg), ctx); },
-                  [&] { return bad_interval("Tick", msg.t, msg.t_next); });
+                  [&] { return bad_interval("Tick", msg.t, msg.t_next); },
+                  [&]() -> Rejection {
+                    if (std::isfinite(msg.slot_deadline) && msg.slot_deadline >= 0.0 &&
+                        msg.slot_deadline <= kMaxSlotDeadline)
+                      return std::nullopt;
+                    std::ostringstream out;
+                    out << "Tick.slot_deadline = " << msg.slot_deadline
+                        << ", expected 0 (lockstep) or seconds in (0, " << kMaxSlotDeadline << "]";
+                    return out.str();
+                  });
 }
 
 Rejection reject_reason(const BroadcastMsg& msg, const ReceiveContext& ctx) {
@@ -151,7 +174,12 @@ Rejection reject_reason(const ChannelReportMsg& msg, const ReceiveContext& ctx) 
                       return std::nullopt;
                     return "ChannelReport.hull_excess = " + std::to_string(msg.hull_excess) +
                            ", expected a finite distance >= 0";
-                  });
+                  },
+                  [&] {
+                    return out_of_range("ChannelReport.transmitters", msg.transmitters, 0, n);
+                  },
+                  [&] { return bad_ids("ChannelReport.late", msg.late, ctx); },
+                  [&] { return bad_ids("ChannelReport.held", msg.held, ctx); });
 }
 
 }  // namespace otaform::idl

@@ -45,7 +45,10 @@ struct ReceiveContext {
 
 using Rejection = std::optional<std::string>;
 
-/// t, t_next finite and t <= t_next.
+/// The longest slot deadline a Tick may carry (seconds of wall clock).
+inline constexpr double kMaxSlotDeadline = 86400.0;
+
+/// t, t_next finite and t <= t_next; slot_deadline 0 or in (0, kMaxSlotDeadline].
 Rejection reject_reason(const TickMsg& msg, const ReceiveContext& ctx);
 /// agent < n, every field finite, slots[kNormalizationSlot] = 1.
 Rejection reject_reason(const BroadcastMsg& msg, const ReceiveContext& ctx);
@@ -56,7 +59,8 @@ Rejection reject_reason(const AgentReportMsg& msg, const ReceiveContext& ctx);
 Rejection reject_reason(const AggregateMsg& msg, const ReceiveContext& ctx);
 /// receiver = ctx.receiver (if set), ids < n, finite, weight >= 0, 1 <= link_count <= n.
 Rejection reject_reason(const LinkMsg& msg, const ReceiveContext& ctx);
-/// h empty or n x n and finite, contributors_total <= n * n, hull_excess finite and >= 0.
+/// h empty or n x n and finite, contributors_total <= n * n, hull_excess finite and >= 0,
+/// transmitters <= n, late and held: ids < n, each once.
 Rejection reject_reason(const ChannelReportMsg& msg, const ReceiveContext& ctx);
 
 }  // namespace otaform::idl

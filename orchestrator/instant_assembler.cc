@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <utility>
 
 namespace otaform::orchestrator {
@@ -67,6 +68,38 @@ std::optional<AssembledInstant> InstantAssembler::pop_ready() {
   return ready;
 }
 
+void InstantAssembler::add_slot_outcomes(int k, const idl::ChannelReportMsg& channel,
+                                         const Pending& next, AssembledInstant& out) {
+  output::InstantRecord& rec = out.record;
+  std::vector<char> scheduled_late(static_cast<std::size_t>(n_), 0);
+  std::vector<char> scheduled_held(static_cast<std::size_t>(n_), 0);
+  for (const core::ChannelEvent& event : spec_.channel.timeline) {
+    if (event.round != k) continue;
+    for (int j : event.late) scheduled_late[static_cast<std::size_t>(j)] = 1;
+    for (int i : event.held) scheduled_held[static_cast<std::size_t>(i)] = 1;
+  }
+  core::ChannelEvent observed;
+  observed.round = k;
+  rec.transmitters = static_cast<int>(channel.transmitters);
+  rec.late = static_cast<int>(channel.late.size());
+  for (int j : channel.late) {
+    rec.agents[static_cast<std::size_t>(j)].late = true;
+    if (!scheduled_late[static_cast<std::size_t>(j)]) observed.late.push_back(j);
+  }
+  for (int i : channel.held) rec.agents[static_cast<std::size_t>(i)].held = true;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(n_); ++i) {
+    if (next.reports[i]->held) {
+      rec.agents[i].held = true;
+      if (!scheduled_held[i]) observed.held.push_back(static_cast<int>(i));
+    }
+    rec.held += rec.agents[i].held ? 1 : 0;
+  }
+  std::sort(observed.late.begin(), observed.late.end());
+  if (observed.late.empty() && observed.held.empty()) return;
+  out.observed = observed;
+  observed_.push_back(std::move(observed));
+}
+
 AssembledInstant InstantAssembler::assemble(int k) {
   const bool last = k == rounds_;
   const Pending& d = pending_.at(k);
@@ -88,6 +121,7 @@ AssembledInstant InstantAssembler::assemble(int k) {
   rec.hull_excess = channel.hull_excess;
   rec.channel_events = static_cast<int>(channel.events);
   rec.latency_ms = d.latency_ms;
+  add_slot_outcomes(k, channel, next, out);
   if (channel.injected.empty()) return out;
   const auto list = nlohmann::json::parse(channel.injected, nullptr, false);
   if (!list.is_array()) {

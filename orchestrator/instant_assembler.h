@@ -7,6 +7,12 @@
 /// (H_k, active links, hull excess, channel events, injections) and AgentReport(k+1) of every
 /// agent, which carries r_i,k+, the reference held over (t_k, t_{k+1}]. The final instant K is
 /// complete with AgentReport(K) of every agent (no round follows it).
+///
+/// Slot outcomes: ChannelReport(k) names the transmitters that missed round k's slot and the
+/// receivers the timeline holds; AgentReport(k+1).held says that agent held its reference because
+/// round k's aggregate came too late (deadline clock). The record counts them, and those the
+/// run's own timeline did not already hold come out as a ChannelEvent {round k, late, held}:
+/// with it in the timeline, the simulator replays the round (DIR/scenario.json).
 
 #include <chrono>
 #include <cstdint>
@@ -30,6 +36,8 @@ struct AssembledInstant {
   nlohmann::json injections = nlohmann::json::array();
   /// ChannelReport(k).injected when it is not a JSON array (then left out), else empty.
   std::string unreadable_injections;
+  /// The slot outcomes of round k that the run's timeline does not hold (late, held).
+  std::optional<core::ChannelEvent> observed;
 };
 
 class InstantAssembler {
@@ -65,6 +73,8 @@ class InstantAssembler {
   std::string missing() const;
   /// Every injection of the instants popped so far (summary.json `injections` of the run).
   const nlohmann::json& injections() const { return injections_; }
+  /// Every AssembledInstant::observed so far, in order of round.
+  const std::vector<core::ChannelEvent>& observed() const { return observed_; }
 
  private:
   struct Pending {
@@ -80,6 +90,10 @@ class InstantAssembler {
   /// "agent-1, agent-3" for the agents whose AgentReport(k) is not in.
   std::string agents_missing(int k) const;
   AssembledInstant assemble(int k);
+  /// The late and held agents of round k into out.record, and what of them is new into
+  /// out.observed (and observed_).
+  void add_slot_outcomes(int k, const idl::ChannelReportMsg& channel, const Pending& next,
+                         AssembledInstant& out);
 
   const core::RunSpec& spec_;
   std::uint32_t run_;
@@ -89,6 +103,7 @@ class InstantAssembler {
   int next_ = 0;
   std::map<int, Pending> pending_;
   nlohmann::json injections_ = nlohmann::json::array();
+  std::vector<core::ChannelEvent> observed_;
 };
 
 }  // namespace otaform::orchestrator

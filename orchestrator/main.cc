@@ -2,6 +2,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <optional>
 
 #include "orchestrator/orchestrator_node.h"
@@ -24,6 +25,10 @@ int main(int argc, char** argv) {
                "Start beside another deployment's orchestrator on the domain instead of refusing "
                "(the deployments never see each other's samples)");
   if (const auto code = otaform::runtime::parse_command_line(app, argc, argv)) return *code;
+  if (const std::string why = clock.conflict(); !why.empty()) {
+    std::fprintf(stderr, "%s\nRun with --help for more information.\n", why.c_str());
+    return otaform::runtime::kExitUsage;
+  }
   otaform::runtime::setup_logging("orchestrator", options.log_level);
   otaform::runtime::install_signal_handlers();
   return otaform::runtime::guarded_main("orchestrator", [&] {
@@ -33,7 +38,9 @@ int main(int argc, char** argv) {
         std::chrono::milliseconds(static_cast<long>(clock.discovery_timeout_s * 1000));
     o.round_timeout = std::chrono::milliseconds(static_cast<long>(clock.round_timeout_s * 1000));
     o.plots = !no_plots;
-    o.real_time_factor = clock.real_time_factor;
+    o.clock = clock.mode();
+    o.real_time_factor = clock.factor();
+    o.slot_deadline_s = clock.slot_deadline_s;
     o.progress = !no_progress;
     o.share_domain = share_domain;
     // One run per output directory; under `otaform run` the launcher holds the lock for it.

@@ -66,6 +66,18 @@ void log_injections(const AssembledInstant& ready) {
   }
 }
 
+const char* clock_name(runtime::ClockMode mode) {
+  switch (mode) {
+    case runtime::ClockMode::kPaced:
+      return "paced";
+    case runtime::ClockMode::kDeadline:
+      return "deadline";
+    case runtime::ClockMode::kLockstep:
+      break;
+  }
+  return "lockstep";
+}
+
 std::string join(const std::vector<std::string>& v) {
   std::string out;
   for (const auto& s : v) out += (out.empty() ? "" : ", ") + s;
@@ -307,6 +319,16 @@ void OrchestratorNode::send_control(const std::string& command) {
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
 }
 
+double OrchestratorNode::slot_deadline(const core::Schedule& schedule, int k) const {
+  if (options_.clock != runtime::ClockMode::kDeadline) return 0.0;
+  if (options_.slot_deadline_s > 0.0) return options_.slot_deadline_s;
+  // Half the round's period on the wall clock (the final instant: half the last period).
+  if (schedule.rounds() == 0) return runtime::ClockOptions::kMinSlotDeadline;
+  const int from = std::min(k, schedule.rounds() - 1);
+  return std::max(0.5 * (schedule.t(from + 1) - schedule.t(from)) / options_.real_time_factor,
+                  runtime::ClockOptions::kMinSlotDeadline);
+}
+
 void OrchestratorNode::publish_tick(std::uint32_t run, const core::Schedule& schedule, int k) {
   idl::TickMsg tick;
   tick.run = run;
@@ -314,6 +336,7 @@ void OrchestratorNode::publish_tick(std::uint32_t run, const core::Schedule& sch
   tick.t = schedule.t(k);
   tick.final = k == schedule.rounds();
   tick.t_next = tick.final ? tick.t : schedule.t(k + 1);
+  tick.slot_deadline = slot_deadline(schedule, k);
   if (!tick_writer_->write(tick)) spdlog::error("tick {} of run {} could not be written", k, run);
 }
 
@@ -325,16 +348,21 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
   output::Progress progress(spec.slug, schedule.rounds(), false);
   if (!options_.progress) progress.finish();
   InstantAssembler assembler(spec, index, schedule);
-  TickClock clock(schedule, options_.real_time_factor);
+  const bool deadline = options_.clock == runtime::ClockMode::kDeadline;
+  TickClock clock(schedule, options_.real_time_factor, deadline);
+  std::vector<double> jitter_ms;  // tick sent - tick due (paced and deadline clocks)
+  jitter_ms.reserve(static_cast<std::size_t>(schedule.rounds()) + 1);
 
   const auto run_start = Clock::now();
   auto last_progress = run_start;
   clock.start(run_start);
   auto send_due_ticks = [&] {
     while (const auto k = clock.take_due(Clock::now())) {
-      last_progress = Clock::now();
-      assembler.tick_sent(*k, last_progress);
       publish_tick(index, schedule, *k);
+      const auto sent = Clock::now();
+      if (!deadline) last_progress = sent;  // a deadline clock ticks whatever comes back
+      assembler.tick_sent(*k, sent);
+      if (options_.real_time_factor > 0.0) jitter_ms.push_back(ms_between(clock.due_at(*k), sent));
     }
   };
   // Until every instant is recorded and the last tick (a paced one may wait for its time) is out.
@@ -347,10 +375,10 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
     send_due_ticks();
     auto wait = std::chrono::duration_cast<Clock::duration>(std::chrono::milliseconds(50));
     if (const auto due = clock.next_due()) wait = std::clamp(*due - Clock::now(), {}, wait);
-    const auto event = inbox_.pop_for(std::chrono::duration_cast<std::chrono::milliseconds>(wait));
+    const auto event = inbox_.pop_for(wait);  // to the microsecond: a fast clock does not spin
     const auto now = Clock::now();
     if (!event) {
-      if (clock.next_due() || now - last_progress < options_.round_timeout) continue;
+      if ((!deadline && clock.next_due()) || now - last_progress < options_.round_timeout) continue;
       return fmt::format("run {} stalled at instant {}: nothing for {} s; {}", spec.slug,
                          assembler.next_instant(), options_.round_timeout.count() / 1000.0,
                          assembler.missing());
@@ -375,14 +403,24 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
   nlohmann::json extra = {{"wall_ms", wall_ms},
                           {"dds_traffic", collect_traffic(index)},
                           {"injections", assembler.injections()}};
-  if (options_.real_time_factor > 0.0) extra["real_time_factor"] = options_.real_time_factor;
+  extra["clock"] = clock_name(options_.clock);
+  if (options_.real_time_factor > 0.0) {
+    extra["real_time_factor"] = options_.real_time_factor;
+    extra["tick_jitter_ms"] = output::percentiles_json(jitter_ms);
+  }
+  if (deadline) {
+    extra["slot_deadline_s"] = options_.slot_deadline_s > 0.0
+                                   ? nlohmann::json(options_.slot_deadline_s)
+                                   : nlohmann::json("half the period");
+  }
   const nlohmann::json summary = out.end_run(extra);
-  add_to_record(index, assembler.injections());
+  add_to_record(index, assembler.injections(), assembler.observed());
   analysis::log_run_summary(summary);
   return "";
 }
 
-void OrchestratorNode::add_to_record(std::uint32_t run, const nlohmann::json& injections) {
+void OrchestratorNode::add_to_record(std::uint32_t run, const nlohmann::json& injections,
+                                     const std::vector<core::ChannelEvent>& observed) {
   core::RunSpec& spec = ran_.runs[run];
   const std::filesystem::path base_dir = std::filesystem::path(process_.scenario).parent_path();
   for (const nlohmann::json& injection : injections) {
@@ -394,6 +432,8 @@ void OrchestratorNode::add_to_record(std::uint32_t run, const nlohmann::json& in
                    e.what());
     }
   }
+  // What missed its slot, as the events that replay it (late and held of one round each).
+  spec.channel.timeline.insert(spec.channel.timeline.end(), observed.begin(), observed.end());
   std::stable_sort(spec.channel.timeline.begin(), spec.channel.timeline.end(),
                    [](const auto& a, const auto& b) { return a.round < b.round; });
 }

@@ -41,11 +41,15 @@ struct OrchestratorOptions {
   std::chrono::milliseconds round_timeout{10000};
   bool plots = true;
   bool progress = true;
-  /// > 0: the sampling clock follows the wall clock, Tick(k) goes out no earlier than
-  /// start + t_k / real_time_factor (1 = real time, 10 = ten times faster). 0: lockstep as fast
-  /// as rounds complete. The results are the same either way; pacing gives a live deployment
-  /// real time, e.g. to watch it or to change its channel (otaform inject) while it runs.
-  double real_time_factor = 0.0;
+  /// Lockstep: Tick(k+1) once round k is complete. Paced: the same, and Tick(k) no earlier than
+  /// start + t_k / real_time_factor (1 = real time, 10 = ten times faster): the results are
+  /// lockstep's, and a live deployment gets real time, e.g. to watch it or to change its channel
+  /// (otaform inject) while it runs. Deadline: Tick(k) at start + t_k / real_time_factor
+  /// whatever came in; the channel closes each slot slot_deadline_s after the tick (0: half
+  /// the round's period on the wall clock), and what missed it is recorded (docs/runtime.md).
+  runtime::ClockMode clock = runtime::ClockMode::kLockstep;
+  double real_time_factor = 0.0;  ///< > 0 for paced and deadline clocks
+  double slot_deadline_s = 0.0;
   /// Start beside another deployment's orchestrator on the domain instead of refusing: the two
   /// never see each other's samples (deployment ids), so a user may share a domain on purpose.
   bool share_domain = false;
@@ -77,8 +81,12 @@ class OrchestratorNode {
   void send_control(const std::string& command);
   void publish_tick(std::uint32_t run, const core::Schedule& schedule, int k);
   nlohmann::json collect_traffic(std::uint32_t run);
-  /// Adds the injections recorded in run `run` to ran_'s timeline of that run.
-  void add_to_record(std::uint32_t run, const nlohmann::json& injections);
+  /// Adds the injections recorded in run `run`, and the slot outcomes observed in it (late
+  /// broadcasts, held references), to ran_'s timeline of that run.
+  void add_to_record(std::uint32_t run, const nlohmann::json& injections,
+                     const std::vector<core::ChannelEvent>& observed);
+  /// Tick(k).slot_deadline: 0 unless the clock is a deadline clock.
+  double slot_deadline(const core::Schedule& schedule, int k) const;
   std::vector<std::string> expected_names() const;
 
   runtime::ProcessOptions process_;

@@ -1,13 +1,19 @@
 #include "orchestrator/tick_clock.h"
 
+#include <stdexcept>
+
 namespace otaform::orchestrator {
 
-TickClock::TickClock(const core::Schedule& schedule, double real_time_factor)
-    : schedule_(schedule), real_time_factor_(real_time_factor) {}
+TickClock::TickClock(const core::Schedule& schedule, double real_time_factor, bool deadline)
+    : schedule_(schedule), real_time_factor_(real_time_factor), deadline_(deadline) {
+  if (deadline_ && real_time_factor_ <= 0.0) {
+    throw std::invalid_argument("TickClock: a deadline clock needs a real-time factor > 0");
+  }
+}
 
 void TickClock::start(Clock::time_point at) {
   start_ = at;
-  released_ = 0;
+  released_ = deadline_ ? schedule_.rounds() : 0;
   sent_ = -1;
 }
 

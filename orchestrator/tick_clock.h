@@ -5,9 +5,9 @@
 /// Tick(k+1) once round k is complete (its ChannelReport is in), due at once: as fast as rounds
 /// complete. Paced (real_time_factor f > 0): released the same way, due no earlier than
 /// start + (t_k - t_0) / f (1 = real time, 10 = ten times faster). The numbers are the same either
-/// way. The round loop only asks take_due() what to send now and next_due() when to wake up, so
-/// another clock (a wall-clock deadline mode releasing every tick at the start, due on time
-/// whether the reports are in or not) changes what is released when, not the loop.
+/// way. Deadline: every tick is released at the start and due at start + (t_k - t_0) / f, whether
+/// the reports are in or not. The round loop only asks take_due() what to send now and
+/// next_due() when to wake up: the clocks differ in what is released when, not in the loop.
 
 #include <chrono>
 #include <optional>
@@ -21,8 +21,8 @@ class TickClock {
   using Clock = std::chrono::steady_clock;
 
   /// `schedule` (t_0..t_K, K = schedule.rounds()) must outlive the clock.
-  /// real_time_factor >= 0 (0: lockstep).
-  TickClock(const core::Schedule& schedule, double real_time_factor);
+  /// real_time_factor >= 0 (0: lockstep); deadline: every tick due on time (needs a factor > 0).
+  TickClock(const core::Schedule& schedule, double real_time_factor, bool deadline = false);
 
   /// The run starts at `at`: Tick(0) is released, due at `at`.
   void start(Clock::time_point at);
@@ -45,6 +45,7 @@ class TickClock {
  private:
   const core::Schedule& schedule_;
   double real_time_factor_;
+  bool deadline_;
   Clock::time_point start_{};
   int released_ = -1;  ///< the last tick released (-1: not started)
   int sent_ = -1;      ///< the last tick sent

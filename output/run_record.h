@@ -14,6 +14,8 @@ struct AgentSample {
   double heading = 0.0;                       ///< th_i,k
   core::Vec2 reference = core::Vec2::Zero();  ///< r_i,k+ (held over (t_k, t_{k+1}])
   core::Vec2 displacement = core::Vec2::Zero();
+  bool late = false;  ///< its broadcast of round k missed the slot
+  bool held = false;  ///< it held its reference in round k (its aggregate came too late)
   core::Vec2 shifted() const { return position - displacement; }
 };
 
@@ -29,6 +31,9 @@ struct InstantRecord {
   double hull_excess = 0.0;
   /// Timeline events (scheduled or injected) that took effect in this round.
   int channel_events = 0;
+  int transmitters = 0;  ///< transmitters in the round's sums
+  int late = 0;          ///< broadcasts that missed the slot
+  int held = 0;          ///< receivers that held their reference
   double latency_ms = -1.0;  ///< wall-clock round latency (distributed runs); < 0 = not measured
 };
 

@@ -29,6 +29,15 @@ nlohmann::json timing_json(const core::TimingSpec& t) {
 
 }  // namespace
 
+nlohmann::json percentiles_json(const std::vector<double>& samples) {
+  if (samples.empty()) return {{"samples", 0}};
+  return {{"p50", percentile(samples, 50)},
+          {"p90", percentile(samples, 90)},
+          {"p99", percentile(samples, 99)},
+          {"max", percentile(samples, 100)},
+          {"samples", samples.size()}};
+}
+
 std::string protocol_name(core::Protocol protocol) {
   return protocol == core::Protocol::kNodeToNode ? "node_to_node" : "ota";
 }
@@ -41,7 +50,8 @@ RunRecorder::RunRecorder(const std::filesystem::path& out_dir, const core::RunSp
   weights_ = std::make_unique<OutputFile>(dir_ / "weights.csv");
   rounds_->write(
       "k,t,mse,disagreement,tau1,active_links,ota_transmissions,node_to_node_transmissions,"
-      "ota_cumulative,node_to_node_cumulative,hull_excess,channel_events,latency_ms\n");
+      "ota_cumulative,node_to_node_cumulative,hull_excess,channel_events,transmitters,late,held,"
+      "latency_ms\n");
   agents_->write("k,t,agent,x,y,heading,ref_x,ref_y,shifted_x,shifted_y\n");
   weights_->write("k,i,j,h\n");
   flush();
@@ -75,6 +85,16 @@ void RunRecorder::record(const InstantRecord& in) {
     links_total_ += in.active_links;
     hull_excess_max_ = std::max(hull_excess_max_, in.hull_excess);
     channel_events_ += in.channel_events;
+    late_ += in.late;
+    held_ += in.held;
+    if (slots_missed_.size() < in.agents.size()) {
+      slots_missed_.resize(in.agents.size(), 0);
+      references_held_.resize(in.agents.size(), 0);
+    }
+    for (std::size_t i = 0; i < in.agents.size(); ++i) {
+      slots_missed_[i] += in.agents[i].late ? 1 : 0;
+      references_held_[i] += in.agents[i].held ? 1 : 0;
+    }
   }
   times_.push_back(in.t);
   mse_.push_back(mse);
@@ -83,10 +103,12 @@ void RunRecorder::record(const InstantRecord& in) {
   const std::string tau = is_round ? fmt::format("{:.17g}", core::tau1(in.weights)) : "nan";
   const std::string hull = is_round ? fmt::format("{:.17g}", in.hull_excess) : "nan";
   const std::string latency = in.latency_ms >= 0.0 ? fmt::format("{:.6f}", in.latency_ms) : "";
-  rounds_->write(fmt::format("{},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{},{}\n", in.k, in.t,
-                             mse, core::disagreement(shifted), tau, in.active_links, round.ota,
-                             round.node_to_node, total_.ota, total_.node_to_node, hull,
-                             in.channel_events, latency));
+  const auto count = [is_round](int c) { return is_round ? std::to_string(c) : std::string(); };
+  rounds_->write(fmt::format("{},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                             in.k, in.t, mse, core::disagreement(shifted), tau, in.active_links,
+                             round.ota, round.node_to_node, total_.ota, total_.node_to_node, hull,
+                             in.channel_events, count(in.transmitters), count(in.late),
+                             count(in.held), latency));
   fmt::memory_buffer rows;
   for (std::size_t i = 0; i < in.agents.size(); ++i) {
     const AgentSample& a = in.agents[i];
@@ -130,14 +152,24 @@ nlohmann::json RunRecorder::summary(const nlohmann::json& extra) const {
       {"transmissions", {{"ota", total_.ota}, {"node_to_node", total_.node_to_node}}},
       {"hull_excess_max", hull_excess_max_},
       {"channel_events", channel_events_},
+      {"late_broadcasts", late_},
+      {"held_references", held_},
+      {"deadline_miss_rate",
+       rounds_done_ == 0 || run_.agents.empty()
+           ? 0.0
+           : static_cast<double>(late_) /
+                 (static_cast<double>(rounds_done_) * static_cast<double>(run_.agents.size()))},
   };
-  if (!latencies_ms_.empty()) {
-    j["round_latency_ms"] = {{"p50", percentile(latencies_ms_, 50)},
-                             {"p90", percentile(latencies_ms_, 90)},
-                             {"p99", percentile(latencies_ms_, 99)},
-                             {"max", percentile(latencies_ms_, 100)},
-                             {"samples", latencies_ms_.size()}};
+  if (late_ > 0 || held_ > 0) {
+    nlohmann::json per_agent = nlohmann::json::array();
+    for (std::size_t i = 0; i < slots_missed_.size(); ++i) {
+      per_agent.push_back({{"agent", i},
+                           {"slots_missed", slots_missed_[i]},
+                           {"references_held", references_held_[i]}});
+    }
+    j["agents"] = per_agent;
   }
+  if (!latencies_ms_.empty()) j["round_latency_ms"] = percentiles_json(latencies_ms_);
   j.update(extra);
   return j;
 }

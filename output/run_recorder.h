@@ -15,6 +15,10 @@
 
 namespace otaform::output {
 
+/// {"p50", "p90", "p99", "max", "samples"} of `samples` (linear-interpolated); {"samples": 0}
+/// when there are none.
+nlohmann::json percentiles_json(const std::vector<double>& samples);
+
 class RunRecorder {
  public:
   /// Creates DIR/<slug>/ and writes the CSV headers. Throws WriteError (output/file_io.h) naming
@@ -56,6 +60,10 @@ class RunRecorder {
   int links_total_ = 0;
   double hull_excess_max_ = 0.0;
   int channel_events_ = 0;
+  long long late_ = 0;  ///< broadcasts that missed their slot, over the rounds
+  long long held_ = 0;  ///< references held, over the rounds
+  std::vector<long long> slots_missed_;     ///< per agent
+  std::vector<long long> references_held_;  ///< per agent
 };
 
 /// JSON name of a protocol ("ota" / "node_to_node").

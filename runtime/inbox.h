@@ -22,7 +22,8 @@ class Inbox {
   }
 
   /// The oldest item, or nullopt after `timeout`.
-  std::optional<T> pop_for(std::chrono::milliseconds timeout) {
+  template <class Rep, class Period>
+  std::optional<T> pop_for(std::chrono::duration<Rep, Period> timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
     if (!ready_.wait_for(lock, timeout, [&] { return !items_.empty(); })) return std::nullopt;
     T item = std::move(items_.front());

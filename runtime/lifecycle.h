@@ -9,8 +9,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <optional>
 #include <thread>
 
 #include "idl/messages.h"
@@ -59,6 +61,14 @@ class Lifecycle {
   /// Hands every event of `inbox` to `handle` until stopping() or the orchestrator is lost.
   template <class Event, class Handle>
   void serve(Inbox<Event>& inbox, Handle&& handle) {
+    serve(inbox, handle, [] { return std::optional<std::chrono::steady_clock::time_point>(); });
+  }
+  /// The same, and `on_time()` is called before every wait: it does what has come due and
+  /// returns when it next wants to be called (nullopt: not before the next event). The deadline
+  /// clock's slot closes and holds run from it.
+  template <class Event, class Handle, class OnTime>
+  void serve(Inbox<Event>& inbox, Handle&& handle, OnTime&& on_time) {
+    using Steady = std::chrono::steady_clock;
     while (!stopping()) {
       // The flag is lock-free; the details are looked up only once it is set.
       if (node_ != nullptr && node_->older_namesake_seen() && name_taken()) return;
@@ -72,7 +82,11 @@ class Lifecycle {
         orphaned_ = true;
         return;
       }
-      auto event = inbox.pop_for(std::chrono::milliseconds(100));
+      Steady::duration wait = std::chrono::milliseconds(100);
+      if (const std::optional<Steady::time_point> next = on_time()) {
+        wait = std::clamp<Steady::duration>(*next - Steady::now(), Steady::duration::zero(), wait);
+      }
+      auto event = inbox.pop_for(wait);
       if (event) handle(*event);
     }
   }

@@ -1,5 +1,6 @@
 #include "runtime/process_options.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -169,10 +170,64 @@ void ClockOptions::add_to(CLI::App& app) {
                  "Seconds without progress before a run fails (default 10)")
       ->check(seconds("--round-timeout"));
   app.add_option("--real-time-factor", real_time_factor,
-                 "Pace the sampling clock against the wall clock: t_k at start + t_k / factor "
-                 "(1 = real time; default 0 = lockstep, as fast as rounds complete). Results "
-                 "are the same; pacing leaves time to watch or inject")
+                 "Run the sampling clock against the wall clock: t_k at start + t_k / factor "
+                 "(1 = real time). Alone it selects --clock paced (the results are those of "
+                 "lockstep; pacing leaves time to watch or inject); default 1 for paced and "
+                 "deadline clocks")
       ->check(CLI::Validator([](std::string& v) { return real_time_factor_error(v); }, "FACTOR"));
+  app.add_option("--clock", clock,
+                 "lockstep (default: every round waits for every process, exact), paced "
+                 "(lockstep at --real-time-factor), or deadline (ticks on the wall clock, each "
+                 "slot closes at its deadline: late broadcasts are left out, an agent without its "
+                 "aggregate holds its reference; what happened goes into DIR/scenario.json)")
+      ->check(CLI::IsMember({"lockstep", "paced", "deadline"}));
+  app.add_option("--slot-deadline", slot_deadline_s,
+                 "Deadline clock: wall-clock seconds from a tick to the close of its slot "
+                 "(default: half the round's period on the wall clock)")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            const auto s = number(v);
+            if (s && *s >= kMinSlotDeadline && *s <= kMaxSeconds) return "";
+            return "--slot-deadline = " + v + ", expected a number of seconds in [1e-05, 86400]";
+          },
+          "SECONDS"));
+}
+
+ClockMode ClockOptions::mode() const {
+  if (clock == "deadline") return ClockMode::kDeadline;
+  if (clock == "paced" || (clock.empty() && real_time_factor > 0)) return ClockMode::kPaced;
+  return ClockMode::kLockstep;
+}
+
+double ClockOptions::factor() const {
+  if (mode() == ClockMode::kLockstep) return 0.0;
+  return real_time_factor > 0 ? real_time_factor : 1.0;
+}
+
+std::string ClockOptions::conflict() const {
+  if (clock == "lockstep" && real_time_factor > 0) {
+    return "--real-time-factor = " + fmt::format("{}", real_time_factor) +
+           " with --clock lockstep, expected --clock paced or deadline (lockstep runs as fast as "
+           "rounds complete)";
+  }
+  if (slot_deadline_s > 0 && mode() != ClockMode::kDeadline) {
+    return "--slot-deadline = " + fmt::format("{}", slot_deadline_s) +
+           " needs --clock deadline (the other clocks wait for every broadcast)";
+  }
+  return "";
+}
+
+std::vector<std::string> ClockOptions::orchestrator_args() const {
+  std::vector<std::string> args = {"--discovery-timeout", fmt::format("{}", discovery_timeout_s),
+                                   "--round-timeout", fmt::format("{}", round_timeout_s)};
+  if (!clock.empty()) args.insert(args.end(), {"--clock", clock});
+  if (real_time_factor > 0) {
+    args.insert(args.end(), {"--real-time-factor", fmt::format("{}", real_time_factor)});
+  }
+  if (slot_deadline_s > 0) {
+    args.insert(args.end(), {"--slot-deadline", fmt::format("{}", slot_deadline_s)});
+  }
+  return args;
 }
 
 namespace {

@@ -56,18 +56,41 @@ std::string deployment_id_error(const std::string& text);
 void add_deployment_id_option(CLI::App& app, std::optional<idl::DeploymentId>& id,
                               const std::string& help);
 
+/// How the sampling clock of a deployment runs (docs/runtime.md, "Clocks").
+enum class ClockMode {
+  kLockstep,  ///< Tick(k+1) once round k is complete, as fast as rounds complete
+  kPaced,     ///< lockstep, and Tick(k) no earlier than start + t_k / factor
+  kDeadline,  ///< Tick(k) at start + t_k / factor whatever came in; slots close at a deadline
+};
+
 /// The clock options of a deployment, shared by `otaform run`, `otaform host` and
 /// otaform-orchestrator so that each is checked once, in one place (docs/limits.md).
 struct ClockOptions {
   double discovery_timeout_s = 30;  ///< [0.1, 86400]
   double round_timeout_s = 10;      ///< [0.1, 86400]
-  double real_time_factor = 0;      ///< 0 (lockstep) or [1e-3, 1e6]
+  double real_time_factor = 0;      ///< 0 (the clock's default) or [1e-3, 1e6]
+  /// --clock: "lockstep", "paced", "deadline"; empty: paced when a factor is given, else lockstep.
+  std::string clock;
+  /// --slot-deadline: wall-clock seconds from a tick to the close of its slot (deadline clock);
+  /// 0: half the round's period on the wall clock, (t_{k+1} - t_k) / (2 factor).
+  double slot_deadline_s = 0;
   static constexpr double kMinSeconds = 0.1;
   static constexpr double kMaxSeconds = 86400;
   static constexpr double kMinFactor = 1e-3;
   static constexpr double kMaxFactor = 1e6;
-  /// Adds --discovery-timeout, --round-timeout and --real-time-factor with their checks.
+  static constexpr double kMinSlotDeadline = 1e-5;
+  /// Adds --discovery-timeout, --round-timeout, --real-time-factor, --clock and --slot-deadline
+  /// with their checks; conflict() checks them against each other once they are parsed.
   void add_to(CLI::App& app);
+  ClockMode mode() const;
+  /// The factor the clock runs at: the one given, else 1 for a paced or deadline clock; 0 in
+  /// lockstep.
+  double factor() const;
+  /// Empty when the options go together, else what is wrong, e.g. "--slot-deadline = 0.01 needs
+  /// --clock deadline".
+  std::string conflict() const;
+  /// The options as otaform-orchestrator takes them (what the launcher passes on).
+  std::vector<std::string> orchestrator_args() const;
 };
 
 /// Checks a --discovery-timeout / --round-timeout: empty when it is a number of seconds in

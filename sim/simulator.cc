@@ -48,6 +48,13 @@ void simulate_run(const core::RunSpec& run, output::RunRecorder& recorder,
     in.active_links = round.active_links;
     in.hull_excess = round.hull_excess;
     in.channel_events = round.channel_events;
+    in.transmitters = round.transmitter_count;
+    in.late = round.late_count;
+    in.held = round.held_count;
+    for (int i = 0; i < n; ++i) {
+      in.agents[i].late = round.late[i] != 0;
+      in.agents[i].held = round.held[i] != 0;
+    }
     recorder.record(in);
     for (auto& a : agents) a.flow(schedule.t(k), schedule.t(k + 1));
     if (progress) progress(k + 1, schedule.rounds());

@@ -53,11 +53,23 @@ TEST(ChannelCommand, ALaterRoundOrTimeIsKept) {
 
 TEST(ChannelCommand, AnAcceptedCommandReadsBackFromItsEventDocument) {
   // What the orchestrator does for DIR/scenario.json: the resolved event, read as a command.
-  for (const char* body : {R"({"leave": [1], "join": [], "round": 5})",
-                           R"({"coefficients": {"kind": "rayleigh"}})", R"({"join": [2]})"}) {
+  for (const char* body :
+       {R"({"leave": [1], "join": [], "round": 5})", R"({"coefficients": {"kind": "rayleigh"}})",
+        R"({"join": [2]})", R"({"late": [0, 3], "held": [1], "round": 6})"}) {
     const json document = event_document(command(body));
     EXPECT_EQ(event_document(command(document.dump())), document) << body;
   }
+}
+
+TEST(ChannelCommand, SlotOutcomesAreEventsOfTheirRoundOnly) {
+  const core::ChannelEvent e = command(R"({"late": [2], "held": [0, 1], "round": 9})");
+  EXPECT_EQ(e.round, 9);
+  EXPECT_EQ(e.late, (std::vector<int>{2}));
+  EXPECT_EQ(e.held, (std::vector<int>{0, 1}));
+  EXPECT_FALSE(e.changes_channel());
+  EXPECT_THAT(refusal(R"({"late": [], "held": []})", 3),
+              HasSubstr("expected at least one of"));
+  EXPECT_THAT(refusal(R"({"late": [9]})", 3), HasSubstr("command.late[0] = 9"));
 }
 
 TEST(ChannelCommand, ARoundThatHasBeenRunIsRefused) {

@@ -243,6 +243,70 @@ TEST(ChannelRound, AResetChangesTheRoundsFromItsEventOnOnly) {
   EXPECT_EQ(a.channel_events, 1);
 }
 
+TEST(ChannelRound, ATransmitterLateByTheTimelineIsAbsentFromThatRoundOnly) {
+  ChannelSpec recorded;  // what a deadline-mode deployment writes: agent 4 missed round 3's slot
+  ChannelEvent late;
+  late.round = 3;
+  late.late = {4};
+  recorded.timeline = {late};
+  ChannelRound replay(recorded, kN, 9);
+  ChannelRound live(ChannelSpec{}, kN, 9);  // the channel service, which closed the slot without it
+  const RoundInput in = input_at(2.0);
+  RoundInput without_4 = in;
+  without_4.present.assign(kN, 1);
+  without_4.present[4] = 0;
+  for (int k = 0; k < 6; ++k) {
+    RoundOutcome a;
+    RoundOutcome b;
+    replay.run(k, in, a);
+    live.run(k, k == 3 ? without_4 : in, b);
+    for (int i = 0; i < kN; ++i) {
+      EXPECT_EQ(a.aggregates[i].nu, b.aggregates[i].nu) << "round " << k << " receiver " << i;
+    }
+    EXPECT_EQ(a.weights, b.weights) << "round " << k;
+    EXPECT_EQ(a.late, b.late);
+    EXPECT_EQ(a.late_count, k == 3 ? 1 : 0);
+    EXPECT_EQ(a.late[4], k == 3 ? 1 : 0);
+    EXPECT_EQ(a.transmitter_count, b.transmitter_count);
+    EXPECT_EQ(a.channel_events, 0) << "a slot outcome is not a channel event";
+  }
+}
+
+TEST(ChannelRound, AHeldReceiverGetsAnInvalidAggregateAndTheMetricsOfWhatWasDelivered) {
+  for (const bool n2n : {false, true}) {
+    SCOPED_TRACE(n2n ? "node to node" : "over the air");
+    ChannelSpec base;
+    base.topology.kind = TopologyKind::kComplete;
+    if (n2n) base = node_to_node(base);
+    ChannelSpec recorded = base;
+    ChannelEvent held;
+    held.round = 1;
+    held.held = {0, 5};
+    recorded.timeline = {held};
+    ChannelRound replay(recorded, kN, 4);
+    ChannelRound live(base, kN, 4);
+    const RoundInput in = input_at(1.5);
+    RoundOutcome a;
+    RoundOutcome b;
+    for (int k = 0; k < 3; ++k) {
+      replay.run(k, in, a);
+      live.run(k, in, b);
+      EXPECT_EQ(a.held_count, k == 1 ? 2 : 0);
+      for (int i = 0; i < kN; ++i) {
+        const bool is_held = k == 1 && (i == 0 || i == 5);
+        EXPECT_EQ(a.aggregates[i].valid, !is_held) << "round " << k << " receiver " << i;
+        EXPECT_EQ(a.held[i], is_held ? 1 : 0);
+        if (n2n) EXPECT_EQ(a.links[i].empty(), is_held);
+      }
+      EXPECT_EQ(a.weights, b.weights);
+      EXPECT_EQ(a.active_links, b.active_links);
+      EXPECT_EQ(a.hull_excess, b.hull_excess);
+      EXPECT_EQ(a.contributors, b.contributors);
+      EXPECT_EQ(a.channel_events, 0);
+    }
+  }
+}
+
 TEST(ChannelRound, RefusesAnInputOfTheWrongSize) {
   ChannelRound channel(ChannelSpec{}, kN, 1);
   RoundInput in = input_at(1.0);

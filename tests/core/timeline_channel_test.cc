@@ -116,14 +116,21 @@ TEST(Timeline, AnEventAddedLaterLeavesTheRoundsBeforeItAsTheyWere) {
 
 TEST(Timeline, ChannelEventsAtCountsTheEventsOfARound) {
   ChannelSpec spec;
-  ChannelEvent a, b, c;
+  ChannelEvent a, b, c, slots;
   a.round = 3;
+  a.leave = {1};
   b.round = 3;
+  b.join = {1};
   c.round = 5;
-  spec.timeline = {a, b, c};
+  c.topology = TopologySpec{};
+  slots.round = 4;  // slot outcomes only: the channel itself does not change
+  slots.late = {0};
+  slots.held = {2};
+  spec.timeline = {a, b, slots, c};
   EXPECT_EQ(channel_events_at(spec, 3), 2);
   EXPECT_EQ(channel_events_at(spec, 5), 1);
   EXPECT_EQ(channel_events_at(spec, 4), 0);
+  EXPECT_EQ(channel_events_at(spec, 6), 0);
 }
 
 }  // namespace

@@ -144,6 +144,41 @@ TEST(DdsValidate, TickIntervalMustBeFinite) {
   EXPECT_EQ(idl::reject_reason(t, kAtRound5), "Tick.t_next = nan, expected a finite number");
 }
 
+TEST(DdsValidate, ChannelReportSlotOutcomesNameAgentsOfTheSwarmOnce) {
+  idl::ChannelReportMsg r;
+  r.round = 5;
+  r.transmitters = 4;
+  r.late = {1, 5};
+  r.held = {0};
+  EXPECT_FALSE(idl::reject_reason(r, kAtRound5));
+  r.late = {1, 6};
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5), "ChannelReport.late[1] = 6, expected < n = 6");
+  r.late = {1};
+  r.held = {2, 2};
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5),
+            "ChannelReport.held[1] = 2, expected each agent once");
+  r.held = {-1};
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5), "ChannelReport.held[0] = -1, expected < n = 6");
+  r.held.clear();
+  r.transmitters = 7;
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5),
+            "ChannelReport.transmitters = 7, expected 0 <= transmitters <= 6");
+}
+
+TEST(DdsValidate, TickSlotDeadlineIsZeroOrAFiniteNumberOfSeconds) {
+  idl::TickMsg t{0, 5, 0.5, 0.6, false, 0.05};
+  EXPECT_FALSE(idl::reject_reason(t, kAtRound5));
+  t.slot_deadline = 0.0;
+  EXPECT_FALSE(idl::reject_reason(t, kAtRound5));
+  for (const double bad : {-1.0, kNaN, kInf, 1e9}) {
+    t.slot_deadline = bad;
+    const auto why = idl::reject_reason(t, kAtRound5);
+    ASSERT_TRUE(why) << bad;
+    EXPECT_NE(why->find("Tick.slot_deadline = "), std::string::npos) << *why;
+    EXPECT_NE(why->find("expected 0 (lockstep) or seconds in (0, 86400]"), std::string::npos);
+  }
+}
+
 TEST(DdsValidate, RoundIdsOrderRunsBeforeRounds) {
   EXPECT_TRUE((idl::RoundId{0, 299}) < (idl::RoundId{1, 0}));
   EXPECT_FALSE((idl::RoundId{1, 0}) < (idl::RoundId{0, 299}));

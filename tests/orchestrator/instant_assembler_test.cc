@@ -290,5 +290,58 @@ TEST_F(InstantAssemblerTest, UnreadableInjectionRecordIsReportedNotRecorded) {
   EXPECT_TRUE(a.injections().empty());
 }
 
+TEST_F(InstantAssemblerTest, SlotOutcomesAreCountedAndWhatTheTimelineLacksIsObserved) {
+  core::ChannelEvent scheduled;  // the scenario already has agent 0 late and 1 held in round 1
+  scheduled.round = 1;
+  scheduled.late = {0};
+  scheduled.held = {1};
+  spec_.channel.timeline = {scheduled};
+  InstantAssembler a(spec_, kRun, schedule_);
+  for (const Report& r : all_reports()) {
+    Report report = r;
+    if (auto* m = std::get_if<idl::ChannelReportMsg>(&report)) {
+      m->transmitters = kAgents;
+      if (m->round == 1) {  // 0 by the timeline, 2 closed out at the deadline
+        m->late = {0, 2};
+        m->held = {1};
+        m->transmitters = 1;
+      }
+    } else if (auto* m = std::get_if<idl::AgentReportMsg>(&report)) {
+      // AgentReport(k + 1).held: round k's aggregate came too late.
+      m->held = (m->round == 2 && (m->agent == 1 || m->agent == 2)) ||
+                (m->round == 4 && m->agent == 0);
+    }
+    add(a, report);
+  }
+  const auto records = drain(a);
+  ASSERT_EQ(records.size(), 5u);
+  const output::InstantRecord& one = records[1].record;
+  EXPECT_EQ(one.transmitters, 1);
+  EXPECT_EQ(one.late, 2);
+  EXPECT_EQ(one.held, 2);  // agent 1 (scheduled, and by its own deadline too) and agent 2
+  EXPECT_TRUE(one.agents[0].late);
+  EXPECT_FALSE(one.agents[1].late);
+  EXPECT_TRUE(one.agents[2].late);
+  EXPECT_FALSE(one.agents[0].held);
+  EXPECT_TRUE(one.agents[1].held);
+  EXPECT_TRUE(one.agents[2].held);
+  ASSERT_TRUE(records[1].observed);
+  EXPECT_EQ(records[1].observed->round, 1);
+  EXPECT_EQ(records[1].observed->late, std::vector<int>{2});  // 0 is in the timeline already
+  EXPECT_EQ(records[1].observed->held, std::vector<int>{2});
+  EXPECT_FALSE(records[1].observed->changes_channel());
+  EXPECT_FALSE(records[0].observed);
+  EXPECT_EQ(records[0].record.late, 0);
+  EXPECT_EQ(records[0].record.held, 0);
+  EXPECT_EQ(records[0].record.transmitters, kAgents);
+  ASSERT_TRUE(records[3].observed);
+  EXPECT_EQ(records[3].observed->held, std::vector<int>{0});
+  EXPECT_TRUE(records[3].observed->late.empty());
+  ASSERT_EQ(a.observed().size(), 2u);
+  EXPECT_EQ(a.observed()[0].round, 1);
+  EXPECT_EQ(a.observed()[1].round, 3);
+  EXPECT_FALSE(records[4].observed);  // the final instant has no round
+}
+
 }  // namespace
 }  // namespace otaform::orchestrator

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <stdexcept>
 
 #include "core/schedule.h"
 
@@ -95,6 +96,30 @@ TEST(TickClock, PacedTickLateAlreadyGoesOutAtOnce) {
   // Round 0 took longer than its paced interval (10 ms): Tick(1) is late, so it goes now.
   clock.round_complete(0);
   EXPECT_EQ(clock.take_due(kStart + milliseconds(30)), 1);
+}
+
+TEST(TickClock, DeadlineTicksGoOutOnTimeWhateverCameIn) {
+  const core::Schedule schedule = five_rounds();
+  TickClock clock(schedule, 10.0, /*deadline=*/true);  // t_k at start + 10 k ms
+  clock.start(kStart);
+  EXPECT_EQ(clock.take_due(kStart), 0);
+  EXPECT_FALSE(clock.take_due(kStart + milliseconds(9)));
+  // No round has completed, and Tick(1) and Tick(2) are due all the same.
+  EXPECT_EQ(clock.take_due(kStart + milliseconds(25)), 1);
+  EXPECT_EQ(clock.take_due(kStart + milliseconds(25)), 2);
+  EXPECT_FALSE(clock.take_due(kStart + milliseconds(25)));
+  ASSERT_TRUE(clock.next_due());
+  EXPECT_NEAR(ms_after_start(*clock.next_due()), 30.0, 1e-6);
+  clock.round_complete(0);  // changes nothing
+  EXPECT_NEAR(ms_after_start(*clock.next_due()), 30.0, 1e-6);
+  for (int k = 3; k <= 5; ++k) EXPECT_EQ(clock.take_due(kStart + milliseconds(60)), k);
+  EXPECT_TRUE(clock.all_sent());
+  EXPECT_FALSE(clock.next_due());
+}
+
+TEST(TickClock, ADeadlineClockNeedsAFactor) {
+  const core::Schedule schedule = five_rounds();
+  EXPECT_THROW(TickClock(schedule, 0.0, true), std::invalid_argument);
 }
 
 TEST(TickClock, RandomPeriodsPaceFromTheirOwnInstants) {

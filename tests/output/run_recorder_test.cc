@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -80,6 +81,46 @@ TEST_F(RunRecorderTest, LatencyPercentilesOnlyWhenMeasured) {
   const auto s = rec.summary();
   EXPECT_DOUBLE_EQ(s["round_latency_ms"]["p50"].get<double>(), 50.0);
   EXPECT_DOUBLE_EQ(s["round_latency_ms"]["p99"].get<double>(), 99.0);
+}
+
+TEST_F(RunRecorderTest, SlotOutcomesGoIntoRoundsCsvAndThePerAgentSummary) {
+  {
+    RunRecorder rec(dir_, run_);
+    EXPECT_FALSE(rec.summary().contains("agents"));  // nothing missed: no per-agent list
+    auto in = instant(0, 1.0, true);
+    in.transmitters = 2;
+    rec.record(in);
+    in = instant(1, 1.0, true);
+    in.transmitters = 1;
+    in.late = 1;
+    in.held = 2;
+    in.agents[1].late = true;
+    in.agents[0].held = in.agents[1].held = true;
+    rec.record(in);
+    rec.record(instant(2, 1.0, false));
+    const auto s = rec.summary();
+    EXPECT_EQ(s["late_broadcasts"], 1);
+    EXPECT_EQ(s["held_references"], 2);
+    EXPECT_DOUBLE_EQ(s["deadline_miss_rate"].get<double>(), 1.0 / 4.0);  // 1 of 2 x 2 slots
+    ASSERT_EQ(s["agents"].size(), 2u);
+    EXPECT_EQ(s["agents"][0]["slots_missed"], 0);
+    EXPECT_EQ(s["agents"][0]["references_held"], 1);
+    EXPECT_EQ(s["agents"][1]["slots_missed"], 1);
+    EXPECT_EQ(s["agents"][1]["references_held"], 1);
+    rec.close();
+  }
+  CsvTable rounds;
+  ASSERT_EQ(rounds.read(dir_ / "r1" / "rounds.csv"), "");
+  const auto cell = [&](std::size_t row, const char* name) {
+    return rounds.rows().at(row).at(static_cast<std::size_t>(rounds.column(name)));
+  };
+  ASSERT_EQ(rounds.rows().size(), 3u);
+  EXPECT_EQ(cell(0, "transmitters"), 2);
+  EXPECT_EQ(cell(1, "transmitters"), 1);
+  EXPECT_EQ(cell(0, "late"), 0);
+  EXPECT_EQ(cell(1, "late"), 1);
+  EXPECT_EQ(cell(1, "held"), 2);
+  EXPECT_TRUE(std::isnan(cell(2, "held")));  // the final instant has no round
 }
 
 TEST_F(RunRecorderTest, UnwritableDirectoryNamesThePath) {

@@ -67,4 +67,60 @@ TEST(ClockOptions, TheCommandLineTakesThemChecked) {
   EXPECT_THROW(bad.parse(tiny), CLI::ValidationError);
 }
 
+/// ClockOptions parsed from `args` (in order): the CLI11 error's message, else conflict().
+std::string parse(ClockOptions& clock, std::vector<std::string> args) {
+  CLI::App app;
+  clock.add_to(app);
+  std::reverse(args.begin(), args.end());
+  try {
+    app.parse(args);
+  } catch (const CLI::ParseError& e) {
+    return e.what();
+  }
+  return clock.conflict();
+}
+
+TEST(ClockOptions, AFactorAloneIsPacedAndPacedOrDeadlineRunInRealTimeByDefault) {
+  ClockOptions lockstep;
+  EXPECT_EQ(parse(lockstep, {}), "");
+  EXPECT_EQ(lockstep.mode(), otaform::runtime::ClockMode::kLockstep);
+  EXPECT_EQ(lockstep.factor(), 0.0);
+  ClockOptions paced;
+  EXPECT_EQ(parse(paced, {"--real-time-factor", "4"}), "");
+  EXPECT_EQ(paced.mode(), otaform::runtime::ClockMode::kPaced);
+  EXPECT_EQ(paced.factor(), 4.0);
+  ClockOptions deadline;
+  EXPECT_EQ(parse(deadline, {"--clock", "deadline"}), "");
+  EXPECT_EQ(deadline.mode(), otaform::runtime::ClockMode::kDeadline);
+  EXPECT_EQ(deadline.factor(), 1.0);
+  EXPECT_EQ(deadline.orchestrator_args(),
+            (std::vector<std::string>{"--discovery-timeout", "30", "--round-timeout", "10",
+                                      "--clock", "deadline"}));
+  ClockOptions fixed;
+  EXPECT_EQ(parse(fixed, {"--clock", "deadline", "--real-time-factor", "10", "--slot-deadline",
+                          "0.002"}),
+            "");
+  EXPECT_EQ(fixed.slot_deadline_s, 0.002);
+  EXPECT_EQ(fixed.orchestrator_args(),
+            (std::vector<std::string>{"--discovery-timeout", "30", "--round-timeout", "10",
+                                      "--clock", "deadline", "--real-time-factor", "10",
+                                      "--slot-deadline", "0.002"}));
+}
+
+TEST(ClockOptions, OptionsThatDoNotGoTogetherAreRefusedSayingWhy) {
+  ClockOptions a;
+  EXPECT_EQ(parse(a, {"--clock", "lockstep", "--real-time-factor", "2"}),
+            "--real-time-factor = 2 with --clock lockstep, expected --clock paced or deadline "
+            "(lockstep runs as fast as rounds complete)");
+  ClockOptions b;
+  EXPECT_EQ(parse(b, {"--real-time-factor", "2", "--slot-deadline", "0.01"}),
+            "--slot-deadline = 0.01 needs --clock deadline (the other clocks wait for every "
+            "broadcast)");
+  ClockOptions c;
+  EXPECT_NE(parse(c, {"--clock", "wall"}).find("wall"), std::string::npos);
+  ClockOptions d;
+  EXPECT_EQ(parse(d, {"--clock", "deadline", "--slot-deadline", "0"}),
+            "--slot-deadline: --slot-deadline = 0, expected a number of seconds in [1e-05, 86400]");
+}
+
 }  // namespace

@@ -90,6 +90,11 @@ otaform_process_test(runtime_multihost_test runtime_multihost 60 system)
 otaform_process_test(output_failure_test output_failure 120 system DEFINES
   OTAFORM_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 
+# The deadline clock (runtime_deadline_test.cc): a SIGSTOPped agent misses its slots while the
+# clock goes on, a clock too fast for the machine; the simulator replays DIR/scenario.json bit for
+# bit. Domains 200..209.
+otaform_process_test(runtime_deadline_test runtime_deadline 120 system)
+
 # Hostile channel commands (runtime_hostile_inject_test.cc): refused with their reasons while a
 # paced deployment runs on; it then matches the simulator. Domain 186.
 otaform_process_test(runtime_hostile_inject_test runtime_hostile_inject 120 system)

@@ -61,7 +61,7 @@ class DdsConvertTest : public ::testing::Test {
 };
 
 TEST_F(DdsConvertTest, TickKeepsEveryField) {
-  idl::TickMsg tick{7, 42, 4.2, 4.3, true};
+  idl::TickMsg tick{7, 42, 4.2, 4.3, true, 0.025};
   const auto got = round_trip(node, tick);
   ASSERT_TRUE(got);
   EXPECT_EQ(got->run, 7U);
@@ -69,6 +69,7 @@ TEST_F(DdsConvertTest, TickKeepsEveryField) {
   EXPECT_EQ(got->t, 4.2);
   EXPECT_EQ(got->t_next, 4.3);
   EXPECT_TRUE(got->final);
+  EXPECT_EQ(got->slot_deadline, 0.025);
 }
 
 TEST_F(DdsConvertTest, AgentReportKeepsEveryField) {
@@ -83,6 +84,7 @@ TEST_F(DdsConvertTest, AgentReportKeepsEveryField) {
   r.steps = 100;
   r.flow_us = 12.5;
   r.rejected = 3;
+  r.held = true;
   const auto got = round_trip(node, r);
   ASSERT_TRUE(got);
   EXPECT_EQ(got->agent, 5);
@@ -95,6 +97,7 @@ TEST_F(DdsConvertTest, AgentReportKeepsEveryField) {
   EXPECT_EQ(got->steps, 100U);
   EXPECT_EQ(got->flow_us, 12.5);
   EXPECT_EQ(got->rejected, 3U);
+  EXPECT_TRUE(got->held);
 }
 
 TEST_F(DdsConvertTest, BroadcastKeepsEveryFieldAndCountsItsBytes) {
@@ -181,6 +184,9 @@ TEST_F(DdsConvertTest, ChannelReportKeepsAnAsymmetricH) {
   for (int i = 0; i < kSwarm; ++i) {
     for (int j = 0; j < kSwarm; ++j) r.h(i, j) = 10.0 * i + j;  // h(i, j) != h(j, i)
   }
+  r.transmitters = 2;
+  r.late = {3, 0};
+  r.held = {1};
   const auto got = round_trip(node, r);
   ASSERT_TRUE(got);
   EXPECT_EQ(got->active_links, 5U);
@@ -189,6 +195,9 @@ TEST_F(DdsConvertTest, ChannelReportKeepsAnAsymmetricH) {
   ASSERT_EQ(got->h.rows(), kSwarm);
   ASSERT_EQ(got->h.cols(), kSwarm);
   EXPECT_EQ(got->h, r.h);
+  EXPECT_EQ(got->transmitters, 2U);
+  EXPECT_EQ(got->late, r.late);
+  EXPECT_EQ(got->held, r.held);
 }
 
 TEST_F(DdsConvertTest, ChannelReportWithoutHArrivesEmpty) {

@@ -102,20 +102,23 @@ TEST(RuntimeSecurity, AnAuthenticatedAgentCannotSpeakForAnother) {
   const fs::path sec = make_security(dir);
   const std::string scenario = kScenarios + "/runtime_short.json";
   ASSERT_EQ(sim(scenario, dir.path() / "sim"), 0);
-  // An insider with agent-1's certificate writes well-formed Broadcasts of agent 2 all run long
-  // (until Child::stop: a fixed 10 s ended before a slow secured start had run a round).
+  const fs::path out = dir.path() / "run";
+  // The deployment first, paced (10 s per run) so that the insider has time to join it: started
+  // together, the insider's handshakes and those of the real agent-1 (the same certificate) raced,
+  // and Fast DDS 2.9's PKI-DH then stalled one of them for good (agent-1 not discovered, or the
+  // insider never heard) in about 1 of 3 runs on 2 loaded cores.
+  Child run({kBin + "/otaform", "run", scenario, "--out", out.string(), "--no-plots", "--domain",
+             std::to_string(kDomain), "--security", sec.string(), "--discovery-timeout", "30",
+             "--deployment-id", kDeployment, "--real-time-factor", "0.2"},
+            dir.path() / "run.log");
+  ASSERT_TRUE(wait_for_rows(out / "fixed" / "rounds.csv", 1, run)) << run.output();
+  // An insider with agent-1's certificate writes well-formed Broadcasts of agent 2 until
+  // Child::stop.
   Child rogue({kBin + "/rogue_publisher", "--domain", std::to_string(kDomain), "--agents", "4",
                "--seconds", "300", "--transport", "shm", "--security", sec.string(), "--identity",
                "agent-1", "--impersonate", "2", "--deployment-id", kDeployment},
               dir.path() / "rogue.log");
-  const fs::path out = dir.path() / "run";
-  ASSERT_EQ(
-      run_to_completion({kBin + "/otaform", "run", scenario, "--out", out.string(), "--no-plots",
-                         "--domain", std::to_string(kDomain), "--security", sec.string(),
-                         "--discovery-timeout", "30", "--deployment-id", kDeployment},
-                        dir.path() / "run.log", milliseconds(90000)),
-      0)
-      << read_text(dir.path() / "run.log");
+  ASSERT_EQ(run.wait(milliseconds(90000)), 0) << run.output();
   EXPECT_EQ(rogue.stop(milliseconds(20000)), 0) << rogue.output();
   // It was heard (it followed the clock and the channel got its samples) ...
   EXPECT_EQ(rogue.output().find("saw 0 ticks"), std::string::npos) << rogue.output();

@@ -1,0 +1,216 @@
+/// The deadline clock (`otaform run --clock deadline`): real processes over Fast DDS, ticks on
+/// the wall clock whatever comes back, slots that close at their deadline. What missed its slot
+/// (late broadcasts, held references) is counted in rounds.csv and summary.json and written into
+/// DIR/scenario.json, and `otaform sim DIR/scenario.json` reproduces the run bit for bit: under
+/// a SIGSTOP of one agent for a few dozen slots, and under a clock so fast that most slots are
+/// missed, over the air and node to node, with fixed and random periods; a SIGSTOP of the
+/// channel makes every agent hold. Domains 200..209.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "process_harness.h"
+
+namespace {
+
+using namespace otaform::system_test;  // NOLINT(google-build-using-namespace)
+using nlohmann::json;
+
+const std::string kBin = OTAFORM_BIN_DIR;
+const std::string kScenarios = RUNTIME_SCENARIO_DIR;
+
+json read_json(const fs::path& path) { return json::parse(read_text(path)); }
+
+/// `otaform sim` of the scenario.json a run wrote: agents.csv byte-identical and rounds.csv
+/// identical but for the wall-clock latency, run by run.
+void expect_replayed(const fs::path& run, const fs::path& sim,
+                     const std::vector<std::string>& slugs) {
+  ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", (run / "scenario.json").string(), "--out",
+                               sim.string(), "--no-plots"},
+                              sim.string() + ".log", milliseconds(60000)),
+            0)
+      << read_text(sim.string() + ".log");
+  expect_same_agents(run, sim, slugs);
+  for (const auto& slug : slugs) {
+    EXPECT_EQ(read_rounds_without_latency(sim / slug / "rounds.csv"),
+              read_rounds_without_latency(run / slug / "rounds.csv"))
+        << slug;
+  }
+}
+
+/// How many timeline events of run `slug` in DIR/scenario.json name `agent` under `key`. The
+/// document is a base with per-run overrides: a run's own timeline replaces the base's.
+int events_naming(const json& scenario, const std::string& slug, const char* key, int agent) {
+  json timeline = scenario.at("base").at("channel").value("timeline", json::array());
+  for (const json& run : scenario.value("runs", json::array())) {
+    if (run.value("slug", "") != slug) continue;
+    const json channel = run.value("override", json::object()).value("channel", json::object());
+    if (channel.contains("timeline")) timeline = channel.at("timeline");
+  }
+  int count = 0;
+  for (const json& event : timeline) {
+    if (!event.contains(key)) continue;
+    for (const json& id : event.at(key)) count += id.get<int>() == agent ? 1 : 0;
+  }
+  return count;
+}
+
+/// A deadline run of runtime_inject.json (200 rounds of T = 0.1 s at four times real time: a
+/// 25 ms slot, 5 s of run) in which the process `stopped` picks out is SIGSTOPped for 0.75 s
+/// (30 slots) once 20 rounds are on disk. Returns the run's summary.json; the run must succeed.
+json run_with_a_stop(const TempDir& dir, int domain,
+                     const std::function<bool(const ProcInfo&)>& stopped) {
+  const fs::path out = dir.path() / "run";
+  Child run({kBin + "/otaform", "run", kScenarios + "/runtime_inject.json", "--out", out.string(),
+             "--domain", std::to_string(domain), "--no-plots", "--clock", "deadline",
+             "--real-time-factor", "4", "--discovery-timeout", "30"},
+            dir.path() / "run.log");
+  EXPECT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, run)) << run.output();
+  pid_t victim = -1;
+  for (const ProcInfo& p : list_processes()) {
+    if (has_domain(p, domain) && stopped(p)) victim = p.pid;
+  }
+  EXPECT_GT(victim, 0) << run.output();
+  if (victim <= 0) return json();
+  EXPECT_EQ(::kill(victim, SIGSTOP), 0);
+  std::this_thread::sleep_for(milliseconds(750));
+  EXPECT_EQ(::kill(victim, SIGCONT), 0);
+  EXPECT_EQ(run.wait(milliseconds(60000)), 0) << run.output();
+  const json summary = read_json(out / "summary.json");
+  const json& r = summary.at("runs").at(0);
+  EXPECT_EQ(r.at("clock"), "deadline");
+  EXPECT_EQ(r.at("rounds"), 200);  // the clock went on
+  EXPECT_EQ(r.at("slot_deadline_s"), "half the period");
+  for (const char* p : {"p50", "p99", "max"}) {
+    EXPECT_GE(r.at("tick_jitter_ms").at(p).get<double>(), 0.0) << p;
+  }
+  EXPECT_EQ(r.at("tick_jitter_ms").at("samples"), 201);
+  return summary;
+}
+
+/// rounds.csv of `run`: the number of rounds with a late broadcast; those have at most n - 1
+/// transmitters.
+int rounds_with_late_broadcasts(const fs::path& run, int n) {
+  const auto rounds = read_csv(run / "default" / "rounds.csv");
+  const auto& header = rounds.at(0);
+  const auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) -
+                                    header.begin());
+  };
+  int late_rows = 0;
+  for (std::size_t row = 1; row + 1 < rounds.size(); ++row) {
+    if (std::stoi(rounds[row].at(column("late"))) == 0) continue;
+    ++late_rows;
+    EXPECT_LE(std::stoi(rounds[row].at(column("transmitters"))), n - 1) << "row " << row;
+  }
+  return late_rows;
+}
+
+bool is_agent(const ProcInfo& p, int id) {
+  for (std::size_t i = 0; i + 1 < p.argv.size(); ++i) {
+    if (p.argv[i] == "--id" && p.argv[i + 1] == std::to_string(id)) return true;
+  }
+  return false;
+}
+
+TEST(RuntimeDeadline, AStoppedAgentMissesItsSlotsTheOthersGoOnAndTheSimulatorReplaysIt) {
+  TempDir dir("deadline_stop_agent");
+  const json summary = run_with_a_stop(dir, 200, [](const ProcInfo& p) { return is_agent(p, 2); });
+  ASSERT_FALSE(summary.is_null());
+  const json& r = summary.at("runs").at(0);
+  ASSERT_TRUE(r.contains("agents")) << r.dump();
+  const json& stopped = r.at("agents").at(2);
+  // About 30 slots went by while it was stopped; however loaded the machine, well over 10. (Its
+  // references: on waking it finds ticks and aggregates queued, and holds a round only where
+  // the next tick comes before the round's aggregate, so they are not counted on.)
+  EXPECT_GE(stopped.at("slots_missed").get<int>(), 10) << r.dump();
+  EXPECT_GE(r.at("late_broadcasts").get<int>(), stopped.at("slots_missed").get<int>());
+  EXPECT_GT(r.at("deadline_miss_rate").get<double>(), 0.0);
+  EXPECT_GE(rounds_with_late_broadcasts(dir.path() / "run", 4), 10);
+  // DIR/scenario.json holds the missed slots as the events that replay them.
+  const json scenario = read_json(dir.path() / "run" / "scenario.json");
+  EXPECT_EQ(events_naming(scenario, "default", "late", 2), stopped.at("slots_missed").get<int>());
+  EXPECT_EQ(events_naming(scenario, "default", "held", 2),
+            stopped.at("references_held").get<int>());
+  expect_replayed(dir.path() / "run", dir.path() / "sim", {"default"});
+}
+
+TEST(RuntimeDeadline, AStoppedChannelMakesEveryAgentHoldAndTheSimulatorReplaysIt) {
+  TempDir dir("deadline_stop_channel");
+  const json summary = run_with_a_stop(dir, 204, [](const ProcInfo& p) {
+    return !p.argv.empty() && p.argv[0].size() >= 15 &&
+           p.argv[0].compare(p.argv[0].size() - 15, 15, "otaform-channel") == 0;
+  });
+  ASSERT_FALSE(summary.is_null());
+  const json& r = summary.at("runs").at(0);
+  ASSERT_TRUE(r.contains("agents")) << r.dump();
+  // While the channel is stopped the ticks go on and no aggregate comes: every agent holds.
+  const json scenario = read_json(dir.path() / "run" / "scenario.json");
+  for (int i = 0; i < 4; ++i) {
+    const int held = r.at("agents").at(i).at("references_held").get<int>();
+    EXPECT_GE(held, 10) << "agent " << i << ": " << r.dump();
+    EXPECT_EQ(events_naming(scenario, "default", "held", i), held) << "agent " << i;
+  }
+  EXPECT_GE(r.at("held_references").get<int>(), 40);
+  expect_replayed(dir.path() / "run", dir.path() / "sim", {"default"});
+}
+
+/// A clock so fast (a slot of 1 ms on the wall clock) that most slots close before every
+/// broadcast is in: whatever happened, the simulator replays it from DIR/scenario.json.
+void expect_fast_clock_replayed(const std::string& scenario, int domain) {
+  SCOPED_TRACE(scenario);
+  TempDir dir("deadline_fast");
+  const fs::path out = dir.path() / "run";
+  ASSERT_EQ(
+      run_to_completion({kBin + "/otaform", "run", kScenarios + "/" + scenario, "--out",
+                         out.string(), "--domain", std::to_string(domain), "--no-plots",
+                         "--clock", "deadline", "--real-time-factor", "100", "--slot-deadline",
+                         "0.0005", "--discovery-timeout", "30"},
+                        dir.path() / "run.log", milliseconds(90000)),
+      0)
+      << read_text(dir.path() / "run.log");
+  const json summary = read_json(out / "summary.json");
+  int missed = 0;
+  for (const json& r : summary.at("runs")) {
+    EXPECT_EQ(r.at("clock"), "deadline");
+    EXPECT_EQ(r.at("slot_deadline_s"), 0.0005);
+    missed += r.at("late_broadcasts").get<int>() + r.at("held_references").get<int>();
+  }
+  // Not asserted > 0: a fast machine may make every slot; the replay must hold either way.
+  std::printf("[ deadline ] %s at 100x: %d slots missed or references held\n", scenario.c_str(),
+              missed);
+  expect_replayed(out, dir.path() / "sim", {"fixed", "random"});
+}
+
+TEST(RuntimeDeadline, AClockTooFastForTheMachineIsReplayedOverTheAir) {
+  expect_fast_clock_replayed("runtime_short.json", 201);
+}
+
+TEST(RuntimeDeadline, AClockTooFastForTheMachineIsReplayedNodeToNode) {
+  expect_fast_clock_replayed("runtime_short_n2n.json", 202);
+}
+
+TEST(RuntimeDeadline, ClockOptionsThatDoNotGoTogetherAreRefusedBeforeAnythingStarts) {
+  TempDir dir("deadline_options");
+  const fs::path log = dir.path() / "refused.log";
+  EXPECT_EQ(run_to_completion({kBin + "/otaform", "run", kScenarios + "/runtime_short.json",
+                               "--out", (dir.path() / "out").string(), "--domain", "203",
+                               "--slot-deadline", "0.01"},
+                              log, milliseconds(20000)),
+            64);
+  EXPECT_NE(read_text(log).find("--slot-deadline = 0.01 needs --clock deadline"),
+            std::string::npos)
+      << read_text(log);
+  EXPECT_FALSE(fs::exists(dir.path() / "out"));
+}
+
+}  // namespace
