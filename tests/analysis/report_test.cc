@@ -93,5 +93,30 @@ TEST(Report, ListsTheInjectionsWithTheRoundsTheyTookEffect) {
   EXPECT_EQ(report_with(nlohmann::json::object()).find("channel event"), std::string::npos);  // older summaries
 }
 
+TEST(Report, ShowsTheClockItsJitterAndWhatMissedItsSlot) {
+  const std::string html = report_with(nlohmann::json::parse(R"({
+    "clock": "deadline", "real_time_factor": 10,
+    "tick_jitter_ms": {"p50": 0.25, "p90": 0.5, "p99": 1.5, "max": 2.75, "samples": 301},
+    "late_broadcasts": 12, "held_references": 1, "deadline_miss_rate": 0.0067,
+    "agents": [{"agent": 0, "slots_missed": 12, "references_held": 0},
+               {"agent": 1, "slots_missed": 0, "references_held": 1}]})"));
+  EXPECT_NE(html.find("Clock <b>deadline</b> at 10 &times; real time: ticks went out 0.25 ms "
+                      "(p50), 1.5 ms (p99), 2.75 ms (max) after they were due."),
+            std::string::npos)
+      << html;
+  EXPECT_NE(html.find("<b>12 broadcasts missed their slot</b> (deadline-miss rate 0.0067) and 1 "
+                      "reference was held"),
+            std::string::npos);
+  EXPECT_NE(html.find("<tr><td>0</td><td class=n>12</td><td class=n>0</td></tr>"),
+            std::string::npos);
+  const std::string clean = report_with(nlohmann::json::parse(
+      R"({"clock": "deadline", "late_broadcasts": 0, "held_references": 0})"));
+  EXPECT_NE(clean.find("Every broadcast made its slot"), std::string::npos);
+  const std::string lockstep = report_with(nlohmann::json::object());
+  EXPECT_EQ(lockstep.find("made its slot"), std::string::npos);
+  EXPECT_EQ(lockstep.find("missed their slot"), std::string::npos);
+  EXPECT_EQ(lockstep.find("Clock <b>"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace otaform::analysis
