@@ -1,8 +1,10 @@
 #include "runtime/channel_command_client.h"
 
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <memory>
 #include <thread>
 
 #include "idl/participant.h"
@@ -13,6 +15,7 @@ namespace otaform::runtime {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr std::chrono::milliseconds kSecuredAttempt{8000};
 
 std::string default_issuer() { return host_name() + "/inject-" + std::to_string(getpid()); }
 
@@ -84,25 +87,39 @@ CommandResult send_channel_command(const CommandRequest& req) {
     result.deployment = ids.front();
     deadline = Clock::now() + req.timeout;
   }
-  idl::Participant node(client_options(req, result.issuer, result.deployment));
-  Inbox<idl::ChannelCommandAckMsg> answers;
-  node.create_reader<idl::ChannelCommandAckMsg>(
-      [&answers](const idl::ChannelCommandAckMsg& ack) { answers.push(ack); });
-  auto& writer = node.create_writer<idl::ChannelCommandMsg>();
   const auto left = [&] {
     return std::max(std::chrono::milliseconds(0),
                     std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()));
   };
-  if (!writer.wait_for_readers(1, left())) {  // kNoChannel: name the channels that are there
-    result.other_channels = channels(node, result.deployment);
-    return result;
+  // Fast DDS 2.9's PKI-DH handshake can stall for good between two participants (seen on a
+  // loaded machine: a secured inject found no channel in 25 s). A participant that has not
+  // matched the channel within kSecuredAttempt leaves and a new one (a new GUID, new handshakes)
+  // joins, until the timeout.
+  const bool secured = !req.security_dir.empty();
+  Inbox<idl::ChannelCommandAckMsg> answers;
+  std::unique_ptr<idl::Participant> node;
+  idl::Writer<idl::ChannelCommandMsg>* writer = nullptr;
+  for (int attempt = 1;; ++attempt) {
+    node = std::make_unique<idl::Participant>(
+        client_options(req, result.issuer, result.deployment));
+    node->create_reader<idl::ChannelCommandAckMsg>(
+        [&answers](const idl::ChannelCommandAckMsg& ack) { answers.push(ack); });
+    writer = &node->create_writer<idl::ChannelCommandMsg>();
+    const auto window = secured ? std::min(left(), kSecuredAttempt) : left();
+    if (writer->wait_for_readers(1, window)) break;
+    if (left().count() <= 0) {  // kNoChannel: name the channels that are there
+      result.other_channels = channels(*node, result.deployment);
+      return result;
+    }
+    spdlog::info("no channel service matched within {} s (attempt {}): joining again", 
+                 window.count() / 1000.0, attempt);
   }
 
   idl::ChannelCommandMsg command;
   command.issuer = result.issuer;
   command.seq = req.seq;
   command.body = req.body;
-  writer.write(command);
+  writer->write(command);
   result.status = CommandStatus::kNoAnswer;
   for (;;) {
     if (left().count() <= 0) return result;

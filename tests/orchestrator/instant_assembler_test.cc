@@ -299,12 +299,12 @@ TEST_F(InstantAssemblerTest, SlotOutcomesAreCountedAndWhatTheTimelineLacksIsObse
   InstantAssembler a(spec_, kRun, schedule_);
   for (const Report& r : all_reports()) {
     Report report = r;
-    if (auto* m = std::get_if<idl::ChannelReportMsg>(&report)) {
-      m->transmitters = kAgents;
-      if (m->round == 1) {  // 0 by the timeline, 2 closed out at the deadline
-        m->late = {0, 2};
-        m->held = {1};
-        m->transmitters = 1;
+    if (auto* c = std::get_if<idl::ChannelReportMsg>(&report)) {
+      c->transmitters = kAgents;
+      if (c->round == 1) {  // 0 by the timeline, 2 closed out at the deadline
+        c->late = {0, 2};
+        c->held = {1};
+        c->transmitters = 1;
       }
     } else if (auto* m = std::get_if<idl::AgentReportMsg>(&report)) {
       // AgentReport(k + 1).held: round k's aggregate came too late.

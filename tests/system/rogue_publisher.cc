@@ -12,6 +12,7 @@
 #include <csignal>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <thread>
 
 #include "idl/participant.h"
@@ -70,17 +71,35 @@ int main(int argc, char** argv) {
   if (impersonate >= 0) {
     // A well-formed Broadcast of another agent for every round it sees, at a far-away position:
     // taken by the channel, it would pull the formation there.
-    auto& broadcast = node.create_writer<idl::BroadcastMsg>();
+    auto* broadcast = &node.create_writer<idl::BroadcastMsg>();
     std::uint64_t sent = 0;
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    // Secured, a participant that joins a running deployment can have its PKI-DH handshake stall
+    // for good (Fast DDS 2.9, a loaded machine): one that has seen no tick in 8 s leaves, and a
+    // new one (new GUID, new handshakes) joins.
+    std::unique_ptr<idl::Participant> again;
+    auto attempt_end = std::chrono::steady_clock::now() + std::chrono::seconds(8);
     while (std::chrono::steady_clock::now() < end && g_stop == 0) {
+      if (!security.empty() && ticks == 0 && std::chrono::steady_clock::now() > attempt_end) {
+        std::printf("rogue: no tick in 8 s; joining again\n");
+        std::fflush(stdout);
+        again.reset();
+        again = std::make_unique<idl::Participant>(opt);
+        again->create_reader<idl::TickMsg>([&](const idl::TickMsg& t) {
+          run = t.run;
+          round = t.round;
+          ++ticks;
+        });
+        broadcast = &again->create_writer<idl::BroadcastMsg>();
+        attempt_end = std::chrono::steady_clock::now() + std::chrono::seconds(8);
+      }
       idl::BroadcastMsg b;
       b.agent = impersonate;
       b.run = run;
       b.round = round;
       b.slots << 1000.0, 1000.0, 1.0;
       b.position << 1000.0, 1000.0;
-      if (broadcast.write(b)) ++sent;
+      if (broadcast->write(b)) ++sent;
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     std::printf("rogue sent %llu broadcasts as agent %d and saw %llu ticks\n",

@@ -135,7 +135,7 @@ TEST(RuntimeSecurity, CommandsNeedTheInjectIdentity) {
   const fs::path sec = make_security(dir);
   const fs::path out = dir.path() / "run";
   Child run({kBin + "/otaform", "run", kScenarios + "/runtime_inject.json", "--out", out.string(),
-             "--domain", std::to_string(kDomain), "--no-plots", "--real-time-factor", "1",
+             "--domain", std::to_string(kDomain), "--no-plots", "--real-time-factor", "0.5",
              "--security", sec.string(), "--discovery-timeout", "30"},
             dir.path() / "run.log");
   const auto deadline = Clock::now() + milliseconds(40000);
@@ -145,8 +145,9 @@ TEST(RuntimeSecurity, CommandsNeedTheInjectIdentity) {
   }
   ASSERT_TRUE(run.running()) << run.output();
 
-  // The three commands run at once, so that a slow secured discovery on a loaded machine (several
-  // seconds for each handshake) does not outlast the paced run; each has its own time budget.
+  // The accepted command first and alone (a secured inject that joins beside others has more
+  // handshakes to race; it rejoins with a new participant when one stalls), then the two refused
+  // ones at once. The paced run lasts 40 s, room for a few of those attempts.
   struct Pending {
     fs::path log;
     std::unique_ptr<Child> child;
@@ -165,12 +166,12 @@ TEST(RuntimeSecurity, CommandsNeedTheInjectIdentity) {
   };
   // The deployment record names the security directory; the default identity is "inject".
   Pending pending_ok = inject({"--deployment", out.string()}, "ok", "25");
+  const auto ok = pending_ok.finish();
   // Without an identity the channel service is not even discovered (5 s of trying suffice).
   Pending pending_stranger = inject({"--domain", std::to_string(kDomain)}, "stranger", "5");
   // An agent's identity may not take part in channel commands.
   Pending pending_agent =
       inject({"--deployment", out.string(), "--identity", "agent-0"}, "agent", "25");
-  const auto ok = pending_ok.finish();
   EXPECT_EQ(ok.first, 0) << ok.second;
   EXPECT_NE(ok.second.find("accepted: takes effect in run 0 from round"), std::string::npos)
       << ok.second;
