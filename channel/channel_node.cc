@@ -1,5 +1,6 @@
 #include "channel/channel_node.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -83,6 +84,13 @@ int ChannelNode::run() {
                    event);
       },
       [this] {
+        // The loop comes by at least every 100 ms; a longer gap means this process was stopped
+        // or starved, and the agents' silence over it is not theirs (the agent lease).
+        const auto now = Clock::now();
+        if (const auto gap = now - last_wake_; gap > std::chrono::milliseconds(250)) {
+          for (auto& heard : last_heard_) heard += gap;
+        }
+        last_wake_ = now;
         advance();  // a slot whose deadline has passed closes
         return next_close();
       });
@@ -167,6 +175,9 @@ void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
     // Its round has been run: after its slot closed (deadline clock), or a stale sample.
     if (deadline_) {
       ++late_arrivals_;
+      if (round_run_ && *round_run_ == msg.run) {
+        last_heard_[static_cast<std::size_t>(msg.agent)] = Clock::now();  // late, not gone
+      }
       spdlog::debug("channel: broadcast of agent {} in run {} round {} came after its slot closed",
                     msg.agent, msg.run, msg.round);
       return;
@@ -187,6 +198,9 @@ void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
   }
   slot = msg;
   ++round.received;
+  if (round_run_ && *round_run_ == msg.run && static_cast<std::size_t>(msg.agent) < last_heard_.size()) {
+    last_heard_[static_cast<std::size_t>(msg.agent)] = Clock::now();
+  }
   advance();
 }
 
@@ -297,12 +311,43 @@ void ChannelNode::start_run(std::uint32_t run) {
   if (!round_run_ || *round_run_ != run) {
     round_ = std::make_unique<core::ChannelRound>(spec);
     round_run_ = run;
+    last_heard_.assign(spec.agents.size(), Clock::now());
+    departed_.assign(spec.agents.size(), 0);
     spdlog::debug("channel: run {} ({}) starts", run, spec.slug);
   }
   if (injections_[run].empty()) return;
   core::ChannelSpec channel = spec.channel;  // the run's timeline, every injection added
   for (const Injection& injection : injections_[run]) channel.timeline.push_back(injection.event);
   round_->reset(channel);
+}
+
+void ChannelNode::depart_silent(const idl::TickMsg& tick) {
+  const core::RunSpec& spec = scenario_.runs[tick.run];
+  const auto next = static_cast<int>(tick.round) + 1;
+  if (next >= schedule_of(tick.run).rounds()) return;  // no round left to leave from
+  const auto now = Clock::now();
+  std::vector<int> gone;
+  for (std::size_t i = 0; i < departed_.size(); ++i) {
+    const double silent_s = std::chrono::duration<double>(now - last_heard_[i]).count();
+    if (departed_[i] || silent_s <= tick.agent_lease) continue;
+    departed_[i] = 1;
+    gone.push_back(static_cast<int>(i));
+    core::ChannelEvent event;
+    event.round = next;
+    event.leave = {static_cast<int>(i)};
+    const std::string cause = fmt::format("no broadcast for {:.2f} s (agent lease {} s)", silent_s,
+                                          tick.agent_lease);
+    injections_[tick.run].push_back(
+        {event,
+         {{"issuer", "channel"},
+          {"seq", ++departures_},
+          {"cause", cause},
+          {"agent", i},
+          {"event", config::event_document(event)}}});
+    spdlog::warn("channel: agent {} leaves run {} ({}) from round {}: {}", i, tick.run, spec.slug,
+                 next, cause);
+  }
+  if (!gone.empty()) start_run(tick.run);  // its model, with the departures in its timeline
 }
 
 bool ChannelNode::closed(const PendingRound& round, Clock::time_point now) const {
@@ -334,6 +379,7 @@ void ChannelNode::advance() {
       current_ = {tick.run + 1, 0};
       continue;
     }
+    if (tick.agent_lease > 0.0) depart_silent(tick);
     superpose_round(tick, round);
     pending_.erase(it);
     current_ = {tick.run, tick.round + 1};

@@ -91,6 +91,11 @@ class ChannelNode {
   /// When the slot of the current round closes (nullopt: no deadline is running).
   std::optional<Clock::time_point> next_close() const;
   void start_run(std::uint32_t run);
+  /// --on-fault continue (Tick.agent_lease > 0), closing the slot of `tick`: every agent not
+  /// heard from (a broadcast of any round, late ones too) for longer than the lease leaves the
+  /// run from the next round, as a timeline event named in that round's ChannelReport (issuer
+  /// "channel", with its cause), like an injection.
+  void depart_silent(const idl::TickMsg& tick);
   void superpose_round(const idl::TickMsg& tick, const PendingRound& round);
 
   core::Scenario scenario_;
@@ -117,6 +122,10 @@ class ChannelNode {
   bool deadline_ = false;                     ///< the latest tick carried a slot deadline
   std::uint64_t rejected_ = 0;
   std::uint64_t late_arrivals_ = 0;  ///< broadcasts that came after their slot closed
+  std::vector<Clock::time_point> last_heard_;  ///< per agent of run round_run_: its last broadcast
+  std::vector<char> departed_;                 ///< per agent of run round_run_: it left (lease)
+  std::uint32_t departures_ = 0;
+  Clock::time_point last_wake_ = Clock::now();  ///< the serve loop's last pass
   std::atomic<std::uint64_t> impostors_{0};  ///< samples of one agent written by another
   runtime::Lifecycle lifecycle_;  ///< Control, signals, the orchestrator's watch: the exit code
   std::unique_ptr<idl::Participant> node_;

@@ -44,6 +44,7 @@ struct Child {
   bool exited = false;
   int code = 0;
   int signal = 0;  ///< the signal that ended it, 0 if it exited
+  bool left = false;  ///< an agent lost under --on-fault continue: the run goes on without it
 };
 
 /// What ended a deployment that failed, as the launcher saw it (for DIR/summary.json).
@@ -170,9 +171,17 @@ void write_deployment_record(const LaunchOptions& opt, int domain, idl::Deployme
 /// A process other than the orchestrator that failed: any exit but 0 (told to shut down, or a
 /// signal) and, while the orchestrator runs here, but kExitAborted (the orchestrator sent the
 /// abort and will exit with the reason).
-const Child* first_failure(const std::vector<Child>& children, bool orchestrator_here) {
-  for (const Child& c : children) {
-    if (c.name == "orchestrator" || !c.exited || c.code == runtime::kExitOk) continue;
+const Child* first_failure(std::vector<Child>& children, bool orchestrator_here,
+                           bool agents_may_leave, const char* tag) {
+  for (Child& c : children) {
+    if (c.name == "orchestrator" || !c.exited || c.code == runtime::kExitOk || c.left) continue;
+    if (agents_may_leave && c.name.rfind("agent-", 0) == 0 && c.code != runtime::kExitRefused) {
+      // --on-fault continue: the channel takes it out of the run once its lease runs out.
+      c.left = true;
+      spdlog::warn("{}: {} (pid {}) {}; the run goes on without it (--on-fault continue); log {}",
+                   tag, c.name, c.pid, how_it_ended(c), c.log.string());
+      continue;
+    }
     if (c.code == runtime::kExitTeardownAbort) continue;  // after its work: warned about later
     if (orchestrator_here && c.code == runtime::kExitAborted) continue;
     return &c;
@@ -220,7 +229,7 @@ int after_orchestrator(std::vector<Child>& children, int result, const std::file
   }
   stop_all(children, std::chrono::milliseconds(result == 0 ? 5000 : 1000));
   for (const auto& c : children) {
-    if (c.name != "orchestrator" && c.code != 0 && result == 0) {
+    if (c.name != "orchestrator" && c.code != 0 && result == 0 && !c.left) {
       spdlog::warn("{}: {} exited with code {} after the run was complete (log {})", tag, c.name,
                    c.code, c.log.string());
     }
@@ -234,8 +243,9 @@ int after_orchestrator(std::vector<Child>& children, int result, const std::file
 
 /// With the orchestrator here (children.front()): until it exits, its code is the result. On a
 /// host without it: until every process has exited 0 (its "shutdown" reached them all). Either
-/// way kExitFailed as soon as a process fails, kExitInterrupted on SIGINT / SIGTERM.
-int supervise(std::vector<Child>& children, bool orchestrator_here,
+/// way kExitFailed as soon as a process fails (an agent, with agents_may_leave, only warns: the
+/// channel takes it out of the run), kExitInterrupted on SIGINT / SIGTERM.
+int supervise(std::vector<Child>& children, bool orchestrator_here, bool agents_may_leave,
               const std::filesystem::path& logs, const char* tag, Failure& failure,
               ShmFootprint& footprint) {
   auto next_look = std::chrono::steady_clock::now();
@@ -259,7 +269,7 @@ int supervise(std::vector<Child>& children, bool orchestrator_here,
     if (orchestrator_here && children.front().exited) {
       return after_orchestrator(children, children.front().code, logs, tag, failure);
     }
-    if (const Child* failed = first_failure(children, orchestrator_here)) {
+    if (const Child* failed = first_failure(children, orchestrator_here, agents_may_leave, tag)) {
       // A process that fails while the orchestrator is exiting (it sends "shutdown" last, once
       // everything is written) failed in its own teardown: the run stands, after_orchestrator
       // warns about it. Otherwise the deployment has failed. A process that stepped back
@@ -448,7 +458,8 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   Failure failure;
   ShmFootprint footprint(domain);
   const int result =
-      supervise(children, opt.roles.orchestrator(), logs, tag, failure, footprint);
+      supervise(children, opt.roles.orchestrator(), opt.clock.continue_on_fault(), logs, tag,
+                failure, footprint);
   if (result != runtime::kExitOk && opt.roles.orchestrator() && !failure.reason.empty()) {
     record_failure(opt.out_dir, scenario, failure, result == runtime::kExitInterrupted);
   }

@@ -55,6 +55,8 @@ void check_accepted(const idl::TickMsg& m, const idl::ReceiveContext& ctx) {
   expect(finite(m.slot_deadline) && m.slot_deadline >= 0.0 &&
              m.slot_deadline <= idl::kMaxSlotDeadline,
          "Tick", "slot_deadline bad");
+  expect(finite(m.agent_lease) && m.agent_lease >= 0.0 && m.agent_lease <= idl::kMaxSlotDeadline,
+         "Tick", "agent_lease bad");
 }
 
 void check_accepted(const idl::BroadcastMsg& m, const idl::ReceiveContext& ctx) {

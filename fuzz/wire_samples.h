@@ -50,7 +50,7 @@ inline constexpr double kInf = std::numeric_limits<double>::infinity();
 template <>
 inline std::vector<std::pair<std::string, idl::TickMsg>> sample_messages() {
   return {{"ok", {0, 3, 0.3, 0.4, false}},
-          {"deadline", {0, 4, 0.4, 0.5, false, 0.05}},
+          {"deadline", {0, 4, 0.4, 0.5, false, 0.05, 2.0}},
           {"final", {1, 300, 30.0, 30.0, true}},
           {"nan", {0, 1, kNaN, 0.2, false}},
           {"backwards", {0, 1, 0.5, 0.2, false}}};

@@ -29,6 +29,7 @@ void to_wire(const TickMsg& msg, wire::Tick& out) {
   out.t_next(msg.t_next);
   out.final(msg.final);
   out.slot_deadline(msg.slot_deadline);
+  out.agent_lease(msg.agent_lease);
 }
 
 void from_wire(const wire::Tick& in, TickMsg& out) {
@@ -38,6 +39,7 @@ void from_wire(const wire::Tick& in, TickMsg& out) {
   out.t_next = in.t_next();
   out.final = in.final();
   out.slot_deadline = in.slot_deadline();
+  out.agent_lease = in.agent_lease();
 }
 
 void to_wire(const BroadcastMsg& msg, wire::Broadcast& out) {

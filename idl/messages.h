@@ -22,6 +22,8 @@ struct TickMsg {
   bool final = false;
   /// Wall-clock seconds after its arrival that the channel closes the slot; 0: lockstep.
   double slot_deadline = 0.0;
+  /// Wall-clock seconds without a broadcast after which an agent is gone; 0: abort policy.
+  double agent_lease = 0.0;
 };
 
 /// Agent `agent`'s broadcast of round k: slots = [p~_x, p~_y, 1] (normalization slot last).

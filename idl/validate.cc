@@ -92,6 +92,15 @@ Rejection reject_reason(const TickMsg& msg, const ReceiveContext& ctx) {
                     out << "Tick.slot_deadline = " << msg.slot_deadline
                         << ", expected 0 (lockstep) or seconds in (0, " << kMaxSlotDeadline << "]";
                     return out.str();
+                  },
+                  [&]() -> Rejection {
+                    if (std::isfinite(msg.agent_lease) && msg.agent_lease >= 0.0 &&
+                        msg.agent_lease <= kMaxSlotDeadline)
+                      return std::nullopt;
+                    std::ostringstream out;
+                    out << "Tick.agent_lease = " << msg.agent_lease
+                        << ", expected 0 (abort) or seconds in (0, " << kMaxSlotDeadline << "]";
+                    return out.str();
                   });
 }
 

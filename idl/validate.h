@@ -48,7 +48,8 @@ using Rejection = std::optional<std::string>;
 /// The longest slot deadline a Tick may carry (seconds of wall clock).
 inline constexpr double kMaxSlotDeadline = 86400.0;
 
-/// t, t_next finite and t <= t_next; slot_deadline 0 or in (0, kMaxSlotDeadline].
+/// t, t_next finite and t <= t_next; slot_deadline and agent_lease 0 or in
+/// (0, kMaxSlotDeadline].
 Rejection reject_reason(const TickMsg& msg, const ReceiveContext& ctx);
 /// agent < n, every field finite, slots[kNormalizationSlot] = 1.
 Rejection reject_reason(const BroadcastMsg& msg, const ReceiveContext& ctx);

@@ -14,7 +14,37 @@ InstantAssembler::InstantAssembler(const core::RunSpec& spec, std::uint32_t run,
       run_(run),
       schedule_(schedule),
       n_(static_cast<int>(spec.agents.size())),
-      rounds_(schedule.rounds()) {}
+      rounds_(schedule.rounds()),
+      departed_at_(static_cast<std::size_t>(n_), -1) {
+  for (const core::AgentSpec& agent : spec.agents) {
+    output::AgentSample sample;
+    sample.position = agent.position;
+    sample.heading = agent.heading;
+    sample.reference = agent.position;
+    last_sample_.push_back(sample);
+  }
+}
+
+void InstantAssembler::note_departures(const idl::ChannelReportMsg& report) {
+  if (report.injected.empty()) return;
+  const auto list = nlohmann::json::parse(report.injected, nullptr, false);
+  if (!list.is_array()) return;
+  for (const nlohmann::json& entry : list) {
+    if (!entry.is_object() || entry.value("issuer", std::string()) != "channel") continue;
+    const nlohmann::json event = entry.value("event", nlohmann::json::object());
+    if (!event.is_object() || !event.contains("leave") || !event["leave"].is_array()) continue;
+    for (const nlohmann::json& id : event["leave"]) {
+      if (!id.is_number_integer()) continue;
+      const auto i = id.get<long long>();
+      if (i < 0 || i >= n_ || departed_at_[static_cast<std::size_t>(i)] >= 0) continue;
+      departed_at_[static_cast<std::size_t>(i)] = static_cast<int>(report.round);
+      departures_.push_back({{"round", report.round},
+                             {"t", schedule_.t(static_cast<int>(report.round))},
+                             {"agent", i},
+                             {"cause", entry.value("cause", std::string("lost"))}});
+    }
+  }
+}
 
 InstantAssembler::Pending& InstantAssembler::pending(int k) {
   auto [it, fresh] = pending_.try_emplace(k);
@@ -46,6 +76,7 @@ InstantAssembler::Added InstantAssembler::add(const idl::ChannelReportMsg& repor
   Pending& p = pending(k);
   if (p.channel) return Added::kDuplicate;
   p.channel = report;
+  note_departures(report);
   if (p.tick_sent)
     p.latency_ms = std::chrono::duration<double, std::milli>(at - *p.tick_sent).count();
   return Added::kNew;
@@ -53,7 +84,13 @@ InstantAssembler::Added InstantAssembler::add(const idl::ChannelReportMsg& repor
 
 bool InstantAssembler::agents_complete(int k) const {
   const auto it = pending_.find(k);
-  return it != pending_.end() && it->second.received == n_;
+  if (it == pending_.end()) return false;
+  // An agent that left the run is not waited for; what it did report is used.
+  int present = it->second.received;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(n_); ++i) {
+    if (departed_at_[i] >= 0 && !it->second.reports[i]) ++present;
+  }
+  return present == n_;
 }
 
 std::optional<AssembledInstant> InstantAssembler::pop_ready() {
@@ -88,7 +125,7 @@ void InstantAssembler::add_slot_outcomes(int k, const idl::ChannelReportMsg& cha
   }
   for (int i : channel.held) rec.agents[static_cast<std::size_t>(i)].held = true;
   for (std::size_t i = 0; i < static_cast<std::size_t>(n_); ++i) {
-    if (next.reports[i]->held) {
+    if (next.reports[i] && next.reports[i]->held) {
       rec.agents[i].held = true;
       if (!scheduled_held[i]) observed.held.push_back(static_cast<int>(i));
     }
@@ -110,9 +147,19 @@ AssembledInstant InstantAssembler::assemble(int k) {
   rec.t = schedule_.t(k);
   rec.agents.reserve(static_cast<std::size_t>(n_));
   for (std::size_t i = 0; i < static_cast<std::size_t>(n_); ++i) {
-    const idl::AgentReportMsg& at_k = *d.reports[i];
-    rec.agents.push_back(
-        {at_k.position, at_k.heading, next.reports[i]->reference, spec_.agents[i].displacement});
+    // An agent that left the run (its process lost, --on-fault continue) and sends no more
+    // reports keeps its last recorded sample.
+    output::AgentSample sample = last_sample_[i];
+    if (d.reports[i]) {
+      sample.position = d.reports[i]->position;
+      sample.heading = d.reports[i]->heading;
+      sample.reference = d.reports[i]->reference;
+    }
+    if (next.reports[i]) sample.reference = next.reports[i]->reference;
+    sample.displacement = spec_.agents[i].displacement;
+    sample.late = sample.held = false;
+    rec.agents.push_back(sample);
+    last_sample_[i] = sample;
   }
   if (last) return out;
   const idl::ChannelReportMsg& channel = *d.channel;

@@ -13,6 +13,10 @@
 /// round k's aggregate came too late (deadline clock). The record counts them, and those the
 /// run's own timeline did not already hold come out as a ChannelEvent {round k, late, held}:
 /// with it in the timeline, the simulator replays the round (DIR/scenario.json).
+///
+/// Departures (--on-fault continue): a ChannelReport that names an agent the channel took out of
+/// the run (no broadcast for the agent lease) makes every later instant complete without that
+/// agent's reports: what it did report is recorded, else its last recorded sample.
 
 #include <chrono>
 #include <cstdint>
@@ -75,6 +79,11 @@ class InstantAssembler {
   const nlohmann::json& injections() const { return injections_; }
   /// Every AssembledInstant::observed so far, in order of round.
   const std::vector<core::ChannelEvent>& observed() const { return observed_; }
+  /// The agents that left the run (the channel's lease, --on-fault continue), as the
+  /// ChannelReports named them: [{round, t, agent, cause}] (summary.json `departures`).
+  const nlohmann::json& departures() const { return departures_; }
+  /// Whether agent i has left the run.
+  bool departed(int i) const { return departed_at_.at(static_cast<std::size_t>(i)) >= 0; }
 
  private:
   struct Pending {
@@ -90,6 +99,8 @@ class InstantAssembler {
   /// "agent-1, agent-3" for the agents whose AgentReport(k) is not in.
   std::string agents_missing(int k) const;
   AssembledInstant assemble(int k);
+  /// The departures a ChannelReport names (injected entries of issuer "channel" with a leave).
+  void note_departures(const idl::ChannelReportMsg& report);
   /// The late and held agents of round k into out.record, and what of them is new into
   /// out.observed (and observed_).
   void add_slot_outcomes(int k, const idl::ChannelReportMsg& channel, const Pending& next,
@@ -104,6 +115,12 @@ class InstantAssembler {
   std::map<int, Pending> pending_;
   nlohmann::json injections_ = nlohmann::json::array();
   std::vector<core::ChannelEvent> observed_;
+  /// Per agent: the round from which it left the run (-1: it has not).
+  std::vector<int> departed_at_;
+  nlohmann::json departures_ = nlohmann::json::array();
+  /// Per agent, its sample of the last instant recorded (its initial state before the first):
+  /// what an agent that left and sends no more reports keeps.
+  std::vector<output::AgentSample> last_sample_;
 };
 
 }  // namespace otaform::orchestrator

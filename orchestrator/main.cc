@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
     o.clock = clock.mode();
     o.real_time_factor = clock.factor();
     o.slot_deadline_s = clock.slot_deadline_s;
+    o.agent_lease_s = clock.continue_on_fault() ? clock.agent_lease_s : 0.0;
     o.progress = !no_progress;
     o.share_domain = share_domain;
     // One run per output directory; under `otaform run` the launcher holds the lock for it.

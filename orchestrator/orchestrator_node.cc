@@ -60,6 +60,11 @@ void log_injections(const AssembledInstant& ready) {
                  ready.unreadable_injections);
   }
   for (const nlohmann::json& entry : ready.injections) {
+    if (entry.contains("cause")) {  // the channel took an agent out of the run
+      spdlog::warn("round {} (t = {}): agent {} left the run: {}", rec.k, rec.t,
+                   entry.value("agent", -1), entry.value("cause", std::string()));
+      continue;
+    }
     spdlog::info("round {} (t = {}): injection {} #{} took effect: {}", rec.k, rec.t,
                  entry.value("issuer", std::string("?")), entry.value("seq", 0),
                  entry.value("event", nlohmann::json()).dump());
@@ -337,6 +342,7 @@ void OrchestratorNode::publish_tick(std::uint32_t run, const core::Schedule& sch
   tick.final = k == schedule.rounds();
   tick.t_next = tick.final ? tick.t : schedule.t(k + 1);
   tick.slot_deadline = slot_deadline(schedule, k);
+  tick.agent_lease = tick.slot_deadline > 0.0 ? options_.agent_lease_s : 0.0;
   if (!tick_writer_->write(tick)) spdlog::error("tick {} of run {} could not be written", k, run);
 }
 
@@ -400,9 +406,14 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
   }
   progress.finish();
   const double wall_ms = ms_between(run_start, Clock::now());
+  std::vector<std::string> gone;  // agents that left the run send no traffic report
+  for (int i = 0; i < n; ++i) {
+    if (assembler.departed(i)) gone.push_back("agent-" + std::to_string(i));
+  }
   nlohmann::json extra = {{"wall_ms", wall_ms},
-                          {"dds_traffic", collect_traffic(index)},
+                          {"dds_traffic", collect_traffic(index, gone)},
                           {"injections", assembler.injections()}};
+  if (!assembler.departures().empty()) extra["departures"] = assembler.departures();
   extra["clock"] = clock_name(options_.clock);
   if (options_.real_time_factor > 0.0) {
     extra["real_time_factor"] = options_.real_time_factor;
@@ -438,8 +449,14 @@ void OrchestratorNode::add_to_record(std::uint32_t run, const nlohmann::json& in
                    [](const auto& a, const auto& b) { return a.round < b.round; });
 }
 
-nlohmann::json OrchestratorNode::collect_traffic(std::uint32_t run) {
-  const auto names = expected_names();
+nlohmann::json OrchestratorNode::collect_traffic(std::uint32_t run,
+                                                 const std::vector<std::string>& gone) {
+  auto names = expected_names();
+  names.erase(std::remove_if(names.begin(), names.end(),
+                             [&](const std::string& name) {
+                               return std::find(gone.begin(), gone.end(), name) != gone.end();
+                             }),
+              names.end());
   const auto missing = node_->wait_for_statuses(
       names, std::chrono::milliseconds(5000), [run](const idl::StatusMsg& s) {
         if (s.state != "run-done") return false;

@@ -50,6 +50,9 @@ struct OrchestratorOptions {
   runtime::ClockMode clock = runtime::ClockMode::kLockstep;
   double real_time_factor = 0.0;  ///< > 0 for paced and deadline clocks
   double slot_deadline_s = 0.0;
+  /// > 0 (--on-fault continue, deadline clock only): the channel takes an agent out of the run
+  /// after that many seconds without a broadcast, and the run goes on. 0: a lost agent fails it.
+  double agent_lease_s = 0.0;
   /// Start beside another deployment's orchestrator on the domain instead of refusing: the two
   /// never see each other's samples (deployment ids), so a user may share a domain on purpose.
   bool share_domain = false;
@@ -80,7 +83,8 @@ class OrchestratorNode {
   std::string run_one(std::uint32_t index, output::OutputDirectory& out);
   void send_control(const std::string& command);
   void publish_tick(std::uint32_t run, const core::Schedule& schedule, int k);
-  nlohmann::json collect_traffic(std::uint32_t run);
+  /// The DDS traffic of run `run`, from every process's "run-done" Status but those `gone`.
+  nlohmann::json collect_traffic(std::uint32_t run, const std::vector<std::string>& gone);
   /// Adds the injections recorded in run `run`, and the slot outcomes observed in it (late
   /// broadcasts, held references), to ran_'s timeline of that run.
   void add_to_record(std::uint32_t run, const nlohmann::json& injections,

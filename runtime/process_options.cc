@@ -181,6 +181,17 @@ void ClockOptions::add_to(CLI::App& app) {
                  "slot closes at its deadline: late broadcasts are left out, an agent without its "
                  "aggregate holds its reference; what happened goes into DIR/scenario.json)")
       ->check(CLI::IsMember({"lockstep", "paced", "deadline"}));
+  app.add_option("--on-fault", on_fault,
+                 "abort (the run fails when a process is lost; the default of lockstep and paced "
+                 "clocks) or continue (the deadline clock's default: an agent that sends no "
+                 "broadcast for --agent-lease seconds leaves the superposition, recorded, and the "
+                 "run goes on)")
+      ->check(CLI::IsMember({"abort", "continue"}));
+  app.add_option("--agent-lease", agent_lease_s,
+                 "--on-fault continue: seconds without a broadcast after which an agent is gone "
+                 "(default 2)")
+      ->check(CLI::Validator([](std::string& v) { return seconds_error("--agent-lease", v); },
+                             "SECONDS"));
   app.add_option("--slot-deadline", slot_deadline_s,
                  "Deadline clock: wall-clock seconds from a tick to the close of its slot "
                  "(default: half the round's period on the wall clock)")
@@ -199,6 +210,10 @@ ClockMode ClockOptions::mode() const {
   return ClockMode::kLockstep;
 }
 
+bool ClockOptions::continue_on_fault() const {
+  return on_fault == "continue" || (on_fault.empty() && mode() == ClockMode::kDeadline);
+}
+
 double ClockOptions::factor() const {
   if (mode() == ClockMode::kLockstep) return 0.0;
   return real_time_factor > 0 ? real_time_factor : 1.0;
@@ -209,6 +224,10 @@ std::string ClockOptions::conflict() const {
     return "--real-time-factor = " + fmt::format("{}", real_time_factor) +
            " with --clock lockstep, expected --clock paced or deadline (lockstep runs as fast as "
            "rounds complete)";
+  }
+  if (on_fault == "continue" && mode() != ClockMode::kDeadline) {
+    return "--on-fault continue needs --clock deadline (under lockstep every round waits for "
+           "every agent: a lost one stalls the run, whatever the policy)";
   }
   if (slot_deadline_s > 0 && mode() != ClockMode::kDeadline) {
     return "--slot-deadline = " + fmt::format("{}", slot_deadline_s) +
@@ -226,6 +245,10 @@ std::vector<std::string> ClockOptions::orchestrator_args() const {
   }
   if (slot_deadline_s > 0) {
     args.insert(args.end(), {"--slot-deadline", fmt::format("{}", slot_deadline_s)});
+  }
+  if (!on_fault.empty()) args.insert(args.end(), {"--on-fault", on_fault});
+  if (agent_lease_s != 2) {
+    args.insert(args.end(), {"--agent-lease", fmt::format("{}", agent_lease_s)});
   }
   return args;
 }

@@ -74,6 +74,11 @@ struct ClockOptions {
   /// --slot-deadline: wall-clock seconds from a tick to the close of its slot (deadline clock);
   /// 0: half the round's period on the wall clock, (t_{k+1} - t_k) / (2 factor).
   double slot_deadline_s = 0;
+  /// --on-fault: "abort" (a lost process fails the run) or "continue" (an agent that stops
+  /// broadcasting for --agent-lease leaves the superposition and the run goes on); empty: continue
+  /// under the deadline clock, else abort.
+  std::string on_fault;
+  double agent_lease_s = 2;  ///< --agent-lease: [0.1, 86400] s without a broadcast
   static constexpr double kMinSeconds = 0.1;
   static constexpr double kMaxSeconds = 86400;
   static constexpr double kMinFactor = 1e-3;
@@ -83,6 +88,8 @@ struct ClockOptions {
   /// with their checks; conflict() checks them against each other once they are parsed.
   void add_to(CLI::App& app);
   ClockMode mode() const;
+  /// Whether a lost agent leaves the run instead of failing it (--on-fault).
+  bool continue_on_fault() const;
   /// The factor the clock runs at: the one given, else 1 for a paced or deadline clock; 0 in
   /// lockstep.
   double factor() const;

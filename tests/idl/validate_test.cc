@@ -165,6 +165,17 @@ TEST(DdsValidate, ChannelReportSlotOutcomesNameAgentsOfTheSwarmOnce) {
             "ChannelReport.transmitters = 7, expected 0 <= transmitters <= 6");
 }
 
+TEST(DdsValidate, TickAgentLeaseIsZeroOrAFiniteNumberOfSeconds) {
+  idl::TickMsg t{0, 5, 0.5, 0.6, false, 0.05, 2.0};
+  EXPECT_FALSE(idl::reject_reason(t, kAtRound5));
+  for (const double bad : {-1.0, kNaN, kInf}) {
+    t.agent_lease = bad;
+    const auto why = idl::reject_reason(t, kAtRound5);
+    ASSERT_TRUE(why) << bad;
+    EXPECT_NE(why->find("Tick.agent_lease = "), std::string::npos) << *why;
+  }
+}
+
 TEST(DdsValidate, TickSlotDeadlineIsZeroOrAFiniteNumberOfSeconds) {
   idl::TickMsg t{0, 5, 0.5, 0.6, false, 0.05};
   EXPECT_FALSE(idl::reject_reason(t, kAtRound5));

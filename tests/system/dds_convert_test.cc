@@ -61,7 +61,7 @@ class DdsConvertTest : public ::testing::Test {
 };
 
 TEST_F(DdsConvertTest, TickKeepsEveryField) {
-  idl::TickMsg tick{7, 42, 4.2, 4.3, true, 0.025};
+  idl::TickMsg tick{7, 42, 4.2, 4.3, true, 0.025, 2.5};
   const auto got = round_trip(node, tick);
   ASSERT_TRUE(got);
   EXPECT_EQ(got->run, 7U);
@@ -70,6 +70,7 @@ TEST_F(DdsConvertTest, TickKeepsEveryField) {
   EXPECT_EQ(got->t_next, 4.3);
   EXPECT_TRUE(got->final);
   EXPECT_EQ(got->slot_deadline, 0.025);
+  EXPECT_EQ(got->agent_lease, 2.5);
 }
 
 TEST_F(DdsConvertTest, AgentReportKeepsEveryField) {

@@ -4,7 +4,8 @@
 /// DIR/scenario.json, and `otaform sim DIR/scenario.json` reproduces the run bit for bit: under
 /// a SIGSTOP of one agent for a few dozen slots, and under a clock so fast that most slots are
 /// missed, over the air and node to node, with fixed and random periods; a SIGSTOP of the
-/// channel makes every agent hold. Domains 200..209.
+/// channel makes every agent hold; a killed agent leaves the run (--on-fault continue) and the
+/// survivors equal the simulator's. Domains 200..209.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -162,6 +163,69 @@ TEST(RuntimeDeadline, AStoppedChannelMakesEveryAgentHoldAndTheSimulatorReplaysIt
   }
   EXPECT_GE(r.at("held_references").get<int>(), 40);
   expect_replayed(dir.path() / "run", dir.path() / "sim", {"default"});
+}
+
+/// agents.csv of `dir` without the rows of agent `gone`.
+std::string agents_without(const fs::path& dir, int gone) {
+  std::string kept;
+  for (const std::string& line : text_lines(read_text(dir / "default" / "agents.csv"))) {
+    const auto cells = csv_cells(line);
+    if (cells.size() > 2 && cells[2] == std::to_string(gone)) continue;
+    kept += line + "\n";
+  }
+  return kept;
+}
+
+TEST(RuntimeDeadline, AKilledAgentLeavesTheRunWhichGoesOnAndTheSurvivorsMatchTheSimulator) {
+  constexpr int kDomain = 205;
+  TempDir dir("deadline_kill");
+  const fs::path out = dir.path() / "run";
+  Child run({kBin + "/otaform", "run", kScenarios + "/runtime_inject.json", "--out", out.string(),
+             "--domain", std::to_string(kDomain), "--no-plots", "--clock", "deadline",
+             "--real-time-factor", "4", "--agent-lease", "1", "--discovery-timeout", "30"},
+            dir.path() / "run.log");
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, run)) << run.output();
+  pid_t victim = -1;
+  for (const ProcInfo& p : list_processes()) {
+    if (has_domain(p, kDomain) && is_agent(p, 1)) victim = p.pid;
+  }
+  ASSERT_GT(victim, 0) << run.output();
+  ASSERT_EQ(::kill(victim, SIGKILL), 0);
+  // --on-fault continue is the deadline clock's default: the run goes on and succeeds.
+  ASSERT_EQ(run.wait(milliseconds(60000)), 0) << run.output();
+  EXPECT_NE(run.output().find("the run goes on without it"), std::string::npos) << run.output();
+
+  const json summary = read_json(out / "summary.json");
+  const json& r = summary.at("runs").at(0);
+  EXPECT_EQ(r.at("rounds"), 200);
+  ASSERT_TRUE(r.contains("departures")) << r.dump();
+  ASSERT_EQ(r.at("departures").size(), 1u) << r.dump();
+  const json& departure = r.at("departures").at(0);
+  EXPECT_EQ(departure.at("agent"), 1);
+  EXPECT_NE(departure.at("cause").get<std::string>().find("no broadcast for"), std::string::npos);
+  const int left = departure.at("round").get<int>();
+  EXPECT_GT(left, 20);
+  EXPECT_LT(left, 200);
+  // Until it left it missed its slots; from then on it is out of the channel.
+  EXPECT_GE(r.at("agents").at(1).at("slots_missed").get<int>(), 1);
+  const json scenario = read_json(out / "scenario.json");
+  const json timeline = scenario.at("base").at("channel").at("timeline");
+  bool recorded = false;
+  for (const json& event : timeline) {
+    recorded = recorded || (event.value("round", -1) == left && event.contains("leave") &&
+                            event.at("leave") == json::array({1}));
+  }
+  EXPECT_TRUE(recorded) << timeline.dump();
+  // The survivors are exactly what the simulator makes of DIR/scenario.json (the lost agent's
+  // rows keep its last report; the simulator's go on flowing).
+  const fs::path sim = dir.path() / "sim";
+  ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", (out / "scenario.json").string(), "--out",
+                               sim.string(), "--no-plots"},
+                              sim.string() + ".log", milliseconds(60000)),
+            0)
+      << read_text(sim.string() + ".log");
+  EXPECT_EQ(agents_without(sim, 1), agents_without(out, 1));
+  EXPECT_GT(agents_without(out, 1).size(), 1000u);
 }
 
 /// A clock so fast (a slot of 1 ms on the wall clock) that most slots close before every
