@@ -343,5 +343,57 @@ TEST_F(InstantAssemblerTest, SlotOutcomesAreCountedAndWhatTheTimelineLacksIsObse
   EXPECT_FALSE(records[4].observed);  // the final instant has no round
 }
 
+TEST_F(InstantAssemblerTest, AnAgentTheChannelTookOutIsNotWaitedForAndKeepsItsLastSample) {
+  InstantAssembler a(spec_, kRun, schedule_);
+  // Agent 2 reports instants 0 and 1, then its process is lost; the channel names it in
+  // ChannelReport(3), the round from which it is out of the run.
+  const std::string departure =
+      R"([{"issuer": "channel", "seq": 1, "agent": 2, "cause": "no broadcast for 2.05 s",)"
+      R"( "event": {"round": 3, "leave": [2]}}])";
+  for (const Report& r : all_reports()) {
+    if (const auto* m = std::get_if<idl::AgentReportMsg>(&r); m && m->agent == 2 && m->round > 1) {
+      continue;
+    }
+    if (const auto* c = std::get_if<idl::ChannelReportMsg>(&r); c && c->round == 3) {
+      a.add(channel(3, departure), kT0);
+      continue;
+    }
+    add(a, r);
+  }
+  const auto records = drain(a);
+  ASSERT_EQ(records.size(), 5u) << a.missing();
+  EXPECT_TRUE(a.done());
+  EXPECT_TRUE(a.departed(2));
+  EXPECT_FALSE(a.departed(0));
+  // Instant 1: its own report, and the reference it last reported (no AgentReport(2) came).
+  EXPECT_EQ(records[1].record.agents[2].position, core::Vec2(2, 1));
+  EXPECT_EQ(records[1].record.agents[2].reference, core::Vec2(20.0, 10.0));
+  for (int k = 2; k <= 4; ++k) {  // frozen from then on
+    EXPECT_EQ(records[k].record.agents[2].position, core::Vec2(2, 1)) << k;
+    EXPECT_EQ(records[k].record.agents[1].position, core::Vec2(1, k)) << k;  // the others go on
+  }
+  ASSERT_EQ(a.departures().size(), 1u);
+  EXPECT_EQ(a.departures()[0]["agent"], 2);
+  EXPECT_EQ(a.departures()[0]["round"], 3);
+  EXPECT_EQ(a.departures()[0]["cause"], "no broadcast for 2.05 s");
+  // The leave is also an injection of round 3: it goes into DIR/scenario.json like one.
+  ASSERT_EQ(records[3].injections.size(), 1u);
+  EXPECT_EQ(records[3].injections[0]["event"]["leave"][0], 2);
+}
+
+TEST_F(InstantAssemblerTest, OnlyTheChannelsDeparturesCount) {
+  InstantAssembler a(spec_, kRun, schedule_);
+  // An injected leave (otaform inject) takes an agent out of the channel, not out of the run: its
+  // process still reports, and the instants wait for it.
+  for (int i = 0; i < kAgents; ++i) a.add(agent(i, 0));
+  a.add(channel(0, R"([{"issuer": "inject-1", "seq": 1, "event": {"round": 0, "leave": [2]}}])"),
+        kT0);
+  a.add(agent(0, 1));
+  a.add(agent(1, 1));
+  EXPECT_FALSE(a.pop_ready());
+  EXPECT_FALSE(a.departed(2));
+  EXPECT_TRUE(a.departures().empty());
+}
+
 }  // namespace
 }  // namespace otaform::orchestrator

@@ -123,4 +123,27 @@ TEST(ClockOptions, OptionsThatDoNotGoTogetherAreRefusedSayingWhy) {
             "--slot-deadline: --slot-deadline = 0, expected a number of seconds in [1e-05, 86400]");
 }
 
+TEST(ClockOptions, TheDeadlineClockContinuesWithoutALostAgentTheOthersAbort) {
+  ClockOptions lockstep;
+  EXPECT_EQ(parse(lockstep, {}), "");
+  EXPECT_FALSE(lockstep.continue_on_fault());
+  ClockOptions deadline;
+  EXPECT_EQ(parse(deadline, {"--clock", "deadline", "--agent-lease", "0.5"}), "");
+  EXPECT_TRUE(deadline.continue_on_fault());
+  EXPECT_EQ(deadline.agent_lease_s, 0.5);
+  EXPECT_EQ(deadline.orchestrator_args(),
+            (std::vector<std::string>{"--discovery-timeout", "30", "--round-timeout", "10",
+                                      "--clock", "deadline", "--agent-lease", "0.5"}));
+  ClockOptions strict;
+  EXPECT_EQ(parse(strict, {"--clock", "deadline", "--on-fault", "abort"}), "");
+  EXPECT_FALSE(strict.continue_on_fault());
+  ClockOptions refused;
+  EXPECT_EQ(parse(refused, {"--real-time-factor", "2", "--on-fault", "continue"}),
+            "--on-fault continue needs --clock deadline (under lockstep every round waits for "
+            "every agent: a lost one stalls the run, whatever the policy)");
+  ClockOptions bad;
+  EXPECT_NE(parse(bad, {"--clock", "deadline", "--agent-lease", "0"}).find("--agent-lease = 0"),
+            std::string::npos);
+}
+
 }  // namespace
