@@ -64,7 +64,7 @@ class AgentNode {
   std::unique_ptr<core::FormationAgent> agent_;
   std::unique_ptr<core::Schedule> schedule_;  ///< t_k of the run in progress
   std::uint64_t late_aggregates_ = 0;         ///< aggregates that came after the agent held
-  std::vector<core::DecodedLink> links_;  ///< node-to-node messages of next_round_
+  std::vector<core::DecodedLink> links_;      ///< node-to-node messages of next_round_
   std::uint64_t rejected_ = 0;
   runtime::Lifecycle lifecycle_;  ///< Control, signals, the orchestrator's watch: the exit code
   // Declared last: its callbacks capture the members above and stop before they go.

@@ -183,8 +183,7 @@ void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
       return;
     }
     ++rejected_;
-    spdlog::warn("channel: rejected broadcast: {}",
-                 *idl::reject_reason(msg, {n, current_, -1}));
+    spdlog::warn("channel: rejected broadcast: {}", *idl::reject_reason(msg, {n, current_, -1}));
     return;
   }
   if (too_far_ahead(idl::round_of(msg), "broadcast")) return;
@@ -198,7 +197,8 @@ void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
   }
   slot = msg;
   ++round.received;
-  if (round_run_ && *round_run_ == msg.run && static_cast<std::size_t>(msg.agent) < last_heard_.size()) {
+  if (round_run_ && *round_run_ == msg.run &&
+      static_cast<std::size_t>(msg.agent) < last_heard_.size()) {
     last_heard_[static_cast<std::size_t>(msg.agent)] = Clock::now();
   }
   advance();
@@ -335,15 +335,14 @@ void ChannelNode::depart_silent(const idl::TickMsg& tick) {
     core::ChannelEvent event;
     event.round = next;
     event.leave = {static_cast<int>(i)};
-    const std::string cause = fmt::format("no broadcast for {:.2f} s (agent lease {} s)", silent_s,
-                                          tick.agent_lease);
-    injections_[tick.run].push_back(
-        {event,
-         {{"issuer", "channel"},
-          {"seq", ++departures_},
-          {"cause", cause},
-          {"agent", i},
-          {"event", config::event_document(event)}}});
+    const std::string cause =
+        fmt::format("no broadcast for {:.2f} s (agent lease {} s)", silent_s, tick.agent_lease);
+    injections_[tick.run].push_back({event,
+                                     {{"issuer", "channel"},
+                                      {"seq", ++departures_},
+                                      {"cause", cause},
+                                      {"agent", i},
+                                      {"event", config::event_document(event)}}});
     spdlog::warn("channel: agent {} leaves run {} ({}) from round {}: {}", i, tick.run, spec.slug,
                  next, cause);
   }

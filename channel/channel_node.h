@@ -119,14 +119,14 @@ class ChannelNode {
   std::unique_ptr<core::Schedule> schedule_;
   std::uint32_t schedule_run_ = 0;
   std::optional<idl::RoundId> latest_tick_;  ///< the latest tick that arrived
-  bool deadline_ = false;                     ///< the latest tick carried a slot deadline
+  bool deadline_ = false;                    ///< the latest tick carried a slot deadline
   std::uint64_t rejected_ = 0;
-  std::uint64_t late_arrivals_ = 0;  ///< broadcasts that came after their slot closed
+  std::uint64_t late_arrivals_ = 0;            ///< broadcasts that came after their slot closed
   std::vector<Clock::time_point> last_heard_;  ///< per agent of run round_run_: its last broadcast
   std::vector<char> departed_;                 ///< per agent of run round_run_: it left (lease)
   std::uint32_t departures_ = 0;
   Clock::time_point last_wake_ = Clock::now();  ///< the serve loop's last pass
-  std::atomic<std::uint64_t> impostors_{0};  ///< samples of one agent written by another
+  std::atomic<std::uint64_t> impostors_{0};     ///< samples of one agent written by another
   runtime::Lifecycle lifecycle_;  ///< Control, signals, the orchestrator's watch: the exit code
   std::unique_ptr<idl::Participant> node_;
   idl::Writer<idl::AggregateMsg>* aggregate_writer_ = nullptr;

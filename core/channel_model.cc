@@ -75,10 +75,9 @@ std::unique_ptr<ChannelModel> make_channel_model(const ChannelSpec& spec, int n,
 
 int channel_events_at(const ChannelSpec& spec, int round) {
   return static_cast<int>(
-      std::count_if(spec.timeline.begin(), spec.timeline.end(),
-                    [round](const ChannelEvent& event) {
-                      return event.round == round && event.changes_channel();
-                    }));
+      std::count_if(spec.timeline.begin(), spec.timeline.end(), [round](const ChannelEvent& event) {
+        return event.round == round && event.changes_channel();
+      }));
 }
 
 }  // namespace otaform::core

@@ -94,7 +94,8 @@ void ChannelRound::run(int round, const RoundInput& input, RoundOutcome& out) {
   out.slot_uses = static_cast<int>(node_to_node ? slots.node_to_node : slots.ota);
   out.hull_excess = hull_excess(out.realisation, input.amplitudes, out.transmitted, out.aggregates);
   out.channel_events = channel_events_at(spec_, round);
-  out.transmitter_count = static_cast<int>(std::count(out.transmitted.begin(), out.transmitted.end(), 1));
+  out.transmitter_count =
+      static_cast<int>(std::count(out.transmitted.begin(), out.transmitted.end(), 1));
   // Held receivers last: the metrics above are those of what the channel delivered.
   out.held_count = 0;
   for (std::size_t i = 0; i < n; ++i) {

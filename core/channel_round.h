@@ -61,9 +61,9 @@ struct RoundOutcome {
   std::vector<char> late;
   /// held[i] == 1: the timeline holds receiver i in this round (its aggregate is invalid).
   std::vector<char> held;
-  int late_count = 0;          ///< transmitters late
-  int held_count = 0;          ///< receivers held
-  int transmitter_count = 0;   ///< transmitters in the sums (transmitted)
+  int late_count = 0;         ///< transmitters late
+  int held_count = 0;         ///< receivers held
+  int transmitter_count = 0;  ///< transmitters in the sums (transmitted)
 };
 
 class ChannelRound {

@@ -43,7 +43,7 @@ struct Child {
   std::filesystem::path log;  ///< empty: inherits the terminal
   bool exited = false;
   int code = 0;
-  int signal = 0;  ///< the signal that ended it, 0 if it exited
+  int signal = 0;     ///< the signal that ended it, 0 if it exited
   bool left = false;  ///< an agent lost under --on-fault continue: the run goes on without it
 };
 
@@ -457,9 +457,8 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   }
   Failure failure;
   ShmFootprint footprint(domain);
-  const int result =
-      supervise(children, opt.roles.orchestrator(), opt.clock.continue_on_fault(), logs, tag,
-                failure, footprint);
+  const int result = supervise(children, opt.roles.orchestrator(), opt.clock.continue_on_fault(),
+                               logs, tag, failure, footprint);
   if (result != runtime::kExitOk && opt.roles.orchestrator() && !failure.reason.empty()) {
     record_failure(opt.out_dir, scenario, failure, result == runtime::kExitInterrupted);
   }

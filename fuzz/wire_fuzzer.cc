@@ -52,9 +52,9 @@ bool fresh(const Msg& msg, const idl::ReceiveContext& ctx) {
 void check_accepted(const idl::TickMsg& m, const idl::ReceiveContext& ctx) {
   expect(fresh(m, ctx), "Tick", "stale");
   expect(finite(m.t) && finite(m.t_next) && m.t <= m.t_next, "Tick", "t, t_next bad");
-  expect(finite(m.slot_deadline) && m.slot_deadline >= 0.0 &&
-             m.slot_deadline <= idl::kMaxSlotDeadline,
-         "Tick", "slot_deadline bad");
+  expect(
+      finite(m.slot_deadline) && m.slot_deadline >= 0.0 && m.slot_deadline <= idl::kMaxSlotDeadline,
+      "Tick", "slot_deadline bad");
   expect(finite(m.agent_lease) && m.agent_lease >= 0.0 && m.agent_lease <= idl::kMaxSlotDeadline,
          "Tick", "agent_lease bad");
 }

@@ -114,7 +114,8 @@ dds::DataWriterQos writer_qos(Topic topic, int n, Transport transport) {
   qos.writer_resource_limits().reader_filters_allocation.maximum =
       static_cast<std::size_t>(std::max(kDefaultReaderFilters, n + kExtraProcesses));
   if (topic_plan(topic, n).keep_all) {
-    qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(kKeepAllBlockingSeconds, 0);
+    qos.reliability().max_blocking_time =
+        eprosima::fastrtps::Duration_t(kKeepAllBlockingSeconds, 0);
   }
   return qos;
 }

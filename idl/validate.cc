@@ -59,7 +59,8 @@ Rejection out_of_range(const std::string& field, long long value, long long lo, 
 }
 
 /// A list of agent ids: each in 0..n-1, each once.
-Rejection bad_ids(const std::string& field, const std::vector<int>& ids, const ReceiveContext& ctx) {
+Rejection bad_ids(const std::string& field, const std::vector<int>& ids,
+                  const ReceiveContext& ctx) {
   std::vector<char> seen(static_cast<std::size_t>(std::max(ctx.swarm_size, 0)), 0);
   for (std::size_t s = 0; s < ids.size(); ++s) {
     const std::string at = field + "[" + std::to_string(s) + "]";
@@ -166,29 +167,25 @@ Rejection reject_reason(const LinkMsg& msg, const ReceiveContext& ctx) {
 
 Rejection reject_reason(const ChannelReportMsg& msg, const ReceiveContext& ctx) {
   const long long n = ctx.swarm_size;
-  return first_of([&] { return stale("ChannelReport", round_of(msg), ctx); },
-                  [&]() -> Rejection {
-                    if (msg.h.size() == 0 || (msg.h.rows() == n && msg.h.cols() == n))
-                      return std::nullopt;
-                    return "ChannelReport.h has " + std::to_string(msg.h.size()) +
-                           " entries, expected n * n = " + std::to_string(n * n) + " (or none)";
-                  },
-                  [&] { return not_finite("ChannelReport.h", msg.h.reshaped<Eigen::RowMajor>()); },
-                  [&] {
-                    return out_of_range("ChannelReport.contributors_total", msg.contributors_total,
-                                        0, n * n);
-                  },
-                  [&]() -> Rejection {
-                    if (std::isfinite(msg.hull_excess) && msg.hull_excess >= 0.0)
-                      return std::nullopt;
-                    return "ChannelReport.hull_excess = " + std::to_string(msg.hull_excess) +
-                           ", expected a finite distance >= 0";
-                  },
-                  [&] {
-                    return out_of_range("ChannelReport.transmitters", msg.transmitters, 0, n);
-                  },
-                  [&] { return bad_ids("ChannelReport.late", msg.late, ctx); },
-                  [&] { return bad_ids("ChannelReport.held", msg.held, ctx); });
+  return first_of(
+      [&] { return stale("ChannelReport", round_of(msg), ctx); },
+      [&]() -> Rejection {
+        if (msg.h.size() == 0 || (msg.h.rows() == n && msg.h.cols() == n)) return std::nullopt;
+        return "ChannelReport.h has " + std::to_string(msg.h.size()) +
+               " entries, expected n * n = " + std::to_string(n * n) + " (or none)";
+      },
+      [&] { return not_finite("ChannelReport.h", msg.h.reshaped<Eigen::RowMajor>()); },
+      [&] {
+        return out_of_range("ChannelReport.contributors_total", msg.contributors_total, 0, n * n);
+      },
+      [&]() -> Rejection {
+        if (std::isfinite(msg.hull_excess) && msg.hull_excess >= 0.0) return std::nullopt;
+        return "ChannelReport.hull_excess = " + std::to_string(msg.hull_excess) +
+               ", expected a finite distance >= 0";
+      },
+      [&] { return out_of_range("ChannelReport.transmitters", msg.transmitters, 0, n); },
+      [&] { return bad_ids("ChannelReport.late", msg.late, ctx); },
+      [&] { return bad_ids("ChannelReport.held", msg.held, ctx); });
 }
 
 }  // namespace otaform::idl

@@ -31,9 +31,9 @@ struct InstantRecord {
   double hull_excess = 0.0;
   /// Timeline events (scheduled or injected) that took effect in this round.
   int channel_events = 0;
-  int transmitters = 0;  ///< transmitters in the round's sums
-  int late = 0;          ///< broadcasts that missed the slot
-  int held = 0;          ///< receivers that held their reference
+  int transmitters = 0;      ///< transmitters in the round's sums
+  int late = 0;              ///< broadcasts that missed the slot
+  int held = 0;              ///< receivers that held their reference
   double latency_ms = -1.0;  ///< wall-clock round latency (distributed runs); < 0 = not measured
 };
 

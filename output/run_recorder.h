@@ -60,8 +60,8 @@ class RunRecorder {
   int links_total_ = 0;
   double hull_excess_max_ = 0.0;
   int channel_events_ = 0;
-  long long late_ = 0;  ///< broadcasts that missed their slot, over the rounds
-  long long held_ = 0;  ///< references held, over the rounds
+  long long late_ = 0;                      ///< broadcasts that missed their slot, over the rounds
+  long long held_ = 0;                      ///< references held, over the rounds
   std::vector<long long> slots_missed_;     ///< per agent
   std::vector<long long> references_held_;  ///< per agent
 };

@@ -100,8 +100,8 @@ CommandResult send_channel_command(const CommandRequest& req) {
   std::unique_ptr<idl::Participant> node;
   idl::Writer<idl::ChannelCommandMsg>* writer = nullptr;
   for (int attempt = 1;; ++attempt) {
-    node = std::make_unique<idl::Participant>(
-        client_options(req, result.issuer, result.deployment));
+    node =
+        std::make_unique<idl::Participant>(client_options(req, result.issuer, result.deployment));
     node->create_reader<idl::ChannelCommandAckMsg>(
         [&answers](const idl::ChannelCommandAckMsg& ack) { answers.push(ack); });
     writer = &node->create_writer<idl::ChannelCommandMsg>();
@@ -111,7 +111,7 @@ CommandResult send_channel_command(const CommandRequest& req) {
       result.other_channels = channels(*node, result.deployment);
       return result;
     }
-    spdlog::info("no channel service matched within {} s (attempt {}): joining again", 
+    spdlog::info("no channel service matched within {} s (attempt {}): joining again",
                  window.count() / 1000.0, attempt);
   }
 

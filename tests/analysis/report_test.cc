@@ -72,8 +72,9 @@ std::string report_with(const nlohmann::json& extra) {
 }
 
 TEST(Report, SaysWhetherAggregatesStayedInTheConvexHull) {
-  EXPECT_NE(report_with({{"hull_excess_max", 1.1e-15}}).find("Every aggregate was a convex "
-                                                             "combination"),
+  EXPECT_NE(report_with({{"hull_excess_max", 1.1e-15}})
+                .find("Every aggregate was a convex "
+                      "combination"),
             std::string::npos);
   const std::string broken = report_with({{"hull_excess_max", 0.87}});
   EXPECT_NE(broken.find("Aggregates left the convex hull</b> of what their receivers heard, by up "
@@ -90,7 +91,8 @@ TEST(Report, ListsTheInjectionsWithTheRoundsTheyTookEffect) {
   EXPECT_NE(html.find("2 channel events took effect (1 injected while it ran)"), std::string::npos);
   EXPECT_NE(html.find("round 131 (t = 13.1 s)"), std::string::npos);
   EXPECT_NE(html.find("vm/inject-7"), std::string::npos);
-  EXPECT_EQ(report_with(nlohmann::json::object()).find("channel event"), std::string::npos);  // older summaries
+  EXPECT_EQ(report_with(nlohmann::json::object()).find("channel event"),
+            std::string::npos);  // older summaries
 }
 
 TEST(Report, ShowsTheClockItsJitterAndWhatMissedItsSlot) {

@@ -67,8 +67,7 @@ TEST(ChannelCommand, SlotOutcomesAreEventsOfTheirRoundOnly) {
   EXPECT_EQ(e.late, (std::vector<int>{2}));
   EXPECT_EQ(e.held, (std::vector<int>{0, 1}));
   EXPECT_FALSE(e.changes_channel());
-  EXPECT_THAT(refusal(R"({"late": [], "held": []})", 3),
-              HasSubstr("expected at least one of"));
+  EXPECT_THAT(refusal(R"({"late": [], "held": []})", 3), HasSubstr("expected at least one of"));
   EXPECT_THAT(refusal(R"({"late": [9]})", 3), HasSubstr("command.late[0] = 9"));
 }
 

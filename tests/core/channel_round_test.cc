@@ -296,7 +296,9 @@ TEST(ChannelRound, AHeldReceiverGetsAnInvalidAggregateAndTheMetricsOfWhatWasDeli
         const bool is_held = k == 1 && (i == 0 || i == 5);
         EXPECT_EQ(a.aggregates[i].valid, !is_held) << "round " << k << " receiver " << i;
         EXPECT_EQ(a.held[i], is_held ? 1 : 0);
-        if (n2n) EXPECT_EQ(a.links[i].empty(), is_held);
+        if (n2n) {
+          EXPECT_EQ(a.links[i].empty(), is_held);
+        }
       }
       EXPECT_EQ(a.weights, b.weights);
       EXPECT_EQ(a.active_links, b.active_links);

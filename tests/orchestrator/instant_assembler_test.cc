@@ -308,8 +308,8 @@ TEST_F(InstantAssemblerTest, SlotOutcomesAreCountedAndWhatTheTimelineLacksIsObse
       }
     } else if (auto* m = std::get_if<idl::AgentReportMsg>(&report)) {
       // AgentReport(k + 1).held: round k's aggregate came too late.
-      m->held = (m->round == 2 && (m->agent == 1 || m->agent == 2)) ||
-                (m->round == 4 && m->agent == 0);
+      m->held =
+          (m->round == 2 && (m->agent == 1 || m->agent == 2)) || (m->round == 4 && m->agent == 0);
     }
     add(a, report);
   }

@@ -97,9 +97,9 @@ TEST(ClockOptions, AFactorAloneIsPacedAndPacedOrDeadlineRunInRealTimeByDefault) 
             (std::vector<std::string>{"--discovery-timeout", "30", "--round-timeout", "10",
                                       "--clock", "deadline"}));
   ClockOptions fixed;
-  EXPECT_EQ(parse(fixed, {"--clock", "deadline", "--real-time-factor", "10", "--slot-deadline",
-                          "0.002"}),
-            "");
+  EXPECT_EQ(
+      parse(fixed, {"--clock", "deadline", "--real-time-factor", "10", "--slot-deadline", "0.002"}),
+      "");
   EXPECT_EQ(fixed.slot_deadline_s, 0.002);
   EXPECT_EQ(fixed.orchestrator_args(),
             (std::vector<std::string>{"--discovery-timeout", "30", "--round-timeout", "10",

@@ -104,8 +104,7 @@ int rounds_with_late_broadcasts(const fs::path& run, int n) {
   const auto rounds = read_csv(run / "default" / "rounds.csv");
   const auto& header = rounds.at(0);
   const auto column = [&](const std::string& name) {
-    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) -
-                                    header.begin());
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
   };
   int late_rows = 0;
   for (std::size_t row = 1; row + 1 < rounds.size(); ++row) {
@@ -234,13 +233,12 @@ void expect_fast_clock_replayed(const std::string& scenario, int domain) {
   SCOPED_TRACE(scenario);
   TempDir dir("deadline_fast");
   const fs::path out = dir.path() / "run";
-  ASSERT_EQ(
-      run_to_completion({kBin + "/otaform", "run", kScenarios + "/" + scenario, "--out",
-                         out.string(), "--domain", std::to_string(domain), "--no-plots",
-                         "--clock", "deadline", "--real-time-factor", "100", "--slot-deadline",
-                         "0.0005", "--discovery-timeout", "30"},
-                        dir.path() / "run.log", milliseconds(90000)),
-      0)
+  ASSERT_EQ(run_to_completion({kBin + "/otaform", "run", kScenarios + "/" + scenario, "--out",
+                               out.string(), "--domain", std::to_string(domain), "--no-plots",
+                               "--clock", "deadline", "--real-time-factor", "100",
+                               "--slot-deadline", "0.0005", "--discovery-timeout", "30"},
+                              dir.path() / "run.log", milliseconds(90000)),
+            0)
       << read_text(dir.path() / "run.log");
   const json summary = read_json(out / "summary.json");
   int missed = 0;
@@ -266,13 +264,12 @@ TEST(RuntimeDeadline, AClockTooFastForTheMachineIsReplayedNodeToNode) {
 TEST(RuntimeDeadline, ClockOptionsThatDoNotGoTogetherAreRefusedBeforeAnythingStarts) {
   TempDir dir("deadline_options");
   const fs::path log = dir.path() / "refused.log";
-  EXPECT_EQ(run_to_completion({kBin + "/otaform", "run", kScenarios + "/runtime_short.json",
-                               "--out", (dir.path() / "out").string(), "--domain", "203",
-                               "--slot-deadline", "0.01"},
-                              log, milliseconds(20000)),
+  EXPECT_EQ(run_to_completion(
+                {kBin + "/otaform", "run", kScenarios + "/runtime_short.json", "--out",
+                 (dir.path() / "out").string(), "--domain", "203", "--slot-deadline", "0.01"},
+                log, milliseconds(20000)),
             64);
-  EXPECT_NE(read_text(log).find("--slot-deadline = 0.01 needs --clock deadline"),
-            std::string::npos)
+  EXPECT_NE(read_text(log).find("--slot-deadline = 0.01 needs --clock deadline"), std::string::npos)
       << read_text(log);
   EXPECT_FALSE(fs::exists(dir.path() / "out"));
 }
