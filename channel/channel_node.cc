@@ -312,7 +312,7 @@ void ChannelNode::start_run(std::uint32_t run) {
     round_ = std::make_unique<core::ChannelRound>(spec);
     round_run_ = run;
     last_heard_.assign(spec.agents.size(), Clock::now());
-    departed_.assign(spec.agents.size(), 0);
+    departed_from_.assign(spec.agents.size(), -1);
     spdlog::debug("channel: run {} ({}) starts", run, spec.slug);
   }
   if (injections_[run].empty()) return;
@@ -327,10 +327,10 @@ void ChannelNode::depart_silent(const idl::TickMsg& tick) {
   if (next >= schedule_of(tick.run).rounds()) return;  // no round left to leave from
   const auto now = Clock::now();
   std::vector<int> gone;
-  for (std::size_t i = 0; i < departed_.size(); ++i) {
+  for (std::size_t i = 0; i < departed_from_.size(); ++i) {
     const double silent_s = std::chrono::duration<double>(now - last_heard_[i]).count();
-    if (departed_[i] || silent_s <= tick.agent_lease) continue;
-    departed_[i] = 1;
+    if (departed_from_[i] >= 0 || silent_s <= tick.agent_lease) continue;
+    departed_from_[i] = next;
     gone.push_back(static_cast<int>(i));
     core::ChannelEvent event;
     event.round = next;
@@ -349,9 +349,18 @@ void ChannelNode::depart_silent(const idl::TickMsg& tick) {
   if (!gone.empty()) start_run(tick.run);  // its model, with the departures in its timeline
 }
 
+bool ChannelNode::gone(std::size_t agent, const idl::TickMsg& tick) const {
+  return round_run_ && *round_run_ == tick.run && agent < departed_from_.size() &&
+         departed_from_[agent] >= 0 && static_cast<int>(tick.round) >= departed_from_[agent];
+}
+
 bool ChannelNode::closed(const PendingRound& round, Clock::time_point now) const {
   if (!round.tick) return false;
-  if (round.received == static_cast<int>(round.broadcasts.size())) return true;
+  int awaited = static_cast<int>(round.broadcasts.size());  // every agent still in the run
+  for (std::size_t j = 0; j < round.broadcasts.size(); ++j) {
+    if (!round.broadcasts[j] && gone(j, *round.tick)) --awaited;
+  }
+  if (round.received >= awaited) return true;
   if (!round.closes_at) return false;  // lockstep: every broadcast
   return now >= *round.closes_at || (latest_tick_ && idl::round_of(*round.tick) < *latest_tick_);
 }
@@ -437,7 +446,8 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
   report.events = static_cast<std::uint32_t>(outcome_.channel_events);
   report.transmitters = static_cast<std::uint32_t>(outcome_.transmitter_count);
   for (int j = 0; j < n; ++j) {
-    if (outcome_.late[j]) report.late.push_back(j);
+    // An agent out of the run is out of the channel (its leave): it misses no slot.
+    if (outcome_.late[j] && !gone(static_cast<std::size_t>(j), tick)) report.late.push_back(j);
     if (outcome_.held[j]) report.held.push_back(j);
   }
   if (round.received < n) {

@@ -96,6 +96,8 @@ class ChannelNode {
   /// run from the next round, as a timeline event named in that round's ChannelReport (issuer
   /// "channel", with its cause), like an injection.
   void depart_silent(const idl::TickMsg& tick);
+  /// Whether `agent` is out of the run by the round of `tick` (the lease ran out before it).
+  bool gone(std::size_t agent, const idl::TickMsg& tick) const;
   void superpose_round(const idl::TickMsg& tick, const PendingRound& round);
 
   core::Scenario scenario_;
@@ -123,7 +125,8 @@ class ChannelNode {
   std::uint64_t rejected_ = 0;
   std::uint64_t late_arrivals_ = 0;            ///< broadcasts that came after their slot closed
   std::vector<Clock::time_point> last_heard_;  ///< per agent of run round_run_: its last broadcast
-  std::vector<char> departed_;                 ///< per agent of run round_run_: it left (lease)
+  /// Per agent of run round_run_: the round from which it is out of the run (the lease), -1.
+  std::vector<int> departed_from_;
   std::uint32_t departures_ = 0;
   Clock::time_point last_wake_ = Clock::now();  ///< the serve loop's last pass
   std::atomic<std::uint64_t> impostors_{0};     ///< samples of one agent written by another

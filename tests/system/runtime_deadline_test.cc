@@ -215,6 +215,16 @@ TEST(RuntimeDeadline, AKilledAgentLeavesTheRunWhichGoesOnAndTheSurvivorsMatchThe
                             event.at("leave") == json::array({1}));
   }
   EXPECT_TRUE(recorded) << timeline.dump();
+  // Out of the run it misses no slot: its late broadcasts are those before it left.
+  for (const json& event : timeline) {
+    if (event.contains("late") && event.value("round", -1) >= left) {
+      EXPECT_EQ(std::find(event.at("late").begin(), event.at("late").end(), 1),
+                event.at("late").end())
+          << event.dump();
+    }
+  }
+  EXPECT_EQ(events_naming(scenario, "default", "late", 1),
+            r.at("agents").at(1).at("slots_missed").get<int>());
   // The survivors are exactly what the simulator makes of DIR/scenario.json (the lost agent's
   // rows keep its last report; the simulator's go on flowing).
   const fs::path sim = dir.path() / "sim";
