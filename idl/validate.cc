@@ -58,6 +58,15 @@ Rejection out_of_range(const std::string& field, long long value, long long lo, 
          " <= " + field.substr(field.find('.') + 1) + " <= " + std::to_string(hi);
 }
 
+/// A number of seconds a Tick carries: 0 (`zero_means`) or in (0, kMaxSlotDeadline].
+Rejection bad_seconds(const std::string& field, double value, const char* zero_means) {
+  if (std::isfinite(value) && value >= 0.0 && value <= kMaxSlotDeadline) return std::nullopt;
+  std::ostringstream out;
+  out << field << " = " << value << ", expected 0 (" << zero_means << ") or seconds in (0, "
+      << kMaxSlotDeadline << "]";
+  return out.str();
+}
+
 /// A list of agent ids: each in 0..n-1, each once.
 Rejection bad_ids(const std::string& field, const std::vector<int>& ids,
                   const ReceiveContext& ctx) {
@@ -85,24 +94,8 @@ Rejection first_of(Checks&&... checks) {
 Rejection reject_reason(const TickMsg& msg, const ReceiveContext& ctx) {
   return first_of([&] { return stale("Tick", round_of(msg), ctx); },
                   [&] { return bad_interval("Tick", msg.t, msg.t_next); },
-                  [&]() -> Rejection {
-                    if (std::isfinite(msg.slot_deadline) && msg.slot_deadline >= 0.0 &&
-                        msg.slot_deadline <= kMaxSlotDeadline)
-                      return std::nullopt;
-                    std::ostringstream out;
-                    out << "Tick.slot_deadline = " << msg.slot_deadline
-                        << ", expected 0 (lockstep) or seconds in (0, " << kMaxSlotDeadline << "]";
-                    return out.str();
-                  },
-                  [&]() -> Rejection {
-                    if (std::isfinite(msg.agent_lease) && msg.agent_lease >= 0.0 &&
-                        msg.agent_lease <= kMaxSlotDeadline)
-                      return std::nullopt;
-                    std::ostringstream out;
-                    out << "Tick.agent_lease = " << msg.agent_lease
-                        << ", expected 0 (abort) or seconds in (0, " << kMaxSlotDeadline << "]";
-                    return out.str();
-                  });
+                  [&] { return bad_seconds("Tick.slot_deadline", msg.slot_deadline, "lockstep"); },
+                  [&] { return bad_seconds("Tick.agent_lease", msg.agent_lease, "abort"); });
 }
 
 Rejection reject_reason(const BroadcastMsg& msg, const ReceiveContext& ctx) {
