@@ -1,5 +1,8 @@
 #include "core/formation_agent.h"
 
+#include <stdexcept>
+#include <string>
+
 #include "core/dynamics_factory.h"
 #include "core/integrator.h"
 
@@ -28,6 +31,17 @@ void FormationAgent::jump(const Vec2& zeta) {
   const double scale = 1.0 + displacement_.lpNorm<Eigen::Infinity>() +
                        zeta.lpNorm<Eigen::Infinity>() + p.lpNorm<Eigen::Infinity>();
   if ((reference_ - p).lpNorm<Eigen::Infinity>() <= kReferenceRoundOff * scale) reference_ = p;
+}
+
+void FormationAgent::restore(const State& x, const Vec2& reference) {
+  if (x.size() != system_->state_dim()) {
+    throw std::invalid_argument("FormationAgent::restore: agent " + std::to_string(id_) + " (" +
+                                std::string(system_->name()) + ") state size mismatch, expecting " +
+                                std::to_string(system_->state_dim()) + " is " +
+                                std::to_string(x.size()));
+  }
+  x_ = x;
+  reference_ = reference;
 }
 
 void FormationAgent::flow(double t0, double t1) {

@@ -45,6 +45,10 @@ class FormationAgent {
     if (aggregate.valid) jump(aggregate.zeta);
     return aggregate.valid;
   }
+  /// Sets the state and the held reference to exactly `x` and `reference`: a rejoining agent
+  /// resumes from what its process had (ChannelEvent::restore). Throws std::invalid_argument
+  /// naming both sizes when x.size() != system().state_dim().
+  void restore(const State& x, const Vec2& reference);
   /// Tracks the held reference over (t0, t1].
   void flow(double t0, double t1);
 

@@ -1,5 +1,7 @@
 #include "core/scenario.h"
 
+#include <algorithm>
+
 namespace otaform::core {
 namespace {
 
@@ -19,6 +21,16 @@ bool same_impairments(const ImpairmentSpec& a, const ImpairmentSpec& b) {
          a.slot_drift == b.slot_drift && a.noise == b.noise && a.snr_db == b.snr_db;
 }
 
+/// Exact equality of the values (a restore replays bit for bit).
+bool same_restore(const StateRestore& a, const StateRestore& b) {
+  return a.agent == b.agent && a.state.size() == b.state.size() && a.state == b.state &&
+         a.reference == b.reference;
+}
+
+bool same_restores(const std::vector<StateRestore>& a, const std::vector<StateRestore>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), same_restore);
+}
+
 template <class T, class Same>
 bool same_optional(const std::optional<T>& a, const std::optional<T>& b, Same same) {
   return a.has_value() == b.has_value() && (!a || same(*a, *b));
@@ -28,7 +40,8 @@ bool same_event(const ChannelEvent& a, const ChannelEvent& b) {
   return a.round == b.round && same_optional(a.topology, b.topology, same_topology) &&
          same_optional(a.coefficients, b.coefficients, same_model<CoefficientSpec>) &&
          same_optional(a.impairments, b.impairments, same_impairments) && a.leave == b.leave &&
-         a.join == b.join && a.late == b.late && a.held == b.held;
+         a.join == b.join && a.late == b.late && a.held == b.held &&
+         same_restores(a.restore, b.restore);
 }
 
 /// Everything of the channel but the protocol.

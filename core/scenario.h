@@ -70,10 +70,19 @@ struct ImpairmentSpec {
   double snr_db = 30.0;     ///< noise: sigma^2 = 10^(-snr_db / 10) (unit amplitude, unit xi)
 };
 
+/// A rejoining agent's state from round `round` of its event on: its dynamics state and the
+/// reference it holds (what its process resumed from, docs/runtime.md "Lost agents").
+struct StateRestore {
+  int agent = 0;
+  State state;  ///< size = the agent's dynamics state_dim()
+  Vec2 reference = Vec2::Zero();
+};
+
 /// A timeline event at round `round`: replace the topology, coefficient model or impairments
 /// from that round on, and take agents out of the channel or bring them back. `late` and `held`
 /// are slot outcomes of that one round (what a deadline-mode deployment records, so that the
 /// simulator replays it): they change no later round and are not counted as channel events.
+/// `restore` is recorded by a deployment too, when an agent process rejoins.
 struct ChannelEvent {
   int round = 0;
   std::optional<TopologySpec> topology;
@@ -87,7 +96,10 @@ struct ChannelEvent {
   /// Receivers whose aggregate of this round did not reach them in time: they hold their
   /// reference (the round's metrics are those of what the channel delivered).
   std::vector<int> held;
-  /// True when the event changes the channel (not only this round's slot outcomes).
+  /// Agents' states set at the start of this round, before they broadcast (FormationAgent::
+  /// restore). Not a change of the channel: not in changes_channel(), not a channel event.
+  std::vector<StateRestore> restore;
+  /// True when the event changes the channel (not only this round's slot outcomes or states).
   bool changes_channel() const {
     return topology || coefficients || impairments || !leave.empty() || !join.empty();
   }

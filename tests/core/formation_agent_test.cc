@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <type_traits>
 #include <utility>
 #include <variant>
@@ -120,6 +121,41 @@ TEST(FormationAgent, BuildsTheSystemItsSpecNames) {
   EXPECT_EQ(agent.system().name(), "unicycle");
   EXPECT_EQ(agent.state().size(), 3);
   EXPECT_EQ(agent.heading(), 0.3);
+}
+
+TEST(FormationAgent, RestoreSetsStatePositionAndReferenceExactly) {
+  AgentSpec spec = single_integrator_agent(1.0);
+  spec.dynamics = UnicycleParams{{2.0, 0.0, 0.9}};
+  FormationAgent agent(spec, IntegratorSpec{});
+  agent.jump(Vec2(0.0, -4.0));
+  agent.flow(0.0, 0.3);
+  State x(3);
+  x << 0.1 + 0.2, -1e-300, 7.0 / 3.0;
+  const Vec2 reference(1.0 / 3.0, -2.5e17);
+
+  agent.restore(x, reference);
+
+  EXPECT_EQ(agent.state(), x);
+  EXPECT_EQ(agent.position(), Vec2(0.1 + 0.2, -1e-300));
+  EXPECT_EQ(agent.heading(), 7.0 / 3.0);
+  EXPECT_EQ(agent.reference(), reference);
+}
+
+TEST(FormationAgent, RestoreOfAStateOfAnotherSizeThrowsNamingBothSizes) {
+  AgentSpec spec = single_integrator_agent(1.0);
+  spec.dynamics = DoubleIntegratorParams{1.0, 3.0};
+  FormationAgent agent(spec, IntegratorSpec{});
+  const State before = agent.state();
+
+  try {
+    agent.restore(State::Zero(3), Vec2::Zero());
+    FAIL() << "a 3-state restored into a double integrator";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "FormationAgent::restore: agent 4 (double_integrator) state size mismatch, "
+                 "expecting 4 is 3");
+  }
+  EXPECT_EQ(agent.state(), before);
 }
 
 template <class P, class = void>
