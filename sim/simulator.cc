@@ -1,5 +1,9 @@
 #include "sim/simulator.h"
 
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "core/channel_round.h"
@@ -20,6 +24,51 @@ output::InstantRecord sample(int k, double t, const std::vector<core::FormationA
   return in;
 }
 
+/// The timeline's restores in round order (stable: same-round events in timeline order), handed
+/// out round by round: each round looks only at its own.
+class RestoreQueue {
+ public:
+  /// Throws std::invalid_argument, before any round, for an agent outside `agents` or a state
+  /// of another size than its dynamics' (config/ refuses both in a scenario).
+  RestoreQueue(const std::vector<core::ChannelEvent>& timeline,
+               const std::vector<core::FormationAgent>& agents) {
+    for (const core::ChannelEvent& event : timeline) {
+      for (const core::StateRestore& r : event.restore) {
+        check(r, event.round, agents);
+        restores_.emplace_back(event.round, &r);
+      }
+    }
+    std::stable_sort(restores_.begin(), restores_.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+  }
+  /// Applies the restores of round k; rounds come in increasing order.
+  void apply(int k, std::vector<core::FormationAgent>& agents) {
+    for (; next_ < restores_.size() && restores_[next_].first <= k; ++next_) {
+      const core::StateRestore& r = *restores_[next_].second;
+      agents[static_cast<std::size_t>(r.agent)].restore(r.state, r.reference);
+    }
+  }
+
+ private:
+  static void check(const core::StateRestore& r, int round,
+                    const std::vector<core::FormationAgent>& agents) {
+    const std::string where = "simulate_run: restore of round " + std::to_string(round) + ": ";
+    if (r.agent < 0 || static_cast<std::size_t>(r.agent) >= agents.size()) {
+      throw std::invalid_argument(where + "agent " + std::to_string(r.agent) + ", expecting 0.." +
+                                  std::to_string(agents.size() - 1));
+    }
+    const int dim = agents[static_cast<std::size_t>(r.agent)].system().state_dim();
+    if (r.state.size() != dim) {
+      throw std::invalid_argument(where + "agent " + std::to_string(r.agent) +
+                                  " state size mismatch, expecting " + std::to_string(dim) +
+                                  " is " + std::to_string(r.state.size()));
+    }
+  }
+
+  std::vector<std::pair<int, const core::StateRestore*>> restores_;
+  std::size_t next_ = 0;
+};
+
 }  // namespace
 
 void simulate_run(const core::RunSpec& run, output::RunRecorder& recorder,
@@ -35,8 +84,10 @@ void simulate_run(const core::RunSpec& run, output::RunRecorder& recorder,
   input.amplitudes.resize(n);
   input.positions.resize(n);
   core::RoundOutcome round;
+  RestoreQueue restores(run.channel.timeline, agents);
 
   for (int k = 0; k < schedule.rounds(); ++k) {
+    restores.apply(k, agents);  // rejoining agents resume before they broadcast
     for (int i = 0; i < n; ++i) {
       input.amplitudes[i] = agents[i].broadcast();
       input.positions[i] = agents[i].position();

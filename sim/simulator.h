@@ -1,6 +1,7 @@
 #pragma once
 /// The reference simulator: the core objects wired directly in one process, no DDS.
-///   for k = 0..K-1:  sample p_k; channel round k (slot-by-slot superposition); every agent jumps
+///   for k = 0..K-1:  set the states of round k's restores (ChannelEvent::restore); sample p_k;
+///                    channel round k (slot-by-slot superposition); every agent jumps
 ///                    r_i,k+ = d_i + zeta_i,k; record instant k; every agent flows to t_{k+1}.
 ///   record the final instant K.
 
@@ -14,7 +15,8 @@ namespace otaform::sim {
 /// Called after each round with (rounds done, rounds in all).
 using ProgressFn = std::function<void(int, int)>;
 
-/// Runs one run, feeding every instant to the recorder.
+/// Runs one run, feeding every instant to the recorder. Throws std::invalid_argument before the
+/// first round for a restore of an agent outside the swarm or with a state of another size.
 void simulate_run(const core::RunSpec& run, output::RunRecorder& recorder,
                   const ProgressFn& progress = {});
 

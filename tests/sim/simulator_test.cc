@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
+#include <vector>
 
 #include "core/convex_hull.h"
 #include "core/scenario.h"
@@ -206,6 +208,110 @@ TEST_F(SimulatorTest, ChannelEventsColumnNamesTheRoundsOfTimelineEvents) {
     const int k = static_cast<int>(row[rounds.column("k")]);
     EXPECT_EQ(row[rounds.column("channel_events")], k == 12 ? 2 : k == 20 ? 1 : 0) << "k " << k;
   }
+}
+
+/// Agent `agent`'s row of instant k in agents.csv (rows are k-major, agents in id order).
+const std::vector<double>& agent_row(const output::CsvTable& agents, int k, int agent, int n = 5) {
+  return agents.rows()[static_cast<std::size_t>(k * n + agent)];
+}
+
+/// A restore of agent 1: a unicycle state [x, y, th] and a reference, values whose last bits count.
+core::StateRestore agent_1_restore() {
+  core::StateRestore restore;
+  restore.agent = 1;
+  restore.state = core::State(3);
+  restore.state << 0.1 + 0.2, -1.0 / 3.0, 2.5;
+  restore.reference = core::Vec2(1e-300, 4.0 / 7.0);
+  return restore;
+}
+
+/// Rows of instants before `k` are equal in both tables, and some row of instant k differs.
+void expect_same_until(const output::CsvTable& a, const output::CsvTable& b, int k, int n = 5) {
+  ASSERT_EQ(a.rows().size(), b.rows().size());
+  const auto first = static_cast<std::size_t>(k * n);
+  for (std::size_t r = 0; r < first; ++r) EXPECT_EQ(a.rows()[r], b.rows()[r]) << "row " << r;
+  bool differs = false;
+  for (std::size_t r = first; r < first + static_cast<std::size_t>(n); ++r) {
+    differs = differs || a.rows()[r] != b.rows()[r];
+  }
+  EXPECT_TRUE(differs) << "instant " << k;
+}
+
+TEST_F(SimulatorTest, ARestoreSetsTheAgentsStateBeforeItsRoundsBroadcast) {
+  const core::RunSpec plain = small_run(4);
+  core::RunSpec restored = plain;
+  core::ChannelEvent event;
+  event.round = 5;
+  event.restore = {agent_1_restore()};
+  restored.channel.timeline = {event};
+  output::CsvTable without, with;
+  ASSERT_EQ(without.read(simulate(plain, "plain") / "agents.csv"), "");
+  ASSERT_EQ(with.read(simulate(restored, "restored") / "agents.csv"), "");
+  const int x = with.column("x"), y = with.column("y"), heading = with.column("heading"),
+            sx = with.column("shifted_x");
+
+  const auto& row = agent_row(with, 5, 1);
+  EXPECT_EQ(row[x], 0.1 + 0.2);  // bit for bit: positions do not jump
+  EXPECT_EQ(row[y], -1.0 / 3.0);
+  EXPECT_EQ(row[heading], 2.5);
+  EXPECT_EQ(row[sx], 0.1 + 0.2 - plain.agents[1].displacement.x());
+  expect_same_until(without, with, 5);
+}
+
+TEST_F(SimulatorTest, ARestoredReferenceIsHeldWhenTheRoundsAggregateIsHeld) {
+  core::RunSpec run = small_run(4);
+  core::ChannelEvent event;
+  event.round = 5;
+  event.held = {1};
+  event.restore = {agent_1_restore()};
+  run.channel.timeline = {event};
+  output::CsvTable agents;
+  ASSERT_EQ(agents.read(simulate(run, "held") / "agents.csv"), "");
+
+  const auto& row = agent_row(agents, 5, 1);
+  EXPECT_EQ(row[agents.column("ref_x")], 1e-300);
+  EXPECT_EQ(row[agents.column("ref_y")], 4.0 / 7.0);
+}
+
+TEST_F(SimulatorTest, AnAgentThatLeftRejoinsFromItsRestoredState) {
+  core::RunSpec rejoined = small_run(4);
+  core::ChannelEvent leave;
+  leave.round = 3;
+  leave.leave = {1};
+  core::ChannelEvent join;
+  join.round = 8;
+  join.join = {1};
+  rejoined.channel.timeline = {leave, join};
+  const core::RunSpec plain_join = rejoined;
+  rejoined.channel.timeline[1].restore = {agent_1_restore()};
+  output::CsvTable without, with;
+  ASSERT_EQ(without.read(simulate(plain_join, "join") / "agents.csv"), "");
+  ASSERT_EQ(with.read(simulate(rejoined, "rejoin") / "agents.csv"), "");
+
+  const auto& row = agent_row(with, 8, 1);
+  EXPECT_EQ(row[with.column("x")], 0.1 + 0.2);
+  EXPECT_EQ(row[with.column("y")], -1.0 / 3.0);
+  expect_same_until(without, with, 8);
+  // Its restored position is in round 8's sums: some other agent's reference moved with it.
+  bool heard = false;
+  for (int i : {0, 2, 3, 4}) {
+    heard = heard || agent_row(with, 8, i)[with.column("ref_x")] !=
+                         agent_row(without, 8, i)[without.column("ref_x")];
+  }
+  EXPECT_TRUE(heard);
+}
+
+TEST_F(SimulatorTest, ARestoreOfAnotherStateSizeIsRefusedBeforeTheFirstRound) {
+  core::RunSpec run = small_run(4);
+  core::ChannelEvent event;
+  event.round = 5;
+  event.restore = {agent_1_restore()};
+  event.restore[0].state = core::State::Zero(2);
+  run.channel.timeline = {event};
+  const fs::path d = dir("wrong_size");
+  output::RunRecorder rec(d, run);
+  EXPECT_THROW(simulate_run(run, rec), std::invalid_argument);
+  EXPECT_EQ(rec.last_instant(), -1);
 }
 
 TEST_F(SimulatorTest, SummaryReportsConvergingForAWellMixedSwarm) {
