@@ -8,6 +8,26 @@
 #include "core/schedule.h"
 
 namespace otaform::config {
+namespace {
+
+void require_object(const nlohmann::json& event, const JsonPath& path) {
+  if (!event.is_object()) {
+    throw_at(path, event, "expected a channel event object, e.g. {\"coefficients\": {...}}");
+  }
+}
+
+/// `event` (an object) as a timeline entry of `run`: the schema's defaults, its checks, then
+/// resolve_channel_event's, every error under `path`.
+core::ChannelEvent resolve_event_object(nlohmann::json event, const JsonPath& path,
+                                        const core::RunSpec& run,
+                                        const std::filesystem::path& base_dir) {
+  channel_event_validator().apply_defaults(event);
+  channel_event_validator().validate(event, path);
+  TraceCache traces;
+  return resolve_channel_event(event, path, run, base_dir, traces);
+}
+
+}  // namespace
 
 core::ChannelEvent parse_channel_command(const std::string& body, const core::RunSpec& run,
                                          int next_round, const std::filesystem::path& base_dir) {
@@ -18,8 +38,12 @@ core::ChannelEvent parse_channel_command(const std::string& body, const core::Ru
                             std::to_string(kMaxCommandBytes));
   }
   nlohmann::json event = parse_json_text(body, "command");
-  if (!event.is_object()) {
-    throw_at(path, event, "expected a channel event object, e.g. {\"coefficients\": {...}}");
+  require_object(event, path);
+  if (const auto restore = event.find("restore"); restore != event.end()) {
+    throw_at(path / "restore", *restore,
+             "expected no restore in a command: a restore is recorded by a deployment when an "
+             "agent rejoins (otaform-agent --rejoin), it cannot be injected (the running agents "
+             "would not apply it)");
   }
   // An empty "leave" or "join" changes nothing either: accepted, it would count as an event of
   // its round, and its event_document ({"round": k}) would not read back as a command.
@@ -41,10 +65,7 @@ core::ChannelEvent parse_channel_command(const std::string& body, const core::Ru
                             std::to_string(rounds) + " rounds");
   }
   if (!event.contains("round") && !event.contains("time")) event["round"] = next_round;
-  channel_event_validator().apply_defaults(event);
-  channel_event_validator().validate(event, path);
-  TraceCache traces;
-  core::ChannelEvent resolved = resolve_channel_event(event, path, run, base_dir, traces);
+  core::ChannelEvent resolved = resolve_event_object(event, path, run, base_dir);
   if (resolved.round < next_round) {
     const bool by_round = event.contains("round");
     throw_at(path / (by_round ? "round" : "time"), event.at(by_round ? "round" : "time"),
@@ -54,6 +75,13 @@ core::ChannelEvent parse_channel_command(const std::string& body, const core::Ru
                                  ", which has been run)"));
   }
   return resolved;
+}
+
+core::ChannelEvent parse_recorded_event(const nlohmann::json& document, const core::RunSpec& run,
+                                        const std::filesystem::path& base_dir) {
+  const JsonPath path("event");
+  require_object(document, path);
+  return resolve_event_object(document, path, run, base_dir);
 }
 
 }  // namespace otaform::config

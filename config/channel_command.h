@@ -20,8 +20,18 @@ inline constexpr std::size_t kMaxCommandBytes = 64 * 1024;
 /// (or are being run). Validated like a timeline entry (schema, then ids, round range, trace
 /// files relative to `base_dir`), and its round must be >= next_round. Throws ScenarioError with
 /// paths under "command": "command.coefficients.kind = \"raleigh\", expected one of ...",
-/// "command.round = 3, expected a round >= 7 (rounds before it have been run)".
+/// "command.round = 3, expected a round >= 7 (rounds before it have been run)". A "restore" is
+/// refused ("command.restore = [...], expected no restore in a command: ..."): a deployment
+/// records one when an agent rejoins, and its running agents would not apply an injected one.
 core::ChannelEvent parse_channel_command(const std::string& body, const core::RunSpec& run,
                                          int next_round, const std::filesystem::path& base_dir);
+
+/// The event of a recorded event document (config::event_document: an injection, a channel's
+/// leave, a deployment's late, held or restore) in `run`, resolved exactly like a timeline entry
+/// of the run (schema, defaults, ids, round range, trace files relative to `base_dir`; "restore"
+/// accepted, any round of the run). What the orchestrator turns its record back into events
+/// with. Throws ScenarioError with paths under "event".
+core::ChannelEvent parse_recorded_event(const nlohmann::json& document, const core::RunSpec& run,
+                                        const std::filesystem::path& base_dir);
 
 }  // namespace otaform::config

@@ -10,6 +10,7 @@
 #include "config/core_json.h"
 #include "config/limits.h"
 #include "config/scenario_error.h"
+#include "core/dynamics_factory.h"
 #include "core/overloaded.h"
 #include "core/schedule.h"
 #include "core/topology.h"
@@ -222,6 +223,58 @@ std::vector<int> agent_ids(const json& ids, const JsonPath& path, int n) {
   return out;
 }
 
+double finite_number(const json& value, const JsonPath& path) {
+  const double x = value.get<double>();
+  if (!std::isfinite(x)) throw_at(path, value, "expected a finite number");
+  return x;
+}
+
+/// One entry of an event's "restore": an agent of the swarm, a state of its dynamics' dimension.
+core::StateRestore resolve_restore(const json& entry, const JsonPath& path,
+                                   const core::RunSpec& run) {
+  const int n = static_cast<int>(run.agents.size());
+  core::StateRestore restore;
+  restore.agent = static_cast<int>(
+      checked_integer(entry.at("agent"), path / "agent", 0, n - 1, agent_id_expectation(n)));
+  const core::DynamicsSpec& dynamics = run.agents[static_cast<std::size_t>(restore.agent)].dynamics;
+  const int dim = core::make_tracking_system(dynamics)->state_dim();
+  const json& state = entry.at("state");
+  if (state.size() != static_cast<std::size_t>(dim)) {
+    throw_at(path / "state", state,
+             "expected " + std::to_string(dim) + " numbers, the state of agent " +
+                 std::to_string(restore.agent) + "'s " + std::string(core::model_name(dynamics)) +
+                 " dynamics");
+  }
+  restore.state.resize(dim);
+  for (int s = 0; s < dim; ++s) {
+    restore.state(s) = finite_number(state[static_cast<std::size_t>(s)], (path / "state")[s]);
+  }
+  const json& reference = entry.at("reference");
+  for (int c = 0; c < core::kDim; ++c) {
+    restore.reference(c) =
+        finite_number(reference[static_cast<std::size_t>(c)], (path / "reference")[c]);
+  }
+  return restore;
+}
+
+/// An event's "restore" list: each agent at most once.
+std::vector<core::StateRestore> resolve_restores(const json& restores, const JsonPath& path,
+                                                 const core::RunSpec& run) {
+  std::vector<core::StateRestore> out;
+  std::vector<std::size_t> entry_of(run.agents.size(), restores.size());  // none yet
+  for (std::size_t k = 0; k < restores.size(); ++k) {
+    out.push_back(resolve_restore(restores[k], path[k], run));
+    std::size_t& earlier = entry_of[static_cast<std::size_t>(out.back().agent)];
+    if (earlier != restores.size()) {
+      throw_at(
+          path[k] / "agent", restores[k].at("agent"),
+          "expected each agent once per event (" + path[earlier].str() + " restores it already)");
+    }
+    earlier = k;
+  }
+  return out;
+}
+
 /// The round of an event: "round" as written, or the first k with t_k >= "time".
 int event_round(const json& event, const JsonPath& path, const core::RunSpec& run) {
   const bool by_round = event.contains("round");
@@ -310,6 +363,9 @@ core::ChannelEvent resolve_channel_event(const nlohmann::json& entry, const Json
   }
   if (const auto h = entry.find("held"); h != entry.end()) {
     event.held = agent_ids(*h, where / "held", n);
+  }
+  if (const auto r = entry.find("restore"); r != entry.end()) {
+    event.restore = resolve_restores(*r, where / "restore", run);
   }
   return event;
 }

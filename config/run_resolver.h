@@ -24,7 +24,9 @@ core::RunSpec resolve_run(const nlohmann::json& run, const RunContext& context, 
 
 /// One channel event of a run's timeline (validated and defaulted against the schema's
 /// "channel_event"): its round ("round", or the first t_k >= "time", checked < the run's rounds),
-/// topology, coefficients, impairments, leave and join (ids < n). Throws ScenarioError at `path`.
+/// topology, coefficients, impairments, leave, join, late and held (ids < n) and restore (ids < n,
+/// each once, a state of the agent's dynamics' state_dim() and a reference, finite numbers).
+/// Throws ScenarioError at `path`.
 core::ChannelEvent resolve_channel_event(const nlohmann::json& event, const JsonPath& path,
                                          const core::RunSpec& run,
                                          const std::filesystem::path& base_dir, TraceCache& traces);

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 #include <variant>
+#include <vector>
 
 #include "config/core_json.h"
 #include "core/overloaded.h"
@@ -89,6 +90,12 @@ json impairments_document(const core::ImpairmentSpec& impairments) {
   return doc;
 }
 
+json restore_document(const core::StateRestore& restore) {
+  return {{"agent", restore.agent},
+          {"state", std::vector<double>(restore.state.begin(), restore.state.end())},
+          {"reference", vec2(restore.reference)}};
+}
+
 bool unimpaired(const core::ImpairmentSpec& i) {
   return !i.outages.enabled() && i.dropout == 0.0 && i.slot_drift == 0.0 && !i.noise;
 }
@@ -121,6 +128,13 @@ nlohmann::json event_document(const core::ChannelEvent& event) {
   if (!event.join.empty()) doc["join"] = event.join;
   if (!event.late.empty()) doc["late"] = event.late;
   if (!event.held.empty()) doc["held"] = event.held;
+  if (!event.restore.empty()) {
+    json restores = json::array();
+    for (const core::StateRestore& restore : event.restore) {
+      restores.push_back(restore_document(restore));
+    }
+    doc["restore"] = restores;
+  }
   return doc;
 }
 

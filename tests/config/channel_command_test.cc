@@ -7,6 +7,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <string>
+#include <vector>
+
 #include "config/scenario_document.h"
 #include "config/scenario_loader.h"
 #include "scenario_samples.h"
@@ -15,8 +19,10 @@ namespace otaform::config {
 namespace {
 
 using nlohmann::json;
+using ::testing::EndsWith;
 using testing::error_of;
 using ::testing::HasSubstr;
+using ::testing::StartsWith;
 
 /// The generator scenario's run: 4 agents, T = 0.1, horizon 1 (10 rounds).
 core::RunSpec small_run() { return parse_scenario(testing::generator_scenario(), ".").runs.at(0); }
@@ -69,6 +75,59 @@ TEST(ChannelCommand, SlotOutcomesAreEventsOfTheirRoundOnly) {
   EXPECT_FALSE(e.changes_channel());
   EXPECT_THAT(refusal(R"({"late": [], "held": []})", 3), HasSubstr("expected at least one of"));
   EXPECT_THAT(refusal(R"({"late": [9]})", 3), HasSubstr("command.late[0] = 9"));
+}
+
+/// A recorded rejoin of agent 2 at round 8 (the generator's agents are unicycles: 3 numbers).
+json recorded_rejoin() {
+  return json::parse(R"({"round": 8, "join": [2], "restore": [
+      {"agent": 2, "state": [0.30000000000000004, 1e-300, -2], "reference": [0.1, 0.2]}]})");
+}
+
+TEST(ChannelCommand, ARestoreCannotBeInjected) {
+  const std::string why =
+      ", expected no restore in a command: a restore is recorded by a deployment when an agent "
+      "rejoins (otaform-agent --rejoin), it cannot be injected (the running agents would not "
+      "apply it)";
+  EXPECT_THAT(refusal(recorded_rejoin().dump()), StartsWith("command.restore = [{\"agent\":2,"));
+  EXPECT_THAT(refusal(recorded_rejoin().dump()), EndsWith(why));
+  EXPECT_EQ(refusal(R"({"restore": []})"), "command.restore = []" + why);
+}
+
+TEST(RecordedEvent, ARecordedRestoreReadsBackFromItsEventDocument) {
+  const core::ChannelEvent e = parse_recorded_event(recorded_rejoin(), small_run(), ".");
+  EXPECT_EQ(e.round, 8);
+  EXPECT_EQ(e.join, (std::vector<int>{2}));
+  ASSERT_EQ(e.restore.size(), 1u);
+  EXPECT_EQ(e.restore[0].state(0), 0.1 + 0.2);
+  EXPECT_EQ(e.restore[0].state(1), 1e-300);
+  EXPECT_EQ(e.restore[0].reference, core::Vec2(0.1, 0.2));
+  const json document = event_document(e);
+  EXPECT_EQ(event_document(parse_recorded_event(json::parse(document.dump()), small_run(), ".")),
+            document);
+}
+
+TEST(RecordedEvent, ResolvesLikeATimelineEntryAtAnyRoundOfTheRun) {
+  // What a command would be refused for as already run is a record of what happened.
+  EXPECT_EQ(
+      parse_recorded_event(json::parse(R"({"round": 0, "late": [1]})"), small_run(), ".").late,
+      (std::vector<int>{1}));
+  EXPECT_EQ(
+      parse_recorded_event(json::parse(R"({"round": 2, "leave": [3]})"), small_run(), ".").round,
+      2);
+  const auto error = [](const std::string& text) {
+    return error_of([&] { parse_recorded_event(json::parse(text), small_run(), "."); });
+  };
+  EXPECT_EQ(error(R"({"round": 10, "leave": [1]})"),
+            "event.round = 10, expected a round in 0..9 (the run's 10 rounds)");
+  EXPECT_EQ(
+      error(R"({"round": 1, "restore": [{"agent": 2, "state": [0, 0], "reference": [0, 0]}]})"),
+      "event.restore[0].state = [0,0], expected 3 numbers, the state of agent 2's unicycle "
+      "dynamics");
+  EXPECT_THAT(error(R"([1])"), HasSubstr("event = [1], expected a channel event object"));
+  json nan_state = recorded_rejoin();
+  nan_state["restore"][0]["state"][2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(error_of([&] { parse_recorded_event(nan_state, small_run(), "."); }),
+            "event.restore[0].state[2] = null, expected a finite number");
 }
 
 TEST(ChannelCommand, ARoundThatHasBeenRunIsRefused) {

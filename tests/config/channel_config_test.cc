@@ -4,7 +4,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <string>
+#include <utility>
 #include <variant>
+#include <vector>
 
 #include "config/scenario_document.h"
 #include "config/scenario_loader.h"
@@ -177,7 +181,118 @@ TEST(ChannelConfig, EveryChannelFieldChangesTheHashAndTheSystem) {
   }
 }
 
+/// A timeline with one event at round 4: agent 2 joins with the states `restore`.
+json rejoin_timeline(const std::vector<json>& restore) {
+  return {{"timeline", json::array({{{"round", 4}, {"join", {2}}, {"restore", restore}}})}};
+}
+
+/// Agent `agent`'s restore entry with `state` and the reference [1/3, 2].
+json restore_entry(int agent, const json& state) {
+  return {{"agent", agent}, {"state", state}, {"reference", {1.0 / 3.0, 2.0}}};
+}
+
+TEST(ChannelConfig, RestoreEntriesResolveToTheAgentsStatesExactly) {
+  const json state = {0.1 + 0.2, 1e-300, -3.5};
+  const auto events =
+      channel_of(rejoin_timeline({restore_entry(2, state), restore_entry(0, state)})).timeline;
+  ASSERT_EQ(events.size(), 1u);
+  ASSERT_EQ(events[0].restore.size(), 2u);
+  const core::StateRestore& r = events[0].restore[0];
+  EXPECT_EQ(r.agent, 2);
+  ASSERT_EQ(r.state.size(), 3);
+  EXPECT_EQ(r.state(0), 0.1 + 0.2);
+  EXPECT_EQ(r.state(1), 1e-300);
+  EXPECT_EQ(r.state(2), -3.5);
+  EXPECT_EQ(r.reference, core::Vec2(1.0 / 3.0, 2.0));
+  EXPECT_EQ(events[0].restore[1].agent, 0);
+  // A restore alone is no change of the channel.
+  const json alone = {
+      {"timeline",
+       json::array({{{"round", 4}, {"restore", json::array({restore_entry(1, state)})}}})}};
+  EXPECT_FALSE(channel_of(alone).timeline.at(0).changes_channel());
+}
+
+TEST(ChannelConfig, RestoreLoadsBackBitForBitFromTheResolvedDocumentText) {
+  const json state = {0.1 + 0.2, 1e-300, 7.0 / 3.0};
+  const core::Scenario original =
+      parse_scenario(with_channel(rejoin_timeline({restore_entry(2, state)})), ".");
+  const core::Scenario reloaded =
+      parse_scenario(json::parse(resolved_document(original).dump()), ".");
+  EXPECT_TRUE(core::same_system(original.runs[0], reloaded.runs[0]));
+  EXPECT_EQ(original.hash, reloaded.hash);
+  const core::StateRestore& r = reloaded.runs[0].channel.timeline.at(0).restore.at(0);
+  EXPECT_EQ(r.state(0), 0.1 + 0.2);
+  EXPECT_EQ(r.state(1), 1e-300);
+  EXPECT_EQ(r.state(2), 7.0 / 3.0);
+  EXPECT_EQ(r.reference.x(), 1.0 / 3.0);
+}
+
+TEST(ChannelConfig, ARestoredValueChangesTheHashAndTheSystem) {
+  // 0.1 + 0.2 and 0.3 are one ulp apart.
+  const core::Scenario a =
+      parse_scenario(with_channel(rejoin_timeline({restore_entry(2, {0.1 + 0.2, 0, 0})})), ".");
+  const core::Scenario b =
+      parse_scenario(with_channel(rejoin_timeline({restore_entry(2, {0.3, 0, 0})})), ".");
+  json other_reference = rejoin_timeline({restore_entry(2, {0.3, 0, 0})});
+  other_reference["timeline"][0]["restore"][0]["reference"][1] = 2.5;
+  const core::Scenario c = parse_scenario(with_channel(other_reference), ".");
+  EXPECT_NE(a.hash, b.hash);
+  EXPECT_NE(b.hash, c.hash);
+  EXPECT_FALSE(core::same_system(a.runs[0], b.runs[0]));
+  EXPECT_FALSE(core::same_system(b.runs[0], c.runs[0]));
+}
+
 // --- errors ---------------------------------------------------------------------------------
+
+TEST(ChannelConfigErrors, RestoreAgentMustBeInTheSwarmAndRestoredOnce) {
+  const json state = {0, 0, 0};
+  EXPECT_EQ(channel_error(rejoin_timeline({restore_entry(4, state)})),
+            "base.channel.timeline[0].restore[0].agent = 4, expected an agent id in 0..3 (of 4 "
+            "agents)");
+  EXPECT_EQ(channel_error(rejoin_timeline(
+                {restore_entry(2, state), restore_entry(0, state), restore_entry(2, state)})),
+            "base.channel.timeline[0].restore[2].agent = 2, expected each agent once per event "
+            "(base.channel.timeline[0].restore[0] restores it already)");
+}
+
+TEST(ChannelConfigErrors, RestoreStateHasTheLengthOfTheAgentsPlatform) {
+  const std::vector<std::pair<std::string, int>> platforms = {{"single_integrator", 2},
+                                                              {"unicycle", 3},
+                                                              {"differential_drive", 3},
+                                                              {"car_like", 3},
+                                                              {"double_integrator", 4}};
+  for (const auto& [model, dim] : platforms) {
+    json doc = with_channel(rejoin_timeline({restore_entry(2, {1, 2, 3, 4, 5})}));
+    doc["base"]["agents"]["dynamics"] = {{"model", model}};
+    EXPECT_EQ(error_of([&] { parse_scenario(doc, "."); }),
+              "base.channel.timeline[0].restore[0].state = [1,2,3,4,5], expected " +
+                  std::to_string(dim) + " numbers, the state of agent 2's " + model + " dynamics");
+    doc["base"]["channel"]["timeline"][0]["restore"][0]["state"] = json(std::vector<int>(dim, 1));
+    EXPECT_EQ(error_of([&] { parse_scenario(doc, "."); }), "<no error>") << model;
+  }
+}
+
+TEST(ChannelConfigErrors, RestoreNeedsFiniteNumbersAndItsThreeFields) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(channel_error(rejoin_timeline({restore_entry(2, {0, nan, 0})})),
+            "base.channel.timeline[0].restore[0].state[1] = null, expected a finite number");
+  json infinite = restore_entry(2, {0, 0, 0});
+  infinite["reference"][0] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(channel_error(rejoin_timeline({infinite})),
+            "base.channel.timeline[0].restore[0].reference[0] = null, expected a finite number");
+  EXPECT_EQ(channel_error(rejoin_timeline({{{"agent", 2}, {"state", {0, 0, 0}}}})),
+            "base.channel.timeline[0].restore[0]: missing required field 'reference'");
+  json short_reference = restore_entry(2, {0, 0, 0});
+  short_reference["reference"] = json::array({1});
+  EXPECT_THAT(channel_error(rejoin_timeline({short_reference})),
+              HasSubstr("base.channel.timeline[0].restore[0].reference = [1], expected"));
+  json extra = restore_entry(2, {0, 0, 0});
+  extra["velocity"] = 1;
+  EXPECT_THAT(channel_error(rejoin_timeline({extra})),
+              HasSubstr("base.channel.timeline[0].restore[0]: unknown field 'velocity'"));
+  EXPECT_THAT(channel_error(rejoin_timeline({restore_entry(2, {0, "x", 0})})),
+              HasSubstr("base.channel.timeline[0].restore[0].state[1] = \"x\", expected"));
+}
 
 TEST(ChannelConfigErrors, RicianNeedsItsKFactor) {
   EXPECT_EQ(channel_error({{"coefficients", {{"kind", "rician"}}}}),

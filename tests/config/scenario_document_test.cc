@@ -86,6 +86,27 @@ TEST(ResolvedDocument, EveryModelLoadsBackWithAllItsParameters) {
   });
 }
 
+TEST(EventDocument, WritesARestoreWithShortestRoundTripNumbers) {
+  core::ChannelEvent event;
+  event.round = 40;
+  event.join = {2};
+  core::StateRestore restore;
+  restore.agent = 2;
+  restore.state = core::State(3);
+  restore.state << 0.1 + 0.2, 1e-300, -2.0;
+  restore.reference = core::Vec2(1.0 / 3.0, 5.0);
+  event.restore = {restore};
+
+  const std::string text = event_document(event).dump();
+
+  EXPECT_EQ(text, R"({"join":[2],"restore":[{"agent":2,"reference":[0.3333333333333333,5.0],)"
+                  R"("state":[0.30000000000000004,1e-300,-2.0]}],"round":40})");
+  const json back = json::parse(text)["restore"][0];
+  EXPECT_EQ(back["state"][0].get<double>(), 0.1 + 0.2);
+  EXPECT_EQ(back["state"][1].get<double>(), 1e-300);
+  EXPECT_EQ(back["reference"][0].get<double>(), 1.0 / 3.0);
+}
+
 TEST(MergeDiff, IsUndoneByMergePatch) {
   const json source = json::parse(R"({"a": 1, "b": {"c": 2, "d": [1, 2]}, "e": "x"})");
   const json target = json::parse(R"({"a": 1, "b": {"c": 3, "d": [1]}, "f": {"g": true}})");
