@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <random>
 #include <thread>
 
 #include "core/integrator.h"
@@ -11,8 +12,17 @@
 #include "idl/validate.h"
 
 namespace otaform::agent {
+namespace {
 
-AgentNode::AgentNode(const runtime::ProcessOptions& options, int id)
+/// How long a rejoining process waits for the orchestrator's answer.
+constexpr auto kRestoreTimeout = std::chrono::seconds(30);
+/// What a rejoining process keeps of what came before the answer: the channel's history of its
+/// samples (8 rounds of aggregates, or of link messages) fits.
+constexpr std::size_t kKeptBeforeRestore = 4096;
+
+}  // namespace
+
+AgentNode::AgentNode(const runtime::ProcessOptions& options, int id, bool rejoin)
     : id_(id), scenario_(options.load()) {
   for (std::size_t r = 0; r < scenario_.runs.size(); ++r) {
     const auto n = scenario_.runs[r].agents.size();
@@ -30,7 +40,16 @@ AgentNode::AgentNode(const runtime::ProcessOptions& options, int id)
   own.receiver = id;
   lifecycle_.watch(
       node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); }));
-  lifecycle_.watch_name(*node_);
+  if (rejoin) {
+    // The lost process may still be on the domain (its participant lease has not run out): the
+    // orchestrator, not the name, decides whether this one takes the agent's place.
+    std::random_device entropy;
+    rejoin_nonce_ = std::uniform_int_distribution<std::uint32_t>(1)(entropy);
+    node_->create_reader<idl::AgentRestoreMsg>(
+        [this](const idl::AgentRestoreMsg& m) { inbox_.push(m); });
+  } else {
+    lifecycle_.watch_name(*node_);
+  }
   node_->create_reader<idl::AggregateMsg>([this](const idl::AggregateMsg& m) { inbox_.push(m); },
                                           own);
   node_->create_reader<idl::LinkMsg>([this](const idl::LinkMsg& m) { inbox_.push(m); }, own);
@@ -51,17 +70,47 @@ int AgentNode::run() {
     if (lifecycle_.name_taken()) return runtime::kExitRefused;
   }
   if (lifecycle_.name_taken()) return runtime::kExitRefused;
-  node_->publish_status("ready");
-  spdlog::info("agent {} ready on domain {} ({} runs)", id_, node_->domain(),
-               scenario_.runs.size());
-  lifecycle_.serve(inbox_, [this](const Event& event) {
+  const auto handle = [this](const Event& event) {
+    if (rejoin_nonce_ && !std::holds_alternative<idl::AgentRestoreMsg>(event)) {
+      // Not in the run yet: what the channel sent this receiver before is kept for the restore,
+      // ticks of rounds it will not take part in are not.
+      if (!std::holds_alternative<idl::TickMsg>(event) &&
+          before_restore_.size() < kKeptBeforeRestore) {
+        before_restore_.push_back(event);
+      }
+      return;
+    }
     std::visit(core::Overloaded{
                    [this](const idl::TickMsg& m) { on_tick(m); },
                    [this](const idl::AggregateMsg& m) { on_aggregate(m); },
                    [this](const idl::LinkMsg& m) { on_link(m); },
+                   [this](const idl::AgentRestoreMsg& m) { on_restore(m); },
                },
                event);
-  });
+  };
+  if (rejoin_nonce_) {
+    node_->publish_status("rejoining", nlohmann::json{{"nonce", *rejoin_nonce_}}.dump());
+    spdlog::info("agent {} rejoining on domain {}: waiting for the orchestrator's restore", id_,
+                 node_->domain());
+    const auto until = std::chrono::steady_clock::now() + kRestoreTimeout;
+    while (rejoin_nonce_) {
+      if (lifecycle_.stopping()) return lifecycle_.exit_code();
+      if (std::chrono::steady_clock::now() >= until) {
+        spdlog::error(
+            "agent {}: no answer to the rejoin from an orchestrator of this deployment within {} "
+            "s (is the run still going, with --on-fault continue?)",
+            id_, std::chrono::duration_cast<std::chrono::seconds>(kRestoreTimeout).count());
+        return runtime::kExitRefused;
+      }
+      if (auto event = inbox_.pop_for(std::chrono::milliseconds(100))) handle(*event);
+    }
+    if (!run_) return runtime::kExitRefused;  // refused (logged)
+  } else {
+    node_->publish_status("ready");
+    spdlog::info("agent {} ready on domain {} ({} runs)", id_, node_->domain(),
+                 scenario_.runs.size());
+  }
+  lifecycle_.serve(inbox_, handle);
   // A stray says no more under the name it does not hold.
   if (lifecycle_.exit_code() == runtime::kExitRefused) return runtime::kExitRefused;
   node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
@@ -84,6 +133,69 @@ bool AgentNode::expected(std::uint32_t run, std::uint32_t round, const char* wha
   return false;
 }
 
+void AgentNode::on_restore(const idl::AgentRestoreMsg& msg) {
+  if (msg.agent != id_ || !rejoin_nonce_ || msg.nonce != *rejoin_nonce_) return;  // not ours
+  rejoin_nonce_.reset();
+  if (!msg.accepted) {
+    spdlog::error("agent {}: the orchestrator refused the rejoin: {}", id_, msg.reason);
+    return;
+  }
+  const int n = core::max_agents(scenario_);
+  auto why = idl::reject_reason(msg, {n, {}, -1});
+  if (!why && msg.run >= scenario_.runs.size()) {
+    why = "AgentRestore.run = " + std::to_string(msg.run) + ", the scenario has " +
+          std::to_string(scenario_.runs.size()) + " runs";
+  }
+  if (why) {
+    spdlog::error("agent {}: rejected the orchestrator's restore: {}", id_, *why);
+    return;
+  }
+  const core::RunSpec& spec = scenario_.runs[msg.run];
+  auto agent = std::make_unique<core::FormationAgent>(spec.agents[static_cast<std::size_t>(id_)],
+                                                      spec.integrator);
+  try {
+    agent->restore(msg.state, msg.reference);
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("agent {}: rejected the orchestrator's restore: {}", id_, e.what());
+    return;
+  }
+  agent_ = std::move(agent);
+  schedule_ = std::make_unique<core::Schedule>(spec.timing, spec.seed);
+  run_ = msg.run;
+  next_round_ = msg.round;
+  links_.clear();
+  node_->publish_status("ready", nlohmann::json{{"rejoined", msg.round}}.dump());
+  std::vector<Event> kept;
+  kept.swap(before_restore_);
+  if (msg.at_next_tick) {
+    resume_after_ = msg.round;
+    spdlog::info("agent {} rejoins run {} with its state of round {} (t = {}) at the next tick",
+                 id_, msg.run, msg.round, msg.t);
+    return;
+  }
+  spdlog::info("agent {} rejoins run {} at round {} (t = {}), where its lost process was", id_,
+               msg.run, msg.round, msg.t);
+  // The channel's history may hold the aggregate the lost process was waiting for (and later
+  // ones, if it had broadcast further than it reported): take them in order.
+  for (const Event& event : kept) {
+    std::visit(core::Overloaded{[this](const idl::AggregateMsg& m) { on_aggregate(m); },
+                                [this](const idl::LinkMsg& m) { on_link(m); },
+                                [](const auto&) {}},
+               event);
+  }
+  // Still waiting for that round: its broadcast may never have reached the channel.
+  if (next_round_ == msg.round) broadcast(msg.round);
+}
+
+void AgentNode::apply_timeline_restore(std::uint32_t round) {
+  for (const core::ChannelEvent& event : scenario_.runs[*run_].channel.timeline) {
+    if (event.round != static_cast<int>(round)) continue;
+    for (const core::StateRestore& restore : event.restore) {
+      if (restore.agent == id_) agent_->restore(restore.state, restore.reference);
+    }
+  }
+}
+
 void AgentNode::on_tick(const idl::TickMsg& tick) {
   if (auto why = idl::reject_reason(tick, {static_cast<int>(scenario_.runs.size()), {}, -1})) {
     ++rejected_;
@@ -96,6 +208,20 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
                  scenario_.runs.size());
     return;
   }
+  if (run_ && tick.run < *run_) return;  // a run over (a rejoining process gets the history)
+  if (resume_after_ && *run_ == tick.run) {
+    if (tick.round <= *resume_after_) return;
+    // Rejoin under the deadline clock: the agent is back at this round with its restored state
+    // (at the final instant there is no round left to take part in: the run is over for it too).
+    resume_after_.reset();
+    next_round_ = tick.round;
+    links_.clear();
+    if (!tick.final) {
+      report(tick.round, tick.t, 0, 0.0);
+      broadcast(tick.round);
+      return;
+    }
+  }
   if (tick.round == 0 && (!run_ || *run_ != tick.run)) {
     const core::RunSpec& spec = scenario_.runs[tick.run];
     agent_ = std::make_unique<core::FormationAgent>(spec.agents[static_cast<std::size_t>(id_)],
@@ -105,6 +231,7 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
     next_round_ = 0;
     links_.clear();
     spdlog::debug("agent {}: run {} ({}) starts", id_, tick.run, spec.slug);
+    apply_timeline_restore(0);
     report(0, tick.t, 0, 0.0);
     broadcast(0);
   }
@@ -126,6 +253,7 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
 
 template <class Msg>
 bool AgentNode::accept(const Msg& msg, const char* what) {
+  if (resume_after_) return false;  // rejoining at the next tick: not in a round yet
   const int n = static_cast<int>(scenario_.runs[run_.value_or(0)].agents.size());
   if (run_ && msg.run == *run_ && msg.round < next_round_ &&
       !idl::reject_reason(msg, {n, {}, id_})) {
@@ -180,6 +308,7 @@ void AgentNode::step(std::uint32_t round, double t, double t_next, const core::A
   const double flow_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   next_round_ = round + 1;
+  apply_timeline_restore(round + 1);
   // The broadcast first: it is on the round's critical path, the report is not.
   broadcast(round + 1);
   report(round + 1, t_next, core::step_count(t, t_next, scenario_.runs[*run_].integrator.dt),
@@ -199,6 +328,7 @@ void AgentNode::report(std::uint32_t round, double t, int steps, double flow_us,
   m.flow_us = flow_us;
   m.rejected = static_cast<std::uint32_t>(rejected_);
   m.held = held;
+  m.state = agent_->state();
   if (!report_writer_->write(m)) spdlog::warn("agent {}: report of round {} failed", id_, round);
 }
 
@@ -211,6 +341,7 @@ void AgentNode::broadcast(std::uint32_t round) {
   m.position = agent_->position();
   m.heading = agent_->heading();
   m.reference = agent_->reference();
+  m.state = agent_->state();
   if (!broadcast_writer_->write(m))
     spdlog::warn("agent {}: broadcast of round {} failed", id_, round);
 }

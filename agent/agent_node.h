@@ -11,6 +11,16 @@
 /// earlier round k < k' is still awaited ends round k without it: the agent holds its reference,
 /// flows over (t_k, t_{k+1}] and reports the round as held (AgentReport(k+1).held); an aggregate
 /// that comes after that is dropped.
+/// Rejoin (--rejoin, --on-fault continue): a process started for an agent whose process was
+/// lost announces itself with Status "rejoining" ({"nonce": N}) and takes nothing until the
+/// orchestrator's AgentRestore answers: it resumes from the state that agent last reported, at
+/// once awaiting that round's aggregate (lockstep and paced clocks: the run waited for it; an
+/// aggregate that came before the answer, from the channel's history, is kept for it), or at the
+/// next tick's round (deadline clock: the channel takes it back in when its broadcast of that
+/// round is in time, and records the state it rejoined with).
+/// A timeline restore (DIR/scenario.json of a run in which an agent rejoined) sets this agent's
+/// state at the start of its round, before the report and broadcast of that round, as the
+/// simulator does.
 
 #include <atomic>
 #include <map>
@@ -34,17 +44,23 @@ namespace otaform::agent {
 
 class AgentNode {
  public:
-  AgentNode(const runtime::ProcessOptions& options, int id);
+  /// rejoin: come back into a run in progress (otaform-agent --rejoin) instead of starting one.
+  AgentNode(const runtime::ProcessOptions& options, int id, bool rejoin = false);
   /// Serves until a shutdown or abort Control (or a signal); returns the process exit code:
   /// runtime::kExitAborted after "abort", else kExitOk.
   int run();
 
  private:
-  using Event = std::variant<idl::TickMsg, idl::AggregateMsg, idl::LinkMsg>;
+  using Event =
+      std::variant<idl::TickMsg, idl::AggregateMsg, idl::LinkMsg, idl::AgentRestoreMsg>;
 
   void on_tick(const idl::TickMsg& tick);
   void on_aggregate(const idl::AggregateMsg& msg);
   void on_link(const idl::LinkMsg& msg);
+  /// The orchestrator's answer to this process's rejoin (--rejoin).
+  void on_restore(const idl::AgentRestoreMsg& msg);
+  /// The timeline's restores of this agent at `round` of the run in progress (core::StateRestore).
+  void apply_timeline_restore(std::uint32_t round);
   /// Jump with zeta (when valid; nullptr: hold, the aggregate came too late), flow over
   /// (t, t_next], broadcast round + 1.
   void step(std::uint32_t round, double t, double t_next, const core::Aggregate* aggregate);
@@ -66,6 +82,12 @@ class AgentNode {
   std::uint64_t late_aggregates_ = 0;         ///< aggregates that came after the agent held
   std::vector<core::DecodedLink> links_;      ///< node-to-node messages of next_round_
   std::uint64_t rejected_ = 0;
+  /// Rejoin: the nonce of this process's Status "rejoining"; awaiting the restore while set.
+  std::optional<std::uint32_t> rejoin_nonce_;
+  /// Rejoin: what came before the restore (the channel's history of this receiver's samples).
+  std::vector<Event> before_restore_;
+  /// Deadline-clock rejoin: resume at the round of the first tick after this one.
+  std::optional<std::uint32_t> resume_after_;
   runtime::Lifecycle lifecycle_;  ///< Control, signals, the orchestrator's watch: the exit code
   // Declared last: its callbacks capture the members above and stop before they go.
   std::unique_ptr<idl::Participant> node_;

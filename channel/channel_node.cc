@@ -10,6 +10,7 @@
 #include "config/channel_command.h"
 #include "config/scenario_document.h"
 #include "config/scenario_error.h"
+#include "core/dynamics_factory.h"
 #include "core/overloaded.h"
 #include "core/schedule.h"
 #include "runtime/agent_readers.h"
@@ -187,8 +188,21 @@ void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
     return;
   }
   if (too_far_ahead(idl::round_of(msg), "broadcast")) return;
+  const auto agent = static_cast<std::size_t>(msg.agent);
+  if (round_run_ && *round_run_ == msg.run && away(agent)) {
+    if (static_cast<int>(msg.round) < departed_from_[agent]) return;  // from before it left
+    take_back(msg);
+    if (away(agent)) return;
+  }
   PendingRound& round = pending(idl::round_of(msg));
-  auto& slot = round.broadcasts[static_cast<std::size_t>(msg.agent)];
+  auto& slot = round.broadcasts[agent];
+  if (slot && slot->slots == msg.slots && slot->state.size() == msg.state.size() &&
+      slot->state == msg.state) {
+    // The same broadcast again: a rejoining process resends what its lost one had sent.
+    spdlog::debug("channel: broadcast of agent {} in run {} round {} again", msg.agent, msg.run,
+                  msg.round);
+    return;
+  }
   if (slot) {
     ++rejected_;
     spdlog::warn("channel: duplicate broadcast of agent {} in run {} round {}", msg.agent, msg.run,
@@ -313,6 +327,7 @@ void ChannelNode::start_run(std::uint32_t run) {
     round_run_ = run;
     last_heard_.assign(spec.agents.size(), Clock::now());
     departed_from_.assign(spec.agents.size(), -1);
+    back_from_.assign(spec.agents.size(), -1);
     spdlog::debug("channel: run {} ({}) starts", run, spec.slug);
   }
   if (injections_[run].empty()) return;
@@ -321,37 +336,85 @@ void ChannelNode::start_run(std::uint32_t run) {
   round_->reset(channel);
 }
 
+void ChannelNode::record_own_event(std::uint32_t run, const core::ChannelEvent& event,
+                                   std::size_t agent, const std::string& cause) {
+  injections_[run].push_back({event,
+                              {{"issuer", "channel"},
+                               {"seq", ++own_events_},
+                               {"cause", cause},
+                               {"agent", agent},
+                               {"event", config::event_document(event)}}});
+}
+
 void ChannelNode::depart_silent(const idl::TickMsg& tick) {
   const core::RunSpec& spec = scenario_.runs[tick.run];
   const auto next = static_cast<int>(tick.round) + 1;
   if (next >= schedule_of(tick.run).rounds()) return;  // no round left to leave from
   const auto now = Clock::now();
-  std::vector<int> gone;
+  bool changed = false;
   for (std::size_t i = 0; i < departed_from_.size(); ++i) {
     const double silent_s = std::chrono::duration<double>(now - last_heard_[i]).count();
-    if (departed_from_[i] >= 0 || silent_s <= tick.agent_lease) continue;
+    if (away(i) || silent_s <= tick.agent_lease) continue;
     departed_from_[i] = next;
-    gone.push_back(static_cast<int>(i));
+    changed = true;
     core::ChannelEvent event;
     event.round = next;
     event.leave = {static_cast<int>(i)};
     const std::string cause =
         fmt::format("no broadcast for {:.2f} s (agent lease {} s)", silent_s, tick.agent_lease);
-    injections_[tick.run].push_back({event,
-                                     {{"issuer", "channel"},
-                                      {"seq", ++departures_},
-                                      {"cause", cause},
-                                      {"agent", i},
-                                      {"event", config::event_document(event)}}});
+    record_own_event(tick.run, event, i, cause);
     spdlog::warn("channel: agent {} leaves run {} ({}) from round {}: {}", i, tick.run, spec.slug,
                  next, cause);
   }
-  if (!gone.empty()) start_run(tick.run);  // its model, with the departures in its timeline
+  if (changed) start_run(tick.run);  // its model, with the departures in its timeline
+}
+
+void ChannelNode::take_back(const idl::BroadcastMsg& msg) {
+  const core::RunSpec& spec = scenario_.runs[msg.run];
+  const auto agent = static_cast<std::size_t>(msg.agent);
+  const int dim = core::make_tracking_system(spec.agents[agent].dynamics)->state_dim();
+  if (msg.state.size() != dim) {
+    ++rejected_;
+    spdlog::warn("channel: agent {} stays out of run {}: its broadcast of round {} carries {} "
+                 "state values, expected {}",
+                 msg.agent, msg.run, msg.round, msg.state.size(), dim);
+    return;
+  }
+  const double away_s =
+      std::chrono::duration<double>(Clock::now() - last_heard_[agent]).count();
+  core::ChannelEvent event;
+  event.round = static_cast<int>(msg.round);
+  event.join = {msg.agent};
+  core::StateRestore restore;
+  restore.agent = msg.agent;
+  restore.state = msg.state;
+  restore.reference = msg.reference;
+  event.restore = {restore};
+  back_from_[agent] = event.round;
+  last_heard_[agent] = Clock::now();
+  const std::string cause = fmt::format(
+      "back: its broadcast of round {} came in time for its slot, {:.2f} s after it was last "
+      "heard (it left from round {})",
+      msg.round, away_s, departed_from_[agent]);
+  record_own_event(msg.run, event, agent, cause);
+  spdlog::warn("channel: agent {} is back in run {} ({}) from round {}", msg.agent, msg.run,
+               spec.slug, msg.round);
+  start_run(msg.run);  // its model, with the return in its timeline
+}
+
+bool ChannelNode::away(std::size_t agent) const {
+  return agent < departed_from_.size() && departed_from_[agent] >= 0 &&
+         back_from_[agent] < departed_from_[agent];  // back from the round it left: not away
 }
 
 bool ChannelNode::gone(std::size_t agent, const idl::TickMsg& tick) const {
-  return round_run_ && *round_run_ == tick.run && agent < departed_from_.size() &&
-         departed_from_[agent] >= 0 && static_cast<int>(tick.round) >= departed_from_[agent];
+  if (!round_run_ || *round_run_ != tick.run || agent >= departed_from_.size() ||
+      departed_from_[agent] < 0) {
+    return false;
+  }
+  const int round = static_cast<int>(tick.round);
+  const bool back = back_from_[agent] >= departed_from_[agent] && round >= back_from_[agent];
+  return round >= departed_from_[agent] && !back;
 }
 
 bool ChannelNode::closed(const PendingRound& round, Clock::time_point now) const {

@@ -17,6 +17,13 @@
 /// and the ChannelReport names them (late). One that arrives after the close is dropped and
 /// counted, never applied to a later round. A tick that skips rounds (the ones between were lost
 /// while this process was stopped) closes them at once: their slots are over.
+///
+/// Lost agents (--on-fault continue, Tick.agent_lease > 0): an agent not heard from for the
+/// lease leaves the run from the next round; a broadcast of it that later comes in time for its
+/// slot (its process came back: otaform-agent --rejoin, a stopped process resumed, a network
+/// healed) brings it back from that round, with the state it broadcast: a join and a
+/// core::StateRestore, recorded like the departure (issuer "channel"), so that the simulator
+/// replays both.
 
 #include <atomic>
 #include <chrono>
@@ -98,6 +105,15 @@ class ChannelNode {
   void depart_silent(const idl::TickMsg& tick);
   /// Whether `agent` is out of the run by the round of `tick` (the lease ran out before it).
   bool gone(std::size_t agent, const idl::TickMsg& tick) const;
+  /// Whether `agent` of run round_run_ has left and not come back (as of the latest event).
+  bool away(std::size_t agent) const;
+  /// A broadcast of an agent that is away, in time for its round's slot: it is back from that
+  /// round (a timeline join with the state it broadcast).
+  void take_back(const idl::BroadcastMsg& msg);
+  /// A timeline event of the channel's own (a departure or a return), recorded like an
+  /// injection: {issuer "channel", seq, cause, agent, event}.
+  void record_own_event(std::uint32_t run, const core::ChannelEvent& event, std::size_t agent,
+                        const std::string& cause);
   void superpose_round(const idl::TickMsg& tick, const PendingRound& round);
 
   core::Scenario scenario_;
@@ -127,7 +143,10 @@ class ChannelNode {
   std::vector<Clock::time_point> last_heard_;  ///< per agent of run round_run_: its last broadcast
   /// Per agent of run round_run_: the round from which it is out of the run (the lease), -1.
   std::vector<int> departed_from_;
-  std::uint32_t departures_ = 0;
+  /// Per agent of run round_run_: the round from which it is back after its latest departure
+  /// (when >= departed_from_), -1.
+  std::vector<int> back_from_;
+  std::uint32_t own_events_ = 0;  ///< seq of the channel's own events (departures, returns)
   Clock::time_point last_wake_ = Clock::now();  ///< the serve loop's last pass
   std::atomic<std::uint64_t> impostors_{0};     ///< samples of one agent written by another
   runtime::Lifecycle lifecycle_;  ///< Control, signals, the orchestrator's watch: the exit code

@@ -61,6 +61,10 @@ void add_host_command(CLI::App& app, const std::string& log_level, int& exit_cod
                   "or host names (default: $OTAFORM_PEERS, else multicast discovery)")
       ->delimiter(',');
   add_launch_options(*cmd, *launch);
+  cmd->add_flag("--rejoin", launch->rejoin,
+                "The agents of --roles come back into the run in progress in place of their lost "
+                "processes, from the state each last reported (the deployment runs with "
+                "--on-fault continue; docs/runtime.md, \"Lost agents\")");
   cmd->callback([common, host, launch, &log_level, &exit_code]() {
     // Every option is checked before the launcher starts anything; the errors name the option.
     try {
@@ -69,6 +73,11 @@ void add_host_command(CLI::App& app, const std::string& log_level, int& exit_cod
       throw CLI::ValidationError(e.what());
     }
     launch->domain = required_domain(launch->domain);
+    if (launch->rejoin && (launch->roles.orchestrator() || launch->roles.channel())) {
+      throw CLI::ValidationError("--rejoin", "given with --roles " + host->roles +
+                                                 ", expected agents only (agents=IDS): the "
+                                                 "orchestrator and the channel do not rejoin");
+    }
     if (!host->peers.empty() && launch->transport != "udp") {
       throw CLI::ValidationError(
           "--peers", "given with --transport " + launch->transport + ", expected --transport udp");

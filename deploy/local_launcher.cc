@@ -451,9 +451,10 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   for (int i : agents) {
     std::this_thread::sleep_for(stagger);
     const std::string name = "agent-" + std::to_string(i);
-    children.push_back({name, -1, logs / (name + ".log")});
-    children.back().pid =
-        spawn(argv_of("otaform-agent", {"--id", std::to_string(i)}), children.back().log, tag);
+    children.push_back({name, -1, logs / (name + (opt.rejoin ? ".rejoin.log" : ".log"))});
+    std::vector<std::string> args = {"--id", std::to_string(i)};
+    if (opt.rejoin) args.push_back("--rejoin");
+    children.back().pid = spawn(argv_of("otaform-agent", args), children.back().log, tag);
   }
   Failure failure;
   ShmFootprint footprint(domain);

@@ -32,7 +32,7 @@ Grant grant_of(const std::string& identity) {
   using idl::Topic;
   if (identity == "orchestrator") {
     return {identity,
-            {Topic::kTick, Topic::kControl, Topic::kStatus},
+            {Topic::kTick, Topic::kControl, Topic::kStatus, Topic::kAgentRestore},
             {Topic::kAgentReport, Topic::kChannelReport, Topic::kStatus}};
   }
   if (identity == "channel") {
@@ -47,7 +47,8 @@ Grant grant_of(const std::string& identity) {
   }
   return {identity,  // agent-<i>
           {Topic::kBroadcast, Topic::kAgentReport, Topic::kStatus},
-          {Topic::kTick, Topic::kAggregate, Topic::kLink, Topic::kControl, Topic::kStatus}};
+          {Topic::kTick, Topic::kAggregate, Topic::kLink, Topic::kControl, Topic::kStatus,
+           Topic::kAgentRestore}};
 }
 
 std::string subject(const std::string& identity) { return "CN=" + identity + ",O=otaform"; }

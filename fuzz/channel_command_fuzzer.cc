@@ -2,7 +2,7 @@
 /// parse_channel_command against run 0 of scenarios/paper.json at round 0, as the channel service
 /// does. An accepted event must be inside the run (round, agent ids, the ids as written), must come
 /// back from its event_document unchanged (the orchestrator re-reads it that way for
-/// DIR/scenario.json), and the run's channel with the event in its timeline must run the event's
+/// DIR/scenario.json, config::parse_recorded_event), and the run's channel with the event in its timeline must run the event's
 /// round and the next one with finite aggregates.
 
 #include <cstdint>
@@ -85,12 +85,11 @@ void check_ids_as_written(const std::string& body, const core::ChannelEvent& eve
   }
 }
 
-/// The orchestrator's path: the resolved event as JSON, read back as a command.
+/// The orchestrator's path: the resolved event as JSON, read back as a recorded event.
 void check_round_trip(const core::ChannelEvent& event, const Fixture& f) {
   const nlohmann::json document = config::event_document(event);
   try {
-    const core::ChannelEvent again =
-        config::parse_channel_command(document.dump(), f.run, 0, f.traces.path());
+    const core::ChannelEvent again = config::parse_recorded_event(document, f.run, f.traces.path());
     if (config::event_document(again) != document) {
       finding("event_document reads back to another event: " + document.dump() + " -> " +
               config::event_document(again).dump());

@@ -61,7 +61,8 @@ void check_accepted(const idl::TickMsg& m, const idl::ReceiveContext& ctx) {
 
 void check_accepted(const idl::BroadcastMsg& m, const idl::ReceiveContext& ctx) {
   expect(id_ok(m.agent, ctx) && fresh(m, ctx), "Broadcast", "id or round bad");
-  expect(finite(m.slots) && finite(m.position) && finite(m.heading) && finite(m.reference),
+  expect(finite(m.slots) && finite(m.position) && finite(m.heading) && finite(m.reference) &&
+             finite(m.state),
          "Broadcast", "not finite");
   expect(m.slots(otaform::core::kNormalizationSlot) == 1.0, "Broadcast", "normalization != 1");
 }
@@ -69,8 +70,13 @@ void check_accepted(const idl::BroadcastMsg& m, const idl::ReceiveContext& ctx) 
 void check_accepted(const idl::AgentReportMsg& m, const idl::ReceiveContext& ctx) {
   expect(id_ok(m.agent, ctx) && fresh(m, ctx), "AgentReport", "id or round bad");
   expect(finite(m.t) && finite(m.position) && finite(m.heading) && finite(m.reference) &&
-             finite(m.flow_us),
+             finite(m.flow_us) && finite(m.state),
          "AgentReport", "not finite");
+}
+
+void check_accepted(const idl::AgentRestoreMsg& m, const idl::ReceiveContext& ctx) {
+  expect(id_ok(m.agent, ctx), "AgentRestore", "agent bad");
+  expect(finite(m.t) && finite(m.state) && finite(m.reference), "AgentRestore", "not finite");
 }
 
 void check_accepted(const idl::AggregateMsg& m, const idl::ReceiveContext& ctx) {

@@ -17,7 +17,7 @@ namespace otaform::fuzz {
 using AllMessages =
     std::tuple<idl::TickMsg, idl::BroadcastMsg, idl::AgentReportMsg, idl::AggregateMsg,
                idl::LinkMsg, idl::ChannelReportMsg, idl::StatusMsg, idl::ControlMsg,
-               idl::ChannelCommandMsg, idl::ChannelCommandAckMsg>;
+               idl::ChannelCommandMsg, idl::ChannelCommandAckMsg, idl::AgentRestoreMsg>;
 
 template <class F>
 void for_each_message_type(F&& f) {
@@ -66,6 +66,8 @@ inline std::vector<std::pair<std::string, idl::BroadcastMsg>> sample_messages() 
   ok.position << 2.5, -1.0;
   ok.heading = 0.7;
   ok.reference << 1.0, 1.0;
+  ok.state = core::State(3);
+  ok.state << 2.5, -1.0, 0.7;
   idl::BroadcastMsg inf = ok;
   inf.position(1) = kInf;
   idl::BroadcastMsg slot = ok;
@@ -86,9 +88,13 @@ inline std::vector<std::pair<std::string, idl::AgentReportMsg>> sample_messages(
   ok.reference << 4.0, 5.0;
   ok.steps = 100;
   ok.flow_us = 12.5;
+  ok.state = core::State(4);
+  ok.state << 0.1, 0.2, -0.5, 0.25;
   idl::AgentReportMsg nan = ok;
   nan.flow_us = kNaN;
-  return {{"ok", ok}, {"nan", nan}};
+  idl::AgentReportMsg state = ok;
+  state.state(3) = kInf;
+  return {{"ok", ok}, {"nan", nan}, {"state", state}};
 }
 
 template <>
@@ -165,6 +171,28 @@ inline std::vector<std::pair<std::string, idl::ChannelCommandMsg>> sample_messag
 template <>
 inline std::vector<std::pair<std::string, idl::ChannelCommandAckMsg>> sample_messages() {
   return {{"ok", {"inject-1", 1, true, "", 0, 131, 13.1, R"({"round":131,"leave":[3]})"}}};
+}
+
+template <>
+inline std::vector<std::pair<std::string, idl::AgentRestoreMsg>> sample_messages() {
+  idl::AgentRestoreMsg ok;
+  ok.agent = 2;
+  ok.nonce = 77;
+  ok.accepted = true;
+  ok.run = 0;
+  ok.round = 40;
+  ok.t = 4.0;
+  ok.state = core::State(3);
+  ok.state << 1.0, -2.0, 0.5;
+  ok.reference << 1.5, -2.5;
+  ok.at_next_tick = true;
+  idl::AgentRestoreMsg refused;
+  refused.agent = 2;
+  refused.nonce = 78;
+  refused.reason = "agent 2 is in the run";
+  idl::AgentRestoreMsg nan = ok;
+  nan.state(1) = kNaN;
+  return {{"ok", ok}, {"refused", refused}, {"nan", nan}};
 }
 
 }  // namespace otaform::fuzz

@@ -1,9 +1,11 @@
 #include "idl/convert.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace otaform::idl {
 namespace {
@@ -19,6 +21,16 @@ void copy_in(const std::array<double, N>& in, Vec& v) {
 }
 
 std::uint16_t to_id(int id) { return static_cast<std::uint16_t>(id); }
+
+std::vector<double> state_out(const core::State& x) { return {x.data(), x.data() + x.size()}; }
+
+/// At most core::kMaxStateDim values (the IDL bound; the deserializer's buffer holds no more).
+core::State state_in(const std::vector<double>& v) {
+  const auto size = static_cast<Eigen::Index>(std::min<std::size_t>(v.size(), core::kMaxStateDim));
+  core::State x(size);
+  for (Eigen::Index s = 0; s < size; ++s) x(s) = v[static_cast<std::size_t>(s)];
+  return x;
+}
 
 }  // namespace
 
@@ -50,6 +62,7 @@ void to_wire(const BroadcastMsg& msg, wire::Broadcast& out) {
   copy_out(msg.position, out.position());
   out.heading(msg.heading);
   copy_out(msg.reference, out.reference());
+  out.state(state_out(msg.state));
 }
 
 void from_wire(const wire::Broadcast& in, BroadcastMsg& out) {
@@ -60,6 +73,7 @@ void from_wire(const wire::Broadcast& in, BroadcastMsg& out) {
   copy_in(in.position(), out.position);
   out.heading = in.heading();
   copy_in(in.reference(), out.reference);
+  out.state = state_in(in.state());
 }
 
 void to_wire(const AgentReportMsg& msg, wire::AgentReport& out) {
@@ -74,6 +88,7 @@ void to_wire(const AgentReportMsg& msg, wire::AgentReport& out) {
   out.flow_us(msg.flow_us);
   out.rejected(msg.rejected);
   out.held(msg.held);
+  out.state(state_out(msg.state));
 }
 
 void from_wire(const wire::AgentReport& in, AgentReportMsg& out) {
@@ -88,6 +103,7 @@ void from_wire(const wire::AgentReport& in, AgentReportMsg& out) {
   out.flow_us = in.flow_us();
   out.rejected = in.rejected();
   out.held = in.held();
+  out.state = state_in(in.state());
 }
 
 void to_wire(const AggregateMsg& msg, wire::Aggregate& out) {
@@ -246,6 +262,32 @@ void from_wire(const wire::ChannelCommandAck& in, ChannelCommandAckMsg& out) {
   out.applied_round = in.applied_round();
   out.applied_t = in.applied_t();
   out.event = in.event();
+}
+
+void to_wire(const AgentRestoreMsg& msg, wire::AgentRestore& out) {
+  out.agent(to_id(msg.agent));
+  out.nonce(msg.nonce);
+  out.accepted(msg.accepted);
+  out.reason(msg.reason);
+  out.run(msg.run);
+  out.round(msg.round);
+  out.t(msg.t);
+  out.state(state_out(msg.state));
+  copy_out(msg.reference, out.reference());
+  out.at_next_tick(msg.at_next_tick);
+}
+
+void from_wire(const wire::AgentRestore& in, AgentRestoreMsg& out) {
+  out.agent = in.agent();
+  out.nonce = in.nonce();
+  out.accepted = in.accepted();
+  out.reason = in.reason();
+  out.run = in.run();
+  out.round = in.round();
+  out.t = in.t();
+  out.state = state_in(in.state());
+  copy_in(in.reference(), out.reference);
+  out.at_next_tick = in.at_next_tick();
 }
 
 }  // namespace otaform::idl

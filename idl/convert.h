@@ -38,6 +38,8 @@ void to_wire(const ChannelCommandMsg& msg, wire::ChannelCommand& out);
 void from_wire(const wire::ChannelCommand& in, ChannelCommandMsg& out);
 void to_wire(const ChannelCommandAckMsg& msg, wire::ChannelCommandAck& out);
 void from_wire(const wire::ChannelCommandAck& in, ChannelCommandAckMsg& out);
+void to_wire(const AgentRestoreMsg& msg, wire::AgentRestore& out);
+void from_wire(const wire::AgentRestore& in, AgentRestoreMsg& out);
 
 /// Serialized payload of a sample as it goes on the wire: CDR plus the 4-byte encapsulation header
 /// (what the generated TopicDataType's getSerializedSizeProvider returns).
@@ -99,6 +101,11 @@ template <>
 struct WireTraits<ChannelCommandAckMsg> {
   using Wire = wire::ChannelCommandAck;
   using PubSub = CheckedType<wire::ChannelCommandAckPubSubType>;
+};
+template <>
+struct WireTraits<AgentRestoreMsg> {
+  using Wire = wire::AgentRestore;
+  using PubSub = CheckedType<wire::AgentRestorePubSubType>;
 };
 
 }  // namespace otaform::idl

@@ -37,6 +37,7 @@ struct BroadcastMsg {
   core::Vec2 position = core::Vec2::Zero();
   double heading = 0.0;
   core::Vec2 reference = core::Vec2::Zero();
+  core::State state;  ///< the full dynamics state (up to core::kMaxStateDim values)
 };
 
 /// Agent `agent`'s end-of-interval report: its state at t = t_round after the flow over
@@ -55,6 +56,7 @@ struct AgentReportMsg {
   double flow_us = 0.0;
   std::uint32_t rejected = 0;
   bool held = false;  ///< round - 1's aggregate came too late: the reference was held
+  core::State state;  ///< the full dynamics state at t (what a rejoining agent resumes from)
 };
 
 /// What receiver `receiver` gets in round k: nu = superposed slots (nu[kNormalizationSlot] = nu'),
@@ -157,6 +159,24 @@ struct ChannelCommandAckMsg {
   std::uint32_t applied_round = 0;
   double applied_t = 0.0;
   std::string event;
+};
+
+/// orchestrator -> a rejoining agent: the answer to its Status "rejoining" (detail {"nonce": N}).
+/// accepted: resume run `run` from `state` and `reference`, its report of round `round` at t, at
+/// once (awaiting round `round`'s aggregate) or, when at_next_tick, at the round of the next Tick
+/// after `round`. Refused: reason says why (the agent exits).
+struct AgentRestoreMsg {
+  static constexpr Topic kTopic = Topic::kAgentRestore;
+  int agent = 0;
+  std::uint32_t nonce = 0;
+  bool accepted = false;
+  std::string reason;
+  std::uint32_t run = 0;
+  std::uint32_t round = 0;
+  double t = 0.0;
+  core::State state;
+  core::Vec2 reference = core::Vec2::Zero();
+  bool at_next_tick = false;
 };
 
 }  // namespace otaform::idl

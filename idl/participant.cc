@@ -358,6 +358,7 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
   d.register_topic<ControlMsg>();
   d.register_topic<ChannelCommandMsg>();
   d.register_topic<ChannelCommandAckMsg>();
+  d.register_topic<AgentRestoreMsg>();
   spdlog::debug("dds: joined as {}", where);
 }
 
@@ -480,6 +481,7 @@ OTAFORM_IDL_INSTANTIATE(StatusMsg)
 OTAFORM_IDL_INSTANTIATE(ControlMsg)
 OTAFORM_IDL_INSTANTIATE(ChannelCommandMsg)
 OTAFORM_IDL_INSTANTIATE(ChannelCommandAckMsg)
+OTAFORM_IDL_INSTANTIATE(AgentRestoreMsg)
 #undef OTAFORM_IDL_INSTANTIATE
 
 }  // namespace otaform::idl

@@ -129,6 +129,7 @@ extern template Writer<StatusMsg>& Participant::create_writer<StatusMsg>();
 extern template Writer<ControlMsg>& Participant::create_writer<ControlMsg>();
 extern template Writer<ChannelCommandMsg>& Participant::create_writer<ChannelCommandMsg>();
 extern template Writer<ChannelCommandAckMsg>& Participant::create_writer<ChannelCommandAckMsg>();
+extern template Writer<AgentRestoreMsg>& Participant::create_writer<AgentRestoreMsg>();
 extern template Reader<TickMsg>& Participant::create_reader<TickMsg>(Reader<TickMsg>::Callback,
                                                                      ReaderOptions);
 extern template Reader<BroadcastMsg>& Participant::create_reader<BroadcastMsg>(
@@ -149,5 +150,7 @@ extern template Reader<ChannelCommandMsg>& Participant::create_reader<ChannelCom
     Reader<ChannelCommandMsg>::Callback, ReaderOptions);
 extern template Reader<ChannelCommandAckMsg>& Participant::create_reader<ChannelCommandAckMsg>(
     Reader<ChannelCommandAckMsg>::Callback, ReaderOptions);
+extern template Reader<AgentRestoreMsg>& Participant::create_reader<AgentRestoreMsg>(
+    Reader<AgentRestoreMsg>::Callback, ReaderOptions);
 
 }  // namespace otaform::idl

@@ -57,6 +57,8 @@ TopicPlan topic_plan(Topic topic, int n) {
       return {true, std::max(kRoundDepth, 4 * n), n + kExtraProcesses};
     case Topic::kStatus:
       return {true, kStatusDepth, n + kExtraProcesses};
+    case Topic::kAgentRestore:  // one instance per agent, an answer per rejoin
+      return {true, kStatusDepth, n + kExtraProcesses};
     case Topic::kTick:  // one writer, one sample per round (two at a run boundary)
     case Topic::kControl:
     // Commands and their answers: unkeyed, a handful per run; every reader takes each sample

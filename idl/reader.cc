@@ -139,5 +139,6 @@ template class Reader<StatusMsg>;
 template class Reader<ControlMsg>;
 template class Reader<ChannelCommandMsg>;
 template class Reader<ChannelCommandAckMsg>;
+template class Reader<AgentRestoreMsg>;
 
 }  // namespace otaform::idl

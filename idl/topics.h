@@ -19,9 +19,10 @@ enum class Topic : int {
   kAgentReport,     ///< agent -> orchestrator: end-of-interval report (keyed by agent)
   kChannelCommand,  ///< otaform inject -> channel: a channel event for the running run
   kChannelCommandAck,  ///< channel -> issuer: accepted (from round k) or refused (reason)
+  kAgentRestore,       ///< orchestrator -> a rejoining agent: the state to resume from
 };
 
-constexpr std::size_t kTopicCount = 10;
+constexpr std::size_t kTopicCount = 11;
 
 constexpr std::array<std::string_view, kTopicCount> kTopicNames = {
     "otaform/tick",
@@ -34,6 +35,7 @@ constexpr std::array<std::string_view, kTopicCount> kTopicNames = {
     "otaform/agent_report",
     "otaform/channel_command",
     "otaform/channel_command_ack",
+    "otaform/agent_restore",
 };
 
 constexpr std::string_view topic_name(Topic topic) {
@@ -48,6 +50,7 @@ constexpr std::array<Topic, kTopicCount> kAllTopics = {
     Topic::kChannelReport,  Topic::kStatus,
     Topic::kControl,        Topic::kAgentReport,
     Topic::kChannelCommand, Topic::kChannelCommandAck,
+    Topic::kAgentRestore,
 };
 
 }  // namespace otaform::idl

@@ -105,6 +105,7 @@ Rejection reject_reason(const BroadcastMsg& msg, const ReceiveContext& ctx) {
                   [&] { return not_finite("Broadcast.position", msg.position); },
                   [&] { return not_finite("Broadcast.heading", msg.heading); },
                   [&] { return not_finite("Broadcast.reference", msg.reference); },
+                  [&] { return not_finite("Broadcast.state", msg.state); },
                   [&]() -> Rejection {
                     const double one = msg.slots(core::kNormalizationSlot);
                     if (one == 1.0) return std::nullopt;
@@ -122,6 +123,7 @@ Rejection reject_reason(const AgentReportMsg& msg, const ReceiveContext& ctx) {
                   [&] { return not_finite("AgentReport.position", msg.position); },
                   [&] { return not_finite("AgentReport.heading", msg.heading); },
                   [&] { return not_finite("AgentReport.reference", msg.reference); },
+                  [&] { return not_finite("AgentReport.state", msg.state); },
                   [&] { return not_finite("AgentReport.flow_us", msg.flow_us); });
 }
 
@@ -179,6 +181,13 @@ Rejection reject_reason(const ChannelReportMsg& msg, const ReceiveContext& ctx) 
       [&] { return out_of_range("ChannelReport.transmitters", msg.transmitters, 0, n); },
       [&] { return bad_ids("ChannelReport.late", msg.late, ctx); },
       [&] { return bad_ids("ChannelReport.held", msg.held, ctx); });
+}
+
+Rejection reject_reason(const AgentRestoreMsg& msg, const ReceiveContext& ctx) {
+  return first_of([&] { return bad_id("AgentRestore.agent", msg.agent, ctx); },
+                  [&] { return not_finite("AgentRestore.t", msg.t); },
+                  [&] { return not_finite("AgentRestore.state", msg.state); },
+                  [&] { return not_finite("AgentRestore.reference", msg.reference); });
 }
 
 }  // namespace otaform::idl

@@ -60,6 +60,9 @@ Rejection reject_reason(const AgentReportMsg& msg, const ReceiveContext& ctx);
 Rejection reject_reason(const AggregateMsg& msg, const ReceiveContext& ctx);
 /// receiver = ctx.receiver (if set), ids < n, finite, weight >= 0, 1 <= link_count <= n.
 Rejection reject_reason(const LinkMsg& msg, const ReceiveContext& ctx);
+/// agent < n, t, state and reference finite (the state's size is the agent's to check: it
+/// knows its dynamics).
+Rejection reject_reason(const AgentRestoreMsg& msg, const ReceiveContext& ctx);
 /// h empty or n x n and finite, contributors_total <= n * n, hull_excess finite and >= 0,
 /// transmitters <= n, late and held: ids < n, each once.
 Rejection reject_reason(const ChannelReportMsg& msg, const ReceiveContext& ctx);

@@ -66,5 +66,6 @@ template class Writer<StatusMsg>;
 template class Writer<ControlMsg>;
 template class Writer<ChannelCommandMsg>;
 template class Writer<ChannelCommandAckMsg>;
+template class Writer<AgentRestoreMsg>;
 
 }  // namespace otaform::idl

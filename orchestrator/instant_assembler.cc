@@ -15,7 +15,8 @@ InstantAssembler::InstantAssembler(const core::RunSpec& spec, std::uint32_t run,
       schedule_(schedule),
       n_(static_cast<int>(spec.agents.size())),
       rounds_(schedule.rounds()),
-      departed_at_(static_cast<std::size_t>(n_), -1) {
+      departed_at_(static_cast<std::size_t>(n_), -1),
+      back_from_(static_cast<std::size_t>(n_), -1) {
   for (const core::AgentSpec& agent : spec.agents) {
     output::AgentSample sample;
     sample.position = agent.position;
@@ -32,16 +33,32 @@ void InstantAssembler::note_departures(const idl::ChannelReportMsg& report) {
   for (const nlohmann::json& entry : list) {
     if (!entry.is_object() || entry.value("issuer", std::string()) != "channel") continue;
     const nlohmann::json event = entry.value("event", nlohmann::json::object());
-    if (!event.is_object() || !event.contains("leave") || !event["leave"].is_array()) continue;
-    for (const nlohmann::json& id : event["leave"]) {
-      if (!id.is_number_integer()) continue;
-      const auto i = id.get<long long>();
-      if (i < 0 || i >= n_ || departed_at_[static_cast<std::size_t>(i)] >= 0) continue;
-      departed_at_[static_cast<std::size_t>(i)] = static_cast<int>(report.round);
-      departures_.push_back({{"round", report.round},
-                             {"t", schedule_.t(static_cast<int>(report.round))},
-                             {"agent", i},
-                             {"cause", entry.value("cause", std::string("lost"))}});
+    if (!event.is_object()) continue;
+    const auto ids = [&](const char* key) {
+      std::vector<std::size_t> out;
+      if (!event.contains(key) || !event[key].is_array()) return out;
+      for (const nlohmann::json& id : event[key]) {
+        if (!id.is_number_integer()) continue;
+        const auto i = id.get<long long>();
+        if (i >= 0 && i < n_) out.push_back(static_cast<std::size_t>(i));
+      }
+      return out;
+    };
+    const auto k = static_cast<int>(report.round);
+    const nlohmann::json record = {{"round", report.round},
+                                   {"t", schedule_.t(k)},
+                                   {"cause", entry.value("cause", std::string("lost"))}};
+    for (std::size_t i : ids("leave")) {
+      if (departed(static_cast<int>(i))) continue;
+      departed_at_[i] = k;
+      departures_.push_back(record);
+      departures_.back()["agent"] = i;
+    }
+    for (std::size_t i : ids("join")) {
+      if (!departed(static_cast<int>(i))) continue;
+      back_from_[i] = k;
+      returns_.push_back(record);
+      returns_.back()["agent"] = i;
     }
   }
 }
@@ -88,7 +105,7 @@ bool InstantAssembler::agents_complete(int k) const {
   // An agent that left the run is not waited for; what it did report is used.
   int present = it->second.received;
   for (std::size_t i = 0; i < static_cast<std::size_t>(n_); ++i) {
-    if (departed_at_[i] >= 0 && !it->second.reports[i]) ++present;
+    if (away(i, k) && !it->second.reports[i]) ++present;
   }
   return present == n_;
 }

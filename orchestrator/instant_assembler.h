@@ -16,7 +16,9 @@
 ///
 /// Departures (--on-fault continue): a ChannelReport that names an agent the channel took out of
 /// the run (no broadcast for the agent lease) makes every later instant complete without that
-/// agent's reports: what it did report is recorded, else its last recorded sample.
+/// agent's reports: what it did report is recorded, else its last recorded sample. One that names
+/// it back (its broadcast came in time again: a join with the state it rejoined with) makes the
+/// instants from that round on wait for its reports again.
 
 #include <chrono>
 #include <cstdint>
@@ -82,8 +84,14 @@ class InstantAssembler {
   /// The agents that left the run (the channel's lease, --on-fault continue), as the
   /// ChannelReports named them: [{round, t, agent, cause}] (summary.json `departures`).
   const nlohmann::json& departures() const { return departures_; }
-  /// Whether agent i has left the run.
-  bool departed(int i) const { return departed_at_.at(static_cast<std::size_t>(i)) >= 0; }
+  /// The agents the channel took back into the run, as the ChannelReports named them: [{round,
+  /// t, agent, cause}] (summary.json `returns`).
+  const nlohmann::json& returns() const { return returns_; }
+  /// Whether agent i has left the run and is not back (as of the latest ChannelReport).
+  bool departed(int i) const {
+    const auto a = static_cast<std::size_t>(i);
+    return departed_at_.at(a) >= 0 && back_from_.at(a) < departed_at_.at(a);
+  }
 
  private:
   struct Pending {
@@ -99,8 +107,13 @@ class InstantAssembler {
   /// "agent-1, agent-3" for the agents whose AgentReport(k) is not in.
   std::string agents_missing(int k) const;
   AssembledInstant assemble(int k);
-  /// The departures a ChannelReport names (injected entries of issuer "channel" with a leave).
+  /// The departures and returns a ChannelReport names (injected entries of issuer "channel" with
+  /// a leave or a join).
   void note_departures(const idl::ChannelReportMsg& report);
+  /// Whether instant k goes without agent i's reports: it left before and is not back by k.
+  bool away(std::size_t i, int k) const {
+    return departed_at_[i] >= 0 && !(back_from_[i] >= departed_at_[i] && k >= back_from_[i]);
+  }
   /// The late and held agents of round k into out.record, and what of them is new into
   /// out.observed (and observed_).
   void add_slot_outcomes(int k, const idl::ChannelReportMsg& channel, const Pending& next,
@@ -117,7 +130,10 @@ class InstantAssembler {
   std::vector<core::ChannelEvent> observed_;
   /// Per agent: the round from which it left the run (-1: it has not).
   std::vector<int> departed_at_;
+  /// Per agent: the round from which it is back after its latest departure (-1: it is not).
+  std::vector<int> back_from_;
   nlohmann::json departures_ = nlohmann::json::array();
+  nlohmann::json returns_ = nlohmann::json::array();
   /// Per agent, its sample of the last instant recorded (its initial state before the first):
   /// what an agent that left and sends no more reports keeps.
   std::vector<output::AgentSample> last_sample_;

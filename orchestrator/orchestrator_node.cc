@@ -60,9 +60,11 @@ void log_injections(const AssembledInstant& ready) {
                  ready.unreadable_injections);
   }
   for (const nlohmann::json& entry : ready.injections) {
-    if (entry.contains("cause")) {  // the channel took an agent out of the run
-      spdlog::warn("round {} (t = {}): agent {} left the run: {}", rec.k, rec.t,
-                   entry.value("agent", -1), entry.value("cause", std::string()));
+    if (entry.contains("cause")) {  // the channel took an agent out of the run, or back in
+      const bool back = entry.value("event", nlohmann::json::object()).contains("join");
+      spdlog::warn("round {} (t = {}): agent {} {} the run: {}", rec.k, rec.t,
+                   entry.value("agent", -1), back ? "is back in" : "left",
+                   entry.value("cause", std::string()));
       continue;
     }
     spdlog::info("round {} (t = {}): injection {} #{} took effect: {}", rec.k, rec.t,
@@ -99,6 +101,7 @@ OrchestratorNode::OrchestratorNode(const runtime::ProcessOptions& process,
   joined_ = Clock::now();
   tick_writer_ = &node_->create_writer<idl::TickMsg>();
   control_writer_ = &node_->create_writer<idl::ControlMsg>();
+  restore_writer_ = &node_->create_writer<idl::AgentRestoreMsg>();
   runtime::read_agents<idl::AgentReportMsg>(
       *node_, core::max_agents(scenario_), [this](const idl::AgentReportMsg& m) { inbox_.push(m); },
       impostors_);
@@ -334,6 +337,67 @@ double OrchestratorNode::slot_deadline(const core::Schedule& schedule, int k) co
                   runtime::ClockOptions::kMinSlotDeadline);
 }
 
+void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler& assembler,
+                                      const std::vector<LastReport>& last,
+                                      nlohmann::json& restarts) {
+  const bool deadline = options_.clock == runtime::ClockMode::kDeadline;
+  for (const auto& [name, status] : node_->statuses()) {
+    if (status.role != idl::kRoleAgent || status.state != "rejoining") continue;
+    const auto detail = nlohmann::json::parse(status.detail, nullptr, false);
+    if (!detail.is_object() || !detail.contains("nonce") || !detail["nonce"].is_number_unsigned())
+      continue;
+    const auto nonce = detail["nonce"].get<std::uint32_t>();
+    if (!answered_rejoins_.insert({name, nonce}).second) continue;
+    idl::AgentRestoreMsg answer;
+    answer.agent = status.id;
+    answer.nonce = nonce;
+    answer.run = run;
+    const int i = status.id;
+    const auto silent_s = [&] {
+      return std::chrono::duration<double>(Clock::now() - last[static_cast<std::size_t>(i)].at)
+          .count();
+    };
+    if (i < 0 || i >= static_cast<int>(last.size())) {
+      answer.reason = fmt::format("agent {} is not in run {} ({} agents)", i,
+                                  scenario_.runs[run].slug, last.size());
+    } else if (!options_.continue_on_fault) {
+      answer.reason =
+          "this deployment runs with --on-fault abort: a lost agent ends the run, it does not "
+          "come back";
+    } else if (!last[static_cast<std::size_t>(i)].report) {
+      answer.reason = fmt::format("agent {} has reported nothing in run {} yet", i,
+                                  scenario_.runs[run].slug);
+    } else if (deadline && !assembler.departed(i)) {
+      answer.reason = fmt::format(
+          "agent {} is in the run (the channel has not taken it out: it left no broadcast "
+          "unsent for the agent lease of {} s)",
+          i, options_.agent_lease_s);
+    } else if (!deadline && silent_s() < options_.agent_lease_s) {
+      answer.reason =
+          fmt::format("agent {} reported {:.2f} s ago: its process is not lost (the agent lease "
+                      "is {} s)",
+                      i, silent_s(), options_.agent_lease_s);
+    } else {
+      const idl::AgentReportMsg& from = *last[static_cast<std::size_t>(i)].report;
+      answer.accepted = true;
+      answer.round = from.round;
+      answer.t = from.t;
+      answer.state = from.state;
+      answer.reference = from.reference;
+      answer.at_next_tick = deadline;
+      if (!deadline) restarts.push_back({{"agent", i}, {"round", from.round}, {"t", from.t}});
+    }
+    if (answer.accepted) {
+      spdlog::warn("agent {} rejoins run {} from its report of round {} (t = {}){}", i,
+                   scenario_.runs[run].slug, answer.round, answer.t,
+                   deadline ? ", at the next tick" : "");
+    } else {
+      spdlog::warn("refused the rejoin of {} (pid {}): {}", name, status.pid, answer.reason);
+    }
+    if (!restore_writer_->write(answer)) spdlog::error("the answer to {}'s rejoin failed", name);
+  }
+}
+
 void OrchestratorNode::publish_tick(std::uint32_t run, const core::Schedule& schedule, int k) {
   idl::TickMsg tick;
   tick.run = run;
@@ -362,6 +426,10 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
   const auto run_start = Clock::now();
   auto last_progress = run_start;
   clock.start(run_start);
+  std::vector<LastReport> last(static_cast<std::size_t>(n), LastReport{std::nullopt, run_start});
+  nlohmann::json restarts = nlohmann::json::array();  // lockstep rejoins
+  auto last_rejoin_check = run_start;
+  bool told_waiting = false;  // lockstep, --on-fault continue: the stall was logged
   auto send_due_ticks = [&] {
     while (const auto k = clock.take_due(Clock::now())) {
       publish_tick(index, schedule, *k);
@@ -371,25 +439,56 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
       if (options_.real_time_factor > 0.0) jitter_ms.push_back(ms_between(clock.due_at(*k), sent));
     }
   };
+  // A run that fails part-way still leaves in DIR/scenario.json what it recorded (injections,
+  // departures, missed slots up to the instants on disk), so the simulator replays those.
+  const auto failed = [&](std::string why) {
+    add_to_record(index, assembler.injections(), assembler.observed());
+    return why;
+  };
   // Until every instant is recorded and the last tick (a paced one may wait for its time) is out.
   while (!assembler.done() || !clock.all_sent()) {
     if (runtime::stop_requested()) {
       interrupted_ = true;
-      return "run " + spec.slug + " interrupted (SIGINT or SIGTERM) at instant " +
-             std::to_string(assembler.next_instant());
+      return failed("run " + spec.slug + " interrupted (SIGINT or SIGTERM) at instant " +
+                    std::to_string(assembler.next_instant()));
     }
     send_due_ticks();
     auto wait = std::chrono::duration_cast<Clock::duration>(std::chrono::milliseconds(50));
     if (const auto due = clock.next_due()) wait = std::clamp(*due - Clock::now(), {}, wait);
     const auto event = inbox_.pop_for(wait);  // to the microsecond: a fast clock does not spin
     const auto now = Clock::now();
+    if (options_.continue_on_fault && now - last_rejoin_check >= std::chrono::milliseconds(100)) {
+      last_rejoin_check = now;
+      answer_rejoins(index, assembler, last, restarts);
+    }
     if (!event) {
       if ((!deadline && clock.next_due()) || now - last_progress < options_.round_timeout) continue;
-      return fmt::format("run {} stalled at instant {}: nothing for {} s; {}", spec.slug,
-                         assembler.next_instant(), options_.round_timeout.count() / 1000.0,
-                         assembler.missing());
+      // Lockstep and paced clocks, --on-fault continue: a lost agent may come back.
+      const bool may_rejoin = options_.continue_on_fault && !deadline;
+      if (may_rejoin && now - last_progress < options_.rejoin_timeout) {
+        if (!told_waiting) {
+          spdlog::warn("run {} waits at instant {} ({}): up to {} s for a lost agent to rejoin "
+                       "(otaform-agent --id I --rejoin, with this deployment's options)",
+                       spec.slug, assembler.next_instant(), assembler.missing(),
+                       options_.rejoin_timeout.count() / 1000.0);
+          told_waiting = true;
+        }
+        continue;
+      }
+      const auto waited = may_rejoin ? options_.rejoin_timeout : options_.round_timeout;
+      return failed(fmt::format("run {} stalled at instant {}: nothing for {} s; {}", spec.slug,
+                                assembler.next_instant(), waited.count() / 1000.0,
+                                assembler.missing()));
     }
     last_progress = now;
+    told_waiting = false;
+    if (const auto* report = std::get_if<idl::AgentReportMsg>(&*event);
+        report != nullptr && report->run == index && report->agent >= 0 && report->agent < n &&
+        !idl::reject_reason(*report, {n, {}, -1})) {
+      LastReport& latest = last[static_cast<std::size_t>(report->agent)];
+      if (!latest.report || latest.report->round < report->round) latest.report = *report;
+      latest.at = now;
+    }
     const idl::ReceiveContext context{
         n, {index, static_cast<std::uint32_t>(assembler.next_instant())}, -1};
     const auto complete =
@@ -414,6 +513,8 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
                           {"dds_traffic", collect_traffic(index, gone)},
                           {"injections", assembler.injections()}};
   if (!assembler.departures().empty()) extra["departures"] = assembler.departures();
+  if (!assembler.returns().empty()) extra["returns"] = assembler.returns();
+  if (!restarts.empty()) extra["restarts"] = restarts;
   extra["clock"] = clock_name(options_.clock);
   if (options_.real_time_factor > 0.0) {
     extra["real_time_factor"] = options_.real_time_factor;
@@ -437,7 +538,7 @@ void OrchestratorNode::add_to_record(std::uint32_t run, const nlohmann::json& in
   for (const nlohmann::json& injection : injections) {
     try {  // the channel resolved it already; this only turns the document back into an event
       spec.channel.timeline.push_back(
-          config::parse_channel_command(injection.at("event").dump(), spec, 0, base_dir));
+          config::parse_recorded_event(injection.at("event"), spec, base_dir));
     } catch (const std::exception& e) {
       spdlog::warn("{}: injection {} left out of scenario.json: {}", spec.slug, injection.dump(),
                    e.what());
@@ -477,12 +578,16 @@ nlohmann::json OrchestratorNode::collect_traffic(std::uint32_t run,
     const nlohmann::json before =
         last_traffic_.count(name) ? last_traffic_[name] : nlohmann::json::object();
     for (const auto& [topic, t] : traffic.items()) {
-      const std::uint64_t s =
-          t["samples"].get<std::uint64_t>() -
-          before.value(topic, nlohmann::json::object()).value("samples", std::uint64_t{0});
-      const std::uint64_t b =
-          t["bytes"].get<std::uint64_t>() -
-          before.value(topic, nlohmann::json::object()).value("bytes", std::uint64_t{0});
+      // Counters are cumulative per process; one that counts less than before is a new process
+      // under the same name (an agent that rejoined), counted from its start.
+      const auto since = [&](const char* field) {
+        const auto total = t[field].get<std::uint64_t>();
+        const auto earlier =
+            before.value(topic, nlohmann::json::object()).value(field, std::uint64_t{0});
+        return total >= earlier ? total - earlier : total;
+      };
+      const std::uint64_t s = since("samples");
+      const std::uint64_t b = since("bytes");
       auto& slot = by_topic[topic];
       if (slot.is_null()) slot = {{"samples", 0}, {"bytes", 0}};
       slot["samples"] = slot.value("samples", std::uint64_t{0}) + s;

@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <variant>
 #include <vector>
@@ -34,6 +35,8 @@
 #include "runtime/process_options.h"
 
 namespace otaform::orchestrator {
+
+class InstantAssembler;
 
 struct OrchestratorOptions {
   std::filesystem::path out_dir;
@@ -53,6 +56,12 @@ struct OrchestratorOptions {
   /// > 0 (--on-fault continue, deadline clock only): the channel takes an agent out of the run
   /// after that many seconds without a broadcast, and the run goes on. 0: a lost agent fails it.
   double agent_lease_s = 0.0;
+  /// --on-fault continue: an agent whose process was lost may come back (otaform-agent
+  /// --rejoin). Under the deadline clock it is out of the run until then; under lockstep and
+  /// paced clocks the run waits for it, up to rejoin_timeout, instead of failing after
+  /// round_timeout.
+  bool continue_on_fault = false;
+  std::chrono::milliseconds rejoin_timeout{120000};
   /// Start beside another deployment's orchestrator on the domain instead of refusing: the two
   /// never see each other's samples (deployment ids), so a user may share a domain on purpose.
   bool share_domain = false;
@@ -68,6 +77,11 @@ class OrchestratorNode {
  private:
   using Event = std::variant<idl::AgentReportMsg, idl::ChannelReportMsg>;
   using Clock = std::chrono::steady_clock;
+  /// Per agent of the run in progress: its latest report (what a rejoin resumes from).
+  struct LastReport {
+    std::optional<idl::AgentReportMsg> report;
+    Clock::time_point at;
+  };
 
   /// Hello, hashes, matching, the domain's other deployments and duplicate names
   /// (runtime/deployment_check.h). nullopt when all is well.
@@ -83,6 +97,13 @@ class OrchestratorNode {
   std::string run_one(std::uint32_t index, output::OutputDirectory& out);
   void send_control(const std::string& command);
   void publish_tick(std::uint32_t run, const core::Schedule& schedule, int k);
+  /// Answers every new Status "rejoining" of an agent (otaform-agent --rejoin) with an
+  /// AgentRestore: accepted when the policy is continue and the agent's process is lost (under
+  /// the deadline clock: the channel took it out of the run; else: no report from it for the
+  /// agent lease, so the run waits for it), from its latest report. Accepted lockstep rejoins go
+  /// to `restarts` ([{agent, round, t}], summary.json).
+  void answer_rejoins(std::uint32_t run, const InstantAssembler& assembler,
+                      const std::vector<LastReport>& last, nlohmann::json& restarts);
   /// The DDS traffic of run `run`, from every process's "run-done" Status but those `gone`.
   nlohmann::json collect_traffic(std::uint32_t run, const std::vector<std::string>& gone);
   /// Adds the injections recorded in run `run`, and the slot outcomes observed in it (late
@@ -107,6 +128,8 @@ class OrchestratorNode {
   Clock::time_point joined_;  ///< when node_ joined the domain
   idl::Writer<idl::TickMsg>* tick_writer_ = nullptr;
   idl::Writer<idl::ControlMsg>* control_writer_ = nullptr;
+  idl::Writer<idl::AgentRestoreMsg>* restore_writer_ = nullptr;
+  std::set<std::pair<std::string, std::uint32_t>> answered_rejoins_;  ///< (name, nonce)
 };
 
 }  // namespace otaform::orchestrator

@@ -185,12 +185,18 @@ void ClockOptions::add_to(CLI::App& app) {
                  "abort (the run fails when a process is lost; the default of lockstep and paced "
                  "clocks) or continue (the deadline clock's default: an agent that sends no "
                  "broadcast for --agent-lease seconds leaves the superposition, recorded, and the "
-                 "run goes on)")
+                 "run goes on; lockstep and paced: the run waits up to --rejoin-timeout for it; "
+                 "either way it comes back with otaform-agent --id I --rejoin)")
       ->check(CLI::IsMember({"abort", "continue"}));
   app.add_option("--agent-lease", agent_lease_s,
-                 "--on-fault continue: seconds without a broadcast after which an agent is gone "
-                 "(default 2)")
+                 "--on-fault continue: seconds without a broadcast (deadline clock) or a report "
+                 "(lockstep, paced) after which an agent is gone (default 2)")
       ->check(CLI::Validator([](std::string& v) { return seconds_error("--agent-lease", v); },
+                             "SECONDS"));
+  app.add_option("--rejoin-timeout", rejoin_timeout_s,
+                 "--on-fault continue under lockstep and paced clocks: seconds a stalled run "
+                 "waits for a lost agent to rejoin before it fails (default 120)")
+      ->check(CLI::Validator([](std::string& v) { return seconds_error("--rejoin-timeout", v); },
                              "SECONDS"));
   app.add_option("--slot-deadline", slot_deadline_s,
                  "Deadline clock: wall-clock seconds from a tick to the close of its slot "
@@ -225,9 +231,10 @@ std::string ClockOptions::conflict() const {
            " with --clock lockstep, expected --clock paced or deadline (lockstep runs as fast as "
            "rounds complete)";
   }
-  if (on_fault == "continue" && mode() != ClockMode::kDeadline) {
-    return "--on-fault continue needs --clock deadline (under lockstep every round waits for "
-           "every agent: a lost one stalls the run, whatever the policy)";
+  if (rejoin_timeout_s != 120 && (!continue_on_fault() || mode() == ClockMode::kDeadline)) {
+    return "--rejoin-timeout = " + fmt::format("{}", rejoin_timeout_s) +
+           " needs --on-fault continue with --clock lockstep or paced (a deadline run goes on "
+           "without a lost agent)";
   }
   if (slot_deadline_s > 0 && mode() != ClockMode::kDeadline) {
     return "--slot-deadline = " + fmt::format("{}", slot_deadline_s) +
@@ -249,6 +256,9 @@ std::vector<std::string> ClockOptions::orchestrator_args() const {
   if (!on_fault.empty()) args.insert(args.end(), {"--on-fault", on_fault});
   if (agent_lease_s != 2) {
     args.insert(args.end(), {"--agent-lease", fmt::format("{}", agent_lease_s)});
+  }
+  if (rejoin_timeout_s != 120) {
+    args.insert(args.end(), {"--rejoin-timeout", fmt::format("{}", rejoin_timeout_s)});
   }
   return args;
 }

@@ -74,11 +74,13 @@ struct ClockOptions {
   /// --slot-deadline: wall-clock seconds from a tick to the close of its slot (deadline clock);
   /// 0: half the round's period on the wall clock, (t_{k+1} - t_k) / (2 factor).
   double slot_deadline_s = 0;
-  /// --on-fault: "abort" (a lost process fails the run) or "continue" (an agent that stops
-  /// broadcasting for --agent-lease leaves the superposition and the run goes on); empty: continue
-  /// under the deadline clock, else abort.
+  /// --on-fault: "abort" (a lost process fails the run) or "continue" (deadline clock: an agent
+  /// that stops broadcasting for --agent-lease leaves the superposition and the run goes on;
+  /// lockstep and paced clocks: the run waits up to --rejoin-timeout for the lost agent to come
+  /// back, otaform-agent --rejoin); empty: continue under the deadline clock, else abort.
   std::string on_fault;
   double agent_lease_s = 2;  ///< --agent-lease: [0.1, 86400] s without a broadcast
+  double rejoin_timeout_s = 120;  ///< --rejoin-timeout: [0.1, 86400] s
   static constexpr double kMinSeconds = 0.1;
   static constexpr double kMaxSeconds = 86400;
   static constexpr double kMinFactor = 1e-3;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <random>
 #include <variant>
 #include <vector>
@@ -379,6 +380,53 @@ TEST_F(InstantAssemblerTest, AnAgentTheChannelTookOutIsNotWaitedForAndKeepsItsLa
   // The leave is also an injection of round 3: it goes into DIR/scenario.json like one.
   ASSERT_EQ(records[3].injections.size(), 1u);
   EXPECT_EQ(records[3].injections[0]["event"]["leave"][0], 2);
+}
+
+TEST_F(InstantAssemblerTest, AnAgentTheChannelTookBackIsWaitedForAgainFromItsReturn) {
+  InstantAssembler a(spec_, kRun, schedule_);
+  // Agent 2 reports instants 0 and 1 and is lost; the channel names it out from round 2
+  // (ChannelReport(2)) and back from round 3 (ChannelReport(3)): a new process took its place.
+  const std::string out =
+      R"([{"issuer": "channel", "seq": 1, "agent": 2, "cause": "no broadcast for 1.50 s",)"
+      R"( "event": {"round": 2, "leave": [2]}}])";
+  const std::string back =
+      R"([{"issuer": "channel", "seq": 2, "agent": 2, "cause": "back: its broadcast of round 3",)"
+      R"( "event": {"round": 3, "join": [2], "restore": [{"agent": 2, "state": [2, 3],)"
+      R"( "reference": [20, 30]}]}}])";
+  std::optional<idl::AgentReportMsg> withheld;
+  for (const Report& r : all_reports()) {
+    if (const auto* m = std::get_if<idl::AgentReportMsg>(&r); m && m->agent == 2) {
+      if (m->round == 2) continue;  // lost
+      if (m->round == 4) {          // the new process's second report comes late
+        withheld = *m;
+        continue;
+      }
+    }
+    if (const auto* c = std::get_if<idl::ChannelReportMsg>(&r); c && (c->round == 2 || c->round == 3)) {
+      a.add(channel(c->round, c->round == 2 ? out : back), kT0);
+      continue;
+    }
+    add(a, r);
+  }
+  auto records = drain(a);
+  // Instants 0..2 are complete without it; instant 3 waits for its AgentReport(4).
+  ASSERT_EQ(records.size(), 3u) << a.missing();
+  EXPECT_FALSE(a.departed(2));
+  EXPECT_NE(a.missing().find("agent-2"), std::string::npos) << a.missing();
+  EXPECT_EQ(records[2].record.agents[2].position, core::Vec2(2, 1));  // its last sample
+  ASSERT_TRUE(withheld);
+  a.add(*withheld);
+  const auto rest = drain(a);
+  ASSERT_EQ(rest.size(), 2u) << a.missing();
+  EXPECT_TRUE(a.done());
+  EXPECT_EQ(rest[0].record.agents[2].position, core::Vec2(2, 3));  // its new process's report
+  ASSERT_EQ(a.departures().size(), 1u);
+  ASSERT_EQ(a.returns().size(), 1u);
+  EXPECT_EQ(a.returns()[0]["agent"], 2);
+  EXPECT_EQ(a.returns()[0]["round"], 3);
+  EXPECT_EQ(a.returns()[0]["cause"], "back: its broadcast of round 3");
+  ASSERT_EQ(rest[0].injections.size(), 1u);  // the return goes into DIR/scenario.json
+  EXPECT_EQ(rest[0].injections[0]["event"]["restore"][0]["state"][1], 3);
 }
 
 TEST_F(InstantAssemblerTest, OnlyTheChannelsDeparturesCount) {

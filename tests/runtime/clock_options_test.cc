@@ -137,10 +137,24 @@ TEST(ClockOptions, TheDeadlineClockContinuesWithoutALostAgentTheOthersAbort) {
   ClockOptions strict;
   EXPECT_EQ(parse(strict, {"--clock", "deadline", "--on-fault", "abort"}), "");
   EXPECT_FALSE(strict.continue_on_fault());
+  // Lockstep and paced clocks continue by waiting for the lost agent to rejoin.
+  ClockOptions paced;
+  EXPECT_EQ(parse(paced, {"--real-time-factor", "2", "--on-fault", "continue",
+                          "--rejoin-timeout", "30"}),
+            "");
+  EXPECT_TRUE(paced.continue_on_fault());
+  EXPECT_EQ(paced.orchestrator_args(),
+            (std::vector<std::string>{"--discovery-timeout", "30", "--round-timeout", "10",
+                                      "--real-time-factor", "2", "--on-fault", "continue",
+                                      "--rejoin-timeout", "30"}));
   ClockOptions refused;
-  EXPECT_EQ(parse(refused, {"--real-time-factor", "2", "--on-fault", "continue"}),
-            "--on-fault continue needs --clock deadline (under lockstep every round waits for "
-            "every agent: a lost one stalls the run, whatever the policy)");
+  EXPECT_EQ(parse(refused, {"--clock", "deadline", "--rejoin-timeout", "30"}),
+            "--rejoin-timeout = 30 needs --on-fault continue with --clock lockstep or paced (a "
+            "deadline run goes on without a lost agent)");
+  ClockOptions aborting;
+  EXPECT_EQ(parse(aborting, {"--rejoin-timeout", "30"}),
+            "--rejoin-timeout = 30 needs --on-fault continue with --clock lockstep or paced (a "
+            "deadline run goes on without a lost agent)");
   ClockOptions bad;
   EXPECT_NE(parse(bad, {"--clock", "deadline", "--agent-lease", "0"}).find("--agent-lease = 0"),
             std::string::npos);

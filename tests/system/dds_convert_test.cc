@@ -86,6 +86,8 @@ TEST_F(DdsConvertTest, AgentReportKeepsEveryField) {
   r.flow_us = 12.5;
   r.rejected = 3;
   r.held = true;
+  r.state = otaform::core::State(4);
+  r.state << -1.25, 2.5, 0.5, -0.125;
   const auto got = round_trip(node, r);
   ASSERT_TRUE(got);
   EXPECT_EQ(got->agent, 5);
@@ -99,6 +101,7 @@ TEST_F(DdsConvertTest, AgentReportKeepsEveryField) {
   EXPECT_EQ(got->flow_us, 12.5);
   EXPECT_EQ(got->rejected, 3U);
   EXPECT_TRUE(got->held);
+  EXPECT_EQ(got->state, r.state);
 }
 
 TEST_F(DdsConvertTest, BroadcastKeepsEveryFieldAndCountsItsBytes) {
@@ -110,6 +113,8 @@ TEST_F(DdsConvertTest, BroadcastKeepsEveryFieldAndCountsItsBytes) {
   b.position << 0.1, 0.2;
   b.heading = 3.0;
   b.reference << -7.0, 8.0;
+  b.state = otaform::core::State(3);
+  b.state << 0.1, 0.2, 3.0;
   const auto got = round_trip(node, b);
   ASSERT_TRUE(got);
   EXPECT_EQ(got->agent, 3);
@@ -119,13 +124,15 @@ TEST_F(DdsConvertTest, BroadcastKeepsEveryFieldAndCountsItsBytes) {
   EXPECT_EQ(got->position, b.position);
   EXPECT_EQ(got->heading, 3.0);
   EXPECT_EQ(got->reference, b.reference);
+  EXPECT_EQ(got->state, b.state);
 
-  // 4 encapsulation + agent 2 + pad 2 + run 4 + round 4 + pad 4 + 8 doubles * 8 = 84
+  // 4 encapsulation + agent 2 + pad 2 + run 4 + round 4 + pad 4 + 8 doubles * 8 (= 80 of body)
+  // + state length 4 + pad 4 + 3 doubles * 8 = 116
   const idl::TopicTraffic traffic = node.traffic().snapshot(idl::Topic::kBroadcast);
   EXPECT_EQ(traffic.samples_sent, 1U);
-  EXPECT_EQ(traffic.bytes_sent, 84U);
+  EXPECT_EQ(traffic.bytes_sent, 116U);
   EXPECT_EQ(traffic.samples_received, 1U);
-  EXPECT_EQ(traffic.bytes_received, 84U);
+  EXPECT_EQ(traffic.bytes_received, 116U);
 }
 
 TEST_F(DdsConvertTest, AggregateKeepsEveryFieldThroughTheReceiverFilter) {
@@ -227,6 +234,33 @@ TEST_F(DdsConvertTest, ControlKeepsEveryField) {
   ASSERT_TRUE(got);
   EXPECT_EQ(got->seq, 3U);
   EXPECT_EQ(got->command, "shutdown");
+}
+
+TEST_F(DdsConvertTest, AgentRestoreKeepsEveryField) {
+  idl::AgentRestoreMsg r;
+  r.agent = 3;
+  r.nonce = 4000000000U;
+  r.accepted = true;
+  r.reason = "none";
+  r.run = 1;
+  r.round = 77;
+  r.t = 7.7;
+  r.state = otaform::core::State(4);
+  r.state << 1.0, -2.0, 0.25, 0.1;
+  r.reference << 0.5, -0.5;
+  r.at_next_tick = true;
+  const auto got = round_trip(node, r);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->agent, 3);
+  EXPECT_EQ(got->nonce, 4000000000U);
+  EXPECT_TRUE(got->accepted);
+  EXPECT_EQ(got->reason, "none");
+  EXPECT_EQ(got->run, 1U);
+  EXPECT_EQ(got->round, 77U);
+  EXPECT_EQ(got->t, 7.7);
+  EXPECT_EQ(got->state, r.state);
+  EXPECT_EQ(got->reference, r.reference);
+  EXPECT_TRUE(got->at_next_tick);
 }
 
 TEST_F(DdsConvertTest, ReceiverFilterOnAnUnkeyedTopicIsRefused) {

@@ -5,7 +5,8 @@
 /// a SIGSTOP of one agent for a few dozen slots, and under a clock so fast that most slots are
 /// missed, over the air and node to node, with fixed and random periods; a SIGSTOP of the
 /// channel makes every agent hold; a killed agent leaves the run (--on-fault continue) and the
-/// survivors equal the simulator's. Domains 200..209.
+/// survivors equal the simulator's; a run that fails part-way keeps what it missed in
+/// DIR/scenario.json. Domains 200..209.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -235,6 +236,50 @@ TEST(RuntimeDeadline, AKilledAgentLeavesTheRunWhichGoesOnAndTheSurvivorsMatchThe
       << read_text(sim.string() + ".log");
   EXPECT_EQ(agents_without(sim, 1), agents_without(out, 1));
   EXPECT_GT(agents_without(out, 1).size(), 1000u);
+}
+
+TEST(RuntimeDeadline, ARunThatFailsPartWayKeepsWhatItMissedForTheSimulator) {
+  constexpr int kDomain = 206;
+  TempDir dir("deadline_fail");
+  const fs::path out = dir.path() / "run";
+  Child run({kBin + "/otaform", "run", kScenarios + "/runtime_inject.json", "--out", out.string(),
+             "--domain", std::to_string(kDomain), "--no-plots", "--clock", "deadline",
+             "--real-time-factor", "4", "--discovery-timeout", "30"},
+            dir.path() / "run.log");
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, run)) << run.output();
+  pid_t agent = -1, channel = -1;
+  for (const ProcInfo& p : list_processes()) {
+    if (!has_domain(p, kDomain)) continue;
+    if (is_agent(p, 2)) agent = p.pid;
+    if (!p.argv.empty() && p.argv[0].find("otaform-channel") != std::string::npos) channel = p.pid;
+  }
+  ASSERT_GT(agent, 0) << run.output();
+  ASSERT_GT(channel, 0) << run.output();
+  ASSERT_EQ(::kill(agent, SIGSTOP), 0);
+  std::this_thread::sleep_for(milliseconds(750));
+  ASSERT_EQ(::kill(agent, SIGCONT), 0);
+  // Once the missed slots are on disk, the channel service is lost: the run fails.
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 90, run)) << run.output();
+  ASSERT_EQ(::kill(channel, SIGKILL), 0);
+  EXPECT_NE(run.wait(milliseconds(60000)), 0) << run.output();
+  const json summary = read_json(out / "summary.json");
+  EXPECT_NE(summary.at("status"), "complete") << summary.dump();
+  // DIR/scenario.json has the slots agent 2 missed; the simulator replays the rows on disk.
+  const json scenario = read_json(out / "scenario.json");
+  EXPECT_GE(events_naming(scenario, "default", "late", 2), 10) << scenario.dump();
+  const fs::path sim = dir.path() / "sim";
+  ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", (out / "scenario.json").string(), "--out",
+                               sim.string(), "--no-plots"},
+                              sim.string() + ".log", milliseconds(60000)),
+            0)
+      << read_text(sim.string() + ".log");
+  const auto ran = text_lines(read_text(out / "default" / "agents.csv"));
+  const auto replayed = text_lines(read_text(sim / "default" / "agents.csv"));
+  ASSERT_GT(ran.size(), 90u * 4);
+  ASSERT_LT(ran.size(), replayed.size());
+  for (std::size_t line = 0; line < ran.size(); ++line) {
+    ASSERT_EQ(ran[line], replayed[line]) << "agents.csv line " << line + 1;
+  }
 }
 
 /// A clock so fast (a slot of 1 ms on the wall clock) that most slots close before every

@@ -1,0 +1,198 @@
+/// Lost agents that come back (--on-fault continue, `otaform host --roles agents=I --rejoin`):
+/// real processes over Fast DDS. A paced (lockstep) run waits for an agent killed with SIGKILL
+/// and, once a new process takes its place from the state it last reported, is exactly the run
+/// that was never interrupted (`otaform sim`); a deadline run goes on without the killed agent,
+/// takes the new process back at a later round with the state it came back with (a join and a
+/// restore in DIR/scenario.json), and the simulator replays every agent from that round on and
+/// the survivors throughout. A rejoin that nothing needs is refused. Domains 210..213.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "process_harness.h"
+
+namespace {
+
+using namespace otaform::system_test;  // NOLINT(google-build-using-namespace)
+using nlohmann::json;
+
+const std::string kBin = OTAFORM_BIN_DIR;
+const std::string kScenario = std::string(RUNTIME_SCENARIO_DIR) + "/runtime_rejoin.json";
+
+json read_json(const fs::path& path) { return json::parse(read_text(path)); }
+
+/// Waits until `text` is in the output of `child`, for at most `timeout`.
+bool wait_until_text(const Child& child, const std::string& text, milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (child.output().find(text) == std::string::npos) {
+    if (Clock::now() > deadline) return false;
+    std::this_thread::sleep_for(milliseconds(50));
+  }
+  return true;
+}
+
+bool is_agent(const ProcInfo& p, int id) {
+  for (std::size_t i = 0; i + 1 < p.argv.size(); ++i) {
+    if (p.argv[i] == "--id" && p.argv[i + 1] == std::to_string(id)) return true;
+  }
+  return false;
+}
+
+/// SIGKILL of agent `id`'s process of the deployment on `domain`.
+void kill_agent(int domain, int id) {
+  pid_t victim = -1;
+  for (const ProcInfo& p : list_processes()) {
+    if (has_domain(p, domain) && is_agent(p, id)) victim = p.pid;
+  }
+  ASSERT_GT(victim, 0);
+  ASSERT_EQ(::kill(victim, SIGKILL), 0);
+}
+
+/// `otaform host --roles agents=I --rejoin` into the deployment `run_out` (its deployment.json
+/// names the deployment id) on `domain`.
+std::unique_ptr<Child> rejoin(const fs::path& run_out, const fs::path& out, int domain, int id) {
+  const std::string deployment = read_json(run_out / "deployment.json").at("deployment_id");
+  return std::make_unique<Child>(
+      std::vector<std::string>{kBin + "/otaform", "host", kScenario, "--roles",
+                               "agents=" + std::to_string(id), "--rejoin", "--domain",
+                               std::to_string(domain), "--transport", "shm", "--deployment-id",
+                               deployment, "--out", out.string(), "--no-plots"},
+      out.string() + ".log");
+}
+
+/// agents.csv rows of `dir` (header first), only agent `id`'s from round `from` on, else all
+/// but agent `id`'s.
+std::string agent_rows(const fs::path& dir, int id, bool only, int from = 0) {
+  std::string kept;
+  bool header = true;
+  for (const std::string& line : text_lines(read_text(dir / "default" / "agents.csv"))) {
+    const auto cells = csv_cells(line);
+    const bool mine = cells.size() > 2 && cells[2] == std::to_string(id);
+    if (header || (only ? mine && std::stoi(cells[0]) >= from : !mine)) kept += line + "\n";
+    header = false;
+  }
+  return kept;
+}
+
+std::string simulate(const fs::path& scenario, const fs::path& out) {
+  EXPECT_EQ(run_to_completion({kBin + "/otaform", "sim", scenario.string(), "--out", out.string(),
+                               "--no-plots"},
+                              out.string() + ".log", milliseconds(60000)),
+            0)
+      << read_text(out.string() + ".log");
+  return out.string();
+}
+
+TEST(RuntimeRejoin, APacedRunWaitsForAKilledAgentAndWithItsRejoinIsTheUninterruptedRun) {
+  constexpr int kDomain = 210;
+  TempDir dir("rejoin_paced");
+  const fs::path out = dir.path() / "run";
+  Child run({kBin + "/otaform", "run", kScenario, "--out", out.string(), "--domain",
+             std::to_string(kDomain), "--no-plots", "--real-time-factor", "2", "--on-fault",
+             "continue", "--agent-lease", "1", "--discovery-timeout", "30"},
+            dir.path() / "run.log");
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, run)) << run.output();
+  kill_agent(kDomain, 1);
+  // The run stops at the lost agent's round: no instant comes for a while.
+  std::this_thread::sleep_for(milliseconds(1500));
+  const auto rows = read_csv(out / "default" / "rounds.csv").size();
+  std::this_thread::sleep_for(milliseconds(500));
+  EXPECT_EQ(read_csv(out / "default" / "rounds.csv").size(), rows) << run.output();
+  EXPECT_TRUE(run.running()) << run.output();
+  auto back = rejoin(out, dir.path() / "rejoin", kDomain, 1);
+  ASSERT_EQ(run.wait(milliseconds(90000)), 0) << run.output();
+  EXPECT_EQ(back->wait(milliseconds(30000)), 0) << back->output();
+
+  const json r = read_json(out / "summary.json").at("runs").at(0);
+  EXPECT_EQ(r.at("rounds"), 200);
+  ASSERT_TRUE(r.contains("restarts")) << r.dump();
+  ASSERT_EQ(r.at("restarts").size(), 1u);
+  EXPECT_EQ(r.at("restarts").at(0).at("agent"), 1);
+  EXPECT_GE(r.at("restarts").at(0).at("round").get<int>(), 20);
+  EXPECT_FALSE(r.contains("departures")) << r.dump();
+  // Lockstep: nothing was missed, and nothing but the scenario's own timeline is recorded.
+  EXPECT_EQ(r.at("late_broadcasts"), 0);
+  EXPECT_EQ(r.at("held_references"), 0);
+  // Exactly the run that was never interrupted: every agent, every round.
+  const fs::path sim = simulate(kScenario, dir.path() / "sim");
+  expect_same_agents(out, sim, {"default"});
+  EXPECT_EQ(read_rounds_without_latency(sim / "default" / "rounds.csv"),
+            read_rounds_without_latency(out / "default" / "rounds.csv"));
+}
+
+TEST(RuntimeRejoin, ADeadlineRunTakesAKilledAgentBackWithTheStateItRejoinedWith) {
+  constexpr int kDomain = 211;
+  TempDir dir("rejoin_deadline");
+  const fs::path out = dir.path() / "run";
+  Child run({kBin + "/otaform", "run", kScenario, "--out", out.string(), "--domain",
+             std::to_string(kDomain), "--no-plots", "--clock", "deadline", "--real-time-factor",
+             "1", "--agent-lease", "1", "--discovery-timeout", "30"},
+            dir.path() / "run.log");
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, run)) << run.output();
+  kill_agent(kDomain, 2);
+  // The run goes on without it; once the channel has taken it out, a new process takes its place.
+  ASSERT_TRUE(wait_until_text(run, "agent 2 left the run", milliseconds(15000))) << run.output();
+  auto back = rejoin(out, dir.path() / "rejoin", kDomain, 2);
+  ASSERT_EQ(run.wait(milliseconds(90000)), 0) << run.output();
+  EXPECT_EQ(back->wait(milliseconds(30000)), 0) << back->output();
+
+  const json r = read_json(out / "summary.json").at("runs").at(0);
+  EXPECT_EQ(r.at("rounds"), 200);
+  ASSERT_EQ(r.at("departures").size(), 1u) << r.dump();
+  ASSERT_TRUE(r.contains("returns")) << r.dump();
+  ASSERT_EQ(r.at("returns").size(), 1u) << r.dump();
+  const int left = r.at("departures").at(0).at("round");
+  const int returned = r.at("returns").at(0).at("round");
+  EXPECT_EQ(r.at("returns").at(0).at("agent"), 2);
+  EXPECT_GT(returned, left);
+  EXPECT_LT(returned, 200);
+  // DIR/scenario.json: the return is a join with the state the agent came back with.
+  const json timeline = read_json(out / "scenario.json").at("base").at("channel").at("timeline");
+  int restores = 0;
+  for (const json& event : timeline) {
+    if (!event.contains("restore")) continue;
+    ++restores;
+    EXPECT_EQ(event.at("round"), returned);
+    EXPECT_EQ(event.at("join"), json::array({2}));
+    EXPECT_EQ(event.at("restore").at(0).at("agent"), 2);
+    EXPECT_EQ(event.at("restore").at(0).at("state").size(), 4u);  // position and velocity
+  }
+  EXPECT_EQ(restores, 1) << timeline.dump();
+  // The simulator replays it: the others throughout, the agent that came back from its return.
+  const fs::path sim = simulate(out / "scenario.json", dir.path() / "sim");
+  EXPECT_EQ(agent_rows(sim, 2, false), agent_rows(out, 2, false));
+  EXPECT_EQ(agent_rows(sim, 2, true, returned), agent_rows(out, 2, true, returned));
+  EXPECT_GT(agent_rows(out, 2, true, returned).size(), 200u);
+}
+
+TEST(RuntimeRejoin, ARejoinThatNothingNeedsIsRefused) {
+  constexpr int kDomain = 212;
+  TempDir dir("rejoin_refused");
+  const fs::path out = dir.path() / "run";
+  Child run({kBin + "/otaform", "run", kScenario, "--out", out.string(), "--domain",
+             std::to_string(kDomain), "--no-plots", "--clock", "deadline", "--real-time-factor",
+             "1", "--discovery-timeout", "30"},
+            dir.path() / "run.log");
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, run)) << run.output();
+  // Agent 0 is in the run: a second process for it is refused and the run is untouched.
+  auto stray = rejoin(out, dir.path() / "stray", kDomain, 0);
+  EXPECT_NE(stray->wait(milliseconds(40000)), 0) << stray->output();
+  EXPECT_TRUE(wait_until_text(run, "refused the rejoin of agent-0", milliseconds(5000)))
+      << run.output();
+  EXPECT_NE(read_text(dir.path() / "stray" / "logs" / "agent-0.rejoin.log")
+                .find("the orchestrator refused the rejoin: agent 0 is in the run"),
+            std::string::npos)
+      << stray->output();
+  ASSERT_EQ(run.wait(milliseconds(60000)), 0) << run.output();
+  const json r = read_json(out / "summary.json").at("runs").at(0);
+  EXPECT_FALSE(r.contains("departures")) << r.dump();
+  EXPECT_FALSE(r.contains("returns")) << r.dump();
+}
+
+}  // namespace
