@@ -179,8 +179,7 @@ void AgentNode::on_restore(const idl::AgentRestoreMsg& msg) {
   // ones, if it had broadcast further than it reported): take them in order.
   for (const Event& event : kept) {
     std::visit(core::Overloaded{[this](const idl::AggregateMsg& m) { on_aggregate(m); },
-                                [this](const idl::LinkMsg& m) { on_link(m); },
-                                [](const auto&) {}},
+                                [this](const idl::LinkMsg& m) { on_link(m); }, [](const auto&) {}},
                event);
   }
   // Still waiting for that round: its broadcast may never have reached the channel.

@@ -51,8 +51,7 @@ class AgentNode {
   int run();
 
  private:
-  using Event =
-      std::variant<idl::TickMsg, idl::AggregateMsg, idl::LinkMsg, idl::AgentRestoreMsg>;
+  using Event = std::variant<idl::TickMsg, idl::AggregateMsg, idl::LinkMsg, idl::AgentRestoreMsg>;
 
   void on_tick(const idl::TickMsg& tick);
   void on_aggregate(const idl::AggregateMsg& msg);

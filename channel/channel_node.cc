@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <random>
 #include <thread>
 
 #include "config/channel_command.h"
@@ -30,9 +31,15 @@ Msg addressed(int receiver, const idl::TickMsg& tick) {
   return m;
 }
 
+/// How long a rejoining channel service waits for the orchestrator's answer.
+constexpr auto kRestoreTimeout = std::chrono::seconds(30);
+/// What it keeps of what came before the answer: the topics' histories (8 rounds of broadcasts
+/// per agent, 16 ticks) and then some.
+constexpr std::size_t kKeptBeforeRestore = 1 << 16;
+
 }  // namespace
 
-ChannelNode::ChannelNode(const runtime::ProcessOptions& options)
+ChannelNode::ChannelNode(const runtime::ProcessOptions& options, bool rejoin)
     : scenario_(options.load()), base_dir_(std::filesystem::path(options.scenario).parent_path()) {
   node_ = std::make_unique<idl::Participant>(
       options.participant(scenario_, "channel", idl::kRoleChannel, -1));
@@ -42,7 +49,16 @@ ChannelNode::ChannelNode(const runtime::ProcessOptions& options)
   ack_writer_ = &node_->create_writer<idl::ChannelCommandAckMsg>();
   lifecycle_.watch(
       node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); }));
-  lifecycle_.watch_name(*node_);
+  if (rejoin) {
+    // The lost service may still be on the domain (its participant lease has not run out): the
+    // orchestrator, not the name, decides whether this one takes its place.
+    std::random_device entropy;
+    rejoin_nonce_ = std::uniform_int_distribution<std::uint32_t>(1)(entropy);
+    node_->create_reader<idl::ChannelRestoreMsg>(
+        [this](const idl::ChannelRestoreMsg& m) { inbox_.push(m); });
+  } else {
+    lifecycle_.watch_name(*node_);
+  }
   runtime::read_agents<idl::BroadcastMsg>(
       *node_, core::max_agents(scenario_), [this](const idl::BroadcastMsg& m) { inbox_.push(m); },
       impostors_);
@@ -72,29 +88,67 @@ int ChannelNode::run() {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (lifecycle_.name_taken()) return runtime::kExitRefused;
-  node_->publish_status("ready");
-  spdlog::info("channel ready on domain {}", node_->domain());
-  lifecycle_.serve(
-      inbox_,
-      [this](const Event& event) {
-        std::visit(core::Overloaded{
-                       [this](const idl::TickMsg& m) { on_tick(m); },
-                       [this](const idl::BroadcastMsg& m) { on_broadcast(m); },
-                       [this](const idl::ChannelCommandMsg& m) { on_command(m); },
-                   },
-                   event);
-      },
-      [this] {
-        // The loop comes by at least every 100 ms; a longer gap means this process was stopped
-        // or starved, and the agents' silence over it is not theirs (the agent lease).
-        const auto now = Clock::now();
-        if (const auto gap = now - last_wake_; gap > std::chrono::milliseconds(250)) {
-          for (auto& heard : last_heard_) heard += gap;
-        }
-        last_wake_ = now;
-        advance();  // a slot whose deadline has passed closes
-        return next_close();
-      });
+  const auto handle = [this](const Event& event) {
+    std::visit(core::Overloaded{
+                   [this](const idl::TickMsg& m) { on_tick(m); },
+                   [this](const idl::BroadcastMsg& m) { on_broadcast(m); },
+                   [this](const idl::ChannelCommandMsg& m) { on_command(m); },
+                   [](const idl::ChannelRestoreMsg&) {},  // answered already (or not ours)
+               },
+               event);
+  };
+  if (rejoin_nonce_) {
+    node_->publish_status("rejoining", nlohmann::json{{"nonce", *rejoin_nonce_}}.dump());
+    spdlog::info("channel rejoining on domain {}: waiting for the orchestrator's restore",
+                 node_->domain());
+    const auto until = Clock::now() + kRestoreTimeout;
+    bool took_over = false;
+    while (rejoin_nonce_) {
+      if (lifecycle_.stopping()) return lifecycle_.exit_code();
+      if (Clock::now() >= until) {
+        spdlog::error(
+            "channel: no answer to the rejoin from an orchestrator of this deployment within {} "
+            "s (is the run still going, with --on-fault continue?)",
+            std::chrono::duration_cast<std::chrono::seconds>(kRestoreTimeout).count());
+        return runtime::kExitRefused;
+      }
+      auto event = inbox_.pop_for(std::chrono::milliseconds(100));
+      if (!event) continue;
+      if (const auto* restore = std::get_if<idl::ChannelRestoreMsg>(&*event)) {
+        if (restore->nonce == *rejoin_nonce_) took_over = on_restore(*restore);
+      } else if (before_restore_.size() < kKeptBeforeRestore) {
+        before_restore_.push_back(std::move(*event));
+      }
+    }
+    if (!took_over) return runtime::kExitRefused;
+    node_->publish_status("ready", nlohmann::json{{"rejoined", current_.round}}.dump());
+    // The histories of the topics: what is of the round taken over or later, in order.
+    std::vector<Event> kept;
+    kept.swap(before_restore_);
+    for (const Event& event : kept) {
+      const auto* tick = std::get_if<idl::TickMsg>(&event);
+      const auto* broadcast = std::get_if<idl::BroadcastMsg>(&event);
+      if ((tick && idl::round_of(*tick) < current_) ||
+          (broadcast && idl::round_of(*broadcast) < current_)) {
+        continue;
+      }
+      handle(event);
+    }
+  } else {
+    node_->publish_status("ready");
+    spdlog::info("channel ready on domain {}", node_->domain());
+  }
+  lifecycle_.serve(inbox_, handle, [this] {
+    // The loop comes by at least every 100 ms; a longer gap means this process was stopped
+    // or starved, and the agents' silence over it is not theirs (the agent lease).
+    const auto now = Clock::now();
+    if (const auto gap = now - last_wake_; gap > std::chrono::milliseconds(250)) {
+      for (auto& heard : last_heard_) heard += gap;
+    }
+    last_wake_ = now;
+    advance();  // a slot whose deadline has passed closes
+    return next_close();
+  });
   if (lifecycle_.exit_code() == runtime::kExitRefused) return runtime::kExitRefused;
   node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
   spdlog::info("channel exits ({} messages rejected); {} broadcasts came after their slot closed",
@@ -318,6 +372,72 @@ idl::ChannelCommandAckMsg ChannelNode::apply_command(const idl::ChannelCommandMs
   spdlog::info("channel: command {} #{} accepted: {} from run {} round {} (t = {})", msg.issuer,
                msg.seq, ack.event, ack.run, ack.applied_round, ack.applied_t);
   return ack;
+}
+
+bool ChannelNode::on_restore(const idl::ChannelRestoreMsg& msg) {
+  rejoin_nonce_.reset();
+  if (!msg.accepted) {
+    spdlog::error("channel: the orchestrator refused the rejoin: {}", msg.reason);
+    return false;
+  }
+  if (msg.run >= scenario_.runs.size() ||
+      msg.round > static_cast<std::uint32_t>(schedule_of(msg.run).rounds())) {
+    spdlog::error(
+        "channel: rejected the orchestrator's restore: run {} round {} is not in the "
+        "scenario",
+        msg.run, msg.round);
+    return false;
+  }
+  const core::RunSpec& spec = scenario_.runs[msg.run];
+  const auto records = nlohmann::json::parse(msg.events, nullptr, false);
+  if (!msg.events.empty() && !records.is_array()) {
+    spdlog::error("channel: rejected the orchestrator's restore: its events are not a JSON array");
+    return false;
+  }
+  std::vector<Injection> injections;
+  std::vector<std::pair<std::size_t, const core::ChannelEvent*>> own;  // (agent, its event)
+  try {
+    for (const nlohmann::json& record : records.is_array() ? records : nlohmann::json::array()) {
+      injections.push_back(
+          {config::parse_recorded_event(record.at("event"), spec, base_dir_), record});
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("channel: rejected the orchestrator's restore: an event it handed over: {}",
+                  e.what());
+    return false;
+  }
+  injections_[msg.run] = std::move(injections);
+  current_ = {msg.run, msg.round};
+  start_run(msg.run);
+  // The channel's own events say who is out of the run and who came back; the injections'
+  // (issuer, seq) are answered as before if their command comes again.
+  for (const Injection& injection : injections_[msg.run]) {
+    const nlohmann::json& record = injection.record;
+    const std::string issuer = record.value("issuer", std::string());
+    if (issuer == "channel") {
+      ++own_events_;
+      for (int i : injection.event.leave)
+        departed_from_[static_cast<std::size_t>(i)] = injection.event.round;
+      for (int i : injection.event.join)
+        back_from_[static_cast<std::size_t>(i)] = injection.event.round;
+      continue;
+    }
+    idl::ChannelCommandAckMsg ack;
+    ack.issuer = issuer;
+    ack.seq = record.value("seq", 0U);
+    ack.accepted = true;
+    ack.run = msg.run;
+    ack.applied_round = static_cast<std::uint32_t>(injection.event.round);
+    ack.applied_t = schedule_of(msg.run).t(injection.event.round);
+    ack.event = record.value("event", nlohmann::json()).dump();
+    const auto key = std::make_pair(ack.issuer, ack.seq);
+    if (answered_.emplace(key, ack).second) answer_order_.push_back(key);
+  }
+  spdlog::warn(
+      "channel takes over run {} ({}) at round {} with {} timeline events of the lost "
+      "channel service",
+      msg.run, spec.slug, msg.round, injections_[msg.run].size());
+  return true;
 }
 
 void ChannelNode::start_run(std::uint32_t run) {

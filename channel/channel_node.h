@@ -24,6 +24,15 @@
 /// healed) brings it back from that round, with the state it broadcast: a join and a
 /// core::StateRestore, recorded like the departure (issuer "channel"), so that the simulator
 /// replays both.
+///
+/// Restart (--rejoin, --on-fault continue): a channel service started in place of a lost one
+/// announces itself with Status "rejoining" and takes nothing until the orchestrator's
+/// ChannelRestore answers with the round to take over (the first one whose ChannelReport did not
+/// come) and the timeline events the lost service reported (injections, departures, returns).
+/// The draws are counter-based by round and every topic keeps its recent history for a late
+/// reader (the round's ticks and broadcasts included), so the new service runs that round and
+/// the next exactly as the lost one would have: a lockstep run is the uninterrupted run. A
+/// command the lost service accepted for a round it had not reported is lost with it.
 
 #include <atomic>
 #include <chrono>
@@ -53,13 +62,15 @@ namespace otaform::channel {
 
 class ChannelNode {
  public:
-  explicit ChannelNode(const runtime::ProcessOptions& options);
+  /// rejoin: take over the run in progress from a lost channel service (otaform-channel --rejoin).
+  explicit ChannelNode(const runtime::ProcessOptions& options, bool rejoin = false);
   /// Serves until a shutdown or abort Control (or a signal); returns the process exit code:
   /// runtime::kExitAborted after "abort", else kExitOk.
   int run();
 
  private:
-  using Event = std::variant<idl::TickMsg, idl::BroadcastMsg, idl::ChannelCommandMsg>;
+  using Event =
+      std::variant<idl::TickMsg, idl::BroadcastMsg, idl::ChannelCommandMsg, idl::ChannelRestoreMsg>;
   /// An accepted command: its event and how the report names it ({issuer, seq, event}).
   struct Injection {
     core::ChannelEvent event;
@@ -76,6 +87,9 @@ class ChannelNode {
   void on_tick(const idl::TickMsg& tick);
   void on_broadcast(const idl::BroadcastMsg& msg);
   void on_command(const idl::ChannelCommandMsg& msg);
+  /// The orchestrator's answer to this process's rejoin (--rejoin): the round and the events to
+  /// take over. Returns whether it took over (else it logged why).
+  bool on_restore(const idl::ChannelRestoreMsg& msg);
   /// The ack of a new command: validates it against the run in progress and, when accepted,
   /// adds it to that run's timeline.
   idl::ChannelCommandAckMsg apply_command(const idl::ChannelCommandMsg& msg);
@@ -147,6 +161,9 @@ class ChannelNode {
   /// (when >= departed_from_), -1.
   std::vector<int> back_from_;
   std::uint32_t own_events_ = 0;  ///< seq of the channel's own events (departures, returns)
+  /// Rejoin: the nonce of this process's Status "rejoining"; awaiting the restore while set.
+  std::optional<std::uint32_t> rejoin_nonce_;
+  std::vector<Event> before_restore_;           ///< rejoin: what came before the restore, in order
   Clock::time_point last_wake_ = Clock::now();  ///< the serve loop's last pass
   std::atomic<std::uint64_t> impostors_{0};     ///< samples of one agent written by another
   runtime::Lifecycle lifecycle_;  ///< Control, signals, the orchestrator's watch: the exit code

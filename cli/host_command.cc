@@ -62,8 +62,9 @@ void add_host_command(CLI::App& app, const std::string& log_level, int& exit_cod
       ->delimiter(',');
   add_launch_options(*cmd, *launch);
   cmd->add_flag("--rejoin", launch->rejoin,
-                "The agents of --roles come back into the run in progress in place of their lost "
-                "processes, from the state each last reported (the deployment runs with "
+                "The agents (or channel service) of --roles come back into the run in progress in "
+                "place of their lost processes: agents from the state each last reported, the "
+                "channel at the first round it did not report (the deployment runs with "
                 "--on-fault continue; docs/runtime.md, \"Lost agents\")");
   cmd->callback([common, host, launch, &log_level, &exit_code]() {
     // Every option is checked before the launcher starts anything; the errors name the option.
@@ -73,10 +74,10 @@ void add_host_command(CLI::App& app, const std::string& log_level, int& exit_cod
       throw CLI::ValidationError(e.what());
     }
     launch->domain = required_domain(launch->domain);
-    if (launch->rejoin && (launch->roles.orchestrator() || launch->roles.channel())) {
+    if (launch->rejoin && launch->roles.orchestrator()) {
       throw CLI::ValidationError("--rejoin", "given with --roles " + host->roles +
-                                                 ", expected agents only (agents=IDS): the "
-                                                 "orchestrator and the channel do not rejoin");
+                                                 ", expected agents=IDS or channel: the "
+                                                 "orchestrator does not rejoin");
     }
     if (!host->peers.empty() && launch->transport != "udp") {
       throw CLI::ValidationError(

@@ -175,11 +175,17 @@ const Child* first_failure(std::vector<Child>& children, bool orchestrator_here,
                            bool agents_may_leave, const char* tag) {
   for (Child& c : children) {
     if (c.name == "orchestrator" || !c.exited || c.code == runtime::kExitOk || c.left) continue;
-    if (agents_may_leave && c.name.rfind("agent-", 0) == 0 && c.code != runtime::kExitRefused) {
-      // --on-fault continue: the channel takes it out of the run once its lease runs out.
+    if (agents_may_leave && (c.name.rfind("agent-", 0) == 0 || c.name == "channel") &&
+        c.code != runtime::kExitRefused) {
+      // --on-fault continue: the channel takes a lost agent out of the run once its lease runs
+      // out (deadline clock), or the run waits for it to rejoin; a lost channel service stalls
+      // the run until one takes its place.
       c.left = true;
-      spdlog::warn("{}: {} (pid {}) {}; the run goes on without it (--on-fault continue); log {}",
-                   tag, c.name, c.pid, how_it_ended(c), c.log.string());
+      spdlog::warn(
+          "{}: {} (pid {}) {}; the run goes on without it (--on-fault continue: `otaform "
+          "host --roles {} --rejoin` brings it back); log {}",
+          tag, c.name, c.pid, how_it_ended(c),
+          c.name == "channel" ? "channel" : "agents=" + c.name.substr(6), c.log.string());
       continue;
     }
     if (c.code == runtime::kExitTeardownAbort) continue;  // after its work: warned about later
@@ -445,8 +451,11 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
       opt.security_dir.empty() ? std::chrono::milliseconds(0) : std::chrono::milliseconds(100);
   if (opt.roles.channel()) {
     std::this_thread::sleep_for(stagger);
-    children.push_back({"channel", -1, logs / "channel.log"});
-    children.back().pid = spawn(argv_of("otaform-channel", {}), children.back().log, tag);
+    children.push_back({"channel", -1, logs / (opt.rejoin ? "channel.rejoin.log" : "channel.log")});
+    children.back().pid =
+        spawn(argv_of("otaform-channel", opt.rejoin ? std::vector<std::string>{"--rejoin"}
+                                                    : std::vector<std::string>{}),
+              children.back().log, tag);
   }
   for (int i : agents) {
     std::this_thread::sleep_for(stagger);

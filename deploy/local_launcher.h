@@ -40,9 +40,9 @@ struct LaunchOptions {
   /// refusing (set when the user gave --deployment-id: sharing the domain on purpose).
   bool share_domain = false;
   bool plots = true;
-  /// The agents come back into the run in progress in place of their lost processes
-  /// (otaform-agent --rejoin; `otaform host --roles agents=I --rejoin`). Their logs go to
-  /// DIR/logs/agent-I.rejoin.log, beside the lost process's.
+  /// The agents (and the channel service) come back into the run in progress in place of their
+  /// lost processes (otaform-agent / otaform-channel --rejoin; `otaform host --roles agents=I
+  /// --rejoin`). Their logs go to DIR/logs/<name>.rejoin.log, beside the lost process's.
   bool rejoin = false;
   std::filesystem::path bin_dir;  ///< where otaform-agent & co live (default: beside otaform)
 };

@@ -32,15 +32,16 @@ Grant grant_of(const std::string& identity) {
   using idl::Topic;
   if (identity == "orchestrator") {
     return {identity,
-            {Topic::kTick, Topic::kControl, Topic::kStatus, Topic::kAgentRestore},
+            {Topic::kTick, Topic::kControl, Topic::kStatus, Topic::kAgentRestore,
+             Topic::kChannelRestore},
             {Topic::kAgentReport, Topic::kChannelReport, Topic::kStatus}};
   }
   if (identity == "channel") {
-    return {
-        identity,
-        {Topic::kAggregate, Topic::kLink, Topic::kChannelReport, Topic::kChannelCommandAck,
-         Topic::kStatus},
-        {Topic::kTick, Topic::kBroadcast, Topic::kControl, Topic::kChannelCommand, Topic::kStatus}};
+    return {identity,
+            {Topic::kAggregate, Topic::kLink, Topic::kChannelReport, Topic::kChannelCommandAck,
+             Topic::kStatus},
+            {Topic::kTick, Topic::kBroadcast, Topic::kControl, Topic::kChannelCommand,
+             Topic::kStatus, Topic::kChannelRestore}};
   }
   if (identity == "inject") {
     return {identity, {Topic::kChannelCommand}, {Topic::kChannelCommandAck}};

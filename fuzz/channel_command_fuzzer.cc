@@ -2,8 +2,8 @@
 /// parse_channel_command against run 0 of scenarios/paper.json at round 0, as the channel service
 /// does. An accepted event must be inside the run (round, agent ids, the ids as written), must come
 /// back from its event_document unchanged (the orchestrator re-reads it that way for
-/// DIR/scenario.json, config::parse_recorded_event), and the run's channel with the event in its timeline must run the event's
-/// round and the next one with finite aggregates.
+/// DIR/scenario.json, config::parse_recorded_event), and the run's channel with the event in its
+/// timeline must run the event's round and the next one with finite aggregates.
 
 #include <cstdint>
 #include <set>

@@ -17,7 +17,8 @@ namespace otaform::fuzz {
 using AllMessages =
     std::tuple<idl::TickMsg, idl::BroadcastMsg, idl::AgentReportMsg, idl::AggregateMsg,
                idl::LinkMsg, idl::ChannelReportMsg, idl::StatusMsg, idl::ControlMsg,
-               idl::ChannelCommandMsg, idl::ChannelCommandAckMsg, idl::AgentRestoreMsg>;
+               idl::ChannelCommandMsg, idl::ChannelCommandAckMsg, idl::AgentRestoreMsg,
+               idl::ChannelRestoreMsg>;
 
 template <class F>
 void for_each_message_type(F&& f) {
@@ -193,6 +194,14 @@ inline std::vector<std::pair<std::string, idl::AgentRestoreMsg>> sample_messages
   idl::AgentRestoreMsg nan = ok;
   nan.state(1) = kNaN;
   return {{"ok", ok}, {"refused", refused}, {"nan", nan}};
+}
+
+template <>
+inline std::vector<std::pair<std::string, idl::ChannelRestoreMsg>> sample_messages() {
+  return {{"ok",
+           {9, true, "", 0, 120,
+            R"([{"issuer":"inject-1","seq":1,"event":{"round":40,"leave":[3]}}])"}},
+          {"refused", {10, false, "the channel service is in the run", 0, 0, ""}}};
 }
 
 }  // namespace otaform::fuzz

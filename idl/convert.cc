@@ -290,4 +290,22 @@ void from_wire(const wire::AgentRestore& in, AgentRestoreMsg& out) {
   out.at_next_tick = in.at_next_tick();
 }
 
+void to_wire(const ChannelRestoreMsg& msg, wire::ChannelRestore& out) {
+  out.nonce(msg.nonce);
+  out.accepted(msg.accepted);
+  out.reason(msg.reason);
+  out.run(msg.run);
+  out.round(msg.round);
+  out.events(msg.events);
+}
+
+void from_wire(const wire::ChannelRestore& in, ChannelRestoreMsg& out) {
+  out.nonce = in.nonce();
+  out.accepted = in.accepted();
+  out.reason = in.reason();
+  out.run = in.run();
+  out.round = in.round();
+  out.events = in.events();
+}
+
 }  // namespace otaform::idl

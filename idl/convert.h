@@ -40,6 +40,8 @@ void to_wire(const ChannelCommandAckMsg& msg, wire::ChannelCommandAck& out);
 void from_wire(const wire::ChannelCommandAck& in, ChannelCommandAckMsg& out);
 void to_wire(const AgentRestoreMsg& msg, wire::AgentRestore& out);
 void from_wire(const wire::AgentRestore& in, AgentRestoreMsg& out);
+void to_wire(const ChannelRestoreMsg& msg, wire::ChannelRestore& out);
+void from_wire(const wire::ChannelRestore& in, ChannelRestoreMsg& out);
 
 /// Serialized payload of a sample as it goes on the wire: CDR plus the 4-byte encapsulation header
 /// (what the generated TopicDataType's getSerializedSizeProvider returns).
@@ -106,6 +108,11 @@ template <>
 struct WireTraits<AgentRestoreMsg> {
   using Wire = wire::AgentRestore;
   using PubSub = CheckedType<wire::AgentRestorePubSubType>;
+};
+template <>
+struct WireTraits<ChannelRestoreMsg> {
+  using Wire = wire::ChannelRestore;
+  using PubSub = CheckedType<wire::ChannelRestorePubSubType>;
 };
 
 }  // namespace otaform::idl

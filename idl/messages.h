@@ -179,4 +179,18 @@ struct AgentRestoreMsg {
   bool at_next_tick = false;
 };
 
+/// orchestrator -> a rejoining channel service: the answer to its Status "rejoining" (detail
+/// {"nonce": N}). accepted: take over run `run` at round `round` with `events`, the JSON array of
+/// the timeline events the lost channel reported (as ChannelReportMsg::injected has them).
+/// Refused: reason says why (the channel service exits).
+struct ChannelRestoreMsg {
+  static constexpr Topic kTopic = Topic::kChannelRestore;
+  std::uint32_t nonce = 0;
+  bool accepted = false;
+  std::string reason;
+  std::uint32_t run = 0;
+  std::uint32_t round = 0;
+  std::string events;
+};
+
 }  // namespace otaform::idl

@@ -359,6 +359,7 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
   d.register_topic<ChannelCommandMsg>();
   d.register_topic<ChannelCommandAckMsg>();
   d.register_topic<AgentRestoreMsg>();
+  d.register_topic<ChannelRestoreMsg>();
   spdlog::debug("dds: joined as {}", where);
 }
 
@@ -482,6 +483,7 @@ OTAFORM_IDL_INSTANTIATE(ControlMsg)
 OTAFORM_IDL_INSTANTIATE(ChannelCommandMsg)
 OTAFORM_IDL_INSTANTIATE(ChannelCommandAckMsg)
 OTAFORM_IDL_INSTANTIATE(AgentRestoreMsg)
+OTAFORM_IDL_INSTANTIATE(ChannelRestoreMsg)
 #undef OTAFORM_IDL_INSTANTIATE
 
 }  // namespace otaform::idl

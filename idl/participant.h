@@ -130,6 +130,7 @@ extern template Writer<ControlMsg>& Participant::create_writer<ControlMsg>();
 extern template Writer<ChannelCommandMsg>& Participant::create_writer<ChannelCommandMsg>();
 extern template Writer<ChannelCommandAckMsg>& Participant::create_writer<ChannelCommandAckMsg>();
 extern template Writer<AgentRestoreMsg>& Participant::create_writer<AgentRestoreMsg>();
+extern template Writer<ChannelRestoreMsg>& Participant::create_writer<ChannelRestoreMsg>();
 extern template Reader<TickMsg>& Participant::create_reader<TickMsg>(Reader<TickMsg>::Callback,
                                                                      ReaderOptions);
 extern template Reader<BroadcastMsg>& Participant::create_reader<BroadcastMsg>(
@@ -152,5 +153,7 @@ extern template Reader<ChannelCommandAckMsg>& Participant::create_reader<Channel
     Reader<ChannelCommandAckMsg>::Callback, ReaderOptions);
 extern template Reader<AgentRestoreMsg>& Participant::create_reader<AgentRestoreMsg>(
     Reader<AgentRestoreMsg>::Callback, ReaderOptions);
+extern template Reader<ChannelRestoreMsg>& Participant::create_reader<ChannelRestoreMsg>(
+    Reader<ChannelRestoreMsg>::Callback, ReaderOptions);
 
 }  // namespace otaform::idl

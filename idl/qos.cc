@@ -59,6 +59,7 @@ TopicPlan topic_plan(Topic topic, int n) {
       return {true, kStatusDepth, n + kExtraProcesses};
     case Topic::kAgentRestore:  // one instance per agent, an answer per rejoin
       return {true, kStatusDepth, n + kExtraProcesses};
+    case Topic::kChannelRestore:  // unkeyed: an answer per rejoin of the channel service
     case Topic::kTick:  // one writer, one sample per round (two at a run boundary)
     case Topic::kControl:
     // Commands and their answers: unkeyed, a handful per run; every reader takes each sample

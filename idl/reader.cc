@@ -140,5 +140,6 @@ template class Reader<ControlMsg>;
 template class Reader<ChannelCommandMsg>;
 template class Reader<ChannelCommandAckMsg>;
 template class Reader<AgentRestoreMsg>;
+template class Reader<ChannelRestoreMsg>;
 
 }  // namespace otaform::idl

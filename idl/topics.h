@@ -20,9 +20,10 @@ enum class Topic : int {
   kChannelCommand,  ///< otaform inject -> channel: a channel event for the running run
   kChannelCommandAck,  ///< channel -> issuer: accepted (from round k) or refused (reason)
   kAgentRestore,       ///< orchestrator -> a rejoining agent: the state to resume from
+  kChannelRestore,     ///< orchestrator -> a rejoining channel: the round and events to take over
 };
 
-constexpr std::size_t kTopicCount = 11;
+constexpr std::size_t kTopicCount = 12;
 
 constexpr std::array<std::string_view, kTopicCount> kTopicNames = {
     "otaform/tick",
@@ -36,6 +37,7 @@ constexpr std::array<std::string_view, kTopicCount> kTopicNames = {
     "otaform/channel_command",
     "otaform/channel_command_ack",
     "otaform/agent_restore",
+    "otaform/channel_restore",
 };
 
 constexpr std::string_view topic_name(Topic topic) {
@@ -50,7 +52,7 @@ constexpr std::array<Topic, kTopicCount> kAllTopics = {
     Topic::kChannelReport,  Topic::kStatus,
     Topic::kControl,        Topic::kAgentReport,
     Topic::kChannelCommand, Topic::kChannelCommandAck,
-    Topic::kAgentRestore,
+    Topic::kAgentRestore,   Topic::kChannelRestore,
 };
 
 }  // namespace otaform::idl

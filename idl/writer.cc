@@ -67,5 +67,6 @@ template class Writer<ControlMsg>;
 template class Writer<ChannelCommandMsg>;
 template class Writer<ChannelCommandAckMsg>;
 template class Writer<AgentRestoreMsg>;
+template class Writer<ChannelRestoreMsg>;
 
 }  // namespace otaform::idl

@@ -26,10 +26,23 @@ InstantAssembler::InstantAssembler(const core::RunSpec& spec, std::uint32_t run,
   }
 }
 
+int InstantAssembler::first_unreported_round() const {
+  int k = next_;
+  while (k < rounds_) {
+    const auto it = pending_.find(k);
+    if (it == pending_.end() || !it->second.channel) break;
+    ++k;
+  }
+  return std::min(k, rounds_);
+}
+
 void InstantAssembler::note_departures(const idl::ChannelReportMsg& report) {
   if (report.injected.empty()) return;
   const auto list = nlohmann::json::parse(report.injected, nullptr, false);
   if (!list.is_array()) return;
+  for (const nlohmann::json& entry : list) {
+    if (entry.is_object()) reported_events_.push_back(entry);
+  }
   for (const nlohmann::json& entry : list) {
     if (!entry.is_object() || entry.value("issuer", std::string()) != "channel") continue;
     const nlohmann::json event = entry.value("event", nlohmann::json::object());

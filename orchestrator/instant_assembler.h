@@ -87,6 +87,11 @@ class InstantAssembler {
   /// The agents the channel took back into the run, as the ChannelReports named them: [{round,
   /// t, agent, cause}] (summary.json `returns`).
   const nlohmann::json& returns() const { return returns_; }
+  /// Every entry of every ChannelReport(k).injected taken in so far, in order of k: the timeline
+  /// events of the channel service (what a channel service that takes over needs).
+  const nlohmann::json& reported_events() const { return reported_events_; }
+  /// The first round whose ChannelReport has not come (rounds() once all have).
+  int first_unreported_round() const;
   /// Whether agent i has left the run and is not back (as of the latest ChannelReport).
   bool departed(int i) const {
     const auto a = static_cast<std::size_t>(i);
@@ -134,6 +139,7 @@ class InstantAssembler {
   std::vector<int> back_from_;
   nlohmann::json departures_ = nlohmann::json::array();
   nlohmann::json returns_ = nlohmann::json::array();
+  nlohmann::json reported_events_ = nlohmann::json::array();
   /// Per agent, its sample of the last instant recorded (its initial state before the first):
   /// what an agent that left and sends no more reports keeps.
   std::vector<output::AgentSample> last_sample_;

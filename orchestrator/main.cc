@@ -43,8 +43,7 @@ int main(int argc, char** argv) {
     o.slot_deadline_s = clock.slot_deadline_s;
     o.agent_lease_s = clock.continue_on_fault() ? clock.agent_lease_s : 0.0;
     o.continue_on_fault = clock.continue_on_fault();
-    o.rejoin_timeout =
-        std::chrono::milliseconds(static_cast<long>(clock.rejoin_timeout_s * 1000));
+    o.rejoin_timeout = std::chrono::milliseconds(static_cast<long>(clock.rejoin_timeout_s * 1000));
     o.progress = !no_progress;
     o.share_domain = share_domain;
     // One run per output directory; under `otaform run` the launcher holds the lock for it.

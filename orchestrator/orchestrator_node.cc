@@ -102,6 +102,7 @@ OrchestratorNode::OrchestratorNode(const runtime::ProcessOptions& process,
   tick_writer_ = &node_->create_writer<idl::TickMsg>();
   control_writer_ = &node_->create_writer<idl::ControlMsg>();
   restore_writer_ = &node_->create_writer<idl::AgentRestoreMsg>();
+  channel_restore_writer_ = &node_->create_writer<idl::ChannelRestoreMsg>();
   runtime::read_agents<idl::AgentReportMsg>(
       *node_, core::max_agents(scenario_), [this](const idl::AgentReportMsg& m) { inbox_.push(m); },
       impostors_);
@@ -337,17 +338,60 @@ double OrchestratorNode::slot_deadline(const core::Schedule& schedule, int k) co
                   runtime::ClockOptions::kMinSlotDeadline);
 }
 
+idl::ChannelRestoreMsg OrchestratorNode::channel_restore(std::uint32_t run,
+                                                         const InstantAssembler& assembler,
+                                                         Clock::time_point last_channel_report,
+                                                         nlohmann::json& restarts) const {
+  idl::ChannelRestoreMsg answer;
+  answer.run = run;
+  const double silent_s = std::chrono::duration<double>(Clock::now() - last_channel_report).count();
+  if (!options_.continue_on_fault) {
+    answer.reason =
+        "this deployment runs with --on-fault abort: a lost channel service ends the run";
+  } else if (silent_s < options_.agent_lease_s) {
+    answer.reason =
+        fmt::format("the channel service reported {:.2f} s ago: it is not lost (the lease is {} s)",
+                    silent_s, options_.agent_lease_s);
+  } else {
+    answer.accepted = true;
+    answer.round = static_cast<std::uint32_t>(assembler.first_unreported_round());
+    answer.events =
+        assembler.reported_events().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    const core::Schedule schedule(scenario_.runs[run].timing, scenario_.runs[run].seed);
+    restarts.push_back({{"process", "channel"},
+                        {"round", answer.round},
+                        {"t", schedule.t(static_cast<int>(answer.round))}});
+  }
+  return answer;
+}
+
 void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler& assembler,
                                       const std::vector<LastReport>& last,
+                                      Clock::time_point last_channel_report,
                                       nlohmann::json& restarts) {
   const bool deadline = options_.clock == runtime::ClockMode::kDeadline;
   for (const auto& [name, status] : node_->statuses()) {
-    if (status.role != idl::kRoleAgent || status.state != "rejoining") continue;
+    if (status.state != "rejoining") continue;
     const auto detail = nlohmann::json::parse(status.detail, nullptr, false);
     if (!detail.is_object() || !detail.contains("nonce") || !detail["nonce"].is_number_unsigned())
       continue;
     const auto nonce = detail["nonce"].get<std::uint32_t>();
     if (!answered_rejoins_.insert({name, nonce}).second) continue;
+    if (status.role == idl::kRoleChannel) {
+      idl::ChannelRestoreMsg answer =
+          channel_restore(run, assembler, last_channel_report, restarts);
+      answer.nonce = nonce;
+      if (answer.accepted) {
+        spdlog::warn("a channel service (pid {}) takes over run {} at round {}", status.pid,
+                     scenario_.runs[run].slug, answer.round);
+      } else {
+        spdlog::warn("refused the rejoin of the channel service (pid {}): {}", status.pid,
+                     answer.reason);
+      }
+      if (!channel_restore_writer_->write(answer)) spdlog::error("the answer to its rejoin failed");
+      continue;
+    }
+    if (status.role != idl::kRoleAgent) continue;
     idl::AgentRestoreMsg answer;
     answer.agent = status.id;
     answer.nonce = nonce;
@@ -429,6 +473,7 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
   std::vector<LastReport> last(static_cast<std::size_t>(n), LastReport{std::nullopt, run_start});
   nlohmann::json restarts = nlohmann::json::array();  // lockstep rejoins
   auto last_rejoin_check = run_start;
+  auto last_channel_report = run_start;
   bool told_waiting = false;  // lockstep, --on-fault continue: the stall was logged
   auto send_due_ticks = [&] {
     while (const auto k = clock.take_due(Clock::now())) {
@@ -459,7 +504,7 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
     const auto now = Clock::now();
     if (options_.continue_on_fault && now - last_rejoin_check >= std::chrono::milliseconds(100)) {
       last_rejoin_check = now;
-      answer_rejoins(index, assembler, last, restarts);
+      answer_rejoins(index, assembler, last, last_channel_report, restarts);
     }
     if (!event) {
       if ((!deadline && clock.next_due()) || now - last_progress < options_.round_timeout) continue;
@@ -467,10 +512,12 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
       const bool may_rejoin = options_.continue_on_fault && !deadline;
       if (may_rejoin && now - last_progress < options_.rejoin_timeout) {
         if (!told_waiting) {
-          spdlog::warn("run {} waits at instant {} ({}): up to {} s for a lost agent to rejoin "
-                       "(otaform-agent --id I --rejoin, with this deployment's options)",
-                       spec.slug, assembler.next_instant(), assembler.missing(),
-                       options_.rejoin_timeout.count() / 1000.0);
+          spdlog::warn(
+              "run {} waits at instant {} ({}): up to {} s for a lost agent or channel "
+              "service to rejoin (otaform host --roles agents=I or channel --rejoin, "
+              "with this deployment's options)",
+              spec.slug, assembler.next_instant(), assembler.missing(),
+              options_.rejoin_timeout.count() / 1000.0);
           told_waiting = true;
         }
         continue;
@@ -489,6 +536,7 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
       if (!latest.report || latest.report->round < report->round) latest.report = *report;
       latest.at = now;
     }
+    if (std::holds_alternative<idl::ChannelReportMsg>(*event)) last_channel_report = now;
     const idl::ReceiveContext context{
         n, {index, static_cast<std::uint32_t>(assembler.next_instant())}, -1};
     const auto complete =

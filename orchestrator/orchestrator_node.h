@@ -101,9 +101,16 @@ class OrchestratorNode {
   /// AgentRestore: accepted when the policy is continue and the agent's process is lost (under
   /// the deadline clock: the channel took it out of the run; else: no report from it for the
   /// agent lease, so the run waits for it), from its latest report. Accepted lockstep rejoins go
-  /// to `restarts` ([{agent, round, t}], summary.json).
+  /// to `restarts` ([{agent, round, t}], summary.json). The same for a channel service: accepted
+  /// when no ChannelReport came for the agent lease, at the first round not reported, with the
+  /// timeline events reported so far (restarts: {process "channel", round, t}).
   void answer_rejoins(std::uint32_t run, const InstantAssembler& assembler,
-                      const std::vector<LastReport>& last, nlohmann::json& restarts);
+                      const std::vector<LastReport>& last, Clock::time_point last_channel_report,
+                      nlohmann::json& restarts);
+  /// The answer to a channel service's rejoin (answer_rejoins).
+  idl::ChannelRestoreMsg channel_restore(std::uint32_t run, const InstantAssembler& assembler,
+                                         Clock::time_point last_channel_report,
+                                         nlohmann::json& restarts) const;
   /// The DDS traffic of run `run`, from every process's "run-done" Status but those `gone`.
   nlohmann::json collect_traffic(std::uint32_t run, const std::vector<std::string>& gone);
   /// Adds the injections recorded in run `run`, and the slot outcomes observed in it (late
@@ -129,6 +136,7 @@ class OrchestratorNode {
   idl::Writer<idl::TickMsg>* tick_writer_ = nullptr;
   idl::Writer<idl::ControlMsg>* control_writer_ = nullptr;
   idl::Writer<idl::AgentRestoreMsg>* restore_writer_ = nullptr;
+  idl::Writer<idl::ChannelRestoreMsg>* channel_restore_writer_ = nullptr;
   std::set<std::pair<std::string, std::uint32_t>> answered_rejoins_;  ///< (name, nonce)
 };
 

@@ -402,7 +402,8 @@ TEST_F(InstantAssemblerTest, AnAgentTheChannelTookBackIsWaitedForAgainFromItsRet
         continue;
       }
     }
-    if (const auto* c = std::get_if<idl::ChannelReportMsg>(&r); c && (c->round == 2 || c->round == 3)) {
+    if (const auto* c = std::get_if<idl::ChannelReportMsg>(&r);
+        c && (c->round == 2 || c->round == 3)) {
       a.add(channel(c->round, c->round == 2 ? out : back), kT0);
       continue;
     }

@@ -139,9 +139,9 @@ TEST(ClockOptions, TheDeadlineClockContinuesWithoutALostAgentTheOthersAbort) {
   EXPECT_FALSE(strict.continue_on_fault());
   // Lockstep and paced clocks continue by waiting for the lost agent to rejoin.
   ClockOptions paced;
-  EXPECT_EQ(parse(paced, {"--real-time-factor", "2", "--on-fault", "continue",
-                          "--rejoin-timeout", "30"}),
-            "");
+  EXPECT_EQ(
+      parse(paced, {"--real-time-factor", "2", "--on-fault", "continue", "--rejoin-timeout", "30"}),
+      "");
   EXPECT_TRUE(paced.continue_on_fault());
   EXPECT_EQ(paced.orchestrator_args(),
             (std::vector<std::string>{"--discovery-timeout", "30", "--round-timeout", "10",

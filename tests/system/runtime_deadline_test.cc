@@ -244,7 +244,7 @@ TEST(RuntimeDeadline, ARunThatFailsPartWayKeepsWhatItMissedForTheSimulator) {
   const fs::path out = dir.path() / "run";
   Child run({kBin + "/otaform", "run", kScenarios + "/runtime_inject.json", "--out", out.string(),
              "--domain", std::to_string(kDomain), "--no-plots", "--clock", "deadline",
-             "--real-time-factor", "4", "--discovery-timeout", "30"},
+             "--real-time-factor", "4", "--on-fault", "abort", "--discovery-timeout", "30"},
             dir.path() / "run.log");
   ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, run)) << run.output();
   pid_t agent = -1, channel = -1;

@@ -4,7 +4,10 @@
 /// that was never interrupted (`otaform sim`); a deadline run goes on without the killed agent,
 /// takes the new process back at a later round with the state it came back with (a join and a
 /// restore in DIR/scenario.json), and the simulator replays every agent from that round on and
-/// the survivors throughout. A rejoin that nothing needs is refused. Domains 210..213.
+/// the survivors throughout. A paced run waits for a killed channel service too, and its
+/// successor takes over at the first round not reported, the injected command the lost one had
+/// accepted included: the run is exactly the simulation of DIR/scenario.json. A rejoin that
+/// nothing needs is refused. Domains 210..213.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -54,16 +57,20 @@ void kill_agent(int domain, int id) {
   ASSERT_EQ(::kill(victim, SIGKILL), 0);
 }
 
-/// `otaform host --roles agents=I --rejoin` into the deployment `run_out` (its deployment.json
+/// `otaform host --roles ROLES --rejoin` into the deployment `run_out` (its deployment.json
 /// names the deployment id) on `domain`.
-std::unique_ptr<Child> rejoin(const fs::path& run_out, const fs::path& out, int domain, int id) {
+std::unique_ptr<Child> rejoin_as(const fs::path& run_out, const fs::path& out, int domain,
+                                 const std::string& roles) {
   const std::string deployment = read_json(run_out / "deployment.json").at("deployment_id");
   return std::make_unique<Child>(
-      std::vector<std::string>{kBin + "/otaform", "host", kScenario, "--roles",
-                               "agents=" + std::to_string(id), "--rejoin", "--domain",
-                               std::to_string(domain), "--transport", "shm", "--deployment-id",
-                               deployment, "--out", out.string(), "--no-plots"},
+      std::vector<std::string>{kBin + "/otaform", "host", kScenario, "--roles", roles, "--rejoin",
+                               "--domain", std::to_string(domain), "--transport", "shm",
+                               "--deployment-id", deployment, "--out", out.string(), "--no-plots"},
       out.string() + ".log");
+}
+
+std::unique_ptr<Child> rejoin(const fs::path& run_out, const fs::path& out, int domain, int id) {
+  return rejoin_as(run_out, out, domain, "agents=" + std::to_string(id));
 }
 
 /// agents.csv rows of `dir` (header first), only agent `id`'s from round `from` on, else all
@@ -81,9 +88,9 @@ std::string agent_rows(const fs::path& dir, int id, bool only, int from = 0) {
 }
 
 std::string simulate(const fs::path& scenario, const fs::path& out) {
-  EXPECT_EQ(run_to_completion({kBin + "/otaform", "sim", scenario.string(), "--out", out.string(),
-                               "--no-plots"},
-                              out.string() + ".log", milliseconds(60000)),
+  EXPECT_EQ(run_to_completion(
+                {kBin + "/otaform", "sim", scenario.string(), "--out", out.string(), "--no-plots"},
+                out.string() + ".log", milliseconds(60000)),
             0)
       << read_text(out.string() + ".log");
   return out.string();
@@ -171,6 +178,57 @@ TEST(RuntimeRejoin, ADeadlineRunTakesAKilledAgentBackWithTheStateItRejoinedWith)
   EXPECT_GT(agent_rows(out, 2, true, returned).size(), 200u);
 }
 
+TEST(RuntimeRejoin, APacedRunWaitsForAKilledChannelServiceAndWithItsSuccessorIsUninterrupted) {
+  constexpr int kDomain = 213;
+  TempDir dir("rejoin_channel");
+  const fs::path out = dir.path() / "run";
+  Child run({kBin + "/otaform", "run", kScenario, "--out", out.string(), "--domain",
+             std::to_string(kDomain), "--no-plots", "--real-time-factor", "2", "--on-fault",
+             "continue", "--agent-lease", "1", "--discovery-timeout", "30"},
+            dir.path() / "run.log");
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, run)) << run.output();
+  // An injected command the lost channel service accepted goes on in its successor.
+  ASSERT_EQ(run_to_completion({kBin + "/otaform", "inject", "--deployment", out.string(),
+                               "--timeout", "20", R"({"coefficients": {"kind": "rayleigh"}})"},
+                              dir.path() / "inject.log", milliseconds(30000)),
+            0)
+      << read_text(dir.path() / "inject.log");
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 60, run)) << run.output();
+  pid_t channel = -1;
+  for (const ProcInfo& p : list_processes()) {
+    if (has_domain(p, kDomain) && !p.argv.empty() &&
+        p.argv[0].find("otaform-channel") != std::string::npos) {
+      channel = p.pid;
+    }
+  }
+  ASSERT_GT(channel, 0) << run.output();
+  ASSERT_EQ(::kill(channel, SIGKILL), 0);
+  std::this_thread::sleep_for(milliseconds(1500));  // the run waits: no channel, no round
+  const auto rows = read_csv(out / "default" / "rounds.csv").size();
+  std::this_thread::sleep_for(milliseconds(500));
+  EXPECT_EQ(read_csv(out / "default" / "rounds.csv").size(), rows) << run.output();
+  auto back = rejoin_as(out, dir.path() / "rejoin", kDomain, "channel");
+  ASSERT_EQ(run.wait(milliseconds(90000)), 0) << run.output();
+  EXPECT_EQ(back->wait(milliseconds(30000)), 0) << back->output();
+
+  const json r = read_json(out / "summary.json").at("runs").at(0);
+  EXPECT_EQ(r.at("rounds"), 200);
+  ASSERT_TRUE(r.contains("restarts")) << r.dump();
+  ASSERT_EQ(r.at("restarts").size(), 1u);
+  EXPECT_EQ(r.at("restarts").at(0).at("process"), "channel");
+  EXPECT_GE(r.at("restarts").at(0).at("round").get<int>(), 60);
+  ASSERT_EQ(r.at("injections").size(), 1u) << r.dump();
+  // DIR/scenario.json is the scenario with the injection, nothing else; the run is exactly its
+  // simulation, the rounds after the restart included.
+  const json timeline = read_json(out / "scenario.json").at("base").at("channel").at("timeline");
+  ASSERT_EQ(timeline.size(), 1u) << timeline.dump();
+  EXPECT_EQ(timeline.at(0).at("coefficients").at("kind"), "rayleigh");
+  const fs::path sim = simulate(out / "scenario.json", dir.path() / "sim");
+  expect_same_agents(out, sim, {"default"});
+  EXPECT_EQ(read_rounds_without_latency(sim / "default" / "rounds.csv"),
+            read_rounds_without_latency(out / "default" / "rounds.csv"));
+}
+
 TEST(RuntimeRejoin, ARejoinThatNothingNeedsIsRefused) {
   constexpr int kDomain = 212;
   TempDir dir("rejoin_refused");
@@ -189,6 +247,13 @@ TEST(RuntimeRejoin, ARejoinThatNothingNeedsIsRefused) {
                 .find("the orchestrator refused the rejoin: agent 0 is in the run"),
             std::string::npos)
       << stray->output();
+  // So is a second channel service while the first reports every round.
+  auto channel = rejoin_as(out, dir.path() / "stray_channel", kDomain, "channel");
+  EXPECT_NE(channel->wait(milliseconds(40000)), 0) << channel->output();
+  EXPECT_NE(read_text(dir.path() / "stray_channel" / "logs" / "channel.rejoin.log")
+                .find("the orchestrator refused the rejoin: the channel service reported"),
+            std::string::npos)
+      << channel->output();
   ASSERT_EQ(run.wait(milliseconds(60000)), 0) << run.output();
   const json r = read_json(out / "summary.json").at("runs").at(0);
   EXPECT_FALSE(r.contains("departures")) << r.dump();
