@@ -14,13 +14,14 @@ build_dir="${OTAFORM_BUILD_DIR:-$root/build}"
 build_type="${OTAFORM_BUILD_TYPE:-Release}"
 
 # Every Debian package the build, the tests and the plots use (clang, libclang-rt-14-dev and
-# llvm: the libFuzzer build of tools/fuzz.sh, run by tools/test.sh).
+# llvm: the libFuzzer build of tools/fuzz.sh, run by tools/test.sh; iproute2 and iptables: the
+# multi-host tests' network namespaces and their packet loss and partitions).
 packages=(
   build-essential cmake pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libvalijson-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox procps iproute2 openssl
+  gnuplot-nox procps iproute2 iptables openssl
   clang libclang-rt-14-dev llvm
 )
 

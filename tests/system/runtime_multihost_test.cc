@@ -10,7 +10,10 @@
 /// the orchestrator's host writes metrics; unicast discovery (--peers) across routed subnets,
 /// which multicast does not cross (without --peers the orchestrator refuses); a host without the
 /// orchestrator failing when the orchestrator aborts the run; bad role specs refused before
-/// anything starts.
+/// anything starts. Network faults (iptables inside a host's namespace): 20 % packet loss on one
+/// host's link leaves a lockstep run exact (reliable QoS repairs it) and makes a deadline run
+/// miss slots that the simulator replays; a partition that cuts one host's agents off for a few
+/// seconds takes them out of a deadline run (--on-fault continue) and, once it heals, back in.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -19,7 +22,9 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -393,6 +398,196 @@ TEST(RuntimeMultihost, LanRunMatchesSimOverTheVeths) {
   }
   std::cout << "[ multihost ] 3 hosts: " << seconds << " s; agent hosts sent " << tx
             << " B and received " << rx << " B over their veths\n";
+}
+
+// --- network faults ------------------------------------------------------------------------
+
+/// `iptables ARGS` inside the host's namespace.
+bool iptables(Hosts& net, const std::string& host, std::vector<std::string> args,
+              const fs::path& log) {
+  args.insert(args.begin(), "iptables");
+  return run_to_completion(net.exec(host, args), log, milliseconds(10000)) == 0;
+}
+
+/// Packets the DROP rules of the host's INPUT and OUTPUT chains have dropped.
+std::uint64_t dropped(Hosts& net, const std::string& host, const fs::path& log) {
+  std::uint64_t packets = 0;
+  for (const char* chain : {"INPUT", "OUTPUT"}) {
+    if (!iptables(net, host, {"-L", chain, "-v", "-x", "-n"}, log)) return 0;
+    std::istringstream listing(read_text(log));
+    for (std::string line; std::getline(listing, line);) {
+      std::istringstream cells(line);
+      std::string count, bytes, target;
+      if (cells >> count >> bytes >> target && target == "DROP") packets += std::stoull(count);
+    }
+  }
+  return packets;
+}
+
+/// 20 % of the packets in and out of host `host`'s eth0 dropped (iptables statistic).
+void lose_a_fifth(Hosts& net, const std::string& host, const fs::path& log) {
+  for (const char* chain : {"INPUT", "OUTPUT"}) {
+    ASSERT_TRUE(iptables(net, host,
+                         {"-A", chain, chain == std::string("INPUT") ? "-i" : "-o", "eth0", "-m",
+                          "statistic", "--mode", "random", "--probability", "0.2", "-j", "DROP"},
+                         log))
+        << read_text(log);
+  }
+}
+
+TEST(RuntimeMultihost, APacketLossOfAFifthLeavesALockstepRunExact) {
+  SKIP_WITHOUT_NETNS_PRIVILEGE();
+  constexpr int kDomain = 166;
+  TempDir dir("multihost_loss");
+  Hosts net("loss", dir.path());
+  ASSERT_NO_FATAL_FAILURE(build_lan(net));
+  ASSERT_NO_FATAL_FAILURE(run_sim(dir.path() / "sim"));
+  ASSERT_NO_FATAL_FAILURE(lose_a_fifth(net, "a", dir.path() / "iptables.log"));
+  auto o = start_host(net, "o", kDomain, "orchestrator,channel", dir.path() / "o",
+                      {"--discovery-timeout", "30"});
+  auto a = start_host(net, "a", kDomain, "agents=0-1", dir.path() / "a");
+  auto b = start_host(net, "b", kDomain, "agents=2-3", dir.path() / "b");
+  ASSERT_EQ(o->wait(milliseconds(90000)), 0) << o->output();
+  EXPECT_EQ(a->wait(milliseconds(20000)), 0) << a->output();
+  EXPECT_EQ(b->wait(milliseconds(20000)), 0) << b->output();
+  EXPECT_TRUE(leftovers(kDomain, milliseconds(2000)).empty());
+  // Packets were lost, and the reliable topics repaired every one: exactly the simulation.
+  const std::uint64_t lost = dropped(net, "a", dir.path() / "iptables.log");
+  EXPECT_GT(lost, 20u);
+  expect_same_agents(dir.path() / "sim", dir.path() / "o", kSlugs);
+  std::cout << "[ multihost ] 20 % loss on host a: " << lost << " packets dropped, run exact\n";
+}
+
+TEST(RuntimeMultihost, APacketLossOfAFifthMakesADeadlineRunMissSlotsThatTheSimulatorReplays) {
+  SKIP_WITHOUT_NETNS_PRIVILEGE();
+  constexpr int kDomain = 167;
+  TempDir dir("multihost_loss_deadline");
+  Hosts net("lossd", dir.path());
+  ASSERT_NO_FATAL_FAILURE(build_lan(net));
+  ASSERT_NO_FATAL_FAILURE(lose_a_fifth(net, "a", dir.path() / "iptables.log"));
+  // Every host runs the deadline clock's fault policy: a lost sample is a late one, not a fault.
+  auto o = start_host(net, "o", kDomain, "orchestrator,channel", dir.path() / "o",
+                      {"--discovery-timeout", "30", "--clock", "deadline"});
+  auto a = start_host(net, "a", kDomain, "agents=0-1", dir.path() / "a", {"--clock", "deadline"});
+  auto b = start_host(net, "b", kDomain, "agents=2-3", dir.path() / "b", {"--clock", "deadline"});
+  ASSERT_EQ(o->wait(milliseconds(90000)), 0) << o->output();
+  EXPECT_EQ(a->wait(milliseconds(20000)), 0) << a->output();
+  EXPECT_EQ(b->wait(milliseconds(20000)), 0) << b->output();
+  EXPECT_TRUE(leftovers(kDomain, milliseconds(2000)).empty());
+  const auto summary = read_json(dir.path() / "o" / "summary.json");
+  int missed = 0, missed_by_a = 0;
+  for (const auto& run : summary["runs"]) {
+    missed += run["late_broadcasts"].get<int>() + run["held_references"].get<int>();
+    if (!run.contains("agents")) continue;
+    for (int i : {0, 1}) {
+      missed_by_a +=
+          run["agents"][i].value("slots_missed", 0) + run["agents"][i].value("references_held", 0);
+    }
+  }
+  // A lost sample is repaired after a heartbeat (50 ms), when the 50 ms slot has closed: of the
+  // 80 samples host a sends and receives per run, losing none has a probability of ~1e-8.
+  EXPECT_GT(missed_by_a, 0) << summary.dump();
+  EXPECT_GE(missed, missed_by_a);
+  const fs::path sim = dir.path() / "sim";
+  ASSERT_EQ(
+      run_to_completion({kBin + "/otaform", "sim", (dir.path() / "o" / "scenario.json").string(),
+                         "--out", sim.string(), "--no-plots"},
+                        sim.string() + ".log", milliseconds(30000)),
+      0)
+      << read_text(sim.string() + ".log");
+  expect_same_agents(sim, dir.path() / "o", kSlugs);
+  std::cout << "[ multihost ] 20 % loss on host a, deadline clock: " << missed
+            << " slots missed or references held, replayed exactly\n";
+}
+
+TEST(RuntimeMultihost, APartitionTakesAHostsAgentsOutOfADeadlineRunAndTheHealBringsThemBack) {
+  SKIP_WITHOUT_NETNS_PRIVILEGE();
+  constexpr int kDomain = 168;
+  const std::string scenario = std::string(RUNTIME_SCENARIO_DIR) + "/runtime_rejoin.json";
+  TempDir dir("multihost_partition");
+  Hosts net("part", dir.path());
+  ASSERT_NO_FATAL_FAILURE(build_lan(net));
+  const std::vector<std::string> deadline = {"--clock", "deadline",      "--real-time-factor",
+                                             "2",       "--agent-lease", "1"};
+  const auto host = [&](const std::string& name, const std::string& roles,
+                        std::vector<std::string> extra) {
+    std::vector<std::string> command = {kBin + "/otaform",
+                                        "host",
+                                        scenario,
+                                        "--roles",
+                                        roles,
+                                        "--domain",
+                                        std::to_string(kDomain),
+                                        "--transport",
+                                        "udp",
+                                        "--out",
+                                        (dir.path() / name).string(),
+                                        "--no-plots"};
+    command.insert(command.end(), deadline.begin(), deadline.end());
+    command.insert(command.end(), extra.begin(), extra.end());
+    return std::make_unique<Child>(net.exec(name, command), (dir.path() / name).string() + ".log");
+  };
+  auto o = host("o", "orchestrator,channel", {"--discovery-timeout", "30"});
+  auto a = host("a", "agents=0-1", {});
+  auto b = host("b", "agents=2-3", {});
+  ASSERT_TRUE(wait_for_rows(dir.path() / "o" / "default" / "rounds.csv", 20, *o)) << o->output();
+  // Host b is cut off for 3 s (three agent leases), then the network heals.
+  const fs::path log = dir.path() / "iptables.log";
+  for (const char* chain : {"INPUT", "OUTPUT"}) {
+    ASSERT_TRUE(iptables(
+        net, "b", {"-A", chain, chain == std::string("INPUT") ? "-i" : "-o", "eth0", "-j", "DROP"},
+        log))
+        << read_text(log);
+  }
+  std::this_thread::sleep_for(milliseconds(3000));
+  for (const char* chain : {"INPUT", "OUTPUT"}) {
+    ASSERT_TRUE(iptables(net, "b", {"-F", chain}, log)) << read_text(log);
+  }
+  ASSERT_EQ(o->wait(milliseconds(90000)), 0) << o->output();
+  EXPECT_EQ(a->wait(milliseconds(20000)), 0) << a->output();
+  EXPECT_EQ(b->wait(milliseconds(20000)), 0) << b->output();
+  EXPECT_TRUE(leftovers(kDomain, milliseconds(2000)).empty());
+
+  const auto r = read_json(dir.path() / "o" / "summary.json")["runs"][0];
+  EXPECT_EQ(r["rounds"], 200);
+  std::map<int, int> left, back;
+  for (const auto& d : r.value("departures", nlohmann::json::array()))
+    left[d["agent"]] = d["round"];
+  for (const auto& d : r.value("returns", nlohmann::json::array())) back[d["agent"]] = d["round"];
+  EXPECT_EQ(left.size(), 2u) << r.dump();
+  EXPECT_EQ(back.size(), 2u) << r.dump();
+  for (int i : {2, 3}) {
+    ASSERT_TRUE(left.count(i) && back.count(i)) << "agent " << i << ": " << r.dump();
+    EXPECT_GT(back[i], left[i]);
+    EXPECT_LT(back[i], 200);
+  }
+  // The simulator replays DIR/scenario.json: the agents of host a throughout, those of host b
+  // from their return on; nothing written before the partition was lost.
+  const fs::path sim = dir.path() / "sim";
+  ASSERT_EQ(
+      run_to_completion({kBin + "/otaform", "sim", (dir.path() / "o" / "scenario.json").string(),
+                         "--out", sim.string(), "--no-plots"},
+                        sim.string() + ".log", milliseconds(30000)),
+      0)
+      << read_text(sim.string() + ".log");
+  const auto rows = [](const fs::path& out, const std::function<bool(int, int)>& keep) {
+    std::string kept;
+    for (const std::string& line : text_lines(read_text(out / "default" / "agents.csv"))) {
+      const auto cells = csv_cells(line);
+      if (cells.size() < 3 || cells[0] == "k" || keep(std::stoi(cells[0]), std::stoi(cells[2]))) {
+        kept += line + "\n";
+      }
+    }
+    return kept;
+  };
+  const auto host_a = [](int, int i) { return i < 2; };
+  const auto returned = [&](int k, int i) { return i >= 2 && k >= back[i]; };
+  EXPECT_EQ(rows(sim, host_a), rows(dir.path() / "o", host_a));
+  EXPECT_EQ(rows(sim, returned), rows(dir.path() / "o", returned));
+  EXPECT_EQ(text_lines(read_text(dir.path() / "o" / "default" / "agents.csv")).size(),
+            201u * 4 + 1);
+  std::cout << "[ multihost ] host b cut off for 3 s: agents 2, 3 left at rounds " << left[2]
+            << ", " << left[3] << " and came back at " << back[2] << ", " << back[3] << "\n";
 }
 
 // --- routed subnets, unicast discovery ------------------------------------------------------
