@@ -7,7 +7,8 @@
 /// the survivors throughout. A paced run waits for a killed channel service too, and its
 /// successor takes over at the first round not reported, the injected command the lost one had
 /// accepted included: the run is exactly the simulation of DIR/scenario.json. A rejoin that
-/// nothing needs is refused. Domains 210..213.
+/// nothing needs is refused. A deadline run goes on without its channel service (every agent
+/// holds) and the simulator replays it with the successor's rounds. Domains 210..214.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -57,6 +58,36 @@ void kill_agent(int domain, int id) {
   ASSERT_EQ(::kill(victim, SIGKILL), 0);
 }
 
+/// `otaform run` of kScenario into `out` on `domain` with the clock options `clock`; its
+/// output in OUT/../run.log.
+std::unique_ptr<Child> start_run(const fs::path& out, int domain, std::vector<std::string> clock) {
+  std::vector<std::string> args = {kBin + "/otaform",
+                                   "run",
+                                   kScenario,
+                                   "--out",
+                                   out.string(),
+                                   "--domain",
+                                   std::to_string(domain),
+                                   "--no-plots",
+                                   "--discovery-timeout",
+                                   "30"};
+  args.insert(args.end(), clock.begin(), clock.end());
+  return std::make_unique<Child>(args, out.parent_path() / "run.log");
+}
+
+/// SIGKILL of the channel service of the deployment on `domain`.
+void kill_channel(int domain) {
+  pid_t victim = -1;
+  for (const ProcInfo& p : list_processes()) {
+    if (has_domain(p, domain) && !p.argv.empty() &&
+        p.argv[0].find("otaform-channel") != std::string::npos) {
+      victim = p.pid;
+    }
+  }
+  ASSERT_GT(victim, 0);
+  ASSERT_EQ(::kill(victim, SIGKILL), 0);
+}
+
 /// `otaform host --roles ROLES --rejoin` into the deployment `run_out` (its deployment.json
 /// names the deployment id) on `domain`.
 std::unique_ptr<Child> rejoin_as(const fs::path& run_out, const fs::path& out, int domain,
@@ -100,20 +131,18 @@ TEST(RuntimeRejoin, APacedRunWaitsForAKilledAgentAndWithItsRejoinIsTheUninterrup
   constexpr int kDomain = 210;
   TempDir dir("rejoin_paced");
   const fs::path out = dir.path() / "run";
-  Child run({kBin + "/otaform", "run", kScenario, "--out", out.string(), "--domain",
-             std::to_string(kDomain), "--no-plots", "--real-time-factor", "2", "--on-fault",
-             "continue", "--agent-lease", "1", "--discovery-timeout", "30"},
-            dir.path() / "run.log");
-  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, run)) << run.output();
+  auto run = start_run(out, kDomain,
+                       {"--real-time-factor", "2", "--on-fault", "continue", "--agent-lease", "1"});
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, *run)) << run->output();
   kill_agent(kDomain, 1);
   // The run stops at the lost agent's round: no instant comes for a while.
   std::this_thread::sleep_for(milliseconds(1500));
   const auto rows = read_csv(out / "default" / "rounds.csv").size();
   std::this_thread::sleep_for(milliseconds(500));
-  EXPECT_EQ(read_csv(out / "default" / "rounds.csv").size(), rows) << run.output();
-  EXPECT_TRUE(run.running()) << run.output();
+  EXPECT_EQ(read_csv(out / "default" / "rounds.csv").size(), rows) << run->output();
+  EXPECT_TRUE(run->running()) << run->output();
   auto back = rejoin(out, dir.path() / "rejoin", kDomain, 1);
-  ASSERT_EQ(run.wait(milliseconds(90000)), 0) << run.output();
+  ASSERT_EQ(run->wait(milliseconds(90000)), 0) << run->output();
   EXPECT_EQ(back->wait(milliseconds(30000)), 0) << back->output();
 
   const json r = read_json(out / "summary.json").at("runs").at(0);
@@ -137,16 +166,14 @@ TEST(RuntimeRejoin, ADeadlineRunTakesAKilledAgentBackWithTheStateItRejoinedWith)
   constexpr int kDomain = 211;
   TempDir dir("rejoin_deadline");
   const fs::path out = dir.path() / "run";
-  Child run({kBin + "/otaform", "run", kScenario, "--out", out.string(), "--domain",
-             std::to_string(kDomain), "--no-plots", "--clock", "deadline", "--real-time-factor",
-             "1", "--agent-lease", "1", "--discovery-timeout", "30"},
-            dir.path() / "run.log");
-  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, run)) << run.output();
+  auto run = start_run(out, kDomain,
+                       {"--clock", "deadline", "--real-time-factor", "1", "--agent-lease", "1"});
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, *run)) << run->output();
   kill_agent(kDomain, 2);
   // The run goes on without it; once the channel has taken it out, a new process takes its place.
-  ASSERT_TRUE(wait_until_text(run, "agent 2 left the run", milliseconds(15000))) << run.output();
+  ASSERT_TRUE(wait_until_text(*run, "agent 2 left the run", milliseconds(15000))) << run->output();
   auto back = rejoin(out, dir.path() / "rejoin", kDomain, 2);
-  ASSERT_EQ(run.wait(milliseconds(90000)), 0) << run.output();
+  ASSERT_EQ(run->wait(milliseconds(90000)), 0) << run->output();
   EXPECT_EQ(back->wait(milliseconds(30000)), 0) << back->output();
 
   const json r = read_json(out / "summary.json").at("runs").at(0);
@@ -182,33 +209,23 @@ TEST(RuntimeRejoin, APacedRunWaitsForAKilledChannelServiceAndWithItsSuccessorIsU
   constexpr int kDomain = 213;
   TempDir dir("rejoin_channel");
   const fs::path out = dir.path() / "run";
-  Child run({kBin + "/otaform", "run", kScenario, "--out", out.string(), "--domain",
-             std::to_string(kDomain), "--no-plots", "--real-time-factor", "2", "--on-fault",
-             "continue", "--agent-lease", "1", "--discovery-timeout", "30"},
-            dir.path() / "run.log");
-  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, run)) << run.output();
+  auto run = start_run(out, kDomain,
+                       {"--real-time-factor", "2", "--on-fault", "continue", "--agent-lease", "1"});
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, *run)) << run->output();
   // An injected command the lost channel service accepted goes on in its successor.
   ASSERT_EQ(run_to_completion({kBin + "/otaform", "inject", "--deployment", out.string(),
                                "--timeout", "20", R"({"coefficients": {"kind": "rayleigh"}})"},
                               dir.path() / "inject.log", milliseconds(30000)),
             0)
       << read_text(dir.path() / "inject.log");
-  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 60, run)) << run.output();
-  pid_t channel = -1;
-  for (const ProcInfo& p : list_processes()) {
-    if (has_domain(p, kDomain) && !p.argv.empty() &&
-        p.argv[0].find("otaform-channel") != std::string::npos) {
-      channel = p.pid;
-    }
-  }
-  ASSERT_GT(channel, 0) << run.output();
-  ASSERT_EQ(::kill(channel, SIGKILL), 0);
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 60, *run)) << run->output();
+  ASSERT_NO_FATAL_FAILURE(kill_channel(kDomain)) << run->output();
   std::this_thread::sleep_for(milliseconds(1500));  // the run waits: no channel, no round
   const auto rows = read_csv(out / "default" / "rounds.csv").size();
   std::this_thread::sleep_for(milliseconds(500));
-  EXPECT_EQ(read_csv(out / "default" / "rounds.csv").size(), rows) << run.output();
+  EXPECT_EQ(read_csv(out / "default" / "rounds.csv").size(), rows) << run->output();
   auto back = rejoin_as(out, dir.path() / "rejoin", kDomain, "channel");
-  ASSERT_EQ(run.wait(milliseconds(90000)), 0) << run.output();
+  ASSERT_EQ(run->wait(milliseconds(90000)), 0) << run->output();
   EXPECT_EQ(back->wait(milliseconds(30000)), 0) << back->output();
 
   const json r = read_json(out / "summary.json").at("runs").at(0);
@@ -229,20 +246,43 @@ TEST(RuntimeRejoin, APacedRunWaitsForAKilledChannelServiceAndWithItsSuccessorIsU
             read_rounds_without_latency(out / "default" / "rounds.csv"));
 }
 
+TEST(RuntimeRejoin, ADeadlineRunGoesOnWithoutItsChannelServiceAndItsSuccessorIsReplayed) {
+  constexpr int kDomain = 214;
+  TempDir dir("rejoin_channel_deadline");
+  const fs::path out = dir.path() / "run";
+  auto run = start_run(out, kDomain,
+                       {"--clock", "deadline", "--real-time-factor", "2", "--agent-lease", "1"});
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 40, *run)) << run->output();
+  ASSERT_NO_FATAL_FAILURE(kill_channel(kDomain)) << run->output();
+  std::this_thread::sleep_for(milliseconds(1500));  // the ticks go on, the agents hold
+  auto back = rejoin_as(out, dir.path() / "rejoin", kDomain, "channel");
+  ASSERT_EQ(run->wait(milliseconds(90000)), 0) << run->output();
+  EXPECT_EQ(back->wait(milliseconds(30000)), 0) << back->output();
+
+  const json r = read_json(out / "summary.json").at("runs").at(0);
+  EXPECT_EQ(r.at("rounds"), 200);
+  ASSERT_EQ(r.at("restarts").size(), 1u) << r.dump();
+  EXPECT_EQ(r.at("restarts").at(0).at("process"), "channel");
+  // While no channel ran, every agent held: at least the ~15 rounds of the 1.5 s.
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_GE(r.at("agents").at(i).at("references_held").get<int>(), 10) << r.dump();
+  }
+  EXPECT_FALSE(r.contains("departures")) << r.dump();  // the agents were not lost
+  const fs::path sim = simulate(out / "scenario.json", dir.path() / "sim");
+  expect_same_agents(out, sim, {"default"});
+}
+
 TEST(RuntimeRejoin, ARejoinThatNothingNeedsIsRefused) {
   constexpr int kDomain = 212;
   TempDir dir("rejoin_refused");
   const fs::path out = dir.path() / "run";
-  Child run({kBin + "/otaform", "run", kScenario, "--out", out.string(), "--domain",
-             std::to_string(kDomain), "--no-plots", "--clock", "deadline", "--real-time-factor",
-             "1", "--discovery-timeout", "30"},
-            dir.path() / "run.log");
-  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, run)) << run.output();
+  auto run = start_run(out, kDomain, {"--clock", "deadline", "--real-time-factor", "1"});
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, *run)) << run->output();
   // Agent 0 is in the run: a second process for it is refused and the run is untouched.
   auto stray = rejoin(out, dir.path() / "stray", kDomain, 0);
   EXPECT_NE(stray->wait(milliseconds(40000)), 0) << stray->output();
-  EXPECT_TRUE(wait_until_text(run, "refused the rejoin of agent-0", milliseconds(5000)))
-      << run.output();
+  EXPECT_TRUE(wait_until_text(*run, "refused the rejoin of agent-0", milliseconds(5000)))
+      << run->output();
   EXPECT_NE(read_text(dir.path() / "stray" / "logs" / "agent-0.rejoin.log")
                 .find("the orchestrator refused the rejoin: agent 0 is in the run"),
             std::string::npos)
@@ -254,7 +294,7 @@ TEST(RuntimeRejoin, ARejoinThatNothingNeedsIsRefused) {
                 .find("the orchestrator refused the rejoin: the channel service reported"),
             std::string::npos)
       << channel->output();
-  ASSERT_EQ(run.wait(milliseconds(60000)), 0) << run.output();
+  ASSERT_EQ(run->wait(milliseconds(60000)), 0) << run->output();
   const json r = read_json(out / "summary.json").at("runs").at(0);
   EXPECT_FALSE(r.contains("departures")) << r.dump();
   EXPECT_FALSE(r.contains("returns")) << r.dump();
