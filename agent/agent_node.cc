@@ -307,14 +307,18 @@ void AgentNode::step(std::uint32_t round, double t, double t_next, const core::A
   const double flow_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   next_round_ = round + 1;
+  // The report carries the reference held over the flow, and the state the next round starts
+  // from: a timeline restore of that round sets it first.
+  const core::Vec2 held_over = agent_->reference();
   apply_timeline_restore(round + 1);
   // The broadcast first: it is on the round's critical path, the report is not.
   broadcast(round + 1);
   report(round + 1, t_next, core::step_count(t, t_next, scenario_.runs[*run_].integrator.dt),
-         flow_us, a == nullptr);
+         flow_us, a == nullptr, &held_over);
 }
 
-void AgentNode::report(std::uint32_t round, double t, int steps, double flow_us, bool held) {
+void AgentNode::report(std::uint32_t round, double t, int steps, double flow_us, bool held,
+                       const core::Vec2* held_over) {
   idl::AgentReportMsg m;
   m.agent = id_;
   m.run = *run_;
@@ -322,7 +326,7 @@ void AgentNode::report(std::uint32_t round, double t, int steps, double flow_us,
   m.t = t;
   m.position = agent_->position();
   m.heading = agent_->heading();
-  m.reference = agent_->reference();
+  m.reference = held_over != nullptr ? *held_over : agent_->reference();
   m.steps = static_cast<std::uint32_t>(steps);
   m.flow_us = flow_us;
   m.rejected = static_cast<std::uint32_t>(rejected_);

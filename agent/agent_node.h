@@ -65,7 +65,10 @@ class AgentNode {
   void step(std::uint32_t round, double t, double t_next, const core::Aggregate* aggregate);
   void broadcast(std::uint32_t round);
   /// End-of-interval report of instant `round` at time t.
-  void report(std::uint32_t round, double t, int steps, double flow_us, bool held = false);
+  /// held_over: the reference held over the flow, when the agent's reference has changed since
+  /// (a timeline restore at `round`); else its reference.
+  void report(std::uint32_t round, double t, int steps, double flow_us, bool held = false,
+              const core::Vec2* held_over = nullptr);
   bool expected(std::uint32_t run, std::uint32_t round, const char* what) const;
   /// Valid (idl/validate.h) and of the awaited round; logs and counts what it drops.
   template <class Msg>

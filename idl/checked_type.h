@@ -8,6 +8,11 @@
 /// listeners, on its threads) and, for keyed topics without a key hash, when the sample arrives:
 /// one malformed sample from anyone on the domain would end the process (std::terminate). Here
 /// such a sample does not deserialize (false), and Fast DDS drops it.
+///
+/// Nor does a sample beyond its IDL bounds: Fast CDR reads a bounded sequence of any length
+/// (`sequence<double, 8>` with 9 values deserializes), so after a successful deserialize the
+/// sample must pass within_bounds(), found by argument-dependent lookup in the wire types'
+/// namespace (idl/convert.h).
 
 #include <fastcdr/exceptions/Exception.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
@@ -19,7 +24,8 @@ class CheckedType final : public Generated {
  public:
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
     try {
-      return Generated::deserialize(payload, data);
+      return Generated::deserialize(payload, data) &&
+             within_bounds(*static_cast<const typename Generated::type*>(data));
     } catch (const eprosima::fastcdr::exception::Exception&) {
       return false;
     }

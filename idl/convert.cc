@@ -24,7 +24,7 @@ std::uint16_t to_id(int id) { return static_cast<std::uint16_t>(id); }
 
 std::vector<double> state_out(const core::State& x) { return {x.data(), x.data() + x.size()}; }
 
-/// At most core::kMaxStateDim values (the IDL bound; the deserializer's buffer holds no more).
+/// At most core::kMaxStateDim values: CheckedType drops a sample with more (wire::within_bounds).
 core::State state_in(const std::vector<double>& v) {
   const auto size = static_cast<Eigen::Index>(std::min<std::size_t>(v.size(), core::kMaxStateDim));
   core::State x(size);

@@ -14,6 +14,20 @@
 #include "otaform.h"
 #include "otaformPubSubTypes.h"
 
+namespace otaform::wire {
+
+/// The IDL bounds Fast CDR does not enforce (idl/checked_type.h): the state sequences hold at
+/// most core::kMaxStateDim values.
+template <class Wire>
+bool within_bounds(const Wire&) {
+  return true;
+}
+inline bool within_bounds(const Broadcast& b) { return b.state().size() <= core::kMaxStateDim; }
+inline bool within_bounds(const AgentReport& r) { return r.state().size() <= core::kMaxStateDim; }
+inline bool within_bounds(const AgentRestore& r) { return r.state().size() <= core::kMaxStateDim; }
+
+}  // namespace otaform::wire
+
 namespace otaform::idl {
 
 void to_wire(const TickMsg& msg, wire::Tick& out);

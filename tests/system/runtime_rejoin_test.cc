@@ -203,6 +203,15 @@ TEST(RuntimeRejoin, ADeadlineRunTakesAKilledAgentBackWithTheStateItRejoinedWith)
   EXPECT_EQ(agent_rows(sim, 2, false), agent_rows(out, 2, false));
   EXPECT_EQ(agent_rows(sim, 2, true, returned), agent_rows(out, 2, true, returned));
   EXPECT_GT(agent_rows(out, 2, true, returned).size(), 200u);
+  // So does a lockstep deployment of it: agent 2's process applies the restore, as the
+  // simulator does, at the start of its round.
+  const fs::path again = dir.path() / "again";
+  ASSERT_EQ(run_to_completion({kBin + "/otaform", "run", (out / "scenario.json").string(), "--out",
+                               again.string(), "--domain", std::to_string(kDomain), "--no-plots"},
+                              again.string() + ".log", milliseconds(60000)),
+            0)
+      << read_text(again.string() + ".log");
+  expect_same_agents(sim, again, {"default"});
 }
 
 TEST(RuntimeRejoin, APacedRunWaitsForAKilledChannelServiceAndWithItsSuccessorIsUninterrupted) {
