@@ -93,8 +93,15 @@ int AgentNode::run() {
     spdlog::info("agent {} rejoining on domain {}: waiting for the orchestrator's restore", id_,
                  node_->domain());
     const auto until = std::chrono::steady_clock::now() + kRestoreTimeout;
+    auto announced = std::chrono::steady_clock::now();
     while (rejoin_nonce_) {
       if (lifecycle_.stopping()) return lifecycle_.exit_code();
+      if (std::chrono::steady_clock::now() - announced >= std::chrono::seconds(1)) {
+        // Again, until answered: a Status or an answer can be lost to a participant that the
+        // other side has not fully discovered yet.
+        node_->publish_status("rejoining", nlohmann::json{{"nonce", *rejoin_nonce_}}.dump());
+        announced = std::chrono::steady_clock::now();
+      }
       if (std::chrono::steady_clock::now() >= until) {
         spdlog::error(
             "agent {}: no answer to the rejoin from an orchestrator of this deployment within {} "

@@ -102,9 +102,14 @@ int ChannelNode::run() {
     spdlog::info("channel rejoining on domain {}: waiting for the orchestrator's restore",
                  node_->domain());
     const auto until = Clock::now() + kRestoreTimeout;
+    auto announced = Clock::now();
     bool took_over = false;
     while (rejoin_nonce_) {
       if (lifecycle_.stopping()) return lifecycle_.exit_code();
+      if (Clock::now() - announced >= std::chrono::seconds(1)) {  // again, until answered
+        node_->publish_status("rejoining", nlohmann::json{{"nonce", *rejoin_nonce_}}.dump());
+        announced = Clock::now();
+      }
       if (Clock::now() >= until) {
         spdlog::error(
             "channel: no answer to the rejoin from an orchestrator of this deployment within {} "

@@ -12,6 +12,7 @@
 #include "analysis/finish_output.h"
 #include "analysis/scenario_record.h"
 #include "config/channel_command.h"
+#include "core/overloaded.h"
 #include "idl/topics.h"
 #include "idl/validate.h"
 #include "orchestrator/instant_assembler.h"
@@ -376,7 +377,17 @@ void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler&
     if (!detail.is_object() || !detail.contains("nonce") || !detail["nonce"].is_number_unsigned())
       continue;
     const auto nonce = detail["nonce"].get<std::uint32_t>();
-    if (!answered_rejoins_.insert({name, nonce}).second) continue;
+    if (auto it = answered_rejoins_.find({name, nonce}); it != answered_rejoins_.end()) {
+      if (Clock::now() - it->second.sent < std::chrono::seconds(1)) continue;
+      it->second.sent = Clock::now();
+      std::visit(
+          core::Overloaded{
+              [this](const idl::AgentRestoreMsg& m) { restore_writer_->write(m); },
+              [this](const idl::ChannelRestoreMsg& m) { channel_restore_writer_->write(m); }},
+          it->second.answer);
+      spdlog::info("{} still rejoining: its answer again", name);
+      continue;
+    }
     if (status.role == idl::kRoleChannel) {
       idl::ChannelRestoreMsg answer =
           channel_restore(run, assembler, last_channel_report, restarts);
@@ -389,6 +400,7 @@ void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler&
                      answer.reason);
       }
       if (!channel_restore_writer_->write(answer)) spdlog::error("the answer to its rejoin failed");
+      answered_rejoins_[{name, nonce}] = {answer, Clock::now()};
       continue;
     }
     if (status.role != idl::kRoleAgent) continue;
@@ -439,6 +451,7 @@ void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler&
       spdlog::warn("refused the rejoin of {} (pid {}): {}", name, status.pid, answer.reason);
     }
     if (!restore_writer_->write(answer)) spdlog::error("the answer to {}'s rejoin failed", name);
+    answered_rejoins_[{name, nonce}] = {answer, Clock::now()};
   }
 }
 
@@ -502,7 +515,8 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
     if (const auto due = clock.next_due()) wait = std::clamp(*due - Clock::now(), {}, wait);
     const auto event = inbox_.pop_for(wait);  // to the microsecond: a fast clock does not spin
     const auto now = Clock::now();
-    if (options_.continue_on_fault && now - last_rejoin_check >= std::chrono::milliseconds(100)) {
+    // Every rejoin gets an answer, a refusal under --on-fault abort included.
+    if (now - last_rejoin_check >= std::chrono::milliseconds(100)) {
       last_rejoin_check = now;
       answer_rejoins(index, assembler, last, last_channel_report, restarts);
     }

@@ -137,7 +137,14 @@ class OrchestratorNode {
   idl::Writer<idl::ControlMsg>* control_writer_ = nullptr;
   idl::Writer<idl::AgentRestoreMsg>* restore_writer_ = nullptr;
   idl::Writer<idl::ChannelRestoreMsg>* channel_restore_writer_ = nullptr;
-  std::set<std::pair<std::string, std::uint32_t>> answered_rejoins_;  ///< (name, nonce)
+  /// The answers to rejoins by (name, nonce), and when each was last sent: sent again while the
+  /// process still says "rejoining" a second later (an answer to a participant not yet fully
+  /// discovered can be lost).
+  struct SentAnswer {
+    std::variant<idl::AgentRestoreMsg, idl::ChannelRestoreMsg> answer;
+    Clock::time_point sent;
+  };
+  std::map<std::pair<std::string, std::uint32_t>, SentAnswer> answered_rejoins_;
 };
 
 }  // namespace otaform::orchestrator

@@ -59,7 +59,9 @@ void kill_agent(int domain, int id) {
 }
 
 /// `otaform run` of kScenario into `out` on `domain` with the clock options `clock`; its
-/// output in OUT/../run.log.
+/// output in OUT/../run.log. Over udp_loopback: a process started in place of a lost one on the
+/// same machine may take the lost one's participant id, and with it its shared-memory port,
+/// which the others still hold mapped (docs/limits.md).
 std::unique_ptr<Child> start_run(const fs::path& out, int domain, std::vector<std::string> clock) {
   std::vector<std::string> args = {kBin + "/otaform",
                                    "run",
@@ -70,7 +72,9 @@ std::unique_ptr<Child> start_run(const fs::path& out, int domain, std::vector<st
                                    std::to_string(domain),
                                    "--no-plots",
                                    "--discovery-timeout",
-                                   "30"};
+                                   "30",
+                                   "--transport",
+                                   "udp_loopback"};
   args.insert(args.end(), clock.begin(), clock.end());
   return std::make_unique<Child>(args, out.parent_path() / "run.log");
 }
@@ -95,7 +99,7 @@ std::unique_ptr<Child> rejoin_as(const fs::path& run_out, const fs::path& out, i
   const std::string deployment = read_json(run_out / "deployment.json").at("deployment_id");
   return std::make_unique<Child>(
       std::vector<std::string>{kBin + "/otaform", "host", kScenario, "--roles", roles, "--rejoin",
-                               "--domain", std::to_string(domain), "--transport", "shm",
+                               "--domain", std::to_string(domain), "--transport", "udp_loopback",
                                "--deployment-id", deployment, "--out", out.string(), "--no-plots"},
       out.string() + ".log");
 }
@@ -265,7 +269,8 @@ TEST(RuntimeRejoin, ADeadlineRunGoesOnWithoutItsChannelServiceAndItsSuccessorIsR
   ASSERT_NO_FATAL_FAILURE(kill_channel(kDomain)) << run->output();
   std::this_thread::sleep_for(milliseconds(1500));  // the ticks go on, the agents hold
   auto back = rejoin_as(out, dir.path() / "rejoin", kDomain, "channel");
-  ASSERT_EQ(run->wait(milliseconds(90000)), 0) << run->output();
+  ASSERT_EQ(run->wait(milliseconds(90000)), 0)
+      << run->output() << read_text(dir.path() / "rejoin" / "logs" / "channel.rejoin.log");
   EXPECT_EQ(back->wait(milliseconds(30000)), 0) << back->output();
 
   const json r = read_json(out / "summary.json").at("runs").at(0);
