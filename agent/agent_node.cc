@@ -4,18 +4,16 @@
 
 #include <algorithm>
 #include <chrono>
-#include <random>
 #include <thread>
 
 #include "core/integrator.h"
 #include "core/overloaded.h"
 #include "idl/validate.h"
+#include "runtime/rejoin.h"
 
 namespace otaform::agent {
 namespace {
 
-/// How long a rejoining process waits for the orchestrator's answer.
-constexpr auto kRestoreTimeout = std::chrono::seconds(30);
 /// What a rejoining process keeps of what came before the answer: the channel's history of its
 /// samples (8 rounds of aggregates, or of link messages) fits.
 constexpr std::size_t kKeptBeforeRestore = 4096;
@@ -43,8 +41,7 @@ AgentNode::AgentNode(const runtime::ProcessOptions& options, int id, bool rejoin
   if (rejoin) {
     // The lost process may still be on the domain (its participant lease has not run out): the
     // orchestrator, not the name, decides whether this one takes the agent's place.
-    std::random_device entropy;
-    rejoin_nonce_ = std::uniform_int_distribution<std::uint32_t>(1)(entropy);
+    rejoin_nonce_ = runtime::rejoin_nonce();
     node_->create_reader<idl::AgentRestoreMsg>(
         [this](const idl::AgentRestoreMsg& m) { inbox_.push(m); });
   } else {
@@ -89,27 +86,10 @@ int AgentNode::run() {
                event);
   };
   if (rejoin_nonce_) {
-    node_->publish_status("rejoining", nlohmann::json{{"nonce", *rejoin_nonce_}}.dump());
-    spdlog::info("agent {} rejoining on domain {}: waiting for the orchestrator's restore", id_,
-                 node_->domain());
-    const auto until = std::chrono::steady_clock::now() + kRestoreTimeout;
-    auto announced = std::chrono::steady_clock::now();
-    while (rejoin_nonce_) {
-      if (lifecycle_.stopping()) return lifecycle_.exit_code();
-      if (std::chrono::steady_clock::now() - announced >= std::chrono::seconds(1)) {
-        // Again, until answered: a Status or an answer can be lost to a participant that the
-        // other side has not fully discovered yet.
-        node_->publish_status("rejoining", nlohmann::json{{"nonce", *rejoin_nonce_}}.dump());
-        announced = std::chrono::steady_clock::now();
-      }
-      if (std::chrono::steady_clock::now() >= until) {
-        spdlog::error(
-            "agent {}: no answer to the rejoin from an orchestrator of this deployment within {} "
-            "s (is the run still going, with --on-fault continue?)",
-            id_, std::chrono::duration_cast<std::chrono::seconds>(kRestoreTimeout).count());
-        return runtime::kExitRefused;
-      }
-      if (auto event = inbox_.pop_for(std::chrono::milliseconds(100))) handle(*event);
+    if (const auto code = runtime::await_rejoin_answer(*node_, lifecycle_, inbox_, *rejoin_nonce_,
+                                                       "agent " + std::to_string(id_), handle,
+                                                       [this] { return !rejoin_nonce_; })) {
+      return *code;
     }
     if (!run_) return runtime::kExitRefused;  // refused (logged)
   } else {
@@ -167,8 +147,7 @@ void AgentNode::on_restore(const idl::AgentRestoreMsg& msg) {
     return;
   }
   agent_ = std::move(agent);
-  schedule_ = std::make_unique<core::Schedule>(spec.timing, spec.seed);
-  run_ = msg.run;
+  begin_run(msg.run);
   next_round_ = msg.round;
   links_.clear();
   node_->publish_status("ready", nlohmann::json{{"rejoined", msg.round}}.dump());
@@ -193,12 +172,21 @@ void AgentNode::on_restore(const idl::AgentRestoreMsg& msg) {
   if (next_round_ == msg.round) broadcast(msg.round);
 }
 
-void AgentNode::apply_timeline_restore(std::uint32_t round) {
-  for (const core::ChannelEvent& event : scenario_.runs[*run_].channel.timeline) {
-    if (event.round != static_cast<int>(round)) continue;
+void AgentNode::begin_run(std::uint32_t run) {
+  const core::RunSpec& spec = scenario_.runs[run];
+  schedule_ = std::make_unique<core::Schedule>(spec.timing, spec.seed);
+  run_ = run;
+  restores_.clear();
+  for (const core::ChannelEvent& event : spec.channel.timeline) {
     for (const core::StateRestore& restore : event.restore) {
-      if (restore.agent == id_) agent_->restore(restore.state, restore.reference);
+      if (restore.agent == id_) restores_.emplace_back(event.round, &restore);
     }
+  }
+}
+
+void AgentNode::apply_timeline_restore(std::uint32_t round) {
+  for (const auto& [at, restore] : restores_) {
+    if (at == static_cast<int>(round)) agent_->restore(restore->state, restore->reference);
   }
 }
 
@@ -232,8 +220,7 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
     const core::RunSpec& spec = scenario_.runs[tick.run];
     agent_ = std::make_unique<core::FormationAgent>(spec.agents[static_cast<std::size_t>(id_)],
                                                     spec.integrator);
-    schedule_ = std::make_unique<core::Schedule>(spec.timing, spec.seed);
-    run_ = tick.run;
+    begin_run(tick.run);
     next_round_ = 0;
     links_.clear();
     spdlog::debug("agent {}: run {} ({}) starts", id_, tick.run, spec.slug);

@@ -58,6 +58,8 @@ class AgentNode {
   void on_link(const idl::LinkMsg& msg);
   /// The orchestrator's answer to this process's rejoin (--rejoin).
   void on_restore(const idl::AgentRestoreMsg& msg);
+  /// Run `run` is this process's from now on: its schedule and this agent's timeline restores.
+  void begin_run(std::uint32_t run);
   /// The timeline's restores of this agent at `round` of the run in progress (core::StateRestore).
   void apply_timeline_restore(std::uint32_t round);
   /// Jump with zeta (when valid; nullptr: hold, the aggregate came too late), flow over
@@ -81,6 +83,8 @@ class AgentNode {
   std::uint32_t next_round_ = 0;      ///< round whose aggregate is awaited
   std::unique_ptr<core::FormationAgent> agent_;
   std::unique_ptr<core::Schedule> schedule_;  ///< t_k of the run in progress
+  /// The timeline restores of this agent in the run in progress, with their rounds.
+  std::vector<std::pair<int, const core::StateRestore*>> restores_;
   std::uint64_t late_aggregates_ = 0;         ///< aggregates that came after the agent held
   std::vector<core::DecodedLink> links_;      ///< node-to-node messages of next_round_
   std::uint64_t rejected_ = 0;

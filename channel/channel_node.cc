@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <random>
 #include <thread>
 
 #include "config/channel_command.h"
@@ -15,6 +14,7 @@
 #include "core/overloaded.h"
 #include "core/schedule.h"
 #include "runtime/agent_readers.h"
+#include "runtime/rejoin.h"
 
 namespace otaform::channel {
 namespace {
@@ -31,8 +31,6 @@ Msg addressed(int receiver, const idl::TickMsg& tick) {
   return m;
 }
 
-/// How long a rejoining channel service waits for the orchestrator's answer.
-constexpr auto kRestoreTimeout = std::chrono::seconds(30);
 /// What it keeps of what came before the answer: the topics' histories (8 rounds of broadcasts
 /// per agent, 16 ticks) and then some.
 constexpr std::size_t kKeptBeforeRestore = 1 << 16;
@@ -52,8 +50,7 @@ ChannelNode::ChannelNode(const runtime::ProcessOptions& options, bool rejoin)
   if (rejoin) {
     // The lost service may still be on the domain (its participant lease has not run out): the
     // orchestrator, not the name, decides whether this one takes its place.
-    std::random_device entropy;
-    rejoin_nonce_ = std::uniform_int_distribution<std::uint32_t>(1)(entropy);
+    rejoin_nonce_ = runtime::rejoin_nonce();
     node_->create_reader<idl::ChannelRestoreMsg>(
         [this](const idl::ChannelRestoreMsg& m) { inbox_.push(m); });
   } else {
@@ -98,32 +95,18 @@ int ChannelNode::run() {
                event);
   };
   if (rejoin_nonce_) {
-    node_->publish_status("rejoining", nlohmann::json{{"nonce", *rejoin_nonce_}}.dump());
-    spdlog::info("channel rejoining on domain {}: waiting for the orchestrator's restore",
-                 node_->domain());
-    const auto until = Clock::now() + kRestoreTimeout;
-    auto announced = Clock::now();
     bool took_over = false;
-    while (rejoin_nonce_) {
-      if (lifecycle_.stopping()) return lifecycle_.exit_code();
-      if (Clock::now() - announced >= std::chrono::seconds(1)) {  // again, until answered
-        node_->publish_status("rejoining", nlohmann::json{{"nonce", *rejoin_nonce_}}.dump());
-        announced = Clock::now();
-      }
-      if (Clock::now() >= until) {
-        spdlog::error(
-            "channel: no answer to the rejoin from an orchestrator of this deployment within {} "
-            "s (is the run still going, with --on-fault continue?)",
-            std::chrono::duration_cast<std::chrono::seconds>(kRestoreTimeout).count());
-        return runtime::kExitRefused;
-      }
-      auto event = inbox_.pop_for(std::chrono::milliseconds(100));
-      if (!event) continue;
-      if (const auto* restore = std::get_if<idl::ChannelRestoreMsg>(&*event)) {
+    const auto take = [&](Event event) {
+      if (const auto* restore = std::get_if<idl::ChannelRestoreMsg>(&event)) {
         if (restore->nonce == *rejoin_nonce_) took_over = on_restore(*restore);
       } else if (before_restore_.size() < kKeptBeforeRestore) {
-        before_restore_.push_back(std::move(*event));
+        before_restore_.push_back(std::move(event));
       }
+    };
+    if (const auto code =
+            runtime::await_rejoin_answer(*node_, lifecycle_, inbox_, *rejoin_nonce_, "channel",
+                                         take, [this] { return !rejoin_nonce_; })) {
+      return *code;
     }
     if (!took_over) return runtime::kExitRefused;
     node_->publish_status("ready", nlohmann::json{{"rejoined", current_.round}}.dump());

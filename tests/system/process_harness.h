@@ -83,6 +83,17 @@ inline void expect_same_agents(const fs::path& expected, const fs::path& actual,
   }
 }
 
+/// The same, and rounds.csv identical but for the wall-clock latency (read_rounds_without_latency).
+inline void expect_same_run(const fs::path& expected, const fs::path& actual,
+                            const std::vector<std::string>& slugs) {
+  expect_same_agents(expected, actual, slugs);
+  for (const auto& slug : slugs) {
+    EXPECT_EQ(read_rounds_without_latency(expected / slug / "rounds.csv"),
+              read_rounds_without_latency(actual / slug / "rounds.csv"))
+        << slug;
+  }
+}
+
 /// A fresh directory per test, removed afterwards.
 class TempDir {
  public:

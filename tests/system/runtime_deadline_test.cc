@@ -41,12 +41,7 @@ void expect_replayed(const fs::path& run, const fs::path& sim,
                               sim.string() + ".log", milliseconds(60000)),
             0)
       << read_text(sim.string() + ".log");
-  expect_same_agents(run, sim, slugs);
-  for (const auto& slug : slugs) {
-    EXPECT_EQ(read_rounds_without_latency(sim / slug / "rounds.csv"),
-              read_rounds_without_latency(run / slug / "rounds.csv"))
-        << slug;
-  }
+  expect_same_run(run, sim, slugs);
 }
 
 /// How many timeline events of run `slug` in DIR/scenario.json name `agent` under `key`. The

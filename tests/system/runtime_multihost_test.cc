@@ -435,6 +435,21 @@ void lose_a_fifth(Hosts& net, const std::string& host, const fs::path& log) {
   }
 }
 
+/// The LAN's deployment to completion: the orchestrator and channel on host o, agents 0-1 on a,
+/// 2-3 on b, every host with `extra`; each host exits 0 and leaves no process behind.
+void run_on_the_lan(Hosts& net, int domain, const fs::path& dir,
+                    const std::vector<std::string>& extra) {
+  std::vector<std::string> orchestrator = {"--discovery-timeout", "30"};
+  orchestrator.insert(orchestrator.end(), extra.begin(), extra.end());
+  auto o = start_host(net, "o", domain, "orchestrator,channel", dir / "o", orchestrator);
+  auto a = start_host(net, "a", domain, "agents=0-1", dir / "a", extra);
+  auto b = start_host(net, "b", domain, "agents=2-3", dir / "b", extra);
+  ASSERT_EQ(o->wait(milliseconds(90000)), 0) << o->output();
+  EXPECT_EQ(a->wait(milliseconds(20000)), 0) << a->output();
+  EXPECT_EQ(b->wait(milliseconds(20000)), 0) << b->output();
+  EXPECT_TRUE(leftovers(domain, milliseconds(2000)).empty());
+}
+
 TEST(RuntimeMultihost, APacketLossOfAFifthLeavesALockstepRunExact) {
   SKIP_WITHOUT_NETNS_PRIVILEGE();
   constexpr int kDomain = 166;
@@ -443,14 +458,7 @@ TEST(RuntimeMultihost, APacketLossOfAFifthLeavesALockstepRunExact) {
   ASSERT_NO_FATAL_FAILURE(build_lan(net));
   ASSERT_NO_FATAL_FAILURE(run_sim(dir.path() / "sim"));
   ASSERT_NO_FATAL_FAILURE(lose_a_fifth(net, "a", dir.path() / "iptables.log"));
-  auto o = start_host(net, "o", kDomain, "orchestrator,channel", dir.path() / "o",
-                      {"--discovery-timeout", "30"});
-  auto a = start_host(net, "a", kDomain, "agents=0-1", dir.path() / "a");
-  auto b = start_host(net, "b", kDomain, "agents=2-3", dir.path() / "b");
-  ASSERT_EQ(o->wait(milliseconds(90000)), 0) << o->output();
-  EXPECT_EQ(a->wait(milliseconds(20000)), 0) << a->output();
-  EXPECT_EQ(b->wait(milliseconds(20000)), 0) << b->output();
-  EXPECT_TRUE(leftovers(kDomain, milliseconds(2000)).empty());
+  ASSERT_NO_FATAL_FAILURE(run_on_the_lan(net, kDomain, dir.path(), {}));
   // Packets were lost, and the reliable topics repaired every one: exactly the simulation.
   const std::uint64_t lost = dropped(net, "a", dir.path() / "iptables.log");
   EXPECT_GT(lost, 20u);
@@ -466,14 +474,7 @@ TEST(RuntimeMultihost, APacketLossOfAFifthMakesADeadlineRunMissSlotsThatTheSimul
   ASSERT_NO_FATAL_FAILURE(build_lan(net));
   ASSERT_NO_FATAL_FAILURE(lose_a_fifth(net, "a", dir.path() / "iptables.log"));
   // Every host runs the deadline clock's fault policy: a lost sample is a late one, not a fault.
-  auto o = start_host(net, "o", kDomain, "orchestrator,channel", dir.path() / "o",
-                      {"--discovery-timeout", "30", "--clock", "deadline"});
-  auto a = start_host(net, "a", kDomain, "agents=0-1", dir.path() / "a", {"--clock", "deadline"});
-  auto b = start_host(net, "b", kDomain, "agents=2-3", dir.path() / "b", {"--clock", "deadline"});
-  ASSERT_EQ(o->wait(milliseconds(90000)), 0) << o->output();
-  EXPECT_EQ(a->wait(milliseconds(20000)), 0) << a->output();
-  EXPECT_EQ(b->wait(milliseconds(20000)), 0) << b->output();
-  EXPECT_TRUE(leftovers(kDomain, milliseconds(2000)).empty());
+  ASSERT_NO_FATAL_FAILURE(run_on_the_lan(net, kDomain, dir.path(), {"--clock", "deadline"}));
   const auto summary = read_json(dir.path() / "o" / "summary.json");
   int missed = 0, missed_by_a = 0;
   for (const auto& run : summary["runs"]) {

@@ -79,6 +79,16 @@ std::unique_ptr<Child> start_run(const fs::path& out, int domain, std::vector<st
   return std::make_unique<Child>(args, out.parent_path() / "run.log");
 }
 
+/// A run that waits for a lost process: 1.5 s after the loss, no instant comes for 0.5 s more, and
+/// it is still running.
+void expect_waiting(const fs::path& out, Child& run) {
+  std::this_thread::sleep_for(milliseconds(1500));
+  const auto rows = read_csv(out / "default" / "rounds.csv").size();
+  std::this_thread::sleep_for(milliseconds(500));
+  EXPECT_EQ(read_csv(out / "default" / "rounds.csv").size(), rows) << run.output();
+  EXPECT_TRUE(run.running()) << run.output();
+}
+
 /// SIGKILL of the channel service of the deployment on `domain`.
 void kill_channel(int domain) {
   pid_t victim = -1;
@@ -140,11 +150,7 @@ TEST(RuntimeRejoin, APacedRunWaitsForAKilledAgentAndWithItsRejoinIsTheUninterrup
   ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, *run)) << run->output();
   kill_agent(kDomain, 1);
   // The run stops at the lost agent's round: no instant comes for a while.
-  std::this_thread::sleep_for(milliseconds(1500));
-  const auto rows = read_csv(out / "default" / "rounds.csv").size();
-  std::this_thread::sleep_for(milliseconds(500));
-  EXPECT_EQ(read_csv(out / "default" / "rounds.csv").size(), rows) << run->output();
-  EXPECT_TRUE(run->running()) << run->output();
+  expect_waiting(out, *run);
   auto back = rejoin(out, dir.path() / "rejoin", kDomain, 1);
   ASSERT_EQ(run->wait(milliseconds(90000)), 0) << run->output();
   EXPECT_EQ(back->wait(milliseconds(30000)), 0) << back->output();
@@ -161,9 +167,7 @@ TEST(RuntimeRejoin, APacedRunWaitsForAKilledAgentAndWithItsRejoinIsTheUninterrup
   EXPECT_EQ(r.at("held_references"), 0);
   // Exactly the run that was never interrupted: every agent, every round.
   const fs::path sim = simulate(kScenario, dir.path() / "sim");
-  expect_same_agents(out, sim, {"default"});
-  EXPECT_EQ(read_rounds_without_latency(sim / "default" / "rounds.csv"),
-            read_rounds_without_latency(out / "default" / "rounds.csv"));
+  expect_same_run(sim, out, {"default"});
 }
 
 TEST(RuntimeRejoin, ADeadlineRunTakesAKilledAgentBackWithTheStateItRejoinedWith) {
@@ -233,10 +237,7 @@ TEST(RuntimeRejoin, APacedRunWaitsForAKilledChannelServiceAndWithItsSuccessorIsU
       << read_text(dir.path() / "inject.log");
   ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 60, *run)) << run->output();
   ASSERT_NO_FATAL_FAILURE(kill_channel(kDomain)) << run->output();
-  std::this_thread::sleep_for(milliseconds(1500));  // the run waits: no channel, no round
-  const auto rows = read_csv(out / "default" / "rounds.csv").size();
-  std::this_thread::sleep_for(milliseconds(500));
-  EXPECT_EQ(read_csv(out / "default" / "rounds.csv").size(), rows) << run->output();
+  expect_waiting(out, *run);  // no channel, no round
   auto back = rejoin_as(out, dir.path() / "rejoin", kDomain, "channel");
   ASSERT_EQ(run->wait(milliseconds(90000)), 0) << run->output();
   EXPECT_EQ(back->wait(milliseconds(30000)), 0) << back->output();
@@ -254,9 +255,7 @@ TEST(RuntimeRejoin, APacedRunWaitsForAKilledChannelServiceAndWithItsSuccessorIsU
   ASSERT_EQ(timeline.size(), 1u) << timeline.dump();
   EXPECT_EQ(timeline.at(0).at("coefficients").at("kind"), "rayleigh");
   const fs::path sim = simulate(out / "scenario.json", dir.path() / "sim");
-  expect_same_agents(out, sim, {"default"});
-  EXPECT_EQ(read_rounds_without_latency(sim / "default" / "rounds.csv"),
-            read_rounds_without_latency(out / "default" / "rounds.csv"));
+  expect_same_run(sim, out, {"default"});
 }
 
 TEST(RuntimeRejoin, ADeadlineRunGoesOnWithoutItsChannelServiceAndItsSuccessorIsReplayed) {

@@ -1,0 +1,66 @@
+#pragma once
+/// A process started in place of a lost one (otaform-agent / otaform-channel --rejoin): it
+/// announces itself with Status "rejoining" ({"nonce": N}) and waits for the orchestrator's
+/// answer (AgentRestore, ChannelRestore), in one place for both (docs/runtime.md, "Lost agents").
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <random>
+#include <string>
+
+#include "idl/participant.h"
+#include "runtime/exit_codes.h"
+#include "runtime/inbox.h"
+#include "runtime/lifecycle.h"
+
+namespace otaform::runtime {
+
+/// How long a rejoining process waits for the orchestrator's answer.
+inline constexpr std::chrono::seconds kRejoinAnswerTimeout{30};
+
+/// A nonzero random nonce: tells this process's rejoin from an earlier one under the same name.
+inline std::uint32_t rejoin_nonce() {
+  std::random_device entropy;
+  return std::uniform_int_distribution<std::uint32_t>(1)(entropy);
+}
+
+/// Publishes Status "rejoining" with `nonce`, again every second until answered (a Status or an
+/// answer can be lost to a participant the other side has not fully discovered yet), and hands
+/// every event of `inbox` to `on_event` until `answered()`. Returns nullopt once answered, else
+/// the exit code to end with: the lifecycle's when it is stopping, kExitRefused after
+/// kRejoinAnswerTimeout (logged, naming `who`).
+template <class Event, class OnEvent, class Answered>
+std::optional<int> await_rejoin_answer(idl::Participant& node, Lifecycle& lifecycle,
+                                       Inbox<Event>& inbox, std::uint32_t nonce,
+                                       const std::string& who, OnEvent&& on_event,
+                                       Answered&& answered) {
+  using Steady = std::chrono::steady_clock;
+  const std::string detail = nlohmann::json{{"nonce", nonce}}.dump();
+  spdlog::info("{} rejoining on domain {}: waiting for the orchestrator's answer", who,
+               node.domain());
+  const auto until = Steady::now() + kRejoinAnswerTimeout;
+  auto announced = Steady::time_point();
+  while (!answered()) {
+    if (lifecycle.stopping()) return lifecycle.exit_code();
+    const auto now = Steady::now();
+    if (now >= until) {
+      spdlog::error(
+          "{}: no answer to the rejoin from an orchestrator of this deployment within {} s (is "
+          "the run still going, with --on-fault continue?)",
+          who, kRejoinAnswerTimeout.count());
+      return kExitRefused;
+    }
+    if (now - announced >= std::chrono::seconds(1)) {
+      node.publish_status("rejoining", detail);
+      announced = now;
+    }
+    if (auto event = inbox.pop_for(std::chrono::milliseconds(100))) on_event(std::move(*event));
+  }
+  return std::nullopt;
+}
+
+}  // namespace otaform::runtime
