@@ -10,6 +10,7 @@
 #include "core/overloaded.h"
 #include "idl/validate.h"
 #include "runtime/rejoin.h"
+#include "runtime/secured_join.h"
 
 namespace otaform::agent {
 namespace {
@@ -30,18 +31,26 @@ AgentNode::AgentNode(const runtime::ProcessOptions& options, int id, bool rejoin
                                   "')");
     }
   }
-  node_ = std::make_unique<idl::Participant>(
-      options.participant(scenario_, "agent-" + std::to_string(id), idl::kRoleAgent, id));
+  participant_options_ =
+      options.participant(scenario_, "agent-" + std::to_string(id), idl::kRoleAgent, id);
+  // In place of a killed process: not its participant id, whose ports the others still hold.
+  participant_options_.fresh_participant_id = rejoin;
+  // The lost process may still be on the domain (its participant lease has not run out): the
+  // orchestrator, not the name, decides whether this one takes the agent's place.
+  if (rejoin) rejoin_nonce_ = runtime::rejoin_nonce();
+  join();
+}
+
+void AgentNode::join() {
+  node_.reset();  // the participant of an attempt that did not match leaves first
+  node_ = std::make_unique<idl::Participant>(participant_options_);
   broadcast_writer_ = &node_->create_writer<idl::BroadcastMsg>();
   report_writer_ = &node_->create_writer<idl::AgentReportMsg>();
   idl::ReaderOptions own;
-  own.receiver = id;
+  own.receiver = id_;
   lifecycle_.watch(
       node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); }));
-  if (rejoin) {
-    // The lost process may still be on the domain (its participant lease has not run out): the
-    // orchestrator, not the name, decides whether this one takes the agent's place.
-    rejoin_nonce_ = runtime::rejoin_nonce();
+  if (rejoin_nonce_) {
     node_->create_reader<idl::AgentRestoreMsg>(
         [this](const idl::AgentRestoreMsg& m) { inbox_.push(m); });
   } else {
@@ -52,6 +61,7 @@ AgentNode::AgentNode(const runtime::ProcessOptions& options, int id, bool rejoin
   node_->create_reader<idl::LinkMsg>([this](const idl::LinkMsg& m) { inbox_.push(m); }, own);
   node_->create_reader<idl::ControlMsg>(
       [this](const idl::ControlMsg& m) { lifecycle_.on_control(m); });
+  node_->publish_status("starting");
 }
 
 int AgentNode::run() {
@@ -60,11 +70,15 @@ int AgentNode::run() {
   // A second agent-<id> of this deployment (a stray started by hand) steps back, before it takes
   // part if it can tell by then (the participants already on the domain are usually discovered
   // by the time the writers match), else as soon as it can (Lifecycle::serve).
-  node_->publish_status("starting");
+  runtime::SecuredJoin attempts(node_->secure(), "agent " + std::to_string(id_));
   while (!broadcast_writer_->wait_for_readers(1, std::chrono::milliseconds(200)) ||
          !report_writer_->wait_for_readers(1, std::chrono::milliseconds(0))) {
     if (lifecycle_.stopping()) return lifecycle_.exit_code();
     if (lifecycle_.name_taken()) return runtime::kExitRefused;
+    if (attempts.due(broadcast_writer_->matched_readers() == 0 ? "the channel service"
+                                                               : "the orchestrator")) {
+      join();
+    }
   }
   if (lifecycle_.name_taken()) return runtime::kExitRefused;
   const auto handle = [this](const Event& event) {

@@ -53,6 +53,9 @@ class AgentNode {
  private:
   using Event = std::variant<idl::TickMsg, idl::AggregateMsg, idl::LinkMsg, idl::AgentRestoreMsg>;
 
+  /// Joins the domain as a new participant (the one before, if any, leaves first): its
+  /// writers, its readers and Status "starting".
+  void join();
   void on_tick(const idl::TickMsg& tick);
   void on_aggregate(const idl::AggregateMsg& msg);
   void on_link(const idl::LinkMsg& msg);
@@ -96,6 +99,7 @@ class AgentNode {
   std::optional<std::uint32_t> resume_after_;
   runtime::Lifecycle lifecycle_;  ///< Control, signals, the orchestrator's watch: the exit code
   // Declared last: its callbacks capture the members above and stop before they go.
+  idl::ParticipantOptions participant_options_;
   std::unique_ptr<idl::Participant> node_;
   idl::Writer<idl::BroadcastMsg>* broadcast_writer_ = nullptr;
   idl::Writer<idl::AgentReportMsg>* report_writer_ = nullptr;

@@ -15,6 +15,7 @@
 #include "core/schedule.h"
 #include "runtime/agent_readers.h"
 #include "runtime/rejoin.h"
+#include "runtime/secured_join.h"
 
 namespace otaform::channel {
 namespace {
@@ -39,18 +40,25 @@ constexpr std::size_t kKeptBeforeRestore = 1 << 16;
 
 ChannelNode::ChannelNode(const runtime::ProcessOptions& options, bool rejoin)
     : scenario_(options.load()), base_dir_(std::filesystem::path(options.scenario).parent_path()) {
-  node_ = std::make_unique<idl::Participant>(
-      options.participant(scenario_, "channel", idl::kRoleChannel, -1));
+  participant_options_ = options.participant(scenario_, "channel", idl::kRoleChannel, -1);
+  // In place of a killed process: not its participant id, whose ports the others still hold.
+  participant_options_.fresh_participant_id = rejoin;
+  // The lost service may still be on the domain (its participant lease has not run out): the
+  // orchestrator, not the name, decides whether this one takes its place.
+  if (rejoin) rejoin_nonce_ = runtime::rejoin_nonce();
+  join();
+}
+
+void ChannelNode::join() {
+  node_.reset();  // the participant of an attempt that did not match leaves first
+  node_ = std::make_unique<idl::Participant>(participant_options_);
   aggregate_writer_ = &node_->create_writer<idl::AggregateMsg>();
   link_writer_ = &node_->create_writer<idl::LinkMsg>();
   report_writer_ = &node_->create_writer<idl::ChannelReportMsg>();
   ack_writer_ = &node_->create_writer<idl::ChannelCommandAckMsg>();
   lifecycle_.watch(
       node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); }));
-  if (rejoin) {
-    // The lost service may still be on the domain (its participant lease has not run out): the
-    // orchestrator, not the name, decides whether this one takes its place.
-    rejoin_nonce_ = runtime::rejoin_nonce();
+  if (rejoin_nonce_) {
     node_->create_reader<idl::ChannelRestoreMsg>(
         [this](const idl::ChannelRestoreMsg& m) { inbox_.push(m); });
   } else {
@@ -63,10 +71,10 @@ ChannelNode::ChannelNode(const runtime::ProcessOptions& options, bool rejoin)
       [this](const idl::ChannelCommandMsg& m) { inbox_.push(m); });
   node_->create_reader<idl::ControlMsg>(
       [this](const idl::ControlMsg& m) { lifecycle_.on_control(m); });
+  node_->publish_status("starting");
 }
 
 int ChannelNode::run() {
-  node_->publish_status("starting");
   const auto n = static_cast<std::size_t>(core::max_agents(scenario_));
   const bool node_to_node =
       std::any_of(scenario_.runs.begin(), scenario_.runs.end(),
@@ -79,9 +87,16 @@ int ChannelNode::run() {
            report_writer_->matched_readers() >= 1;
   };
   // A second channel service of this deployment steps back (as agents do: AgentNode::run).
+  runtime::SecuredJoin attempts(node_->secure(), "channel");
   while (!matched()) {
     if (lifecycle_.stopping()) return lifecycle_.exit_code();
     if (lifecycle_.name_taken()) return runtime::kExitRefused;
+    if (attempts.due(report_writer_->matched_readers() == 0
+                         ? std::string("the orchestrator")
+                         : "every agent (" + std::to_string(aggregate_writer_->matched_readers()) +
+                               " of " + std::to_string(n) + " are)")) {
+      join();
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (lifecycle_.name_taken()) return runtime::kExitRefused;

@@ -84,6 +84,9 @@ class ChannelNode {
     std::optional<Clock::time_point> closes_at;  ///< deadline clock: when the slot closes
   };
 
+  /// Joins the domain as a new participant (the one before, if any, leaves first): its
+  /// writers, its readers and Status "starting".
+  void join();
   void on_tick(const idl::TickMsg& tick);
   void on_broadcast(const idl::BroadcastMsg& msg);
   void on_command(const idl::ChannelCommandMsg& msg);
@@ -167,6 +170,7 @@ class ChannelNode {
   Clock::time_point last_wake_ = Clock::now();  ///< the serve loop's last pass
   std::atomic<std::uint64_t> impostors_{0};     ///< samples of one agent written by another
   runtime::Lifecycle lifecycle_;  ///< Control, signals, the orchestrator's watch: the exit code
+  idl::ParticipantOptions participant_options_;
   std::unique_ptr<idl::Participant> node_;
   idl::Writer<idl::AggregateMsg>* aggregate_writer_ = nullptr;
   idl::Writer<idl::LinkMsg>* link_writer_ = nullptr;

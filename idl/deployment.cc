@@ -89,6 +89,11 @@ std::optional<PeerIdentity> decode_identity(const std::vector<std::uint8_t>& use
   }
 }
 
+bool namesake_of(const PeerIdentity& peer, const PeerIdentity& self) {
+  return peer.deployment == self.deployment && peer.name == self.name &&
+         !(peer.pid == self.pid && peer.host == self.host);
+}
+
 bool joined_before(const PeerIdentity& a, const PeerIdentity& b) {
   return std::tie(a.joined_ns, a.guid) < std::tie(b.joined_ns, b.guid);
 }

@@ -63,6 +63,10 @@ std::vector<std::uint8_t> encode_identity(const PeerIdentity& identity);
 /// application on the domain, an otaform without deployment ids, garbage). `guid` stays empty.
 std::optional<PeerIdentity> decode_identity(const std::vector<std::uint8_t>& user_data);
 
+/// Whether `peer` claims `self`'s place: the same deployment and name, from another process (a
+/// participant an earlier attempt of the same process left behind, runtime/secured_join.h, is
+/// no namesake; pid and host tell processes apart).
+bool namesake_of(const PeerIdentity& peer, const PeerIdentity& self);
 /// Whether `a` joined the domain before `b` (joined_ns, then guid: a strict order).
 bool joined_before(const PeerIdentity& a, const PeerIdentity& b);
 /// "agent-1 (pid 4242 on host lab-3, deployment 00c0ffee00c0ffee)".

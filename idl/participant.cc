@@ -188,7 +188,7 @@ class PeerBoard : public dds::DomainParticipantListener {
   void admit(const PeerIdentity& peer) {
     peers_.push_back(peer);
     if (peer.deployment == self_.deployment) {
-      if (peer.name != self_.name) return;
+      if (!namesake_of(peer, self_)) return;
       if (joined_before(peer, self_)) {
         older_namesake_seen_.store(true);
       } else {
@@ -322,10 +322,23 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
                          .count();
   qos.user_data().data_vec(encode_identity(d.self));
   d.peer_board = std::make_unique<PeerBoard>(d.self, *d.options.domain, secure);
-  d.participant = require(dds::DomainParticipantFactory::get_instance()->create_participant(
-                              static_cast<dds::DomainId_t>(*d.options.domain), qos,
-                              d.peer_board.get(), dds::StatusMask::none()),
-                          where);
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  const auto domain_id = static_cast<dds::DomainId_t>(*d.options.domain);
+  if (d.options.fresh_participant_id && uses_shared_memory(*d.options.transport)) {
+    // An id another process may take between the look and the creation: then the next one.
+    for (auto id = unused_shm_participant_id(*d.options.domain, 0); id && !d.participant;
+         id = unused_shm_participant_id(*d.options.domain, *id + 1)) {
+      qos.wire_protocol().participant_id = *id;
+      d.participant =
+          factory->create_participant(domain_id, qos, d.peer_board.get(), dds::StatusMask::none());
+    }
+    qos.wire_protocol().participant_id = -1;  // none left: Fast DDS's choice
+  }
+  if (d.participant == nullptr) {
+    d.participant = require(
+        factory->create_participant(domain_id, qos, d.peer_board.get(), dds::StatusMask::none()),
+        where);
+  }
   d.self.guid = hex_of(d.participant->guid().guidPrefix);
   d.peer_board->set_guid(d.self.guid);
   // Every endpoint is in its deployment's partition: another deployment's never match. Under

@@ -45,6 +45,10 @@ struct ParticipantOptions {
   /// to which participant announcements go instead of the multicast group. Unset: $OTAFORM_PEERS
   /// (comma-separated) when the transport is kUdp, else none (multicast discovery).
   std::optional<std::vector<std::string>> peers;
+  /// Take a participant id whose shared-memory ports no process holds or left behind
+  /// (idl/qos.h: unused_shm_participant_id): for a process started in place of a killed one on
+  /// a transport with shared memory. Otherwise Fast DDS picks the lowest free id.
+  bool fresh_participant_id = false;
 };
 
 /// The last DDS domain id: Fast DDS maps domain d to UDP ports 7400 + 250 d + ..., below 65535.

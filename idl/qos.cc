@@ -6,6 +6,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 
@@ -216,6 +217,26 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
     }
   }
   return qos;
+}
+
+bool uses_shared_memory(Transport transport) {
+  return transport == Transport::kSharedMemory || transport == Transport::kDefault;
+}
+
+std::optional<int> unused_shm_participant_id(int domain, int from, const std::string& shm_dir) {
+  // Fast DDS's well-known ports (RTPS 2.x 9.6.1.1): PB 7400, DG 250, PG 2, d1 10, d3 11.
+  const auto port_file = [&](int port) {
+    return std::filesystem::path(shm_dir) / ("fastrtps_port" + std::to_string(port));
+  };
+  for (int id = std::max(from, 0); id <= kMaxParticipantId; ++id) {
+    const int metatraffic = 7400 + 250 * domain + 10 + 2 * id;
+    std::error_code ignored;
+    if (!std::filesystem::exists(port_file(metatraffic), ignored) &&
+        !std::filesystem::exists(port_file(metatraffic + 1), ignored)) {
+      return id;
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace otaform::idl

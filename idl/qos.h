@@ -6,6 +6,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <optional>
 #include <string>
 
 #include "idl/participant_options.h"
@@ -35,5 +36,19 @@ eprosima::fastdds::dds::DataReaderQos reader_qos(Topic topic, int n, Transport t
 /// finds no non-loopback IPv4 address, when peers are given with another transport, or when a
 /// peer is neither an IPv4 address nor a host name with one.
 eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantOptions& options);
+
+/// The last participant id that keeps a participant's ports within its domain's range.
+inline constexpr int kMaxParticipantId = 119;
+/// Whether participants on `transport` talk over shared memory (shm, and default's shm part).
+bool uses_shared_memory(Transport transport);
+/// The first participant id >= `from` (<= kMaxParticipantId) of which neither unicast port of
+/// domain `domain` (7410 + 250 domain + 2 id, and + 1) has a shared-memory port file in
+/// `shm_dir`: no live process holds it and no killed one left it behind. nullopt: none left.
+/// A process started in place of a killed one takes such an id (ParticipantOptions::
+/// fresh_participant_id): Fast DDS 2.9 would give it the killed one's, whose port the others
+/// still hold mapped, and then they never reach it (seen: a channel service started in place of a
+/// killed one was not matched in 1 of 8 tries on one machine).
+std::optional<int> unused_shm_participant_id(int domain, int from,
+                                             const std::string& shm_dir = "/dev/shm");
 
 }  // namespace otaform::idl

@@ -10,12 +10,12 @@
 #include "idl/participant.h"
 #include "runtime/inbox.h"
 #include "runtime/process_options.h"
+#include "runtime/secured_join.h"
 
 namespace otaform::runtime {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr std::chrono::milliseconds kSecuredAttempt{8000};
 
 std::string default_issuer() { return host_name() + "/inject-" + std::to_string(getpid()); }
 
@@ -27,6 +27,8 @@ idl::ParticipantOptions client_options(const CommandRequest& req, const std::str
   options.domain = req.domain;
   options.transport = req.transport;
   options.deployment = deployment;
+  // Not the participant id of a process that was killed (the others still hold its ports).
+  options.fresh_participant_id = true;
   if (!req.security_dir.empty()) options.security_dir = req.security_dir;
   if (!req.peers.empty()) options.peers = req.peers;
   options.security_identity = req.identity;
@@ -93,8 +95,8 @@ CommandResult send_channel_command(const CommandRequest& req) {
   };
   // Fast DDS 2.9's PKI-DH handshake can stall for good between two participants (seen on a
   // loaded machine: a secured inject found no channel in 25 s). A participant that has not
-  // matched the channel within kSecuredAttempt leaves and a new one (a new GUID, new handshakes)
-  // joins, until the timeout.
+  // matched the channel within kSecuredJoinAttempt leaves and a new one (a new GUID, new
+  // handshakes) joins, until the timeout.
   const bool secured = !req.security_dir.empty();
   Inbox<idl::ChannelCommandAckMsg> answers;
   std::unique_ptr<idl::Participant> node;
@@ -105,7 +107,7 @@ CommandResult send_channel_command(const CommandRequest& req) {
     node->create_reader<idl::ChannelCommandAckMsg>(
         [&answers](const idl::ChannelCommandAckMsg& ack) { answers.push(ack); });
     writer = &node->create_writer<idl::ChannelCommandMsg>();
-    const auto window = secured ? std::min(left(), kSecuredAttempt) : left();
+    const auto window = secured ? std::min(left(), kSecuredJoinAttempt) : left();
     if (writer->wait_for_readers(1, window)) break;
     if (left().count() <= 0) {  // kNoChannel: name the channels that are there
       result.other_channels = channels(*node, result.deployment);

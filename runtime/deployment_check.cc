@@ -27,7 +27,7 @@ std::string where(const PeerIdentity& p) {
 std::optional<PeerIdentity> older_namesake(const PeerIdentity& self,
                                            const std::vector<PeerIdentity>& peers) {
   for (const PeerIdentity& p : in_join_order(peers)) {
-    if (p.deployment == self.deployment && p.name == self.name && idl::joined_before(p, self)) {
+    if (idl::namesake_of(p, self) && idl::joined_before(p, self)) {
       return p;
     }
   }

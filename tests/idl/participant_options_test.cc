@@ -3,9 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <optional>
 #include <stdexcept>
 #include <string>
+
+#include "idl/qos.h"
 
 namespace otaform::idl {
 namespace {
@@ -75,6 +79,38 @@ TEST_F(DomainFromEnv, ReadsAndChecksTheVariable) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "OTAFORM_DOMAIN = 'abc', expected an integer 0 <= domain <= 232");
   }
+}
+
+TEST(UnusedShmParticipantId, SkipsIdsWhosePortsAProcessHoldsOrLeftBehind) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "otaform_shm_ports";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto leave = [&](int port) {
+    std::ofstream(dir / ("fastrtps_port" + std::to_string(port)));
+  };
+  // Domain 150: metatraffic unicast 7400 + 250 * 150 + 10 + 2 id = 44910 + 2 id, user unicast +1.
+  EXPECT_EQ(unused_shm_participant_id(150, 0, dir.string()), 0);
+  leave(44900);  // the domain's multicast port is nobody's
+  EXPECT_EQ(unused_shm_participant_id(150, 0, dir.string()), 0);
+  leave(44910);  // id 0's metatraffic port
+  leave(44913);  // id 1's user port only
+  leave(44914);  // id 2's
+  leave(44915);
+  EXPECT_EQ(unused_shm_participant_id(150, 0, dir.string()), 3);
+  EXPECT_EQ(unused_shm_participant_id(150, 4, dir.string()), 4);
+  EXPECT_EQ(unused_shm_participant_id(151, 0, dir.string()), 0);  // another domain's ports
+  // Every id taken: none left.
+  for (int id = 0; id <= kMaxParticipantId; ++id) leave(44910 + 2 * id);
+  EXPECT_EQ(unused_shm_participant_id(150, 0, dir.string()), std::nullopt);
+  EXPECT_EQ(unused_shm_participant_id(150, kMaxParticipantId + 1, dir.string()), std::nullopt);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(UnusedShmParticipantId, OnlyTransportsWithSharedMemoryAskForIt) {
+  EXPECT_TRUE(uses_shared_memory(Transport::kSharedMemory));
+  EXPECT_TRUE(uses_shared_memory(Transport::kDefault));
+  EXPECT_FALSE(uses_shared_memory(Transport::kUdpLoopback));
+  EXPECT_FALSE(uses_shared_memory(Transport::kUdp));
 }
 
 }  // namespace

@@ -50,6 +50,20 @@ TEST(OlderNamesake, TheLaterOfTwoClaimantsStepsBack) {
   EXPECT_NE(why->find("DDS domain 7"), std::string::npos) << *why;
 }
 
+TEST(OlderNamesake, AnEarlierParticipantOfTheSameProcessIsNoClaim) {
+  // A secured process that joins again (runtime/secured_join.h) may still hear of the
+  // participant it left: same name, same pid and host, earlier. It is not a stray.
+  const PeerIdentity earlier = peer(kOurs, "agent-1", 100, 22);
+  PeerIdentity again = peer(kOurs, "agent-1", 200, 22);
+  again.guid = "22-again";
+  EXPECT_FALSE(older_namesake(again, {earlier}).has_value());
+  EXPECT_FALSE(step_back_reason(again, {earlier}, 7).has_value());
+  // The same pid on another host is another process.
+  PeerIdentity elsewhere = earlier;
+  elsewhere.host = "lab-2";
+  EXPECT_TRUE(older_namesake(again, {elsewhere}).has_value());
+}
+
 TEST(OlderNamesake, OtherNamesAndOtherDeploymentsAreNoClaim) {
   const PeerIdentity self = peer(kOurs, "agent-1", 200, 22);
   EXPECT_FALSE(

@@ -14,6 +14,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -103,7 +104,12 @@ class TempDir {
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
+  /// Removed at the end, unless the test failed: then it is kept, for its logs, and named.
   ~TempDir() {
+    if (::testing::Test::HasFailure()) {
+      std::cerr << "kept for its logs: " << path_.string() << "\n";
+      return;
+    }
     std::error_code ignored;
     fs::remove_all(path_, ignored);
   }
@@ -242,9 +248,10 @@ inline bool has_domain(const ProcInfo& p, int domain) {
 }
 
 /// Waits until `rounds` (a run's rounds.csv) has `rows` data rows while `run` runs, for at most
-/// 30 s: whether it got there.
-inline bool wait_for_rows(const fs::path& rounds, std::size_t rows, Child& run) {
-  const auto deadline = Clock::now() + milliseconds(30000);
+/// `timeout`: whether it got there.
+inline bool wait_for_rows(const fs::path& rounds, std::size_t rows, Child& run,
+                          milliseconds timeout = milliseconds(30000)) {
+  const auto deadline = Clock::now() + timeout;
   while (Clock::now() < deadline && run.running()) {
     if (text_lines(read_text(rounds)).size() >= rows + 1) return true;
     std::this_thread::sleep_for(milliseconds(20));

@@ -75,13 +75,16 @@ int main(int argc, char** argv) {
     std::uint64_t sent = 0;
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     // Secured, a participant that joins a running deployment can have its PKI-DH handshake stall
-    // for good (Fast DDS 2.9, a loaded machine): one that has seen no tick in 8 s leaves, and a
-    // new one (new GUID, new handshakes) joins.
+    // for good (Fast DDS 2.9, a loaded machine; runtime/secured_join.h): one that has seen no
+    // tick, or whose broadcasts the channel has not matched, in 8 s leaves, and a new one (new
+    // GUID, new handshakes) joins.
     std::unique_ptr<idl::Participant> again;
     auto attempt_end = std::chrono::steady_clock::now() + std::chrono::seconds(8);
     while (std::chrono::steady_clock::now() < end && g_stop == 0) {
-      if (!security.empty() && ticks == 0 && std::chrono::steady_clock::now() > attempt_end) {
-        std::printf("rogue: no tick in 8 s; joining again\n");
+      if (!security.empty() && (ticks == 0 || broadcast->matched_readers() == 0) &&
+          std::chrono::steady_clock::now() > attempt_end) {
+        std::printf("rogue: %s in 8 s; joining again\n",
+                    ticks == 0 ? "no tick" : "no channel matched");
         std::fflush(stdout);
         again.reset();
         again = std::make_unique<idl::Participant>(opt);

@@ -28,6 +28,9 @@ using nlohmann::json;
 
 const std::string kBin = OTAFORM_BIN_DIR;
 const std::string kScenario = std::string(RUNTIME_SCENARIO_DIR) + "/runtime_rejoin.json";
+/// Over shm, the transport on which a process started in place of a killed one must not take its
+/// participant id (idl/qos.h: unused_shm_participant_id).
+const std::string kTransport = "shm";
 
 json read_json(const fs::path& path) { return json::parse(read_text(path)); }
 
@@ -59,9 +62,7 @@ void kill_agent(int domain, int id) {
 }
 
 /// `otaform run` of kScenario into `out` on `domain` with the clock options `clock`; its
-/// output in OUT/../run.log. Over udp_loopback: a process started in place of a lost one on the
-/// same machine may take the lost one's participant id, and with it its shared-memory port,
-/// which the others still hold mapped (docs/limits.md).
+/// output in OUT/../run.log.
 std::unique_ptr<Child> start_run(const fs::path& out, int domain, std::vector<std::string> clock) {
   std::vector<std::string> args = {kBin + "/otaform",
                                    "run",
@@ -74,7 +75,7 @@ std::unique_ptr<Child> start_run(const fs::path& out, int domain, std::vector<st
                                    "--discovery-timeout",
                                    "30",
                                    "--transport",
-                                   "udp_loopback"};
+                                   kTransport};
   args.insert(args.end(), clock.begin(), clock.end());
   return std::make_unique<Child>(args, out.parent_path() / "run.log");
 }
@@ -109,7 +110,7 @@ std::unique_ptr<Child> rejoin_as(const fs::path& run_out, const fs::path& out, i
   const std::string deployment = read_json(run_out / "deployment.json").at("deployment_id");
   return std::make_unique<Child>(
       std::vector<std::string>{kBin + "/otaform", "host", kScenario, "--roles", roles, "--rejoin",
-                               "--domain", std::to_string(domain), "--transport", "udp_loopback",
+                               "--domain", std::to_string(domain), "--transport", kTransport,
                                "--deployment-id", deployment, "--out", out.string(), "--no-plots"},
       out.string() + ".log");
 }

@@ -85,7 +85,7 @@ TEST(RuntimeSecurity, ASecuredDeploymentMatchesTheSimulatorAndShutsOutstrangers)
   ASSERT_EQ(
       run_to_completion({kBin + "/otaform", "run", scenario, "--out", out.string(), "--no-plots",
                          "--domain", std::to_string(kDomain), "--security", sec.string(),
-                         "--discovery-timeout", "30", "--deployment-id", kDeployment},
+                         "--discovery-timeout", "60", "--deployment-id", kDeployment},
                         dir.path() / "run.log", milliseconds(90000)),
       0)
       << read_text(dir.path() / "run.log");
@@ -108,10 +108,11 @@ TEST(RuntimeSecurity, AnAuthenticatedAgentCannotSpeakForAnother) {
   // and Fast DDS 2.9's PKI-DH then stalled one of them for good (agent-1 not discovered, or the
   // insider never heard) in about 1 of 3 runs on 2 loaded cores.
   Child run({kBin + "/otaform", "run", scenario, "--out", out.string(), "--no-plots", "--domain",
-             std::to_string(kDomain), "--security", sec.string(), "--discovery-timeout", "30",
+             std::to_string(kDomain), "--security", sec.string(), "--discovery-timeout", "60",
              "--deployment-id", kDeployment, "--real-time-factor", "0.2"},
             dir.path() / "run.log");
-  ASSERT_TRUE(wait_for_rows(out / "fixed" / "rounds.csv", 1, run)) << run.output();
+  ASSERT_TRUE(wait_for_rows(out / "fixed" / "rounds.csv", 1, run, milliseconds(70000)))
+      << run.output();
   // An insider with agent-1's certificate writes well-formed Broadcasts of agent 2 until
   // Child::stop.
   Child rogue({kBin + "/rogue_publisher", "--domain", std::to_string(kDomain), "--agents", "4",
@@ -136,9 +137,9 @@ TEST(RuntimeSecurity, CommandsNeedTheInjectIdentity) {
   const fs::path out = dir.path() / "run";
   Child run({kBin + "/otaform", "run", kScenarios + "/runtime_inject.json", "--out", out.string(),
              "--domain", std::to_string(kDomain), "--no-plots", "--real-time-factor", "0.5",
-             "--security", sec.string(), "--discovery-timeout", "30"},
+             "--security", sec.string(), "--discovery-timeout", "60"},
             dir.path() / "run.log");
-  const auto deadline = Clock::now() + milliseconds(40000);
+  const auto deadline = Clock::now() + milliseconds(70000);
   while (Clock::now() < deadline && run.running() &&
          text_lines(read_text(out / "default" / "rounds.csv")).size() < 5) {
     std::this_thread::sleep_for(milliseconds(20));
