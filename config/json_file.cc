@@ -116,8 +116,8 @@ class CheckedBuilder {
 
  private:
   struct Frame {
-    json* container;
-    bool array;
+    json* container = nullptr;
+    bool array = false;
     std::size_t index = 0;  ///< arrays: the element being read
     std::string key;        ///< objects: the member being read
     std::unordered_set<std::string> keys;
@@ -168,7 +168,10 @@ class CheckedBuilder {
                               " levels of arrays and objects (otaform reads no such document)");
     }
     json* container = place(std::move(empty));
-    frames_.push_back({container, array});
+    Frame frame;
+    frame.container = container;
+    frame.array = array;
+    frames_.push_back(std::move(frame));
     return true;
   }
 

@@ -16,7 +16,8 @@ constexpr int kN = 6;
 
 ChannelSpec paper_channel(double xi_min) {
   ChannelSpec spec;
-  spec.topology = TopologySpec{TopologyKind::kErdosRenyi, 0.2};
+  spec.topology.kind = TopologyKind::kErdosRenyi;
+  spec.topology.edge_probability = 0.2;
   spec.coefficients = UniformCoefficients{xi_min};
   return spec;
 }

@@ -83,7 +83,9 @@ TEST(Metrics, PaperChannelGivesAboutThreeThousandLinksIn300Rounds) {
   // A003030) gives, for p = 0.2 conditioned on strong connectivity, 10.263 links per round with
   // standard deviation 1.617: over 300 independent rounds 3079 +- 28. The asserted range
   // [2940, 3220] is +-5 sigma; the paper's 6018 node-to-node transmissions (3009 links) lie in it.
-  const TopologySpec paper{TopologyKind::kErdosRenyi, 0.2};
+  TopologySpec paper;
+  paper.kind = TopologyKind::kErdosRenyi;
+  paper.edge_probability = 0.2;
   for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
     TransmissionCount total;
     int links = 0;
