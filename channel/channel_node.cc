@@ -147,6 +147,7 @@ int ChannelNode::run() {
     const auto now = Clock::now();
     if (const auto gap = now - last_wake_; gap > std::chrono::milliseconds(250)) {
       for (auto& heard : last_heard_) heard += gap;
+      for (auto& heard : heard_before_leaving_) heard += gap;
     }
     last_wake_ = now;
     advance();  // a slot whose deadline has passed closes
@@ -449,6 +450,7 @@ void ChannelNode::start_run(std::uint32_t run) {
     round_ = std::make_unique<core::ChannelRound>(spec);
     round_run_ = run;
     last_heard_.assign(spec.agents.size(), Clock::now());
+    heard_before_leaving_.assign(spec.agents.size(), Clock::now());
     departed_from_.assign(spec.agents.size(), -1);
     back_from_.assign(spec.agents.size(), -1);
     spdlog::debug("channel: run {} ({}) starts", run, spec.slug);
@@ -479,6 +481,7 @@ void ChannelNode::depart_silent(const idl::TickMsg& tick) {
     const double silent_s = std::chrono::duration<double>(now - last_heard_[i]).count();
     if (away(i) || silent_s <= tick.agent_lease) continue;
     departed_from_[i] = next;
+    heard_before_leaving_[i] = last_heard_[i];
     changed = true;
     core::ChannelEvent event;
     event.round = next;
@@ -503,8 +506,9 @@ void ChannelNode::take_back(const idl::BroadcastMsg& msg) {
                  msg.agent, msg.run, msg.round, msg.state.size(), dim);
     return;
   }
+  // Since it was last heard before it left (late broadcasts since have refreshed last_heard_).
   const double away_s =
-      std::chrono::duration<double>(Clock::now() - last_heard_[agent]).count();
+      std::chrono::duration<double>(Clock::now() - heard_before_leaving_[agent]).count();
   core::ChannelEvent event;
   event.round = static_cast<int>(msg.round);
   event.join = {msg.agent};

@@ -158,6 +158,8 @@ class ChannelNode {
   std::uint64_t rejected_ = 0;
   std::uint64_t late_arrivals_ = 0;            ///< broadcasts that came after their slot closed
   std::vector<Clock::time_point> last_heard_;  ///< per agent of run round_run_: its last broadcast
+  /// Per agent of run round_run_: its last broadcast before its latest departure.
+  std::vector<Clock::time_point> heard_before_leaving_;
   /// Per agent of run round_run_: the round from which it is out of the run (the lease), -1.
   std::vector<int> departed_from_;
   /// Per agent of run round_run_: the round from which it is back after its latest departure

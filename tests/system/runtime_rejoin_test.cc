@@ -195,6 +195,12 @@ TEST(RuntimeRejoin, ADeadlineRunTakesAKilledAgentBackWithTheStateItRejoinedWith)
   EXPECT_EQ(r.at("returns").at(0).at("agent"), 2);
   EXPECT_GT(returned, left);
   EXPECT_LT(returned, 200);
+  // Away since it was last heard before it left, at least the lease (its new process's late
+  // broadcasts do not count).
+  const std::string cause = r.at("returns").at(0).at("cause");
+  const auto after = cause.find(" s after it was last heard");
+  ASSERT_NE(after, std::string::npos) << cause;
+  EXPECT_GE(std::stod(cause.substr(cause.rfind(", ", after) + 2)), 1.0) << cause;
   // DIR/scenario.json: the return is a join with the state the agent came back with.
   const json timeline = read_json(out / "scenario.json").at("base").at("channel").at("timeline");
   int restores = 0;
