@@ -13,6 +13,8 @@ void CommonOptions::add_to(CLI::App& cmd) {
   cmd.add_option("--seed", seed, "Override the scenario's seed (every run's seed)")
       ->check(CLI::Validator([](std::string& s) { return config::seed_option_error(s); }, "SEED"));
   cmd.add_flag("!--no-plots", plots, "Skip the PNG figures");
+  cmd.add_flag("--mcap", mcap,
+               "Also record every run as DIR/<slug>.mcap (MCAP, for Foxglove; docs/outputs.md)");
 }
 
 std::filesystem::path CommonOptions::out_dir(const core::Scenario& s) const {

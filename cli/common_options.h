@@ -16,6 +16,7 @@ struct CommonOptions {
   std::string out;
   std::optional<std::uint64_t> seed;
   bool plots = true;
+  bool mcap = false;  ///< --mcap: DIR/<slug>.mcap beside the CSVs (output/run_mcap.h)
 
   void add_to(CLI::App& cmd);
   /// --out, or out/<scenario name> by default; throws config::ScenarioError (before anything is

@@ -29,6 +29,7 @@ core::Scenario prepare_launch(const CommonOptions& common, const std::string& lo
   launch.seed = common.seed;
   launch.out_dir = common.out_dir(s);
   launch.plots = common.plots;
+  launch.mcap = common.mcap;
   launch.log_level = log_level;
   // An id the user gave says the domain may be shared on purpose (docs/runtime.md).
   launch.share_domain = launch.deployment_id.has_value();

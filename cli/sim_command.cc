@@ -26,6 +26,7 @@ int run_sim(const CommonOptions& opt) {
                scenario.seed, out_dir.string());
   const output::DirectoryLock lock(out_dir, "otaform sim");  // before anything is written
   output::OutputDirectory out(out_dir, scenario, "sim");
+  out.record_mcap(opt.mcap);
   analysis::write_scenario_record(out_dir, scenario);  // what runs, before anything ran
   const auto start = std::chrono::steady_clock::now();
   for (const auto& run : scenario.runs) {

@@ -439,6 +439,7 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
     const std::vector<std::string> clock = opt.clock.orchestrator_args();
     orch_extra.insert(orch_extra.end(), clock.begin(), clock.end());
     if (!opt.plots) orch_extra.push_back("--no-plots");
+    if (opt.mcap) orch_extra.push_back("--mcap");
     if (opt.share_domain) orch_extra.push_back("--share-domain");
     write_deployment_record(opt, domain, deployment);
     children.push_back(

@@ -40,6 +40,7 @@ struct LaunchOptions {
   /// refusing (set when the user gave --deployment-id: sharing the domain on purpose).
   bool share_domain = false;
   bool plots = true;
+  bool mcap = false;  ///< the orchestrator records DIR/<slug>.mcap (--mcap)
   /// The agents (and the channel service) come back into the run in progress in place of their
   /// lost processes (otaform-agent / otaform-channel --rejoin; `otaform host --roles agents=I
   /// --rejoin`). Their logs go to DIR/logs/<name>.rejoin.log, beside the lost process's.

@@ -16,10 +16,11 @@ int main(int argc, char** argv) {
   options.add_to(app);
   std::string out;
   otaform::runtime::ClockOptions clock;
-  bool no_plots = false, no_progress = false, share_domain = false;
+  bool no_plots = false, no_progress = false, share_domain = false, mcap = false;
   app.add_option("--out", out, "Output directory")->required();
   clock.add_to(app);
   app.add_flag("--no-plots", no_plots, "Skip the PNG figures");
+  app.add_flag("--mcap", mcap, "Also record every run as DIR/<slug>.mcap");
   app.add_flag("--no-progress", no_progress, "No progress bar");
   app.add_flag("--share-domain", share_domain,
                "Start beside another deployment's orchestrator on the domain instead of refusing "
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
         std::chrono::milliseconds(static_cast<long>(clock.discovery_timeout_s * 1000));
     o.round_timeout = std::chrono::milliseconds(static_cast<long>(clock.round_timeout_s * 1000));
     o.plots = !no_plots;
+    o.mcap = mcap;
     o.clock = clock.mode();
     o.real_time_factor = clock.factor();
     o.slot_deadline_s = clock.slot_deadline_s;

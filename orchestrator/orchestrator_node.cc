@@ -282,6 +282,7 @@ int OrchestratorNode::run() {
   }
   const auto start = Clock::now();
   output::OutputDirectory out(options_.out_dir, scenario_, "run");
+  out.record_mcap(options_.mcap);
   out.summary().set("deployment", deployment_record());
   analysis::write_scenario_record(options_.out_dir, scenario_);  // what runs, before it runs
   std::string error;

@@ -21,6 +21,8 @@ class OutputDirectory {
   /// and "status": "running" until finish() or fail().
   OutputDirectory(std::filesystem::path dir, const core::Scenario& scenario, std::string mode);
 
+  /// Whether begin_run records DIR/<slug>.mcap too (`--mcap`; off by default).
+  void record_mcap(bool on) { mcap_ = on; }
   RunRecorder& begin_run(const core::RunSpec& run);
   /// Closes the current run's files and appends its summary (with `extra` merged in).
   nlohmann::json end_run(const nlohmann::json& extra = nlohmann::json::object());
@@ -42,6 +44,7 @@ class OutputDirectory {
   std::filesystem::path dir_;
   SummaryWriter summary_;
   std::unique_ptr<RunRecorder> current_;
+  bool mcap_ = false;
   std::vector<PlottedRun> plotted_;
   std::vector<core::RunSpec> specs_;  ///< finished runs, in order
 };

@@ -42,7 +42,7 @@ std::string protocol_name(core::Protocol protocol) {
   return protocol == core::Protocol::kNodeToNode ? "node_to_node" : "ota";
 }
 
-RunRecorder::RunRecorder(const std::filesystem::path& out_dir, const core::RunSpec& run)
+RunRecorder::RunRecorder(const std::filesystem::path& out_dir, const core::RunSpec& run, bool mcap)
     : run_(run), dir_(out_dir / run.slug) {
   std::filesystem::create_directories(dir_);
   rounds_ = std::make_unique<OutputFile>(dir_ / "rounds.csv");
@@ -54,6 +54,7 @@ RunRecorder::RunRecorder(const std::filesystem::path& out_dir, const core::RunSp
       "latency_ms\n");
   agents_->write("k,t,agent,x,y,heading,ref_x,ref_y,shifted_x,shifted_y\n");
   weights_->write("k,i,j,h\n");
+  if (mcap) mcap_ = std::make_unique<RunMcap>(out_dir / (run.slug + ".mcap"), run);
   flush();
 }
 
@@ -63,12 +64,14 @@ void RunRecorder::flush() {
   rounds_->flush();
   agents_->flush();
   weights_->flush();
+  if (mcap_) mcap_->flush();
 }
 
 void RunRecorder::close() {
   rounds_->close();
   agents_->close();
   weights_->close();
+  if (mcap_) mcap_->close();
 }
 
 void RunRecorder::record(const InstantRecord& in) {
@@ -129,6 +132,7 @@ void RunRecorder::record(const InstantRecord& in) {
     }
   }
   weights_->write({rows.data(), rows.size()});
+  if (mcap_) mcap_->record(in, shifted, {mse, core::disagreement(shifted), round, total_});
   flush();
   last_k_ = in.k;  // on disk
 }

@@ -1,6 +1,7 @@
 #pragma once
 /// Writes one run's DIR/<slug>/rounds.csv, agents.csv and weights.csv (the realised H_k, for
-/// products over windows offline), flushed instant by instant, and keeps what the summary needs.
+/// products over windows offline), and on request DIR/<slug>.mcap, flushed instant by instant,
+/// and keeps what the summary needs.
 
 #include <filesystem>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "core/metrics.h"
 #include "core/scenario.h"
 #include "output/file_io.h"
+#include "output/run_mcap.h"
 #include "output/run_record.h"
 
 namespace otaform::output {
@@ -21,9 +23,10 @@ nlohmann::json percentiles_json(const std::vector<double>& samples);
 
 class RunRecorder {
  public:
-  /// Creates DIR/<slug>/ and writes the CSV headers. Throws WriteError (output/file_io.h) naming
-  /// the file when one cannot be opened or written.
-  RunRecorder(const std::filesystem::path& out_dir, const core::RunSpec& run);
+  /// Creates DIR/<slug>/ and writes the CSV headers; with `mcap`, DIR/<slug>.mcap too
+  /// (output/run_mcap.h). Throws WriteError (output/file_io.h) naming the file when one cannot be
+  /// opened or written.
+  RunRecorder(const std::filesystem::path& out_dir, const core::RunSpec& run, bool mcap = false);
   ~RunRecorder();
   RunRecorder(const RunRecorder&) = delete;
   RunRecorder& operator=(const RunRecorder&) = delete;
@@ -51,6 +54,7 @@ class RunRecorder {
   std::unique_ptr<OutputFile> rounds_;
   std::unique_ptr<OutputFile> agents_;
   std::unique_ptr<OutputFile> weights_;
+  std::unique_ptr<RunMcap> mcap_;
   std::vector<double> times_;
   std::vector<double> mse_;
   std::vector<double> latencies_ms_;

@@ -15,12 +15,13 @@ build_type="${OTAFORM_BUILD_TYPE:-Release}"
 
 # Every Debian package the build, the tests and the plots use (clang, libclang-rt-14-dev and
 # llvm: the libFuzzer build of tools/fuzz.sh, run by tools/test.sh; iproute2 and iptables: the
-# multi-host tests' network namespaces and their packet loss and partitions).
+# multi-host tests' network namespaces and their packet loss and partitions; zlib: the CRC of
+# MCAP recordings).
 packages=(
   build-essential cmake pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libvalijson-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
   gnuplot-nox procps iproute2 iptables openssl
   clang libclang-rt-14-dev llvm
 )
@@ -31,6 +32,11 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
+# node and npm: the test-side readers from the npm registry (tests/mcap: the official MCAP
+# library). Debian's, unless a node with its npm is already there (e.g. from NodeSource).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  missing+=(nodejs npm)
+fi
 if ((${#missing[@]})); then
   echo "otaform setup: installing ${missing[*]}"
   if [[ $(id -u) -ne 0 ]]; then

@@ -26,7 +26,8 @@ core::RunSpec small_run(std::uint64_t seed, core::Protocol protocol = core::Prot
   run.seed = seed;
   run.timing = {0.1, 0.1, 3.0};
   run.channel.protocol = protocol;
-  run.channel.topology = {core::TopologyKind::kErdosRenyi, 0.3};
+  run.channel.topology.kind = core::TopologyKind::kErdosRenyi;
+  run.channel.topology.edge_probability = 0.3;
   for (int i = 0; i < 5; ++i) {
     core::AgentSpec a;
     a.id = i;

@@ -117,3 +117,12 @@ otaform_process_test(hostile_scenario_test hostile_scenario 60 system DEFINES
 # directory is refused. Domains 193..199.
 otaform_process_test(runtime_deployments_test runtime_deployments 120 system DEFINES
   OTAFORM_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+
+# MCAP recordings (runtime_mcap_test.cc): read back with the official MCAP library (@mcap/core
+# from npm, pinned in tests/mcap/package-lock.json, `npm ci` into the build directory on the first
+# run) and compared with the CSVs; a deployment's recording equals the simulator's byte for byte;
+# a recording cut short reads up to its last complete record. Needs node and npm
+# (tools/setup.sh). Domains 215..219.
+otaform_process_test(runtime_mcap_test runtime_mcap 300 system ONE_PROCESS DEFINES
+  MCAP_READER_SOURCE_DIR="${PROJECT_SOURCE_DIR}/tests/mcap"
+  MCAP_READER_DIR="${CMAKE_BINARY_DIR}/mcap_reader")
