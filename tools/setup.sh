@@ -15,7 +15,10 @@ build_type="${OTAFORM_BUILD_TYPE:-Release}"
 
 # Every Debian package the build, the tests and the plots use (clang, libclang-rt-14-dev and
 # llvm: the libFuzzer build of tools/fuzz.sh, run by tools/test.sh; iproute2 and iptables: the
-# multi-host tests' network namespaces and their packet loss and partitions).
+# multi-host tests' network namespaces and their packet loss and partitions; podman and the rest
+# of that line: tools/image.sh and the container tests, ctest -L containers, which write their own
+# containers.conf (runc, ulimits) and pass it in CONTAINERS_CONF, leaving /etc/containers alone;
+# busybox-static is the image's shell; python3-yaml checks the compose and Kubernetes files).
 packages=(
   build-essential cmake pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
@@ -23,6 +26,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox procps iproute2 iptables openssl
   clang libclang-rt-14-dev llvm
+  podman podman-compose runc netavark aardvark-dns slirp4netns uidmap busybox-static python3-yaml
 )
 
 missing=()
