@@ -1,7 +1,8 @@
-# The `otaform` executable: subcommands sim, run, host, inject, analyze, sweep, security.
+# The `otaform` executable: subcommands sim, run, host, inject, compose, analyze, sweep, security.
 add_executable(otaform
   analyze_command.cc
   common_options.cc
+  compose_command.cc
   host_command.cc
   inject_command.cc
   launch_options.cc

@@ -3,6 +3,7 @@
 //   otaform run SCENARIO   the distributed runtime on this machine (one process per agent)
 //   otaform host SCENARIO  this host's part of a deployment over several hosts
 //   otaform inject EVENT   change the channel of a running deployment
+//   otaform compose SCENARIO  a compose file: the deployment as one container per host
 //   otaform analyze DIR    what the paper's theory certifies for an output directory
 //   otaform sweep FILE     a parameter grid in process, in parallel
 //   otaform security init  DDS Security identities and policies for deployments
@@ -13,6 +14,7 @@
 #include <exception>
 
 #include "cli/analyze_command.h"
+#include "cli/compose_command.h"
 #include "cli/host_command.h"
 #include "cli/inject_command.h"
 #include "cli/run_command.h"
@@ -47,6 +49,7 @@ int main(int argc, char** argv) {
   otaform::cli::add_run_command(app, log_level, exit_code);
   otaform::cli::add_host_command(app, log_level, exit_code);
   otaform::cli::add_inject_command(app, exit_code);
+  otaform::cli::add_compose_command(app, exit_code);
   otaform::cli::add_analyze_command(app, exit_code);
   otaform::cli::add_sweep_command(app, exit_code);
   otaform::cli::add_security_command(app, exit_code);
