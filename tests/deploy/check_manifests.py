@@ -1,0 +1,83 @@
+#!/usr/bin/env python3
+"""Syntax and structure of the container manifests, without an engine or a cluster.
+
+  check_manifests.py KUBERNETES_YAML COMPOSE_YAML SERVICES
+
+KUBERNETES_YAML (docs/kubernetes/otaform.yaml) parses as YAML, and its StatefulSet derives each
+pod's agent id from its ordinal and names the headless Service; COMPOSE_YAML (written by
+`otaform compose`) parses, has the services named (comma-separated), each running `otaform host`
+with --roles on the one network, with the scenario folder mounted read-only. Exit 1 naming the
+first field that is not as expected.
+"""
+import sys
+
+import yaml
+
+
+def expect(condition, what):
+    if not condition:
+        print(f"check_manifests: {what}", file=sys.stderr)
+        sys.exit(1)
+
+
+def check_kubernetes(path):
+    with open(path) as f:
+        docs = [d for d in yaml.safe_load_all(f) if d is not None]
+    kinds = {d.get("kind"): d for d in docs}
+    for kind in ("Service", "Job", "StatefulSet", "PersistentVolumeClaim"):
+        expect(kind in kinds, f"{path}: no {kind}, expected one")
+    for d in docs:
+        expect("apiVersion" in d and "metadata" in d and "name" in d["metadata"],
+               f"{path}: a {d.get('kind')} without apiVersion or metadata.name")
+    service = kinds["Service"]
+    expect(service["spec"].get("clusterIP") == "None",
+           f"{path}: Service.spec.clusterIP = {service['spec'].get('clusterIP')!r}, expected 'None' (headless)")
+    sts = kinds["StatefulSet"]
+    spec = sts["spec"]
+    expect(spec.get("serviceName") == service["metadata"]["name"],
+           f"{path}: StatefulSet.spec.serviceName = {spec.get('serviceName')!r}, expected the Service's name")
+    expect(isinstance(spec.get("replicas"), int) and spec["replicas"] > 0,
+           f"{path}: StatefulSet.spec.replicas = {spec.get('replicas')!r}, expected a positive integer")
+    labels = spec["template"]["metadata"]["labels"]
+    for key, value in spec["selector"]["matchLabels"].items():
+        expect(labels.get(key) == value,
+               f"{path}: StatefulSet selector {key}={value} does not select its pod template")
+    container = spec["template"]["spec"]["containers"][0]
+    script = " ".join(container.get("args", []))
+    expect(container.get("command", [None])[0] == "/bin/sh",
+           f"{path}: StatefulSet container command = {container.get('command')!r}, expected /bin/sh -c")
+    expect('${HOSTNAME##*-}' in script and '--roles "agents=$ORDINAL"' in script,
+           f"{path}: StatefulSet args = {script!r}, expected agents=$ORDINAL from the hostname")
+    job = kinds["Job"]["spec"]["template"]["spec"]
+    expect(job.get("subdomain") == service["metadata"]["name"],
+           f"{path}: Job pod subdomain = {job.get('subdomain')!r}, expected the Service's name")
+    expect(f"--peers {job.get('hostname')}.{job.get('subdomain')}" in script,
+           f"{path}: the agents' --peers do not name the Job's pod {job.get('hostname')}.{job.get('subdomain')}")
+    expect("orchestrator,channel" in job["containers"][0]["args"],
+           f"{path}: the Job does not run --roles orchestrator,channel")
+
+
+def check_compose(path, services):
+    with open(path) as f:
+        doc = yaml.safe_load(f)
+    expect(sorted(doc.get("services", {})) == sorted(services),
+           f"{path}: services = {sorted(doc.get('services', {}))}, expected {sorted(services)}")
+    networks = list(doc.get("networks", {}))
+    expect(len(networks) == 1, f"{path}: networks = {networks}, expected one")
+    for name, service in doc["services"].items():
+        command = service.get("command", [])
+        expect(isinstance(service.get("image"), str), f"{path}: services.{name}.image missing")
+        expect(command[:1] == ["host"] and "--roles" in command,
+               f"{path}: services.{name}.command = {command}, expected host ... --roles ROLES")
+        expect(service.get("networks") == networks,
+               f"{path}: services.{name}.networks = {service.get('networks')}, expected {networks}")
+        volumes = service.get("volumes", [])
+        expect(any(v.endswith(":/scenario:ro") for v in volumes),
+               f"{path}: services.{name}.volumes = {volumes}, expected the scenario folder read-only")
+
+
+if __name__ == "__main__":
+    expect(len(sys.argv) == 4, "usage: check_manifests.py KUBERNETES_YAML COMPOSE_YAML SERVICES")
+    check_kubernetes(sys.argv[1])
+    check_compose(sys.argv[2], sys.argv[3].split(","))
+    print("check_manifests: ok")
