@@ -47,10 +47,10 @@ function(otaform_process_test name prefix timeout label)
   endif()
   if(ARG_ONE_PROCESS)
     add_test(NAME ${prefix} COMMAND ${name})
-    set_tests_properties(${prefix} PROPERTIES TIMEOUT ${timeout} LABELS ${label} ${serial})
+    set_tests_properties(${prefix} PROPERTIES TIMEOUT ${timeout} LABELS "${label}" ${serial})
   else()
     gtest_discover_tests(${name} TEST_PREFIX ${prefix}. NO_PRETTY_VALUES
-                         PROPERTIES TIMEOUT ${timeout} LABELS ${label} ${serial})
+                         PROPERTIES TIMEOUT ${timeout} LABELS "${label}" ${serial})
   endif()
 endfunction()
 
@@ -117,3 +117,11 @@ otaform_process_test(hostile_scenario_test hostile_scenario 60 system DEFINES
 # directory is refused. Domains 193..199.
 otaform_process_test(runtime_deployments_test runtime_deployments 120 system DEFINES
   OTAFORM_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+
+# Containers (runtime_containers_test.cc): the image of tools/image.sh built from this build
+# folder, `otaform compose` files run by podman-compose (three containers against the simulator, an
+# injection from another container, a killed container in a deadline run). Labels containers and
+# system; fails, naming what is missing, without podman and podman-compose (tools/setup.sh).
+# Domains 181..189.
+otaform_process_test(runtime_containers_test runtime_containers 400 "containers;system" ONE_PROCESS
+  DEFINES OTAFORM_BUILD_DIR="${PROJECT_BINARY_DIR}" OTAFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
