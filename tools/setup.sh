@@ -18,7 +18,8 @@ build_type="${OTAFORM_BUILD_TYPE:-Release}"
 # multi-host tests' network namespaces and their packet loss and partitions; podman and the rest
 # of that line: tools/image.sh and the container tests, ctest -L containers, which write their own
 # containers.conf (runc, ulimits) and pass it in CONTAINERS_CONF, leaving /etc/containers alone;
-# busybox-static is the image's shell; python3-yaml checks the compose and Kubernetes files).
+# busybox-static is the image's shell; python3-yaml and docker-compose, whose `config` needs no
+# engine, check the compose and Kubernetes files).
 packages=(
   build-essential cmake pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
@@ -27,6 +28,7 @@ packages=(
   gnuplot-nox procps iproute2 iptables openssl
   clang libclang-rt-14-dev llvm
   podman podman-compose runc netavark aardvark-dns slirp4netns uidmap busybox-static python3-yaml
+  docker-compose
 )
 
 missing=()

@@ -3,7 +3,8 @@ target_link_libraries(otaform_deploy_tests PRIVATE otaform::deploy GTest::gtest_
 gtest_discover_tests(otaform_deploy_tests)
 
 # The Kubernetes example of docs/deployment.md and a file of `otaform compose`: they parse as
-# YAML and have the structure they need (tests/deploy/check_manifests.py; no engine, no cluster).
+# YAML and have the structure they need, and docker-compose finds the compose file valid
+# (tests/deploy/check_manifests.py; no engine, no cluster).
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)
   set(compose_dir ${CMAKE_CURRENT_BINARY_DIR}/compose_manifest)

@@ -6,9 +6,12 @@
 KUBERNETES_YAML (docs/kubernetes/otaform.yaml) parses as YAML, and its StatefulSet derives each
 pod's agent id from its ordinal and names the headless Service; COMPOSE_YAML (written by
 `otaform compose`) parses, has the services named (comma-separated), each running `otaform host`
-with --roles on the one network, with the scenario folder mounted read-only. Exit 1 naming the
+with --roles on the one network, with the scenario folder mounted read-only, and docker-compose
+(1.29, the Compose Specification's schema; no engine needed) finds it valid. Exit 1 naming the
 first field that is not as expected.
 """
+import shutil
+import subprocess
 import sys
 
 import yaml
@@ -74,6 +77,12 @@ def check_compose(path, services):
         volumes = service.get("volumes", [])
         expect(any(v.endswith(":/scenario:ro") for v in volumes),
                f"{path}: services.{name}.volumes = {volumes}, expected the scenario folder read-only")
+    docker_compose = shutil.which("docker-compose")
+    expect(docker_compose, "docker-compose is not installed (tools/setup.sh installs it): it "
+                           "validates the compose file")
+    checked = subprocess.run([docker_compose, "-f", path, "config", "--quiet"],
+                             capture_output=True, text=True)
+    expect(checked.returncode == 0, f"{path}: docker-compose config: {checked.stderr.strip()}")
 
 
 if __name__ == "__main__":
