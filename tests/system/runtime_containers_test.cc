@@ -73,6 +73,17 @@ class Containers : public ::testing::Test {
     std::ofstream(containers_conf()) << "[containers]\ndefault_ulimits = [\"nofile=" << nofile
                                      << ":" << nofile << "\", \"nproc=4096:4096\"]\n"
                                      << "[engine]\nruntime = \"runc\"\n";
+    // What an earlier run killed at its timeout left (its pid is gone): containers, networks and
+    // images named otaform-ctr-PID-... and otaform-test-PID.
+    shell(R"(gone() { kill -0 "$1" 2>/dev/null && return 1; return 0; }
+for c in $(podman ps -a --format '{{.Names}}' | sed -n 's/^otaform-ctr-\([0-9]*\)-.*/\1 &/p' |
+           while read -r pid name; do gone "$pid" && echo "$name"; done); do podman rm -f "$c"; done
+for n in $(podman network ls --format '{{.Name}}' | sed -n 's/^otaform-ctr-\([0-9]*\)-.*/\1 &/p' |
+           while read -r pid name; do gone "$pid" && echo "$name"; done); do podman network rm -f "$n"; done
+for i in $(podman images --format '{{.Repository}}:{{.Tag}}' |
+           sed -n 's|^\(localhost/\)\{0,1\}otaform-test-\([0-9]*\):.*|\2 &|p' |
+           while read -r pid name; do gone "$pid" && echo "$name"; done); do podman rmi -f "$i"; done)",
+          dir_ / "leftovers.log", milliseconds(120000));
     const auto start = Clock::now();
     const fs::path log = dir_ / "image.log";
     image_rc_ = shell(kSourceDir + "/tools/image.sh --engine podman --build-dir " +
