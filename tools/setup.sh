@@ -16,7 +16,10 @@ build_type="${OTAFORM_BUILD_TYPE:-Release}"
 # Every Debian package the build, the tests and the plots use (clang, libclang-rt-14-dev and
 # llvm: the libFuzzer build of tools/fuzz.sh, run by tools/test.sh; iproute2 and iptables: the
 # multi-host tests' network namespaces and their packet loss and partitions; zlib: the CRC of
-# MCAP recordings).
+# MCAP recordings; podman and the rest of its line: tools/image.sh and the container tests, ctest
+# -L containers, which write their own containers.conf (runc, ulimits) and pass it in
+# CONTAINERS_CONF, leaving /etc/containers alone; busybox-static is the image's shell; python3-yaml
+# and docker-compose, whose `config` needs no engine, check the compose and Kubernetes files).
 packages=(
   build-essential cmake pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
@@ -24,6 +27,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
   gnuplot-nox procps iproute2 iptables openssl
   clang libclang-rt-14-dev llvm
+  podman podman-compose runc netavark aardvark-dns slirp4netns uidmap busybox-static python3-yaml
+  docker-compose
 )
 
 missing=()
