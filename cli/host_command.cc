@@ -1,6 +1,9 @@
 #include "cli/host_command.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -87,7 +90,12 @@ void add_host_command(CLI::App& app, const std::string& log_level, int& exit_cod
       std::string list;
       for (const auto& peer : host->peers) list += (list.empty() ? "" : ",") + peer;
       launch->peers = idl::parse_peers(list);
-      idl::resolve_peers(launch->peers);  // a typo fails here, before any process starts
+      // A typo fails here, before any process starts; a host that is not up yet (its name not
+      // known yet) is waited for, up to the discovery timeout: hosts start in any order.
+      idl::resolve_hosts_waiting(
+          launch->peers,
+          std::chrono::milliseconds(static_cast<long>(launch->clock.discovery_timeout_s * 1000)),
+          "--peers", [](const std::string& what) { spdlog::info("host: {}", what); });
     } catch (const std::invalid_argument& e) {
       throw CLI::ValidationError("--peers", e.what());
     }

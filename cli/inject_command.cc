@@ -33,6 +33,7 @@ struct InjectOptions {
   std::string security;
   std::string identity = "inject";
   std::vector<std::string> peers;
+  std::vector<std::string> discovery_servers;
   std::optional<idl::DeploymentId> deployment_id;
 };
 
@@ -53,6 +54,7 @@ void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
   req.security_dir = opt.security;
   req.identity = opt.identity;
   req.peers = opt.peers;
+  req.discovery_servers = opt.discovery_servers;
   std::string transport = opt.transport;
   if (!opt.deployment.empty()) {
     const std::string file = opt.deployment + "/deployment.json";
@@ -90,6 +92,14 @@ void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
     if (req.peers.empty() && record.contains("peers") && record["peers"].is_array()) {
       for (const auto& peer : record["peers"]) {
         if (peer.is_string()) req.peers.push_back(peer.get<std::string>());
+      }
+    }
+    // The discovery servers the launcher's host reaches (a record without them: multicast).
+    const auto discovery = record.value("discovery", nlohmann::json::object());
+    if (req.discovery_servers.empty() && req.peers.empty() && discovery.is_object() &&
+        discovery.contains("servers") && discovery["servers"].is_array()) {
+      for (const auto& server : discovery["servers"]) {
+        if (server.is_string()) req.discovery_servers.push_back(server.get<std::string>());
       }
     }
   }
@@ -225,6 +235,13 @@ void add_inject_command(CLI::App& app, int& exit_code) {
                   "Transport udp: unicast discovery peers, comma-separated (default: from "
                   "--deployment, else $OTAFORM_PEERS, else multicast)")
       ->delimiter(',');
+  cmd->add_option("--discovery-server", opt->discovery_servers,
+                  "Discovery-server client of these ADDR:PORT, comma-separated (default: from "
+                  "--deployment, else $ROS_DISCOVERY_SERVER, else multicast or --peers)")
+      ->delimiter(',')
+      ->check(CLI::Validator(
+          [](std::string& v) { return runtime::discovery_server_error(v, "--discovery-server"); },
+          "ADDR:PORT"));
   cmd->add_option("--identity", opt->identity, "Identity in the security directory")
       ->capture_default_str();
   runtime::add_deployment_id_option(

@@ -1,6 +1,15 @@
 #include "cli/launch_options.h"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <optional>
+#include <stdexcept>
+
 #include "config/scenario_loader.h"
+#include "idl/participant_options.h"
 #include "runtime/process_options.h"
 
 namespace otaform::cli {
@@ -11,6 +20,15 @@ void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch) {
                  "DDS Security: the directory of `otaform security init` (every process "
                  "authenticates with its own identity and may use only its role's topics)")
       ->check(CLI::ExistingDirectory);
+  cmd.add_option("--discovery-server", launch.discovery_servers,
+                 "Discover through discovery servers instead of multicast: ADDR:PORT, "
+                 "comma-separated (entry i is server id i, e.g. `fastdds discovery -i 0 -l ADDR "
+                 "-p PORT`); a first entry 0.0.0.0:PORT makes this host's orchestrator the "
+                 "server on PORT (default: $ROS_DISCOVERY_SERVER when set, else multicast)")
+      ->delimiter(',')
+      ->check(CLI::Validator(
+          [](std::string& v) { return runtime::discovery_server_error(v, "--discovery-server"); },
+          "ADDR:PORT"));
   runtime::add_deployment_id_option(
       cmd, launch.deployment_id,
       "Give the deployment this id (1 to 16 hex digits) instead of the default (otaform run: a "
@@ -19,11 +37,58 @@ void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch) {
       "purpose (neither sees the other's samples), or to join hand-started processes");
 }
 
+void prepare_discovery(deploy::LaunchOptions& launch) {
+  std::optional<std::vector<std::string>> ros;
+  try {
+    ros = idl::ros_discovery_server_from_env();
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError(e.what());
+  }
+  if (ros) {
+    if (!launch.peers.empty() ||
+        (!launch.discovery_servers.empty() && launch.discovery_servers != *ros)) {
+      throw CLI::ValidationError(
+          "ROS_DISCOVERY_SERVER = '" + std::string(std::getenv("ROS_DISCOVERY_SERVER")) +
+          "' with " + (launch.peers.empty() ? "--discovery-server" : "--peers") +
+          ", expected one discovery setting: unset ROS_DISCOVERY_SERVER or drop the option");
+    }
+    spdlog::info("discovery: ROS_DISCOVERY_SERVER={} -> discovery server client of {}",
+                 std::getenv("ROS_DISCOVERY_SERVER"), fmt::format("{}", fmt::join(*ros, ",")));
+    launch.discovery_servers = *ros;
+    // The processes get it as --discovery-server: Fast DDS must not apply it a second time.
+    ::unsetenv("ROS_DISCOVERY_SERVER");
+  }
+  if (launch.discovery_servers.empty()) return;
+  if (!launch.peers.empty()) {
+    throw CLI::ValidationError("--peers",
+                               "given with --discovery-server, expected one of them "
+                               "(clients find every participant through the servers)");
+  }
+  if (launch.transport == "shm") {
+    throw CLI::ValidationError("--discovery-server",
+                               "given with --transport shm, expected --transport udp_loopback, "
+                               "udp or default (a discovery server is reached over UDP)");
+  }
+  for (std::size_t i = 0; i < launch.discovery_servers.size(); ++i) {
+    const auto at = idl::parse_discovery_server(launch.discovery_servers[i],
+                                                "--discovery-server[" + std::to_string(i) + "]");
+    if (at.host != "0.0.0.0") continue;
+    if (i != 0 || !launch.roles.orchestrator()) {
+      throw CLI::ValidationError(
+          "--discovery-server[" + std::to_string(i) + "] = '" + launch.discovery_servers[i] +
+          "': 0.0.0.0 means this host's orchestrator serves, expected it as the first entry "
+          "(server id 0) on the host that runs the orchestrator, and the server's address on "
+          "the other hosts");
+    }
+  }
+}
+
 core::Scenario prepare_launch(const CommonOptions& common, const std::string& log_level,
                               deploy::LaunchOptions& launch) {
   if (const std::string why = launch.clock.conflict(); !why.empty()) {
     throw CLI::ValidationError(why);
   }
+  prepare_discovery(launch);
   core::Scenario s = config::load_scenario(common.scenario, common.seed);
   launch.scenario = common.scenario;
   launch.seed = common.seed;

@@ -15,6 +15,13 @@ namespace otaform::cli {
 /// `launch`.
 void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch);
 
+/// Checks the discovery options of `launch` against each other and takes $ROS_DISCOVERY_SERVER
+/// as --discovery-server when it is set (logged; then unset, so Fast DDS does not apply it
+/// again). Throws CLI::ValidationError: peers with servers, servers with transport shm, a
+/// 0.0.0.0 entry not first or without the orchestrator here, ROS_DISCOVERY_SERVER against an
+/// option. Part of prepare_launch.
+void prepare_discovery(deploy::LaunchOptions& launch);
+
 /// Loads (and so validates) the scenario and sets what `launch` takes from the common options
 /// and the global --log-level; a --deployment-id given shares the domain on purpose
 /// (launch.share_domain). Throws CLI::ValidationError when the clock options conflict, and

@@ -1,5 +1,6 @@
 #include "cli/run_command.h"
 
+#include <cstdlib>
 #include <memory>
 
 #include "cli/common_options.h"
@@ -21,11 +22,18 @@ void add_run_command(CLI::App& app, const std::string& log_level, int& exit_code
   cmd->add_option("--domain", launch->domain,
                   "DDS domain id 0..232 (default: $OTAFORM_DOMAIN, else from the pid)")
       ->check(CLI::Range(0, 232));
-  cmd->add_option("--transport", launch->transport,
-                  "shm (default) or udp_loopback: both stay on this host")
-      ->check(CLI::IsMember({"shm", "udp_loopback"}));
+  CLI::Option* transport =
+      cmd->add_option("--transport", launch->transport,
+                      "shm (default; udp_loopback with --discovery-server) or udp_loopback: both "
+                      "stay on this host")
+          ->check(CLI::IsMember({"shm", "udp_loopback"}));
   add_launch_options(*cmd, *launch);
-  cmd->callback([common, launch, &log_level, &exit_code]() {
+  cmd->callback([common, launch, transport, &log_level, &exit_code]() {
+    // A discovery server is reached over UDP: its natural transport on one machine.
+    if (transport->count() == 0 &&
+        (!launch->discovery_servers.empty() || std::getenv("ROS_DISCOVERY_SERVER") != nullptr)) {
+      launch->transport = "udp_loopback";
+    }
     launch->domain = runtime::resolve_domain(launch->domain);  // unset: the launcher picks one
     const core::Scenario s = prepare_launch(*common, log_level, *launch);
     // A fresh deployment per launch: two runs on one domain never take each other's samples.

@@ -150,8 +150,31 @@ void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
   }
 }
 
+/// Where this host's processes find the discovery servers: a 0.0.0.0 entry (this host's
+/// orchestrator serving) at this host's address for the transport.
+std::vector<std::string> reachable_servers(const LaunchOptions& opt) {
+  std::vector<std::string> servers = opt.discovery_servers;
+  for (std::string& entry : servers) {
+    const auto at = idl::parse_discovery_server(entry, "--discovery-server");
+    if (at.host == "0.0.0.0") {
+      entry = idl::local_server_address(idl::parse_transport(opt.transport)) + ":" +
+              std::to_string(at.port);
+    }
+  }
+  return servers;
+}
+
+/// The --serve-discovery of this host's orchestrator ("" when it does not serve).
+std::string served_discovery(const LaunchOptions& opt) {
+  if (opt.discovery_servers.empty() || !opt.roles.orchestrator()) return "";
+  const auto at = idl::parse_discovery_server(opt.discovery_servers.front(), "--discovery-server");
+  return at.host == "0.0.0.0" ? at.text() : "";
+}
+
 /// DIR/deployment.json: where this deployment runs, for tools that join it (otaform inject).
 void write_deployment_record(const LaunchOptions& opt, int domain, idl::DeploymentId id) {
+  const std::string mode =
+      !opt.discovery_servers.empty() ? "server" : (opt.peers.empty() ? "multicast" : "peers");
   const nlohmann::json record = {
       {"deployment_id", idl::deployment_id_hex(id)},
       {"domain", domain},
@@ -160,6 +183,7 @@ void write_deployment_record(const LaunchOptions& opt, int domain, idl::Deployme
       {"launcher_pid", static_cast<long>(getpid())},
       {"host", runtime::host_name()},
       {"peers", opt.peers},
+      {"discovery", {{"mode", mode}, {"servers", reachable_servers(opt)}}},
       {"security", opt.security_dir.empty()
                        ? std::string()
                        : std::filesystem::absolute(opt.security_dir).string()}};
@@ -417,6 +441,10 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   if (!opt.peers.empty()) {
     common.insert(common.end(), {"--peers", fmt::format("{}", fmt::join(opt.peers, ","))});
   }
+  if (!opt.discovery_servers.empty()) {
+    common.insert(common.end(), {"--discovery-server",
+                                 fmt::format("{}", fmt::join(reachable_servers(opt), ","))});
+  }
   auto argv_of = [&](const std::string& exe, std::vector<std::string> extra) {
     std::vector<std::string> v{(bin / exe).string()};
     v.insert(v.end(), common.begin(), common.end());
@@ -440,6 +468,10 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
     orch_extra.insert(orch_extra.end(), clock.begin(), clock.end());
     if (!opt.plots) orch_extra.push_back("--no-plots");
     if (opt.share_domain) orch_extra.push_back("--share-domain");
+    if (const std::string serve = served_discovery(opt); !serve.empty()) {
+      orch_extra.insert(orch_extra.end(), {"--serve-discovery", serve});
+      spdlog::info("{}: the orchestrator is the discovery server, listening on {}", tag, serve);
+    }
     write_deployment_record(opt, domain, deployment);
     children.push_back(
         {"orchestrator", spawn(argv_of("otaform-orchestrator", orch_extra), {}, tag), {}});

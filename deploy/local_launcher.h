@@ -27,6 +27,10 @@ struct LaunchOptions {
   std::optional<int> domain;  ///< unset: $OTAFORM_DOMAIN (idl::domain_from_env), else from the pid
   std::string transport = "shm";   ///< shm, udp_loopback (this host only), udp or default
   std::vector<std::string> peers;  ///< transport udp: unicast discovery peers (empty: multicast)
+  /// Discovery servers, ADDR:PORT, entry i = server id i (empty: multicast or peers). A first
+  /// entry 0.0.0.0:PORT: this host's orchestrator is server 0 on PORT, and this host's processes
+  /// reach it at idl::local_server_address.
+  std::vector<std::string> discovery_servers;
   RoleSet roles = RoleSet::everything();  ///< the processes this host starts
   std::string command = "run";            ///< names the launcher in its messages: run or host
   std::string log_level = "info";
@@ -56,10 +60,11 @@ struct LaunchOptions {
 /// agent the scenario does not have or $OTAFORM_DOMAIN is needed and not 0..232.
 /// Process logs go to DIR/logs/<name>.log. With the orchestrator, DIR also gets its metrics and
 /// DIR/deployment.json, where the deployment runs ({"deployment_id", "domain", "transport",
-/// "scenario", "launcher_pid", "host", "security", "peers"}), so that `otaform inject --deployment
-/// DIR` finds it. A process refused at start-up (kExitRefused: e.g. an agent whose name a stray
-/// process of the deployment holds) makes the launch kExitRefused too.
-/// Secured processes (options.security_dir) start 100 ms apart (Fast DDS 2.9 handshake race).
+/// "scenario", "launcher_pid", "host", "security", "peers", "discovery": {"mode": "multicast" |
+/// "peers" | "server", "servers": [ADDR:PORT as this host reaches them]}}), so that `otaform inject
+/// --deployment DIR` finds it. A process refused at start-up (kExitRefused: e.g. an agent whose
+/// name a stray process of the deployment holds) makes the launch kExitRefused too. Secured
+/// processes (options.security_dir) start 100 ms apart (Fast DDS 2.9 handshake race).
 int launch_local(const LaunchOptions& options, const core::Scenario& scenario);
 
 }  // namespace otaform::deploy

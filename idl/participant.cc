@@ -7,6 +7,7 @@
 #include <array>
 #include <atomic>
 #include <condition_variable>
+#include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -32,6 +33,38 @@ namespace {
 
 constexpr int kMaxSwarm = 65535;  // ids travel as uint16
 
+std::string joined(const std::vector<std::string>& list) {
+  std::string text;
+  for (const auto& entry : list) text += (text.empty() ? "" : ",") + entry;
+  return text;
+}
+
+/// $ROS_DISCOVERY_SERVER, which Fast DDS would apply behind otaform's back to every participant
+/// with simple discovery: it becomes options.discovery_servers (logged once per process), or
+/// is refused when the options say otherwise. Then it is unset, so that Fast DDS never reads it.
+void adopt_ros_discovery_server(ParticipantOptions& options) {
+  const auto servers = ros_discovery_server_from_env();
+  if (!servers) return;
+  const std::string value = std::getenv("ROS_DISCOVERY_SERVER");
+  const bool peers = !options.peers->empty();
+  const bool other_servers = options.discovery_servers && *options.discovery_servers != *servers;
+  if (peers || other_servers || !options.serve_discovery.empty()) {
+    throw std::invalid_argument(
+        "ROS_DISCOVERY_SERVER = '" + value + "' with " +
+        (peers           ? "peers " + joined(*options.peers)
+         : other_servers ? "discovery servers " + joined(*options.discovery_servers)
+                         : "a discovery server served here (" + options.serve_discovery + ")") +
+        ", expected one discovery setting: unset ROS_DISCOVERY_SERVER or drop the option");
+  }
+  static std::once_flag logged;
+  std::call_once(logged, [&] {
+    spdlog::info("discovery: ROS_DISCOVERY_SERVER={} -> discovery server client of {}", value,
+                 joined(*servers));
+  });
+  options.discovery_servers = servers;
+  ::unsetenv("ROS_DISCOVERY_SERVER");
+}
+
 ParticipantOptions resolved(ParticipantOptions options) {
   if (options.name.empty()) {
     throw std::invalid_argument("ParticipantOptions.name is empty, expected a unique name");
@@ -56,6 +89,7 @@ ParticipantOptions resolved(ParticipantOptions options) {
     options.peers =
         *options.transport == Transport::kUdp ? peers_from_env() : std::vector<std::string>{};
   }
+  adopt_ros_discovery_server(options);
   return options;
 }
 
@@ -308,7 +342,7 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
       "the DDS participant '" + d.options.name + "' on domain " +
       std::to_string(*d.options.domain) + " (transport " + transport_name(*d.options.transport) +
       (secure ? ", DDS Security as '" + d.options.security_identity + "'" : std::string()) + ")";
-  dds::DomainParticipantQos qos = participant_qos(d.options);
+  dds::DomainParticipantQos qos = participant_qos(d.options, default_participant_qos());
   if (secure) apply_security(*d.options.security_dir, d.options.security_identity, qos);
   const DeploymentId deployment = *d.options.deployment;
   d.self.deployment = deployment;
@@ -339,13 +373,23 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
         factory->create_participant(domain_id, qos, d.peer_board.get(), dds::StatusMask::none()),
         where);
   }
+  if (!d.options.serve_discovery.empty()) {
+    spdlog::info("discovery: the discovery server (id 0), listening on {}",
+                 d.options.serve_discovery);
+  } else if (d.options.discovery_servers && !d.options.discovery_servers->empty()) {
+    spdlog::info("discovery: a discovery-server client of {}",
+                 joined(*d.options.discovery_servers));
+  }
   d.self.guid = hex_of(d.participant->guid().guidPrefix);
   d.peer_board->set_guid(d.self.guid);
   // Every endpoint is in its deployment's partition: another deployment's never match. Under
   // security every publisher writes in the partition of its identity within it (its grant allows
   // no other), and readers read every identity's but those that ask for one identity's.
-  dds::PublisherQos publisher_qos = dds::PUBLISHER_QOS_DEFAULT;
-  dds::SubscriberQos subscriber_qos = dds::SUBSCRIBER_QOS_DEFAULT;
+  // A profile's partitions would put the endpoints beside other deployments': replaced.
+  dds::PublisherQos publisher_qos = d.participant->get_default_publisher_qos();
+  dds::SubscriberQos subscriber_qos = d.participant->get_default_subscriber_qos();
+  publisher_qos.partition().clear();
+  subscriber_qos.partition().clear();
   if (secure) {
     publisher_qos.partition().push_back(
         deployment_partition(deployment, d.options.security_identity).c_str());
@@ -385,7 +429,8 @@ Writer<Msg>& Participant::create_writer() {
   const int n = d.options.swarm_size;
   dds::DataWriter* writer =
       require(d.publisher->create_datawriter(d.topics[topic_index(Msg::kTopic)],
-                                             writer_qos(Msg::kTopic, n, *d.options.transport)),
+                                             writer_qos(Msg::kTopic, n, *d.options.transport,
+                                                        d.publisher->get_default_datawriter_qos())),
               "a writer on " + std::string(topic_name(Msg::kTopic)) + d.security_hint());
   auto endpoint = std::make_shared<Writer<Msg>>(writer, d.traffic);
   d.endpoints.push_back(endpoint);
@@ -403,7 +448,8 @@ Reader<Msg>& Participant::create_reader(typename Reader<Msg>::Callback on_sample
   if (options.from_identity && !d.options.security_dir->empty()) {
     dds::Subscriber*& own = d.identity_subscribers[*options.from_identity];
     if (own == nullptr) {
-      dds::SubscriberQos qos = dds::SUBSCRIBER_QOS_DEFAULT;
+      dds::SubscriberQos qos = d.participant->get_default_subscriber_qos();
+      qos.partition().clear();
       qos.partition().push_back(
           deployment_partition(*d.options.deployment, *options.from_identity).c_str());
       own = require(d.participant->create_subscriber(qos),
@@ -413,7 +459,9 @@ Reader<Msg>& Participant::create_reader(typename Reader<Msg>::Callback on_sample
   }
   auto endpoint = std::make_shared<Reader<Msg>>(std::move(on_sample), d.traffic);
   endpoint->attach(
-      require(subscriber->create_datareader(topic, reader_qos(Msg::kTopic, n, *d.options.transport),
+      require(subscriber->create_datareader(topic,
+                                            reader_qos(Msg::kTopic, n, *d.options.transport,
+                                                       subscriber->get_default_datareader_qos()),
                                             endpoint->listener()),
               "a reader on " + std::string(topic_name(Msg::kTopic)) + d.security_hint()));
   d.endpoints.push_back(endpoint);

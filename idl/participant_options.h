@@ -2,6 +2,8 @@
 /// How a process joins the otaform DDS domain: who it is, how large the swarm is (which sizes the
 /// instance limits), which domain and which transports. Validated when the Participant is made.
 
+#include <chrono>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -45,6 +47,18 @@ struct ParticipantOptions {
   /// to which participant announcements go instead of the multicast group. Unset: $OTAFORM_PEERS
   /// (comma-separated) when the transport is kUdp, else none (multicast discovery).
   std::optional<std::vector<std::string>> peers;
+  /// Discovery-server clients: the participant announces itself only to these servers (entry i
+  /// is server id i: GUID prefix 44.53.<i>.5f.45.50.52.4f.53.49.4d.41, what `fastdds discovery
+  /// -i i` and an orchestrator serving use) instead of the multicast group or the peers; UDP
+  /// transports only. Unset: $ROS_DISCOVERY_SERVER when it is set (Participant logs it once),
+  /// else none. Entries "ADDR:PORT", ADDR an IPv4 address or host name.
+  std::optional<std::vector<std::string>> discovery_servers;
+  /// "ADDR:PORT": this participant is discovery server 0 (SERVER), listening on ADDR:PORT
+  /// (0.0.0.0: every address of the transport). Empty: not a server.
+  std::string serve_discovery;
+  /// How long to wait for host names of peers and discovery servers to resolve (a host that is
+  /// not up yet, or whose name the network does not know yet) before giving up.
+  std::chrono::milliseconds resolve_timeout{30000};
   /// Take a participant id whose shared-memory ports no process holds or left behind
   /// (idl/qos.h: unused_shm_participant_id): for a process started in place of a killed one on
   /// a transport with shared memory. Otherwise Fast DDS picks the lowest free id.
@@ -75,5 +89,42 @@ std::vector<std::string> peers_from_env();
 /// The IPv4 address of every peer: itself when it is one, else its host name's first IPv4
 /// address. Throws std::invalid_argument naming the peer that has none.
 std::vector<std::string> resolve_peers(const std::vector<std::string>& peers);
+
+/// A host name or IPv4 address -> its first IPv4 address, or nullopt with `why` set.
+using HostResolver = std::function<std::optional<std::string>(const std::string&, std::string&)>;
+/// The system resolver (getaddrinfo, IPv4), what resolve_peers uses.
+std::optional<std::string> resolve_host(const std::string& host, std::string& why);
+/// resolve_peers that waits: names that do not resolve yet are tried again every 200 ms until
+/// `timeout`, and `on_wait` is told once which ones it waits for. Throws std::invalid_argument
+/// (as resolve_peers) naming the first one that still has no address at the end. `what` names
+/// the list in messages ("peers", "discovery servers").
+std::vector<std::string> resolve_hosts_waiting(
+    const std::vector<std::string>& hosts, std::chrono::milliseconds timeout,
+    const std::string& what, const std::function<void(const std::string&)>& on_wait = {},
+    const HostResolver& resolver = resolve_host);
+
+/// One discovery server as a client reaches it.
+struct DiscoveryServerAddress {
+  std::string host;  ///< IPv4 address or host name; 0.0.0.0 only for a server's own listening
+  int port = 0;      ///< 1..65535
+  std::string text() const { return host + ":" + std::to_string(port); }
+};
+/// The default discovery-server port (Fast DDS's and `fastdds discovery`'s).
+inline constexpr int kDefaultDiscoveryServerPort = 11811;
+/// "ADDR:PORT" -> address. Throws std::invalid_argument naming `source`, the text and the form:
+/// "--discovery-server = '10.0.0.1', expected ADDR:PORT (an IPv4 address or host name, a port
+/// 1..65535)".
+DiscoveryServerAddress parse_discovery_server(const std::string& text, std::string_view source);
+/// "a:1,b:2" -> addresses (entry i is server id i); empty entries throw.
+std::vector<DiscoveryServerAddress> parse_discovery_servers(const std::string& list,
+                                                            std::string_view source);
+/// $ROS_DISCOVERY_SERVER ("IP:PORT;IP:PORT", the port defaulting to 11811) as "ADDR:PORT"
+/// entries, or nullopt when it is unset or empty. Throws std::invalid_argument on a bad entry
+/// or an empty one (a placeholder for a server id otaform does not take).
+std::optional<std::vector<std::string>> ros_discovery_server_from_env();
+/// The address a process on this host reaches a discovery server listening on 0.0.0.0 at, over
+/// `transport`: 127.0.0.1 (default, udp_loopback), else this host's first network address
+/// (throws std::invalid_argument as transport udp does when there is none).
+std::string local_server_address(Transport transport);
 
 }  // namespace otaform::idl

@@ -1,13 +1,17 @@
 #include "idl/qos.h"
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPFinder.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <filesystem>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 
 namespace otaform::idl {
@@ -106,8 +110,9 @@ void apply_plan(const TopicPlan& plan, Transport transport, Qos& qos) {
 
 }  // namespace
 
-dds::DataWriterQos writer_qos(Topic topic, int n, Transport transport) {
-  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+dds::DataWriterQos writer_qos(Topic topic, int n, Transport transport,
+                              const dds::DataWriterQos& base) {
+  dds::DataWriterQos qos = base;
   apply_plan(topic_plan(topic, n), transport, qos);
   // Heartbeat period: the default 3 s means a sample lost together with its piggybacked
   // heartbeat (the last of a round: nothing follows it) stalls the round for 3 s. 50 ms bounds
@@ -124,8 +129,9 @@ dds::DataWriterQos writer_qos(Topic topic, int n, Transport transport) {
   return qos;
 }
 
-dds::DataReaderQos reader_qos(Topic topic, int n, Transport transport) {
-  dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
+dds::DataReaderQos reader_qos(Topic topic, int n, Transport transport,
+                              const dds::DataReaderQos& base) {
+  dds::DataReaderQos qos = base;
   apply_plan(topic_plan(topic, n), transport, qos);
   return qos;
 }
@@ -158,11 +164,15 @@ std::vector<std::string> network_addresses() {
 /// Announcements go to the peers' and this host's own well-known unicast ports (so that local
 /// processes still find each other), one per participant id that a host may run: Fast DDS's
 /// default range, 4, would miss every process after the fourth on a host.
+void log_wait(const std::string& what) { spdlog::info("discovery: {}", what); }
+
 void add_peers(const std::vector<std::string>& peers, int swarm_size,
-               rtps::UDPv4TransportDescriptor& udp, dds::DomainParticipantQos& qos) {
+               std::chrono::milliseconds resolve_timeout, rtps::UDPv4TransportDescriptor& udp,
+               dds::DomainParticipantQos& qos) {
   udp.maxInitialPeersRange = static_cast<std::uint32_t>(swarm_size + kExtraProcesses);
   std::vector<std::string> addresses = udp.interfaceWhiteList;
-  for (const std::string& address : resolve_peers(peers)) {
+  for (const std::string& address :
+       resolve_hosts_waiting(peers, resolve_timeout, "peers", log_wait)) {
     if (std::find(addresses.begin(), addresses.end(), address) == addresses.end()) {
       addresses.push_back(address);
     }
@@ -174,9 +184,118 @@ void add_peers(const std::vector<std::string>& peers, int swarm_size,
   }
 }
 
+/// The addresses a server listening on `host` takes: 0.0.0.0 is every address of the transport.
+std::vector<std::string> listening_addresses(const std::string& host, Transport transport) {
+  if (host != "0.0.0.0") return {host};
+  switch (transport) {
+    case Transport::kUdpLoopback:
+      return {"127.0.0.1"};
+    case Transport::kUdp:
+      return network_addresses();
+    default: {
+      std::vector<std::string> all = {"127.0.0.1"};
+      std::vector<net::IPFinder::info_IP> found;
+      net::IPFinder::getIPs(&found, false);
+      for (const auto& ip : found) {
+        if (ip.type == net::IPFinder::IP4) all.push_back(ip.name);
+      }
+      return all;
+    }
+  }
+}
+
+net::Locator_t udp_locator(const std::string& address, int port) {
+  net::Locator_t locator;
+  net::IPLocator::setIPv4(locator, address);
+  locator.port = static_cast<std::uint32_t>(port);
+  return locator;
+}
+
+net::GuidPrefix_t server_prefix(int id) {
+  net::GuidPrefix_t prefix;
+  rtps::get_server_client_default_guidPrefix(id, prefix);
+  return prefix;
+}
+
+/// Discovery through servers instead of multicast or peers: SERVER (options.serve_discovery) or
+/// CLIENT of options.discovery_servers.
+void set_discovery(const ParticipantOptions& options, Transport transport,
+                   dds::DomainParticipantQos& qos) {
+  const std::vector<std::string> servers =
+      options.discovery_servers.value_or(std::vector<std::string>{});
+  if (servers.empty() && options.serve_discovery.empty()) return;
+  if (transport == Transport::kSharedMemory) {
+    throw std::invalid_argument(
+        "discovery server given with transport = 'shm', expected transport udp_loopback, udp or "
+        "default (a discovery server is reached over UDP)");
+  }
+  if (!options.peers.value_or(std::vector<std::string>{}).empty()) {
+    throw std::invalid_argument(
+        "peers given with discovery servers, expected one of them (a discovery-server client "
+        "finds every participant through its servers)");
+  }
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.initialPeersList.clear();
+  builtin.discovery_config.m_DiscoveryServers.clear();
+  if (!options.serve_discovery.empty()) {
+    const DiscoveryServerAddress at =
+        parse_discovery_server(options.serve_discovery, "serve_discovery");
+    builtin.discovery_config.discoveryProtocol = net::DiscoveryProtocol_t::SERVER;
+    qos.wire_protocol().prefix = server_prefix(0);
+    builtin.metatrafficUnicastLocatorList.clear();
+    for (const std::string& address : listening_addresses(at.host, transport)) {
+      builtin.metatrafficUnicastLocatorList.push_back(udp_locator(address, at.port));
+    }
+    return;
+  }
+  std::vector<std::string> hosts;
+  std::vector<int> ports;
+  for (std::size_t i = 0; i < servers.size(); ++i) {
+    const DiscoveryServerAddress at =
+        parse_discovery_server(servers[i], "discovery_servers[" + std::to_string(i) + "]");
+    if (at.host == "0.0.0.0") {
+      throw std::invalid_argument("discovery_servers[" + std::to_string(i) + "] = '" + servers[i] +
+                                  "': 0.0.0.0 is no address to reach a server at, expected the "
+                                  "server's IPv4 address or host name");
+    }
+    hosts.push_back(at.host);
+    ports.push_back(at.port);
+  }
+  const std::vector<std::string> addresses =
+      resolve_hosts_waiting(hosts, options.resolve_timeout, "discovery servers", log_wait);
+  builtin.discovery_config.discoveryProtocol = net::DiscoveryProtocol_t::CLIENT;
+  for (std::size_t i = 0; i < addresses.size(); ++i) {
+    rtps::RemoteServerAttributes server;
+    server.guidPrefix = server_prefix(static_cast<int>(i));
+    server.metatrafficUnicastLocatorList.push_back(udp_locator(addresses[i], ports[i]));
+    builtin.discovery_config.m_DiscoveryServers.push_back(server);
+  }
+}
+
 }  // namespace
 
-dds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
+std::string discovery_server_prefix(int id) {
+  std::ostringstream text;
+  text << server_prefix(id);
+  return text.str();
+}
+
+std::string local_server_address(Transport transport) {
+  if (transport == Transport::kUdp) return network_addresses().front();
+  return "127.0.0.1";
+}
+
+dds::DomainParticipantQos default_participant_qos() {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  // Fast DDS reads the profiles once per process; otaform's QoS then starts from the user's.
+  factory->load_profiles();
+  dds::DomainParticipantQos qos;
+  factory->get_default_participant_qos(qos);
+  return qos;
+}
+
+dds::DomainParticipantQos participant_qos(const ParticipantOptions& options,
+                                          const dds::DomainParticipantQos& base) {
   const Transport transport = options.transport.value_or(Transport::kDefault);
   const std::vector<std::string> peers = options.peers.value_or(std::vector<std::string>{});
   if (!peers.empty() && transport != Transport::kUdp) {
@@ -185,7 +304,7 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
                                 "', expected transport udp (the only one that discovers "
                                 "unicast peers)");
   }
-  dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
+  dds::DomainParticipantQos qos = base;
   qos.name(options.name);
   // Each participant on a host takes the next free participant id (and its ports); Fast DDS gives
   // up after 100 tries, i.e. at ~100 participants per host and domain. One per agent: raise it.
@@ -210,12 +329,13 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
       // that share /dev/shm would otherwise find each other's segments and skip the network.
       auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
       udp->interfaceWhiteList = network_addresses();
-      if (!peers.empty()) add_peers(peers, options.swarm_size, *udp, qos);
+      if (!peers.empty()) add_peers(peers, options.swarm_size, options.resolve_timeout, *udp, qos);
       qos.transport().use_builtin_transports = false;
       qos.transport().user_transports.push_back(udp);
       break;
     }
   }
+  set_discovery(options, transport, qos);
   return qos;
 }
 

@@ -30,12 +30,31 @@ inline constexpr int kKeepAllBlockingSeconds = 10;
 /// n = swarm size, 1 <= n <= 65535.
 TopicPlan topic_plan(Topic topic, int n);
 
-eprosima::fastdds::dds::DataWriterQos writer_qos(Topic topic, int n, Transport transport);
-eprosima::fastdds::dds::DataReaderQos reader_qos(Topic topic, int n, Transport transport);
-/// `options` resolved (transport and peers set). Throws std::invalid_argument when transport udp
-/// finds no non-loopback IPv4 address, when peers are given with another transport, or when a
-/// peer is neither an IPv4 address nor a host name with one.
-eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantOptions& options);
+/// A topic's writer QoS: `base` (the default of the user's XML profile, if any) with what otaform
+/// requires set over it (reliability, durability, history, resource limits, heartbeat period,
+/// content-filter slots, data-sharing off on UDP transports; docs/runtime.md, "Fast DDS profiles").
+eprosima::fastdds::dds::DataWriterQos writer_qos(
+    Topic topic, int n, Transport transport,
+    const eprosima::fastdds::dds::DataWriterQos& base =
+        eprosima::fastdds::dds::DATAWRITER_QOS_DEFAULT);
+eprosima::fastdds::dds::DataReaderQos reader_qos(
+    Topic topic, int n, Transport transport,
+    const eprosima::fastdds::dds::DataReaderQos& base =
+        eprosima::fastdds::dds::DATAREADER_QOS_DEFAULT);
+/// The participant QoS Fast DDS would give a participant created with the defaults: that of the
+/// user's default XML profile ($FASTRTPS_DEFAULT_PROFILES_FILE, or DEFAULT_FASTRTPS_PROFILES.xml
+/// in the working directory), loaded here once, else Fast DDS's built-in default.
+eprosima::fastdds::dds::DomainParticipantQos default_participant_qos();
+/// `options` resolved (transport, peers and discovery servers set) over `base`. Throws
+/// std::invalid_argument when transport udp finds no non-loopback IPv4 address, when peers are
+/// given with another transport, peers with discovery servers, discovery servers with transport
+/// shm, or when a peer or server is neither an IPv4 address nor a host name with one (after
+/// waiting options.resolve_timeout for it).
+eprosima::fastdds::dds::DomainParticipantQos participant_qos(
+    const ParticipantOptions& options, const eprosima::fastdds::dds::DomainParticipantQos& base =
+                                           eprosima::fastdds::dds::PARTICIPANT_QOS_DEFAULT);
+/// The GUID prefix of discovery server `id` (0..255): 44.53.<id>.5f.45.50.52.4f.53.49.4d.41.
+std::string discovery_server_prefix(int id);
 
 /// The last participant id that keeps a participant's ports within its domain's range.
 inline constexpr int kMaxParticipantId = 119;

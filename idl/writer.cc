@@ -21,6 +21,11 @@ struct Writer<Msg>::Impl {
 };
 
 template <class Msg>
+const dds::DataWriter* Writer<Msg>::dds_writer() const {
+  return impl_->writer;
+}
+
+template <class Msg>
 Writer<Msg>::Writer(dds::DataWriter* writer, TrafficCounter& traffic)
     : impl_(new Impl{writer, traffic, {}, {}}) {}
 

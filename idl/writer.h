@@ -34,6 +34,9 @@ class Writer {
   /// Waits until at least `count` readers are matched; false on timeout.
   bool wait_for_readers(int count, std::chrono::milliseconds timeout) const;
 
+  /// The DDS writer behind it (its QoS, for tests and diagnostics).
+  const eprosima::fastdds::dds::DataWriter* dds_writer() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

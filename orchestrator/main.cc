@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   CLI::App app{"otaform-orchestrator: the sampling clock and metrics of a distributed run"};
   otaform::runtime::ProcessOptions options;
   options.add_to(app);
+  options.add_serve_option(app);
   std::string out;
   otaform::runtime::ClockOptions clock;
   bool no_plots = false, no_progress = false, share_domain = false;

@@ -283,6 +283,8 @@ int OrchestratorNode::run() {
   const auto start = Clock::now();
   output::OutputDirectory out(options_.out_dir, scenario_, "run");
   out.summary().set("deployment", deployment_record());
+  // From joining the domain to every process ready and matched: the deployment's discovery time.
+  out.summary().set("discovery_ms", ms_between(joined_, start));
   analysis::write_scenario_record(options_.out_dir, scenario_);  // what runs, before it runs
   std::string error;
   for (std::uint32_t r = 0; r < scenario_.runs.size() && error.empty(); ++r) {

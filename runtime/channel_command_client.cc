@@ -31,6 +31,7 @@ idl::ParticipantOptions client_options(const CommandRequest& req, const std::str
   options.fresh_participant_id = true;
   if (!req.security_dir.empty()) options.security_dir = req.security_dir;
   if (!req.peers.empty()) options.peers = req.peers;
+  if (!req.discovery_servers.empty()) options.discovery_servers = req.discovery_servers;
   options.security_identity = req.identity;
   return options;
 }

@@ -28,6 +28,7 @@ struct CommandRequest {
   std::string security_dir;                  ///< DDS Security directory; empty: none
   std::string identity = "inject";           ///< identity in security_dir
   std::vector<std::string> peers;            ///< transport udp: unicast discovery peers
+  std::vector<std::string> discovery_servers;  ///< ADDR:PORT; empty: multicast or peers
   /// The deployment whose channel service gets the command (only its endpoints match). Unset:
   /// the one deployment with a channel service on the domain, found by discovery; none or
   /// several is an answer of its own (kNoChannel, kAmbiguous).

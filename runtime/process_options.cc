@@ -40,6 +40,14 @@ void ProcessOptions::add_to(CLI::App& app) {
                  "Transport udp: unicast discovery peers, the IPv4 addresses or host names of the "
                  "other hosts, comma-separated (default: $OTAFORM_PEERS, else multicast discovery)")
       ->delimiter(',');
+  app.add_option("--discovery-server", discovery_servers,
+                 "Discover through these discovery servers instead of multicast: ADDR:PORT, "
+                 "comma-separated, entry i being server id i (default: $ROS_DISCOVERY_SERVER "
+                 "when set, else multicast or --peers); transports udp, udp_loopback, default")
+      ->delimiter(',')
+      ->check(CLI::Validator(
+          [](std::string& v) { return discovery_server_error(v, "--discovery-server"); },
+          "ADDR:PORT"));
   app.add_option("--security", security,
                  "DDS Security directory of `otaform security init` (default: "
                  "$OTAFORM_SECURITY_DIR, else none); the process authenticates as its name")
@@ -52,6 +60,24 @@ void ProcessOptions::add_to(CLI::App& app) {
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   app.parse_complete_callback([this] { domain = resolve_domain(domain); });
+}
+
+void ProcessOptions::add_serve_option(CLI::App& app) {
+  app.add_option("--serve-discovery", serve_discovery,
+                 "Be the deployment's discovery server (id 0), listening on ADDR:PORT (0.0.0.0: "
+                 "every address of the transport); the others use --discovery-server")
+      ->check(CLI::Validator(
+          [](std::string& v) { return discovery_server_error(v, "--serve-discovery"); },
+          "ADDR:PORT"));
+}
+
+std::string discovery_server_error(const std::string& text, const std::string& option) {
+  try {
+    idl::parse_discovery_servers(text, option);
+    return "";
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
 }
 
 std::string deployment_id_error(const std::string& text) {
@@ -112,6 +138,8 @@ idl::ParticipantOptions ProcessOptions::participant(const core::Scenario& s, std
   if (!transport.empty()) p.transport = idl::parse_transport(transport);
   if (!security.empty()) p.security_dir = security;
   if (!peers.empty()) p.peers = peers;
+  if (!discovery_servers.empty()) p.discovery_servers = discovery_servers;
+  p.serve_discovery = serve_discovery;
   p.deployment = deployment_id;
   return p;
 }

@@ -21,6 +21,12 @@ struct ProcessOptions {
   std::optional<int> domain;
   std::string transport;           ///< empty: $OTAFORM_TRANSPORT or Fast DDS's default
   std::vector<std::string> peers;  ///< empty: $OTAFORM_PEERS (transport udp), else multicast
+  /// --discovery-server: discovery-server client of these ADDR:PORT (entry i is server id i);
+  /// empty: $ROS_DISCOVERY_SERVER when set, else multicast or peers.
+  std::vector<std::string> discovery_servers;
+  /// --serve-discovery ADDR:PORT (otaform-orchestrator only): this process's participant is the
+  /// deployment's discovery server (id 0).
+  std::string serve_discovery;
   std::string security;  ///< DDS Security directory; empty: $OTAFORM_SECURITY_DIR, else none
   /// --deployment-id: the deployment this process joins. Unset: derived from the scenario hash
   /// and the domain (idl::derived_deployment_id), what every hand-started process agrees on.
@@ -30,6 +36,8 @@ struct ProcessOptions {
   /// Adds the options to `app` and, once it has parsed them, takes the domain from
   /// $OTAFORM_DOMAIN when --domain is not given (resolve_domain: a bad value is a usage error).
   void add_to(CLI::App& app);
+  /// Adds --serve-discovery (the orchestrator's).
+  void add_serve_option(CLI::App& app);
   /// Loads and validates the scenario (throws config::ScenarioError).
   core::Scenario load() const;
   /// Participant options for this process; swarm size and hash from the scenario.
@@ -48,6 +56,10 @@ int usage_exit_code(const CLI::App& app, const CLI::ParseError& e);
 /// nullopt. Throws CLI::ValidationError (a usage error) when $OTAFORM_DOMAIN is not 0..232:
 /// "OTAFORM_DOMAIN = 'abc', expected an integer 0 <= domain <= 232".
 std::optional<int> resolve_domain(const std::optional<int>& domain);
+
+/// Checks a --discovery-server list (or --serve-discovery with `serve`): empty when every
+/// entry is ADDR:PORT, else "--discovery-server = 'x', expected ADDR:PORT (...)".
+std::string discovery_server_error(const std::string& text, const std::string& option);
 
 /// Checks a --deployment-id: empty when it is 1 to 16 hex digits, else
 /// "--deployment-id = 'xyz', expected 1 to 16 hexadecimal digits".

@@ -3,6 +3,7 @@
 # environment (no participant is created). The round trips through real DDS are
 # tests/system/dds_convert_test.
 add_executable(otaform_idl_tests deployment_test.cc participant_checks_test.cc
-                                 participant_options_test.cc validate_test.cc)
+                                 participant_options_test.cc validate_test.cc
+                                 discovery_options_test.cc)
 target_link_libraries(otaform_idl_tests PRIVATE otaform::idl GTest::gtest_main otaform_warnings)
 gtest_discover_tests(otaform_idl_tests)

@@ -111,6 +111,19 @@ otaform_process_test(runtime_hostile_inject_test runtime_hostile_inject 120 syst
 otaform_process_test(hostile_scenario_test hostile_scenario 60 system DEFINES
   OTAFORM_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 
+# Discovery through a discovery server (runtime_discovery_test.cc): the orchestrator serving, a
+# `fastdds discovery` server named by ROS_DISCOVERY_SERVER, clients without their server.
+# Domains 170, 178, 179.
+otaform_process_test(runtime_discovery_test runtime_discovery 60 system)
+
+# A user's Fast DDS XML profile under otaform's QoS (participant_profile_test.cc): one process,
+# one participant on domain 177.
+add_executable(participant_profile_test participant_profile_test.cc)
+target_link_libraries(participant_profile_test PRIVATE otaform::idl GTest::gtest_main
+                                                       otaform_warnings)
+add_test(NAME participant_profile_test COMMAND participant_profile_test)
+set_tests_properties(participant_profile_test PROPERTIES TIMEOUT 60 LABELS system)
+
 # Several deployments on one domain (runtime_deployments_test.cc): deployment ids keep their
 # samples apart; a second orchestrator or a stray agent is refused naming who came first, and the
 # first deployment runs on as the simulator does; a second run into a running one's output
