@@ -1,6 +1,6 @@
 /// A deployment over several hosts, for real: Linux network namespaces stand in for the hosts,
 /// joined by veth pairs, and `otaform host` runs each host's roles inside its namespace
-/// (`ip netns exec`) over transport udp. Uses DDS domains 160..169. Namespaces are named
+/// (`ip netns exec`) over transport udp. Uses DDS domains 160..169 and 175. Namespaces are named
 /// otaform-mh-<pid>-<test>-<host>, so parallel runs cannot collide, and are deleted at the end of
 /// each test, also when it fails. Traffic only ever goes to loopback or to these namespaces.
 ///
@@ -14,6 +14,8 @@
 /// host's link leaves a lockstep run exact (reliable QoS repairs it) and makes a deadline run
 /// miss slots that the simulator replays; a partition that cuts one host's agents off for a few
 /// seconds takes them out of a deadline run (--on-fault continue) and, once it heals, back in.
+/// With multicast dropped in every namespace (iptables -d 224.0.0.0/4), the hosts discover
+/// through the orchestrator as discovery server and the run reproduces `otaform sim`.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -448,6 +450,42 @@ void run_on_the_lan(Hosts& net, int domain, const fs::path& dir,
   EXPECT_EQ(a->wait(milliseconds(20000)), 0) << a->output();
   EXPECT_EQ(b->wait(milliseconds(20000)), 0) << b->output();
   EXPECT_TRUE(leftovers(domain, milliseconds(2000)).empty());
+}
+
+TEST(RuntimeMultihost, WithMulticastDroppedTheHostsDiscoverThroughTheOrchestratorsServer) {
+  SKIP_WITHOUT_NETNS_PRIVILEGE();
+  constexpr int kDomain = 175;  // outside 160..169: the discovery-server tests' range
+  TempDir dir("multihost_server");
+  Hosts net("server", dir.path());
+  ASSERT_NO_FATAL_FAILURE(build_lan(net));
+  ASSERT_NO_FATAL_FAILURE(run_sim(dir.path() / "sim"));
+  const fs::path log = dir.path() / "iptables.log";
+  for (const char* host : {"o", "a", "b"}) {
+    for (const char* chain : {"INPUT", "OUTPUT"}) {
+      ASSERT_TRUE(iptables(net, host, {"-A", chain, "-d", "224.0.0.0/4", "-j", "DROP"}, log))
+          << read_text(log);
+    }
+  }
+  auto o = start_host(net, "o", kDomain, "orchestrator,channel", dir.path() / "o",
+                      {"--discovery-timeout", "20", "--discovery-server", "0.0.0.0:11811"});
+  auto a = start_host(net, "a", kDomain, "agents=0-1", dir.path() / "a",
+                      {"--discovery-server", "10.77.0.1:11811"});
+  auto b = start_host(net, "b", kDomain, "agents=2-3", dir.path() / "b",
+                      {"--discovery-server", "10.77.0.1:11811"});
+  ASSERT_EQ(o->wait(milliseconds(60000)), 0) << o->output();
+  EXPECT_EQ(a->wait(milliseconds(20000)), 0) << a->output();
+  EXPECT_EQ(b->wait(milliseconds(20000)), 0) << b->output();
+  EXPECT_TRUE(leftovers(kDomain, milliseconds(2000)).empty());
+  expect_same_agents(dir.path() / "sim", dir.path() / "o", kSlugs);
+  EXPECT_NE(read_text(dir.path() / "a" / "logs" / "agent-0.log")
+                .find("discovery: a discovery-server client of 10.77.0.1:11811"),
+            std::string::npos);
+  // The channel on the orchestrator's host reaches the server at the host's network address.
+  EXPECT_NE(read_text(dir.path() / "o" / "logs" / "channel.log")
+                .find("discovery: a discovery-server client of 10.77.0.1:11811"),
+            std::string::npos);
+  EXPECT_EQ(read_json(dir.path() / "o" / "deployment.json")["discovery"],
+            nlohmann::json({{"mode", "server"}, {"servers", {"10.77.0.1:11811"}}}));
 }
 
 TEST(RuntimeMultihost, APacketLossOfAFifthLeavesALockstepRunExact) {
