@@ -5,6 +5,11 @@
 //
 //   build/bin/scale_bench                       n = 6, 12, 25, 50
 //   build/bin/scale_bench --n 6,25,100 --rounds 100 --transport udp_loopback
+//   build/bin/scale_bench --n 25,50 --transport udp_loopback --discovery multicast,server
+//
+// --discovery server: the orchestrator is the discovery server (--discovery-server
+// 0.0.0.0:PORT) and every other process its client; discovery_s is the orchestrator's
+// summary.json discovery_ms (joining the domain to every process ready and matched).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -34,46 +39,66 @@ int main(int argc, char** argv) {
   int rounds = 50;
   int domain = 185;
   std::string transport = "shm";
+  std::vector<std::string> discoveries = {"multicast"};
   app.add_option("--n", sizes, "Swarm sizes")->delimiter(',')->check(CLI::Range(2, 500));
   app.add_option("--rounds", rounds, "Rounds per run")->check(CLI::Range(1, 100000));
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--transport", transport, "shm or udp_loopback")
       ->check(CLI::IsMember({"shm", "udp_loopback"}));
+  app.add_option("--discovery", discoveries,
+                 "multicast (simple discovery) and/or server (the orchestrator serves), each run "
+                 "at every n; server needs --transport udp_loopback")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"multicast", "server"}));
   CLI11_PARSE(app, argc, argv);
+  for (const auto& d : discoveries) {
+    if (d == "server" && transport == "shm") {
+      std::fprintf(stderr, "--discovery server needs --transport udp_loopback\n");
+      return 2;
+    }
+  }
 
   const fs::path work =
       fs::temp_directory_path() / ("otaform_scale_bench_" + std::to_string(getpid()));
   fs::create_directories(work);
-  std::printf("%6s %10s %10s %10s %10s %12s %12s\n", "n", "startup_s", "p50_ms", "p90_ms", "p99_ms",
-              "kB/round", "samples/rnd");
+  std::printf("%6s %10s %12s %10s %10s %10s %10s %12s %12s\n", "n", "discovery", "discovery_s",
+              "startup_s", "p50_ms", "p90_ms", "p99_ms", "kB/round", "samples/rnd");
   int failures = 0;
   for (int n : sizes) {
-    const fs::path file = work / ("scale" + std::to_string(n) + ".json");
-    const fs::path out = work / ("out" + std::to_string(n));
-    std::ofstream(file) << otaform::bench::scale_scenario(n, rounds).dump(2);
-    const std::string cmd = "'" + self_dir() + "/otaform' --log-level warn run '" + file.string() +
-                            "' --out '" + out.string() + "' --no-plots --domain " +
-                            std::to_string(domain) + " --transport " + transport +
-                            " --discovery-timeout 300 > '" + out.string() + ".log' 2>&1";
-    const auto start = std::chrono::steady_clock::now();
-    const int code = std::system(cmd.c_str());
-    const double total_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (code != 0) {
-      std::printf("%6d failed (exit %d), log %s.log\n", n, code, out.string().c_str());
-      ++failures;
-      continue;
+    for (const std::string& discovery : discoveries) {
+      const fs::path file = work / ("scale" + std::to_string(n) + ".json");
+      const fs::path out = work / ("out" + std::to_string(n) + "_" + discovery);
+      const std::string server =
+          discovery == "server" ? " --discovery-server 0.0.0.0:" + std::to_string(12000 + domain)
+                                : std::string();
+      std::ofstream(file) << otaform::bench::scale_scenario(n, rounds).dump(2);
+      const std::string cmd =
+          "'" + self_dir() + "/otaform' --log-level warn run '" + file.string() + "' --out '" +
+          out.string() + "' --no-plots --domain " + std::to_string(domain) + " --transport " +
+          transport + server + " --discovery-timeout 300 > '" + out.string() + ".log' 2>&1";
+      const auto start = std::chrono::steady_clock::now();
+      const int code = std::system(cmd.c_str());
+      const double total_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (code != 0) {
+        std::printf("%6d %10s failed (exit %d), log %s.log\n", n, discovery.c_str(), code,
+                    out.string().c_str());
+        ++failures;
+        continue;
+      }
+      std::ifstream in(out / "summary.json");
+      const json summary = json::parse(in);
+      const json run = summary["runs"][0];
+      const double discovery_s = summary.value("discovery_ms", -1000.0) / 1000.0;
+      const json& lat = run["round_latency_ms"];
+      const double run_s = run["wall_ms"].get<double>() / 1000.0;
+      const double kb = run["dds_traffic"]["bytes"].get<double>() / 1024.0 / rounds;
+      const double samples = run["dds_traffic"]["samples"].get<double>() / rounds;
+      std::printf("%6d %10s %12.2f %10.2f %10.3f %10.3f %10.3f %12.1f %12.1f\n", n,
+                  discovery.c_str(), discovery_s, total_s - run_s, lat["p50"].get<double>(),
+                  lat["p90"].get<double>(), lat["p99"].get<double>(), kb, samples);
+      std::fflush(stdout);
     }
-    std::ifstream in(out / "summary.json");
-    const json run = json::parse(in)["runs"][0];
-    const json& lat = run["round_latency_ms"];
-    const double run_s = run["wall_ms"].get<double>() / 1000.0;
-    const double kb = run["dds_traffic"]["bytes"].get<double>() / 1024.0 / rounds;
-    const double samples = run["dds_traffic"]["samples"].get<double>() / rounds;
-    std::printf("%6d %10.2f %10.3f %10.3f %10.3f %12.1f %12.1f\n", n, total_s - run_s,
-                lat["p50"].get<double>(), lat["p90"].get<double>(), lat["p99"].get<double>(), kb,
-                samples);
-    std::fflush(stdout);
   }
   std::printf(
       "(startup_s: whole `otaform run` wall time minus the run's own, i.e. process start,\n"
