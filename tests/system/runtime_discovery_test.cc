@@ -6,7 +6,9 @@
 ///    refused at the discovery timeout;
 ///  - ROS_DISCOVERY_SERVER names a `fastdds discovery` server: honoured (logged) as
 ///    --discovery-server; with --peers it is refused.
-/// Domains 178..179, 170; server ports 11978..11980.
+///  - `otaform inject --deployment DIR` joins a paced deployment through the recorded server.
+/// Domains 170, 177 (shared with the profile test: clients without a server reach no one),
+/// 178, 179; server ports 11978..11981.
 
 #include <gtest/gtest.h>
 
@@ -78,6 +80,23 @@ TEST(DiscoveryServer, ClientsWhoseServerIsNotThereDiscoverNobody) {
   EXPECT_NE(code, 0) << run.output();
   EXPECT_NE(run.output().find("processes not discovered within 2 s"), std::string::npos)
       << run.output();
+}
+
+TEST(DiscoveryServer, InjectFindsThePacedDeploymentThroughTheServerInItsRecord) {
+  TempDir dir("discovery_inject");
+  const fs::path out = dir.path() / "run";
+  const std::string scenario = std::string(RUNTIME_SCENARIO_DIR) + "/runtime_inject.json";
+  Child run({kBin + "/otaform", "run", scenario, "--out", out.string(), "--domain", "179",
+             "--no-plots", "--real-time-factor", "4", "--discovery-server", "0.0.0.0:11981"},
+            out.string() + ".log");
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 5, run)) << run.output();
+  const fs::path log = dir.path() / "inject.log";
+  const int code = run_to_completion({kBin + "/otaform", "inject", "--deployment", out.string(),
+                                      "--timeout", "10", "--json", R"({"leave": [1]})"},
+                                     log, milliseconds(30000));
+  EXPECT_EQ(code, 0) << read_text(log);
+  EXPECT_NE(read_text(log).find("\"accepted\":true"), std::string::npos) << read_text(log);
+  EXPECT_EQ(run.wait(milliseconds(30000)), 0) << run.output();
 }
 
 TEST(RosDiscoveryServer, NamesAFastddsDiscoveryServerThatEveryProcessUsesLoggedOnce) {
