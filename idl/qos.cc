@@ -306,6 +306,10 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& options,
   }
   dds::DomainParticipantQos qos = base;
   qos.name(options.name);
+  // One profile serves every process: a participant id or GUID prefix fixed there would be the
+  // same for all of them. Fast DDS picks both per process (a server's prefix is set below).
+  qos.wire_protocol().participant_id = -1;
+  qos.wire_protocol().prefix = eprosima::fastrtps::rtps::GuidPrefix_t();
   // Each participant on a host takes the next free participant id (and its ports); Fast DDS gives
   // up after 100 tries, i.e. at ~100 participants per host and domain. One per agent: raise it.
   qos.wire_protocol().builtin.mutation_tries = 1000;

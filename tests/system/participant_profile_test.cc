@@ -25,6 +25,7 @@ constexpr const char* kProfile = R"(<?xml version="1.0" encoding="UTF-8" ?>
   <participant profile_name="user_participant" is_default_profile="true">
     <rtps>
       <name>user-name</name>
+      <participantID>5</participantID>
       <builtin>
         <discovery_config>
           <leaseDuration><sec>7</sec></leaseDuration>
@@ -71,7 +72,9 @@ TEST(ParticipantProfile, SettingsOtaformLeavesAloneComeFromTheProfileTheRequired
     EXPECT_EQ(qos.wire_protocol().builtin.discovery_config.leaseDuration.seconds, 7);
     EXPECT_EQ(qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod.seconds,
               2);
-    // otaform's: the name, the transports of udp_loopback.
+    // otaform's: the name, Fast DDS's choice of participant id (one profile serves every
+    // process), the transports of udp_loopback.
+    EXPECT_EQ(qos.wire_protocol().participant_id, -1);
     EXPECT_EQ(std::string(qos.name().c_str()), "agent-0");
     EXPECT_FALSE(qos.transport().use_builtin_transports);
     ASSERT_EQ(qos.transport().user_transports.size(), 1u);
