@@ -117,6 +117,28 @@ TEST(RosDiscoveryServer, NamesAFastddsDiscoveryServerThatEveryProcessUsesLoggedO
   expect_same_agents(dir.path() / "sim", out, {"fixed", "random"});
 }
 
+TEST(RosDiscoveryServer, AHandStartedProcessTakesItOrRefusesItWithPeers) {
+  TempDir dir("discovery_ros_process");
+  const std::vector<std::string> env = {"ROS_DISCOVERY_SERVER=127.0.0.1:11982"};
+  // Nobody serves there: inject logs what it took, then finds no channel service.
+  Child inject({kBin + "/otaform", "inject", "--domain", "170", "--transport", "udp_loopback",
+                "--timeout", "1", R"({"leave": [0]})"},
+               dir.path() / "inject.log", env);
+  EXPECT_EQ(inject.wait(milliseconds(20000)), 3) << inject.output();
+  EXPECT_NE(inject.output().find("discovery: ROS_DISCOVERY_SERVER=127.0.0.1:11982 -> discovery "
+                                 "server client of 127.0.0.1:11982"),
+            std::string::npos)
+      << inject.output();
+  Child agent({kBin + "/otaform-agent", "--scenario", kShort, "--id", "0", "--domain", "170",
+               "--transport", "udp", "--peers", "10.0.0.9"},
+              dir.path() / "agent.log", env);
+  EXPECT_NE(agent.wait(milliseconds(20000)), 0) << agent.output();
+  EXPECT_NE(agent.output().find("ROS_DISCOVERY_SERVER = '127.0.0.1:11982' with peers 10.0.0.9, "
+                                "expected one discovery setting"),
+            std::string::npos)
+      << agent.output();
+}
+
 TEST(RosDiscoveryServer, WithPeersIsRefusedNamingBoth) {
   TempDir dir("discovery_ros_peers");
   const fs::path out = dir.path() / "host";
