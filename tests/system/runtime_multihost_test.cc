@@ -1,8 +1,8 @@
 /// A deployment over several hosts, for real: Linux network namespaces stand in for the hosts,
 /// joined by veth pairs, and `otaform host` runs each host's roles inside its namespace
-/// (`ip netns exec`) over transport udp. Uses DDS domains 160..169 and 175. Namespaces are named
-/// otaform-mh-<pid>-<test>-<host>, so parallel runs cannot collide, and are deleted at the end of
-/// each test, also when it fails. Traffic only ever goes to loopback or to these namespaces.
+/// (`ip netns exec`) over transport udp. Uses DDS domains 160..169, 175 and 181. Namespaces are
+/// named otaform-mh-<pid>-<test>-<host>, so parallel runs cannot collide, and are deleted at the
+/// end of each test, also when it fails. Traffic only ever goes to loopback or to these namespaces.
 ///
 /// Covers: multicast discovery on one LAN (a bridge), where the run reproduces `otaform sim` byte
 /// for byte, its traffic grows the veths' byte counters, no process maps a shared-memory segment
@@ -15,7 +15,8 @@
 /// miss slots that the simulator replays; a partition that cuts one host's agents off for a few
 /// seconds takes them out of a deadline run (--on-fault continue) and, once it heals, back in.
 /// With multicast dropped in every namespace (iptables -d 224.0.0.0/4), the hosts discover
-/// through the orchestrator as discovery server and the run reproduces `otaform sim`.
+/// through the orchestrator as discovery server and the run reproduces `otaform sim`; a host
+/// whose --peers name resolves only seconds after it started waits for it.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -24,6 +25,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -486,6 +488,40 @@ TEST(RuntimeMultihost, WithMulticastDroppedTheHostsDiscoverThroughTheOrchestrato
             std::string::npos);
   EXPECT_EQ(read_json(dir.path() / "o" / "deployment.json")["discovery"],
             nlohmann::json({{"mode", "server"}, {"servers", {"10.77.0.1:11811"}}}));
+}
+
+TEST(RuntimeMultihost, APeerNameThatResolvesOnlyLaterIsWaitedFor) {
+  SKIP_WITHOUT_NETNS_PRIVILEGE();
+  constexpr int kDomain = 181;
+  TempDir dir("multihost_late_name");
+  Hosts net("late", dir.path());
+  ASSERT_NO_FATAL_FAILURE(build_lan(net));
+  ASSERT_NO_FATAL_FAILURE(run_sim(dir.path() / "sim"));
+  // `ip netns exec` binds /etc/netns/NS/hosts over /etc/hosts: host a's own hosts file, which
+  // knows host o's name only once it is written into it below (the global one is untouched).
+  const fs::path etc = fs::path("/etc/netns") / net.ns("a");
+  fs::create_directories(etc);
+  struct Remove {
+    fs::path dir;
+    ~Remove() { fs::remove_all(dir); }
+  } remove{etc};
+  std::ofstream(etc / "hosts") << "127.0.0.1 localhost\n";
+  auto o = start_host(net, "o", kDomain, "orchestrator,channel", dir.path() / "o",
+                      {"--discovery-timeout", "20"});
+  auto a = start_host(net, "a", kDomain, "agents=0-1", dir.path() / "a",
+                      {"--peers", "otaform-late-o", "--discovery-timeout", "20"});
+  auto b = start_host(net, "b", kDomain, "agents=2-3", dir.path() / "b");
+  std::this_thread::sleep_for(milliseconds(1500));
+  EXPECT_TRUE(a->running());
+  std::ofstream(etc / "hosts", std::ios::app) << "10.77.0.1 otaform-late-o\n";
+  ASSERT_EQ(o->wait(milliseconds(60000)), 0) << o->output();
+  EXPECT_EQ(a->wait(milliseconds(20000)), 0) << a->output();
+  EXPECT_EQ(b->wait(milliseconds(20000)), 0) << b->output();
+  EXPECT_NE(a->output().find("waiting for the host name(s) otaform-late-o (--peers) to resolve, "
+                             "up to 20 s"),
+            std::string::npos)
+      << a->output();
+  expect_same_agents(dir.path() / "sim", dir.path() / "o", kSlugs);
 }
 
 TEST(RuntimeMultihost, APacketLossOfAFifthLeavesALockstepRunExact) {
