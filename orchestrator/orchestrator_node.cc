@@ -284,6 +284,8 @@ int OrchestratorNode::run() {
   output::OutputDirectory out(options_.out_dir, scenario_, "run");
   out.record_mcap(options_.mcap);
   out.summary().set("deployment", deployment_record());
+  // From joining the domain to every process ready and matched: the deployment's discovery time.
+  out.summary().set("discovery_ms", ms_between(joined_, start));
   analysis::write_scenario_record(options_.out_dir, scenario_);  // what runs, before it runs
   std::string error;
   for (std::uint32_t r = 0; r < scenario_.runs.size() && error.empty(); ++r) {
