@@ -1,6 +1,6 @@
 /// A deployment over several hosts, for real: Linux network namespaces stand in for the hosts,
 /// joined by veth pairs, and `otaform host` runs each host's roles inside its namespace
-/// (`ip netns exec`) over transport udp. Uses DDS domains 160..169, 175 and 181. Namespaces are
+/// (`ip netns exec`) over transport udp. Uses DDS domains 160..169 and 175. Namespaces are
 /// named otaform-mh-<pid>-<test>-<host>, so parallel runs cannot collide, and are deleted at the
 /// end of each test, also when it fails. Traffic only ever goes to loopback or to these namespaces.
 ///
@@ -492,7 +492,7 @@ TEST(RuntimeMultihost, WithMulticastDroppedTheHostsDiscoverThroughTheOrchestrato
 
 TEST(RuntimeMultihost, APeerNameThatResolvesOnlyLaterIsWaitedFor) {
   SKIP_WITHOUT_NETNS_PRIVILEGE();
-  constexpr int kDomain = 181;
+  constexpr int kDomain = 169;
   TempDir dir("multihost_late_name");
   Hosts net("late", dir.path());
   ASSERT_NO_FATAL_FAILURE(build_lan(net));
