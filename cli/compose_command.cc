@@ -43,6 +43,10 @@ void add_compose_command(CLI::App& app, int& exit_code) {
                   "DDS domain id 0..232 of the deployment (its network is private)")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
+  cmd->add_option("--discovery-server-port", opt->compose.discovery_server_port,
+                  "Discover through a discovery server on this port instead of multicast: the "
+                  "orchestrator's service serves, the others are its clients (docs/deployment.md)")
+      ->check(CLI::Range(1, 65535));
   cmd->add_option("--file", opt->file,
                   "Where to write the compose file (default: OUT/compose.yaml)");
   cmd->add_option("host_args", opt->compose.host_args,

@@ -98,6 +98,10 @@ std::string compose_yaml(const std::vector<ComposeHost>& hosts, const ComposeOpt
       bind_mount(options.scenario.parent_path(), "/scenario", "scenario folder", ":ro");
   const std::string out_mount = bind_mount(options.out, "/out", "--out", "");
   const std::string scenario = "/scenario/" + options.scenario.filename().string();
+  std::string server;  // the orchestrator's service: the discovery server, if there is one
+  for (const ComposeHost& host : hosts) {
+    if (host.roles.orchestrator()) server = host.service;
+  }
   std::ostringstream y;
   y << "# Written by otaform compose: one service per host of the deployment, each running\n"
        "# `otaform host` with its roles over transport udp on a private bridge network\n"
@@ -111,6 +115,11 @@ std::string compose_yaml(const std::vector<ComposeHost>& hosts, const ComposeOpt
                                         "--domain",    std::to_string(options.domain),
                                         "--transport", "udp",
                                         "--out",       "/out/" + host.service};
+    if (options.discovery_server_port > 0) {
+      const std::string port = std::to_string(options.discovery_server_port);
+      command.push_back("--discovery-server");
+      command.push_back((host.roles.orchestrator() ? std::string("0.0.0.0") : server) + ":" + port);
+    }
     command.insert(command.end(), options.host_args.begin(), options.host_args.end());
     y << "  " << quoted(host.service) << ":\n"
       << "    image: " << quoted(options.image) << "\n"

@@ -2,7 +2,7 @@
 /// A compose file (compose.yaml, for podman-compose and docker compose) that runs a deployment
 /// as one container per host: `otaform compose SCENARIO --hosts "orchestrator,channel;agents=0-1;
 /// agents=2-3"`. Each service runs `otaform host` with its role set over transport udp on one
-/// private bridge network (multicast discovery), with the scenario's folder mounted read-only and
+/// private bridge network (multicast discovery, or a discovery server), with the scenario's folder mounted read-only and
 /// the output folder bound from the machine that runs compose (docs/deployment.md, "Containers").
 
 #include <cstddef>
@@ -33,6 +33,10 @@ struct ComposeOptions {
   std::filesystem::path out;       ///< absolute; mounted at /out, service S writes /out/S
   int domain = 0;
   std::vector<std::string> host_args;  ///< appended to every `otaform host` command
+  /// > 0: discovery through a discovery server on this port instead of multicast: the
+  /// orchestrator's service serves (--discovery-server 0.0.0.0:PORT), every other service is its
+  /// client by service name (--discovery-server SERVICE:PORT, resolved once it exists).
+  int discovery_server_port = 0;
 };
 
 /// The compose file's text. Throws std::invalid_argument when a path cannot be a bind mount

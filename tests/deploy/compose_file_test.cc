@@ -81,6 +81,30 @@ TEST(ComposeYaml, EachServiceRunsOtaformHostWithItsRolesAndMounts) {
   EXPECT_NE(yaml.find("networks:\n  otaform:\n    driver: bridge\n"), std::string::npos) << yaml;
 }
 
+TEST(ComposeYaml, WithADiscoveryServerTheOrchestratorsServiceServesAndTheOthersAreClients) {
+  ComposeOptions options;
+  options.scenario = "/data/scenarios/paper.json";
+  options.out = "/data/out";
+  options.discovery_server_port = 11811;
+  const std::string yaml =
+      compose_yaml(parse_compose_hosts("agents=0-2;orchestrator,channel;agents=3-5", 6), options);
+  EXPECT_NE(
+      yaml.find(R"("--out", "/out/orchestrator-channel", "--discovery-server", "0.0.0.0:11811"])"),
+      std::string::npos)
+      << yaml;
+  for (const char* agents : {"agents-0-2", "agents-3-5"}) {
+    EXPECT_NE(yaml.find(R"("--out", "/out/)" + std::string(agents) +
+                        R"(", "--discovery-server", "orchestrator-channel:11811"])"),
+              std::string::npos)
+        << yaml;
+  }
+  // Without the port: multicast, no server anywhere.
+  options.discovery_server_port = 0;
+  EXPECT_EQ(compose_yaml(parse_compose_hosts("orchestrator,channel;agents", 6), options)
+                .find("--discovery-server"),
+            std::string::npos);
+}
+
 TEST(ComposeYaml, RefusesPathsThatCannotBeBindMounts) {
   ComposeOptions options;
   options.scenario = "/data/a:b/paper.json";

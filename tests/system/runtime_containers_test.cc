@@ -176,9 +176,11 @@ class ComposeProject {
 const std::string kHosts = "orchestrator,channel;agents=0-1;agents=2-3";
 const std::vector<std::string> kServices = {"orchestrator-channel", "agents-0-1", "agents-2-3"};
 
-/// `otaform compose` of `scenario` over the three hosts into `out`: the compose file.
+/// `otaform compose` of `scenario` over the three hosts into `out` (with `compose_args`, e.g.
+/// --discovery-server-port): the compose file.
 fs::path write_compose(const std::string& scenario, const fs::path& out, const std::string& image,
-                       int domain, const std::vector<std::string>& host_args) {
+                       int domain, const std::vector<std::string>& host_args,
+                       const std::vector<std::string>& compose_args = {}) {
   std::vector<std::string> args = {kBin + "/otaform",
                                    "compose",
                                    scenario,
@@ -191,6 +193,7 @@ fs::path write_compose(const std::string& scenario, const fs::path& out, const s
                                    "--out",
                                    out.string(),
                                    "--no-plots"};
+  args.insert(args.end(), compose_args.begin(), compose_args.end());
   if (!host_args.empty()) {
     args.push_back("--");
     args.insert(args.end(), host_args.begin(), host_args.end());
@@ -256,6 +259,39 @@ TEST_F(Containers, ThreeContainersOfAComposeFileEqualTheSimulator) {
   EXPECT_TRUE(fs::exists(out / "agents-0-1" / "logs" / "agent-1.log"));
   EXPECT_TRUE(fs::exists(out / "agents-2-3" / "logs" / "agent-3.log"));
   EXPECT_FALSE(fs::exists(out / "agents-0-1" / "fixed"));
+}
+
+TEST_F(Containers, ContainersThatDiscoverThroughTheOrchestratorAsServerEqualTheSimulator) {
+  const fs::path dir = dir_ / "server";
+  fs::create_directories(dir);
+  const std::string scenario = kScenarios + "/runtime_short.json";
+  ASSERT_NO_FATAL_FAILURE(run_sim(scenario, dir / "sim"));
+  const fs::path out = dir / "out";
+  const fs::path file =
+      write_compose(scenario, out, image_, 184, {}, {"--discovery-server-port", "11811"});
+  ASSERT_FALSE(HasFailure());
+  ComposeProject project("server", dir);
+  ASSERT_EQ(project.up(file), 0) << project.up_log();
+  for (const std::string& service : kServices) {
+    EXPECT_EQ(project.wait(service, milliseconds(90000)), 0) << project.logs(service);
+  }
+  expect_same_agents(dir / "sim", out / "orchestrator-channel", {"fixed", "random"});
+  // The orchestrator served (its log is its container's output); every other process was only
+  // its client: the channel beside it by the host's own address, the agents by service name.
+  EXPECT_NE(project.logs("orchestrator-channel")
+                .find("discovery: the discovery server (id 0), listening on 0.0.0.0:11811"),
+            std::string::npos)
+      << project.logs("orchestrator-channel");
+  EXPECT_NE(read_text(out / "orchestrator-channel" / "logs" / "channel.log")
+                .find("discovery: a discovery-server client of "),
+            std::string::npos);
+  for (const fs::path& log :
+       {out / "agents-0-1" / "logs" / "agent-0.log", out / "agents-2-3" / "logs" / "agent-3.log"}) {
+    EXPECT_NE(
+        read_text(log).find("discovery: a discovery-server client of orchestrator-channel:11811"),
+        std::string::npos)
+        << log << ": " << read_text(log);
+  }
 }
 
 TEST_F(Containers, AnInjectionFromAnotherContainerShowsInTheResults) {
