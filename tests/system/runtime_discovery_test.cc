@@ -11,6 +11,7 @@
 /// 178, 179; server ports 11978..11981.
 
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -102,7 +103,9 @@ TEST(DiscoveryServer, InjectFindsThePacedDeploymentThroughTheServerInItsRecord) 
 TEST(RosDiscoveryServer, NamesAFastddsDiscoveryServerThatEveryProcessUsesLoggedOnce) {
   TempDir dir("discovery_ros_env");
   ASSERT_EQ(simulate(dir.path() / "sim"), 0);
-  Child server({"/usr/bin/fastdds", "discovery", "-i", "0", "-l", "127.0.0.1", "-p", "11980"},
+  // The server itself (fastdds-tools), not `fastdds discovery`: that Python wrapper runs it as a
+  // child, which outlives a killed wrapper.
+  Child server({"/usr/bin/fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p", "11980"},
                dir.path() / "server.log");
   const fs::path out = dir.path() / "run";
   Child run(run_args(out, 170, {}), out.string() + ".log",
@@ -115,6 +118,9 @@ TEST(RosDiscoveryServer, NamesAFastddsDiscoveryServerThatEveryProcessUsesLoggedO
   EXPECT_EQ(read_json(out / "deployment.json")["discovery"],
             json({{"mode", "server"}, {"servers", {"127.0.0.1:11980"}}}));
   expect_same_agents(dir.path() / "sim", out, {"fixed", "random"});
+  // SIGINT, its Ctrl+C: it leaves and removes its shared memory (SIGTERM would leave it).
+  ::kill(server.pid(), SIGINT);
+  EXPECT_EQ(server.wait(milliseconds(10000)), 0) << server.output();
 }
 
 TEST(RosDiscoveryServer, AHandStartedProcessTakesItOrRefusesItWithPeers) {
