@@ -48,14 +48,8 @@ void AgentNode::join() {
   report_writer_ = &node_->create_writer<idl::AgentReportMsg>();
   idl::ReaderOptions own;
   own.receiver = id_;
-  lifecycle_.watch(
-      node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); }));
-  if (rejoin_nonce_) {
-    node_->create_reader<idl::AgentRestoreMsg>(
-        [this](const idl::AgentRestoreMsg& m) { inbox_.push(m); });
-  } else {
-    lifecycle_.watch_name(*node_);
-  }
+  runtime::follow_clock<idl::AgentRestoreMsg>(*node_, lifecycle_, rejoin_nonce_.has_value(),
+                                              [this](const auto& m) { inbox_.push(m); });
   node_->create_reader<idl::AggregateMsg>([this](const idl::AggregateMsg& m) { inbox_.push(m); },
                                           own);
   node_->create_reader<idl::LinkMsg>([this](const idl::LinkMsg& m) { inbox_.push(m); }, own);

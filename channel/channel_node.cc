@@ -56,14 +56,8 @@ void ChannelNode::join() {
   link_writer_ = &node_->create_writer<idl::LinkMsg>();
   report_writer_ = &node_->create_writer<idl::ChannelReportMsg>();
   ack_writer_ = &node_->create_writer<idl::ChannelCommandAckMsg>();
-  lifecycle_.watch(
-      node_->create_reader<idl::TickMsg>([this](const idl::TickMsg& m) { inbox_.push(m); }));
-  if (rejoin_nonce_) {
-    node_->create_reader<idl::ChannelRestoreMsg>(
-        [this](const idl::ChannelRestoreMsg& m) { inbox_.push(m); });
-  } else {
-    lifecycle_.watch_name(*node_);
-  }
+  runtime::follow_clock<idl::ChannelRestoreMsg>(*node_, lifecycle_, rejoin_nonce_.has_value(),
+                                                [this](const auto& m) { inbox_.push(m); });
   runtime::read_agents<idl::BroadcastMsg>(
       *node_, core::max_agents(scenario_), [this](const idl::BroadcastMsg& m) { inbox_.push(m); },
       impostors_);

@@ -79,6 +79,7 @@ void RunRecorder::record(const InstantRecord& in) {
   shifted.reserve(in.agents.size());
   for (const AgentSample& a : in.agents) shifted.push_back(a.shifted());
   const double mse = core::formation_mse(shifted);
+  const double disagreement = core::disagreement(shifted);
   const bool is_round = in.weights.size() != 0;
   const core::TransmissionCount round =
       is_round ? core::round_transmissions(in.active_links) : core::TransmissionCount{};
@@ -108,8 +109,8 @@ void RunRecorder::record(const InstantRecord& in) {
   const std::string latency = in.latency_ms >= 0.0 ? fmt::format("{:.6f}", in.latency_ms) : "";
   const auto count = [is_round](int c) { return is_round ? std::to_string(c) : std::string(); };
   rounds_->write(fmt::format("{},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                             in.k, in.t, mse, core::disagreement(shifted), tau, in.active_links,
-                             round.ota, round.node_to_node, total_.ota, total_.node_to_node, hull,
+                             in.k, in.t, mse, disagreement, tau, in.active_links, round.ota,
+                             round.node_to_node, total_.ota, total_.node_to_node, hull,
                              in.channel_events, count(in.transmitters), count(in.late),
                              count(in.held), latency));
   fmt::memory_buffer rows;
@@ -132,7 +133,7 @@ void RunRecorder::record(const InstantRecord& in) {
     }
   }
   weights_->write({rows.data(), rows.size()});
-  if (mcap_) mcap_->record(in, shifted, {mse, core::disagreement(shifted), round, total_});
+  if (mcap_) mcap_->record(in, shifted, {mse, disagreement, round, total_});
   flush();
   last_k_ = in.k;  // on disk
 }

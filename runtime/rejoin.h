@@ -33,6 +33,20 @@ inline std::uint32_t rejoin_nonce() {
 /// every event of `inbox` to `on_event` until `answered()`. Returns nullopt once answered, else
 /// the exit code to end with: the lifecycle's when it is stopping, kExitRefused after
 /// kRejoinAnswerTimeout (logged, naming `who`).
+/// The readers by which a process follows the run's clock and keeps its place: the Tick (the
+/// lifecycle watches it: an orchestrator gone) and, when `rejoining`, the orchestrator's answers
+/// (`Restore`: AgentRestoreMsg, ChannelRestoreMsg); else the lifecycle watches the name (a stray
+/// namesake steps back). `push` takes each sample (into the process's inbox).
+template <class Restore, class Push>
+void follow_clock(idl::Participant& node, Lifecycle& lifecycle, bool rejoining, const Push& push) {
+  lifecycle.watch(node.create_reader<idl::TickMsg>([push](const idl::TickMsg& m) { push(m); }));
+  if (rejoining) {
+    node.create_reader<Restore>([push](const Restore& m) { push(m); });
+  } else {
+    lifecycle.watch_name(node);
+  }
+}
+
 template <class Event, class OnEvent, class Answered>
 std::optional<int> await_rejoin_answer(idl::Participant& node, Lifecycle& lifecycle,
                                        Inbox<Event>& inbox, std::uint32_t nonce,
