@@ -16,7 +16,7 @@ target_compile_definitions(otaform_bench
 add_executable(scale_bench scale_bench.cc)
 target_link_libraries(scale_bench PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json otaform_warnings)
 target_include_directories(scale_bench PRIVATE ${PROJECT_SOURCE_DIR})
-add_dependencies(scale_bench otaform otaform-agent otaform-channel otaform-orchestrator)
+add_dependencies(scale_bench otaform otaform-agent otaform-channel otaform-orchestrator dds_floor)
 
 # deadline_bench: `otaform run --clock deadline` at several real-time factors: deadline-miss rate,
 # held references and tick jitter, and the fastest factor without a miss at each swarm size.
@@ -27,3 +27,10 @@ target_include_directories(deadline_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(deadline_bench
   PRIVATE OTAFORM_BENCH_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/scenarios/paper.json")
 add_dependencies(deadline_bench otaform otaform-agent otaform-channel otaform-orchestrator)
+
+# dds_floor: otaform's lockstep dataflow (a clock, a channel, n agents, one process each) over bare
+# Fast DDS with otaform's messages and QoS and no otaform logic: the floor scale_bench prints
+# beside `otaform run`.
+add_executable(dds_floor dds_floor.cc)
+target_link_libraries(dds_floor
+  PRIVATE otaform::idl CLI11::CLI11 nlohmann_json::nlohmann_json otaform_warnings)

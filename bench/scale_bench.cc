@@ -10,6 +10,11 @@
 // --discovery server: the orchestrator is the discovery server (--discovery-server
 // 0.0.0.0:PORT) and every other process its client; discovery_s is the orchestrator's
 // summary.json discovery_ms (joining the domain to every process ready and matched).
+//
+// Beside each otaform run, the raw DDS floor of the same n, transport and discovery
+// (bench/dds_floor.cc: the same processes, messages, QoS and dataflow, no otaform logic) and the
+// ratio otaform / floor of the p50 and p99 round latency; --no-floor leaves it out.
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -31,6 +36,26 @@ namespace {
 
 std::string self_dir() { return fs::canonical("/proc/self/exe").parent_path().string(); }
 
+/// `command`'s exit code (-1 when it did not exit normally).
+int shell(const std::string& command) {
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// The floor's result (dds_floor prints one JSON line), or null when it failed.
+json run_floor(int n, int rounds, int domain, const std::string& transport,
+               const std::string& server, const fs::path& out) {
+  const std::string cmd = "'" + self_dir() + "/dds_floor' --n " + std::to_string(n) +
+                          " --rounds " + std::to_string(rounds) + " --domain " +
+                          std::to_string(domain) + " --transport " + transport + server + " > '" +
+                          out.string() + "' 2> '" + out.string() + ".log'";
+  if (shell(cmd) != 0) return nullptr;
+  std::ifstream in(out);
+  std::string line;
+  std::getline(in, line);
+  return json::parse(line, nullptr, false);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -40,6 +65,7 @@ int main(int argc, char** argv) {
   int domain = 185;
   std::string transport = "shm";
   std::vector<std::string> discoveries = {"multicast"};
+  bool no_floor = false;
   app.add_option("--n", sizes, "Swarm sizes")->delimiter(',')->check(CLI::Range(2, 500));
   app.add_option("--rounds", rounds, "Rounds per run")->check(CLI::Range(1, 100000));
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
@@ -50,6 +76,7 @@ int main(int argc, char** argv) {
                  "at every n; server needs --transport udp_loopback")
       ->delimiter(',')
       ->check(CLI::IsMember({"multicast", "server"}));
+  app.add_flag("--no-floor", no_floor, "do not run the raw DDS floor (bench/dds_floor.cc) beside");
   CLI11_PARSE(app, argc, argv);
   for (const auto& d : discoveries) {
     if (d == "server" && transport == "shm") {
@@ -61,8 +88,11 @@ int main(int argc, char** argv) {
   const fs::path work =
       fs::temp_directory_path() / ("otaform_scale_bench_" + std::to_string(getpid()));
   fs::create_directories(work);
-  std::printf("%6s %10s %12s %10s %10s %10s %10s %12s %12s\n", "n", "discovery", "discovery_s",
-              "startup_s", "p50_ms", "p90_ms", "p99_ms", "kB/round", "samples/rnd");
+  std::printf("%5s %9s | %8s %8s %8s %8s %8s %8s %8s | %8s %8s %8s | %6s %6s\n", "n",
+              "discovery", "disc_s", "start_s", "p50_ms", "p90_ms", "p99_ms", "kB/rnd", "smp/rnd",
+              "disc_s", "p50_ms", "p99_ms", "p50_x", "p99_x");
+  std::printf("%5s %9s | %-62s | %-26s | %s\n", "", "", "otaform run", "raw DDS floor",
+              "otaform / floor");
   int failures = 0;
   for (int n : sizes) {
     for (const std::string& discovery : discoveries) {
@@ -77,11 +107,11 @@ int main(int argc, char** argv) {
           out.string() + "' --no-plots --domain " + std::to_string(domain) + " --transport " +
           transport + server + " --discovery-timeout 300 > '" + out.string() + ".log' 2>&1";
       const auto start = std::chrono::steady_clock::now();
-      const int code = std::system(cmd.c_str());
+      const int code = shell(cmd);
       const double total_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (code != 0) {
-        std::printf("%6d %10s failed (exit %d), log %s.log\n", n, discovery.c_str(), code,
+        std::printf("%5d %9s failed (exit %d), log %s.log\n", n, discovery.c_str(), code,
                     out.string().c_str());
         ++failures;
         continue;
@@ -94,9 +124,29 @@ int main(int argc, char** argv) {
       const double run_s = run["wall_ms"].get<double>() / 1000.0;
       const double kb = run["dds_traffic"]["bytes"].get<double>() / 1024.0 / rounds;
       const double samples = run["dds_traffic"]["samples"].get<double>() / rounds;
-      std::printf("%6d %10s %12.2f %10.2f %10.3f %10.3f %10.3f %12.1f %12.1f\n", n,
-                  discovery.c_str(), discovery_s, total_s - run_s, lat["p50"].get<double>(),
-                  lat["p90"].get<double>(), lat["p99"].get<double>(), kb, samples);
+      const double p50 = lat["p50"].get<double>();
+      const double p99 = lat["p99"].get<double>();
+      std::printf("%5d %9s | %8.2f %8.2f %8.3f %8.3f %8.3f %8.1f %8.1f |", n, discovery.c_str(),
+                  discovery_s, total_s - run_s, p50, lat["p90"].get<double>(), p99, kb, samples);
+      if (no_floor) {
+        std::printf("\n");
+      } else {
+        const json floor = run_floor(n, rounds, domain, transport, server,
+                                     work / ("floor" + std::to_string(n) + "_" + discovery));
+        if (floor.is_null() || floor.is_discarded()) {
+          std::printf(" failed (%s)\n", (work / ("floor" + std::to_string(n) + "_" + discovery +
+                                                  ".log"))
+                                             .c_str());
+          ++failures;
+        } else {
+          const json& fl = floor["round_latency_ms"];
+          const double f50 = fl["p50"].get<double>();
+          const double f99 = fl["p99"].get<double>();
+          std::printf(" %8.2f %8.3f %8.3f | %6.2f %6.2f\n",
+                      floor["discovery_ms"].get<double>() / 1000.0, f50, f99, p50 / f50,
+                      p99 / f99);
+        }
+      }
       std::fflush(stdout);
     }
   }
