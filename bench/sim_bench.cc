@@ -3,6 +3,9 @@
 ///   bm_superpose/n           core::superpose over a SettingChannel realisation, n agents
 ///   bm_paper_experiment       scenarios/paper.json, every run through sim::simulate_run into an
 ///                            output::RunRecorder writing CSVs to a temporary directory
+///   bm_sim_scale/n            10 rounds of bench/scale_scenario.h (n single integrators, sparse
+///                            Erdos-Renyi with mean in-degree 4), as bm_paper_experiment; the
+///                            counter per_round is the time of one round
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -13,6 +16,7 @@
 #include <system_error>
 #include <vector>
 
+#include "bench/scale_scenario.h"
 #include "config/scenario_loader.h"
 #include "core/channel_model.h"
 #include "core/integrator.h"
@@ -88,6 +92,35 @@ void bm_paper_experiment(benchmark::State& state) {
   state.counters["runs"] = static_cast<double>(scenario.runs.size());
 }
 BENCHMARK(bm_paper_experiment)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void bm_sim_scale(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  constexpr int kRounds = 10;
+  const core::Scenario scenario =
+      otaform::config::parse_scenario(otaform::bench::scale_scenario(n, kRounds), ".");
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("otaform_bench_scale_" + std::to_string(static_cast<std::uint64_t>(::getpid())));
+  fs::create_directories(dir);
+  for (auto _ : state) {
+    otaform::output::RunRecorder recorder(dir, scenario.runs.front());
+    otaform::sim::simulate_run(scenario.runs.front(), recorder);
+    benchmark::DoNotOptimize(recorder.mse_history().data());
+  }
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  state.counters["per_round"] = benchmark::Counter(
+      kRounds, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetComplexityN(n);
+}
+BENCHMARK(bm_sim_scale)
+    ->Arg(25)
+    ->Arg(100)
+    ->Arg(300)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Complexity();
 
 }  // namespace
 

@@ -2,17 +2,85 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
+#include <utility>
 
 namespace otaform::core {
 
-double tau1(const Matrix& a) {
+namespace {
+
+/// The definition, pair by pair over contiguous rows: O(n^3).
+double tau1_pairwise(const Matrix& a) {
+  const Matrix rows = a.transpose();  // column i is row i of a
   double worst = 0.0;
-  for (Eigen::Index i = 0; i < a.rows(); ++i) {
-    for (Eigen::Index j = i + 1; j < a.rows(); ++j) {
-      worst = std::max(worst, (a.row(i) - a.row(j)).cwiseAbs().sum());
+  for (Eigen::Index i = 0; i < rows.cols(); ++i) {
+    for (Eigen::Index j = i + 1; j < rows.cols(); ++j) {
+      worst = std::max(worst, (rows.col(i) - rows.col(j)).cwiseAbs().sum());
     }
   }
   return 0.5 * worst;
+}
+
+/// For a nonnegative A, 1/2 sum_s |A_is - A_js| = (s_i + s_j)/2 - sum_s min(A_is, A_js) with s_i
+/// the row sums: only pairs of rows that share a column need a sum of minima, and of the others
+/// (disjoint rows) only the one with the largest s_i + s_j counts. With c_s entries in column s
+/// that is O(sum_s c_s^2 + n log n) instead of O(n^3): a realised H_k has a few entries a row.
+double tau1_sparse(const Matrix& a) {
+  const auto n = static_cast<std::size_t>(a.rows());
+  std::vector<double> sum(n, 0.0);
+  std::vector<std::vector<std::pair<std::uint32_t, double>>> columns(n);
+  for (Eigen::Index s = 0; s < a.cols(); ++s) {
+    for (Eigen::Index i = 0; i < a.rows(); ++i) {
+      const double v = a(i, s);
+      if (v == 0.0) continue;
+      columns[static_cast<std::size_t>(s)].emplace_back(static_cast<std::uint32_t>(i), v);
+      sum[static_cast<std::size_t>(i)] += v;
+    }
+  }
+  std::unordered_map<std::uint64_t, double> overlap;  // key i * n + j, i < j
+  for (const auto& column : columns) {
+    for (std::size_t x = 0; x < column.size(); ++x) {
+      for (std::size_t y = x + 1; y < column.size(); ++y) {
+        overlap[column[x].first * static_cast<std::uint64_t>(n) + column[y].first] +=
+            std::min(column[x].second, column[y].second);
+      }
+    }
+  }
+  double worst = 0.0;
+  for (const auto& [key, shared] : overlap) {
+    worst = std::max(worst, 0.5 * (sum[key / n] + sum[key % n]) - shared);
+  }
+  // Disjoint rows: by decreasing row sum, the first partner of i that shares no column with it
+  // is i's best; stop once no pair of the rest can beat what is found.
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+  std::sort(order.begin(), order.end(),
+            [&sum](std::uint32_t x, std::uint32_t y) { return sum[x] > sum[y]; });
+  for (std::size_t x = 0; x + 1 < n; ++x) {
+    if (0.5 * (sum[order[x]] + sum[order[x + 1]]) <= worst) break;
+    for (std::size_t y = x + 1; y < n; ++y) {
+      const double bound = 0.5 * (sum[order[x]] + sum[order[y]]);
+      if (bound <= worst) break;
+      const std::uint32_t i = std::min(order[x], order[y]);
+      const std::uint32_t j = std::max(order[x], order[y]);
+      if (overlap.count(i * static_cast<std::uint64_t>(n) + j) == 0) {
+        worst = bound;
+        break;
+      }
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+double tau1(const Matrix& a) {
+  if (a.rows() <= 1) return 0.0;
+  // The sparse form needs A >= 0 and pays off while rows are short (H_k; not window products).
+  const Eigen::Index nonzeros = (a.array() != 0.0).count();
+  if ((a.array() < 0.0).any() || nonzeros > a.size() / 8) return tau1_pairwise(a);
+  return tau1_sparse(a);
 }
 
 double tau1_overlap(const Matrix& a) {

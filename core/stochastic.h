@@ -9,6 +9,8 @@
 namespace otaform::core {
 
 /// tau_1(A) = 1/2 max_ij sum_s |A_is - A_js|  (coefficient of ergodicity, A row-stochastic).
+/// A sparse nonnegative A (a round's H_k: a few entries a row) takes O(n d^2) for d entries a
+/// column instead of the definition's O(n^3); 0 for n <= 1.
 double tau1(const Matrix& a);
 /// tau_1(A) = 1 - min_ij sum_s min(A_is, A_js): the same number for row-stochastic A.
 double tau1_overlap(const Matrix& a);

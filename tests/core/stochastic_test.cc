@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/random_stream.h"
 
 namespace otaform::core {
@@ -54,6 +57,60 @@ TEST(Stochastic, BothTau1FormulasAgreeOnRandomStochasticMatrices) {
       }
     }
   }
+}
+
+/// 1/2 max_ij sum_s |A_is - A_js|, written out.
+double tau1_by_definition(const Matrix& a) {
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < a.rows(); ++i) {
+    for (Eigen::Index j = i + 1; j < a.rows(); ++j) {
+      double d = 0.0;
+      for (Eigen::Index s = 0; s < a.cols(); ++s) d += std::abs(a(i, s) - a(j, s));
+      worst = std::max(worst, d);
+    }
+  }
+  return 0.5 * worst;
+}
+
+/// Row-stochastic with `per_row` off-diagonal entries a row at random columns (a realised H_k
+/// of a sparse graph), or with nonnegative rows that do not sum to 1 (`scale`).
+Matrix random_sparse(int n, int per_row, bool scale, RandomStream& rng) {
+  Matrix a = Matrix::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    a(i, i) = rng.uniform_open_closed(0.0, 1.0);
+    for (int e = 0; e < per_row; ++e) {
+      a(i, static_cast<int>(rng.uniform() * n) % n) = rng.uniform_open_closed(0.0, 1.0);
+    }
+    a.row(i) /= a.row(i).sum();
+    if (scale) a.row(i) *= 0.5 + rng.uniform();
+  }
+  return a;
+}
+
+TEST(Stochastic, SparseTau1EqualsTheDefinition) {
+  RandomStream rng(3, StreamPurpose::kTest);
+  for (int n : {2, 3, 7, 40, 120, 300}) {
+    for (int per_row : {0, 1, 2, 4}) {
+      for (bool scale : {false, true}) {
+        const Matrix a = random_sparse(n, per_row, scale, rng);
+
+        EXPECT_NEAR(tau1(a), tau1_by_definition(a), 1e-14)
+            << "n " << n << ", " << per_row << " a row, scaled " << scale;
+      }
+    }
+  }
+  // Every pair of rows overlaps (a shared column): no disjoint pair decides it.
+  Matrix shared = Matrix::Zero(50, 50);
+  for (int i = 0; i < 50; ++i) {
+    shared(i, 0) = 0.5 + 0.01 * i;
+    shared(i, i) += 0.5 - 0.01 * i;
+  }
+  EXPECT_NEAR(tau1(shared), tau1_by_definition(shared), 1e-14);
+  // Negative entries take the definition.
+  Matrix signed_rows = random_sparse(30, 2, false, rng);
+  signed_rows(3, 7) = -0.25;
+  EXPECT_NEAR(tau1(signed_rows), tau1_by_definition(signed_rows), 1e-14);
+  EXPECT_EQ(tau1(Matrix::Identity(1, 1)), 0.0);
 }
 
 TEST(Stochastic, Tau1IsSubmultiplicative) {
