@@ -3,11 +3,13 @@
 # root filesystem of the otaform executables, the shared libraries they load, the dynamic loader,
 # busybox (a shell for `sh -c` entries, and for gnuplot's look-up) and a few /etc files. No
 # compiler, no package manager, no gnuplot (plots are skipped with a note: make them on the host).
-#   tools/image.sh [--build-dir DIR] [--engine podman|docker] [--name NAME]
+#   tools/image.sh [--build-dir DIR] [--engine podman|docker|PATH] [--name NAME]
 #   --build-dir DIR   the CMake build folder to take the executables from (default build/, or
 #                     $OTAFORM_BUILD_DIR)
-#   --engine E        podman or docker (default $OTAFORM_ENGINE, else podman if it is installed,
-#                     else docker)
+#   --engine E        podman or docker, or the path of either, e.g. /usr/bin/docker where another
+#                     docker comes first in PATH (default $OTAFORM_ENGINE, else podman if it is
+#                     installed, else docker). docker builds into the daemon $DOCKER_HOST names
+#                     (default its own socket), as every docker command does
 #   --name NAME       the image's name (default otaform)
 # Tags NAME:VERSION-gCOMMIT (the CMake project version and the source tree's commit, "-dirty"
 # with uncommitted changes) and NAME:latest; prints the first tag as the last line of stdout.
@@ -20,7 +22,7 @@ engine="${OTAFORM_ENGINE:-}"
 name="otaform"
 
 usage() {
-  sed -n '2,14p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2
   exit 64
 }
 fail() {
@@ -45,10 +47,15 @@ if [[ -z "$engine" ]]; then
   else fail "no container engine: neither podman nor docker is installed (tools/setup.sh installs podman)"
   fi
 fi
-case "$engine" in
+case "$(basename "$engine")" in
   podman | docker) command -v "$engine" >/dev/null || fail "--engine $engine: not installed" ;;
-  *) echo "otaform image: --engine = '$engine', expected podman or docker" >&2; exit 64 ;;
+  *) echo "otaform image: --engine = '$engine', expected podman or docker (or the path of either)" >&2
+     exit 64 ;;
 esac
+# A docker without a daemon to talk to fails only at the build, with a less telling message.
+if [[ "$(basename "$engine")" == docker ]] && ! answer="$("$engine" version --format '{{.Server.Version}}' 2>&1)"; then
+  fail "--engine $engine: no docker daemon answers at ${DOCKER_HOST:-its default socket}: $(tail -n 1 <<<"$answer")"
+fi
 if ! [[ "$name" =~ ^[a-z0-9]+([._-][a-z0-9]+)*(/[a-z0-9]+([._-][a-z0-9]+)*)*$ ]]; then
   echo "otaform image: --name = '$name', expected lower-case letters, digits and . _ - /" >&2
   exit 64

@@ -29,6 +29,10 @@ packages=(
   clang libclang-rt-14-dev llvm
   podman podman-compose runc netavark aardvark-dns slirp4netns uidmap busybox-static python3-yaml
   docker-compose
+  # The container tests' docker case: dockerd (no systemd needed: the test starts its own daemon,
+  # with its own socket and roots, and stops it) and Debian's docker client; nftables (nft): the
+  # discovery-server case drops multicast on its podman network's bridge.
+  docker.io nftables
 )
 
 missing=()

@@ -141,9 +141,11 @@ otaform_process_test(runtime_mcap_test runtime_mcap 300 system ONE_PROCESS DEFIN
   MCAP_READER_DIR="${CMAKE_BINARY_DIR}/mcap_reader")
 
 # Containers (runtime_containers_test.cc): the image of tools/image.sh built from this build
-# folder, `otaform compose` files run by podman-compose (three containers against the simulator, an
-# injection from another container, a killed container in a deadline run). Labels containers and
-# system; fails, naming what is missing, without podman and podman-compose (tools/setup.sh).
-# Domains 181..189.
+# folder, `otaform compose` files run by podman-compose (three containers against the simulator,
+# discovery through the server only on a network that drops multicast, an injection from another
+# container, a killed container in a deadline run) and by docker-compose against a dockerd the
+# test starts and stops itself (three containers against the simulator). Labels containers and
+# system; fails, saying why, without podman, podman-compose, nft, dockerd or docker-compose
+# (tools/setup.sh) or when dockerd does not start. Domains 181..189.
 otaform_process_test(runtime_containers_test runtime_containers 400 "containers;system" ONE_PROCESS
   DEFINES OTAFORM_BUILD_DIR="${PROJECT_BINARY_DIR}" OTAFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
