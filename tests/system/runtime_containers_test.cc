@@ -52,11 +52,13 @@ bool process_runs(pid_t pid) {
 }
 
 /// A container engine as the cases drive it: its command, its compose tool, the label that tool
-/// puts on a project's containers and networks, and the environment both need.
+/// puts on a project's containers and networks, how it removes running containers at once, and
+/// the environment they need.
 struct Engine {
   std::string cli;
   std::string compose;
   std::string project_label;
+  std::string remove_at_once;  // `docker rm -f` kills; `podman rm -f` first waits the stop timeout
   std::vector<std::string> env;
 
   int run(const std::string& script, const fs::path& log, milliseconds timeout) const {
@@ -71,7 +73,8 @@ struct Engine {
 
 /// Podman, with the suite's containers.conf once Containers has written it.
 Engine& podman() {
-  static Engine engine{"podman", "podman-compose", "io.podman.compose.project", {}};
+  static Engine engine{
+      "podman", "podman-compose", "io.podman.compose.project", "podman rm -f -t 0", {}};
   return engine;
 }
 
@@ -194,8 +197,8 @@ class ComposeProject {
   ~ComposeProject() {
     const std::string& cli = engine_.cli;
     const std::string label = "label=" + engine_.project_label + "=" + name_;
-    engine_.run(cli + " ps -aq --filter " + label + " | xargs -r " + cli + " rm -f; " + cli +
-                    " network ls -q --filter " + label + " | xargs -r " + cli + " network rm",
+    engine_.run(cli + " ps -aq --filter " + label + " | xargs -r " + engine_.remove_at_once + "; " +
+                    cli + " network ls -q --filter " + label + " | xargs -r " + cli + " network rm",
                 dir_ / (name_ + ".down.log"), milliseconds(60000));
   }
 
@@ -392,6 +395,7 @@ class DockerDaemon {
         engine_{kDocker,
                 kCompose,
                 "com.docker.compose.project",
+                std::string(kDocker) + " rm -f",
                 {"DOCKER_HOST=unix://" + (root_ / "docker.sock").string()}} {}
   DockerDaemon(const DockerDaemon&) = delete;
   DockerDaemon& operator=(const DockerDaemon&) = delete;
