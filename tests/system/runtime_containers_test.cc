@@ -359,8 +359,9 @@ bool wait_for_file_rows(const fs::path& rounds, std::size_t rows, milliseconds t
   return false;
 }
 
-/// Unmounts (lazily) whatever is mounted at or below `root`, deepest first: dockerd bind-mounts
-/// its data root onto itself and leaves it so, and a killed one leaves its containers' mounts.
+/// Unmounts (lazily) whatever is mounted at or below `root`, deepest first: a dockerd started on
+/// the root of a killed one has left its data root bind-mounted on itself (seen here), and a
+/// killed one leaves its containers' mounts.
 void unmount_under(const fs::path& root) {
   const std::string top = root.string();
   std::vector<std::string> points;
@@ -443,9 +444,9 @@ class DockerDaemon {
   void stop() {
     if (pid_ != 0 && process_runs(pid_)) {
       const std::string docker = kDocker;
-      engine_.run(
-          docker + " ps -aq | xargs -r " + docker + " rm -f; " + docker + " network prune -f",
-          root_ / "prune.log", milliseconds(120000));
+      engine_.run(docker + " ps -aq | xargs -r " + engine_.remove_at_once + "; " + docker +
+                      " network prune -f",
+                  root_ / "prune.log", milliseconds(120000));
       ::kill(pid_, SIGTERM);
       if (child_) {
         child_->wait(milliseconds(60000));
