@@ -149,6 +149,9 @@ class Child {
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_.c_str(),
                                      O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    // Nothing else of this process: a daemon it starts (dockerd) must not hold, say, the lock
+    // file a wrapper such as flock(1) passed down after this process is gone.
+    posix_spawn_file_actions_addclosefrom_np(&actions, STDERR_FILENO + 1);
     spawned_ = posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), envp.data()) == 0;
     posix_spawn_file_actions_destroy(&actions);
   }
