@@ -72,7 +72,8 @@ otaform_process_test(ready_scenarios_test ready 180 system DEFINES
   OTAFORM_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 
 # Scale (runtime_scale_test.cc): n = 25, 50, 100 agent processes against the simulator. Label
-# `long`: not in the CI suite; run with OTAFORM_TEST_ARGS="-L long" tools/test.sh. Domains 90..99.
+# `long` only, not `system` (unit tests alone are `ctest -LE 'system|long'`): not in the CI suite;
+# run with OTAFORM_TEST_ARGS="-L long" tools/test.sh. Domains 90..99.
 otaform_process_test(runtime_scale_test scale 1200 long RUN_SERIAL)
 
 # DDS Security (runtime_security_test.cc): `otaform security init`, a secured deployment against
