@@ -2,6 +2,7 @@
 
 #include "config/scenario_error.h"
 #include "config/scenario_loader.h"
+#include "runtime/live_option.h"
 
 namespace otaform::cli {
 
@@ -14,7 +15,9 @@ void CommonOptions::add_to(CLI::App& cmd) {
       ->check(CLI::Validator([](std::string& s) { return config::seed_option_error(s); }, "SEED"));
   cmd.add_flag("!--no-plots", plots, "Skip the PNG figures");
   cmd.add_flag("--mcap", mcap,
-               "Also record every run as DIR/<slug>.mcap (MCAP, for Foxglove; docs/outputs.md)");
+               "Also record every run as DIR/<slug>.mcap (MCAP, for Foxglove; docs/watching.md)");
+  runtime::add_live_option(cmd, live,
+                           "; paced at real time unless --real-time-factor says otherwise");
 }
 
 std::filesystem::path CommonOptions::out_dir(const core::Scenario& s) const {

@@ -17,6 +17,8 @@ struct CommonOptions {
   std::optional<std::uint64_t> seed;
   bool plots = true;
   bool mcap = false;  ///< --mcap: DIR/<slug>.mcap beside the CSVs (output/run_mcap.h)
+  /// --live PORT: the live view on that TCP port (output/live_server.h; 0: any free port).
+  std::optional<std::uint16_t> live;
 
   void add_to(CLI::App& cmd);
   /// --out, or out/<scenario name> by default; throws config::ScenarioError (before anything is

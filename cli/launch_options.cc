@@ -10,6 +10,7 @@
 
 #include "config/scenario_loader.h"
 #include "idl/participant_options.h"
+#include "output/live_server.h"
 #include "runtime/process_options.h"
 
 namespace otaform::cli {
@@ -83,6 +84,21 @@ void prepare_discovery(deploy::LaunchOptions& launch) {
   }
 }
 
+void check_live_port(const deploy::LaunchOptions& launch) {
+  if (!launch.roles.orchestrator()) {
+    throw CLI::ValidationError("--live",
+                               "given on a host without the orchestrator, expected it "
+                               "on the host whose --roles include the orchestrator "
+                               "(the live view is the orchestrator's)");
+  }
+  if (*launch.live == 0) return;  // any free port: nothing to collide with
+  try {
+    output::LiveServer::check_port(*launch.live);
+  } catch (const output::LiveServerError& e) {
+    throw CLI::ValidationError("--live", e.what());
+  }
+}
+
 core::Scenario prepare_launch(const CommonOptions& common, const std::string& log_level,
                               deploy::LaunchOptions& launch) {
   if (const std::string why = launch.clock.conflict(); !why.empty()) {
@@ -95,6 +111,8 @@ core::Scenario prepare_launch(const CommonOptions& common, const std::string& lo
   launch.out_dir = common.out_dir(s);
   launch.plots = common.plots;
   launch.mcap = common.mcap;
+  launch.live = common.live;
+  if (launch.live) check_live_port(launch);
   launch.log_level = log_level;
   // An id the user gave says the domain may be shared on purpose (docs/runtime.md).
   launch.share_domain = launch.deployment_id.has_value();

@@ -22,6 +22,11 @@ void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch);
 /// option. Part of prepare_launch.
 void prepare_discovery(deploy::LaunchOptions& launch);
 
+/// --live: the orchestrator must run here, and the port must be free now (the orchestrator
+/// listens on it once started): a busy port refuses the launch before any process starts.
+/// Throws CLI::ValidationError naming the option and the port. Part of prepare_launch.
+void check_live_port(const deploy::LaunchOptions& launch);
+
 /// Loads (and so validates) the scenario and sets what `launch` takes from the common options
 /// and the global --log-level; a --deployment-id given shares the domain on purpose
 /// (launch.share_domain). Throws CLI::ValidationError when the clock options conflict, and

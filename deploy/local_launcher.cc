@@ -468,6 +468,7 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
     orch_extra.insert(orch_extra.end(), clock.begin(), clock.end());
     if (!opt.plots) orch_extra.push_back("--no-plots");
     if (opt.mcap) orch_extra.push_back("--mcap");
+    if (opt.live) orch_extra.insert(orch_extra.end(), {"--live", std::to_string(*opt.live)});
     if (opt.share_domain) orch_extra.push_back("--share-domain");
     if (const std::string serve = served_discovery(opt); !serve.empty()) {
       orch_extra.insert(orch_extra.end(), {"--serve-discovery", serve});

@@ -210,6 +210,7 @@ AssembledInstant InstantAssembler::assemble(int k) {
     entry["applied_round"] = k;
     entry["applied_t"] = rec.t;
     out.injections.push_back(entry);
+    rec.injections.push_back(entry);  // the live view's /events
     injections_.push_back(std::move(entry));
   }
   return out;

@@ -3,11 +3,14 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <memory>
 #include <optional>
 
 #include "orchestrator/orchestrator_node.h"
 #include "output/directory_lock.h"
+#include "output/live_server.h"
 #include "runtime/exit_codes.h"
+#include "runtime/live_option.h"
 #include "runtime/process_options.h"
 
 int main(int argc, char** argv) {
@@ -22,6 +25,10 @@ int main(int argc, char** argv) {
   clock.add_to(app);
   app.add_flag("--no-plots", no_plots, "Skip the PNG figures");
   app.add_flag("--mcap", mcap, "Also record every run as DIR/<slug>.mcap");
+  std::optional<std::uint16_t> live;
+  otaform::runtime::add_live_option(app, live,
+                                    "; paces the clock at real time unless --clock or "
+                                    "--real-time-factor say otherwise");
   app.add_flag("--no-progress", no_progress, "No progress bar");
   app.add_flag("--share-domain", share_domain,
                "Start beside another deployment's orchestrator on the domain instead of refusing "
@@ -31,8 +38,20 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\nRun with --help for more information.\n", why.c_str());
     return otaform::runtime::kExitUsage;
   }
+  // Watching wants real time: --live alone paces the clock (--clock lockstep: as fast as it goes).
+  if (live && clock.clock.empty()) clock.clock = "paced";
   otaform::runtime::setup_logging("orchestrator", options.log_level);
   otaform::runtime::install_signal_handlers();
+  // Listening comes first: a port in use refuses the start before the DDS domain is joined.
+  std::unique_ptr<otaform::output::LiveServer> live_server;
+  if (live) {
+    try {
+      live_server = std::make_unique<otaform::output::LiveServer>(*live, "otaform-orchestrator");
+    } catch (const otaform::output::LiveServerError& e) {
+      std::fprintf(stderr, "--live: %s\nRun with --help for more information.\n", e.what());
+      return otaform::runtime::kExitUsage;
+    }
+  }
   return otaform::runtime::guarded_main("orchestrator", [&] {
     otaform::orchestrator::OrchestratorOptions o;
     o.out_dir = out;
@@ -41,6 +60,7 @@ int main(int argc, char** argv) {
     o.round_timeout = std::chrono::milliseconds(static_cast<long>(clock.round_timeout_s * 1000));
     o.plots = !no_plots;
     o.mcap = mcap;
+    o.live = live_server.get();
     o.clock = clock.mode();
     o.real_time_factor = clock.factor();
     o.slot_deadline_s = clock.slot_deadline_s;

@@ -283,6 +283,7 @@ int OrchestratorNode::run() {
   const auto start = Clock::now();
   output::OutputDirectory out(options_.out_dir, scenario_, "run");
   out.record_mcap(options_.mcap);
+  out.stream_to(options_.live);
   out.summary().set("deployment", deployment_record());
   // From joining the domain to every process ready and matched: the deployment's discovery time.
   out.summary().set("discovery_ms", ms_between(joined_, start));

@@ -44,6 +44,8 @@ struct OrchestratorOptions {
   std::chrono::milliseconds round_timeout{10000};
   bool plots = true;
   bool mcap = false;  ///< DIR/<slug>.mcap beside the CSVs (output/run_mcap.h)
+  /// The live view the runs stream to (output/live_server.h; it outlives the node), or nullptr.
+  output::TopicSink* live = nullptr;
   bool progress = true;
   /// Lockstep: Tick(k+1) once round k is complete. Paced: the same, and Tick(k) no earlier than
   /// start + t_k / real_time_factor (1 = real time, 10 = ten times faster): the results are

@@ -16,7 +16,7 @@ OutputDirectory::OutputDirectory(std::filesystem::path dir, const core::Scenario
                       {"status", "running"}}) {}
 
 RunRecorder& OutputDirectory::begin_run(const core::RunSpec& run) {
-  current_ = std::make_unique<RunRecorder>(dir_, run, mcap_);
+  current_ = std::make_unique<RunRecorder>(dir_, run, mcap_, live_);
   plotted_.push_back({run.label, run.slug});
   specs_.push_back(run);
   return *current_;

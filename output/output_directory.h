@@ -23,6 +23,9 @@ class OutputDirectory {
 
   /// Whether begin_run records DIR/<slug>.mcap too (`--mcap`; off by default).
   void record_mcap(bool on) { mcap_ = on; }
+  /// Where begin_run's recorders stream each run's topics (the live view; it must outlive this
+  /// directory's runs); nullptr: nowhere (the default).
+  void stream_to(TopicSink* live) { live_ = live; }
   RunRecorder& begin_run(const core::RunSpec& run);
   /// Closes the current run's files and appends its summary (with `extra` merged in).
   nlohmann::json end_run(const nlohmann::json& extra = nlohmann::json::object());
@@ -45,6 +48,7 @@ class OutputDirectory {
   SummaryWriter summary_;
   std::unique_ptr<RunRecorder> current_;
   bool mcap_ = false;
+  TopicSink* live_ = nullptr;
   std::vector<PlottedRun> plotted_;
   std::vector<core::RunSpec> specs_;  ///< finished runs, in order
 };

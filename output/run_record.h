@@ -2,6 +2,7 @@
 /// What one communication instant of a run looks like to the metrics, whoever produced it
 /// (the in-process simulator or the orchestrator of a distributed run).
 
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "core/metrics.h"
@@ -35,6 +36,9 @@ struct InstantRecord {
   int late = 0;              ///< broadcasts that missed the slot
   int held = 0;              ///< receivers that held their reference
   double latency_ms = -1.0;  ///< wall-clock round latency (distributed runs); < 0 = not measured
+  /// The injections (otaform inject) and the channel's departures and returns of agents that took
+  /// effect in this round, as summary.json lists them (distributed runs; the live view's /events).
+  std::vector<nlohmann::json> injections;
 };
 
 }  // namespace otaform::output

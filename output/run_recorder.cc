@@ -42,8 +42,9 @@ std::string protocol_name(core::Protocol protocol) {
   return protocol == core::Protocol::kNodeToNode ? "node_to_node" : "ota";
 }
 
-RunRecorder::RunRecorder(const std::filesystem::path& out_dir, const core::RunSpec& run, bool mcap)
-    : run_(run), dir_(out_dir / run.slug) {
+RunRecorder::RunRecorder(const std::filesystem::path& out_dir, const core::RunSpec& run, bool mcap,
+                         TopicSink* live)
+    : run_(run), dir_(out_dir / run.slug), topics_(run.agents.size()), live_(live) {
   std::filesystem::create_directories(dir_);
   rounds_ = std::make_unique<OutputFile>(dir_ / "rounds.csv");
   agents_ = std::make_unique<OutputFile>(dir_ / "agents.csv");
@@ -54,8 +55,9 @@ RunRecorder::RunRecorder(const std::filesystem::path& out_dir, const core::RunSp
       "latency_ms\n");
   agents_->write("k,t,agent,x,y,heading,ref_x,ref_y,shifted_x,shifted_y\n");
   weights_->write("k,i,j,h\n");
-  if (mcap) mcap_ = std::make_unique<RunMcap>(out_dir / (run.slug + ".mcap"), run);
+  if (mcap) mcap_ = std::make_unique<RunMcap>(out_dir / (run.slug + ".mcap"), topics_);
   flush();
+  if (live_) live_->begin_run(run.slug, topics_);
 }
 
 RunRecorder::~RunRecorder() = default;
@@ -133,9 +135,12 @@ void RunRecorder::record(const InstantRecord& in) {
     }
   }
   weights_->write({rows.data(), rows.size()});
-  if (mcap_) mcap_->record(in, shifted, {mse, disagreement, round, total_});
+  std::vector<TopicMessage> messages;
+  if (mcap_ || live_) messages = topics_.encode(in, shifted, {mse, disagreement, round, total_});
+  if (mcap_) mcap_->record(messages);
   flush();
   last_k_ = in.k;  // on disk
+  if (live_) live_->publish(std::move(messages));
 }
 
 nlohmann::json RunRecorder::summary(const nlohmann::json& extra) const {

@@ -1,7 +1,8 @@
 #pragma once
 /// Writes one run's DIR/<slug>/rounds.csv, agents.csv and weights.csv (the realised H_k, for
 /// products over windows offline), and on request DIR/<slug>.mcap, flushed instant by instant,
-/// and keeps what the summary needs.
+/// and keeps what the summary needs. With a TopicSink (the live view) it hands it the same
+/// messages as the recording (output/run_topics.h), once they are on disk.
 
 #include <filesystem>
 #include <memory>
@@ -14,6 +15,8 @@
 #include "output/file_io.h"
 #include "output/run_mcap.h"
 #include "output/run_record.h"
+#include "output/run_topics.h"
+#include "output/topic_sink.h"
 
 namespace otaform::output {
 
@@ -24,9 +27,10 @@ nlohmann::json percentiles_json(const std::vector<double>& samples);
 class RunRecorder {
  public:
   /// Creates DIR/<slug>/ and writes the CSV headers; with `mcap`, DIR/<slug>.mcap too
-  /// (output/run_mcap.h). Throws WriteError (output/file_io.h) naming the file when one cannot be
-  /// opened or written.
-  RunRecorder(const std::filesystem::path& out_dir, const core::RunSpec& run, bool mcap = false);
+  /// (output/run_mcap.h); with `live`, tells it the run begins (it must outlive this). Throws
+  /// WriteError (output/file_io.h) naming the file when one cannot be opened or written.
+  RunRecorder(const std::filesystem::path& out_dir, const core::RunSpec& run, bool mcap = false,
+              TopicSink* live = nullptr);
   ~RunRecorder();
   RunRecorder(const RunRecorder&) = delete;
   RunRecorder& operator=(const RunRecorder&) = delete;
@@ -54,7 +58,9 @@ class RunRecorder {
   std::unique_ptr<OutputFile> rounds_;
   std::unique_ptr<OutputFile> agents_;
   std::unique_ptr<OutputFile> weights_;
+  RunTopics topics_;
   std::unique_ptr<RunMcap> mcap_;
+  TopicSink* live_ = nullptr;
   std::vector<double> times_;
   std::vector<double> mse_;
   std::vector<double> latencies_ms_;

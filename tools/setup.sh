@@ -16,15 +16,17 @@ build_type="${OTAFORM_BUILD_TYPE:-Release}"
 # Every Debian package the build, the tests and the plots use (clang, libclang-rt-14-dev and
 # llvm: the libFuzzer build of tools/fuzz.sh, run by tools/test.sh; iproute2 and iptables: the
 # multi-host tests' network namespaces and their packet loss and partitions; zlib: the CRC of
-# MCAP recordings; podman and the rest of its line: tools/image.sh and the container tests, ctest
-# -L containers, which write their own containers.conf (runc, ulimits) and pass it in
-# CONTAINERS_CONF, leaving /etc/containers alone; busybox-static is the image's shell; python3-yaml
-# and docker-compose, whose `config` needs no engine, check the compose and Kubernetes files).
+# MCAP recordings; libwebsocketpp-dev and libasio-dev, header-only (websocketpp over standalone
+# asio): the live view's Foxglove WebSocket server, --live; podman and the rest of its line:
+# tools/image.sh and the container tests, ctest -L containers, which write their own
+# containers.conf (runc, ulimits) and pass it in CONTAINERS_CONF, leaving /etc/containers alone;
+# busybox-static is the image's shell; python3-yaml and docker-compose, whose `config` needs no
+# engine, check the compose and Kubernetes files).
 packages=(
   build-essential cmake pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libvalijson-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
+  libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev libwebsocketpp-dev libasio-dev
   gnuplot-nox procps iproute2 iptables openssl
   clang libclang-rt-14-dev llvm
   podman podman-compose runc netavark aardvark-dns slirp4netns uidmap busybox-static python3-yaml
@@ -42,7 +44,8 @@ for p in "${packages[@]}"; do
   fi
 done
 # node and npm: the test-side readers from the npm registry (tests/mcap: the official MCAP
-# library). Debian's, unless a node with its npm is already there (e.g. from NodeSource).
+# library; tests/live: Foxglove's WebSocket protocol client). Debian's, unless a node with its
+# npm is already there (e.g. from NodeSource).
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
   missing+=(nodejs npm)
 fi

@@ -135,10 +135,18 @@ otaform_process_test(runtime_deployments_test runtime_deployments 120 system DEF
 # from npm, pinned in tests/mcap/package-lock.json, `npm ci` into the build directory on the first
 # run) and compared with the CSVs; a deployment's recording equals the simulator's byte for byte;
 # a recording cut short reads up to its last complete record. Needs node and npm
-# (tools/setup.sh). Domains 215..219.
+# (tools/setup.sh). Domain 215.
 otaform_process_test(runtime_mcap_test runtime_mcap 300 system ONE_PROCESS DEFINES
   MCAP_READER_SOURCE_DIR="${PROJECT_SOURCE_DIR}/tests/mcap"
   MCAP_READER_DIR="${CMAKE_BINARY_DIR}/mcap_reader")
+
+# The live view (runtime_live_test.cc): `otaform sim --live` and `otaform run --live` watched by
+# Foxglove's own client (@foxglove/ws-protocol over ws, pinned in tests/live/package-lock.json,
+# `npm ci` into the build directory on the first run) and compared with the CSVs; an injection
+# on /events; a port in use refused before anything runs. Needs node and npm. Domain 216.
+otaform_process_test(runtime_live_test runtime_live 300 system ONE_PROCESS DEFINES
+  LIVE_CLIENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}/tests/live"
+  LIVE_CLIENT_DIR="${CMAKE_BINARY_DIR}/live_client")
 
 # Containers (runtime_containers_test.cc): the image of tools/image.sh built from this build
 # folder, `otaform compose` files run by podman-compose (three containers against the simulator,

@@ -271,4 +271,22 @@ inline int run_to_completion(std::vector<std::string> args, const fs::path& log,
   return child.wait(timeout);
 }
 
+/// A test-side npm package of the source tree (e.g. tests/mcap: a third-party reader pinned by its
+/// package-lock.json) in `target`, a folder of the build: `files` copied from `source`, then
+/// `npm ci` unless node_modules/`installed` is there already (once per build; the registry is
+/// reachable in CI, node and npm come from tools/setup.sh). Fails the test naming npm's output.
+inline void npm_ci(const fs::path& source, const fs::path& target,
+                   const std::vector<std::string>& files, const fs::path& installed) {
+  fs::create_directories(target);
+  for (const std::string& f : files) {
+    fs::copy_file(source / f, target / f, fs::copy_options::overwrite_existing);
+  }
+  if (fs::exists(target / "node_modules" / installed)) return;
+  ASSERT_EQ(run_to_completion({"/usr/bin/env", "npm", "ci", "--prefix", target.string(),
+                               "--no-audit", "--no-fund"},
+                              target / "npm.log", milliseconds(180000)),
+            0)
+      << read_text(target / "npm.log");
+}
+
 }  // namespace otaform::system_test

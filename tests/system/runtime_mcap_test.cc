@@ -3,7 +3,7 @@
 /// the build directory) reads every file with its CRCs validated, and tests/mcap/check_mcap.cjs
 /// compares every message with agents.csv, rounds.csv and weights.csv. The recording of a real
 /// multi-process deployment equals the simulator's byte for byte; one cut short (a crash) reads
-/// up to its last complete record; without the option nothing changes. Domains 215..219.
+/// up to its last complete record; without the option nothing changes. Domain 215.
 
 #include <gtest/gtest.h>
 
@@ -27,16 +27,8 @@ const fs::path kReader = MCAP_READER_DIR;
 class McapReader : public ::testing::Environment {
  public:
   void SetUp() override {
-    fs::create_directories(kReader);
-    for (const char* f : {"package.json", "package-lock.json", "check_mcap.cjs"}) {
-      fs::copy_file(kReaderSource / f, kReader / f, fs::copy_options::overwrite_existing);
-    }
-    if (fs::exists(kReader / "node_modules" / "@mcap" / "core" / "package.json")) return;
-    ASSERT_EQ(run_to_completion({"/usr/bin/env", "npm", "ci", "--prefix", kReader.string(),
-                                 "--no-audit", "--no-fund"},
-                                kReader / "npm.log", milliseconds(180000)),
-              0)
-        << read_text(kReader / "npm.log");
+    npm_ci(kReaderSource, kReader, {"package.json", "package-lock.json", "check_mcap.cjs"},
+           fs::path("@mcap") / "core" / "package.json");
   }
 };
 const auto* const kEnvironment = ::testing::AddGlobalTestEnvironment(new McapReader);
