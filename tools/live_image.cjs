@@ -43,7 +43,7 @@ const info = received.serverInfo ? received.serverInfo.name : "?";
 gp += `set multiplot layout 1,2 title ${quote(
   `Received live from ${info} by @foxglove/ws-protocol's client: ${received.messages.length} ` +
     `messages on ${received.advertised.length} channels (drawn with gnuplot, not a Foxglove ` +
-    "screenshot)")}\n`;
+    "screenshot)")} noenhanced\n`;
 // Left: the formation from above.
 gp += "set size ratio -1\nset grid\nset xlabel 'x'\nset ylabel 'y'\n";
 gp += "set key outside bottom center horizontal\n";
@@ -54,12 +54,19 @@ gp += "$formation with points pt 7 ps 1.8 lc rgb 'black' title '/formation'\n";
 gp += "set size noratio\nset logscale y\nset format y '10^{%L}'\nset xlabel 't [s]'\n";
 gp += "set ylabel 'formation MSE'\nset key inside top right\n";
 gp += "set title '/round.mse, and /events where they took effect'\n";
+/// An injected event in a few words: its changes, a model by its kind ("coefficients rayleigh").
+const summary = (injection) => {
+  const event = injection.event ?? {};
+  const parts = Object.entries(event)
+    .filter(([key]) => key !== "round" && key !== "time")
+    .map(([key, v]) => `${key} ${v && v.kind ? v.kind : JSON.stringify(v)}`);
+  return parts.length > 0 ? parts.join(", ") : JSON.stringify(injection);
+};
 events.forEach((m, n) => {
   const t = seconds(m);
-  const what = JSON.stringify(m.data.injection.event ?? m.data.injection);
   gp += `set arrow from ${t}, graph 0 to ${t}, graph 1 nohead dt 2 lw 1.5 lc rgb 'red'\n`;
-  gp += `set label ${quote(`k = ${m.data.k}: ${what}`)} at ${t}, graph ${0.93 - 0.07 * n} ` +
-        "offset 0.5,0 font 'Sans,10' tc rgb 'red' noenhanced\n";
+  gp += `set label ${quote(`/events k = ${m.data.k}: ${summary(m.data.injection)}`)} at ${t}, ` +
+        `graph ${0.06 + 0.07 * n} right offset -0.5,0 font 'Sans,10' tc rgb 'red' noenhanced\n`;
 });
 gp += "plot $mse with lines lw 2 lc rgb '#1f77b4' title '/round.mse'\n";
 gp += "unset multiplot\n";
