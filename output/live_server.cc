@@ -84,21 +84,22 @@ class LiveServer::Impl {
     server_.set_max_message_size(kMaxClientMessageBytes);
     server_.init_asio();
     server_.set_reuse_addr(true);
-    server_.set_socket_init_handler([](connection_hdl, asio::ip::tcp::socket& s) {
+    server_.set_socket_init_handler([](const connection_hdl&, asio::ip::tcp::socket& s) {
       asio::error_code ignored;
       s.set_option(asio::ip::tcp::no_delay(true), ignored);
     });
-    server_.set_validate_handler([this](connection_hdl h) {
+    server_.set_validate_handler([this](const connection_hdl& h) {
       bool valid = false;
       guarded([&] { valid = validate(h); });
       return valid;
     });
-    server_.set_http_handler([this](connection_hdl h) { guarded([&] { answer_http(h); }); });
-    server_.set_open_handler([this](connection_hdl h) { guarded([&] { open(h); }); });
-    server_.set_close_handler([this](connection_hdl h) { gone(h); });
-    server_.set_fail_handler([this](connection_hdl h) { gone(h); });
-    server_.set_message_handler(
-        [this](connection_hdl h, WsServer::message_ptr m) { guarded([&] { receive(h, m); }); });
+    server_.set_http_handler([this](const connection_hdl& h) { guarded([&] { answer_http(h); }); });
+    server_.set_open_handler([this](const connection_hdl& h) { guarded([&] { open(h); }); });
+    server_.set_close_handler([this](const connection_hdl& h) { gone(h); });
+    server_.set_fail_handler([this](const connection_hdl& h) { gone(h); });
+    server_.set_message_handler([this](const connection_hdl& h, const WsServer::message_ptr& m) {
+      guarded([&] { receive(h, m); });
+    });
     std::error_code ec;
     server_.listen(asio::ip::tcp::endpoint(asio::ip::tcp::v4(), port), ec);
     if (ec) throw LiveServerError(listen_error(port, ec.message()));
@@ -299,7 +300,7 @@ class LiveServer::Impl {
 
   /// Hands queued frames to the client's socket while it holds less than socket_bytes.
   /// Returns whether frames are left.
-  bool pump(connection_hdl hdl, Client& client) {
+  bool pump(const connection_hdl& hdl, Client& client) {
     std::error_code ec;
     const auto con = server_.get_con_from_hdl(hdl, ec);
     if (ec || con->get_state() != websocketpp::session::state::open) return false;
@@ -327,7 +328,7 @@ class LiveServer::Impl {
     }
   }
 
-  bool validate(connection_hdl hdl) {
+  bool validate(const connection_hdl& hdl) {
     const auto con = server_.get_con_from_hdl(hdl);
     const auto& offered = con->get_requested_subprotocols();
     if (std::find(offered.begin(), offered.end(), foxglove::kSubprotocol) != offered.end()) {
@@ -342,7 +343,7 @@ class LiveServer::Impl {
     return false;
   }
 
-  void answer_http(connection_hdl hdl) {
+  void answer_http(const connection_hdl& hdl) {
     const auto con = server_.get_con_from_hdl(hdl);
     con->set_status(websocketpp::http::status_code::ok);
     con->append_header("Content-Type", "text/plain; charset=utf-8");
@@ -352,7 +353,7 @@ class LiveServer::Impl {
                   std::to_string(port_) + "\n");
   }
 
-  void open(connection_hdl hdl) {
+  void open(const connection_hdl& hdl) {
     const auto con = server_.get_con_from_hdl(hdl);
     Client& client = clients_[hdl];
     client.name = con->get_remote_endpoint();
@@ -365,7 +366,7 @@ class LiveServer::Impl {
     pump_all();
   }
 
-  void gone(connection_hdl hdl) {
+  void gone(const connection_hdl& hdl) {
     const auto it = clients_.find(hdl);
     if (it == clients_.end()) return;
     spdlog::info("live view: {} disconnected{}", it->second.name,
@@ -380,7 +381,7 @@ class LiveServer::Impl {
     enqueue(client, {foxglove::status(level, text), false, 0});
   }
 
-  void receive(connection_hdl hdl, const WsServer::message_ptr& message) {
+  void receive(const connection_hdl& hdl, const WsServer::message_ptr& message) {
     const auto it = clients_.find(hdl);
     if (it == clients_.end()) return;
     Client& client = it->second;
