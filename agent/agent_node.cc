@@ -2,15 +2,14 @@
 
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
 #include <chrono>
-#include <thread>
 
 #include "core/integrator.h"
 #include "core/overloaded.h"
+#include "idl/agent_ids.h"
 #include "idl/validate.h"
+#include "runtime/process_options.h"
 #include "runtime/rejoin.h"
-#include "runtime/secured_join.h"
 
 namespace otaform::agent {
 namespace {
@@ -21,104 +20,46 @@ constexpr std::size_t kKeptBeforeRestore = 4096;
 
 }  // namespace
 
-AgentNode::AgentNode(const runtime::ProcessOptions& options, int id, bool rejoin)
-    : id_(id), scenario_(options.load()) {
-  for (std::size_t r = 0; r < scenario_.runs.size(); ++r) {
-    const auto n = scenario_.runs[r].agents.size();
-    if (id < 0 || static_cast<std::size_t>(id) >= n) {
-      throw std::invalid_argument("--id = " + std::to_string(id) + ", expected 0 <= id < " +
-                                  std::to_string(n) + " (agents of run '" + scenario_.runs[r].slug +
-                                  "')");
-    }
-  }
-  participant_options_ =
-      options.participant(scenario_, "agent-" + std::to_string(id), idl::kRoleAgent, id);
-  // In place of a killed process: not its participant id, whose ports the others still hold.
-  participant_options_.fresh_participant_id = rejoin;
+AgentNode::AgentNode(const core::Scenario& scenario, int id, bool rejoin)
+    : id_(id), name_(idl::agent_name(id)), scenario_(scenario) {
   // The lost process may still be on the domain (its participant lease has not run out): the
   // orchestrator, not the name, decides whether this one takes the agent's place.
   if (rejoin) rejoin_nonce_ = runtime::rejoin_nonce();
-  join();
 }
 
-void AgentNode::join() {
-  node_.reset();  // the participant of an attempt that did not match leaves first
-  node_ = std::make_unique<idl::Participant>(participant_options_);
-  broadcast_writer_ = &node_->create_writer<idl::BroadcastMsg>();
-  report_writer_ = &node_->create_writer<idl::AgentReportMsg>();
-  idl::ReaderOptions own;
-  own.receiver = id_;
-  runtime::follow_clock<idl::AgentRestoreMsg>(*node_, lifecycle_, rejoin_nonce_.has_value(),
-                                              [this](const auto& m) { inbox_.push(m); });
-  node_->create_reader<idl::AggregateMsg>([this](const idl::AggregateMsg& m) { inbox_.push(m); },
-                                          own);
-  node_->create_reader<idl::LinkMsg>([this](const idl::LinkMsg& m) { inbox_.push(m); }, own);
-  node_->create_reader<idl::ControlMsg>(
-      [this](const idl::ControlMsg& m) { lifecycle_.on_control(m); });
-  node_->publish_status("starting");
+void AgentNode::attach(idl::Participant& node, idl::Writer<idl::BroadcastMsg>& broadcast_writer,
+                       idl::Writer<idl::AgentReportMsg>& report_writer, bool carries_traffic) {
+  node_ = &node;
+  broadcast_writer_ = &broadcast_writer;
+  report_writer_ = &report_writer;
+  carries_traffic_ = carries_traffic;
 }
 
-int AgentNode::run() {
-  // Ready once the channel and the orchestrator read this agent's broadcasts: a sample written
-  // before its reader matched would be lost (volatile topic) and stall round 0.
-  // A second agent-<id> of this deployment (a stray started by hand) steps back, before it takes
-  // part if it can tell by then (the participants already on the domain are usually discovered
-  // by the time the writers match), else as soon as it can (Lifecycle::serve).
-  runtime::SecuredJoin attempts(node_->secure(), "agent " + std::to_string(id_));
-  while (!broadcast_writer_->wait_for_readers(1, std::chrono::milliseconds(200)) ||
-         !report_writer_->wait_for_readers(1, std::chrono::milliseconds(0))) {
-    if (lifecycle_.stopping()) return lifecycle_.exit_code();
-    if (lifecycle_.name_taken()) return runtime::kExitRefused;
-    if (attempts.due(broadcast_writer_->matched_readers() == 0 ? "the channel service"
-                                                               : "the orchestrator")) {
-      join();
+void AgentNode::handle(const Event& event) {
+  if (rejoin_nonce_ && !std::holds_alternative<idl::AgentRestoreMsg>(event)) {
+    // Not in the run yet: what the channel sent this receiver before is kept for the restore,
+    // ticks of rounds it will not take part in are not.
+    if (!std::holds_alternative<idl::TickMsg>(event) &&
+        before_restore_.size() < kKeptBeforeRestore) {
+      before_restore_.push_back(event);
     }
+    return;
   }
-  if (lifecycle_.name_taken()) return runtime::kExitRefused;
-  const auto handle = [this](const Event& event) {
-    if (rejoin_nonce_ && !std::holds_alternative<idl::AgentRestoreMsg>(event)) {
-      // Not in the run yet: what the channel sent this receiver before is kept for the restore,
-      // ticks of rounds it will not take part in are not.
-      if (!std::holds_alternative<idl::TickMsg>(event) &&
-          before_restore_.size() < kKeptBeforeRestore) {
-        before_restore_.push_back(event);
-      }
-      return;
-    }
-    std::visit(core::Overloaded{
-                   [this](const idl::TickMsg& m) { on_tick(m); },
-                   [this](const idl::AggregateMsg& m) { on_aggregate(m); },
-                   [this](const idl::LinkMsg& m) { on_link(m); },
-                   [this](const idl::AgentRestoreMsg& m) { on_restore(m); },
-               },
-               event);
-  };
-  if (rejoin_nonce_) {
-    if (const auto code = runtime::await_rejoin_answer(*node_, lifecycle_, inbox_, *rejoin_nonce_,
-                                                       "agent " + std::to_string(id_), handle,
-                                                       [this] { return !rejoin_nonce_; })) {
-      return *code;
-    }
-    if (!run_) return runtime::kExitRefused;  // refused (logged)
-  } else {
-    node_->publish_status("ready");
-    spdlog::info("agent {} ready on domain {} ({} runs)", id_, node_->domain(),
-                 scenario_.runs.size());
-  }
-  lifecycle_.serve(inbox_, handle);
-  // A stray says no more under the name it does not hold.
-  if (lifecycle_.exit_code() == runtime::kExitRefused) return runtime::kExitRefused;
-  node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
-  spdlog::info("agent {} exits ({} messages rejected); {} aggregates came after it held", id_,
-               rejected_, late_aggregates_);
-  // After a shutdown every agent would leave the domain at the same instant; Fast DDS 2.9 then
-  // hit an assertion in its participant-liveliness check (PDP.cpp: "GUID_t::unknown() !=
-  // remote_participant->m_guid") in a 100-agent deployment. Agents leave 5 ms apart.
-  if (lifecycle_.exit_code() == runtime::kExitOk) runtime::arm_teardown_guard();
-  if (lifecycle_.shut_down() && lifecycle_.exit_code() != runtime::kExitOrphaned) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5 * std::min(id_, 200)));
-  }
-  return lifecycle_.exit_code();
+  std::visit(core::Overloaded{
+                 [this](const idl::TickMsg& m) { on_tick(m); },
+                 [this](const idl::AggregateMsg& m) { on_aggregate(m); },
+                 [this](const idl::LinkMsg& m) { on_link(m); },
+                 [this](const idl::AgentRestoreMsg& m) { on_restore(m); },
+             },
+             event);
+}
+
+void AgentNode::publish_status(const std::string& state, const std::string& detail) {
+  node_->publish_status_as(name_, id_, state, detail);
+}
+
+nlohmann::json AgentNode::traffic() const {
+  return carries_traffic_ ? runtime::sent_traffic_json(node_->traffic()) : nlohmann::json::object();
 }
 
 bool AgentNode::expected(std::uint32_t run, std::uint32_t round, const char* what) const {
@@ -158,7 +99,7 @@ void AgentNode::on_restore(const idl::AgentRestoreMsg& msg) {
   begin_run(msg.run);
   next_round_ = msg.round;
   links_.clear();
-  node_->publish_status("ready", nlohmann::json{{"rejoined", msg.round}}.dump());
+  publish_status("ready", nlohmann::json{{"rejoined", msg.round}}.dump());
   std::vector<Event> kept;
   kept.swap(before_restore_);
   if (msg.at_next_tick) {
@@ -246,9 +187,8 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
     }
   }
   if (tick.final && run_ && *run_ == tick.run) {
-    nlohmann::json detail = {{"run", tick.run},
-                             {"traffic", runtime::sent_traffic_json(node_->traffic())}};
-    node_->publish_status("run-done", detail.dump());
+    nlohmann::json detail = {{"run", tick.run}, {"traffic", traffic()}};
+    publish_status("run-done", detail.dump());
   }
 }
 

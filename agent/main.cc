@@ -1,25 +1,61 @@
 // otaform-agent --scenario FILE --id I [--rejoin]: one agent of the swarm.
+// otaform-agent --scenario FILE --ids 0-9,20 [--rejoin]: several, in one process (one DDS
+// participant), each with its own state, dynamics and streams.
 #include <CLI/CLI.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
-#include "agent/agent_node.h"
+#include "agent/agent_host.h"
+#include "idl/agent_ids.h"
+#include "idl/participant_options.h"
 #include "runtime/process_options.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"otaform-agent: one agent of an OTA formation over Fast DDS"};
+  CLI::App app{"otaform-agent: one agent (or several) of an OTA formation over Fast DDS"};
   otaform::runtime::ProcessOptions options;
   int id = -1;
+  std::string ids_text;
   bool rejoin = false;
   options.add_to(app);
-  app.add_option("--id", id, "This agent's id, 0..n-1")->required();
+  auto* one = app.add_option("--id", id, "This agent's id, 0..n-1");
+  auto* several = app.add_option(
+      "--ids", ids_text,
+      "The agents this process hosts, ids and ranges (e.g. 0-9,20,30-39): one DDS participant for "
+      "all of them, each with its own state and streams");
+  one->excludes(several);
   app.add_flag("--rejoin", rejoin,
-               "Come back into the run in progress in place of this agent's lost process, from "
-               "the state it last reported (the deployment runs with --on-fault continue)");
+               "Come back into the run in progress in place of the lost process of these "
+               "agents, from the state each last reported (the deployment runs with --on-fault "
+               "continue)");
+  std::vector<int> ids;
+  app.callback([&] {
+    if (one->count() == 0 && several->count() == 0) {
+      throw CLI::RequiredError("--id or --ids is required: the agent(s) this process runs",
+                               CLI::ExitCodes::RequiredError);
+    }
+    try {
+      ids = one->count() != 0 ? std::vector<int>{id}
+                              : otaform::idl::parse_agent_ids(ids_text, "--ids");
+    } catch (const std::invalid_argument& e) {
+      throw CLI::ValidationError(e.what());
+    }
+    const std::string security =
+        options.security.empty() ? otaform::idl::security_dir_from_env() : options.security;
+    if (ids.size() > 1 && !security.empty()) {
+      throw CLI::ValidationError(
+          "--ids = " + ids_text + " with DDS Security (" + security +
+          "): each agent authenticates as its own identity agent-<i>, and the channel and the "
+          "orchestrator take an agent's broadcasts and reports only from that identity; expected "
+          "one agent per secured process (--id I)");
+    }
+  });
   if (const auto code = otaform::runtime::parse_command_line(app, argc, argv)) return *code;
-  const std::string name = "agent-" + std::to_string(id);
+  const std::string name = otaform::idl::agents_process_name(ids);
   otaform::runtime::setup_logging(name, options.log_level);
   otaform::runtime::install_signal_handlers();
   return otaform::runtime::guarded_main(name, [&] {
-    otaform::agent::AgentNode node(options, id, rejoin);
-    return node.run();
+    otaform::agent::AgentHost host(options, ids, rejoin, one->count() != 0 ? "--id" : "--ids");
+    return host.run();
   });
 }

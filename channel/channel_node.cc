@@ -74,13 +74,16 @@ int ChannelNode::run() {
       std::any_of(scenario_.runs.begin(), scenario_.runs.end(),
                   [](const auto& r) { return r.channel.protocol == core::Protocol::kNodeToNode; });
   // Ready once every receiver reads its aggregates (or link messages) and the orchestrator the
-  // reports; until then a sample could be lost on a volatile topic.
+  // reports; until then a sample could be lost on a volatile topic. An agent process reads the
+  // receivers it hosts with one reader per range of them.
+  std::optional<int> readers;
   auto matched = [&] {
-    return aggregate_writer_->matched_readers() >= static_cast<int>(n) &&
-           (!node_to_node || link_writer_->matched_readers() >= static_cast<int>(n)) &&
+    readers = runtime::receiver_readers(node_->identity(), node_->peers(), static_cast<int>(n));
+    return readers && aggregate_writer_->matched_readers() >= *readers &&
+           (!node_to_node || link_writer_->matched_readers() >= *readers) &&
            report_writer_->matched_readers() >= 1;
   };
-  // A second channel service of this deployment steps back (as agents do: AgentNode::run).
+  // A second channel service of this deployment steps back (as agents do: AgentHost::run).
   runtime::SecuredJoin attempts(node_->secure(), "channel");
   while (!matched()) {
     if (lifecycle_.stopping()) return lifecycle_.exit_code();
@@ -88,7 +91,10 @@ int ChannelNode::run() {
     if (attempts.due(report_writer_->matched_readers() == 0
                          ? std::string("the orchestrator")
                          : "every agent (" + std::to_string(aggregate_writer_->matched_readers()) +
-                               " of " + std::to_string(n) + " are)")) {
+                               " of " + std::to_string(readers.value_or(static_cast<int>(n))) +
+                               (readers.value_or(static_cast<int>(n)) == static_cast<int>(n)
+                                    ? " are)"
+                                    : " receiver readers are)"))) {
       join();
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -112,9 +118,11 @@ int ChannelNode::run() {
         before_restore_.push_back(std::move(event));
       }
     };
-    if (const auto code =
-            runtime::await_rejoin_answer(*node_, lifecycle_, inbox_, *rejoin_nonce_, "channel",
-                                         take, [this] { return !rejoin_nonce_; })) {
+    const std::string detail = runtime::rejoin_detail(*rejoin_nonce_);
+    if (const auto code = runtime::await_rejoin_answer(
+            *node_, lifecycle_, inbox_, "channel",
+            [&] { node_->publish_status("rejoining", detail); }, take,
+            [this] { return !rejoin_nonce_; })) {
       return *code;
     }
     if (!took_over) return runtime::kExitRefused;

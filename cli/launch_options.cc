@@ -29,6 +29,11 @@ void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch) {
       ->check(CLI::Validator(
           [](std::string& v) { return runtime::discovery_server_error(v, "--discovery-server"); },
           "ADDR:PORT"));
+  cmd.add_option("--agents-per-process", launch.agents_per_process,
+                 "Agents per agent process, K >= 1 (default 1: one process per agent): the agents "
+                 "in groups of K, each group one otaform-agent --ids process with one DDS "
+                 "participant (results are the same whatever K is); not with --security")
+      ->check(CLI::Range(1, 65535));
   runtime::add_deployment_id_option(
       cmd, launch.deployment_id,
       "Give the deployment this id (1 to 16 hex digits) instead of the default (otaform run: a "
@@ -89,6 +94,18 @@ core::Scenario prepare_launch(const CommonOptions& common, const std::string& lo
     throw CLI::ValidationError(why);
   }
   prepare_discovery(launch);
+  if (launch.agents_per_process > 1) {
+    const std::string security =
+        launch.security_dir.empty() ? idl::security_dir_from_env() : launch.security_dir.string();
+    if (!security.empty()) {
+      throw CLI::ValidationError(
+          "--agents-per-process = " + std::to_string(launch.agents_per_process) +
+          " with DDS Security (" + security +
+          "): each agent authenticates as its own identity agent-<i>, and the channel and the "
+          "orchestrator take an agent's broadcasts and reports only from that identity; expected "
+          "--agents-per-process 1 under --security");
+    }
+  }
   core::Scenario s = config::load_scenario(common.scenario, common.seed);
   launch.scenario = common.scenario;
   launch.seed = common.seed;

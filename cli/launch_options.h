@@ -11,8 +11,8 @@
 
 namespace otaform::cli {
 
-/// --discovery-timeout, --round-timeout, --real-time-factor, --security, --deployment-id into
-/// `launch`.
+/// --discovery-timeout, --round-timeout, --real-time-factor, --security, --discovery-server,
+/// --agents-per-process, --deployment-id into `launch`.
 void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch);
 
 /// Checks the discovery options of `launch` against each other and takes $ROS_DISCOVERY_SERVER
@@ -24,8 +24,8 @@ void prepare_discovery(deploy::LaunchOptions& launch);
 
 /// Loads (and so validates) the scenario and sets what `launch` takes from the common options
 /// and the global --log-level; a --deployment-id given shares the domain on purpose
-/// (launch.share_domain). Throws CLI::ValidationError when the clock options conflict, and
-/// config::ScenarioError.
+/// (launch.share_domain). Throws CLI::ValidationError when the clock options conflict or
+/// --agents-per-process > 1 comes with DDS Security, and config::ScenarioError.
 core::Scenario prepare_launch(const CommonOptions& common, const std::string& log_level,
                               deploy::LaunchOptions& launch);
 

@@ -17,7 +17,7 @@ void add_run_command(CLI::App& app, const std::string& log_level, int& exit_code
   CLI::App* cmd = app.add_subcommand(
       "run",
       "Run a scenario as a distributed deployment on this machine: orchestrator, channel "
-      "service and one process per agent over Fast DDS");
+      "service and one process per agent (or per --agents-per-process agents) over Fast DDS");
   common->add_to(*cmd);
   cmd->add_option("--domain", launch->domain,
                   "DDS domain id 0..232 (default: $OTAFORM_DOMAIN, else from the pid)")

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "deploy/shm_cleanup.h"
+#include "idl/agent_ids.h"
 #include "idl/deployment.h"
 #include "idl/participant_options.h"
 #include "output/directory_lock.h"
@@ -45,7 +46,28 @@ struct Child {
   int code = 0;
   int signal = 0;     ///< the signal that ended it, 0 if it exited
   bool left = false;  ///< an agent lost under --on-fault continue: the run goes on without it
+  std::vector<int> agents{};  ///< the agents of an agent process
 };
+
+/// This host's agents, `per_process` to a process (the last group may be smaller).
+std::vector<std::vector<int>> agent_groups(const std::vector<int>& agents, int per_process) {
+  std::vector<std::vector<int>> groups;
+  for (std::size_t i = 0; i < agents.size(); i += static_cast<std::size_t>(per_process)) {
+    const auto end = std::min(agents.size(), i + static_cast<std::size_t>(per_process));
+    groups.emplace_back(agents.begin() + static_cast<long>(i),
+                        agents.begin() + static_cast<long>(end));
+  }
+  return groups;
+}
+
+/// How `otaform host` brings back the agents of a lost process: "--roles agents=0-4
+/// --agents-per-process 5".
+std::string rejoin_roles(const Child& c) {
+  if (c.agents.empty()) return "--roles channel";
+  std::string roles = "--roles agents=" + idl::agent_ids_text(c.agents);
+  if (c.agents.size() > 1) roles += " --agents-per-process " + std::to_string(c.agents.size());
+  return roles;
+}
 
 /// What ended a deployment that failed, as the launcher saw it (for DIR/summary.json).
 struct Failure {
@@ -199,17 +221,17 @@ const Child* first_failure(std::vector<Child>& children, bool orchestrator_here,
                            bool agents_may_leave, const char* tag) {
   for (Child& c : children) {
     if (c.name == "orchestrator" || !c.exited || c.code == runtime::kExitOk || c.left) continue;
-    if (agents_may_leave && (c.name.rfind("agent-", 0) == 0 || c.name == "channel") &&
+    if (agents_may_leave && (!c.agents.empty() || c.name == "channel") &&
         c.code != runtime::kExitRefused) {
       // --on-fault continue: the channel takes a lost agent out of the run once its lease runs
       // out (deadline clock), or the run waits for it to rejoin; a lost channel service stalls
       // the run until one takes its place.
       c.left = true;
       spdlog::warn(
-          "{}: {} (pid {}) {}; the run goes on without it (--on-fault continue: `otaform "
-          "host --roles {} --rejoin` brings it back); log {}",
-          tag, c.name, c.pid, how_it_ended(c),
-          c.name == "channel" ? "channel" : "agents=" + c.name.substr(6), c.log.string());
+          "{}: {} (pid {}) {}; the run goes on without {} (--on-fault continue: `otaform "
+          "host {} --rejoin` brings {} back); log {}",
+          tag, c.name, c.pid, how_it_ended(c), c.agents.size() > 1 ? "its agents" : "it",
+          rejoin_roles(c), c.agents.size() > 1 ? "them" : "it", c.log.string());
       continue;
     }
     if (c.code == runtime::kExitTeardownAbort) continue;  // after its work: warned about later
@@ -405,8 +427,13 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   const int domain = opt.domain
                          ? *opt.domain
                          : idl::domain_from_env().value_or(1 + static_cast<int>(getpid() % 200));
+  if (opt.agents_per_process < 1) {
+    throw std::invalid_argument("otaform " + opt.command + ": --agents-per-process = " +
+                                std::to_string(opt.agents_per_process) + ", expected K >= 1");
+  }
+  const auto groups = agent_groups(agents, opt.agents_per_process);
   const std::size_t processes =
-      agents.size() + (opt.roles.channel() ? 1 : 0) + (opt.roles.orchestrator() ? 1 : 0);
+      groups.size() + (opt.roles.channel() ? 1 : 0) + (opt.roles.orchestrator() ? 1 : 0);
   if (processes > static_cast<std::size_t>(kMaxProcessesPerHost)) {
     throw std::invalid_argument(
         "otaform " + opt.command + ": " + std::to_string(processes) +
@@ -452,14 +479,12 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
     return v;
   };
 
-  const std::size_t count =
-      agents.size() + (opt.roles.channel() ? 1 : 0) + (opt.roles.orchestrator() ? 1 : 0);
   signal(SIGINT, on_launcher_signal);
   signal(SIGTERM, on_launcher_signal);
   spdlog::info(
       "{}: scenario '{}' ({} runs, {} agents): starting {} processes on DDS domain {} ({}), "
       "deployment {}",
-      tag, scenario.name, scenario.runs.size(), n, count, domain, opt.transport,
+      tag, scenario.name, scenario.runs.size(), n, processes, domain, opt.transport,
       idl::deployment_id_hex(deployment));
   std::vector<Child> children;
   if (opt.roles.orchestrator()) {
@@ -490,11 +515,14 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
                                                     : std::vector<std::string>{}),
               children.back().log, tag);
   }
-  for (int i : agents) {
+  for (const std::vector<int>& group : groups) {
     std::this_thread::sleep_for(stagger);
-    const std::string name = "agent-" + std::to_string(i);
+    const std::string name = idl::agents_process_name(group);
     children.push_back({name, -1, logs / (name + (opt.rejoin ? ".rejoin.log" : ".log"))});
-    std::vector<std::string> args = {"--id", std::to_string(i)};
+    children.back().agents = group;
+    std::vector<std::string> args =
+        group.size() == 1 ? std::vector<std::string>{"--id", std::to_string(group[0])}
+                          : std::vector<std::string>{"--ids", idl::agent_ids_text(group)};
     if (opt.rejoin) args.push_back("--rejoin");
     children.back().pid = spawn(argv_of("otaform-agent", args), children.back().log, tag);
   }

@@ -49,6 +49,11 @@ struct LaunchOptions {
   /// lost processes (otaform-agent / otaform-channel --rejoin; `otaform host --roles agents=I
   /// --rejoin`). Their logs go to DIR/logs/<name>.rejoin.log, beside the lost process's.
   bool rejoin = false;
+  /// Agents per agent process (otaform-agent --ids): this host's agents, ascending, in groups of
+  /// K (the last may be smaller), one process each, named agents-<ids> (agents-0-4). 1: one
+  /// process per agent, agent-<i> (the default). Not with security_dir (each agent authenticates
+  /// as its own identity).
+  int agents_per_process = 1;
   std::filesystem::path bin_dir;  ///< where otaform-agent & co live (default: beside otaform)
 };
 

@@ -7,10 +7,11 @@
 #include <stdexcept>
 #include <utility>
 
+#include "idl/agent_ids.h"
+
 namespace otaform::deploy {
 namespace {
 
-constexpr int kMaxAgentId = 65534;  // ids travel as uint16 and n <= 65535
 constexpr const char* kExpectedRoles =
     "expected orchestrator, channel, agents or agents=IDS (ids and ranges, e.g. agents=0-2,5)";
 
@@ -18,34 +19,9 @@ std::invalid_argument bad(const std::string& spec, const std::string& what) {
   return std::invalid_argument("--roles = '" + spec + "': " + what);
 }
 
-/// "7" -> 7; nullopt unless all digits.
-std::optional<int> agent_id(const std::string& text, const std::string& spec) {
-  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
-    return std::nullopt;
-  }
-  if (text.size() > 5 || std::stoi(text) > kMaxAgentId) {
-    throw bad(spec, "agent id " + text +
-                        " is too large, expected 0 <= id <= " + std::to_string(kMaxAgentId));
-  }
-  return std::stoi(text);
-}
-
 /// "3" -> [3, 3], "0-2" -> [0, 2]; nullopt when the entry is neither an id nor a range.
 std::optional<std::pair<int, int>> id_range(const std::string& entry, const std::string& spec) {
-  const auto dash = entry.find('-');
-  if (dash == std::string::npos) {
-    const auto id = agent_id(entry, spec);
-    if (!id) return std::nullopt;
-    return std::make_pair(*id, *id);
-  }
-  const auto first = agent_id(entry.substr(0, dash), spec);
-  const auto last = agent_id(entry.substr(dash + 1), spec);
-  if (!first || !last) return std::nullopt;
-  if (*first > *last) {
-    throw bad(spec,
-              "agents range '" + entry + "' is empty, expected FIRST-LAST with FIRST <= LAST");
-  }
-  return std::make_pair(*first, *last);
+  return idl::parse_id_range(entry, "--roles = '" + spec + "'");
 }
 
 }  // namespace

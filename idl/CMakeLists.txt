@@ -20,6 +20,7 @@ set_source_files_properties(${gen_sources} PROPERTIES COMPILE_OPTIONS "-w")
 
 add_library(otaform_idl STATIC
   convert.cc
+  agent_ids.cc
   deployment.cc
   participant.cc
   participant_options.cc

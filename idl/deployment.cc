@@ -1,10 +1,14 @@
 #include "idl/deployment.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <stdexcept>
 #include <tuple>
+
+#include "idl/agent_ids.h"
+#include "idl/messages.h"
 
 namespace otaform::idl {
 
@@ -59,14 +63,15 @@ std::string deployment_partition(DeploymentId id, std::string_view identity) {
 }
 
 std::vector<std::uint8_t> encode_identity(const PeerIdentity& p) {
-  const nlohmann::json j = {{"otaform", 1},
-                            {"deployment", deployment_id_hex(p.deployment)},
-                            {"name", p.name},
-                            {"role", p.role},
-                            {"pid", p.pid},
-                            {"host", p.host},
-                            {"scenario_hash", p.scenario_hash},
-                            {"joined_ns", p.joined_ns}};
+  nlohmann::json j = {{"otaform", 1},
+                      {"deployment", deployment_id_hex(p.deployment)},
+                      {"name", p.name},
+                      {"role", p.role},
+                      {"pid", p.pid},
+                      {"host", p.host},
+                      {"scenario_hash", p.scenario_hash},
+                      {"joined_ns", p.joined_ns}};
+  if (!p.agents.empty()) j["agents"] = agent_ids_text(p.agents);
   const std::string text = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   return {text.begin(), text.end()};
 }
@@ -83,15 +88,45 @@ std::optional<PeerIdentity> decode_identity(const std::vector<std::uint8_t>& use
     p.host = j.at("host").get<std::string>();
     p.scenario_hash = j.at("scenario_hash").get<std::string>();
     p.joined_ns = j.at("joined_ns").get<std::int64_t>();
+    if (j.contains("agents"))
+      p.agents = parse_agent_ids(j.at("agents").get<std::string>(), "agents");
     return p;
-  } catch (const std::exception&) {  // a field missing or of another type
+  } catch (const std::exception&) {  // a field missing, of another type or malformed
     return std::nullopt;
   }
 }
 
+std::vector<std::string> claimed_names(const PeerIdentity& peer) {
+  std::vector<std::string> names = {peer.name};
+  for (const int id : peer.agents) names.push_back(agent_name(id));
+  return names;
+}
+
+bool claims(const PeerIdentity& peer, const std::string& name) {
+  if (peer.name == name) return true;
+  return std::any_of(peer.agents.begin(), peer.agents.end(),
+                     [&](int id) { return agent_name(id) == name; });
+}
+
+std::vector<int> hosted_agents(const PeerIdentity& peer) {
+  if (!peer.agents.empty() || peer.role != kRoleAgent) return peer.agents;
+  constexpr std::string_view kPrefix = "agent-";
+  if (peer.name.rfind(kPrefix, 0) != 0) return {};
+  try {
+    const auto range = parse_id_range(std::string_view(peer.name).substr(kPrefix.size()), "name");
+    if (range && range->first == range->second) return {range->first};
+  } catch (const std::invalid_argument&) {  // an id too large: no agent of any scenario
+  }
+  return {};
+}
+
 bool namesake_of(const PeerIdentity& peer, const PeerIdentity& self) {
-  return peer.deployment == self.deployment && peer.name == self.name &&
-         !(peer.pid == self.pid && peer.host == self.host);
+  if (peer.deployment != self.deployment || (peer.pid == self.pid && peer.host == self.host)) {
+    return false;
+  }
+  const auto names = claimed_names(self);
+  return std::any_of(names.begin(), names.end(),
+                     [&](const std::string& name) { return claims(peer, name); });
 }
 
 bool joined_before(const PeerIdentity& a, const PeerIdentity& b) {

@@ -54,18 +54,32 @@ struct PeerIdentity {
   /// The participant's DDS GUID prefix in hex: not on the wire (discovery gives it); tells apart
   /// two participants that claim the same name and breaks ties of joined_ns.
   std::string guid;
+  /// The agents of a process that hosts several (otaform-agent --ids, ascending): their names
+  /// agent-<i> are this participant's as well as `name` (claimed_names). Empty for every other
+  /// process, a one-agent process included (its name is its agent's).
+  std::vector<int> agents;
 };
 
 /// PeerIdentity as user_data bytes: JSON {"otaform": 1, "deployment": "<hex>", "name", "role",
-/// "pid", "host", "scenario_hash", "joined_ns"} (guid is not included).
+/// "pid", "host", "scenario_hash", "joined_ns"} and, when it hosts several agents, "agents":
+/// "0-4" (idl/agent_ids.h; guid is not included).
 std::vector<std::uint8_t> encode_identity(const PeerIdentity& identity);
 /// The identity in user_data, or nullopt when the bytes are not otaform's (another DDS
 /// application on the domain, an otaform without deployment ids, garbage). `guid` stays empty.
 std::optional<PeerIdentity> decode_identity(const std::vector<std::uint8_t>& user_data);
 
-/// Whether `peer` claims `self`'s place: the same deployment and name, from another process (a
-/// participant an earlier attempt of the same process left behind, runtime/secured_join.h, is
-/// no namesake; pid and host tell processes apart).
+/// The names a participant holds in its deployment: its own and, for a process hosting several
+/// agents, agent-<i> of each of them.
+std::vector<std::string> claimed_names(const PeerIdentity& peer);
+/// Whether `peer` holds `name` (one of claimed_names).
+bool claims(const PeerIdentity& peer, const std::string& name);
+/// The agents a participant hosts, ascending: `agents` for a process of several, the agent of a
+/// one-agent process (role "agent", name agent-<i>), none for the other roles.
+std::vector<int> hosted_agents(const PeerIdentity& peer);
+
+/// Whether `peer` claims `self`'s place: the same deployment and a name in common (claimed_names),
+/// from another process (a participant an earlier attempt of the same process left behind,
+/// runtime/secured_join.h, is no namesake; pid and host tell processes apart).
 bool namesake_of(const PeerIdentity& peer, const PeerIdentity& self);
 /// Whether `a` joined the domain before `b` (joined_ns, then guid: a strict order).
 bool joined_before(const PeerIdentity& a, const PeerIdentity& b);

@@ -316,18 +316,31 @@ struct Participant::Impl {
   /// The topic a reader subscribes to: the topic itself or a per-receiver filtered view of it.
   dds::TopicDescription* reader_topic(Topic topic, const ReaderOptions& filter) {
     dds::Topic* related = topics[topic_index(topic)];
-    if (!filter.receiver) return related;
+    if (!filter.receiver && !filter.receivers) return related;
+    const char* option = filter.receiver ? "ReaderOptions.receiver" : "ReaderOptions.receivers";
     if (topic != Topic::kAggregate && topic != Topic::kLink) {
-      throw std::invalid_argument("ReaderOptions.receiver set on " +
+      throw std::invalid_argument(std::string(option) + " set on " +
                                   std::string(topic_name(topic)) +
                                   ", expected only on the aggregate and link topics");
     }
-    const std::string id = std::to_string(*filter.receiver);
-    const std::string name = std::string(topic_name(topic)) + "/receiver_" + id + "/" +
-                             std::to_string(filtered_topics++);
+    if (filter.receiver && filter.receivers) {
+      throw std::invalid_argument(
+          "ReaderOptions.receiver and ReaderOptions.receivers both set, expected one of them");
+    }
+    std::vector<std::string> ids;
+    const char* expression = kReceiverFilterExpression;
+    if (filter.receiver) {
+      ids = {std::to_string(*filter.receiver)};
+    } else {
+      ids = {std::to_string(filter.receivers->first), std::to_string(filter.receivers->second)};
+      expression = kReceiverRangeFilterExpression;
+    }
+    std::string name = std::string(topic_name(topic)) + "/receiver_" + ids.front();
+    if (ids.size() > 1) name += "-" + ids.back();
+    name += "/" + std::to_string(filtered_topics++);
     // Our filter class, not DDSSQL: see receiver_filter.h.
-    return require(participant->create_contentfilteredtopic(
-                       name, related, kReceiverFilterExpression, {id}, kReceiverFilterClass),
+    return require(participant->create_contentfilteredtopic(name, related, expression, ids,
+                                                            kReceiverFilterClass),
                    "content-filtered topic " + name);
   }
 };
@@ -351,6 +364,7 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
   d.self.pid = static_cast<std::uint32_t>(::getpid());
   d.self.host = this_host();
   d.self.scenario_hash = d.options.scenario_hash;
+  d.self.agents = d.options.agents;
   d.self.joined_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                          std::chrono::system_clock::now().time_since_epoch())
                          .count();
@@ -476,12 +490,17 @@ void Participant::watch_statuses() {
 }
 
 bool Participant::publish_status(const std::string& state, const std::string& detail) {
+  return publish_status_as(impl_->options.name, impl_->options.id, state, detail);
+}
+
+bool Participant::publish_status_as(const std::string& name, int id, const std::string& state,
+                                    const std::string& detail) {
   Impl& d = *impl_;
   std::call_once(d.status_once, [this, &d] { d.status_writer = &create_writer<StatusMsg>(); });
   StatusMsg status;
-  status.name = d.options.name;
+  status.name = name;
   status.role = d.options.role;
-  status.id = d.options.id;
+  status.id = id;
   status.scenario_hash = d.options.scenario_hash;
   status.pid = static_cast<std::uint32_t>(::getpid());
   status.state = state;

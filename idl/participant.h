@@ -28,6 +28,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "idl/deployment.h"
@@ -43,6 +44,10 @@ struct ReaderOptions {
   /// Deliver only the samples whose receiver field equals this id (a ContentFilteredTopic
   /// "receiver = %0", filtered on the writer side). Aggregate and Link topics only.
   std::optional<int> receiver;
+  /// Deliver only the samples whose receiver field is in [first, second] (a ContentFilteredTopic
+  /// "receiver >= %0 AND receiver <= %1", filtered on the writer side): one reader for the
+  /// agents a process hosts. Aggregate and Link topics only; not with `receiver`.
+  std::optional<std::pair<int, int>> receivers;
   /// Under DDS Security only: read just what the participants of this identity write (a
   /// subscriber in the DDS partition named after it; each secured publisher writes in the
   /// partition of its own identity, and its grant allows no other). Lets a reader bind a sample's
@@ -73,6 +78,11 @@ class Participant {
   /// Publishes this process's Status: name, role, id, scenario hash from the options, its pid,
   /// and `state` ("ready", "failed", "done", ...). Transient-local: late joiners see the latest.
   bool publish_status(const std::string& state, const std::string& detail = {});
+  /// The same under another name and id: a process hosting several agents publishes the Status
+  /// of each (name "agent-<i>", id i, this process's role, hash and pid). Status is keyed by
+  /// name: each name is an instance of its own.
+  bool publish_status_as(const std::string& name, int id, const std::string& state,
+                         const std::string& detail = {});
 
   /// Waits until every name in `expected` has published a Status that `accept` likes (any
   /// Status if no predicate), or `timeout` passes. Returns the names still missing, in the order

@@ -28,6 +28,10 @@ struct ParticipantOptions {
   std::string name;           ///< unique per process, e.g. "agent-3": participant and Status key
   std::string role;           ///< "agent", "channel" or "orchestrator" (see messages.h)
   int id = -1;                ///< agent id, -1 for the other roles
+  /// The agents of a process that hosts several (otaform-agent --ids, ascending; id is then -1):
+  /// in its identity, so that the others know whose Statuses it publishes (publish_status_as).
+  /// Empty for one agent (name and id say which) and for the other roles.
+  std::vector<int> agents;
   std::string scenario_hash;  ///< carried in this process's Status and identity
   /// The deployment this process belongs to (idl/deployment.h): its endpoints match only those of
   /// the same deployment. Unset: derived_deployment_id(scenario_hash, domain), the default that

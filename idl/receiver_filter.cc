@@ -11,10 +11,10 @@ using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 
-/// Accepts the samples whose leading uint16 (the receiver) equals `receiver`.
+/// Accepts the samples whose leading uint16 (the receiver) is in [first, last].
 class ReceiverFilter final : public dds::IContentFilter {
  public:
-  explicit ReceiverFilter(std::uint16_t receiver) : receiver_(receiver) {}
+  ReceiverFilter(std::uint16_t first, std::uint16_t last) : first_(first), last_(last) {}
 
   bool evaluate(const SerializedPayload& payload, const FilterSampleInfo& /*sample_info*/,
                 const GUID_t& /*reader_guid*/) const override {
@@ -25,13 +25,17 @@ class ReceiverFilter final : public dds::IContentFilter {
     const bool little = (payload.data[1] & 1U) != 0;
     const auto receiver =
         static_cast<std::uint16_t>(little ? at[0] | (at[1] << 8) : (at[0] << 8) | at[1]);
-    return receiver == receiver_;
+    return receiver >= first_ && receiver <= last_;
   }
 
-  void set_receiver(std::uint16_t receiver) { receiver_ = receiver; }
+  void set_receivers(std::uint16_t first, std::uint16_t last) {
+    first_ = first;
+    last_ = last;
+  }
 
  private:
-  std::uint16_t receiver_;
+  std::uint16_t first_;
+  std::uint16_t last_;
 };
 
 bool parse_receiver(const char* text, std::uint16_t& out) {
@@ -58,19 +62,24 @@ ReturnCode_t ReceiverFilterFactory::create_content_filter(const char* /*filter_c
                                                           dds::IContentFilter*& filter_instance) {
   // filter_expression is nullptr when only the parameters of an existing filter change.
   const bool updating = filter_expression == nullptr;
-  if (!updating && std::strcmp(filter_expression, kReceiverFilterExpression) != 0) {
-    return ReturnCode_t::RETCODE_BAD_PARAMETER;
-  }
-  std::uint16_t receiver = 0;
-  if (!filterable(type_name) || filter_parameters.length() != 1 ||
-      !parse_receiver(filter_parameters[0], receiver)) {
+  const bool one = updating ? filter_parameters.length() == 1
+                            : std::strcmp(filter_expression, kReceiverFilterExpression) == 0;
+  const bool range =
+      !updating && std::strcmp(filter_expression, kReceiverRangeFilterExpression) == 0;
+  if (!updating && !one && !range) return ReturnCode_t::RETCODE_BAD_PARAMETER;
+  const int parameters = one ? 1 : 2;
+  std::uint16_t first = 0;
+  std::uint16_t last = 0;
+  if (!filterable(type_name) || filter_parameters.length() != parameters ||
+      !parse_receiver(filter_parameters[0], first) ||
+      !parse_receiver(filter_parameters[parameters - 1], last) || first > last) {
     return ReturnCode_t::RETCODE_BAD_PARAMETER;
   }
   if (updating && filter_instance == nullptr) return ReturnCode_t::RETCODE_BAD_PARAMETER;
   if (filter_instance != nullptr) {
-    static_cast<ReceiverFilter*>(filter_instance)->set_receiver(receiver);
+    static_cast<ReceiverFilter*>(filter_instance)->set_receivers(first, last);
   } else {
-    filter_instance = new ReceiverFilter(receiver);
+    filter_instance = new ReceiverFilter(first, last);
   }
   return ReturnCode_t::RETCODE_OK;
 }

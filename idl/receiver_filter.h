@@ -1,5 +1,6 @@
 #pragma once
-/// The content filter "receiver = %0" of the Aggregate and Link topics, evaluated straight on the
+/// The content filters "receiver = %0" and "receiver >= %0 AND receiver <= %1" of the Aggregate
+/// and Link topics, evaluated straight on the
 /// serialized sample. Internal to otaform_idl (Participant registers it and uses it for every
 /// ReaderOptions::receiver).
 ///
@@ -19,13 +20,16 @@ namespace otaform::idl {
 /// Registered under this class name on every Participant (writer-side filtering needs the
 /// writer's participant to know the class too).
 inline constexpr const char* kReceiverFilterClass = "OTAFORM_RECEIVER";
-/// The only expression the class accepts; %0 = the receiver id.
+/// The expressions the class accepts: one receiver (%0 = its id), or the receivers of a process
+/// that hosts several agents (%0 <= receiver <= %1).
 inline constexpr const char* kReceiverFilterExpression = "receiver = %0";
+inline constexpr const char* kReceiverRangeFilterExpression = "receiver >= %0 AND receiver <= %1";
 
 class ReceiverFilterFactory : public eprosima::fastdds::dds::IContentFilterFactory {
  public:
-  /// Accepts exactly kReceiverFilterExpression with one integer parameter 0..65535, on the
-  /// Aggregate and LinkMessage types; RETCODE_BAD_PARAMETER otherwise.
+  /// Accepts exactly kReceiverFilterExpression with one integer parameter 0..65535, or
+  /// kReceiverRangeFilterExpression with two (FIRST <= LAST), on the Aggregate and LinkMessage
+  /// types; RETCODE_BAD_PARAMETER otherwise.
   ReturnCode_t create_content_filter(
       const char* filter_class_name, const char* type_name,
       const eprosima::fastdds::dds::TopicDataType* data_type, const char* filter_expression,

@@ -136,7 +136,7 @@ std::vector<std::string> OrchestratorNode::discover(const std::vector<std::strin
     if (conflict) return missing;
     for (const std::string& name : names) {  // a Status, and the participant's identity too
       const bool here = std::any_of(peers.begin(), peers.end(), [&](const idl::PeerIdentity& p) {
-        return p.deployment == self.deployment && p.name == name;
+        return p.deployment == self.deployment && idl::claims(p, name);
       });
       if (!here && std::find(missing.begin(), missing.end(), name) == missing.end()) {
         missing.push_back(name);
@@ -228,9 +228,11 @@ std::optional<runtime::Refusal> OrchestratorNode::handshake() {
     return refused(fmt::format("not ready within {} s: {}",
                                options_.discovery_timeout.count() / 1000.0, join(not_ready)));
   }
-  if (!tick_writer_->wait_for_readers(static_cast<int>(names.size()), options_.discovery_timeout)) {
+  // One Tick reader per process, however many agents it hosts.
+  const auto processes = static_cast<int>(runtime::processes_holding(self, node_->peers(), names));
+  if (!tick_writer_->wait_for_readers(processes, options_.discovery_timeout)) {
     return refused(fmt::format("the tick topic matched {} of {} readers",
-                               tick_writer_->matched_readers(), names.size()));
+                               tick_writer_->matched_readers(), processes));
   }
   // Whoever joined while this deployment got ready (the check above ran before).
   if (auto late = runtime::orchestrator_refusal(self, node_->peers(), node_->domain(),
@@ -241,7 +243,11 @@ std::optional<runtime::Refusal> OrchestratorNode::handshake() {
     spdlog::warn("sharing DDS domain {} with deployment {} ({}): neither sees the other's samples",
                  node_->domain(), idl::deployment_id_hex(other.deployment), idl::describe(other));
   }
-  spdlog::info("all {} processes ready, scenario hash {}", names.size(), scenario_.hash);
+  spdlog::info("all {} processes ready{}, scenario hash {}", processes,
+               processes == static_cast<int>(names.size())
+                   ? std::string()
+                   : fmt::format(" ({} agents and the channel service)", names.size() - 1),
+               scenario_.hash);
   return std::nullopt;
 }
 

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
+#include <utility>
 
+#include "idl/agent_ids.h"
 #include "idl/messages.h"
 
 namespace otaform::runtime {
@@ -70,7 +73,8 @@ std::optional<Refusal> orchestrator_refusal(const PeerIdentity& self,
   }
   std::map<std::string, std::vector<PeerIdentity>> by_name;
   for (const PeerIdentity& p : in_join_order(peers)) {
-    if (p.deployment == self.deployment && p.role != idl::kRoleInject) by_name[p.name].push_back(p);
+    if (p.deployment != self.deployment || p.role == idl::kRoleInject) continue;
+    for (const std::string& name : idl::claimed_names(p)) by_name[name].push_back(p);
   }
   std::string duplicates;
   for (const auto& [name, claimants] : by_name) {
@@ -100,9 +104,46 @@ std::vector<PeerIdentity> namesakes_elsewhere(const PeerIdentity& self,
   std::vector<PeerIdentity> found;
   for (const PeerIdentity& p : in_join_order(peers)) {
     if (p.deployment == self.deployment || p.role == idl::kRoleInject) continue;
-    if (std::find(missing.begin(), missing.end(), p.name) != missing.end()) found.push_back(p);
+    if (std::any_of(missing.begin(), missing.end(),
+                    [&](const std::string& name) { return idl::claims(p, name); })) {
+      found.push_back(p);
+    }
   }
   return found;
+}
+
+std::size_t processes_holding(const PeerIdentity& self, const std::vector<PeerIdentity>& peers,
+                              const std::vector<std::string>& names) {
+  std::set<std::pair<std::string, std::uint32_t>> processes;
+  for (const PeerIdentity& p : peers) {
+    if (p.deployment != self.deployment) continue;
+    if (std::any_of(names.begin(), names.end(),
+                    [&](const std::string& name) { return idl::claims(p, name); })) {
+      processes.emplace(p.host, p.pid);
+    }
+  }
+  return processes.size();
+}
+
+std::optional<int> receiver_readers(const PeerIdentity& self,
+                                    const std::vector<PeerIdentity>& peers, int n) {
+  std::map<std::pair<std::string, std::uint32_t>, const PeerIdentity*> latest;  // per process
+  for (const PeerIdentity& p : peers) {
+    if (p.deployment != self.deployment || p.role != idl::kRoleAgent) continue;
+    const PeerIdentity*& slot = latest[{p.host, p.pid}];
+    if (slot == nullptr || idl::joined_before(*slot, p)) slot = &p;
+  }
+  std::vector<bool> hosted(static_cast<std::size_t>(std::max(n, 0)), false);
+  int readers = 0;
+  for (const auto& [process, p] : latest) {
+    const std::vector<int> ids = idl::hosted_agents(*p);
+    readers += static_cast<int>(idl::id_ranges(ids).size());
+    for (const int id : ids) {
+      if (id >= 0 && id < n) hosted[static_cast<std::size_t>(id)] = true;
+    }
+  }
+  if (std::find(hosted.begin(), hosted.end(), false) != hosted.end()) return std::nullopt;
+  return readers;
 }
 
 std::vector<PeerIdentity> other_deployments(const PeerIdentity& self,

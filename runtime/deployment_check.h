@@ -9,6 +9,7 @@
 ///    groups), it steps back without a word to the first one's processes; of another deployment
 ///    (two `otaform run` on one domain), it refuses unless told to share the domain.
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,21 @@ std::optional<Refusal> orchestrator_refusal(const idl::PeerIdentity& self,
 std::vector<idl::PeerIdentity> namesakes_elsewhere(const idl::PeerIdentity& self,
                                                    const std::vector<idl::PeerIdentity>& peers,
                                                    const std::vector<std::string>& missing);
+
+/// How many processes (pid and host) of self's deployment among `peers` hold one of `names`
+/// (idl::claims): what the orchestrator's Tick must match, one reader per process whether it
+/// hosts one agent or several.
+std::size_t processes_holding(const idl::PeerIdentity& self,
+                              const std::vector<idl::PeerIdentity>& peers,
+                              const std::vector<std::string>& names);
+
+/// How many receiver readers (Aggregate, and LinkMessage) the agent processes of self's
+/// deployment among `peers` have: one per contiguous range of the agents each hosts
+/// (idl::id_ranges; a one-agent process has one), a process counted once (the participant it
+/// joined with last). nullopt while one of the agents 0..n-1 has no process among them. What the
+/// channel's writers must match before its first round.
+std::optional<int> receiver_readers(const idl::PeerIdentity& self,
+                                    const std::vector<idl::PeerIdentity>& peers, int n);
 
 /// The deployments other than self's on the domain, each once, by the participant to name it by
 /// (its orchestrator when it has one on the domain, else the first that joined).

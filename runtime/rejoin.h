@@ -28,11 +28,11 @@ inline std::uint32_t rejoin_nonce() {
   return std::uniform_int_distribution<std::uint32_t>(1)(entropy);
 }
 
-/// Publishes Status "rejoining" with `nonce`, again every second until answered (a Status or an
-/// answer can be lost to a participant the other side has not fully discovered yet), and hands
-/// every event of `inbox` to `on_event` until `answered()`. Returns nullopt once answered, else
-/// the exit code to end with: the lifecycle's when it is stopping, kExitRefused after
-/// kRejoinAnswerTimeout (logged, naming `who`).
+/// The detail of a Status "rejoining": {"nonce": N}.
+inline std::string rejoin_detail(std::uint32_t nonce) {
+  return nlohmann::json{{"nonce", nonce}}.dump();
+}
+
 /// The readers by which a process follows the run's clock and keeps its place: the Tick (the
 /// lifecycle watches it: an orchestrator gone) and, when `rejoining`, the orchestrator's answers
 /// (`Restore`: AgentRestoreMsg, ChannelRestoreMsg); else the lifecycle watches the name (a stray
@@ -47,13 +47,18 @@ void follow_clock(idl::Participant& node, Lifecycle& lifecycle, bool rejoining, 
   }
 }
 
-template <class Event, class OnEvent, class Answered>
+/// Calls `announce()` (it publishes the Status "rejoining" of each name the process rejoins as,
+/// with its nonce: rejoin_detail), again every second until answered (a Status or an answer can
+/// be lost to a participant the other side has not fully discovered yet), and hands every event
+/// of `inbox` to `on_event` until `answered()`. Returns nullopt once answered, else the exit code
+/// to end with: the lifecycle's when it is stopping, kExitRefused after kRejoinAnswerTimeout
+/// (logged, naming `who`).
+template <class Event, class Announce, class OnEvent, class Answered>
 std::optional<int> await_rejoin_answer(idl::Participant& node, Lifecycle& lifecycle,
-                                       Inbox<Event>& inbox, std::uint32_t nonce,
-                                       const std::string& who, OnEvent&& on_event,
+                                       Inbox<Event>& inbox, const std::string& who,
+                                       Announce&& announce, OnEvent&& on_event,
                                        Answered&& answered) {
   using Steady = std::chrono::steady_clock;
-  const std::string detail = nlohmann::json{{"nonce", nonce}}.dump();
   spdlog::info("{} rejoining on domain {}: waiting for the orchestrator's answer", who,
                node.domain());
   const auto until = Steady::now() + kRejoinAnswerTimeout;
@@ -69,7 +74,7 @@ std::optional<int> await_rejoin_answer(idl::Participant& node, Lifecycle& lifecy
       return kExitRefused;
     }
     if (now - announced >= std::chrono::seconds(1)) {
-      node.publish_status("rejoining", detail);
+      announce();
       announced = now;
     }
     if (auto event = inbox.pop_for(std::chrono::milliseconds(100))) on_event(std::move(*event));

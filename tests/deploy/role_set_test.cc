@@ -76,7 +76,7 @@ TEST(RoleSet, BadSpecsNameTheEntryAndWhatWasExpected) {
       {"channel,", "ends with a comma"},
       {"channel,,agents", "an empty entry"},
       {"channel,3", "'3' is an agent id outside agents=..., expected agents=3"},
-      {"agents=3-1", "agents range '3-1' is empty, expected FIRST-LAST with FIRST <= LAST"},
+      {"agents=3-1", "range '3-1' is empty, expected FIRST-LAST with FIRST <= LAST"},
       {"agents=x", "'x' after agents= is not an agent id or range"},
       {"agents=-1", "'-1' after agents= is not an agent id or range"},
       {"agents=0-2,2", "agent 2 given twice"},

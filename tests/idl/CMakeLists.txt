@@ -1,8 +1,8 @@
 # Unit tests of otaform::idl that need no DDS domain: the receive-side checks (validate.h),
-# deployment ids and identities (deployment.h), the participant options and the domain from the
+# deployment ids and identities (deployment.h), hosted agents (agent_ids.h), the participant options and the domain from the
 # environment (no participant is created). The round trips through real DDS are
 # tests/system/dds_convert_test.
-add_executable(otaform_idl_tests deployment_test.cc participant_checks_test.cc
+add_executable(otaform_idl_tests agent_ids_test.cc deployment_test.cc participant_checks_test.cc
                                  participant_options_test.cc validate_test.cc
                                  discovery_options_test.cc)
 target_link_libraries(otaform_idl_tests PRIVATE otaform::idl GTest::gtest_main otaform_warnings)

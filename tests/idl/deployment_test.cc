@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace otaform::idl {
 namespace {
@@ -106,6 +107,69 @@ TEST(PeerIdentityUserData, WhatIsNotOtaformsIsNoIdentity) {
   std::string missing = text;
   missing.replace(missing.find("\"pid\":4242"), 11, "");
   EXPECT_FALSE(decode_identity(bytes(missing)).has_value()) << missing;
+}
+
+TEST(PeerIdentityUserData, AProcessOfSeveralAgentsCarriesTheirIdsOneAgentNone) {
+  PeerIdentity p = sample_identity();
+  const auto one = encode_identity(p);
+  EXPECT_EQ(std::string(one.begin(), one.end()).find("agents"), std::string::npos);
+  EXPECT_TRUE(decode_identity(one)->agents.empty());
+  p.name = "agents-0-3,7";
+  p.agents = {0, 1, 2, 3, 7};
+  const auto several = encode_identity(p);
+  EXPECT_NE(std::string(several.begin(), several.end()).find(R"("agents":"0-3,7")"),
+            std::string::npos);
+  EXPECT_EQ(decode_identity(several)->agents, p.agents);
+  // Ids that do not parse: no identity (as for any other malformed field).
+  std::string bad(several.begin(), several.end());
+  bad.replace(bad.find("0-3,7"), 5, "3-0,x");
+  EXPECT_FALSE(decode_identity(std::vector<std::uint8_t>(bad.begin(), bad.end())).has_value());
+}
+
+TEST(PeerIdentityNames, AProcessOfSeveralAgentsHoldsEachAgentsName) {
+  PeerIdentity host = sample_identity();
+  host.name = "agents-0-2";
+  host.agents = {0, 1, 2};
+  EXPECT_EQ(claimed_names(host),
+            (std::vector<std::string>{"agents-0-2", "agent-0", "agent-1", "agent-2"}));
+  EXPECT_TRUE(claims(host, "agent-1"));
+  EXPECT_TRUE(claims(host, "agents-0-2"));
+  EXPECT_FALSE(claims(host, "agent-3"));
+  EXPECT_EQ(claimed_names(sample_identity()), std::vector<std::string>{"agent-3"});
+  // A stray agent-1 (another process) claims one of its places; agent-3 none.
+  PeerIdentity stray = sample_identity();
+  stray.name = "agent-1";
+  stray.pid = 777;
+  EXPECT_TRUE(namesake_of(stray, host));
+  EXPECT_TRUE(namesake_of(host, stray));
+  stray.name = "agent-3";
+  EXPECT_FALSE(namesake_of(stray, host));
+  // Two hosts whose ranges overlap claim each other's places.
+  PeerIdentity other = host;
+  other.name = "agents-2-4";
+  other.agents = {2, 3, 4};
+  other.pid = 778;
+  EXPECT_TRUE(namesake_of(other, host));
+  other.agents = {3, 4};
+  other.name = "agents-3-4";
+  EXPECT_FALSE(namesake_of(other, host));
+}
+
+TEST(PeerIdentityNames, TheAgentsAParticipantHostsByItsNameOrItsIds) {
+  PeerIdentity p = sample_identity();
+  EXPECT_EQ(hosted_agents(p), std::vector<int>{3});
+  p.name = "agents-0-1";
+  p.agents = {0, 1};
+  EXPECT_EQ(hosted_agents(p), (std::vector<int>{0, 1}));
+  p.agents.clear();
+  EXPECT_TRUE(hosted_agents(p).empty());  // not agent-<i>
+  for (const std::string name : {"agent-", "agent-x", "agent-99999999", "agent-1-2"}) {
+    p.name = name;
+    EXPECT_TRUE(hosted_agents(p).empty()) << name;
+  }
+  p.name = "channel";
+  p.role = "channel";
+  EXPECT_TRUE(hosted_agents(p).empty());
 }
 
 TEST(PeerIdentityOrder, EarlierJoinFirstThenGuid) {

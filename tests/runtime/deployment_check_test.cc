@@ -16,6 +16,7 @@ using otaform::runtime::namesakes_elsewhere;
 using otaform::runtime::older_namesake;
 using otaform::runtime::orchestrator_refusal;
 using otaform::runtime::other_deployments;
+using otaform::runtime::processes_holding;
 using otaform::runtime::step_back_reason;
 
 constexpr otaform::idl::DeploymentId kOurs = 0xa, kTheirs = 0xb;
@@ -141,6 +142,82 @@ TEST(OrchestratorRefusal, NoOneElseNoRefusal) {
                             peer(kTheirs, "agent-0", 50, 14)},
                            7, false)
           .has_value());
+}
+
+/// A process of this deployment hosting agents `ids`.
+PeerIdentity host_of(const std::vector<int>& ids, long joined, std::uint32_t pid) {
+  PeerIdentity p =
+      peer(kOurs, "agents-" + std::to_string(ids.front()) + "-" + std::to_string(ids.back()),
+           joined, pid);
+  p.role = "agent";
+  p.agents = ids;
+  return p;
+}
+
+TEST(OrchestratorRefusal, AStrayAgentInsideAProcessOfSeveralIsNamedAsAClaimOnItsName) {
+  const PeerIdentity self = peer(kOurs, "orchestrator", 50, 1);
+  const auto r = orchestrator_refusal(
+      self, {host_of({0, 1, 2}, 100, 11), peer(kOurs, "agent-1", 200, 22)}, 7, false);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_NE(r->reason.find("2 processes claim agent-1: pid 11 on host lab (joined first) and pid "
+                           "22 on host lab"),
+            std::string::npos)
+      << r->reason;
+  EXPECT_EQ(r->reason.find("agent-0"), std::string::npos) << r->reason;
+  EXPECT_FALSE(
+      orchestrator_refusal(self, {host_of({0, 1}, 100, 11), host_of({2, 3}, 110, 12)}, 7, false)
+          .has_value());
+}
+
+TEST(OlderNamesake, AProcessOfSeveralAgentsStepsBackForAnyOfItsNames) {
+  const PeerIdentity first = peer(kOurs, "agent-2", 100, 11);
+  const PeerIdentity later = host_of({0, 1, 2, 3}, 200, 22);
+  ASSERT_TRUE(older_namesake(later, {first}).has_value());
+  const auto why = step_back_reason(later, {first}, 7);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_NE(why->find("as agents-0-3: agent-2 (pid 11"), std::string::npos) << *why;
+  EXPECT_FALSE(older_namesake(first, {later}).has_value());
+}
+
+TEST(ProcessesHolding, EachProcessOnceHoweverManyNamesItHolds) {
+  const PeerIdentity self = peer(kOurs, "orchestrator", 50, 1);
+  const std::vector<std::string> names = {"agent-0", "agent-1", "agent-2", "agent-3", "channel"};
+  PeerIdentity again = host_of({2, 3}, 120, 12);  // a participant its process left behind
+  again.guid = "12-again";
+  EXPECT_EQ(processes_holding(self,
+                              {host_of({0, 1}, 100, 11), host_of({2, 3}, 110, 12), again,
+                               peer(kOurs, "channel", 90, 13), peer(kTheirs, "agent-0", 80, 14)},
+                              names),
+            3u);
+  EXPECT_EQ(processes_holding(self,
+                              {peer(kOurs, "agent-0", 100, 11), peer(kOurs, "agent-1", 100, 12),
+                               peer(kOurs, "channel", 100, 13)},
+                              names),
+            3u);
+}
+
+TEST(ReceiverReaders, OnePerRangeOfEachProcessOnceEveryAgentHasOne) {
+  using otaform::runtime::receiver_readers;
+  const PeerIdentity self = peer(kOurs, "channel", 50, 1);
+  // One-agent processes: n readers, as soon as every agent's process is there.
+  EXPECT_EQ(receiver_readers(self,
+                             {peer(kOurs, "agent-0", 100, 11), peer(kOurs, "agent-1", 100, 12),
+                              peer(kOurs, "orchestrator", 100, 13)},
+                             2),
+            2);
+  EXPECT_FALSE(receiver_readers(self, {peer(kOurs, "agent-0", 100, 11)}, 2).has_value());
+  // Processes of several agents: one reader per contiguous range; another deployment's agents
+  // and a participant its process left behind are not counted.
+  PeerIdentity split = host_of({2, 3, 5}, 110, 12);
+  PeerIdentity earlier = host_of({0, 1}, 90, 11);
+  earlier.guid = "11-before";
+  const auto readers =
+      receiver_readers(self,
+                       {host_of({0, 1}, 100, 11), earlier, split, peer(kOurs, "agent-4", 100, 14),
+                        peer(kTheirs, "agent-6", 100, 15)},
+                       6);
+  EXPECT_EQ(readers, 4);  // [0, 1]; [2, 3], [5, 5]; [4, 4]
+  EXPECT_FALSE(receiver_readers(self, {host_of({0, 1}, 100, 11)}, 6).has_value());
 }
 
 TEST(NamesakesElsewhere, MissingProcessesOfOtherDeploymentsInJoinOrder) {

@@ -4,12 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "idl/participant.h"
 
@@ -158,6 +161,48 @@ TEST_F(DdsConvertTest, AggregateKeepsEveryFieldThroughTheReceiverFilter) {
   EXPECT_EQ(got->zeta, a.zeta);
   EXPECT_EQ(got->contributors, 3);
   EXPECT_TRUE(got->valid);
+}
+
+TEST_F(DdsConvertTest, ARangeFilterDeliversTheReceiversInItsRangeOnly) {
+  // What an agent process hosting agents 1 and 2 reads (agent/agent_host.h).
+  std::mutex mutex;
+  std::condition_variable arrived;
+  std::vector<int> receivers;
+  idl::ReaderOptions hosted;
+  hosted.receivers = std::make_pair(1, 2);
+  auto& reader = node.create_reader<idl::AggregateMsg>(
+      [&](const idl::AggregateMsg& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        receivers.push_back(m.receiver);
+        arrived.notify_all();
+      },
+      hosted);
+  auto& writer = node.create_writer<idl::AggregateMsg>();
+  ASSERT_TRUE(writer.wait_for_readers(1, milliseconds(5000)));
+  ASSERT_TRUE(reader.wait_for_writers(1, milliseconds(5000)));
+  for (int i = 0; i < kSwarm; ++i) {
+    idl::AggregateMsg a;
+    a.receiver = i;
+    a.round = 1;
+    a.nu << 1.0, 2.0, 1.0;
+    a.zeta << 1.0, 2.0;
+    a.valid = true;
+    ASSERT_TRUE(writer.write(a));
+  }
+  std::unique_lock<std::mutex> lock(mutex);
+  arrived.wait_for(lock, milliseconds(5000), [&] { return receivers.size() >= 2; });
+  // Anything else would come with them (in order, from one writer): give it a moment anyway.
+  arrived.wait_for(lock, milliseconds(200), [&] { return receivers.size() > 2; });
+  std::sort(receivers.begin(), receivers.end());
+  EXPECT_EQ(receivers, (std::vector<int>{1, 2}));
+}
+
+TEST_F(DdsConvertTest, AReceiverAndARangeOnOneReaderAreRefused) {
+  idl::ReaderOptions both;
+  both.receiver = 1;
+  both.receivers = std::make_pair(1, 2);
+  EXPECT_THROW(node.create_reader<idl::AggregateMsg>([](const idl::AggregateMsg&) {}, both),
+               std::invalid_argument);
 }
 
 TEST_F(DdsConvertTest, LinkMessageKeepsEveryField) {

@@ -242,11 +242,16 @@ inline std::vector<ProcInfo> list_processes() {
 }
 
 /// Whether the process was started with `--domain D`.
-inline bool has_domain(const ProcInfo& p, int domain) {
+/// The argument after `option` in a process's command line ("" if none).
+inline std::string argument_of(const ProcInfo& p, const std::string& option) {
   for (std::size_t i = 0; i + 1 < p.argv.size(); ++i) {
-    if (p.argv[i] == "--domain" && p.argv[i + 1] == std::to_string(domain)) return true;
+    if (p.argv[i] == option) return p.argv[i + 1];
   }
-  return false;
+  return "";
+}
+
+inline bool has_domain(const ProcInfo& p, int domain) {
+  return argument_of(p, "--domain") == std::to_string(domain);
 }
 
 /// Waits until `rounds` (a run's rounds.csv) has `rows` data rows while `run` runs, for at most

@@ -5,8 +5,8 @@
 /// a SIGSTOP of one agent for a few dozen slots, and under a clock so fast that most slots are
 /// missed, over the air and node to node, with fixed and random periods; a SIGSTOP of the
 /// channel makes every agent hold; a killed agent leaves the run (--on-fault continue) and the
-/// survivors equal the simulator's; a run that fails part-way keeps what it missed in
-/// DIR/scenario.json. Domains 200..209.
+/// survivors equal the simulator's, and so does a killed process of two agents (both leave); a
+/// run that fails part-way keeps what it missed in DIR/scenario.json. Domains 200..209 and 220.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -32,15 +32,20 @@ const std::string kScenarios = RUNTIME_SCENARIO_DIR;
 
 json read_json(const fs::path& path) { return json::parse(read_text(path)); }
 
-/// `otaform sim` of the scenario.json a run wrote: agents.csv byte-identical and rounds.csv
-/// identical but for the wall-clock latency, run by run.
-void expect_replayed(const fs::path& run, const fs::path& sim,
-                     const std::vector<std::string>& slugs) {
-  ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", (run / "scenario.json").string(), "--out",
+/// `otaform sim OUT/scenario.json` into `sim`: the simulator's account of the run.
+void simulate_record(const fs::path& out, const fs::path& sim) {
+  ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", (out / "scenario.json").string(), "--out",
                                sim.string(), "--no-plots"},
                               sim.string() + ".log", milliseconds(60000)),
             0)
       << read_text(sim.string() + ".log");
+}
+
+/// `otaform sim` of the scenario.json a run wrote: agents.csv byte-identical and rounds.csv
+/// identical but for the wall-clock latency, run by run.
+void expect_replayed(const fs::path& run, const fs::path& sim,
+                     const std::vector<std::string>& slugs) {
+  ASSERT_NO_FATAL_FAILURE(simulate_record(run, sim));
   expect_same_run(run, sim, slugs);
 }
 
@@ -111,12 +116,7 @@ int rounds_with_late_broadcasts(const fs::path& run, int n) {
   return late_rows;
 }
 
-bool is_agent(const ProcInfo& p, int id) {
-  for (std::size_t i = 0; i + 1 < p.argv.size(); ++i) {
-    if (p.argv[i] == "--id" && p.argv[i + 1] == std::to_string(id)) return true;
-  }
-  return false;
-}
+bool is_agent(const ProcInfo& p, int id) { return argument_of(p, "--id") == std::to_string(id); }
 
 TEST(RuntimeDeadline, AStoppedAgentMissesItsSlotsTheOthersGoOnAndTheSimulatorReplaysIt) {
   TempDir dir("deadline_stop_agent");
@@ -160,47 +160,81 @@ TEST(RuntimeDeadline, AStoppedChannelMakesEveryAgentHoldAndTheSimulatorReplaysIt
   expect_replayed(dir.path() / "run", dir.path() / "sim", {"default"});
 }
 
-/// agents.csv of `dir` without the rows of agent `gone`.
-std::string agents_without(const fs::path& dir, int gone) {
-  std::string kept;
+/// agents.csv of `dir` with only the rows of the agents `kept` says yes to (and the header).
+std::string agent_rows(const fs::path& dir, const std::function<bool(int)>& kept) {
+  std::string rows;
+  bool header = true;
   for (const std::string& line : text_lines(read_text(dir / "default" / "agents.csv"))) {
     const auto cells = csv_cells(line);
-    if (cells.size() > 2 && cells[2] == std::to_string(gone)) continue;
-    kept += line + "\n";
+    if (header || (cells.size() > 2 && kept(std::stoi(cells[2])))) rows += line + "\n";
+    header = false;
   }
-  return kept;
+  return rows;
+}
+
+/// A deadline run of runtime_inject.json into `out` on `domain` (--agent-lease 1, and `extra`)
+/// whose process `victim` picks out is SIGKILLed once 20 rounds are on disk; under --on-fault
+/// continue, the deadline clock's default, the run goes on and must succeed. Returns its
+/// output, naming the pid killed.
+std::string run_and_kill(const fs::path& out, int domain, const std::vector<std::string>& extra,
+                         const std::function<bool(const ProcInfo&)>& victim, pid_t& killed) {
+  std::vector<std::string> args = {kBin + "/otaform",
+                                   "run",
+                                   kScenarios + "/runtime_inject.json",
+                                   "--out",
+                                   out.string(),
+                                   "--domain",
+                                   std::to_string(domain),
+                                   "--no-plots",
+                                   "--clock",
+                                   "deadline",
+                                   "--real-time-factor",
+                                   "4",
+                                   "--agent-lease",
+                                   "1",
+                                   "--discovery-timeout",
+                                   "30"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  Child run(args, out.string() + ".log");
+  killed = -1;
+  EXPECT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, run)) << run.output();
+  for (const ProcInfo& p : list_processes()) {
+    if (has_domain(p, domain) && victim(p)) killed = p.pid;
+  }
+  EXPECT_GT(killed, 0) << run.output();
+  if (killed <= 0) return run.output();
+  EXPECT_EQ(::kill(killed, SIGKILL), 0);
+  EXPECT_EQ(run.wait(milliseconds(60000)), 0) << run.output();
+  EXPECT_NE(run.output().find("the run goes on without"), std::string::npos) << run.output();
+  return run.output();
+}
+
+/// The departures of the run in `out`: each with a lease that ran out, within the run.
+std::vector<int> departed_agents(const json& r) {
+  std::vector<int> gone;
+  for (const json& d : r.value("departures", json::array())) {
+    gone.push_back(d.at("agent").get<int>());
+    EXPECT_NE(d.at("cause").get<std::string>().find("no broadcast for"), std::string::npos);
+    EXPECT_GT(d.at("round").get<int>(), 20);
+    EXPECT_LT(d.at("round").get<int>(), 200);
+  }
+  std::sort(gone.begin(), gone.end());
+  return gone;
 }
 
 TEST(RuntimeDeadline, AKilledAgentLeavesTheRunWhichGoesOnAndTheSurvivorsMatchTheSimulator) {
-  constexpr int kDomain = 205;
   TempDir dir("deadline_kill");
   const fs::path out = dir.path() / "run";
-  Child run({kBin + "/otaform", "run", kScenarios + "/runtime_inject.json", "--out", out.string(),
-             "--domain", std::to_string(kDomain), "--no-plots", "--clock", "deadline",
-             "--real-time-factor", "4", "--agent-lease", "1", "--discovery-timeout", "30"},
-            dir.path() / "run.log");
-  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, run)) << run.output();
-  pid_t victim = -1;
-  for (const ProcInfo& p : list_processes()) {
-    if (has_domain(p, kDomain) && is_agent(p, 1)) victim = p.pid;
-  }
-  ASSERT_GT(victim, 0) << run.output();
-  ASSERT_EQ(::kill(victim, SIGKILL), 0);
-  // --on-fault continue is the deadline clock's default: the run goes on and succeeds.
-  ASSERT_EQ(run.wait(milliseconds(60000)), 0) << run.output();
-  EXPECT_NE(run.output().find("the run goes on without it"), std::string::npos) << run.output();
+  pid_t killed = -1;
+  run_and_kill(
+      out, 205, {}, [](const ProcInfo& p) { return is_agent(p, 1); }, killed);
+  ASSERT_GT(killed, 0);
 
   const json summary = read_json(out / "summary.json");
   const json& r = summary.at("runs").at(0);
   EXPECT_EQ(r.at("rounds"), 200);
-  ASSERT_TRUE(r.contains("departures")) << r.dump();
-  ASSERT_EQ(r.at("departures").size(), 1u) << r.dump();
-  const json& departure = r.at("departures").at(0);
-  EXPECT_EQ(departure.at("agent"), 1);
-  EXPECT_NE(departure.at("cause").get<std::string>().find("no broadcast for"), std::string::npos);
-  const int left = departure.at("round").get<int>();
-  EXPECT_GT(left, 20);
-  EXPECT_LT(left, 200);
+  ASSERT_EQ(departed_agents(r), std::vector<int>{1}) << r.dump();
+  const int left = r.at("departures").at(0).at("round").get<int>();
   // Until it left it missed its slots; from then on it is out of the channel.
   EXPECT_GE(r.at("agents").at(1).at("slots_missed").get<int>(), 1);
   const json scenario = read_json(out / "scenario.json");
@@ -224,13 +258,40 @@ TEST(RuntimeDeadline, AKilledAgentLeavesTheRunWhichGoesOnAndTheSurvivorsMatchThe
   // The survivors are exactly what the simulator makes of DIR/scenario.json (the lost agent's
   // rows keep its last report; the simulator's go on flowing).
   const fs::path sim = dir.path() / "sim";
-  ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", (out / "scenario.json").string(), "--out",
-                               sim.string(), "--no-plots"},
-                              sim.string() + ".log", milliseconds(60000)),
-            0)
-      << read_text(sim.string() + ".log");
-  EXPECT_EQ(agents_without(sim, 1), agents_without(out, 1));
-  EXPECT_GT(agents_without(out, 1).size(), 1000u);
+  ASSERT_NO_FATAL_FAILURE(simulate_record(out, sim));
+  const auto survivor = [](int i) { return i != 1; };
+  EXPECT_EQ(agent_rows(sim, survivor), agent_rows(out, survivor));
+  EXPECT_GT(agent_rows(out, survivor).size(), 1000u);
+}
+
+TEST(RuntimeDeadline, AKilledProcessOfTwoAgentsTakesBothOutAndTheRunGoesOn) {
+  // Domain 220 is shared on purpose with runtime_rejoin's process-of-two test (own ids).
+  TempDir dir("deadline_kill_two");
+  const fs::path out = dir.path() / "run";
+  pid_t killed = -1;
+  const std::string output = run_and_kill(
+      out, 220, {"--deployment-id", "220d", "--agents-per-process", "2"},
+      [](const ProcInfo& p) {
+        return argument_of(p, "--ids") == "0-1" &&
+               argument_of(p, "--deployment-id") == "000000000000220d";
+      },
+      killed);
+  ASSERT_GT(killed, 0);
+  EXPECT_NE(output.find("agents-0-1 (pid " + std::to_string(killed) +
+                        ") was killed by signal 9 (Killed); the run goes on without its agents "
+                        "(--on-fault continue: `otaform host --roles agents=0-1 "
+                        "--agents-per-process 2 --rejoin` brings them back)"),
+            std::string::npos)
+      << output;
+  const json r = read_json(out / "summary.json").at("runs").at(0);
+  EXPECT_EQ(r.at("rounds"), 200);
+  EXPECT_EQ(departed_agents(r), (std::vector<int>{0, 1})) << r.dump();
+  // The survivors, in the other process, are what the simulator makes of DIR/scenario.json.
+  const fs::path sim = dir.path() / "sim";
+  ASSERT_NO_FATAL_FAILURE(simulate_record(out, sim));
+  const auto survivor = [](int i) { return i >= 2; };
+  EXPECT_EQ(agent_rows(sim, survivor), agent_rows(out, survivor));
+  EXPECT_GT(agent_rows(out, survivor).size(), 1000u);
 }
 
 TEST(RuntimeDeadline, ARunThatFailsPartWayKeepsWhatItMissedForTheSimulator) {

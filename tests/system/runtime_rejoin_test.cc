@@ -8,13 +8,16 @@
 /// successor takes over at the first round not reported, the injected command the lost one had
 /// accepted included: the run is exactly the simulation of DIR/scenario.json. A rejoin that
 /// nothing needs is refused. A deadline run goes on without its channel service (every agent
-/// holds) and the simulator replays it with the successor's rounds. Domains 210..214.
+/// holds) and the simulator replays it with the successor's rounds. A paced run whose process of
+/// two agents is killed waits for both, and one process rejoining as both makes it the
+/// uninterrupted run. Domains 210..214 and 220.
 
 #include <gtest/gtest.h>
 #include <signal.h>
 
 #include <chrono>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -44,22 +47,23 @@ bool wait_until_text(const Child& child, const std::string& text, milliseconds t
   return true;
 }
 
-bool is_agent(const ProcInfo& p, int id) {
-  for (std::size_t i = 0; i + 1 < p.argv.size(); ++i) {
-    if (p.argv[i] == "--id" && p.argv[i + 1] == std::to_string(id)) return true;
-  }
-  return false;
-}
-
-/// SIGKILL of agent `id`'s process of the deployment on `domain`.
-void kill_agent(int domain, int id) {
+/// SIGKILL of the agent process on `domain` whose `option` (--id, --ids) is `ids`, of deployment
+/// `deployment` when given.
+void kill_agents(int domain, const std::string& option, const std::string& ids,
+                 const std::string& deployment = "") {
   pid_t victim = -1;
   for (const ProcInfo& p : list_processes()) {
-    if (has_domain(p, domain) && is_agent(p, id)) victim = p.pid;
+    if (has_domain(p, domain) && argument_of(p, option) == ids &&
+        (deployment.empty() || argument_of(p, "--deployment-id") == deployment)) {
+      victim = p.pid;
+    }
   }
   ASSERT_GT(victim, 0);
   ASSERT_EQ(::kill(victim, SIGKILL), 0);
 }
+
+/// SIGKILL of agent `id`'s process of the deployment on `domain`.
+void kill_agent(int domain, int id) { kill_agents(domain, "--id", std::to_string(id)); }
 
 /// `otaform run` of kScenario into `out` on `domain` with the clock options `clock`; its
 /// output in OUT/../run.log.
@@ -105,14 +109,28 @@ void kill_channel(int domain) {
 
 /// `otaform host --roles ROLES --rejoin` into the deployment `run_out` (its deployment.json
 /// names the deployment id) on `domain`.
+/// `extra`: more options of `otaform host`.
 std::unique_ptr<Child> rejoin_as(const fs::path& run_out, const fs::path& out, int domain,
-                                 const std::string& roles) {
+                                 const std::string& roles,
+                                 const std::vector<std::string>& extra = {}) {
   const std::string deployment = read_json(run_out / "deployment.json").at("deployment_id");
-  return std::make_unique<Child>(
-      std::vector<std::string>{kBin + "/otaform", "host", kScenario, "--roles", roles, "--rejoin",
-                               "--domain", std::to_string(domain), "--transport", kTransport,
-                               "--deployment-id", deployment, "--out", out.string(), "--no-plots"},
-      out.string() + ".log");
+  std::vector<std::string> args = {kBin + "/otaform",
+                                   "host",
+                                   kScenario,
+                                   "--roles",
+                                   roles,
+                                   "--rejoin",
+                                   "--domain",
+                                   std::to_string(domain),
+                                   "--transport",
+                                   kTransport,
+                                   "--deployment-id",
+                                   deployment,
+                                   "--out",
+                                   out.string(),
+                                   "--no-plots"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return std::make_unique<Child>(args, out.string() + ".log");
 }
 
 std::unique_ptr<Child> rejoin(const fs::path& run_out, const fs::path& out, int domain, int id) {
@@ -167,6 +185,39 @@ TEST(RuntimeRejoin, APacedRunWaitsForAKilledAgentAndWithItsRejoinIsTheUninterrup
   EXPECT_EQ(r.at("late_broadcasts"), 0);
   EXPECT_EQ(r.at("held_references"), 0);
   // Exactly the run that was never interrupted: every agent, every round.
+  const fs::path sim = simulate(kScenario, dir.path() / "sim");
+  expect_same_run(sim, out, {"default"});
+}
+
+TEST(RuntimeRejoin, APacedRunWaitsForAKilledProcessOfTwoAgentsAndWithItsRejoinIsUninterrupted) {
+  // Domain 220 is shared on purpose with runtime_deadline's process-of-two test (own ids).
+  constexpr int kDomain = 220;
+  TempDir dir("rejoin_paced_two");
+  const fs::path out = dir.path() / "run";
+  auto run = start_run(out, kDomain,
+                       {"--real-time-factor", "2", "--on-fault", "continue", "--agent-lease", "1",
+                        "--agents-per-process", "2", "--deployment-id", "220e"});
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, *run)) << run->output();
+  kill_agents(kDomain, "--ids", "0-1", "000000000000220e");
+  expect_waiting(out, *run);
+  // Both agents of the lost process come back in one process again.
+  auto back =
+      rejoin_as(out, dir.path() / "rejoin", kDomain, "agents=0-1", {"--agents-per-process", "2"});
+  ASSERT_EQ(run->wait(milliseconds(90000)), 0) << run->output();
+  EXPECT_EQ(back->wait(milliseconds(30000)), 0) << back->output();
+  EXPECT_TRUE(fs::exists(dir.path() / "rejoin" / "logs" / "agents-0-1.rejoin.log"));
+
+  const json r = read_json(out / "summary.json").at("runs").at(0);
+  EXPECT_EQ(r.at("rounds"), 200);
+  ASSERT_TRUE(r.contains("restarts")) << r.dump();
+  ASSERT_EQ(r.at("restarts").size(), 2u) << r.dump();
+  std::set<int> restarted;
+  for (const json& restart : r.at("restarts")) {
+    restarted.insert(restart.at("agent").get<int>());
+    EXPECT_GE(restart.at("round").get<int>(), 20);
+  }
+  EXPECT_EQ(restarted, (std::set<int>{0, 1}));
+  EXPECT_FALSE(r.contains("departures")) << r.dump();
   const fs::path sim = simulate(kScenario, dir.path() / "sim");
   expect_same_run(sim, out, {"default"});
 }

@@ -232,6 +232,86 @@ TEST(RuntimeEquivalence, RunMatchesSimOnShortHorizon) {
   }
 }
 
+// --- 1b. several agents per process ---------------------------------------------------------
+
+TEST(RuntimeEquivalence, SeveralAgentsPerProcessMatchSimForKOfTwoAndOfN) {
+  constexpr int kDomain = 219;  // the deployments run one after the other
+  TempDir dir("per_process");
+  std::string sim_out;
+  ASSERT_EQ(run_sim("runtime_short.json", dir.path() / "sim", &sim_out), 0) << sim_out;
+
+  // K = 2 (otaform run): two agent processes of two agents each.
+  const fs::path k2 = dir.path() / "k2";
+  auto args = common_run_args("runtime_short.json", k2, kDomain);
+  args.insert(args.end(), {"--agents-per-process", "2"});
+  Child run(args, k2.string() + ".log");
+  const auto kids = wait_children(run.pid(), 4, milliseconds(10000));
+  std::multiset<std::string> ids;
+  for (const ProcInfo& p : kids) {
+    if (p.argv[0].find("otaform-agent") == std::string::npos) continue;
+    EXPECT_EQ(argument_of(p, "--id"), "") << describe({p});
+    ids.insert(argument_of(p, "--ids"));
+  }
+  EXPECT_EQ(ids, (std::multiset<std::string>{"0-1", "2-3"})) << describe(kids);
+  ASSERT_EQ(run.wait(milliseconds(20000)), 0) << run.output();
+  EXPECT_NE(run.output().find("all 3 processes ready (4 agents and the channel service)"),
+            std::string::npos)
+      << run.output();
+  expect_same_run(dir.path() / "sim", k2, kSlugs);
+  EXPECT_TRUE(fs::exists(k2 / "logs" / "agents-0-1.log"));
+  EXPECT_TRUE(fs::exists(k2 / "logs" / "agents-2-3.log"));
+  EXPECT_FALSE(fs::exists(k2 / "logs" / "agent-0.log"));
+  // Every agent's traffic, each process counted once: a Broadcast and an AgentReport per agent
+  // and instant (0..rounds). Summed over the runs: a process's run-done Status can go out a
+  // moment before its last samples of the run (its final Tick overtaking its last Aggregate;
+  // seen with one agent per process too, 1 of 6 runs here), which then count in the next run.
+  const auto summary = read_json(k2 / "summary.json");
+  ASSERT_EQ(summary["runs"].size(), kSlugs.size());
+  int instants = 0, broadcasts = 0, reports = 0;
+  for (const auto& r : summary["runs"]) {
+    const auto& traffic = r["dds_traffic"];
+    EXPECT_TRUE(traffic.value("complete", false)) << traffic.dump();
+    instants += r["rounds"].get<int>() + 1;
+    broadcasts += traffic["by_topic"]["otaform/broadcast"]["samples"].get<int>();
+    reports += traffic["by_topic"]["otaform/agent_report"]["samples"].get<int>();
+  }
+  EXPECT_EQ(broadcasts, 4 * instants) << summary["runs"].dump();
+  EXPECT_EQ(reports, 4 * instants) << summary["runs"].dump();
+
+  // K = n (otaform host): the orchestrator and the channel on one host, all four agents in one
+  // process on another.
+  const fs::path kn = dir.path() / "kn";
+  const auto host = [&](const std::vector<std::string>& roles, const fs::path& out) {
+    std::vector<std::string> line = {kBin + "/otaform",
+                                     "host",
+                                     scenario("runtime_short.json"),
+                                     "--domain",
+                                     std::to_string(kDomain),
+                                     "--transport",
+                                     "shm",
+                                     "--out",
+                                     out.string(),
+                                     "--no-plots",
+                                     "--discovery-timeout",
+                                     "10",
+                                     "--round-timeout",
+                                     "5"};
+    line.insert(line.end(), roles.begin(), roles.end());
+    return std::make_unique<Child>(line, out.string() + ".log");
+  };
+  auto main_host = host({"--roles", "orchestrator,channel"}, kn);
+  auto agents_host =
+      host({"--roles", "agents=0-3", "--agents-per-process", "4"}, dir.path() / "kn_agents");
+  ASSERT_EQ(main_host->wait(milliseconds(20000)), 0) << main_host->output();
+  ASSERT_EQ(agents_host->wait(milliseconds(10000)), 0) << agents_host->output();
+  expect_same_run(dir.path() / "sim", kn, kSlugs);
+  EXPECT_TRUE(fs::exists(dir.path() / "kn_agents" / "logs" / "agents-0-3.log"));
+  // The orchestrator waited for the Tick readers of two processes, one per process.
+  EXPECT_NE(main_host->output().find("all 2 processes ready (4 agents and the channel service)"),
+            std::string::npos)
+      << main_host->output();
+}
+
 // --- 2. node-to-node equivalence ------------------------------------------------------------
 
 TEST(RuntimeEquivalence, NodeToNodeMatchesOta) {
@@ -606,16 +686,18 @@ TEST(RuntimeLauncher, EveryEntryPointRefusesABadDomainEnvironment) {
 TEST(RuntimeLauncher, BadOptionsExitWithTheUsageCode) {
   TempDir dir("usage");
   const std::string file = scenario("runtime_short.json");
+  const fs::path security = dir.path() / "sec";  // an existing directory is all --security needs
+  fs::create_directories(security);
   struct Case {
     std::vector<std::string> args;
     int code;
+    std::string message = {};  ///< in the output, when given
   };
   const std::vector<Case> cases = {
       {{kBin + "/otaform", "run", file, "--seed", "-1"}, kExitUsage},
       {{kBin + "/otaform", "run", file, "--domain", "233"}, kExitUsage},
       {{kBin + "/otaform", "no-such-command"}, kExitUsage},
-      {{kBin + "/otaform", "inject"}, kExitUsage},                  // no event
-      {{kBin + "/otaform-agent", "--scenario", file}, kExitUsage},  // no --id
+      {{kBin + "/otaform", "inject"}, kExitUsage},  // no event
       {{kBin + "/otaform-channel", "--scenario", file, "--transport", "carrier-pigeon"},
        kExitUsage},
       {{kBin + "/otaform-orchestrator", "--scenario", file, "--out", (dir.path() / "o").string(),
@@ -629,6 +711,30 @@ TEST(RuntimeLauncher, BadOptionsExitWithTheUsageCode) {
         "0"},
        kExitUsage},
       {{kBin + "/otaform", "inject", "--domain", "3", "--timeout", "1e308", "{}"}, kExitUsage},
+      // Several agents in one process: not under DDS Security (one identity per agent).
+      {{kBin + "/otaform", "run", file, "--agents-per-process", "2", "--security",
+        security.string()},
+       kExitUsage,
+       "--agents-per-process = 2 with DDS Security (" + security.string() +
+           "): each agent authenticates as its own identity agent-<i>"},
+      {{kBin + "/otaform", "host", file, "--roles", "agents=0-3", "--domain", "3",
+        "--agents-per-process", "4", "--security", security.string()},
+       kExitUsage,
+       "expected --agents-per-process 1 under --security"},
+      {{kBin + "/otaform-agent", "--scenario", file, "--ids", "0-1", "--security",
+        security.string()},
+       kExitUsage,
+       "--ids = 0-1 with DDS Security (" + security.string() + ")"},
+      {{kBin + "/otaform-agent", "--scenario", file, "--ids", "3-1"},
+       kExitUsage,
+       "--ids = '3-1': range '3-1' is empty, expected FIRST-LAST with FIRST <= LAST"},
+      {{kBin + "/otaform-agent", "--scenario", file, "--id", "1", "--ids", "0-1"},
+       kExitUsage,
+       "excludes"},
+      {{kBin + "/otaform-agent", "--scenario", file}, kExitUsage, "--id or --ids is required"},
+      {{kBin + "/otaform", "run", file, "--agents-per-process", "0"},
+       kExitUsage,
+       "--agents-per-process"},
       {{kBin + "/otaform", "--help"}, 0},
       {{kBin + "/otaform", "run", "--help"}, 0},
       {{kBin + "/otaform-agent", "--help"}, 0},
@@ -640,6 +746,26 @@ TEST(RuntimeLauncher, BadOptionsExitWithTheUsageCode) {
     SCOPED_TRACE(line);
     const Refusal r = refused(c.args, dir.path() / (std::to_string(index++) + ".log"));
     EXPECT_EQ(r.code, c.code) << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << r.output;
+    EXPECT_FALSE(r.child_seen) << r.output;
+  }
+}
+
+TEST(RuntimeLauncher, SeveralAgentsPerProcessUnderTheSecurityOfTheEnvironmentAreRefused) {
+  TempDir dir("per_process_env");
+  const fs::path security = dir.path() / "sec";  // an existing directory is all the check needs
+  fs::create_directories(security);
+  // $OTAFORM_SECURITY_DIR: the processes would authenticate with it.
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{kBin + "/otaform-agent", "--scenario",
+                                 scenario("runtime_short.json"), "--ids", "0-3"},
+        std::vector<std::string>{kBin + "/otaform", "run", scenario("runtime_short.json"),
+                                 "--agents-per-process", "4"}}) {
+    const Refusal r = refused(args, dir.path() / (args.front().substr(kBin.size() + 1) + ".log"),
+                              {"OTAFORM_SECURITY_DIR=" + security.string()});
+    EXPECT_EQ(r.code, kExitUsage) << r.output;
+    EXPECT_NE(r.output.find("with DDS Security (" + security.string() + ")"), std::string::npos)
+        << r.output;
     EXPECT_FALSE(r.child_seen) << r.output;
   }
 }

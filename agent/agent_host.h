@@ -1,0 +1,70 @@
+#pragma once
+/// otaform-agent: the process of one agent (--id I) or of several (--ids 0-9,20: like a ROS 2
+/// component container). One DDS participant for all of them: one Tick reader, one Control
+/// reader, one Broadcast and one AgentReport writer shared by its agents (agent/agent_node.h),
+/// and their Aggregate (or LinkMessage) readers, filtered on the writer side to the receivers it
+/// hosts. The DDS listener threads push every sample into one inbox; the main thread hands each
+/// to the agents it is for:
+///   Tick               every hosted agent, in ascending id order
+///   Aggregate, Link    the agent msg.receiver
+///   AgentRestore       the agent msg.agent
+///   Control shutdown   exit (runtime/lifecycle.h)
+/// Each agent publishes its own Status (agent-<i>); the participant's identity lists the agents
+/// it hosts, so the orchestrator and the deployment checks know whose names it holds. A process
+/// hosting several agents is named agents-<ids> (agents-0-9,20); hosting one, it is exactly the
+/// one-agent process agent-<i>.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agent/agent_node.h"
+#include "core/scenario.h"
+#include "idl/participant.h"
+#include "runtime/inbox.h"
+#include "runtime/lifecycle.h"
+#include "runtime/process_options.h"
+
+namespace otaform::agent {
+
+class AgentHost {
+ public:
+  /// ids: the agents this process hosts, ascending and unique (idl::parse_agent_ids). Throws
+  /// std::invalid_argument naming `option` (--id, --ids) for an id the scenario does not have,
+  /// and for several agents under DDS Security (each agent authenticates as its own identity).
+  AgentHost(const runtime::ProcessOptions& options, std::vector<int> ids, bool rejoin,
+            const std::string& option);
+  /// Serves until a shutdown or abort Control (or a signal); returns the process exit code:
+  /// runtime::kExitAborted after "abort", else kExitOk.
+  int run();
+
+ private:
+  /// Joins the domain as a new participant (the one before, if any, leaves first): its
+  /// writers, its readers and every hosted agent's Status "starting".
+  void join();
+  /// The hosted agent `id`, or nullptr.
+  AgentNode* agent(int id);
+  /// Hands one event of the inbox to the agents it is for.
+  void dispatch(const AgentNode::Event& event);
+  /// Rejoin: waits for the orchestrator's answer to every agent. nullopt to go on serving the
+  /// agents it took back (the refused ones are dropped), else the exit code.
+  std::optional<int> rejoin();
+  /// Gives every agent the participant's writers; the last one carries the traffic.
+  void attach_agents();
+  /// "agent 3" or "agents 0-4" (log lines).
+  std::string who() const;
+
+  std::vector<int> ids_;
+  core::Scenario scenario_;
+  runtime::Inbox<AgentNode::Event> inbox_;
+  std::vector<std::unique_ptr<AgentNode>> agents_;  ///< ascending ids
+  std::uint64_t misdelivered_ = 0;                  ///< samples for no hosted agent
+  runtime::Lifecycle lifecycle_;  ///< Control, signals, the orchestrator's watch: the exit code
+  // Declared last: its callbacks capture the members above and stop before they go.
+  idl::ParticipantOptions participant_options_;
+  std::unique_ptr<idl::Participant> node_;
+  idl::Writer<idl::BroadcastMsg>* broadcast_writer_ = nullptr;
+  idl::Writer<idl::AgentReportMsg>* report_writer_ = nullptr;
+};
+
+}  // namespace otaform::agent
