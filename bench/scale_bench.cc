@@ -6,6 +6,11 @@
 //   build/bin/scale_bench                       n = 6, 12, 25, 50
 //   build/bin/scale_bench --n 6,25,100 --rounds 100 --transport udp_loopback
 //   build/bin/scale_bench --n 25,50 --transport udp_loopback --discovery multicast,server
+//   build/bin/scale_bench --n 25,50 --agents-per-process 1,5,25
+//
+// --agents-per-process K1,K2,...: each n is run once per K (`otaform run --agents-per-process
+// K`: n / K agent processes hosting K agents each, rounded up); the floor, whose layout is one
+// process per agent, is run once per n and printed beside every K.
 //
 // --discovery server: the orchestrator is the discovery server (--discovery-server
 // 0.0.0.0:PORT) and every other process its client; discovery_s is the orchestrator's
@@ -66,6 +71,7 @@ int main(int argc, char** argv) {
   std::string transport = "shm";
   std::vector<std::string> discoveries = {"multicast"};
   bool no_floor = false;
+  std::vector<int> per_process = {1};
   app.add_option("--n", sizes, "Swarm sizes")->delimiter(',')->check(CLI::Range(2, 500));
   app.add_option("--rounds", rounds, "Rounds per run")->check(CLI::Range(1, 100000));
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
@@ -76,6 +82,10 @@ int main(int argc, char** argv) {
                  "at every n; server needs --transport udp_loopback")
       ->delimiter(',')
       ->check(CLI::IsMember({"multicast", "server"}));
+  app.add_option("--agents-per-process", per_process,
+                 "Agents per agent process, each run at every n (default 1)")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 500));
   app.add_flag("--no-floor", no_floor, "do not run the raw DDS floor (bench/dds_floor.cc) beside");
   CLI11_PARSE(app, argc, argv);
   for (const auto& d : discoveries) {
@@ -88,66 +98,77 @@ int main(int argc, char** argv) {
   const fs::path work =
       fs::temp_directory_path() / ("otaform_scale_bench_" + std::to_string(getpid()));
   fs::create_directories(work);
-  std::printf("%5s %9s | %8s %8s %8s %8s %8s %8s %8s | %8s %8s %8s | %6s %6s\n", "n",
+  std::printf("%5s %3s %9s | %8s %8s %8s %8s %8s %8s %8s | %8s %8s %8s | %6s %6s\n", "n", "K",
               "discovery", "disc_s", "start_s", "p50_ms", "p90_ms", "p99_ms", "kB/rnd", "smp/rnd",
               "disc_s", "p50_ms", "p99_ms", "p50_x", "p99_x");
-  std::printf("%5s %9s | %-62s | %-26s | %s\n", "", "", "otaform run", "raw DDS floor",
+  std::printf("%5s %3s %9s | %-62s | %-26s | %s\n", "", "", "", "otaform run", "raw DDS floor",
               "otaform / floor");
   int failures = 0;
   for (int n : sizes) {
     for (const std::string& discovery : discoveries) {
       const fs::path file = work / ("scale" + std::to_string(n) + ".json");
-      const fs::path out = work / ("out" + std::to_string(n) + "_" + discovery);
       const std::string server =
           discovery == "server" ? " --discovery-server 0.0.0.0:" + std::to_string(12000 + domain)
                                 : std::string();
       std::ofstream(file) << otaform::bench::scale_scenario(n, rounds).dump(2);
-      const std::string cmd =
-          "'" + self_dir() + "/otaform' --log-level warn run '" + file.string() + "' --out '" +
-          out.string() + "' --no-plots --domain " + std::to_string(domain) + " --transport " +
-          transport + server + " --discovery-timeout 300 > '" + out.string() + ".log' 2>&1";
-      const auto start = std::chrono::steady_clock::now();
-      const int code = shell(cmd);
-      const double total_s =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (code != 0) {
-        std::printf("%5d %9s failed (exit %d), log %s.log\n", n, discovery.c_str(), code,
-                    out.string().c_str());
-        ++failures;
-        continue;
-      }
-      std::ifstream in(out / "summary.json");
-      const json summary = json::parse(in);
-      const json run = summary["runs"][0];
-      const double discovery_s = summary.value("discovery_ms", -1000.0) / 1000.0;
-      const json& lat = run["round_latency_ms"];
-      const double run_s = run["wall_ms"].get<double>() / 1000.0;
-      const double kb = run["dds_traffic"]["bytes"].get<double>() / 1024.0 / rounds;
-      const double samples = run["dds_traffic"]["samples"].get<double>() / rounds;
-      const double p50 = lat["p50"].get<double>();
-      const double p99 = lat["p99"].get<double>();
-      std::printf("%5d %9s | %8.2f %8.2f %8.3f %8.3f %8.3f %8.1f %8.1f |", n, discovery.c_str(),
-                  discovery_s, total_s - run_s, p50, lat["p90"].get<double>(), p99, kb, samples);
-      if (no_floor) {
-        std::printf("\n");
-      } else {
-        const json floor = run_floor(n, rounds, domain, transport, server,
-                                     work / ("floor" + std::to_string(n) + "_" + discovery));
-        if (floor.is_null() || floor.is_discarded()) {
-          std::printf(" failed (%s)\n", (work / ("floor" + std::to_string(n) + "_" + discovery +
-                                                  ".log"))
-                                             .c_str());
+      json floor;  // run once per n and discovery, beside the first K
+      for (const int k : per_process) {
+        const std::string tag = std::to_string(n) + "_" + discovery + "_k" + std::to_string(k);
+        const fs::path out = work / ("out" + tag);
+        const std::string cmd =
+            "'" + self_dir() + "/otaform' --log-level warn run '" + file.string() + "' --out '" +
+            out.string() + "' --no-plots --domain " + std::to_string(domain) + " --transport " +
+            transport + server + " --agents-per-process " + std::to_string(k) +
+            " --discovery-timeout 300 > '" + out.string() + ".log' 2>&1";
+        const auto start = std::chrono::steady_clock::now();
+        const int code = shell(cmd);
+        const double total_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (code != 0) {
+          std::printf("%5d %3d %9s failed (exit %d), log %s.log\n", n, k, discovery.c_str(), code,
+                      out.string().c_str());
           ++failures;
-        } else {
-          const json& fl = floor["round_latency_ms"];
-          const double f50 = fl["p50"].get<double>();
-          const double f99 = fl["p99"].get<double>();
-          std::printf(" %8.2f %8.3f %8.3f | %6.2f %6.2f\n",
-                      floor["discovery_ms"].get<double>() / 1000.0, f50, f99, p50 / f50,
-                      p99 / f99);
+          continue;
         }
+        std::ifstream in(out / "summary.json");
+        const json summary = json::parse(in);
+        const json run = summary["runs"][0];
+        const double discovery_s = summary.value("discovery_ms", -1000.0) / 1000.0;
+        const json& lat = run["round_latency_ms"];
+        const double run_s = run["wall_ms"].get<double>() / 1000.0;
+        const double kb = run["dds_traffic"]["bytes"].get<double>() / 1024.0 / rounds;
+        const double samples = run["dds_traffic"]["samples"].get<double>() / rounds;
+        const double p50 = lat["p50"].get<double>();
+        const double p99 = lat["p99"].get<double>();
+        std::printf("%5d %3d %9s | %8.2f %8.2f %8.3f %8.3f %8.3f %8.1f %8.1f |", n, k,
+                    discovery.c_str(), discovery_s, total_s - run_s, p50, lat["p90"].get<double>(),
+                    p99, kb, samples);
+        if (no_floor) {
+          std::printf("\n");
+          std::fflush(stdout);
+          continue;
+        }
+        const fs::path floor_out = work / ("floor" + std::to_string(n) + "_" + discovery);
+        if (floor.is_null()) {
+          floor = run_floor(n, rounds, domain, transport, server, floor_out);
+          if (floor.is_null() || floor.is_discarded()) {
+            std::printf(" failed (%s.log)\n", floor_out.c_str());
+            ++failures;
+            floor = json::object();  // not run again at the next K
+            continue;
+          }
+        }
+        if (!floor.contains("round_latency_ms")) {
+          std::printf(" (floor failed)\n");
+          continue;
+        }
+        const json& fl = floor["round_latency_ms"];
+        const double f50 = fl["p50"].get<double>();
+        const double f99 = fl["p99"].get<double>();
+        std::printf(" %8.2f %8.3f %8.3f | %6.2f %6.2f\n",
+                    floor["discovery_ms"].get<double>() / 1000.0, f50, f99, p50 / f50, p99 / f99);
+        std::fflush(stdout);
       }
-      std::fflush(stdout);
     }
   }
   std::printf(
