@@ -6,6 +6,7 @@
 #include <chrono>
 #include <thread>
 
+#include "agent/ros2_agent.h"
 #include "core/integrator.h"
 #include "core/overloaded.h"
 #include "idl/validate.h"
@@ -19,16 +20,31 @@ namespace {
 /// samples (8 rounds of aggregates, or of link messages) fits.
 constexpr std::size_t kKeptBeforeRestore = 4096;
 
+/// Rate limit for logging refused odometry (a robot, or someone, streaming bad samples): the
+/// first 10, then every 1000th.
+bool worth_logging(std::uint64_t count) { return count <= 10 || count % 1000 == 0; }
+
 }  // namespace
 
-AgentNode::AgentNode(const runtime::ProcessOptions& options, int id, bool rejoin)
-    : id_(id), scenario_(options.load()) {
+AgentNode::AgentNode(const runtime::ProcessOptions& options, int id, bool rejoin,
+                     const runtime::Ros2Options& ros2, bool on_robot)
+    : id_(id), scenario_(options.load()), ros2_options_(ros2), on_robot_(on_robot) {
   for (std::size_t r = 0; r < scenario_.runs.size(); ++r) {
     const auto n = scenario_.runs[r].agents.size();
     if (id < 0 || static_cast<std::size_t>(id) >= n) {
       throw std::invalid_argument("--id = " + std::to_string(id) + ", expected 0 <= id < " +
                                   std::to_string(n) + " (agents of run '" + scenario_.runs[r].slug +
                                   "')");
+    }
+  }
+  if (on_robot) {
+    // The launchers check this before anything starts; a hand-started agent checks it here.
+    const std::string why = runtime::odometry_error(scenario_, {id}, ros2, false);
+    if (!why.empty()) throw std::invalid_argument(why);
+    if (rejoin) {
+      throw std::invalid_argument(
+          "--rejoin with --ros2-odometry, expected one of them: an agent on a robot takes its "
+          "state from the robot, not from its last report");
     }
   }
   participant_options_ =
@@ -41,7 +57,10 @@ AgentNode::AgentNode(const runtime::ProcessOptions& options, int id, bool rejoin
   join();
 }
 
+AgentNode::~AgentNode() = default;
+
 void AgentNode::join() {
+  ros2_.reset();  // its endpoints live on the participant
   node_.reset();  // the participant of an attempt that did not match leaves first
   node_ = std::make_unique<idl::Participant>(participant_options_);
   broadcast_writer_ = &node_->create_writer<idl::BroadcastMsg>();
@@ -55,6 +74,10 @@ void AgentNode::join() {
   node_->create_reader<idl::LinkMsg>([this](const idl::LinkMsg& m) { inbox_.push(m); }, own);
   node_->create_reader<idl::ControlMsg>(
       [this](const idl::ControlMsg& m) { lifecycle_.on_control(m); });
+  if (ros2_options_.on()) {
+    ros2_ = std::make_unique<Ros2Agent>(*node_, ros2_options_, id_, on_robot_,
+                                        [this](const idl::ros2::OdometryMsg& m) { inbox_.push(m); });
+  }
   node_->publish_status("starting");
 }
 
@@ -64,10 +87,22 @@ int AgentNode::run() {
   // A second agent-<id> of this deployment (a stray started by hand) steps back, before it takes
   // part if it can tell by then (the participants already on the domain are usually discovered
   // by the time the writers match), else as soon as it can (Lifecycle::serve).
+  // On a robot, also once the robot is there: a command or odometry sent before its endpoints
+  // match would be lost (ROS 2 topics are volatile) and the run would wait for it. With
+  // --ros2-wait-subscribers, also once its pose and reference have a subscriber.
   runtime::SecuredJoin attempts(node_->secure(), "agent " + std::to_string(id_));
+  // Said after a second, then every 5 s.
+  auto robot_told = std::chrono::steady_clock::now() - std::chrono::seconds(4);
   while (!broadcast_writer_->wait_for_readers(1, std::chrono::milliseconds(200)) ||
-         !report_writer_->wait_for_readers(1, std::chrono::milliseconds(0))) {
+         !report_writer_->wait_for_readers(1, std::chrono::milliseconds(0)) ||
+         (ros2_ && !ros2_->missing().empty())) {
     if (lifecycle_.stopping()) return lifecycle_.exit_code();
+    if (ros2_ && std::chrono::steady_clock::now() - robot_told > std::chrono::seconds(5)) {
+      if (const std::string missing = ros2_->missing(); !missing.empty()) {
+        spdlog::info("agent {}: waiting for ROS 2 peers: {}", id_, missing);
+      }
+      robot_told = std::chrono::steady_clock::now();
+    }
     if (lifecycle_.name_taken()) return runtime::kExitRefused;
     if (attempts.due(broadcast_writer_->matched_readers() == 0 ? "the channel service"
                                                                : "the orchestrator")) {
@@ -90,6 +125,7 @@ int AgentNode::run() {
                    [this](const idl::AggregateMsg& m) { on_aggregate(m); },
                    [this](const idl::LinkMsg& m) { on_link(m); },
                    [this](const idl::AgentRestoreMsg& m) { on_restore(m); },
+                   [this](const idl::ros2::OdometryMsg& m) { on_odometry(m); },
                },
                event);
   };
@@ -104,8 +140,17 @@ int AgentNode::run() {
     node_->publish_status("ready");
     spdlog::info("agent {} ready on domain {} ({} runs)", id_, node_->domain(),
                  scenario_.runs.size());
+    if (ros2_) {
+      spdlog::info("agent {}: ROS 2 topics under rt/{}/agent_{}/ on domain {} (the ROS 2 domain){}",
+                   id_, ros2_options_.ns, id_, node_->domain(),
+                   on_robot_ ? ", on a robot (odom, cmd_vel)" : "");
+    }
   }
-  lifecycle_.serve(inbox_, handle);
+  lifecycle_.serve(inbox_, handle, [this] { return check_odometry_wait(); });
+  if (ros2_) {
+    ros2_->stop();  // whatever ended the run, the robot does not drive on
+    spdlog::info("agent {}: ROS 2 traffic: {}", id_, ros2_->traffic());
+  }
   // A stray says no more under the name it does not hold.
   if (lifecycle_.exit_code() == runtime::kExitRefused) return runtime::kExitRefused;
   node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
@@ -204,6 +249,14 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
     spdlog::warn("agent {}: rejected tick: {}", id_, *why);
     return;
   }
+  if (on_robot_ && tick.slot_deadline > 0.0) {
+    spdlog::error(
+        "agent {}: a deadline clock's tick (slot deadline {} s), but this agent is on a robot "
+        "(--ros2-odometry), which needs a lockstep or paced clock: stopping",
+        id_, tick.slot_deadline);
+    lifecycle_.fail();
+    return;
+  }
   if (tick.run >= scenario_.runs.size()) {
     ++rejected_;
     spdlog::warn("agent {}: tick of run {}, the scenario has {}", id_, tick.run,
@@ -219,8 +272,7 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
     next_round_ = tick.round;
     links_.clear();
     if (!tick.final) {
-      report(tick.round, tick.t, 0, 0.0);
-      broadcast(tick.round);
+      complete({tick.round, tick.t, 0, 0.0, false, std::nullopt, true});
       return;
     }
   }
@@ -231,10 +283,14 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
     begin_run(tick.run);
     next_round_ = 0;
     links_.clear();
+    ticked_ = 0;
     spdlog::debug("agent {}: run {} ({}) starts", id_, tick.run, spec.slug);
     apply_timeline_restore(0);
-    report(0, tick.t, 0, 0.0);
-    broadcast(0);
+    finish({0, tick.t, 0, 0.0, false, std::nullopt, true});
+  }
+  if (run_ && *run_ == tick.run && (!ticked_ || *ticked_ < tick.round)) {
+    ticked_ = tick.round;
+    try_complete();  // sync latest: the awaited instant's tick is in
   }
   // Deadline clock: the rounds before this tick whose aggregate has not come are over.
   if (tick.slot_deadline > 0.0 && run_ && *run_ == tick.run) {
@@ -255,6 +311,14 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
 template <class Msg>
 bool AgentNode::accept(const Msg& msg, const char* what) {
   if (resume_after_) return false;  // rejoining at the next tick: not in a round yet
+  if (awaiting_) {
+    // On a robot, before its broadcast of the round: no aggregate of it can be real.
+    ++rejected_;
+    spdlog::warn("agent {}: rejected {} of round {}: it came before this agent's broadcast of "
+                 "round {} (awaiting its odometry)",
+                 id_, what, msg.round, awaiting_->round);
+    return false;
+  }
   const int n = static_cast<int>(scenario_.runs[run_.value_or(0)].agents.size());
   if (run_ && msg.run == *run_ && msg.round < next_round_ &&
       !idl::reject_reason(msg, {n, {}, id_})) {
@@ -304,8 +368,14 @@ void AgentNode::on_link(const idl::LinkMsg& msg) {
 
 void AgentNode::step(std::uint32_t round, double t, double t_next, const core::Aggregate* a) {
   if (a != nullptr) agent_->receive(*a);
+  if (ros2_) ros2_->publish_reference(t, agent_->reference());
   const auto start = std::chrono::steady_clock::now();
-  agent_->flow(t, t_next);
+  if (on_robot_) {
+    // The law at the sampled state, held over (t, t_next]: the robot moves, not the model.
+    ros2_->command(*core::velocity_command(agent_->system(), agent_->state(), agent_->reference()));
+  } else {
+    agent_->flow(t, t_next);
+  }
   const double flow_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   next_round_ = round + 1;
@@ -313,10 +383,87 @@ void AgentNode::step(std::uint32_t round, double t, double t_next, const core::A
   // from: a timeline restore of that round sets it first.
   const core::Vec2 held_over = agent_->reference();
   apply_timeline_restore(round + 1);
-  // The broadcast first: it is on the round's critical path, the report is not.
-  broadcast(round + 1);
-  report(round + 1, t_next, core::step_count(t, t_next, scenario_.runs[*run_].integrator.dt),
-         flow_us, a == nullptr, &held_over);
+  const int steps =
+      on_robot_ ? 0 : core::step_count(t, t_next, scenario_.runs[*run_].integrator.dt);
+  finish({round + 1, t_next, steps, flow_us, a == nullptr, held_over, false});
+}
+
+void AgentNode::finish(const Instant& instant) {
+  if (!on_robot_) {
+    complete(instant);
+    return;
+  }
+  awaiting_ = instant;
+  awaiting_since_ = std::chrono::steady_clock::now();
+  try_complete();
+}
+
+void AgentNode::complete(const Instant& instant) {
+  const core::Vec2* held_over = instant.held_over ? &*instant.held_over : nullptr;
+  if (instant.report_first) {
+    report(instant.round, instant.t, instant.steps, instant.flow_us, instant.held, held_over);
+    broadcast(instant.round);
+  } else {
+    // The broadcast first: it is on the round's critical path, the report is not.
+    broadcast(instant.round);
+    report(instant.round, instant.t, instant.steps, instant.flow_us, instant.held, held_over);
+  }
+  if (!ros2_) return;
+  ros2_->publish_pose(instant.t, agent_->position(), agent_->heading());
+  if (static_cast<int>(instant.round) == schedule_->rounds()) ros2_->stop();  // the run is over
+}
+
+void AgentNode::try_complete() {
+  if (!awaiting_) return;
+  const idl::ros2::OdometryMsg* odometry = nullptr;
+  if (ros2_options_.sync() == runtime::OdometrySync::kStamp) {
+    odometry = ros2_->at(idl::ros2::stamp_of(awaiting_->t));
+  } else if (ticked_ && *ticked_ >= awaiting_->round) {
+    odometry = ros2_->newest();
+  }
+  if (odometry == nullptr) return;
+  const core::Vec2 p(odometry->pose.position.x, odometry->pose.position.y);
+  const double yaw = idl::ros2::yaw_of(odometry->pose.orientation);
+  agent_->restore(agent_->system().initial_state(p, yaw), agent_->reference());
+  const Instant instant = *awaiting_;
+  awaiting_.reset();
+  complete(instant);
+}
+
+void AgentNode::on_odometry(const idl::ros2::OdometryMsg& msg) {
+  if (auto why = ros2_->take(msg)) {
+    if (worth_logging(++rejected_odometry_)) {
+      spdlog::warn("agent {}: rejected odometry on {}: {} ({} so far)", id_,
+                   ros2_->odometry_topic(), *why, rejected_odometry_);
+    }
+    ++rejected_;
+    return;
+  }
+  try_complete();
+}
+
+std::optional<std::chrono::steady_clock::time_point> AgentNode::check_odometry_wait() {
+  if (!awaiting_) return std::nullopt;
+  const auto due = awaiting_since_ + std::chrono::milliseconds(static_cast<long>(
+                                         ros2_options_.odometry_timeout_s * 1000));
+  if (std::chrono::steady_clock::now() < due) return due;
+  const idl::ros2::OdometryMsg* newest = ros2_->newest();
+  const std::string seen =
+      newest != nullptr ? "the latest kept is stamped " + idl::ros2::describe(newest->header.stamp)
+                        : "none kept so far";
+  const std::string what =
+      ros2_options_.sync() == runtime::OdometrySync::kStamp
+          ? "no odometry stamped " + idl::ros2::describe(idl::ros2::stamp_of(awaiting_->t)) +
+                " (t_" + std::to_string(awaiting_->round) + ")"
+          : "no odometry for instant " + std::to_string(awaiting_->round) +
+                (ticked_ && *ticked_ >= awaiting_->round ? "" : " (nor its tick)");
+  spdlog::error(
+      "agent {}: {} on {} within {} s ({}; {} refused): is the robot running, and does it "
+      "follow the protocol of docs/ros2.md? (--ros2-odometry-timeout)",
+      id_, what, ros2_->odometry_topic(), ros2_options_.odometry_timeout_s, seen,
+      rejected_odometry_);
+  lifecycle_.fail();
+  return std::nullopt;
 }
 
 void AgentNode::report(std::uint32_t round, double t, int steps, double flow_us, bool held,

@@ -21,8 +21,16 @@
 /// A timeline restore (DIR/scenario.json of a run in which an agent rejoined) sets this agent's
 /// state at the start of its round, before the report and broadcast of that round, as the
 /// simulator does.
+/// ROS 2 (--ros2, docs/ros2.md): every instant's pose and every jump's reference also go out as
+/// ROS 2 messages (agent/ros2_agent.h). On a robot (--ros2-odometry) the agent does not
+/// integrate its model: after the jump at t_k it sends the robot the velocity command of its law
+/// at p_i,k (core::velocity_command), and the state of instant k+1 is the robot's odometry
+/// stamped t_{k+1} (sync stamp) or the newest odometry once Tick(k+1) is in (sync latest); its
+/// report and broadcast of k+1 wait for it, up to --ros2-odometry-timeout (then it fails naming
+/// the topic). At the end of a run, and when it exits, it sends a zero command.
 
 #include <atomic>
+#include <chrono>
 #include <map>
 #include <memory>
 #include <optional>
@@ -35,23 +43,44 @@
 #include "core/wmac.h"
 #include "idl/messages.h"
 #include "idl/participant.h"
+#include "idl/ros2_messages.h"
 #include "runtime/exit_codes.h"
 #include "runtime/inbox.h"
 #include "runtime/lifecycle.h"
 #include "runtime/process_options.h"
+#include "runtime/ros2_options.h"
 
 namespace otaform::agent {
+
+class Ros2Agent;
 
 class AgentNode {
  public:
   /// rejoin: come back into a run in progress (otaform-agent --rejoin) instead of starting one.
-  AgentNode(const runtime::ProcessOptions& options, int id, bool rejoin = false);
+  /// ros2: the ROS 2 topics (off by default); on_robot: take the state from a robot's odometry
+  /// and drive it (--ros2-odometry; needs ros2 on, throws std::invalid_argument with the reason
+  /// of runtime::odometry_error, or with rejoin).
+  AgentNode(const runtime::ProcessOptions& options, int id, bool rejoin = false,
+            const runtime::Ros2Options& ros2 = {}, bool on_robot = false);
+  ~AgentNode();
   /// Serves until a shutdown or abort Control (or a signal); returns the process exit code:
   /// runtime::kExitAborted after "abort", else kExitOk.
   int run();
 
  private:
-  using Event = std::variant<idl::TickMsg, idl::AggregateMsg, idl::LinkMsg, idl::AgentRestoreMsg>;
+  using Event = std::variant<idl::TickMsg, idl::AggregateMsg, idl::LinkMsg, idl::AgentRestoreMsg,
+                             idl::ros2::OdometryMsg>;
+  /// An instant's end: its report and broadcast, once its state is known (on a robot: from the
+  /// robot's odometry).
+  struct Instant {
+    std::uint32_t round = 0;
+    double t = 0.0;
+    int steps = 0;
+    double flow_us = 0.0;
+    bool held = false;
+    std::optional<core::Vec2> held_over;  ///< report()'s held_over
+    bool report_first = false;  ///< the start of a run: report, then broadcast
+  };
 
   /// Joins the domain as a new participant (the one before, if any, leaves first): its
   /// writers, its readers and Status "starting".
@@ -69,6 +98,16 @@ class AgentNode {
   /// (t, t_next], broadcast round + 1.
   void step(std::uint32_t round, double t, double t_next, const core::Aggregate* aggregate);
   void broadcast(std::uint32_t round);
+  /// The instant's report and broadcast (and its ROS 2 pose): at once, or on a robot once its
+  /// odometry is in (awaiting_).
+  void finish(const Instant& instant);
+  void complete(const Instant& instant);
+  /// On a robot: completes the awaited instant if its odometry is in.
+  void try_complete();
+  void on_odometry(const idl::ros2::OdometryMsg& msg);
+  /// On a robot: fails (logged, naming the topic) once the awaited odometry is
+  /// --ros2-odometry-timeout late; when to look again.
+  std::optional<std::chrono::steady_clock::time_point> check_odometry_wait();
   /// End-of-interval report of instant `round` at time t.
   /// held_over: the reference held over the flow, when the agent's reference has changed since
   /// (a timeline restore at `round`); else its reference.
@@ -91,6 +130,7 @@ class AgentNode {
   std::uint64_t late_aggregates_ = 0;         ///< aggregates that came after the agent held
   std::vector<core::DecodedLink> links_;      ///< node-to-node messages of next_round_
   std::uint64_t rejected_ = 0;
+  std::uint64_t rejected_odometry_ = 0;
   /// Rejoin: the nonce of this process's Status "rejoining"; awaiting the restore while set.
   std::optional<std::uint32_t> rejoin_nonce_;
   /// Rejoin: what came before the restore (the channel's history of this receiver's samples).
@@ -98,11 +138,17 @@ class AgentNode {
   /// Deadline-clock rejoin: resume at the round of the first tick after this one.
   std::optional<std::uint32_t> resume_after_;
   runtime::Lifecycle lifecycle_;  ///< Control, signals, the orchestrator's watch: the exit code
+  runtime::Ros2Options ros2_options_;
+  bool on_robot_ = false;
+  std::optional<Instant> awaiting_;  ///< on a robot: the instant that waits for its odometry
+  std::chrono::steady_clock::time_point awaiting_since_;
+  std::optional<std::uint32_t> ticked_;  ///< the latest Tick round of the run in progress
   // Declared last: its callbacks capture the members above and stop before they go.
   idl::ParticipantOptions participant_options_;
   std::unique_ptr<idl::Participant> node_;
   idl::Writer<idl::BroadcastMsg>* broadcast_writer_ = nullptr;
   idl::Writer<idl::AgentReportMsg>* report_writer_ = nullptr;
+  std::unique_ptr<Ros2Agent> ros2_;  ///< on node_: goes before it
 };
 
 }  // namespace otaform::agent

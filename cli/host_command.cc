@@ -40,6 +40,7 @@ void add_host_command(CLI::App& app, const std::string& log_level, int& exit_cod
   auto common = std::make_shared<CommonOptions>();
   auto host = std::make_shared<HostOptions>();
   auto launch = std::make_shared<deploy::LaunchOptions>();
+  auto odometry_ids = std::make_shared<std::string>();
   launch->transport = "udp";
   launch->command = "host";
   CLI::App* cmd = app.add_subcommand(
@@ -63,20 +64,22 @@ void add_host_command(CLI::App& app, const std::string& log_level, int& exit_cod
                   "Transport udp: discover these hosts by unicast, comma-separated IPv4 addresses "
                   "or host names (default: $OTAFORM_PEERS, else multicast discovery)")
       ->delimiter(',');
-  add_launch_options(*cmd, *launch);
+  add_launch_options(*cmd, *launch, *odometry_ids);
   cmd->add_flag("--rejoin", launch->rejoin,
                 "The agents (or channel service) of --roles come back into the run in progress in "
                 "place of their lost processes: agents from the state each last reported, the "
                 "channel at the first round it did not report (the deployment runs with "
                 "--on-fault continue; docs/runtime.md, \"Lost agents\")");
-  cmd->callback([common, host, launch, &log_level, &exit_code]() {
+  cmd->callback([common, host, launch, odometry_ids, &log_level, &exit_code]() {
     // Every option is checked before the launcher starts anything; the errors name the option.
     try {
       launch->roles = deploy::RoleSet::parse(host->roles);
     } catch (const std::invalid_argument& e) {
       throw CLI::ValidationError(e.what());
     }
-    launch->domain = required_domain(launch->domain);
+    // Under --ros2 the ROS 2 domain ($ROS_DOMAIN_ID, else 0) is every host's default.
+    launch->domain = launch->ros2.on() ? runtime::resolve_domain(launch->domain)
+                                       : required_domain(launch->domain);
     if (launch->rejoin && launch->roles.orchestrator()) {
       throw CLI::ValidationError("--rejoin", "given with --roles " + host->roles +
                                                  ", expected agents=IDS or channel: the "
@@ -99,7 +102,7 @@ void add_host_command(CLI::App& app, const std::string& log_level, int& exit_cod
     } catch (const std::invalid_argument& e) {
       throw CLI::ValidationError("--peers", e.what());
     }
-    const core::Scenario s = prepare_launch(*common, log_level, *launch);
+    const core::Scenario s = prepare_launch(*common, log_level, *launch, *odometry_ids);
     const auto n = static_cast<std::size_t>(core::max_agents(s));
     try {
       launch->roles.agent_ids(n);

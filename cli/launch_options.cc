@@ -9,13 +9,24 @@
 #include <stdexcept>
 
 #include "config/scenario_loader.h"
+#include "deploy/role_set.h"
 #include "idl/participant_options.h"
 #include "runtime/process_options.h"
+#include "runtime/ros2_options.h"
 
 namespace otaform::cli {
 
-void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch) {
+void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch, std::string& odometry_ids) {
   launch.clock.add_to(cmd);
+  CLI::Option* ros2 = launch.ros2.add_to(cmd);
+  cmd.add_option("--ros2-odometry", odometry_ids,
+                 "These agents drive ROS 2 robots (ids and ranges, e.g. 0-2,5): each takes its "
+                 "position from the robot's nav_msgs/Odometry on rt/NAMESPACE/agent_<i>/odom and "
+                 "sends it its law's velocity commands on .../cmd_vel (geometry_msgs/Twist) "
+                 "instead of integrating its model (docs/ros2.md)")
+      ->type_name("IDS")
+      ->needs(ros2);
+  launch.ros2.add_odometry_to(cmd, ros2);
   cmd.add_option("--security", launch.security_dir,
                  "DDS Security: the directory of `otaform security init` (every process "
                  "authenticates with its own identity and may use only its role's topics)")
@@ -84,12 +95,33 @@ void prepare_discovery(deploy::LaunchOptions& launch) {
 }
 
 core::Scenario prepare_launch(const CommonOptions& common, const std::string& log_level,
-                              deploy::LaunchOptions& launch) {
+                              deploy::LaunchOptions& launch, const std::string& odometry_ids) {
   if (const std::string why = launch.clock.conflict(); !why.empty()) {
     throw CLI::ValidationError(why);
   }
   prepare_discovery(launch);
+  if (launch.ros2.on()) {
+    const bool given = launch.domain.has_value();
+    launch.domain = launch.ros2.resolve(launch.domain, launch.security_dir.string());
+    const char* source = given                       ? "--domain or $OTAFORM_DOMAIN"
+                         : idl::ros_domain_from_env() ? "$ROS_DOMAIN_ID"
+                                                      : "ROS 2's default";
+    spdlog::info("ros2: topics under rt/{}/ on DDS domain {} ({}), the ROS 2 domain",
+                 launch.ros2.ns, *launch.domain, source);
+  }
   core::Scenario s = config::load_scenario(common.scenario, common.seed);
+  if (!odometry_ids.empty()) {
+    try {
+      launch.ros2_odometry = deploy::RoleSet::parse("agents=" + odometry_ids)
+                                 .agent_ids(static_cast<std::size_t>(core::max_agents(s)));
+    } catch (const std::invalid_argument& e) {
+      throw CLI::ValidationError("--ros2-odometry = '" + odometry_ids + "': " + e.what());
+    }
+    const std::string why =
+        runtime::odometry_error(s, launch.ros2_odometry, launch.ros2,
+                                launch.clock.mode() == runtime::ClockMode::kDeadline);
+    if (!why.empty()) throw CLI::ValidationError(why);
+  }
   launch.scenario = common.scenario;
   launch.seed = common.seed;
   launch.out_dir = common.out_dir(s);

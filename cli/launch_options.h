@@ -11,9 +11,10 @@
 
 namespace otaform::cli {
 
-/// --discovery-timeout, --round-timeout, --real-time-factor, --security, --deployment-id into
-/// `launch`.
-void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch);
+/// --discovery-timeout, --round-timeout, --real-time-factor, --security, --deployment-id, --ros2
+/// and the robot options into `launch`; --ros2-odometry's IDS into `odometry_ids`, for
+/// prepare_launch.
+void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch, std::string& odometry_ids);
 
 /// Checks the discovery options of `launch` against each other and takes $ROS_DISCOVERY_SERVER
 /// as --discovery-server when it is set (logged; then unset, so Fast DDS does not apply it
@@ -24,9 +25,12 @@ void prepare_discovery(deploy::LaunchOptions& launch);
 
 /// Loads (and so validates) the scenario and sets what `launch` takes from the common options
 /// and the global --log-level; a --deployment-id given shares the domain on purpose
-/// (launch.share_domain). Throws CLI::ValidationError when the clock options conflict, and
+/// (launch.share_domain). With --ros2 the domain is resolved with $ROS_DOMAIN_ID
+/// (runtime::Ros2Options::resolve) and `odometry_ids` ("0-2,5") become launch.ros2_odometry.
+/// Throws CLI::ValidationError when the clock options conflict, for --ros2 against DDS Security
+/// or $ROS_DOMAIN_ID, for robots the scenario cannot have (runtime::odometry_error), and
 /// config::ScenarioError.
 core::Scenario prepare_launch(const CommonOptions& common, const std::string& log_level,
-                              deploy::LaunchOptions& launch);
+                              deploy::LaunchOptions& launch, const std::string& odometry_ids);
 
 }  // namespace otaform::cli

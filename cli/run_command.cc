@@ -14,6 +14,7 @@ namespace otaform::cli {
 void add_run_command(CLI::App& app, const std::string& log_level, int& exit_code) {
   auto common = std::make_shared<CommonOptions>();
   auto launch = std::make_shared<deploy::LaunchOptions>();
+  auto odometry_ids = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand(
       "run",
       "Run a scenario as a distributed deployment on this machine: orchestrator, channel "
@@ -27,15 +28,16 @@ void add_run_command(CLI::App& app, const std::string& log_level, int& exit_code
                       "shm (default; udp_loopback with --discovery-server) or udp_loopback: both "
                       "stay on this host")
           ->check(CLI::IsMember({"shm", "udp_loopback"}));
-  add_launch_options(*cmd, *launch);
-  cmd->callback([common, launch, transport, &log_level, &exit_code]() {
+  add_launch_options(*cmd, *launch, *odometry_ids);
+  cmd->callback([common, launch, odometry_ids, transport, &log_level, &exit_code]() {
     // A discovery server is reached over UDP: its natural transport on one machine.
     if (transport->count() == 0 &&
         (!launch->discovery_servers.empty() || std::getenv("ROS_DISCOVERY_SERVER") != nullptr)) {
       launch->transport = "udp_loopback";
     }
-    launch->domain = runtime::resolve_domain(launch->domain);  // unset: the launcher picks one
-    const core::Scenario s = prepare_launch(*common, log_level, *launch);
+    // Unset: the launcher picks one (under --ros2: $ROS_DOMAIN_ID, else ROS 2's default 0).
+    launch->domain = runtime::resolve_domain(launch->domain);
+    const core::Scenario s = prepare_launch(*common, log_level, *launch, *odometry_ids);
     // A fresh deployment per launch: two runs on one domain never take each other's samples.
     if (!launch->deployment_id) launch->deployment_id = idl::random_deployment_id();
     exit_code = deploy::launch_local(*launch, s);

@@ -23,6 +23,7 @@ add_library(otaform_core STATIC
   timeline_channel.cc
   topology.cc
   unicycle.cc
+  velocity_command.cc
   wmac.cc
 )
 add_library(otaform::core ALIAS otaform_core)

@@ -13,6 +13,7 @@
 #include "core/scenario.h"
 #include "deploy/role_set.h"
 #include "runtime/process_options.h"
+#include "runtime/ros2_options.h"
 
 namespace otaform::deploy {
 
@@ -50,6 +51,10 @@ struct LaunchOptions {
   /// --rejoin`). Their logs go to DIR/logs/<name>.rejoin.log, beside the lost process's.
   bool rejoin = false;
   std::filesystem::path bin_dir;  ///< where otaform-agent & co live (default: beside otaform)
+  /// --ros2 and the robot options (docs/ros2.md), passed to the agents and the orchestrator.
+  runtime::Ros2Options ros2;
+  /// --ros2-odometry: the agents that drive robots (otaform-agent --ros2-odometry).
+  std::vector<int> ros2_odometry;
 };
 
 /// Runs options.roles of the deployment of `scenario`, already loaded (and so validated: a bad

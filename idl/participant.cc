@@ -165,7 +165,11 @@ class PeerBoard : public dds::DomainParticipantListener {
       return;
     }
     auto peer = decode_identity(info.info.m_userData.dataVec());
-    if (!peer) return;  // not an otaform participant: nothing of ours matches it either
+    if (!peer) {  // not an otaform participant: nothing of ours matches it but ROS 2 topics
+      spdlog::debug("dds: participant {} ('{}') on domain {} is not otaform's", guid,
+                    info.info.m_participantName.to_string(), domain_);
+      return;
+    }
     peer->guid = guid;
     if (auto known = find(peers_, guid); known != peers_.end()) {
       *known = *peer;
@@ -529,6 +533,7 @@ int Participant::domain() const { return *impl_->options.domain; }
 Transport Participant::transport() const { return *impl_->options.transport; }
 DeploymentId Participant::deployment() const { return *impl_->options.deployment; }
 bool Participant::secure() const { return !impl_->options.security_dir->empty(); }
+dds::DomainParticipant* Participant::dds_participant() const { return impl_->participant; }
 
 #define OTAFORM_IDL_INSTANTIATE(Msg)                       \
   template Writer<Msg>& Participant::create_writer<Msg>(); \

@@ -37,6 +37,10 @@
 #include "idl/traffic_counter.h"
 #include "idl/writer.h"
 
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+}
+
 namespace otaform::idl {
 
 struct ReaderOptions {
@@ -110,6 +114,8 @@ class Participant {
   DeploymentId deployment() const;
   /// True when the participant runs under DDS Security.
   bool secure() const;
+  /// The DDS participant itself, for idl/'s other endpoints on it (idl/ros2_node.h).
+  eprosima::fastdds::dds::DomainParticipant* dds_participant() const;
 
  private:
   /// Creates the Status reader behind statuses() and wait_for_statuses(), once.

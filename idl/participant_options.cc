@@ -31,6 +31,12 @@ std::optional<int> domain_from_env() {
   return parse_domain(text, "OTAFORM_DOMAIN");
 }
 
+std::optional<int> ros_domain_from_env() {
+  const char* text = std::getenv("ROS_DOMAIN_ID");
+  if (text == nullptr || *text == '\0') return std::nullopt;
+  return parse_domain(text, "ROS_DOMAIN_ID");
+}
+
 Transport parse_transport(const std::string& name) {
   if (name == "default") return Transport::kDefault;
   if (name == "udp_loopback") return Transport::kUdpLoopback;

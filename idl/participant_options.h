@@ -74,6 +74,9 @@ int parse_domain(std::string_view text, std::string_view source);
 /// $OTAFORM_DOMAIN by parse_domain, or nullopt when it is unset or empty. The one place that
 /// reads it: the launchers and the processes call it before anything starts.
 std::optional<int> domain_from_env();
+/// $ROS_DOMAIN_ID by parse_domain, or nullopt when it is unset or empty. Read only under --ros2
+/// (runtime::Ros2Options), where the otaform domain is the ROS 2 domain; otherwise ignored.
+std::optional<int> ros_domain_from_env();
 /// $OTAFORM_TRANSPORT, or kDefault when unset. Throws std::invalid_argument on unknown names.
 Transport transport_from_env();
 /// "default", "udp_loopback", "shm", "udp" -> Transport; throws std::invalid_argument otherwise.

@@ -39,6 +39,8 @@ constexpr int kStatusDepth = 4;
 constexpr int kExtraProcesses = 16;
 // Fast DDS default for writer-side content filtering: 32 filtered readers per writer.
 constexpr int kDefaultReaderFilters = 32;
+// Reliable writers' heartbeat period (writer_qos says why).
+const eprosima::fastrtps::Duration_t kHeartbeatPeriod(0, 50'000'000);
 
 }  // namespace
 
@@ -89,6 +91,15 @@ dds::ResourceLimitsQosPolicy resource_limits(const TopicPlan& plan) {
   return limits;
 }
 
+// Data-sharing (zero-copy between local processes) stays on Fast DDS's automatic choice,
+// except when the caller asked for the UDP path, which must then really be taken.
+template <class Qos>
+void share_data_for(Transport transport, Qos& qos) {
+  if (transport == Transport::kUdpLoopback || transport == Transport::kUdp) {
+    qos.data_sharing().off();
+  }
+}
+
 template <class Qos>
 void apply_plan(const TopicPlan& plan, Transport transport, Qos& qos) {
   // Reliable: a lockstep round waits for every sample, a lost one must be repaired, not skipped.
@@ -101,11 +112,7 @@ void apply_plan(const TopicPlan& plan, Transport transport, Qos& qos) {
   qos.history().kind = plan.keep_all ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = plan.depth;
   qos.resource_limits() = resource_limits(plan);
-  // Data-sharing (zero-copy between local processes) stays on Fast DDS's automatic choice,
-  // except when the caller asked for the UDP path, which must then really be taken.
-  if (transport == Transport::kUdpLoopback || transport == Transport::kUdp) {
-    qos.data_sharing().off();
-  }
+  share_data_for(transport, qos);
 }
 
 }  // namespace
@@ -117,7 +124,7 @@ dds::DataWriterQos writer_qos(Topic topic, int n, Transport transport,
   // Heartbeat period: the default 3 s means a sample lost together with its piggybacked
   // heartbeat (the last of a round: nothing follows it) stalls the round for 3 s. 50 ms bounds
   // that stall; heartbeats are a few dozen bytes per writer, so the idle cost stays negligible.
-  qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
+  qos.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
   // Writer-side content filtering serves 32 filtered readers by default; the channel's Aggregate
   // and Link writers have one filtered reader per agent.
   qos.writer_resource_limits().reader_filters_allocation.maximum =
@@ -133,6 +140,32 @@ dds::DataReaderQos reader_qos(Topic topic, int n, Transport transport,
                               const dds::DataReaderQos& base) {
   dds::DataReaderQos qos = base;
   apply_plan(topic_plan(topic, n), transport, qos);
+  return qos;
+}
+
+namespace {
+
+// ROS 2's default profile over the plan's reliability, history and limits: volatile, so a
+// subscriber that matches late gets no history (what ROS 2 tools and nodes expect).
+template <class Qos>
+void apply_ros2_defaults(Transport transport, Qos& qos) {
+  apply_plan({false, kRos2HistoryDepth, 1}, transport, qos);
+  qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+}
+
+}  // namespace
+
+dds::DataWriterQos ros2_writer_qos(Transport transport, const dds::DataWriterQos& base) {
+  dds::DataWriterQos qos = base;
+  apply_ros2_defaults(transport, qos);
+  // As for otaform's own topics: a lost command or pose is repaired within 50 ms, not 3 s.
+  qos.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
+  return qos;
+}
+
+dds::DataReaderQos ros2_reader_qos(Transport transport, const dds::DataReaderQos& base) {
+  dds::DataReaderQos qos = base;
+  apply_ros2_defaults(transport, qos);
   return qos;
 }
 

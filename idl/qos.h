@@ -41,6 +41,16 @@ eprosima::fastdds::dds::DataReaderQos reader_qos(
     Topic topic, int n, Transport transport,
     const eprosima::fastdds::dds::DataReaderQos& base =
         eprosima::fastdds::dds::DATAREADER_QOS_DEFAULT);
+/// ROS 2's default QoS for the topics of idl/ros2_node.h (rmw's "default" profile): reliable,
+/// volatile, keep-last 10, over `base`; data-sharing off on the UDP transports, as for every
+/// topic. ROS 2 tools and another vendor's ROS 2 nodes match these.
+inline constexpr int kRos2HistoryDepth = 10;
+eprosima::fastdds::dds::DataWriterQos ros2_writer_qos(
+    Transport transport, const eprosima::fastdds::dds::DataWriterQos& base =
+                             eprosima::fastdds::dds::DATAWRITER_QOS_DEFAULT);
+eprosima::fastdds::dds::DataReaderQos ros2_reader_qos(
+    Transport transport, const eprosima::fastdds::dds::DataReaderQos& base =
+                             eprosima::fastdds::dds::DATAREADER_QOS_DEFAULT);
 /// The participant QoS Fast DDS would give a participant created with the defaults: that of the
 /// user's default XML profile ($FASTRTPS_DEFAULT_PROFILES_FILE, or DEFAULT_FASTRTPS_PROFILES.xml
 /// in the working directory), loaded here once, else Fast DDS's built-in default.

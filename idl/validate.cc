@@ -1,6 +1,7 @@
 #include "idl/validate.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -87,6 +88,30 @@ Rejection first_of(Checks&&... checks) {
   Rejection why;
   ((why = why ? why : checks()), ...);
   return why;
+}
+
+Rejection not_finite(const std::string& field, const ros2::Vector3& v) {
+  return first_of([&] { return not_finite(field + ".x", v.x); },
+                  [&] { return not_finite(field + ".y", v.y); },
+                  [&] { return not_finite(field + ".z", v.z); });
+}
+
+template <std::size_t N>
+Rejection not_finite(const std::string& field, const std::array<double, N>& values) {
+  return not_finite(field, Eigen::Map<const Eigen::Matrix<double, N, 1>>(values.data()));
+}
+
+Rejection wrong_frame(const std::string& field, const std::string& frame,
+                      const std::string& expected, const char* what) {
+  if (frame == expected) return std::nullopt;
+  return field + " = '" + frame + "', expected '" + expected + "' (" + what + ")";
+}
+
+Rejection beyond(const std::string& field, double value, double bound) {
+  if (std::abs(value) <= bound) return std::nullopt;
+  std::ostringstream out;
+  out << field << " = " << value << ", expected within +-" << bound;
+  return out.str();
 }
 
 }  // namespace
@@ -188,6 +213,43 @@ Rejection reject_reason(const AgentRestoreMsg& msg, const ReceiveContext& ctx) {
                   [&] { return not_finite("AgentRestore.t", msg.t); },
                   [&] { return not_finite("AgentRestore.state", msg.state); },
                   [&] { return not_finite("AgentRestore.reference", msg.reference); });
+}
+
+Rejection reject_reason(const ros2::OdometryMsg& msg, int agent) {
+  const ros2::Quaternion& q = msg.pose.orientation;
+  const ros2::Vector3& p = msg.pose.position;
+  return first_of(
+      [&] {
+        return wrong_frame("Odometry.header.frame_id", msg.header.frame_id, ros2::kWorldFrame,
+                           "the formation's frame");
+      },
+      [&] {
+        return wrong_frame("Odometry.child_frame_id", msg.child_frame_id,
+                           ros2::body_frame(agent), "this agent's body frame");
+      },
+      [&] {
+        return out_of_range("Odometry.header.stamp.nanosec", msg.header.stamp.nanosec, 0,
+                            999'999'999);
+      },
+      [&] { return not_finite("Odometry.pose.pose.position", p); },
+      [&] { return not_finite("Odometry.pose.pose.orientation.x", q.x); },
+      [&] { return not_finite("Odometry.pose.pose.orientation.y", q.y); },
+      [&] { return not_finite("Odometry.pose.pose.orientation.z", q.z); },
+      [&] { return not_finite("Odometry.pose.pose.orientation.w", q.w); },
+      [&] { return not_finite("Odometry.pose.covariance", msg.pose_covariance); },
+      [&] { return not_finite("Odometry.twist.twist.linear", msg.twist.linear); },
+      [&] { return not_finite("Odometry.twist.twist.angular", msg.twist.angular); },
+      [&] { return not_finite("Odometry.twist.covariance", msg.twist_covariance); },
+      [&] { return beyond("Odometry.pose.pose.position.x", p.x, kMaxOdometryCoordinate); },
+      [&] { return beyond("Odometry.pose.pose.position.y", p.y, kMaxOdometryCoordinate); },
+      [&]() -> Rejection {
+        const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+        if (std::abs(norm - 1.0) <= kUnitQuaternionTolerance) return std::nullopt;
+        std::ostringstream out;
+        out << "Odometry.pose.pose.orientation has norm " << norm
+            << ", expected a unit quaternion (within " << kUnitQuaternionTolerance << " of 1)";
+        return out.str();
+      });
 }
 
 }  // namespace otaform::idl

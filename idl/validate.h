@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "idl/messages.h"
+#include "idl/ros2_messages.h"
 
 namespace otaform::idl {
 
@@ -66,5 +67,18 @@ Rejection reject_reason(const AgentRestoreMsg& msg, const ReceiveContext& ctx);
 /// h empty or n x n and finite, contributors_total <= n * n, hull_excess finite and >= 0,
 /// transmitters <= n, late and held: ids < n, each once.
 Rejection reject_reason(const ChannelReportMsg& msg, const ReceiveContext& ctx);
+
+/// Positions a robot's odometry may report: those a scenario may hold (its coordinates are within
+/// +-1e9, config/scenario.schema.json), so that no sum of them overflows.
+inline constexpr double kMaxOdometryCoordinate = 1e9;
+/// How far |q| of an odometry's orientation may be from 1 (a float32 quaternion normalised by
+/// its driver is well within).
+inline constexpr double kUnitQuaternionTolerance = 1e-3;
+
+/// A robot's odometry for agent `agent` (docs/ros2.md): header.frame_id = "world",
+/// child_frame_id = "agent_<agent>", header.stamp.nanosec < 1e9, every number finite (the
+/// covariances too), the position within +-kMaxOdometryCoordinate, the orientation a unit
+/// quaternion (within kUnitQuaternionTolerance).
+Rejection reject_reason(const ros2::OdometryMsg& msg, int agent);
 
 }  // namespace otaform::idl

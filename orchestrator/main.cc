@@ -9,6 +9,7 @@
 #include "output/directory_lock.h"
 #include "runtime/exit_codes.h"
 #include "runtime/process_options.h"
+#include "runtime/ros2_options.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"otaform-orchestrator: the sampling clock and metrics of a distributed run"};
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   options.add_serve_option(app);
   std::string out;
   otaform::runtime::ClockOptions clock;
+  otaform::runtime::Ros2Options ros2;
   bool no_plots = false, no_progress = false, share_domain = false, mcap = false;
   app.add_option("--out", out, "Output directory")->required();
   clock.add_to(app);
@@ -26,7 +28,9 @@ int main(int argc, char** argv) {
   app.add_flag("--share-domain", share_domain,
                "Start beside another deployment's orchestrator on the domain instead of refusing "
                "(the deployments never see each other's samples)");
+  ros2.add_to(app);
   if (const auto code = otaform::runtime::parse_command_line(app, argc, argv)) return *code;
+  if (const auto code = otaform::runtime::resolve_ros2(app, ros2, options)) return *code;
   if (const std::string why = clock.conflict(); !why.empty()) {
     std::fprintf(stderr, "%s\nRun with --help for more information.\n", why.c_str());
     return otaform::runtime::kExitUsage;
@@ -49,6 +53,8 @@ int main(int argc, char** argv) {
     o.rejoin_timeout = std::chrono::milliseconds(static_cast<long>(clock.rejoin_timeout_s * 1000));
     o.progress = !no_progress;
     o.share_domain = share_domain;
+    o.ros2_namespace = ros2.ns;
+    o.ros2_wait_subscribers = ros2.wait_subscribers;
     // One run per output directory; under `otaform run` the launcher holds the lock for it.
     std::optional<otaform::output::DirectoryLock> lock;
     try {

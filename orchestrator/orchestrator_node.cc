@@ -109,6 +109,23 @@ OrchestratorNode::OrchestratorNode(const runtime::ProcessOptions& process,
       impostors_);
   node_->create_reader<idl::ChannelReportMsg>(
       [this](const idl::ChannelReportMsg& m) { inbox_.push(m); });
+  if (!options_.ros2_namespace.empty()) {
+    ros2_ = std::make_unique<idl::Ros2Node>(*node_, options_.ros2_namespace);
+    formation_writer_ = &ros2_->create_writer<idl::ros2::PoseArrayMsg>(idl::ros2::kFormationName);
+    spdlog::info("ros2: the formation on {} on domain {} (the ROS 2 domain)",
+                 formation_writer_->topic(), node_->domain());
+  }
+}
+
+void OrchestratorNode::publish_formation(const output::InstantRecord& instant) {
+  if (formation_writer_ == nullptr) return;
+  idl::ros2::PoseArrayMsg msg;
+  msg.header.stamp = idl::ros2::stamp_of(instant.t);
+  msg.header.frame_id = idl::ros2::kWorldFrame;
+  for (const output::AgentSample& a : instant.agents) {
+    msg.poses.push_back(idl::ros2::planar_pose(a.position, a.heading));
+  }
+  formation_writer_->write(msg);
 }
 
 std::vector<std::string> OrchestratorNode::expected_names() const {
@@ -231,6 +248,12 @@ std::optional<runtime::Refusal> OrchestratorNode::handshake() {
   if (!tick_writer_->wait_for_readers(static_cast<int>(names.size()), options_.discovery_timeout)) {
     return refused(fmt::format("the tick topic matched {} of {} readers",
                                tick_writer_->matched_readers(), names.size()));
+  }
+  if (formation_writer_ != nullptr && options_.ros2_wait_subscribers &&
+      !formation_writer_->wait_for_readers(1, options_.discovery_timeout)) {
+    return refused(fmt::format("no ROS 2 subscriber of {} within {} s (--ros2-wait-subscribers)",
+                               formation_writer_->topic(),
+                               options_.discovery_timeout.count() / 1000.0));
   }
   // Whoever joined while this deployment got ready (the check above ran before).
   if (auto late = runtime::orchestrator_refusal(self, node_->peers(), node_->domain(),
@@ -565,6 +588,7 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
     while (const auto ready = assembler.pop_ready()) {
       log_injections(*ready);
       recorder.record(ready->record);
+      publish_formation(ready->record);
       progress.update(std::min(assembler.next_instant(), schedule.rounds()));
     }
   }

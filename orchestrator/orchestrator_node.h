@@ -29,6 +29,7 @@
 #include "core/schedule.h"
 #include "idl/messages.h"
 #include "idl/participant.h"
+#include "idl/ros2_node.h"
 #include "output/output_directory.h"
 #include "runtime/deployment_check.h"
 #include "runtime/inbox.h"
@@ -66,6 +67,12 @@ struct OrchestratorOptions {
   /// Start beside another deployment's orchestrator on the domain instead of refusing: the two
   /// never see each other's samples (deployment ids), so a user may share a domain on purpose.
   bool share_domain = false;
+  /// --ros2 NAMESPACE: every recorded instant's positions also go out as a ROS 2
+  /// geometry_msgs/PoseArray on rt/<ns>/formation (docs/ros2.md). Empty: off.
+  std::string ros2_namespace;
+  /// --ros2-wait-subscribers: the first tick waits (up to discovery_timeout) for a subscriber of
+  /// rt/<ns>/formation; the agents wait for theirs before they are ready.
+  bool ros2_wait_subscribers = false;
 };
 
 class OrchestratorNode {
@@ -121,6 +128,8 @@ class OrchestratorNode {
   /// Tick(k).slot_deadline: 0 unless the clock is a deadline clock.
   double slot_deadline(const core::Schedule& schedule, int k) const;
   std::vector<std::string> expected_names() const;
+  /// With --ros2: instant k's positions p_i,k (and headings), agent by agent, stamped t_k.
+  void publish_formation(const output::InstantRecord& instant);
 
   runtime::ProcessOptions process_;
   OrchestratorOptions options_;
@@ -138,6 +147,8 @@ class OrchestratorNode {
   idl::Writer<idl::ControlMsg>* control_writer_ = nullptr;
   idl::Writer<idl::AgentRestoreMsg>* restore_writer_ = nullptr;
   idl::Writer<idl::ChannelRestoreMsg>* channel_restore_writer_ = nullptr;
+  std::unique_ptr<idl::Ros2Node> ros2_;  ///< --ros2, on node_: goes before it
+  idl::Ros2Writer<idl::ros2::PoseArrayMsg>* formation_writer_ = nullptr;
   /// The answers to rejoins by (name, nonce), and when each was last sent: sent again while the
   /// process still says "rejoining" a second later (an answer to a participant not yet fully
   /// discovered can be lost).

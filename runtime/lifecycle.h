@@ -54,8 +54,11 @@ class Lifecycle {
     return true;
   }
 
-  /// A shutdown or abort came, or a signal.
-  bool stopping() const { return shut_down() || stop_requested(); }
+  /// This process cannot go on (it logged why): serve() returns, exit_code() is kExitFailed.
+  void fail() { failed_ = true; }
+
+  /// A shutdown or abort came, or a signal, or the process failed.
+  bool stopping() const { return shut_down() || stop_requested() || failed_; }
   bool shut_down() const { return shutdown_.load(); }
 
   /// Hands every event of `inbox` to `handle` until stopping() or the orchestrator is lost.
@@ -91,10 +94,11 @@ class Lifecycle {
     }
   }
 
-  /// kExitRefused, kExitOrphaned, kExitAborted or kExitOk.
+  /// kExitRefused, kExitOrphaned, kExitFailed, kExitAborted or kExitOk.
   int exit_code() const {
     if (refused_) return kExitRefused;
     if (orphaned_) return kExitOrphaned;
+    if (failed_) return kExitFailed;
     return aborted_.load() ? kExitAborted : kExitOk;
   }
 
@@ -114,6 +118,7 @@ class Lifecycle {
   bool seen_ = false;
   bool refused_ = false;
   bool orphaned_ = false;
+  bool failed_ = false;
 };
 
 }  // namespace otaform::runtime

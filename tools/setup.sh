@@ -19,7 +19,9 @@ build_type="${OTAFORM_BUILD_TYPE:-Release}"
 # MCAP recordings; podman and the rest of its line: tools/image.sh and the container tests, ctest
 # -L containers, which write their own containers.conf (runc, ulimits) and pass it in
 # CONTAINERS_CONF, leaving /etc/containers alone; busybox-static is the image's shell; python3-yaml
-# and docker-compose, whose `config` needs no engine, check the compose and Kubernetes files).
+# and docker-compose, whose `config` needs no engine, check the compose and Kubernetes files;
+# cyclonedds-dev and cyclonedds-tools (idlc): Eclipse Cyclone DDS, the second DDS vendor the ROS 2
+# topics of --ros2 are tested against, tests/system/ros2_peer.c, docs/ros2.md).
 packages=(
   build-essential cmake pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
@@ -29,6 +31,7 @@ packages=(
   clang libclang-rt-14-dev llvm
   podman podman-compose runc netavark aardvark-dns slirp4netns uidmap busybox-static python3-yaml
   docker-compose
+  cyclonedds-dev cyclonedds-tools
 )
 
 missing=()

@@ -25,6 +25,7 @@ add_executable(otaform_core_tests
   timeline_channel_test.cc
   topology_test.cc
   unicycle_test.cc
+  velocity_command_test.cc
   wmac_test.cc
 )
 target_link_libraries(otaform_core_tests PRIVATE otaform::core GTest::gtest_main otaform_warnings)

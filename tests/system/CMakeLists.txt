@@ -147,3 +147,18 @@ otaform_process_test(runtime_mcap_test runtime_mcap 300 system ONE_PROCESS DEFIN
 # Domains 181..189.
 otaform_process_test(runtime_containers_test runtime_containers 400 "containers;system" ONE_PROCESS
   DEFINES OTAFORM_BUILD_DIR="${PROJECT_BINARY_DIR}" OTAFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# ROS 2-shaped topics against a second DDS vendor (runtime_ros2_test.cc, docs/ros2.md): ros2_peer
+# is a ROS 2 peer written in C against Eclipse Cyclone DDS, from otaform's own
+# idl/ros2/ros2_types.idl compiled by Cyclone's idlc. It logs the poses, references and the
+# formation of a `--ros2` run and every endpoint on the domain, and plays a kinematic robot for
+# an agent on `--ros2-odometry`; the test checks the run's files against what it received and
+# sent. Needs cyclonedds-dev and cyclonedds-tools (tools/setup.sh). Domains 217, 218; one
+# process: its cases run one after the other.
+enable_language(C)
+find_package(CycloneDDS REQUIRED)
+idlc_generate(TARGET ros2_peer_types FILES ${OTAFORM_ROS2_IDL} DEFAULT_EXTENSIBILITY final)
+add_executable(ros2_peer ros2_peer.c)
+target_link_libraries(ros2_peer PRIVATE ros2_peer_types CycloneDDS::ddsc m)
+otaform_process_test(runtime_ros2_test runtime_ros2 300 system ONE_PROCESS DEPENDS ros2_peer
+  DEFINES ROS2_PEER_PATH="$<TARGET_FILE:ros2_peer>")

@@ -122,9 +122,9 @@ class TempDir {
 /// A child process, stdout and stderr into one file; SIGKILLed if still running at destruction.
 class Child {
  public:
-  /// Starts args[0] with OTAFORM_DOMAIN / OTAFORM_TRANSPORT / OTAFORM_PEERS, ROS_DISCOVERY_SERVER
-  /// and FASTRTPS_DEFAULT_PROFILES_FILE removed from the environment (tests pass them explicitly)
-  /// and `extra_env` ("NAME=value") added.
+  /// Starts args[0] with OTAFORM_DOMAIN / OTAFORM_TRANSPORT / OTAFORM_PEERS, ROS_DISCOVERY_SERVER,
+  /// ROS_DOMAIN_ID and FASTRTPS_DEFAULT_PROFILES_FILE removed from the environment (tests pass
+  /// them explicitly) and `extra_env` ("NAME=value") added.
   Child(std::vector<std::string> args, const fs::path& log,
         const std::vector<std::string>& extra_env = {})
       : log_(log) {
@@ -133,6 +133,7 @@ class Child {
       const std::string entry(*e);
       if (entry.rfind("OTAFORM_DOMAIN=", 0) != 0 && entry.rfind("OTAFORM_TRANSPORT=", 0) != 0 &&
           entry.rfind("OTAFORM_PEERS=", 0) != 0 && entry.rfind("ROS_DISCOVERY_SERVER=", 0) != 0 &&
+          entry.rfind("ROS_DOMAIN_ID=", 0) != 0 &&
           entry.rfind("FASTRTPS_DEFAULT_PROFILES_FILE=", 0) != 0) {
         env_text.push_back(entry);
       }
