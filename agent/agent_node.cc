@@ -75,8 +75,9 @@ void AgentNode::join() {
   node_->create_reader<idl::ControlMsg>(
       [this](const idl::ControlMsg& m) { lifecycle_.on_control(m); });
   if (ros2_options_.on()) {
-    ros2_ = std::make_unique<Ros2Agent>(*node_, ros2_options_, id_, on_robot_,
-                                        [this](const idl::ros2::OdometryMsg& m) { inbox_.push(m); });
+    ros2_ =
+        std::make_unique<Ros2Agent>(*node_, ros2_options_, id_, on_robot_,
+                                    [this](const idl::ros2::OdometryMsg& m) { inbox_.push(m); });
   }
   node_->publish_status("starting");
 }
@@ -290,7 +291,10 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
   }
   if (run_ && *run_ == tick.run && (!ticked_ || *ticked_ < tick.round)) {
     ticked_ = tick.round;
-    try_complete();  // sync latest: the awaited instant's tick is in
+    // Sync latest: the awaited instant's tick is in, its odometry is due from now on.
+    if (awaiting_ && awaiting_->round <= tick.round)
+      awaiting_since_ = std::chrono::steady_clock::now();
+    try_complete();
   }
   // Deadline clock: the rounds before this tick whose aggregate has not come are over.
   if (tick.slot_deadline > 0.0 && run_ && *run_ == tick.run) {
@@ -314,9 +318,10 @@ bool AgentNode::accept(const Msg& msg, const char* what) {
   if (awaiting_) {
     // On a robot, before its broadcast of the round: no aggregate of it can be real.
     ++rejected_;
-    spdlog::warn("agent {}: rejected {} of round {}: it came before this agent's broadcast of "
-                 "round {} (awaiting its odometry)",
-                 id_, what, msg.round, awaiting_->round);
+    spdlog::warn(
+        "agent {}: rejected {} of round {}: it came before this agent's broadcast of "
+        "round {} (awaiting its odometry)",
+        id_, what, msg.round, awaiting_->round);
     return false;
   }
   const int n = static_cast<int>(scenario_.runs[run_.value_or(0)].agents.size());
@@ -444,19 +449,22 @@ void AgentNode::on_odometry(const idl::ros2::OdometryMsg& msg) {
 
 std::optional<std::chrono::steady_clock::time_point> AgentNode::check_odometry_wait() {
   if (!awaiting_) return std::nullopt;
-  const auto due = awaiting_since_ + std::chrono::milliseconds(static_cast<long>(
-                                         ros2_options_.odometry_timeout_s * 1000));
+  const bool latest = ros2_options_.sync() == runtime::OdometrySync::kLatest;
+  // Sync latest waits for the tick first, for as long as the clock takes (a paced clock's
+  // period on the wall clock; the orchestrator's round timeout watches it).
+  if (latest && !(ticked_ && *ticked_ >= awaiting_->round)) return std::nullopt;
+  const auto due =
+      awaiting_since_ +
+      std::chrono::milliseconds(static_cast<long>(ros2_options_.odometry_timeout_s * 1000));
   if (std::chrono::steady_clock::now() < due) return due;
   const idl::ros2::OdometryMsg* newest = ros2_->newest();
   const std::string seen =
       newest != nullptr ? "the latest kept is stamped " + idl::ros2::describe(newest->header.stamp)
                         : "none kept so far";
   const std::string what =
-      ros2_options_.sync() == runtime::OdometrySync::kStamp
-          ? "no odometry stamped " + idl::ros2::describe(idl::ros2::stamp_of(awaiting_->t)) +
-                " (t_" + std::to_string(awaiting_->round) + ")"
-          : "no odometry for instant " + std::to_string(awaiting_->round) +
-                (ticked_ && *ticked_ >= awaiting_->round ? "" : " (nor its tick)");
+      latest ? "no odometry for instant " + std::to_string(awaiting_->round) + " since its tick"
+             : "no odometry stamped " + idl::ros2::describe(idl::ros2::stamp_of(awaiting_->t)) +
+                   " (t_" + std::to_string(awaiting_->round) + ")";
   spdlog::error(
       "agent {}: {} on {} within {} s ({}; {} refused): is the robot running, and does it "
       "follow the protocol of docs/ros2.md? (--ros2-odometry-timeout)",

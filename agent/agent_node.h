@@ -79,7 +79,7 @@ class AgentNode {
     double flow_us = 0.0;
     bool held = false;
     std::optional<core::Vec2> held_over;  ///< report()'s held_over
-    bool report_first = false;  ///< the start of a run: report, then broadcast
+    bool report_first = false;            ///< the start of a run: report, then broadcast
   };
 
   /// Joins the domain as a new participant (the one before, if any, leaves first): its

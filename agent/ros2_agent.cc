@@ -36,8 +36,8 @@ Ros2Agent::Ros2Agent(idl::Participant& node, const runtime::Ros2Options& options
   pose_ = &ros_.create_writer<ros2::PoseStampedMsg>(ros2::agent_name(id, "pose"));
   reference_ = &ros_.create_writer<ros2::PoseStampedMsg>(ros2::agent_name(id, "reference"));
   if (!on_robot) return;
-  odometry_ = &ros_.create_reader<ros2::OdometryMsg>(ros2::agent_name(id, "odom"),
-                                                     std::move(on_odometry));
+  odometry_ =
+      &ros_.create_reader<ros2::OdometryMsg>(ros2::agent_name(id, "odom"), std::move(on_odometry));
   cmd_vel_ = &ros_.create_writer<ros2::TwistMsg>(ros2::agent_name(id, "cmd_vel"));
 }
 

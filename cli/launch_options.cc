@@ -103,7 +103,7 @@ core::Scenario prepare_launch(const CommonOptions& common, const std::string& lo
   if (launch.ros2.on()) {
     const bool given = launch.domain.has_value();
     launch.domain = launch.ros2.resolve(launch.domain, launch.security_dir.string());
-    const char* source = given                       ? "--domain or $OTAFORM_DOMAIN"
+    const char* source = given                        ? "--domain or $OTAFORM_DOMAIN"
                          : idl::ros_domain_from_env() ? "$ROS_DOMAIN_ID"
                                                       : "ROS 2's default";
     spdlog::info("ros2: topics under rt/{}/ on DDS domain {} ({}), the ROS 2 domain",
@@ -117,9 +117,8 @@ core::Scenario prepare_launch(const CommonOptions& common, const std::string& lo
     } catch (const std::invalid_argument& e) {
       throw CLI::ValidationError("--ros2-odometry = '" + odometry_ids + "': " + e.what());
     }
-    const std::string why =
-        runtime::odometry_error(s, launch.ros2_odometry, launch.ros2,
-                                launch.clock.mode() == runtime::ClockMode::kDeadline);
+    const std::string why = runtime::odometry_error(
+        s, launch.ros2_odometry, launch.ros2, launch.clock.mode() == runtime::ClockMode::kDeadline);
     if (!why.empty()) throw CLI::ValidationError(why);
   }
   launch.scenario = common.scenario;

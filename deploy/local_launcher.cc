@@ -498,8 +498,8 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
     children.push_back({name, -1, logs / (name + (opt.rejoin ? ".rejoin.log" : ".log"))});
     std::vector<std::string> args = {"--id", std::to_string(i)};
     if (opt.rejoin) args.push_back("--rejoin");
-    const bool on_robot = std::find(opt.ros2_odometry.begin(), opt.ros2_odometry.end(), i) !=
-                          opt.ros2_odometry.end();
+    const bool on_robot =
+        std::find(opt.ros2_odometry.begin(), opt.ros2_odometry.end(), i) != opt.ros2_odometry.end();
     const std::vector<std::string> ros2 = opt.ros2.args(on_robot);
     args.insert(args.end(), ros2.begin(), ros2.end());
     children.back().pid = spawn(argv_of("otaform-agent", args), children.back().log, tag);

@@ -156,7 +156,7 @@ struct Ros2Writer<Msg>::Impl {
   dds::DataWriter* writer = nullptr;
   std::string topic;
   Counters counters;
-  std::mutex mutex;                       // guards sample
+  std::mutex mutex;  // guards sample
   typename Ros2Wire<Msg>::Wire sample;
 };
 
@@ -264,7 +264,7 @@ struct Ros2Node::Impl {
   dds::DomainParticipant* participant = nullptr;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
-  std::mutex mutex;                          // guards the members below
+  std::mutex mutex;                           // guards the members below
   std::map<std::string, dds::Topic*> topics;  // by DDS topic name
   std::map<std::string, std::string> types;   // DDS type name by message
   // Type-erased endpoints, and how to read their counts, in the order they were made.
@@ -331,7 +331,9 @@ Ros2Writer<Msg>& Ros2Node::create_writer(const std::string& name) {
   dds::DataWriter* writer = d.publisher->create_datawriter(
       d.topic<Msg>(topic_name),
       ros2_writer_qos(d.owner.transport(), d.publisher->get_default_datawriter_qos()));
-  if (writer == nullptr) throw std::runtime_error("Fast DDS could not create a writer on " + topic_name);
+  if (writer == nullptr) {
+    throw std::runtime_error("Fast DDS could not create a writer on " + topic_name);
+  }
   auto impl = std::make_unique<typename Ros2Writer<Msg>::Impl>();
   impl->writer = writer;
   impl->topic = topic_name;
@@ -372,9 +374,9 @@ std::vector<Ros2Traffic> Ros2Node::traffic() const {
   return all;
 }
 
-#define OTAFORM_ROS2_INSTANTIATE(Msg)                                      \
-  template class Ros2Writer<Msg>;                                          \
-  template class Ros2Reader<Msg>;                                          \
+#define OTAFORM_ROS2_INSTANTIATE(Msg)                                         \
+  template class Ros2Writer<Msg>;                                             \
+  template class Ros2Reader<Msg>;                                             \
   template Ros2Writer<Msg>& Ros2Node::create_writer<Msg>(const std::string&); \
   template Ros2Reader<Msg>& Ros2Node::create_reader<Msg>(const std::string&,  \
                                                          Ros2Reader<Msg>::Callback);

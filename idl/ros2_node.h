@@ -88,7 +88,8 @@ class Ros2Node {
   /// A reader on rt/<ns>/<name>, calling `on_sample` on a Fast DDS thread for every sample (the
   /// rules of idl/reader.h: short, guarded; exceptions are caught and logged).
   template <class Msg>
-  Ros2Reader<Msg>& create_reader(const std::string& name, typename Ros2Reader<Msg>::Callback on_sample);
+  Ros2Reader<Msg>& create_reader(const std::string& name,
+                                 typename Ros2Reader<Msg>::Callback on_sample);
 
   const std::string& ns() const { return ns_; }
   /// The counts of every endpoint made so far, in the order they were made.

@@ -224,8 +224,8 @@ Rejection reject_reason(const ros2::OdometryMsg& msg, int agent) {
                            "the formation's frame");
       },
       [&] {
-        return wrong_frame("Odometry.child_frame_id", msg.child_frame_id,
-                           ros2::body_frame(agent), "this agent's body frame");
+        return wrong_frame("Odometry.child_frame_id", msg.child_frame_id, ros2::body_frame(agent),
+                           "this agent's body frame");
       },
       [&] {
         return out_of_range("Odometry.header.stamp.nanosec", msg.header.stamp.nanosec, 0,

@@ -18,24 +18,24 @@ OdometrySync Ros2Options::sync() const {
 CLI::Option* Ros2Options::add_to(CLI::App& app) {
   CLI::Option* ros2 =
       app.add_option_function<std::string>(
-          "--ros2",
-          [this](const std::string& text) { ns = idl::ros2::parse_namespace(text, "--ros2"); },
-          "Also speak ROS 2: every agent publishes its pose and reference on "
-          "rt/NAMESPACE/agent_<i>/{pose,reference} (geometry_msgs/PoseStamped, frame world, "
-          "stamped t_k) and the orchestrator the formation on rt/NAMESPACE/formation "
-          "(geometry_msgs/PoseArray); the DDS domain is the ROS 2 domain (default "
-          "$ROS_DOMAIN_ID, else 0; docs/ros2.md)")
-      ->type_name("NAMESPACE")
-      ->check(CLI::Validator(
-          [](std::string& v) -> std::string {
-            try {
-              idl::ros2::parse_namespace(v, "--ros2");
-              return "";
-            } catch (const std::invalid_argument& e) {
-              return e.what();
-            }
-          },
-          "NAMESPACE"));
+             "--ros2",
+             [this](const std::string& text) { ns = idl::ros2::parse_namespace(text, "--ros2"); },
+             "Also speak ROS 2: every agent publishes its pose and reference on "
+             "rt/NAMESPACE/agent_<i>/{pose,reference} (geometry_msgs/PoseStamped, frame world, "
+             "stamped t_k) and the orchestrator the formation on rt/NAMESPACE/formation "
+             "(geometry_msgs/PoseArray); the DDS domain is the ROS 2 domain (default "
+             "$ROS_DOMAIN_ID, else 0; docs/ros2.md)")
+          ->type_name("NAMESPACE")
+          ->check(CLI::Validator(
+              [](std::string& v) -> std::string {
+                try {
+                  idl::ros2::parse_namespace(v, "--ros2");
+                  return "";
+                } catch (const std::invalid_argument& e) {
+                  return e.what();
+                }
+              },
+              "NAMESPACE"));
   app.add_flag("--ros2-wait-subscribers", wait_subscribers,
                "Start the run only once every ROS 2 topic otaform publishes has a subscriber "
                "(within --discovery-timeout): for a ROS 2 recorder or viewer started before the "
@@ -125,8 +125,8 @@ std::string odometry_error(const core::Scenario& scenario, const std::vector<int
   for (const core::RunSpec& run : scenario.runs) {
     for (const int id : ids) {
       if (id < 0 || static_cast<std::size_t>(id) >= run.agents.size()) {
-        return fmt::format("--ros2-odometry: agent {} is not in run '{}' ({} agents)", id,
-                           run.slug, run.agents.size());
+        return fmt::format("--ros2-odometry: agent {} is not in run '{}' ({} agents)", id, run.slug,
+                           run.agents.size());
       }
       const auto system =
           core::make_tracking_system(run.agents[static_cast<std::size_t>(id)].dynamics);

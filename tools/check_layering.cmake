@@ -11,7 +11,7 @@
 #                           and the wire-sample fuzz target in fuzz/).
 #                           runtime/, deploy/, cli/, config/, output/, sim/, analysis/ and any
 #                           new folder reach DDS only through idl/'s own API.
-#   generated-stays-in-idl  fastddsgen's headers (named after idl/*.idl) only in idl/ and fuzz/
+#   generated-stays-in-idl  fastddsgen's headers (named after idl/**/*.idl) only in idl/ and fuzz/
 #                           (whose wire target feeds malformed samples of the generated types to
 #                           idl/convert.h): not in the processes, the tests or the benchmarks.
 # Includes are followed through the tree's own headers: including an idl/ header that includes
@@ -52,7 +52,7 @@ endif()
 
 # fastddsgen names its headers after the IDL file (2.x: X.h, XPubSubTypes.h, XTypeObject.h;
 # 3.x: .hpp, XCdrAux.hpp, XTypeObjectSupport.hpp).
-file(GLOB idl_files RELATIVE "${ROOT}/idl" "${ROOT}/idl/*.idl")
+file(GLOB_RECURSE idl_files RELATIVE "${ROOT}/idl" "${ROOT}/idl/*.idl")  # idl/ros2/ too
 set(generated_names)
 foreach(idl IN LISTS idl_files)
   get_filename_component(base "${idl}" NAME_WE)

@@ -71,9 +71,9 @@ TEST(VelocityCommand, OnlyPlatformsWhoseStateIsTheirPoseAreVelocityCommanded) {
   EXPECT_TRUE(velocity_commanded(CarLike(CarLikeParams{})));
   const DoubleIntegrator accelerated(DoubleIntegratorParams{});
   EXPECT_FALSE(velocity_commanded(accelerated));
-  EXPECT_FALSE(velocity_command(accelerated, accelerated.initial_state(Vec2(1.0, 1.0), 0.0),
-                                Vec2::Zero())
-                   .has_value());
+  EXPECT_FALSE(
+      velocity_command(accelerated, accelerated.initial_state(Vec2(1.0, 1.0), 0.0), Vec2::Zero())
+          .has_value());
 }
 
 TEST(VelocityCommand, AStateOfAnotherSizeHasNoCommand) {

@@ -1,9 +1,9 @@
 # Unit tests of otaform::idl that need no DDS domain: the receive-side checks (validate.h),
 # deployment ids and identities (deployment.h), the participant options and the domain from the
-# environment (no participant is created). The round trips through real DDS are
+# environment (no participant is created), the ROS 2 messages and their checks (ros2_messages.h). The round trips through real DDS are
 # tests/system/dds_convert_test.
 add_executable(otaform_idl_tests deployment_test.cc participant_checks_test.cc
                                  participant_options_test.cc validate_test.cc
-                                 discovery_options_test.cc)
+                                 discovery_options_test.cc ros2_messages_test.cc)
 target_link_libraries(otaform_idl_tests PRIVATE otaform::idl GTest::gtest_main otaform_warnings)
 gtest_discover_tests(otaform_idl_tests)

@@ -63,7 +63,7 @@ std::map<int, std::vector<AgentRow>> read_agents(const fs::path& csv) {
   for (std::size_t r = 1; r < cells.size(); ++r) {
     const auto& c = cells[r];
     AgentRow row{std::stoi(c[0]), number(c[1]), number(c[3]), number(c[4]),
-                 number(c[5]), number(c[6]), number(c[7])};
+                 number(c[5]),    number(c[6]), number(c[7])};
     rows[std::stoi(c[2])].push_back(row);
   }
   return rows;
@@ -271,9 +271,9 @@ class Peer {
  private:
   std::vector<std::string> arguments(int domain, std::vector<std::string> robot,
                                      const fs::path& log) {
-    std::vector<std::string> args = {kPeer,    "--domain",      std::to_string(domain),
-                                     "--ns",   kNamespace,      "--agents",
-                                     std::to_string(kAgents), "--log", log.string()};
+    std::vector<std::string> args = {kPeer,       "--domain", std::to_string(domain),  "--ns",
+                                     kNamespace,  "--agents", std::to_string(kAgents), "--log",
+                                     log.string()};
     args.insert(args.end(), robot.begin(), robot.end());
     return args;
   }
@@ -292,8 +292,8 @@ int otaform(std::vector<std::string> args, const fs::path& log,
 TEST(RuntimeRos2, ACycloneSubscriberGetsEveryPoseReferenceAndFormationAsAgentsCsvHasThem) {
   TempDir dir("ros2_poses");
   const fs::path sim = dir.path() / "sim", run = dir.path() / "run";
-  ASSERT_EQ(otaform({"sim", kScenario, "--out", sim.string(), "--no-plots"}, dir.path() / "sim.log"),
-            0)
+  ASSERT_EQ(
+      otaform({"sim", kScenario, "--out", sim.string(), "--no-plots"}, dir.path() / "sim.log"), 0)
       << read_text(dir.path() / "sim.log");
   Peer peer(dir.path(), 217);
   // The domain from ROS_DOMAIN_ID: under --ros2 the otaform domain is the ROS 2 domain. The run
@@ -304,9 +304,10 @@ TEST(RuntimeRos2, ACycloneSubscriberGetsEveryPoseReferenceAndFormationAsAgentsCs
             0)
       << read_text(dir.path() / "run.log");
   const PeerLog log = peer.finish();
-  EXPECT_NE(read_text(dir.path() / "run.log")
-                .find("ros2: topics under rt/" + kNamespace + "/ on DDS domain 217 ($ROS_DOMAIN_ID)"),
-            std::string::npos)
+  EXPECT_NE(
+      read_text(dir.path() / "run.log")
+          .find("ros2: topics under rt/" + kNamespace + "/ on DDS domain 217 ($ROS_DOMAIN_ID)"),
+      std::string::npos)
       << read_text(dir.path() / "run.log");
   EXPECT_NE(read_text(run / "deployment.json").find("\"domain\": 217"), std::string::npos);
 
@@ -321,8 +322,9 @@ TEST(RuntimeRos2, AnAgentOnACycloneRobotTakesItsOdometryAndSendsItItsLawsCommand
   const fs::path run = dir.path() / "run";
   // Agent 1 (a single integrator, p_1(0) = (3, 1) in the scenario) is on a robot that stands at
   // (4, -2), and that publishes invalid odometry around every valid one.
-  Peer peer(dir.path(), 218,
-            {"--robot", "1", "--period", "0.1", "--x", "4", "--y", "-2", "--yaw", "0", "--hostile"});
+  Peer peer(
+      dir.path(), 218,
+      {"--robot", "1", "--period", "0.1", "--x", "4", "--y", "-2", "--yaw", "0", "--hostile"});
   ASSERT_EQ(otaform({"run", kScenario, "--out", run.string(), "--no-plots", "--domain", "218",
                      "--transport", "udp_loopback", "--ros2", kNamespace, "--ros2-odometry", "1",
                      "--ros2-wait-subscribers"},
@@ -382,8 +384,7 @@ TEST(RuntimeRos2, AnAgentOnACycloneRobotTakesItsOdometryAndSendsItItsLawsCommand
         "with another pose (kept the first)"}) {
     EXPECT_NE(agent_log.find(reason), std::string::npos) << reason << "\n" << agent_log;
   }
-  EXPECT_NE(agent_log.find("Odometry.pose.pose.position.x = nan"), std::string::npos)
-      << agent_log;
+  EXPECT_NE(agent_log.find("Odometry.pose.pose.position.x = nan"), std::string::npos) << agent_log;
   // Its ROS 2 endpoints: the poses as ever, and the robot's odometry and commands.
   std::set<std::string> want = pose_endpoints();
   want.insert("reader rt/" + kNamespace + "/agent_1/odom nav_msgs::msg::dds_::Odometry_");
@@ -392,11 +393,72 @@ TEST(RuntimeRos2, AnAgentOnACycloneRobotTakesItsOdometryAndSendsItItsLawsCommand
   expect_messages_equal_agents_csv(log, agents);
 }
 
+TEST(RuntimeRos2, APacedAgentOnARobotOnItsOwnClockTakesItsLatestOdometryAtEveryTick) {
+  TempDir dir("ros2_free_robot");
+  const fs::path run = dir.path() / "run";
+  // The robot streams odometry every 20 ms of wall time, stamped with its own clock; the run is
+  // paced at real time (ticks 100 ms apart), and agent 1 takes the latest odometry at each tick.
+  Peer peer(dir.path(), 218,
+            {"--robot", "1", "--period", "0.1", "--x", "4", "--y", "-2", "--free-run"});
+  ASSERT_EQ(otaform({"run",
+                     kScenario,
+                     "--out",
+                     run.string(),
+                     "--no-plots",
+                     "--domain",
+                     "218",
+                     "--transport",
+                     "udp_loopback",
+                     "--clock",
+                     "paced",
+                     "--real-time-factor",
+                     "1",
+                     "--ros2",
+                     kNamespace,
+                     "--ros2-odometry",
+                     "1",
+                     "--ros2-odometry-sync",
+                     "latest",
+                     "--ros2-wait-subscribers"},
+                    dir.path() / "run.log"),
+            0)
+      << read_text(dir.path() / "run.log");
+  const PeerLog log = peer.finish();
+  const std::vector<AgentRow> rows = read_agents(run / "run" / "agents.csv").at(1);
+  ASSERT_EQ(rows.size(), 21u);
+  // Every instant's position is one the robot sent, in the order it sent them.
+  ASSERT_GT(log.odometry.size(), 50u) << "2 s of odometry every 20 ms";
+  std::size_t j = 0;
+  std::vector<std::size_t> used;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    while (j < log.odometry.size() &&
+           !(log.odometry[j].x == rows[k].x && log.odometry[j].y == rows[k].y)) {
+      ++j;
+    }
+    ASSERT_LT(j, log.odometry.size())
+        << "instant " << k << ": (" << rows[k].x << ", " << rows[k].y
+        << ") is no odometry the robot sent after the previous instant's";
+    used.push_back(j);
+  }
+  EXPECT_EQ(rows[0].x, 4.0);
+  EXPECT_EQ(rows[0].y, -2.0);
+  EXPECT_GT(used.back(), used.front() + 40) << "the instants span the run's 2 s of odometry";
+  EXPECT_NE(rows.back().x, rows.front().x) << "the robot moved";
+  // The commands: the law at each sampled position, then the stop.
+  ASSERT_EQ(log.commands.size(), rows.size());
+  for (std::size_t k = 0; k + 1 < rows.size(); ++k) {
+    EXPECT_EQ(log.commands[k].lx, -kGain * (rows[k].x - rows[k].ref_x)) << "period " << k;
+    EXPECT_EQ(log.commands[k].ly, -kGain * (rows[k].y - rows[k].ref_y)) << "period " << k;
+  }
+  EXPECT_EQ(log.commands.back().lx, 0.0);
+  EXPECT_EQ(log.commands.back().ly, 0.0);
+}
+
 TEST(RuntimeRos2, WithoutTheOptionNoRos2TopicIsOnTheDomainAndTheRunEqualsTheSimulator) {
   TempDir dir("ros2_off");
   const fs::path sim = dir.path() / "sim", run = dir.path() / "run";
-  ASSERT_EQ(otaform({"sim", kScenario, "--out", sim.string(), "--no-plots"}, dir.path() / "sim.log"),
-            0);
+  ASSERT_EQ(
+      otaform({"sim", kScenario, "--out", sim.string(), "--no-plots"}, dir.path() / "sim.log"), 0);
   Peer peer(dir.path(), 217);
   // ROS_DOMAIN_ID is not read without --ros2: no refusal, the domain is --domain's.
   ASSERT_EQ(otaform({"run", kScenario, "--out", run.string(), "--no-plots", "--domain", "217",
@@ -422,10 +484,10 @@ TEST(RuntimeRos2, WithoutTheOptionNoRos2TopicIsOnTheDomainAndTheRunEqualsTheSimu
 TEST(RuntimeRos2, AnAgentWhoseRobotIsNotThereKeepsTheDeploymentFromStartingAndSaysWhy) {
   TempDir dir("ros2_no_robot");
   const fs::path run = dir.path() / "run";
-  const int code = otaform({"run", kScenario, "--out", run.string(), "--no-plots", "--domain", "218",
-                            "--transport", "udp_loopback", "--ros2", kNamespace,
-                            "--ros2-odometry", "1", "--discovery-timeout", "3"},
-                           dir.path() / "run.log");
+  const int code = otaform(
+      {"run", kScenario, "--out", run.string(), "--no-plots", "--domain", "218", "--transport",
+       "udp_loopback", "--ros2", kNamespace, "--ros2-odometry", "1", "--discovery-timeout", "3"},
+      dir.path() / "run.log");
   EXPECT_EQ(code, 3) << read_text(dir.path() / "run.log");
   EXPECT_NE(read_text(dir.path() / "run.log").find("not ready within 3 s: agent-1"),
             std::string::npos)
@@ -446,8 +508,8 @@ TEST(RuntimeRos2, ARobotThatStopsSendingOdometryFailsTheRunNamingTheTopicAndTheS
   const fs::path run = dir.path() / "run";
   Peer peer(dir.path(), 218,
             {"--robot", "1", "--period", "0.1", "--x", "4", "--y", "-2", "--freeze-after", "3"});
-  const int code = otaform({"run", kScenario, "--out", run.string(), "--no-plots", "--domain", "218",
-                            "--transport", "udp_loopback", "--ros2", kNamespace,
+  const int code = otaform({"run", kScenario, "--out", run.string(), "--no-plots", "--domain",
+                            "218", "--transport", "udp_loopback", "--ros2", kNamespace,
                             "--ros2-odometry", "1", "--ros2-odometry-timeout", "1"},
                            dir.path() / "run.log");
   const PeerLog log = peer.finish();
@@ -500,8 +562,8 @@ TEST(RuntimeRos2, OptionsThatCannotWorkAreRefusedBeforeAnythingStarts) {
   }
   // A double integrator is driven by accelerations, and a scenario of two runs restarts t.
   const auto refused = [&](const std::vector<std::string>& extra, const std::string& message) {
-    std::vector<std::string> args = {"run", kShort, "--out", out.string(), "--no-plots", "--ros2",
-                                     "ns"};
+    std::vector<std::string> args = {"run",        kShort,   "--out", out.string(),
+                                     "--no-plots", "--ros2", "ns"};
     args.insert(args.end(), extra.begin(), extra.end());
     const fs::path log = dir.path() / "refused.log";
     EXPECT_EQ(otaform(args, log, {}, milliseconds(30000)), 64) << message;
