@@ -3,6 +3,8 @@
 
 #include <chrono>
 #include <cstdint>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
 #include <thread>
 
 namespace otaform::idl::detail {
@@ -20,5 +22,18 @@ bool poll_until(Predicate done, std::chrono::milliseconds timeout) {
 
 /// Rate limit for logging repeated events from DDS callbacks: the first 10, then every 1000th.
 inline bool worth_logging(std::uint64_t total) { return total <= 10 || total % 1000 == 0; }
+
+/// Readers matched by `writer` now.
+inline int matched_readers(const eprosima::fastdds::dds::DataWriter& writer) {
+  eprosima::fastdds::dds::PublicationMatchedStatus status;
+  writer.get_publication_matched_status(status);
+  return status.current_count;
+}
+/// Writers matched by `reader` now.
+inline int matched_writers(const eprosima::fastdds::dds::DataReader& reader) {
+  eprosima::fastdds::dds::SubscriptionMatchedStatus status;
+  reader.get_subscription_matched_status(status);
+  return status.current_count;
+}
 
 }  // namespace otaform::idl::detail

@@ -119,9 +119,7 @@ void Reader<Msg>::attach(dds::DataReader* reader) {
 
 template <class Msg>
 int Reader<Msg>::matched_writers() const {
-  dds::SubscriptionMatchedStatus status;
-  impl_->attached->get_subscription_matched_status(status);
-  return status.current_count;
+  return detail::matched_writers(*impl_->attached);
 }
 
 template <class Msg>

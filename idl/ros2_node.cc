@@ -182,9 +182,7 @@ bool Ros2Writer<Msg>::write(const Msg& msg) {
 
 template <class Msg>
 int Ros2Writer<Msg>::matched_readers() const {
-  dds::PublicationMatchedStatus status;
-  impl_->writer->get_publication_matched_status(status);
-  return status.current_count;
+  return detail::matched_readers(*impl_->writer);
 }
 
 template <class Msg>
@@ -243,9 +241,7 @@ Ros2Reader<Msg>::~Ros2Reader() = default;
 
 template <class Msg>
 int Ros2Reader<Msg>::matched_writers() const {
-  dds::SubscriptionMatchedStatus status;
-  impl_->reader->get_subscription_matched_status(status);
-  return status.current_count;
+  return detail::matched_writers(*impl_->reader);
 }
 
 template <class Msg>

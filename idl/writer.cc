@@ -51,9 +51,7 @@ bool Writer<Msg>::write(const Msg& msg) {
 
 template <class Msg>
 int Writer<Msg>::matched_readers() const {
-  dds::PublicationMatchedStatus status;
-  impl_->writer->get_publication_matched_status(status);
-  return status.current_count;
+  return detail::matched_readers(*impl_->writer);
 }
 
 template <class Msg>
