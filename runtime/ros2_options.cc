@@ -35,7 +35,7 @@ CLI::Option* Ros2Options::add_to(CLI::App& app) {
                   return e.what();
                 }
               },
-              "NAMESPACE"));
+              ""));
   app.add_flag("--ros2-wait-subscribers", wait_subscribers,
                "Start the run only once every ROS 2 topic otaform publishes has a subscriber "
                "(within --discovery-timeout): for a ROS 2 recorder or viewer started before the "
