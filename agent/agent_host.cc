@@ -16,8 +16,8 @@
 namespace otaform::agent {
 
 AgentHost::AgentHost(const runtime::ProcessOptions& options, std::vector<int> ids, bool rejoin,
-                     const std::string& option)
-    : ids_(std::move(ids)), scenario_(options.load()) {
+                     const std::string& option, const runtime::Ros2Options& ros2, bool on_robot)
+    : ids_(std::move(ids)), scenario_(options.load()), ros2_options_(ros2) {
   if (ids_.empty()) throw std::invalid_argument(option + " names no agent, expected at least one");
   for (std::size_t r = 0; r < scenario_.runs.size(); ++r) {
     const auto n = scenario_.runs[r].agents.size();
@@ -36,8 +36,15 @@ AgentHost::AgentHost(const runtime::ProcessOptions& options, std::vector<int> id
   if (ids_.size() > 1) participant_options_.agents = ids_;
   // In place of a killed process: not its participant id, whose ports the others still hold.
   participant_options_.fresh_participant_id = rejoin;
-  for (const int id : ids_) agents_.push_back(std::make_unique<AgentNode>(scenario_, id, rejoin));
+  for (const int id : ids_) {
+    agents_.push_back(std::make_unique<AgentNode>(scenario_, id, rejoin, ros2, on_robot));
+  }
   join();
+}
+
+AgentHost::~AgentHost() {
+  for (const auto& a : agents_) a->detach_ros2();
+  node_.reset();
 }
 
 std::string AgentHost::who() const {
@@ -55,11 +62,22 @@ void AgentHost::attach_agents() {
   // The last agent takes the final tick last: its run-done Status counts the whole process's
   // traffic (the others' count none, so the orchestrator's sum over names counts it once).
   for (const auto& a : agents_) {
-    a->attach(*node_, *broadcast_writer_, *report_writer_, a == agents_.back());
+    a->attach(*node_, *broadcast_writer_, *report_writer_, a == agents_.back(), lifecycle_,
+              [this](AgentNode::Event e) { inbox_.push(std::move(e)); });
   }
 }
 
+std::string AgentHost::ros2_missing() const {
+  std::string missing;
+  for (const auto& a : agents_) {
+    const std::string m = a->ros2_missing();
+    if (!m.empty()) missing += (missing.empty() ? "" : "; ") + m;
+  }
+  return missing;
+}
+
 void AgentHost::join() {
+  for (const auto& a : agents_) a->detach_ros2();  // its endpoints live on the participant
   node_.reset();  // the participant of an attempt that did not match leaves first
   node_ = std::make_unique<idl::Participant>(participant_options_);
   broadcast_writer_ = &node_->create_writer<idl::BroadcastMsg>();
@@ -97,7 +115,8 @@ void AgentHost::dispatch(const AgentNode::Event& event) {
       core::Overloaded{[](const idl::TickMsg&) { return -1; },
                        [](const idl::AggregateMsg& m) { return static_cast<int>(m.receiver); },
                        [](const idl::LinkMsg& m) { return static_cast<int>(m.receiver); },
-                       [](const idl::AgentRestoreMsg& m) { return static_cast<int>(m.agent); }},
+                       [](const idl::AgentRestoreMsg& m) { return static_cast<int>(m.agent); },
+                       [](const AgentNode::Odometry& m) { return m.agent; }},
       event);
   if (AgentNode* a = agent(id)) {
     a->handle(event);
@@ -146,10 +165,23 @@ int AgentHost::run() {
   // back, before it takes part if it can tell by then (the participants already on the domain
   // are usually discovered by the time the writers match), else as soon as it can
   // (Lifecycle::serve).
+  // With ROS 2 on a robot, also once the robot is there: a command or odometry sent before its
+  // endpoints match would be lost (ROS 2 topics are volatile) and the run would wait for it.
+  // With --ros2-wait-subscribers, also once the poses and references have a subscriber.
   runtime::SecuredJoin attempts(node_->secure(), who());
+  // Said after a second, then every 5 s.
+  auto robot_told = std::chrono::steady_clock::now() - std::chrono::seconds(4);
   while (!broadcast_writer_->wait_for_readers(1, std::chrono::milliseconds(200)) ||
-         !report_writer_->wait_for_readers(1, std::chrono::milliseconds(0))) {
+         !report_writer_->wait_for_readers(1, std::chrono::milliseconds(0)) ||
+         !ros2_missing().empty()) {
     if (lifecycle_.stopping()) return lifecycle_.exit_code();
+    if (ros2_options_.on() &&
+        std::chrono::steady_clock::now() - robot_told > std::chrono::seconds(5)) {
+      if (const std::string missing = ros2_missing(); !missing.empty()) {
+        spdlog::info("{}: waiting for ROS 2 peers: {}", who(), missing);
+      }
+      robot_told = std::chrono::steady_clock::now();
+    }
     if (lifecycle_.name_taken()) return runtime::kExitRefused;
     if (attempts.due(broadcast_writer_->matched_readers() == 0 ? "the channel service"
                                                                : "the orchestrator")) {
@@ -162,8 +194,22 @@ int AgentHost::run() {
   } else {
     for (const auto& a : agents_) a->publish_status("ready");
     spdlog::info("{} ready on domain {} ({} runs)", who(), node_->domain(), scenario_.runs.size());
+    if (ros2_options_.on()) {
+      spdlog::info("{}: ROS 2 topics under rt/{}/agent_<id>/ on domain {} (the ROS 2 domain)",
+                   who(), ros2_options_.ns, node_->domain());
+    }
   }
-  lifecycle_.serve(inbox_, [this](const AgentNode::Event& e) { dispatch(e); });
+  lifecycle_.serve(
+      inbox_, [this](const AgentNode::Event& e) { dispatch(e); },
+      [this]() -> std::optional<std::chrono::steady_clock::time_point> {
+        std::optional<std::chrono::steady_clock::time_point> next;
+        for (const auto& a : agents_) {
+          const auto due = a->check_odometry_wait();
+          if (due && (!next || *due < *next)) next = due;
+        }
+        return next;
+      });
+  for (const auto& a : agents_) a->stop_ros2();
   // A stray says no more under the names it does not hold.
   if (lifecycle_.exit_code() == runtime::kExitRefused) return runtime::kExitRefused;
   for (const auto& a : agents_) a->publish_status("done", a->traffic().dump());

@@ -32,8 +32,14 @@ class AgentHost {
   /// ids: the agents this process hosts, ascending and unique (idl::parse_agent_ids). Throws
   /// std::invalid_argument naming `option` (--id, --ids) for an id the scenario does not have,
   /// and for several agents under DDS Security (each agent authenticates as its own identity).
+  /// ros2, on_robot: as AgentNode's, for every hosted agent.
   AgentHost(const runtime::ProcessOptions& options, std::vector<int> ids, bool rejoin,
-            const std::string& option);
+            const std::string& option, const runtime::Ros2Options& ros2 = {},
+            bool on_robot = false);
+  /// The agents' ROS 2 endpoints go before the participant they are on.
+  ~AgentHost();
+  AgentHost(const AgentHost&) = delete;
+  AgentHost& operator=(const AgentHost&) = delete;
   /// Serves until a shutdown or abort Control (or a signal); returns the process exit code:
   /// runtime::kExitAborted after "abort", else kExitOk.
   int run();
@@ -51,11 +57,14 @@ class AgentHost {
   std::optional<int> rejoin();
   /// Gives every agent the participant's writers; the last one carries the traffic.
   void attach_agents();
+  /// What the hosted agents still wait for on ROS 2 (empty: nothing), for the log.
+  std::string ros2_missing() const;
   /// "agent 3" or "agents 0-4" (log lines).
   std::string who() const;
 
   std::vector<int> ids_;
   core::Scenario scenario_;
+  runtime::Ros2Options ros2_options_;
   runtime::Inbox<AgentNode::Event> inbox_;
   std::vector<std::unique_ptr<AgentNode>> agents_;  ///< ascending ids
   std::uint64_t misdelivered_ = 0;                  ///< samples for no hosted agent

@@ -4,6 +4,7 @@
 
 #include <chrono>
 
+#include "agent/ros2_agent.h"
 #include "core/integrator.h"
 #include "core/overloaded.h"
 #include "idl/agent_ids.h"
@@ -18,21 +19,60 @@ namespace {
 /// samples (8 rounds of aggregates, or of link messages) fits.
 constexpr std::size_t kKeptBeforeRestore = 4096;
 
+/// Rate limit for logging refused odometry (a robot, or someone, streaming bad samples): the
+/// first 10, then every 1000th.
+bool worth_logging(std::uint64_t count) { return count <= 10 || count % 1000 == 0; }
+
 }  // namespace
 
-AgentNode::AgentNode(const core::Scenario& scenario, int id, bool rejoin)
-    : id_(id), name_(idl::agent_name(id)), scenario_(scenario) {
+AgentNode::AgentNode(const core::Scenario& scenario, int id, bool rejoin,
+                     const runtime::Ros2Options& ros2, bool on_robot)
+    : id_(id),
+      name_(idl::agent_name(id)),
+      scenario_(scenario),
+      ros2_options_(ros2),
+      on_robot_(on_robot) {
+  if (on_robot) {
+    // The launchers check this before anything starts; a hand-started agent checks it here.
+    const std::string why = runtime::odometry_error(scenario_, {id}, ros2, false);
+    if (!why.empty()) throw std::invalid_argument(why);
+    if (rejoin) {
+      throw std::invalid_argument(
+          "--rejoin with --ros2-odometry, expected one of them: an agent on a robot takes its "
+          "state from the robot, not from its last report");
+    }
+  }
   // The lost process may still be on the domain (its participant lease has not run out): the
   // orchestrator, not the name, decides whether this one takes the agent's place.
   if (rejoin) rejoin_nonce_ = runtime::rejoin_nonce();
 }
 
+AgentNode::~AgentNode() = default;
+
 void AgentNode::attach(idl::Participant& node, idl::Writer<idl::BroadcastMsg>& broadcast_writer,
-                       idl::Writer<idl::AgentReportMsg>& report_writer, bool carries_traffic) {
+                       idl::Writer<idl::AgentReportMsg>& report_writer, bool carries_traffic,
+                       runtime::Lifecycle& lifecycle, const std::function<void(Event)>& push) {
   node_ = &node;
   broadcast_writer_ = &broadcast_writer;
   report_writer_ = &report_writer;
   carries_traffic_ = carries_traffic;
+  lifecycle_ = &lifecycle;
+  if (ros2_options_.on() && !ros2_) {
+    const int id = id_;
+    ros2_ = std::make_unique<Ros2Agent>(
+        node, ros2_options_, id_, on_robot_,
+        [push, id](const idl::ros2::OdometryMsg& m) { push(Odometry{id, m}); });
+  }
+}
+
+void AgentNode::detach_ros2() { ros2_.reset(); }
+
+std::string AgentNode::ros2_missing() const { return ros2_ ? ros2_->missing() : std::string(); }
+
+void AgentNode::stop_ros2() {
+  if (!ros2_) return;
+  ros2_->stop();  // whatever ended the run, the robot does not drive on
+  spdlog::info("agent {}: ROS 2 traffic: {}", id_, ros2_->traffic());
 }
 
 void AgentNode::handle(const Event& event) {
@@ -50,6 +90,7 @@ void AgentNode::handle(const Event& event) {
                  [this](const idl::AggregateMsg& m) { on_aggregate(m); },
                  [this](const idl::LinkMsg& m) { on_link(m); },
                  [this](const idl::AgentRestoreMsg& m) { on_restore(m); },
+                 [this](const Odometry& m) { on_odometry(m.msg); },
              },
              event);
 }
@@ -145,6 +186,14 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
     spdlog::warn("agent {}: rejected tick: {}", id_, *why);
     return;
   }
+  if (on_robot_ && tick.slot_deadline > 0.0) {
+    spdlog::error(
+        "agent {}: a deadline clock's tick (slot deadline {} s), but this agent is on a robot "
+        "(--ros2-odometry), which needs a lockstep or paced clock: stopping",
+        id_, tick.slot_deadline);
+    lifecycle_->fail();
+    return;
+  }
   if (tick.run >= scenario_.runs.size()) {
     ++rejected_;
     spdlog::warn("agent {}: tick of run {}, the scenario has {}", id_, tick.run,
@@ -160,8 +209,7 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
     next_round_ = tick.round;
     links_.clear();
     if (!tick.final) {
-      report(tick.round, tick.t, 0, 0.0);
-      broadcast(tick.round);
+      complete({tick.round, tick.t, 0, 0.0, false, std::nullopt, true});
       return;
     }
   }
@@ -172,10 +220,17 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
     begin_run(tick.run);
     next_round_ = 0;
     links_.clear();
+    ticked_ = 0;
     spdlog::debug("agent {}: run {} ({}) starts", id_, tick.run, spec.slug);
     apply_timeline_restore(0);
-    report(0, tick.t, 0, 0.0);
-    broadcast(0);
+    finish({0, tick.t, 0, 0.0, false, std::nullopt, true});
+  }
+  if (run_ && *run_ == tick.run && (!ticked_ || *ticked_ < tick.round)) {
+    ticked_ = tick.round;
+    // Sync latest: the awaited instant's tick is in, its odometry is due from now on.
+    if (awaiting_ && awaiting_->round <= tick.round)
+      awaiting_since_ = std::chrono::steady_clock::now();
+    try_complete();
   }
   // Deadline clock: the rounds before this tick whose aggregate has not come are over.
   if (tick.slot_deadline > 0.0 && run_ && *run_ == tick.run) {
@@ -195,6 +250,15 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
 template <class Msg>
 bool AgentNode::accept(const Msg& msg, const char* what) {
   if (resume_after_) return false;  // rejoining at the next tick: not in a round yet
+  if (awaiting_) {
+    // On a robot, before its broadcast of the round: no aggregate of it can be real.
+    ++rejected_;
+    spdlog::warn(
+        "agent {}: rejected {} of round {}: it came before this agent's broadcast of "
+        "round {} (awaiting its odometry)",
+        id_, what, msg.round, awaiting_->round);
+    return false;
+  }
   const int n = static_cast<int>(scenario_.runs[run_.value_or(0)].agents.size());
   if (run_ && msg.run == *run_ && msg.round < next_round_ &&
       !idl::reject_reason(msg, {n, {}, id_})) {
@@ -244,8 +308,14 @@ void AgentNode::on_link(const idl::LinkMsg& msg) {
 
 void AgentNode::step(std::uint32_t round, double t, double t_next, const core::Aggregate* a) {
   if (a != nullptr) agent_->receive(*a);
+  if (ros2_) ros2_->publish_reference(t, agent_->reference());
   const auto start = std::chrono::steady_clock::now();
-  agent_->flow(t, t_next);
+  if (on_robot_) {
+    // The law at the sampled state, held over (t, t_next]: the robot moves, not the model.
+    ros2_->command(*core::velocity_command(agent_->system(), agent_->state(), agent_->reference()));
+  } else {
+    agent_->flow(t, t_next);
+  }
   const double flow_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   next_round_ = round + 1;
@@ -253,10 +323,90 @@ void AgentNode::step(std::uint32_t round, double t, double t_next, const core::A
   // from: a timeline restore of that round sets it first.
   const core::Vec2 held_over = agent_->reference();
   apply_timeline_restore(round + 1);
-  // The broadcast first: it is on the round's critical path, the report is not.
-  broadcast(round + 1);
-  report(round + 1, t_next, core::step_count(t, t_next, scenario_.runs[*run_].integrator.dt),
-         flow_us, a == nullptr, &held_over);
+  const int steps =
+      on_robot_ ? 0 : core::step_count(t, t_next, scenario_.runs[*run_].integrator.dt);
+  finish({round + 1, t_next, steps, flow_us, a == nullptr, held_over, false});
+}
+
+void AgentNode::finish(const Instant& instant) {
+  if (!on_robot_) {
+    complete(instant);
+    return;
+  }
+  awaiting_ = instant;
+  awaiting_since_ = std::chrono::steady_clock::now();
+  try_complete();
+}
+
+void AgentNode::complete(const Instant& instant) {
+  const core::Vec2* held_over = instant.held_over ? &*instant.held_over : nullptr;
+  if (instant.report_first) {
+    report(instant.round, instant.t, instant.steps, instant.flow_us, instant.held, held_over);
+    broadcast(instant.round);
+  } else {
+    // The broadcast first: it is on the round's critical path, the report is not.
+    broadcast(instant.round);
+    report(instant.round, instant.t, instant.steps, instant.flow_us, instant.held, held_over);
+  }
+  if (!ros2_) return;
+  ros2_->publish_pose(instant.t, agent_->position(), agent_->heading());
+  if (static_cast<int>(instant.round) == schedule_->rounds()) ros2_->stop();  // the run is over
+}
+
+void AgentNode::try_complete() {
+  if (!awaiting_) return;
+  const idl::ros2::OdometryMsg* odometry = nullptr;
+  if (ros2_options_.sync() == runtime::OdometrySync::kStamp) {
+    odometry = ros2_->at(idl::ros2::stamp_of(awaiting_->t));
+  } else if (ticked_ && *ticked_ >= awaiting_->round) {
+    odometry = ros2_->newest();
+  }
+  if (odometry == nullptr) return;
+  const core::Vec2 p(odometry->pose.position.x, odometry->pose.position.y);
+  const double yaw = idl::ros2::yaw_of(odometry->pose.orientation);
+  agent_->restore(agent_->system().initial_state(p, yaw), agent_->reference());
+  const Instant instant = *awaiting_;
+  awaiting_.reset();
+  complete(instant);
+}
+
+void AgentNode::on_odometry(const idl::ros2::OdometryMsg& msg) {
+  if (auto why = ros2_->take(msg)) {
+    if (worth_logging(++rejected_odometry_)) {
+      spdlog::warn("agent {}: rejected odometry on {}: {} ({} so far)", id_,
+                   ros2_->odometry_topic(), *why, rejected_odometry_);
+    }
+    ++rejected_;
+    return;
+  }
+  try_complete();
+}
+
+std::optional<std::chrono::steady_clock::time_point> AgentNode::check_odometry_wait() {
+  if (!awaiting_) return std::nullopt;
+  const bool latest = ros2_options_.sync() == runtime::OdometrySync::kLatest;
+  // Sync latest waits for the tick first, for as long as the clock takes (a paced clock's
+  // period on the wall clock; the orchestrator's round timeout watches it).
+  if (latest && !(ticked_ && *ticked_ >= awaiting_->round)) return std::nullopt;
+  const auto due =
+      awaiting_since_ +
+      std::chrono::milliseconds(static_cast<long>(ros2_options_.odometry_timeout_s * 1000));
+  if (std::chrono::steady_clock::now() < due) return due;
+  const idl::ros2::OdometryMsg* newest = ros2_->newest();
+  const std::string seen =
+      newest != nullptr ? "the latest kept is stamped " + idl::ros2::describe(newest->header.stamp)
+                        : "none kept so far";
+  const std::string what =
+      latest ? "no odometry for instant " + std::to_string(awaiting_->round) + " since its tick"
+             : "no odometry stamped " + idl::ros2::describe(idl::ros2::stamp_of(awaiting_->t)) +
+                   " (t_" + std::to_string(awaiting_->round) + ")";
+  spdlog::error(
+      "agent {}: {} on {} within {} s ({}; {} refused): is the robot running, and does it "
+      "follow the protocol of docs/ros2.md? (--ros2-odometry-timeout)",
+      id_, what, ros2_->odometry_topic(), ros2_options_.odometry_timeout_s, seen,
+      rejected_odometry_);
+  lifecycle_->fail();
+  return std::nullopt;
 }
 
 void AgentNode::report(std::uint32_t round, double t, int steps, double flow_us, bool held,

@@ -22,8 +22,17 @@
 /// state at the start of its round, before the report and broadcast of that round, as the
 /// simulator does.
 /// Statuses go out under the agent's own name, agent-<id>, whichever process hosts it.
+/// ROS 2 (--ros2, docs/ros2.md): every instant's pose and every jump's reference also go out as
+/// ROS 2 messages (agent/ros2_agent.h). On a robot (--ros2-odometry) the agent does not
+/// integrate its model: after the jump at t_k it sends the robot the velocity command of its law
+/// at p_i,k (core::velocity_command), and the state of instant k+1 is the robot's odometry
+/// stamped t_{k+1} (sync stamp) or the newest odometry once Tick(k+1) is in (sync latest); its
+/// report and broadcast of k+1 wait for it, up to --ros2-odometry-timeout (then it fails naming
+/// the topic). At the end of a run, and when it exits, it sends a zero command.
 
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -37,24 +46,53 @@
 #include "core/wmac.h"
 #include "idl/messages.h"
 #include "idl/participant.h"
+#include "idl/ros2_messages.h"
+#include "runtime/lifecycle.h"
+#include "runtime/ros2_options.h"
 
 namespace otaform::agent {
 
+class Ros2Agent;
+
 class AgentNode {
  public:
+  /// A hosted agent's odometry (on a robot): its reader knows whose it is.
+  struct Odometry {
+    int agent = -1;
+    idl::ros2::OdometryMsg msg;
+  };
   /// What the process's readers hand its agents, in the order they came.
-  using Event = std::variant<idl::TickMsg, idl::AggregateMsg, idl::LinkMsg, idl::AgentRestoreMsg>;
+  using Event = std::variant<idl::TickMsg, idl::AggregateMsg, idl::LinkMsg, idl::AgentRestoreMsg,
+                             Odometry>;
 
   /// Agent `id` of `scenario` (which outlives it; the id is checked by the process).
   /// rejoin: come back into a run in progress (otaform-agent --rejoin) instead of starting one.
-  AgentNode(const core::Scenario& scenario, int id, bool rejoin = false);
+  /// ros2: the ROS 2 topics (off by default); on_robot: take the state from a robot's odometry
+  /// and drive it (--ros2-odometry; needs ros2 on, throws std::invalid_argument with the reason
+  /// of runtime::odometry_error, or with rejoin).
+  AgentNode(const core::Scenario& scenario, int id, bool rejoin = false,
+            const runtime::Ros2Options& ros2 = {}, bool on_robot = false);
+  ~AgentNode();
 
   /// The participant and writers this agent speaks through: its process's, again each time the
   /// process joins as a new participant. carries_traffic: its run-done and done Statuses carry
   /// the DDS traffic the process sent (one agent of a process does, so that the orchestrator's
   /// sum over names counts each process once).
+  /// With ROS 2 on, it makes its ROS 2 endpoints on `node`; its odometry goes to `push`.
+  /// `lifecycle` is the process's: an agent on a robot fails it when the robot goes silent.
   void attach(idl::Participant& node, idl::Writer<idl::BroadcastMsg>& broadcast_writer,
-              idl::Writer<idl::AgentReportMsg>& report_writer, bool carries_traffic);
+              idl::Writer<idl::AgentReportMsg>& report_writer, bool carries_traffic,
+              runtime::Lifecycle& lifecycle, const std::function<void(Event)>& push);
+  /// Its ROS 2 endpoints go (before the participant they are on).
+  void detach_ros2();
+  /// With ROS 2 on: what it still waits for before its run can start (robot, subscribers), else
+  /// empty.
+  std::string ros2_missing() const;
+  /// With ROS 2 on: stops its robot (a zero command) and logs its ROS 2 traffic.
+  void stop_ros2();
+  /// On a robot: fails the process (logged, naming the topic) once the awaited odometry is
+  /// --ros2-odometry-timeout late; when to look again (nullopt: nothing awaited).
+  std::optional<std::chrono::steady_clock::time_point> check_odometry_wait();
   /// One event of the process's inbox: while rejoining, what came before the orchestrator's
   /// answer is kept for it (ticks are not); else acted on.
   void handle(const Event& event);
@@ -72,6 +110,18 @@ class AgentNode {
   std::uint64_t late_aggregates() const { return late_aggregates_; }
 
  private:
+  /// An instant's end: its report and broadcast, once its state is known (on a robot: from the
+  /// robot's odometry).
+  struct Instant {
+    std::uint32_t round = 0;
+    double t = 0.0;
+    int steps = 0;
+    double flow_us = 0.0;
+    bool held = false;
+    std::optional<core::Vec2> held_over;  ///< report()'s held_over
+    bool report_first = false;            ///< the start of a run: report, then broadcast
+  };
+
   void on_tick(const idl::TickMsg& tick);
   void on_aggregate(const idl::AggregateMsg& msg);
   void on_link(const idl::LinkMsg& msg);
@@ -85,6 +135,13 @@ class AgentNode {
   /// (t, t_next], broadcast round + 1.
   void step(std::uint32_t round, double t, double t_next, const core::Aggregate* aggregate);
   void broadcast(std::uint32_t round);
+  /// The instant's report and broadcast (and its ROS 2 pose): at once, or on a robot once its
+  /// odometry is in (awaiting_).
+  void finish(const Instant& instant);
+  void complete(const Instant& instant);
+  /// On a robot: completes the awaited instant if its odometry is in.
+  void try_complete();
+  void on_odometry(const idl::ros2::OdometryMsg& msg);
   /// End-of-interval report of instant `round` at time t.
   /// held_over: the reference held over the flow, when the agent's reference has changed since
   /// (a timeline restore at `round`); else its reference.
@@ -107,17 +164,25 @@ class AgentNode {
   std::uint64_t late_aggregates_ = 0;         ///< aggregates that came after the agent held
   std::vector<core::DecodedLink> links_;      ///< node-to-node messages of next_round_
   std::uint64_t rejected_ = 0;
+  std::uint64_t rejected_odometry_ = 0;
   /// Rejoin: the nonce of this agent's Status "rejoining"; awaiting the restore while set.
   std::optional<std::uint32_t> rejoin_nonce_;
   /// Rejoin: what came before the restore (the channel's history of this receiver's samples).
   std::vector<Event> before_restore_;
   /// Deadline-clock rejoin: resume at the round of the first tick after this one.
   std::optional<std::uint32_t> resume_after_;
+  runtime::Ros2Options ros2_options_;
+  bool on_robot_ = false;
+  std::optional<Instant> awaiting_;  ///< on a robot: the instant that waits for its odometry
+  std::chrono::steady_clock::time_point awaiting_since_;
+  std::optional<std::uint32_t> ticked_;  ///< the latest Tick round of the run in progress
   // The process's, set by attach().
   idl::Participant* node_ = nullptr;
   idl::Writer<idl::BroadcastMsg>* broadcast_writer_ = nullptr;
   idl::Writer<idl::AgentReportMsg>* report_writer_ = nullptr;
+  runtime::Lifecycle* lifecycle_ = nullptr;
   bool carries_traffic_ = true;
+  std::unique_ptr<Ros2Agent> ros2_;  ///< on *node_: detach_ros2() before the participant goes
 };
 
 }  // namespace otaform::agent

@@ -495,6 +495,8 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
     if (opt.mcap) orch_extra.push_back("--mcap");
     if (opt.live) orch_extra.insert(orch_extra.end(), {"--live", std::to_string(*opt.live)});
     if (opt.share_domain) orch_extra.push_back("--share-domain");
+    const std::vector<std::string> ros2 = opt.ros2.args(false);
+    orch_extra.insert(orch_extra.end(), ros2.begin(), ros2.end());
     if (const std::string serve = served_discovery(opt); !serve.empty()) {
       orch_extra.insert(orch_extra.end(), {"--serve-discovery", serve});
       spdlog::info("{}: the orchestrator is the discovery server, listening on {}", tag, serve);
@@ -525,6 +527,13 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
         group.size() == 1 ? std::vector<std::string>{"--id", std::to_string(group[0])}
                           : std::vector<std::string>{"--ids", idl::agent_ids_text(group)};
     if (opt.rejoin) args.push_back("--rejoin");
+    // On robots: every agent of the group (the launch refuses a group of several with robots).
+    const bool on_robot = std::all_of(group.begin(), group.end(), [&opt](int i) {
+      return std::find(opt.ros2_odometry.begin(), opt.ros2_odometry.end(), i) !=
+             opt.ros2_odometry.end();
+    });
+    const std::vector<std::string> ros2 = opt.ros2.args(on_robot);
+    args.insert(args.end(), ros2.begin(), ros2.end());
     children.back().pid = spawn(argv_of("otaform-agent", args), children.back().log, tag);
   }
   Failure failure;

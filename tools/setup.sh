@@ -21,7 +21,9 @@ build_type="${OTAFORM_BUILD_TYPE:-Release}"
 # tools/image.sh and the container tests, ctest -L containers, which write their own
 # containers.conf (runc, ulimits) and pass it in CONTAINERS_CONF, leaving /etc/containers alone;
 # busybox-static is the image's shell; python3-yaml and docker-compose, whose `config` needs no
-# engine, check the compose and Kubernetes files).
+# engine, check the compose and Kubernetes files;
+# cyclonedds-dev and cyclonedds-tools (idlc): Eclipse Cyclone DDS, the second DDS vendor the ROS 2
+# topics of --ros2 are tested against, tests/system/ros2_peer.c, docs/ros2.md).
 packages=(
   build-essential cmake pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
@@ -35,6 +37,8 @@ packages=(
   # with its own socket and roots, and stops it) and Debian's docker client; nftables (nft): the
   # discovery-server case drops multicast on its podman network's bridge.
   docker.io nftables
+  # The ROS 2 topics' test peer (tests/system/ros2_peer.c): Eclipse Cyclone DDS and its idlc.
+  cyclonedds-dev cyclonedds-tools
 )
 
 missing=()
