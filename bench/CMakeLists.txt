@@ -34,3 +34,6 @@ add_dependencies(deadline_bench otaform otaform-agent otaform-channel otaform-or
 add_executable(dds_floor dds_floor.cc)
 target_link_libraries(dds_floor
   PRIVATE otaform::idl CLI11::CLI11 nlohmann_json::nlohmann_json otaform_warnings)
+# bench/spawn_self.h
+target_include_directories(dds_roundtrip PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(dds_floor PRIVATE ${PROJECT_SOURCE_DIR})

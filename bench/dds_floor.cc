@@ -13,7 +13,6 @@
 /// Round latency is Tick(k) sent -> ChannelReport(k) in, as summary.json's round_latency_ms;
 /// discovery is the clock joining -> every process ready and every Tick reader matched, as
 /// summary.json's discovery_ms. scale_bench runs it beside `otaform run` and prints the ratio.
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,11 +26,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
+#include "bench/spawn_self.h"
 #include "idl/participant.h"
-
-extern char** environ;
 
 namespace idl = otaform::idl;
 using Clock = std::chrono::steady_clock;
@@ -249,29 +248,17 @@ int run_clock(const Config& cfg) {
 }
 
 pid_t spawn(const Config& cfg, const std::string& role, int id) {
-  std::vector<std::string> args = {"/proc/self/exe",
-                                   "--role",
-                                   role,
-                                   "--id",
-                                   std::to_string(id),
-                                   "--n",
-                                   std::to_string(cfg.n),
-                                   "--rounds",
-                                   std::to_string(cfg.rounds),
-                                   "--domain",
-                                   std::to_string(cfg.domain),
-                                   "--transport",
-                                   cfg.transport};
+  std::vector<std::string> args = {"--role",      role,
+                                   "--id",        std::to_string(id),
+                                   "--n",         std::to_string(cfg.n),
+                                   "--rounds",    std::to_string(cfg.rounds),
+                                   "--domain",    std::to_string(cfg.domain),
+                                   "--transport", cfg.transport};
   if (!cfg.discovery_server.empty()) {
     args.push_back("--discovery-server");
     args.push_back(cfg.discovery_server);
   }
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  return pid;
+  return otaform::bench::spawn_self(std::move(args));
 }
 
 /// Starts the channel and the agents, runs the clock here, waits for them all.

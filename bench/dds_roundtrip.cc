@@ -9,7 +9,6 @@
 /// in fields the echo ignores. Times are taken in the DDS callbacks, so thread hand-offs of the
 /// processes are not counted. Prints p50 / p99 / max per hop and for the round trip.
 
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,11 +20,11 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
+#include "bench/spawn_self.h"
 #include "idl/participant.h"
-
-extern char** environ;
 
 namespace idl = otaform::idl;
 using std::chrono::milliseconds;
@@ -100,16 +99,14 @@ Percentiles percentiles(std::vector<double> us) {
 }
 
 pid_t spawn_echo(int domain, idl::Transport transport, int fanout) {
-  std::vector<std::string> args = {"/proc/self/exe", "--echo",
-                                   "--domain",       std::to_string(domain),
-                                   "--transport",    idl::transport_name(transport),
-                                   "--fanout",       std::to_string(fanout)};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  return pid;
+  std::vector<std::string> args = {"--echo",
+                                   "--domain",
+                                   std::to_string(domain),
+                                   "--transport",
+                                   idl::transport_name(transport),
+                                   "--fanout",
+                                   std::to_string(fanout)};
+  return otaform::bench::spawn_self(std::move(args));
 }
 
 struct Config {
