@@ -59,8 +59,8 @@ AgentNode* AgentHost::agent(int id) {
 }
 
 void AgentHost::attach_agents() {
-  // The last agent takes the final tick last: its run-done Status counts the whole process's
-  // traffic (the others' count none, so the orchestrator's sum over names counts it once).
+  // The last agent's run-done Status counts the whole process's traffic (the others' count none,
+  // so the orchestrator's sum over names counts it once): dispatch() sends it last.
   for (const auto& a : agents_) {
     a->attach(*node_, *broadcast_writer_, *report_writer_, a == agents_.back(), lifecycle_,
               [this](AgentNode::Event e) { inbox_.push(std::move(e)); });
@@ -107,6 +107,18 @@ void AgentHost::join() {
 }
 
 void AgentHost::dispatch(const AgentNode::Event& event) {
+  deliver(event);
+  // Each agent's run-done once its final instant is out; the carrier of the process's traffic
+  // last, once all the others' are, so that it counts every sample of the run.
+  const bool others_done = std::all_of(agents_.begin(), agents_.end() - 1, [](const auto& a) {
+    return a->run_done_sent() || a->run_done_due();
+  });
+  for (const auto& a : agents_) {
+    if (a->run_done_due() && (a != agents_.back() || others_done)) a->publish_run_done();
+  }
+}
+
+void AgentHost::deliver(const AgentNode::Event& event) {
   if (std::holds_alternative<idl::TickMsg>(event)) {
     for (const auto& a : agents_) a->handle(event);
     return;

@@ -50,8 +50,10 @@ class AgentHost {
   void join();
   /// The hosted agent `id`, or nullptr.
   AgentNode* agent(int id);
-  /// Hands one event of the inbox to the agents it is for.
+  /// Hands one event of the inbox to the agents it is for (deliver), then sends the run-done
+  /// Statuses that have come due (AgentNode::run_done_due).
   void dispatch(const AgentNode::Event& event);
+  void deliver(const AgentNode::Event& event);
   /// Rejoin: waits for the orchestrator's answer to every agent. nullopt to go on serving the
   /// agents it took back (the refused ones are dropped), else the exit code.
   std::optional<int> rejoin();

@@ -167,6 +167,8 @@ void AgentNode::begin_run(std::uint32_t run) {
   schedule_ = std::make_unique<core::Schedule>(spec.timing, spec.seed);
   run_ = run;
   restores_.clear();
+  final_ticked_ = false;
+  run_done_sent_ = false;
   for (const core::ChannelEvent& event : spec.channel.timeline) {
     for (const core::StateRestore& restore : event.restore) {
       if (restore.agent == id_) restores_.emplace_back(event.round, &restore);
@@ -241,10 +243,20 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
       step(next_round_, schedule_->t(k), schedule_->t(k + 1), nullptr);
     }
   }
-  if (tick.final && run_ && *run_ == tick.run) {
-    nlohmann::json detail = {{"run", tick.run}, {"traffic", traffic()}};
-    publish_status("run-done", detail.dump());
-  }
+  if (tick.final && run_ && *run_ == tick.run) final_ticked_ = true;  // run-done: the host's
+}
+
+bool AgentNode::run_done_due() const {
+  // The final instant is out once the round it awaits is the final one (the rejoin at the final
+  // tick takes no part in it) and no odometry is awaited for it.
+  return final_ticked_ && !run_done_sent_ && !awaiting_ && run_ &&
+         static_cast<int>(next_round_) >= schedule_->rounds();
+}
+
+void AgentNode::publish_run_done() {
+  nlohmann::json detail = {{"run", *run_}, {"traffic", traffic()}};
+  publish_status("run-done", detail.dump());
+  run_done_sent_ = true;
 }
 
 template <class Msg>

@@ -6,7 +6,10 @@
 ///   Aggregate(k)      jump r_i = d_i + zeta_i,k, flow over (t_k, t_{k+1}], publish Broadcast(k+1)
 ///                     (to the channel) and AgentReport(k+1) (to the orchestrator)
 ///   LinkMessage(k)    node-to-node: collect the round's link messages, combine, then as above
-///   Tick(final)       report this run's DDS traffic in the Status ("run-done")
+///   Tick(final)       report this run's DDS traffic in the Status ("run-done"), once the
+///                     agent's report and broadcast of the final instant are out too (the
+///                     Tick can overtake the last Aggregate, and on a robot with sync latest
+///                     that instant waits for this very Tick): run_done_due()
 /// Deadline clock (Tick.slot_deadline > 0): a Tick(k') that arrives while the aggregate of an
 /// earlier round k < k' is still awaited ends round k without it: the agent holds its reference,
 /// flows over (t_k, t_{k+1}] and reports the round as held (AgentReport(k+1).held); an aggregate
@@ -108,6 +111,13 @@ class AgentNode {
   bool in_run() const { return run_.has_value(); }
   std::uint64_t rejected() const { return rejected_; }
   std::uint64_t late_aggregates() const { return late_aggregates_; }
+  /// The final Tick of the run in progress is in, and so are this agent's report and broadcast
+  /// of the final instant, but not yet its Status "run-done" (its process sends it:
+  /// publish_run_done(), the carrier of the traffic last, once every other agent's is out).
+  bool run_done_due() const;
+  /// Its Status "run-done" of the run in progress is out.
+  bool run_done_sent() const { return run_done_sent_; }
+  void publish_run_done();
 
  private:
   /// An instant's end: its report and broadcast, once its state is known (on a robot: from the
@@ -176,6 +186,8 @@ class AgentNode {
   std::optional<Instant> awaiting_;  ///< on a robot: the instant that waits for its odometry
   std::chrono::steady_clock::time_point awaiting_since_;
   std::optional<std::uint32_t> ticked_;  ///< the latest Tick round of the run in progress
+  bool final_ticked_ = false;            ///< the final Tick of the run in progress is in
+  bool run_done_sent_ = false;           ///< its Status "run-done" of that run is out
   // The process's, set by attach().
   idl::Participant* node_ = nullptr;
   idl::Writer<idl::BroadcastMsg>* broadcast_writer_ = nullptr;

@@ -521,7 +521,6 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
   auto last_rejoin_check = run_start;
   auto last_channel_report = run_start;
   bool told_waiting = false;  // lockstep, --on-fault continue: the stall was logged
-  std::optional<int> final_round;  // lockstep and paced: the last round, complete, its tick held
   auto send_due_ticks = [&] {
     while (const auto k = clock.take_due(Clock::now())) {
       publish_tick(index, schedule, *k);
@@ -590,25 +589,14 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
     const auto complete =
         std::visit([&](const auto& m) { return take_in(m, assembler, context, now); }, *event);
     if (complete) {
-      if (!deadline && *complete + 1 == schedule.rounds()) {
-        // The final Tick goes once the final instant is in: an agent reports its run's traffic
-        // on it, and its last Broadcast and AgentReport are then sent and counted.
-        final_round = *complete;
-      } else {
-        clock.round_complete(*complete);
-        send_due_ticks();  // Tick(k+1) first: the agents integrate while instant k is written
-      }
+      clock.round_complete(*complete);
+      send_due_ticks();  // Tick(k+1) first: the agents integrate while instant k is written
     }
     while (const auto ready = assembler.pop_ready()) {
       log_injections(*ready);
       recorder.record(ready->record);
       publish_formation(ready->record);
       progress.update(std::min(assembler.next_instant(), schedule.rounds()));
-    }
-    if (final_round && assembler.done()) {
-      clock.round_complete(*final_round);
-      final_round.reset();
-      send_due_ticks();
     }
   }
   progress.finish();

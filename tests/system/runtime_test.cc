@@ -261,22 +261,20 @@ TEST(RuntimeEquivalence, SeveralAgentsPerProcessMatchSimForKOfTwoAndOfN) {
   EXPECT_TRUE(fs::exists(k2 / "logs" / "agents-0-1.log"));
   EXPECT_TRUE(fs::exists(k2 / "logs" / "agents-2-3.log"));
   EXPECT_FALSE(fs::exists(k2 / "logs" / "agent-0.log"));
-  // Every agent's traffic, each process counted once: a Broadcast and an AgentReport per agent
-  // and instant (0..rounds). Summed over the runs: a process's run-done Status can go out a
-  // moment before its last samples of the run (its final Tick overtaking its last Aggregate;
-  // seen with one agent per process too, 1 of 6 runs here), which then count in the next run.
+  // Every agent's traffic, each process counted once, run by run: a Broadcast and an AgentReport
+  // per agent and instant (0..rounds). An agent's run-done Status waits for its last samples of
+  // the run, which its final Tick can overtake (before it did: 174 of 176, 1 run in 3 under -j2).
   const auto summary = read_json(k2 / "summary.json");
   ASSERT_EQ(summary["runs"].size(), kSlugs.size());
-  int instants = 0, broadcasts = 0, reports = 0;
   for (const auto& r : summary["runs"]) {
     const auto& traffic = r["dds_traffic"];
     EXPECT_TRUE(traffic.value("complete", false)) << traffic.dump();
-    instants += r["rounds"].get<int>() + 1;
-    broadcasts += traffic["by_topic"]["otaform/broadcast"]["samples"].get<int>();
-    reports += traffic["by_topic"]["otaform/agent_report"]["samples"].get<int>();
+    const int instants = r["rounds"].get<int>() + 1;
+    EXPECT_EQ(traffic["by_topic"]["otaform/broadcast"]["samples"].get<int>(), 4 * instants)
+        << r.dump();
+    EXPECT_EQ(traffic["by_topic"]["otaform/agent_report"]["samples"].get<int>(), 4 * instants)
+        << r.dump();
   }
-  EXPECT_EQ(broadcasts, 4 * instants) << summary["runs"].dump();
-  EXPECT_EQ(reports, 4 * instants) << summary["runs"].dump();
 
   // K = n (otaform host): the orchestrator and the channel on one host, all four agents in one
   // process on another.
