@@ -17,7 +17,7 @@ namespace otaform::agent {
 
 AgentHost::AgentHost(const runtime::ProcessOptions& options, std::vector<int> ids, bool rejoin,
                      const std::string& option, const runtime::Ros2Options& ros2, bool on_robot)
-    : ids_(std::move(ids)), scenario_(options.load()), ros2_options_(ros2) {
+    : ids_(std::move(ids)), scenario_(options.load()), ros2_options_(ros2), on_robot_(on_robot) {
   if (ids_.empty()) throw std::invalid_argument(option + " names no agent, expected at least one");
   for (std::size_t r = 0; r < scenario_.runs.size(); ++r) {
     const auto n = scenario_.runs[r].agents.size();
@@ -84,8 +84,12 @@ void AgentHost::join() {
   report_writer_ = &node_->create_writer<idl::AgentReportMsg>();
   const bool rejoining = std::any_of(agents_.begin(), agents_.end(),
                                      [](const auto& a) { return a->rejoin_nonce().has_value(); });
-  runtime::follow_clock<idl::AgentRestoreMsg>(*node_, lifecycle_, rejoining,
-                                              [this](const auto& m) { inbox_.push(m); });
+  // An agent that integrates its own model acts on few Ticks (a run's start and end, the deadline
+  // clock's): it is not woken for the others. On a robot it takes every one (sync latest).
+  idl::ReaderOptions ticks;
+  ticks.agent_ticks = !on_robot_;
+  runtime::follow_clock<idl::AgentRestoreMsg>(
+      *node_, lifecycle_, rejoining, [this](const auto& m) { inbox_.push(m); }, ticks);
   // Each hosted receiver's aggregates (or link messages) only, filtered on the writer side.
   // One reader per contiguous range of them: at n = 50 and K = 5 or 25 rounds took 2-4x less
   // than with one reader per agent (bench/README.md, scale_bench).

@@ -67,6 +67,7 @@ class AgentHost {
   std::vector<int> ids_;
   core::Scenario scenario_;
   runtime::Ros2Options ros2_options_;
+  bool on_robot_;  ///< its agents are on robots (--ros2-odometry): they take every Tick
   runtime::Inbox<AgentNode::Event> inbox_;
   std::vector<std::unique_ptr<AgentNode>> agents_;  ///< ascending ids
   std::uint64_t misdelivered_ = 0;                  ///< samples for no hosted agent

@@ -111,9 +111,14 @@ int run_agent(const Config& cfg, int id) {
       broadcast.write(b);
     }
   };
-  node.create_reader<idl::TickMsg>([&](const idl::TickMsg& tick) {
-    if (tick.round == 0 && !tick.final) answer(0, tick.t);
-  });
+  // As otaform's agents: only the Ticks an agent acts on reach it (ReaderOptions::agent_ticks).
+  idl::ReaderOptions ticks;
+  ticks.agent_ticks = true;
+  node.create_reader<idl::TickMsg>(
+      [&](const idl::TickMsg& tick) {
+        if (tick.round == 0 && !tick.final) answer(0, tick.t);
+      },
+      ticks);
   idl::ReaderOptions own;
   own.receiver = id;
   node.create_reader<idl::AggregateMsg>(

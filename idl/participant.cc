@@ -320,6 +320,19 @@ struct Participant::Impl {
   /// The topic a reader subscribes to: the topic itself or a per-receiver filtered view of it.
   dds::TopicDescription* reader_topic(Topic topic, const ReaderOptions& filter) {
     dds::Topic* related = topics[topic_index(topic)];
+    if (filter.agent_ticks) {
+      if (topic != Topic::kTick || filter.receiver || filter.receivers) {
+        throw std::invalid_argument("ReaderOptions.agent_ticks set on " +
+                                    std::string(topic_name(topic)) +
+                                    (topic == Topic::kTick ? " with a receiver filter" : "") +
+                                    ", expected only on the tick topic, alone");
+      }
+      const std::string name =
+          std::string(topic_name(topic)) + "/agents/" + std::to_string(filtered_topics++);
+      return require(participant->create_contentfilteredtopic(
+                         name, related, kAgentTickFilterExpression, {}, kReceiverFilterClass),
+                     "content-filtered topic " + name);
+    }
     if (!filter.receiver && !filter.receivers) return related;
     const char* option = filter.receiver ? "ReaderOptions.receiver" : "ReaderOptions.receivers";
     if (topic != Topic::kAggregate && topic != Topic::kLink) {

@@ -52,6 +52,10 @@ struct ReaderOptions {
   /// "receiver >= %0 AND receiver <= %1", filtered on the writer side): one reader for the
   /// agents a process hosts. Aggregate and Link topics only; not with `receiver`.
   std::optional<std::pair<int, int>> receivers;
+  /// Deliver only the Ticks an agent that integrates its own model acts on: round 0, the final
+  /// one, and those of the deadline clock (slot_deadline > 0), filtered on the writer side
+  /// (receiver_filter.h, kAgentTickFilterExpression). Tick topic only.
+  bool agent_ticks = false;
   /// Under DDS Security only: read just what the participants of this identity write (a
   /// subscriber in the DDS partition named after it; each secured publisher writes in the
   /// partition of its own identity, and its grant allows no other). Lets a reader bind a sample's

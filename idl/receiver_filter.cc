@@ -38,6 +38,35 @@ class ReceiverFilter final : public dds::IContentFilter {
   std::uint16_t last_;
 };
 
+/// Accepts the Ticks an agent acts on (kAgentTickFilterExpression). The Tick's plain CDR layout
+/// after the encapsulation header: run (uint32) at 0, round (uint32) at 4, t and t_next (double)
+/// at 8 and 16, final (boolean) at 24, slot_deadline (double, aligned to 8) at 32.
+class AgentTickFilter final : public dds::IContentFilter {
+ public:
+  bool evaluate(const SerializedPayload& payload, const FilterSampleInfo& /*sample_info*/,
+                const GUID_t& /*reader_guid*/) const override {
+    constexpr std::uint32_t kHeader = 4;
+    constexpr std::uint32_t kRound = 4;
+    constexpr std::uint32_t kFinal = 24;
+    constexpr std::uint32_t kSlotDeadline = 32;
+    // Not a Tick this filter can read: deliver it, the reader validates it.
+    if (payload.data == nullptr || payload.length < kHeader + kSlotDeadline + 8) return true;
+    const std::uint8_t* at = payload.data + kHeader;
+    const bool little = (payload.data[1] & 1U) != 0;
+    const auto bytes = [&](std::uint32_t offset, std::uint8_t* out, std::size_t size) {
+      for (std::size_t b = 0; b < size; ++b) out[b] = at[offset + (little ? b : size - 1 - b)];
+    };
+    std::uint32_t round = 0;
+    double slot_deadline = 0.0;
+    std::uint8_t raw[8];
+    bytes(kRound, raw, 4);
+    std::memcpy(&round, raw, 4);
+    bytes(kSlotDeadline, raw, 8);
+    std::memcpy(&slot_deadline, raw, 8);
+    return round == 0 || at[kFinal] != 0 || slot_deadline > 0.0;
+  }
+};
+
 bool parse_receiver(const char* text, std::uint16_t& out) {
   if (text == nullptr || *text == '\0') return false;
   char* end = nullptr;
@@ -62,6 +91,14 @@ ReturnCode_t ReceiverFilterFactory::create_content_filter(const char* /*filter_c
                                                           dds::IContentFilter*& filter_instance) {
   // filter_expression is nullptr when only the parameters of an existing filter change.
   const bool updating = filter_expression == nullptr;
+  if (!updating && std::strcmp(filter_expression, kAgentTickFilterExpression) == 0) {
+    if (type_name == nullptr || std::strcmp(type_name, "otaform::wire::Tick") != 0 ||
+        filter_parameters.length() != 0 || filter_instance != nullptr) {
+      return ReturnCode_t::RETCODE_BAD_PARAMETER;
+    }
+    filter_instance = new AgentTickFilter();
+    return ReturnCode_t::RETCODE_OK;
+  }
   const bool one = updating ? filter_parameters.length() == 1
                             : std::strcmp(filter_expression, kReceiverFilterExpression) == 0;
   const bool range =
@@ -77,7 +114,9 @@ ReturnCode_t ReceiverFilterFactory::create_content_filter(const char* /*filter_c
   }
   if (updating && filter_instance == nullptr) return ReturnCode_t::RETCODE_BAD_PARAMETER;
   if (filter_instance != nullptr) {
-    static_cast<ReceiverFilter*>(filter_instance)->set_receivers(first, last);
+    auto* receivers = dynamic_cast<ReceiverFilter*>(filter_instance);
+    if (receivers == nullptr) return ReturnCode_t::RETCODE_BAD_PARAMETER;  // the Tick filter's
+    receivers->set_receivers(first, last);
   } else {
     filter_instance = new ReceiverFilter(first, last);
   }
@@ -86,7 +125,12 @@ ReturnCode_t ReceiverFilterFactory::create_content_filter(const char* /*filter_c
 
 ReturnCode_t ReceiverFilterFactory::delete_content_filter(const char* /*filter_class_name*/,
                                                           dds::IContentFilter* filter_instance) {
-  delete static_cast<ReceiverFilter*>(filter_instance);
+  // IContentFilter has no virtual destructor: delete each as what it was made.
+  if (auto* ticks = dynamic_cast<AgentTickFilter*>(filter_instance)) {
+    delete ticks;
+  } else {
+    delete static_cast<ReceiverFilter*>(filter_instance);
+  }
   return ReturnCode_t::RETCODE_OK;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 /// The content filters "receiver = %0" and "receiver >= %0 AND receiver <= %1" of the Aggregate
-/// and Link topics, evaluated straight on the
+/// and Link topics, and the agents' filter of the Tick topic, evaluated straight on the
 /// serialized sample. Internal to otaform_idl (Participant registers it and uses it for every
 /// ReaderOptions::receiver).
 ///
@@ -24,12 +24,19 @@ inline constexpr const char* kReceiverFilterClass = "OTAFORM_RECEIVER";
 /// that hosts several agents (%0 <= receiver <= %1).
 inline constexpr const char* kReceiverFilterExpression = "receiver = %0";
 inline constexpr const char* kReceiverRangeFilterExpression = "receiver >= %0 AND receiver <= %1";
+/// On the Tick topic, without parameters: the Ticks an agent acts on when it integrates its own
+/// model (a run's start, its end, and every Tick of the deadline clock, which closes slots). In a
+/// lockstep or paced run an agent's rounds go on Aggregates alone, so it is not woken for the
+/// others (ReaderOptions::agent_ticks).
+inline constexpr const char* kAgentTickFilterExpression =
+    "round = 0 OR final = TRUE OR slot_deadline > 0";
 
 class ReceiverFilterFactory : public eprosima::fastdds::dds::IContentFilterFactory {
  public:
   /// Accepts exactly kReceiverFilterExpression with one integer parameter 0..65535, or
   /// kReceiverRangeFilterExpression with two (FIRST <= LAST), on the Aggregate and LinkMessage
-  /// types; RETCODE_BAD_PARAMETER otherwise.
+  /// types, and kAgentTickFilterExpression without parameters on the Tick type;
+  /// RETCODE_BAD_PARAMETER otherwise.
   ReturnCode_t create_content_filter(
       const char* filter_class_name, const char* type_name,
       const eprosima::fastdds::dds::TopicDataType* data_type, const char* filter_expression,

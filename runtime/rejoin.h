@@ -36,10 +36,13 @@ inline std::string rejoin_detail(std::uint32_t nonce) {
 /// The readers by which a process follows the run's clock and keeps its place: the Tick (the
 /// lifecycle watches it: an orchestrator gone) and, when `rejoining`, the orchestrator's answers
 /// (`Restore`: AgentRestoreMsg, ChannelRestoreMsg); else the lifecycle watches the name (a stray
-/// namesake steps back). `push` takes each sample (into the process's inbox).
+/// namesake steps back). `push` takes each sample (into the process's inbox); `ticks` filters
+/// the Ticks (ReaderOptions::agent_ticks).
 template <class Restore, class Push>
-void follow_clock(idl::Participant& node, Lifecycle& lifecycle, bool rejoining, const Push& push) {
-  lifecycle.watch(node.create_reader<idl::TickMsg>([push](const idl::TickMsg& m) { push(m); }));
+void follow_clock(idl::Participant& node, Lifecycle& lifecycle, bool rejoining, const Push& push,
+                  const idl::ReaderOptions& ticks = {}) {
+  lifecycle.watch(
+      node.create_reader<idl::TickMsg>([push](const idl::TickMsg& m) { push(m); }, ticks));
   if (rejoining) {
     node.create_reader<Restore>([push](const Restore& m) { push(m); });
   } else {

@@ -197,6 +197,62 @@ TEST_F(DdsConvertTest, ARangeFilterDeliversTheReceiversInItsRangeOnly) {
   EXPECT_EQ(receivers, (std::vector<int>{1, 2}));
 }
 
+TEST_F(DdsConvertTest, AnAgentsTickFilterDeliversRunStartsEndsAndDeadlineTicksOnly) {
+  // What an agent that integrates its own model reads (agent/agent_host.cc), beside a reader
+  // that takes every Tick (the control: every one was written and delivered).
+  std::mutex mutex;
+  std::condition_variable arrived;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> filtered, all;  // (run, round)
+  const auto keep = [&](auto& into) {
+    return [&](const idl::TickMsg& m) {
+      std::lock_guard<std::mutex> lock(mutex);
+      into.emplace_back(m.run, m.round);
+      arrived.notify_all();
+    };
+  };
+  idl::ReaderOptions agent;
+  agent.agent_ticks = true;
+  auto& few = node.create_reader<idl::TickMsg>(keep(filtered), agent);
+  auto& every = node.create_reader<idl::TickMsg>(keep(all));
+  auto& writer = node.create_writer<idl::TickMsg>();
+  ASSERT_TRUE(writer.wait_for_readers(2, milliseconds(5000)));
+  ASSERT_TRUE(few.wait_for_writers(1, milliseconds(5000)));
+  ASSERT_TRUE(every.wait_for_writers(1, milliseconds(5000)));
+  const auto tick = [](std::uint32_t run, std::uint32_t round, bool final, double deadline) {
+    idl::TickMsg t;
+    t.run = run;
+    t.round = round;
+    t.t = 0.1 * round;
+    t.t_next = 0.1 * (round + 1);
+    t.final = final;
+    t.slot_deadline = deadline;
+    return t;
+  };
+  // Lockstep ticks 1 and 2 (dropped), a run's start, the final one, a deadline clock's tick 4;
+  // the last, run 9's start, marks the end.
+  for (const auto& t : {tick(1, 1, false, 0.0), tick(1, 2, false, 0.0), tick(2, 0, false, 0.0),
+                        tick(2, 6, true, 0.0), tick(3, 4, false, 0.05), tick(9, 0, false, 0.0)}) {
+    ASSERT_TRUE(writer.write(t));
+  }
+  std::unique_lock<std::mutex> lock(mutex);
+  ASSERT_TRUE(arrived.wait_for(lock, milliseconds(5000), [&] {
+    return all.size() == 6 && !filtered.empty() && filtered.back().first == 9;
+  }));
+  using Ticks = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+  EXPECT_EQ(filtered, (Ticks{{2, 0}, {2, 6}, {3, 4}, {9, 0}}));
+  EXPECT_EQ(all.size(), 6U);
+}
+
+TEST_F(DdsConvertTest, TheAgentsTickFilterOnAnotherTopicIsRefused) {
+  idl::ReaderOptions agent;
+  agent.agent_ticks = true;
+  EXPECT_THROW(node.create_reader<idl::AggregateMsg>([](const idl::AggregateMsg&) {}, agent),
+               std::invalid_argument);
+  agent.receiver = 1;
+  EXPECT_THROW(node.create_reader<idl::TickMsg>([](const idl::TickMsg&) {}, agent),
+               std::invalid_argument);
+}
+
 TEST_F(DdsConvertTest, AReceiverAndARangeOnOneReaderAreRefused) {
   idl::ReaderOptions both;
   both.receiver = 1;
