@@ -187,9 +187,15 @@ int AgentHost::run() {
   runtime::SecuredJoin attempts(node_->secure(), who());
   // Said after a second, then every 5 s.
   auto robot_told = std::chrono::steady_clock::now() - std::chrono::seconds(4);
-  while (!broadcast_writer_->wait_for_readers(1, std::chrono::milliseconds(200)) ||
-         !report_writer_->wait_for_readers(1, std::chrono::milliseconds(0)) ||
-         !ros2_missing().empty()) {
+  // Polled every 20 ms, as the channel does. (Waiting on the broadcast writer alone spun
+  // once the channel had matched it but the orchestrator not yet the report writer: at n = 100
+  // the agents' wait for their matches kept both cores busy and slowed the very discovery it
+  // waited for.)
+  const auto ready = [this] {
+    return broadcast_writer_->matched_readers() > 0 && report_writer_->matched_readers() > 0 &&
+           ros2_missing().empty();
+  };
+  while (!ready()) {
     if (lifecycle_.stopping()) return lifecycle_.exit_code();
     if (ros2_options_.on() &&
         std::chrono::steady_clock::now() - robot_told > std::chrono::seconds(5)) {
@@ -203,6 +209,7 @@ int AgentHost::run() {
                                                                : "the orchestrator")) {
       join();
     }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (lifecycle_.name_taken()) return runtime::kExitRefused;
   if (agents_.front()->rejoin_nonce()) {

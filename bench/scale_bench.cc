@@ -12,6 +12,9 @@
 // K`: n / K agent processes hosting K agents each, rounded up); the floor, whose layout is one
 // process per agent, is run once per n and printed beside every K.
 //
+// agt_MB, ch_MB, orc_MB: the peak resident set of the largest agent process, of the channel
+// and of the orchestrator (the launcher's DIR/processes.json, wait4's ru_maxrss).
+//
 // --discovery server: the orchestrator is the discovery server (--discovery-server
 // 0.0.0.0:PORT) and every other process its client; discovery_s is the orchestrator's
 // summary.json discovery_ms (joining the domain to every process ready and matched).
@@ -23,6 +26,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -63,6 +67,33 @@ json run_floor(int n, int rounds, int domain, const std::string& transport,
 
 }  // namespace
 
+/// Peak resident sets from the launcher's DIR/processes.json, in MiB: the largest agent
+/// process's, the channel's and the orchestrator's (-1 where missing).
+struct PeakRss {
+  double agent_mb = -1.0;
+  double channel_mb = -1.0;
+  double orchestrator_mb = -1.0;
+};
+
+PeakRss peak_rss(const fs::path& record) {
+  PeakRss rss;
+  std::ifstream in(record);
+  const json processes = json::parse(in, nullptr, false);
+  if (!processes.is_object()) return rss;
+  for (const json& p : processes.value("processes", json::array())) {
+    const double mb = p.value("max_rss_kb", 0.0) / 1024.0;
+    const std::string name = p.value("name", "");
+    if (name == "channel") {
+      rss.channel_mb = mb;
+    } else if (name == "orchestrator") {
+      rss.orchestrator_mb = mb;
+    } else {
+      rss.agent_mb = std::max(rss.agent_mb, mb);
+    }
+  }
+  return rss;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"scale_bench: otaform run against the swarm size n"};
   std::vector<int> sizes = {6, 12, 25, 50};
@@ -98,10 +129,11 @@ int main(int argc, char** argv) {
   const fs::path work =
       fs::temp_directory_path() / ("otaform_scale_bench_" + std::to_string(getpid()));
   fs::create_directories(work);
-  std::printf("%5s %3s %9s | %8s %8s %8s %8s %8s %8s %8s | %8s %8s %8s | %6s %6s\n", "n", "K",
-              "discovery", "disc_s", "start_s", "p50_ms", "p90_ms", "p99_ms", "kB/rnd", "smp/rnd",
-              "disc_s", "p50_ms", "p99_ms", "p50_x", "p99_x");
-  std::printf("%5s %3s %9s | %-62s | %-26s | %s\n", "", "", "", "otaform run", "raw DDS floor",
+  std::printf("%5s %3s %9s | %8s %8s %8s %8s %8s %8s %8s %6s %6s %6s | %8s %8s %8s | %6s %6s\n",
+              "n", "K", "discovery", "disc_s", "start_s", "p50_ms", "p90_ms", "p99_ms", "kB/rnd",
+              "smp/rnd", "agt_MB", "ch_MB", "orc_MB", "disc_s", "p50_ms", "p99_ms", "p50_x",
+              "p99_x");
+  std::printf("%5s %3s %9s | %-83s | %-26s | %s\n", "", "", "", "otaform run", "raw DDS floor",
               "otaform / floor");
   int failures = 0;
   for (int n : sizes) {
@@ -140,9 +172,11 @@ int main(int argc, char** argv) {
         const double samples = run["dds_traffic"]["samples"].get<double>() / rounds;
         const double p50 = lat["p50"].get<double>();
         const double p99 = lat["p99"].get<double>();
-        std::printf("%5d %3d %9s | %8.2f %8.2f %8.3f %8.3f %8.3f %8.1f %8.1f |", n, k,
-                    discovery.c_str(), discovery_s, total_s - run_s, p50, lat["p90"].get<double>(),
-                    p99, kb, samples);
+        const PeakRss rss = peak_rss(out / "processes.json");
+        std::printf("%5d %3d %9s | %8.2f %8.2f %8.3f %8.3f %8.3f %8.1f %8.1f %6.1f %6.1f %6.1f |",
+                    n, k, discovery.c_str(), discovery_s, total_s - run_s, p50,
+                    lat["p90"].get<double>(), p99, kb, samples, rss.agent_mb, rss.channel_mb,
+                    rss.orchestrator_mb);
         if (no_floor) {
           std::printf("\n");
           std::fflush(stdout);

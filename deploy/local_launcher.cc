@@ -6,6 +6,7 @@
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -47,6 +48,7 @@ struct Child {
   int signal = 0;     ///< the signal that ended it, 0 if it exited
   bool left = false;  ///< an agent lost under --on-fault continue: the run goes on without it
   std::vector<int> agents{};  ///< the agents of an agent process
+  long max_rss_kb = 0;        ///< its peak resident set (wait4's ru_maxrss), once exited
 };
 
 /// This host's agents, `per_process` to a process (the last group may be smaller).
@@ -132,11 +134,13 @@ std::string tail_of(const std::filesystem::path& log, int lines) {
 void reap(std::vector<Child>& children) {
   for (;;) {
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    rusage usage{};
+    const pid_t pid = wait4(-1, &status, WNOHANG, &usage);
     if (pid <= 0) return;
     for (auto& c : children) {
       if (c.pid != pid) continue;
       c.exited = true;
+      c.max_rss_kb = usage.ru_maxrss;
       c.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       c.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
     }
@@ -212,6 +216,29 @@ void write_deployment_record(const LaunchOptions& opt, int domain, idl::Deployme
   // otaform inject finds the deployment through it: a record that cannot be written ends the
   // launch before any process starts (WriteError names the file).
   output::write_file_atomically(opt.out_dir / "deployment.json", record.dump(2) + "\n");
+}
+
+/// DIR/processes.json (processes.rejoin.json for --rejoin): every process this launcher ran, how it
+/// ended and its peak resident set (docs/runtime.md). Written after they all exited; a failure to
+/// write it is a warning, since the run's own outputs are complete by then.
+void write_process_record(const std::filesystem::path& out_dir, const std::string& name,
+                          const std::vector<Child>& children, const char* tag) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const Child& c : children) {
+    nlohmann::json entry = {{"name", c.name},
+                            {"pid", static_cast<long>(c.pid)},
+                            {"exit_code", c.code},
+                            {"max_rss_kb", c.max_rss_kb}};
+    if (c.signal != 0) entry["signal"] = c.signal;
+    if (!c.agents.empty()) entry["agents"] = c.agents;
+    list.push_back(std::move(entry));
+  }
+  try {
+    output::write_file_atomically(out_dir / name,
+                                  nlohmann::json{{"processes", list}}.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    spdlog::warn("{}: {}", tag, e.what());
+  }
 }
 
 /// A process other than the orchestrator that failed: any exit but 0 (told to shut down, or a
@@ -543,6 +570,8 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   if (result != runtime::kExitOk && opt.roles.orchestrator() && !failure.reason.empty()) {
     record_failure(opt.out_dir, scenario, failure, result == runtime::kExitInterrupted);
   }
+  write_process_record(opt.out_dir, opt.rejoin ? "processes.rejoin.json" : "processes.json",
+                       children, tag);
   // Every child has exited (supervise reaps them all on every path): what a killed or crashed one
   // left in /dev/shm is no one's any more (and only the deployment's own is touched).
   if (const int removed = remove_abandoned_shm_files(footprint, started); removed > 0) {

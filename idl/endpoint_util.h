@@ -1,6 +1,7 @@
 #pragma once
 /// Small helpers shared by the writer, reader and participant implementations. Internal.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -9,13 +10,22 @@
 
 namespace otaform::idl::detail {
 
-/// Polls `done` every millisecond until it holds or `timeout` passes; returns its last value.
+/// Polls `done` until it holds or `timeout` passes; returns its last value. The first polls are
+/// a millisecond apart, then twice as far each time, up to 20 ms: a match that comes at once is
+/// seen at once, and a process that waits long (discovery) wakes 50 times a second, not 1000.
+/// With 1 ms polls, 100 agent processes waiting for their matches kept both cores of this
+/// machine busy sleeping (perf: 84 % of the samples in otaform-agent, most in clock_nanosleep)
+/// and slowed the discovery they were waiting for.
 template <class Predicate>
 bool poll_until(Predicate done, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
+  auto pause = std::chrono::milliseconds(1);
   while (!done()) {
-    if (std::chrono::steady_clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) return false;
+    std::this_thread::sleep_for(
+        std::min<std::chrono::steady_clock::duration>(pause, deadline - now));
+    pause = std::min(pause * 2, std::chrono::milliseconds(20));
   }
   return true;
 }

@@ -19,6 +19,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -261,6 +262,18 @@ TEST(RuntimeEquivalence, SeveralAgentsPerProcessMatchSimForKOfTwoAndOfN) {
   EXPECT_TRUE(fs::exists(k2 / "logs" / "agents-0-1.log"));
   EXPECT_TRUE(fs::exists(k2 / "logs" / "agents-2-3.log"));
   EXPECT_FALSE(fs::exists(k2 / "logs" / "agent-0.log"));
+  // The launcher's record of its processes: each exited 0, with its agents and a peak resident
+  // set (a Fast DDS participant alone holds several MiB).
+  std::map<std::string, nlohmann::json> processes;
+  const auto record = read_json(k2 / "processes.json");
+  for (const auto& p : record["processes"]) processes[p["name"]] = p;
+  ASSERT_EQ(processes.size(), 4U);
+  for (const char* name : {"orchestrator", "channel", "agents-0-1", "agents-2-3"}) {
+    ASSERT_EQ(processes.count(name), 1U) << name;
+    EXPECT_EQ(processes[name]["exit_code"], 0) << processes[name].dump();
+    EXPECT_GT(processes[name]["max_rss_kb"].get<long>(), 2048) << processes[name].dump();
+  }
+  EXPECT_EQ(processes["agents-2-3"]["agents"], nlohmann::json::array({2, 3}));
   // Every agent's traffic, each process counted once, run by run: a Broadcast and an AgentReport
   // per agent and instant (0..rounds). An agent's run-done Status waits for its last samples of
   // the run, which its final Tick can overtake (before it did: 174 of 176, 1 run in 3 under -j2).
@@ -542,6 +555,17 @@ TEST(RuntimeLauncher, NothingLeftAfterAgentKilled) {
   EXPECT_NE(launcher.output().find("shared-memory file(s) left in /dev/shm"), std::string::npos)
       << launcher.output();
   expect_failure_record(dir.path() / "out", "failed", "agent-1", "was killed by signal 9");
+  // The launcher's record of its processes says how each ended.
+  const auto processes = read_json(dir.path() / "out" / "processes.json")["processes"];
+  ASSERT_EQ(processes.size(), 6U) << processes.dump();
+  for (const auto& p : processes) {
+    if (p["name"] == "agent-1") {
+      EXPECT_EQ(p.value("signal", 0), SIGKILL) << p.dump();
+      EXPECT_EQ(p["exit_code"], 128 + SIGKILL) << p.dump();
+    } else {
+      EXPECT_FALSE(p.contains("signal")) << p.dump();
+    }
+  }
 }
 
 TEST(RuntimeLauncher, AKilledOrchestratorIsRecordedAndExitsOne) {
