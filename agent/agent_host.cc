@@ -93,6 +93,7 @@ void AgentHost::join() {
   // Each hosted receiver's aggregates (or link messages) only, filtered on the writer side.
   // One reader per contiguous range of them: at n = 50 and K = 5 or 25 rounds took 2-4x less
   // than with one reader per agent (bench/README.md, scale_bench).
+  const bool node_to_node = core::any_node_to_node(scenario_);
   for (const auto& [first, last] : idl::id_ranges(ids_)) {
     idl::ReaderOptions own;
     if (first == last) {
@@ -102,7 +103,11 @@ void AgentHost::join() {
     }
     node_->create_reader<idl::AggregateMsg>([this](const idl::AggregateMsg& m) { inbox_.push(m); },
                                             own);
-    node_->create_reader<idl::LinkMsg>([this](const idl::LinkMsg& m) { inbox_.push(m); }, own);
+    // Link messages only where a run is node to node: one endpoint less per process to
+    // discover (the channel waits for link readers only then).
+    if (node_to_node) {
+      node_->create_reader<idl::LinkMsg>([this](const idl::LinkMsg& m) { inbox_.push(m); }, own);
+    }
   }
   node_->create_reader<idl::ControlMsg>(
       [this](const idl::ControlMsg& m) { lifecycle_.on_control(m); });

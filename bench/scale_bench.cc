@@ -59,10 +59,13 @@ json run_floor(int n, int rounds, int domain, const std::string& transport,
                           std::to_string(domain) + " --transport " + transport + server + " > '" +
                           out.string() + "' 2> '" + out.string() + ".log'";
   if (shell(cmd) != 0) return nullptr;
+  // Its result is its one JSON line; the participants' log lines (discovery) come before it.
   std::ifstream in(out);
-  std::string line;
-  std::getline(in, line);
-  return json::parse(line, nullptr, false);
+  json result;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.front() == '{') result = json::parse(line, nullptr, false);
+  }
+  return result;
 }
 
 }  // namespace

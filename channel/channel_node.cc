@@ -70,9 +70,7 @@ void ChannelNode::join() {
 
 int ChannelNode::run() {
   const auto n = static_cast<std::size_t>(core::max_agents(scenario_));
-  const bool node_to_node =
-      std::any_of(scenario_.runs.begin(), scenario_.runs.end(),
-                  [](const auto& r) { return r.channel.protocol == core::Protocol::kNodeToNode; });
+  const bool node_to_node = core::any_node_to_node(scenario_);
   // Ready once every receiver reads its aggregates (or link messages) and the orchestrator the
   // reports; until then a sample could be lost on a volatile topic. An agent process reads the
   // receivers it hosts with one reader per range of them.

@@ -138,6 +138,13 @@ inline int max_agents(const Scenario& scenario) {
   return static_cast<int>(n);
 }
 
+/// True when some run of the scenario uses node-to-node transmissions (link messages).
+inline bool any_node_to_node(const Scenario& scenario) {
+  return std::any_of(scenario.runs.begin(), scenario.runs.end(), [](const RunSpec& run) {
+    return run.channel.protocol == Protocol::kNodeToNode;
+  });
+}
+
 }  // namespace otaform::core
 
 namespace otaform::core {

@@ -49,6 +49,7 @@ struct Child {
   bool left = false;  ///< an agent lost under --on-fault continue: the run goes on without it
   std::vector<int> agents{};  ///< the agents of an agent process
   long max_rss_kb = 0;        ///< its peak resident set (wait4's ru_maxrss), once exited
+  double cpu_s = 0.0;         ///< the CPU time it used, user and system (wait4), once exited
 };
 
 /// This host's agents, `per_process` to a process (the last group may be smaller).
@@ -141,6 +142,8 @@ void reap(std::vector<Child>& children) {
       if (c.pid != pid) continue;
       c.exited = true;
       c.max_rss_kb = usage.ru_maxrss;
+      c.cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
       c.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       c.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
     }
@@ -228,7 +231,8 @@ void write_process_record(const std::filesystem::path& out_dir, const std::strin
     nlohmann::json entry = {{"name", c.name},
                             {"pid", static_cast<long>(c.pid)},
                             {"exit_code", c.code},
-                            {"max_rss_kb", c.max_rss_kb}};
+                            {"max_rss_kb", c.max_rss_kb},
+                            {"cpu_s", c.cpu_s}};
     if (c.signal != 0) entry["signal"] = c.signal;
     if (!c.agents.empty()) entry["agents"] = c.agents;
     list.push_back(std::move(entry));

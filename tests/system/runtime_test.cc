@@ -272,6 +272,7 @@ TEST(RuntimeEquivalence, SeveralAgentsPerProcessMatchSimForKOfTwoAndOfN) {
     ASSERT_EQ(processes.count(name), 1U) << name;
     EXPECT_EQ(processes[name]["exit_code"], 0) << processes[name].dump();
     EXPECT_GT(processes[name]["max_rss_kb"].get<long>(), 2048) << processes[name].dump();
+    EXPECT_GT(processes[name]["cpu_s"].get<double>(), 0.0) << processes[name].dump();
   }
   EXPECT_EQ(processes["agents-2-3"]["agents"], nlohmann::json::array({2, 3}));
   // Every agent's traffic, each process counted once, run by run: a Broadcast and an AgentReport
