@@ -9,7 +9,8 @@
 ///   clock    Tick(0); Tick(k+1) once ChannelReport(k) is in; takes every AgentReport
 ///   agent    Tick(0): AgentReport(0), Broadcast(0); Aggregate(k): Broadcast(k+1), AgentReport(k+1)
 ///   channel  Tick(k) and the n Broadcast(k): n Aggregates (receiver i, content-filtered), then
-///            ChannelReport(k) with an n x n H
+///            ChannelReport(k) with an H of as many entries as the scale scenario's (its mean
+///            in-degree plus the receiver itself, a row; sent as otaform sends it, sparse)
 /// Round latency is Tick(k) sent -> ChannelReport(k) in, as summary.json's round_latency_ms;
 /// discovery is the clock joining -> every process ready and every Tick reader matched, as
 /// summary.json's discovery_ms. scale_bench runs it beside `otaform run` and prints the ratio.
@@ -19,6 +20,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <map>
@@ -29,6 +31,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench/scale_scenario.h"
 #include "bench/spawn_self.h"
 #include "idl/participant.h"
 
@@ -46,6 +49,18 @@ struct Config {
   std::string discovery_server;  ///< "ADDR:PORT": the clock serves, the others are clients
   milliseconds timeout{300000};
 };
+
+/// An H_k shaped like the scale scenario's: receiver i hears itself and the next d agents, d its
+/// mean in-degree, each with weight 1 / (d + 1).
+otaform::core::Matrix floor_weights(int n) {
+  const int d =
+      std::min(n - 1, static_cast<int>(std::lround(n * otaform::bench::scale_edge_probability(n))));
+  otaform::core::Matrix h = otaform::core::Matrix::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int s = 0; s <= d; ++s) h(i, (i + s) % n) = 1.0 / (d + 1);
+  }
+  return h;
+}
 
 idl::ParticipantOptions options(const Config& cfg, const std::string& name, const char* role,
                                 int id) {
@@ -137,7 +152,7 @@ int run_channel(const Config& cfg) {
   std::map<std::uint32_t, int> broadcasts;  // round -> broadcasts in
   std::map<std::uint32_t, double> ticks;    // round -> t
   idl::ChannelReportMsg cr;
-  cr.h = Eigen::MatrixXd::Constant(cfg.n, cfg.n, 0.25);
+  cr.h = idl::sparse_weights(floor_weights(cfg.n));
   auto try_close = [&](std::uint32_t round) {  // with the mutex held
     const auto tick = ticks.find(round);
     if (tick == ticks.end() || broadcasts[round] < cfg.n) return;

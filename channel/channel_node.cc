@@ -633,7 +633,7 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
   report.active_links = static_cast<std::uint32_t>(outcome_.active_links);
   report.slot_uses = static_cast<std::uint32_t>(outcome_.slot_uses);
   report.contributors_total = static_cast<std::uint32_t>(outcome_.contributors);
-  report.h = outcome_.weights;
+  report.h = idl::sparse_weights(outcome_.weights);
   report.hull_excess = outcome_.hull_excess;
   report.events = static_cast<std::uint32_t>(outcome_.channel_events);
   report.transmitters = static_cast<std::uint32_t>(outcome_.transmitter_count);

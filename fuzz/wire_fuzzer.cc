@@ -7,7 +7,8 @@
 ///   - converting back (to_wire) serializes to the same bytes as the sample received;
 ///   - a message that reject_reason accepts is what validate.h promises: ids < n, the receiver
 ///     asked for, not stale, every number finite (NaN and Inf rejected), t <= t_next, the
-///     normalization slot 1, H_k empty or n x n, counts in range.
+///     normalization slot 1, H_k none or the increasing nonzero entries of an n x n matrix with
+///     weights in (0, 1], counts in range.
 
 #include <cmath>
 #include <cstring>
@@ -99,9 +100,18 @@ void check_accepted(const idl::LinkMsg& m, const idl::ReceiveContext& ctx) {
 void check_accepted(const idl::ChannelReportMsg& m, const idl::ReceiveContext& ctx) {
   const long long n = ctx.swarm_size;
   expect(fresh(m, ctx), "ChannelReport", "stale");
-  expect(m.h.size() == 0 || (m.h.rows() == n && m.h.cols() == n), "ChannelReport", "h not n x n");
-  expect(finite(m.h) && finite(m.hull_excess) && m.hull_excess >= 0.0, "ChannelReport",
-         "not finite or hull_excess < 0");
+  const auto& h = m.h;
+  expect(h.side == 0 ? h.index.empty() && h.value.empty() : h.side == n, "ChannelReport",
+         "h_side neither 0 (no entries) nor n");
+  expect(h.value.size() == h.index.size(), "ChannelReport", "h_value not one per h_index");
+  for (std::size_t s = 0; s < h.index.size() && s < h.value.size(); ++s) {
+    expect(h.index[s] < static_cast<unsigned long long>(n * n) &&
+               (s == 0 || h.index[s] > h.index[s - 1]),
+           "ChannelReport", "h_index not increasing within n * n");
+    expect(h.value[s] > 0.0 && h.value[s] <= 1.0, "ChannelReport", "h_value not in (0, 1]");
+  }
+  expect(finite(m.hull_excess) && m.hull_excess >= 0.0, "ChannelReport",
+         "hull_excess not finite or < 0");
   expect(m.contributors_total <= n * n, "ChannelReport", "contributors_total > n * n");
   expect(m.transmitters <= n, "ChannelReport", "transmitters > n");
   for (const auto* ids : {&m.late, &m.held}) {

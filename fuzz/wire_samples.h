@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "idl/convert.h"
@@ -142,16 +143,27 @@ inline std::vector<std::pair<std::string, idl::ChannelReportMsg>> sample_message
   ok.hull_excess = 0.0;
   ok.events = 1;
   ok.injected = R"([{"issuer":"inject-1","seq":1,"event":{"round":9,"leave":[1]}}])";
-  ok.h = core::Matrix::Identity(4, 4);
+  ok.h = idl::sparse_weights(core::Matrix::Identity(4, 4));
   ok.transmitters = 3;
   ok.late = {2};
   ok.held = {0, 3};
   idl::ChannelReportMsg no_h = ok;
-  no_h.h.resize(0, 0);
+  no_h.h = {};
   no_h.injected.clear();
-  idl::ChannelReportMsg not_square = ok;
-  not_square.h = core::Matrix::Constant(1, 5, 0.2);
-  return {{"ok", ok}, {"no_h", no_h}, {"not_square", not_square}};
+  idl::ChannelReportMsg wrong_side = ok;
+  wrong_side.h.side = 5;
+  idl::ChannelReportMsg unordered = ok;
+  std::swap(unordered.h.index[1], unordered.h.index[2]);
+  idl::ChannelReportMsg above_one = ok;
+  above_one.h.value[3] = 1.5;
+  idl::ChannelReportMsg unpaired = ok;
+  unpaired.h.value.pop_back();
+  return {{"ok", ok},
+          {"no_h", no_h},
+          {"wrong_side", wrong_side},
+          {"unordered", unordered},
+          {"above_one", above_one},
+          {"unpaired", unpaired}};
 }
 
 template <>

@@ -163,13 +163,9 @@ void to_wire(const ChannelReportMsg& msg, wire::ChannelReport& out) {
   out.hull_excess(msg.hull_excess);
   out.events(msg.events);
   out.injected(msg.injected);
-  std::vector<double>& h = out.h();
-  h.resize(static_cast<std::size_t>(msg.h.size()));
-  // Row-major on the wire; Eigen's default storage is column-major.
-  std::size_t at = 0;
-  for (Eigen::Index i = 0; i < msg.h.rows(); ++i) {
-    for (Eigen::Index j = 0; j < msg.h.cols(); ++j) h[at++] = msg.h(i, j);
-  }
+  out.h_side(msg.h.side);
+  out.h_index(msg.h.index);
+  out.h_value(msg.h.value);
   out.transmitters(msg.transmitters);
   out.late().assign(msg.late.size(), 0);
   for (std::size_t i = 0; i < msg.late.size(); ++i) out.late()[i] = to_id(msg.late[i]);
@@ -186,15 +182,9 @@ void from_wire(const wire::ChannelReport& in, ChannelReportMsg& out) {
   out.hull_excess = in.hull_excess();
   out.events = in.events();
   out.injected = in.injected();
-  const std::vector<double>& h = in.h();
-  const auto size = static_cast<Eigen::Index>(h.size());
-  auto side = static_cast<Eigen::Index>(std::llround(std::sqrt(static_cast<double>(size))));
-  const bool square = side * side == size;
-  out.h.resize(square ? side : 1, square ? side : size);
-  std::size_t at = 0;
-  for (Eigen::Index i = 0; i < out.h.rows(); ++i) {
-    for (Eigen::Index j = 0; j < out.h.cols(); ++j) out.h(i, j) = h[at++];
-  }
+  out.h.side = in.h_side();
+  out.h.index = in.h_index();
+  out.h.value = in.h_value();
   out.transmitters = in.transmitters();
   out.late.assign(in.late().begin(), in.late().end());
   out.held.assign(in.held().begin(), in.held().end());

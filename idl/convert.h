@@ -40,8 +40,7 @@ void to_wire(const AggregateMsg& msg, wire::Aggregate& out);
 void from_wire(const wire::Aggregate& in, AggregateMsg& out);
 void to_wire(const LinkMsg& msg, wire::LinkMessage& out);
 void from_wire(const wire::LinkMessage& in, LinkMsg& out);
-/// h goes row-major; a received h whose size is not a square k*k arrives as a 1 x size matrix,
-/// which validate.h then rejects with the size it had.
+/// h travels as it is (its nonzero entries, idl/sparse_weights.h); validate.h checks it.
 void to_wire(const ChannelReportMsg& msg, wire::ChannelReport& out);
 void from_wire(const wire::ChannelReport& in, ChannelReportMsg& out);
 void to_wire(const StatusMsg& msg, wire::Status& out);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/types.h"
+#include "idl/sparse_weights.h"
 #include "idl/topics.h"
 
 namespace otaform::idl {
@@ -89,7 +90,8 @@ struct LinkMsg {
   int link_count = 0;
 };
 
-/// The channel's account of round k. h = realised H_k (n x n), or 0 x 0 when not sent.
+/// The channel's account of round k. h = realised H_k as its nonzero entries (side n), or side 0
+/// when not sent (idl/sparse_weights.h: sparse_weights, dense_weights).
 /// hull_excess = core::hull_excess of the round; events = timeline events (scheduled or
 /// injected) that took effect in it; injected = JSON array of the injected ones
 /// ([{"issuer", "seq", "event"}]), empty when none.
@@ -103,7 +105,7 @@ struct ChannelReportMsg {
   double hull_excess = 0.0;
   std::uint32_t events = 0;
   std::string injected;
-  core::Matrix h;
+  SparseWeights h;
   std::uint32_t transmitters = 0;  ///< transmitters in the sums
   std::vector<int> late;           ///< transmitters whose broadcast missed the slot
   std::vector<int> held;           ///< receivers the timeline holds in this round

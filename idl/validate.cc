@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
+#include <string>
 
 namespace otaform::idl {
 namespace {
@@ -77,6 +79,42 @@ Rejection bad_ids(const std::string& field, const std::vector<int>& ids,
     if (auto why = bad_id(at, ids[s], ctx)) return why;
     if (seen[static_cast<std::size_t>(ids[s])]++) {
       return at + " = " + std::to_string(ids[s]) + ", expected each agent once";
+    }
+  }
+  return std::nullopt;
+}
+
+/// A round's H_k as its nonzero entries (idl/sparse_weights.h): none at all (side 0), or side n
+/// with one value per index, the indices increasing below n * n and each value a weight of a
+/// row-stochastic matrix, 0 < h <= 1 (zeros are not sent).
+Rejection bad_weights(const std::string& type, const SparseWeights& h, const ReceiveContext& ctx) {
+  const auto n = static_cast<std::uint64_t>(std::max(ctx.swarm_size, 0));
+  if (h.side == 0 && h.index.empty() && h.value.empty()) return std::nullopt;
+  if (h.side != n) {
+    return type + ".h_side = " + std::to_string(h.side) + ", expected n = " + std::to_string(n) +
+           " (or 0 with no entries: no H_k sent)";
+  }
+  if (h.value.size() != h.index.size()) {
+    return type + ".h_value has " + std::to_string(h.value.size()) +
+           " entries, expected one per h_index entry (" + std::to_string(h.index.size()) + ")";
+  }
+  for (std::size_t s = 0; s < h.index.size(); ++s) {
+    const std::string at = "[" + std::to_string(s) + "]";
+    if (h.index[s] >= n * n) {
+      return type + ".h_index" + at + " = " + std::to_string(h.index[s]) +
+             ", expected < n * n = " + std::to_string(n * n);
+    }
+    if (s > 0 && h.index[s] <= h.index[s - 1]) {
+      return type + ".h_index" + at + " = " + std::to_string(h.index[s]) + ", expected > h_index[" +
+             std::to_string(s - 1) + "] = " + std::to_string(h.index[s - 1]) +
+             " (row-major order, each entry once)";
+    }
+    if (auto why = not_finite(type + ".h_value" + at, h.value[s])) return why;
+    if (!(h.value[s] > 0.0 && h.value[s] <= 1.0)) {
+      std::ostringstream out;
+      out << type << ".h_value" << at << " = " << h.value[s]
+          << ", expected 0 < h <= 1 (a nonzero weight of a row-stochastic H_k)";
+      return out.str();
     }
   }
   return std::nullopt;
@@ -189,12 +227,7 @@ Rejection reject_reason(const ChannelReportMsg& msg, const ReceiveContext& ctx) 
   const long long n = ctx.swarm_size;
   return first_of(
       [&] { return stale("ChannelReport", round_of(msg), ctx); },
-      [&]() -> Rejection {
-        if (msg.h.size() == 0 || (msg.h.rows() == n && msg.h.cols() == n)) return std::nullopt;
-        return "ChannelReport.h has " + std::to_string(msg.h.size()) +
-               " entries, expected n * n = " + std::to_string(n * n) + " (or none)";
-      },
-      [&] { return not_finite("ChannelReport.h", msg.h.reshaped<Eigen::RowMajor>()); },
+      [&] { return bad_weights("ChannelReport", msg.h, ctx); },
       [&] {
         return out_of_range("ChannelReport.contributors_total", msg.contributors_total, 0, n * n);
       },

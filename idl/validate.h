@@ -64,8 +64,9 @@ Rejection reject_reason(const LinkMsg& msg, const ReceiveContext& ctx);
 /// agent < n, t, state and reference finite (the state's size is the agent's to check: it
 /// knows its dynamics).
 Rejection reject_reason(const AgentRestoreMsg& msg, const ReceiveContext& ctx);
-/// h empty or n x n and finite, contributors_total <= n * n, hull_excess finite and >= 0,
-/// transmitters <= n, late and held: ids < n, each once.
+/// h none (side 0, no entries) or side n with one value per index, indices strictly increasing
+/// and < n * n, values finite in (0, 1]; contributors_total <= n * n, hull_excess finite and
+/// >= 0, transmitters <= n, late and held: ids < n, each once.
 Rejection reject_reason(const ChannelReportMsg& msg, const ReceiveContext& ctx);
 
 /// Positions a robot's odometry may report: those a scenario may hold (its coordinates are within

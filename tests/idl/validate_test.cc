@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <sstream>
 
 namespace idl = otaform::idl;
 
@@ -125,18 +126,58 @@ TEST(DdsValidate, LinkMessageNeedsKnownIdsAndNonNegativeWeight) {
             "LinkMessage.link_count = 0, expected 1 <= link_count <= 6");
 }
 
-TEST(DdsValidate, ChannelReportHMustBeNByN) {
+TEST(DdsValidate, ChannelReportHIsNoneOrTheNonzeroEntriesOfAnNByNMatrix) {
   idl::ChannelReportMsg r;
   r.round = 5;
   EXPECT_FALSE(idl::reject_reason(r, kAtRound5));  // no H_k sent
-  r.h = otaform::core::Matrix::Identity(6, 6);
+  r.h = idl::sparse_weights(otaform::core::Matrix::Identity(6, 6));
   EXPECT_FALSE(idl::reject_reason(r, kAtRound5));
-  r.h = otaform::core::Matrix::Identity(5, 5);
+  r.h.side = 0;
   EXPECT_EQ(idl::reject_reason(r, kAtRound5),
-            "ChannelReport.h has 25 entries, expected n * n = 36 (or none)");
-  r.h = otaform::core::Matrix::Identity(6, 6);
-  r.h(0, 1) = kNaN;
-  EXPECT_EQ(idl::reject_reason(r, kAtRound5), "ChannelReport.h[1] = nan, expected a finite number");
+            "ChannelReport.h_side = 0, expected n = 6 (or 0 with no entries: no H_k sent)");
+  r.h = idl::sparse_weights(otaform::core::Matrix::Identity(5, 5));
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5),
+            "ChannelReport.h_side = 5, expected n = 6 (or 0 with no entries: no H_k sent)");
+  r.h = idl::sparse_weights(otaform::core::Matrix::Identity(6, 6));
+  r.h.value.pop_back();
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5),
+            "ChannelReport.h_value has 5 entries, expected one per h_index entry (6)");
+}
+
+TEST(DdsValidate, ChannelReportHIndicesIncreaseWithinTheMatrix) {
+  idl::ChannelReportMsg r;
+  r.round = 5;
+  r.h = idl::sparse_weights(otaform::core::Matrix::Identity(6, 6));  // indices 0, 7, ..., 35
+  r.h.index[5] = 36;
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5),
+            "ChannelReport.h_index[5] = 36, expected < n * n = 36");
+  r.h.index[5] = 35;
+  r.h.index[2] = 7;
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5),
+            "ChannelReport.h_index[2] = 7, expected > h_index[1] = 7 (row-major order, each entry "
+            "once)");
+  r.h.index[2] = 6;
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5),
+            "ChannelReport.h_index[2] = 6, expected > h_index[1] = 7 (row-major order, each entry "
+            "once)");
+}
+
+TEST(DdsValidate, ChannelReportHValuesAreWeightsInZeroToOne) {
+  idl::ChannelReportMsg r;
+  r.round = 5;
+  r.h = idl::sparse_weights(otaform::core::Matrix::Identity(6, 6));
+  r.h.value[1] = kNaN;
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5),
+            "ChannelReport.h_value[1] = nan, expected a finite number");
+  for (const double bad : {0.0, -0.25, 1.5}) {
+    r.h.value[1] = bad;
+    std::ostringstream want;
+    want << "ChannelReport.h_value[1] = " << bad
+         << ", expected 0 < h <= 1 (a nonzero weight of a row-stochastic H_k)";
+    EXPECT_EQ(idl::reject_reason(r, kAtRound5), want.str());
+  }
+  r.h.value[1] = 1e-300;  // tiny but a weight
+  EXPECT_FALSE(idl::reject_reason(r, kAtRound5));
 }
 
 TEST(DdsValidate, TickIntervalMustBeFinite) {

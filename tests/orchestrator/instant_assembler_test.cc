@@ -62,9 +62,16 @@ class InstantAssemblerTest : public ::testing::Test {
     m.hull_excess = 0.5 * k;
     m.events = injected.empty() ? 0 : 1;
     m.injected = std::move(injected);
-    m.h = core::Matrix::Constant(kAgents, kAgents, 1.0 / kAgents);
-    m.h(0, 0) += k;  // tell the rounds apart
+    m.h = idl::sparse_weights(weights(k));
     return m;
+  }
+
+  /// The H_k that channel(k) carries.
+  static core::Matrix weights(int k) {
+    core::Matrix h = core::Matrix::Identity(kAgents, kAgents);
+    h(0, 0) = 0.5;
+    h(0, 1 + k % (kAgents - 1)) = 0.5;  // tell the rounds apart
+    return h;
   }
 
   /// Every report of the run, in the order a lockstep run produces them.
@@ -119,7 +126,7 @@ TEST_F(InstantAssemblerTest, InstantWaitsForTheNextAgentReportsCarryingItsRefere
     EXPECT_EQ(s.reference, core::Vec2(10.0 * i, 10.0)) << i;       // AgentReport(1)
     EXPECT_EQ(s.displacement, spec_.agents[i].displacement) << i;  // the scenario
   }
-  EXPECT_EQ(rec.weights, channel(0).h);
+  EXPECT_EQ(rec.weights, weights(0));  // H_0, from its nonzero entries
   EXPECT_EQ(rec.active_links, 2);
   EXPECT_EQ(rec.channel_events, 0);
   EXPECT_EQ(a.next_instant(), 1);

@@ -289,10 +289,14 @@ TEST_F(DdsConvertTest, ChannelReportKeepsAnAsymmetricH) {
   r.active_links = 5;
   r.slot_uses = 3;
   r.contributors_total = 9;
-  r.h.resize(kSwarm, kSwarm);
+  otaform::core::Matrix h = otaform::core::Matrix::Zero(kSwarm, kSwarm);
   for (int i = 0; i < kSwarm; ++i) {
-    for (int j = 0; j < kSwarm; ++j) r.h(i, j) = 10.0 * i + j;  // h(i, j) != h(j, i)
+    for (int j = 0; j < kSwarm; ++j) {
+      if ((i + 2 * j) % 3 != 0) h(i, j) = 1.0 / (10.0 * i + j + 1.0);  // h(i, j) != h(j, i)
+    }
   }
+  r.h = idl::sparse_weights(h);
+  ASSERT_LT(r.h.index.size(), static_cast<std::size_t>(h.size()));  // zeros are not sent
   r.transmitters = 2;
   r.late = {3, 0};
   r.held = {1};
@@ -301,9 +305,10 @@ TEST_F(DdsConvertTest, ChannelReportKeepsAnAsymmetricH) {
   EXPECT_EQ(got->active_links, 5U);
   EXPECT_EQ(got->slot_uses, 3U);
   EXPECT_EQ(got->contributors_total, 9U);
-  ASSERT_EQ(got->h.rows(), kSwarm);
-  ASSERT_EQ(got->h.cols(), kSwarm);
-  EXPECT_EQ(got->h, r.h);
+  EXPECT_EQ(got->h.side, static_cast<std::uint32_t>(kSwarm));
+  EXPECT_EQ(got->h.index, r.h.index);
+  EXPECT_EQ(got->h.value, r.h.value);
+  EXPECT_EQ(idl::dense_weights(got->h), h);
   EXPECT_EQ(got->transmitters, 2U);
   EXPECT_EQ(got->late, r.late);
   EXPECT_EQ(got->held, r.held);
@@ -314,7 +319,9 @@ TEST_F(DdsConvertTest, ChannelReportWithoutHArrivesEmpty) {
   r.round = 4;
   const auto got = round_trip(node, r);
   ASSERT_TRUE(got);
-  EXPECT_EQ(got->h.size(), 0);
+  EXPECT_EQ(got->h.side, 0U);
+  EXPECT_TRUE(got->h.index.empty());
+  EXPECT_TRUE(got->h.value.empty());
 }
 
 TEST_F(DdsConvertTest, StatusCarriesTheOptionsOfItsParticipant) {

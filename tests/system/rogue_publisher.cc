@@ -168,7 +168,8 @@ int main(int argc, char** argv) {
     idl::ChannelReportMsg cr;
     cr.run = r;
     cr.round = k;
-    cr.h = otaform::core::Matrix::Constant(agents + 1, agents + 1, 0.5);  // wrong size
+    cr.h = otaform::idl::sparse_weights(
+        otaform::core::Matrix::Constant(agents + 1, agents + 1, 0.5));  // wrong size
     channel_report.write(cr);
     sent += 10;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
