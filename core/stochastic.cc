@@ -94,9 +94,13 @@ double tau1_overlap(const Matrix& a) {
   return 1.0 - least;
 }
 
+SparseRows sparse_rows(const Matrix& h) { return h.sparseView(0.0, 0.0); }
+
+Matrix left_multiply(const SparseRows& h, const Matrix& p) { return h * p; }
+
 Matrix window_product(const std::vector<Matrix>& h, std::size_t k, std::size_t length) {
   Matrix p = h.at(k);
-  for (std::size_t s = 1; s < length; ++s) p = h.at(k + s) * p;
+  for (std::size_t s = 1; s < length; ++s) p = left_multiply(sparse_rows(h.at(k + s)), p);
   return p;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 /// Tools on (row-)stochastic matrices.
 
+#include <Eigen/SparseCore>
 #include <cstddef>
 #include <vector>
 
@@ -14,8 +15,18 @@ namespace otaform::core {
 double tau1(const Matrix& a);
 /// tau_1(A) = 1 - min_ij sum_s min(A_is, A_js): the same number for row-stochastic A.
 double tau1_overlap(const Matrix& a);
+/// A round's H_k (n x n) kept as its nonzero entries, for products: a realised H_k has a few
+/// entries a row.
+using SparseRows = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+SparseRows sparse_rows(const Matrix& h);
+/// H P (H n x n, P n x m) over H's nonzero entries only: (H P)_ic = sum_{j: H_ij != 0} H_ij P_jc,
+/// O(m nnz(H)) instead of the dense product's O(n^2 m): at n = 1000 with 15 entries a row,
+/// 70x fewer multiplications. Equal to H * P up to rounding (the terms are summed in another
+/// order).
+Matrix left_multiply(const SparseRows& h, const Matrix& p);
 /// Backward product H_{k+L-1} ... H_{k+1} H_k of consecutive rounds' weights (Assumption 2's
-/// window of length L starting at round k). Requires k + L <= h.size() and L >= 1.
+/// window of length L starting at round k), each factor applied with left_multiply. Requires
+/// k + L <= h.size() and L >= 1.
 Matrix window_product(const std::vector<Matrix>& h, std::size_t k, std::size_t length);
 /// Every entry >= -tol and every row sums to 1 within tol.
 bool is_row_stochastic(const Matrix& a, double tol = 1e-12);

@@ -77,14 +77,21 @@ std::vector<MixingWindow> mixing_curve(const std::vector<Matrix>& h, int max_win
   const int longest = std::min<int>(max_window, static_cast<int>(h.size()));
   std::vector<MixingWindow> curve(static_cast<std::size_t>(std::max(longest, 0)));
   for (int l = 1; l <= longest; ++l) curve[static_cast<std::size_t>(l - 1)].window = l;
-  // products[k] = H_{k+L-1} ... H_k, extended by one factor per length: K * L_max products.
+  // products[k] = H_{k+L-1} ... H_k, extended by one factor per length: K * L_max products,
+  // each a sparse H times a dense product (left_multiply, as window_product).
   std::vector<Matrix> products(h.begin(), h.end());
+  std::vector<SparseRows> factors;
+  if (longest > 1) {
+    for (const Matrix& hk : h) factors.push_back(sparse_rows(hk));
+  }
   for (int l = 1; l <= longest; ++l) {
     MixingWindow& w = curve[static_cast<std::size_t>(l - 1)];
     w.tau1_worst = 0.0;
     const std::size_t starts = h.size() - static_cast<std::size_t>(l) + 1;
     for (std::size_t k = 0; k < starts; ++k) {
-      if (l > 1) products[k] = h[k + static_cast<std::size_t>(l) - 1] * products[k];
+      if (l > 1) {
+        products[k] = left_multiply(factors[k + static_cast<std::size_t>(l) - 1], products[k]);
+      }
       const double t = tau1(products[k]);
       if (!(t <= w.tau1_worst)) {  // NaN counts as the worst
         w.tau1_worst = std::isfinite(t) ? t : 1.0;

@@ -190,6 +190,20 @@ TEST(StochasticWindow, ProductMultipliesLaterRoundsOnTheLeft) {
   EXPECT_TRUE(is_row_stochastic(window_product(h, 0, 3)));
 }
 
+TEST(StochasticWindow, SparseLeftProductEqualsTheDenseOne) {
+  RandomStream rng(7, StreamPurpose::kTest);
+  for (int n : {1, 2, 9, 120}) {
+    for (int per_row : {0, 2, 5}) {
+      const Matrix h = random_sparse(n, per_row, false, rng);
+      const Matrix p = random_row_stochastic(n, false, rng);
+      const Matrix product = left_multiply(sparse_rows(h), p);
+      EXPECT_TRUE(product.isApprox(h * p, 1e-14)) << "n " << n << ", " << per_row << " a row";
+      EXPECT_TRUE(is_row_stochastic(product));
+      EXPECT_EQ(sparse_rows(h).nonZeros(), (h.array() != 0.0).count());
+    }
+  }
+}
+
 TEST(StochasticWindow, MixingOnlyOverTheWindow) {
   // Two permutation-like rounds never mix alone (tau1 = 1) but their product can.
   Matrix p(2, 2), q(2, 2);
