@@ -71,9 +71,11 @@ otaform_process_test(runtime_inject_test runtime_inject 180 system ONE_PROCESS)
 otaform_process_test(ready_scenarios_test ready 180 system DEFINES
   OTAFORM_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 
-# Scale (runtime_scale_test.cc): n = 25, 50, 100 agent processes against the simulator. Label
-# `long` only, not `system` (unit tests alone are `ctest -LE 'system|long'`): not in the CI suite;
-# run with OTAFORM_TEST_ARGS="-L long" tools/test.sh. Domains 90..99.
+# Scale (runtime_scale_test.cc): n = 25, 50, 100 agent processes against the simulator, n = 100
+# in 4 processes of 25, and n = 1000 in 40 processes of 25 on four network-namespace hosts (needs
+# root, else it skips). Label `long` only, not `system` (unit tests alone are
+# `ctest -LE 'system|long'`): not in the CI suite; run with OTAFORM_TEST_ARGS="-L long"
+# tools/test.sh, or one case: ctest -R ScaleMultihost --output-on-failure -V. Domains 90..99.
 otaform_process_test(runtime_scale_test scale 1200 long RUN_SERIAL)
 
 # DDS Security (runtime_security_test.cc): `otaform security init`, a secured deployment against

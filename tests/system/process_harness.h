@@ -258,6 +258,26 @@ inline bool has_domain(const ProcInfo& p, int domain) {
   return argument_of(p, "--domain") == std::to_string(domain);
 }
 
+/// Processes of `domain` still alive after `grace` (SIGKILLed, so one test cannot poison the
+/// next).
+inline std::vector<std::string> leftovers(int domain, milliseconds grace) {
+  const auto deadline = Clock::now() + grace;
+  for (;;) {
+    std::vector<std::string> left;
+    std::vector<pid_t> pids;
+    for (const auto& p : list_processes()) {
+      if (p.state == 'Z' || p.pid == ::getpid() || !has_domain(p, domain)) continue;
+      left.push_back(std::to_string(p.pid) + " " + (p.argv.empty() ? "" : p.argv[0]));
+      pids.push_back(p.pid);
+    }
+    if (left.empty() || Clock::now() > deadline) {
+      for (pid_t pid : pids) ::kill(pid, SIGKILL);
+      return left;
+    }
+    std::this_thread::sleep_for(milliseconds(50));
+  }
+}
+
 /// Waits until `rounds` (a run's rounds.csv) has `rows` data rows while `run` runs, for at most
 /// `timeout`: whether it got there.
 inline bool wait_for_rows(const fs::path& rounds, std::size_t rows, Child& run,
