@@ -196,10 +196,14 @@ TEST(RuntimeMultihost, LanRunMatchesSimOverTheVeths) {
   EXPECT_TRUE(leftovers(kDomain, milliseconds(2000)).empty());
 
   expect_same_agents(dir.path() / "sim", dir.path() / "o", kSlugs);
-  // Only the orchestrator's host writes metrics; the others write their process logs.
+  // Only the orchestrator's host writes metrics; the others write their process logs and the
+  // record of their processes.
   EXPECT_TRUE(fs::exists(dir.path() / "o" / "summary.json"));
   EXPECT_EQ(entries(dir.path() / "o" / "logs"), (std::set<std::string>{"channel.log"}));
-  EXPECT_EQ(entries(dir.path() / "a"), (std::set<std::string>{"logs"}));
+  EXPECT_EQ(entries(dir.path() / "a"), (std::set<std::string>{"logs", "processes.json"}));
+  const auto record = read_json(dir.path() / "a" / "processes.json");
+  ASSERT_EQ(record["processes"].size(), 2U) << record.dump();
+  for (const auto& p : record["processes"]) EXPECT_EQ(p["exit_code"], 0) << p.dump();
   EXPECT_EQ(entries(dir.path() / "a" / "logs"),
             (std::set<std::string>{"agent-0.log", "agent-1.log"}));
   EXPECT_EQ(entries(dir.path() / "b" / "logs"),
