@@ -98,21 +98,22 @@ Rejection bad_weights(const std::string& type, const SparseWeights& h, const Rec
     return type + ".h_value has " + std::to_string(h.value.size()) +
            " entries, expected one per h_index entry (" + std::to_string(h.index.size()) + ")";
   }
+  // Named only on a rejection: a valid H_k at n = 1000 has about 15 000 entries a round.
+  const auto at = [](std::size_t s) { return "[" + std::to_string(s) + "]"; };
   for (std::size_t s = 0; s < h.index.size(); ++s) {
-    const std::string at = "[" + std::to_string(s) + "]";
     if (h.index[s] >= n * n) {
-      return type + ".h_index" + at + " = " + std::to_string(h.index[s]) +
+      return type + ".h_index" + at(s) + " = " + std::to_string(h.index[s]) +
              ", expected < n * n = " + std::to_string(n * n);
     }
     if (s > 0 && h.index[s] <= h.index[s - 1]) {
-      return type + ".h_index" + at + " = " + std::to_string(h.index[s]) + ", expected > h_index[" +
-             std::to_string(s - 1) + "] = " + std::to_string(h.index[s - 1]) +
-             " (row-major order, each entry once)";
+      return type + ".h_index" + at(s) + " = " + std::to_string(h.index[s]) +
+             ", expected > h_index[" + std::to_string(s - 1) +
+             "] = " + std::to_string(h.index[s - 1]) + " (row-major order, each entry once)";
     }
-    if (auto why = not_finite(type + ".h_value" + at, h.value[s])) return why;
+    if (!std::isfinite(h.value[s])) return not_finite(type + ".h_value" + at(s), h.value[s]);
     if (!(h.value[s] > 0.0 && h.value[s] <= 1.0)) {
       std::ostringstream out;
-      out << type << ".h_value" << at << " = " << h.value[s]
+      out << type << ".h_value" << at(s) << " = " << h.value[s]
           << ", expected 0 < h <= 1 (a nonzero weight of a row-stochastic H_k)";
       return out.str();
     }
