@@ -11,6 +11,23 @@ using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 
+/// Encapsulation header of a serialized sample: {0x00, 0x00} big-endian CDR, {0x00, 0x01}
+/// little-endian CDR; the members follow it.
+constexpr std::uint32_t kHeader = 4;
+
+/// The T at byte `offset` of the members (after the header) of a sample in the byte order its
+/// header names, read into this (little-endian) machine's order.
+template <class T>
+T cdr_value(const dds::IContentFilter::SerializedPayload& payload, std::uint32_t offset) {
+  const std::uint8_t* at = payload.data + kHeader + offset;
+  const bool little = (payload.data[1] & 1U) != 0;
+  std::uint8_t raw[sizeof(T)];
+  for (std::size_t b = 0; b < sizeof(T); ++b) raw[b] = at[little ? b : sizeof(T) - 1 - b];
+  T value;
+  std::memcpy(&value, raw, sizeof(T));
+  return value;
+}
+
 /// Accepts the samples whose leading uint16 (the receiver) is in [first, last].
 class ReceiverFilter final : public dds::IContentFilter {
  public:
@@ -18,13 +35,8 @@ class ReceiverFilter final : public dds::IContentFilter {
 
   bool evaluate(const SerializedPayload& payload, const FilterSampleInfo& /*sample_info*/,
                 const GUID_t& /*reader_guid*/) const override {
-    // Encapsulation header: {0x00, 0x00} big-endian CDR, {0x00, 0x01} little-endian CDR.
-    constexpr std::uint32_t kHeader = 4;
     if (payload.data == nullptr || payload.length < kHeader + 2) return false;
-    const std::uint8_t* at = payload.data + kHeader;
-    const bool little = (payload.data[1] & 1U) != 0;
-    const auto receiver =
-        static_cast<std::uint16_t>(little ? at[0] | (at[1] << 8) : (at[0] << 8) | at[1]);
+    const auto receiver = cdr_value<std::uint16_t>(payload, 0);
     return receiver >= first_ && receiver <= last_;
   }
 
@@ -45,25 +57,14 @@ class AgentTickFilter final : public dds::IContentFilter {
  public:
   bool evaluate(const SerializedPayload& payload, const FilterSampleInfo& /*sample_info*/,
                 const GUID_t& /*reader_guid*/) const override {
-    constexpr std::uint32_t kHeader = 4;
     constexpr std::uint32_t kRound = 4;
     constexpr std::uint32_t kFinal = 24;
     constexpr std::uint32_t kSlotDeadline = 32;
     // Not a Tick this filter can read: deliver it, the reader validates it.
     if (payload.data == nullptr || payload.length < kHeader + kSlotDeadline + 8) return true;
-    const std::uint8_t* at = payload.data + kHeader;
-    const bool little = (payload.data[1] & 1U) != 0;
-    const auto bytes = [&](std::uint32_t offset, std::uint8_t* out, std::size_t size) {
-      for (std::size_t b = 0; b < size; ++b) out[b] = at[offset + (little ? b : size - 1 - b)];
-    };
-    std::uint32_t round = 0;
-    double slot_deadline = 0.0;
-    std::uint8_t raw[8];
-    bytes(kRound, raw, 4);
-    std::memcpy(&round, raw, 4);
-    bytes(kSlotDeadline, raw, 8);
-    std::memcpy(&slot_deadline, raw, 8);
-    return round == 0 || at[kFinal] != 0 || slot_deadline > 0.0;
+    return cdr_value<std::uint32_t>(payload, kRound) == 0 ||
+           cdr_value<std::uint8_t>(payload, kFinal) != 0 ||
+           cdr_value<double>(payload, kSlotDeadline) > 0.0;
   }
 };
 
