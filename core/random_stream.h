@@ -47,7 +47,10 @@ class RandomStream {
   std::uint64_t at(std::uint64_t counter) const { return mix64(key_ ^ mix64(counter)); }
   std::uint64_t next_u64() { return at(counter_++); }
   /// Uniform in [0, 1) with 53 random bits.
-  double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
+  double uniform() { return unit(next_u64()); }
+  /// The uniform in [0, 1) that uniform() makes of the 64-bit word `word` (with at(): the
+  /// counter-th uniform of the stream, drawn out of order).
+  static double unit(std::uint64_t word) { return static_cast<double>(word >> 11) * 0x1.0p-53; }
   /// Uniform in [lo, hi).
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   /// Uniform in (lo, hi]: the paper's xi ~ U(0, 1] never yields 0.

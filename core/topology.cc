@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -33,13 +34,67 @@ int reachable_from_first(const Matrix& a, bool forward) {
   return count;
 }
 
-Matrix erdos_renyi(int n, double p, std::uint64_t seed, int round, int attempt) {
-  RandomStream rng(seed, StreamPurpose::kTopology, static_cast<std::uint64_t>(round),
-                   static_cast<std::uint64_t>(attempt));
+/// Nodes reachable from node 0 over the n x n 0/1 edges (edge[i n + j]: j -> i), forward
+/// (j -> i) or backward.
+int reachable_from_first(const std::vector<std::uint8_t>& edge, int n, bool forward) {
+  std::vector<char> seen(static_cast<std::size_t>(n), 0);
+  std::vector<int> stack{0};
+  seen[0] = 1;
+  int count = 1;
+  while (!stack.empty()) {
+    const int u = stack.back();
+    stack.pop_back();
+    for (int v = 0; v < n; ++v) {
+      const std::size_t at =
+          forward ? static_cast<std::size_t>(v) * n + u : static_cast<std::size_t>(u) * n + v;
+      if (edge[at] != 0 && !seen[static_cast<std::size_t>(v)]) {
+        seen[static_cast<std::size_t>(v)] = 1;
+        ++count;
+        stack.push_back(v);
+      }
+    }
+  }
+  return count;
+}
+
+/// Attempt `attempt` of round `round`: each edge j -> i (i != j) with probability p, from the
+/// attempt's stream in row-major order over the off-diagonal entries (entry (i, j) is word
+/// i (n - 1) + j - [j > i]). nullopt when the draw is not strongly connected. The stream is
+/// counter-based, so a draw stops at the first receiver that hears nobody without changing what
+/// any other attempt draws: most draws at mean degree ~4 fail that way, long before their last
+/// row. Equal to drawing the whole matrix and testing is_strongly_connected (topology_test).
+/// `edge` and `out_degree` are scratch space, resized here.
+std::optional<Matrix> strongly_connected_erdos_renyi(int n, double p, std::uint64_t seed, int round,
+                                                     int attempt, std::vector<std::uint8_t>& edge,
+                                                     std::vector<int>& out_degree) {
+  const RandomStream rng(seed, StreamPurpose::kTopology, static_cast<std::uint64_t>(round),
+                         static_cast<std::uint64_t>(attempt));
+  const auto side = static_cast<std::size_t>(n);
+  edge.assign(side * side, 0);
+  out_degree.assign(side, 0);
+  std::uint64_t word = 0;
+  for (std::size_t i = 0; i < side; ++i) {
+    int in_degree = 0;
+    for (std::size_t j = 0; j < side; ++j) {
+      if (i == j) continue;
+      if (RandomStream::unit(rng.at(word++)) < p) {
+        edge[i * side + j] = 1;
+        ++in_degree;
+        ++out_degree[j];
+      }
+    }
+    if (n > 1 && in_degree == 0) return std::nullopt;
+  }
+  if (n > 1 &&
+      (std::find(out_degree.begin(), out_degree.end(), 0) != out_degree.end() ||
+       reachable_from_first(edge, n, true) != n || reachable_from_first(edge, n, false) != n)) {
+    return std::nullopt;
+  }
   Matrix a = Matrix::Identity(n, n);
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      if (i != j && rng.uniform() < p) a(i, j) = 1.0;
+  for (std::size_t i = 0; i < side; ++i) {
+    for (std::size_t j = 0; j < side; ++j) {
+      if (edge[i * side + j] != 0)
+        a(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = 1.0;
     }
   }
   return a;
@@ -113,9 +168,13 @@ Matrix draw_topology(const TopologySpec& spec, const std::vector<Vec2>& position
     case TopologyKind::kErdosRenyi:
       break;
   }
+  std::vector<std::uint8_t> edge;
+  std::vector<int> out_degree;
   for (int attempt = 0; attempt < max_attempts; ++attempt) {
-    Matrix a = erdos_renyi(n, spec.edge_probability, seed, round, attempt);
-    if (is_strongly_connected(a)) return a;
+    if (auto a = strongly_connected_erdos_renyi(n, spec.edge_probability, seed, round, attempt,
+                                                edge, out_degree)) {
+      return *std::move(a);
+    }
   }
   throw std::runtime_error(
       "topology: no strongly connected Erdos-Renyi graph with n = " + std::to_string(n) +

@@ -4,16 +4,20 @@
 
 #include <stdexcept>
 
+#include "core/random_stream.h"
+
 namespace otaform::core {
 namespace {
 
 /// Independent of the graph search in core: a digraph on n nodes is strongly connected iff
-/// (I + A)^(n-1) has no zero entry.
+/// (I + A)^(n-1) has no zero entry (by squaring, kept 0/1: (I + A)^m for m >= n - 1 has the
+/// same zeros).
 bool strongly_connected_by_matrix_power(const Matrix& a) {
   const auto n = a.rows();
-  const Matrix step = Matrix::Identity(n, n) + (a.array() != 0.0).cast<double>().matrix();
-  Matrix reach = Matrix::Identity(n, n);
-  for (Eigen::Index k = 0; k + 1 < n; ++k) reach = step * reach;
+  Matrix reach = Matrix::Identity(n, n) + (a.array() != 0.0).cast<double>().matrix();
+  for (Eigen::Index power = 1; power + 1 < n; power *= 2) {
+    reach = ((reach * reach).array() > 0.0).cast<double>().matrix();
+  }
   return (reach.array() > 0.0).all();
 }
 
@@ -29,6 +33,42 @@ TEST(Topology, ErdosRenyiDrawsAreStronglyConnectedZeroOneWithSelfLoops) {
     EXPECT_TRUE(strongly_connected_by_matrix_power(a)) << "round " << round;
     EXPECT_TRUE((a.diagonal().array() == 1.0).all()) << "round " << round;
     EXPECT_TRUE((a.array() == 0.0 || a.array() == 1.0).all()) << "round " << round;
+  }
+}
+
+/// The draw as the stream defines it: attempt by attempt, the whole matrix from the attempt's
+/// stream read in order (row-major over the off-diagonal entries), kept once strongly connected
+/// (by matrix power, not core's graph search).
+Matrix erdos_renyi_by_definition(int n, double p, std::uint64_t seed, int round) {
+  for (int attempt = 0;; ++attempt) {
+    RandomStream rng(seed, StreamPurpose::kTopology, static_cast<std::uint64_t>(round),
+                     static_cast<std::uint64_t>(attempt));
+    Matrix a = Matrix::Identity(n, n);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        if (i != j && rng.uniform() < p) a(i, j) = 1.0;
+      }
+    }
+    if (strongly_connected_by_matrix_power(a)) return a;
+  }
+}
+
+TEST(Topology, ErdosRenyiDrawIsTheStreamsFirstStronglyConnectedAttempt) {
+  // The draw stops early at a receiver that hears nobody; what it keeps must be what reading
+  // every attempt in full gives (sim = run and every recorded run depend on it).
+  struct Case {
+    int n;
+    double p;
+  };
+  for (const Case c : {Case{1, 0.5}, Case{2, 0.3}, Case{3, 0.5}, Case{6, 0.2}, Case{12, 0.3},
+                       Case{40, 0.1}, Case{100, 0.04}}) {
+    for (std::uint64_t seed : {1ULL, 77ULL}) {
+      for (int round = 0; round < (c.n < 100 ? 8 : 3); ++round) {
+        ASSERT_EQ(draw_topology(TopologySpec{TopologyKind::kErdosRenyi, c.p}, c.n, seed, round),
+                  erdos_renyi_by_definition(c.n, c.p, seed, round))
+            << "n " << c.n << " p " << c.p << " seed " << seed << " round " << round;
+      }
+    }
   }
 }
 
