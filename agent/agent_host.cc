@@ -10,6 +10,7 @@
 
 #include "core/overloaded.h"
 #include "idl/agent_ids.h"
+#include "idl/validate.h"
 #include "runtime/rejoin.h"
 #include "runtime/secured_join.h"
 
@@ -132,6 +133,22 @@ void AgentHost::deliver(const AgentNode::Event& event) {
     for (const auto& a : agents_) a->handle(event);
     return;
   }
+  if (const auto* batch = std::get_if<idl::AggregateMsg>(&event); batch && !batch->next.empty()) {
+    // The aggregates of several receivers in one sample: each hosted one's goes to its agent
+    // (which checks it as its own); the sample's structure is checked here, once.
+    if (auto why = idl::reject_reason(*batch, {core::max_agents(scenario_), {}, -1})) {
+      ++rejected_;
+      spdlog::warn("{}: rejected aggregates of receivers {}..{}: {}", who(), batch->receiver,
+                   batch->last(), *why);
+      return;
+    }
+    for (const auto& a : agents_) {
+      if (a->id() >= batch->receiver && a->id() <= batch->last()) {
+        a->handle(idl::aggregate_of(*batch, a->id()));
+      }
+    }
+    return;
+  }
   const int id = std::visit(
       core::Overloaded{[](const idl::TickMsg&) { return -1; },
                        [](const idl::AggregateMsg& m) { return static_cast<int>(m.receiver); },
@@ -245,6 +262,7 @@ int AgentHost::run() {
     spdlog::info("agent {} exits ({} messages rejected); {} aggregates came after it held", a->id(),
                  a->rejected(), a->late_aggregates());
   }
+  if (rejected_ > 0) spdlog::info("{}: {} samples of several receivers rejected", who(), rejected_);
   if (misdelivered_ > 0) {
     spdlog::info("{}: {} samples for agents it does not host dropped", who(), misdelivered_);
   }

@@ -6,7 +6,9 @@
 /// hosts. The DDS listener threads push every sample into one inbox; the main thread hands each
 /// to the agents it is for:
 ///   Tick               every hosted agent, in ascending id order
-///   Aggregate, Link    the agent msg.receiver
+///   Aggregate          the agents msg.receiver..msg.last(), each its own (one sample for the
+///                      receivers of a contiguous range the process hosts: ChannelNode)
+///   Link               the agent msg.receiver
 ///   AgentRestore       the agent msg.agent
 ///   Control shutdown   exit (runtime/lifecycle.h)
 /// Each agent publishes its own Status (agent-<i>); the participant's identity lists the agents
@@ -71,6 +73,7 @@ class AgentHost {
   runtime::Inbox<AgentNode::Event> inbox_;
   std::vector<std::unique_ptr<AgentNode>> agents_;  ///< ascending ids
   std::uint64_t misdelivered_ = 0;                  ///< samples for no hosted agent
+  std::uint64_t rejected_ = 0;    ///< malformed samples of several receivers' aggregates
   runtime::Lifecycle lifecycle_;  ///< Control, signals, the orchestrator's watch: the exit code
   // Declared last: its callbacks capture the members above and stop before they go.
   idl::ParticipantOptions participant_options_;

@@ -76,7 +76,10 @@ int ChannelNode::run() {
   // receivers it hosts with one reader per range of them.
   std::optional<int> readers;
   auto matched = [&] {
-    readers = runtime::receiver_readers(node_->identity(), node_->peers(), static_cast<int>(n));
+    const auto ranges =
+        runtime::receiver_ranges(node_->identity(), node_->peers(), static_cast<int>(n));
+    readers = ranges ? std::optional<int>(static_cast<int>(ranges->size())) : std::nullopt;
+    if (ranges) aggregate_groups_ = runtime::aggregate_groups(*ranges, static_cast<int>(n));
     return readers && aggregate_writer_->matched_readers() >= *readers &&
            (!node_to_node || link_writer_->matched_readers() >= *readers) &&
            report_writer_->matched_readers() >= 1;
@@ -615,14 +618,19 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
       }
     }
   } else {
-    for (int i = 0; i < n; ++i) {
-      const core::Aggregate& a = outcome_.aggregates[i];
-      idl::AggregateMsg m = addressed<idl::AggregateMsg>(i, tick);
-      m.nu = a.nu;
-      m.zeta = a.zeta;
-      m.contributors = a.contributors;
-      m.valid = a.valid;
-      aggregate_writer_->write(m);
+    // One sample per group of receivers that one agent process hosts (a group per receiver
+    // with one agent per process): at n = 100, K = 25, four samples a round instead of 100.
+    const auto header = addressed<idl::AggregateMsg>(0, tick);
+    std::vector<idl::AggregateValue> values;
+    for (const auto& [first, group_last] : aggregate_groups_) {
+      const int last = std::min(group_last, n - 1);  // this run may have fewer agents
+      if (first > last) continue;
+      values.clear();
+      for (int i = first; i <= last; ++i) {
+        const core::Aggregate& a = outcome_.aggregates[i];
+        values.push_back({a.nu, a.zeta, a.contributors, a.valid});
+      }
+      aggregate_writer_->write(idl::aggregates_for(first, values, header));
     }
   }
   idl::ChannelReportMsg report;

@@ -140,6 +140,9 @@ class ChannelNode {
   /// The channel round (core/channel_round.h) of run round_run_, its injections included.
   std::unique_ptr<core::ChannelRound> round_;
   core::RoundOutcome outcome_;  ///< the last round's, its storage reused
+  /// The receivers each Aggregate sample is for (runtime::aggregate_groups of the agent
+  /// processes' receiver readers when the service became ready): one sample per group a round.
+  std::vector<std::pair<int, int>> aggregate_groups_;
   std::map<std::uint32_t, std::vector<Injection>> injections_;  ///< accepted, by run
   /// Answers by (issuer, seq), the oldest forgotten beyond kAnswersKept (bounded memory under a
   /// flood of commands; a repeat older than that is answered anew, and refused if it was applied

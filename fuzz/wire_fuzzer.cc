@@ -86,6 +86,13 @@ void check_accepted(const idl::AggregateMsg& m, const idl::ReceiveContext& ctx) 
          "Aggregate", "not finite or t > t_next");
   expect(m.contributors >= 0 && m.contributors <= ctx.swarm_size, "Aggregate", "contributors bad");
   expect(m.valid || m.zeta.isZero(0.0), "Aggregate", "invalid with zeta != 0");
+  expect(m.next.empty() || id_ok(m.last(), ctx), "Aggregate", "last receiver bad");
+  for (const idl::AggregateValue& v : m.next) {
+    expect(finite(v.nu) && finite(v.zeta), "Aggregate", "next value not finite");
+    expect(v.contributors >= 0 && v.contributors <= ctx.swarm_size, "Aggregate",
+           "next contributors bad");
+    expect(v.valid || v.zeta.isZero(0.0), "Aggregate", "next invalid with zeta != 0");
+  }
 }
 
 void check_accepted(const idl::LinkMsg& m, const idl::ReceiveContext& ctx) {

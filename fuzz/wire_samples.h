@@ -114,7 +114,16 @@ inline std::vector<std::pair<std::string, idl::AggregateMsg>> sample_messages() 
   invalid.valid = false;
   idl::AggregateMsg nan = ok;
   nan.zeta(0) = kNaN;
-  return {{"ok", ok}, {"invalid", invalid}, {"nan", nan}};
+  // The aggregates of receivers 3..5 in one sample (a process hosting several agents).
+  idl::AggregateMsg several = ok;
+  several.next = {{ok.nu, ok.zeta, 1, true}, {ok.nu, ok.zeta, 2, true}};
+  idl::AggregateMsg several_nan = several;
+  several_nan.next[1].nu(1) = kNaN;
+  return {{"ok", ok},
+          {"invalid", invalid},
+          {"nan", nan},
+          {"several", several},
+          {"several_nan", several_nan}};
 }
 
 template <>

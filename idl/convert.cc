@@ -116,6 +116,14 @@ void to_wire(const AggregateMsg& msg, wire::Aggregate& out) {
   copy_out(msg.zeta, out.zeta());
   out.contributors(to_id(msg.contributors));
   out.valid(msg.valid);
+  out.last(to_id(msg.last()));
+  out.next().resize(msg.next.size());
+  for (std::size_t i = 0; i < msg.next.size(); ++i) {
+    copy_out(msg.next[i].nu, out.next()[i].nu());
+    copy_out(msg.next[i].zeta, out.next()[i].zeta());
+    out.next()[i].contributors(to_id(msg.next[i].contributors));
+    out.next()[i].valid(msg.next[i].valid);
+  }
 }
 
 void from_wire(const wire::Aggregate& in, AggregateMsg& out) {
@@ -128,6 +136,13 @@ void from_wire(const wire::Aggregate& in, AggregateMsg& out) {
   copy_in(in.zeta(), out.zeta);
   out.contributors = in.contributors();
   out.valid = in.valid();
+  out.next.resize(in.next().size());
+  for (std::size_t i = 0; i < in.next().size(); ++i) {
+    copy_in(in.next()[i].nu(), out.next[i].nu);
+    copy_in(in.next()[i].zeta(), out.next[i].zeta);
+    out.next[i].contributors = in.next()[i].contributors();
+    out.next[i].valid = in.next()[i].valid();
+  }
 }
 
 void to_wire(const LinkMsg& msg, wire::LinkMessage& out) {

@@ -16,8 +16,8 @@
 
 namespace otaform::wire {
 
-/// The IDL bounds Fast CDR does not enforce (idl/checked_type.h): the state sequences hold at
-/// most core::kMaxStateDim values.
+/// What Fast CDR does not check (idl/checked_type.h): the state sequences hold at most
+/// core::kMaxStateDim values, and an Aggregate's `last` agrees with its `next`.
 template <class Wire>
 bool within_bounds(const Wire&) {
   return true;
@@ -25,6 +25,10 @@ bool within_bounds(const Wire&) {
 inline bool within_bounds(const Broadcast& b) { return b.state().size() <= core::kMaxStateDim; }
 inline bool within_bounds(const AgentReport& r) { return r.state().size() <= core::kMaxStateDim; }
 inline bool within_bounds(const AgentRestore& r) { return r.state().size() <= core::kMaxStateDim; }
+/// An Aggregate's last receiver is receiver + its next values (the filters deliver on it).
+inline bool within_bounds(const Aggregate& a) {
+  return static_cast<std::size_t>(a.last()) == a.receiver() + a.next().size();
+}
 
 }  // namespace otaform::wire
 

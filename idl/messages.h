@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/types.h"
 #include "idl/sparse_weights.h"
@@ -60,8 +61,18 @@ struct AgentReportMsg {
   core::State state;  ///< the full dynamics state at t (what a rejoining agent resumes from)
 };
 
-/// What receiver `receiver` gets in round k: nu = superposed slots (nu[kNormalizationSlot] = nu'),
+/// One receiver's aggregate in a round: nu = superposed slots (nu[kNormalizationSlot] = nu'),
 /// zeta = nu[0..1] / nu'. valid = false when nu' = 0 (zeta is then zero).
+struct AggregateValue {
+  core::SlotVector nu = core::SlotVector::Zero();
+  core::Vec2 zeta = core::Vec2::Zero();
+  int contributors = 0;
+  bool valid = false;
+};
+
+/// What receiver `receiver` gets in round k (its AggregateValue's fields), and with it the
+/// aggregates of receivers receiver + 1 .. last, next[i] that of receiver + 1 + i: one sample
+/// for the receivers one agent process hosts. A receiver alone: last = receiver, next empty.
 struct AggregateMsg {
   static constexpr Topic kTopic = Topic::kAggregate;
   int receiver = 0;
@@ -73,7 +84,45 @@ struct AggregateMsg {
   core::Vec2 zeta = core::Vec2::Zero();
   int contributors = 0;
   bool valid = false;
+  std::vector<AggregateValue> next;
+
+  /// The last receiver of the sample (on the wire as `last`; CheckedType drops a sample whose
+  /// `last` is not this).
+  int last() const { return receiver + static_cast<int>(next.size()); }
 };
+
+/// Receiver `receiver`'s own message out of `msg`, whose receiver..last() must hold it (no
+/// next).
+inline AggregateMsg aggregate_of(const AggregateMsg& msg, int receiver) {
+  AggregateMsg own;
+  own.receiver = receiver;
+  own.run = msg.run;
+  own.round = msg.round;
+  own.t = msg.t;
+  own.t_next = msg.t_next;
+  const AggregateValue value =
+      receiver == msg.receiver ? AggregateValue{msg.nu, msg.zeta, msg.contributors, msg.valid}
+                               : msg.next.at(static_cast<std::size_t>(receiver - msg.receiver - 1));
+  own.nu = value.nu;
+  own.zeta = value.zeta;
+  own.contributors = value.contributors;
+  own.valid = value.valid;
+  return own;
+}
+
+/// One sample for receivers first..first + values.size() - 1 (values non-empty), of the run,
+/// round and interval of `header`.
+inline AggregateMsg aggregates_for(int first, const std::vector<AggregateValue>& values,
+                                   const AggregateMsg& header) {
+  AggregateMsg msg = header;
+  msg.receiver = first;
+  msg.nu = values.front().nu;
+  msg.zeta = values.front().zeta;
+  msg.contributors = values.front().contributors;
+  msg.valid = values.front().valid;
+  msg.next.assign(values.begin() + 1, values.end());
+  return msg;
+}
 
 /// Node-to-node baseline: the message of one active link transmitter -> receiver in round k.
 /// The receiver combines sum(weight * value) / sum(weight) once it holds link_count of them.

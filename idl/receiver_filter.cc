@@ -28,16 +28,20 @@ T cdr_value(const dds::IContentFilter::SerializedPayload& payload, std::uint32_t
   return value;
 }
 
-/// Accepts the samples whose leading uint16 (the receiver) is in [first, last].
+/// Accepts the samples for a receiver in [first, last]. A LinkMessage is for its leading uint16
+/// (the receiver); an Aggregate (`ranged`) for its receiver..last, the two leading uint16s: it is
+/// accepted when that overlaps [first, last].
 class ReceiverFilter final : public dds::IContentFilter {
  public:
-  ReceiverFilter(std::uint16_t first, std::uint16_t last) : first_(first), last_(last) {}
+  ReceiverFilter(std::uint16_t first, std::uint16_t last, bool ranged)
+      : first_(first), last_(last), ranged_(ranged) {}
 
   bool evaluate(const SerializedPayload& payload, const FilterSampleInfo& /*sample_info*/,
                 const GUID_t& /*reader_guid*/) const override {
-    if (payload.data == nullptr || payload.length < kHeader + 2) return false;
+    if (payload.data == nullptr || payload.length < kHeader + (ranged_ ? 4 : 2)) return false;
     const auto receiver = cdr_value<std::uint16_t>(payload, 0);
-    return receiver >= first_ && receiver <= last_;
+    const auto sample_last = ranged_ ? cdr_value<std::uint16_t>(payload, 2) : receiver;
+    return receiver <= last_ && sample_last >= first_;
   }
 
   void set_receivers(std::uint16_t first, std::uint16_t last) {
@@ -48,6 +52,7 @@ class ReceiverFilter final : public dds::IContentFilter {
  private:
   std::uint16_t first_;
   std::uint16_t last_;
+  bool ranged_;
 };
 
 /// Accepts the Ticks an agent acts on (kAgentTickFilterExpression). The Tick's plain CDR layout
@@ -77,9 +82,11 @@ bool parse_receiver(const char* text, std::uint16_t& out) {
   return true;
 }
 
+constexpr const char* kAggregateType = "otaform::wire::Aggregate";
+
 bool filterable(const char* type_name) {
   const std::string name = type_name == nullptr ? "" : type_name;
-  return name == "otaform::wire::Aggregate" || name == "otaform::wire::LinkMessage";
+  return name == kAggregateType || name == "otaform::wire::LinkMessage";
 }
 
 }  // namespace
@@ -119,7 +126,7 @@ ReturnCode_t ReceiverFilterFactory::create_content_filter(const char* /*filter_c
     if (receivers == nullptr) return ReturnCode_t::RETCODE_BAD_PARAMETER;  // the Tick filter's
     receivers->set_receivers(first, last);
   } else {
-    filter_instance = new ReceiverFilter(first, last);
+    filter_instance = new ReceiverFilter(first, last, std::strcmp(type_name, kAggregateType) == 0);
   }
   return ReturnCode_t::RETCODE_OK;
 }

@@ -9,8 +9,10 @@
 /// bench/dds_roundtrip --fanout (one Broadcast answered by n Aggregates, n filtered readers):
 /// n = 12: 5-12 ms per round with DDSSQL, 1.8-2 ms with this filter; n = 33: 54 ms against
 /// 15-27 ms (a loaded 2-core machine). The receiver is the first member of both types, so it
-/// sits right after the 4-byte encapsulation header: two bytes are all the filter reads.
-/// Fast DDS evaluates it on the writer side (the channel), so each agent is sent only its own.
+/// sits right after the 4-byte encapsulation header: two bytes are all the filter reads (four
+/// for an Aggregate, whose `last` follows: a sample for receivers receiver..last passes a reader
+/// of receivers [%0, %1] when the two overlap). Fast DDS evaluates it on the writer side (the
+/// channel), so each agent process is sent only what it hosts.
 
 #include <fastdds/dds/topic/IContentFilter.hpp>
 #include <fastdds/dds/topic/IContentFilterFactory.hpp>

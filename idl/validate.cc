@@ -192,17 +192,38 @@ Rejection reject_reason(const AgentReportMsg& msg, const ReceiveContext& ctx) {
 }
 
 Rejection reject_reason(const AggregateMsg& msg, const ReceiveContext& ctx) {
+  // One receiver's value; `field` names where it sits ("Aggregate" or "Aggregate.next[i]").
+  const auto bad_value = [&](const std::string& field, const AggregateValue& v) {
+    return first_of(
+        [&] { return not_finite(field + ".nu", v.nu); },
+        [&] { return not_finite(field + ".zeta", v.zeta); },
+        [&] { return out_of_range(field + ".contributors", v.contributors, 0, ctx.swarm_size); },
+        [&]() -> Rejection {
+          if (v.valid || v.zeta.isZero(0.0)) return std::nullopt;
+          return field + ".zeta is nonzero, expected 0 when valid = false";
+        });
+  };
   return first_of(
       [&] { return bad_id("Aggregate.receiver", msg.receiver, ctx); },
+      [&]() -> Rejection {
+        if (msg.next.empty()) return std::nullopt;
+        return bad_id(
+            "Aggregate.last (receiver + " + std::to_string(msg.next.size()) + " next values)",
+            msg.last(), ctx);
+      },
       [&] { return wrong_receiver("Aggregate", msg.receiver, ctx); },
       [&] { return stale("Aggregate", round_of(msg), ctx); },
       [&] { return bad_interval("Aggregate", msg.t, msg.t_next); },
-      [&] { return not_finite("Aggregate.nu", msg.nu); },
-      [&] { return not_finite("Aggregate.zeta", msg.zeta); },
-      [&] { return out_of_range("Aggregate.contributors", msg.contributors, 0, ctx.swarm_size); },
+      [&] {
+        return bad_value("Aggregate", {msg.nu, msg.zeta, msg.contributors, msg.valid});
+      },
       [&]() -> Rejection {
-        if (msg.valid || msg.zeta.isZero(0.0)) return std::nullopt;
-        return std::string("Aggregate.zeta is nonzero, expected 0 when valid = false");
+        for (std::size_t i = 0; i < msg.next.size(); ++i) {
+          if (auto why = bad_value("Aggregate.next[" + std::to_string(i) + "]", msg.next[i])) {
+            return why;
+          }
+        }
+        return std::nullopt;
       });
 }
 

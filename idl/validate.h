@@ -56,8 +56,8 @@ Rejection reject_reason(const TickMsg& msg, const ReceiveContext& ctx);
 Rejection reject_reason(const BroadcastMsg& msg, const ReceiveContext& ctx);
 /// agent < n, every field finite, t >= 0.
 Rejection reject_reason(const AgentReportMsg& msg, const ReceiveContext& ctx);
-/// receiver = ctx.receiver (if set) and < n, finite, t <= t_next, 0 <= contributors <= n,
-/// zeta = 0 when !valid.
+/// receiver = ctx.receiver (if set) and < n, last() < n, finite, t <= t_next, and for its own
+/// value and each of next: 0 <= contributors <= n, zeta = 0 when !valid.
 Rejection reject_reason(const AggregateMsg& msg, const ReceiveContext& ctx);
 /// receiver = ctx.receiver (if set), ids < n, finite, weight >= 0, 1 <= link_count <= n.
 Rejection reject_reason(const LinkMsg& msg, const ReceiveContext& ctx);

@@ -1,6 +1,7 @@
 #include "runtime/deployment_check.h"
 
 #include <algorithm>
+#include <iterator>
 #include <map>
 #include <set>
 #include <utility>
@@ -125,8 +126,8 @@ std::size_t processes_holding(const PeerIdentity& self, const std::vector<PeerId
   return processes.size();
 }
 
-std::optional<int> receiver_readers(const PeerIdentity& self,
-                                    const std::vector<PeerIdentity>& peers, int n) {
+std::optional<std::vector<std::pair<int, int>>> receiver_ranges(
+    const PeerIdentity& self, const std::vector<PeerIdentity>& peers, int n) {
   std::map<std::pair<std::string, std::uint32_t>, const PeerIdentity*> latest;  // per process
   for (const PeerIdentity& p : peers) {
     if (p.deployment != self.deployment || p.role != idl::kRoleAgent) continue;
@@ -134,16 +135,39 @@ std::optional<int> receiver_readers(const PeerIdentity& self,
     if (slot == nullptr || idl::joined_before(*slot, p)) slot = &p;
   }
   std::vector<bool> hosted(static_cast<std::size_t>(std::max(n, 0)), false);
-  int readers = 0;
+  std::vector<std::pair<int, int>> ranges;
   for (const auto& [process, p] : latest) {
     const std::vector<int> ids = idl::hosted_agents(*p);
-    readers += static_cast<int>(idl::id_ranges(ids).size());
+    for (const auto& range : idl::id_ranges(ids)) ranges.push_back(range);
     for (const int id : ids) {
       if (id >= 0 && id < n) hosted[static_cast<std::size_t>(id)] = true;
     }
   }
   if (std::find(hosted.begin(), hosted.end(), false) != hosted.end()) return std::nullopt;
-  return readers;
+  return ranges;
+}
+
+std::optional<int> receiver_readers(const PeerIdentity& self,
+                                    const std::vector<PeerIdentity>& peers, int n) {
+  const auto ranges = receiver_ranges(self, peers, n);
+  if (!ranges) return std::nullopt;
+  return static_cast<int>(ranges->size());
+}
+
+std::vector<std::pair<int, int>> aggregate_groups(const std::vector<std::pair<int, int>>& ranges,
+                                                  int n) {
+  std::set<int> starts{0};  // where a group begins; n ends the last
+  for (const auto& [first, last] : ranges) {
+    if (first > 0 && first < n) starts.insert(first);
+    if (last + 1 > 0 && last + 1 < n) starts.insert(last + 1);
+  }
+  std::vector<std::pair<int, int>> groups;
+  if (n <= 0) return groups;
+  for (auto it = starts.begin(); it != starts.end(); ++it) {
+    const auto next = std::next(it);
+    groups.emplace_back(*it, (next == starts.end() ? n : *next) - 1);
+  }
+  return groups;
 }
 
 std::vector<PeerIdentity> other_deployments(const PeerIdentity& self,

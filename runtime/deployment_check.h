@@ -66,6 +66,15 @@ std::size_t processes_holding(const idl::PeerIdentity& self,
 /// channel's writers must match before its first round.
 std::optional<int> receiver_readers(const idl::PeerIdentity& self,
                                     const std::vector<idl::PeerIdentity>& peers, int n);
+/// The ranges of those readers (as many as receiver_readers counts), nullopt as there.
+std::optional<std::vector<std::pair<int, int>>> receiver_ranges(
+    const idl::PeerIdentity& self, const std::vector<idl::PeerIdentity>& peers, int n);
+/// The receivers 0..n-1 cut at both ends of every range of `ranges`, in order: the groups the
+/// channel sends one Aggregate sample each for. A reader's range is then a union of groups, so
+/// each of its processes gets one sample per contiguous range it hosts and none for receivers
+/// it does not (with one agent per process: one group per receiver).
+std::vector<std::pair<int, int>> aggregate_groups(const std::vector<std::pair<int, int>>& ranges,
+                                                  int n);
 
 /// The deployments other than self's on the domain, each once, by the participant to name it by
 /// (its orchestrator when it has one on the domain, else the first that joined).

@@ -7,6 +7,8 @@
 
 #include <limits>
 #include <sstream>
+#include <stdexcept>
+#include <vector>
 
 namespace idl = otaform::idl;
 
@@ -107,6 +109,71 @@ TEST(DdsValidate, InvalidAggregateMustCarryZeroZeta) {
   a.zeta << 1.0, 0.0;
   EXPECT_EQ(idl::reject_reason(a, kAtRound5),
             "Aggregate.zeta is nonzero, expected 0 when valid = false");
+}
+
+TEST(DdsValidate, AggregatesOfSeveralReceiversAreCheckedValueByValue) {
+  idl::AggregateMsg a;
+  a.receiver = 2;
+  a.round = 5;
+  a.t = 0.5;
+  a.t_next = 0.6;
+  a.valid = true;
+  a.contributors = 2;
+  idl::AggregateValue v;
+  v.valid = true;
+  v.contributors = 1;
+  a.next = {v, v, v};  // receivers 2..5 of n = 6
+  EXPECT_EQ(a.last(), 5);
+  EXPECT_FALSE(idl::reject_reason(a, kAtRound5));
+  a.next.push_back(v);  // ... 2..6: one receiver too many
+  EXPECT_EQ(idl::reject_reason(a, kAtRound5),
+            "Aggregate.last (receiver + 4 next values) = 6, expected < n = 6");
+  a.next.pop_back();
+  a.next[1].nu(0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(idl::reject_reason(a, kAtRound5),
+            "Aggregate.next[1].nu[0] = nan, expected a finite number");
+  a.next[1] = v;
+  a.next[2].contributors = 9;
+  EXPECT_EQ(idl::reject_reason(a, kAtRound5),
+            "Aggregate.next[2].contributors = 9, expected 0 <= next[2].contributors <= 6");
+  a.next[2] = v;
+  a.next[0].valid = false;
+  a.next[0].zeta << 0.0, 1.0;
+  EXPECT_EQ(idl::reject_reason(a, kAtRound5),
+            "Aggregate.next[0].zeta is nonzero, expected 0 when valid = false");
+}
+
+TEST(DdsValidate, EachReceiversAggregateComesOutOfTheSampleOfSeveral) {
+  idl::AggregateMsg header;
+  header.run = 1;
+  header.round = 7;
+  header.t = 0.7;
+  header.t_next = 0.8;
+  std::vector<idl::AggregateValue> values(3);
+  for (int i = 0; i < 3; ++i) {
+    values[static_cast<std::size_t>(i)].nu << i, 10.0 * i, 1.0 + i;
+    values[static_cast<std::size_t>(i)].zeta << i / (1.0 + i), 10.0 * i / (1.0 + i);
+    values[static_cast<std::size_t>(i)].contributors = i + 1;
+    values[static_cast<std::size_t>(i)].valid = true;
+  }
+  const idl::AggregateMsg batch = idl::aggregates_for(4, values, header);
+  EXPECT_EQ(batch.receiver, 4);
+  EXPECT_EQ(batch.last(), 6);
+  for (int r = 4; r <= 6; ++r) {
+    const idl::AggregateMsg own = idl::aggregate_of(batch, r);
+    const idl::AggregateValue& v = values[static_cast<std::size_t>(r - 4)];
+    EXPECT_EQ(own.receiver, r);
+    EXPECT_TRUE(own.next.empty());
+    EXPECT_EQ(own.run, 1U);
+    EXPECT_EQ(own.round, 7U);
+    EXPECT_EQ(own.t, 0.7);
+    EXPECT_EQ(own.t_next, 0.8);
+    EXPECT_EQ(own.nu, v.nu);
+    EXPECT_EQ(own.zeta, v.zeta);
+    EXPECT_EQ(own.contributors, v.contributors);
+    EXPECT_TRUE(own.valid);
+  }
+  EXPECT_THROW(idl::aggregate_of(batch, 7), std::out_of_range);
 }
 
 TEST(DdsValidate, LinkMessageNeedsKnownIdsAndNonNegativeWeight) {

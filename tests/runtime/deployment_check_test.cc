@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -218,6 +219,32 @@ TEST(ReceiverReaders, OnePerRangeOfEachProcessOnceEveryAgentHasOne) {
                        6);
   EXPECT_EQ(readers, 4);  // [0, 1]; [2, 3], [5, 5]; [4, 4]
   EXPECT_FALSE(receiver_readers(self, {host_of({0, 1}, 100, 11)}, 6).has_value());
+}
+
+TEST(ReceiverReaders, TheirRangesCutTheReceiversIntoTheChannelsAggregateGroups) {
+  using otaform::runtime::aggregate_groups;
+  using otaform::runtime::receiver_ranges;
+  const PeerIdentity self = peer(kOurs, "channel", 50, 1);
+  auto ranges = receiver_ranges(
+      self,
+      {host_of({0, 1}, 100, 11), host_of({2, 3, 5}, 110, 12), peer(kOurs, "agent-4", 100, 14)}, 6);
+  ASSERT_TRUE(ranges.has_value());
+  std::sort(ranges->begin(), ranges->end());
+  using Groups = std::vector<std::pair<int, int>>;
+  EXPECT_EQ(*ranges, (Groups{{0, 1}, {2, 3}, {4, 4}, {5, 5}}));
+  EXPECT_EQ(aggregate_groups(*ranges, 6), (Groups{{0, 1}, {2, 3}, {4, 4}, {5, 5}}));
+  EXPECT_FALSE(receiver_ranges(self, {host_of({0, 1}, 100, 11)}, 6).has_value());
+  // Four processes of 25 at n = 100: four samples a round instead of 100.
+  EXPECT_EQ(aggregate_groups({{0, 24}, {25, 49}, {50, 74}, {75, 99}}, 100),
+            (Groups{{0, 24}, {25, 49}, {50, 74}, {75, 99}}));
+  // One agent a process (or nothing known): one group per receiver.
+  EXPECT_EQ(aggregate_groups({{0, 0}, {1, 1}, {2, 2}}, 3), (Groups{{0, 0}, {1, 1}, {2, 2}}));
+  EXPECT_EQ(aggregate_groups({}, 3), (Groups{{0, 2}}));
+  // Ranges that overlap (a process left a participant behind that hosted others) are cut at
+  // every end, so that no group straddles the edge of a range; ends beyond n are ignored.
+  EXPECT_EQ(aggregate_groups({{0, 5}, {3, 9}, {8, 40}}, 10),
+            (Groups{{0, 2}, {3, 5}, {6, 7}, {8, 9}}));
+  EXPECT_TRUE(aggregate_groups({{0, 0}}, 0).empty());
 }
 
 TEST(NamesakesElsewhere, MissingProcessesOfOtherDeploymentsInJoinOrder) {

@@ -197,6 +197,65 @@ TEST_F(DdsConvertTest, ARangeFilterDeliversTheReceiversInItsRangeOnly) {
   EXPECT_EQ(receivers, (std::vector<int>{1, 2}));
 }
 
+TEST_F(DdsConvertTest, ASampleOfSeveralReceiversReachesEveryRangeItOverlaps) {
+  // The channel sends one Aggregate per group of receivers (runtime::aggregate_groups); a
+  // process's range reader takes those that overlap what it hosts, values intact.
+  std::mutex mutex;
+  std::condition_variable arrived;
+  std::vector<idl::AggregateMsg> got;
+  idl::ReaderOptions hosted;
+  hosted.receivers = std::make_pair(2, 3);
+  auto& reader = node.create_reader<idl::AggregateMsg>(
+      [&](const idl::AggregateMsg& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        got.push_back(m);
+        arrived.notify_all();
+      },
+      hosted);
+  auto& writer = node.create_writer<idl::AggregateMsg>();
+  ASSERT_TRUE(writer.wait_for_readers(1, milliseconds(5000)));
+  ASSERT_TRUE(reader.wait_for_writers(1, milliseconds(5000)));
+  idl::AggregateMsg header;
+  header.round = 1;
+  header.t = 0.1;
+  header.t_next = 0.2;
+  const auto values = [](int count, int from) {
+    std::vector<idl::AggregateValue> v(static_cast<std::size_t>(count));
+    for (int i = 0; i < count; ++i) {
+      v[static_cast<std::size_t>(i)].nu << from + i, 2.0 * (from + i), 1.0;
+      v[static_cast<std::size_t>(i)].zeta << from + i, 2.0 * (from + i);
+      v[static_cast<std::size_t>(i)].contributors = 1 + i;
+      v[static_cast<std::size_t>(i)].valid = true;
+    }
+    return v;
+  };
+  // Receivers 0..1 (outside), 1..2 and 3..5 (overlapping), 6 alone (outside).
+  for (const auto& [first, count] : {std::pair{0, 2}, {1, 2}, {3, 3}, {6, 1}}) {
+    ASSERT_TRUE(writer.write(idl::aggregates_for(first, values(count, first), header)));
+  }
+  std::unique_lock<std::mutex> lock(mutex);
+  arrived.wait_for(lock, milliseconds(5000), [&] { return got.size() >= 2; });
+  arrived.wait_for(lock, milliseconds(200), [&] { return got.size() > 2; });
+  ASSERT_EQ(got.size(), 2U);
+  std::sort(got.begin(), got.end(),
+            [](const auto& a, const auto& b) { return a.receiver < b.receiver; });
+  EXPECT_EQ(got[0].receiver, 1);
+  EXPECT_EQ(got[0].last(), 2);
+  EXPECT_EQ(got[1].receiver, 3);
+  EXPECT_EQ(got[1].last(), 5);
+  for (const auto& m : got) {
+    for (int r = m.receiver; r <= m.last(); ++r) {
+      const idl::AggregateMsg own = idl::aggregate_of(m, r);
+      EXPECT_EQ(own.nu, otaform::core::SlotVector(r, 2.0 * r, 1.0)) << "receiver " << r;
+      EXPECT_EQ(own.zeta, otaform::core::Vec2(r, 2.0 * r)) << "receiver " << r;
+      EXPECT_EQ(own.contributors, 1 + r - m.receiver) << "receiver " << r;
+      EXPECT_TRUE(own.valid);
+      EXPECT_EQ(own.round, 1U);
+      EXPECT_EQ(own.t_next, 0.2);
+    }
+  }
+}
+
 TEST_F(DdsConvertTest, AnAgentsTickFilterDeliversRunStartsEndsAndDeadlineTicksOnly) {
   // What an agent that integrates its own model reads (agent/agent_host.cc), beside a reader
   // that takes every Tick (the control: every one was written and delivered).
