@@ -39,6 +39,15 @@ constexpr int kStatusDepth = 4;
 constexpr int kExtraProcesses = 16;
 // Fast DDS default for writer-side content filtering: 32 filtered readers per writer.
 constexpr int kDefaultReaderFilters = 32;
+// How long a process opening another's shared-memory port waits for that port's listener to
+// answer its health check before it takes the port for dead (Fast DDS's default: 1 s). A late
+// joiner (otaform inject, a rejoining process) whose check came while the channel was stopped or
+// starved for more than a second never matched the channel, not even after it went on, and
+// neither did any joiner after it (tests/system/runtime_inject_test.cc,
+// InjectIntoAStalledChannel: the channel stopped for 3 s). Beside a CPU hog, an inject failed
+// that way in 2 of 5 suite runs. A port that is really dead (its process killed) costs a
+// process that opens it this long, once.
+constexpr std::uint32_t kShmHealthyCheckMs = 10'000;
 // Reliable writers' heartbeat period (writer_qos says why).
 const eprosima::fastrtps::Duration_t kHeartbeatPeriod(0, 50'000'000);
 
@@ -356,11 +365,13 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& options,
       qos.transport().user_transports.push_back(udp);
       break;
     }
-    case Transport::kSharedMemory:
+    case Transport::kSharedMemory: {
+      auto shm = std::make_shared<rtps::SharedMemTransportDescriptor>();
+      shm->healthy_check_timeout_ms(kShmHealthyCheckMs);
       qos.transport().use_builtin_transports = false;
-      qos.transport().user_transports.push_back(
-          std::make_shared<rtps::SharedMemTransportDescriptor>());
+      qos.transport().user_transports.push_back(shm);
       break;
+    }
     case Transport::kUdp: {
       // No shared-memory descriptor at all: processes in two network namespaces (or containers)
       // that share /dev/shm would otherwise find each other's segments and skip the network.

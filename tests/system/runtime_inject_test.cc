@@ -2,16 +2,19 @@
 /// `otaform run` (real processes over Fast DDS). An accepted command takes effect at the round
 /// its ack names, rounds.csv and summary.json record that round, and the run is exactly the
 /// simulator's run of the scenario with the event in its timeline; malformed or late commands
-/// are refused with their reason and change nothing. Domains 150..159.
+/// are refused with their reason and change nothing; a command that joins while the channel is
+/// stopped is answered once it goes on. Domains 150..159.
 ///
 /// The RuntimeInject cases share one deployment (a run paced to 10 s, set up once per process:
 /// ctest runs this file as one entry) and each checks one thing about it.
 
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "process_harness.h"
@@ -263,6 +266,43 @@ TEST_F(RuntimeInject, WithoutTheCommandsTheRunIsTheSameUpToTheFirstAppliedRoundO
     }
   }
   EXPECT_NE(plain_rows.back(), run_rows.back());
+}
+
+TEST(InjectIntoAStalledChannel, ACommandThatJoinsWhileTheChannelIsStoppedIsAnsweredOnceItGoesOn) {
+  // A process that opens another's shared-memory port checks that its listener answers; one that
+  // got no answer within Fast DDS's default second took the port for dead, made it anew, and was
+  // never heard by the channel again, which went on listening on the old one: every command
+  // after it failed with "no channel service" (idl/qos.cc, kShmHealthyCheckMs). Under a CPU hog
+  // a starved channel did the same to an inject in 2 of 5 suite runs; here it is stopped for 3 s.
+  constexpr int kDomain = 158;
+  TempDir dir("inject_stalled");
+  const fs::path out = dir.path() / "run";
+  Child run({kBin + "/otaform", "run", kScenario, "--out", out.string(), "--domain",
+             std::to_string(kDomain), "--no-plots", "--real-time-factor", "0.5",
+             "--discovery-timeout", "20"},
+            dir.path() / "run.log");
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 5, run)) << run.output();
+  pid_t channel = -1;
+  for (const ProcInfo& p : list_processes()) {
+    if (has_domain(p, kDomain) && !p.argv.empty() &&
+        fs::path(p.argv[0]).filename() == "otaform-channel") {
+      channel = p.pid;
+    }
+  }
+  ASSERT_GT(channel, 0) << run.output();
+  ASSERT_EQ(::kill(channel, SIGSTOP), 0);
+  PendingInject first(out, R"({"coefficients": {"kind": "rayleigh"}})", dir.path() / "first.log");
+  std::this_thread::sleep_for(milliseconds(3000));
+  ::kill(channel, SIGCONT);
+  const Injected answered = first.finish();
+  EXPECT_EQ(answered.code, 0) << answered.output;
+  EXPECT_TRUE(answered.answer.value("accepted", false)) << answered.output;
+  // ... and so is the next one, from a new process.
+  const Injected next = inject(out, R"({"leave": [1]})", dir.path() / "next.log");
+  EXPECT_EQ(next.code, 0) << next.output;
+  EXPECT_TRUE(next.answer.value("accepted", false)) << next.output;
+  ::kill(run.pid(), SIGTERM);
+  run.wait(milliseconds(30000));
 }
 
 TEST(InjectWithoutADeployment, NoChannelServiceOnTheDomainSaysWhereItLooked) {
