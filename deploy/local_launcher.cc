@@ -330,10 +330,12 @@ int after_orchestrator(std::vector<Child>& children, int result, const std::file
 /// channel takes it out of the run), kExitInterrupted on SIGINT / SIGTERM.
 int supervise(std::vector<Child>& children, bool orchestrator_here, bool agents_may_leave,
               const std::filesystem::path& logs, const char* tag, Failure& failure,
-              ShmFootprint& footprint) {
+              ShmFootprint& footprint, DiscoveryPortKeeper* discovery_port) {
   auto next_look = std::chrono::steady_clock::now();
   for (;;) {
     reap(children);
+    // As soon as the first process has made the domain's discovery port (shm only).
+    if (discovery_port != nullptr && !discovery_port->held()) discovery_port->keep();
     if (const auto now = std::chrono::steady_clock::now(); now >= next_look) {
       // What the deployment holds in /dev/shm, to clean up after a kill or a crash.
       for (const Child& c : children) {
@@ -569,8 +571,13 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   }
   Failure failure;
   ShmFootprint footprint(domain);
-  const int result = supervise(children, opt.roles.orchestrator(), opt.clock.continue_on_fault(),
-                               logs, tag, failure, footprint);
+  // A killed process must not take the domain's shared-memory discovery port with it.
+  std::optional<DiscoveryPortKeeper> discovery_port;
+  if (idl::uses_shared_memory(idl::parse_transport(opt.transport))) discovery_port.emplace(domain);
+  const int result =
+      supervise(children, opt.roles.orchestrator(), opt.clock.continue_on_fault(), logs, tag,
+                failure, footprint, discovery_port ? &*discovery_port : nullptr);
+  if (discovery_port) discovery_port->release();  // before the leftovers: it is the launcher's
   if (result != runtime::kExitOk && opt.roles.orchestrator() && !failure.reason.empty()) {
     record_failure(opt.out_dir, scenario, failure, result == runtime::kExitInterrupted);
   }

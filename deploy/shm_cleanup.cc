@@ -1,5 +1,9 @@
 #include "deploy/shm_cleanup.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <fstream>
 #include <set>
 #include <string>
@@ -120,6 +124,33 @@ int remove_abandoned_shm_files(const ShmFootprint& footprint, fs::file_time_type
     removed += fs::remove(file, ec) ? 1 : 0;
   }
   return removed;
+}
+
+DiscoveryPortKeeper::DiscoveryPortKeeper(int domain, std::filesystem::path dir)
+    : port_(dir / ("fastrtps_port" + std::to_string(7400 + 250 * domain))),
+      lock_(port_.string() + "_sl") {}
+
+bool DiscoveryPortKeeper::keep() {
+  if (fd_ >= 0) return true;
+  std::error_code ignored;
+  if (!fs::exists(port_, ignored)) return false;
+  // As Fast DDS's RobustSharedLock: the file as it is, or made if its creator removed it.
+  int fd = ::open(lock_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fd = ::open(lock_.c_str(), O_CREAT | O_RDONLY | O_CLOEXEC, 0666);
+  if (fd < 0) return false;
+  if (::flock(fd, LOCK_SH | LOCK_NB) != 0) {  // a zombie test holds it exclusively for a moment
+    ::close(fd);
+    return false;
+  }
+  fd_ = fd;
+  return true;
+}
+
+void DiscoveryPortKeeper::release() {
+  if (fd_ < 0) return;
+  ::flock(fd_, LOCK_UN);
+  ::close(fd_);
+  fd_ = -1;
 }
 
 }  // namespace otaform::deploy

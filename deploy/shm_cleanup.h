@@ -59,4 +59,37 @@ std::vector<std::filesystem::path> abandoned_shm_files(const ShmFootprint& footp
 int remove_abandoned_shm_files(const ShmFootprint& footprint,
                                std::filesystem::file_time_type since);
 
+/// Keeps DDS domain `domain`'s shared-memory discovery port (fastrtps_port<7400 + 250 d>, the
+/// multicast port every participant of the domain reads) alive for as long as it is held.
+///
+/// Why: Fast DDS takes that port for dead ("zombie") when nobody holds the shared file lock on
+/// its `_sl` file, and only the process that created the port holds it. Once that process is
+/// killed (kill -9, a crash), the next participant to join removes the port and makes a new one,
+/// while every participant already there goes on reading the old one: from then on nobody on the
+/// domain hears a newcomer (a rejoining agent or channel, `otaform inject`). Measured: 1 in 3 to
+/// 1 in 10 kills of an agent (whichever process started first created the port). The launcher
+/// holds the same shared lock (flock LOCK_SH on the `_sl` file, as Fast DDS's RobustSharedLock),
+/// so a killed creator takes nobody's port with it.
+class DiscoveryPortKeeper {
+ public:
+  explicit DiscoveryPortKeeper(int domain, std::filesystem::path dir = "/dev/shm");
+  ~DiscoveryPortKeeper() { release(); }
+  DiscoveryPortKeeper(const DiscoveryPortKeeper&) = delete;
+  DiscoveryPortKeeper& operator=(const DiscoveryPortKeeper&) = delete;
+
+  /// Takes the lock once the port exists (call it while the processes start and run: the first
+  /// of them creates it); whether it is held.
+  bool keep();
+  /// Lets go: before the leftovers are removed (a file the launcher holds is nobody's leftover).
+  void release();
+  bool held() const { return fd_ >= 0; }
+  /// The port's lock file.
+  const std::filesystem::path& lock_file() const { return lock_; }
+
+ private:
+  std::filesystem::path port_;
+  std::filesystem::path lock_;
+  int fd_ = -1;
+};
+
 }  // namespace otaform::deploy

@@ -117,12 +117,15 @@ void to_wire(const AggregateMsg& msg, wire::Aggregate& out) {
   out.contributors(to_id(msg.contributors));
   out.valid(msg.valid);
   out.last(to_id(msg.last()));
-  out.next().resize(msg.next.size());
-  for (std::size_t i = 0; i < msg.next.size(); ++i) {
-    copy_out(msg.next[i].nu, out.next()[i].nu());
-    copy_out(msg.next[i].zeta, out.next()[i].zeta());
-    out.next()[i].contributors(to_id(msg.next[i].contributors));
-    out.next()[i].valid(msg.next[i].valid);
+  out.next_nu().clear();
+  out.next_zeta().clear();
+  out.next_contributors().clear();
+  out.next_valid().clear();
+  for (const AggregateValue& v : msg.next) {
+    out.next_nu().insert(out.next_nu().end(), v.nu.data(), v.nu.data() + v.nu.size());
+    out.next_zeta().insert(out.next_zeta().end(), v.zeta.data(), v.zeta.data() + v.zeta.size());
+    out.next_contributors().push_back(to_id(v.contributors));
+    out.next_valid().push_back(v.valid);
   }
 }
 
@@ -136,12 +139,19 @@ void from_wire(const wire::Aggregate& in, AggregateMsg& out) {
   copy_in(in.zeta(), out.zeta);
   out.contributors = in.contributors();
   out.valid = in.valid();
-  out.next.resize(in.next().size());
-  for (std::size_t i = 0; i < in.next().size(); ++i) {
-    copy_in(in.next()[i].nu(), out.next[i].nu);
-    copy_in(in.next()[i].zeta(), out.next[i].zeta);
-    out.next[i].contributors = in.next()[i].contributors();
-    out.next[i].valid = in.next()[i].valid();
+  // CheckedType has checked that the next_* hold last - receiver values each; the shortest
+  // decides all the same.
+  out.next.resize(std::min({in.next_nu().size() / 3, in.next_zeta().size() / 2,
+                            in.next_contributors().size(), in.next_valid().size()}));
+  for (std::size_t i = 0; i < out.next.size(); ++i) {
+    for (std::size_t s = 0; s < 3; ++s) {
+      out.next[i].nu(static_cast<Eigen::Index>(s)) = in.next_nu()[3 * i + s];
+    }
+    for (std::size_t s = 0; s < 2; ++s) {
+      out.next[i].zeta(static_cast<Eigen::Index>(s)) = in.next_zeta()[2 * i + s];
+    }
+    out.next[i].contributors = in.next_contributors()[i];
+    out.next[i].valid = in.next_valid()[i];
   }
 }
 

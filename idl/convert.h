@@ -25,9 +25,13 @@ bool within_bounds(const Wire&) {
 inline bool within_bounds(const Broadcast& b) { return b.state().size() <= core::kMaxStateDim; }
 inline bool within_bounds(const AgentReport& r) { return r.state().size() <= core::kMaxStateDim; }
 inline bool within_bounds(const AgentRestore& r) { return r.state().size() <= core::kMaxStateDim; }
-/// An Aggregate's last receiver is receiver + its next values (the filters deliver on it).
+/// An Aggregate's last receiver is receiver + its next values (the filters deliver on it), each
+/// of them complete.
 inline bool within_bounds(const Aggregate& a) {
-  return static_cast<std::size_t>(a.last()) == a.receiver() + a.next().size();
+  if (a.last() < a.receiver()) return false;
+  const std::size_t next = a.last() - a.receiver();
+  return a.next_nu().size() == 3 * next && a.next_zeta().size() == 2 * next &&
+         a.next_contributors().size() == next && a.next_valid().size() == next;
 }
 
 }  // namespace otaform::wire

@@ -37,6 +37,10 @@ std::optional<int> ros_domain_from_env() {
   return parse_domain(text, "ROS_DOMAIN_ID");
 }
 
+bool uses_shared_memory(Transport transport) {
+  return transport == Transport::kSharedMemory || transport == Transport::kDefault;
+}
+
 Transport parse_transport(const std::string& name) {
   if (name == "default") return Transport::kDefault;
   if (name == "udp_loopback") return Transport::kUdpLoopback;

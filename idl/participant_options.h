@@ -85,6 +85,8 @@ std::optional<int> ros_domain_from_env();
 Transport transport_from_env();
 /// "default", "udp_loopback", "shm", "udp" -> Transport; throws std::invalid_argument otherwise.
 Transport parse_transport(const std::string& name);
+/// Whether participants on `transport` talk over shared memory (shm, and default's shm part).
+bool uses_shared_memory(Transport transport);
 const char* transport_name(Transport transport);
 /// $OTAFORM_SECURITY_DIR, or "" when unset.
 std::string security_dir_from_env();

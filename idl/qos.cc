@@ -387,10 +387,6 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& options,
   return qos;
 }
 
-bool uses_shared_memory(Transport transport) {
-  return transport == Transport::kSharedMemory || transport == Transport::kDefault;
-}
-
 std::optional<int> unused_shm_participant_id(int domain, int from, const std::string& shm_dir) {
   // Fast DDS's well-known ports (RTPS 2.x 9.6.1.1): PB 7400, DG 250, PG 2, d1 10, d3 11.
   const auto port_file = [&](int port) {

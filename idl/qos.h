@@ -68,8 +68,6 @@ std::string discovery_server_prefix(int id);
 
 /// The last participant id that keeps a participant's ports within its domain's range.
 inline constexpr int kMaxParticipantId = 119;
-/// Whether participants on `transport` talk over shared memory (shm, and default's shm part).
-bool uses_shared_memory(Transport transport);
 /// The first participant id >= `from` (<= kMaxParticipantId) of which neither unicast port of
 /// domain `domain` (7410 + 250 domain + 2 id, and + 1) has a shared-memory port file in
 /// `shm_dir`: no live process holds it and no killed one left it behind. nullopt: none left.

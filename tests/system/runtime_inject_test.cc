@@ -10,9 +10,13 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -298,6 +302,68 @@ TEST(InjectIntoAStalledChannel, ACommandThatJoinsWhileTheChannelIsStoppedIsAnswe
   EXPECT_EQ(answered.code, 0) << answered.output;
   EXPECT_TRUE(answered.answer.value("accepted", false)) << answered.output;
   // ... and so is the next one, from a new process.
+  const Injected next = inject(out, R"({"leave": [1]})", dir.path() / "next.log");
+  EXPECT_EQ(next.code, 0) << next.output;
+  EXPECT_TRUE(next.answer.value("accepted", false)) << next.output;
+  ::kill(run.pid(), SIGTERM);
+  run.wait(milliseconds(30000));
+}
+
+/// The processes holding a flock on `file` (from /proc/locks), none if it does not exist.
+std::set<pid_t> lock_holders(const fs::path& file) {
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0) return {};
+  const std::string inode = ":" + std::to_string(st.st_ino) + " ";
+  std::set<pid_t> holders;
+  for (const std::string& line : text_lines(read_text("/proc/locks"))) {
+    if (line.find("FLOCK") == std::string::npos || line.find(inode) == std::string::npos) continue;
+    std::istringstream fields(line);
+    std::string number, kind, advisory, mode;
+    pid_t pid = 0;
+    fields >> number >> kind >> advisory >> mode >> pid;
+    holders.insert(pid);
+  }
+  return holders;
+}
+
+TEST(InjectAfterAKill, TheProcessThatMadeTheDiscoveryPortTakesNoOnesPortWithItWhenKilled) {
+  // Fast DDS takes a domain's shared-memory discovery port for dead once nobody holds the lock on
+  // its _sl file, and only the process that made the port does: with that process killed, the
+  // next one to join made a new port that nobody else read, and no newcomer was heard again (a
+  // killed agent, 1 kill in 3 to 10, made a rejoin or an inject fail). The launcher holds the
+  // lock too (deploy/shm_cleanup.h, DiscoveryPortKeeper). Here the port's maker is a bystander
+  // that came first: an inject for a deployment that never comes.
+  constexpr int kDomain = 157;
+  TempDir dir("inject_port_maker");
+  const fs::path nowhere = dir.path() / "nowhere", out = dir.path() / "run";
+  fs::create_directories(nowhere);
+  {
+    std::ofstream record(nowhere / "deployment.json");
+    record << json{{"deployment_id", "00000000000000ab"}, {"domain", kDomain}, {"transport", "shm"}}
+                  .dump();
+  }
+  const fs::path port = "/dev/shm/fastrtps_port" + std::to_string(7400 + 250 * kDomain);
+  const fs::path port_lock = port.string() + "_sl";
+  Child maker({kBin + "/otaform", "inject", "--deployment", nowhere.string(), "--timeout", "60",
+               "--json", R"({"leave": [1]})"},
+              dir.path() / "maker.log");
+  const auto made_by = Clock::now() + milliseconds(10000);
+  while (lock_holders(port_lock) != std::set<pid_t>{maker.pid()} && Clock::now() < made_by) {
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  ASSERT_EQ(lock_holders(port_lock), std::set<pid_t>{maker.pid()})
+      << read_text(dir.path() / "maker.log");
+
+  Child run({kBin + "/otaform", "run", kScenario, "--out", out.string(), "--domain",
+             std::to_string(kDomain), "--no-plots", "--real-time-factor", "0.5",
+             "--discovery-timeout", "20"},
+            dir.path() / "run.log");
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 5, run)) << run.output();
+  // The launcher holds the port beside its maker, and nobody of the deployment made it.
+  EXPECT_EQ(lock_holders(port_lock), (std::set<pid_t>{maker.pid(), run.pid()}));
+  ASSERT_EQ(::kill(maker.pid(), SIGKILL), 0);
+  maker.wait(milliseconds(5000));
+
   const Injected next = inject(out, R"({"leave": [1]})", dir.path() / "next.log");
   EXPECT_EQ(next.code, 0) << next.output;
   EXPECT_TRUE(next.answer.value("accepted", false)) << next.output;
