@@ -12,28 +12,6 @@
 namespace otaform::core {
 namespace {
 
-/// Nodes reachable from node 0 following edges forward (forward = true: j -> i) or backward.
-int reachable_from_first(const Matrix& a, bool forward) {
-  const int n = static_cast<int>(a.rows());
-  std::vector<char> seen(n, 0);
-  std::vector<int> stack{0};
-  seen[0] = 1;
-  int count = 1;
-  while (!stack.empty()) {
-    const int u = stack.back();
-    stack.pop_back();
-    for (int v = 0; v < n; ++v) {
-      const double edge = forward ? a(v, u) : a(u, v);
-      if (edge != 0.0 && !seen[v]) {
-        seen[v] = 1;
-        ++count;
-        stack.push_back(v);
-      }
-    }
-  }
-  return count;
-}
-
 /// Nodes reachable from node 0 over the n x n 0/1 edges (edge[i n + j]: j -> i), forward
 /// (j -> i) or backward.
 int reachable_from_first(const std::vector<std::uint8_t>& edge, int n, bool forward) {
@@ -105,7 +83,14 @@ std::optional<Matrix> strongly_connected_erdos_renyi(int n, double p, std::uint6
 bool is_strongly_connected(const Matrix& adjacency) {
   const int n = static_cast<int>(adjacency.rows());
   if (n <= 1) return true;
-  return reachable_from_first(adjacency, true) == n && reachable_from_first(adjacency, false) == n;
+  std::vector<std::uint8_t> edge(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      edge[static_cast<std::size_t>(i) * static_cast<std::size_t>(n) +
+           static_cast<std::size_t>(j)] = adjacency(i, j) != 0.0 ? 1 : 0;
+    }
+  }
+  return reachable_from_first(edge, n, true) == n && reachable_from_first(edge, n, false) == n;
 }
 
 Matrix ring_topology(int n) {
