@@ -63,7 +63,7 @@ void AgentHost::attach_agents() {
   // The last agent's run-done Status counts the whole process's traffic (the others' count none,
   // so the orchestrator's sum over names counts it once): dispatch() sends it last.
   for (const auto& a : agents_) {
-    a->attach(*node_, *broadcast_writer_, *report_writer_, a == agents_.back(), lifecycle_,
+    a->attach(*node_, *outbox_, a == agents_.back(), lifecycle_,
               [this](AgentNode::Event e) { inbox_.push(std::move(e)); });
   }
 }
@@ -83,6 +83,7 @@ void AgentHost::join() {
   node_ = std::make_unique<idl::Participant>(participant_options_);
   broadcast_writer_ = &node_->create_writer<idl::BroadcastMsg>();
   report_writer_ = &node_->create_writer<idl::AgentReportMsg>();
+  outbox_ = std::make_unique<Outbox>(*broadcast_writer_, *report_writer_);
   const bool rejoining = std::any_of(agents_.begin(), agents_.end(),
                                      [](const auto& a) { return a->rejoin_nonce().has_value(); });
   // An agent that integrates its own model acts on few Ticks (a run's start and end, the deadline
@@ -117,7 +118,9 @@ void AgentHost::join() {
 }
 
 void AgentHost::dispatch(const AgentNode::Event& event) {
+  outbox_->hold();
   deliver(event);
+  outbox_->flush();
   // Each agent's run-done once its final instant is out; the carrier of the process's traffic
   // last, once all the others' are, so that it counts every sample of the run.
   const bool others_done = std::all_of(agents_.begin(), agents_.end() - 1, [](const auto& a) {

@@ -1,7 +1,8 @@
 #pragma once
 /// otaform-agent: the process of one agent (--id I) or of several (--ids 0-9,20: like a ROS 2
 /// component container). One DDS participant for all of them: one Tick reader, one Control
-/// reader, one Broadcast and one AgentReport writer shared by its agents (agent/agent_node.h),
+/// reader, one Broadcast and one AgentReport writer shared by its agents (agent/agent_node.h)
+/// through one outbox (agent/outbox.h: one sample a round for all of them),
 /// and their Aggregate (or LinkMessage) readers, filtered on the writer side to the receivers it
 /// hosts. The DDS listener threads push every sample into one inbox; the main thread hands each
 /// to the agents it is for:
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "agent/agent_node.h"
+#include "agent/outbox.h"
 #include "core/scenario.h"
 #include "idl/participant.h"
 #include "runtime/inbox.h"
@@ -78,6 +80,9 @@ class AgentHost {
   // Declared last: its callbacks capture the members above and stop before they go.
   idl::ParticipantOptions participant_options_;
   std::unique_ptr<idl::Participant> node_;
+  /// The participant's writers: one Broadcast and one AgentReport sample a round for all its
+  /// agents (dispatch() holds them while it hands an event to the agents).
+  std::unique_ptr<Outbox> outbox_;
   idl::Writer<idl::BroadcastMsg>* broadcast_writer_ = nullptr;
   idl::Writer<idl::AgentReportMsg>* report_writer_ = nullptr;
 };

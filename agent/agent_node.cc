@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <utility>
 
 #include "agent/ros2_agent.h"
 #include "core/integrator.h"
@@ -49,12 +50,10 @@ AgentNode::AgentNode(const core::Scenario& scenario, int id, bool rejoin,
 
 AgentNode::~AgentNode() = default;
 
-void AgentNode::attach(idl::Participant& node, idl::Writer<idl::BroadcastMsg>& broadcast_writer,
-                       idl::Writer<idl::AgentReportMsg>& report_writer, bool carries_traffic,
+void AgentNode::attach(idl::Participant& node, Outbox& outbox, bool carries_traffic,
                        runtime::Lifecycle& lifecycle, const std::function<void(Event)>& push) {
   node_ = &node;
-  broadcast_writer_ = &broadcast_writer;
-  report_writer_ = &report_writer;
+  outbox_ = &outbox;
   carries_traffic_ = carries_traffic;
   lifecycle_ = &lifecycle;
   if (ros2_options_.on() && !ros2_) {
@@ -436,7 +435,7 @@ void AgentNode::report(std::uint32_t round, double t, int steps, double flow_us,
   m.rejected = static_cast<std::uint32_t>(rejected_);
   m.held = held;
   m.state = agent_->state();
-  if (!report_writer_->write(m)) spdlog::warn("agent {}: report of round {} failed", id_, round);
+  outbox_->send(std::move(m));
 }
 
 void AgentNode::broadcast(std::uint32_t round) {
@@ -449,8 +448,7 @@ void AgentNode::broadcast(std::uint32_t round) {
   m.heading = agent_->heading();
   m.reference = agent_->reference();
   m.state = agent_->state();
-  if (!broadcast_writer_->write(m))
-    spdlog::warn("agent {}: broadcast of round {} failed", id_, round);
+  outbox_->send(std::move(m));
 }
 
 }  // namespace otaform::agent

@@ -43,6 +43,7 @@
 #include <variant>
 #include <vector>
 
+#include "agent/outbox.h"
 #include "core/formation_agent.h"
 #include "core/scenario.h"
 #include "core/schedule.h"
@@ -77,14 +78,13 @@ class AgentNode {
             const runtime::Ros2Options& ros2 = {}, bool on_robot = false);
   ~AgentNode();
 
-  /// The participant and writers this agent speaks through: its process's, again each time the
-  /// process joins as a new participant. carries_traffic: its run-done and done Statuses carry
-  /// the DDS traffic the process sent (one agent of a process does, so that the orchestrator's
-  /// sum over names counts each process once).
-  /// With ROS 2 on, it makes its ROS 2 endpoints on `node`; its odometry goes to `push`.
-  /// `lifecycle` is the process's: an agent on a robot fails it when the robot goes silent.
-  void attach(idl::Participant& node, idl::Writer<idl::BroadcastMsg>& broadcast_writer,
-              idl::Writer<idl::AgentReportMsg>& report_writer, bool carries_traffic,
+  /// The participant and outbox (its writers) this agent speaks through: its process's, again
+  /// each time the process joins as a new participant. carries_traffic: its run-done and done
+  /// Statuses carry the DDS traffic the process sent (one agent of a process does, so that the
+  /// orchestrator's sum over names counts each process once). With ROS 2 on, it makes its ROS 2
+  /// endpoints on `node`; its odometry goes to `push`. `lifecycle` is the process's: an agent on a
+  /// robot fails it when the robot goes silent.
+  void attach(idl::Participant& node, Outbox& outbox, bool carries_traffic,
               runtime::Lifecycle& lifecycle, const std::function<void(Event)>& push);
   /// Its ROS 2 endpoints go (before the participant they are on).
   void detach_ros2();
@@ -190,8 +190,7 @@ class AgentNode {
   bool run_done_sent_ = false;           ///< its Status "run-done" of that run is out
   // The process's, set by attach().
   idl::Participant* node_ = nullptr;
-  idl::Writer<idl::BroadcastMsg>* broadcast_writer_ = nullptr;
-  idl::Writer<idl::AgentReportMsg>* report_writer_ = nullptr;
+  Outbox* outbox_ = nullptr;
   runtime::Lifecycle* lifecycle_ = nullptr;
   bool carries_traffic_ = true;
   std::unique_ptr<Ros2Agent> ros2_;  ///< on *node_: detach_ros2() before the participant goes

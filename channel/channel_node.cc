@@ -58,9 +58,11 @@ void ChannelNode::join() {
   ack_writer_ = &node_->create_writer<idl::ChannelCommandAckMsg>();
   runtime::follow_clock<idl::ChannelRestoreMsg>(*node_, lifecycle_, rejoin_nonce_.has_value(),
                                                 [this](const auto& m) { inbox_.push(m); });
+  // A sample of several agents' broadcasts (one agent process's) is taken apart here: each is
+  // then checked and counted as a broadcast of one agent.
   runtime::read_agents<idl::BroadcastMsg>(
-      *node_, core::max_agents(scenario_), [this](const idl::BroadcastMsg& m) { inbox_.push(m); },
-      impostors_);
+      *node_, core::max_agents(scenario_),
+      [this](const idl::BroadcastMsg& m) { inbox_.push_all(idl::entries_of(m)); }, impostors_);
   node_->create_reader<idl::ChannelCommandMsg>(
       [this](const idl::ChannelCommandMsg& m) { inbox_.push(m); });
   node_->create_reader<idl::ControlMsg>(

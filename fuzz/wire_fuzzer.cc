@@ -8,7 +8,8 @@
 ///   - a message that reject_reason accepts is what validate.h promises: ids < n, the receiver
 ///     asked for, not stale, every number finite (NaN and Inf rejected), t <= t_next, the
 ///     normalization slot 1, H_k none or the increasing nonzero entries of an n x n matrix with
-///     weights in (0, 1], counts in range.
+///     weights in (0, 1], counts in range; for each agent's message of a sample of several
+///     agents' broadcasts or reports (idl::entries_of) as for a sample of one.
 
 #include <cmath>
 #include <cstring>
@@ -130,14 +131,29 @@ void check_accepted(const idl::ChannelReportMsg& m, const idl::ReceiveContext& c
   }
 }
 
+/// What a receiver checks of a sample: the sample, or each agent's message of a sample of
+/// several agents' broadcasts or reports (the channel and the orchestrator take them apart).
+template <class Msg>
+std::vector<Msg> checked_as(const Msg& msg) {
+  return {msg};
+}
+std::vector<idl::BroadcastMsg> checked_as(const idl::BroadcastMsg& msg) {
+  return idl::entries_of(msg);
+}
+std::vector<idl::AgentReportMsg> checked_as(const idl::AgentReportMsg& msg) {
+  return idl::entries_of(msg);
+}
+
 /// Messages that validate.h does not check (Status, Control, commands: strings and counters).
 template <class Msg>
 auto check_received(const Msg& msg, int)
     -> decltype(idl::reject_reason(msg, kContexts[0]), void()) {
-  for (const idl::ReceiveContext& ctx : kContexts) {
-    const idl::Rejection why = idl::reject_reason(msg, ctx);
-    if (why && why->empty()) finding("reject_reason gave an empty reason");
-    if (!why) check_accepted(msg, ctx);
+  for (const Msg& one : checked_as(msg)) {
+    for (const idl::ReceiveContext& ctx : kContexts) {
+      const idl::Rejection why = idl::reject_reason(one, ctx);
+      if (why && why->empty()) finding("reject_reason gave an empty reason");
+      if (!why) check_accepted(one, ctx);
+    }
   }
 }
 template <class Msg>

@@ -76,7 +76,19 @@ inline std::vector<std::pair<std::string, idl::BroadcastMsg>> sample_messages() 
   slot.slots(2) = 0.5;
   idl::BroadcastMsg id = ok;
   id.agent = 65535;
-  return {{"ok", ok}, {"inf", inf}, {"slot", slot}, {"id", id}};
+  // The broadcasts of agents 2, 3 and 4 in one sample (a process hosting several agents).
+  idl::BroadcastMsg several = ok;
+  idl::BroadcastMsg other = ok;
+  other.agent = 3;
+  several.next.push_back(other);
+  other.agent = 4;
+  other.state = core::State(2);
+  other.state << 0.5, -0.5;
+  several.next.push_back(other);
+  idl::BroadcastMsg several_nan = several;
+  several_nan.next[1].reference(0) = kNaN;
+  return {{"ok", ok}, {"inf", inf},         {"slot", slot},
+          {"id", id}, {"several", several}, {"several_nan", several_nan}};
 }
 
 template <>
@@ -96,7 +108,15 @@ inline std::vector<std::pair<std::string, idl::AgentReportMsg>> sample_messages(
   nan.flow_us = kNaN;
   idl::AgentReportMsg state = ok;
   state.state(3) = kInf;
-  return {{"ok", ok}, {"nan", nan}, {"state", state}};
+  // The reports of agents 1 and 2 in one sample.
+  idl::AgentReportMsg several = ok;
+  idl::AgentReportMsg other = ok;
+  other.agent = 2;
+  other.held = true;
+  other.state = core::State(3);
+  other.state << 1.0, 2.0, 3.0;
+  several.next.push_back(other);
+  return {{"ok", ok}, {"nan", nan}, {"state", state}, {"several", several}};
 }
 
 template <>

@@ -32,6 +32,45 @@ core::State state_in(const std::vector<double>& v) {
   return x;
 }
 
+template <class Vec>
+void append(const Vec& v, std::vector<double>& out) {
+  out.insert(out.end(), v.data(), v.data() + v.size());
+}
+
+template <class Vec>
+void take(const std::vector<double>& in, std::size_t i, Vec& v) {
+  for (Eigen::Index s = 0; s < v.size(); ++s) {
+    v(s) = in[i * static_cast<std::size_t>(v.size()) + static_cast<std::size_t>(s)];
+  }
+}
+
+/// The states of next entries, one after the other (their sizes in `sizes`).
+template <class Msg>
+void states_out(const std::vector<Msg>& next, std::vector<std::uint8_t>& sizes,
+                std::vector<double>& values) {
+  sizes.clear();
+  values.clear();
+  for (const Msg& m : next) {
+    sizes.push_back(static_cast<std::uint8_t>(m.state.size()));
+    append(m.state, values);
+  }
+}
+
+/// CheckedType has checked that sizes has one entry per next one, each at most
+/// core::kMaxStateDim, and that values holds their sum.
+template <class Msg>
+void states_in(const std::vector<std::uint8_t>& sizes, const std::vector<double>& values,
+               std::vector<Msg>& next) {
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < next.size() && i < sizes.size(); ++i) {
+    const std::size_t size = std::min<std::size_t>(sizes[i], core::kMaxStateDim);
+    next[i].state.resize(static_cast<Eigen::Index>(size));
+    for (std::size_t s = 0; s < size && at < values.size(); ++s, ++at) {
+      next[i].state(static_cast<Eigen::Index>(s)) = values[at];
+    }
+  }
+}
+
 }  // namespace
 
 void to_wire(const TickMsg& msg, wire::Tick& out) {
@@ -63,6 +102,19 @@ void to_wire(const BroadcastMsg& msg, wire::Broadcast& out) {
   out.heading(msg.heading);
   copy_out(msg.reference, out.reference());
   out.state(state_out(msg.state));
+  out.next_agent().clear();
+  out.next_slots().clear();
+  out.next_position().clear();
+  out.next_heading().clear();
+  out.next_reference().clear();
+  for (const BroadcastMsg& m : msg.next) {
+    out.next_agent().push_back(to_id(m.agent));
+    append(m.slots, out.next_slots());
+    append(m.position, out.next_position());
+    out.next_heading().push_back(m.heading);
+    append(m.reference, out.next_reference());
+  }
+  states_out(msg.next, out.next_state_size(), out.next_state());
 }
 
 void from_wire(const wire::Broadcast& in, BroadcastMsg& out) {
@@ -74,6 +126,19 @@ void from_wire(const wire::Broadcast& in, BroadcastMsg& out) {
   out.heading = in.heading();
   copy_in(in.reference(), out.reference);
   out.state = state_in(in.state());
+  // CheckedType has checked the next_* lengths against next_agent (wire::within_bounds).
+  out.next.resize(in.next_agent().size());
+  for (std::size_t i = 0; i < out.next.size(); ++i) {
+    BroadcastMsg& m = out.next[i];
+    m.agent = in.next_agent()[i];
+    m.run = out.run;
+    m.round = out.round;
+    take(in.next_slots(), i, m.slots);
+    take(in.next_position(), i, m.position);
+    m.heading = in.next_heading()[i];
+    take(in.next_reference(), i, m.reference);
+  }
+  states_in(in.next_state_size(), in.next_state(), out.next);
 }
 
 void to_wire(const AgentReportMsg& msg, wire::AgentReport& out) {
@@ -89,6 +154,27 @@ void to_wire(const AgentReportMsg& msg, wire::AgentReport& out) {
   out.rejected(msg.rejected);
   out.held(msg.held);
   out.state(state_out(msg.state));
+  out.next_agent().clear();
+  out.next_t().clear();
+  out.next_position().clear();
+  out.next_heading().clear();
+  out.next_reference().clear();
+  out.next_steps().clear();
+  out.next_flow_us().clear();
+  out.next_rejected().clear();
+  out.next_held().clear();
+  for (const AgentReportMsg& m : msg.next) {
+    out.next_agent().push_back(to_id(m.agent));
+    out.next_t().push_back(m.t);
+    append(m.position, out.next_position());
+    out.next_heading().push_back(m.heading);
+    append(m.reference, out.next_reference());
+    out.next_steps().push_back(m.steps);
+    out.next_flow_us().push_back(m.flow_us);
+    out.next_rejected().push_back(m.rejected);
+    out.next_held().push_back(m.held);
+  }
+  states_out(msg.next, out.next_state_size(), out.next_state());
 }
 
 void from_wire(const wire::AgentReport& in, AgentReportMsg& out) {
@@ -104,6 +190,23 @@ void from_wire(const wire::AgentReport& in, AgentReportMsg& out) {
   out.rejected = in.rejected();
   out.held = in.held();
   out.state = state_in(in.state());
+  // CheckedType has checked the next_* lengths against next_agent (wire::within_bounds).
+  out.next.resize(in.next_agent().size());
+  for (std::size_t i = 0; i < out.next.size(); ++i) {
+    AgentReportMsg& m = out.next[i];
+    m.agent = in.next_agent()[i];
+    m.run = out.run;
+    m.round = out.round;
+    m.t = in.next_t()[i];
+    take(in.next_position(), i, m.position);
+    m.heading = in.next_heading()[i];
+    take(in.next_reference(), i, m.reference);
+    m.steps = in.next_steps()[i];
+    m.flow_us = in.next_flow_us()[i];
+    m.rejected = in.next_rejected()[i];
+    m.held = in.next_held()[i];
+  }
+  states_in(in.next_state_size(), in.next_state(), out.next);
 }
 
 void to_wire(const AggregateMsg& msg, wire::Aggregate& out) {

@@ -7,7 +7,9 @@
 /// fixed-size types never do). Ids are narrowed to uint16 on the way out: Participant checks
 /// n <= 65535 at start-up, and validate.h rejects ids >= n on the way in.
 
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "idl/checked_type.h"
 #include "idl/messages.h"
@@ -17,13 +19,40 @@
 namespace otaform::wire {
 
 /// What Fast CDR does not check (idl/checked_type.h): the state sequences hold at most
-/// core::kMaxStateDim values, and an Aggregate's `last` agrees with its `next`.
+/// core::kMaxStateDim values, an Aggregate's `last` agrees with its `next`, and the next_* of a
+/// sample of several agents' broadcasts or reports agree with its next_agent.
 template <class Wire>
 bool within_bounds(const Wire&) {
   return true;
 }
-inline bool within_bounds(const Broadcast& b) { return b.state().size() <= core::kMaxStateDim; }
-inline bool within_bounds(const AgentReport& r) { return r.state().size() <= core::kMaxStateDim; }
+/// The states of a sample's further agents: one size each, at most core::kMaxStateDim, and as
+/// many values as the sizes add up to.
+inline bool states_within_bounds(std::size_t m, const std::vector<std::uint8_t>& sizes,
+                                 const std::vector<double>& values) {
+  if (sizes.size() != m) return false;
+  std::size_t total = 0;
+  for (const std::uint8_t size : sizes) {
+    if (size > core::kMaxStateDim) return false;
+    total += size;
+  }
+  return values.size() == total;
+}
+/// A Broadcast's or AgentReport's next_* hold one entry per next_agent (idl/otaform.idl).
+inline bool within_bounds(const Broadcast& b) {
+  const std::size_t m = b.next_agent().size();
+  return b.state().size() <= core::kMaxStateDim && b.next_slots().size() == 3 * m &&
+         b.next_position().size() == 2 * m && b.next_heading().size() == m &&
+         b.next_reference().size() == 2 * m &&
+         states_within_bounds(m, b.next_state_size(), b.next_state());
+}
+inline bool within_bounds(const AgentReport& r) {
+  const std::size_t m = r.next_agent().size();
+  return r.state().size() <= core::kMaxStateDim && r.next_t().size() == m &&
+         r.next_position().size() == 2 * m && r.next_heading().size() == m &&
+         r.next_reference().size() == 2 * m && r.next_steps().size() == m &&
+         r.next_flow_us().size() == m && r.next_rejected().size() == m &&
+         r.next_held().size() == m && states_within_bounds(m, r.next_state_size(), r.next_state());
+}
 inline bool within_bounds(const AgentRestore& r) { return r.state().size() <= core::kMaxStateDim; }
 /// An Aggregate's last receiver is receiver + its next values (the filters deliver on it), each
 /// of them complete.

@@ -3,6 +3,7 @@
 /// generated wire types (idl/otaform.idl) stay inside otaform_idl; idl/convert.cc maps between
 /// the two. Field meanings are those of the IDL; ids are 0-based agent indices < n.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -40,6 +41,10 @@ struct BroadcastMsg {
   double heading = 0.0;
   core::Vec2 reference = core::Vec2::Zero();
   core::State state;  ///< the full dynamics state (up to core::kMaxStateDim values)
+  /// The broadcasts of the same run and round of the further agents the writing process hosts,
+  /// one a sample (their own `next` empty): one sample a process and round. Readers take them
+  /// apart with entries_of().
+  std::vector<BroadcastMsg> next;
 };
 
 /// Agent `agent`'s end-of-interval report: its state at t = t_round after the flow over
@@ -59,7 +64,49 @@ struct AgentReportMsg {
   std::uint32_t rejected = 0;
   bool held = false;  ///< round - 1's aggregate came too late: the reference was held
   core::State state;  ///< the full dynamics state at t (what a rejoining agent resumes from)
+  /// The reports of the same run and round of further agents of the writing process, as
+  /// BroadcastMsg::next.
+  std::vector<AgentReportMsg> next;
 };
+
+/// The messages one sample of several agents (BroadcastMsg, AgentReportMsg) carries, one agent
+/// each, in order: the sample itself without its `next`, then each of `next` with the sample's
+/// run and round.
+template <class Msg>
+std::vector<Msg> entries_of(Msg msg) {
+  std::vector<Msg> entries;
+  entries.reserve(1 + msg.next.size());
+  std::vector<Msg> next = std::move(msg.next);
+  msg.next.clear();
+  entries.push_back(std::move(msg));
+  for (Msg& m : next) {
+    m.run = entries.front().run;
+    m.round = entries.front().round;
+    m.next.clear();
+    entries.push_back(std::move(m));
+  }
+  return entries;
+}
+
+/// The inverse of entries_of: one sample per run and round of `messages` (one agent each), in
+/// the order of their first message, each with the others of its run and round in `next`.
+template <class Msg>
+std::vector<Msg> batched(std::vector<Msg> messages) {
+  std::vector<Msg> samples;
+  std::vector<bool> taken(messages.size(), false);
+  for (std::size_t first = 0; first < messages.size(); ++first) {
+    if (taken[first]) continue;
+    Msg sample = std::move(messages[first]);
+    for (std::size_t i = first + 1; i < messages.size(); ++i) {
+      if (!taken[i] && messages[i].run == sample.run && messages[i].round == sample.round) {
+        sample.next.push_back(std::move(messages[i]));
+        taken[i] = true;
+      }
+    }
+    samples.push_back(std::move(sample));
+  }
+  return samples;
+}
 
 /// One receiver's aggregate in a round: nu = superposed slots (nu[kNormalizationSlot] = nu'),
 /// zeta = nu[0..1] / nu'. valid = false when nu' = 0 (zeta is then zero).

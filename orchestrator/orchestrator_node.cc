@@ -104,9 +104,10 @@ OrchestratorNode::OrchestratorNode(const runtime::ProcessOptions& process,
   control_writer_ = &node_->create_writer<idl::ControlMsg>();
   restore_writer_ = &node_->create_writer<idl::AgentRestoreMsg>();
   channel_restore_writer_ = &node_->create_writer<idl::ChannelRestoreMsg>();
+  // A sample of several agents' reports (one agent process's) is taken apart here.
   runtime::read_agents<idl::AgentReportMsg>(
-      *node_, core::max_agents(scenario_), [this](const idl::AgentReportMsg& m) { inbox_.push(m); },
-      impostors_);
+      *node_, core::max_agents(scenario_),
+      [this](const idl::AgentReportMsg& m) { inbox_.push_all(idl::entries_of(m)); }, impostors_);
   node_->create_reader<idl::ChannelReportMsg>(
       [this](const idl::ChannelReportMsg& m) { inbox_.push(m); });
   if (!options_.ros2_namespace.empty()) {

@@ -21,6 +21,17 @@ class Inbox {
     ready_.notify_one();
   }
 
+  /// Pushes every item of `items` in order, with one wake-up of the main loop (the messages of
+  /// one sample of several agents).
+  template <class Range>
+  void push_all(Range&& items) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (auto& item : items) items_.push_back(std::move(item));
+    }
+    ready_.notify_one();
+  }
+
   /// The oldest item, or nullopt after `timeout`.
   template <class Rep, class Period>
   std::optional<T> pop_for(std::chrono::duration<Rep, Period> timeout) {

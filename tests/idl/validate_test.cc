@@ -176,6 +176,62 @@ TEST(DdsValidate, EachReceiversAggregateComesOutOfTheSampleOfSeveral) {
   EXPECT_THROW(idl::aggregate_of(batch, 7), std::out_of_range);
 }
 
+TEST(DdsValidate, AProcesssBroadcastsGoOutAsOneSampleARoundAndComeApartInOrder) {
+  // What agent/outbox.cc writes and what the channel takes apart: messages of agents 3, 5, 4
+  // of round 2, then agent 3's of round 3 (a deadline clock's late one), one sample each.
+  const auto broadcast = [](int agent, std::uint32_t round) {
+    idl::BroadcastMsg b;
+    b.agent = agent;
+    b.run = 1;
+    b.round = round;
+    b.slots << agent, -agent, 1.0;
+    b.state = otaform::core::State::Constant(agent % 2 == 0 ? 3 : 5, agent);
+    return b;
+  };
+  const std::vector<idl::BroadcastMsg> sent = {broadcast(3, 2), broadcast(5, 2), broadcast(3, 3),
+                                               broadcast(4, 2)};
+  const auto samples = idl::batched(sent);
+  ASSERT_EQ(samples.size(), 2U);
+  EXPECT_EQ(samples[0].round, 2U);
+  EXPECT_EQ(samples[0].agent, 3);
+  ASSERT_EQ(samples[0].next.size(), 2U);
+  EXPECT_EQ(samples[1].round, 3U);
+  EXPECT_TRUE(samples[1].next.empty());
+  std::vector<idl::BroadcastMsg> got;
+  for (const auto& sample : samples) {
+    for (auto& e : idl::entries_of(sample)) got.push_back(std::move(e));
+  }
+  ASSERT_EQ(got.size(), 4U);
+  for (const auto& [at, expected] : {std::pair{0, 0}, {1, 1}, {2, 3}, {3, 2}}) {
+    const auto& g = got[static_cast<std::size_t>(at)];
+    const auto& e = sent[static_cast<std::size_t>(expected)];
+    EXPECT_EQ(g.agent, e.agent);
+    EXPECT_EQ(g.run, e.run);
+    EXPECT_EQ(g.round, e.round);
+    EXPECT_EQ(g.slots, e.slots);
+    EXPECT_EQ(g.state, e.state);
+    EXPECT_TRUE(g.next.empty());
+  }
+}
+
+TEST(DdsValidate, EachEntryOfASampleOfSeveralTakesTheSamplesRunAndRound) {
+  idl::AgentReportMsg r;
+  r.agent = 0;
+  r.run = 2;
+  r.round = 9;
+  idl::AgentReportMsg other;
+  other.agent = 1;
+  other.run = 7;  // what a writer put there does not count: the sample's run and round do
+  other.round = 1;
+  r.next.push_back(other);
+  const auto entries = idl::entries_of(r);
+  ASSERT_EQ(entries.size(), 2U);
+  EXPECT_EQ(entries[1].agent, 1);
+  EXPECT_EQ(entries[1].run, 2U);
+  EXPECT_EQ(entries[1].round, 9U);
+  EXPECT_TRUE(entries[0].next.empty());
+}
+
 TEST(DdsValidate, LinkMessageNeedsKnownIdsAndNonNegativeWeight) {
   idl::LinkMsg l;
   l.receiver = 1;

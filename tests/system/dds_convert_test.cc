@@ -129,13 +129,88 @@ TEST_F(DdsConvertTest, BroadcastKeepsEveryFieldAndCountsItsBytes) {
   EXPECT_EQ(got->reference, b.reference);
   EXPECT_EQ(got->state, b.state);
 
+  EXPECT_TRUE(got->next.empty());
+
   // 4 encapsulation + agent 2 + pad 2 + run 4 + round 4 + pad 4 + 8 doubles * 8 (= 80 of body)
-  // + state length 4 + pad 4 + 3 doubles * 8 = 116
+  // + state length 4 + pad 4 + 3 doubles * 8 = 116, + 7 empty next_* sequences * 4 = 144
   const idl::TopicTraffic traffic = node.traffic().snapshot(idl::Topic::kBroadcast);
   EXPECT_EQ(traffic.samples_sent, 1U);
-  EXPECT_EQ(traffic.bytes_sent, 116U);
+  EXPECT_EQ(traffic.bytes_sent, 144U);
   EXPECT_EQ(traffic.samples_received, 1U);
-  EXPECT_EQ(traffic.bytes_received, 116U);
+  EXPECT_EQ(traffic.bytes_received, 144U);
+}
+
+TEST_F(DdsConvertTest, ASampleOfSeveralAgentsKeepsEachAgentsBroadcast) {
+  // One agent process's broadcasts of a round (agent/outbox.h), states of different sizes.
+  std::vector<idl::BroadcastMsg> sent;
+  for (const int agent : {4, 6, 5}) {
+    idl::BroadcastMsg b;
+    b.agent = agent;
+    b.run = 1;
+    b.round = 12;
+    b.slots << 0.5 * agent, -0.25 * agent, 1.0;
+    b.position << agent, 2.0 * agent;
+    b.heading = 0.1 * agent;
+    b.reference << -agent, 3.0 * agent;
+    b.state = otaform::core::State::LinSpaced(agent == 6 ? 2 : agent, agent, 10.0 * agent);
+    sent.push_back(b);
+  }
+  const auto samples = idl::batched(sent);
+  ASSERT_EQ(samples.size(), 1U);
+  const auto got = round_trip(node, samples.front());
+  ASSERT_TRUE(got);
+  const auto entries = idl::entries_of(*got);
+  ASSERT_EQ(entries.size(), sent.size());
+  for (std::size_t i = 0; i < sent.size(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(entries[i].agent, sent[i].agent);
+    EXPECT_EQ(entries[i].run, 1U);
+    EXPECT_EQ(entries[i].round, 12U);
+    EXPECT_EQ(entries[i].slots, sent[i].slots);
+    EXPECT_EQ(entries[i].position, sent[i].position);
+    EXPECT_EQ(entries[i].heading, sent[i].heading);
+    EXPECT_EQ(entries[i].reference, sent[i].reference);
+    EXPECT_EQ(entries[i].state, sent[i].state);
+  }
+}
+
+TEST_F(DdsConvertTest, ASampleOfSeveralAgentsKeepsEachAgentsReport) {
+  std::vector<idl::AgentReportMsg> sent;
+  for (const int agent : {0, 1, 2}) {
+    idl::AgentReportMsg r;
+    r.agent = agent;
+    r.run = 3;
+    r.round = 40;
+    r.t = 4.0 + 0.001 * agent;
+    r.position << agent, -agent;
+    r.heading = -0.5 * agent;
+    r.reference << 2.0 * agent, 1.0;
+    r.steps = 10U + static_cast<std::uint32_t>(agent);
+    r.flow_us = 1.5 * agent;
+    r.rejected = static_cast<std::uint32_t>(agent);
+    r.held = agent == 1;
+    r.state = otaform::core::State::Constant(agent + 2, 0.25 * agent);
+    sent.push_back(r);
+  }
+  const auto got = round_trip(node, idl::batched(sent).front());
+  ASSERT_TRUE(got);
+  const auto entries = idl::entries_of(*got);
+  ASSERT_EQ(entries.size(), sent.size());
+  for (std::size_t i = 0; i < sent.size(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(entries[i].agent, sent[i].agent);
+    EXPECT_EQ(entries[i].run, 3U);
+    EXPECT_EQ(entries[i].round, 40U);
+    EXPECT_EQ(entries[i].t, sent[i].t);
+    EXPECT_EQ(entries[i].position, sent[i].position);
+    EXPECT_EQ(entries[i].heading, sent[i].heading);
+    EXPECT_EQ(entries[i].reference, sent[i].reference);
+    EXPECT_EQ(entries[i].steps, sent[i].steps);
+    EXPECT_EQ(entries[i].flow_us, sent[i].flow_us);
+    EXPECT_EQ(entries[i].rejected, sent[i].rejected);
+    EXPECT_EQ(entries[i].held, sent[i].held);
+    EXPECT_EQ(entries[i].state, sent[i].state);
+  }
 }
 
 TEST_F(DdsConvertTest, AggregateKeepsEveryFieldThroughTheReceiverFilter) {

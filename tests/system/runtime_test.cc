@@ -275,18 +275,19 @@ TEST(RuntimeEquivalence, SeveralAgentsPerProcessMatchSimForKOfTwoAndOfN) {
     EXPECT_GT(processes[name]["cpu_s"].get<double>(), 0.0) << processes[name].dump();
   }
   EXPECT_EQ(processes["agents-2-3"]["agents"], nlohmann::json::array({2, 3}));
-  // Every agent's traffic, each process counted once, run by run: a Broadcast and an AgentReport
-  // per agent and instant (0..rounds). An agent's run-done Status waits for its last samples of
-  // the run, which its final Tick can overtake (before it did: 174 of 176, 1 run in 3 under -j2).
+  // Every agent's traffic, each process counted once, run by run: one Broadcast and one
+  // AgentReport sample per process and instant (0..rounds), each of both its agents' (Outbox).
+  // An agent's run-done Status waits for its last samples of the run, which its final Tick can
+  // overtake (before it did: 174 of 176, 1 run in 3 under -j2).
   const auto summary = read_json(k2 / "summary.json");
   ASSERT_EQ(summary["runs"].size(), kSlugs.size());
   for (const auto& r : summary["runs"]) {
     const auto& traffic = r["dds_traffic"];
     EXPECT_TRUE(traffic.value("complete", false)) << traffic.dump();
     const int instants = r["rounds"].get<int>() + 1;
-    EXPECT_EQ(traffic["by_topic"]["otaform/broadcast"]["samples"].get<int>(), 4 * instants)
+    EXPECT_EQ(traffic["by_topic"]["otaform/broadcast"]["samples"].get<int>(), 2 * instants)
         << r.dump();
-    EXPECT_EQ(traffic["by_topic"]["otaform/agent_report"]["samples"].get<int>(), 4 * instants)
+    EXPECT_EQ(traffic["by_topic"]["otaform/agent_report"]["samples"].get<int>(), 2 * instants)
         << r.dump();
   }
 
@@ -322,6 +323,17 @@ TEST(RuntimeEquivalence, SeveralAgentsPerProcessMatchSimForKOfTwoAndOfN) {
   EXPECT_NE(main_host->output().find("all 2 processes ready (4 agents and the channel service)"),
             std::string::npos)
       << main_host->output();
+  // All four agents' broadcasts and reports of an instant in one sample each.
+  const auto kn_summary = read_json(kn / "summary.json");
+  ASSERT_EQ(kn_summary["runs"].size(), kSlugs.size());
+  for (const auto& r : kn_summary["runs"]) {
+    const auto& traffic = r["dds_traffic"];
+    EXPECT_TRUE(traffic.value("complete", false)) << traffic.dump();
+    const int instants = r["rounds"].get<int>() + 1;
+    EXPECT_EQ(traffic["by_topic"]["otaform/broadcast"]["samples"].get<int>(), instants) << r.dump();
+    EXPECT_EQ(traffic["by_topic"]["otaform/agent_report"]["samples"].get<int>(), instants)
+        << r.dump();
+  }
 }
 
 // --- 2. node-to-node equivalence ------------------------------------------------------------
