@@ -96,8 +96,8 @@ CommandResult send_channel_command(const CommandRequest& req) {
   };
   // Fast DDS 2.9's PKI-DH handshake can stall for good between two participants (seen on a
   // loaded machine: a secured inject found no channel in 25 s). A participant that has not
-  // matched the channel within kSecuredJoinAttempt leaves and a new one (a new GUID, new
-  // handshakes) joins, until the timeout.
+  // matched the channel within its attempt's window (secured_join_window: 8 s, then 16, 32)
+  // leaves and a new one (a new GUID, new handshakes) joins, until the timeout.
   const bool secured = !req.security_dir.empty();
   Inbox<idl::ChannelCommandAckMsg> answers;
   std::unique_ptr<idl::Participant> node;
@@ -108,7 +108,7 @@ CommandResult send_channel_command(const CommandRequest& req) {
     node->create_reader<idl::ChannelCommandAckMsg>(
         [&answers](const idl::ChannelCommandAckMsg& ack) { answers.push(ack); });
     writer = &node->create_writer<idl::ChannelCommandMsg>();
-    const auto window = secured ? std::min(left(), kSecuredJoinAttempt) : left();
+    const auto window = secured ? std::min(left(), secured_join_window(attempt)) : left();
     if (writer->wait_for_readers(1, window)) break;
     if (left().count() <= 0) {  // kNoChannel: name the channels that are there
       result.other_channels = channels(*node, result.deployment);

@@ -4,22 +4,37 @@
 /// three secured deployments side by side, a deployment whose orchestrator heard 4 of its 5
 /// processes in 30 s, and an insider whose broadcasts the channel never matched in 20 s. A new
 /// participant (a new GUID) starts new handshakes with every other one, and those do complete.
-/// So a secured process that has not matched what it needs within kSecuredJoinAttempt leaves the
-/// domain and joins again, as often as it takes; an unsecured one waits as before (its
-/// discovery does not stall, and a new participant would only cost discovery time).
+/// So a secured process that has not matched what it needs within its attempt's window leaves
+/// the domain and joins again, as often as it takes; an unsecured one waits as before (its
+/// discovery does not stall, and a new participant would only cost discovery time). The window
+/// doubles from attempt to attempt (8, 16, then 32 s each): a new participant costs every other
+/// one a handshake, and on a starved machine a fixed window shorter than the handshakes would
+/// restart them for ever.
 /// Used by the agent and channel processes before they are ready, and by `otaform inject`.
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <string>
 #include <utility>
 
 namespace otaform::runtime {
 
-/// How long a secured participant waits for its matches before it joins again: well above a
-/// secured start on a loaded machine (2–4 s for 6 processes on 2 cores beside a CPU hog).
+/// How long a secured participant's first attempt waits for its matches before it joins again:
+/// well above a secured start on a loaded machine (2–4 s for 6 processes on 2 cores beside a CPU
+/// hog).
 inline constexpr std::chrono::milliseconds kSecuredJoinAttempt{8000};
+/// The longest window of a later attempt.
+inline constexpr std::chrono::milliseconds kSecuredJoinAttemptMax{32000};
+
+/// The window of attempt `attempt` (1, 2, ...): kSecuredJoinAttempt doubled each attempt, at
+/// most kSecuredJoinAttemptMax.
+inline std::chrono::milliseconds secured_join_window(int attempt) {
+  std::chrono::milliseconds window = kSecuredJoinAttempt;
+  for (int i = 1; i < attempt && window < kSecuredJoinAttemptMax; ++i) window *= 2;
+  return std::min(window, kSecuredJoinAttemptMax);
+}
 
 /// The attempts of one process to be matched: due() says when the current one is over (and
 /// tells the log of a wait that is long).
@@ -31,8 +46,9 @@ class SecuredJoin {
   /// who: names the process in the log line ("agent 3", "channel").
   SecuredJoin(bool secure, std::string who) : secure_(secure), who_(std::move(who)) {}
 
-  /// True when a secured attempt has lasted kSecuredJoinAttempt: it is logged (with `missing`,
-  /// what did not match) and the next attempt begins; the caller then joins again.
+  /// True when a secured attempt has lasted its window (secured_join_window): it is logged
+  /// (with `missing`, what did not match) and the next attempt begins; the caller then joins
+  /// again.
   /// Unsecured, a wait that lasts kSlowJoin is logged once (with `missing`), and it goes on.
   bool due(const std::string& missing) {
     if (!secure_) {
@@ -47,9 +63,9 @@ class SecuredJoin {
     spdlog::warn(
         "{}: {} not matched within {} s (attempt {}; DDS Security handshakes can stall): joining "
         "again as a new participant",
-        who_, missing, kSecuredJoinAttempt.count() / 1000.0, attempt_);
+        who_, missing, secured_join_window(attempt_).count() / 1000.0, attempt_);
     ++attempt_;
-    ends_ = Clock::now() + kSecuredJoinAttempt;
+    ends_ = Clock::now() + secured_join_window(attempt_);
     return true;
   }
 

@@ -1,0 +1,27 @@
+#include "runtime/secured_join.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+namespace {
+
+using otaform::runtime::secured_join_window;
+using std::chrono::milliseconds;
+
+TEST(SecuredJoin, EachAttemptWaitsTwiceAsLongAsTheOneBeforeUpTo32s) {
+  EXPECT_EQ(secured_join_window(1), milliseconds(8000));
+  EXPECT_EQ(secured_join_window(2), milliseconds(16000));
+  EXPECT_EQ(secured_join_window(3), milliseconds(32000));
+  EXPECT_EQ(secured_join_window(4), milliseconds(32000));
+  EXPECT_EQ(secured_join_window(1000), milliseconds(32000));
+}
+
+TEST(SecuredJoin, AnUnsecuredProcessNeverJoinsAgain) {
+  otaform::runtime::SecuredJoin unsecured(false, "agent 0");
+  EXPECT_FALSE(unsecured.due("the channel service"));
+  otaform::runtime::SecuredJoin secured(true, "agent 0");
+  EXPECT_FALSE(secured.due("the channel service"));  // its first window has just begun
+}
+
+}  // namespace
