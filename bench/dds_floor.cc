@@ -8,7 +8,8 @@
 /// The dataflow is otaform's lockstep round:
 ///   clock    Tick(0); Tick(k+1) once ChannelReport(k) is in; takes every AgentReport
 ///   agent    Tick(0): AgentReport(0), Broadcast(0); Aggregate(k): Broadcast(k+1), AgentReport(k+1)
-///   channel  Tick(k) and the n Broadcast(k): n Aggregates (receiver i, content-filtered), then
+///   channel  Tick(k) and the n Broadcast(k): n Aggregates (receiver i, content-filtered; other
+///            deliveries with --delivery), then
 ///            ChannelReport(k) with an H of as many entries as the scale scenario's (its mean
 ///            in-degree plus the receiver itself, a row; sent as otaform sends it, sparse)
 /// Round latency is Tick(k) sent -> ChannelReport(k) in, as summary.json's round_latency_ms;
@@ -47,6 +48,11 @@ struct Config {
   int domain = 186;
   std::string transport = "shm";
   std::string discovery_server;  ///< "ADDR:PORT": the clock serves, the others are clients
+  /// How the channel's aggregates reach their receivers: "filter" (otaform's: one sample per
+  /// receiver, each agent's reader filtered on the writer side to its own), "keyed" (one sample
+  /// per receiver, no filter: every agent takes all n and keeps its own instance) or "one" (one
+  /// sample carrying all n aggregates, which every agent takes: idl::aggregates_for).
+  std::string delivery = "filter";
   milliseconds timeout{300000};
 };
 
@@ -135,9 +141,12 @@ int run_agent(const Config& cfg, int id) {
       },
       ticks);
   idl::ReaderOptions own;
-  own.receiver = id;
+  if (cfg.delivery == "filter") own.receiver = id;
   node.create_reader<idl::AggregateMsg>(
-      [&](const idl::AggregateMsg& a) { answer(a.round + 1, a.t_next); }, own);
+      [&](const idl::AggregateMsg& a) {
+        if (a.receiver <= id && id <= a.last()) answer(a.round + 1, a.t_next);
+      },
+      own);
   node.create_reader<idl::ControlMsg>([&](const idl::ControlMsg&) { stop.notify(); });
   node.publish_status("ready");
   return stop.wait(cfg.timeout) ? 0 : 3;
@@ -163,9 +172,14 @@ int run_channel(const Config& cfg) {
     a.valid = true;
     a.contributors = 4;
     a.nu << 1.0, 2.0, 1.0;
-    for (int i = 0; i < cfg.n; ++i) {
-      a.receiver = i;
-      aggregate.write(a);
+    if (cfg.delivery == "one") {
+      const idl::AggregateValue value{a.nu, a.zeta, a.contributors, a.valid};
+      aggregate.write(idl::aggregates_for(0, std::vector<idl::AggregateValue>(cfg.n, value), a));
+    } else {
+      for (int i = 0; i < cfg.n; ++i) {
+        a.receiver = i;
+        aggregate.write(a);
+      }
     }
     cr.round = round;
     cr.transmitters = static_cast<std::uint32_t>(cfg.n);
@@ -273,7 +287,8 @@ pid_t spawn(const Config& cfg, const std::string& role, int id) {
                                    "--n",         std::to_string(cfg.n),
                                    "--rounds",    std::to_string(cfg.rounds),
                                    "--domain",    std::to_string(cfg.domain),
-                                   "--transport", cfg.transport};
+                                   "--transport", cfg.transport,
+                                   "--delivery",  cfg.delivery};
   if (!cfg.discovery_server.empty()) {
     args.push_back("--discovery-server");
     args.push_back(cfg.discovery_server);
@@ -310,6 +325,11 @@ int main(int argc, char** argv) {
   app.add_option("--transport", cfg.transport, "default, shm, udp_loopback or udp");
   app.add_option("--discovery-server", cfg.discovery_server,
                  "ADDR:PORT: the clock serves discovery, the others are its clients");
+  app.add_option("--delivery", cfg.delivery,
+                 "aggregates to their receivers: filter (otaform's: a sample per receiver, "
+                 "filtered on the writer side), keyed (a sample per receiver, no filter) or one "
+                 "(one sample of all n)")
+      ->check(CLI::IsMember({"filter", "keyed", "one"}));
   app.add_option("--role", role, "internal: launch, clock, channel or agent")
       ->check(CLI::IsMember({"launch", "clock", "channel", "agent"}));
   app.add_option("--id", id, "internal: the agent's id");

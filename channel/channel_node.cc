@@ -81,7 +81,7 @@ int ChannelNode::run() {
     const auto ranges =
         runtime::receiver_ranges(node_->identity(), node_->peers(), static_cast<int>(n));
     readers = ranges ? std::optional<int>(static_cast<int>(ranges->size())) : std::nullopt;
-    if (ranges) aggregate_groups_ = runtime::aggregate_groups(*ranges, static_cast<int>(n));
+    if (ranges) aggregate_groups_ = runtime::aggregate_samples(*ranges, static_cast<int>(n));
     return readers && aggregate_writer_->matched_readers() >= *readers &&
            (!node_to_node || link_writer_->matched_readers() >= *readers) &&
            report_writer_->matched_readers() >= 1;
@@ -620,8 +620,10 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
       }
     }
   } else {
-    // One sample per group of receivers that one agent process hosts (a group per receiver
-    // with one agent per process): at n = 100, K = 25, four samples a round instead of 100.
+    // One sample for every receiver while the readers are few enough to take it whole
+    // (runtime::aggregate_samples), else one per group of receivers that one agent process
+    // hosts: a round of n = 25 or 50 with one agent a process took a third less than with a
+    // sample per receiver (bench/README.md).
     const auto header = addressed<idl::AggregateMsg>(0, tick);
     std::vector<idl::AggregateValue> values;
     for (const auto& [first, group_last] : aggregate_groups_) {

@@ -140,7 +140,7 @@ class ChannelNode {
   /// The channel round (core/channel_round.h) of run round_run_, its injections included.
   std::unique_ptr<core::ChannelRound> round_;
   core::RoundOutcome outcome_;  ///< the last round's, its storage reused
-  /// The receivers each Aggregate sample is for (runtime::aggregate_groups of the agent
+  /// The receivers each Aggregate sample is for (runtime::aggregate_samples of the agent
   /// processes' receiver readers when the service became ready): one sample per group a round.
   std::vector<std::pair<int, int>> aggregate_groups_;
   std::map<std::uint32_t, std::vector<Injection>> injections_;  ///< accepted, by run

@@ -170,6 +170,14 @@ std::vector<std::pair<int, int>> aggregate_groups(const std::vector<std::pair<in
   return groups;
 }
 
+std::vector<std::pair<int, int>> aggregate_samples(const std::vector<std::pair<int, int>>& ranges,
+                                                   int n) {
+  if (n > 0 && static_cast<long>(ranges.size()) * n <= kOneAggregateSampleEntries) {
+    return {{0, n - 1}};
+  }
+  return aggregate_groups(ranges, n);
+}
+
 std::vector<PeerIdentity> other_deployments(const PeerIdentity& self,
                                             const std::vector<PeerIdentity>& peers) {
   std::map<idl::DeploymentId, PeerIdentity> first;

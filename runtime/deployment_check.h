@@ -75,6 +75,17 @@ std::optional<std::vector<std::pair<int, int>>> receiver_ranges(
 /// it does not (with one agent per process: one group per receiver).
 std::vector<std::pair<int, int>> aggregate_groups(const std::vector<std::pair<int, int>>& ranges,
                                                   int n);
+/// The most aggregates a round that the channel has the agent processes' readers take in all
+/// (readers x n) for one sample of every receiver's aggregate to be sent: then each reader takes
+/// the one sample and its process keeps its own receivers'. At n = 25 and 50 with one agent a
+/// process the raw floor's round took 30-42 % less than with a sample per receiver
+/// (bench/README.md, dds_floor --delivery); the samples grow with n, the deliveries with the
+/// readers, so beyond this the receivers are cut into groups (aggregate_groups).
+inline constexpr long kOneAggregateSampleEntries = 16384;
+/// The groups the channel sends one Aggregate sample each for: all of 0..n-1 in one when
+/// ranges.size() * n <= kOneAggregateSampleEntries, else aggregate_groups(ranges, n).
+std::vector<std::pair<int, int>> aggregate_samples(const std::vector<std::pair<int, int>>& ranges,
+                                                   int n);
 
 /// The deployments other than self's on the domain, each once, by the participant to name it by
 /// (its orchestrator when it has one on the domain, else the first that joined).

@@ -247,6 +247,32 @@ TEST(ReceiverReaders, TheirRangesCutTheReceiversIntoTheChannelsAggregateGroups) 
   EXPECT_TRUE(aggregate_groups({{0, 0}}, 0).empty());
 }
 
+TEST(ReceiverReaders, FewEnoughReadersTakeOneSampleOfEveryReceiversAggregate) {
+  using otaform::runtime::aggregate_samples;
+  using otaform::runtime::kOneAggregateSampleEntries;
+  using Groups = std::vector<std::pair<int, int>>;
+  const auto one_each = [](int n) {
+    Groups ranges;
+    for (int i = 0; i < n; ++i) ranges.emplace_back(i, i);
+    return ranges;
+  };
+  // 100 one-agent processes: 100 x 100 aggregates taken a round, one sample.
+  EXPECT_EQ(aggregate_samples(one_each(100), 100), (Groups{{0, 99}}));
+  EXPECT_EQ(aggregate_samples({{0, 24}, {25, 49}, {50, 74}, {75, 99}}, 100), (Groups{{0, 99}}));
+  // At the bound, still one; beyond it, the groups the readers' ranges cut.
+  EXPECT_EQ(aggregate_samples(one_each(128), 128), (Groups{{0, 127}}));
+  ASSERT_EQ(128L * 128L, kOneAggregateSampleEntries);
+  const Groups cut = aggregate_samples(one_each(129), 129);
+  ASSERT_EQ(cut.size(), 129U);
+  EXPECT_EQ(cut.front(), std::make_pair(0, 0));
+  EXPECT_EQ(cut.back(), std::make_pair(128, 128));
+  // 1000 agents in 40 processes of 25: 40 000 would be taken, so 40 samples of 25.
+  Groups forty;
+  for (int j = 0; j < 40; ++j) forty.emplace_back(25 * j, 25 * j + 24);
+  EXPECT_EQ(aggregate_samples(forty, 1000), forty);
+  EXPECT_TRUE(aggregate_samples({}, 0).empty());
+}
+
 TEST(NamesakesElsewhere, MissingProcessesOfOtherDeploymentsInJoinOrder) {
   const PeerIdentity self = peer(kOurs, "orchestrator", 100, 1);
   PeerIdentity inject = peer(kTheirs, "agent-1", 10, 9);
