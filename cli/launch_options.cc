@@ -121,6 +121,11 @@ core::Scenario prepare_launch(const CommonOptions& common, const std::string& lo
     throw CLI::ValidationError(why);
   }
   prepare_discovery(launch);
+  try {
+    idl::dds_log_from_env();  // every process reads it: refused here, before any starts
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError(e.what());
+  }
   if (launch.agents_per_process > 1) {
     const std::string security =
         launch.security_dir.empty() ? idl::security_dir_from_env() : launch.security_dir.string();

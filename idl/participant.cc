@@ -11,6 +11,8 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
@@ -365,6 +367,29 @@ struct Participant::Impl {
 Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Impl>()) {
   Impl& d = *impl_;
   d.options = resolved(std::move(options));
+  const DdsLog dds_log = dds_log_from_env();
+  if (dds_log != DdsLog::kError) {
+    // Fast DDS's log on stderr, every kind of entry: stdout stays the process's own (otaform
+    // inject --json writes its answer there).
+    static std::once_flag to_stderr;
+    std::call_once(to_stderr, [] {
+      auto consumer = std::make_unique<eprosima::fastdds::dds::StdoutErrConsumer>();
+      consumer->stderr_threshold(eprosima::fastdds::dds::Log::Kind::Info);
+      eprosima::fastdds::dds::Log::ClearConsumers();
+      eprosima::fastdds::dds::Log::RegisterConsumer(std::move(consumer));
+    });
+  }
+  switch (dds_log) {  // process-wide in Fast DDS: the latest participant's says
+    case DdsLog::kError:
+      eprosima::fastdds::dds::Log::SetVerbosity(eprosima::fastdds::dds::Log::Kind::Error);
+      break;
+    case DdsLog::kWarning:
+      eprosima::fastdds::dds::Log::SetVerbosity(eprosima::fastdds::dds::Log::Kind::Warning);
+      break;
+    case DdsLog::kInfo:
+      eprosima::fastdds::dds::Log::SetVerbosity(eprosima::fastdds::dds::Log::Kind::Info);
+      break;
+  }
   // Type objects let the participant parse content filters on these types.
   registerotaformTypes();
   const bool secure = !d.options.security_dir->empty();

@@ -60,6 +60,17 @@ Transport transport_from_env() {
   }
 }
 
+DdsLog dds_log_from_env() {
+  const char* text = std::getenv("OTAFORM_DDS_LOG");
+  if (text == nullptr || *text == '\0') return DdsLog::kError;
+  const std::string name(text);
+  if (name == "error") return DdsLog::kError;
+  if (name == "warning") return DdsLog::kWarning;
+  if (name == "info") return DdsLog::kInfo;
+  throw std::invalid_argument("OTAFORM_DDS_LOG = '" + name +
+                              "', expected error, warning or info (Fast DDS's log)");
+}
+
 std::string security_dir_from_env() {
   const char* text = std::getenv("OTAFORM_SECURITY_DIR");
   return text == nullptr ? std::string() : std::string(text);

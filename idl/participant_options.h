@@ -83,6 +83,14 @@ std::optional<int> domain_from_env();
 std::optional<int> ros_domain_from_env();
 /// $OTAFORM_TRANSPORT, or kDefault when unset. Throws std::invalid_argument on unknown names.
 Transport transport_from_env();
+
+/// How much of Fast DDS's own log a process prints (on its stdout: a launched process's log
+/// file). Fast DDS's default is errors only; its warnings name, for instance, a shared-memory
+/// port it found unhealthy and made anew, or a failed DDS Security handshake step.
+enum class DdsLog { kError, kWarning, kInfo };
+/// $OTAFORM_DDS_LOG: "error" (the default), "warning" or "info"; unset or empty: kError.
+/// Throws std::invalid_argument naming the variable, its value and the names expected.
+DdsLog dds_log_from_env();
 /// "default", "udp_loopback", "shm", "udp" -> Transport; throws std::invalid_argument otherwise.
 Transport parse_transport(const std::string& name);
 /// Whether participants on `transport` talk over shared memory (shm, and default's shm part).

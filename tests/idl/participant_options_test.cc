@@ -81,6 +81,31 @@ TEST_F(DomainFromEnv, ReadsAndChecksTheVariable) {
   }
 }
 
+TEST(DdsLogFromEnv, NamesTheVariableTheValueAndTheLevelsExpected) {
+  const char* before = std::getenv("OTAFORM_DDS_LOG");
+  const std::optional<std::string> saved =
+      before ? std::optional<std::string>(before) : std::nullopt;
+  ::unsetenv("OTAFORM_DDS_LOG");
+  EXPECT_EQ(otaform::idl::dds_log_from_env(), otaform::idl::DdsLog::kError);
+  ::setenv("OTAFORM_DDS_LOG", "warning", 1);
+  EXPECT_EQ(otaform::idl::dds_log_from_env(), otaform::idl::DdsLog::kWarning);
+  ::setenv("OTAFORM_DDS_LOG", "info", 1);
+  EXPECT_EQ(otaform::idl::dds_log_from_env(), otaform::idl::DdsLog::kInfo);
+  ::setenv("OTAFORM_DDS_LOG", "loud", 1);
+  try {
+    otaform::idl::dds_log_from_env();
+    ADD_FAILURE() << "OTAFORM_DDS_LOG=loud accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "OTAFORM_DDS_LOG = 'loud', expected error, warning or info (Fast DDS's log)");
+  }
+  if (saved) {
+    ::setenv("OTAFORM_DDS_LOG", saved->c_str(), 1);
+  } else {
+    ::unsetenv("OTAFORM_DDS_LOG");
+  }
+}
+
 TEST(UnusedShmParticipantId, SkipsIdsWhosePortsAProcessHoldsOrLeftBehind) {
   const auto dir = std::filesystem::path(::testing::TempDir()) / "otaform_shm_ports";
   std::filesystem::remove_all(dir);

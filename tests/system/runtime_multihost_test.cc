@@ -533,11 +533,14 @@ TEST(RuntimeMultihost, RoutedSubnetsDiscoverThroughPeers) {
   }
   EXPECT_TRUE(leftovers(kNoPeersDomain, milliseconds(5000)).empty());
 
-  // Each host names the others; the router forwards the unicast announcements. Paced (real
-  // time) so that a channel command can be sent from host b, through the router, by peers.
-  auto o = start_host(
-      net, "o", kPeersDomain, "orchestrator,channel", dir.path() / "o2",
-      {"--discovery-timeout", "15", "--peers", "10.77.2.2,10.77.3.2", "--real-time-factor", "1"});
+  // Each host names the others; the router forwards the unicast announcements. Paced (a
+  // quarter of real time: 16 s for the two runs) so that a channel command can be sent from
+  // host b, through the router, by peers. At real time the runs were over 4 s after the first
+  // rows, and beside a CPU hog the command's participant was not yet matched by then (1 of 2
+  // suite runs).
+  auto o = start_host(net, "o", kPeersDomain, "orchestrator,channel", dir.path() / "o2",
+                      {"--discovery-timeout", "15", "--peers", "10.77.2.2,10.77.3.2",
+                       "--real-time-factor", "0.25"});
   auto a = start_host(net, "a", kPeersDomain, "agents=0-1", dir.path() / "a2",
                       {"--peers", "10.77.1.2,10.77.3.2"});
   auto b = start_host(net, "b", kPeersDomain, "agents=2-3", dir.path() / "b2",
