@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "idl/participant.h"
+#include "runtime/secured_join.h"
 
 namespace idl = otaform::idl;
 
@@ -76,15 +77,19 @@ int main(int argc, char** argv) {
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     // Secured, a participant that joins a running deployment can have its PKI-DH handshake stall
     // for good (Fast DDS 2.9, a loaded machine; runtime/secured_join.h): one that has seen no
-    // tick, or whose broadcasts the channel has not matched, in 8 s leaves, and a new one (new
-    // GUID, new handshakes) joins.
+    // tick, or whose broadcasts the channel has not matched, within its attempt's window leaves,
+    // and a new one (new GUID, new handshakes) joins: as the agents do, each window twice the
+    // one before (runtime::secured_join_window: 8, 16, then 32 s).
     std::unique_ptr<idl::Participant> again;
-    auto attempt_end = std::chrono::steady_clock::now() + std::chrono::seconds(8);
+    int attempt = 1;
+    auto attempt_end = std::chrono::steady_clock::now() + otaform::runtime::secured_join_window(1);
     while (std::chrono::steady_clock::now() < end && g_stop == 0) {
       if (!security.empty() && (ticks == 0 || broadcast->matched_readers() == 0) &&
           std::chrono::steady_clock::now() > attempt_end) {
-        std::printf("rogue: %s in 8 s; joining again\n",
-                    ticks == 0 ? "no tick" : "no channel matched");
+        std::printf(
+            "rogue: %s in %lld s; joining again\n", ticks == 0 ? "no tick" : "no channel matched",
+            static_cast<long long>(otaform::runtime::secured_join_window(attempt).count() / 1000));
+        ++attempt;
         std::fflush(stdout);
         again.reset();
         again = std::make_unique<idl::Participant>(opt);
@@ -94,7 +99,8 @@ int main(int argc, char** argv) {
           ++ticks;
         });
         broadcast = &again->create_writer<idl::BroadcastMsg>();
-        attempt_end = std::chrono::steady_clock::now() + std::chrono::seconds(8);
+        attempt_end =
+            std::chrono::steady_clock::now() + otaform::runtime::secured_join_window(attempt);
       }
       idl::BroadcastMsg b;
       b.agent = impersonate;

@@ -6,7 +6,7 @@
 /// missed, over the air and node to node, with fixed and random periods; a SIGSTOP of the
 /// channel makes every agent hold; a killed agent leaves the run (--on-fault continue) and the
 /// survivors equal the simulator's, and so does a killed process of two agents (both leave); a
-/// run that fails part-way keeps what it missed in DIR/scenario.json. Domains 200..209 and 220.
+/// run that fails part-way keeps what it missed in DIR/scenario.json. Domains 200..209 and 222.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -265,15 +265,21 @@ TEST(RuntimeDeadline, AKilledAgentLeavesTheRunWhichGoesOnAndTheSurvivorsMatchThe
 }
 
 TEST(RuntimeDeadline, AKilledProcessOfTwoAgentsTakesBothOutAndTheRunGoesOn) {
-  // Domain 220 is shared on purpose with runtime_rejoin's process-of-two test (own ids).
+  // A domain of its own. It shared 220 with runtime_rejoin's process-of-two test, which kills a
+  // process too: about 10 s after a kill -9, Fast DDS 2.9 finds the killed process's listener on
+  // the domain's shared-memory discovery port frozen, marks the port unhealthy, and every process
+  // makes it anew; this deployment, starting then, was split in two (its channel never heard
+  // its orchestrator: 2 of 3 suite runs beside a CPU hog, seen with OTAFORM_DDS_LOG=warning as
+  // "Existing Port 62400 ... NOT Healthy" in three of its processes; docs/deployment.md).
+  constexpr int kDomain = 222;
   TempDir dir("deadline_kill_two");
   const fs::path out = dir.path() / "run";
   pid_t killed = -1;
   const std::string output = run_and_kill(
-      out, 220, {"--deployment-id", "220d", "--agents-per-process", "2"},
+      out, kDomain, {"--deployment-id", "222d", "--agents-per-process", "2"},
       [](const ProcInfo& p) {
         return argument_of(p, "--ids") == "0-1" &&
-               argument_of(p, "--deployment-id") == "000000000000220d";
+               argument_of(p, "--deployment-id") == "000000000000222d";
       },
       killed);
   ASSERT_GT(killed, 0);

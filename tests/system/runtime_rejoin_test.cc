@@ -190,7 +190,6 @@ TEST(RuntimeRejoin, APacedRunWaitsForAKilledAgentAndWithItsRejoinIsTheUninterrup
 }
 
 TEST(RuntimeRejoin, APacedRunWaitsForAKilledProcessOfTwoAgentsAndWithItsRejoinIsUninterrupted) {
-  // Domain 220 is shared on purpose with runtime_deadline's process-of-two test (own ids).
   constexpr int kDomain = 220;
   TempDir dir("rejoin_paced_two");
   const fs::path out = dir.path() / "run";

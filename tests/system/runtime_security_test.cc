@@ -103,13 +103,15 @@ TEST(RuntimeSecurity, AnAuthenticatedAgentCannotSpeakForAnother) {
   const std::string scenario = kScenarios + "/runtime_short.json";
   ASSERT_EQ(sim(scenario, dir.path() / "sim"), 0);
   const fs::path out = dir.path() / "run";
-  // The deployment first, paced (10 s per run) so that the insider has time to join it: started
+  // The deployment first, paced (20 s per run) so that the insider has time to join it: started
   // together, the insider's handshakes and those of the real agent-1 (the same certificate) raced,
   // and Fast DDS 2.9's PKI-DH then stalled one of them for good (agent-1 not discovered, or the
-  // insider never heard) in about 1 of 3 runs on 2 loaded cores.
+  // insider never heard) in about 1 of 3 runs on 2 loaded cores. At 10 s per run, beside a CPU
+  // hog, the insider's three attempts of 8 s all ended before its keys were exchanged ("No key
+  // material yet", OTAFORM_DDS_LOG=warning): its windows now grow, and the runs last longer.
   Child run({kBin + "/otaform", "run", scenario, "--out", out.string(), "--no-plots", "--domain",
              std::to_string(kDomain), "--security", sec.string(), "--discovery-timeout", "60",
-             "--deployment-id", kDeployment, "--real-time-factor", "0.2"},
+             "--deployment-id", kDeployment, "--real-time-factor", "0.1"},
             dir.path() / "run.log");
   ASSERT_TRUE(wait_for_rows(out / "fixed" / "rounds.csv", 1, run, milliseconds(70000)))
       << run.output();
