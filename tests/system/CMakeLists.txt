@@ -26,10 +26,11 @@ target_link_libraries(rogue_publisher PRIVATE otaform::idl CLI11::CLI11 otaform_
 # RUNTIME_SCENARIO_DIR defined, rebuilt with the processes, discovered with TEST_PREFIX; with
 # ONE_PROCESS a single ctest entry PREFIX runs every case in one process (cases that share a
 # deployment set up once per process).
+# RESOURCE_LOCK: ctest runs no two tests holding the same lock at once.
 #   otaform_process_test(NAME PREFIX TIMEOUT LABEL [RUN_SERIAL] [ONE_PROCESS] [DEFINES ...]
-#                        [DEPENDS ...])
+#                        [DEPENDS ...] [RESOURCE_LOCK ...])
 function(otaform_process_test name prefix timeout label)
-  cmake_parse_arguments(ARG "RUN_SERIAL;ONE_PROCESS" "" "DEFINES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "RUN_SERIAL;ONE_PROCESS" "" "DEFINES;DEPENDS;RESOURCE_LOCK" ${ARGN})
   # shm_leftovers.cc: what the test's processes left in /dev/shm goes when it ends.
   add_executable(${name} ${name}.cc shm_leftovers.cc)
   target_link_libraries(${name} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
@@ -44,6 +45,9 @@ function(otaform_process_test name prefix timeout label)
   set(serial)
   if(ARG_RUN_SERIAL)
     set(serial RUN_SERIAL TRUE)
+  endif()
+  if(ARG_RESOURCE_LOCK)
+    list(APPEND serial RESOURCE_LOCK "${ARG_RESOURCE_LOCK}")
   endif()
   if(ARG_ONE_PROCESS)
     add_test(NAME ${prefix} COMMAND ${name})
@@ -81,7 +85,11 @@ otaform_process_test(runtime_scale_test scale 1200 long RUN_SERIAL)
 # DDS Security (runtime_security_test.cc): `otaform security init`, a secured deployment against
 # the simulator with an unauthenticated rogue on the domain, an insider speaking for another
 # agent, access control of channel commands. Domains 130..139.
-otaform_process_test(runtime_security_test runtime_security 120 system DEPENDS rogue_publisher)
+# Lock cpu_heavy: the secured tests one at a time, and never beside the container builds. A
+# secured late joiner (an inject, the insider) that joined while the containers test built its
+# images beside a CPU hog got no keys from the channel in 25 s (2 of 6 suite runs).
+otaform_process_test(runtime_security_test runtime_security 120 system DEPENDS rogue_publisher
+  RESOURCE_LOCK cpu_heavy)
 
 # Several hosts (runtime_multihost_test.cc): network namespaces joined by veths stand in for hosts,
 # `otaform host` runs each host's roles over transport udp. Needs root (CAP_NET_ADMIN +
@@ -159,7 +167,8 @@ otaform_process_test(runtime_live_test runtime_live 300 system ONE_PROCESS DEFIN
 # system; fails, saying why, without podman, podman-compose, nft, dockerd or docker-compose
 # (tools/setup.sh) or when dockerd does not start. Domains 181..189.
 otaform_process_test(runtime_containers_test runtime_containers 400 "containers;system" ONE_PROCESS
-  DEFINES OTAFORM_BUILD_DIR="${PROJECT_BINARY_DIR}" OTAFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  DEFINES OTAFORM_BUILD_DIR="${PROJECT_BINARY_DIR}" OTAFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RESOURCE_LOCK cpu_heavy)
 
 # ROS 2-shaped topics against a second DDS vendor (runtime_ros2_test.cc, docs/ros2.md): ros2_peer
 # is a ROS 2 peer written in C against Eclipse Cyclone DDS, from otaform's own
