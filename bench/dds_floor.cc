@@ -35,6 +35,7 @@
 #include "bench/scale_scenario.h"
 #include "bench/spawn_self.h"
 #include "idl/participant.h"
+#include "runtime/deployment_check.h"
 
 namespace idl = otaform::idl;
 using Clock = std::chrono::steady_clock;
@@ -48,11 +49,13 @@ struct Config {
   int domain = 186;
   std::string transport = "shm";
   std::string discovery_server;  ///< "ADDR:PORT": the clock serves, the others are clients
-  /// How the channel's aggregates reach their receivers: "filter" (otaform's: one sample per
-  /// receiver, each agent's reader filtered on the writer side to its own), "keyed" (one sample
-  /// per receiver, no filter: every agent takes all n and keeps its own instance) or "one" (one
-  /// sample carrying all n aggregates, which every agent takes: idl::aggregates_for).
-  std::string delivery = "filter";
+  /// How the channel's aggregates reach their receivers: "filter" (one sample per receiver,
+  /// each agent's reader filtered on the writer side to its own), "keyed" (one sample per
+  /// receiver, no filter: every agent takes all n and keeps its own instance), "one" (one sample
+  /// carrying all n aggregates, which every agent takes: idl::aggregates_for) or "auto" (what
+  /// otaform's channel does with one agent a process: "one" while n x n <=
+  /// runtime::kOneAggregateSampleEntries, else "filter").
+  std::string delivery = "auto";
   milliseconds timeout{300000};
 };
 
@@ -326,14 +329,19 @@ int main(int argc, char** argv) {
   app.add_option("--discovery-server", cfg.discovery_server,
                  "ADDR:PORT: the clock serves discovery, the others are its clients");
   app.add_option("--delivery", cfg.delivery,
-                 "aggregates to their receivers: filter (otaform's: a sample per receiver, "
-                 "filtered on the writer side), keyed (a sample per receiver, no filter) or one "
-                 "(one sample of all n)")
-      ->check(CLI::IsMember({"filter", "keyed", "one"}));
+                 "aggregates to their receivers: filter (a sample per receiver, filtered on the "
+                 "writer side), keyed (a sample per receiver, no filter), one (one sample of all "
+                 "n) or auto (otaform's choice: one up to n = 128, else filter)")
+      ->check(CLI::IsMember({"auto", "filter", "keyed", "one"}));
   app.add_option("--role", role, "internal: launch, clock, channel or agent")
       ->check(CLI::IsMember({"launch", "clock", "channel", "agent"}));
   app.add_option("--id", id, "internal: the agent's id");
   CLI11_PARSE(app, argc, argv);
+  if (cfg.delivery == "auto") {
+    cfg.delivery = static_cast<long>(cfg.n) * cfg.n <= otaform::runtime::kOneAggregateSampleEntries
+                       ? "one"
+                       : "filter";
+  }
   try {
     if (role == "agent") return run_agent(cfg, id);
     if (role == "channel") return run_channel(cfg);

@@ -85,9 +85,9 @@ otaform_process_test(runtime_scale_test scale 1200 long RUN_SERIAL)
 # DDS Security (runtime_security_test.cc): `otaform security init`, a secured deployment against
 # the simulator with an unauthenticated rogue on the domain, an insider speaking for another
 # agent, access control of channel commands. Domains 130..139.
-# Lock cpu_heavy: the secured tests one at a time, and never beside the container builds. A
-# secured late joiner (an inject, the insider) that joined while the containers test built its
-# images beside a CPU hog got no keys from the channel in 25 s (2 of 6 suite runs).
+# Lock cpu_heavy: the secured tests one at a time. (Beside the container builds, which now run
+# alone, a secured late joiner got no keys from the channel in 25 s: 2 of 6 suite runs beside a
+# CPU hog.)
 otaform_process_test(runtime_security_test runtime_security 120 system DEPENDS rogue_publisher
   RESOURCE_LOCK cpu_heavy)
 
@@ -165,10 +165,13 @@ otaform_process_test(runtime_live_test runtime_live 300 system ONE_PROCESS DEFIN
 # container, a killed container in a deadline run) and by docker-compose against a dockerd the
 # test starts and stops itself (three containers against the simulator). Labels containers and
 # system; fails, saying why, without podman, podman-compose, nft, dockerd or docker-compose
-# (tools/setup.sh) or when dockerd does not start. Domains 181..189.
+# (tools/setup.sh) or when dockerd does not start. Domains 181..189. RUN_SERIAL: building the
+# images and starting dockerd starve whatever runs beside them; beside a CPU hog, late joiners of
+# other tests' deployments (a secured inject, an inject into a 10 s paced run) were not matched
+# in time in 3 of 7 suite runs.
 otaform_process_test(runtime_containers_test runtime_containers 400 "containers;system" ONE_PROCESS
-  DEFINES OTAFORM_BUILD_DIR="${PROJECT_BINARY_DIR}" OTAFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  RESOURCE_LOCK cpu_heavy)
+  RUN_SERIAL DEFINES OTAFORM_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  OTAFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # ROS 2-shaped topics against a second DDS vendor (runtime_ros2_test.cc, docs/ros2.md): ros2_peer
 # is a ROS 2 peer written in C against Eclipse Cyclone DDS, from otaform's own
