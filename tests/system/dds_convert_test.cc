@@ -58,6 +58,19 @@ std::optional<Msg> round_trip(idl::Participant& node, const Msg& msg,
   return received;
 }
 
+/// `sent` (one agent's message each, of one run and round) as the one sample an agent process
+/// writes (idl::batched), through DDS, taken apart again (idl::entries_of); empty when it is not
+/// one sample or does not arrive.
+template <class Msg>
+std::vector<Msg> through_dds_as_one_sample(idl::Participant& node, const std::vector<Msg>& sent) {
+  const auto samples = idl::batched(sent);
+  EXPECT_EQ(samples.size(), 1U);
+  if (samples.size() != 1U) return {};
+  const auto got = round_trip(node, samples.front());
+  EXPECT_TRUE(got);
+  return got ? idl::entries_of(*got) : std::vector<Msg>{};
+}
+
 class DdsConvertTest : public ::testing::Test {
  protected:
   idl::Participant node{test_options("convert-test")};
@@ -155,11 +168,7 @@ TEST_F(DdsConvertTest, ASampleOfSeveralAgentsKeepsEachAgentsBroadcast) {
     b.state = otaform::core::State::LinSpaced(agent == 6 ? 2 : agent, agent, 10.0 * agent);
     sent.push_back(b);
   }
-  const auto samples = idl::batched(sent);
-  ASSERT_EQ(samples.size(), 1U);
-  const auto got = round_trip(node, samples.front());
-  ASSERT_TRUE(got);
-  const auto entries = idl::entries_of(*got);
+  const auto entries = through_dds_as_one_sample(node, sent);
   ASSERT_EQ(entries.size(), sent.size());
   for (std::size_t i = 0; i < sent.size(); ++i) {
     SCOPED_TRACE(i);
@@ -192,9 +201,7 @@ TEST_F(DdsConvertTest, ASampleOfSeveralAgentsKeepsEachAgentsReport) {
     r.state = otaform::core::State::Constant(agent + 2, 0.25 * agent);
     sent.push_back(r);
   }
-  const auto got = round_trip(node, idl::batched(sent).front());
-  ASSERT_TRUE(got);
-  const auto entries = idl::entries_of(*got);
+  const auto entries = through_dds_as_one_sample(node, sent);
   ASSERT_EQ(entries.size(), sent.size());
   for (std::size_t i = 0; i < sent.size(); ++i) {
     SCOPED_TRACE(i);

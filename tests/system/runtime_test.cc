@@ -158,6 +158,22 @@ int run_sim(const std::string& file, const fs::path& out, std::string* output) {
 
 const std::vector<std::string> kSlugs = {"fixed", "random"};
 
+/// Every run of the deployment in `out` counted its whole traffic, and its agent processes
+/// wrote `processes` Broadcast and `processes` AgentReport samples per instant (0..rounds).
+void expect_samples_per_instant(const fs::path& out, int processes) {
+  const auto summary = read_json(out / "summary.json");
+  ASSERT_EQ(summary["runs"].size(), kSlugs.size());
+  for (const auto& r : summary["runs"]) {
+    const auto& traffic = r["dds_traffic"];
+    EXPECT_TRUE(traffic.value("complete", false)) << traffic.dump();
+    const int instants = r["rounds"].get<int>() + 1;
+    for (const char* topic : {"otaform/broadcast", "otaform/agent_report"}) {
+      EXPECT_EQ(traffic["by_topic"][topic]["samples"].get<int>(), processes * instants)
+          << topic << ": " << r.dump();
+    }
+  }
+}
+
 // --- 1. sim / run equivalence ---------------------------------------------------------------
 
 TEST(RuntimeEquivalence, RunMatchesSimOnShortHorizon) {
@@ -279,17 +295,7 @@ TEST(RuntimeEquivalence, SeveralAgentsPerProcessMatchSimForKOfTwoAndOfN) {
   // AgentReport sample per process and instant (0..rounds), each of both its agents' (Outbox).
   // An agent's run-done Status waits for its last samples of the run, which its final Tick can
   // overtake (before it did: 174 of 176, 1 run in 3 under -j2).
-  const auto summary = read_json(k2 / "summary.json");
-  ASSERT_EQ(summary["runs"].size(), kSlugs.size());
-  for (const auto& r : summary["runs"]) {
-    const auto& traffic = r["dds_traffic"];
-    EXPECT_TRUE(traffic.value("complete", false)) << traffic.dump();
-    const int instants = r["rounds"].get<int>() + 1;
-    EXPECT_EQ(traffic["by_topic"]["otaform/broadcast"]["samples"].get<int>(), 2 * instants)
-        << r.dump();
-    EXPECT_EQ(traffic["by_topic"]["otaform/agent_report"]["samples"].get<int>(), 2 * instants)
-        << r.dump();
-  }
+  expect_samples_per_instant(k2, 2);
 
   // K = n (otaform host): the orchestrator and the channel on one host, all four agents in one
   // process on another.
@@ -324,16 +330,7 @@ TEST(RuntimeEquivalence, SeveralAgentsPerProcessMatchSimForKOfTwoAndOfN) {
             std::string::npos)
       << main_host->output();
   // All four agents' broadcasts and reports of an instant in one sample each.
-  const auto kn_summary = read_json(kn / "summary.json");
-  ASSERT_EQ(kn_summary["runs"].size(), kSlugs.size());
-  for (const auto& r : kn_summary["runs"]) {
-    const auto& traffic = r["dds_traffic"];
-    EXPECT_TRUE(traffic.value("complete", false)) << traffic.dump();
-    const int instants = r["rounds"].get<int>() + 1;
-    EXPECT_EQ(traffic["by_topic"]["otaform/broadcast"]["samples"].get<int>(), instants) << r.dump();
-    EXPECT_EQ(traffic["by_topic"]["otaform/agent_report"]["samples"].get<int>(), instants)
-        << r.dump();
-  }
+  expect_samples_per_instant(kn, 1);
 }
 
 // --- 2. node-to-node equivalence ------------------------------------------------------------
