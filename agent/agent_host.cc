@@ -11,6 +11,7 @@
 #include "core/overloaded.h"
 #include "idl/agent_ids.h"
 #include "idl/validate.h"
+#include "runtime/backoff.h"
 #include "runtime/rejoin.h"
 #include "runtime/secured_join.h"
 
@@ -212,10 +213,11 @@ int AgentHost::run() {
   runtime::SecuredJoin attempts(node_->secure(), who());
   // Said after a second, then every 5 s.
   auto robot_told = std::chrono::steady_clock::now() - std::chrono::seconds(4);
-  // Polled every 20 ms, as the channel does. (Waiting on the broadcast writer alone spun
-  // once the channel had matched it but the orchestrator not yet the report writer: at n = 100
-  // the agents' wait for their matches kept both cores busy and slowed the very discovery it
-  // waited for.)
+  // Polled with a backoff up to 100 ms, as the channel does (runtime/backoff.h says why).
+  // (Waiting on the broadcast writer alone spun once the channel had matched it but the
+  // orchestrator not yet the report writer: at n = 100 the agents' wait for their matches kept
+  // both cores busy and slowed the very discovery it waited for.)
+  runtime::Backoff backoff;
   const auto ready = [this] {
     return broadcast_writer_->matched_readers() > 0 && report_writer_->matched_readers() > 0 &&
            ros2_missing().empty();
@@ -233,8 +235,9 @@ int AgentHost::run() {
     if (attempts.due(broadcast_writer_->matched_readers() == 0 ? "the channel service"
                                                                : "the orchestrator")) {
       join();
+      backoff.reset();
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    backoff.pause();
   }
   if (lifecycle_.name_taken()) return runtime::kExitRefused;
   if (agents_.front()->rejoin_nonce()) {

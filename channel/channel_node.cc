@@ -14,6 +14,7 @@
 #include "core/overloaded.h"
 #include "core/schedule.h"
 #include "runtime/agent_readers.h"
+#include "runtime/backoff.h"
 #include "runtime/rejoin.h"
 #include "runtime/secured_join.h"
 
@@ -88,6 +89,7 @@ int ChannelNode::run() {
   };
   // A second channel service of this deployment steps back (as agents do: AgentHost::run).
   runtime::SecuredJoin attempts(node_->secure(), "channel");
+  runtime::Backoff backoff;
   while (!matched()) {
     if (lifecycle_.stopping()) return lifecycle_.exit_code();
     if (lifecycle_.name_taken()) return runtime::kExitRefused;
@@ -99,8 +101,9 @@ int ChannelNode::run() {
                                     ? " are)"
                                     : " receiver readers are)"))) {
       join();
+      backoff.reset();
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    backoff.pause();
   }
   if (lifecycle_.name_taken()) return runtime::kExitRefused;
   const auto handle = [this](const Event& event) {

@@ -7,8 +7,10 @@
 /// orchestrator and the channel service on a fifth, over transport udp through the orchestrator's
 /// discovery server (needs root, else it skips; namespaces as in runtime_multihost_test.cc).
 /// Each case prints its discovery time, round latency and the peak RSS (VmHWM) of every process
-/// of the deployment; it asserts only correctness, never timing. One case per domain in 90..99,
-/// run serially (a 100-process deployment needs the whole machine).
+/// of the deployment; it asserts only correctness, never timing, and that no process needed the
+/// teardown guard (an abort inside Fast DDS while leaving the domain, after its work: issue 13
+/// asks for none in 10 consecutive runs at n = 100). One case per domain in 90..99, run serially
+/// (a 100-process deployment needs the whole machine).
 
 #include <gtest/gtest.h>
 
@@ -28,6 +30,7 @@
 #include "bench/scale_scenario.h"
 #include "network_hosts.h"
 #include "process_harness.h"
+#include "runtime/exit_codes.h"
 
 namespace {
 
@@ -137,6 +140,25 @@ json expect_converged_as_simulated(const fs::path& sim, const fs::path& run, int
   return summary;
 }
 
+/// The processes of OUT/processes.json that the teardown guard caught: each aborted inside Fast
+/// DDS while leaving the domain after its work, and exited kExitTeardownAbort so that the run
+/// stands (runtime/exit_codes.h). Printed, and expected to be none: the guard is a last resort,
+/// not how a deployment at n = 100 ends.
+void expect_no_teardown_aborts(const fs::path& out, const std::string& tag) {
+  const json record = json::parse(read_text(out / "processes.json"), nullptr, false);
+  ASSERT_FALSE(record.is_discarded()) << out / "processes.json";
+  std::vector<std::string> caught;
+  for (const json& p : record.at("processes")) {
+    if (p.value("exit_code", 0) == otaform::runtime::kExitTeardownAbort) {
+      caught.push_back(p.value("name", std::string("?")));
+    }
+  }
+  std::printf("[ %s ] teardown guard: %zu of %zu processes in %s aborted while leaving\n",
+              tag.c_str(), caught.size(), record.at("processes").size(),
+              out.filename().string().c_str());
+  EXPECT_TRUE(caught.empty()) << ::testing::PrintToString(caught);
+}
+
 // --- one host ----------------------------------------------------------------------------------
 
 struct ScaleCase {
@@ -168,6 +190,7 @@ TEST_P(Scale, ADeploymentOfNAgentProcessesMatchesTheSimulator) {
   EXPECT_EQ(rss.kib().size(), static_cast<std::size_t>(processes))
       << "the sampler saw too few of the deployment's processes";
   rss.print(tag);
+  expect_no_teardown_aborts(run, tag);
 }
 
 INSTANTIATE_TEST_SUITE_P(Agents, Scale,
@@ -254,6 +277,10 @@ TEST(ScaleMultihost, AThousandAgentsInFortyProcessesOnFourHostsMatchTheSimulator
     EXPECT_EQ(logs, static_cast<std::size_t>(per_host / kPerProcess)) << "host " << name;
   }
   rss.print(tag);
+  for (const std::string& name :
+       {std::string("o"), std::string("a"), std::string("b"), std::string("c"), std::string("d")}) {
+    expect_no_teardown_aborts(dir.path() / name, tag);
+  }
   std::printf("[ %s ] the deployment took %.1f s, from the first host's start to the last's exit\n",
               tag.c_str(), seconds);
 }
