@@ -8,11 +8,14 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <filesystem>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+
+#include "idl/messages.h"
 
 namespace otaform::idl {
 namespace dds = eprosima::fastdds::dds;
@@ -316,6 +319,11 @@ void set_discovery(const ParticipantOptions& options, Transport transport,
 
 }  // namespace
 
+int agent_processes(const ParticipantOptions& options) {
+  const int hosted = std::max<int>(1, static_cast<int>(options.agents.size()));
+  return (std::max(options.swarm_size, 1) + hosted - 1) / hosted;
+}
+
 std::string discovery_server_prefix(int id) {
   std::ostringstream text;
   text << server_prefix(id);
@@ -348,6 +356,14 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& options,
   }
   dds::DomainParticipantQos qos = base;
   qos.name(options.name);
+  // Agents of a large deployment announce a long lease (kLongAgentLeaseProcesses says why),
+  // unless the user's profile chose one.
+  auto& lease = qos.wire_protocol().builtin.discovery_config.leaseDuration;
+  if (options.role == kRoleAgent && agent_processes(options) >= kLongAgentLeaseProcesses &&
+      lease == dds::DomainParticipantQos().wire_protocol().builtin.discovery_config.leaseDuration) {
+    lease =
+        eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(kAgentLeaseAtScale.count()), 0);
+  }
   // One profile serves every process: a participant id or GUID prefix fixed there would be the
   // same for all of them. Fast DDS picks both per process (a server's prefix is set below).
   qos.wire_protocol().participant_id = -1;

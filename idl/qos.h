@@ -3,6 +3,7 @@
 /// qos.cc, next to each value). Writers and readers of a topic get matching settings from the
 /// same TopicPlan, so they always match.
 
+#include <chrono>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
@@ -63,6 +64,20 @@ eprosima::fastdds::dds::DomainParticipantQos default_participant_qos();
 eprosima::fastdds::dds::DomainParticipantQos participant_qos(
     const ParticipantOptions& options, const eprosima::fastdds::dds::DomainParticipantQos& base =
                                            eprosima::fastdds::dds::PARTICIPANT_QOS_DEFAULT);
+/// Agent processes of a deployment from which on agents announce kAgentLeaseAtScale instead of
+/// Fast DDS's 20 s lease. Each participant checks each remote one's lease on a timer of that
+/// period; Fast DDS 2.9 asserts when such a check runs while the remote participant is being
+/// removed (PDP.cpp:1140, `GUID_t::unknown() != remote_participant->m_guid`), which the
+/// hundred-fold removals of a large deployment's teardown hit: 2 and 3 of 100 agent processes
+/// aborted so in two consecutive runs at n = 100, none in 13 with agents announcing an hour
+/// (tests/system/runtime_scale_test.cc; docs/limits.md). The orchestrator and the channel keep
+/// 20 s: agents still notice within 20 s that either vanished (runtime/lifecycle.h). Below the
+/// threshold (the fault and rejoin tests run at most a dozen agents) everything stays Fast DDS's:
+/// there a killed agent's participant leaves the others' tables after 20 s, not an hour.
+inline constexpr int kLongAgentLeaseProcesses = 32;
+inline constexpr std::chrono::seconds kAgentLeaseAtScale{3600};
+/// The number of agent processes of `options`' deployment: n over the agents a process hosts.
+int agent_processes(const ParticipantOptions& options);
 /// The GUID prefix of discovery server `id` (0..255): 44.53.<id>.5f.45.50.52.4f.53.49.4d.41.
 std::string discovery_server_prefix(int id);
 

@@ -14,7 +14,7 @@ launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 # RelWithDebInfo without NDEBUG: assertions (Eigen's index checks among them) stay on.
 CXX=clang++ cmake -S "$root" -B "$build_dir" -DOTAFORM_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g" "${launcher[@]}" >/dev/null
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -gline-tables-only" "${launcher[@]}" >/dev/null
 cmake --build "$build_dir" -j "$(nproc 2>/dev/null || echo 2)"
 # One target at a time (libFuzzer uses one core per run); ctest's timeout leaves room to start.
 OTAFORM_FUZZ_SECONDS="$seconds" ctest --test-dir "$build_dir" -L fuzz --output-on-failure \

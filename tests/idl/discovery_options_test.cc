@@ -1,14 +1,17 @@
 // Discovery options: discovery-server addresses, $ROS_DISCOVERY_SERVER, the participant QoS of
-// clients and servers (built, no participant created), and host names that resolve late.
+// clients and servers and the lease agents announce (built, no participant created), and host
+// names that resolve late.
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <functional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "idl/messages.h"
 #include "idl/participant_options.h"
 #include "idl/qos.h"
 
@@ -124,6 +127,50 @@ TEST(DiscoveryQos, WithoutServersDiscoveryStaysSimple) {
   const auto qos = participant_qos(options_for(Transport::kUdpLoopback));
   EXPECT_EQ(qos.wire_protocol().builtin.discovery_config.discoveryProtocol,
             rtps::DiscoveryProtocol_t::SIMPLE);
+}
+
+std::int32_t lease_seconds(const eprosima::fastdds::dds::DomainParticipantQos& qos) {
+  return qos.wire_protocol().builtin.discovery_config.leaseDuration.seconds;
+}
+
+TEST(LeaseQos, AgentsOfALargeDeploymentAnnounceAnHourTheRestFastDdssDefault) {
+  const std::int32_t fast_dds_default =
+      lease_seconds(eprosima::fastdds::dds::DomainParticipantQos());
+  ASSERT_EQ(fast_dds_default, 20);
+  ParticipantOptions agent = options_for(Transport::kUdpLoopback);
+  agent.role = kRoleAgent;
+  agent.swarm_size = kLongAgentLeaseProcesses;  // one process per agent: 32 processes
+  EXPECT_EQ(agent_processes(agent), kLongAgentLeaseProcesses);
+  EXPECT_EQ(lease_seconds(participant_qos(agent)), kAgentLeaseAtScale.count());
+  agent.swarm_size = kLongAgentLeaseProcesses - 1;
+  EXPECT_EQ(lease_seconds(participant_qos(agent)), fast_dds_default);
+  // n = 100, 25 agents to a process: 4 agent processes.
+  agent.swarm_size = 100;
+  agent.agents = {0,  1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12,
+                  13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24};
+  EXPECT_EQ(agent_processes(agent), 4);
+  EXPECT_EQ(lease_seconds(participant_qos(agent)), fast_dds_default);
+  // n = 1000 in 40 such processes.
+  agent.swarm_size = 1000;
+  EXPECT_EQ(agent_processes(agent), 40);
+  EXPECT_EQ(lease_seconds(participant_qos(agent)), kAgentLeaseAtScale.count());
+  // The hubs keep 20 s whatever n is: agents notice within it that one vanished.
+  for (const char* role : {kRoleOrchestrator, kRoleChannel}) {
+    ParticipantOptions hub = options_for(Transport::kUdpLoopback);
+    hub.role = role;
+    hub.swarm_size = 1000;
+    EXPECT_EQ(lease_seconds(participant_qos(hub)), fast_dds_default) << role;
+  }
+}
+
+TEST(LeaseQos, ALeaseTheUsersProfileChoseStays) {
+  ParticipantOptions agent = options_for(Transport::kUdpLoopback);
+  agent.role = kRoleAgent;
+  agent.swarm_size = 100;
+  eprosima::fastdds::dds::DomainParticipantQos profile;
+  profile.wire_protocol().builtin.discovery_config.leaseDuration =
+      eprosima::fastrtps::Duration_t(7, 0);
+  EXPECT_EQ(lease_seconds(participant_qos(agent, profile)), 7);
 }
 
 TEST(DiscoveryQos, ContradictoryOptionsAreRefused) {
