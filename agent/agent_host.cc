@@ -8,10 +8,10 @@
 #include <thread>
 #include <utility>
 
+#include "core/backoff.h"
 #include "core/overloaded.h"
 #include "idl/agent_ids.h"
 #include "idl/validate.h"
-#include "runtime/backoff.h"
 #include "runtime/rejoin.h"
 #include "runtime/secured_join.h"
 
@@ -213,11 +213,11 @@ int AgentHost::run() {
   runtime::SecuredJoin attempts(node_->secure(), who());
   // Said after a second, then every 5 s.
   auto robot_told = std::chrono::steady_clock::now() - std::chrono::seconds(4);
-  // Polled with a backoff up to 100 ms, as the channel does (runtime/backoff.h says why).
+  // Polled with a backoff up to 100 ms, as the channel does (core/backoff.h says why).
   // (Waiting on the broadcast writer alone spun once the channel had matched it but the
   // orchestrator not yet the report writer: at n = 100 the agents' wait for their matches kept
   // both cores busy and slowed the very discovery it waited for.)
-  runtime::Backoff backoff;
+  core::Backoff backoff;
   const auto ready = [this] {
     return broadcast_writer_->matched_readers() > 0 && report_writer_->matched_readers() > 0 &&
            ros2_missing().empty();

@@ -10,11 +10,11 @@
 #include "config/channel_command.h"
 #include "config/scenario_document.h"
 #include "config/scenario_error.h"
+#include "core/backoff.h"
 #include "core/dynamics_factory.h"
 #include "core/overloaded.h"
 #include "core/schedule.h"
 #include "runtime/agent_readers.h"
-#include "runtime/backoff.h"
 #include "runtime/rejoin.h"
 #include "runtime/secured_join.h"
 
@@ -89,7 +89,7 @@ int ChannelNode::run() {
   };
   // A second channel service of this deployment steps back (as agents do: AgentHost::run).
   runtime::SecuredJoin attempts(node_->secure(), "channel");
-  runtime::Backoff backoff;
+  core::Backoff backoff;
   while (!matched()) {
     if (lifecycle_.stopping()) return lifecycle_.exit_code();
     if (lifecycle_.name_taken()) return runtime::kExitRefused;

@@ -8,6 +8,8 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <thread>
 
+#include "core/backoff.h"
+
 namespace otaform::idl::detail {
 
 /// Polls `done` until it holds or `timeout` passes; returns its last value. The first polls are
@@ -19,13 +21,11 @@ namespace otaform::idl::detail {
 template <class Predicate>
 bool poll_until(Predicate done, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  auto pause = std::chrono::milliseconds(1);
+  core::Backoff backoff(std::chrono::milliseconds(20));
   while (!done()) {
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline) return false;
-    std::this_thread::sleep_for(
-        std::min<std::chrono::steady_clock::duration>(pause, deadline - now));
-    pause = std::min(pause * 2, std::chrono::milliseconds(20));
+    backoff.pause_at_most(deadline - now);
   }
   return true;
 }

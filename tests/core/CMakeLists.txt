@@ -1,5 +1,6 @@
 # Unit tests of otaform::core, one file per core source (plus the cross-cutting determinism test).
 add_executable(otaform_core_tests
+  backoff_test.cc
   car_like_test.cc
   channel_model_test.cc
   channel_round_test.cc

@@ -2,7 +2,8 @@
 /// Pauses of a loop that polls for something to happen (discovery: the matches a process waits
 /// for before it says ready): the first pause a millisecond, each next one twice the last, up to
 /// a cap. A match that comes at once is seen at once; a process that waits long wakes once a
-/// cap (10 times a second at the default).
+/// cap (10 times a second at the default). The processes' wait loops use it, and
+/// idl::detail::poll_until (capped at 20 ms) for the endpoint waits.
 ///
 /// The cap is what matters at scale: a hundred agent processes that wait for their matches wake
 /// 1000 times a second between them, not 5000 as with the fixed 20 ms polls before. Measured on
@@ -15,7 +16,7 @@
 #include <chrono>
 #include <thread>
 
-namespace otaform::runtime {
+namespace otaform::core {
 
 class Backoff {
  public:
@@ -27,8 +28,12 @@ class Backoff {
   std::chrono::milliseconds next() const { return next_; }
 
   /// Sleeps next(), then doubles it (up to the cap).
-  void pause() {
-    std::this_thread::sleep_for(next_);
+  void pause() { pause_at_most(next_); }
+
+  /// Sleeps next() or `limit` if that is shorter (the time left before a deadline), then
+  /// doubles next() (up to the cap).
+  void pause_at_most(std::chrono::steady_clock::duration limit) {
+    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(next_, limit));
     next_ = std::min(next_ * 2, cap_);
   }
 
@@ -40,4 +45,4 @@ class Backoff {
   std::chrono::milliseconds next_{1};
 };
 
-}  // namespace otaform::runtime
+}  // namespace otaform::core

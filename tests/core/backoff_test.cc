@@ -1,4 +1,4 @@
-#include "runtime/backoff.h"
+#include "core/backoff.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 namespace {
 
-using otaform::runtime::Backoff;
+using otaform::core::Backoff;
 using std::chrono::milliseconds;
 
 std::vector<milliseconds> pauses(Backoff& backoff, int count) {
@@ -40,6 +40,16 @@ TEST(Backoff, ResetStartsOverAtAMillisecond) {
   backoff.reset();
   EXPECT_EQ(pauses(backoff, 3),
             (std::vector<milliseconds>{milliseconds(1), milliseconds(2), milliseconds(4)}));
+}
+
+TEST(Backoff, PauseAtMostSleepsNoLongerThanTheLimitAndStillDoubles) {
+  Backoff backoff(milliseconds(64));
+  for (int i = 0; i < 6; ++i) backoff.pause_at_most(milliseconds(0));  // 1, 2, ..., 32 announced
+  EXPECT_EQ(backoff.next(), milliseconds(64));
+  const auto start = std::chrono::steady_clock::now();
+  backoff.pause_at_most(milliseconds(0));
+  EXPECT_LT(std::chrono::steady_clock::now() - start, milliseconds(64));
+  EXPECT_EQ(backoff.next(), milliseconds(64));
 }
 
 TEST(Backoff, PauseSleepsAtLeastThePauseItAnnounced) {
