@@ -19,13 +19,23 @@ option(OTAFORM_BUILD_BENCH "Build the benchmarks" ON)
 option(OTAFORM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(OTAFORM_FUZZ "Build only the libFuzzer targets (fuzz/); needs clang" OFF)
 
+# Unity builds (CMake's UNITY_BUILD): every target compiles its sources in batches of 8, so that
+# Fast DDS, nlohmann::json, Eigen, CLI11 and GoogleTest are parsed once per batch instead of once
+# per file (a fresh build on 2 cores: README, "Tests and benchmarks"). Sources that share a batch
+# share their anonymous namespaces: a name defined twice is a compile error, never a silent mix.
+# -DOTAFORM_UNITY_BUILD=OFF for quicker rebuilds of one changed file while developing.
+option(OTAFORM_UNITY_BUILD "Compile each target's sources in batches (unity build)" ON)
+set(CMAKE_UNITY_BUILD ${OTAFORM_UNITY_BUILD})
+
 set(otaform_sanitizers -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all)
 if(OTAFORM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "OTAFORM_FUZZ=ON needs clang (libFuzzer): CC=clang CXX=clang++ cmake ...")
   endif()
   # fuzzer-no-link: coverage for libFuzzer in the libraries; the targets link -fsanitize=fuzzer.
-  add_compile_options(-fsanitize=fuzzer-no-link ${otaform_sanitizers} -fno-omit-frame-pointer -g)
+  # Debug info comes from the build type (tools/fuzz.sh: -gline-tables-only, file and line in
+  # the reports); a -g here would come later on the command line and override it.
+  add_compile_options(-fsanitize=fuzzer-no-link ${otaform_sanitizers} -fno-omit-frame-pointer)
   add_link_options(${otaform_sanitizers})
   set(OTAFORM_BUILD_TESTS OFF)
   set(OTAFORM_BUILD_BENCH OFF)

@@ -8,6 +8,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "analysis/statistics.h"
 #include "core/dynamics_factory.h"
 #include "core/stochastic.h"
 #include "output/file_io.h"
@@ -17,12 +18,6 @@ namespace {
 
 /// JSON has no infinity: non-finite numbers are written as null.
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 /// Bytes of the parameters: equal specs give equal keys (padding can only cost a second fit).
 std::string spec_key(const core::DynamicsSpec& spec) {

@@ -15,6 +15,7 @@
 #include "analysis/figures.h"
 #include "analysis/run_data.h"
 #include "analysis/run_theory.h"
+#include "analysis/statistics.h"
 #include "config/json_file.h"
 #include "config/scenario_error.h"
 #include "config/scenario_loader.h"
@@ -157,12 +158,6 @@ std::string tics(const char* axis, const std::vector<double>& values) {
   for (std::size_t i = 0; i < values.size(); ++i)
     t += fmt::format("{}{:g}", i ? ", " : "", values[i]);
   return t + ")\n";
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 namespace otaform::deploy {
 namespace {
 
-std::invalid_argument bad(const std::string& spec, const std::string& what) {
+std::invalid_argument bad_hosts(const std::string& spec, const std::string& what) {
   return std::invalid_argument("--hosts = '" + spec + "': " + what);
 }
 
@@ -38,9 +38,9 @@ std::string bind_mount(const std::filesystem::path& source, const std::string& t
 
 std::vector<ComposeHost> parse_compose_hosts(const std::string& spec, std::size_t n) {
   if (spec.empty()) {
-    throw bad(spec,
-              "no host, expected role sets separated by ';', e.g. "
-              "orchestrator,channel;agents=0-1;agents=2-3");
+    throw bad_hosts(spec,
+                    "no host, expected role sets separated by ';', e.g. "
+                    "orchestrator,channel;agents=0-1;agents=2-3");
   }
   std::vector<ComposeHost> hosts;
   std::vector<int> agent_host(n, -1);
@@ -60,13 +60,13 @@ std::vector<ComposeHost> parse_compose_hosts(const std::string& spec, std::size_
       std::string reason = e.what();
       const std::string prefix = "--roles = '" + roles + "': ";
       if (reason.rfind(prefix, 0) == 0) reason = reason.substr(prefix.size());
-      throw bad(spec, where + ": " + reason);
+      throw bad_hosts(spec, where + ": " + reason);
     }
     const auto once = [&](bool runs, int& first, const std::string& what) {
       if (!runs) return;
       if (first >= 0) {
-        throw bad(spec, where + ": " + what + " is also on hosts[" + std::to_string(first) +
-                            "], expected it on one host");
+        throw bad_hosts(spec, where + ": " + what + " is also on hosts[" + std::to_string(first) +
+                                  "], expected it on one host");
       }
       first = i;
     };
@@ -75,19 +75,21 @@ std::vector<ComposeHost> parse_compose_hosts(const std::string& spec, std::size_
     for (int id : ids)
       once(true, agent_host[static_cast<std::size_t>(id)], "agent " + std::to_string(id));
     if (!services.insert(host.service).second) {
-      throw bad(spec, where + ": service name '" + host.service +
-                          "' is taken, expected distinct "
-                          "role sets");
+      throw bad_hosts(spec, where + ": service name '" + host.service +
+                                "' is taken, expected distinct "
+                                "role sets");
     }
     hosts.push_back(std::move(host));
   }
-  if (spec.back() == ';') throw bad(spec, "ends with ';', expected a role set after each ';'");
-  if (orchestrator_host < 0) throw bad(spec, "no host runs the orchestrator, expected one");
-  if (channel_host < 0) throw bad(spec, "no host runs the channel service, expected one");
+  if (spec.back() == ';')
+    throw bad_hosts(spec, "ends with ';', expected a role set after each ';'");
+  if (orchestrator_host < 0) throw bad_hosts(spec, "no host runs the orchestrator, expected one");
+  if (channel_host < 0) throw bad_hosts(spec, "no host runs the channel service, expected one");
   for (std::size_t id = 0; id < n; ++id) {
     if (agent_host[id] < 0) {
-      throw bad(spec, "no host runs agent " + std::to_string(id) + ", expected every agent 0.." +
-                          std::to_string(n - 1) + " of the scenario on one host");
+      throw bad_hosts(spec, "no host runs agent " + std::to_string(id) +
+                                ", expected every agent 0.." + std::to_string(n - 1) +
+                                " of the scenario on one host");
     }
   }
   return hosts;

@@ -15,7 +15,7 @@ namespace {
 constexpr const char* kExpectedRoles =
     "expected orchestrator, channel, agents or agents=IDS (ids and ranges, e.g. agents=0-2,5)";
 
-std::invalid_argument bad(const std::string& spec, const std::string& what) {
+std::invalid_argument bad_roles(const std::string& spec, const std::string& what) {
   return std::invalid_argument("--roles = '" + spec + "': " + what);
 }
 
@@ -34,21 +34,24 @@ RoleSet RoleSet::everything() {
 }
 
 RoleSet RoleSet::parse(const std::string& spec) {
-  if (spec.empty()) throw bad(spec, "no role, " + std::string(kExpectedRoles));
-  if (spec.back() == ',') throw bad(spec, "ends with a comma, " + std::string(kExpectedRoles));
+  if (spec.empty()) throw bad_roles(spec, "no role, " + std::string(kExpectedRoles));
+  if (spec.back() == ',')
+    throw bad_roles(spec, "ends with a comma, " + std::string(kExpectedRoles));
   RoleSet roles;
   roles.spec_ = spec;
   bool agents_given = false;
   bool in_agents = false;  // the previous entry belongs to agents=...: bare ids extend it
   std::set<int> ids;
   const auto once = [&](bool& given, const char* role) {
-    if (given) throw bad(spec, std::string("role '") + role + "' given twice, expected it once");
+    if (given)
+      throw bad_roles(spec, std::string("role '") + role + "' given twice, expected it once");
     given = true;
   };
   const auto add = [&](std::pair<int, int> range) {
     for (int id = range.first; id <= range.second; ++id) {
       if (!ids.insert(id).second) {
-        throw bad(spec, "agent " + std::to_string(id) + " given twice, expected each agent once");
+        throw bad_roles(spec,
+                        "agent " + std::to_string(id) + " given twice, expected each agent once");
       }
     }
   };
@@ -68,9 +71,9 @@ RoleSet RoleSet::parse(const std::string& spec) {
       const std::string ids_text = entry.substr(7);
       const auto range = id_range(ids_text, spec);
       if (!range) {
-        throw bad(spec, "'" + ids_text +
-                            "' after agents= is not an agent id or range, expected ids and "
-                            "ranges such as agents=0-2,5");
+        throw bad_roles(spec, "'" + ids_text +
+                                  "' after agents= is not an agent id or range, expected ids and "
+                                  "ranges such as agents=0-2,5");
       }
       add(*range);
       in_agents = true;
@@ -78,12 +81,12 @@ RoleSet RoleSet::parse(const std::string& spec) {
       add(*range);
       in_agents = true;
     } else if (range) {
-      throw bad(spec,
-                "'" + entry + "' is an agent id outside agents=..., expected agents=" + entry);
+      throw bad_roles(
+          spec, "'" + entry + "' is an agent id outside agents=..., expected agents=" + entry);
     } else if (entry.empty()) {
-      throw bad(spec, "an empty entry, " + std::string(kExpectedRoles));
+      throw bad_roles(spec, "an empty entry, " + std::string(kExpectedRoles));
     } else {
-      throw bad(spec, "'" + entry + "' is not a role, " + kExpectedRoles);
+      throw bad_roles(spec, "'" + entry + "' is not a role, " + kExpectedRoles);
     }
   }
   roles.agents_.assign(ids.begin(), ids.end());
@@ -98,9 +101,9 @@ std::vector<int> RoleSet::agent_ids(std::size_t n) const {
   }
   for (int id : agents_) {
     if (static_cast<std::size_t>(id) >= n) {
-      throw bad(spec_, "agent " + std::to_string(id) + " is out of range, expected 0 <= id < " +
-                           std::to_string(n) + " (the scenario has " + std::to_string(n) +
-                           " agents)");
+      throw bad_roles(spec_, "agent " + std::to_string(id) +
+                                 " is out of range, expected 0 <= id < " + std::to_string(n) +
+                                 " (the scenario has " + std::to_string(n) + " agents)");
     }
   }
   return agents_;

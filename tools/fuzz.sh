@@ -10,6 +10,8 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-20}"
 shift $(( $# > 0 ? 1 : 0 ))
 build_dir="${OTAFORM_FUZZ_BUILD_DIR:-$root/build-fuzz}"
+# Ninja for a new build folder, as tools/setup.sh.
+if command -v ninja >/dev/null 2>&1; then export CMAKE_GENERATOR="${CMAKE_GENERATOR:-Ninja}"; fi
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 # RelWithDebInfo without NDEBUG: assertions (Eigen's index checks among them) stay on.

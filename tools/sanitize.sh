@@ -8,6 +8,8 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${OTAFORM_ASAN_BUILD_DIR:-$root/build-asan}"
+# Ninja for a new build folder, as tools/setup.sh.
+if command -v ninja >/dev/null 2>&1; then export CMAKE_GENERATOR="${CMAKE_GENERATOR:-Ninja}"; fi
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 # RelWithDebInfo without NDEBUG: assertions (Eigen's index checks among them) stay on.

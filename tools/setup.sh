@@ -25,7 +25,7 @@ build_type="${OTAFORM_BUILD_TYPE:-Release}"
 # cyclonedds-dev and cyclonedds-tools (idlc): Eclipse Cyclone DDS, the second DDS vendor the ROS 2
 # topics of --ros2 are tested against, tests/system/ros2_peer.c, docs/ros2.md).
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake ninja-build pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libvalijson-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev libwebsocketpp-dev libasio-dev
@@ -65,6 +65,10 @@ if ((${#missing[@]})); then
 fi
 
 jobs="$(nproc 2>/dev/null || echo 2)"
+# Ninja (ninja-build) for a new build folder: it keeps both cores busy across target boundaries,
+# where make's recursive build waits for each library. CMake reads CMAKE_GENERATOR only when the
+# folder has no cache yet, so a folder configured before keeps its generator.
+if command -v ninja >/dev/null 2>&1; then export CMAKE_GENERATOR="${CMAKE_GENERATOR:-Ninja}"; fi
 cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" >/dev/null
 targets=()
 for t in "$@"; do targets+=(--target "$t"); done

@@ -8,13 +8,14 @@
 
 #include "core/integrator.h"
 #include "core/random_stream.h"
+#include "test_constants.h"
 #include "tracking_bound_check.h"
 
 namespace otaform::core {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-const Vec2 kReference(0.5, -1.0);
+using testing::kPi;
+using testing::kReference;
 const CarLikeParams kCar{2.0, 0.5, 0.6};  // R_min = 0.5 / tan 0.6 = 0.731 m
 
 /// States at distance d ~ log-uniform in [lo, hi] from kReference, bearing and heading uniform.

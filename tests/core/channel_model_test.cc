@@ -8,11 +8,12 @@
 #include <vector>
 
 #include "core/topology.h"
+#include "test_constants.h"
 
 namespace otaform::core {
 namespace {
 
-constexpr int kN = 6;
+using testing::kN;
 
 ChannelSpec paper_channel(double xi_min) {
   ChannelSpec spec;

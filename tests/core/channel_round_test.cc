@@ -9,11 +9,12 @@
 
 #include "core/channel_model.h"
 #include "core/metrics.h"
+#include "test_constants.h"
 
 namespace otaform::core {
 namespace {
 
-constexpr int kN = 6;
+using testing::kN;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 RoundInput input_at(double scale) {

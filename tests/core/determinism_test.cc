@@ -12,12 +12,13 @@
 #include "core/formation_agent.h"
 #include "core/random_stream.h"
 #include "core/schedule.h"
+#include "test_constants.h"
 
 namespace otaform::core {
 namespace {
 
-constexpr int kN = 6;
-constexpr double kPi = 3.14159265358979323846;
+using testing::kN;
+using testing::kPi;
 
 RunSpec small_run(std::uint64_t seed) {
   RunSpec run;

@@ -9,13 +9,14 @@
 #include "core/integrator.h"
 #include "core/random_stream.h"
 #include "core/unicycle.h"
+#include "test_constants.h"
 #include "tracking_bound_check.h"
 
 namespace otaform::core {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-const Vec2 kReference(0.5, -1.0);
+using testing::kPi;
+using testing::kReference;
 
 DifferentialDriveParams params(double max_wheel_speed, double mu = 0.0, double kappa = 0.9) {
   DifferentialDriveParams p;

@@ -7,12 +7,13 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/integrator.h"
+#include "test_constants.h"
 #include "tracking_bound_check.h"
 
 namespace otaform::core {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using testing::kPi;
 
 /// M = [[0, 1], [-kp, -kd]]: the error e = (p - r, v) of each axis obeys e' = M e.
 Eigen::Matrix2d axis_matrix(double kp, double kd) {
@@ -26,7 +27,7 @@ Eigen::Vector4d state_error(const State& x, const Vec2& r) {
   return Eigen::Vector4d(x(0) - r.x(), x(1) - r.y(), x(2), x(3));
 }
 
-const Vec2 kReference(1.0, -2.0);
+const Vec2 kDoubleIntegratorReference(1.0, -2.0);
 
 struct PdCase {
   double kp;
@@ -88,7 +89,7 @@ TEST(DoubleIntegrator, DerivativeIsPdLaw) {
   x << 2.0, 0.0, 0.5, -1.0;
   State dx;
 
-  system.derivative(x, kReference, dx);
+  system.derivative(x, kDoubleIntegratorReference, dx);
 
   ASSERT_EQ(dx.size(), 4);
   EXPECT_DOUBLE_EQ(dx(0), 0.5);
@@ -103,16 +104,16 @@ TEST(DoubleIntegrator, TrajectoryMatchesMatrixExponential) {
   const DoubleIntegrator system(DoubleIntegratorParams{kp, kd});
   State x(4);
   x << 3.0, 1.0, -1.0, 2.0;
-  const Eigen::Vector4d e0 = state_error(x, kReference);
+  const Eigen::Vector4d e0 = state_error(x, kDoubleIntegratorReference);
 
-  integrate(system, kReference, 0.0, 2.0, IntegratorSpec{}, x);
+  integrate(system, kDoubleIntegratorReference, 0.0, 2.0, IntegratorSpec{}, x);
 
   const Eigen::Matrix2d mt = axis_matrix(kp, kd) * 2.0;
   const Eigen::Matrix2d phi = mt.exp();
   const Eigen::Vector2d ex = phi * Eigen::Vector2d(e0(0), e0(2));
   const Eigen::Vector2d ey = phi * Eigen::Vector2d(e0(1), e0(3));
   const Eigen::Vector4d expected(ex(0), ey(0), ex(1), ey(1));
-  EXPECT_LT((state_error(x, kReference) - expected).norm(), 1e-10 * e0.norm());
+  EXPECT_LT((state_error(x, kDoubleIntegratorReference) - expected).norm(), 1e-10 * e0.norm());
 }
 
 TEST(DoubleIntegrator, TracksReferenceFromRestWithinBound) {
@@ -120,10 +121,11 @@ TEST(DoubleIntegrator, TracksReferenceFromRestWithinBound) {
     const DoubleIntegrator system(DoubleIntegratorParams{c.kp, c.kd});
     const State x0 = system.initial_state(Vec2(-3.0, 4.0), 0.0);
 
-    const auto check = testing::check_tracking_bound(system, x0, kReference, *system.bound(), 4.0);
+    const auto check =
+        testing::check_tracking_bound(system, x0, kDoubleIntegratorReference, *system.bound(), 4.0);
 
     EXPECT_LE(check.worst_excess, 1e-9) << "kp " << c.kp << ", kd " << c.kd;
-    EXPECT_LT(check.final_distance, (Vec2(-3.0, 4.0) - kReference).norm());
+    EXPECT_LT(check.final_distance, (Vec2(-3.0, 4.0) - kDoubleIntegratorReference).norm());
   }
 }
 
@@ -134,13 +136,14 @@ TEST(DoubleIntegrator, StateErrorWithInitialVelocityStaysWithinBound) {
     ASSERT_TRUE(bound.has_value());
     State x(4);
     x << 2.0, -1.0, 3.0, 1.5;
-    const double e0 = state_error(x, kReference).norm();
+    const double e0 = state_error(x, kDoubleIntegratorReference).norm();
     double worst_excess = 0.0;
     for (int k = 1; k <= 3000; ++k) {
-      integrate(system, kReference, (k - 1) * 1e-3, k * 1e-3, IntegratorSpec{}, x);
+      integrate(system, kDoubleIntegratorReference, (k - 1) * 1e-3, k * 1e-3, IntegratorSpec{}, x);
 
       const double allowed = bound->C * std::exp(-bound->lambda * k * 1e-3) * e0;
-      worst_excess = std::max(worst_excess, (state_error(x, kReference).norm() - allowed) / e0);
+      worst_excess = std::max(worst_excess,
+                              (state_error(x, kDoubleIntegratorReference).norm() - allowed) / e0);
     }
     EXPECT_LE(worst_excess, 1e-9) << "kp " << c.kp << ", kd " << c.kd;
   }

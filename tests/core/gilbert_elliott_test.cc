@@ -5,11 +5,12 @@
 #include <vector>
 
 #include "core/channel_model.h"
+#include "test_constants.h"
 
 namespace otaform::core {
 namespace {
 
-constexpr int kN = 6;
+using testing::kN;
 
 TEST(GilbertElliott, OutageRateAndBurstLengthMatchTheChain) {
   // p = 0.05, r = 0.25: pi_bad = p / (p + r) = 1/6, mean burst 1 / r = 4 rounds.

@@ -7,11 +7,12 @@
 
 #include "core/channel_model.h"
 #include "core/random_stream.h"
+#include "test_constants.h"
 
 namespace otaform::core {
 namespace {
 
-constexpr int kN = 6;
+using testing::kN;
 
 /// Paper channel (Erdos-Renyi p = 0.2, xi ~ U(0, 1]) with the given impairments.
 ChannelSpec impaired(const ImpairmentSpec& impairments) {

@@ -66,20 +66,21 @@ class Clock final : public TrackingSystem {
 
 State initial(const Vector4& v) { return State(v); }
 
-const Vec2 kReference(0.7, -1.2);
+const Vec2 kOscillatorReference(0.7, -1.2);
 const Vector4 kStart(2.0, 1.0, -0.5, 0.3);
 
 /// exp(A (t1 - t0)) applied to the error from rest at r: the exact flow of DampedOscillator.
 Vector4 exact_flow(const DampedOscillator& sys, const Vector4& x0, double span) {
   const Matrix4 at = sys.a() * span;
   const Matrix4 phi = at.exp();
-  return DampedOscillator::rest_at(kReference) + phi * (x0 - DampedOscillator::rest_at(kReference));
+  return DampedOscillator::rest_at(kOscillatorReference) +
+         phi * (x0 - DampedOscillator::rest_at(kOscillatorReference));
 }
 
 double global_error(IntegratorMethod method, double dt) {
   DampedOscillator sys;
   State x = initial(kStart);
-  integrate(sys, kReference, 0.0, 1.0, IntegratorSpec{method, dt}, x);
+  integrate(sys, kOscillatorReference, 0.0, 1.0, IntegratorSpec{method, dt}, x);
   return (Vector4(x) - exact_flow(sys, kStart, 1.0)).norm();
 }
 
@@ -87,7 +88,7 @@ TEST(Integrator, Rk4MatchesMatrixExponentialOnLinearSystem) {
   DampedOscillator sys;
   State x = initial(kStart);
 
-  integrate(sys, kReference, 0.0, 2.0, IntegratorSpec{IntegratorMethod::kRk4, 1e-3}, x);
+  integrate(sys, kOscillatorReference, 0.0, 2.0, IntegratorSpec{IntegratorMethod::kRk4, 1e-3}, x);
 
   const Vector4 expected = exact_flow(sys, kStart, 2.0);
   EXPECT_LT((Vector4(x) - expected).norm(), 1e-10 * kStart.norm());
@@ -98,13 +99,13 @@ TEST(Integrator, Rk4StepIsFourthOrderTaylorPolynomialOfExpAh) {
   const double h = 0.1;
   State x = initial(kStart);
 
-  integrate(sys, kReference, 0.0, h, IntegratorSpec{IntegratorMethod::kRk4, h}, x);
+  integrate(sys, kOscillatorReference, 0.0, h, IntegratorSpec{IntegratorMethod::kRk4, h}, x);
 
   // Classical RK4 on a linear system is exactly sum_{m<=4} (hA)^m / m! applied to the error.
   const Matrix4 ha = h * sys.a();
   const Matrix4 taylor =
       Matrix4::Identity() + ha + ha * ha / 2.0 + ha * ha * ha / 6.0 + ha * ha * ha * ha / 24.0;
-  const Vector4 rest = DampedOscillator::rest_at(kReference);
+  const Vector4 rest = DampedOscillator::rest_at(kOscillatorReference);
   const Vector4 expected = rest + taylor * (kStart - rest);
   EXPECT_LT((Vector4(x) - expected).norm(), 1e-14 * kStart.norm());
   EXPECT_EQ(sys.evaluations(), 4);
@@ -115,9 +116,9 @@ TEST(Integrator, EulerStepIsFirstOrderTaylorPolynomialOfExpAh) {
   const double h = 0.1;
   State x = initial(kStart);
 
-  integrate(sys, kReference, 0.0, h, IntegratorSpec{IntegratorMethod::kEuler, h}, x);
+  integrate(sys, kOscillatorReference, 0.0, h, IntegratorSpec{IntegratorMethod::kEuler, h}, x);
 
-  const Vector4 rest = DampedOscillator::rest_at(kReference);
+  const Vector4 rest = DampedOscillator::rest_at(kOscillatorReference);
   const Vector4 expected = kStart + h * sys.a() * (kStart - rest);
   EXPECT_LT((Vector4(x) - expected).norm(), 1e-15 * kStart.norm());
   EXPECT_EQ(sys.evaluations(), 1);
@@ -193,8 +194,9 @@ TEST(Integrator, EvaluatesFourDerivativesPerRk4StepAndOnePerEulerStep) {
   State x = initial(kStart);
   State y = initial(kStart);
 
-  integrate(rk4, kReference, 0.0, 0.1, IntegratorSpec{IntegratorMethod::kRk4, 1e-3}, x);
-  integrate(euler, kReference, 0.0, 0.1, IntegratorSpec{IntegratorMethod::kEuler, 1e-3}, y);
+  integrate(rk4, kOscillatorReference, 0.0, 0.1, IntegratorSpec{IntegratorMethod::kRk4, 1e-3}, x);
+  integrate(euler, kOscillatorReference, 0.0, 0.1, IntegratorSpec{IntegratorMethod::kEuler, 1e-3},
+            y);
 
   EXPECT_EQ(rk4.evaluations(), 400);
   EXPECT_EQ(euler.evaluations(), 100);
@@ -204,7 +206,7 @@ TEST(Integrator, ZeroLengthIntervalIsANoOp) {
   DampedOscillator sys;
   State x = initial(kStart);
 
-  integrate(sys, kReference, 1.5, 1.5, IntegratorSpec{}, x);
+  integrate(sys, kOscillatorReference, 1.5, 1.5, IntegratorSpec{}, x);
 
   EXPECT_EQ(step_count(1.5, 1.5, 1e-3), 0);
   EXPECT_EQ(sys.evaluations(), 0);
@@ -215,7 +217,7 @@ TEST(Integrator, ReversedIntervalIsANoOp) {
   DampedOscillator sys;
   State x = initial(kStart);
 
-  integrate(sys, kReference, 2.0, 1.0, IntegratorSpec{}, x);
+  integrate(sys, kOscillatorReference, 2.0, 1.0, IntegratorSpec{}, x);
 
   EXPECT_EQ(step_count(2.0, 1.0, 1e-3), 0);
   EXPECT_EQ(sys.evaluations(), 0);

@@ -7,10 +7,12 @@
 #include <limits>
 #include <vector>
 
+#include "test_constants.h"
+
 namespace otaform::core {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using testing::kInf;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// A synthetic history: t_k = k * 0.1 for k = 0..300 (the paper's 30 s) and MSE_k = f(t_k).

@@ -10,11 +10,12 @@
 #include "core/schedule.h"
 #include "core/stochastic.h"
 #include "core/topology.h"
+#include "test_constants.h"
 
 namespace otaform::core {
 namespace {
 
-constexpr int kN = 6;
+using testing::kN;
 
 TopologySpec switching(int period) {
   TopologySpec spec;

@@ -12,13 +12,14 @@
 #include "core/stochastic.h"
 #include "core/theory_step_response.h"
 #include "core/unicycle.h"
+#include "test_constants.h"
 #include "tracking_bound_check.h"
 
 namespace otaform::core {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using testing::kInf;
+using testing::kPi;
 
 // --- Theorem 1 -----------------------------------------------------------------------------
 

@@ -7,8 +7,8 @@
 namespace otaform::core {
 namespace {
 
-constexpr int kN = 5;
-const std::vector<Vec2> kOrigin(kN, Vec2::Zero());
+constexpr int kTimelineAgents = 5;
+const std::vector<Vec2> kOrigin(kTimelineAgents, Vec2::Zero());
 
 ChannelRealisation realise(const ChannelModel& model, int round) {
   ChannelRealisation r;
@@ -18,8 +18,8 @@ ChannelRealisation realise(const ChannelModel& model, int round) {
 
 TEST(Timeline, WithoutEventsTheTimelineIsItsSetting) {
   ChannelSpec spec;
-  const TimelineChannel timeline(spec, kN, 3);
-  const SettingChannel setting(spec, kN, 3);
+  const TimelineChannel timeline(spec, kTimelineAgents, 3);
+  const SettingChannel setting(spec, kTimelineAgents, 3);
   for (int k = 0; k < 10; ++k) EXPECT_EQ(realise(timeline, k).links(), realise(setting, k).links());
 }
 
@@ -34,9 +34,9 @@ TEST(Timeline, AModelSwitchedInAtARoundDrawsWhatItWouldHaveDrawnFromTheStart) {
   after.topology = *event.topology;
   after.coefficients = *event.coefficients;
 
-  const TimelineChannel timeline(spec, kN, 8);
-  const SettingChannel before_model(ChannelSpec{}, kN, 8);
-  const SettingChannel after_model(after, kN, 8);
+  const TimelineChannel timeline(spec, kTimelineAgents, 8);
+  const SettingChannel before_model(ChannelSpec{}, kTimelineAgents, 8);
+  const SettingChannel after_model(after, kTimelineAgents, 8);
 
   for (int k = 0; k < 10; ++k) {
     const SettingChannel& expected = k < 4 ? before_model : after_model;
@@ -54,8 +54,8 @@ TEST(Timeline, AnAgentOutOfTheChannelNeitherSendsNorReceivesUntilItJoins) {
   join.round = 5;
   join.join = {3};
   spec.timeline = {join, leave};  // out of order: sorted by round
-  const TimelineChannel timeline(spec, kN, 2);
-  const std::vector<SlotVector> amplitudes(kN, SlotVector(1.0, 2.0, 1.0));
+  const TimelineChannel timeline(spec, kTimelineAgents, 2);
+  const std::vector<SlotVector> amplitudes(kTimelineAgents, SlotVector(1.0, 2.0, 1.0));
 
   for (int k = 0; k < 8; ++k) {
     const ChannelRealisation r = realise(timeline, k);
@@ -65,7 +65,8 @@ TEST(Timeline, AnAgentOutOfTheChannelNeitherSendsNorReceivesUntilItJoins) {
     std::vector<Aggregate> aggregates;
     superpose(r, amplitudes, r.transmitted, aggregates);
     EXPECT_EQ(aggregates[3].valid, !out) << "round " << k;
-    EXPECT_EQ(aggregates[0].contributors, out ? kN - 1 : kN) << "round " << k;
+    EXPECT_EQ(aggregates[0].contributors, out ? kTimelineAgents - 1 : kTimelineAgents)
+        << "round " << k;
     EXPECT_EQ(timeline.present(k)[3] == 0, out);
   }
 }
@@ -78,7 +79,7 @@ TEST(Timeline, ImpairmentsCanBeSwitchedOnAtARound) {
   noisy.impairments->noise = true;
   noisy.impairments->snr_db = 20.0;
   spec.timeline = {noisy};
-  const TimelineChannel timeline(spec, kN, 4);
+  const TimelineChannel timeline(spec, kTimelineAgents, 4);
   for (int k = 0; k < 6; ++k) EXPECT_EQ(realise(timeline, k).noise.size() != 0, k >= 3);
 }
 
@@ -99,8 +100,8 @@ TEST(Timeline, AnEventAddedLaterLeavesTheRoundsBeforeItAsTheyWere) {
   event.coefficients = RayleighCoefficients{};
   event.leave = {2};
   injected.timeline.push_back(event);
-  const TimelineChannel before(spec, kN, 21);
-  const TimelineChannel after(injected, kN, 21);
+  const TimelineChannel before(spec, kTimelineAgents, 21);
+  const TimelineChannel after(injected, kTimelineAgents, 21);
   for (int k = 0; k < 12; ++k) {
     const auto a = realise(before, k);
     const auto b = realise(after, k);

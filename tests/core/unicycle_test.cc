@@ -7,12 +7,13 @@
 
 #include "core/integrator.h"
 #include "core/random_stream.h"
+#include "test_constants.h"
 #include "tracking_bound_check.h"
 
 namespace otaform::core {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using testing::kPi;
 
 Vec2 heading_vector(const State& x) { return Vec2(std::cos(x(2)), std::sin(x(2))); }
 Vec2 quarter_turn(const Vec2& a) { return Vec2(-a.y(), a.x()); }  // J a, J = [[0,-1],[1,0]]
@@ -37,7 +38,7 @@ std::vector<State> random_states(const Unicycle& system, std::uint64_t seed, int
   return states;
 }
 
-const Vec2 kReference(0.5, -1.0);
+using testing::kReference;
 
 TEST(Unicycle, BoundIsPaperConstants) {
   const Unicycle system(UnicycleParams{{3.0, 1.0, 0.6}});

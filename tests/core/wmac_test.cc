@@ -11,20 +11,20 @@
 namespace otaform::core {
 namespace {
 
-constexpr int kN = 5;
+constexpr int kExampleAgents = 5;
 
 /// A directed graph with self-loops (receiver i hears transmitter j where A(i, j) = 1) and
 /// coefficients drawn in (0, 1].
 Matrix example_coefficients() {
-  Matrix links(kN, kN);
+  Matrix links(kExampleAgents, kExampleAgents);
   links << 1, 1, 0, 0, 1,  //
       0, 1, 1, 0, 0,       //
       1, 0, 1, 1, 0,       //
       0, 1, 1, 1, 1,       //
       1, 0, 0, 1, 1;
   RandomStream rng(7, StreamPurpose::kTest);
-  for (int i = 0; i < kN; ++i) {
-    for (int j = 0; j < kN; ++j) links(i, j) *= rng.uniform_open_closed(0.0, 1.0);
+  for (int i = 0; i < kExampleAgents; ++i) {
+    for (int j = 0; j < kExampleAgents; ++j) links(i, j) *= rng.uniform_open_closed(0.0, 1.0);
   }
   return links;
 }
@@ -32,8 +32,9 @@ Matrix example_coefficients() {
 std::vector<Vec2> example_shifted_positions() {
   RandomStream rng(8, StreamPurpose::kTest);
   std::vector<Vec2> p;
-  p.reserve(kN);
-  for (int j = 0; j < kN; ++j) p.emplace_back(rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0));
+  p.reserve(kExampleAgents);
+  for (int j = 0; j < kExampleAgents; ++j)
+    p.emplace_back(rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0));
   return p;
 }
 
@@ -60,20 +61,20 @@ class Wmac : public ::testing::Test {
   ChannelRealisation channel_;
   std::vector<Vec2> shifted_;
   std::vector<SlotVector> amplitudes_;
-  std::vector<char> all_sent_ = std::vector<char>(kN, 1);
+  std::vector<char> all_sent_ = std::vector<char>(kExampleAgents, 1);
 };
 
 TEST_F(Wmac, SetAllSlotsPutsSameCoefficientsInEverySlot) {
   for (int s = 0; s < kSlots; ++s) EXPECT_EQ(channel_.xi[s], example_coefficients());
-  EXPECT_EQ(channel_.size(), kN);
+  EXPECT_EQ(channel_.size(), kExampleAgents);
 }
 
 TEST_F(Wmac, RealisedWeightRowsSumToOne) {
   const Matrix h = realised_weights(channel_, all_sent_);
 
-  for (int i = 0; i < kN; ++i) {
+  for (int i = 0; i < kExampleAgents; ++i) {
     double sum = 0.0;
-    for (int j = 0; j < kN; ++j) sum += h(i, j);
+    for (int j = 0; j < kExampleAgents; ++j) sum += h(i, j);
     EXPECT_NEAR(sum, 1.0, 1e-15) << "row " << i;
   }
   EXPECT_TRUE(is_row_stochastic(h));
@@ -84,9 +85,9 @@ TEST_F(Wmac, RealisedWeightsAreCoefficientsOverTheirRowSum) {
 
   const Matrix h = realised_weights(channel_, all_sent_);
 
-  for (int i = 0; i < kN; ++i) {
+  for (int i = 0; i < kExampleAgents; ++i) {
     const double row = xi.row(i).sum();
-    for (int j = 0; j < kN; ++j) EXPECT_NEAR(h(i, j), xi(i, j) / row, 1e-15);
+    for (int j = 0; j < kExampleAgents; ++j) EXPECT_NEAR(h(i, j), xi(i, j) / row, 1e-15);
   }
 }
 
@@ -96,8 +97,9 @@ TEST_F(Wmac, NormalizationSlotReceivesSumOfCoefficients) {
   superpose(channel_, amplitudes_, all_sent_, out);
 
   const Matrix xi = example_coefficients();
-  ASSERT_EQ(out.size(), static_cast<size_t>(kN));
-  for (int i = 0; i < kN; ++i) EXPECT_NEAR(out[i].normalization(), xi.row(i).sum(), 1e-15);
+  ASSERT_EQ(out.size(), static_cast<size_t>(kExampleAgents));
+  for (int i = 0; i < kExampleAgents; ++i)
+    EXPECT_NEAR(out[i].normalization(), xi.row(i).sum(), 1e-15);
 }
 
 TEST_F(Wmac, ZetaEqualsRealisedWeightsTimesBroadcasts) {
@@ -106,7 +108,7 @@ TEST_F(Wmac, ZetaEqualsRealisedWeightsTimesBroadcasts) {
   superpose(channel_, amplitudes_, all_sent_, out);
 
   const Matrix h = realised_weights(channel_, all_sent_);
-  for (int i = 0; i < kN; ++i) {
+  for (int i = 0; i < kExampleAgents; ++i) {
     EXPECT_TRUE(out[i].valid);
     EXPECT_LT((out[i].zeta - weighted_sum(h, i, shifted_)).norm(), 1e-12) << "receiver " << i;
   }
@@ -117,8 +119,9 @@ TEST_F(Wmac, ContributorsCountIncomingLinksIncludingSelf) {
 
   superpose(channel_, amplitudes_, all_sent_, out);
 
-  const int expected[kN] = {3, 2, 3, 4, 3};  // nonzeros per row of the example graph
-  for (int i = 0; i < kN; ++i) EXPECT_EQ(out[i].contributors, expected[i]) << "receiver " << i;
+  const int expected[kExampleAgents] = {3, 2, 3, 4, 3};  // nonzeros per row of the example graph
+  for (int i = 0; i < kExampleAgents; ++i)
+    EXPECT_EQ(out[i].contributors, expected[i]) << "receiver " << i;
 }
 
 TEST_F(Wmac, MissingTransmitterDropsOutOfEverySumAndOfH) {
@@ -139,8 +142,8 @@ TEST_F(Wmac, MissingTransmitterDropsOutOfEverySumAndOfH) {
   EXPECT_TRUE(h.col(3).isZero(0.0));
   EXPECT_TRUE(is_row_stochastic(h));
   EXPECT_EQ(h, realised_weights(without, all_sent_));
-  const int expected[kN] = {3, 2, 2, 3, 2};
-  for (int i = 0; i < kN; ++i) {
+  const int expected[kExampleAgents] = {3, 2, 2, 3, 2};
+  for (int i = 0; i < kExampleAgents; ++i) {
     EXPECT_EQ(out[i].contributors, expected[i]) << "receiver " << i;
     EXPECT_EQ(out[i].nu, reference[i].nu) << "receiver " << i;
     EXPECT_NEAR(out[i].normalization(), xi.row(i).sum(), 1e-15);
@@ -168,9 +171,9 @@ TEST_F(Wmac, CombineDecodedEqualsSuperposeBitForBit) {
   std::vector<Aggregate> ota;
   superpose(channel_, amplitudes_, all_sent_, ota);
   const Matrix xi = example_coefficients();
-  for (int i = 0; i < kN; ++i) {
+  for (int i = 0; i < kExampleAgents; ++i) {
     std::vector<DecodedLink> links;
-    for (int j = kN - 1; j >= 0; --j) {  // arrival order must not matter
+    for (int j = kExampleAgents - 1; j >= 0; --j) {  // arrival order must not matter
       if (xi(i, j) > 0.0) links.push_back(DecodedLink{j, amplitudes_[j], xi(i, j)});
     }
     std::rotate(links.begin(), links.begin() + 1, links.end());
@@ -208,7 +211,7 @@ TEST_F(Wmac, CombiningDecodedLinksEqualsSuperposeBitForBit) {
   sent[0] = 0;
   std::vector<Aggregate> ota;
   superpose(channel_, amplitudes_, sent, ota);
-  for (int i = 0; i < kN; ++i) {
+  for (int i = 0; i < kExampleAgents; ++i) {
     const Aggregate n2n = combine_decoded(decode_links(channel_, amplitudes_, sent, i));
 
     EXPECT_EQ(n2n.zeta.x(), ota[i].zeta.x()) << "receiver " << i;
@@ -220,7 +223,7 @@ TEST_F(Wmac, CombiningDecodedLinksEqualsSuperposeBitForBit) {
 
 TEST_F(Wmac, ReceiverNoiseShiftsNuAndZeta) {
   const double noise_x = 0.25;
-  channel_.noise = Matrix::Zero(kN, kSlots);
+  channel_.noise = Matrix::Zero(kExampleAgents, kSlots);
   channel_.noise(2, 0) = noise_x;
   std::vector<Aggregate> out;
 
@@ -234,7 +237,7 @@ TEST_F(Wmac, ReceiverNoiseShiftsNuAndZeta) {
 }
 
 TEST_F(Wmac, NoiseInNormalizationSlotRescalesZeta) {
-  channel_.noise = Matrix::Zero(kN, kSlots);
+  channel_.noise = Matrix::Zero(kExampleAgents, kSlots);
   channel_.noise(4, kNormalizationSlot) = 0.5;
   const double clean = example_coefficients().row(4).sum();
   std::vector<Aggregate> out;

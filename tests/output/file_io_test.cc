@@ -16,7 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::slurp;
 
-fs::path temp_dir(const std::string& name) { return testing::temp_dir("file_io_" + name); }
+fs::path file_io_dir(const std::string& name) { return testing::temp_dir("file_io_" + name); }
 
 TEST(FileIo, AFullDeviceIsAnErrorNamingTheFileAndTheReason) {
   // /dev/full accepts the open and fails every write with ENOSPC, as a full disk does.
@@ -40,7 +40,7 @@ TEST(FileIo, ABufferedWriteThatFailsIsReportedByFlush) {
 }
 
 TEST(FileIo, AFileThatCannotBeOpenedNamesItself) {
-  const fs::path missing = temp_dir("open") / "no" / "such" / "dir" / "x.csv";
+  const fs::path missing = file_io_dir("open") / "no" / "such" / "dir" / "x.csv";
   try {
     OutputFile file(missing);
     FAIL() << "opened " << missing;
@@ -51,7 +51,7 @@ TEST(FileIo, AFileThatCannotBeOpenedNamesItself) {
 }
 
 TEST(FileIo, WritesEverythingInOrder) {
-  const fs::path path = temp_dir("order") / "a.csv";
+  const fs::path path = file_io_dir("order") / "a.csv";
   OutputFile file(path);
   file.write("k,t\n");
   file.flush();
@@ -64,7 +64,7 @@ TEST(FileIo, WritesEverythingInOrder) {
 }
 
 TEST(FileIo, AnAtomicWriteThatFailsKeepsTheOldFileAndLeavesNoPart) {
-  const fs::path dir = temp_dir("atomic");
+  const fs::path dir = file_io_dir("atomic");
   const fs::path path = dir / "summary.json";
   write_file_atomically(path, "{\"runs\": [1]}\n");
   // A directory where the temporary file should go makes the write fail.

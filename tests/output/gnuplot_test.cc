@@ -20,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::slurp;
 
-fs::path temp_dir(const std::string& name) { return testing::temp_dir("gnuplot_" + name); }
+fs::path gnuplot_dir(const std::string& name) { return testing::temp_dir("gnuplot_" + name); }
 
 /// Hostile texts, each of which would run `touch MARKER` (or break the script) if gnuplot took
 /// it as anything but text.
@@ -45,7 +45,7 @@ std::string printable(std::string s) {
 
 TEST(GnuplotQuote, HostileTextIsPrintedLiterallyAndRunsNothing) {
   ASSERT_TRUE(have_gnuplot()) << "gnuplot is not installed (tools/setup.sh installs it)";
-  const fs::path dir = temp_dir("quote");
+  const fs::path dir = gnuplot_dir("quote");
   const fs::path marker = dir / "PWNED";
   int k = 0;
   for (const std::string& text : hostile(marker)) {
@@ -62,7 +62,7 @@ TEST(GnuplotQuote, HostileTextIsPrintedLiterallyAndRunsNothing) {
 
 TEST(GnuplotScript, APathWithShellCharactersIsNotAShellCommand) {
   ASSERT_TRUE(have_gnuplot());
-  const fs::path base = temp_dir("path");
+  const fs::path base = gnuplot_dir("path");
   const fs::path marker = base / "PWNED";
   const fs::path dir = base / ("x $(touch " + marker.string() + ") `touch " + marker.string() +
                                "` ; touch " + marker.string());
@@ -79,7 +79,7 @@ TEST(GnuplotScript, APathWithShellCharactersIsNotAShellCommand) {
 
 TEST(GnuplotScript, AFailingScriptSaysSo) {
   ASSERT_TRUE(have_gnuplot());
-  const fs::path dir = temp_dir("fail");
+  const fs::path dir = gnuplot_dir("fail");
 
   const std::string err = run_gnuplot_script(dir / "bad.gp", "this is not gnuplot\n");
 
@@ -89,7 +89,7 @@ TEST(GnuplotScript, AFailingScriptSaysSo) {
 
 TEST(Plots, HostileRunLabelsAreDrawnAsText) {
   ASSERT_TRUE(have_gnuplot());
-  const fs::path dir = temp_dir("plots");
+  const fs::path dir = gnuplot_dir("plots");
   const fs::path marker = dir / "PWNED";
   std::vector<PlottedRun> runs;
   int k = 0;
