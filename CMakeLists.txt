@@ -53,6 +53,11 @@ find_package(fastrtps REQUIRED)
 
 add_library(otaform_warnings INTERFACE)
 target_compile_options(otaform_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(OTAFORM_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # A batch #includes its sources, and GCC takes an included file for a header: a class of a .cc
+  # with a member of that file's anonymous namespace would be a real problem in a header, not here.
+  target_compile_options(otaform_warnings INTERFACE -Wno-subobject-linkage)
+endif()
 
 set(otaform_components core config output sim analysis idl runtime agent channel orchestrator deploy cli)
 if(OTAFORM_FUZZ)

@@ -27,7 +27,8 @@ TEST(Timeline, AModelSwitchedInAtARoundDrawsWhatItWouldHaveDrawnFromTheStart) {
   ChannelSpec spec;  // uniform over Erdos-Renyi
   ChannelEvent event;
   event.round = 4;
-  event.topology = TopologySpec{TopologyKind::kComplete};
+  event.topology = TopologySpec();
+  event.topology->kind = TopologyKind::kComplete;
   event.coefficients = RayleighCoefficients{};
   spec.timeline = {event};
   ChannelSpec after;

@@ -21,7 +21,15 @@ bool strongly_connected_by_matrix_power(const Matrix& a) {
   return (reach.array() > 0.0).all();
 }
 
-TopologySpec paper_topology() { return TopologySpec{TopologyKind::kErdosRenyi, 0.2}; }
+/// A topology of `kind` with edge probability `p` (the other fields at their defaults).
+TopologySpec topology(TopologyKind kind, double p) {
+  TopologySpec spec;
+  spec.kind = kind;
+  spec.edge_probability = p;
+  return spec;
+}
+
+TopologySpec paper_topology() { return topology(TopologyKind::kErdosRenyi, 0.2); }
 
 TEST(Topology, ErdosRenyiDrawsAreStronglyConnectedZeroOneWithSelfLoops) {
   for (int round = 0; round < 300; ++round) {
@@ -64,7 +72,7 @@ TEST(Topology, ErdosRenyiDrawIsTheStreamsFirstStronglyConnectedAttempt) {
                        Case{40, 0.1}, Case{100, 0.04}}) {
     for (std::uint64_t seed : {1ULL, 77ULL}) {
       for (int round = 0; round < (c.n < 100 ? 8 : 3); ++round) {
-        ASSERT_EQ(draw_topology(TopologySpec{TopologyKind::kErdosRenyi, c.p}, c.n, seed, round),
+        ASSERT_EQ(draw_topology(topology(TopologyKind::kErdosRenyi, c.p), c.n, seed, round),
                   erdos_renyi_by_definition(c.n, c.p, seed, round))
             << "n " << c.n << " p " << c.p << " seed " << seed << " round " << round;
       }
@@ -102,13 +110,12 @@ TEST(Topology, DifferentSeedsGiveDifferentGraphs) {
 
 TEST(Topology, ImpossibleErdosRenyiDrawThrows) {
   // p = 0: only self-loops, never strongly connected for n >= 2.
-  EXPECT_THROW(draw_topology(TopologySpec{TopologyKind::kErdosRenyi, 0.0}, 3, 1, 0, 50),
+  EXPECT_THROW(draw_topology(topology(TopologyKind::kErdosRenyi, 0.0), 3, 1, 0, 50),
                std::runtime_error);
 }
 
 TEST(Topology, ErdosRenyiWithCertainEdgesIsComplete) {
-  EXPECT_EQ(draw_topology(TopologySpec{TopologyKind::kErdosRenyi, 1.0}, 4, 1, 0),
-            Matrix::Ones(4, 4));
+  EXPECT_EQ(draw_topology(topology(TopologyKind::kErdosRenyi, 1.0), 4, 1, 0), Matrix::Ones(4, 4));
 }
 
 TEST(Topology, DisconnectedGraphIsNotStronglyConnected) {
@@ -143,7 +150,7 @@ TEST(Topology, RingLinksEachNodeToItsSuccessor) {
     }
   }
   EXPECT_TRUE(is_strongly_connected(ring));
-  EXPECT_EQ(draw_topology(TopologySpec{TopologyKind::kRing, 0.2}, n, 3, 7), ring);
+  EXPECT_EQ(draw_topology(topology(TopologyKind::kRing, 0.2), n, 3, 7), ring);
 }
 
 TEST(Topology, RingWithoutOneEdgeIsNotStronglyConnected) {
@@ -158,7 +165,7 @@ TEST(Topology, CompleteGraphHasEveryLinkAndSelfLoop) {
 
   EXPECT_EQ(complete, Matrix::Ones(4, 4));
   EXPECT_TRUE(is_strongly_connected(complete));
-  EXPECT_EQ(draw_topology(TopologySpec{TopologyKind::kComplete, 0.2}, 4, 3, 7), complete);
+  EXPECT_EQ(draw_topology(topology(TopologyKind::kComplete, 0.2), 4, 3, 7), complete);
 }
 
 TEST(Topology, SingleNodeIsStronglyConnected) {

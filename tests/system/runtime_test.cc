@@ -124,21 +124,12 @@ nlohmann::json read_json(const fs::path& path) {
   }
 }
 
-std::vector<std::string> common_run_args(const std::string& file, const fs::path& out, int domain) {
-  return {kBin + "/otaform",
-          "run",
-          scenario(file),
-          "--out",
-          out.string(),
-          "--domain",
-          std::to_string(domain),
-          "--transport",
-          "shm",
-          "--no-plots",
-          "--discovery-timeout",
-          "10",
-          "--round-timeout",
-          "5"};
+std::vector<std::string> common_run_args(const std::string& file, const fs::path& out, int domain,
+                                         const std::string& transport = "shm") {
+  return {kBin + "/otaform", "run",        scenario(file),         "--out",
+          out.string(),      "--domain",   std::to_string(domain), "--transport",
+          transport,         "--no-plots", "--discovery-timeout",  "10",
+          "--round-timeout", "5"};
 }
 
 int run_launcher(const std::string& file, const fs::path& out, int domain, std::string* output) {
@@ -496,8 +487,8 @@ struct LongRun {
   fs::path rounds;
   otaform::deploy::ShmFootprint footprint;  ///< what the kids hold in /dev/shm once rounds flow
 
-  LongRun(const TempDir& dir, int domain)
-      : launcher(common_run_args("runtime_long.json", dir.path() / "out", domain),
+  LongRun(const TempDir& dir, int domain, const std::string& transport = "shm")
+      : launcher(common_run_args("runtime_long.json", dir.path() / "out", domain, transport),
                  dir.path() / "launcher.log"),
         kids(wait_children(launcher.pid(), 6, milliseconds(5000))),
         rounds(dir.path() / "out" / "default" / "rounds.csv"),
@@ -832,7 +823,11 @@ TEST(RuntimeLauncher, ANameThatWouldLeaveOutIsRefusedBeforeAnythingIsWritten) {
 TEST(RuntimeLauncher, StalledRoundNamesTheStoppedAgent) {
   constexpr int kDomain = 190;
   TempDir dir("stopped");
-  LongRun run(dir, kDomain);
+  // Over UDP: a process stopped while it holds a lock of Fast DDS's shared-memory transport makes
+  // the others' sends to it throw "Interprocess mutex timeout" a second later (a timeout compiled
+  // into Fast DDS 2.9), and once here the orchestrator aborted on it instead of naming the stall
+  // (1 of about 50 suite runs; docs/limits.md). A stopped process holds no socket of another.
+  LongRun run(dir, kDomain, "udp_loopback");
   Child& launcher = run.launcher;
   ASSERT_EQ(run.kids.size(), 6u) << describe(run.kids) << launcher.output();
   ASSERT_TRUE(fs::exists(run.rounds)) << "run never started\n" << launcher.output();
