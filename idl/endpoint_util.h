@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
-#include <thread>
 
 #include "core/backoff.h"
 
