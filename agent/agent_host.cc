@@ -217,9 +217,18 @@ int AgentHost::run() {
   // (Waiting on the broadcast writer alone spun once the channel had matched it but the
   // orchestrator not yet the report writer: at n = 100 the agents' wait for their matches kept
   // both cores busy and slowed the very discovery it waited for.)
+  // Both sides of each match (idl::Participant::matched_writers says why): the channel and the
+  // orchestrator read this process's writers, and its readers (Tick, Control, each range's
+  // Aggregate and Link) know their writers.
   core::Backoff backoff;
-  const auto ready = [this] {
+  const auto ranges = static_cast<int>(idl::id_ranges(ids_).size());
+  const bool node_to_node = core::any_node_to_node(scenario_);
+  const auto ready = [this, ranges, node_to_node] {
     return broadcast_writer_->matched_readers() > 0 && report_writer_->matched_readers() > 0 &&
+           node_->matched_writers(idl::Topic::kTick) > 0 &&
+           node_->matched_writers(idl::Topic::kControl) > 0 &&
+           node_->matched_writers(idl::Topic::kAggregate) >= ranges &&
+           (!node_to_node || node_->matched_writers(idl::Topic::kLink) >= ranges) &&
            ros2_missing().empty();
   };
   while (!ready()) {

@@ -33,6 +33,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -120,6 +121,11 @@ int main(int argc, char** argv) {
                  "Agents per agent process, each run at every n (default 1)")
       ->delimiter(',')
       ->check(CLI::Range(1, 500));
+  std::optional<int> start_gap;
+  app.add_option("--start-gap", start_gap,
+                 "otaform run --start-gap MS (default: the launcher's, 40 ms from 64 agent "
+                 "processes on)")
+      ->check(CLI::Range(0, 10000));
   app.add_flag("--no-floor", no_floor, "do not run the raw DDS floor (bench/dds_floor.cc) beside");
   CLI11_PARSE(app, argc, argv);
   for (const auto& d : discoveries) {
@@ -154,6 +160,7 @@ int main(int argc, char** argv) {
             "'" + self_dir() + "/otaform' --log-level warn run '" + file.string() + "' --out '" +
             out.string() + "' --no-plots --domain " + std::to_string(domain) + " --transport " +
             transport + server + " --agents-per-process " + std::to_string(k) +
+            (start_gap ? " --start-gap " + std::to_string(*start_gap) : std::string()) +
             " --discovery-timeout 300 > '" + out.string() + ".log' 2>&1";
         const auto start = std::chrono::steady_clock::now();
         const int code = shell(cmd);

@@ -83,9 +83,17 @@ int ChannelNode::run() {
         runtime::receiver_ranges(node_->identity(), node_->peers(), static_cast<int>(n));
     readers = ranges ? std::optional<int>(static_cast<int>(ranges->size())) : std::nullopt;
     if (ranges) aggregate_groups_ = runtime::aggregate_samples(*ranges, static_cast<int>(n));
+    // Both sides of each match (idl::Participant::matched_writers says why): the broadcast
+    // readers know every agent process's writer, the Tick and Control readers the
+    // orchestrator's.
+    const auto agent_processes =
+        static_cast<int>(runtime::agent_processes(node_->identity(), node_->peers()));
     return readers && aggregate_writer_->matched_readers() >= *readers &&
            (!node_to_node || link_writer_->matched_readers() >= *readers) &&
-           report_writer_->matched_readers() >= 1;
+           report_writer_->matched_readers() >= 1 &&
+           node_->matched_writers(idl::Topic::kBroadcast) >= agent_processes &&
+           node_->matched_writers(idl::Topic::kTick) >= 1 &&
+           node_->matched_writers(idl::Topic::kControl) >= 1;
   };
   // A second channel service of this deployment steps back (as agents do: AgentHost::run).
   runtime::SecuredJoin attempts(node_->secure(), "channel");

@@ -46,6 +46,11 @@ void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch, std::strin
                  "in groups of K, each group one otaform-agent --ids process with one DDS "
                  "participant (results are the same whatever K is); not with --security")
       ->check(CLI::Range(1, 65535));
+  cmd.add_option("--start-gap", launch.start_gap_ms,
+                 "Milliseconds between two process starts on this host, 0 to 10000 (default: 40 "
+                 "from 64 agent processes on, else 0; at least 100 with --security): starting "
+                 "many processes at once on a few cores slows their discovery")
+      ->check(CLI::Range(0, 10000));
   runtime::add_deployment_id_option(
       cmd, launch.deployment_id,
       "Give the deployment this id (1 to 16 hex digits) instead of the default (otaform run: a "

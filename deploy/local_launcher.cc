@@ -451,6 +451,18 @@ void record_failure(const std::filesystem::path& out_dir, const core::Scenario& 
 
 }  // namespace
 
+std::chrono::milliseconds start_gap(const LaunchOptions& options, std::size_t agent_processes) {
+  std::chrono::milliseconds gap =
+      options.start_gap_ms                    ? std::chrono::milliseconds(*options.start_gap_ms)
+      : agent_processes >= kStartGapProcesses ? kStartGapAtScale
+                                              : std::chrono::milliseconds(0);
+  // Fast DDS 2.9's PKI-DH handshake can stall for good between two participants that discover
+  // each other at the same instant (seen in 2 of 8 secured starts of 6 processes, never in 27
+  // with starts 100 ms apart): secured processes start one after the other.
+  if (!options.security_dir.empty()) gap = std::max(gap, kSecuredStartGap);
+  return gap;
+}
+
 int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   const auto n = static_cast<std::size_t>(core::max_agents(scenario));
   const std::vector<int> agents = opt.roles.agent_ids(n);
@@ -538,11 +550,10 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
     children.push_back(
         {"orchestrator", spawn(argv_of("otaform-orchestrator", orch_extra), {}, tag), {}});
   }
-  // Fast DDS 2.9's PKI-DH handshake can stall for good between two participants that discover
-  // each other at the same instant (seen in 2 of 8 secured starts of 6 processes, never in 27
-  // with starts 100 ms apart): secured processes start one after the other.
-  const auto stagger =
-      opt.security_dir.empty() ? std::chrono::milliseconds(0) : std::chrono::milliseconds(100);
+  const std::chrono::milliseconds stagger = start_gap(opt, groups.size());
+  if (stagger.count() > 0 && groups.size() > 1) {
+    spdlog::info("{}: starting the processes {} ms apart", tag, stagger.count());
+  }
   if (opt.roles.channel()) {
     std::this_thread::sleep_for(stagger);
     children.push_back({"channel", -1, logs / (opt.rejoin ? "channel.rejoin.log" : "channel.log")});

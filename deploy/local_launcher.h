@@ -4,6 +4,8 @@
 /// (`otaform host --roles`, one launcher per host). Waits for them, and cleans up every child on
 /// success, failure and Ctrl-C (children also die with the launcher: PR_SET_PDEATHSIG).
 
+#include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -61,7 +63,26 @@ struct LaunchOptions {
   runtime::Ros2Options ros2;
   /// --ros2-odometry: the agents that drive robots (otaform-agent --ros2-odometry).
   std::vector<int> ros2_odometry;
+  /// --start-gap: milliseconds between two starts of this host's processes after the
+  /// orchestrator. Unset: start_gap's default.
+  std::optional<int> start_gap_ms;
 };
+
+/// From this many agent processes on a host, its launcher starts them kStartGapAtScale apart
+/// (50 through a discovery server: 2.6 s started at once, 3.3 s 40 ms apart).
+inline constexpr std::size_t kStartGapProcesses = 64;
+/// Measured (bench/README.md, "Starting the processes apart"): 100 agent processes through a
+/// discovery server discovered in 8.8–12.4 s started at once and 5.7–7.2 s started 40 ms apart
+/// (20 ms: 9.3 s, 60 ms: 7.4 s). A start costs 65–80 ms of CPU, about 40 ms of 2 cores: started
+/// faster than that, processes only contend, and their announcements overflow the server's socket.
+inline constexpr std::chrono::milliseconds kStartGapAtScale{40};
+/// Secured processes start at least this far apart (Fast DDS 2.9's PKI-DH handshake race).
+inline constexpr std::chrono::milliseconds kSecuredStartGap{100};
+
+/// The pause between two process starts of a launch of `agent_processes` agent processes:
+/// options.start_gap_ms when set, else kStartGapAtScale from kStartGapProcesses agent processes
+/// on and none below; at least kSecuredStartGap under DDS Security.
+std::chrono::milliseconds start_gap(const LaunchOptions& options, std::size_t agent_processes);
 
 /// Runs options.roles of the deployment of `scenario`, already loaded (and so validated: a bad
 /// scenario costs no process) from options.scenario with options.seed, and returns the exit code
@@ -75,8 +96,8 @@ struct LaunchOptions {
 /// "scenario", "launcher_pid", "host", "security", "peers", "discovery": {"mode": "multicast" |
 /// "peers" | "server", "servers": [ADDR:PORT as this host reaches them]}}), so that `otaform inject
 /// --deployment DIR` finds it. A process refused at start-up (kExitRefused: e.g. an agent whose
-/// name a stray process of the deployment holds) makes the launch kExitRefused too. Secured
-/// processes (options.security_dir) start 100 ms apart (Fast DDS 2.9 handshake race).
+/// name a stray process of the deployment holds) makes the launch kExitRefused too. The channel
+/// and the agent processes start start_gap apart.
 int launch_local(const LaunchOptions& options, const core::Scenario& scenario);
 
 }  // namespace otaform::deploy

@@ -14,6 +14,7 @@
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
@@ -23,6 +24,7 @@
 #include <stdexcept>
 
 #include "idl/convert.h"
+#include "idl/endpoint_util.h"
 #include "idl/qos.h"
 #include "idl/receiver_filter.h"
 #include "idl/security.h"
@@ -301,6 +303,7 @@ struct Participant::Impl {
   TrafficCounter traffic;
   std::mutex mutex;                              // guards endpoints and filtered_topics
   std::vector<std::shared_ptr<void>> endpoints;  // Writer<Msg> / Reader<Msg>, type-erased
+  std::array<std::vector<dds::DataReader*>, kTopicCount> readers;  // by topic, for matches
   int filtered_topics = 0;
   std::once_flag status_once;  // creates status_writer
   Writer<StatusMsg>* status_writer = nullptr;
@@ -514,14 +517,26 @@ Reader<Msg>& Participant::create_reader(typename Reader<Msg>::Callback on_sample
     subscriber = own;
   }
   auto endpoint = std::make_shared<Reader<Msg>>(std::move(on_sample), d.traffic);
-  endpoint->attach(
+  dds::DataReader* reader =
       require(subscriber->create_datareader(topic,
                                             reader_qos(Msg::kTopic, n, *d.options.transport,
                                                        subscriber->get_default_datareader_qos()),
                                             endpoint->listener()),
-              "a reader on " + std::string(topic_name(Msg::kTopic)) + d.security_hint()));
+              "a reader on " + std::string(topic_name(Msg::kTopic)) + d.security_hint());
+  endpoint->attach(reader);
   d.endpoints.push_back(endpoint);
+  d.readers[topic_index(Msg::kTopic)].push_back(reader);
   return *endpoint;
+}
+
+int Participant::matched_writers(Topic topic) const {
+  Impl& d = *impl_;
+  std::lock_guard<std::mutex> lock(d.mutex);
+  int matched = 0;
+  for (const dds::DataReader* reader : d.readers[topic_index(topic)]) {
+    matched += detail::matched_writers(*reader);
+  }
+  return matched;
 }
 
 void Participant::watch_statuses() {

@@ -83,6 +83,13 @@ class Participant {
   template <class Msg>
   Reader<Msg>& create_reader(typename Reader<Msg>::Callback on_sample, ReaderOptions options = {});
 
+  /// Writers matched now by this participant's readers of `topic`, summed over them (one
+  /// reader per topic, or one per identity or per receiver range). A writer's match says only
+  /// that it discovered the reader: a reliable sample it sends before the reader has discovered
+  /// it in turn waits for that (an EDP announcement lost and repaired at a builtin heartbeat,
+  /// seconds under packet loss). So the processes wait on both sides before round 0.
+  int matched_writers(Topic topic) const;
+
   /// Publishes this process's Status: name, role, id, scenario hash from the options, its pid,
   /// and `state` ("ready", "failed", "done", ...). Transient-local: late joiners see the latest.
   bool publish_status(const std::string& state, const std::string& detail = {});

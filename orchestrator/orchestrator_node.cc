@@ -12,6 +12,7 @@
 #include "analysis/finish_output.h"
 #include "analysis/scenario_record.h"
 #include "config/channel_command.h"
+#include "core/backoff.h"
 #include "core/overloaded.h"
 #include "idl/topics.h"
 #include "idl/validate.h"
@@ -252,6 +253,23 @@ std::optional<runtime::Refusal> OrchestratorNode::handshake() {
     return refused(fmt::format("the tick topic matched {} of {} readers",
                                tick_writer_->matched_readers(), processes));
   }
+  // And this side's readers know every writer (idl::Participant::matched_writers says why): an
+  // AgentReport(0) sent before would wait for a lost EDP announcement's repair (seconds under
+  // packet loss) and could stall round 0 past the round timeout.
+  const auto agent_processes = static_cast<int>(runtime::agent_processes(self, node_->peers()));
+  const auto readers_matched = [&] {
+    return node_->matched_writers(idl::Topic::kAgentReport) >= agent_processes &&
+           node_->matched_writers(idl::Topic::kChannelReport) >= 1;
+  };
+  const auto deadline = Clock::now() + options_.discovery_timeout;
+  for (core::Backoff backoff; !readers_matched(); backoff.pause()) {
+    if (Clock::now() > deadline) {
+      return refused(fmt::format(
+          "the reports' readers matched {} of {} agent processes and {} channel service",
+          node_->matched_writers(idl::Topic::kAgentReport), agent_processes,
+          node_->matched_writers(idl::Topic::kChannelReport)));
+    }
+  }
   if (formation_writer_ != nullptr && options_.ros2_wait_subscribers &&
       !formation_writer_->wait_for_readers(1, options_.discovery_timeout)) {
     return refused(fmt::format("no ROS 2 subscriber of {} within {} s (--ros2-wait-subscribers)",
@@ -329,11 +347,13 @@ int OrchestratorNode::run() {
   out.summary().set("wall_ms", ms_between(start, Clock::now()));
   out.summary().set("deployment", deployment_record());  // the others seen while it ran too
   if (!error.empty()) {
-    send_control("abort");
+    // On disk first: a send may block now (over shm, a second per attempt to the port of a
+    // process killed while it held the port's lock), and SIGTERM's deadline may end this process.
     spdlog::error("{}", error);
-    node_->publish_status("failed", error);
     analysis::record_failure(out, ran_, interrupted_ ? "interrupted" : "failed",
                              {{"reason", error}, {"process", "orchestrator"}});
+    send_control("abort");
+    node_->publish_status("failed", error);
     return interrupted_ ? runtime::kExitInterrupted : runtime::kExitFailed;
   }
   analysis::finish_output(out, ran_, options_.plots);

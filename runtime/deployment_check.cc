@@ -126,6 +126,16 @@ std::size_t processes_holding(const PeerIdentity& self, const std::vector<PeerId
   return processes.size();
 }
 
+std::size_t agent_processes(const PeerIdentity& self, const std::vector<PeerIdentity>& peers) {
+  std::set<std::pair<std::string, std::uint32_t>> processes;
+  for (const PeerIdentity& p : peers) {
+    if (p.deployment == self.deployment && p.role == idl::kRoleAgent) {
+      processes.emplace(p.host, p.pid);
+    }
+  }
+  return processes.size();
+}
+
 std::optional<std::vector<std::pair<int, int>>> receiver_ranges(
     const PeerIdentity& self, const std::vector<PeerIdentity>& peers, int n) {
   std::map<std::pair<std::string, std::uint32_t>, const PeerIdentity*> latest;  // per process

@@ -52,6 +52,11 @@ std::vector<idl::PeerIdentity> namesakes_elsewhere(const idl::PeerIdentity& self
                                                    const std::vector<idl::PeerIdentity>& peers,
                                                    const std::vector<std::string>& missing);
 
+/// How many agent processes (pid and host, role agent) of self's deployment are among `peers`:
+/// the writers an AgentReport or Broadcast reader must have matched before round 0.
+std::size_t agent_processes(const idl::PeerIdentity& self,
+                            const std::vector<idl::PeerIdentity>& peers);
+
 /// How many processes (pid and host) of self's deployment among `peers` hold one of `names`
 /// (idl::claims): what the orchestrator's Tick must match, one reader per process whether it
 /// hosts one agent or several.

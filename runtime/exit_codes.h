@@ -18,6 +18,11 @@ inline constexpr int kExitOrphaned = 5;
 /// (Fast DDS 2.9 as Debian builds it asserts in participant teardown at times, seen with 100
 /// agents; runtime/process_options.h, arm_teardown_guard). The results stand: launchers warn.
 inline constexpr int kExitTeardownAbort = 6;
+/// A process still running kStopDeadlineSeconds after SIGINT / SIGTERM ended itself without the
+/// rest of its DDS teardown (runtime/process_options.h, install_signal_handlers): a send of
+/// Fast DDS's shared-memory transport blocks a second per attempt on the port of a process killed
+/// while it held the port's lock. What the process had to write is written.
+inline constexpr int kExitStopDeadline = 7;
 /// A bad command-line option or environment variable (e.g. $OTAFORM_DOMAIN), refused before
 /// anything runs; the message names the option or variable, the value and what was expected
 /// (sysexits.h EX_USAGE). --help and --version exit kExitOk.

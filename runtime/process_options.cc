@@ -12,7 +12,9 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <stdexcept>
+#include <string>
 
 #include "config/scenario_error.h"
 #include "config/scenario_loader.h"
@@ -22,7 +24,45 @@
 namespace otaform::runtime {
 namespace {
 std::atomic<bool> g_stop{false};
-extern "C" void on_process_signal(int /*sig*/) { g_stop.store(true); }
+std::atomic<bool> g_teardown_armed{false};
+
+extern "C" void on_process_signal(int /*sig*/) {
+  if (!g_stop.exchange(true)) ::alarm(kStopDeadlineSeconds);  // the first one starts the deadline
+}
+
+extern "C" void on_stop_deadline(int /*sig*/) {
+  static const char kMessage[] =
+      "still leaving the DDS domain 2 s after SIGINT / SIGTERM (a send is blocked, e.g. on the "
+      "shared-memory port of a process killed while it held the port's lock): exiting without "
+      "the rest of the teardown\n";
+  [[maybe_unused]] const auto written = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  ::_exit(kExitStopDeadline);
+}
+
+[[noreturn]] void on_terminate() {
+  std::string what = "std::terminate without an exception";
+  if (const std::exception_ptr current = std::current_exception()) {
+    what = "an exception of unknown type left a thread";
+    try {
+      std::rethrow_exception(current);
+    } catch (const std::exception& e) {
+      what = std::string("an exception left a thread: '") + e.what() + "'";
+    } catch (...) {
+    }
+  }
+  const bool teardown = g_teardown_armed.load();
+  // boost.interprocess's message, thrown by Fast DDS 2.9's shared-memory transport
+  const bool shm_lock = what.find("Interprocess mutex timeout") != std::string::npos;
+  spdlog::error("{}{}; exiting with code {}{}", what,
+                teardown ? ", while leaving the DDS domain after the run was complete" : "",
+                teardown ? kExitTeardownAbort : kExitFailed,
+                shm_lock ? " (Fast DDS's shared-memory transport: a process of the deployment "
+                           "died holding the lock of a port; its end is the cause)"
+                         : "");
+  spdlog::default_logger()->flush();
+  std::fflush(nullptr);
+  ::_exit(teardown ? kExitTeardownAbort : kExitFailed);
+}
 }  // namespace
 
 void ProcessOptions::add_to(CLI::App& app) {
@@ -150,9 +190,13 @@ void setup_logging(const std::string& process_name, const std::string& level) {
 }
 
 void install_signal_handlers() {
+  std::signal(SIGALRM, on_stop_deadline);
   std::signal(SIGINT, on_process_signal);
   std::signal(SIGTERM, on_process_signal);
+  install_terminate_handler();
 }
+
+void install_terminate_handler() { std::set_terminate(on_terminate); }
 
 bool stop_requested() { return g_stop.load(); }
 
@@ -301,7 +345,10 @@ extern "C" void on_teardown_abort(int /*sig*/) {
 }
 }  // namespace
 
-void arm_teardown_guard() { std::signal(SIGABRT, on_teardown_abort); }
+void arm_teardown_guard() {
+  g_teardown_armed.store(true);
+  std::signal(SIGABRT, on_teardown_abort);
+}
 
 std::string host_name() {
   std::array<char, 256> host{};

@@ -128,9 +128,22 @@ void setup_logging(const std::string& process_name, const std::string& level);
 std::string host_name();
 
 /// SIGINT / SIGTERM set a flag instead of killing the process, so DDS entities (and their shared
-/// memory segments) are released on the way out.
+/// memory segments) are released on the way out; a process still running kStopDeadlineSeconds
+/// after the first of them ends itself with kExitStopDeadline and a line on stderr (its DDS
+/// teardown blocked: over shm, every send to the port of a process killed while it held the
+/// port's lock waits a second and fails, Fast DDS 2.9). The launchers send SIGKILL 3 s after
+/// SIGTERM: the deadline comes first, so the process's end is its own and says why.
+/// Also installs the terminate handler below.
 void install_signal_handlers();
 bool stop_requested();
+inline constexpr unsigned kStopDeadlineSeconds = 2;
+
+/// std::terminate (an exception that left a thread, e.g. the "Interprocess mutex timeout when
+/// locking" that Fast DDS 2.9's periodic heartbeat lets out of its event thread when a peer died
+/// holding its shared-memory port's lock) logs the exception and ends the process with
+/// kExitFailed instead of SIGABRT and a core dump, or with kExitTeardownAbort once the teardown
+/// guard is armed. Installed by install_signal_handlers.
+void install_terminate_handler();
 
 /// From now on a SIGABRT (a failed assertion inside Fast DDS while this process leaves the
 /// domain) ends the process with kExitTeardownAbort and a line on stderr saying so, instead of a

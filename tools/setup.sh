@@ -39,6 +39,9 @@ packages=(
   docker.io nftables
   # The ROS 2 topics' test peer (tests/system/ros2_peer.c): Eclipse Cyclone DDS and its idlc.
   cyclonedds-dev cyclonedds-tools
+  # gdb: the system test that kills an agent while it holds a lock of Fast DDS's shared-memory
+  # transport (it stops the agent at that instant; tests/system/runtime_test.cc).
+  gdb
 )
 
 missing=()

@@ -1,4 +1,5 @@
-add_executable(otaform_deploy_tests compose_file_test.cc role_set_test.cc shm_cleanup_test.cc)
+add_executable(otaform_deploy_tests compose_file_test.cc role_set_test.cc shm_cleanup_test.cc
+                                    start_gap_test.cc)
 target_link_libraries(otaform_deploy_tests PRIVATE otaform::deploy GTest::gtest_main otaform_warnings)
 gtest_discover_tests(otaform_deploy_tests)
 

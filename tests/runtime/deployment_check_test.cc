@@ -13,6 +13,7 @@
 namespace {
 
 using otaform::idl::PeerIdentity;
+using otaform::runtime::agent_processes;
 using otaform::runtime::namesakes_elsewhere;
 using otaform::runtime::older_namesake;
 using otaform::runtime::orchestrator_refusal;
@@ -195,6 +196,17 @@ TEST(ProcessesHolding, EachProcessOnceHoweverManyNamesItHolds) {
                                peer(kOurs, "channel", 100, 13)},
                               names),
             3u);
+}
+
+TEST(AgentProcesses, EachAgentProcessOfThisDeploymentOnce) {
+  const PeerIdentity self = peer(kOurs, "orchestrator", 50, 1);
+  PeerIdentity again = host_of({2, 3}, 120, 12);  // a participant its process left behind
+  again.guid = "12-again";
+  EXPECT_EQ(agent_processes(self, {host_of({0, 1}, 100, 11), host_of({2, 3}, 110, 12), again,
+                                   peer(kOurs, "channel", 90, 13), peer(kTheirs, "agent-0", 80, 14),
+                                   peer(kOurs, "agent-4", 95, 15)}),
+            3u);
+  EXPECT_EQ(agent_processes(self, {peer(kOurs, "channel", 90, 13)}), 0u);
 }
 
 TEST(ReceiverReaders, OnePerRangeOfEachProcessOnceEveryAgentHasOne) {

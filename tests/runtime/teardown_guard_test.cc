@@ -1,25 +1,33 @@
 /// runtime::arm_teardown_guard: once armed, an abort (a failed assertion inside Fast DDS while
 /// the process leaves the domain) ends the process with kExitTeardownAbort and says so on
-/// stderr; unarmed, an abort stays an abort.
+/// stderr; unarmed, an abort stays an abort. runtime::install_signal_handlers: a process still
+/// running 2 s after SIGTERM ends itself with kExitStopDeadline; an exception that leaves a thread
+/// ends it with kExitFailed (kExitTeardownAbort once the guard is armed), naming the exception.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "runtime/exit_codes.h"
 #include "runtime/process_options.h"
 
 namespace {
 
-/// Forks, runs `body` in the child with stderr into a pipe; returns (wait status, stderr).
+/// Forks, runs `body` in the child with stdout and stderr into a pipe; returns (wait status,
+/// what it wrote).
 std::pair<int, std::string> in_child(void (*body)()) {
   int fds[2];
   EXPECT_EQ(::pipe(fds), 0);
   const pid_t pid = ::fork();
   if (pid == 0) {
+    ::dup2(fds[1], STDOUT_FILENO);
     ::dup2(fds[1], STDERR_FILENO);
     ::close(fds[0]);
     body();
@@ -51,6 +59,64 @@ TEST(TeardownGuard, UnarmedAnAbortStaysAnAbort) {
   const auto [status, err] = in_child([] { std::abort(); });
   ASSERT_TRUE(WIFSIGNALED(status)) << status;
   EXPECT_EQ(WTERMSIG(status), SIGABRT);
+}
+
+TEST(StopDeadline, AProcessStillRunningAfterSigtermEndsItselfAndSaysWhy) {
+  const auto [status, err] = in_child([] {
+    otaform::runtime::install_signal_handlers();
+    std::raise(SIGTERM);
+    if (!otaform::runtime::stop_requested()) ::_exit(90);
+    std::this_thread::sleep_for(std::chrono::seconds(30));  // a teardown that does not end
+  });
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  EXPECT_EQ(WEXITSTATUS(status), otaform::runtime::kExitStopDeadline);
+  EXPECT_NE(err.find("still leaving the DDS domain 2 s after SIGINT / SIGTERM"), std::string::npos)
+      << err;
+}
+
+TEST(StopDeadline, AProcessThatEndsInTimeKeepsItsCode) {
+  const auto [status, err] = in_child([] {
+    otaform::runtime::install_signal_handlers();
+    std::raise(SIGINT);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    ::_exit(otaform::runtime::stop_requested() ? 0 : 91);
+  });
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << err;
+  EXPECT_EQ(err, "");
+}
+
+void throw_in_a_thread() {
+  std::thread([] {
+    throw std::runtime_error(
+        "Interprocess mutex timeout when locking. Possible deadlock: owner died without "
+        "unlocking?");
+  }).join();
+}
+
+TEST(TerminateHandler, AnExceptionLeavingAThreadExitsFailedAndNamesIt) {
+  const auto [status, err] = in_child([] {
+    otaform::runtime::install_signal_handlers();
+    throw_in_a_thread();
+  });
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  EXPECT_EQ(WEXITSTATUS(status), otaform::runtime::kExitFailed);
+  EXPECT_NE(err.find("an exception left a thread: 'Interprocess mutex timeout when locking"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("died holding the lock of a port"), std::string::npos) << err;
+}
+
+TEST(TerminateHandler, OnceTheTeardownGuardIsArmedItExitsWithTheTeardownCode) {
+  const auto [status, err] = in_child([] {
+    otaform::runtime::install_terminate_handler();
+    otaform::runtime::arm_teardown_guard();
+    throw_in_a_thread();
+  });
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  EXPECT_EQ(WEXITSTATUS(status), otaform::runtime::kExitTeardownAbort);
+  EXPECT_NE(err.find("while leaving the DDS domain after the run was complete"), std::string::npos)
+      << err;
 }
 
 }  // namespace

@@ -119,6 +119,13 @@ class TempDir {
   fs::path path_;
 };
 
+/// Where a Child runs. kOwn: in a process group of its own, for a deployment whose processes a
+/// test SIGSTOPs. A stopped process in an orphaned process group (ctest's, say, once whatever
+/// started ctest in the background has exited) gets SIGHUP and SIGCONT from the kernel at the next
+/// exit that touches the group: the "stopped" agent was then "killed by signal 1" (seen once, under
+/// ctest -j2 started that way). Its own group stays connected through the test process.
+enum class ProcessGroup { kShared, kOwn };
+
 /// A child process, stdout and stderr into one file; SIGKILLed if still running at destruction.
 class Child {
  public:
@@ -126,7 +133,7 @@ class Child {
   /// ROS_DOMAIN_ID and FASTRTPS_DEFAULT_PROFILES_FILE removed from the environment (tests pass
   /// them explicitly) and `extra_env` ("NAME=value") added.
   Child(std::vector<std::string> args, const fs::path& log,
-        const std::vector<std::string>& extra_env = {})
+        const std::vector<std::string>& extra_env = {}, ProcessGroup group = ProcessGroup::kShared)
       : log_(log) {
     std::vector<std::string> env_text;
     for (char** e = environ; *e != nullptr; ++e) {
@@ -153,7 +160,14 @@ class Child {
     // Nothing else of this process: a daemon it starts (dockerd) must not hold, say, the lock
     // file a wrapper such as flock(1) passed down after this process is gone.
     posix_spawn_file_actions_addclosefrom_np(&actions, STDERR_FILENO + 1);
-    spawned_ = posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), envp.data()) == 0;
+    posix_spawnattr_t attributes;
+    posix_spawnattr_init(&attributes);
+    if (group == ProcessGroup::kOwn) {
+      posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+      posix_spawnattr_setpgroup(&attributes, 0);
+    }
+    spawned_ = posix_spawn(&pid_, argv[0], &actions, &attributes, argv.data(), envp.data()) == 0;
+    posix_spawnattr_destroy(&attributes);
     posix_spawn_file_actions_destroy(&actions);
   }
   Child(const Child&) = delete;

@@ -75,7 +75,7 @@ json run_with_a_stop(const TempDir& dir, int domain,
   Child run({kBin + "/otaform", "run", kScenarios + "/runtime_inject.json", "--out", out.string(),
              "--domain", std::to_string(domain), "--no-plots", "--clock", "deadline",
              "--real-time-factor", "4", "--discovery-timeout", "30"},
-            dir.path() / "run.log");
+            dir.path() / "run.log", {}, ProcessGroup::kOwn);
   EXPECT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, run)) << run.output();
   pid_t victim = -1;
   for (const ProcInfo& p : list_processes()) {
@@ -307,7 +307,7 @@ TEST(RuntimeDeadline, ARunThatFailsPartWayKeepsWhatItMissedForTheSimulator) {
   Child run({kBin + "/otaform", "run", kScenarios + "/runtime_inject.json", "--out", out.string(),
              "--domain", std::to_string(kDomain), "--no-plots", "--clock", "deadline",
              "--real-time-factor", "4", "--on-fault", "abort", "--discovery-timeout", "30"},
-            dir.path() / "run.log");
+            dir.path() / "run.log", {}, ProcessGroup::kOwn);
   ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, run)) << run.output();
   pid_t agent = -1, channel = -1;
   for (const ProcInfo& p : list_processes()) {

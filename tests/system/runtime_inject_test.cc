@@ -284,7 +284,7 @@ TEST(InjectIntoAStalledChannel, ACommandThatJoinsWhileTheChannelIsStoppedIsAnswe
   Child run({kBin + "/otaform", "run", kScenario, "--out", out.string(), "--domain",
              std::to_string(kDomain), "--no-plots", "--real-time-factor", "0.5",
              "--discovery-timeout", "20"},
-            dir.path() / "run.log");
+            dir.path() / "run.log", {}, ProcessGroup::kOwn);
   ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 5, run)) << run.output();
   pid_t channel = -1;
   for (const ProcInfo& p : list_processes()) {

@@ -17,8 +17,10 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -489,7 +491,7 @@ struct LongRun {
 
   LongRun(const TempDir& dir, int domain, const std::string& transport = "shm")
       : launcher(common_run_args("runtime_long.json", dir.path() / "out", domain, transport),
-                 dir.path() / "launcher.log"),
+                 dir.path() / "launcher.log", {}, ProcessGroup::kOwn),
         kids(wait_children(launcher.pid(), 6, milliseconds(5000))),
         rounds(dir.path() / "out" / "default" / "rounds.csv"),
         footprint(domain) {
@@ -532,29 +534,30 @@ void expect_nothing_left(LongRun& run, int domain, fs::file_time_type since) {
   EXPECT_EQ(abandoned_shm(run.footprint, since), "");
 }
 
-TEST(RuntimeLauncher, NothingLeftAfterAgentKilled) {
-  constexpr int kDomain = 146;
-  const auto since = fs::file_time_type::clock::now();
-  TempDir dir("killed");
-  LongRun run(dir, kDomain);
-  Child& launcher = run.launcher;
-  ASSERT_EQ(run.kids.size(), 6u) << describe(run.kids) << launcher.output();
-  // The run is going (rounds flowing): kill -9 one agent.
-  pid_t victim = -1;
+/// The pid of agent 1 of `run`.
+pid_t agent_one(const LongRun& run) {
   for (const auto& p : run.kids) {
     for (std::size_t i = 0; i + 1 < p.argv.size(); ++i) {
-      if (p.argv[i] == "--id" && p.argv[i + 1] == "1") victim = p.pid;
+      if (p.argv[i] == "--id" && p.argv[i + 1] == "1") return p.pid;
     }
   }
-  ASSERT_GT(victim, 0) << describe(run.kids);
-  ASSERT_EQ(::kill(victim, SIGKILL), 0);
+  return -1;
+}
+
+/// After agent 1 of `run` was killed with SIGKILL: the launcher failed, naming agent 1, left
+/// nothing behind, and every other process ended by itself (no signal: none was killed after
+/// ignoring SIGTERM, none aborted).
+void expect_agent_one_killed(LongRun& run, const TempDir& dir, int domain,
+                             fs::file_time_type since) {
+  Child& launcher = run.launcher;
   const int rc = launcher.wait(milliseconds(15000));
   EXPECT_NE(rc, 0) << launcher.output();
   EXPECT_NE(rc, -1) << "launcher did not exit after a child was killed\n" << launcher.output();
   // The killed agent could not leave the domain: the launcher removed its segments.
-  expect_nothing_left(run, kDomain, since);
+  expect_nothing_left(run, domain, since);
   EXPECT_NE(launcher.output().find("shared-memory file(s) left in /dev/shm"), std::string::npos)
       << launcher.output();
+  EXPECT_EQ(launcher.output().find("ignored SIGTERM"), std::string::npos) << launcher.output();
   expect_failure_record(dir.path() / "out", "failed", "agent-1", "was killed by signal 9");
   // The launcher's record of its processes says how each ended.
   const auto processes = read_json(dir.path() / "out" / "processes.json")["processes"];
@@ -564,9 +567,59 @@ TEST(RuntimeLauncher, NothingLeftAfterAgentKilled) {
       EXPECT_EQ(p.value("signal", 0), SIGKILL) << p.dump();
       EXPECT_EQ(p["exit_code"], 128 + SIGKILL) << p.dump();
     } else {
-      EXPECT_FALSE(p.contains("signal")) << p.dump();
+      EXPECT_FALSE(p.contains("signal")) << p.dump() << launcher.output();
     }
   }
+}
+
+/// The long run on `domain`; once rounds flow, `kill_it` kills agent 1 (given its pid and the
+/// test's directory); then expect_agent_one_killed.
+void kill_agent_one(int domain, const std::string& name,
+                    const std::function<void(pid_t, const TempDir&)>& kill_it) {
+  const auto since = fs::file_time_type::clock::now();
+  TempDir dir(name);
+  LongRun run(dir, domain);
+  ASSERT_EQ(run.kids.size(), 6u) << describe(run.kids) << run.launcher.output();
+  const pid_t victim = agent_one(run);
+  ASSERT_GT(victim, 0) << describe(run.kids);
+  ASSERT_NO_FATAL_FAILURE(kill_it(victim, dir));
+  expect_agent_one_killed(run, dir, domain, since);
+}
+
+TEST(RuntimeLauncher, NothingLeftAfterAgentKilled) {
+  kill_agent_one(146, "killed",
+                 [](pid_t victim, const TempDir&) { ASSERT_EQ(::kill(victim, SIGKILL), 0); });
+}
+
+/// Over shm, an agent killed while it holds a lock of Fast DDS's shared-memory transport (a
+/// process-shared mutex of a port) leaves it locked for good: every send to that port then
+/// blocks a second and fails, and Fast DDS 2.9's periodic heartbeat lets the exception out of its
+/// event thread. Killed at such an instant on purpose (gdb stops the agent in
+/// pthread_mutex_unlock of a process-shared mutex, i.e. while it holds one): the orchestrator and
+/// the channel must still end by themselves (the terminate handler, the stop deadline) and the
+/// record must name the killed agent. A kill -9 at a random instant hits this 1 time in 15–50.
+TEST(RuntimeLauncher, AnAgentKilledHoldingAShmLockIsStillTheNamedFailure) {
+  if (std::ifstream scope("/proc/sys/kernel/yama/ptrace_scope"); scope) {
+    int level = 0;
+    scope >> level;
+    if (level >= 3) GTEST_SKIP() << "ptrace is disabled on this machine (yama ptrace_scope 3)";
+  }
+  ASSERT_EQ(std::system("command -v gdb >/dev/null"), 0) << "gdb (tools/setup.sh installs it)";
+  kill_agent_one(151, "killed_holding_lock", [](pid_t victim, const TempDir& dir) {
+  // glibc's pthread_mutex_t: __kind is the fifth int, PTHREAD_MUTEX_PSHARED_BIT is 128; the
+  // mutex is the first argument.
+#if defined(__aarch64__)
+    const std::string mutex = "$x0";
+#else
+    const std::string mutex = "$rdi";
+#endif
+    Child gdb({"/usr/bin/gdb", "-p", std::to_string(victim), "-batch", "-ex", "set pagination off",
+               "-ex", "break pthread_mutex_unlock if ((((int*)" + mutex + ")[4]) & 128)", "-ex",
+               "continue", "-ex", "bt 6", "-ex", "shell kill -9 " + std::to_string(victim)},
+              dir.path() / "gdb.log");
+    EXPECT_EQ(gdb.wait(milliseconds(20000)), 0) << gdb.output();
+    ASSERT_NE(gdb.output().find("hit Breakpoint 1"), std::string::npos) << gdb.output();
+  });
 }
 
 TEST(RuntimeLauncher, AKilledOrchestratorIsRecordedAndExitsOne) {
@@ -758,6 +811,11 @@ TEST(RuntimeLauncher, BadOptionsExitWithTheUsageCode) {
       {{kBin + "/otaform", "run", file, "--agents-per-process", "0"},
        kExitUsage,
        "--agents-per-process"},
+      {{kBin + "/otaform", "run", file, "--start-gap", "-1"}, kExitUsage, "--start-gap"},
+      {{kBin + "/otaform", "host", file, "--roles", "channel", "--domain", "3", "--start-gap",
+        "10001"},
+       kExitUsage,
+       "--start-gap"},
       {{kBin + "/otaform", "--help"}, 0},
       {{kBin + "/otaform", "run", "--help"}, 0},
       {{kBin + "/otaform-agent", "--help"}, 0},
