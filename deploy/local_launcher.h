@@ -72,7 +72,7 @@ struct LaunchOptions {
 /// (50 through a discovery server: 2.6 s started at once, 3.3 s 40 ms apart).
 inline constexpr std::size_t kStartGapProcesses = 64;
 /// Measured (bench/README.md, "Starting the processes apart"): 100 agent processes through a
-/// discovery server discovered in 8.8–12.4 s started at once and 5.7–7.2 s started 40 ms apart
+/// discovery server discovered in 8.8–12.4 s started at once and 5.7–7.8 s started 40 ms apart
 /// (20 ms: 9.3 s, 60 ms: 7.4 s). A start costs 65–80 ms of CPU, about 40 ms of 2 cores: started
 /// faster than that, processes only contend, and their announcements overflow the server's socket.
 inline constexpr std::chrono::milliseconds kStartGapAtScale{40};
