@@ -4,8 +4,11 @@
 # Wire layer (idl/): dds_echo is the helper process the test starts.
 add_executable(dds_echo dds_echo.cc)
 target_link_libraries(dds_echo PRIVATE otaform::idl CLI11::CLI11 otaform_warnings)
-add_executable(dds_wire_test dds_wire_test.cc)
-target_link_libraries(dds_wire_test PRIVATE GTest::gtest_main otaform_warnings)
+# shm_leftovers.cc (as in every system-test executable): what its processes left in /dev/shm goes
+# when it ends (the handshake case's dds_echo once left its 3 port files, under ctest -j2 beside a
+# CPU hog).
+add_executable(dds_wire_test dds_wire_test.cc shm_leftovers.cc)
+target_link_libraries(dds_wire_test PRIVATE GTest::gtest_main otaform::deploy otaform_warnings)
 target_compile_definitions(dds_wire_test PRIVATE DDS_ECHO_PATH="$<TARGET_FILE:dds_echo>")
 add_dependencies(dds_wire_test dds_echo)
 gtest_discover_tests(dds_wire_test NO_PRETTY_VALUES PROPERTIES TIMEOUT 120 LABELS system)
@@ -13,8 +16,9 @@ gtest_discover_tests(dds_wire_test NO_PRETTY_VALUES PROPERTIES TIMEOUT 120 LABEL
 # Wire layer in one process: every message type through real DDS (the checks that need no
 # domain: tests/idl). One ctest entry (not one per case): its cases share domain 176 and must not
 # run side by side.
-add_executable(dds_convert_test dds_convert_test.cc)
-target_link_libraries(dds_convert_test PRIVATE otaform::idl GTest::gtest_main otaform_warnings)
+add_executable(dds_convert_test dds_convert_test.cc shm_leftovers.cc)
+target_link_libraries(dds_convert_test PRIVATE otaform::idl otaform::deploy GTest::gtest_main
+                                               otaform_warnings)
 add_test(NAME dds_convert_test COMMAND dds_convert_test)
 set_tests_properties(dds_convert_test PROPERTIES TIMEOUT 60 LABELS system)
 
@@ -129,9 +133,9 @@ otaform_process_test(runtime_discovery_test runtime_discovery 60 system)
 
 # A user's Fast DDS XML profile under otaform's QoS (participant_profile_test.cc): one process,
 # one participant on domain 177.
-add_executable(participant_profile_test participant_profile_test.cc)
-target_link_libraries(participant_profile_test PRIVATE otaform::idl GTest::gtest_main
-                                                       otaform_warnings)
+add_executable(participant_profile_test participant_profile_test.cc shm_leftovers.cc)
+target_link_libraries(participant_profile_test PRIVATE otaform::idl otaform::deploy
+                                                       GTest::gtest_main otaform_warnings)
 add_test(NAME participant_profile_test COMMAND participant_profile_test)
 set_tests_properties(participant_profile_test PROPERTIES TIMEOUT 60 LABELS system)
 
