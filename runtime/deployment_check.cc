@@ -126,24 +126,29 @@ std::size_t processes_holding(const PeerIdentity& self, const std::vector<PeerId
   return processes.size();
 }
 
-std::size_t agent_processes(const PeerIdentity& self, const std::vector<PeerIdentity>& peers) {
-  std::set<std::pair<std::string, std::uint32_t>> processes;
-  for (const PeerIdentity& p : peers) {
-    if (p.deployment == self.deployment && p.role == idl::kRoleAgent) {
-      processes.emplace(p.host, p.pid);
-    }
-  }
-  return processes.size();
-}
+namespace {
 
-std::optional<std::vector<std::pair<int, int>>> receiver_ranges(
-    const PeerIdentity& self, const std::vector<PeerIdentity>& peers, int n) {
-  std::map<std::pair<std::string, std::uint32_t>, const PeerIdentity*> latest;  // per process
+/// The latest participant of each agent process (pid and host) of self's deployment.
+std::map<std::pair<std::string, std::uint32_t>, const PeerIdentity*> agent_process_peers(
+    const PeerIdentity& self, const std::vector<PeerIdentity>& peers) {
+  std::map<std::pair<std::string, std::uint32_t>, const PeerIdentity*> latest;
   for (const PeerIdentity& p : peers) {
     if (p.deployment != self.deployment || p.role != idl::kRoleAgent) continue;
     const PeerIdentity*& slot = latest[{p.host, p.pid}];
     if (slot == nullptr || idl::joined_before(*slot, p)) slot = &p;
   }
+  return latest;
+}
+
+}  // namespace
+
+std::size_t agent_processes(const PeerIdentity& self, const std::vector<PeerIdentity>& peers) {
+  return agent_process_peers(self, peers).size();
+}
+
+std::optional<std::vector<std::pair<int, int>>> receiver_ranges(
+    const PeerIdentity& self, const std::vector<PeerIdentity>& peers, int n) {
+  const auto latest = agent_process_peers(self, peers);
   std::vector<bool> hosted(static_cast<std::size_t>(std::max(n, 0)), false);
   std::vector<std::pair<int, int>> ranges;
   for (const auto& [process, p] : latest) {

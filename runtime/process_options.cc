@@ -31,6 +31,7 @@ extern "C" void on_process_signal(int /*sig*/) {
 }
 
 extern "C" void on_stop_deadline(int /*sig*/) {
+  static_assert(kStopDeadlineSeconds == 2, "the message below says 2 s");
   static const char kMessage[] =
       "still leaving the DDS domain 2 s after SIGINT / SIGTERM (a send is blocked, e.g. on the "
       "shared-memory port of a process killed while it held the port's lock): exiting without "

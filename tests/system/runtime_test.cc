@@ -889,12 +889,7 @@ TEST(RuntimeLauncher, StalledRoundNamesTheStoppedAgent) {
   Child& launcher = run.launcher;
   ASSERT_EQ(run.kids.size(), 6u) << describe(run.kids) << launcher.output();
   ASSERT_TRUE(fs::exists(run.rounds)) << "run never started\n" << launcher.output();
-  pid_t victim = -1;
-  for (const auto& p : run.kids) {
-    for (std::size_t i = 0; i + 1 < p.argv.size(); ++i) {
-      if (p.argv[i] == "--id" && p.argv[i + 1] == "1") victim = p.pid;
-    }
-  }
+  const pid_t victim = agent_one(run);
   ASSERT_GT(victim, 0) << describe(run.kids);
   // Stopped, not gone: its DDS participant stays matched, only its reports stop.
   ASSERT_EQ(::kill(victim, SIGSTOP), 0);
