@@ -659,8 +659,7 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
   report.events = static_cast<std::uint32_t>(outcome_.channel_events);
   report.transmitters = static_cast<std::uint32_t>(outcome_.transmitter_count);
   for (int j = 0; j < n; ++j) {
-    // An agent out of the run is out of the channel (its leave): it misses no slot.
-    if (outcome_.late[j] && !gone(static_cast<std::size_t>(j), tick)) report.late.push_back(j);
+    if (outcome_.late[j]) report.late.push_back(j);  // an agent out of the run is never late
     if (outcome_.held[j]) report.held.push_back(j);
   }
   if (round.received < n) {

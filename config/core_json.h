@@ -1,32 +1,81 @@
 #pragma once
 /// The JSON spellings of core's enums, and models read and written through their table entries
 /// (core/model_table.h): the "model" of a dynamics object, the "kind" of a coefficients object.
-/// (nlohmann maps an unknown enum string to the first value: the schema has rejected those
-/// already. An unknown model name throws: named_model.)
+/// An unknown enum spelling or model name throws, naming the field (read_enum, named_model):
+/// nothing falls back to a default, even past the schema.
 
+#include <array>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include "config/json_path.h"
 #include "config/scenario_error.h"
 #include "core/scenario.h"
 
-namespace otaform::core {
-
-// Found by ADL: nlohmann::json j = IntegratorMethod::kRk4;  // "rk4"
-NLOHMANN_JSON_SERIALIZE_ENUM(IntegratorMethod,
-                             {{IntegratorMethod::kRk4, "rk4"}, {IntegratorMethod::kEuler, "euler"}})
-NLOHMANN_JSON_SERIALIZE_ENUM(TopologyKind, {{TopologyKind::kErdosRenyi, "erdos_renyi"},
-                                            {TopologyKind::kComplete, "complete"},
-                                            {TopologyKind::kRing, "ring"},
-                                            {TopologyKind::kGeometric, "geometric"},
-                                            {TopologyKind::kSwitching, "switching"}})
-NLOHMANN_JSON_SERIALIZE_ENUM(Protocol, {{Protocol::kOverTheAir, "ota"},
-                                        {Protocol::kNodeToNode, "node_to_node"}})
-
-}  // namespace otaform::core
-
 namespace otaform::config {
+
+/// The JSON spelling of every value of a core enum, in the schema's order. Only the enums below
+/// have one: reading or writing another does not compile (tests/config/core_json_test.cc checks
+/// these lists against the schema's enums).
+template <class E>
+struct EnumSpellings;
+
+template <>
+struct EnumSpellings<core::IntegratorMethod> {
+  static constexpr std::array<std::pair<core::IntegratorMethod, std::string_view>, 2> values{
+      {{core::IntegratorMethod::kRk4, "rk4"}, {core::IntegratorMethod::kEuler, "euler"}}};
+};
+
+template <>
+struct EnumSpellings<core::TopologyKind> {
+  static constexpr std::array<std::pair<core::TopologyKind, std::string_view>, 5> values{
+      {{core::TopologyKind::kErdosRenyi, "erdos_renyi"},
+       {core::TopologyKind::kComplete, "complete"},
+       {core::TopologyKind::kRing, "ring"},
+       {core::TopologyKind::kGeometric, "geometric"},
+       {core::TopologyKind::kSwitching, "switching"}}};
+};
+
+template <>
+struct EnumSpellings<core::Protocol> {
+  static constexpr std::array<std::pair<core::Protocol, std::string_view>, 2> values{
+      {{core::Protocol::kOverTheAir, "ota"}, {core::Protocol::kNodeToNode, "node_to_node"}}};
+};
+
+/// "a, b, c": the spellings of E.
+template <class E>
+std::string spelling_list() {
+  std::string text;
+  for (const auto& [value, name] : EnumSpellings<E>::values) {
+    text += (text.empty() ? "" : ", ") + std::string(name);
+  }
+  return text;
+}
+
+/// The spelling of `value`. Throws std::logic_error for a value the list lacks (an enum value
+/// added without its spelling).
+template <class E>
+std::string_view spelling(E value) {
+  for (const auto& [known, name] : EnumSpellings<E>::values) {
+    if (known == value) return name;
+  }
+  throw std::logic_error("config::spelling: a value of an enum without its JSON spelling");
+}
+
+/// The value that `name`, the value at `path`, spells. Throws ScenarioError naming the field,
+/// the value and the spellings when it spells none.
+template <class E>
+E read_enum(const nlohmann::json& name, const JsonPath& path) {
+  if (name.is_string()) {
+    for (const auto& [value, known] : EnumSpellings<E>::values) {
+      if (name.get<std::string>() == known) return value;
+    }
+  }
+  throw_at(path, name, "expected one of " + spelling_list<E>());
+}
 
 /// "a, b, c": the names of the models of `Variant`.
 template <class Variant>
@@ -65,3 +114,16 @@ void write_params(const P& params, nlohmann::json& object) {
 }
 
 }  // namespace otaform::config
+
+namespace otaform::core {
+
+// Found by ADL: nlohmann::json j = IntegratorMethod::kRk4;  // "rk4". No from_json: read_enum.
+inline void to_json(nlohmann::json& j, IntegratorMethod value) {
+  j = std::string(config::spelling(value));
+}
+inline void to_json(nlohmann::json& j, TopologyKind value) {
+  j = std::string(config::spelling(value));
+}
+inline void to_json(nlohmann::json& j, Protocol value) { j = std::string(config::spelling(value)); }
+
+}  // namespace otaform::core

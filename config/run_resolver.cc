@@ -53,7 +53,7 @@ core::TimingSpec resolve_timing(const json& timing, const JsonPath& path) {
 core::IntegratorSpec resolve_integrator(const json& integrator, const JsonPath& path,
                                         const core::TimingSpec& timing) {
   core::IntegratorSpec spec;
-  spec.method = integrator.at("method").get<core::IntegratorMethod>();
+  spec.method = read_enum<core::IntegratorMethod>(integrator.at("method"), path / "method");
   spec.dt = integrator.at("dt").get<double>();
   if (spec.dt > timing.T_min) {
     throw_at(path / "dt", integrator.at("dt"),
@@ -122,7 +122,7 @@ core::Matrix edge_graph(const json& edges, const JsonPath& path, int n) {
 
 core::TopologySpec resolve_topology(const json& topology, const JsonPath& path, int n) {
   core::TopologySpec spec;
-  spec.kind = topology.at("kind").get<core::TopologyKind>();
+  spec.kind = read_enum<core::TopologyKind>(topology.at("kind"), path / "kind");
   switch (spec.kind) {
     case core::TopologyKind::kErdosRenyi:
       spec.edge_probability = topology.at("p").get<double>();
@@ -321,7 +321,7 @@ core::ChannelSpec resolve_channel(const json& channel, const JsonPath& path,
                                   TraceCache& traces) {
   const int n = static_cast<int>(run.agents.size());
   core::ChannelSpec spec;
-  spec.protocol = channel.at("protocol").get<core::Protocol>();
+  spec.protocol = read_enum<core::Protocol>(channel.at("protocol"), path / "protocol");
   spec.topology = resolve_topology(channel.at("topology"), path / "topology", n);
   spec.coefficients = resolve_coefficients(channel.at("coefficients"), path / "coefficients", run,
                                            base_dir, traces);

@@ -29,7 +29,7 @@ ChannelRound::ChannelRound(const ChannelSpec& spec, int n, std::uint64_t seed,
     : spec_(spec),
       n_(n),
       seed_(seed),
-      model_(make_channel_model(spec, n, seed)),
+      model_(std::make_unique<TimelineChannel>(spec, n, seed)),
       last_positions_(std::move(initial_positions)) {
   if (last_positions_.empty()) last_positions_.assign(static_cast<std::size_t>(n), Vec2::Zero());
   if (static_cast<int>(last_positions_.size()) != n) {
@@ -41,7 +41,7 @@ ChannelRound::ChannelRound(const ChannelSpec& spec, int n, std::uint64_t seed,
 
 void ChannelRound::reset(const ChannelSpec& spec) {
   spec_ = spec;
-  model_ = make_channel_model(spec_, n_, seed_);
+  model_ = std::make_unique<TimelineChannel>(spec_, n_, seed_);
 }
 
 void ChannelRound::run(int round, const RoundInput& input, RoundOutcome& out) {
@@ -51,24 +51,30 @@ void ChannelRound::run(int round, const RoundInput& input, RoundOutcome& out) {
     throw std::invalid_argument("ChannelRound::run: round " + std::to_string(round) + " needs " +
                                 std::to_string(n) + " amplitudes, positions (and presences)");
   }
-  out.late.assign(n, 0);
+  // Absent: the input lacks j's broadcast, or the timeline has it late. Late: absent while in
+  // the run; an agent out of the run (its leave) misses no slot.
+  const std::vector<char> in_run = model_->present(round);
+  absent_.assign(n, 0);
   out.held.assign(n, 0);
   for (const ChannelEvent& event : spec_.timeline) {
     if (event.round != round) continue;
-    for (int j : event.late) out.late[static_cast<std::size_t>(j)] = 1;
+    for (int j : event.late) absent_[static_cast<std::size_t>(j)] = 1;
     for (int i : event.held) out.held[static_cast<std::size_t>(i)] = 1;
   }
-  for (std::size_t j = 0; j < n; ++j) {
-    if (!input.present.empty() && !input.present[j]) out.late[j] = 1;
-  }
-  const auto present = [&](std::size_t j) { return out.late[j] == 0; };
+  out.late.assign(n, 0);
   out.present_count = 0;
+  out.late_count = 0;
   for (std::size_t j = 0; j < n; ++j) {
-    if (!present(j)) continue;
+    if (!input.present.empty() && !input.present[j]) absent_[j] = 1;
+    if (absent_[j]) {
+      out.late[j] = in_run[j];
+      out.late_count += in_run[j];
+      continue;
+    }
     last_positions_[j] = input.positions[j];
     ++out.present_count;
   }
-  out.late_count = n_ - out.present_count;
+  const auto present = [&](std::size_t j) { return absent_[j] == 0; };
 
   model_->realise(round, last_positions_, out.realisation);
   out.transmitted = out.realisation.transmitted;

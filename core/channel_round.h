@@ -28,6 +28,7 @@
 
 #include "core/channel_model.h"
 #include "core/scenario.h"
+#include "core/timeline_channel.h"
 #include "core/wmac.h"
 
 namespace otaform::core {
@@ -56,8 +57,10 @@ struct RoundOutcome {
   int contributors = 0;      ///< transmitters summed, over all receivers
   double hull_excess = 0.0;  ///< core::hull_excess of the round
   int channel_events = 0;    ///< timeline events taking effect this round
-  int present_count = 0;     ///< transmitters whose broadcast was here
-  /// late[j] == 1: j's broadcast missed the slot (absent in the input or late by the timeline).
+  int present_count = 0;     ///< transmitters whose broadcast was here (not late nor absent)
+  /// late[j] == 1: j's broadcast missed the slot (absent in the input or late by the timeline)
+  /// while j is in the run. An agent out of the run (a timeline leave, the channel service's
+  /// own departures among them) is not late: it has no slot to miss.
   std::vector<char> late;
   /// held[i] == 1: the timeline holds receiver i in this round (its aggregate is invalid).
   std::vector<char> held;
@@ -92,8 +95,9 @@ class ChannelRound {
   ChannelSpec spec_;
   int n_;
   std::uint64_t seed_;
-  std::unique_ptr<ChannelModel> model_;
+  std::unique_ptr<TimelineChannel> model_;
   std::vector<Vec2> last_positions_;  ///< where each transmitter last broadcast
+  std::vector<char> absent_;          ///< this round's absent transmitters (scratch)
 };
 
 }  // namespace otaform::core

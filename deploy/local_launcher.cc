@@ -103,7 +103,8 @@ pid_t spawn(const std::vector<std::string>& argv, const std::filesystem::path& l
   if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
   if (pid > 0) return pid;
   prctl(PR_SET_PDEATHSIG, SIGTERM);
-  if (getppid() != parent) _exit(127);  // the launcher died before prctl took effect
+  if (getppid() != parent)
+    _exit(runtime::kExitCannotStart);  // the launcher died before prctl took effect
   signal(SIGINT, SIG_DFL);
   signal(SIGTERM, SIG_DFL);
   if (!log.empty()) {
@@ -116,7 +117,7 @@ pid_t spawn(const std::vector<std::string>& argv, const std::filesystem::path& l
   }
   execv(args[0], args.data());
   std::fprintf(stderr, "otaform %s: cannot start %s: %s\n", tag, args[0], std::strerror(errno));
-  _exit(127);
+  _exit(runtime::kExitCannotStart);
 }
 
 std::string tail_of(const std::filesystem::path& log, int lines) {
@@ -310,14 +311,15 @@ int after_orchestrator(std::vector<Child>& children, int result, const std::file
         tag);
     result = runtime::kExitOk;
   }
-  stop_all(children, std::chrono::milliseconds(result == 0 ? 5000 : 1000));
+  stop_all(children, std::chrono::milliseconds(result == runtime::kExitOk ? 5000 : 1000));
   for (const auto& c : children) {
-    if (c.name != "orchestrator" && c.code != 0 && result == 0 && !c.left) {
+    if (c.name != "orchestrator" && c.code != runtime::kExitOk && result == runtime::kExitOk &&
+        !c.left) {
       spdlog::warn("{}: {} exited with code {} after the run was complete (log {})", tag, c.name,
                    c.code, c.log.string());
     }
   }
-  if (result != 0) {
+  if (result != runtime::kExitOk) {
     spdlog::error("{}: failed (orchestrator exit code {}); process logs in {}", tag, result,
                   logs.string());
   }

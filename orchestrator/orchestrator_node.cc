@@ -17,6 +17,7 @@
 #include "idl/topics.h"
 #include "idl/validate.h"
 #include "orchestrator/instant_assembler.h"
+#include "orchestrator/stall_watch.h"
 #include "orchestrator/tick_clock.h"
 #include "output/progress.h"
 #include "runtime/agent_readers.h"
@@ -535,18 +536,22 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
   jitter_ms.reserve(static_cast<std::size_t>(schedule.rounds()) + 1);
 
   const auto run_start = Clock::now();
-  auto last_progress = run_start;
   clock.start(run_start);
+  // Lockstep and paced clocks, --on-fault continue: a lost agent may come back.
+  StallWatch watch(options_.round_timeout,
+                   options_.continue_on_fault && !deadline
+                       ? std::optional<StallWatch::Duration>(options_.rejoin_timeout)
+                       : std::nullopt,
+                   run_start);
   std::vector<LastReport> last(static_cast<std::size_t>(n), LastReport{std::nullopt, run_start});
   nlohmann::json restarts = nlohmann::json::array();  // lockstep rejoins
   auto last_rejoin_check = run_start;
   auto last_channel_report = run_start;
-  bool told_waiting = false;  // lockstep, --on-fault continue: the stall was logged
   auto send_due_ticks = [&] {
     while (const auto k = clock.take_due(Clock::now())) {
       publish_tick(index, schedule, *k);
       const auto sent = Clock::now();
-      if (!deadline) last_progress = sent;  // a deadline clock ticks whatever comes back
+      if (!deadline) watch.progress(sent);  // a deadline clock ticks whatever comes back
       assembler.tick_sent(*k, sent);
       if (options_.real_time_factor > 0.0) jitter_ms.push_back(ms_between(clock.due_at(*k), sent));
     }
@@ -575,28 +580,21 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
       answer_rejoins(index, assembler, last, last_channel_report, restarts);
     }
     if (!event) {
-      if ((!deadline && clock.next_due()) || now - last_progress < options_.round_timeout) continue;
-      // Lockstep and paced clocks, --on-fault continue: a lost agent may come back.
-      const bool may_rejoin = options_.continue_on_fault && !deadline;
-      if (may_rejoin && now - last_progress < options_.rejoin_timeout) {
-        if (!told_waiting) {
-          spdlog::warn(
-              "run {} waits at instant {} ({}): up to {} s for a lost agent or channel "
-              "service to rejoin (otaform host --roles agents=I or channel --rejoin, "
-              "with this deployment's options)",
-              spec.slug, assembler.next_instant(), assembler.missing(),
-              options_.rejoin_timeout.count() / 1000.0);
-          told_waiting = true;
-        }
-        continue;
+      const StallWatch::Verdict verdict = watch.silent(now, !deadline && clock.next_due());
+      if (verdict == StallWatch::Verdict::kAwaitingRejoinNow) {
+        spdlog::warn(
+            "run {} waits at instant {} ({}): up to {} s for a lost agent or channel "
+            "service to rejoin (otaform host --roles agents=I or channel --rejoin, "
+            "with this deployment's options)",
+            spec.slug, assembler.next_instant(), assembler.missing(),
+            options_.rejoin_timeout.count() / 1000.0);
       }
-      const auto waited = may_rejoin ? options_.rejoin_timeout : options_.round_timeout;
-      return failed(fmt::format("run {} stalled at instant {}: nothing for {} s; {}", spec.slug,
-                                assembler.next_instant(), waited.count() / 1000.0,
-                                assembler.missing()));
+      if (verdict != StallWatch::Verdict::kStalled) continue;
+      return failed(fmt::format(
+          "run {} stalled at instant {}: nothing for {} s; {}", spec.slug, assembler.next_instant(),
+          std::chrono::duration<double>(watch.stall_after()).count(), assembler.missing()));
     }
-    last_progress = now;
-    told_waiting = false;
+    watch.progress(now);
     if (const auto* report = std::get_if<idl::AgentReportMsg>(&*event);
         report != nullptr && report->run == index && report->agent >= 0 && report->agent < n &&
         !idl::reject_reason(*report, {n, {}, -1})) {
@@ -621,7 +619,18 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
     }
   }
   progress.finish();
-  const double wall_ms = ms_between(run_start, Clock::now());
+  const nlohmann::json extra =
+      run_extra(index, assembler, ms_between(run_start, Clock::now()), restarts, jitter_ms);
+  const nlohmann::json summary = out.end_run(extra);
+  add_to_record(index, assembler.injections(), assembler.observed());
+  analysis::log_run_summary(summary);
+  return "";
+}
+
+nlohmann::json OrchestratorNode::run_extra(std::uint32_t index, const InstantAssembler& assembler,
+                                           double wall_ms, const nlohmann::json& restarts,
+                                           const std::vector<double>& jitter_ms) {
+  const int n = static_cast<int>(scenario_.runs[index].agents.size());
   std::vector<std::string> gone;  // agents that left the run send no traffic report
   for (int i = 0; i < n; ++i) {
     if (assembler.departed(i)) gone.push_back("agent-" + std::to_string(i));
@@ -637,15 +646,12 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
     extra["real_time_factor"] = options_.real_time_factor;
     extra["tick_jitter_ms"] = output::percentiles_json(jitter_ms);
   }
-  if (deadline) {
+  if (options_.clock == runtime::ClockMode::kDeadline) {
     extra["slot_deadline_s"] = options_.slot_deadline_s > 0.0
                                    ? nlohmann::json(options_.slot_deadline_s)
                                    : nlohmann::json("half the period");
   }
-  const nlohmann::json summary = out.end_run(extra);
-  add_to_record(index, assembler.injections(), assembler.observed());
-  analysis::log_run_summary(summary);
-  return "";
+  return extra;
 }
 
 void OrchestratorNode::add_to_record(std::uint32_t run, const nlohmann::json& injections,

@@ -123,6 +123,10 @@ class OrchestratorNode {
                                          nlohmann::json& restarts) const;
   /// The DDS traffic of run `run`, from every process's "run-done" Status but those `gone`.
   nlohmann::json collect_traffic(std::uint32_t run, const std::vector<std::string>& gone);
+  /// What summary.json records of run `index` beside the recorder's numbers: wall time, DDS
+  /// traffic, injections, departures and returns, rejoins, the clock and its jitter.
+  nlohmann::json run_extra(std::uint32_t index, const InstantAssembler& assembler, double wall_ms,
+                           const nlohmann::json& restarts, const std::vector<double>& jitter_ms);
   /// Adds the injections recorded in run `run`, and the slot outcomes observed in it (late
   /// broadcasts, held references), to ran_'s timeline of that run.
   void add_to_record(std::uint32_t run, const nlohmann::json& injections,

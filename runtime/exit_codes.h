@@ -27,6 +27,9 @@ inline constexpr int kExitStopDeadline = 7;
 /// anything runs; the message names the option or variable, the value and what was expected
 /// (sysexits.h EX_USAGE). --help and --version exit kExitOk.
 inline constexpr int kExitUsage = 64;
+/// A process the launcher could not start: its executable could not be run (the launcher's
+/// child logs why), or the launcher died while starting it (the shell's convention).
+inline constexpr int kExitCannotStart = 127;
 inline constexpr int kExitInterrupted = 130;  ///< a launcher stopped by SIGINT / SIGTERM
 
 }  // namespace otaform::runtime

@@ -108,6 +108,21 @@ std::optional<int> resolve_ros2(const CLI::App& app, const Ros2Options& ros2,
   return std::nullopt;
 }
 
+namespace {
+
+/// "a, b": the platforms of the model table that velocity commands drive.
+std::string velocity_commanded_models() {
+  std::string names;
+  for (const std::string_view name : core::model_names<core::DynamicsSpec>()) {
+    const auto model = core::default_model<core::DynamicsSpec>(name);
+    if (!core::velocity_commanded(*core::make_tracking_system(*model))) continue;
+    names += (names.empty() ? "" : ", ") + std::string(name);
+  }
+  return names;
+}
+
+}  // namespace
+
 std::string odometry_error(const core::Scenario& scenario, const std::vector<int>& ids,
                            const Ros2Options& options, bool deadline_clock) {
   if (ids.empty()) return "";
@@ -133,8 +148,8 @@ std::string odometry_error(const core::Scenario& scenario, const std::vector<int
       if (!core::velocity_commanded(*system)) {
         return fmt::format(
             "--ros2-odometry: agent {} of run '{}' is a {}, expected a platform driven by "
-            "velocity commands (single_integrator, unicycle, differential_drive, car_like)",
-            id, run.slug, system->name());
+            "velocity commands ({})",
+            id, run.slug, system->name(), velocity_commanded_models());
       }
     }
   }

@@ -14,8 +14,14 @@
 #   generated-stays-in-idl  fastddsgen's headers (named after idl/**/*.idl) only in idl/ and fuzz/
 #                           (whose wire target feeds malformed samples of the generated types to
 #                           idl/convert.h): not in the processes, the tests or the benchmarks.
+#                           (fastddsgen writes C++: a C source's header of that name is another
+#                           IDL compiler's, e.g. Cyclone DDS's idlc for tests/system/ros2_peer.c.)
+#   spelled-includes        every #include names its header as <x> or "x": an #include of a
+#                           macro would hide what it includes from these rules.
 # Includes are followed through the tree's own headers: including an idl/ header that includes
-# Fast DDS is including Fast DDS. Includes inside block comments and #if 0 are not told apart.
+# Fast DDS is including Fast DDS. A declaration in Fast DDS's namespace (namespace eprosima)
+# outside the folders that may include it breaks dds-at-the-edge as an include would. Includes
+# inside block comments and #if 0 are not told apart. C and C++ sources and headers are read.
 cmake_minimum_required(VERSION 3.22)
 
 if(NOT DEFINED ROOT)
@@ -61,13 +67,13 @@ foreach(idl IN LISTS idl_files)
   endforeach()
 endforeach()
 
-# The sources: every C++ file under ROOT but hidden folders, build trees (build*/ and out/ as in
-# .gitignore, or any folder with a CMakeCache.txt) and EXCLUDE.
+# The sources: every C or C++ file under ROOT but hidden folders, build trees (build/, build-*/,
+# build_*/ and out/, or any folder with a CMakeCache.txt) and EXCLUDE.
 file(GLOB top_entries RELATIVE "${ROOT}" "${ROOT}/*")
 set(sources)
 foreach(entry IN LISTS top_entries)
   set(path "${ROOT}/${entry}")
-  if(entry MATCHES "^(\\.|build|out$)" OR EXISTS "${path}/CMakeCache.txt")
+  if(entry MATCHES "^(\\.|build$|build[-_]|out$)" OR EXISTS "${path}/CMakeCache.txt")
     continue()
   endif()
   if(IS_DIRECTORY "${path}")
@@ -76,7 +82,7 @@ foreach(entry IN LISTS top_entries)
     set(found "${entry}")
   endif()
   foreach(file IN LISTS found)
-    if(NOT file MATCHES "\\.(h|hh|hpp|hxx|ipp|inl|cc|cpp|cxx)$")
+    if(NOT file MATCHES "\\.(h|hh|hpp|hxx|ipp|inl|c|cc|cpp|cxx)$")
       continue()
     endif()
     set(excluded FALSE)
@@ -121,7 +127,8 @@ function(resolve includer target out)
 endfunction()
 
 # Reads every file's includes: global property INC:<file> = list of "line|<x>|resolved" or
-# "line|\"x\"|resolved" entries. '|' separates; an include never holds one.
+# "line|\"x\"|resolved" entries. '|' separates; an include never holds one. UNSPELLED:<file>:
+# the lines of includes of a macro; EPROSIMA:<file>: the lines that open namespace eprosima.
 set(include_count 0)
 foreach(file IN LISTS sources)
   file(READ "${ROOT}/${file}" text)
@@ -129,10 +136,19 @@ foreach(file IN LISTS sources)
   string(REGEX REPLACE "[][;\\\\\r]" " " text "${text}")
   string(REPLACE "\n" ";" lines "${text}")
   set(entries)
+  set(unspelled)
+  set(eprosima)
   set(n 0)
   foreach(line IN LISTS lines)
     math(EXPR n "${n} + 1")
-    if(line MATCHES "^[ \t]*#[ \t]*include[ \t]*([<\"])([^>\"]+)[>\"]")
+    if(line MATCHES "^[ \t]*namespace[ \t]+eprosima([^A-Za-z0-9_]|$)")
+      list(APPEND eprosima "${n}")
+    endif()
+    if(line MATCHES "^[ \t]*#[ \t]*include[ \t]*([^<\" \t].*)$")
+      string(STRIP "${CMAKE_MATCH_1}" macro)
+      list(APPEND unspelled "${n}|${macro}")
+      math(EXPR include_count "${include_count} + 1")
+    elseif(line MATCHES "^[ \t]*#[ \t]*include[ \t]*([<\"])([^>\"]+)[>\"]")
       set(target "${CMAKE_MATCH_2}")
       if(CMAKE_MATCH_1 STREQUAL "<")
         set(spelled "<${target}>")
@@ -145,6 +161,8 @@ foreach(file IN LISTS sources)
     endif()
   endforeach()
   set_property(GLOBAL PROPERTY "INC:${file}" "${entries}")
+  set_property(GLOBAL PROPERTY "UNSPELLED:${file}" "${unspelled}")
+  set_property(GLOBAL PROPERTY "EPROSIMA:${file}" "${eprosima}")
 endforeach()
 
 # What one include is by itself: "fastdds", "generated" or "".
@@ -254,6 +272,22 @@ endmacro()
 
 foreach(file IN LISTS sources)
   area_of("${file}" area)
+  get_property(unspelled GLOBAL PROPERTY "UNSPELLED:${file}")
+  foreach(entry IN LISTS unspelled)
+    string(REPLACE "|" ";" parts "${entry}")
+    list(GET parts 0 line)
+    list(GET parts 1 macro)
+    report("${file}" "${line}" "${macro}" spelled-includes ""
+           "an #include of a macro hides its header from these rules; name it as <x> or \"x\"")
+  endforeach()
+  if(NOT area IN_LIST dds_allowed)
+    get_property(eprosima GLOBAL PROPERTY "EPROSIMA:${file}")
+    foreach(line IN LISTS eprosima)
+      message(NOTICE "${file}:${line}: namespace eprosima breaks dds-at-the-edge: ${dds_why}")
+      math(EXPR violations "${violations} + 1")
+      list(APPEND violating_files "${file}")
+    endforeach()
+  endif()
   get_property(entries GLOBAL PROPERTY "INC:${file}")
   foreach(entry IN LISTS entries)
     split_entry("${entry}")
@@ -275,6 +309,11 @@ foreach(file IN LISTS sources)
         set(why "${generated_why}")
       endif()
       if(area IN_LIST allowed)
+        continue()
+      endif()
+      # fastddsgen writes C++: a C source's header of such a name is another IDL compiler's
+      # (tests/system/ros2_peer.c: Cyclone DDS's idlc over idl/ros2/ros2_types.idl).
+      if(kind STREQUAL "generated" AND file MATCHES "\\.c$")
         continue()
       endif()
       if(direct STREQUAL kind)

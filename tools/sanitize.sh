@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds the unit tests (core, config, output, sim, analysis, deploy) and the fuzz replays with
+# Builds the unit tests (core, config, output, sim, analysis, deploy, idl, runtime, orchestrator),
+# the fuzz replays and otaform (deploy_manifests writes its compose and Kubernetes files) with
 # AddressSanitizer + UndefinedBehaviorSanitizer (float-cast-overflow included, every report
 # fatal) in build-asan, and runs them (docs/fuzzing.md). The system tests are not part of it.
 #   tools/sanitize.sh [ctest arguments, e.g. -R Wmac]
@@ -17,7 +18,8 @@ cmake -S "$root" -B "$build_dir" -DOTAFORM_SANITIZE=ON -DOTAFORM_BUILD_BENCH=OFF
   -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" "${launcher[@]}" \
   >/dev/null
 targets=(otaform_core_tests otaform_config_tests otaform_output_tests otaform_sim_tests
-         otaform_analysis_tests otaform_deploy_tests
+         otaform_analysis_tests otaform_deploy_tests otaform_idl_tests otaform_runtime_tests
+         otaform_orchestrator_tests otaform
          otaform_replay_scenario otaform_replay_trace otaform_replay_channel_command
          otaform_replay_wire)
 cmake --build "$build_dir" -j "$(nproc 2>/dev/null || echo 2)" --target "${targets[@]}"

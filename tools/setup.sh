@@ -3,33 +3,47 @@
 #   tools/setup.sh            install missing packages (as root), configure, build all into build/
 #   tools/setup.sh TARGET...  the same, building only these CMake targets (and what they need),
 #                             e.g. otaform_programs: otaform and the processes it launches
+#   tools/setup.sh --main TARGET...
+#                             only what the main job needs (tools/paper.sh): the packages of the
+#                             build and of otaform itself, none of the tests'; a new build folder
+#                             is configured without tests and benchmarks (a later tools/setup.sh
+#                             without --main turns them on and builds just the rest)
 #   OTAFORM_BUILD_DIR=dir     build somewhere else
 #   OTAFORM_BUILD_TYPE=Debug  another CMake build type (default Release)
-# The configuration is the same whatever is built, so a later full build in the same folder
-# builds just the rest.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${OTAFORM_BUILD_DIR:-$root/build}"
 build_type="${OTAFORM_BUILD_TYPE:-Release}"
+main_only=false
+if [[ "${1:-}" == "--main" ]]; then
+  main_only=true
+  shift
+fi
 
-# Every Debian package the build, the tests and the plots use (clang, libclang-rt-14-dev and
-# llvm: the libFuzzer build of tools/fuzz.sh, run by tools/test.sh; iproute2 and iptables: the
-# multi-host tests' network namespaces and their packet loss and partitions; zlib: the CRC of
-# MCAP recordings; libwebsocketpp-dev and libasio-dev, header-only (websocketpp over standalone
-# asio): the live view's Foxglove WebSocket server, --live; podman and the rest of its line:
-# tools/image.sh and the container tests, ctest -L containers, which write their own
-# containers.conf (runc, ulimits) and pass it in CONTAINERS_CONF, leaving /etc/containers alone;
-# busybox-static is the image's shell; python3-yaml and docker-compose, whose `config` needs no
-# engine, check the compose and Kubernetes files;
-# cyclonedds-dev and cyclonedds-tools (idlc): Eclipse Cyclone DDS, the second DDS vendor the ROS 2
-# topics of --ros2 are tested against, tests/system/ros2_peer.c, docs/ros2.md).
+# The Debian packages of the build and of otaform at run time: the compiler and build tools,
+# Fast DDS with its IDL compiler, the libraries, gnuplot (the figures) and openssl (otaform
+# security init).
 packages=(
   build-essential cmake ninja-build pkg-config
-  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  libfastrtps-dev libfastcdr-dev fastddsgen
   libeigen3-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libvalijson-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev libwebsocketpp-dev libasio-dev
-  gnuplot-nox procps iproute2 iptables openssl
+  zlib1g-dev libwebsocketpp-dev libasio-dev
+  gnuplot-nox procps openssl
+)
+# And those of the tests, benchmarks and tools (clang, libclang-rt-14-dev and llvm: the libFuzzer
+# build of tools/fuzz.sh, run by tools/test.sh; fastdds-tools: the discovery-server tests' own
+# `fastdds discovery` server; iproute2 and iptables: the multi-host tests' network namespaces and
+# their packet loss and partitions; podman and the rest of its line: tools/image.sh and the
+# container tests, ctest -L containers, which write their own containers.conf (runc, ulimits) and
+# pass it in CONTAINERS_CONF, leaving /etc/containers alone; busybox-static is the image's shell;
+# python3-yaml and docker-compose, whose `config` needs no engine, check the compose and
+# Kubernetes files; cyclonedds-dev and cyclonedds-tools (idlc): Eclipse Cyclone DDS, the second
+# DDS vendor the ROS 2 topics of --ros2 are tested against, tests/system/ros2_peer.c,
+# docs/ros2.md).
+test_packages=(
+  libgtest-dev libgmock-dev libbenchmark-dev fastdds-tools
+  iproute2 iptables
   clang libclang-rt-14-dev llvm
   podman podman-compose runc netavark aardvark-dns slirp4netns uidmap busybox-static python3-yaml
   docker-compose
@@ -43,6 +57,7 @@ packages=(
   # transport (it stops the agent at that instant; tests/system/runtime_test.cc).
   gdb
 )
+if ! $main_only; then packages+=("${test_packages[@]}"); fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -53,7 +68,7 @@ done
 # node and npm: the test-side readers from the npm registry (tests/mcap: the official MCAP
 # library; tests/live: Foxglove's WebSocket protocol client). Debian's, unless a node with its
 # npm is already there (e.g. from NodeSource).
-if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+if ! $main_only && { ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; }; then
   missing+=(nodejs npm)
 fi
 if ((${#missing[@]})); then
@@ -72,7 +87,16 @@ jobs="$(nproc 2>/dev/null || echo 2)"
 # where make's recursive build waits for each library. CMake reads CMAKE_GENERATOR only when the
 # folder has no cache yet, so a folder configured before keeps its generator.
 if command -v ninja >/dev/null 2>&1; then export CMAKE_GENERATOR="${CMAKE_GENERATOR:-Ninja}"; fi
-cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" >/dev/null
+# The tests and benchmarks: on, unless this is the main job's set-up of a new folder (an existing
+# folder keeps its configuration then, so tools/paper.sh after tools/test.sh builds nothing new).
+options=()
+if ! $main_only; then
+  options=(-DOTAFORM_BUILD_TESTS=ON -DOTAFORM_BUILD_BENCH=ON)
+elif [[ ! -f "$build_dir/CMakeCache.txt" ]]; then
+  options=(-DOTAFORM_BUILD_TESTS=OFF -DOTAFORM_BUILD_BENCH=OFF)
+fi
+cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" ${options[@]+"${options[@]}"} \
+  >/dev/null
 targets=()
 for t in "$@"; do targets+=(--target "$t"); done
 cmake --build "$build_dir" -j "$jobs" ${targets[@]+"${targets[@]}"}

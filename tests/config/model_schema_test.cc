@@ -10,6 +10,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "config/core_json.h"
 #include "config/embedded_schemas.h"
 #include "core/scenario.h"
 
@@ -136,6 +137,27 @@ TEST(ModelSchema, CoefficientModelsAreTheTablesWithItsFieldsAndDefaults) {
 TEST(ModelSchema, TheDefaultCoefficientKindIsTheDefaultCoefficientSpec) {
   EXPECT_EQ(definition("coefficients").at("properties").at("kind").at("default"),
             std::string(core::model_name(core::CoefficientSpec{})));
+}
+
+/// The schema's enum of the field, and its default, against the spellings of E, in order.
+template <class E>
+void expect_enum_is_the_spellings(const std::string& definition_name, const std::string& field,
+                                  E default_value) {
+  SCOPED_TRACE(definition_name + "." + field);
+  const json& property = definition(definition_name).at("properties").at(field);
+  std::vector<std::string> spellings;
+  for (const auto& [value, name] : EnumSpellings<E>::values) {
+    spellings.emplace_back(name);
+    EXPECT_EQ(spelling(value), name);
+  }
+  EXPECT_EQ(property.at("enum").get<std::vector<std::string>>(), spellings);
+  EXPECT_EQ(property.at("default"), std::string(spelling(default_value)));
+}
+
+TEST(ModelSchema, EnumFieldsAreTheSpellingsOfTheirEnums) {
+  expect_enum_is_the_spellings("integrator", "method", core::IntegratorSpec{}.method);
+  expect_enum_is_the_spellings("channel", "protocol", core::ChannelSpec{}.protocol);
+  expect_enum_is_the_spellings("topology", "kind", core::TopologySpec{}.kind);
 }
 
 }  // namespace

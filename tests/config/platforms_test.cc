@@ -8,7 +8,7 @@
 
 #include "config/scenario_document.h"
 #include "config/scenario_loader.h"
-#include "core/channel_model.h"
+#include "core/channel_round.h"
 #include "core/formation_agent.h"
 #include "core/metrics.h"
 #include "core/outcome.h"
@@ -161,34 +161,30 @@ TEST(HeterogeneousScenario, MixesTheFourPlatformsInOneFormation) {
   EXPECT_GE(counts[4], 1);  // car_like
 }
 
-/// MSE_k of the run, from the core objects wired as the simulator wires them (OTA protocol).
+/// MSE_k of the run, from the core objects wired as the simulator wires them.
 std::vector<double> simulate_mse(const core::RunSpec& run, std::vector<double>& times) {
   const int n = static_cast<int>(run.agents.size());
   std::vector<core::FormationAgent> agents;
   for (const auto& spec : run.agents) agents.emplace_back(spec, run.integrator);
   const core::Schedule schedule(run.timing, run.seed);
-  const auto channel = core::make_channel_model(run.channel, n, run.seed);
-  const std::vector<char> transmitted(n, 1);
-  core::ChannelRealisation realisation;
-  std::vector<core::SlotVector> amplitudes(n);
-  std::vector<core::Vec2> positions(n);
+  core::ChannelRound channel(run);
+  core::RoundInput input;
+  input.amplitudes.resize(n);
+  input.positions.resize(n);
+  core::RoundOutcome round;
   std::vector<core::Vec2> shifted(n);
-  std::vector<core::Aggregate> aggregates;
   std::vector<double> mse;
   for (int k = 0; k <= schedule.rounds(); ++k) {
     for (int i = 0; i < n; ++i) {
-      amplitudes[i] = agents[i].broadcast();
-      positions[i] = agents[i].position();
+      input.amplitudes[i] = agents[i].broadcast();
+      input.positions[i] = agents[i].position();
       shifted[i] = agents[i].shifted_position();
     }
     times.push_back(schedule.t(k));
     mse.push_back(core::formation_mse(shifted));
     if (k == schedule.rounds()) break;
-    channel->realise(k, positions, realisation);
-    core::superpose(realisation, amplitudes, transmitted, aggregates);
-    for (int i = 0; i < n; ++i) {
-      if (aggregates[i].valid) agents[i].jump(aggregates[i].zeta);
-    }
+    channel.run(k, input, round);
+    for (int i = 0; i < n; ++i) agents[i].receive(round.aggregates[i]);
     for (auto& a : agents) a.flow(schedule.t(k), schedule.t(k + 1));
   }
   return mse;

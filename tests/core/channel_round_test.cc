@@ -273,6 +273,43 @@ TEST(ChannelRound, ATransmitterLateByTheTimelineIsAbsentFromThatRoundOnly) {
   }
 }
 
+TEST(ChannelRound, AnAgentOutOfTheRunIsAbsentButNeverLate) {
+  ChannelSpec spec;  // agent 4 leaves from round 2 and joins again from round 4
+  spec.topology.kind = TopologyKind::kComplete;
+  ChannelEvent leave;
+  leave.round = 2;
+  leave.leave = {4};
+  ChannelEvent join;
+  join.round = 4;
+  join.join = {4};
+  spec.timeline = {join, leave};  // in any order
+  ChannelRound channel(spec, kN, 5);
+  RoundInput without_4 = input_at(2.0);
+  without_4.present.assign(kN, 1);
+  without_4.present[4] = 0;
+  for (int k = 0; k < 6; ++k) {
+    RoundOutcome out;
+    channel.run(k, without_4, out);
+    const bool in_run = k < 2 || k >= 4;
+    EXPECT_EQ(out.late[4], in_run ? 1 : 0) << "round " << k;
+    EXPECT_EQ(out.late_count, in_run ? 1 : 0) << "round " << k;
+    EXPECT_EQ(out.present_count, kN - 1) << "round " << k;
+    EXPECT_EQ(out.transmitted[4], 0) << "round " << k;
+  }
+  ChannelSpec recorded = spec;  // a recorded slot outcome naming it while out: not late either
+  ChannelEvent late;
+  late.round = 3;
+  late.late = {4, 1};
+  recorded.timeline.push_back(late);
+  ChannelRound replay(recorded, kN, 5);
+  RoundOutcome out;
+  for (int k = 0; k <= 3; ++k) replay.run(k, input_at(2.0), out);
+  EXPECT_EQ(out.late_count, 1);
+  EXPECT_EQ(out.late[1], 1);
+  EXPECT_EQ(out.late[4], 0);
+  EXPECT_EQ(out.present_count, kN - 2);
+}
+
 TEST(ChannelRound, AHeldReceiverGetsAnInvalidAggregateAndTheMetricsOfWhatWasDelivered) {
   for (const bool n2n : {false, true}) {
     SCOPED_TRACE(n2n ? "node to node" : "over the air");

@@ -179,12 +179,15 @@ TEST(ModelTable, SameSystemSeesAgentAndTimelineModelParameters) {
   EXPECT_FALSE(same_system(a, coefficients));
 }
 
-TEST(ModelTable, OnlyPathLossReadsPositions) {
+TEST(ModelTable, AModelReadsPositionsWhenItsEntrySaysSo) {
   for_each_model<CoefficientSpec>([](const auto& defaults) {
     using P = std::decay_t<decltype(defaults)>;
-    EXPECT_EQ(needs_positions(CoefficientSpec(defaults)), (std::is_same_v<P, PathLossCoefficients>))
+    EXPECT_EQ(needs_positions(CoefficientSpec(defaults)), ModelTraits<P>::kNeedsPositions)
         << ModelTraits<P>::kName;
   });
+  EXPECT_TRUE(needs_positions(CoefficientSpec(PathLossCoefficients{})));  // distances
+  EXPECT_FALSE(needs_positions(CoefficientSpec(UniformCoefficients{})));  // the paper's xi
+  EXPECT_FALSE(needs_positions(CoefficientSpec(RayleighCoefficients{})));
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "core/channel_model.h"
+#include "core/channel_round.h"
 #include "core/formation_agent.h"
 #include "core/metrics.h"
 #include "core/schedule.h"
@@ -98,10 +98,11 @@ TEST(Assumption2, RunUnderSwitchingTopologyWithLThreeConverges) {
   std::vector<FormationAgent> agents;
   for (const AgentSpec& a : run.agents) agents.emplace_back(a, run.integrator);
   const Schedule schedule(run.timing, run.seed);
-  const auto channel = make_channel_model(run.channel, kN, run.seed);
-  std::vector<Vec2> positions(kN);
-  std::vector<SlotVector> amplitudes(kN);
-  std::vector<Aggregate> out;
+  ChannelRound channel(run);
+  RoundInput input;
+  input.amplitudes.resize(kN);
+  input.positions.resize(kN);
+  RoundOutcome round;
   auto mse = [&] {
     std::vector<Vec2> shifted;
     for (const auto& a : agents) shifted.push_back(a.position() - a.displacement());
@@ -110,14 +111,12 @@ TEST(Assumption2, RunUnderSwitchingTopologyWithLThreeConverges) {
   const double start = mse();
   for (int k = 0; k < schedule.rounds(); ++k) {
     for (int i = 0; i < kN; ++i) {
-      positions[i] = agents[i].position();
-      amplitudes[i] = agents[i].broadcast();
+      input.positions[i] = agents[i].position();
+      input.amplitudes[i] = agents[i].broadcast();
     }
-    ChannelRealisation r;
-    channel->realise(k, positions, r);
-    superpose(r, amplitudes, r.transmitted, out);
+    channel.run(k, input, round);
     for (int i = 0; i < kN; ++i) {
-      if (out[i].valid) agents[i].jump(out[i].zeta);
+      agents[i].receive(round.aggregates[i]);
       agents[i].flow(schedule.t(k), schedule.t(k + 1));
     }
   }

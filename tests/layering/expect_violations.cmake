@@ -25,8 +25,9 @@ foreach(line IN LISTS expected)
     list(APPEND problems "not reported: ${line}")
   endif()
 endforeach()
-# Every violation line ("file:line: #include ..."), to catch reports nobody expects.
-string(REGEX MATCHALL "(^|\n)[^ \n]+:[0-9]+: #include [^\n]*" reported "${output}")
+# Every violation line ("file:line: #include ..." or "file:line: namespace eprosima ..."), to
+# catch reports nobody expects.
+string(REGEX MATCHALL "(^|\n)[^ \n]+:[0-9]+: (#include|namespace) [^\n]*" reported "${output}")
 list(LENGTH reported reported_count)
 list(LENGTH expected expected_count)
 if(NOT reported_count EQUAL expected_count)
