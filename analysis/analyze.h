@@ -3,6 +3,7 @@
 /// run's theory.csv and mixing.csv, the analysis figures and DIR/report.html. Works on any output
 /// directory of `otaform sim` or `otaform run` that holds scenario.json.
 
+#include <cstddef>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -11,6 +12,9 @@
 #include "core/scenario.h"
 
 namespace otaform::analysis {
+
+/// Largest summary.json analyze reads (a run's entry holds a few numbers per agent).
+inline constexpr std::size_t kMaxSummaryBytes = std::size_t{64} << 20;
 
 struct AnalyzeOptions {
   TheoryOptions theory;
@@ -23,7 +27,10 @@ struct AnalyzeResult {
   std::string warnings;    ///< figures that could not be drawn, one per line
 };
 
-/// Throws config::ScenarioError (scenario.json) or std::runtime_error (files) naming the file.
+/// Throws config::ScenarioError (scenario.json) or std::runtime_error (files) naming the file:
+/// summary.json is read as hostile JSON (config/json_file.h) of at most kMaxSummaryBytes and
+/// refused naming the field when a field analyze or the report reads has the wrong type; the CSVs
+/// as in load_run_data (regular files of at most kMaxCsvBytes).
 AnalyzeResult analyze_directory(const std::filesystem::path& dir,
                                 const AnalyzeOptions& options = {});
 

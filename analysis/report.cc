@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "config/json_file.h"
 #include "output/file_io.h"
 
 namespace otaform::analysis {
@@ -51,6 +52,10 @@ std::string badge(const std::string& status) {
 }
 
 std::string figure(const std::filesystem::path& png, const std::string& caption) {
+  // Left out like a figure gnuplot could not draw when it is no regular file of a figure's size
+  // (after --no-plots the directory's old files are read: a FIFO there would block the open).
+  constexpr std::size_t kMaxFigureBytes = std::size_t{64} << 20;
+  if (!config::regular_file_error(png, kMaxFigureBytes).empty()) return "";
   std::ifstream f(png, std::ios::binary);
   if (!f) return "";
   std::stringstream ss;

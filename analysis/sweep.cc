@@ -17,6 +17,7 @@
 #include "analysis/run_theory.h"
 #include "analysis/statistics.h"
 #include "config/json_file.h"
+#include "config/limits.h"
 #include "config/scenario_error.h"
 #include "config/scenario_loader.h"
 #include "core/outcome.h"
@@ -35,19 +36,35 @@ using config::JsonPath;
 using config::throw_at;
 using Clock = std::chrono::steady_clock;
 
-/// Sets doc[a][b]...[z] = value for path "a/b/.../z", creating objects on the way.
-void set_path(nlohmann::json& doc, const std::string& path, double value) {
+/// Members of an axis's path. The point's document is {"base": run}: a path of m members nests
+/// m + 1 levels deep, and no deeper than a scenario file may (config::kMaxJsonDepth), since what
+/// reads the document later recurses over it (a path of 20000 members overflowed the stack of
+/// the schema's default filling).
+constexpr std::size_t kMaxPathMembers = config::kMaxJsonDepth - 1;
+
+/// Sets doc[a][b]...[z] = value for members {a, b, ..., z}, creating objects on the way.
+void set_path(nlohmann::json& doc, const std::vector<std::string>& members, double value) {
   nlohmann::json* at = &doc;
-  std::stringstream ss(path);
-  std::vector<std::string> keys;
-  for (std::string key; std::getline(ss, key, '/');) {
-    if (!key.empty()) keys.push_back(key);
-  }
-  for (std::size_t i = 0; i < keys.size(); ++i) {
+  for (const std::string& key : members) {
     if (!at->is_object()) *at = nlohmann::json::object();
-    at = &(*at)[keys[i]];
+    at = &(*at)[key];
   }
   *at = value;
+}
+
+/// `j[key]` when it is a string of at most max_length characters (absent: `fallback`), else
+/// refused naming the field.
+std::string string_field(const nlohmann::json& j, const char* key, const JsonPath& where,
+                         std::string fallback, std::size_t max_length = std::string::npos) {
+  if (!j.contains(key)) return fallback;
+  const nlohmann::json& v = j[key];
+  if (!v.is_string() || v.get_ref<const std::string&>().size() > max_length) {
+    throw_at(where / key, v,
+             max_length == std::string::npos
+                 ? "expected a string"
+                 : "expected a string of at most " + std::to_string(max_length) + " characters");
+  }
+  return v.get<std::string>();
 }
 
 SweepAxis parse_axis(const nlohmann::json& j, const JsonPath& where) {
@@ -57,7 +74,24 @@ SweepAxis parse_axis(const nlohmann::json& j, const JsonPath& where) {
     throw_at(where / "path", j.value("path", nlohmann::json()), "expected a non-empty string");
   }
   axis.path = j["path"].get<std::string>();
-  axis.label = j.value("label", axis.path);
+  std::size_t members = 0;
+  for (std::size_t from = 0; from <= axis.path.size();) {
+    const std::size_t to = std::min(axis.path.find('/', from), axis.path.size());
+    if (to > from) {
+      if (++members > kMaxPathMembers) {
+        throw_at(where / "path", j["path"],
+                 "expected at most " + std::to_string(kMaxPathMembers) +
+                     " '/'-separated members (a scenario nests at most " +
+                     std::to_string(config::kMaxJsonDepth) + " levels of objects)");
+      }
+      axis.members.push_back(axis.path.substr(from, to - from));
+    }
+    from = to + 1;
+  }
+  if (axis.members.empty()) {
+    throw_at(where / "path", j["path"], "expected '/'-separated members, e.g. \"timing/T\"");
+  }
+  axis.label = string_field(j, "label", where, axis.path, config::kMaxLabelLength);
   if (!j.contains("values") || !j["values"].is_array() || j["values"].empty()) {
     throw_at(where / "values", j.value("values", nlohmann::json()),
              "expected a non-empty array of numbers");
@@ -67,7 +101,7 @@ SweepAxis parse_axis(const nlohmann::json& j, const JsonPath& where) {
       throw_at((where / "values")[v], j["values"][v], "expected a number");
     axis.values.push_back(j["values"][v].get<double>());
   }
-  const std::string scale = j.value("scale", "linear");
+  const std::string scale = string_field(j, "scale", where, "linear");
   if (scale != "linear" && scale != "log")
     throw_at(where / "scale", j["scale"], "expected \"linear\" or \"log\"");
   axis.log_scale = scale == "log";
@@ -80,17 +114,55 @@ SweepAxis parse_axis(const nlohmann::json& j, const JsonPath& where) {
   return axis;
 }
 
+SweepMark parse_mark(const nlohmann::json& j, const JsonPath& where, std::size_t axes) {
+  const std::string shape = "expected an object {\"label\", \"at\": [" +
+                            std::string(axes == 1 ? "x" : "x, y") + "]} (one coordinate per axis)";
+  if (!j.is_object()) throw_at(where, j, shape);
+  SweepMark mark;
+  mark.label = string_field(j, "label", where, "", config::kMaxLabelLength);
+  const nlohmann::json& at = j.contains("at") ? j["at"] : nlohmann::json();
+  if (!at.is_array() || at.size() != axes) throw_at(where / "at", at, shape);
+  for (std::size_t a = 0; a < axes; ++a) {
+    if (!at[a].is_number()) throw_at((where / "at")[a], at[a], "expected a number");
+    mark.at.push_back(at[a].get<double>());
+  }
+  return mark;
+}
+
 nlohmann::json base_run_document(const nlohmann::json& scenario, const std::string& slug,
                                  const JsonPath& where) {
-  nlohmann::json base = scenario.value("base", nlohmann::json::object());
+  // Not validated yet (each point is, once the axes are set): read only what has the right shape.
+  const auto member = [&](const nlohmann::json& j, const char* key, nlohmann::json fallback) {
+    return j.is_object() && j.contains(key) ? j[key] : fallback;
+  };
+  nlohmann::json base = member(scenario, "base", nlohmann::json::object());
   if (slug.empty()) return base;
-  for (const auto& run : scenario.value("runs", nlohmann::json::array())) {
-    if (run.value("slug", "") == slug) {
-      base.merge_patch(run.value("override", nlohmann::json::object()));
+  const nlohmann::json runs = member(scenario, "runs", nlohmann::json::array());
+  for (const auto& run : runs.is_array() ? runs : nlohmann::json::array()) {
+    if (member(run, "slug", nlohmann::json()) == slug) {
+      base.merge_patch(member(run, "override", nlohmann::json::object()));
       return base;
     }
   }
   throw_at(where, slug, "expected the slug of a run of the scenario");
+}
+
+/// cells x seeds, refused (before any point is resolved) beyond config::kMaxSweepPoints.
+void check_point_count(const SweepSpec& spec) {
+  std::string grid;
+  double points = static_cast<double>(spec.seeds.size());  // exact far beyond the limit
+  for (const SweepAxis& axis : spec.axes) {
+    points *= static_cast<double>(axis.values.size());
+    grid += std::to_string(axis.values.size()) + " x ";
+  }
+  if (points > static_cast<double>(config::kMaxSweepPoints)) {
+    throw config::ScenarioError(
+        "axes", "",
+        fmt::format("expected at most {} points (grid cells x seeds, docs/limits.md), the sweep "
+                    "has {} values x {} seeds = {:.0f} points",
+                    config::kMaxSweepPoints, grid.substr(0, grid.size() - 3), spec.seeds.size(),
+                    points));
+  }
 }
 
 double finite_or(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
@@ -165,15 +237,23 @@ std::string tics(const char* axis, const std::vector<double>& values) {
 SweepSpec load_sweep(const std::filesystem::path& file) {
   const nlohmann::json doc = config::read_json_file(file);
   const JsonPath root;
+  if (!doc.is_object()) throw_at(root, doc, "expected a sweep: an object {\"scenario\", \"axes\"}");
   SweepSpec spec;
-  spec.name = doc.value("name", file.stem().string());
+  // Checked as a scenario's name once it is a point's; as out/<name> by the command.
+  spec.name = string_field(doc, "name", root, file.stem().string());
   if (!doc.contains("scenario") || !doc["scenario"].is_string()) {
     throw_at(root / "scenario", doc.value("scenario", nlohmann::json()),
              "expected the path of a scenario file, relative to the sweep file");
   }
   const auto scenario_file = file.parent_path() / doc["scenario"].get<std::string>();
+  if (const std::string why = config::regular_file_error(scenario_file, config::kMaxScenarioBytes);
+      !why.empty()) {
+    throw_at(root / "scenario", doc["scenario"],
+             "expected the path of a scenario file, relative to the sweep file (" + why + ")");
+  }
   const nlohmann::json scenario = config::read_json_file(scenario_file);
-  const nlohmann::json base = base_run_document(scenario, doc.value("run", ""), root / "run");
+  const nlohmann::json base =
+      base_run_document(scenario, string_field(doc, "run", root, ""), root / "run");
   if (!doc.contains("axes") || !doc["axes"].is_array() || doc["axes"].empty() ||
       doc["axes"].size() > 2) {
     throw_at(root / "axes", doc.value("axes", nlohmann::json()),
@@ -182,15 +262,22 @@ SweepSpec load_sweep(const std::filesystem::path& file) {
   for (std::size_t a = 0; a < doc["axes"].size(); ++a) {
     spec.axes.push_back(parse_axis(doc["axes"][a], (root / "axes")[a]));
   }
-  for (const auto& s : doc.value("seeds", nlohmann::json::array({1}))) {
-    if (!s.is_number_integer() || s.get<long long>() < 0) {
-      throw_at(root / "seeds", s, "expected non-negative integers");
+  const nlohmann::json seeds = doc.contains("seeds") ? doc["seeds"] : nlohmann::json::array({1});
+  if (!seeds.is_array() || seeds.empty()) {
+    throw_at(root / "seeds", seeds, "expected a non-empty array of non-negative integers");
+  }
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    if (!seeds[k].is_number_integer() || seeds[k].get<long long>() < 0) {
+      throw_at((root / "seeds")[k], seeds[k], "expected a non-negative integer");
     }
-    spec.seeds.push_back(s.get<std::uint64_t>());
+    spec.seeds.push_back(seeds[k].get<std::uint64_t>());
   }
-  for (const auto& m : doc.value("marks", nlohmann::json::array())) {
-    spec.marks.push_back({m.value("label", ""), m.value("at", std::vector<double>{})});
+  const nlohmann::json marks = doc.contains("marks") ? doc["marks"] : nlohmann::json::array();
+  if (!marks.is_array()) throw_at(root / "marks", marks, "expected an array of marks");
+  for (std::size_t m = 0; m < marks.size(); ++m) {
+    spec.marks.push_back(parse_mark(marks[m], (root / "marks")[m], spec.axes.size()));
   }
+  check_point_count(spec);
   // The grid, axis 1 slowest, seeds fastest; every point resolved now so errors come first.
   std::size_t cells = 1;
   for (const auto& axis : spec.axes) cells *= axis.values.size();
@@ -202,7 +289,9 @@ SweepSpec load_sweep(const std::filesystem::path& file) {
       rest /= spec.axes[a].values.size();
     }
     nlohmann::json run = base;
-    for (std::size_t a = 0; a < spec.axes.size(); ++a) set_path(run, spec.axes[a].path, values[a]);
+    for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+      set_path(run, spec.axes[a].members, values[a]);
+    }
     for (const std::uint64_t seed : spec.seeds) {
       const nlohmann::json point_doc = {{"name", spec.name}, {"seed", seed}, {"base", run}};
       core::Scenario s = config::parse_scenario(point_doc, scenario_file.parent_path(), seed);

@@ -24,6 +24,7 @@ namespace otaform::analysis {
 
 struct SweepAxis {
   std::string path;
+  std::vector<std::string> members;  ///< path split at '/' (empty parts dropped), at most 63
   std::string label;
   std::vector<double> values;
   bool log_scale = false;
@@ -51,6 +52,9 @@ struct SweepSpec {
 
 /// Reads and validates the sweep file and every grid point's scenario. Throws
 /// config::ScenarioError naming the field ("axes[1].path ...", or the point's scenario field).
+/// Limits (docs/limits.md): a path of at most 63 members (a scenario nests at most 64 levels),
+/// labels of at most 200 characters, at most config::kMaxSweepPoints points (checked before any
+/// is resolved).
 SweepSpec load_sweep(const std::filesystem::path& file);
 
 struct SweepRow {

@@ -6,11 +6,35 @@
 
 namespace otaform::cli {
 
+std::filesystem::path default_out_dir(const std::string& name, const std::string& what) {
+  // out/<name> must stay inside out/: "../../x" or "/etc" would not.
+  if (!config::file_system_safe(name)) {
+    throw config::ScenarioError(
+        "name", config::error_value_text(name),
+        "expected a file-system safe name of at most 100 characters (letters, digits, '.', '_' "
+        "or '-') to name the default output folder out/<name>; rename the " +
+            what + " or give --out DIR");
+  }
+  return std::filesystem::path("out") / name;
+}
+
+CLI::Option* add_out_option(CLI::App& cmd, std::string& out, const std::string& help) {
+  return cmd.add_option("--out,-o", out, help)
+      ->check(CLI::Validator(
+          [](const std::string& dir) {
+            return dir.empty() ? std::string(
+                                     "--out = '', expected a directory (leave the option "
+                                     "out for the default out/<name>)")
+                               : std::string();
+          },
+          "DIR"));
+}
+
 void CommonOptions::add_to(CLI::App& cmd) {
   cmd.add_option("scenario", scenario, "Scenario file (JSON, see docs/scenarios.md)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd.add_option("--out,-o", out, "Output directory (default: out/<scenario name>)");
+  add_out_option(cmd, out, "Output directory (default: out/<scenario name>)");
   cmd.add_option("--seed", seed, "Override the scenario's seed (every run's seed)")
       ->check(CLI::Validator([](std::string& s) { return config::seed_option_error(s); }, "SEED"));
   cmd.add_flag("!--no-plots", plots, "Skip the PNG figures");
@@ -21,16 +45,7 @@ void CommonOptions::add_to(CLI::App& cmd) {
 }
 
 std::filesystem::path CommonOptions::out_dir(const core::Scenario& s) const {
-  if (!out.empty()) return out;
-  // out/<name> must stay inside out/: "../../x" or "/etc" would not.
-  if (!config::file_system_safe(s.name)) {
-    throw config::ScenarioError(
-        "name", config::error_value_text(s.name),
-        "expected a file-system safe name of at most 100 characters (letters, digits, '.', '_' "
-        "or '-') to name the default output folder out/<name>; rename the scenario or give "
-        "--out DIR");
-  }
-  return std::filesystem::path("out") / s.name;
+  return out.empty() ? default_out_dir(s.name, "scenario") : std::filesystem::path(out);
 }
 
 }  // namespace otaform::cli

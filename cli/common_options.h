@@ -11,6 +11,15 @@
 
 namespace otaform::cli {
 
+/// out/<name>, the default output folder of the scenario or sweep (`what`) called `name`; throws
+/// config::ScenarioError at field "name" (before anything is written) when the name would not stay
+/// a folder of out/ ("../../x", "/etc"): what every command that defaults to out/<name> asks.
+std::filesystem::path default_out_dir(const std::string& name, const std::string& what);
+
+/// --out,-o DIR into `out`. An empty DIR is refused (exit 64): it read as "not given", the default
+/// out/<name>, a folder the user did not ask for.
+CLI::Option* add_out_option(CLI::App& cmd, std::string& out, const std::string& help);
+
 struct CommonOptions {
   std::string scenario;
   std::string out;

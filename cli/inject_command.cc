@@ -6,15 +6,17 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "config/channel_command.h"
+#include "config/json_file.h"
+#include "config/scenario_error.h"
 #include "runtime/channel_command_client.h"
 #include "runtime/exit_codes.h"
 #include "runtime/process_options.h"
@@ -37,12 +39,48 @@ struct InjectOptions {
   std::optional<idl::DeploymentId> deployment_id;
 };
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("--file " + path + ": cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+/// --file FILE: a regular file of at most a channel command's size (docs/limits.md). Checked as
+/// an option (exit 64) before anything joins the domain: a FIFO would block the read, /dev/zero
+/// would never end it.
+std::string command_file_error(const std::string& path) {
+  const std::string why = config::regular_file_error(path, config::kMaxCommandBytes);
+  return why.empty() ? why : "--file = " + config::error_value_text(path) + ", " + why;
+}
+
+std::string read_command_file(const std::string& path) {
+  try {
+    return config::read_regular_file(path, config::kMaxCommandBytes);
+  } catch (const config::ScenarioError& e) {  // replaced since the option's check
+    throw CLI::ValidationError("--file", e.what());
+  }
+}
+
+/// Largest DIR/deployment.json read (the launcher writes a few hundred bytes).
+constexpr std::size_t kMaxDeploymentRecordBytes = std::size_t{1} << 20;
+
+/// DIR/deployment.json through the checked reader: a FIFO or /dev/zero in its place, a record
+/// nested 100000 deep or with a field twice is refused naming the file, like a missing one.
+nlohmann::json read_deployment_record(const std::string& dir, const std::string& file) {
+  if (const std::string why = config::regular_file_error(file, kMaxDeploymentRecordBytes);
+      !why.empty()) {
+    throw std::runtime_error("--deployment " + dir + ": " + file + ": " + why +
+                             " (expected the --out directory of a running `otaform run`)");
+  }
+  try {
+    return config::read_json_file(file, kMaxDeploymentRecordBytes);
+  } catch (const config::ScenarioError& e) {
+    throw std::runtime_error("--deployment " + dir + ": " + e.what());
+  }
+}
+
+/// `record[key]` when it is a string (absent: ""), else refused naming the field.
+std::string record_string(const nlohmann::json& record, const char* key, const std::string& file) {
+  if (!record.contains(key)) return "";
+  if (!record[key].is_string()) {
+    throw std::runtime_error(file + ": " + key + " = " + config::error_value_text(record[key]) +
+                             ", expected a string");
+  }
+  return record[key].get<std::string>();
 }
 
 /// Domain, transport and deployment id: --domain / --transport / --deployment-id win over
@@ -58,20 +96,26 @@ void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
   std::string transport = opt.transport;
   if (!opt.deployment.empty()) {
     const std::string file = opt.deployment + "/deployment.json";
-    std::ifstream in(file);
-    if (!in) {
-      throw std::runtime_error("--deployment " + opt.deployment + ": no " + file +
-                               " (expected the --out directory of a running `otaform run`)");
-    }
-    const auto record = nlohmann::json::parse(in, nullptr, false);
+    const nlohmann::json record = read_deployment_record(opt.deployment, file);
     if (!record.is_object() || !record.contains("domain") ||
         !record["domain"].is_number_integer()) {
       throw std::runtime_error(file + ": expected {\"domain\": D, \"transport\": ...}");
     }
+    // Read at full width: a domain of 2^32 is no domain 0.
+    try {
+      config::checked_integer(record["domain"], config::JsonPath("domain"), 0, 232,
+                              "expected a DDS domain id 0..232");
+    } catch (const config::ScenarioError& e) {
+      throw std::runtime_error(file + ": " + e.what());
+    }
     // A record of a deployment on this host whose launcher is gone: say so now, not after
     // waiting out the timeout for a channel service that cannot answer.
-    const long launcher = record.value("launcher_pid", 0L);
-    if (launcher > 0 && record.value("host", std::string()) == runtime::host_name() &&
+    const bool has_pid = record.contains("launcher_pid") &&
+                         record["launcher_pid"].is_number_integer() &&
+                         record["launcher_pid"].get<long long>() > 0 &&
+                         record["launcher_pid"].get<long long>() <= INT32_MAX;
+    const long launcher = has_pid ? static_cast<long>(record["launcher_pid"].get<long long>()) : 0;
+    if (launcher > 0 && record_string(record, "host", file) == runtime::host_name() &&
         ::kill(static_cast<pid_t>(launcher), 0) != 0 && errno == ESRCH) {
       throw std::runtime_error("--deployment " + opt.deployment +
                                ": that deployment has ended (its launcher, pid " +
@@ -87,15 +131,16 @@ void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
         throw std::runtime_error(e.what());
       }
     }
-    if (transport.empty()) transport = record.value("transport", std::string());
-    if (req.security_dir.empty()) req.security_dir = record.value("security", std::string());
+    if (transport.empty()) transport = record_string(record, "transport", file);
+    if (req.security_dir.empty()) req.security_dir = record_string(record, "security", file);
     if (req.peers.empty() && record.contains("peers") && record["peers"].is_array()) {
       for (const auto& peer : record["peers"]) {
         if (peer.is_string()) req.peers.push_back(peer.get<std::string>());
       }
     }
     // The discovery servers the launcher's host reaches (a record without them: multicast).
-    const auto discovery = record.value("discovery", nlohmann::json::object());
+    const nlohmann::json discovery =
+        record.contains("discovery") ? record["discovery"] : nlohmann::json::object();
     if (req.discovery_servers.empty() && req.peers.empty() && discovery.is_object() &&
         discovery.contains("servers") && discovery["servers"].is_array()) {
       for (const auto& server : discovery["servers"]) {
@@ -206,8 +251,11 @@ void add_inject_command(CLI::App& app, int& exit_code) {
   auto* event = cmd->add_option("event", opt->event,
                                 "The event as JSON: topology, coefficients, impairments, leave, "
                                 "join; optional round or time (docs/channels.md)");
-  auto* file = cmd->add_option("--file", opt->file, "Read the event from a JSON file instead")
-                   ->check(CLI::ExistingFile);
+  auto* file = cmd->add_option("--file", opt->file,
+                               "Read the event from a JSON file instead (a regular file of at "
+                               "most 64 KiB)")
+                   ->check(CLI::ExistingFile)
+                   ->check(CLI::Validator(command_file_error, "FILE"));
   event->excludes(file);
   cmd->add_option("--deployment", opt->deployment,
                   "Output directory of the running `otaform run` (its deployment.json names the "
@@ -254,7 +302,7 @@ void add_inject_command(CLI::App& app, int& exit_code) {
     }
     runtime::CommandRequest req;
     resolve_target(*opt, req);
-    req.body = opt->file.empty() ? opt->event : read_file(opt->file);
+    req.body = opt->file.empty() ? opt->event : read_command_file(opt->file);
     req.timeout = std::chrono::milliseconds(static_cast<long>(opt->timeout_s * 1000));
     spdlog::debug("inject: domain {}, transport {}, deployment {}: {}", req.domain,
                   idl::transport_name(req.transport),

@@ -179,6 +179,9 @@ core::Scenario prepare_launch(const CommonOptions& common, const std::string& lo
   launch.live = common.live;
   if (launch.live) check_live_port(launch);
   launch.log_level = log_level;
+  if (const std::string why = deploy::process_count_error(launch, s); !why.empty()) {
+    throw CLI::ValidationError(why);
+  }
   // An id the user gave says the domain may be shared on purpose (docs/runtime.md).
   launch.share_domain = launch.deployment_id.has_value();
   return s;

@@ -7,6 +7,7 @@
 //   otaform analyze DIR    what the paper's theory certifies for an output directory
 //   otaform sweep FILE     a parameter grid in process, in parallel
 //   otaform security init  DDS Security identities and policies for deployments
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -36,6 +37,9 @@ void set_log_level(const std::string& level) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Diagnostics on standard error, results on standard output: `otaform inject --json` prints
+  // one JSON object there, whatever Fast DDS or the command log meanwhile.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("otaform"));
   CLI::App app{"otaform: over-the-air consensus formation control, simulated and distributed"};
   app.require_subcommand(1);
   app.fallthrough();  // --log-level works before or after the subcommand

@@ -82,9 +82,15 @@ int run_sim(const SimOptions& opt) {
   }
   const double total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  out.summary().set("wall_ms", total_ms);
-  spdlog::info("sim: {} runs in {:.1f} ms", scenario.runs.size(), total_ms);
-  analysis::finish_output(out, scenario, opt.plots);
+  try {  // a full disk here too leaves summary.json saying so, not "complete"
+    out.summary().set("wall_ms", total_ms);
+    spdlog::info("sim: {} runs in {:.1f} ms", scenario.runs.size(), total_ms);
+    analysis::finish_output(out, scenario, opt.plots);
+  } catch (const std::exception& e) {
+    analysis::record_failure(out, scenario, "failed",
+                             {{"reason", e.what()}, {"process", "otaform sim"}});
+    throw;
+  }
   return runtime::kExitOk;
 }
 

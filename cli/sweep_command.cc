@@ -7,6 +7,7 @@
 
 #include "analysis/finish_output.h"
 #include "analysis/sweep.h"
+#include "cli/common_options.h"
 #include "output/progress.h"
 #include "runtime/exit_codes.h"
 
@@ -27,7 +28,7 @@ int run_sweep_command(const SweepOptions& opt) {
                           ? opt.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const std::filesystem::path out =
-      opt.out.empty() ? std::filesystem::path("out") / spec.name : std::filesystem::path(opt.out);
+      opt.out.empty() ? default_out_dir(spec.name, "sweep") : std::filesystem::path(opt.out);
   spdlog::info("sweep '{}': {} points ({} seeds each) on {} threads -> {}", spec.name,
                spec.points.size(), spec.seeds.size(), threads, out.string());
   output::Progress progress("sweep", static_cast<int>(spec.points.size()));
@@ -42,13 +43,16 @@ int run_sweep_command(const SweepOptions& opt) {
       spdlog::warn("sweep point failed: {}", row.error);
     }
   }
-  if (opt.plots) analysis::warn_plot_failures(analysis::plot_heatmap(out, spec, result));
+  // heatmap.png is named as written only when it is: a figure that failed is a warning.
+  const std::string plot_errors = opt.plots ? analysis::plot_heatmap(out, spec, result) : "";
+  analysis::warn_plot_failures(plot_errors);
   spdlog::info(
       "sweep: {} points in {:.2f} s wall on {} threads; the points' own times sum to {:.2f} s "
       "(parallel efficiency: {:.2f}x of one thread's work per wall second)",
       result.rows.size(), result.wall_s, result.threads, result.job_s,
       result.wall_s > 0 ? result.job_s / result.wall_s : 0.0);
-  spdlog::info("sweep: wrote {}/sweep.csv{}", out.string(), opt.plots ? " and heatmap.png" : "");
+  spdlog::info("sweep: wrote {}/sweep.csv{}", out.string(),
+               opt.plots && plot_errors.empty() ? " and heatmap.png" : "");
   return failed == 0 ? runtime::kExitOk : runtime::kExitFailed;
 }
 
@@ -61,7 +65,7 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
   cmd->add_option("sweep", opt->file, "Sweep file (JSON, see docs/theory.md)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out,-o", opt->out, "Output directory (default: out/<sweep name>)");
+  add_out_option(*cmd, opt->out, "Output directory (default: out/<sweep name>)");
   cmd->add_option("--threads,-j", opt->threads,
                   "Worker threads (default: every core, std::thread::hardware_concurrency)")
       ->check(CLI::Range(1, 1024));

@@ -1,7 +1,11 @@
 #include "config/json_file.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdint>
-#include <fstream>
 #include <limits>
 #include <string>
 #include <unordered_set>
@@ -17,8 +21,9 @@ namespace {
 using nlohmann::json;
 
 std::string size_text(std::size_t bytes) {
-  return bytes % (1 << 20) == 0 ? std::to_string(bytes >> 20) + " MiB"
-                                : std::to_string(bytes) + " bytes";
+  if (bytes % (1 << 20) == 0) return std::to_string(bytes >> 20) + " MiB";
+  if (bytes % (1 << 10) == 0) return std::to_string(bytes >> 10) + " KiB";  // a channel command
+  return std::to_string(bytes) + " bytes";
 }
 
 /// Line and column (1-based) of byte `offset` of `text`.
@@ -48,6 +53,13 @@ std::string shortened(std::string s) {
   return cut ? text + "..." : text;
 }
 
+/// What an integer literal beyond int64 was expected to be (no field takes one).
+std::string integer_range(const std::string& literal) {
+  return !literal.empty() && literal.front() == '-'
+             ? "expected an integer of at least -2^63 = -9223372036854775808"
+             : "expected an integer below 2^63 = 9223372036854775808";
+}
+
 /// nlohmann's SAX events built into a document, with the checks above and the field path of
 /// every error.
 class CheckedBuilder {
@@ -68,12 +80,18 @@ class CheckedBuilder {
     // No field takes an integer beyond int64 (seeds stop at 2^63): refused here, where the path is
     // known, instead of read as a negative number or reported as a confusing minimum.
     if (v > static_cast<number_unsigned_t>(std::numeric_limits<std::int64_t>::max())) {
-      throw ScenarioError(location(), std::to_string(v),
-                          "expected an integer below 2^63 = 9223372036854775808");
+      throw ScenarioError(location(), std::to_string(v), integer_range(std::to_string(v)));
     }
     return add(v);
   }
-  bool number_float(number_float_t v, const string_t& /*text*/) { return add(v); }
+  bool number_float(number_float_t v, const string_t& text) {
+    // nlohmann reads an integer literal too wide for 64 bits (18446744073709551616) as a double:
+    // refused as the integer it was written as, not reported later as 1.8446744073709552e+19.
+    if (text.find_first_of(".eE") == std::string::npos) {
+      throw ScenarioError(location(), shortened(text), integer_range(text));
+    }
+    return add(v);
+  }
   bool string(string_t& v) { return add(std::move(v)); }
   bool binary(binary_t& v) { return add(json::binary(std::move(v))); }
 
@@ -101,6 +119,11 @@ class CheckedBuilder {
     const std::string at = "line " + std::to_string(line) + ", column " + std::to_string(column) +
                            " (byte " + std::to_string(byte) + ")";
     if (e.id == 406) {  // out_of_range: number overflow parsing '1e999'
+      // An integer literal of more than 308 digits: refused as the integer it was written as.
+      if (last_token.find_first_of(".eE") == std::string::npos) {
+        throw ScenarioError(location(), shortened(last_token),
+                            integer_range(last_token) + " (at " + at + ")");
+      }
       throw ScenarioError(location(), shortened(last_token),
                           "expected a number within +-1.7976931348623157e308 (at " + at + ")");
     }
@@ -190,33 +213,66 @@ class CheckedBuilder {
 
 }  // namespace
 
-nlohmann::json read_json_file(const std::filesystem::path& file, std::size_t max_bytes) {
+std::string regular_file_error(const std::filesystem::path& file, std::size_t max_bytes) {
   std::error_code ec;
   const auto status = std::filesystem::status(file, ec);
-  if (ec || !std::filesystem::exists(status)) {
-    throw ScenarioError(file.string(), "", "cannot open the file (it does not exist)");
+  if (!std::filesystem::exists(status)) {
+    // ENAMETOOLONG, EACCES, ELOOP ... say what they are; a plain absence reads as one.
+    return ec && ec != std::errc::no_such_file_or_directory
+               ? "cannot open the file (" + ec.message() + ")"
+               : "cannot open the file (it does not exist)";
   }
   if (!std::filesystem::is_regular_file(status)) {
-    throw ScenarioError(file.string(), "",
-                        "expected a regular file (not a directory, FIFO, socket or device)");
+    return "expected a regular file (not a directory, FIFO, socket or device)";
   }
   const auto size = std::filesystem::file_size(file, ec);
   if (!ec && size > max_bytes) {
+    return "expected a file of at most " + size_text(max_bytes) + ", it has " +
+           std::to_string(size) + " bytes";
+  }
+  return "";
+}
+
+std::string read_regular_file(const std::filesystem::path& file, std::size_t max_bytes) {
+  if (std::string why = regular_file_error(file, max_bytes); !why.empty()) {
+    throw ScenarioError(file.string(), "", std::move(why));
+  }
+  const auto errno_text = [] { return std::error_code(errno, std::generic_category()).message(); };
+  // O_NONBLOCK: a FIFO swapped in since the check above must not block the open either.
+  const int fd = ::open(file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw ScenarioError(file.string(), "", "cannot open the file (" + errno_text() + ")");
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     throw ScenarioError(file.string(), "",
-                        "expected a file of at most " + size_text(max_bytes) + ", it has " +
-                            std::to_string(size) + " bytes");
+                        "expected a regular file (not a directory, FIFO, socket or device)");
   }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ScenarioError(file.string(), "", "cannot open the file");
   std::string text;
-  if (!ec) text.reserve(static_cast<std::size_t>(size));
-  std::vector<char> chunk(std::size_t{1} << 16);
-  while (in && text.size() <= max_bytes) {  // bounded even if the file grows while it is read
-    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
-    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+  if (static_cast<std::size_t>(st.st_size) <= max_bytes) {
+    text.reserve(static_cast<std::size_t>(st.st_size));
   }
-  if (in.bad()) throw ScenarioError(file.string(), "", "cannot read the file");
-  return parse_json_text(text, file.string(), max_bytes);
+  std::vector<char> chunk(std::size_t{1} << 16);
+  while (text.size() <= max_bytes) {  // bounded even if the file grows while it is read
+    const ssize_t got = ::read(fd, chunk.data(), chunk.size());
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0)
+      throw ScenarioError(file.string(), "", "cannot read the file (" + errno_text() + ")");
+    if (got == 0) break;
+    text.append(chunk.data(), static_cast<std::size_t>(got));
+  }
+  if (text.size() > max_bytes) {
+    throw ScenarioError(file.string(), "",
+                        "expected a file of at most " + size_text(max_bytes) +
+                            ", it grew beyond that while it was read");
+  }
+  return text;
+}
+
+nlohmann::json read_json_file(const std::filesystem::path& file, std::size_t max_bytes) {
+  return parse_json_text(read_regular_file(file, max_bytes), file.string(), max_bytes);
 }
 
 nlohmann::json parse_json_text(const std::string& text, const std::string& where,

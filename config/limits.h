@@ -2,6 +2,7 @@
 /// What a scenario may ask for (docs/limits.md): checked when it is loaded, before anything runs
 /// or is written, so a typo cannot run for hours, exhaust memory or wrap an integer around.
 
+#include <cstddef>
 #include <cstdint>
 
 namespace otaform::config {
@@ -18,5 +19,11 @@ inline constexpr std::int64_t kMaxStepsPerInterval = 10'000'000;
 inline constexpr std::int64_t kMaxStepsPerRun = 10'000'000'000;
 /// Events in one run's channel timeline (each builds a channel segment).
 inline constexpr int kMaxTimelineEvents = 4096;
+/// Points of one sweep (analysis/sweep.h): grid cells (the product of the axes' value counts)
+/// times seeds. Every point is resolved and held before the first one runs: a 10^8 grid would
+/// resolve for minutes and take gigabytes before failing or starting.
+inline constexpr std::int64_t kMaxSweepPoints = 100'000;
+/// Characters of a sweep axis's or mark's label (figures quote it), as of a run label.
+inline constexpr std::size_t kMaxLabelLength = 200;
 
 }  // namespace otaform::config

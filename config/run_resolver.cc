@@ -8,6 +8,7 @@
 
 #include "config/agent_resolver.h"
 #include "config/core_json.h"
+#include "config/json_file.h"
 #include "config/limits.h"
 #include "config/scenario_error.h"
 #include "core/dynamics_factory.h"
@@ -45,7 +46,10 @@ core::TimingSpec resolve_timing(const json& timing, const JsonPath& path) {
   if (spec.horizon / spec.T_min > static_cast<double>(kMaxRounds)) {
     throw_at(path / "horizon", timing.at("horizon"),
              "expected at most " + std::to_string(kMaxRounds) + " rounds, horizon / T_min = " +
-                 number(spec.horizon / spec.T_min) + " (docs/limits.md)");
+                 // JSON has no infinity: number() would print a ratio beyond a double as null.
+                 (std::isinf(spec.horizon / spec.T_min) ? std::string("inf")
+                                                        : number(spec.horizon / spec.T_min)) +
+                 " (docs/limits.md)");
   }
   return spec;
 }
@@ -81,8 +85,12 @@ core::TraceCoefficients trace_coefficients(const json& name, const JsonPath& pat
                                            const std::filesystem::path& base_dir,
                                            TraceCache& traces) {
   const std::filesystem::path file = (base_dir / name.get<std::string>()).lexically_normal();
-  if (!std::filesystem::is_regular_file(file)) {
-    throw_at(path, name, "expected an existing trace file (looked for " + file.string() + ")");
+  // regular_file_error never throws: a name too long for the file system (ENAMETOOLONG) is refused
+  // naming this field, not as a bare filesystem_error quoting the whole path.
+  if (const std::string why = regular_file_error(file, kMaxTraceBytes); !why.empty()) {
+    throw_at(path, name,
+             "expected an existing trace file (looked for " + error_value_text(file.string()) +
+                 ": " + why + ")");
   }
   core::TraceCoefficients spec;
   spec.path = file.string();

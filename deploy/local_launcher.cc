@@ -15,7 +15,6 @@
 #include <chrono>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -30,6 +29,8 @@
 #include "idl/participant_options.h"
 #include "output/directory_lock.h"
 #include "output/file_io.h"
+#include "output/output_directory.h"
+#include "output/run_recorder.h"
 #include "runtime/exit_codes.h"
 #include "runtime/process_options.h"
 
@@ -350,6 +351,11 @@ int supervise(std::vector<Child>& children, bool orchestrator_here, bool agents_
       failure = {std::string("otaform ") + tag,
                  std::string("otaform ") + tag + " was interrupted by signal " +
                      std::to_string(sig) + " (" + strsignal(sig) + ")"};
+      // Passed on at once: a SIGTERM for the launcher alone reaches nobody else (a Ctrl-C
+      // reaches the whole foreground group, and a second one changes nothing).
+      for (const Child& c : children) {
+        if (!c.exited) kill(c.pid, sig);
+      }
       stop_all(children, std::chrono::milliseconds(2000));
       return runtime::kExitInterrupted;
     }
@@ -392,29 +398,11 @@ int supervise(std::vector<Child>& children, bool orchestrator_here, bool agents_
   }
 }
 
-/// The last complete instant k of DIR/<slug>/rounds.csv (its last line that ends in a newline),
-/// -1 if there is none.
-int last_recorded_instant(const std::filesystem::path& rounds) {
-  std::ifstream in(rounds, std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (text.empty() || text.back() != '\n') {
-    const auto cut = text.rfind('\n');
-    text.resize(cut == std::string::npos ? 0 : cut + 1);
-  }
-  if (text.size() < 2) return -1;
-  const auto start = text.rfind('\n', text.size() - 2);
-  const std::string line = text.substr(start == std::string::npos ? 0 : start + 1);
-  try {
-    return std::stoi(line);  // "k,t,..." (the header line is not a number)
-  } catch (const std::exception&) {
-    return -1;
-  }
-}
-
 /// What the launcher saw of a failed deployment, added to DIR/summary.json: the orchestrator may
 /// have recorded the failure itself (it is told to stop when another process dies: it then says
 /// "interrupted"), or have died without a word. The process that failed and how is the
-/// launcher's to say; a run the orchestrator could not close is found by its rounds.csv.
+/// launcher's to say. Runs the orchestrator could not enter (a kill -9) are read back from their
+/// CSVs (output::recover_run), so that `otaform analyze DIR` works on what was recorded.
 void record_failure(const std::filesystem::path& out_dir, const core::Scenario& scenario,
                     const Failure& failure, bool interrupted) {
   const std::filesystem::path path = out_dir / "summary.json";
@@ -422,30 +410,48 @@ void record_failure(const std::filesystem::path& out_dir, const core::Scenario& 
   if (!in) return;  // the orchestrator never got as far as the output directory
   nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
   if (!doc.is_object() || doc.value("status", "") == "complete") return;
+  // A killed orchestrator leaves the room it kept for recording a failure: this is that.
+  output::release_reserve(out_dir);
   nlohmann::json record = doc.value("failure", nlohmann::json::object());
   if (record.contains("reason") && record["reason"] != failure.reason) {
     record["orchestrator_reason"] = record["reason"];
   }
   record["reason"] = failure.reason;
   record["process"] = failure.process;
-  if (!record.contains("run")) {  // the orchestrator did not record it: the first run not done
-    std::set<std::string> done;
-    for (const auto& run : doc.value("runs", nlohmann::json::array())) {
-      if (run.is_object()) done.insert(run.value("slug", ""));
-    }
-    for (const core::RunSpec& run : scenario.runs) {
-      if (done.count(run.slug) != 0) continue;
-      if (std::filesystem::exists(out_dir / run.slug / "rounds.csv")) {
-        record["run"] = run.slug;
-        record["last_instant"] = last_recorded_instant(out_dir / run.slug / "rounds.csv");
+  if (!doc.contains("runs") || !doc["runs"].is_array()) doc["runs"] = nlohmann::json::array();
+  std::set<std::string> entered;
+  for (const auto& run : doc["runs"]) {
+    if (run.is_object()) entered.insert(run.value("slug", ""));
+  }
+  // Runs go in order, each entered as it ends: the first not entered that has a folder broke
+  // off (or was being entered as its orchestrator was killed: it reached its horizon).
+  for (const core::RunSpec& run : scenario.runs) {
+    if (entered.count(run.slug) != 0) continue;
+    if (!std::filesystem::exists(out_dir / run.slug / "rounds.csv")) break;
+    try {
+      const output::RecoveredRun recovered = output::recover_run(out_dir, run);
+      if (recovered.finished) {
+        nlohmann::json entry = recovered.summary;
+        entry["status"] = "complete";
+        doc["runs"].push_back(std::move(entry));
+        continue;
       }
-      break;
+      doc["runs"].push_back(output::incomplete_run(recovered.summary, recovered.last_instant));
+      if (!record.contains("run")) {
+        record["run"] = run.slug;
+        record["last_instant"] = recovered.last_instant;
+      }
+    } catch (const std::exception& e) {
+      spdlog::error("could not read back run {} from {}: {}", run.slug, out_dir.string(), e.what());
+      if (!record.contains("run")) record["run"] = run.slug;
     }
+    break;
   }
   doc["failure"] = record;
   doc["status"] = interrupted ? "interrupted" : "failed";
   try {
-    output::write_file_atomically(path, doc.dump(2) + "\n");
+    output::write_file_atomically(
+        path, doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   } catch (const std::exception& e) {
     spdlog::error("could not record the failure in {}: {}", path.string(), e.what());
   }
@@ -465,6 +471,24 @@ std::chrono::milliseconds start_gap(const LaunchOptions& options, std::size_t ag
   return gap;
 }
 
+std::string process_count_error(const LaunchOptions& opt, const core::Scenario& scenario) {
+  if (opt.agents_per_process < 1) {
+    return "otaform " + opt.command +
+           ": --agents-per-process = " + std::to_string(opt.agents_per_process) +
+           ", expected K >= 1";
+  }
+  const auto n = static_cast<std::size_t>(core::max_agents(scenario));
+  const std::size_t processes =
+      agent_groups(opt.roles.agent_ids(n), opt.agents_per_process).size() +
+      (opt.roles.channel() ? 1 : 0) + (opt.roles.orchestrator() ? 1 : 0);
+  if (processes <= static_cast<std::size_t>(kMaxProcessesPerHost)) return "";
+  return "otaform " + opt.command + ": " + std::to_string(processes) +
+         " processes on this host, expected at most " + std::to_string(kMaxProcessesPerHost) +
+         " (one Fast DDS participant each; docs/limits.md): group the agents with "
+         "--agents-per-process K, or spread them over several hosts with `otaform host --roles "
+         "agents=...`";
+}
+
 int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   const auto n = static_cast<std::size_t>(core::max_agents(scenario));
   const std::vector<int> agents = opt.roles.agent_ids(n);
@@ -474,20 +498,12 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   const int domain = opt.domain
                          ? *opt.domain
                          : idl::domain_from_env().value_or(1 + static_cast<int>(getpid() % 200));
-  if (opt.agents_per_process < 1) {
-    throw std::invalid_argument("otaform " + opt.command + ": --agents-per-process = " +
-                                std::to_string(opt.agents_per_process) + ", expected K >= 1");
+  if (const std::string why = process_count_error(opt, scenario); !why.empty()) {
+    throw std::invalid_argument(why);
   }
   const auto groups = agent_groups(agents, opt.agents_per_process);
   const std::size_t processes =
       groups.size() + (opt.roles.channel() ? 1 : 0) + (opt.roles.orchestrator() ? 1 : 0);
-  if (processes > static_cast<std::size_t>(kMaxProcessesPerHost)) {
-    throw std::invalid_argument(
-        "otaform " + opt.command + ": " + std::to_string(processes) +
-        " processes on this host, expected at most " + std::to_string(kMaxProcessesPerHost) +
-        " (one Fast DDS participant each; docs/limits.md): spread the agents over several hosts "
-        "with `otaform host --roles agents=...`");
-  }
   const idl::DeploymentId deployment =
       opt.deployment_id.value_or(idl::derived_deployment_id(scenario.hash, domain));
   // The orchestrator's group writes the metrics: one such run per output directory (its children
@@ -500,6 +516,12 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
   // Shared-memory files of this deployment are those written from now on (a second of slack for
   // coarse file-system clocks).
   const auto started = std::filesystem::file_time_type::clock::now() - std::chrono::seconds(1);
+  // The domain's ports that a deployment killed whole left (nobody holds them): a dead discovery
+  // port taken for this one's would keep its processes from hearing each other.
+  if (const int stale = remove_stale_domain_ports(domain); stale > 0) {
+    spdlog::info("{}: removed {} shared-memory port file(s) of DDS domain {} that no process holds",
+                 tag, stale, domain);
+  }
 
   std::vector<std::string> common = {
       "--scenario",      std::filesystem::absolute(opt.scenario).string(),

@@ -68,6 +68,12 @@ struct LaunchOptions {
   std::optional<int> start_gap_ms;
 };
 
+/// Why `options` cannot launch `scenario` on this host: more than kMaxProcessesPerHost processes
+/// (its agents of the largest run grouped --agents-per-process to a process, the channel and the
+/// orchestrator by its roles), or an --agents-per-process below 1; "" when it can. Checked by the
+/// CLI with the other options (exit 64) and again by launch_local.
+std::string process_count_error(const LaunchOptions& options, const core::Scenario& scenario);
+
 /// From this many agent processes on a host, its launcher starts them kStartGapAtScale apart
 /// (50 through a discovery server: 2.6 s started at once, 3.3 s 40 ms apart).
 inline constexpr std::size_t kStartGapProcesses = 64;

@@ -126,6 +126,11 @@ int remove_abandoned_shm_files(const ShmFootprint& footprint, fs::file_time_type
   return removed;
 }
 
+int remove_stale_domain_ports(int domain, const fs::path& dir) {
+  // A footprint that has observed nothing owns just the domain's port files.
+  return remove_abandoned_shm_files(ShmFootprint(domain, dir), fs::file_time_type::min());
+}
+
 DiscoveryPortKeeper::DiscoveryPortKeeper(int domain, std::filesystem::path dir)
     : port_(dir / ("fastrtps_port" + std::to_string(7400 + 250 * domain))),
       lock_(port_.string() + "_sl") {}

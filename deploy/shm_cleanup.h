@@ -59,6 +59,16 @@ std::vector<std::filesystem::path> abandoned_shm_files(const ShmFootprint& footp
 int remove_abandoned_shm_files(const ShmFootprint& footprint,
                                std::filesystem::file_time_type since);
 
+/// Before a deployment starts: removes the port files of DDS domain `domain` (fastrtps_port<P>,
+/// its _el, _sl and mutex) that no live process has open or mapped, however old; returns how many.
+/// A deployment killed whole (its launcher too: kill -9 of the process group, a reboot of a
+/// container) leaves them, and nobody else removes them: the next deployment on the domain would
+/// take a dead discovery port for its own (DiscoveryPortKeeper locks what exists), whose mutex the
+/// killed processes may have died holding. Measured: the third run on such a domain failed its
+/// discovery (6 of 7 processes not discovered in 30 s), 2 of 2 times; with these files removed,
+/// 4 of 4 runs passed. A port some live process holds (another deployment's) is never removed.
+int remove_stale_domain_ports(int domain, const std::filesystem::path& dir = "/dev/shm");
+
 /// Keeps DDS domain `domain`'s shared-memory discovery port (fastrtps_port<7400 + 250 d>, the
 /// multicast port every participant of the domain reads) alive for as long as it is held.
 ///

@@ -151,7 +151,15 @@ dds::DataWriterQos writer_qos(Topic topic, int n, Transport transport,
 dds::DataReaderQos reader_qos(Topic topic, int n, Transport transport,
                               const dds::DataReaderQos& base) {
   dds::DataReaderQos qos = base;
-  apply_plan(topic_plan(topic, n), transport, qos);
+  TopicPlan plan = topic_plan(topic, n);
+  if (late_joiners_lose_history(topic)) {
+    // A reader that matches late (every `otaform inject`) gets the writer's whole history and
+    // then the live samples, in either order: with the writer's depth, a full KEEP_LAST history
+    // rejects each sample older than all it holds ("rejected by the samples limit" from the 17th
+    // command of a deployment on). Room for both keeps the inject's own answer and the log quiet.
+    plan.depth *= 2;
+  }
+  apply_plan(plan, transport, qos);
   return qos;
 }
 

@@ -31,6 +31,14 @@ inline constexpr int kKeepAllBlockingSeconds = 10;
 /// n = swarm size, 1 <= n <= 65535.
 TopicPlan topic_plan(Topic topic, int n);
 
+/// Whether a reader of `topic` that matches late may see samples "lost" as a matter of course:
+/// a command's answer is written while every `otaform inject` catches up on the ack writer's
+/// history, which then drops its oldest sample under the reader (a gap it reports as lost). Each
+/// inject needs only its own answer, and the channel answers a command sent again.
+constexpr bool late_joiners_lose_history(Topic topic) {
+  return topic == Topic::kChannelCommand || topic == Topic::kChannelCommandAck;
+}
+
 /// A topic's writer QoS: `base` (the default of the user's XML profile, if any) with what otaform
 /// requires set over it (reliability, durability, history, resource limits, heartbeat period,
 /// content-filter slots, data-sharing off on UDP transports; docs/runtime.md, "Fast DDS profiles").

@@ -10,6 +10,7 @@
 
 #include "idl/convert.h"
 #include "idl/endpoint_util.h"
+#include "idl/qos.h"
 #include "idl/traffic_counter.h"
 
 namespace otaform::idl {
@@ -71,8 +72,10 @@ struct Reader<Msg>::Impl : public dds::DataReaderListener {
     const auto lost = traffic.count(Msg::kTopic, TrafficCounter::Event::kSampleLost,
                                     static_cast<std::uint64_t>(status.total_count_change));
     if (detail::worth_logging(lost)) {
-      spdlog::warn("dds: {} sample(s) lost on {} ({} so far)", status.total_count_change,
-                   topic_name(Msg::kTopic), lost);
+      spdlog::log(
+          late_joiners_lose_history(Msg::kTopic) ? spdlog::level::debug : spdlog::level::warn,
+          "dds: {} sample(s) lost on {} ({} so far)", status.total_count_change,
+          topic_name(Msg::kTopic), lost);
     }
   }
 

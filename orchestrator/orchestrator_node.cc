@@ -345,19 +345,40 @@ int OrchestratorNode::run() {
       error = fmt::format("run {} failed: {}", scenario_.runs[r].slug, e.what());
     }
   }
-  out.summary().set("wall_ms", ms_between(start, Clock::now()));
-  out.summary().set("deployment", deployment_record());  // the others seen while it ran too
+  const double wall_ms = ms_between(start, Clock::now());
+  // Each of these rewrites summary.json: on a full disk they fail as the run did. A run that failed
+  // is recorded first (its own error, not summary.json's), then gets them if it can.
+  const auto finish_summary = [&] {
+    out.summary().set("wall_ms", wall_ms);
+    out.summary().set("deployment", deployment_record());  // the others seen while it ran too
+  };
+  if (error.empty()) {
+    try {
+      finish_summary();
+      analysis::finish_output(out, ran_, options_.plots);
+      // Nothing is left to record, and the teardown below may end this process before `out` is
+      // destroyed (the teardown guard, an abort inside Fast DDS): the reserve goes now.
+      output::release_reserve(out.dir());
+    } catch (const std::exception& e) {  // a file that cannot be written: the deployment failed
+      error = fmt::format("the end of the deployment failed: {}", e.what());
+    }
+  }
   if (!error.empty()) {
     // On disk first: a send may block now (over shm, a second per attempt to the port of a
     // process killed while it held the port's lock), and SIGTERM's deadline may end this process.
     spdlog::error("{}", error);
     analysis::record_failure(out, ran_, interrupted_ ? "interrupted" : "failed",
                              {{"reason", error}, {"process", "orchestrator"}});
+    try {
+      finish_summary();
+    } catch (const std::exception& e) {
+      spdlog::error("could not add wall_ms and the deployment to {}: {}",
+                    out.summary().path().string(), e.what());
+    }
     send_control("abort");
     node_->publish_status("failed", error);
     return interrupted_ ? runtime::kExitInterrupted : runtime::kExitFailed;
   }
-  analysis::finish_output(out, ran_, options_.plots);
   // Shutdown goes out last, once everything is on disk: a process that fails in its own
   // teardown cannot cost the run its results (the launcher then only warns).
   send_control("shutdown");

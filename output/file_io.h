@@ -4,6 +4,7 @@
 /// (e.g. "No space left on device"). Used for everything otaform writes (CSVs flushed instant by
 /// instant, summary.json, scenario.json, the theory tables, report.html, plot scripts, keys).
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -25,6 +26,12 @@ class WriteError : public std::runtime_error {
 };
 
 /// A file opened for writing (truncated), written through in order.
+///
+/// A file written in whole pieces (a CSV's rows, instant by instant) calls commit() after each:
+/// once it has, a write, flush or close that fails cuts the file back to the last commit before
+/// WriteError is thrown, so that on a full disk it still ends with a whole row (the system may
+/// have taken part of the failed write: a row cut in the middle). A file never committed keeps
+/// what arrived (an MCAP recording: its readers take a cut-off tail).
 class OutputFile {
  public:
   explicit OutputFile(std::filesystem::path path);
@@ -35,14 +42,26 @@ class OutputFile {
   void write(std::string_view text);
   /// Hands everything written so far to the system (what a crash after it keeps).
   void flush();
+  /// Flushes and marks everything written so far as whole: what a later failure cuts back to.
+  void commit();
+  /// Cuts the file back to its last commit and closes it, unchecked: a file written together with
+  /// one that failed drops the same piece (a run's CSVs all end at the same instant). Without a
+  /// commit, only closes. Later writes throw.
+  void abandon();
   /// Flushes and closes; later writes throw.
   void close();
   const std::filesystem::path& path() const { return path_; }
+  /// Bytes of the file up to its last commit (0 before the first).
+  std::uintmax_t committed_size() const { return committed_ < 0 ? 0 : committed_; }
 
  private:
-  [[noreturn]] void fail();
+  [[noreturn]] void fail(int error);
+  /// Drops what is buffered, cuts the file back to the last commit (if any) and closes it.
+  void cut_back_and_close();
   std::filesystem::path path_;
   std::FILE* file_ = nullptr;
+  std::intmax_t written_ = 0;     ///< bytes handed to write() so far
+  std::intmax_t committed_ = -1;  ///< written_ at the last commit(); -1: never committed
 };
 
 /// Writes `text` to `path` (truncating it), checked through close.

@@ -3,8 +3,15 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <iterator>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string_view>
 
 #include "core/outcome.h"
 #include "core/stochastic.h"
@@ -42,6 +49,65 @@ std::string protocol_name(core::Protocol protocol) {
   return protocol == core::Protocol::kNodeToNode ? "node_to_node" : "ota";
 }
 
+void RunTally::add_instant(double t, double mse_k, double latency_ms) {
+  times.push_back(t);
+  mse.push_back(mse_k);
+  if (latency_ms >= 0.0) latencies_ms.push_back(latency_ms);
+}
+
+void RunTally::add_round(const core::TransmissionCount& round, int active_links, double hull_excess,
+                         int events, int late_k, int held_k) {
+  total += round;
+  ++rounds;
+  links += active_links;
+  hull_excess_max = std::max(hull_excess_max, hull_excess);
+  channel_events += events;
+  late += late_k;
+  held += held_k;
+}
+
+nlohmann::json run_summary(const core::RunSpec& run, const RunTally& tally,
+                           const nlohmann::json& extra) {
+  const core::Outcome outcome = core::classify_outcome(tally.times, tally.mse);
+  nlohmann::json j = {
+      {"label", run.label},
+      {"slug", run.slug},
+      {"seed", run.seed},
+      {"n_agents", run.agents.size()},
+      {"rounds", tally.rounds},
+      {"T", timing_json(run.timing)},
+      {"horizon", tally.times.empty() ? 0.0 : tally.times.back()},
+      {"protocol", protocol_name(run.channel.protocol)},
+      {"mse_initial", tally.mse.empty() ? 0.0 : tally.mse.front()},
+      {"mse_final", tally.mse.empty() ? 0.0 : tally.mse.back()},
+      {"decay_rate", core::decay_rate(tally.times, tally.mse)},
+      {"outcome", std::string(core::outcome_name(outcome))},
+      {"active_links", tally.links},
+      {"transmissions", {{"ota", tally.total.ota}, {"node_to_node", tally.total.node_to_node}}},
+      {"hull_excess_max", tally.hull_excess_max},
+      {"channel_events", tally.channel_events},
+      {"late_broadcasts", tally.late},
+      {"held_references", tally.held},
+      {"deadline_miss_rate",
+       tally.rounds == 0 || run.agents.empty()
+           ? 0.0
+           : static_cast<double>(tally.late) /
+                 (static_cast<double>(tally.rounds) * static_cast<double>(run.agents.size()))},
+  };
+  if ((tally.late > 0 || tally.held > 0) && !tally.slots_missed.empty()) {
+    nlohmann::json per_agent = nlohmann::json::array();
+    for (std::size_t i = 0; i < tally.slots_missed.size(); ++i) {
+      per_agent.push_back({{"agent", i},
+                           {"slots_missed", tally.slots_missed[i]},
+                           {"references_held", tally.references_held[i]}});
+    }
+    j["agents"] = per_agent;
+  }
+  if (!tally.latencies_ms.empty()) j["round_latency_ms"] = percentiles_json(tally.latencies_ms);
+  j.update(extra);
+  return j;
+}
+
 RunRecorder::RunRecorder(const std::filesystem::path& out_dir, const core::RunSpec& run, bool mcap,
                          TopicSink* live)
     : run_(run), dir_(out_dir / run.slug), topics_(run.agents.size()), live_(live) {
@@ -55,19 +121,18 @@ RunRecorder::RunRecorder(const std::filesystem::path& out_dir, const core::RunSp
       "latency_ms\n");
   agents_->write("k,t,agent,x,y,heading,ref_x,ref_y,shifted_x,shifted_y\n");
   weights_->write("k,i,j,h\n");
-  if (mcap) mcap_ = std::make_unique<RunMcap>(out_dir / (run.slug + ".mcap"), topics_);
-  flush();
+  // The headers are whole: a failure of the first instant keeps them.
+  rounds_->commit();
+  agents_->commit();
+  weights_->commit();
+  if (mcap) {
+    mcap_ = std::make_unique<RunMcap>(out_dir / (run.slug + ".mcap"), topics_);
+    mcap_->flush();
+  }
   if (live_) live_->begin_run(run.slug, topics_);
 }
 
 RunRecorder::~RunRecorder() = default;
-
-void RunRecorder::flush() {
-  rounds_->flush();
-  agents_->flush();
-  weights_->flush();
-  if (mcap_) mcap_->flush();
-}
 
 void RunRecorder::close() {
   rounds_->close();
@@ -85,103 +150,213 @@ void RunRecorder::record(const InstantRecord& in) {
   const bool is_round = in.weights.size() != 0;
   const core::TransmissionCount round =
       is_round ? core::round_transmissions(in.active_links) : core::TransmissionCount{};
-  total_ += round;
-  if (is_round) {
-    ++rounds_done_;
-    links_total_ += in.active_links;
-    hull_excess_max_ = std::max(hull_excess_max_, in.hull_excess);
-    channel_events_ += in.channel_events;
-    late_ += in.late;
-    held_ += in.held;
-    if (slots_missed_.size() < in.agents.size()) {
-      slots_missed_.resize(in.agents.size(), 0);
-      references_held_.resize(in.agents.size(), 0);
-    }
-    for (std::size_t i = 0; i < in.agents.size(); ++i) {
-      slots_missed_[i] += in.agents[i].late ? 1 : 0;
-      references_held_[i] += in.agents[i].held ? 1 : 0;
-    }
-  }
-  times_.push_back(in.t);
-  mse_.push_back(mse);
-  if (in.latency_ms >= 0.0) latencies_ms_.push_back(in.latency_ms);
+  core::TransmissionCount cumulative = tally_.total;
+  cumulative += round;
 
   const std::string tau = is_round ? fmt::format("{:.17g}", core::tau1(in.weights)) : "nan";
   const std::string hull = is_round ? fmt::format("{:.17g}", in.hull_excess) : "nan";
   const std::string latency = in.latency_ms >= 0.0 ? fmt::format("{:.6f}", in.latency_ms) : "";
   const auto count = [is_round](int c) { return is_round ? std::to_string(c) : std::string(); };
-  rounds_->write(fmt::format("{},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                             in.k, in.t, mse, disagreement, tau, in.active_links, round.ota,
-                             round.node_to_node, total_.ota, total_.node_to_node, hull,
-                             in.channel_events, count(in.transmitters), count(in.late),
-                             count(in.held), latency));
-  fmt::memory_buffer rows;
+  fmt::memory_buffer agent_rows;
   for (std::size_t i = 0; i < in.agents.size(); ++i) {
     const AgentSample& a = in.agents[i];
-    fmt::format_to(std::back_inserter(rows),
+    fmt::format_to(std::back_inserter(agent_rows),
                    "{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", in.k,
                    in.t, i, a.position.x(), a.position.y(), a.heading, a.reference.x(),
                    a.reference.y(), shifted[i].x(), shifted[i].y());
   }
-  agents_->write({rows.data(), rows.size()});
   // h_ij,k of receiver i from transmitter j, nonzero entries only.
-  rows.clear();
+  fmt::memory_buffer weight_rows;
   for (Eigen::Index i = 0; i < in.weights.rows(); ++i) {
     for (Eigen::Index j = 0; j < in.weights.cols(); ++j) {
       if (in.weights(i, j) != 0.0) {
-        fmt::format_to(std::back_inserter(rows), "{},{},{},{:.17g}\n", in.k, i, j,
+        fmt::format_to(std::back_inserter(weight_rows), "{},{},{},{:.17g}\n", in.k, i, j,
                        in.weights(i, j));
       }
     }
   }
-  weights_->write({rows.data(), rows.size()});
   std::vector<TopicMessage> messages;
-  if (mcap_ || live_) messages = topics_.encode(in, shifted, {mse, disagreement, round, total_});
-  if (mcap_) mcap_->record(messages);
-  flush();
-  last_k_ = in.k;  // on disk
+  if (mcap_ || live_) {
+    messages = topics_.encode(in, shifted, {mse, disagreement, round, cumulative});
+  }
+  try {
+    agents_->write({agent_rows.data(), agent_rows.size()});
+    weights_->write({weight_rows.data(), weight_rows.size()});
+    agents_->flush();
+    weights_->flush();
+    if (mcap_) {
+      mcap_->record(messages);
+      mcap_->flush();
+    }
+    // Last, once the instant's other rows are on disk (see record()'s comment in the header).
+    rounds_->write(fmt::format("{},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                               in.k, in.t, mse, disagreement, tau, in.active_links, round.ota,
+                               round.node_to_node, cumulative.ota, cumulative.node_to_node, hull,
+                               in.channel_events, count(in.transmitters), count(in.late),
+                               count(in.held), latency));
+    rounds_->flush();
+    agents_->commit();
+    weights_->commit();
+    rounds_->commit();
+  } catch (...) {
+    // The one that failed is cut back already; the others drop the instant too.
+    agents_->abandon();
+    weights_->abandon();
+    rounds_->abandon();
+    throw;
+  }
+  // On disk: now it counts.
+  tally_.add_instant(in.t, mse, in.latency_ms);
+  if (is_round) {
+    tally_.add_round(round, in.active_links, in.hull_excess, in.channel_events, in.late, in.held);
+    if (tally_.slots_missed.size() < in.agents.size()) {
+      tally_.slots_missed.resize(in.agents.size(), 0);
+      tally_.references_held.resize(in.agents.size(), 0);
+    }
+    for (std::size_t i = 0; i < in.agents.size(); ++i) {
+      tally_.slots_missed[i] += in.agents[i].late ? 1 : 0;
+      tally_.references_held[i] += in.agents[i].held ? 1 : 0;
+    }
+  }
+  last_k_ = in.k;
   if (live_) live_->publish(std::move(messages));
 }
 
 nlohmann::json RunRecorder::summary(const nlohmann::json& extra) const {
-  const core::Outcome outcome = core::classify_outcome(times_, mse_);
-  nlohmann::json j = {
-      {"label", run_.label},
-      {"slug", run_.slug},
-      {"seed", run_.seed},
-      {"n_agents", run_.agents.size()},
-      {"rounds", rounds_done_},
-      {"T", timing_json(run_.timing)},
-      {"horizon", times_.empty() ? 0.0 : times_.back()},
-      {"protocol", protocol_name(run_.channel.protocol)},
-      {"mse_initial", mse_.empty() ? 0.0 : mse_.front()},
-      {"mse_final", mse_.empty() ? 0.0 : mse_.back()},
-      {"decay_rate", core::decay_rate(times_, mse_)},
-      {"outcome", std::string(core::outcome_name(outcome))},
-      {"active_links", links_total_},
-      {"transmissions", {{"ota", total_.ota}, {"node_to_node", total_.node_to_node}}},
-      {"hull_excess_max", hull_excess_max_},
-      {"channel_events", channel_events_},
-      {"late_broadcasts", late_},
-      {"held_references", held_},
-      {"deadline_miss_rate",
-       rounds_done_ == 0 || run_.agents.empty()
-           ? 0.0
-           : static_cast<double>(late_) /
-                 (static_cast<double>(rounds_done_) * static_cast<double>(run_.agents.size()))},
-  };
-  if (late_ > 0 || held_ > 0) {
-    nlohmann::json per_agent = nlohmann::json::array();
-    for (std::size_t i = 0; i < slots_missed_.size(); ++i) {
-      per_agent.push_back({{"agent", i},
-                           {"slots_missed", slots_missed_[i]},
-                           {"references_held", references_held_[i]}});
+  return run_summary(run_, tally_, extra);
+}
+
+namespace {
+
+/// The first cell of a CSV line as an instant k; nullopt for a header or anything else.
+std::optional<long long> instant_of(std::string_view line) {
+  long long k = 0;
+  const auto [end, ec] = std::from_chars(line.data(), line.data() + line.size(), k);
+  if (ec != std::errc() || end == line.data() || (end != line.data() + line.size() && *end != ','))
+    return std::nullopt;
+  return k;
+}
+
+/// Cuts `path` after its last whole line (one ending in '\n') that is the header or a row of an
+/// instant k <= `last` (rows are in the order of k: what follows is of later instants, or a part).
+/// Reads only the file's tail, from 1 MiB on, doubling until it finds that line: agents.csv of a
+/// long run does not fit in memory.
+void cut_after_instant(const std::filesystem::path& path, long long last) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw std::runtime_error("cannot read " + path.string() + ": " + ec.message());
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::uintmax_t keep = 0;
+  for (std::uintmax_t window = std::uintmax_t{1} << 20;; window *= 2) {
+    const std::uintmax_t from = size > window ? size - window : 0;
+    std::string tail(size - from, '\0');
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(from));
+    if (!in.read(tail.data(), static_cast<std::streamsize>(tail.size()))) {
+      throw std::runtime_error("cannot read " + path.string());
     }
-    j["agents"] = per_agent;
+    // Whole lines from the end back; the piece before the first '\n' of a window that does not
+    // start the file begins somewhere unknown.
+    std::optional<std::uintmax_t> found;
+    std::size_t end = tail.rfind('\n');
+    while (end != std::string::npos && !found) {
+      const std::size_t before = end == 0 ? std::string::npos : tail.rfind('\n', end - 1);
+      if (before == std::string::npos && from > 0) break;
+      const std::size_t begin = before == std::string::npos ? 0 : before + 1;
+      const std::string_view line(tail.data() + begin, end - begin);
+      const auto k = instant_of(line);
+      if ((k && *k <= last) || (from + begin == 0)) found = from + end + 1;
+      end = before;
+    }
+    if (found || from == 0) {
+      keep = found.value_or(0);
+      break;
+    }
   }
-  if (!latencies_ms_.empty()) j["round_latency_ms"] = percentiles_json(latencies_ms_);
-  j.update(extra);
-  return j;
+  if (keep < size) {
+    std::filesystem::resize_file(path, keep, ec);
+    if (ec) throw WriteError(path, ec.value());
+  }
+}
+
+/// Cells of a CSV line.
+std::vector<std::string_view> cells_of(std::string_view line) {
+  std::vector<std::string_view> cells;
+  for (std::size_t from = 0;;) {
+    const std::size_t comma = line.find(',', from);
+    cells.push_back(line.substr(from, comma == std::string_view::npos ? line.npos : comma - from));
+    if (comma == std::string_view::npos) return cells;
+    from = comma + 1;
+  }
+}
+
+}  // namespace
+
+RecoveredRun recover_run(const std::filesystem::path& out_dir, const core::RunSpec& run) {
+  const std::filesystem::path dir = out_dir / run.slug;
+  const std::filesystem::path rounds = dir / "rounds.csv";
+  cut_after_instant(rounds, std::numeric_limits<long long>::max());
+  std::ifstream in(rounds, std::ios::binary);
+  std::string line;
+  if (!in || !std::getline(in, line)) {
+    throw std::runtime_error(rounds.string() + ": no header row, expected one");
+  }
+  const std::vector<std::string> header_names = [&line] {
+    const std::vector<std::string_view> cells = cells_of(line);  // views of `line`: copied
+    return std::vector<std::string>(cells.begin(), cells.end());
+  }();
+  const auto column = [&](const char* name) {
+    const auto it = std::find(header_names.begin(), header_names.end(), name);
+    if (it == header_names.end()) {
+      throw std::runtime_error(rounds.string() + ": no column '" + name + "', expected one");
+    }
+    return static_cast<std::size_t>(it - header_names.begin());
+  };
+  const std::size_t c_k = column("k"), c_t = column("t"), c_mse = column("mse"),
+                    c_links = column("active_links"), c_ota = column("ota_transmissions"),
+                    c_n2n = column("node_to_node_transmissions"), c_hull = column("hull_excess"),
+                    c_events = column("channel_events"), c_tx = column("transmitters"),
+                    c_late = column("late"), c_held = column("held"),
+                    c_latency = column("latency_ms");
+  RecoveredRun recovered;
+  RunTally tally;
+  bool last_is_round = false;
+  for (int lineno = 2; std::getline(in, line); ++lineno) {
+    const std::vector<std::string_view> cells = cells_of(line);
+    const auto number = [&](std::size_t c) {
+      const std::string cell(cells[c]);
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      if (cell.empty() || *end != '\0') {
+        throw std::runtime_error(fmt::format("{}:{}: {} = '{}', expected a number", rounds.string(),
+                                             lineno, header_names[c], cell));
+      }
+      return v;
+    };
+    if (cells.size() != header_names.size()) {
+      throw std::runtime_error(fmt::format("{}:{}: {} cells, expected {}", rounds.string(), lineno,
+                                           cells.size(), header_names.size()));
+    }
+    recovered.last_instant = static_cast<int>(number(c_k));
+    tally.add_instant(number(c_t), number(c_mse),
+                      cells[c_latency].empty() ? -1.0 : number(c_latency));
+    // The final instant t_K has no round: its counts are empty.
+    last_is_round = !cells[c_tx].empty();
+    if (last_is_round) {
+      const core::TransmissionCount round{static_cast<long long>(number(c_ota)),
+                                          static_cast<long long>(number(c_n2n))};
+      tally.add_round(round, static_cast<int>(number(c_links)), number(c_hull),
+                      static_cast<int>(number(c_events)), static_cast<int>(number(c_late)),
+                      static_cast<int>(number(c_held)));
+    }
+  }
+  recovered.finished = recovered.last_instant >= 0 && !last_is_round;
+  for (const char* name : {"agents.csv", "weights.csv"}) {
+    if (std::filesystem::exists(dir / name)) cut_after_instant(dir / name, recovered.last_instant);
+  }
+  recovered.summary = run_summary(run, tally);
+  return recovered;
 }
 
 }  // namespace otaform::output

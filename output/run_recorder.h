@@ -24,6 +24,33 @@ namespace otaform::output {
 /// when there are none.
 nlohmann::json percentiles_json(const std::vector<double>& samples);
 
+/// What a run's summary.json entry counts, instant by instant: RunRecorder as it records, and
+/// recover_run from the rounds.csv a killed writer left.
+struct RunTally {
+  std::vector<double> times;
+  std::vector<double> mse;
+  std::vector<double> latencies_ms;
+  core::TransmissionCount total;
+  int rounds = 0;
+  int links = 0;
+  double hull_excess_max = 0.0;
+  int channel_events = 0;
+  long long late = 0;                      ///< broadcasts that missed their slot, over the rounds
+  long long held = 0;                      ///< references held, over the rounds
+  std::vector<long long> slots_missed;     ///< per agent; empty when not known (recover_run)
+  std::vector<long long> references_held;  ///< per agent
+
+  /// Instant t_k with MSE_k and its round's wall-clock latency (< 0: not measured).
+  void add_instant(double t, double mse_k, double latency_ms);
+  /// The round of that instant (the final instant t_K has none).
+  void add_round(const core::TransmissionCount& round, int active_links, double hull_excess,
+                 int events, int late_k, int held_k);
+};
+
+/// The summary.json entry of `run` from its tally, `extra` merged in (RunRecorder::summary).
+nlohmann::json run_summary(const core::RunSpec& run, const RunTally& tally,
+                           const nlohmann::json& extra = nlohmann::json::object());
+
 class RunRecorder {
  public:
   /// Creates DIR/<slug>/ and writes the CSV headers; with `mcap`, DIR/<slug>.mcap too
@@ -36,7 +63,10 @@ class RunRecorder {
   RunRecorder& operator=(const RunRecorder&) = delete;
 
   /// Computes the instant's metrics, appends its rows and flushes the files; throws WriteError
-  /// when they cannot be written (a full disk, an I/O error).
+  /// when they cannot be written (a full disk, an I/O error). Then every CSV is cut back to the
+  /// instant before (whole rows, the same instant in each: last_instant()) and closed, and the
+  /// summary counts what is on disk. rounds.csv is written last: an instant in it is whole in
+  /// agents.csv and weights.csv, whenever the writer stops (recover_run relies on it).
   void record(const InstantRecord& instant);
   /// Closes the files, checked (the run's rows are all on disk when it returns).
   void close();
@@ -45,36 +75,39 @@ class RunRecorder {
   nlohmann::json summary(const nlohmann::json& extra = nlohmann::json::object()) const;
 
   const std::filesystem::path& dir() const { return dir_; }
-  const std::vector<double>& mse_history() const { return mse_; }
+  const std::vector<double>& mse_history() const { return tally_.mse; }
   /// k of the last instant recorded; -1 before the first.
   int last_instant() const { return last_k_; }
-  const std::vector<double>& times() const { return times_; }
-  const core::TransmissionCount& transmissions() const { return total_; }
+  const std::vector<double>& times() const { return tally_.times; }
+  const core::TransmissionCount& transmissions() const { return tally_.total; }
 
  private:
   const core::RunSpec& run_;
   std::filesystem::path dir_;
-  void flush();
   std::unique_ptr<OutputFile> rounds_;
   std::unique_ptr<OutputFile> agents_;
   std::unique_ptr<OutputFile> weights_;
   RunTopics topics_;
   std::unique_ptr<RunMcap> mcap_;
   TopicSink* live_ = nullptr;
-  std::vector<double> times_;
-  std::vector<double> mse_;
-  std::vector<double> latencies_ms_;
-  core::TransmissionCount total_;
-  int rounds_done_ = 0;
+  RunTally tally_;
   int last_k_ = -1;
-  int links_total_ = 0;
-  double hull_excess_max_ = 0.0;
-  int channel_events_ = 0;
-  long long late_ = 0;                      ///< broadcasts that missed their slot, over the rounds
-  long long held_ = 0;                      ///< references held, over the rounds
-  std::vector<long long> slots_missed_;     ///< per agent
-  std::vector<long long> references_held_;  ///< per agent
 };
+
+/// A run read back from DIR/<slug>/ after its writer was killed (kill -9 of the orchestrator).
+struct RecoveredRun {
+  /// Its summary.json entry as RunRecorder::summary gives it, but for what the CSVs do not hold:
+  /// the per-agent "agents" list and the writer's additions (wall_ms, DDS traffic, ...).
+  nlohmann::json summary;
+  int last_instant = -1;  ///< the last instant in rounds.csv; -1: none
+  bool finished = false;  ///< that instant is the end of the horizon (it has no round)
+};
+
+/// Cuts DIR/<slug>/rounds.csv back to its last whole line, and agents.csv and weights.csv back to
+/// the instants rounds.csv has (written last: those are whole in them), so that every CSV ends
+/// with a whole row of the same instant; then tallies rounds.csv. Throws std::runtime_error
+/// naming the file when one cannot be read, WriteError when one cannot be cut.
+RecoveredRun recover_run(const std::filesystem::path& out_dir, const core::RunSpec& run);
 
 /// JSON name of a protocol ("ota" / "node_to_node").
 std::string protocol_name(core::Protocol protocol);

@@ -1,12 +1,17 @@
 #include "analysis/analyze.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <fstream>
+#include <functional>
+#include <sstream>
 
 #include "analysis/run_data.h"
 #include "analysis/scenario_record.h"
 #include "analysis/scenarios.h"
+#include "config/scenario_error.h"
 #include "config/scenario_loader.h"
 #include "config/temp_dir.h"
 #include "core/stochastic.h"
@@ -17,6 +22,7 @@ namespace otaform::analysis {
 namespace {
 
 using config::testing::TempDir;
+using ::testing::HasSubstr;
 
 /// What `otaform sim` does, without the CLI: every run, finish, then the analysis.
 nlohmann::json simulate_and_analyze(const TempDir& tmp, const core::Scenario& s) {
@@ -96,6 +102,175 @@ TEST(AnalyzeDirectory, RerunningReplacesTheTheoryObject) {
 TEST(AnalyzeDirectory, MissingScenarioRecordIsAnError) {
   TempDir tmp;
   EXPECT_ANY_THROW(analyze_directory(tmp.path()));
+}
+
+/// An analyzed output directory of the straight-line scenario (its first run only, no figures).
+class HostileDirectory : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    nlohmann::json doc = testing::straight_line_scenario();
+    doc["runs"].erase(1);
+    const core::Scenario s = config::parse_scenario(doc, tmp_.path());
+    simulate_and_analyze(tmp_, s);
+    summary_ = read_text(dir() / "summary.json");
+  }
+
+  std::filesystem::path dir() const { return tmp_.path(); }
+  /// The runs[0] entry of summary.json (as sim wrote it, then analyze).
+  nlohmann::json summary() const { return nlohmann::json::parse(summary_); }
+
+  static std::string read_text(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+
+  /// analyze_directory's error (a std::runtime_error naming file and field); "<no error>".
+  std::string analyze_error() const {
+    AnalyzeOptions options;
+    options.plots = false;
+    options.report = false;
+    try {
+      analyze_directory(dir(), options);
+    } catch (const config::ScenarioError& e) {
+      return std::string("ScenarioError: ") + e.what();
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "<no error>";
+  }
+
+  std::string with_summary(const std::string& text) const {
+    tmp_.write("summary.json", text);
+    return analyze_error();
+  }
+
+  TempDir tmp_;
+  std::string summary_;
+};
+
+TEST_F(HostileDirectory, SummaryJsonIsReadAsHostileJson) {
+  const std::string file = (dir() / "summary.json").string();
+  ASSERT_EQ(analyze_error(), "<no error>");
+  // 100000 levels: nlohmann's parser recursed over it (SIGSEGV), or threw a raw type_error.
+  std::string deep;
+  for (int k = 0; k < 100000; ++k) deep += "{\"a\":";
+  deep += "1" + std::string(100000, '}');
+  EXPECT_THAT(with_summary(deep), HasSubstr(file + ": a.a.a.a"));
+  EXPECT_THAT(with_summary(deep), HasSubstr("nesting deeper than 64 levels"));
+  // [json.exception.out_of_range.406] before.
+  std::string text = summary_;
+  text.replace(text.find("\"mode\""), 6, "\"wall\": 1e999, \"mode\"");
+  EXPECT_THAT(
+      with_summary(text),
+      HasSubstr(file + ": wall = 1e999, expected a number within +-1.7976931348623157e308"));
+  // Taken silently before.
+  text = summary_;
+  text.replace(text.find("\"mode\""), 6, "\"mode\": \"run\", \"mode\"");
+  EXPECT_THAT(with_summary(text), HasSubstr(file + ": mode: duplicate field 'mode'"));
+}
+
+TEST_F(HostileDirectory, SummaryFieldsOfTheWrongTypeAreNamed) {
+  const std::string file = (dir() / "summary.json").string();
+  const auto with = [&](const std::function<void(nlohmann::json&)>& change) {
+    nlohmann::json doc = summary();
+    change(doc);
+    return with_summary(doc.dump());
+  };
+  // [json.exception.type_error.302] type must be string, but is number: before.
+  EXPECT_EQ(with([](auto& d) { d["runs"][0]["label"] = 3; }),
+            file + ": runs[0].label = 3, expected a string (as otaform sim or run writes it)");
+  EXPECT_EQ(with([](auto& d) {
+              d["runs"] = {{"slug", "straight"}};
+            }),
+            file +
+                ": runs = {\"slug\":\"straight\"}, expected an array (as otaform sim or run "
+                "writes it)");
+  EXPECT_EQ(with([](auto& d) {
+              d = nlohmann::json::array({1, 2});
+            }),
+            file + " = [1,2], expected an object (as otaform sim or run writes it)");
+  EXPECT_EQ(with([](auto& d) { d["runs"][0].erase("transmissions"); }),
+            file +
+                ": runs[0]: missing required field 'transmissions' (as otaform sim or run "
+                "writes it)");
+  EXPECT_EQ(with([](auto& d) { d["runs"][0]["transmissions"]["ota"] = "3"; }),
+            file +
+                ": runs[0].transmissions.ota = \"3\", expected a number (as otaform sim or "
+                "run writes it)");
+  EXPECT_EQ(with([](auto& d) { d["runs"][0]["injections"] = {7}; }),
+            file +
+                ": runs[0].injections[0] = 7, expected an object (as otaform sim or run writes "
+                "it)");
+  EXPECT_EQ(with([](auto& d) {
+              d["runs"][0]["tick_jitter_ms"] = {{"p50", 1}};
+            }),
+            file +
+                ": runs[0].tick_jitter_ms: missing required field 'p99' (as otaform sim or "
+                "run writes it)");
+  EXPECT_EQ(with([](auto& d) {
+              d["failure"] = {{"reason", 1}};
+            }),
+            file + ": failure.reason = 1, expected a string (as otaform sim or run writes it)");
+  EXPECT_EQ(with([](auto& d) { d["runs"][0]["late_broadcasts"] = 0.5; }),
+            file +
+                ": runs[0].late_broadcasts = 0.5, expected an integer (as otaform sim or run "
+                "writes it)");
+}
+
+TEST_F(HostileDirectory, FilesThatAreNotRegularAreRefusedAtOnce) {
+  // Each used to block analyze (a FIFO without a writer) or read forever (/dev/zero).
+  const auto fifo = [&](const std::filesystem::path& file) {
+    std::filesystem::remove(file);
+    ASSERT_EQ(::mkfifo(file.c_str(), 0600), 0) << file;
+  };
+  const std::string not_regular =
+      "expected a regular file (not a directory, FIFO, socket or device)";
+  fifo(dir() / "summary.json");
+  EXPECT_EQ(analyze_error(), (dir() / "summary.json").string() + ": " + not_regular);
+  std::filesystem::remove(dir() / "summary.json");  // an ofstream would block on the FIFO
+  tmp_.write("summary.json", summary_);
+  ASSERT_EQ(analyze_error(), "<no error>");
+
+  for (const char* csv : {"agents.csv", "weights.csv", "rounds.csv"}) {
+    SCOPED_TRACE(csv);
+    const auto file = dir() / "straight" / csv;
+    const std::string text = read_text(file);
+    std::filesystem::remove(file);
+    std::filesystem::create_symlink("/dev/zero", file);
+    EXPECT_EQ(analyze_error(), file.string() + ": " + not_regular);
+    fifo(file);
+    EXPECT_EQ(analyze_error(), file.string() + ": " + not_regular);
+    std::filesystem::remove(file);
+    tmp_.write("straight/" + std::string(csv), text);
+  }
+  EXPECT_EQ(analyze_error(), "<no error>");
+}
+
+TEST_F(HostileDirectory, CsvIndexCellsAreCheckedBeforeTheyIndexMemory) {
+  const auto agents = dir() / "straight" / "agents.csv";
+  const std::string text = read_text(agents);
+  const auto with_agents = [&](const std::string& first_cells) {
+    std::string changed = text;
+    const auto row = changed.find('\n') + 1;  // the first data row: "0,0,0,..."
+    changed.replace(row, 6, first_cells);
+    tmp_.write("straight/agents.csv", changed);
+    return analyze_error();
+  };
+  // An empty k read as NaN and indexed a vector with it (a crash).
+  EXPECT_THAT(with_agents(",0,0,"), HasSubstr("agents.csv: k = nan, expected an integer in 0.."));
+  EXPECT_THAT(with_agents("-1,0,0,"), HasSubstr("agents.csv: k = -1, expected an integer"));
+  EXPECT_THAT(with_agents("0,0,1e300,"),
+              HasSubstr("agents.csv: agent = 1e+300, expected an integer in 0..2047"));
+  // 2 billion instants for 33 rows: allocated before.
+  EXPECT_THAT(with_agents("2e9,0,0,"),
+              HasSubstr("agents.csv: k = 2000000000, expected an integer in 0..32"));
+  EXPECT_THAT(
+      with_agents("32,0,0,"),
+      HasSubstr("33 rows for 33 instants of 3 agents, expected one row per agent and instant"));
+  tmp_.write("straight/agents.csv", text);
+  EXPECT_EQ(analyze_error(), "<no error>");
 }
 
 }  // namespace

@@ -1,8 +1,15 @@
 #include "analysis/sweep.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <functional>
+#include <string>
+#include <vector>
+
 #include "analysis/scenarios.h"
+#include "config/limits.h"
 #include "config/scenario_error.h"
 #include "config/temp_dir.h"
 #include "output/csv_table.h"
@@ -11,6 +18,9 @@ namespace otaform::analysis {
 namespace {
 
 using config::testing::TempDir;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using ::testing::StartsWith;
 
 std::filesystem::path write_sweep(const TempDir& tmp, nlohmann::json axes) {
   tmp.write_json("scenario.json", testing::straight_line_scenario());
@@ -57,6 +67,118 @@ TEST(LoadSweep, InvalidPointIsRejectedUpFront) {
   EXPECT_THROW(
       load_sweep(write_sweep(tmp, {{{"path", "timing/T"}, {"values", nlohmann::json::array()}}})),
       config::ScenarioError);
+}
+
+/// load_sweep's refusal of a sweep file with `change` applied to a valid one; "<no error>".
+std::string sweep_error(const std::function<void(nlohmann::json&)>& change) {
+  TempDir tmp;
+  tmp.write_json("scenario.json", testing::straight_line_scenario());
+  nlohmann::json doc = {{"name", "tiny"},
+                        {"scenario", "scenario.json"},
+                        {"run", "straight"},
+                        {"axes", {{{"path", "timing/T"}, {"values", {0.5, 1.0}}}}},
+                        {"seeds", {1, 2}}};
+  change(doc);
+  try {
+    load_sweep(tmp.write_json("sweep.json", doc));
+  } catch (const config::ScenarioError& e) {
+    return e.what();
+  }
+  return "<no error>";
+}
+
+std::string path_of(int members) {
+  std::string path = "timing";
+  for (int m = 1; m < members; ++m) path += "/a";
+  return path;
+}
+
+TEST(LoadSweep, AnAxisPathIsBoundedByTheScenarioNestingLimit) {
+  // 20000 members built a document 20000 deep past the 64-level reader: SIGSEGV in the schema's
+  // default filling.
+  const std::string deep = sweep_error([](auto& d) { d["axes"][0]["path"] = path_of(20000); });
+  EXPECT_THAT(deep, StartsWith("axes[0].path = \"timing/a/a/a"));
+  EXPECT_THAT(deep, HasSubstr("expected at most 63 '/'-separated members (a scenario nests at "
+                              "most 64 levels of objects)"));
+  EXPECT_LT(deep.size(), 300u);
+  EXPECT_THAT(sweep_error([](auto& d) { d["axes"][0]["path"] = path_of(64); }),
+              HasSubstr("expected at most 63 '/'-separated members"));
+  // 63 members reach the scenario's own checks (no field timing.a).
+  const std::string at_limit = sweep_error([](auto& d) { d["axes"][0]["path"] = path_of(63); });
+  EXPECT_THAT(at_limit, Not(HasSubstr("'/'-separated members"))) << at_limit;
+  EXPECT_THAT(at_limit, HasSubstr("timing"));
+  EXPECT_THAT(sweep_error([](auto& d) { d["axes"][0]["path"] = "///"; }),
+              HasSubstr("axes[0].path = \"///\", expected '/'-separated members"));
+}
+
+TEST(LoadSweep, PointsBeyondTheLimitAreRefusedBeforeAnyIsResolved) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string error = sweep_error([](auto& d) {
+    d["axes"] = {{{"path", "timing/T"}, {"values", std::vector<double>(10000, 0.5)}},
+                 {{"path", "agents/dynamics/k"}, {"values", std::vector<double>(10000, 1.0)}}};
+  });
+  EXPECT_EQ(error,
+            "axes: expected at most 100000 points (grid cells x seeds, docs/limits.md), the "
+            "sweep has 10000 x 10000 values x 2 seeds = 200000000 points");
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  EXPECT_THAT(sweep_error([](auto& d) {
+                d["axes"] = {{{"path", "timing/T"}, {"values", std::vector<double>(50001, 0.5)}}};
+              }),
+              HasSubstr("50001 values x 2 seeds = 100002 points"));
+  EXPECT_EQ(config::kMaxSweepPoints, 100000);
+}
+
+TEST(LoadSweep, LabelsAreBoundedLikeRunLabels) {
+  EXPECT_THAT(sweep_error([](auto& d) { d["axes"][0]["label"] = std::string(201, 'x'); }),
+              HasSubstr("axes[0].label = \"xxx"));
+  EXPECT_THAT(sweep_error([](auto& d) { d["axes"][0]["label"] = std::string(201, 'x'); }),
+              HasSubstr("expected a string of at most 200 characters"));
+  EXPECT_EQ(sweep_error([](auto& d) { d["axes"][0]["label"] = std::string(200, 'x'); }),
+            "<no error>");
+  EXPECT_THAT(sweep_error([](auto& d) {
+                d["marks"] = {{{"label", std::string(100000, 'm')}, {"at", {0.5}}}};
+              }),
+              HasSubstr("marks[0].label = \"mmm"));
+  EXPECT_EQ(sweep_error([](auto& d) {
+              d["marks"] = {{{"label", "run 1"}, {"at", {0.5}}}};
+            }),
+            "<no error>");
+}
+
+TEST(LoadSweep, FieldsOfTheWrongTypeAreNamed) {
+  // Each was a raw nlohmann type_error (or silently taken).
+  EXPECT_EQ(sweep_error([](auto& d) { d["name"] = 7; }), "name = 7, expected a string");
+  EXPECT_EQ(sweep_error([](auto& d) { d["run"] = 7; }), "run = 7, expected a string");
+  EXPECT_EQ(sweep_error([](auto& d) { d["axes"][0]["label"] = 7; }),
+            "axes[0].label = 7, expected a string of at most 200 characters");
+  EXPECT_EQ(sweep_error([](auto& d) { d["axes"][0]["scale"] = 7; }),
+            "axes[0].scale = 7, expected a string");
+  EXPECT_EQ(sweep_error([](auto& d) { d["seeds"] = nlohmann::json::array(); }),
+            "seeds = [], expected a non-empty array of non-negative integers");
+  EXPECT_EQ(sweep_error([](auto& d) {
+              d["seeds"] = {1, -2};
+            }),
+            "seeds[1] = -2, expected a non-negative integer");
+  EXPECT_THAT(sweep_error([](auto& d) { d["marks"] = {7}; }),
+              HasSubstr("marks[0] = 7, expected an object {\"label\", \"at\": [x]}"));
+  EXPECT_THAT(sweep_error([](auto& d) {
+                d["marks"] = {{{"at", {1, 2}}}};
+              }),
+              HasSubstr("marks[0].at = [1,2], expected an object"));
+  EXPECT_EQ(sweep_error([](auto& d) {
+              d["marks"] = {{{"at", {"x"}}}};
+            }),
+            "marks[0].at[0] = \"x\", expected a number");
+  EXPECT_EQ(sweep_error([](auto& d) { d = nlohmann::json::array(); }),
+            "(top level) = [], expected a sweep: an object {\"scenario\", \"axes\"}");
+  // A scenario path too long for the file system is named as the field, not a filesystem_error.
+  EXPECT_THAT(sweep_error([](auto& d) { d["scenario"] = std::string(300, 's') + ".json"; }),
+              HasSubstr("scenario = \"sss"));
+  EXPECT_THAT(sweep_error([](auto& d) { d["scenario"] = std::string(300, 's') + ".json"; }),
+              HasSubstr("(cannot open the file (File name too long))"));
+  // A scenario whose runs are not objects: refused as not naming the run (type_error before).
+  EXPECT_EQ(sweep_error([](auto& d) { d["run"] = "nowhere"; }),
+            "run = \"nowhere\", expected the slug of a run of the scenario");
 }
 
 TEST(RunSweep, ThreadsGiveTheSameRowsAsOneThread) {

@@ -99,5 +99,68 @@ TEST(JsonFile, RefusesWhatIsNotARegularFileOrTooLarge) {
               HasSubstr("cmd: expected at most 1000 bytes"));
 }
 
+TEST(JsonFile, AnIntegerLiteralBeyond64BitsIsRefusedAsAnInteger) {
+  // nlohmann reads these as doubles: "count = 1.8446744073709552e+19, expected an integer count"
+  // named a number nobody wrote.
+  EXPECT_THAT(parse_error("{\"base\": {\"agents\": {\"count\": 18446744073709551616}}}"),
+              HasSubstr("doc.json: base.agents.count = 18446744073709551616, expected an integer "
+                        "below 2^63 = 9223372036854775808"));
+  EXPECT_THAT(parse_error("{\"seeds\": [1, -18446744073709551616]}"),
+              HasSubstr("doc.json: seeds[1] = -18446744073709551616, expected an integer of at "
+                        "least -2^63"));
+  // A literal of 5000 digits is quoted only in part.
+  const std::string digits = parse_error("{\"n\": " + std::string(5000, '9') + "}");
+  EXPECT_THAT(digits, HasSubstr("doc.json: n = 999"));
+  EXPECT_THAT(digits, HasSubstr("expected an integer below 2^63"));
+  EXPECT_LT(digits.size(), 400U);
+  // Written as numbers with a fraction or an exponent they are doubles, as before.
+  EXPECT_EQ(parse_json_text("[18446744073709551616.0, 1e30, -1E19, 2.5]", "d"),
+            json::parse("[18446744073709551616.0, 1e30, -1E19, 2.5]"));
+  EXPECT_EQ(parse_json_text("[-9223372036854775808, 9223372036854775807]", "d"),
+            json::parse("[-9223372036854775808, 9223372036854775807]"));
+}
+
+TEST(JsonFile, RegularFileErrorSaysWhyWithoutOpeningTheFile) {
+  const TempDir dir;
+  const auto fifo = dir.path() / "fifo.csv";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto small = dir.write("small.csv", "k\n0\n");
+
+  EXPECT_EQ(regular_file_error(small, 1000), "");
+  // A FIFO without a writer would block an open: this returns at once.
+  EXPECT_EQ(regular_file_error(fifo, 1000),
+            "expected a regular file (not a directory, FIFO, socket or device)");
+  EXPECT_EQ(regular_file_error("/dev/zero", 1000),
+            "expected a regular file (not a directory, FIFO, socket or device)");
+  std::filesystem::create_symlink("/dev/zero", dir.path() / "zero.csv");
+  EXPECT_EQ(regular_file_error(dir.path() / "zero.csv", 1000),
+            "expected a regular file (not a directory, FIFO, socket or device)");
+  EXPECT_EQ(regular_file_error(dir.path(), 1000),
+            "expected a regular file (not a directory, FIFO, socket or device)");
+  EXPECT_EQ(regular_file_error(small, 3), "expected a file of at most 3 bytes, it has 4 bytes");
+  EXPECT_EQ(regular_file_error(dir.path() / "none.csv", 1000),
+            "cannot open the file (it does not exist)");
+  // std::filesystem's throwing calls said "filesystem error: status: File name too long [...]".
+  EXPECT_EQ(regular_file_error(dir.path() / std::string(300, 'x'), 1000),
+            "cannot open the file (File name too long)");
+}
+
+TEST(JsonFile, ReadRegularFileIsBoundedAndRefusesWhatIsNotARegularFile) {
+  const TempDir dir;
+  const auto fifo = dir.path() / "fifo.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto text = dir.write("cmd.json", "{\"leave\": [1]}");
+
+  EXPECT_EQ(read_regular_file(text, 64 * 1024), "{\"leave\": [1]}");
+  EXPECT_THAT(error_of([&] { read_regular_file(fifo, 64 * 1024); }),
+              HasSubstr("fifo.json: expected a regular file"));
+  EXPECT_THAT(error_of([&] { read_regular_file("/dev/zero", 64 * 1024); }),
+              HasSubstr("/dev/zero: expected a regular file"));
+  EXPECT_THAT(error_of([&] { read_regular_file(text, 1024); }), "<no error>");
+  const auto big = dir.write("big.json", std::string(64 * 1024 + 1, ' '));
+  EXPECT_THAT(error_of([&] { read_regular_file(big, 64 * 1024); }),
+              HasSubstr("big.json: expected a file of at most 64 KiB, it has 65537 bytes"));
+}
+
 }  // namespace
 }  // namespace otaform::config

@@ -63,6 +63,11 @@ TEST(Limits, IntegersAreCheckedAtTheirFullWidth) {
 }
 
 TEST(Limits, IntegersBeyond2To63AreRefusedWhereTheyAre) {
+  // 2^64 and up, written as integers: nlohmann reads them as doubles, refused as integers all
+  // the same (not "count = 1.8446744073709552e+19, expected an integer count >= 2").
+  EXPECT_THAT(
+      error_of_text(R"({"name": "x", "base": {"agents": {"count": 18446744073709551616}}})"),
+      HasSubstr("base.agents.count = 18446744073709551616, expected an integer below 2^63"));
   EXPECT_THAT(error_of_text(R"({"name": "x", "seed": 18446744073709551615, "base": {}})"),
               HasSubstr("doc.json: seed = 18446744073709551615, expected an integer below 2^63"));
   EXPECT_THAT(error_of_text(R"({"name": "x", "base": {"agents": {"count": 9223372036854775808}}})"),
@@ -114,6 +119,10 @@ TEST(Limits, TooManyRoundsOrStepsAreRefusedBeforeAnythingCountsThem) {
   EXPECT_EQ(
       error_with({{"timing", {{"T", 1.0}, {"horizon", 1e4}}}, {"integrator", {{"dt", 1e-6}}}}),
       "<no error>");
+  // horizon / T_min beyond a double: the message said "horizon / T_min = null" (JSON's infinity).
+  EXPECT_THAT(error_with({{"timing", {{"T", 5e-324}, {"horizon", 30}}}}),
+              HasSubstr("base.timing.horizon = 30, expected at most 10000000 rounds, horizon / "
+                        "T_min = inf (docs/limits.md)"));
 }
 
 TEST(Limits, AnErdosRenyiPThatPracticallyNeverConnectsIsRefused) {
@@ -147,6 +156,9 @@ TEST(Limits, AnInjectedCommandIsCheckedTheSameWay) {
   EXPECT_THAT(command(R"({"leave": [4294967296]})"), HasSubstr("expected an agent id in 0..3"));
   EXPECT_THAT(command(R"({"leave": [1], "leave": [2]})"), HasSubstr("duplicate field 'leave'"));
   EXPECT_THAT(command(R"({"time": 1e999})"), HasSubstr("expected a number within"));
+  // Through the same reader: 2^64 written as an integer is refused as one, naming the field.
+  EXPECT_THAT(command(R"({"round": 18446744073709551616, "leave": [1]})"),
+              HasSubstr("command: round = 18446744073709551616, expected an integer below 2^63"));
   EXPECT_THAT(command(R"({"topology": {"kind": "erdos_renyi", "p": 1e-9}})"),
               HasSubstr("command.topology.p = 1e-09, expected a p >="));
   EXPECT_THAT(command(R"({"impairments": {"noise": {"snr_db": -1e308}}})"),

@@ -404,8 +404,25 @@ TEST(ScenarioErrors, MissingTraceFileNamesTheFieldAndWhereItLooked) {
 
   EXPECT_EQ(error_of([&] { parse_scenario(doc, dir.path()); }),
             "runs[0].channel.coefficients.file = \"traces/none.json\", expected an existing "
-            "trace file (looked for " +
-                (dir.path() / "traces/none.json").string() + ")");
+            "trace file (looked for \"" +
+                (dir.path() / "traces/none.json").string() +
+                "\": cannot open the file (it does not exist))");
+}
+
+TEST(ScenarioErrors, ATraceFileNameTooLongForTheFileSystemNamesTheField) {
+  // 300 characters: std::filesystem::is_regular_file threw "filesystem error: status: File name
+  // too long [<the whole path>]", which named no field.
+  const TempDir dir;
+  const std::string name = std::string(300, 't') + ".json";
+  const json doc = with_run(
+      generator_scenario(),
+      {{"channel", {{"coefficients", {{"kind", "trace"}, {"file", name}, {"xi_min", nullptr}}}}}});
+
+  const std::string error = error_of([&] { parse_scenario(doc, dir.path()); });
+  EXPECT_THAT(error, ::testing::StartsWith("runs[0].channel.coefficients.file = \"ttttt"));
+  EXPECT_THAT(error, HasSubstr("expected an existing trace file"));
+  EXPECT_THAT(error, HasSubstr("cannot open the file (File name too long)"));
+  EXPECT_LT(error.size(), 400U) << "the value and the path are shortened";
 }
 
 /// A trace of `rounds` rounds for `n` agents: 1 on the diagonal, 0.5 elsewhere.

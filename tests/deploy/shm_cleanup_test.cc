@@ -46,9 +46,9 @@ TEST(ShmCleanup, FindsOnlyTheDeploymentsFilesWrittenSinceThatNoProcessHolds) {
   ShmFootprint footprint(0, dir);
   {  // this process holds the deployment's segments for a moment: observe() sees them
     std::vector<int> held;
-    for (const char* name : {"fastrtps_0123456789abcdef", "fastrtps_fedcba9876543210",
-                             "fastrtps_fedcba9876543210_el", "fast_datasharing_01.0f.aa_0.0.3.4",
-                             "not_fast_dds"}) {
+    for (const char* name :
+         {"fastrtps_0123456789abcdef", "fastrtps_fedcba9876543210", "fastrtps_fedcba9876543210_el",
+          "fast_datasharing_01.0f.aa_0.0.3.4", "not_fast_dds"}) {
       held.push_back(::open((dir / name).c_str(), O_RDONLY));
       ASSERT_GE(held.back(), 0) << name;
     }
@@ -66,20 +66,53 @@ TEST(ShmCleanup, FindsOnlyTheDeploymentsFilesWrittenSinceThatNoProcessHolds) {
 
   const auto found = names(abandoned_shm_files(footprint, since));
 
-  EXPECT_EQ(found, (std::vector<std::string>{
-                       "fast_datasharing_01.0f.aa_0.0.3.4", "fastrtps_fedcba9876543210",
-                       "fastrtps_fedcba9876543210_el", "fastrtps_port7649_el",
-                       "sem.fastrtps_port7410_mutex"}));
+  EXPECT_EQ(found,
+            (std::vector<std::string>{"fast_datasharing_01.0f.aa_0.0.3.4",
+                                      "fastrtps_fedcba9876543210", "fastrtps_fedcba9876543210_el",
+                                      "fastrtps_port7649_el", "sem.fastrtps_port7410_mutex"}));
   EXPECT_EQ(remove_abandoned_shm_files(footprint, since), 5);
-  for (const char* kept : {"fastrtps_port7411", "fastrtps_port7412", "fastrtps_0123456789abcdef",
-                           "fastrtps_0badc0ffee000000", "sem.fastrtps_port7660_mutex",
-                           "not_fast_dds"}) {
+  for (const char* kept :
+       {"fastrtps_port7411", "fastrtps_port7412", "fastrtps_0123456789abcdef",
+        "fastrtps_0badc0ffee000000", "sem.fastrtps_port7660_mutex", "not_fast_dds"}) {
     EXPECT_TRUE(fs::exists(dir / kept)) << kept;
   }
   ::munmap(map, 1);
   ::close(fd);
   EXPECT_EQ(names(abandoned_shm_files(footprint, since)),
             (std::vector<std::string>{"fastrtps_port7411", "fastrtps_port7412"}));
+  fs::remove_all(dir);
+}
+
+TEST(ShmCleanup, BeforeAStartEveryPortFileOfTheDomainNoProcessHoldsGoesHoweverOld) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "otaform_shm_stale_ports";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto touch = [&](const std::string& name) { std::ofstream(dir / name) << "x"; };
+  // What a deployment of domain 0 killed whole left, a day ago.
+  for (const char* name : {"fastrtps_port7400", "fastrtps_port7400_el", "fastrtps_port7400_sl",
+                           "sem.fastrtps_port7400_mutex", "fastrtps_port7413"}) {
+    touch(name);
+    fs::last_write_time(dir / name, fs::file_time_type::clock::now() - std::chrono::hours(24));
+  }
+  touch("fastrtps_port7412");            // held below: a live deployment's
+  touch("fastrtps_port7650");            // domain 1
+  touch("fastrtps_0123456789abcdef");    // a segment: nobody knows whose, it stays
+  touch("fast_datasharing_01.0f.aa_0");  // the same
+  const int fd = ::open((dir / "fastrtps_port7412").c_str(), O_RDONLY);
+  ASSERT_GE(fd, 0);
+
+  EXPECT_EQ(remove_stale_domain_ports(0, dir), 5);
+
+  for (const char* gone : {"fastrtps_port7400", "fastrtps_port7400_el", "fastrtps_port7400_sl",
+                           "sem.fastrtps_port7400_mutex", "fastrtps_port7413"}) {
+    EXPECT_FALSE(fs::exists(dir / gone)) << gone;
+  }
+  for (const char* kept : {"fastrtps_port7412", "fastrtps_port7650", "fastrtps_0123456789abcdef",
+                           "fast_datasharing_01.0f.aa_0"}) {
+    EXPECT_TRUE(fs::exists(dir / kept)) << kept;
+  }
+  ::close(fd);
+  EXPECT_EQ(remove_stale_domain_ports(0, dir), 1);  // no longer held
   fs::remove_all(dir);
 }
 

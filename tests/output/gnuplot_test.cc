@@ -87,6 +87,63 @@ TEST(GnuplotScript, AFailingScriptSaysSo) {
   EXPECT_NE(err.find("bad.gp"), std::string::npos) << err;
 }
 
+/// A script drawing one PNG of 1000 x 650 pixels (some 40 kB) to `png`.
+std::string png_script(const fs::path& png) {
+  return "set terminal pngcairo size 1000,650\nset output " + gnuplot_quote(png.string()) +
+         "\nplot sin(x)\n";
+}
+
+TEST(GnuplotScript, AFigureCutShortIsAFailureThoughGnuplotExitsZero) {
+  ASSERT_TRUE(have_gnuplot());
+  const fs::path dir = gnuplot_dir("cut");
+  const fs::path png = dir / "mse.png";
+  std::string err;
+  {
+    // gnuplot inherits the limit: its PNG is cut at 4 kB (as on a full disk) and it exits 0.
+    const testing::FileSizeLimit limit(4096);
+    err = run_gnuplot_script(dir / "mse.gp", png_script(png));
+  }
+
+  EXPECT_NE(err.find(png.string()), std::string::npos) << err;
+  EXPECT_NE(err.find("cut short"), std::string::npos) << err;
+  EXPECT_NE(err.find("IEND"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(png)) << "a cut-off figure is left where the figure goes";
+}
+
+TEST(GnuplotScript, AFigureNamedButNeverDrawnIsAFailure) {
+  ASSERT_TRUE(have_gnuplot());
+  const fs::path dir = gnuplot_dir("never_drawn");
+  const fs::path png = dir / "tau1.png";
+  ASSERT_EQ(run_gnuplot_script(dir / "tau1.gp", png_script(png)), "");
+  ASSERT_EQ(broken_figure(png), "");
+  // This one names the figure but never draws it: gnuplot leaves 0 bytes there and exits 0.
+  const std::string err = run_gnuplot_script(
+      dir / "tau1.gp", "set terminal pngcairo\nset output " + gnuplot_quote(png.string()) + "\n");
+  EXPECT_NE(err.find(png.string() + " is empty"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(png));
+}
+
+TEST(GnuplotScript, TheFiguresOfAScriptAreItsSetOutputLines) {
+  const std::string text = "set terminal pngcairo\nset output " +
+                           gnuplot_quote("/a/it's here.png") + "\nplot x\n  set output " +
+                           gnuplot_quote("/b/c.png") + "\nset print 'x.txt'\n";
+  EXPECT_EQ(script_outputs(text), (std::vector<fs::path>{"/a/it's here.png", "/b/c.png"}));
+}
+
+TEST(GnuplotScript, AWholePngEndsWithItsIendChunk) {
+  const fs::path dir = gnuplot_dir("iend");
+  const std::string iend("\0\0\0\0IEND\xae\x42\x60\x82", 12);
+  std::ofstream(dir / "whole.png", std::ios::binary) << "\x89PNG\r\n\x1a\n" << iend;
+  std::ofstream(dir / "cut.png", std::ios::binary) << "\x89PNG\r\n\x1a\n" << iend.substr(0, 10);
+  std::ofstream(dir / "empty.png", std::ios::binary);
+
+  EXPECT_EQ(broken_figure(dir / "whole.png"), "");
+  EXPECT_NE(broken_figure(dir / "cut.png").find("18 bytes"), std::string::npos)
+      << broken_figure(dir / "cut.png");
+  EXPECT_NE(broken_figure(dir / "empty.png").find("empty"), std::string::npos);
+  EXPECT_NE(broken_figure(dir / "missing.png").find("not written"), std::string::npos);
+}
+
 TEST(Plots, HostileRunLabelsAreDrawnAsText) {
   ASSERT_TRUE(have_gnuplot());
   const fs::path dir = gnuplot_dir("plots");

@@ -23,7 +23,8 @@ add_test(NAME dds_convert_test COMMAND dds_convert_test)
 set_tests_properties(dds_convert_test PROPERTIES TIMEOUT 60 LABELS system)
 
 # Distributed runtime: the real otaform, otaform-orchestrator, otaform-channel and otaform-agent
-# processes over Fast DDS (runtime_test.cc). Each case uses its own domain in 140..149.
+# processes over Fast DDS (runtime_test.cc). Each case uses its own domain: 140..149, 151, 190,
+# 192, 219, 223, 224.
 add_executable(rogue_publisher rogue_publisher.cc)
 target_link_libraries(rogue_publisher PRIVATE otaform::idl CLI11::CLI11 otaform_warnings)
 # A test executable that drives the real otaform binaries: <name>.cc, OTAFORM_BIN_DIR and

@@ -1,11 +1,14 @@
 /// A run that cannot write its results says so: on a full disk (a small tmpfs) `otaform sim` and
-/// `otaform run` end with a non-zero exit naming the file and the system's reason, never "wrote
-/// .../summary.json", and what they leave on disk is never a truncated summary. Mounting a tmpfs
+/// `otaform run` end with exit 1 naming the file and the system's reason, first on the terminal
+/// and in summary.json ("failed", the run that broke off "incomplete"), never "wrote
+/// .../summary.json"; what they leave on disk is never a truncated summary, and every CSV ends
+/// with a whole row. Mounting a tmpfs
 /// needs root (CAP_SYS_ADMIN); without it the cases skip, saying so. Domains 180..189.
 
 #include <gtest/gtest.h>
 #include <sys/mount.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -61,15 +64,71 @@ void expect_no_truncated_summary(const fs::path& dir) {
   }
 }
 
-void expect_full_disk_reported(int code, const std::string& output, const fs::path& disk) {
-  EXPECT_NE(code, 0) << output;
-  EXPECT_NE(code, -1) << "still running at the deadline:\n" << output;
-  EXPECT_NE(output.find("No space left on device"), std::string::npos) << output;
-  EXPECT_NE(output.find("cannot write " + disk.string()), std::string::npos)
-      << "the message names no file on the full disk:\n"
-      << output;
+/// FILE of the first "cannot write FILE: No space left on device" in `text`; "" when none.
+std::string first_full_file(const std::string& text) {
+  const std::string cannot = "cannot write ";
+  const std::string no_space = ": No space left on device";
+  const std::size_t end = text.find(no_space);
+  if (end == std::string::npos) return "";
+  const std::size_t at = text.rfind(cannot, end);
+  if (at == std::string::npos) return "";
+  return text.substr(at + cannot.size(), end - at - cannot.size());
+}
+
+/// What a run that filled its disk leaves: exit 1; the error of the file that could not be
+/// written, first on the terminal (before anything that failed after it, e.g. summary.json) and
+/// in summary.json's failure ("status": "failed"); the run that broke off in "runs" as
+/// incomplete; every CSV ending with a whole row, those of that run at its last instant. Which
+/// CSV fills the disk first depends on the disk's rounding: any file the run was writing will do.
+void expect_full_disk_recorded(int code, const std::string& output, const fs::path& disk,
+                               const fs::path& out) {
+  EXPECT_EQ(code, 1) << (code == -1 ? "still running at the deadline:\n" : "") << output;
   EXPECT_EQ(output.find("wrote " + disk.string()), std::string::npos) << "claims success:\n"
                                                                       << output;
+  const std::string named = first_full_file(output);
+  ASSERT_NE(named, "") << "the message names no file on the full disk:\n" << output;
+  EXPECT_EQ(named.rfind(out.string() + "/", 0), 0u) << named << "\n" << output;
+  EXPECT_TRUE(fs::is_regular_file(named)) << "names a file that is not there: " << named;
+  EXPECT_EQ(fs::path(named).filename().string().rfind("summary.json", 0), std::string::npos)
+      << "the first error named is summary.json's, not the run's own:\n"
+      << output;
+
+  int csvs = 0;
+  std::error_code ec;
+  for (const auto& entry : fs::recursive_directory_iterator(out, ec)) {
+    if (entry.path().extension() != ".csv") continue;
+    ++csvs;
+    const std::string text = read_text(entry.path());
+    ASSERT_FALSE(text.empty()) << entry.path() << " is empty (not even its header)";
+    EXPECT_EQ(text.back(), '\n') << entry.path() << " ends in the middle of a row: ..."
+                                 << text.substr(text.size() -
+                                                std::min<std::size_t>(40, text.size()));
+  }
+  EXPECT_GE(csvs, 3) << "no CSVs under " << out;
+
+  const auto summary = nlohmann::json::parse(read_text(out / "summary.json"), nullptr, false);
+  ASSERT_TRUE(summary.is_object()) << "summary.json is not whole JSON";
+  EXPECT_EQ(summary.value("status", ""), "failed") << summary.dump(2);
+  const nlohmann::json failure = summary.value("failure", nlohmann::json::object());
+  EXPECT_EQ(first_full_file(failure.value("reason", "")), named) << summary.dump(2);
+  const std::string run = failure.value("run", "");
+  const int last = failure.value("last_instant", -1);
+  ASSERT_NE(run, "") << summary.dump(2);
+  EXPECT_GE(last, 0) << summary.dump(2);
+  bool entered = false;
+  for (const auto& r : summary.value("runs", nlohmann::json::array())) {
+    if (r.value("slug", "") != run) continue;
+    entered = true;
+    EXPECT_EQ(r.value("status", ""), "incomplete") << r.dump(2);
+    EXPECT_EQ(r.value("last_instant", -2), last) << r.dump(2);
+  }
+  EXPECT_TRUE(entered) << run << " is not in runs: " << summary.dump(2);
+  for (const char* name : {"rounds.csv", "agents.csv", "weights.csv"}) {
+    const auto rows = read_csv(out / run / name);
+    ASSERT_GE(rows.size(), 2u) << out / run / name;
+    EXPECT_EQ(rows.back().front(), std::to_string(last))
+        << out / run / name << " does not end at the run's last instant";
+  }
 }
 
 TEST(FullDisk, SimEndsWithAnErrorNamingTheFile) {
@@ -81,7 +140,7 @@ TEST(FullDisk, SimEndsWithAnErrorNamingTheFile) {
             disk.scratch() / "sim.log");
   const int code = sim.wait(std::chrono::seconds(60));
 
-  expect_full_disk_reported(code, sim.output(), disk.path());
+  expect_full_disk_recorded(code, sim.output(), disk.path(), out);
   expect_no_truncated_summary(out);
 }
 
@@ -95,8 +154,16 @@ TEST(FullDisk, ADeploymentEndsWithAnErrorNamingTheFile) {
       disk.scratch() / "run.log");
   const int code = run.wait(std::chrono::seconds(90));
 
-  expect_full_disk_reported(code, run.output(), disk.path());
+  expect_full_disk_recorded(code, run.output(), disk.path(), out);
   expect_no_truncated_summary(out);
+  // The orchestrator stopped the others (an abort: exit 4), rather than leaving them to find it
+  // gone (exit 5).
+  const auto processes = nlohmann::json::parse(read_text(out / "processes.json"), nullptr, false);
+  ASSERT_TRUE(processes.is_object()) << "no processes.json:\n" << run.output();
+  for (const auto& p : processes["processes"]) {
+    if (p.value("name", "") == "orchestrator") continue;
+    EXPECT_EQ(p.value("exit_code", -1), 4) << p.dump() << "\n" << run.output();
+  }
 }
 
 }  // namespace

@@ -39,8 +39,6 @@ std::vector<Hostile> hostile_commands() {
       {"invalid UTF-8", "{\"leave\": [1], \"x\": \"\xff\xfe\"}", "ill-formed UTF-8"},
       {"duplicate field", R"({"leave": [1], "leave": [2]})", "duplicate field 'leave'"},
       {"not an event", R"([1, 2, 3])", "command"},
-      {"too large", R"({"leave": [1], "x": ")" + std::string(70000, 'b') + "\"}",
-       "expected at most 65536"},
   };
 }
 
@@ -48,31 +46,53 @@ TEST(RuntimeHostileInject, EveryHostileCommandIsRefusedAndTheRunStillMatchesTheS
   TempDir dir("hostile_inject");
   const fs::path out = dir.path() / "run";
   Child run({kBin + "/otaform", "run", kScenario, "--out", out.string(), "--domain", "186",
-             "--no-plots", "--real-time-factor", "1", "--discovery-timeout", "20"},
+             "--no-plots", "--real-time-factor", "0.5", "--discovery-timeout", "20"},
             dir.path() / "run.log");
   ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 5, run)) << run.output();
 
+  // Three times over: more commands than the ack topic's history holds (16), so the later
+  // injects match late a writer with a full history. Standard output is the answer alone, one
+  // JSON object; the diagnostics go to standard error, none of them a rejected or lost sample.
   int k = 0;
-  for (const Hostile& h : hostile_commands()) {
-    SCOPED_TRACE(h.name);
-    const fs::path file = dir.path() / ("command" + std::to_string(k) + ".json");
-    std::ofstream(file, std::ios::binary) << h.body;
-    const fs::path log = dir.path() / ("inject" + std::to_string(k++) + ".log");
-    const int code = run_to_completion({kBin + "/otaform", "inject", "--deployment", out.string(),
-                                        "--timeout", "10", "--json", "--file", file.string()},
-                                       log, milliseconds(30000));
-    const std::string output = read_text(log);
-    // Refused by the channel service (1), with its reason; never "no answer" (the channel died).
-    EXPECT_EQ(code, 1) << output;
-    json answer;
-    for (const std::string& line : text_lines(output)) {
-      if (!line.empty() && line[0] == '{') answer = json::parse(line, nullptr, false);
+  for (int pass = 0; pass < 3; ++pass) {
+    for (const Hostile& h : hostile_commands()) {
+      SCOPED_TRACE(h.name + ", pass " + std::to_string(pass));
+      const fs::path file = dir.path() / ("command" + std::to_string(k) + ".json");
+      std::ofstream(file, std::ios::binary) << h.body;
+      const fs::path log = dir.path() / ("inject" + std::to_string(k) + ".log");
+      const fs::path err = dir.path() / ("inject" + std::to_string(k++) + ".err");
+      const int code =
+          run_to_completion({"/bin/sh", "-c", "exec \"$0\" \"$@\" 2>'" + err.string() + "'",
+                             kBin + "/otaform", "inject", "--deployment", out.string(), "--timeout",
+                             "10", "--json", "--file", file.string()},
+                            log, milliseconds(30000));
+      const std::string output = read_text(log);
+      const std::string diagnostics = read_text(err);
+      // Refused by the channel service (1), with its reason; never "no answer" (the channel died).
+      EXPECT_EQ(code, 1) << output << diagnostics;
+      const std::vector<std::string> lines = text_lines(output);
+      ASSERT_EQ(lines.size(), 1u) << "standard output:\n" << output;
+      const json answer = json::parse(lines[0], nullptr, false);
+      ASSERT_TRUE(answer.is_object()) << "no --json answer:\n" << output;
+      EXPECT_FALSE(answer.value("accepted", true)) << output;
+      EXPECT_NE(answer.value("reason", "").find(h.reason), std::string::npos) << output;
+      EXPECT_EQ(diagnostics.find("sample(s)"), std::string::npos) << diagnostics;
+      EXPECT_TRUE(run.running()) << "the deployment ended:\n" << run.output();
     }
-    ASSERT_TRUE(answer.is_object()) << "no --json answer:\n" << output;
-    EXPECT_FALSE(answer.value("accepted", true)) << output;
-    EXPECT_NE(answer.value("reason", "").find(h.reason), std::string::npos) << output;
-    EXPECT_TRUE(run.running()) << "the deployment ended:\n" << run.output();
   }
+
+  // A body beyond the channel's 64 KiB: refused by otaform inject itself, nothing sent (the
+  // channel's own refusal of such a sample: tests/config/channel_command_test.cc).
+  const fs::path large = dir.path() / "large.json";
+  std::ofstream(large) << R"({"leave": [1], "x": ")" + std::string(70000, 'b') + "\"}";
+  const int large_code = run_to_completion({kBin + "/otaform", "inject", "--deployment",
+                                            out.string(), "--json", "--file", large.string()},
+                                           dir.path() / "large.log", milliseconds(30000));
+  EXPECT_EQ(large_code, 64) << read_text(dir.path() / "large.log");
+  EXPECT_NE(read_text(dir.path() / "large.log").find("expected a file of at most 64 KiB"),
+            std::string::npos)
+      << read_text(dir.path() / "large.log");
+  EXPECT_TRUE(run.running()) << "the deployment ended:\n" << run.output();
 
   ASSERT_EQ(run.wait(milliseconds(60000)), 0) << run.output();
   const json summary = json::parse(read_text(out / "summary.json"));

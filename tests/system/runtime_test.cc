@@ -622,6 +622,8 @@ TEST(RuntimeLauncher, AnAgentKilledHoldingAShmLockIsStillTheNamedFailure) {
   });
 }
 
+/// A kill -9 of the orchestrator: the launcher exits 1 and records it in summary.json, with the
+/// run that broke off read back from its CSVs, so that `otaform analyze` covers what was recorded.
 TEST(RuntimeLauncher, AKilledOrchestratorIsRecordedAndExitsOne) {
   constexpr int kDomain = 192;
   const auto since = fs::file_time_type::clock::now();
@@ -643,6 +645,28 @@ TEST(RuntimeLauncher, AKilledOrchestratorIsRecordedAndExitsOne) {
       << launcher.output();
   expect_nothing_left(run, kDomain, since);
   expect_failure_record(dir.path() / "out", "failed", "orchestrator", "was killed by signal 9");
+  // The orchestrator had no word: the launcher entered the run it broke off, read back from its
+  // CSVs (cut back to the last instant of rounds.csv), and the analysis above covered it.
+  const fs::path out = dir.path() / "out";
+  const nlohmann::json summary = read_json(out / "summary.json");
+  const int last = summary["failure"].value("last_instant", -1);
+  ASSERT_EQ(summary["runs"].size(), 1u) << summary.dump(2);
+  const nlohmann::json& entry = summary["runs"][0];
+  EXPECT_EQ(entry.value("slug", ""), "default") << entry.dump(2);
+  EXPECT_EQ(entry.value("status", ""), "incomplete") << entry.dump(2);
+  EXPECT_EQ(entry.value("last_instant", -2), last) << entry.dump(2);
+  EXPECT_EQ(entry.value("rounds", -1), last + 1) << "every instant before t_K is a round";
+  const auto rounds = read_csv(out / "default" / "rounds.csv");
+  EXPECT_DOUBLE_EQ(entry.value("horizon", -1.0), std::stod(rounds.back().at(1)))
+      << "an incomplete run's horizon is the time of its last instant";
+  for (const char* name : {"rounds.csv", "agents.csv", "weights.csv"}) {
+    const std::string text = read_text(out / "default" / name);
+    ASSERT_FALSE(text.empty()) << name;
+    EXPECT_EQ(text.back(), '\n') << name << " ends in the middle of a row";
+    EXPECT_EQ(read_csv(out / "default" / name).back().front(), std::to_string(last)) << name;
+  }
+  EXPECT_TRUE(entry.contains("theory")) << "otaform analyze skipped the run: " << entry.dump(2);
+  EXPECT_GE(read_csv(out / "default" / "theory.csv").size(), 2u);
 }
 
 TEST(RuntimeLauncher, NothingLeftAfterSigint) {
@@ -659,6 +683,58 @@ TEST(RuntimeLauncher, NothingLeftAfterSigint) {
   expect_nothing_left(run, kDomain, since);
   expect_failure_record(dir.path() / "out", "interrupted", "otaform run",
                         "interrupted by signal 2");
+}
+
+TEST(RuntimeLauncher, NothingLeftAfterSigterm) {
+  constexpr int kDomain = 224;
+  const auto since = fs::file_time_type::clock::now();
+  TempDir dir("sigterm");
+  LongRun run(dir, kDomain);
+  Child& launcher = run.launcher;
+  ASSERT_EQ(run.kids.size(), 6u) << describe(run.kids) << launcher.output();
+  EXPECT_TRUE(fs::exists(run.rounds)) << "run never started\n" << launcher.output();
+  ASSERT_EQ(::kill(launcher.pid(), SIGTERM), 0);
+  const int rc = launcher.wait(milliseconds(10000));
+  EXPECT_EQ(rc, 130) << launcher.output();
+  expect_nothing_left(run, kDomain, since);
+  expect_failure_record(dir.path() / "out", "interrupted", "otaform run",
+                        "interrupted by signal 15");
+}
+
+/// A deployment killed whole (launcher and processes at once: kill -9 of its process group)
+/// leaves its domain's shared-memory ports behind with nobody to remove them or hold them. The
+/// next deployment on the domain removes them before it starts (else its processes could take
+/// the dead discovery port for theirs: the third run after such a kill failed its discovery, 2 of
+/// 2 times) and runs as the simulator does.
+TEST(RuntimeLauncher, ADomainLeftByADeploymentKilledWholeIsCleanForTheNext) {
+  constexpr int kDomain = 223;
+  TempDir dir("killed_whole");
+  {
+    LongRun run(dir, kDomain);
+    ASSERT_EQ(run.kids.size(), 6u) << describe(run.kids) << run.launcher.output();
+    ASSERT_EQ(::kill(-run.launcher.pid(), SIGKILL), 0);
+    run.launcher.wait(milliseconds(5000));
+    const auto left = wait_no_leftovers(run.launcher.pid(), kDomain, milliseconds(3000));
+    ASSERT_TRUE(left.empty()) << describe(left);
+  }
+  const std::string port = "fastrtps_port" + std::to_string(7400 + 250 * kDomain);
+  ASSERT_TRUE(fs::exists(fs::path("/dev/shm") / port)) << "the killed deployment left no port";
+  for (int k = 0; k < 3; ++k) {
+    SCOPED_TRACE("run " + std::to_string(k) + " after the kill");
+    const fs::path out = dir.path() / ("after" + std::to_string(k));
+    Child next(common_run_args("runtime_short.json", out, kDomain), out.string() + ".log");
+    ASSERT_EQ(next.wait(milliseconds(60000)), 0) << next.output();
+    if (k == 0) {
+      EXPECT_NE(next.output().find("shared-memory port file(s) of DDS domain 223 that no process "
+                                   "holds"),
+                std::string::npos)
+          << next.output();
+    }
+    const fs::path sim = dir.path() / ("sim" + std::to_string(k));
+    std::string sim_output;
+    ASSERT_EQ(run_sim("runtime_short.json", sim, &sim_output), 0) << sim_output;
+    expect_same_agents(sim, out, kSlugs);
+  }
 }
 
 // --- bad scenario ---------------------------------------------------------------------------
@@ -764,6 +840,11 @@ TEST(RuntimeLauncher, BadOptionsExitWithTheUsageCode) {
   const std::string file = scenario("runtime_short.json");
   const fs::path security = dir.path() / "sec";  // an existing directory is all --security needs
   fs::create_directories(security);
+  const std::string many = (dir.path() / "many.json").string();  // 250 agents: 252 processes
+  std::ofstream(many) << R"({"name": "many", "base": {"timing": {"T": 0.1, "horizon": 0.2},
+      "agents": {"count": 250, "formation": {"polygon": {"radius": 2}},
+                 "initial_position": {"uniform_box": {"x": [-4, 4], "y": [-4, 4]}},
+                 "dynamics": {"model": "single_integrator"}}}})";
   struct Case {
     std::vector<std::string> args;
     int code;
@@ -812,6 +893,13 @@ TEST(RuntimeLauncher, BadOptionsExitWithTheUsageCode) {
        kExitUsage,
        "--agents-per-process"},
       {{kBin + "/otaform", "run", file, "--start-gap", "-1"}, kExitUsage, "--start-gap"},
+      // More processes than one launcher starts: refused with the options, before any starts.
+      {{kBin + "/otaform", "run", many},
+       kExitUsage,
+       "otaform run: 252 processes on this host, expected at most 200"},
+      {{kBin + "/otaform", "host", many, "--roles", "agents=0-249", "--domain", "3"},
+       kExitUsage,
+       "otaform host: 250 processes on this host, expected at most 200"},
       {{kBin + "/otaform", "host", file, "--roles", "channel", "--domain", "3", "--start-gap",
         "10001"},
        kExitUsage,
