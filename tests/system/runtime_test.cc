@@ -717,14 +717,18 @@ TEST(RuntimeLauncher, ADomainLeftByADeploymentKilledWholeIsCleanForTheNext) {
     const auto left = wait_no_leftovers(run.launcher.pid(), kDomain, milliseconds(3000));
     ASSERT_TRUE(left.empty()) << describe(left);
   }
-  const std::string port = "fastrtps_port" + std::to_string(7400 + 250 * kDomain);
-  ASSERT_TRUE(fs::exists(fs::path("/dev/shm") / port)) << "the killed deployment left no port";
+  const fs::path port =
+      fs::path("/dev/shm") / ("fastrtps_port" + std::to_string(7400 + 250 * kDomain));
+  ASSERT_TRUE(fs::exists(port)) << "the killed deployment left no port";
   for (int k = 0; k < 3; ++k) {
     SCOPED_TRACE("run " + std::to_string(k) + " after the kill");
     const fs::path out = dir.path() / ("after" + std::to_string(k));
+    // Another system test executable ending meanwhile removes every Fast DDS file nobody holds
+    // (shm_leftovers.cc, at its exit): then there is nothing stale left for the launcher.
+    const bool stale = fs::exists(port);
     Child next(common_run_args("runtime_short.json", out, kDomain), out.string() + ".log");
     ASSERT_EQ(next.wait(milliseconds(60000)), 0) << next.output();
-    if (k == 0) {
+    if (k == 0 && stale) {
       EXPECT_NE(next.output().find("shared-memory port file(s) of DDS domain 223 that no process "
                                    "holds"),
                 std::string::npos)
