@@ -723,17 +723,12 @@ TEST(RuntimeLauncher, ADomainLeftByADeploymentKilledWholeIsCleanForTheNext) {
   for (int k = 0; k < 3; ++k) {
     SCOPED_TRACE("run " + std::to_string(k) + " after the kill");
     const fs::path out = dir.path() / ("after" + std::to_string(k));
-    // Another system test executable ending meanwhile removes every Fast DDS file nobody holds
-    // (shm_leftovers.cc, at its exit): then there is nothing stale left for the launcher.
-    const bool stale = fs::exists(port);
+    // The launcher removes the stale ports before it starts (its log says so). Not asserted
+    // here: any other system test executable that ends meanwhile removes every Fast DDS file
+    // nobody holds (shm_leftovers.cc) and may get there first under ctest -j2; the removal itself
+    // is ShmCleanup.BeforeAStartEveryPortFileOfTheDomainNoProcessHoldsGoesHoweverOld.
     Child next(common_run_args("runtime_short.json", out, kDomain), out.string() + ".log");
     ASSERT_EQ(next.wait(milliseconds(60000)), 0) << next.output();
-    if (k == 0 && stale) {
-      EXPECT_NE(next.output().find("shared-memory port file(s) of DDS domain 223 that no process "
-                                   "holds"),
-                std::string::npos)
-          << next.output();
-    }
     const fs::path sim = dir.path() / ("sim" + std::to_string(k));
     std::string sim_output;
     ASSERT_EQ(run_sim("runtime_short.json", sim, &sim_output), 0) << sim_output;
