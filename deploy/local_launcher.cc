@@ -471,6 +471,12 @@ std::chrono::milliseconds start_gap(const LaunchOptions& options, std::size_t ag
   return gap;
 }
 
+/// The processes a launcher of `opt` starts for these agent groups: one each, and the channel
+/// service and the orchestrator by its roles.
+std::size_t process_count(const LaunchOptions& opt, const std::vector<std::vector<int>>& groups) {
+  return groups.size() + (opt.roles.channel() ? 1 : 0) + (opt.roles.orchestrator() ? 1 : 0);
+}
+
 std::string process_count_error(const LaunchOptions& opt, const core::Scenario& scenario) {
   if (opt.agents_per_process < 1) {
     return "otaform " + opt.command +
@@ -479,8 +485,7 @@ std::string process_count_error(const LaunchOptions& opt, const core::Scenario& 
   }
   const auto n = static_cast<std::size_t>(core::max_agents(scenario));
   const std::size_t processes =
-      agent_groups(opt.roles.agent_ids(n), opt.agents_per_process).size() +
-      (opt.roles.channel() ? 1 : 0) + (opt.roles.orchestrator() ? 1 : 0);
+      process_count(opt, agent_groups(opt.roles.agent_ids(n), opt.agents_per_process));
   if (processes <= static_cast<std::size_t>(kMaxProcessesPerHost)) return "";
   return "otaform " + opt.command + ": " + std::to_string(processes) +
          " processes on this host, expected at most " + std::to_string(kMaxProcessesPerHost) +
@@ -502,8 +507,7 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
     throw std::invalid_argument(why);
   }
   const auto groups = agent_groups(agents, opt.agents_per_process);
-  const std::size_t processes =
-      groups.size() + (opt.roles.channel() ? 1 : 0) + (opt.roles.orchestrator() ? 1 : 0);
+  const std::size_t processes = process_count(opt, groups);
   const idl::DeploymentId deployment =
       opt.deployment_id.value_or(idl::derived_deployment_id(scenario.hash, domain));
   // The orchestrator's group writes the metrics: one such run per output directory (its children

@@ -27,6 +27,14 @@ RoundInput input_at(double scale) {
   return in;
 }
 
+/// input_at(scale) with transmitter j's broadcast absent.
+RoundInput without(int j, double scale) {
+  RoundInput in = input_at(scale);
+  in.present.assign(kN, 1);
+  in.present[static_cast<std::size_t>(j)] = 0;
+  return in;
+}
+
 ChannelSpec node_to_node(ChannelSpec spec) {
   spec.protocol = Protocol::kNodeToNode;
   return spec;
@@ -253,9 +261,7 @@ TEST(ChannelRound, ATransmitterLateByTheTimelineIsAbsentFromThatRoundOnly) {
   ChannelRound replay(recorded, kN, 9);
   ChannelRound live(ChannelSpec{}, kN, 9);  // the channel service, which closed the slot without it
   const RoundInput in = input_at(2.0);
-  RoundInput without_4 = in;
-  without_4.present.assign(kN, 1);
-  without_4.present[4] = 0;
+  const RoundInput without_4 = without(4, 2.0);
   for (int k = 0; k < 6; ++k) {
     RoundOutcome a;
     RoundOutcome b;
@@ -284,9 +290,7 @@ TEST(ChannelRound, AnAgentOutOfTheRunIsAbsentButNeverLate) {
   join.join = {4};
   spec.timeline = {join, leave};  // in any order
   ChannelRound channel(spec, kN, 5);
-  RoundInput without_4 = input_at(2.0);
-  without_4.present.assign(kN, 1);
-  without_4.present[4] = 0;
+  const RoundInput without_4 = without(4, 2.0);
   for (int k = 0; k < 6; ++k) {
     RoundOutcome out;
     channel.run(k, without_4, out);
