@@ -58,9 +58,10 @@ void AgentNode::attach(idl::Participant& node, Outbox& outbox, bool carries_traf
   lifecycle_ = &lifecycle;
   if (ros2_options_.on() && !ros2_) {
     const int id = id_;
-    ros2_ = std::make_unique<Ros2Agent>(
-        node, ros2_options_, id_, on_robot_,
-        [push, id](const idl::ros2::OdometryMsg& m) { push(Odometry{id, m}); });
+    ros2_ = std::make_unique<Ros2Agent>(node, ros2_options_, id_, on_robot_,
+                                        [push, id](const idl::ros2::OdometryMsg& m) {
+                                          push(Odometry{id, m});
+                                        });
   }
 }
 
@@ -127,8 +128,8 @@ void AgentNode::on_restore(const idl::AgentRestoreMsg& msg) {
     return;
   }
   const core::RunSpec& spec = scenario_.runs[msg.run];
-  auto agent = std::make_unique<core::FormationAgent>(spec.agents[static_cast<std::size_t>(id_)],
-                                                      spec.integrator);
+  auto agent =
+      std::make_unique<core::FormationAgent>(core::run_agent(spec, static_cast<std::size_t>(id_)));
   try {
     agent->restore(msg.state, msg.reference);
   } catch (const std::invalid_argument& e) {
@@ -216,8 +217,8 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
   }
   if (tick.round == 0 && (!run_ || *run_ != tick.run)) {
     const core::RunSpec& spec = scenario_.runs[tick.run];
-    agent_ = std::make_unique<core::FormationAgent>(spec.agents[static_cast<std::size_t>(id_)],
-                                                    spec.integrator);
+    agent_ = std::make_unique<core::FormationAgent>(
+        core::run_agent(spec, static_cast<std::size_t>(id_)));
     begin_run(tick.run);
     next_round_ = 0;
     links_.clear();

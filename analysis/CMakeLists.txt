@@ -6,6 +6,7 @@ add_library(otaform_analysis STATIC
   analyze.cc
   figures.cc
   finish_output.cc
+  noise_floor.cc
   report.cc
   run_data.cc
   run_theory.cc

@@ -130,6 +130,9 @@ void check_summary(const nlohmann::json& doc, const std::string& file) {
                   {"tick_jitter_ms", Kind::kObject},
                   {"late_broadcasts", Kind::kInteger},
                   {"held_references", Kind::kInteger},
+                  {"clipped_transmissions", Kind::kInteger},
+                  {"unnormalized_receptions", Kind::kInteger},
+                  {"duplex_groups", Kind::kInteger},
                   {"agents", Kind::kArray}},
                  file);
     check_fields(run["transmissions"], at / "transmissions",
@@ -150,7 +153,9 @@ void check_summary(const nlohmann::json& doc, const std::string& file) {
       check_fields(agents[k], (at / "agents")[k],
                    {{"agent", Kind::kInteger},
                     {"slots_missed", Kind::kInteger},
-                    {"references_held", Kind::kInteger}},
+                    {"references_held", Kind::kInteger},
+                    {"clipped", Kind::kInteger},
+                    {"unnormalized", Kind::kInteger}},
                    file);
     }
   }

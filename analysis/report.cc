@@ -130,6 +130,20 @@ std::string channel_facts(const nlohmann::json& run) {
                          "assumption (rounds.csv <code>hull_excess</code>).</p>\n",
                          x);
   }
+  if (run.contains("clipped_transmissions") || run.contains("duplex_groups")) {
+    h += fmt::format(
+        "<p>Over the radio: {} component transmission{} clipped by the power budget, {} "
+        "reception{} with a normalization power too low to decode (held){} (rounds.csv "
+        "<code>clipped</code>, <code>unnormalized</code>).</p>\n",
+        run.value("clipped_transmissions", 0),
+        run.value("clipped_transmissions", 0) == 1 ? "" : "s",
+        run.value("unnormalized_receptions", 0),
+        run.value("unnormalized_receptions", 0) == 1 ? "" : "s",
+        run.contains("duplex_groups")
+            ? fmt::format("; half duplex in {} groups, {} slots a round",
+                          run["duplex_groups"].get<int>(), 3 * run["duplex_groups"].get<int>())
+            : std::string());
+  }
   const int events = run.value("channel_events", 0);
   const auto injections = run.value("injections", nlohmann::json::array());
   if (events > 0) {

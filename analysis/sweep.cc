@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "analysis/figures.h"
+#include "analysis/noise_floor.h"
 #include "analysis/run_data.h"
 #include "analysis/run_theory.h"
 #include "analysis/statistics.h"
@@ -49,7 +50,13 @@ void set_path(nlohmann::json& doc, const std::vector<std::string>& members, doub
     if (!at->is_object()) *at = nlohmann::json::object();
     at = &(*at)[key];
   }
-  *at = value;
+  // An integral value as a JSON integer, so that an axis may set an integer field (e.g.
+  // channel/duplex/groups); every number field reads it the same.
+  if (std::trunc(value) == value && std::abs(value) < 9007199254740992.0) {
+    *at = static_cast<std::int64_t>(value);
+  } else {
+    *at = value;
+  }
 }
 
 /// `j[key]` when it is a string of at most max_length characters (absent: `fallback`), else
@@ -177,8 +184,14 @@ SweepRow run_point(const SweepPoint& point, const std::filesystem::path& scratch
     nlohmann::json summary;
     {
       output::RunRecorder recorder(scratch, point.run);
-      sim::simulate_run(point.run, recorder);
+      FloorWatch floor(point.run);
+      sim::simulate_run(point.run, recorder, {}, [&floor](int k, const core::RoundOutcome& round) {
+        floor.observe(k, round);
+      });
       summary = recorder.summary();
+      const FloorEstimate estimate = floor.estimate(recorder.mse_history());
+      row.mse_floor = estimate.measured;
+      row.mse_floor_predicted = estimate.predicted;
     }
     row.outcome = summary["outcome"].get<std::string>();
     row.decay_rate = summary["decay_rate"].is_number() ? summary["decay_rate"].get<double>() : NAN;
@@ -232,7 +245,133 @@ std::string tics(const char* axis, const std::vector<double>& values) {
   return t + ")\n";
 }
 
+/// Mean measured and predicted floor per cell of two axes (x index, y index), over the seeds.
+struct FloorCell {
+  double measured = 0.0, predicted = 0.0;
+  int runs = 0, predicted_runs = 0;
+};
+
+std::map<std::pair<std::size_t, std::size_t>, FloorCell> floor_cells(const SweepResult& result,
+                                                                     const std::vector<double>& xs,
+                                                                     const std::vector<double>& ys,
+                                                                     bool two_axes) {
+  std::map<std::pair<std::size_t, std::size_t>, FloorCell> cells;
+  for (const SweepRow& r : result.rows) {
+    if (!r.error.empty() || !std::isfinite(r.mse_floor)) continue;
+    FloorCell& c = cells[{index_of(xs, r.values[0]), two_axes ? index_of(ys, r.values[1]) : 0}];
+    c.measured += r.mse_floor;
+    ++c.runs;
+    if (std::isfinite(r.mse_floor_predicted)) {
+      c.predicted += r.mse_floor_predicted;
+      ++c.predicted_runs;
+    }
+  }
+  for (auto& [key, c] : cells) {
+    c.measured /= c.runs;
+    c.predicted = c.predicted_runs ? c.predicted / c.predicted_runs : std::nan("");
+  }
+  return cells;
+}
+
+std::vector<double> sorted_values(const SweepAxis& axis) {
+  std::vector<double> v = axis.values;
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+/// plot_heatmap with metric "floor".
+std::string plot_floor_heatmap(const std::filesystem::path& out, const SweepSpec& spec,
+                               const SweepResult& result) {
+  const SweepAxis& ax = spec.axes[0];
+  const SweepAxis& ay = spec.axes[1];
+  const std::vector<double> xs = sorted_values(ax), ys = sorted_values(ay);
+  const auto ex = edges(ax), ey = edges(ay);
+  std::ostringstream boxes, labels;
+  double ratio_lo = INFINITY, ratio_hi = 0.0;
+  for (const auto& [key, c] : floor_cells(result, xs, ys, true)) {
+    const auto [i, j] = key;
+    boxes << fmt::format("{} {} {} {} {} {} {}\n", xs[i], ys[j], ex[i], ex[i + 1], ey[j], ey[j + 1],
+                         std::log10(std::max(c.measured, 1e-300)));
+    if (std::isfinite(c.predicted) && c.predicted > 0) {
+      const double ratio = c.measured / c.predicted;
+      ratio_lo = std::min(ratio_lo, ratio), ratio_hi = std::max(ratio_hi, ratio);
+      labels << fmt::format("{} {} \"{:.2g}\"\n", xs[i], ys[j], ratio);
+    }
+  }
+  const std::string ratios =
+      ratio_hi > 0 ? fmt::format("measured / predicted floor {:.2g} .. {:.2g} (cell labels)",
+                                 ratio_lo, ratio_hi)
+                   : std::string("no predicted floor (no drawn receiver noise)");
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1000,760 enhanced font 'Sans,11'\n"
+     << "set output " << gnuplot_quote((out / "heatmap.png").string()) << "\n"
+     << "set xlabel " << gnuplot_quote(ax.label) << "\nset ylabel " << gnuplot_quote(ay.label)
+     << "\n"
+     << (ax.log_scale ? "set logscale x\n" + tics("x", xs) : "")
+     << (ay.log_scale ? "set logscale y\n" + tics("y", ys) : "")
+     << fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", ex.front(), ex.back(), ey.front(),
+                    ey.back())
+     << "set cblabel 'log10 steady-state formation error [m^2] (mean MSE over t >= horizon/2)'\n"
+     << "set palette defined (0 '#f7fbff', 0.5 '#6baed6', 1 '#08306b')\n"
+     << "set title "
+     << gnuplot_quote(fmt::format("{}: {} points x {} seeds. {}", spec.name, xs.size() * ys.size(),
+                                  spec.seeds.size(), ratios))
+     << "\n$boxes << EOD\n"
+     << boxes.str() << "EOD\n$labels << EOD\n"
+     << labels.str() << "EOD\n"
+     << "plot $boxes using 1:2:3:4:5:6:7 with boxxyerror fs solid 1.0 noborder lc palette "
+        "notitle, \\\n     $labels using 1:2:3 with labels font 'Sans,12' tc rgb '#d95f02' "
+        "notitle\n";
+  output::write_file(out / "heatmap.dat", boxes.str());
+  return run_gnuplot_script(out / "heatmap.gp", gp.str());
+}
+
 }  // namespace
+
+std::string plot_floor(const std::filesystem::path& out, const SweepSpec& spec,
+                       const SweepResult& result) {
+  const bool two_axes = spec.axes.size() == 2;
+  const std::vector<double> xs = sorted_values(spec.axes[0]);
+  const std::vector<double> ys = two_axes ? sorted_values(spec.axes[1]) : std::vector<double>{0};
+  const auto cells = floor_cells(result, xs, ys, two_axes);
+  if (std::none_of(cells.begin(), cells.end(),
+                   [](const auto& cell) { return cell.second.predicted_runs > 0; })) {
+    return "";
+  }
+  const char* colours[] = {"#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02"};
+  std::ostringstream gp, plots;
+  gp << "set terminal pngcairo size 1000,700 enhanced font 'Sans,11'\n"
+     << "set output " << gnuplot_quote((out / "floor.png").string()) << "\n"
+     << "set xlabel " << gnuplot_quote(spec.axes[0].label) << "\n"
+     << (spec.axes[0].log_scale ? "set logscale x\n" : "")
+     << "set ylabel 'steady-state formation error [m^2] (mean MSE over t >= horizon/2)'\n"
+     << "set logscale y\nset format y '10^{%L}'\nset grid\nset key top right\n"
+     << "set title " << gnuplot_quote(spec.name + ": measured (points) and predicted (lines)")
+     << "\n";
+  for (std::size_t j = 0; j < ys.size(); ++j) {
+    gp << fmt::format("$s{} << EOD\n", j);
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      const auto it = cells.find({i, j});
+      if (it == cells.end()) continue;
+      gp << fmt::format("{} {} {}\n", xs[i], it->second.measured,
+                        std::isfinite(it->second.predicted)
+                            ? fmt::format("{}", it->second.predicted)
+                            : std::string("NaN"));
+    }
+    gp << "EOD\n";
+    const std::string name =
+        two_axes ? fmt::format("{} = {:g}", spec.axes[1].label, ys[j]) : std::string("floor");
+    const char* colour = colours[j % 6];
+    plots << (j ? ", \\\n     " : "plot ")
+          << fmt::format("$s{} using 1:2 with points pt 7 ps 1.4 lc rgb '{}' title {}", j, colour,
+                         gnuplot_quote(name + ", measured"))
+          << fmt::format(", \\\n     $s{} using 1:3 with lines lw 2 dt 2 lc rgb '{}' title {}", j,
+                         colour, gnuplot_quote(name + ", predicted"));
+  }
+  gp << plots.str() << "\n";
+  return run_gnuplot_script(out / "floor.gp", gp.str());
+}
 
 SweepSpec load_sweep(const std::filesystem::path& file) {
   const nlohmann::json doc = config::read_json_file(file);
@@ -276,6 +415,13 @@ SweepSpec load_sweep(const std::filesystem::path& file) {
   if (!marks.is_array()) throw_at(root / "marks", marks, "expected an array of marks");
   for (std::size_t m = 0; m < marks.size(); ++m) {
     spec.marks.push_back(parse_mark(marks[m], (root / "marks")[m], spec.axes.size()));
+  }
+  if (doc.contains("metric")) {
+    const nlohmann::json& metric = doc["metric"];
+    if (!metric.is_string() || (metric != "decay_rate" && metric != "floor")) {
+      throw_at(root / "metric", metric, "expected \"decay_rate\" or \"floor\"");
+    }
+    spec.metric = metric.get<std::string>();
   }
   check_point_count(spec);
   // The grid, axis 1 slowest, seeds fastest; every point resolved now so errors come first.
@@ -342,18 +488,19 @@ void write_sweep_csv(const std::filesystem::path& out, const SweepSpec& spec,
   std::filesystem::create_directories(out);
   std::ostringstream f;
   for (const auto& axis : spec.axes) f << axis.path << ',';
-  f << "seed,outcome,decay_rate,mse_final,T_min,theorem1_T_star,theorem1,theorem2_min_margin,"
-       "theorem2,wall_ms,error\n";
+  f << "seed,outcome,decay_rate,mse_final,mse_floor,mse_floor_predicted,T_min,theorem1_T_star,"
+       "theorem1,theorem2_min_margin,theorem2,wall_ms,error\n";
   for (const SweepRow& r : result.rows) {
     for (double v : r.values) f << fmt::format("{:.17g},", v);
     std::string error = r.error;  // one CSV field: no separators, no line breaks
     std::replace(error.begin(), error.end(), ',', ';');
     std::replace_if(
         error.begin(), error.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
-    f << fmt::format("{},{},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{},{:.3f},{}\n", r.seed,
-                     r.error.empty() ? r.outcome : "failed", r.decay_rate, r.mse_final, r.t_min,
-                     r.t_star, status_word(r.theorem1), r.theorem2_margin, status_word(r.theorem2),
-                     r.wall_ms, error);
+    f << fmt::format(
+        "{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{},{:.3f},{}\n", r.seed,
+        r.error.empty() ? r.outcome : "failed", r.decay_rate, r.mse_final, r.mse_floor,
+        r.mse_floor_predicted, r.t_min, r.t_star, status_word(r.theorem1), r.theorem2_margin,
+        status_word(r.theorem2), r.wall_ms, error);
   }
   output::write_file(out / "sweep.csv", f.str());
 }
@@ -361,6 +508,7 @@ void write_sweep_csv(const std::filesystem::path& out, const SweepSpec& spec,
 std::string plot_heatmap(const std::filesystem::path& out, const SweepSpec& spec,
                          const SweepResult& result) {
   if (spec.axes.size() != 2) return "heatmap needs two axes: skipped heatmap.png";
+  if (spec.metric == "floor") return plot_floor_heatmap(out, spec, result);
   const SweepAxis& ax = spec.axes[0];
   const SweepAxis& ay = spec.axes[1];
   std::vector<double> xs = ax.values, ys = ay.values;

@@ -5,7 +5,11 @@
 ///     "axes": [ {"path": "timing/T", "label": "T [s]", "values": [0.1, 1], "scale": "log"},
 ///               {"path": "agents/dynamics/mu/over_T", "label": "mu T", "values": [0, 1.57]} ],
 ///     "seeds": [1, 2, 3],
-///     "marks": [ {"label": "run 1", "at": [0.1, 0]} ] }
+///     "marks": [ {"label": "run 1", "at": [0.1, 0]} ],
+///     "metric": "decay_rate" }
+/// "metric" is what the heatmap colours: "decay_rate" (default, with Theorem 1's T*) or "floor",
+/// the steady-state formation error (analysis/noise_floor.h) with each cell labelled by the
+/// measured floor over the predicted one.
 /// "scenario" is relative to the sweep file; "run" picks the run (base merged with its override)
 /// the grid starts from (default: base). A path names members of that run document, '/'-separated;
 /// members missing or not objects on the way are created (so ".../mu/over_T" turns mu = 0 into
@@ -47,7 +51,8 @@ struct SweepSpec {
   std::vector<SweepAxis> axes;
   std::vector<std::uint64_t> seeds;
   std::vector<SweepMark> marks;
-  std::vector<SweepPoint> points;  ///< grid (axis 1 slowest) x seeds
+  std::string metric = "decay_rate";  ///< or "floor"
+  std::vector<SweepPoint> points;     ///< grid (axis 1 slowest) x seeds
 };
 
 /// Reads and validates the sweep file and every grid point's scenario. Throws
@@ -63,6 +68,10 @@ struct SweepRow {
   std::string outcome;
   double decay_rate = 0.0;
   double mse_final = 0.0;
+  /// Steady-state formation error (analysis/noise_floor.h): the mean MSE over t_k >= horizon / 2,
+  /// and what the noise is predicted to sustain there (NaN without drawn receiver noise).
+  double mse_floor = 0.0;
+  double mse_floor_predicted = 0.0;
   double t_star = 0.0;  ///< Theorem 1 T* of the realised run (inf: no mixing window)
   double t_min = 0.0;
   bool theorem1 = false;
@@ -90,8 +99,16 @@ void write_sweep_csv(const std::filesystem::path& out, const SweepSpec& spec,
                      const SweepResult& result);
 
 /// DIR/heatmap.png (+ heatmap.gp, heatmap.dat): mean decay rate per cell, the majority outcome,
-/// the Theorem 1 T* curve and the marks. Needs two axes. Returns "" or the reason.
+/// the Theorem 1 T* curve and the marks; with metric "floor" the mean steady-state formation
+/// error per cell (log scale), labelled measured / predicted. Needs two axes. Returns "" or the
+/// reason.
 std::string plot_heatmap(const std::filesystem::path& out, const SweepSpec& spec,
                          const SweepResult& result);
+
+/// DIR/floor.png (+ floor.gp): the steady-state formation error against axis 1, one colour per
+/// value of axis 2: measured (points, mean over seeds) and predicted (lines). Returns "" when
+/// it was drawn or no point has a prediction (nothing to draw), else the reason.
+std::string plot_floor(const std::filesystem::path& out, const SweepSpec& spec,
+                       const SweepResult& result);
 
 }  // namespace otaform::analysis

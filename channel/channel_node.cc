@@ -240,8 +240,11 @@ void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
                  scenario_.runs.size());
     return;
   }
-  const int n = static_cast<int>(scenario_.runs[msg.run].agents.size());
-  if (auto why = idl::reject_reason(msg, {n, {}, -1})) {
+  const core::RunSpec& run = scenario_.runs[msg.run];
+  const int n = static_cast<int>(run.agents.size());
+  // With a radio the slots carry powers within its budget P.
+  const double power = run.channel.radio ? run.channel.radio->power : 0.0;
+  if (auto why = idl::reject_reason(msg, {n, {}, -1, power})) {
     ++rejected_;
     spdlog::warn("channel: rejected broadcast: {}", *why);
     return;
@@ -258,7 +261,8 @@ void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
       return;
     }
     ++rejected_;
-    spdlog::warn("channel: rejected broadcast: {}", *idl::reject_reason(msg, {n, current_, -1}));
+    spdlog::warn("channel: rejected broadcast: {}",
+                 *idl::reject_reason(msg, {n, current_, -1, power}));
     return;
   }
   if (too_far_ahead(idl::round_of(msg), "broadcast")) return;
@@ -517,9 +521,10 @@ void ChannelNode::take_back(const idl::BroadcastMsg& msg) {
   const int dim = core::make_tracking_system(spec.agents[agent].dynamics)->state_dim();
   if (msg.state.size() != dim) {
     ++rejected_;
-    spdlog::warn("channel: agent {} stays out of run {}: its broadcast of round {} carries {} "
-                 "state values, expected {}",
-                 msg.agent, msg.run, msg.round, msg.state.size(), dim);
+    spdlog::warn(
+        "channel: agent {} stays out of run {}: its broadcast of round {} carries {} "
+        "state values, expected {}",
+        msg.agent, msg.run, msg.round, msg.state.size(), dim);
     return;
   }
   // Since it was last heard before it left (late broadcasts since have refreshed last_heard_).
@@ -661,7 +666,9 @@ void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& 
   for (int j = 0; j < n; ++j) {
     if (outcome_.late[j]) report.late.push_back(j);  // an agent out of the run is never late
     if (outcome_.held[j]) report.held.push_back(j);
+    if (outcome_.unnormalized[j]) report.unnormalized.push_back(j);
   }
+  if (outcome_.clipped_count > 0) report.clipped = outcome_.clipped;
   if (round.received < n) {
     spdlog::debug("channel: run {} round {} closed with {} of {} broadcasts", tick.run, tick.round,
                   round.received, n);

@@ -44,7 +44,11 @@ int run_sweep_command(const SweepOptions& opt) {
     }
   }
   // heatmap.png is named as written only when it is: a figure that failed is a warning.
-  const std::string plot_errors = opt.plots ? analysis::plot_heatmap(out, spec, result) : "";
+  std::string plot_errors = opt.plots ? analysis::plot_heatmap(out, spec, result) : "";
+  if (opt.plots) {
+    const std::string floor = analysis::plot_floor(out, spec, result);
+    plot_errors += plot_errors.empty() || floor.empty() ? floor : "\n" + floor;
+  }
   analysis::warn_plot_failures(plot_errors);
   spdlog::info(
       "sweep: {} points in {:.2f} s wall on {} threads; the points' own times sum to {:.2f} s "

@@ -45,6 +45,12 @@ struct EnumSpellings<core::Protocol> {
       {{core::Protocol::kOverTheAir, "ota"}, {core::Protocol::kNodeToNode, "node_to_node"}}};
 };
 
+template <>
+struct EnumSpellings<core::GroupAssignment> {
+  static constexpr std::array<std::pair<core::GroupAssignment, std::string_view>, 2> values{
+      {{core::GroupAssignment::kRandom, "random"}, {core::GroupAssignment::kRotating, "rotating"}}};
+};
+
 /// "a, b, c": the spellings of E.
 template <class E>
 std::string spelling_list() {
@@ -125,5 +131,8 @@ inline void to_json(nlohmann::json& j, TopologyKind value) {
   j = std::string(config::spelling(value));
 }
 inline void to_json(nlohmann::json& j, Protocol value) { j = std::string(config::spelling(value)); }
+inline void to_json(nlohmann::json& j, GroupAssignment value) {
+  j = std::string(config::spelling(value));
+}
 
 }  // namespace otaform::core

@@ -95,6 +95,7 @@ core::TraceCoefficients trace_coefficients(const json& name, const JsonPath& pat
   core::TraceCoefficients spec;
   spec.path = file.string();
   spec.trace = traces.get(file);
+  check_trace_duplex(*spec.trace, run.channel.duplex, file.string());
   if (static_cast<std::size_t>(spec.trace->n) != run.agents.size()) {
     throw_at(path, name,
              "expected a trace for the run's " + std::to_string(run.agents.size()) +
@@ -204,6 +205,51 @@ core::CoefficientSpec resolve_coefficients(const json& coefficients, const JsonP
                  [&](auto& params) { read_params(coefficients, params); },
              },
              spec);
+  return spec;
+}
+
+/// channel.radio: the power and the range, lo < hi in each component.
+core::RadioSpec resolve_radio(const json& radio, const JsonPath& path) {
+  core::RadioSpec spec;
+  spec.power = radio.at("power").get<double>();
+  spec.min_power = radio.at("min_power").get<double>();
+  const json& range = radio.at("range");
+  const JsonPath at = path / "range";
+  if (const auto h = range.find("half_width"); h != range.end()) {
+    const double half = h->get<double>();
+    const core::Vec2 center(range.at("center")[0].get<double>(),
+                            range.at("center")[1].get<double>());
+    spec.lo = center - core::Vec2::Constant(half);
+    spec.hi = center + core::Vec2::Constant(half);
+    if (!(spec.lo.array() < spec.hi.array()).all()) {
+      throw_at(at / "half_width", *h,
+               "expected a half-width that the center's magnitude does not round away (lo < hi)");
+    }
+    return spec;
+  }
+  for (int c = 0; c < core::kDim; ++c) {
+    const char* axis = c == 0 ? "x" : "y";
+    const json& interval = range.at(axis);
+    spec.lo(c) = interval[0].get<double>();
+    spec.hi(c) = interval[1].get<double>();
+    if (!(spec.lo(c) < spec.hi(c))) {
+      throw_at(at / axis, interval,
+               std::string("expected a range [lo, hi] with lo < hi (the ") + axis +
+                   " powers map lo to 0 and hi to the budget P)");
+    }
+  }
+  return spec;
+}
+
+/// channel.duplex: 1 <= G <= n.
+core::DuplexSpec resolve_duplex(const json& duplex, const JsonPath& path, int n) {
+  core::DuplexSpec spec;
+  spec.groups = static_cast<int>(
+      checked_integer(duplex.at("groups"), path / "groups", 1, n,
+                      "expected a group count 1 <= G <= n = " + std::to_string(n) +
+                          " (1: full duplex; each of G sub-rounds has its transmitters)"));
+  spec.assignment = read_enum<core::GroupAssignment>(duplex.at("assignment"), path / "assignment");
+  spec.self_weight = duplex.at("self_weight").get<double>();
   return spec;
 }
 
@@ -324,12 +370,30 @@ std::vector<core::ChannelEvent> resolve_timeline(const json& timeline, const Jso
   return events;
 }
 
-core::ChannelSpec resolve_channel(const json& channel, const JsonPath& path,
-                                  const core::RunSpec& run, const std::filesystem::path& base_dir,
-                                  TraceCache& traces) {
+/// Fills run.channel in order: protocol, radio and duplex first (a trace is checked against the
+/// duplex), then topology, coefficients, impairments and the timeline.
+void resolve_channel(const json& channel, const JsonPath& path, core::RunSpec& run,
+                     const std::filesystem::path& base_dir, TraceCache& traces) {
   const int n = static_cast<int>(run.agents.size());
-  core::ChannelSpec spec;
+  core::ChannelSpec& spec = run.channel;
+  spec = core::ChannelSpec();
   spec.protocol = read_enum<core::Protocol>(channel.at("protocol"), path / "protocol");
+  const bool node_to_node = spec.protocol == core::Protocol::kNodeToNode;
+  for (const char* field : {"radio", "duplex"}) {
+    if (node_to_node && channel.contains(field)) {
+      throw ScenarioError((path / field).str(), "",
+                          "expected no " + std::string(field) +
+                              " with protocol node_to_node (its link messages are decoded "
+                              "digitally; the over-the-air run counts node-to-node "
+                              "transmissions beside its own)");
+    }
+  }
+  if (const auto r = channel.find("radio"); r != channel.end()) {
+    spec.radio = resolve_radio(*r, path / "radio");
+  }
+  if (const auto d = channel.find("duplex"); d != channel.end()) {
+    spec.duplex = resolve_duplex(*d, path / "duplex", n);
+  }
   spec.topology = resolve_topology(channel.at("topology"), path / "topology", n);
   spec.coefficients = resolve_coefficients(channel.at("coefficients"), path / "coefficients", run,
                                            base_dir, traces);
@@ -339,7 +403,6 @@ core::ChannelSpec resolve_channel(const json& channel, const JsonPath& path,
   if (const auto t = channel.find("timeline"); t != channel.end()) {
     spec.timeline = resolve_timeline(*t, path / "timeline", run, base_dir, traces);
   }
-  return spec;
 }
 
 }  // namespace
@@ -392,8 +455,7 @@ core::RunSpec resolve_run(const nlohmann::json& run, const RunContext& context,
   const std::optional<double> fixed_T =
       spec.timing.fixed() ? std::optional<double>(spec.timing.T_min) : std::nullopt;
   spec.agents = resolve_agents(run.at("agents"), context.path / "agents", context.seed, fixed_T);
-  spec.channel =
-      resolve_channel(run.at("channel"), context.path / "channel", spec, context.base_dir, traces);
+  resolve_channel(run.at("channel"), context.path / "channel", spec, context.base_dir, traces);
   return spec;
 }
 

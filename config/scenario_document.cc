@@ -100,14 +100,36 @@ bool unimpaired(const core::ImpairmentSpec& i) {
   return !i.outages.enabled() && i.dropout == 0.0 && i.slot_drift == 0.0 && !i.noise;
 }
 
-/// Impairments and timeline appear only when the run has them, so that scenarios written before
-/// they existed keep their documents and hashes.
+json radio_document(const core::RadioSpec& radio) {
+  return {{"power", radio.power},
+          {"range",
+           {{"x", json::array({radio.lo.x(), radio.hi.x()})},
+            {"y", json::array({radio.lo.y(), radio.hi.y()})}}},
+          {"min_power", radio.min_power}};
+}
+
+json duplex_document(const core::DuplexSpec& duplex) {
+  return {{"groups", duplex.groups},
+          {"assignment", duplex.assignment},
+          {"self_weight", duplex.self_weight}};
+}
+
+bool default_duplex(const core::DuplexSpec& d) {
+  const core::DuplexSpec none;
+  return d.groups == none.groups && d.assignment == none.assignment &&
+         d.self_weight == none.self_weight;
+}
+
+/// Impairments, radio, duplex and timeline appear only when the run has them, so that scenarios
+/// written before they existed keep their documents and hashes.
 json channel_document(const core::ChannelSpec& channel) {
   json doc = {{"protocol", channel.protocol},
               {"topology", topology_document(channel.topology)},
               {"coefficients", coefficients_document(channel.coefficients)}};
   if (!unimpaired(channel.impairments))
     doc["impairments"] = impairments_document(channel.impairments);
+  if (channel.radio) doc["radio"] = radio_document(*channel.radio);
+  if (!default_duplex(channel.duplex)) doc["duplex"] = duplex_document(channel.duplex);
   if (!channel.timeline.empty()) {
     json timeline = json::array();
     for (const core::ChannelEvent& event : channel.timeline)
@@ -160,16 +182,28 @@ nlohmann::json resolved_document(const core::Scenario& scenario) {
   return {{"name", scenario.name}, {"seed", scenario.seed}, {"base", base}, {"runs", runs}};
 }
 
+namespace {
+
+json matrix_rows(const core::Matrix& m) {
+  json rows = json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace
+
 nlohmann::json trace_document(const core::CoefficientTrace& trace) {
   json rounds = json::array();
-  for (const core::Matrix& xi : trace.rounds) {
-    json rows = json::array();
-    for (Eigen::Index i = 0; i < xi.rows(); ++i) {
-      json row = json::array();
-      for (Eigen::Index j = 0; j < xi.cols(); ++j) row.push_back(xi(i, j));
-      rows.push_back(row);
-    }
-    rounds.push_back({{"xi", rows}});
+  for (std::size_t k = 0; k < trace.rounds.size(); ++k) {
+    json round = {{"xi", matrix_rows(trace.rounds[k])}};
+    const int r = static_cast<int>(k);
+    if (const std::vector<int>* groups = trace.groups_of(r)) round["groups"] = *groups;
+    if (const core::Matrix* noise = trace.noise_of(r)) round["noise"] = matrix_rows(*noise);
+    rounds.push_back(round);
   }
   return {{"n", trace.n}, {"rounds", rounds}};
 }

@@ -6,6 +6,7 @@ add_library(otaform_core STATIC
   convex_hull.cc
   differential_drive.cc
   double_integrator.cc
+  duplex.cc
   dynamics_factory.cc
   fading.cc
   formation_agent.cc
@@ -13,6 +14,8 @@ add_library(otaform_core STATIC
   impairments.cc
   integrator.cc
   metrics.cc
+  modulation.cc
+  noise_floor.cc
   outcome.cc
   scenario.cc
   schedule.cc

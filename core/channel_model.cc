@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/duplex.h"
 #include "core/fading.h"
 #include "core/impairments.h"
 #include "core/timeline_channel.h"
@@ -61,8 +62,22 @@ void SettingChannel::realise(int round, const std::vector<Vec2>& positions,
   const ImpairmentSpec& imp = spec_.impairments;
   draw_dropout(imp.dropout, seed_, round, out.transmitted);
   apply_slot_drift(imp.slot_drift, seed_, round, out);
-  if (imp.noise) {
-    draw_receiver_noise(imp.snr_db, seed_, round, out);
+  const auto* replayed = std::get_if<TraceCoefficients>(&spec_.coefficients);
+  const CoefficientTrace* trace = replayed ? replayed->trace.get() : nullptr;
+  out.self_weight = spec_.duplex.self_weight;
+  if (const std::vector<int>* groups = trace ? trace->groups_of(round) : nullptr) {
+    out.groups = *groups;
+  } else {
+    out.groups = duplex_groups(spec_.duplex, seed_, round, n_);
+  }
+  out.noise_variance = 0.0;
+  if (const Matrix* noise = trace ? trace->noise_of(round) : nullptr) {
+    out.noise = *noise;
+  } else if (imp.noise) {
+    const double sigma = Modulation(spec_.radio).noise_sigma(imp.snr_db);
+    const int listens = listening_subrounds(spec_.duplex);
+    draw_receiver_noise(sigma, listens, seed_, round, out);
+    out.noise_variance = sigma * sigma * listens;
   } else {
     out.noise.resize(0, 0);
   }

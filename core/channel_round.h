@@ -21,6 +21,13 @@
 /// a receiver held in round k gets an invalid aggregate (no link message, node to node) and
 /// holds its reference. The round's metrics (H_k, links, hull excess) are those of what the
 /// channel delivered, so a replay records the numbers the deployment recorded.
+///
+/// The radio (ChannelSpec::radio, core/modulation.h): the amplitudes are the transmitters'
+/// powers and zeta is decoded from them; the round counts the component slots each transmitter
+/// in the sums clipped (from where it broadcast, p~_j = position_j - d_j, as its radio did) and
+/// the receivers in the run whose normalization sum nu' was not positive, who hold their
+/// reference. Half duplex (ChannelSpec::duplex): the round's groups come from the model, and a
+/// round uses kSlots G radio slots.
 
 #include <cstdint>
 #include <memory>
@@ -35,8 +42,10 @@ namespace otaform::core {
 
 /// What reached the channel in one round.
 struct RoundInput {
-  std::vector<SlotVector> amplitudes;  ///< transmitter j's slot amplitudes [p~_x, p~_y, 1] (n)
-  std::vector<Vec2> positions;         ///< where transmitter j broadcast from (n)
+  /// transmitter j's slot amplitudes (n): [p~_x, p~_y, 1], or its powers with a radio
+  /// (core::Modulation::encode)
+  std::vector<SlotVector> amplitudes;
+  std::vector<Vec2> positions;  ///< where transmitter j broadcast from (n)
   /// present[j] == 0: j's broadcast is absent (amplitudes[j], positions[j] are not read). Empty:
   /// every transmitter is present.
   std::vector<char> present;
@@ -67,6 +76,19 @@ struct RoundOutcome {
   int late_count = 0;         ///< transmitters late
   int held_count = 0;         ///< receivers held
   int transmitter_count = 0;  ///< transmitters in the sums (transmitted)
+  /// clipped[j]: component slots (0..kDim) whose power transmitter j's radio clipped (0 for a
+  /// transmitter not in the sums, and always without a radio).
+  std::vector<int> clipped;
+  int clipped_count = 0;  ///< sum of clipped
+  /// unnormalized[i] == 1: receiver i is in the run and not held, but its aggregate is invalid
+  /// (nu' <= 0 or not finite: nothing heard, or noise drove it there): it holds its reference.
+  std::vector<char> unnormalized;
+  int unnormalized_count = 0;
+  /// With drawn receiver noise (over the air): the variance the round's noise gives each
+  /// valid receiver's zeta_c to first order, span_c^2 s^2 (1 + u_c^2) / nu'^2 with s^2 the
+  /// noise variance per slot, u_c = nu_c / nu' and nu' the noise-free sums (docs/channels.md
+  /// "Radio", the predicted floor). Empty without drawn noise; 0 for invalid receivers.
+  std::vector<Vec2> zeta_noise_variance;
 };
 
 class ChannelRound {
@@ -75,9 +97,10 @@ class ChannelRound {
   /// initial position until it first broadcasts.
   explicit ChannelRound(const RunSpec& run);
   /// The channel of n agents; initial_positions are where absent transmitters count until they
-  /// first broadcast (n entries; empty: the origin).
+  /// first broadcast (n entries; empty: the origin), displacements the agents' d_j (n entries;
+  /// empty: 0), with which a radio's clipping is counted.
   ChannelRound(const ChannelSpec& spec, int n, std::uint64_t seed,
-               std::vector<Vec2> initial_positions = {});
+               std::vector<Vec2> initial_positions = {}, std::vector<Vec2> displacements = {});
 
   /// Replaces the channel (e.g. with an injected event in its timeline). Rounds already run are
   /// unaffected; the model is a function of the round, so later rounds draw what the new spec
@@ -96,7 +119,9 @@ class ChannelRound {
   int n_;
   std::uint64_t seed_;
   std::unique_ptr<TimelineChannel> model_;
+  Modulation modulation_;
   std::vector<Vec2> last_positions_;  ///< where each transmitter last broadcast
+  std::vector<Vec2> displacements_;   ///< d_j
   std::vector<char> absent_;          ///< this round's absent transmitters (scratch)
 };
 

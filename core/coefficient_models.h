@@ -119,10 +119,23 @@ struct ModelTraits<PathLossCoefficients> {
   static double draw(const PathLossCoefficients& c, const LinkDraw& link);
 };
 
-/// xi[i][j] per round: coefficient from transmitter j to receiver i (0 = no link).
+/// xi[i][j] per round: coefficient from transmitter j to receiver i (0 = no link). A round may
+/// also carry its half-duplex groups (n indices: they set that round's assignment) and the total
+/// noise added to each receiver's sums (n x kSlots: it replaces the drawn noise), so that a run
+/// replays exactly and an independent implementation can check it (docs/channels.md).
 struct CoefficientTrace {
   int n = 0;
   std::vector<Matrix> rounds;
+  std::vector<std::vector<int>> groups;  ///< per round (empty: not given); empty: none given
+  std::vector<Matrix> noise;             ///< per round (0 x 0: not given); empty: none given
+  const std::vector<int>* groups_of(int round) const {
+    const auto k = static_cast<std::size_t>(round);
+    return k < groups.size() && !groups[k].empty() ? &groups[k] : nullptr;
+  }
+  const Matrix* noise_of(int round) const {
+    const auto k = static_cast<std::size_t>(round);
+    return k < noise.size() && noise[k].size() != 0 ? &noise[k] : nullptr;
+  }
 };
 
 /// A recorded trace, replayed: round k's matrix is the graph and the coefficients at once. The

@@ -8,10 +8,12 @@
 
 namespace otaform::core {
 
-FormationAgent::FormationAgent(const AgentSpec& spec, const IntegratorSpec& integrator)
+FormationAgent::FormationAgent(const AgentSpec& spec, const IntegratorSpec& integrator,
+                               const Modulation& modulation)
     : id_(spec.id),
       displacement_(spec.displacement),
       integrator_(integrator),
+      modulation_(modulation),
       system_(make_tracking_system(spec.dynamics)),
       x_(system_->initial_state(spec.position, spec.heading)),
       reference_(spec.position),
@@ -19,17 +21,14 @@ FormationAgent::FormationAgent(const AgentSpec& spec, const IntegratorSpec& inte
 
 double FormationAgent::heading() const { return system_->heading(x_).value_or(initial_heading_); }
 
-SlotVector FormationAgent::broadcast() const {
-  SlotVector s;
-  s << shifted_position(), 1.0;
-  return s;
-}
+SlotVector FormationAgent::broadcast() const { return modulation_.encode(shifted_position()); }
 
 void FormationAgent::jump(const Vec2& zeta) {
   reference_ = displacement_ + zeta;
   const Vec2 p = position();
   const double scale = 1.0 + displacement_.lpNorm<Eigen::Infinity>() +
-                       zeta.lpNorm<Eigen::Infinity>() + p.lpNorm<Eigen::Infinity>();
+                       zeta.lpNorm<Eigen::Infinity>() + p.lpNorm<Eigen::Infinity>() +
+                       modulation_.round_off_scale();
   if ((reference_ - p).lpNorm<Eigen::Infinity>() <= kReferenceRoundOff * scale) reference_ = p;
 }
 
@@ -46,6 +45,10 @@ void FormationAgent::restore(const State& x, const Vec2& reference) {
 
 void FormationAgent::flow(double t0, double t1) {
   integrate(*system_, reference_, t0, t1, integrator_, x_);
+}
+
+FormationAgent run_agent(const RunSpec& run, std::size_t index) {
+  return FormationAgent(run.agents.at(index), run.integrator, Modulation(run.channel.radio));
 }
 
 }  // namespace otaform::core

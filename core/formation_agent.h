@@ -5,6 +5,7 @@
 
 #include <memory>
 
+#include "core/modulation.h"
 #include "core/scenario.h"
 #include "core/tracking_system.h"
 #include "core/types.h"
@@ -12,13 +13,16 @@
 
 namespace otaform::core {
 
-/// |r - p| (max norm) at or below this times (1 + |d| + |zeta| + |p|) is round-off: r = p.
-/// 16 ulps of the largest magnitude in r = d + (h p~) / h, p~ = p - d (each step rounds once).
+/// |r - p| (max norm) at or below this times (1 + |d| + |zeta| + |p| + |range|) is round-off:
+/// r = p. 16 ulps of the largest magnitude in r = d + (h p~) / h, p~ = p - d (each step rounds
+/// once); with a radio zeta = lo + (hi - lo) (h q) / (h P) rounds at the range's magnitude too.
 inline constexpr double kReferenceRoundOff = 16.0 * 2.220446049250313e-16;
 
 class FormationAgent {
  public:
-  FormationAgent(const AgentSpec& spec, const IntegratorSpec& integrator);
+  /// `modulation`: what the agent's radio puts in its slots (the run's channel.radio).
+  FormationAgent(const AgentSpec& spec, const IntegratorSpec& integrator,
+                 const Modulation& modulation = Modulation());
 
   int id() const { return id_; }
   const TrackingSystem& system() const { return *system_; }
@@ -31,7 +35,8 @@ class FormationAgent {
 
   /// p~_i = p_i - d_i.
   Vec2 shifted_position() const { return position() - displacement_; }
-  /// Slot amplitudes of this agent's broadcast: [p~_x, p~_y, 1] (1 in the normalization slot).
+  /// Slot amplitudes of this agent's broadcast: [p~_x, p~_y, 1] (1 in the normalization slot),
+  /// or with a radio the powers its budget allows (core::Modulation::encode).
   SlotVector broadcast() const;
   /// r_i,k+ = d_i + zeta_i,k, except that a reference equal to the agent's position up to the
   /// round-off of computing it is its position exactly (kReferenceRoundOff): a receiver that heard
@@ -56,10 +61,15 @@ class FormationAgent {
   int id_;
   Vec2 displacement_;
   IntegratorSpec integrator_;
+  Modulation modulation_;
   std::unique_ptr<TrackingSystem> system_;
   State x_;
   Vec2 reference_;
   double initial_heading_;
 };
+
+/// Agent `index` of `run` (0 <= index < n), with the run's integrator and radio: the one way the
+/// simulator and the agent process make an agent.
+FormationAgent run_agent(const RunSpec& run, std::size_t index);
 
 }  // namespace otaform::core

@@ -30,20 +30,19 @@ void apply_slot_drift(double drift, std::uint64_t seed, int round, ChannelRealis
   }
 }
 
-double noise_sigma(double snr_db) { return std::pow(10.0, -snr_db / 20.0); }
-
-void draw_receiver_noise(double snr_db, std::uint64_t seed, int round,
+void draw_receiver_noise(double sigma, int listens, std::uint64_t seed, int round,
                          ChannelRealisation& channel) {
   const int n = channel.size();
-  const double sigma = noise_sigma(snr_db);
-  channel.noise.resize(n, kSlots);
+  channel.noise.setZero(n, kSlots);
   for (int i = 0; i < n; ++i) {
     RandomStream rng(seed, StreamPurpose::kNoise, static_cast<std::uint64_t>(round),
                      static_cast<std::uint64_t>(i));
-    for (int s = 0; s < kSlots; s += 2) {
-      const auto [a, b] = rng.normal_pair();
-      channel.noise(i, s) = sigma * a;
-      if (s + 1 < kSlots) channel.noise(i, s + 1) = sigma * b;
+    for (int sub = 0; sub < listens; ++sub) {
+      for (int s = 0; s < kSlots; s += 2) {
+        const auto [a, b] = rng.normal_pair();
+        channel.noise(i, s) += sigma * a;
+        if (s + 1 < kSlots) channel.noise(i, s + 1) += sigma * b;
+      }
     }
   }
 }

@@ -30,8 +30,9 @@ int active_links(const Matrix& links) {
   return count;
 }
 
-TransmissionCount round_transmissions(int active_link_count) {
-  return TransmissionCount{kSlots, static_cast<long long>(kDim) * active_link_count};
+TransmissionCount round_transmissions(int active_link_count, int groups) {
+  return TransmissionCount{static_cast<long long>(kSlots) * groups,
+                           static_cast<long long>(kDim) * active_link_count};
 }
 
 }  // namespace otaform::core

@@ -16,7 +16,9 @@ int active_links(const Matrix& links);
 
 /// Orthogonal transmissions of one round.
 struct TransmissionCount {
-  long long ota = 0;           ///< one slot per component plus the normalization slot: kSlots
+  /// one slot per component plus the normalization slot: kSlots, in each of the G sub-rounds of
+  /// a half-duplex round (core::DuplexSpec)
+  long long ota = 0;
   long long node_to_node = 0;  ///< kDim per active directed link j -> i, j != i
   TransmissionCount& operator+=(const TransmissionCount& o) {
     ota += o.ota;
@@ -24,6 +26,8 @@ struct TransmissionCount {
     return *this;
   }
 };
-TransmissionCount round_transmissions(int active_link_count);
+/// The round's count with `active_link_count` links and `groups` half-duplex sub-rounds (1: full
+/// duplex).
+TransmissionCount round_transmissions(int active_link_count, int groups = 1);
 
 }  // namespace otaform::core

@@ -24,6 +24,7 @@ enum class StreamPurpose : std::uint64_t {
   kDropout = 11,           ///< transmitter dropout, keyed (round, j)
   kSlotDrift = 12,         ///< slot drift, keyed (round, i, j), counter = slot
   kNoise = 13,             ///< receiver noise, keyed (round, i), pairs of normals per slot
+  kDuplexGroups = 14,      ///< half-duplex random groups, keyed (round)
   kTest = 99,
 };
 

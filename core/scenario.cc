@@ -44,6 +44,14 @@ bool same_event(const ChannelEvent& a, const ChannelEvent& b) {
          same_restores(a.restore, b.restore);
 }
 
+bool same_radio(const RadioSpec& a, const RadioSpec& b) {
+  return a.power == b.power && a.lo == b.lo && a.hi == b.hi && a.min_power == b.min_power;
+}
+
+bool same_duplex(const DuplexSpec& a, const DuplexSpec& b) {
+  return a.groups == b.groups && a.assignment == b.assignment && a.self_weight == b.self_weight;
+}
+
 /// Everything of the channel but the protocol.
 bool same_channel_model(const ChannelSpec& a, const ChannelSpec& b) {
   if (a.timeline.size() != b.timeline.size()) return false;
@@ -51,7 +59,8 @@ bool same_channel_model(const ChannelSpec& a, const ChannelSpec& b) {
     if (!same_event(a.timeline[k], b.timeline[k])) return false;
   }
   return same_topology(a.topology, b.topology) && same_model(a.coefficients, b.coefficients) &&
-         same_impairments(a.impairments, b.impairments);
+         same_impairments(a.impairments, b.impairments) &&
+         same_optional(a.radio, b.radio, same_radio) && same_duplex(a.duplex, b.duplex);
 }
 
 }  // namespace

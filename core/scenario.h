@@ -66,8 +66,10 @@ struct ImpairmentSpec {
   OutageSpec outages;
   double dropout = 0.0;     ///< P(a transmitter misses a round), i.i.d. per (round, agent)
   double slot_drift = 0.0;  ///< component-slot xi = min(1, xi (1 + drift u)), u ~ U[-1, 1)
-  bool noise = false;       ///< additive receiver noise on every slot
-  double snr_db = 30.0;     ///< noise: sigma^2 = 10^(-snr_db / 10) (unit amplitude, unit xi)
+  bool noise = false;       ///< additive receiver noise on every slot listened to
+  /// noise: sigma^2 = 10^(-snr_db / 10) (a unit amplitude with unit xi); with a radio
+  /// sigma = P 10^(-snr_db / 10) (the budget's power received with xi = 1, core/modulation.h)
+  double snr_db = 30.0;
 };
 
 /// A rejoining agent's state from round `round` of its event on: its dynamics state and the
@@ -105,12 +107,45 @@ struct ChannelEvent {
   }
 };
 
+/// channel.radio: the slots are power-modulated within a budget every agent knows
+/// (core/modulation.h, docs/channels.md "Radio"). Agent j transmits
+/// q_jc = clip(P (p~_jc - lo_c) / (hi_c - lo_c), 0, P) in component slot c and P in the
+/// normalization slot; receiver i inverts zeta_ic = lo_c + (hi_c - lo_c) nu_ic / nu'_i.
+struct RadioSpec {
+  double power = 1.0;          ///< P > 0: the budget, sent in the normalization slot
+  Vec2 lo = Vec2(-1.0, -1.0);  ///< the range [lo_c, hi_c] of each component, metres (lo < hi)
+  Vec2 hi = Vec2(1.0, 1.0);
+  /// Detection threshold of the normalization slot: a receiver whose nu' is not above it holds
+  /// its reference (0: only nu' <= 0 does), in the units of P.
+  double min_power = 0.0;
+};
+
+/// How a half-duplex round splits the agents into its sub-rounds' transmitter groups.
+enum class GroupAssignment {
+  kRandom,    ///< a balanced random partition from the round's stream (kDuplexGroups, k)
+  kRotating,  ///< agent i in group (i + k) mod G
+};
+
+/// channel.duplex: G = 1 is full duplex (every receiver hears itself through xi_ii, the paper's
+/// channel). G >= 2: round k has G sub-rounds; in sub-round g the agents of group g transmit
+/// their slots and every other agent listens, so no agent receives while it transmits. A
+/// receiver hears its in-neighbours of the other groups and adds its own transmission locally
+/// with weight self_weight: h_ii = w / (w + sum_j xi_ij).
+struct DuplexSpec {
+  int groups = 1;  ///< G, 1 <= G <= n
+  GroupAssignment assignment = GroupAssignment::kRandom;
+  double self_weight = 1.0;  ///< w > 0
+  bool half() const { return groups > 1; }
+};
+
 enum class Protocol { kOverTheAir, kNodeToNode };
 struct ChannelSpec {
   Protocol protocol = Protocol::kOverTheAir;
   TopologySpec topology;
   CoefficientSpec coefficients;
   ImpairmentSpec impairments;
+  std::optional<RadioSpec> radio;  ///< none: the paper's amplitudes [p~_x, p~_y, 1]
+  DuplexSpec duplex;
   std::vector<ChannelEvent> timeline;  ///< sorted by round (stable: same-round events in order)
 };
 

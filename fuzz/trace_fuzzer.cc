@@ -1,6 +1,8 @@
 /// Fuzz target: coefficient trace files. Bytes -> the checked JSON reader -> parse_trace. A trace
-/// that loads must be what the loader promises (n x n matrices with entries in [0, 1] and a
-/// positive diagonal) and must load back from trace_document to the same matrices.
+/// that loads must be what the loader promises (n x n matrices with entries in [0, 1], groups of n
+/// indices, noise of n finite rows of 3), a positive diagonal and no groups once
+/// check_trace_duplex accepts it for a full-duplex run, and must load back from trace_document
+/// to the same rounds.
 
 #include <string>
 
@@ -23,13 +25,35 @@ void check_promises(const CoefficientTrace& trace) {
       finding("rounds[" + std::to_string(k) + "] is not n x n");
     }
     for (int i = 0; i < trace.n; ++i) {
-      if (!(xi(i, i) > 0.0)) finding("rounds[" + std::to_string(k) + "]: diagonal <= 0 loaded");
       for (int j = 0; j < trace.n; ++j) {
         if (!(xi(i, j) >= 0.0 && xi(i, j) <= 1.0)) {
           finding("rounds[" + std::to_string(k) + "]: a coefficient outside [0, 1] loaded");
         }
       }
     }
+    const int round = static_cast<int>(k);
+    if (const auto* groups = trace.groups_of(round);
+        groups && groups->size() != static_cast<std::size_t>(trace.n)) {
+      finding("rounds[" + std::to_string(k) + "]: groups of another size than n loaded");
+    }
+    if (const auto* noise = trace.noise_of(round);
+        noise && (noise->rows() != trace.n || noise->cols() != 3 || !noise->allFinite())) {
+      finding("rounds[" + std::to_string(k) + "]: noise not n x 3 finite values loaded");
+    }
+  }
+  try {
+    otaform::config::check_trace_duplex(trace, otaform::core::DuplexSpec(), "trace.json");
+  } catch (const otaform::config::ScenarioError&) {
+    return;
+  }
+  for (std::size_t k = 0; k < trace.rounds.size(); ++k) {
+    const int round = static_cast<int>(k);
+    for (int i = 0; i < trace.n; ++i) {
+      if (!(trace.rounds[k](i, i) > 0.0)) {
+        finding("rounds[" + std::to_string(k) + "]: diagonal <= 0 passed the full-duplex check");
+      }
+    }
+    if (trace.groups_of(round)) finding("groups passed the full-duplex check");
   }
 }
 
@@ -58,8 +82,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     finding("trace_document loads back to another size");
   }
   for (std::size_t k = 0; k < trace.rounds.size(); ++k) {
+    const int round = static_cast<int>(k);
     if (again.rounds[k] != trace.rounds[k]) {
       finding("trace_document loads back to other coefficients in round " + std::to_string(k));
+    }
+    const auto* groups = trace.groups_of(round);
+    const auto* groups_again = again.groups_of(round);
+    if ((groups == nullptr) != (groups_again == nullptr) || (groups && *groups != *groups_again)) {
+      finding("trace_document loads back to other groups in round " + std::to_string(k));
+    }
+    const auto* noise = trace.noise_of(round);
+    const auto* noise_again = again.noise_of(round);
+    if ((noise == nullptr) != (noise_again == nullptr) || (noise && *noise != *noise_again)) {
+      finding("trace_document loads back to other noise in round " + std::to_string(k));
     }
   }
   return 0;

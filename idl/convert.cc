@@ -299,6 +299,14 @@ void to_wire(const ChannelReportMsg& msg, wire::ChannelReport& out) {
   for (std::size_t i = 0; i < msg.late.size(); ++i) out.late()[i] = to_id(msg.late[i]);
   out.held().assign(msg.held.size(), 0);
   for (std::size_t i = 0; i < msg.held.size(); ++i) out.held()[i] = to_id(msg.held[i]);
+  out.clipped().assign(msg.clipped.size(), 0);
+  for (std::size_t i = 0; i < msg.clipped.size(); ++i) {
+    out.clipped()[i] = static_cast<std::uint8_t>(std::clamp(msg.clipped[i], 0, 255));
+  }
+  out.unnormalized().assign(msg.unnormalized.size(), 0);
+  for (std::size_t i = 0; i < msg.unnormalized.size(); ++i) {
+    out.unnormalized()[i] = to_id(msg.unnormalized[i]);
+  }
 }
 
 void from_wire(const wire::ChannelReport& in, ChannelReportMsg& out) {
@@ -316,6 +324,8 @@ void from_wire(const wire::ChannelReport& in, ChannelReportMsg& out) {
   out.transmitters = in.transmitters();
   out.late.assign(in.late().begin(), in.late().end());
   out.held.assign(in.held().begin(), in.held().end());
+  out.clipped.assign(in.clipped().begin(), in.clipped().end());
+  out.unnormalized.assign(in.unnormalized().begin(), in.unnormalized().end());
 }
 
 void to_wire(const StatusMsg& msg, wire::Status& out) {

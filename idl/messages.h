@@ -205,6 +205,10 @@ struct ChannelReportMsg {
   std::uint32_t transmitters = 0;  ///< transmitters in the sums
   std::vector<int> late;           ///< transmitters whose broadcast missed the slot
   std::vector<int> held;           ///< receivers the timeline holds in this round
+  /// per transmitter (n entries, or none when nothing was clipped): the component slots its
+  /// radio's budget clipped, 0..kDim
+  std::vector<int> clipped;
+  std::vector<int> unnormalized;  ///< receivers whose nu' was not positive (they held)
 };
 
 /// Process roles, as carried in StatusMsg::role.

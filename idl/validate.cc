@@ -171,12 +171,29 @@ Rejection reject_reason(const BroadcastMsg& msg, const ReceiveContext& ctx) {
                   [&] { return not_finite("Broadcast.reference", msg.reference); },
                   [&] { return not_finite("Broadcast.state", msg.state); },
                   [&]() -> Rejection {
+                    const double expected = ctx.power > 0.0 ? ctx.power : 1.0;
                     const double one = msg.slots(core::kNormalizationSlot);
-                    if (one == 1.0) return std::nullopt;
+                    if (one == expected) return std::nullopt;
                     std::ostringstream out;
+                    out.precision(15);
                     out << "Broadcast.slots[" << core::kNormalizationSlot << "] = " << one
-                        << ", expected 1 (normalization slot)";
+                        << ", expected " << expected
+                        << (ctx.power > 0.0 ? " (normalization slot: the radio's power P)"
+                                            : " (normalization slot)");
                     return out.str();
+                  },
+                  [&]() -> Rejection {
+                    if (ctx.power <= 0.0) return std::nullopt;
+                    for (int c = 0; c < core::kDim; ++c) {
+                      const double q = msg.slots(c);
+                      if (q >= 0.0 && q <= ctx.power) continue;
+                      std::ostringstream out;
+                      out.precision(15);
+                      out << "Broadcast.slots[" << c << "] = " << q
+                          << ", expected a power 0 <= q <= P = " << ctx.power << " (channel.radio)";
+                      return out.str();
+                    }
+                    return std::nullopt;
                   });
 }
 
@@ -260,7 +277,22 @@ Rejection reject_reason(const ChannelReportMsg& msg, const ReceiveContext& ctx) 
       },
       [&] { return out_of_range("ChannelReport.transmitters", msg.transmitters, 0, n); },
       [&] { return bad_ids("ChannelReport.late", msg.late, ctx); },
-      [&] { return bad_ids("ChannelReport.held", msg.held, ctx); });
+      [&] { return bad_ids("ChannelReport.held", msg.held, ctx); },
+      [&]() -> Rejection {
+        if (msg.clipped.empty() || static_cast<long long>(msg.clipped.size()) == n) {
+          return std::nullopt;
+        }
+        return "ChannelReport.clipped has " + std::to_string(msg.clipped.size()) +
+               " entries, expected 0 or n = " + std::to_string(n);
+      },
+      [&]() -> Rejection {
+        for (std::size_t j = 0; j < msg.clipped.size(); ++j) {
+          const std::string at = "ChannelReport.clipped[" + std::to_string(j) + "]";
+          if (auto why = out_of_range(at, msg.clipped[j], 0, core::kDim)) return why;
+        }
+        return std::nullopt;
+      },
+      [&] { return bad_ids("ChannelReport.unnormalized", msg.unnormalized, ctx); });
 }
 
 Rejection reject_reason(const AgentRestoreMsg& msg, const ReceiveContext& ctx) {

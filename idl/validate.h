@@ -42,6 +42,9 @@ struct ReceiveContext {
   int swarm_size = 0;  ///< n: agent ids must be < n
   RoundId oldest;      ///< rounds before this one are stale
   int receiver = -1;   ///< the receiving agent's id for Aggregate and Link messages (-1: any)
+  /// The run's radio budget P (channel.radio) for Broadcasts: their slots are powers in [0, P]
+  /// and the normalization slot carries P. 0: no radio (it carries 1).
+  double power = 0.0;
 };
 
 using Rejection = std::optional<std::string>;
@@ -52,7 +55,8 @@ inline constexpr double kMaxSlotDeadline = 86400.0;
 /// t, t_next finite and t <= t_next; slot_deadline and agent_lease 0 or in
 /// (0, kMaxSlotDeadline].
 Rejection reject_reason(const TickMsg& msg, const ReceiveContext& ctx);
-/// agent < n, every field finite, slots[kNormalizationSlot] = 1.
+/// agent < n, every field finite, slots[kNormalizationSlot] = 1; with a radio (ctx.power > 0)
+/// slots[kNormalizationSlot] = P and every component slot a power in [0, P].
 Rejection reject_reason(const BroadcastMsg& msg, const ReceiveContext& ctx);
 /// agent < n, every field finite, t >= 0.
 Rejection reject_reason(const AgentReportMsg& msg, const ReceiveContext& ctx);

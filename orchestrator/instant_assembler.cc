@@ -154,12 +154,26 @@ void InstantAssembler::add_slot_outcomes(int k, const idl::ChannelReportMsg& cha
     if (!scheduled_late[static_cast<std::size_t>(j)]) observed.late.push_back(j);
   }
   for (int i : channel.held) rec.agents[static_cast<std::size_t>(i)].held = true;
+  rec.clipped = 0;
+  for (std::size_t j = 0; j < channel.clipped.size(); ++j) {
+    rec.agents[j].clipped = channel.clipped[j];
+    rec.clipped += channel.clipped[j];
+  }
+
   for (std::size_t i = 0; i < static_cast<std::size_t>(n_); ++i) {
     if (next.reports[i] && next.reports[i]->held) {
       rec.agents[i].held = true;
       if (!scheduled_held[i]) observed.held.push_back(static_cast<int>(i));
     }
     rec.held += rec.agents[i].held ? 1 : 0;
+  }
+  // A receiver held (its aggregate came too late) is not counted unnormalized, as the simulator
+  // replaying the held round does not count it.
+  rec.unnormalized = 0;
+  for (int i : channel.unnormalized) {
+    output::AgentSample& a = rec.agents[static_cast<std::size_t>(i)];
+    a.unnormalized = !a.held;
+    rec.unnormalized += a.unnormalized ? 1 : 0;
   }
   std::sort(observed.late.begin(), observed.late.end());
   if (observed.late.empty() && observed.held.empty()) return;
@@ -187,7 +201,8 @@ AssembledInstant InstantAssembler::assemble(int k) {
     }
     if (next.reports[i]) sample.reference = next.reports[i]->reference;
     sample.displacement = spec_.agents[i].displacement;
-    sample.late = sample.held = false;
+    sample.late = sample.held = sample.unnormalized = false;
+    sample.clipped = 0;
     rec.agents.push_back(sample);
     last_sample_[i] = sample;
   }

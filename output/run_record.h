@@ -17,6 +17,8 @@ struct AgentSample {
   core::Vec2 displacement = core::Vec2::Zero();
   bool late = false;  ///< its broadcast of round k missed the slot
   bool held = false;  ///< it held its reference in round k (its aggregate came too late)
+  int clipped = 0;    ///< component slots of its round-k broadcast its radio's budget clipped
+  bool unnormalized = false;  ///< its round-k normalization sum was not positive: it held
   core::Vec2 shifted() const { return position - displacement; }
 };
 
@@ -35,6 +37,8 @@ struct InstantRecord {
   int transmitters = 0;      ///< transmitters in the round's sums
   int late = 0;              ///< broadcasts that missed the slot
   int held = 0;              ///< receivers that held their reference
+  int clipped = 0;           ///< component transmissions the radio's budget clipped
+  int unnormalized = 0;      ///< receivers in the run whose nu' was not positive
   double latency_ms = -1.0;  ///< wall-clock round latency (distributed runs); < 0 = not measured
   /// The injections (otaform inject) and the channel's departures and returns of agents that took
   /// effect in this round, as summary.json lists them (distributed runs; the live view's /events).

@@ -55,15 +55,29 @@ void RunTally::add_instant(double t, double mse_k, double latency_ms) {
   if (latency_ms >= 0.0) latencies_ms.push_back(latency_ms);
 }
 
-void RunTally::add_round(const core::TransmissionCount& round, int active_links, double hull_excess,
-                         int events, int late_k, int held_k) {
+void RunTally::add_round(const core::TransmissionCount& round, const InstantRecord& counts) {
   total += round;
   ++rounds;
-  links += active_links;
-  hull_excess_max = std::max(hull_excess_max, hull_excess);
-  channel_events += events;
-  late += late_k;
-  held += held_k;
+  links += counts.active_links;
+  hull_excess_max = std::max(hull_excess_max, counts.hull_excess);
+  channel_events += counts.channel_events;
+  late += counts.late;
+  held += counts.held;
+  clipped += counts.clipped;
+  unnormalized += counts.unnormalized;
+}
+
+void RunTally::add_agents(const std::vector<AgentSample>& agents) {
+  const std::size_t n = std::max(agents.size(), slots_missed.size());
+  for (auto* v : {&slots_missed, &references_held, &clipped_slots, &unnormalized_receptions}) {
+    v->resize(n, 0);
+  }
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    slots_missed[i] += agents[i].late ? 1 : 0;
+    references_held[i] += agents[i].held ? 1 : 0;
+    clipped_slots[i] += agents[i].clipped;
+    unnormalized_receptions[i] += agents[i].unnormalized ? 1 : 0;
+  }
 }
 
 nlohmann::json run_summary(const core::RunSpec& run, const RunTally& tally,
@@ -94,12 +108,20 @@ nlohmann::json run_summary(const core::RunSpec& run, const RunTally& tally,
            : static_cast<double>(tally.late) /
                  (static_cast<double>(tally.rounds) * static_cast<double>(run.agents.size()))},
   };
-  if ((tally.late > 0 || tally.held > 0) && !tally.slots_missed.empty()) {
+  j["unnormalized_receptions"] = tally.unnormalized;
+  const bool radio = run.channel.radio.has_value();
+  if (radio) j["clipped_transmissions"] = tally.clipped;
+  if (run.channel.duplex.half()) j["duplex_groups"] = run.channel.duplex.groups;
+  const bool per_agent_counts = tally.late > 0 || tally.held > 0 || radio || tally.unnormalized > 0;
+  if (per_agent_counts && !tally.slots_missed.empty()) {
     nlohmann::json per_agent = nlohmann::json::array();
     for (std::size_t i = 0; i < tally.slots_missed.size(); ++i) {
-      per_agent.push_back({{"agent", i},
-                           {"slots_missed", tally.slots_missed[i]},
-                           {"references_held", tally.references_held[i]}});
+      nlohmann::json a = {{"agent", i},
+                          {"slots_missed", tally.slots_missed[i]},
+                          {"references_held", tally.references_held[i]},
+                          {"unnormalized", tally.unnormalized_receptions[i]}};
+      if (radio) a["clipped"] = tally.clipped_slots[i];
+      per_agent.push_back(a);
     }
     j["agents"] = per_agent;
   }
@@ -118,7 +140,7 @@ RunRecorder::RunRecorder(const std::filesystem::path& out_dir, const core::RunSp
   rounds_->write(
       "k,t,mse,disagreement,tau1,active_links,ota_transmissions,node_to_node_transmissions,"
       "ota_cumulative,node_to_node_cumulative,hull_excess,channel_events,transmitters,late,held,"
-      "latency_ms\n");
+      "clipped,unnormalized,latency_ms\n");
   agents_->write("k,t,agent,x,y,heading,ref_x,ref_y,shifted_x,shifted_y\n");
   weights_->write("k,i,j,h\n");
   // The headers are whole: a failure of the first instant keeps them.
@@ -149,7 +171,8 @@ void RunRecorder::record(const InstantRecord& in) {
   const double disagreement = core::disagreement(shifted);
   const bool is_round = in.weights.size() != 0;
   const core::TransmissionCount round =
-      is_round ? core::round_transmissions(in.active_links) : core::TransmissionCount{};
+      is_round ? core::round_transmissions(in.active_links, run_.channel.duplex.groups)
+               : core::TransmissionCount{};
   core::TransmissionCount cumulative = tally_.total;
   cumulative += round;
 
@@ -189,11 +212,11 @@ void RunRecorder::record(const InstantRecord& in) {
       mcap_->flush();
     }
     // Last, once the instant's other rows are on disk (see record()'s comment in the header).
-    rounds_->write(fmt::format("{},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                               in.k, in.t, mse, disagreement, tau, in.active_links, round.ota,
-                               round.node_to_node, cumulative.ota, cumulative.node_to_node, hull,
-                               in.channel_events, count(in.transmitters), count(in.late),
-                               count(in.held), latency));
+    rounds_->write(fmt::format(
+        "{},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", in.k, in.t, mse,
+        disagreement, tau, in.active_links, round.ota, round.node_to_node, cumulative.ota,
+        cumulative.node_to_node, hull, in.channel_events, count(in.transmitters), count(in.late),
+        count(in.held), count(in.clipped), count(in.unnormalized), latency));
     rounds_->flush();
     agents_->commit();
     weights_->commit();
@@ -208,15 +231,8 @@ void RunRecorder::record(const InstantRecord& in) {
   // On disk: now it counts.
   tally_.add_instant(in.t, mse, in.latency_ms);
   if (is_round) {
-    tally_.add_round(round, in.active_links, in.hull_excess, in.channel_events, in.late, in.held);
-    if (tally_.slots_missed.size() < in.agents.size()) {
-      tally_.slots_missed.resize(in.agents.size(), 0);
-      tally_.references_held.resize(in.agents.size(), 0);
-    }
-    for (std::size_t i = 0; i < in.agents.size(); ++i) {
-      tally_.slots_missed[i] += in.agents[i].late ? 1 : 0;
-      tally_.references_held[i] += in.agents[i].held ? 1 : 0;
-    }
+    tally_.add_round(round, in);
+    tally_.add_agents(in.agents);
   }
   last_k_ = in.k;
   if (live_) live_->publish(std::move(messages));
@@ -317,8 +333,8 @@ RecoveredRun recover_run(const std::filesystem::path& out_dir, const core::RunSp
                     c_links = column("active_links"), c_ota = column("ota_transmissions"),
                     c_n2n = column("node_to_node_transmissions"), c_hull = column("hull_excess"),
                     c_events = column("channel_events"), c_tx = column("transmitters"),
-                    c_late = column("late"), c_held = column("held"),
-                    c_latency = column("latency_ms");
+                    c_late = column("late"), c_held = column("held"), c_clipped = column("clipped"),
+                    c_unnormalized = column("unnormalized"), c_latency = column("latency_ms");
   RecoveredRun recovered;
   RunTally tally;
   bool last_is_round = false;
@@ -346,9 +362,15 @@ RecoveredRun recover_run(const std::filesystem::path& out_dir, const core::RunSp
     if (last_is_round) {
       const core::TransmissionCount round{static_cast<long long>(number(c_ota)),
                                           static_cast<long long>(number(c_n2n))};
-      tally.add_round(round, static_cast<int>(number(c_links)), number(c_hull),
-                      static_cast<int>(number(c_events)), static_cast<int>(number(c_late)),
-                      static_cast<int>(number(c_held)));
+      InstantRecord counts;
+      counts.active_links = static_cast<int>(number(c_links));
+      counts.hull_excess = number(c_hull);
+      counts.channel_events = static_cast<int>(number(c_events));
+      counts.late = static_cast<int>(number(c_late));
+      counts.held = static_cast<int>(number(c_held));
+      counts.clipped = static_cast<int>(number(c_clipped));
+      counts.unnormalized = static_cast<int>(number(c_unnormalized));
+      tally.add_round(round, counts);
     }
   }
   recovered.finished = recovered.last_instant >= 0 && !last_is_round;

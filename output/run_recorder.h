@@ -35,16 +35,23 @@ struct RunTally {
   int links = 0;
   double hull_excess_max = 0.0;
   int channel_events = 0;
-  long long late = 0;                      ///< broadcasts that missed their slot, over the rounds
-  long long held = 0;                      ///< references held, over the rounds
-  std::vector<long long> slots_missed;     ///< per agent; empty when not known (recover_run)
-  std::vector<long long> references_held;  ///< per agent
+  long long late = 0;          ///< broadcasts that missed their slot, over the rounds
+  long long held = 0;          ///< references held, over the rounds
+  long long clipped = 0;       ///< component transmissions the radio's budget clipped
+  long long unnormalized = 0;  ///< receptions whose normalization sum was not positive
+  /// Per agent; empty when not known (recover_run).
+  std::vector<long long> slots_missed;
+  std::vector<long long> references_held;
+  std::vector<long long> clipped_slots;
+  std::vector<long long> unnormalized_receptions;
 
   /// Instant t_k with MSE_k and its round's wall-clock latency (< 0: not measured).
   void add_instant(double t, double mse_k, double latency_ms);
-  /// The round of that instant (the final instant t_K has none).
-  void add_round(const core::TransmissionCount& round, int active_links, double hull_excess,
-                 int events, int late_k, int held_k);
+  /// The round of that instant (the final instant t_K has none): its transmissions and the
+  /// counts of its record (active links, hull excess, events, late, held, clipped, unnormalized).
+  void add_round(const core::TransmissionCount& round, const InstantRecord& counts);
+  /// The per-agent counts of a round's record.
+  void add_agents(const std::vector<AgentSample>& agents);
 };
 
 /// The summary.json entry of `run` from its tally, `extra` merged in (RunRecorder::summary).

@@ -43,7 +43,9 @@ json round_schema() {
                  {"channel_events", integer()},
                  {"transmitters", integer()},
                  {"late", integer()},
-                 {"held", integer()}});
+                 {"held", integer()},
+                 {"clipped", integer()},
+                 {"unnormalized", integer()}});
 }
 json weights_schema() {
   return object({{"k", integer()},
@@ -93,6 +95,8 @@ json round_message(const InstantRecord& in, const RoundFigures& figures) {
     round["transmitters"] = in.transmitters;
     round["late"] = in.late;
     round["held"] = in.held;
+    round["clipped"] = in.clipped;
+    round["unnormalized"] = in.unnormalized;
   }
   return round;
 }

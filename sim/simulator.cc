@@ -72,11 +72,11 @@ class RestoreQueue {
 }  // namespace
 
 void simulate_run(const core::RunSpec& run, output::RunRecorder& recorder,
-                  const ProgressFn& progress) {
+                  const ProgressFn& progress, const RoundObserver& observer) {
   const int n = static_cast<int>(run.agents.size());
   std::vector<core::FormationAgent> agents;
   agents.reserve(n);
-  for (const auto& spec : run.agents) agents.emplace_back(spec, run.integrator);
+  for (std::size_t i = 0; i < run.agents.size(); ++i) agents.push_back(core::run_agent(run, i));
 
   const core::Schedule schedule(run.timing, run.seed);
   core::ChannelRound channel(run);
@@ -93,6 +93,7 @@ void simulate_run(const core::RunSpec& run, output::RunRecorder& recorder,
       input.positions[i] = agents[i].position();
     }
     channel.run(k, input, round);
+    if (observer) observer(k, round);
     for (int i = 0; i < n; ++i) agents[i].receive(round.aggregates[i]);
     output::InstantRecord in = sample(k, schedule.t(k), agents);
     in.weights = round.weights;
@@ -102,9 +103,13 @@ void simulate_run(const core::RunSpec& run, output::RunRecorder& recorder,
     in.transmitters = round.transmitter_count;
     in.late = round.late_count;
     in.held = round.held_count;
+    in.clipped = round.clipped_count;
+    in.unnormalized = round.unnormalized_count;
     for (int i = 0; i < n; ++i) {
       in.agents[i].late = round.late[i] != 0;
       in.agents[i].held = round.held[i] != 0;
+      in.agents[i].clipped = round.clipped[i];
+      in.agents[i].unnormalized = round.unnormalized[i] != 0;
     }
     recorder.record(in);
     for (auto& a : agents) a.flow(schedule.t(k), schedule.t(k + 1));

@@ -7,6 +7,7 @@
 
 #include <functional>
 
+#include "core/channel_round.h"
 #include "core/scenario.h"
 #include "output/run_recorder.h"
 
@@ -15,9 +16,12 @@ namespace otaform::sim {
 /// Called after each round with (rounds done, rounds in all).
 using ProgressFn = std::function<void(int, int)>;
 
+/// Called with each round k's channel outcome (e.g. the noise-floor prediction of a sweep).
+using RoundObserver = std::function<void(int, const core::RoundOutcome&)>;
+
 /// Runs one run, feeding every instant to the recorder. Throws std::invalid_argument before the
 /// first round for a restore of an agent outside the swarm or with a state of another size.
 void simulate_run(const core::RunSpec& run, output::RunRecorder& recorder,
-                  const ProgressFn& progress = {});
+                  const ProgressFn& progress = {}, const RoundObserver& observer = {});
 
 }  // namespace otaform::sim

@@ -95,6 +95,19 @@ TEST(Report, ListsTheInjectionsWithTheRoundsTheyTookEffect) {
             std::string::npos);  // older summaries
 }
 
+TEST(Report, SaysWhatTheRadioClippedAndCouldNotDecode) {
+  const std::string html = report_with(nlohmann::json::parse(
+      R"({"clipped_transmissions": 14, "unnormalized_receptions": 1, "duplex_groups": 2})"));
+  EXPECT_NE(html.find("Over the radio: 14 component transmissions clipped by the power budget, 1 "
+                      "reception with a normalization power too low to decode (held); half "
+                      "duplex in 2 groups, 6 slots a round"),
+            std::string::npos)
+      << html;
+  EXPECT_EQ(report_with(nlohmann::json::parse(R"({"unnormalized_receptions": 0})"))
+                .find("Over the radio"),
+            std::string::npos);
+}
+
 TEST(Report, ShowsTheClockItsJitterAndWhatMissedItsSlot) {
   const std::string html = report_with(nlohmann::json::parse(R"({
     "clock": "deadline", "real_time_factor": 10,

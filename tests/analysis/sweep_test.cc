@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -204,6 +205,93 @@ TEST(RunSweep, ThreadsGiveTheSameRowsAsOneThread) {
   EXPECT_EQ(csv.rows().size(), 8u);
   EXPECT_GE(csv.column("agents/dynamics/k"), 0);
   EXPECT_GE(csv.column("theorem1_T_star"), 0);
+}
+
+TEST(LoadSweep, AnIntegralAxisValueSetsAnIntegerField) {
+  TempDir tmp;
+  nlohmann::json scenario = testing::straight_line_scenario();
+  scenario["base"]["channel"]["duplex"] = {{"groups", 1}};
+  tmp.write_json("scenario.json", scenario);
+  const auto file = tmp.write_json(
+      "sweep.json", {{"name", "g"},
+                     {"scenario", "scenario.json"},
+                     {"axes", {{{"path", "channel/duplex/groups"}, {"values", {1, 2, 3}}}}}});
+  const auto spec = load_sweep(file);
+  ASSERT_EQ(spec.points.size(), 3u);
+  EXPECT_EQ(spec.points[2].run.channel.duplex.groups, 3);
+}
+
+TEST(LoadSweep, TheMetricIsTheDecayRateOrTheFloor) {
+  TempDir tmp;
+  tmp.write_json("scenario.json", testing::straight_line_scenario());
+  nlohmann::json doc = {{"scenario", "scenario.json"},
+                        {"axes", {{{"path", "timing/T"}, {"values", {0.5}}}}}};
+  EXPECT_EQ(load_sweep(tmp.write_json("a.json", doc)).metric, "decay_rate");
+  doc["metric"] = "floor";
+  EXPECT_EQ(load_sweep(tmp.write_json("b.json", doc)).metric, "floor");
+  doc["metric"] = "mse";
+  try {
+    load_sweep(tmp.write_json("c.json", doc));
+    ADD_FAILURE() << "an unknown metric was taken";
+  } catch (const config::ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()), "metric = \"mse\", expected \"decay_rate\" or \"floor\"");
+  }
+}
+
+TEST(RunSweep, AFloorSweepMeasuresAndPredictsTheNoiseFloorAndDrawsIt) {
+  // Single integrators over a radio with noise: the predicted floor is within 2x of the
+  // measured one, the floor falls with the SNR, and without noise there is no prediction.
+  TempDir tmp;
+  nlohmann::json scenario = testing::straight_line_scenario();
+  scenario["base"]["timing"] = {{"T", 0.1}, {"horizon", 20}};
+  scenario["base"]["integrator"]["dt"] = 0.01;
+  scenario["base"]["channel"]["topology"] = {{"kind", "erdos_renyi"}, {"p", 0.5}};
+  scenario["base"]["channel"]["radio"] = {
+      {"power", 1}, {"range", {{"half_width", 10}}}, {"min_power", 0.1}};
+  scenario["base"]["channel"]["impairments"] = {{"noise", {{"snr_db", 20}}}};
+  tmp.write_json("scenario.json", scenario);
+  const auto file = tmp.write_json(
+      "sweep.json", {{"name", "floor"},
+                     {"scenario", "scenario.json"},
+                     {"run", "straight"},
+                     {"metric", "floor"},
+                     {"axes",
+                      {{{"path", "channel/impairments/noise/snr_db"}, {"values", {15, 25}}},
+                       {{"path", "channel/radio/range/half_width"}, {"values", {5, 10}}}}},
+                     {"seeds", {1, 2}}});
+  const SweepSpec spec = load_sweep(file);
+  const SweepResult result = run_sweep(spec, tmp.path() / "out", 2, false);
+  ASSERT_EQ(result.rows.size(), 8u);
+  for (const SweepRow& r : result.rows) {
+    ASSERT_EQ(r.error, "");
+    EXPECT_GT(r.mse_floor, 0.0);
+    const double ratio = r.mse_floor / r.mse_floor_predicted;
+    EXPECT_GT(ratio, 0.5) << "SNR " << r.values[0] << " half-width " << r.values[1];
+    EXPECT_LT(ratio, 2.0) << "SNR " << r.values[0] << " half-width " << r.values[1];
+  }
+  // Rows: SNR 15 then 25 (axis 1 slowest), half-width 5 then 10, two seeds each.
+  EXPECT_GT(result.rows[0].mse_floor, 10.0 * result.rows[4].mse_floor) << "10 dB is 100x";
+  EXPECT_GT(result.rows[2].mse_floor, 2.0 * result.rows[0].mse_floor) << "twice the range";
+  write_sweep_csv(tmp.path() / "out", spec, result);
+  output::CsvTable csv;
+  ASSERT_EQ(csv.read(tmp.path() / "out" / "sweep.csv"), "");
+  EXPECT_GE(csv.column("mse_floor"), 0);
+  EXPECT_GE(csv.column("mse_floor_predicted"), 0);
+  EXPECT_EQ(plot_heatmap(tmp.path() / "out", spec, result), "");
+  EXPECT_EQ(plot_floor(tmp.path() / "out", spec, result), "");
+  EXPECT_TRUE(std::filesystem::exists(tmp.path() / "out" / "floor.png"));
+  EXPECT_TRUE(std::filesystem::exists(tmp.path() / "out" / "heatmap.png"));
+}
+
+TEST(RunSweep, WithoutNoiseThereIsNoPredictedFloorAndNoFloorFigure) {
+  TempDir tmp;
+  const auto spec = load_sweep(write_sweep(tmp, {{{"path", "timing/T"}, {"values", {0.5}}}}));
+  const auto result = run_sweep(spec, tmp.path() / "out", 1, false);
+  ASSERT_EQ(result.rows.size(), 2u);
+  EXPECT_TRUE(std::isnan(result.rows[0].mse_floor_predicted));
+  EXPECT_GE(result.rows[0].mse_floor, 0.0);
+  EXPECT_EQ(plot_floor(tmp.path() / "out", spec, result), "");
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() / "out" / "floor.png"));
 }
 
 }  // namespace

@@ -386,3 +386,114 @@ TEST(ChannelConfig, ReadyScenariosLoad) {
 
 }  // namespace
 }  // namespace otaform::config
+
+namespace otaform::config {
+namespace {
+
+using nlohmann::json;
+using testing::error_of;
+
+TEST(RadioConfig, ReadsPowerAndRangeInBothSpellings) {
+  const core::ChannelSpec box = channel_of(
+      json::parse(R"({"radio": {"power": 2.5, "range": {"x": [-10, 30], "y": [-5, 5]}}})"));
+  ASSERT_TRUE(box.radio.has_value());
+  EXPECT_EQ(box.radio->power, 2.5);
+  EXPECT_EQ(box.radio->lo, core::Vec2(-10, -5));
+  EXPECT_EQ(box.radio->hi, core::Vec2(30, 5));
+
+  const core::ChannelSpec square =
+      channel_of(json::parse(R"({"radio": {"range": {"half_width": 20, "center": [1, -2]}}})"));
+  ASSERT_TRUE(square.radio.has_value());
+  EXPECT_EQ(square.radio->power, 1.0) << "the schema's default";
+  EXPECT_EQ(square.radio->lo, core::Vec2(-19, -22));
+  EXPECT_EQ(square.radio->hi, core::Vec2(21, 18));
+  EXPECT_EQ(channel_of(json::parse(R"({"radio": {"range": {"half_width": 3}}})")).radio->lo,
+            core::Vec2(-3, -3))
+      << "centred at the origin by default";
+}
+
+TEST(RadioConfig, ReadsDuplexWithItsDefaults) {
+  const core::ChannelSpec plain = channel_of(json::object());
+  EXPECT_FALSE(plain.radio.has_value());
+  EXPECT_EQ(plain.duplex.groups, 1);
+  EXPECT_FALSE(plain.duplex.half());
+
+  const core::DuplexSpec two = channel_of(json::parse(R"({"duplex": {"groups": 2}})")).duplex;
+  EXPECT_EQ(two.groups, 2);
+  EXPECT_EQ(two.assignment, core::GroupAssignment::kRandom);
+  EXPECT_EQ(two.self_weight, 1.0);
+
+  const core::DuplexSpec rotating =
+      channel_of(json::parse(
+                     R"({"duplex": {"groups": 4, "assignment": "rotating", "self_weight": 0.25}})"))
+          .duplex;
+  EXPECT_EQ(rotating.groups, 4);
+  EXPECT_EQ(rotating.assignment, core::GroupAssignment::kRotating);
+  EXPECT_EQ(rotating.self_weight, 0.25);
+}
+
+TEST(RadioConfig, BadRadioAndDuplexNameTheFieldTheValueAndWhatWasExpected) {
+  EXPECT_EQ(channel_error(json::parse(R"({"radio": {"power": 0, "range": {"half_width": 1}}})")),
+            "base.channel.radio.power = 0, expected a transmit power budget 0 < P <= 1e9");
+  EXPECT_EQ(channel_error(json::parse(R"({"radio": {"power": -3, "range": {"half_width": 1}}})")),
+            "base.channel.radio.power = -3, expected a transmit power budget 0 < P <= 1e9");
+  EXPECT_EQ(channel_error(json::parse(R"({"radio": {"range": {"x": [5, 5], "y": [0, 1]}}})")),
+            "base.channel.radio.range.x = [5,5], expected a range [lo, hi] with lo < hi (the x "
+            "powers map lo to 0 and hi to the budget P)");
+  EXPECT_EQ(channel_error(json::parse(R"({"radio": {"range": {"x": [0, 1], "y": [2, -2]}}})")),
+            "base.channel.radio.range.y = [2,-2], expected a range [lo, hi] with lo < hi (the y "
+            "powers map lo to 0 and hi to the budget P)");
+  EXPECT_EQ(channel_error(json::parse(R"({"radio": {"range": {"half_width": 0}}})")),
+            "base.channel.radio.range.half_width = 0, expected a half-width 0 < h <= 1e9 in "
+            "metres");
+  EXPECT_EQ(channel_error(json::parse(R"({"radio": {"power": 1}})")),
+            "base.channel.radio: missing required field 'range'");
+  EXPECT_EQ(channel_error(json::parse(R"({"duplex": {"groups": 0}})")),
+            "base.channel.duplex.groups = 0, expected an integer group count G >= 1 (1: full "
+            "duplex)");
+  EXPECT_EQ(channel_error(json::parse(R"({"duplex": {"groups": 5}})")),
+            "base.channel.duplex.groups = 5, expected a group count 1 <= G <= n = 4 (1: full "
+            "duplex; each of G sub-rounds has its transmitters)");
+  EXPECT_EQ(channel_error(json::parse(R"({"duplex": {"groups": 2, "self_weight": 0}})")),
+            "base.channel.duplex.self_weight = 0, expected a self weight 0 < w <= 1e9");
+  EXPECT_EQ(channel_error(json::parse(R"({"duplex": {"groups": 2, "assignment": "fixed"}})")),
+            "base.channel.duplex.assignment = \"fixed\", expected one of random, rotating");
+}
+
+TEST(RadioConfig, TheNodeToNodeProtocolRefusesARadio) {
+  EXPECT_EQ(
+      channel_error(
+          json::parse(R"({"protocol": "node_to_node", "radio": {"range": {"half_width": 9}}})")),
+      "base.channel.radio: expected no radio with protocol node_to_node (its link messages are "
+      "decoded digitally; the over-the-air run counts node-to-node transmissions beside its "
+      "own)");
+  EXPECT_THAT(
+      channel_error(json::parse(R"({"protocol": "node_to_node", "duplex": {"groups": 2}})")),
+      ::testing::StartsWith("base.channel.duplex: expected no duplex with protocol node_to_node"));
+}
+
+TEST(RadioConfig, TheResolvedDocumentCarriesRadioAndDuplexAndReadsBackTheSame) {
+  const json channel = json::parse(
+      R"({"radio": {"power": 3, "range": {"half_width": 7}},
+          "duplex": {"groups": 3, "assignment": "rotating", "self_weight": 2},
+          "impairments": {"noise": {"snr_db": 20}}})");
+  const core::Scenario scenario = parse_scenario(with_channel(channel), ".");
+  const json doc = run_document(scenario.runs.at(0));
+  EXPECT_EQ(doc["channel"]["radio"],
+            json::parse(R"({"power": 3.0, "range": {"x": [-7.0, 7.0], "y": [-7.0, 7.0]},
+                            "min_power": 0.0})"));
+  EXPECT_EQ(doc["channel"]["duplex"],
+            json::parse(R"({"groups": 3, "assignment": "rotating", "self_weight": 2.0})"));
+  // The document is a scenario base again (what a deadline run writes to DIR/scenario.json).
+  json again = with_channel(doc["channel"]);
+  again["base"]["agents"] = doc["agents"];
+  const core::RunSpec back = parse_scenario(again, ".").runs.at(0);
+  EXPECT_TRUE(core::same_system(back, scenario.runs.at(0)));
+  // Without them the document is as before (hashes of older files hold).
+  const json plain = run_document(parse_scenario(with_channel(json::object()), ".").runs.at(0));
+  EXPECT_FALSE(plain["channel"].contains("radio"));
+  EXPECT_FALSE(plain["channel"].contains("duplex"));
+}
+
+}  // namespace
+}  // namespace otaform::config

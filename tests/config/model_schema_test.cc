@@ -158,6 +158,7 @@ TEST(ModelSchema, EnumFieldsAreTheSpellingsOfTheirEnums) {
   expect_enum_is_the_spellings("integrator", "method", core::IntegratorSpec{}.method);
   expect_enum_is_the_spellings("channel", "protocol", core::ChannelSpec{}.protocol);
   expect_enum_is_the_spellings("topology", "kind", core::TopologySpec{}.kind);
+  expect_enum_is_the_spellings("duplex", "assignment", core::DuplexSpec{}.assignment);
 }
 
 }  // namespace

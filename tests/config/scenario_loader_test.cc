@@ -484,7 +484,8 @@ TEST(ScenarioErrors, TraceWithAZeroDiagonalNamesTheTraceFileAndEntry) {
   EXPECT_EQ(error_of([&] { parse_scenario(trace_run("t.json"), dir.path()); }),
             file.string() +
                 ": rounds[7].xi[2][2] = 0, expected a diagonal coefficient > 0 (every receiver "
-                "hears itself)");
+                "hears itself under full duplex; with channel.duplex.groups >= 2 the diagonal "
+                "is not used)");
 }
 
 TEST(ScenarioErrors, TMinAboveTMaxIsRejected) {

@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <vector>
+
 #include "config/scenario_error.h"
 #include "scenario_samples.h"
 #include "temp_dir.h"
@@ -39,13 +42,84 @@ TEST(TraceLoader, ReadsRowsAsReceiversAndColumnsAsTransmitters) {
   EXPECT_EQ(trace.rounds[1](0, 0), 0.1);
 }
 
-TEST(TraceLoader, RejectsAZeroDiagonal) {
+TEST(TraceLoader, RejectsAZeroDiagonalUnderFullDuplexOnly) {
   json doc = two_round_trace();
   doc["rounds"][1]["xi"][2][2] = 0;
+  const core::CoefficientTrace trace = parse_trace(doc, "t.json");
+
+  EXPECT_EQ(error_of([&] { check_trace_duplex(trace, core::DuplexSpec(), "t.json"); }),
+            "t.json: rounds[1].xi[2][2] = 0, expected a diagonal coefficient > 0 (every "
+            "receiver hears itself under full duplex; with channel.duplex.groups >= 2 the "
+            "diagonal is not used)");
+  core::DuplexSpec half;
+  half.groups = 2;
+  EXPECT_EQ(error_of([&] { check_trace_duplex(trace, half, "t.json"); }), "<no error>");
+}
+
+TEST(TraceLoader, ReadsGroupsAndNoisePerRound) {
+  json doc = two_round_trace();
+  doc["rounds"][1]["groups"] = {1, 0, 1};
+  doc["rounds"][1]["noise"] = {{0.1, -0.2, 0.3}, {0, 0, 0}, {-1e-3, 2e-3, 5e-4}};
+
+  const core::CoefficientTrace trace = parse_trace(doc, "t.json");
+
+  EXPECT_EQ(trace.groups_of(0), nullptr);
+  EXPECT_EQ(trace.noise_of(0), nullptr);
+  ASSERT_NE(trace.groups_of(1), nullptr);
+  EXPECT_EQ(*trace.groups_of(1), (std::vector<int>{1, 0, 1}));
+  ASSERT_NE(trace.noise_of(1), nullptr);
+  EXPECT_EQ((*trace.noise_of(1))(0, 1), -0.2);
+  EXPECT_EQ((*trace.noise_of(1))(2, 2), 5e-4);
+  EXPECT_EQ(trace.groups_of(2), nullptr) << "past the trace's rounds";
+}
+
+TEST(TraceLoader, RejectsGroupsAndNoiseOfTheWrongShape) {
+  json groups = two_round_trace();
+  groups["rounds"][0]["groups"] = {0, 1};
+  EXPECT_EQ(error_of([&] { parse_trace(groups, "t.json"); }),
+            "t.json: rounds[0].groups = [0,1], expected n = 3 group indices, found 2");
+
+  json rows = two_round_trace();
+  rows["rounds"][0]["noise"] = {{0, 0, 0}, {0, 0, 0}};
+  EXPECT_EQ(error_of([&] { parse_trace(rows, "t.json"); }),
+            "t.json: rounds[0].noise = [[0,0,0],[0,0,0]], expected n = 3 rows, found 2");
+
+  json row = two_round_trace();
+  row["rounds"][1]["noise"] = {{0, 0, 0}, {0, 0}, {0, 0, 0}};
+  EXPECT_EQ(error_of([&] { parse_trace(row, "t.json"); }),
+            "t.json: rounds[1].noise[1] = [0,0], expected n = 3 noise values, found 2");
+
+  json negative = two_round_trace();
+  negative["rounds"][0]["groups"] = {0, -1, 1};
+  EXPECT_THAT(error_of([&] { parse_trace(negative, "t.json"); }),
+              ::testing::StartsWith("t.json: rounds[0].groups[1] = -1, expected"));
+}
+
+TEST(TraceLoader, RejectsNonFiniteNoise) {
+  json doc = two_round_trace();
+  doc["rounds"][0]["noise"] = {{0, 0, 0}, {0, 1e308, 0}, {0, 0, 0}};
+  doc["rounds"][0]["noise"][1][1] = std::numeric_limits<double>::infinity();
 
   EXPECT_EQ(error_of([&] { parse_trace(doc, "t.json"); }),
-            "t.json: rounds[1].xi[2][2] = 0, expected a diagonal coefficient > 0 (every "
-            "receiver hears itself)");
+            "t.json: rounds[0].noise[1][1] = null, expected a finite number");
+}
+
+TEST(TraceLoader, ChecksGroupsAgainstTheRunsDuplex) {
+  json doc = two_round_trace();
+  doc["rounds"][1]["groups"] = {0, 2, 1};
+  const core::CoefficientTrace trace = parse_trace(doc, "t.json");
+
+  EXPECT_EQ(error_of([&] { check_trace_duplex(trace, core::DuplexSpec(), "t.json"); }),
+            "t.json: rounds[1].groups: expected no groups: the run is full duplex "
+            "(channel.duplex.groups = 1); set channel.duplex.groups >= 2 to replay them");
+  core::DuplexSpec two;
+  two.groups = 2;
+  EXPECT_EQ(error_of([&] { check_trace_duplex(trace, two, "t.json"); }),
+            "t.json: rounds[1].groups[1] = 2, expected a group index 0 <= g < 2 "
+            "(channel.duplex.groups)");
+  core::DuplexSpec three;
+  three.groups = 3;
+  EXPECT_EQ(error_of([&] { check_trace_duplex(trace, three, "t.json"); }), "<no error>");
 }
 
 TEST(TraceLoader, RejectsCoefficientsOutsideZeroOne) {

@@ -8,6 +8,7 @@ add_executable(otaform_core_tests
   determinism_test.cc
   differential_drive_test.cc
   double_integrator_test.cc
+  duplex_test.cc
   dynamics_factory_test.cc
   fading_test.cc
   formation_agent_test.cc
@@ -16,6 +17,8 @@ add_executable(otaform_core_tests
   integrator_test.cc
   metrics_test.cc
   model_table_test.cc
+  modulation_test.cc
+  noise_floor_test.cc
   outcome_test.cc
   random_stream_test.cc
   schedule_test.cc

@@ -9,6 +9,7 @@
 
 #include "core/channel_model.h"
 #include "core/metrics.h"
+#include "core/modulation.h"
 #include "test_constants.h"
 
 namespace otaform::core {
@@ -351,6 +352,141 @@ TEST(ChannelRound, AHeldReceiverGetsAnInvalidAggregateAndTheMetricsOfWhatWasDeli
   }
 }
 
+/// The paper's channel with a radio of budget 3 over [-2, 2]^2 (input_at(1.5) stays inside).
+ChannelSpec with_radio(ChannelSpec spec, double half_width = 2.0) {
+  spec.radio = RadioSpec();
+  spec.radio->power = 3.0;
+  spec.radio->lo = Vec2::Constant(-half_width);
+  spec.radio->hi = Vec2::Constant(half_width);
+  return spec;
+}
+
+/// What the agents' radios send for input_at(scale)'s positions (displacements 0).
+RoundInput powered_input(const ChannelSpec& spec, double scale) {
+  RoundInput in = input_at(scale);
+  const Modulation radio(spec.radio);
+  for (int j = 0; j < kN; ++j) in.amplitudes[j] = radio.encode(in.positions[j]);
+  return in;
+}
+
+TEST(ChannelRound, ARadioWithoutNoiseOrClippingGivesThePlainRoundsReferences) {
+  const ChannelSpec plain;
+  const ChannelSpec radio = with_radio(plain);
+  ChannelRound a(plain, kN, 11);
+  ChannelRound b(radio, kN, 11);
+  for (int k = 0; k < 30; ++k) {
+    RoundOutcome x, y;
+    a.run(k, input_at(1.5), x);
+    b.run(k, powered_input(radio, 1.5), y);
+    EXPECT_EQ(x.weights, y.weights) << "the radio changes no coefficient";
+    EXPECT_EQ(x.active_links, y.active_links);
+    EXPECT_EQ(y.clipped_count, 0);
+    EXPECT_LE(y.hull_excess, 1e-12);
+    for (int i = 0; i < kN; ++i) {
+      EXPECT_LE((x.aggregates[i].zeta - y.aggregates[i].zeta).lpNorm<Eigen::Infinity>(), 1e-12);
+    }
+  }
+}
+
+TEST(ChannelRound, CountsTheComponentsEachTransmitterInTheSumsClipped) {
+  // A range of half-width 1 around the origin: input_at(1.5) leaves it in some components.
+  const ChannelSpec radio = with_radio(ChannelSpec(), 1.0);
+  ChannelRound channel(radio, kN, 3);
+  const RoundInput in = powered_input(radio, 1.5);
+  RoundOutcome out;
+  channel.run(0, in, out);
+  int expected = 0;
+  for (int j = 0; j < kN; ++j) {
+    const int c = (std::abs(in.positions[j].x()) > 1.0) + (std::abs(in.positions[j].y()) > 1.0);
+    EXPECT_EQ(out.clipped[j], c) << "transmitter " << j;
+    expected += c;
+  }
+  EXPECT_GT(expected, 0) << "the example clips something";
+  EXPECT_EQ(out.clipped_count, expected);
+  // An absent transmitter is in no sum and clipped nothing.
+  RoundInput absent = in;
+  absent.present.assign(kN, 1);
+  for (int j = 0; j < kN; ++j) {
+    if (out.clipped[j] > 0) absent.present[j] = 0;
+  }
+  channel.run(1, absent, out);
+  EXPECT_EQ(out.clipped_count, 0);
+  // Without a radio nothing is counted, whatever the positions.
+  ChannelRound plain(ChannelSpec(), kN, 3);
+  plain.run(0, input_at(100.0), out);
+  EXPECT_EQ(out.clipped_count, 0);
+  EXPECT_EQ(out.clipped, std::vector<int>(kN, 0));
+}
+
+TEST(ChannelRound, ClippingIsCountedFromWhereEachAgentBroadcastLessItsDisplacement) {
+  ChannelSpec radio = with_radio(ChannelSpec(), 1.0);
+  std::vector<Vec2> displacements(kN, Vec2::Zero());
+  displacements[2] = Vec2(10.0, 0.0);  // agent 2 at (10 + 0.5, 0): p~ = (0.5, 0), inside
+  ChannelRound channel(radio, kN, 3, {}, displacements);
+  RoundInput in = powered_input(radio, 0.1);
+  in.positions[2] = Vec2(10.5, 0.0);
+  RoundOutcome out;
+  channel.run(0, in, out);
+  EXPECT_EQ(out.clipped[2], 0);
+  in.positions[2] = Vec2(12.0, 0.0);  // p~ = (2, 0): x clipped
+  channel.run(1, in, out);
+  EXPECT_EQ(out.clipped[2], 1);
+}
+
+TEST(ChannelRound, HalfDuplexRoundsUseThreeSlotsPerGroup) {
+  ChannelSpec spec;
+  spec.duplex.groups = 3;
+  ChannelRound channel(spec, kN, 2);
+  RoundOutcome out;
+  channel.run(0, input_at(1.0), out);
+  EXPECT_EQ(out.slot_uses, 3 * kSlots);
+  EXPECT_EQ(out.realisation.groups.size(), static_cast<std::size_t>(kN));
+  EXPECT_EQ(round_transmissions(out.active_links, 3).ota, 9);
+  spec.protocol = Protocol::kNodeToNode;  // (config refuses duplex here; the count stays 2/link)
+  ChannelRound links(spec, kN, 2);
+  links.run(0, input_at(1.0), out);
+  EXPECT_EQ(out.slot_uses, 2 * out.active_links);
+}
+
+TEST(ChannelRound, ReceiversWhoseNormalizationSumIsNotPositiveAreCounted) {
+  // Noise at -20 dB against the budget: sigma = 100 P, so nu' <= 0 in about half the rounds.
+  ChannelSpec spec = with_radio(ChannelSpec(), 2.0);
+  spec.impairments.noise = true;
+  spec.impairments.snr_db = -20.0;
+  ChannelRound channel(spec, kN, 5);
+  const RoundInput in = powered_input(spec, 1.5);
+  int counted = 0;
+  for (int k = 0; k < 40; ++k) {
+    RoundOutcome out;
+    channel.run(k, in, out);
+    int invalid = 0;
+    for (int i = 0; i < kN; ++i) {
+      const bool bad = !(out.aggregates[i].normalization() > 0.0);
+      EXPECT_EQ(out.unnormalized[i], bad ? 1 : 0) << "round " << k << " receiver " << i;
+      EXPECT_EQ(out.aggregates[i].valid, !bad);
+      invalid += bad;
+    }
+    EXPECT_EQ(out.unnormalized_count, invalid);
+    counted += invalid;
+  }
+  EXPECT_GT(counted, 40) << "about half of 240 receptions";
+  EXPECT_LT(counted, 200);
+}
+
+TEST(ChannelRound, AReceiverOutOfTheRunIsNotCountedUnnormalized) {
+  ChannelSpec spec;
+  ChannelEvent leave;
+  leave.round = 0;
+  leave.leave = {4};
+  spec.timeline = {leave};
+  ChannelRound channel(spec, kN, 5);
+  RoundOutcome out;
+  channel.run(0, input_at(1.0), out);
+  EXPECT_FALSE(out.aggregates[4].valid);
+  EXPECT_EQ(out.unnormalized[4], 0);
+  EXPECT_EQ(out.unnormalized_count, 0);
+}
+
 TEST(ChannelRound, RefusesAnInputOfTheWrongSize) {
   ChannelRound channel(ChannelSpec{}, kN, 1);
   RoundInput in = input_at(1.0);
@@ -362,6 +498,7 @@ TEST(ChannelRound, RefusesAnInputOfTheWrongSize) {
   in.present.assign(kN - 1, 1);
   EXPECT_THROW(channel.run(0, in, out), std::invalid_argument);
   EXPECT_THROW(ChannelRound(ChannelSpec{}, kN, 1, std::vector<Vec2>(2)), std::invalid_argument);
+  EXPECT_THROW(ChannelRound(ChannelSpec{}, kN, 1, {}, std::vector<Vec2>(3)), std::invalid_argument);
 }
 
 }  // namespace

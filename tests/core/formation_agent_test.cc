@@ -212,6 +212,72 @@ TEST(FormationAgent, EveryPlatformRestsWhenItHearsOnlyItself) {
   }
 }
 
+/// expect_rest_when_it_hears_only_itself through a radio and under half duplex: the decoding's
+/// round-off is at the range's magnitude, so a large range must not make a lone agent move.
+template <class Params>
+void expect_rest_through_a_radio(double half_width, int groups) {
+  AgentSpec spec;
+  spec.id = 0;
+  spec.displacement = Vec2(5.1, -2.9);
+  spec.position = Vec2(1.3, 0.7);
+  spec.heading = 0.4;
+  Params params{};
+  if constexpr (HasHeadwayLaw<Params>::value) params.law.mu = 0.5;
+  spec.dynamics = params;
+  RadioSpec radio;
+  radio.power = 0.37;
+  radio.lo = Vec2(-half_width, -0.3 * half_width);
+  radio.hi = Vec2(0.7 * half_width, half_width);
+  const Modulation m(radio);
+  FormationAgent agent(spec, IntegratorSpec{}, m);
+  ChannelRealisation channel;
+  Matrix xi(2, 2);
+  xi << 0.37, 0.8, 0.6, 1.0;
+  channel.set_all_slots(xi);
+  if (groups > 1) {
+    channel.groups = {0, 0};  // nobody else of another group: it hears only itself, locally
+    channel.self_weight = 1.7;
+  }
+  std::vector<Aggregate> out;
+  superpose(channel, {agent.broadcast(), agent.broadcast()}, {1, 0}, m, out);
+  ASSERT_TRUE(out[0].valid);
+  const Vec2 p = agent.position();
+  const double heading = agent.heading();
+
+  ASSERT_TRUE(agent.receive(out[0]));
+  agent.flow(0.0, 1.0);
+
+  EXPECT_EQ(agent.reference(), p) << "range " << half_width << " groups " << groups;
+  EXPECT_EQ(agent.position(), p);
+  EXPECT_EQ(agent.heading(), heading);
+}
+
+template <std::size_t... I>
+void expect_every_platform_rests_through_a_radio(double half_width, int groups,
+                                                 std::index_sequence<I...>) {
+  (expect_rest_through_a_radio<std::variant_alternative_t<I, DynamicsSpec>>(half_width, groups),
+   ...);
+}
+
+TEST(FormationAgent, EveryPlatformRestsWhenItHearsOnlyItselfThroughARadioOfAnyRange) {
+  for (const double half_width : {10.0, 1e4, 3.7e7}) {
+    for (const int groups : {1, 2}) {
+      expect_every_platform_rests_through_a_radio(
+          half_width, groups, std::make_index_sequence<std::variant_size_v<DynamicsSpec>>());
+    }
+  }
+}
+
+TEST(FormationAgent, ARadioAgentBroadcastsThePowersOfItsShiftedPosition) {
+  RadioSpec radio;
+  radio.power = 2.0;
+  radio.lo = Vec2(-10, -10);
+  radio.hi = Vec2(10, 10);
+  const FormationAgent agent(single_integrator_agent(1.0), IntegratorSpec{}, Modulation(radio));
+  EXPECT_EQ(agent.broadcast(), Modulation(radio).encode(agent.shifted_position()));
+  EXPECT_EQ(agent.broadcast()(kNormalizationSlot), 2.0);
+}
+
 TEST(FormationAgent, AReferenceBeyondRoundOffIsKeptAsComputed) {
   // 1e-9 m away is a real target, not round-off: the jump keeps it and the agent moves.
   FormationAgent agent(single_integrator_agent(1.0), IntegratorSpec{});

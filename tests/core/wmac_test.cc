@@ -314,5 +314,18 @@ TEST(HullExcess, CountsOnlyWhatTheReceiverHeard) {
   EXPECT_EQ(two.excess(), 0.0);
 }
 
+TEST(HullExcess, LeavesOutAReceiverThatHeardOnlyNoise) {
+  // Nobody sent, but receiver noise makes nu' positive: a valid aggregate with no hull (a
+  // deadline round whose every broadcast was late). It must not make the excess infinite.
+  TwoAgents two;
+  two.sent = {0, 0};
+  two.channel.noise = Matrix::Constant(2, kSlots, 0.25);
+  std::vector<Aggregate> out;
+  superpose(two.channel, two.amplitudes, two.sent, out);
+  ASSERT_TRUE(out[0].valid);
+  EXPECT_EQ(out[0].contributors, 0);
+  EXPECT_EQ(hull_excess(two.channel, two.amplitudes, two.sent, out), 0.0);
+}
+
 }  // namespace
 }  // namespace otaform::core

@@ -329,6 +329,42 @@ TEST(DdsValidate, ChannelReportSlotOutcomesNameAgentsOfTheSwarmOnce) {
             "ChannelReport.transmitters = 7, expected 0 <= transmitters <= 6");
 }
 
+TEST(DdsValidate, ChannelReportRadioCountsArePerAgentOrNone) {
+  idl::ChannelReportMsg r;
+  r.round = 5;
+  r.clipped = {0, 2, 1, 0, 0, 1};
+  r.unnormalized = {3};
+  EXPECT_FALSE(idl::reject_reason(r, kAtRound5));
+  r.clipped = {0, 2};
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5),
+            "ChannelReport.clipped has 2 entries, expected 0 or n = 6");
+  r.clipped = {0, 3, 0, 0, 0, 0};
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5),
+            "ChannelReport.clipped[1] = 3, expected 0 <= clipped[1] <= 2");
+  r.clipped.clear();
+  r.unnormalized = {3, 3};
+  EXPECT_EQ(idl::reject_reason(r, kAtRound5),
+            "ChannelReport.unnormalized[1] = 3, expected each agent once");
+}
+
+TEST(DdsValidate, WithARadioABroadcastCarriesPowersWithinTheBudget) {
+  const idl::ReceiveContext radio{6, {0, 5}, -1, 2.5};
+  idl::BroadcastMsg b = broadcast(1, 0, 5);
+  b.slots << 0.0, 2.5, 2.5;
+  EXPECT_FALSE(idl::reject_reason(b, radio));
+  b.slots << 1.0, 2.0, 1.0;  // the paper's normalization slot: not what this radio sends
+  EXPECT_EQ(idl::reject_reason(b, radio),
+            "Broadcast.slots[2] = 1, expected 2.5 (normalization slot: the radio's power P)");
+  b.slots << -0.5, 1.0, 2.5;  // a negative power: raw metres, no radio sends them
+  EXPECT_EQ(idl::reject_reason(b, radio),
+            "Broadcast.slots[0] = -0.5, expected a power 0 <= q <= P = 2.5 (channel.radio)");
+  b.slots << 1.0, 2.6, 2.5;
+  EXPECT_EQ(idl::reject_reason(b, radio),
+            "Broadcast.slots[1] = 2.6, expected a power 0 <= q <= P = 2.5 (channel.radio)");
+  b.slots << 1.0, kNaN, 2.5;
+  EXPECT_EQ(idl::reject_reason(b, radio), "Broadcast.slots[1] = nan, expected a finite number");
+}
+
 TEST(DdsValidate, TickAgentLeaseIsZeroOrAFiniteNumberOfSeconds) {
   idl::TickMsg t{0, 5, 0.5, 0.6, false, 0.05, 2.0};
   EXPECT_FALSE(idl::reject_reason(t, kAtRound5));

@@ -134,7 +134,9 @@ function checkComplete(file, runDir) {
     }
     if (row.hull_excess !== "nan") {
       sameNumber(`${at}: hull_excess`, m.hull_excess, row.hull_excess);
-      for (const f of ["transmitters", "late", "held"]) sameNumber(`${at}: ${f}`, m[f], row[f]);
+      for (const f of ["transmitters", "late", "held", "clipped", "unnormalized"]) {
+        sameNumber(`${at}: ${f}`, m[f], row[f]);
+      }
       ++weightMessages;
     } else if ("hull_excess" in m) {
       fail(`${at}: the final instant has no round, yet hull_excess ${m.hull_excess}`);

@@ -39,8 +39,15 @@ class RunRecorderTest : public ::testing::Test {
     return in;
   }
 
+  /// Cell (row, column name) of r1/rounds.csv, read once it is whole.
+  double rounds_cell(std::size_t row, const char* name) {
+    if (rounds_.rows().empty()) EXPECT_EQ(rounds_.read(dir_ / "r1" / "rounds.csv"), "");
+    return rounds_.rows().at(row).at(static_cast<std::size_t>(rounds_.column(name)));
+  }
+
   fs::path dir_;
   core::RunSpec run_;
+  CsvTable rounds_;
 };
 
 TEST_F(RunRecorderTest, RowsAreOnDiskBeforeTheRunEnds) {
@@ -109,18 +116,63 @@ TEST_F(RunRecorderTest, SlotOutcomesGoIntoRoundsCsvAndThePerAgentSummary) {
     EXPECT_EQ(s["agents"][1]["references_held"], 1);
     rec.close();
   }
-  CsvTable rounds;
-  ASSERT_EQ(rounds.read(dir_ / "r1" / "rounds.csv"), "");
-  const auto cell = [&](std::size_t row, const char* name) {
-    return rounds.rows().at(row).at(static_cast<std::size_t>(rounds.column(name)));
-  };
-  ASSERT_EQ(rounds.rows().size(), 3u);
+  const auto cell = [&](std::size_t row, const char* name) { return rounds_cell(row, name); };
+  ASSERT_EQ(rounds_cell(0, "k"), 0);
+  ASSERT_EQ(rounds_.rows().size(), 3u);
   EXPECT_EQ(cell(0, "transmitters"), 2);
   EXPECT_EQ(cell(1, "transmitters"), 1);
   EXPECT_EQ(cell(0, "late"), 0);
   EXPECT_EQ(cell(1, "late"), 1);
   EXPECT_EQ(cell(1, "held"), 2);
   EXPECT_TRUE(std::isnan(cell(2, "held")));  // the final instant has no round
+}
+
+TEST_F(RunRecorderTest, TheRadiosCountsGoIntoRoundsCsvAndThePerAgentSummary) {
+  run_.channel.radio = core::RadioSpec();
+  run_.channel.duplex.groups = 2;
+  {
+    RunRecorder rec(dir_, run_);
+    auto in = instant(0, 1.0, true);
+    in.clipped = 3;
+    in.agents[0].clipped = 1;
+    in.agents[1].clipped = 2;
+    in.unnormalized = 1;
+    in.agents[1].unnormalized = true;
+    rec.record(in);
+    rec.record(instant(1, 0.5, true));
+    rec.record(instant(2, 1e-3, false));
+    const auto s = rec.summary();
+    EXPECT_EQ(s["clipped_transmissions"], 3);
+    EXPECT_EQ(s["unnormalized_receptions"], 1);
+    EXPECT_EQ(s["duplex_groups"], 2);
+    EXPECT_EQ(s["transmissions"]["ota"], 2 * 3 * 2) << "3 G slots a round";
+    ASSERT_EQ(s["agents"].size(), 2u) << "a radio lists the agents";
+    EXPECT_EQ(s["agents"][0]["clipped"], 1);
+    EXPECT_EQ(s["agents"][1]["clipped"], 2);
+    EXPECT_EQ(s["agents"][1]["unnormalized"], 1);
+    EXPECT_EQ(s["agents"][0]["unnormalized"], 0);
+    rec.close();
+  }
+  const auto cell = [&](std::size_t row, const char* name) { return rounds_cell(row, name); };
+  EXPECT_EQ(cell(0, "clipped"), 3);
+  EXPECT_EQ(cell(0, "unnormalized"), 1);
+  EXPECT_EQ(cell(1, "clipped"), 0);
+  EXPECT_EQ(cell(0, "ota_transmissions"), 6);
+  EXPECT_TRUE(std::isnan(cell(2, "clipped")));  // the final instant has no round
+  // What a killed writer leaves reads back to the same counts.
+  const RecoveredRun recovered = recover_run(dir_, run_);
+  EXPECT_EQ(recovered.summary["clipped_transmissions"], 3);
+  EXPECT_EQ(recovered.summary["unnormalized_receptions"], 1);
+}
+
+TEST_F(RunRecorderTest, WithoutARadioTheSummaryIsAsBefore) {
+  RunRecorder rec(dir_, run_);
+  rec.record(instant(0, 1.0, true));
+  const auto s = rec.summary();
+  EXPECT_FALSE(s.contains("clipped_transmissions"));
+  EXPECT_FALSE(s.contains("duplex_groups"));
+  EXPECT_FALSE(s.contains("agents"));
+  EXPECT_EQ(s["unnormalized_receptions"], 0);
 }
 
 TEST_F(RunRecorderTest, UnwritableDirectoryNamesThePath) {

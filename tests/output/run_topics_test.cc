@@ -96,7 +96,7 @@ TEST(RunTopics, TheFinalInstantHasNoWeightsAndNoRoundOnlyFields) {
   EXPECT_EQ(round["k"], 20);
   EXPECT_EQ(round["ota_cumulative"], 60);
   EXPECT_EQ(round["node_to_node_cumulative"], 264);
-  for (const char* f : {"hull_excess", "transmitters", "late", "held"}) {
+  for (const char* f : {"hull_excess", "transmitters", "late", "held", "clipped", "unnormalized"}) {
     EXPECT_FALSE(round.contains(f)) << f;
   }
   const InstantRecord in = instant(4, true);

@@ -1,3 +1,3 @@
-add_executable(otaform_sim_tests simulator_test.cc)
+add_executable(otaform_sim_tests radio_replay_test.cc simulator_test.cc)
 target_link_libraries(otaform_sim_tests PRIVATE otaform::sim GTest::gtest_main otaform_warnings)
 gtest_discover_tests(otaform_sim_tests)

@@ -3,7 +3,9 @@
 /// transmitter dropout, Gilbert-Elliott outages, geometric topologies and path loss from the
 /// agents' reported positions, switching topologies, timeline events and slot impairments; and
 /// the node-to-node baseline matches over-the-air under TDMA without noise, dropout and agents
-/// leaving the channel included. Domains 120..129. Scenarios:
+/// leaving the channel included; the radio (power modulation with clipping, noise against the
+/// budget, half duplex, a trace with groups and noise) under the lockstep clock and replayed
+/// from a deadline run's DIR/scenario.json. Domains 120..129. Scenarios:
 /// tests/system/runtime_channel_scenarios.
 
 #include <fcntl.h>
@@ -104,6 +106,78 @@ TEST(RuntimeChannel, NodeToNodeMatchesOtaWithDropoutAndAgentsLeaving) {
     EXPECT_TRUE(a == read_text(n2n / slug / "agents.csv"))
         << "agents.csv differs between OTA and node-to-node";
   }
+}
+
+const std::vector<std::string> kRadioSlugs = {"clip_noise_g2", "rotating_g3", "timeline", "trace"};
+
+nlohmann::json read_json(const fs::path& path) { return nlohmann::json::parse(read_text(path)); }
+
+TEST(RuntimeChannel, RunMatchesSimWithTheRadioUnderEveryOption) {
+  constexpr int kDomain = 123;
+  TempDir dir("radio");
+  const fs::path sim = dir.path() / "sim";
+  const fs::path dist = dir.path() / "run";
+  ASSERT_EQ(otaform_sim("runtime_channel_radio.json", sim), 0) << read_text(sim.string() + ".log");
+  ASSERT_EQ(otaform_run("runtime_channel_radio.json", dist, kDomain), 0)
+      << read_text(dist.string() + ".log");
+  expect_same_run(sim, dist, kRadioSlugs);
+  for (const auto& slug : kRadioSlugs) {
+    EXPECT_EQ(read_text(sim / slug / "weights.csv"), read_text(dist / slug / "weights.csv"))
+        << slug;
+  }
+  // The radio's counts crossed the wire (ChannelReport.clipped, .unnormalized) as the simulator
+  // counted them, per agent too; the example clips and loses normalizations.
+  const nlohmann::json a = read_json(sim / "summary.json");
+  const nlohmann::json b = read_json(dist / "summary.json");
+  ASSERT_EQ(a["runs"].size(), kRadioSlugs.size());
+  long long clipped = 0, unnormalized = 0;
+  for (std::size_t r = 0; r < a["runs"].size(); ++r) {
+    SCOPED_TRACE(a["runs"][r]["slug"].get<std::string>());
+    for (const char* key : {"clipped_transmissions", "unnormalized_receptions", "transmissions",
+                            "duplex_groups", "agents"}) {
+      EXPECT_EQ(a["runs"][r].value(key, nlohmann::json()),
+                b["runs"][r].value(key, nlohmann::json()))
+          << key;
+    }
+    clipped += a["runs"][r].value("clipped_transmissions", 0LL);
+    unnormalized += a["runs"][r].value("unnormalized_receptions", 0LL);
+  }
+  EXPECT_GT(clipped, 0);
+  EXPECT_GT(unnormalized, 0);
+  // Half duplex: 3 G slots a round.
+  EXPECT_EQ(a["runs"][0]["transmissions"]["ota"], 30 * 3 * 2);
+  EXPECT_EQ(a["runs"][1]["transmissions"]["ota"], 30 * 3 * 3);
+}
+
+TEST(RuntimeChannel, ADeadlineRunWithTheRadioReplaysFromItsScenarioJson) {
+  constexpr int kDomain = 124;
+  TempDir dir("radio_deadline");
+  const fs::path dist = dir.path() / "run";
+  const fs::path replay = dir.path() / "replay";
+  ASSERT_EQ(
+      run({kBin + "/otaform", "run", kScenarios + "/runtime_channel_radio.json", "--out",
+           dist.string(), "--domain", std::to_string(kDomain), "--transport", "shm", "--no-plots",
+           "--clock", "deadline", "--real-time-factor", "50", "--discovery-timeout", "20"},
+          dist.string() + ".log", milliseconds(60000)),
+      0)
+      << read_text(dist.string() + ".log");
+  // DIR/scenario.json carries every radio option of every run.
+  const nlohmann::json scenario = read_json(dist / "scenario.json");
+  EXPECT_EQ(scenario["base"]["channel"]["radio"]["power"], 2.5) << scenario.dump();
+  EXPECT_EQ(scenario["base"]["channel"]["duplex"]["groups"], 2);
+  const std::string text = scenario.dump();
+  for (const char* field :
+       {"\"rotating\"", "\"min_power\":0.2", "\"self_weight\":0.5", "radio_trace.json"}) {
+    EXPECT_NE(text.find(field), std::string::npos) << field;
+  }
+  ASSERT_EQ(run({kBin + "/otaform", "sim", (dist / "scenario.json").string(), "--out",
+                 replay.string(), "--no-plots"},
+                replay.string() + ".log", milliseconds(30000)),
+            0)
+      << read_text(replay.string() + ".log");
+  // At 50 times real time (2 ms periods) a loaded machine misses some slots (not asserted: an
+  // idle one may miss none); the replay holds what was missed.
+  expect_same_run(dist, replay, kRadioSlugs);
 }
 
 }  // namespace

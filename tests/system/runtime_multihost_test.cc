@@ -1,8 +1,9 @@
 /// A deployment over several hosts, for real: Linux network namespaces stand in for the hosts,
 /// joined by veth pairs, and `otaform host` runs each host's roles inside its namespace
-/// (`ip netns exec`) over transport udp. Uses DDS domains 160..169 and 175. Namespaces are
-/// named otaform-mh-<pid>-<test>-<host>, so parallel runs cannot collide, and are deleted at the
-/// end of each test, also when it fails. Traffic only ever goes to loopback or to these namespaces.
+/// (`ip netns exec`) over transport udp. Uses DDS domains 160..169, 175 and 125 (the radio).
+/// Namespaces are named otaform-mh-<pid>-<test>-<host>, so parallel runs cannot collide, and are
+/// deleted at the end of each test, also when it fails. Traffic only ever goes to loopback or to
+/// these namespaces.
 ///
 /// Covers: multicast discovery on one LAN (a bridge), where the run reproduces `otaform sim` byte
 /// for byte, its traffic grows the veths' byte counters, no process maps a shared-memory segment
@@ -80,10 +81,11 @@ void build_routed(Hosts& net) {
 /// `otaform host` inside a namespace, over transport udp; its output in OUT.log.
 std::unique_ptr<Child> start_host(const Hosts& net, const std::string& host, int domain,
                                   const std::string& roles, const fs::path& out,
-                                  std::vector<std::string> extra = {}) {
+                                  std::vector<std::string> extra = {},
+                                  const std::string& scenario = kScenario) {
   std::vector<std::string> command = {kBin + "/otaform",
                                       "host",
-                                      kScenario,
+                                      scenario,
                                       "--roles",
                                       roles,
                                       "--domain",
@@ -292,6 +294,40 @@ void run_on_the_lan(Hosts& net, int domain, const fs::path& dir,
   EXPECT_EQ(a->wait(milliseconds(20000)), 0) << a->output();
   EXPECT_EQ(b->wait(milliseconds(20000)), 0) << b->output();
   EXPECT_TRUE(leftovers(domain, milliseconds(2000)).empty());
+}
+
+TEST(RuntimeMultihost, TheRadioOverHostsMatchesSimUnderEveryOption) {
+  // tests/system/runtime_channel_scenarios/runtime_channel_radio.json: clipping, noise against
+  // the budget, half duplex (random, rotating, from a trace with groups and noise) as
+  // `otaform host` deployments on three hosts equal `otaform sim` byte for byte.
+  SKIP_WITHOUT_NETNS_PRIVILEGE();
+  constexpr int kDomain = 125;
+  const std::string scenario = std::string(RUNTIME_SCENARIO_DIR) +
+                               "/../runtime_channel_scenarios/runtime_channel_radio.json";
+  const std::vector<std::string> slugs = {"clip_noise_g2", "rotating_g3", "timeline", "trace"};
+  TempDir dir("multihost_radio");
+  Hosts net("radio", dir.path());
+  ASSERT_NO_FATAL_FAILURE(build_lan(net));
+  ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", scenario, "--out",
+                               (dir.path() / "sim").string(), "--no-plots"},
+                              dir.path() / "sim.log", milliseconds(15000)),
+            0)
+      << read_text(dir.path() / "sim.log");
+  auto o = start_host(net, "o", kDomain, "orchestrator,channel", dir.path() / "o",
+                      {"--discovery-timeout", "15"}, scenario);
+  auto a = start_host(net, "a", kDomain, "agents=0-1", dir.path() / "a", {}, scenario);
+  auto b = start_host(net, "b", kDomain, "agents=2-3", dir.path() / "b", {}, scenario);
+  ASSERT_EQ(o->wait(milliseconds(40000)), 0) << o->output();
+  EXPECT_EQ(a->wait(milliseconds(10000)), 0) << a->output();
+  EXPECT_EQ(b->wait(milliseconds(10000)), 0) << b->output();
+  expect_same_run(dir.path() / "sim", dir.path() / "o", slugs);
+  const auto sim = read_json(dir.path() / "sim" / "summary.json");
+  const auto hosts = read_json(dir.path() / "o" / "summary.json");
+  for (std::size_t r = 0; r < slugs.size(); ++r) {
+    EXPECT_EQ(sim["runs"][r].value("clipped_transmissions", -1),
+              hosts["runs"][r].value("clipped_transmissions", -1))
+        << slugs[r];
+  }
 }
 
 TEST(RuntimeMultihost, WithMulticastDroppedTheHostsDiscoverThroughTheOrchestratorsServer) {
