@@ -17,6 +17,7 @@
 #include "runtime/agent_readers.h"
 #include "runtime/rejoin.h"
 #include "runtime/secured_join.h"
+#include "runtime/stopped_gap.h"
 
 namespace otaform::channel {
 namespace {
@@ -161,9 +162,9 @@ int ChannelNode::run() {
     // The loop comes by at least every 100 ms; a longer gap means this process was stopped
     // or starved, and the agents' silence over it is not theirs (the agent lease).
     const auto now = Clock::now();
-    if (const auto gap = now - last_wake_; gap > std::chrono::milliseconds(250)) {
-      for (auto& heard : last_heard_) heard += gap;
-      for (auto& heard : heard_before_leaving_) heard += gap;
+    if (now - last_wake_ > std::chrono::milliseconds(250)) {
+      runtime::forgive_stopped_gap<Clock>(last_heard_, last_wake_, now);
+      runtime::forgive_stopped_gap<Clock>(heard_before_leaving_, last_wake_, now);
     }
     last_wake_ = now;
     advance();  // a slot whose deadline has passed closes

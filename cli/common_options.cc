@@ -1,5 +1,8 @@
 #include "cli/common_options.h"
 
+#include <algorithm>
+#include <string>
+
 #include "config/scenario_error.h"
 #include "config/scenario_loader.h"
 #include "runtime/live_option.h"
@@ -22,10 +25,20 @@ CLI::Option* add_out_option(CLI::App& cmd, std::string& out, const std::string& 
   return cmd.add_option("--out,-o", out, help)
       ->check(CLI::Validator(
           [](const std::string& dir) {
-            return dir.empty() ? std::string(
-                                     "--out = '', expected a directory (leave the option "
-                                     "out for the default out/<name>)")
-                               : std::string();
+            if (dir.empty()) {
+              return std::string(
+                  "--out = '', expected a directory (leave the option out for the default "
+                  "out/<name>)");
+            }
+            // A newline reached gnuplot's scripts as two lines: the figures were lost in silence.
+            const auto control = std::find_if(dir.begin(), dir.end(), [](char c) {
+              return static_cast<unsigned char>(c) < 0x20 || c == '\x7f';
+            });
+            if (control == dir.end()) return std::string();
+            return "--out = " + config::error_value_text(dir) +
+                   ", expected a directory name without control characters (a " +
+                   (*control == '\n' ? "newline" : "control character") + " at byte " +
+                   std::to_string(control - dir.begin()) + ")";
           },
           "DIR"));
 }

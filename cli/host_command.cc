@@ -80,6 +80,7 @@ void add_host_command(CLI::App& app, const std::string& log_level, int& exit_cod
     // Under --ros2 the ROS 2 domain ($ROS_DOMAIN_ID, else 0) is every host's default.
     launch->domain = launch->ros2.on() ? runtime::resolve_domain(launch->domain)
                                        : required_domain(launch->domain);
+    runtime::check_profiles_file();
     if (launch->rejoin && launch->roles.orchestrator()) {
       throw CLI::ValidationError("--rejoin", "given with --roles " + host->roles +
                                                  ", expected agents=IDS or channel: the "

@@ -149,6 +149,7 @@ void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
     }
   }
   if (!domain) domain = runtime::resolve_domain(std::nullopt);
+  runtime::check_profiles_file();
   if (!domain) {
     throw CLI::RequiredError(
         "which deployment? give --deployment DIR (the --out of `otaform run`) or --domain D (or "

@@ -37,6 +37,7 @@ void add_run_command(CLI::App& app, const std::string& log_level, int& exit_code
     }
     // Unset: the launcher picks one (under --ros2: $ROS_DOMAIN_ID, else ROS 2's default 0).
     launch->domain = runtime::resolve_domain(launch->domain);
+    runtime::check_profiles_file();
     const core::Scenario s = prepare_launch(*common, log_level, *launch, *odometry_ids);
     // A fresh deployment per launch: two runs on one domain never take each other's samples.
     if (!launch->deployment_id) launch->deployment_id = idl::random_deployment_id();

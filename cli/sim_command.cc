@@ -17,6 +17,7 @@
 #include "output/output_directory.h"
 #include "output/progress.h"
 #include "runtime/exit_codes.h"
+#include "runtime/interrupt.h"
 #include "runtime/process_options.h"
 #include "sim/simulator.h"
 
@@ -30,6 +31,25 @@ struct SimOptions : CommonOptions {
   double factor() const { return real_time_factor.value_or(live ? 1.0 : 0.0); }
 };
 
+/// Thrown out of a run by a SIGINT or SIGTERM (runtime::catch_interrupts), caught by run_sim.
+struct Interrupted {
+  int signal;
+};
+
+void stop_if_interrupted() {
+  if (const int sig = runtime::interrupt_signal(); sig != 0) throw Interrupted{sig};
+}
+
+/// Sleeps until `when`, waking every 50 ms to stop at a SIGINT or SIGTERM.
+void sleep_until(std::chrono::steady_clock::time_point when) {
+  for (auto now = std::chrono::steady_clock::now(); now < when;
+       now = std::chrono::steady_clock::now()) {
+    std::this_thread::sleep_for(
+        std::min<std::chrono::steady_clock::duration>(when - now, std::chrono::milliseconds(50)));
+    stop_if_interrupted();
+  }
+}
+
 /// The live view of `opt.live`, listening before anything runs; throws CLI::ValidationError
 /// naming the port when it cannot.
 std::unique_ptr<output::LiveServer> live_view(const SimOptions& opt) {
@@ -42,6 +62,10 @@ std::unique_ptr<output::LiveServer> live_view(const SimOptions& opt) {
 }
 
 int run_sim(const SimOptions& opt) {
+  // Noted, not fatal: the run in progress stops at its next instant and is recorded interrupted
+  // (summary.json "status", "failure" and the broken-off run, the reserve given back), as
+  // `otaform run` does.
+  runtime::catch_interrupts();
   const core::Scenario scenario = config::load_scenario(opt.scenario, opt.seed);
   const auto live = live_view(opt);
   const auto out_dir = opt.out_dir(scenario);
@@ -53,6 +77,13 @@ int run_sim(const SimOptions& opt) {
   out.stream_to(live.get());
   analysis::write_scenario_record(out_dir, scenario);  // what runs, before anything ran
   const auto start = std::chrono::steady_clock::now();
+  const auto interrupted = [&](const Interrupted& i) {
+    const std::string reason = runtime::interrupted_reason("otaform sim", i.signal);
+    spdlog::warn("sim: {}", reason);
+    analysis::record_failure(out, scenario, "interrupted",
+                             {{"reason", reason}, {"process", "otaform sim"}});
+    return runtime::kExitInterrupted;
+  };
   for (const auto& run : scenario.runs) {
     try {
       auto& recorder = out.begin_run(run);
@@ -61,11 +92,12 @@ int run_sim(const SimOptions& opt) {
       const auto run_start = std::chrono::steady_clock::now();
       sim::simulate_run(run, recorder, [&](int done, int /*total*/) {
         progress.update(done);
+        stop_if_interrupted();
         // Paced: instant `done` (recorded next) waits for its time on the wall clock.
         if (opt.factor() > 0.0) {
-          std::this_thread::sleep_until(
-              run_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                              std::chrono::duration<double>(schedule.t(done) / opt.factor())));
+          sleep_until(run_start +
+                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                          std::chrono::duration<double>(schedule.t(done) / opt.factor())));
         }
       });
       const double ms =
@@ -74,6 +106,8 @@ int run_sim(const SimOptions& opt) {
       const auto summary = out.end_run({{"wall_ms", ms}});
       progress.finish(summary["outcome"].get<std::string>());
       analysis::log_run_summary(summary);
+    } catch (const Interrupted& i) {
+      return interrupted(i);
     } catch (const std::exception& e) {
       analysis::record_failure(out, scenario, "failed",
                                {{"reason", e.what()}, {"process", "otaform sim"}});
@@ -82,10 +116,13 @@ int run_sim(const SimOptions& opt) {
   }
   const double total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  try {  // a full disk here too leaves summary.json saying so, not "complete"
+  try {                     // a full disk here too leaves summary.json saying so, not "complete"
+    stop_if_interrupted();  // every run is whole; the analysis and figures are not made
     out.summary().set("wall_ms", total_ms);
     spdlog::info("sim: {} runs in {:.1f} ms", scenario.runs.size(), total_ms);
     analysis::finish_output(out, scenario, opt.plots);
+  } catch (const Interrupted& i) {
+    return interrupted(i);
   } catch (const std::exception& e) {
     analysis::record_failure(out, scenario, "failed",
                              {{"reason", e.what()}, {"process", "otaform sim"}});

@@ -22,6 +22,8 @@ inline constexpr int kMaxJsonDepth = 64;
 inline constexpr std::size_t kMaxScenarioBytes = std::size_t{16} << 20;
 /// Largest coefficient trace file read (n x n matrices for every round).
 inline constexpr std::size_t kMaxTraceBytes = std::size_t{512} << 20;
+/// Largest Fast DDS XML profiles file accepted ($FASTRTPS_DEFAULT_PROFILES_FILE).
+inline constexpr std::size_t kMaxProfilesBytes = std::size_t{4} << 20;
 
 /// Empty when `file` is a regular file of at most max_bytes, else why not: "cannot open the file
 /// (it does not exist)", "cannot open the file (File name too long)", "expected a regular file

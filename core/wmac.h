@@ -35,7 +35,6 @@ struct ChannelRealisation {
   /// Link coefficients of the normalization slot: the round's graph and weights.
   const Matrix& links() const { return xi[kNormalizationSlot]; }
   int size() const { return static_cast<int>(links().rows()); }
-  bool half_duplex() const { return !groups.empty(); }
   /// Receiver i hears transmitter j over the air: j sent (sent[j]), xi_ij > 0 in the
   /// normalization slot and, under half duplex, j transmits in another sub-round than i.
   bool hears(int i, int j, const std::vector<char>& sent) const {

@@ -11,7 +11,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <fstream>
@@ -32,13 +31,11 @@
 #include "output/output_directory.h"
 #include "output/run_recorder.h"
 #include "runtime/exit_codes.h"
+#include "runtime/interrupt.h"
 #include "runtime/process_options.h"
 
 namespace otaform::deploy {
 namespace {
-
-std::atomic<int> g_signal{0};
-extern "C" void on_launcher_signal(int sig) { g_signal.store(sig); }
 
 struct Child {
   std::string name;
@@ -346,11 +343,10 @@ int supervise(std::vector<Child>& children, bool orchestrator_here, bool agents_
       }
       next_look = now + std::chrono::milliseconds(250);
     }
-    if (const int sig = g_signal.load(); sig != 0) {
+    if (const int sig = runtime::interrupt_signal(); sig != 0) {
       spdlog::warn("{}: interrupted; stopping {} processes", tag, children.size());
       failure = {std::string("otaform ") + tag,
-                 std::string("otaform ") + tag + " was interrupted by signal " +
-                     std::to_string(sig) + " (" + strsignal(sig) + ")"};
+                 runtime::interrupted_reason(std::string("otaform ") + tag, sig)};
       // Passed on at once: a SIGTERM for the launcher alone reaches nobody else (a Ctrl-C
       // reaches the whole foreground group, and a second one changes nothing).
       for (const Child& c : children) {
@@ -552,8 +548,7 @@ int launch_local(const LaunchOptions& opt, const core::Scenario& scenario) {
     return v;
   };
 
-  signal(SIGINT, on_launcher_signal);
-  signal(SIGTERM, on_launcher_signal);
+  runtime::catch_interrupts();
   spdlog::info(
       "{}: scenario '{}' ({} runs, {} agents): starting {} processes on DDS domain {} ({}), "
       "deployment {}",

@@ -40,6 +40,7 @@ add_library(otaform_idl STATIC
   deployment.cc
   participant.cc
   participant_options.cc
+  profiles_file.cc
   qos.cc
   reader.cc
   receiver_filter.cc
@@ -53,9 +54,12 @@ add_library(otaform::idl ALIAS otaform_idl)
 target_sources(otaform_idl PRIVATE ${gen_sources} ${gen_headers} ${ros2_sources} ${ros2_headers})
 target_include_directories(otaform_idl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(otaform_idl SYSTEM PRIVATE ${gen_dir})
+# tinyxml2 (Fast DDS's own XML parser, a dependency of libfastrtps-dev): the profiles file's
+# errors with their lines (profiles_file.h).
+find_package(tinyxml2 REQUIRED)
 target_link_libraries(otaform_idl
   PUBLIC otaform::core fastrtps fastcdr
-  PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json otaform_warnings)
+  PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json tinyxml2::tinyxml2 otaform_warnings)
 
 # The generated types' headers for code that tests idl/convert.h directly (fuzz/wire_fuzzer.cc);
 # the processes never link this.

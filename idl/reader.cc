@@ -83,9 +83,15 @@ struct Reader<Msg>::Impl : public dds::DataReaderListener {
     const auto rejected = traffic.count(Msg::kTopic, TrafficCounter::Event::kSampleRejected,
                                         static_cast<std::uint64_t>(status.total_count_change));
     if (detail::worth_logging(rejected)) {
-      spdlog::error("dds: {} sample(s) rejected on {} by the {} ({} so far)",
-                    status.total_count_change, topic_name(Msg::kTopic),
-                    rejected_reason(status.last_reason), rejected);
+      // A late joiner of the command topics (every `otaform inject`) gets the writer's history
+      // and the live samples in either order: a history sample older than all it holds is
+      // turned away, and is nothing it asked for (its own answer is the newest).
+      const bool old_history = late_joiners_lose_history(Msg::kTopic) &&
+                               status.last_reason == dds::REJECTED_BY_SAMPLES_LIMIT;
+      spdlog::log(old_history ? spdlog::level::debug : spdlog::level::err,
+                  "dds: {} sample(s) rejected on {} by the {} ({} so far)",
+                  status.total_count_change, topic_name(Msg::kTopic),
+                  rejected_reason(status.last_reason), rejected);
     }
   }
 

@@ -16,8 +16,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "config/json_file.h"
 #include "config/scenario_error.h"
 #include "config/scenario_loader.h"
+#include "idl/profiles_file.h"
 #include "idl/topics.h"
 #include "runtime/exit_codes.h"
 
@@ -100,7 +102,10 @@ void ProcessOptions::add_to(CLI::App& app) {
       "what every hand-started process of the scenario agrees on)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
-  app.parse_complete_callback([this] { domain = resolve_domain(domain); });
+  app.parse_complete_callback([this] {
+    domain = resolve_domain(domain);
+    check_profiles_file();
+  });
 }
 
 void ProcessOptions::add_serve_option(CLI::App& app) {
@@ -188,6 +193,18 @@ idl::ParticipantOptions ProcessOptions::participant(const core::Scenario& s, std
 void setup_logging(const std::string& process_name, const std::string& level) {
   spdlog::set_level(spdlog::level::from_str(level));
   spdlog::set_pattern("[%H:%M:%S.%e] [" + process_name + "] [%^%l%$] %v");
+}
+
+void check_profiles_file() {
+  const char* text = std::getenv(idl::kProfilesFileVariable);
+  if (text == nullptr || *text == '\0') return;
+  const std::string path(text);
+  std::string why = config::regular_file_error(path, config::kMaxProfilesBytes);
+  if (why.empty()) why = idl::profiles_xml_error(path);
+  if (why.empty()) return;
+  throw CLI::ValidationError(idl::kProfilesFileVariable,
+                             std::string(idl::kProfilesFileVariable) + " = '" + path +
+                                 "', expected a Fast DDS XML profiles file (" + why + ")");
 }
 
 void install_signal_handlers() {

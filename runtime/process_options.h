@@ -57,6 +57,13 @@ int usage_exit_code(const CLI::App& app, const CLI::ParseError& e);
 /// "OTAFORM_DOMAIN = 'abc', expected an integer 0 <= domain <= 232".
 std::optional<int> resolve_domain(const std::optional<int>& domain);
 
+/// Checks $FASTRTPS_DEFAULT_PROFILES_FILE, when set, before any participant reads it: a regular
+/// file of at most config::kMaxProfilesBytes (config/json_file.h) that Fast DDS takes as XML profiles
+/// (idl::profiles_xml_error). Throws CLI::ValidationError (a usage error, exit 64) naming the
+/// variable, the value and why: "FASTRTPS_DEFAULT_PROFILES_FILE = 'p.xml', expected a Fast DDS
+/// XML profiles file (line 3: ...)". Every command that joins a DDS domain calls it first.
+void check_profiles_file();
+
 /// Checks a --discovery-server list (or --serve-discovery with `serve`): empty when every
 /// entry is ADDR:PORT, else "--discovery-server = 'x', expected ADDR:PORT (...)".
 std::string discovery_server_error(const std::string& text, const std::string& option);

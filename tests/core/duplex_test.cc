@@ -165,7 +165,9 @@ TEST(HalfDuplex, TheModelDrawsTheRoundsGroupsAndH_kStaysRowStochastic) {
     EXPECT_TRUE(is_row_stochastic(h, 1e-12)) << "round " << k;
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
-        if (i != j && r.groups[i] == r.groups[j]) EXPECT_EQ(h(i, j), 0.0) << "same group";
+        if (i != j && r.groups[i] == r.groups[j]) {
+          EXPECT_EQ(h(i, j), 0.0) << "same group";
+        }
       }
       EXPECT_GT(h(i, i), 0.0);
     }

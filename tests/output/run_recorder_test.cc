@@ -41,7 +41,9 @@ class RunRecorderTest : public ::testing::Test {
 
   /// Cell (row, column name) of r1/rounds.csv, read once it is whole.
   double rounds_cell(std::size_t row, const char* name) {
-    if (rounds_.rows().empty()) EXPECT_EQ(rounds_.read(dir_ / "r1" / "rounds.csv"), "");
+    if (rounds_.rows().empty()) {
+      EXPECT_EQ(rounds_.read(dir_ / "r1" / "rounds.csv"), "");
+    }
     return rounds_.rows().at(row).at(static_cast<std::size_t>(rounds_.column(name)));
   }
 

@@ -24,7 +24,7 @@ set_tests_properties(dds_convert_test PROPERTIES TIMEOUT 60 LABELS system)
 
 # Distributed runtime: the real otaform, otaform-orchestrator, otaform-channel and otaform-agent
 # processes over Fast DDS (runtime_test.cc). Each case uses its own domain: 140..149, 151, 190,
-# 192, 219, 223, 224.
+# 192, 219, 223, 224, 228, 229.
 add_executable(rogue_publisher rogue_publisher.cc)
 target_link_libraries(rogue_publisher PRIVATE otaform::idl CLI11::CLI11 otaform_warnings)
 # A test executable that drives the real otaform binaries: <name>.cc, OTAFORM_BIN_DIR and

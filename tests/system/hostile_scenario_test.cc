@@ -323,6 +323,24 @@ TEST(EmptyOut, IsRefusedNamingTheOption) {
   EXPECT_EQ(entries(dir.path()), (std::set<std::string>{"scenario.json", "sim.log"}));
 }
 
+TEST(ControlCharactersInOut, AreRefusedNamingTheOption) {
+  // A newline in --out made a run exit 0 without its figures (gnuplot's scripts took the path
+  // for two lines).
+  TempDir dir("hostile_newline_out");
+  const fs::path scenario = dir.path() / "scenario.json";
+  write_text(scenario, mutated([](json&) {}));
+  const std::string out = (dir.path() / "a\nb").string();
+  const SimResult result =
+      run_otaform(dir.path(), {"sim", scenario.string(), "--out", out}, kRefusalTimeout);
+  EXPECT_EQ(result.code, 64) << result.output;
+  EXPECT_NE(result.output.find("expected a directory name without control characters (a newline "
+                               "at byte " +
+                               std::to_string(out.find('\n')) + ")"),
+            std::string::npos)
+      << result.output;
+  EXPECT_EQ(entries(dir.path()), (std::set<std::string>{"scenario.json", "sim.log"}));
+}
+
 /// A sweep over the paper scenario, in dir/a/b (the working directory: out/../../x would be
 /// dir/x): its files, and what `otaform sweep` printed and returned.
 struct SweepRun {

@@ -6,13 +6,16 @@
 /// Covers: sim/run equivalence on a short horizon (mixed models, fixed and random T), node-to-node
 /// equivalence, the orchestrator refusing a scenario-hash mismatch and a missing agent inside its
 /// discovery timeout, the launcher leaving no process behind after success, a killed child and
-/// SIGINT, a bad scenario, a bad $OTAFORM_DOMAIN and bad options refused before any process
-/// starts (exit 64), and a stalled round naming the agent it waits for.
+/// SIGINT, a bad scenario, a bad $OTAFORM_DOMAIN, a profiles file that is a FIFO, a device or
+/// broken XML (domains 228, 229) and bad options refused before any process starts (exit 64), a
+/// stalled round naming the agent it waits for, and `otaform sim` interrupted by SIGINT or
+/// SIGTERM recording it as `otaform run` does.
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -700,6 +703,96 @@ TEST(RuntimeLauncher, NothingLeftAfterSigterm) {
   expect_failure_record(dir.path() / "out", "interrupted", "otaform run",
                         "interrupted by signal 15");
 }
+
+/// `command` with $FASTRTPS_DEFAULT_PROFILES_FILE = `profiles`: refused before anything starts
+/// (exit 64, in well under the discovery timeout) with a message naming the variable, the file
+/// and `why`, and nothing written.
+void expect_profiles_refused(std::vector<std::string> command, const fs::path& profiles,
+                             const std::string& why, const fs::path& out) {
+  SCOPED_TRACE(profiles.string());
+  const auto start = Clock::now();
+  Child child(std::move(command), out.string() + ".log",
+              {"FASTRTPS_DEFAULT_PROFILES_FILE=" + profiles.string()});
+  EXPECT_EQ(child.wait(milliseconds(8000)), 64) << child.output();
+  EXPECT_LT(Clock::now() - start, milliseconds(5000));
+  EXPECT_NE(child.output().find("FASTRTPS_DEFAULT_PROFILES_FILE = '" + profiles.string() +
+                                "', expected a Fast DDS XML profiles file (" + why),
+            std::string::npos)
+      << child.output();
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
+TEST(ProfilesFile, AFifoADeviceOrBrokenXmlIsRefusedBeforeAnythingStarts) {
+  // A FIFO hung every process of the run with no record; a malformed file or /dev/zero was
+  // ignored in silence (the run took Fast DDS's defaults).
+  TempDir dir("profiles");
+  const fs::path fifo = dir.path() / "profiles.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const fs::path broken = dir.path() / "broken.xml";
+  std::ofstream(broken) << "<?xml version=\"1.0\"?>\n<profiles>\n  <participant>\n</profiles>\n";
+  const fs::path stranger = dir.path() / "stranger.xml";
+  std::ofstream(stranger) << "<settings><participant/></settings>\n";
+  const fs::path nonsense = dir.path() / "nonsense.xml";
+  std::ofstream(nonsense) << "<profiles><participant profile_name=\"p\"><rtps><nonsense/></rtps>"
+                             "</participant></profiles>\n";
+  const fs::path out = dir.path() / "out";
+  const auto run = common_run_args("runtime_short.json", out, 228);
+  expect_profiles_refused(run, fifo, "expected a regular file", out);
+  expect_profiles_refused(run, "/dev/zero", "expected a regular file", out);
+  expect_profiles_refused(run, broken, "line 3:", out);
+  expect_profiles_refused(run, stranger, "root element <settings>", out);
+  expect_profiles_refused(run, nonsense, "Fast DDS refused its content", out);
+  // A process started by hand, and `otaform inject`, check it the same way.
+  expect_profiles_refused({kBin + "/otaform-agent", "--scenario", scenario("runtime_short.json"),
+                           "--id", "0", "--domain", "228"},
+                          fifo, "expected a regular file", out);
+  expect_profiles_refused({kBin + "/otaform", "inject", R"({"leave": [1]})", "--domain", "228"},
+                          broken, "line 3:", out);
+}
+
+TEST(ProfilesFile, AValidProfilesFileIsTakenAndTheRunEqualsTheSimulator) {
+  TempDir dir("profiles_valid");
+  const fs::path profiles = dir.path() / "profiles.xml";
+  std::ofstream(profiles) << R"(<?xml version="1.0" encoding="UTF-8" ?>
+<profiles xmlns="http://www.eprosima.com/ns/fastdds/profiles">
+  <participant profile_name="user" is_default_profile="true">
+    <rtps><builtin><discovery_config><leaseDuration><sec>20</sec></leaseDuration>
+    </discovery_config></builtin></rtps>
+  </participant>
+</profiles>
+)";
+  const fs::path out = dir.path() / "run";
+  Child run(common_run_args("runtime_short.json", out, 229), out.string() + ".log",
+            {"FASTRTPS_DEFAULT_PROFILES_FILE=" + profiles.string()});
+  ASSERT_EQ(run.wait(milliseconds(30000)), 0) << run.output();
+  std::string log;
+  ASSERT_EQ(run_sim("runtime_short.json", dir.path() / "sim", &log), 0) << log;
+  expect_same_agents(dir.path() / "sim", out, {"fixed", "random"});
+}
+
+/// `otaform sim` of runtime_long.json (10^6 rounds) stopped by `sig` once rows are on disk
+/// records the interruption as `otaform run` does: exit 130, summary.json "interrupted" naming
+/// the signal, the broken-off run entered with its last instant, and the reserve given back.
+void expect_sim_interrupted_by(int sig) {
+  TempDir dir("sim_signal_" + std::to_string(sig));
+  const fs::path out = dir.path() / "out";
+  Child sim({kBin + "/otaform", "sim", kScenarios + "/runtime_long.json", "--out", out.string(),
+             "--no-plots"},
+            dir.path() / "sim.log");
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 50, sim)) << sim.output();
+  ASSERT_EQ(::kill(sim.pid(), sig), 0);
+  EXPECT_EQ(sim.wait(milliseconds(10000)), 130) << sim.output();
+  expect_failure_record(out, "interrupted", "otaform sim",
+                        "interrupted by signal " + std::to_string(sig));
+  const nlohmann::json summary = read_json(out / "summary.json");
+  ASSERT_EQ(summary["runs"].size(), 1u) << summary.dump(2);
+  EXPECT_EQ(summary["runs"][0].value("status", ""), "incomplete");
+  EXPECT_EQ(summary["runs"][0].value("last_instant", -2), summary["failure"]["last_instant"]);
+  EXPECT_FALSE(fs::exists(out / ".otaform.reserve")) << "the reserve was left behind";
+}
+
+TEST(SimInterrupted, BySigintItIsRecordedAsRunRecordsIt) { expect_sim_interrupted_by(SIGINT); }
+TEST(SimInterrupted, BySigtermItIsRecordedAsRunRecordsIt) { expect_sim_interrupted_by(SIGTERM); }
 
 /// A deployment killed whole (launcher and processes at once: kill -9 of its process group)
 /// leaves its domain's shared-memory ports behind with nobody to remove them or hold them. The
