@@ -38,6 +38,10 @@ Msg addressed(int receiver, const idl::TickMsg& tick) {
 /// per agent, 16 ticks) and then some.
 constexpr std::size_t kKeptBeforeRestore = 1 << 16;
 
+/// How long a rejoining channel service waits for every agent's process before it goes on
+/// without those it has not found (ChannelNode::run).
+constexpr std::chrono::seconds kRejoinAgentsWait{3};
+
 }  // namespace
 
 ChannelNode::ChannelNode(const runtime::ProcessOptions& options, bool rejoin)
@@ -79,9 +83,16 @@ int ChannelNode::run() {
   // reports; until then a sample could be lost on a volatile topic. An agent process reads the
   // receivers it hosts with one reader per range of them.
   std::optional<int> readers;
+  // A channel service that rejoins waits for every agent's process as a first one does, but not
+  // for ever: an agent killed while no channel service ran has none (and a replacement of it is
+  // not taken back before the channel has taken it out). After kRejoinAgentsWait it goes on with
+  // the agent processes there are; the agent lease takes the missing agents out of the run.
+  const auto waiting_since = Clock::now();
   auto matched = [&] {
-    const auto ranges =
-        runtime::receiver_ranges(node_->identity(), node_->peers(), static_cast<int>(n));
+    const bool without_some =
+        rejoin_nonce_.has_value() && Clock::now() - waiting_since >= kRejoinAgentsWait;
+    const auto ranges = runtime::receiver_ranges(node_->identity(), node_->peers(),
+                                                 static_cast<int>(n), !without_some);
     readers = ranges ? std::optional<int>(static_cast<int>(ranges->size())) : std::nullopt;
     if (ranges) aggregate_groups_ = runtime::aggregate_samples(*ranges, static_cast<int>(n));
     // Both sides of each match (idl::Participant::matched_writers says why): the broadcast
@@ -115,6 +126,13 @@ int ChannelNode::run() {
     backoff.pause();
   }
   if (lifecycle_.name_taken()) return runtime::kExitRefused;
+  if (rejoin_nonce_ && !runtime::receiver_ranges(node_->identity(), node_->peers(),
+                                                 static_cast<int>(n))) {
+    spdlog::warn(
+        "channel: some agents have no process after {} s; rejoining without them (the agent "
+        "lease takes them out of the run)",
+        std::chrono::duration<double>(kRejoinAgentsWait).count());
+  }
   const auto handle = [this](const Event& event) {
     std::visit(core::Overloaded{
                    [this](const idl::TickMsg& m) { on_tick(m); },

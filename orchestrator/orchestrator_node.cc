@@ -417,28 +417,17 @@ double OrchestratorNode::slot_deadline(const core::Schedule& schedule, int k) co
 
 idl::ChannelRestoreMsg OrchestratorNode::channel_restore(std::uint32_t run,
                                                          const InstantAssembler& assembler,
-                                                         Clock::time_point last_channel_report,
                                                          nlohmann::json& restarts) const {
   idl::ChannelRestoreMsg answer;
   answer.run = run;
-  const double silent_s = std::chrono::duration<double>(Clock::now() - last_channel_report).count();
-  if (!options_.continue_on_fault) {
-    answer.reason =
-        "this deployment runs with --on-fault abort: a lost channel service ends the run";
-  } else if (silent_s < options_.agent_lease_s) {
-    answer.reason =
-        fmt::format("the channel service reported {:.2f} s ago: it is not lost (the lease is {} s)",
-                    silent_s, options_.agent_lease_s);
-  } else {
-    answer.accepted = true;
-    answer.round = static_cast<std::uint32_t>(assembler.first_unreported_round());
-    answer.events =
-        assembler.reported_events().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-    const core::Schedule schedule(scenario_.runs[run].timing, scenario_.runs[run].seed);
-    restarts.push_back({{"process", "channel"},
-                        {"round", answer.round},
-                        {"t", schedule.t(static_cast<int>(answer.round))}});
-  }
+  answer.accepted = true;
+  answer.round = static_cast<std::uint32_t>(assembler.first_unreported_round());
+  answer.events =
+      assembler.reported_events().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  const core::Schedule schedule(scenario_.runs[run].timing, scenario_.runs[run].seed);
+  restarts.push_back({{"process", "channel"},
+                      {"round", answer.round},
+                      {"t", schedule.t(static_cast<int>(answer.round))}});
   return answer;
 }
 
@@ -447,15 +436,20 @@ void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler&
                                       Clock::time_point last_channel_report,
                                       nlohmann::json& restarts) {
   const bool deadline = options_.clock == runtime::ClockMode::kDeadline;
+  const auto now = Clock::now();
+  const auto seconds_since = [&](Clock::time_point t) {
+    return std::chrono::duration<double>(now - t).count();
+  };
   for (const auto& [name, status] : node_->statuses()) {
     if (status.state != "rejoining") continue;
     const auto detail = nlohmann::json::parse(status.detail, nullptr, false);
     if (!detail.is_object() || !detail.contains("nonce") || !detail["nonce"].is_number_unsigned())
       continue;
     const auto nonce = detail["nonce"].get<std::uint32_t>();
-    if (auto it = answered_rejoins_.find({name, nonce}); it != answered_rejoins_.end()) {
-      if (Clock::now() - it->second.sent < std::chrono::seconds(1)) continue;
-      it->second.sent = Clock::now();
+    const std::pair<std::string, std::uint32_t> key{name, nonce};
+    if (auto it = answered_rejoins_.find(key); it != answered_rejoins_.end()) {
+      if (now - it->second.sent < std::chrono::seconds(1)) continue;
+      it->second.sent = now;
       std::visit(
           core::Overloaded{
               [this](const idl::AgentRestoreMsg& m) { restore_writer_->write(m); },
@@ -464,19 +458,30 @@ void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler&
       spdlog::info("{} still rejoining: its answer again", name);
       continue;
     }
+    // When it first asked: a report of the process it would replace after that shows it alive.
+    const Clock::time_point asked = rejoins_asked_.try_emplace(key, now).first->second;
+    RejoinFacts facts;
+    facts.continue_on_fault = options_.continue_on_fault;
+    facts.lease_s = options_.agent_lease_s;
     if (status.role == idl::kRoleChannel) {
-      idl::ChannelRestoreMsg answer =
-          channel_restore(run, assembler, last_channel_report, restarts);
-      answer.nonce = nonce;
-      if (answer.accepted) {
+      facts.silent_s = seconds_since(last_channel_report);
+      facts.reported_since_asked = last_channel_report > asked;
+      const RejoinDecision decision = decide_channel_rejoin(facts);
+      if (wait_for(key, name, decision)) continue;
+      idl::ChannelRestoreMsg answer;
+      answer.run = run;
+      if (decision.verdict == RejoinVerdict::kAccept) {
+        answer = channel_restore(run, assembler, restarts);
         spdlog::warn("a channel service (pid {}) takes over run {} at round {}", status.pid,
                      scenario_.runs[run].slug, answer.round);
       } else {
+        answer.reason = decision.reason;
         spdlog::warn("refused the rejoin of the channel service (pid {}): {}", status.pid,
                      answer.reason);
       }
+      answer.nonce = nonce;
       if (!channel_restore_writer_->write(answer)) spdlog::error("the answer to its rejoin failed");
-      answered_rejoins_[{name, nonce}] = {answer, Clock::now()};
+      answered_rejoins_[key] = {answer, now};
       continue;
     }
     if (status.role != idl::kRoleAgent) continue;
@@ -485,31 +490,24 @@ void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler&
     answer.nonce = nonce;
     answer.run = run;
     const int i = status.id;
-    const auto silent_s = [&] {
-      return std::chrono::duration<double>(Clock::now() - last[static_cast<std::size_t>(i)].at)
-          .count();
-    };
+    RejoinDecision decision;
     if (i < 0 || i >= static_cast<int>(last.size())) {
-      answer.reason = fmt::format("agent {} is not in run {} ({} agents)", i,
-                                  scenario_.runs[run].slug, last.size());
-    } else if (!options_.continue_on_fault) {
-      answer.reason =
-          "this deployment runs with --on-fault abort: a lost agent ends the run, it does not "
-          "come back";
-    } else if (!last[static_cast<std::size_t>(i)].report) {
-      answer.reason = fmt::format("agent {} has reported nothing in run {} yet", i,
-                                  scenario_.runs[run].slug);
-    } else if (deadline && !assembler.departed(i)) {
-      answer.reason = fmt::format(
-          "agent {} is in the run (the channel has not taken it out: it left no broadcast "
-          "unsent for the agent lease of {} s)",
-          i, options_.agent_lease_s);
-    } else if (!deadline && silent_s() < options_.agent_lease_s) {
-      answer.reason =
-          fmt::format("agent {} reported {:.2f} s ago: its process is not lost (the agent lease "
-                      "is {} s)",
-                      i, silent_s(), options_.agent_lease_s);
+      decision = {RejoinVerdict::kRefuse, fmt::format("agent {} is not in run {} ({} agents)", i,
+                                                      scenario_.runs[run].slug, last.size())};
     } else {
+      AgentRejoinFacts agent;
+      static_cast<RejoinFacts&>(agent) = facts;
+      const LastReport& report = last[static_cast<std::size_t>(i)];
+      agent.agent = i;
+      agent.reported = report.report.has_value();
+      agent.silent_s = seconds_since(report.at);
+      agent.reported_since_asked = agent.reported && report.at > asked;
+      agent.deadline = deadline;
+      agent.departed = assembler.departed(i);
+      decision = decide_agent_rejoin(agent);
+    }
+    if (wait_for(key, name, decision)) continue;
+    if (decision.verdict == RejoinVerdict::kAccept) {
       const idl::AgentReportMsg& from = *last[static_cast<std::size_t>(i)].report;
       answer.accepted = true;
       answer.round = from.round;
@@ -518,17 +516,23 @@ void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler&
       answer.reference = from.reference;
       answer.at_next_tick = deadline;
       if (!deadline) restarts.push_back({{"agent", i}, {"round", from.round}, {"t", from.t}});
-    }
-    if (answer.accepted) {
       spdlog::warn("agent {} rejoins run {} from its report of round {} (t = {}){}", i,
                    scenario_.runs[run].slug, answer.round, answer.t,
                    deadline ? ", at the next tick" : "");
     } else {
+      answer.reason = decision.reason;
       spdlog::warn("refused the rejoin of {} (pid {}): {}", name, status.pid, answer.reason);
     }
     if (!restore_writer_->write(answer)) spdlog::error("the answer to {}'s rejoin failed", name);
-    answered_rejoins_[{name, nonce}] = {answer, Clock::now()};
+    answered_rejoins_[key] = {answer, now};
   }
+}
+
+bool OrchestratorNode::wait_for(const std::pair<std::string, std::uint32_t>& key,
+                                const std::string& name, const RejoinDecision& decision) {
+  if (decision.verdict != RejoinVerdict::kWait) return false;
+  if (rejoins_waiting_.insert(key).second) spdlog::info("{} asks to rejoin: {}", name, decision.reason);
+  return true;
 }
 
 void OrchestratorNode::publish_tick(std::uint32_t run, const core::Schedule& schedule, int k) {

@@ -30,6 +30,7 @@
 #include "idl/messages.h"
 #include "idl/participant.h"
 #include "idl/ros2_node.h"
+#include "orchestrator/rejoin_policy.h"
 #include "output/output_directory.h"
 #include "runtime/deployment_check.h"
 #include "runtime/inbox.h"
@@ -108,19 +109,23 @@ class OrchestratorNode {
   void send_control(const std::string& command);
   void publish_tick(std::uint32_t run, const core::Schedule& schedule, int k);
   /// Answers every new Status "rejoining" of an agent (otaform-agent --rejoin) with an
-  /// AgentRestore: accepted when the policy is continue and the agent's process is lost (under
-  /// the deadline clock: the channel took it out of the run; else: no report from it for the
-  /// agent lease, so the run waits for it), from its latest report. Accepted lockstep rejoins go
-  /// to `restarts` ([{agent, round, t}], summary.json). The same for a channel service: accepted
+  /// AgentRestore as orchestrator/rejoin_policy.h decides: accepted when the policy is continue
+  /// and the agent's process is lost (under the deadline clock: the channel took it out of the
+  /// run; else: no report from it for the agent lease, so the run waits for it), from its latest
+  /// report; not answered yet while the lease runs (a supervisor's restart within it waits);
+  /// refused when the agent reports after the rejoin asked. Accepted lockstep rejoins go to
+  /// `restarts` ([{agent, round, t}], summary.json). The same for a channel service: accepted
   /// when no ChannelReport came for the agent lease, at the first round not reported, with the
   /// timeline events reported so far (restarts: {process "channel", round, t}).
   void answer_rejoins(std::uint32_t run, const InstantAssembler& assembler,
                       const std::vector<LastReport>& last, Clock::time_point last_channel_report,
                       nlohmann::json& restarts);
-  /// The answer to a channel service's rejoin (answer_rejoins).
+  /// The accepting answer to a channel service's rejoin (answer_rejoins).
   idl::ChannelRestoreMsg channel_restore(std::uint32_t run, const InstantAssembler& assembler,
-                                         Clock::time_point last_channel_report,
                                          nlohmann::json& restarts) const;
+  /// True (and said once) when `decision` is to wait: the rejoin `key` is answered later.
+  bool wait_for(const std::pair<std::string, std::uint32_t>& key, const std::string& name,
+                const RejoinDecision& decision);
   /// The DDS traffic of run `run`, from every process's "run-done" Status but those `gone`.
   nlohmann::json collect_traffic(std::uint32_t run, const std::vector<std::string>& gone);
   /// What summary.json records of run `index` beside the recorder's numbers: wall time, DDS
@@ -163,6 +168,9 @@ class OrchestratorNode {
     Clock::time_point sent;
   };
   std::map<std::pair<std::string, std::uint32_t>, SentAnswer> answered_rejoins_;
+  /// When each rejoin (name, nonce) first asked, and those said to be waiting.
+  std::map<std::pair<std::string, std::uint32_t>, Clock::time_point> rejoins_asked_;
+  std::set<std::pair<std::string, std::uint32_t>> rejoins_waiting_;
 };
 
 }  // namespace otaform::orchestrator

@@ -147,7 +147,7 @@ std::size_t agent_processes(const PeerIdentity& self, const std::vector<PeerIden
 }
 
 std::optional<std::vector<std::pair<int, int>>> receiver_ranges(
-    const PeerIdentity& self, const std::vector<PeerIdentity>& peers, int n) {
+    const PeerIdentity& self, const std::vector<PeerIdentity>& peers, int n, bool every_agent) {
   const auto latest = agent_process_peers(self, peers);
   std::vector<bool> hosted(static_cast<std::size_t>(std::max(n, 0)), false);
   std::vector<std::pair<int, int>> ranges;
@@ -158,7 +158,9 @@ std::optional<std::vector<std::pair<int, int>>> receiver_ranges(
       if (id >= 0 && id < n) hosted[static_cast<std::size_t>(id)] = true;
     }
   }
-  if (std::find(hosted.begin(), hosted.end(), false) != hosted.end()) return std::nullopt;
+  if (every_agent && std::find(hosted.begin(), hosted.end(), false) != hosted.end()) {
+    return std::nullopt;
+  }
   return ranges;
 }
 

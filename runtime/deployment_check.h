@@ -71,9 +71,12 @@ std::size_t processes_holding(const idl::PeerIdentity& self,
 /// channel's writers must match before its first round.
 std::optional<int> receiver_readers(const idl::PeerIdentity& self,
                                     const std::vector<idl::PeerIdentity>& peers, int n);
-/// The ranges of those readers (as many as receiver_readers counts), nullopt as there.
+/// The ranges of those readers (as many as receiver_readers counts), nullopt as there; with
+/// `every_agent` false, the ranges of the agent processes there are, however many agents have
+/// none (a channel service that rejoins goes on without an agent killed while none ran).
 std::optional<std::vector<std::pair<int, int>>> receiver_ranges(
-    const idl::PeerIdentity& self, const std::vector<idl::PeerIdentity>& peers, int n);
+    const idl::PeerIdentity& self, const std::vector<idl::PeerIdentity>& peers, int n,
+    bool every_agent = true);
 /// The receivers 0..n-1 cut at both ends of every range of `ranges`, in order: the groups the
 /// channel sends one Aggregate sample each for. A reader's range is then a union of groups, so
 /// each of its processes gets one sample per contiguous range it hosts and none for receivers

@@ -113,8 +113,8 @@ otaform_process_test(runtime_deadline_test runtime_deadline 120 system)
 
 # Lost agents that come back (runtime_rejoin_test.cc): a paced run waits for a killed agent and,
 # with `otaform host --rejoin`, equals the uninterrupted run; a deadline run takes it back with the
-# state it rejoined with and the simulator replays it; an unneeded rejoin is refused.
-# Domains 210..214.
+# state it rejoined with and the simulator replays it; an unneeded rejoin is refused; a process
+# restarted at once waits for the lease; overlapping faults. Domains 210..214, 220, 225..227.
 otaform_process_test(runtime_rejoin_test runtime_rejoin 150 system)
 
 # Hostile channel commands (runtime_hostile_inject_test.cc): refused with their reasons while a

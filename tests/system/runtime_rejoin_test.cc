@@ -10,7 +10,9 @@
 /// nothing needs is refused. A deadline run goes on without its channel service (every agent
 /// holds) and the simulator replays it with the successor's rounds. A paced run whose process of
 /// two agents is killed waits for both, and one process rejoining as both makes it the
-/// uninterrupted run. Domains 210..214 and 220.
+/// uninterrupted run. A channel service or an agent restarted at once (as a supervisor does)
+/// waits for the lease and the run is uninterrupted; an agent killed while the channel service
+/// is down comes back through the channel's successor. Domains 210..214, 220, 225..227.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -342,6 +344,96 @@ TEST(RuntimeRejoin, ADeadlineRunGoesOnWithoutItsChannelServiceAndItsSuccessorIsR
   expect_same_agents(out, sim, {"default"});
 }
 
+/// A supervisor (systemd's Restart=always, Kubernetes) restarts a killed process at once, well
+/// within the lease: the replacement waits for the lease to run out and takes over; it used to
+/// be refused ("it is not lost") and the run failed after its rejoin timeout.
+TEST(RuntimeRejoin, AChannelServiceRestartedAtOnceWaitsForTheLeaseAndTheRunIsUninterrupted) {
+  constexpr int kDomain = 225;
+  TempDir dir("rejoin_channel_at_once");
+  const fs::path out = dir.path() / "run";
+  auto run = start_run(out, kDomain,
+                       {"--real-time-factor", "2", "--on-fault", "continue", "--agent-lease", "2"});
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 40, *run)) << run->output();
+  ASSERT_NO_FATAL_FAILURE(kill_channel(kDomain)) << run->output();
+  std::this_thread::sleep_for(milliseconds(300));
+  auto back = rejoin_as(out, dir.path() / "rejoin", kDomain, "channel");
+  ASSERT_EQ(run->wait(milliseconds(90000)), 0) << run->output();
+  EXPECT_EQ(back->wait(milliseconds(30000)), 0) << back->output();
+  EXPECT_NE(run->output().find("channel asks to rejoin: the channel service reported"),
+            std::string::npos)
+      << run->output();
+  EXPECT_EQ(run->output().find("refused the rejoin"), std::string::npos) << run->output();
+  const json r = read_json(out / "summary.json").at("runs").at(0);
+  EXPECT_EQ(r.at("rounds"), 200);
+  ASSERT_EQ(r.at("restarts").size(), 1u) << r.dump();
+  EXPECT_EQ(r.at("restarts").at(0).at("process"), "channel");
+  const fs::path sim = simulate(out / "scenario.json", dir.path() / "sim");
+  expect_same_run(sim, out, {"default"});
+}
+
+TEST(RuntimeRejoin, AnAgentRestartedAtOnceWaitsForTheLeaseAndTheRunIsUninterrupted) {
+  constexpr int kDomain = 226;
+  TempDir dir("rejoin_agent_at_once");
+  const fs::path out = dir.path() / "run";
+  auto run = start_run(out, kDomain,
+                       {"--real-time-factor", "2", "--on-fault", "continue", "--agent-lease", "2"});
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, *run)) << run->output();
+  kill_agent(kDomain, 2);
+  std::this_thread::sleep_for(milliseconds(300));
+  auto back = rejoin(out, dir.path() / "rejoin", kDomain, 2);
+  ASSERT_EQ(run->wait(milliseconds(90000)), 0) << run->output();
+  EXPECT_EQ(back->wait(milliseconds(30000)), 0) << back->output();
+  EXPECT_NE(run->output().find("agent-2 asks to rejoin: agent 2 reported"), std::string::npos)
+      << run->output();
+  const json r = read_json(out / "summary.json").at("runs").at(0);
+  ASSERT_EQ(r.at("restarts").size(), 1u) << r.dump();
+  EXPECT_EQ(r.at("restarts").at(0).at("agent"), 2);
+  const fs::path sim = simulate(kScenario, dir.path() / "sim");
+  expect_same_run(sim, out, {"default"});
+}
+
+/// Overlapping faults: an agent killed while the channel service is down. The channel's
+/// successor used to wait for every agent's process (the killed one never came), every agent
+/// held, and the agent's replacement was refused ("agent 3 is in the run"). Now the successor
+/// goes on without it, takes it out after the lease, and its replacement, which waited, comes
+/// back; the simulator replays the survivors throughout and agent 3 from its return.
+TEST(RuntimeRejoin, AnAgentKilledWhileTheChannelIsDownComesBackThroughTheChannelsSuccessor) {
+  constexpr int kDomain = 227;
+  TempDir dir("rejoin_overlapping");
+  const fs::path out = dir.path() / "run";
+  auto run = start_run(out, kDomain,
+                       {"--clock", "deadline", "--real-time-factor", "1", "--agent-lease", "1"});
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, *run)) << run->output();
+  ASSERT_NO_FATAL_FAILURE(kill_channel(kDomain)) << run->output();
+  std::this_thread::sleep_for(milliseconds(500));
+  kill_agent(kDomain, 3);
+  std::this_thread::sleep_for(milliseconds(1000));
+  auto channel = rejoin_as(out, dir.path() / "channel", kDomain, "channel");
+  auto agent = rejoin(out, dir.path() / "agent", kDomain, 3);
+  ASSERT_EQ(run->wait(milliseconds(90000)), 0) << run->output();
+  EXPECT_EQ(channel->wait(milliseconds(30000)), 0) << channel->output();
+  EXPECT_EQ(agent->wait(milliseconds(30000)), 0) << agent->output();
+  EXPECT_EQ(run->output().find("refused the rejoin"), std::string::npos) << run->output();
+
+  const json r = read_json(out / "summary.json").at("runs").at(0);
+  EXPECT_EQ(r.at("rounds"), 200);
+  ASSERT_EQ(r.at("restarts").size(), 1u) << r.dump();
+  EXPECT_EQ(r.at("restarts").at(0).at("process"), "channel");
+  ASSERT_EQ(r.at("departures").size(), 1u) << r.dump();
+  EXPECT_EQ(r.at("departures").at(0).at("agent"), 3);
+  ASSERT_EQ(r.at("returns").size(), 1u) << r.dump();
+  EXPECT_EQ(r.at("returns").at(0).at("agent"), 3);
+  const int returned = r.at("returns").at(0).at("round");
+  EXPECT_LT(returned, 200);
+  const std::string cause = r.at("returns").at(0).at("cause");
+  const auto after = cause.find(" s after it was last heard");
+  ASSERT_NE(after, std::string::npos) << cause;
+  EXPECT_GE(std::stod(cause.substr(cause.rfind(", ", after) + 2)), 1.0) << cause;
+  const fs::path sim = simulate(out / "scenario.json", dir.path() / "sim");
+  EXPECT_EQ(agent_rows(sim, 3, false), agent_rows(out, 3, false));
+  EXPECT_EQ(agent_rows(sim, 3, true, returned), agent_rows(out, 3, true, returned));
+}
+
 TEST(RuntimeRejoin, ARejoinThatNothingNeedsIsRefused) {
   constexpr int kDomain = 212;
   TempDir dir("rejoin_refused");
@@ -354,7 +446,7 @@ TEST(RuntimeRejoin, ARejoinThatNothingNeedsIsRefused) {
   EXPECT_TRUE(wait_until_text(*run, "refused the rejoin of agent-0", milliseconds(5000)))
       << run->output();
   EXPECT_NE(read_text(dir.path() / "stray" / "logs" / "agent-0.rejoin.log")
-                .find("the orchestrator refused the rejoin: agent 0 is in the run"),
+                .find("the orchestrator refused the rejoin: agent 0 reported"),
             std::string::npos)
       << stray->output();
   // So is a second channel service while the first reports every round.
