@@ -126,8 +126,8 @@ int ChannelNode::run() {
     backoff.pause();
   }
   if (lifecycle_.name_taken()) return runtime::kExitRefused;
-  if (rejoin_nonce_ && !runtime::receiver_ranges(node_->identity(), node_->peers(),
-                                                 static_cast<int>(n))) {
+  if (rejoin_nonce_ &&
+      !runtime::receiver_ranges(node_->identity(), node_->peers(), static_cast<int>(n))) {
     spdlog::warn(
         "channel: some agents have no process after {} s; rejoining without them (the agent "
         "lease takes them out of the run)",

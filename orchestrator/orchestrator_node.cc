@@ -531,7 +531,8 @@ void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler&
 bool OrchestratorNode::wait_for(const std::pair<std::string, std::uint32_t>& key,
                                 const std::string& name, const RejoinDecision& decision) {
   if (decision.verdict != RejoinVerdict::kWait) return false;
-  if (rejoins_waiting_.insert(key).second) spdlog::info("{} asks to rejoin: {}", name, decision.reason);
+  if (rejoins_waiting_.insert(key).second)
+    spdlog::info("{} asks to rejoin: {}", name, decision.reason);
   return true;
 }
 

@@ -47,10 +47,11 @@ RejoinDecision decide_agent_rejoin(const AgentRejoinFacts& facts) {
                         facts.agent, facts.lease_s)};
   }
   if (!facts.deadline && facts.silent_s < facts.lease_s) {
-    return {RejoinVerdict::kWait,
-            fmt::format("agent {} reported {:.2f} s ago: waiting for the agent lease of {} s to run "
-                        "out",
-                        facts.agent, facts.silent_s, facts.lease_s)};
+    return {
+        RejoinVerdict::kWait,
+        fmt::format("agent {} reported {:.2f} s ago: waiting for the agent lease of {} s to run "
+                    "out",
+                    facts.agent, facts.silent_s, facts.lease_s)};
   }
   return {RejoinVerdict::kAccept, ""};
 }

@@ -24,8 +24,8 @@ void catch_interrupts() {
 int interrupt_signal() { return g_signal.load(); }
 
 std::string interrupted_reason(const std::string& who, int signal) {
-  return who + " was interrupted by signal " + std::to_string(signal) + " (" +
-         ::strsignal(signal) + ")";
+  return who + " was interrupted by signal " + std::to_string(signal) + " (" + ::strsignal(signal) +
+         ")";
 }
 
 }  // namespace otaform::runtime

@@ -58,9 +58,9 @@ int usage_exit_code(const CLI::App& app, const CLI::ParseError& e);
 std::optional<int> resolve_domain(const std::optional<int>& domain);
 
 /// Checks $FASTRTPS_DEFAULT_PROFILES_FILE, when set, before any participant reads it: a regular
-/// file of at most config::kMaxProfilesBytes (config/json_file.h) that Fast DDS takes as XML profiles
-/// (idl::profiles_xml_error). Throws CLI::ValidationError (a usage error, exit 64) naming the
-/// variable, the value and why: "FASTRTPS_DEFAULT_PROFILES_FILE = 'p.xml', expected a Fast DDS
+/// file of at most config::kMaxProfilesBytes (config/json_file.h) that Fast DDS takes as XML
+/// profiles (idl::profiles_xml_error). Throws CLI::ValidationError (a usage error, exit 64) naming
+/// the variable, the value and why: "FASTRTPS_DEFAULT_PROFILES_FILE = 'p.xml', expected a Fast DDS
 /// XML profiles file (line 3: ...)". Every command that joins a DDS domain calls it first.
 void check_profiles_file();
 
@@ -98,7 +98,7 @@ struct ClockOptions {
   /// lockstep and paced clocks: the run waits up to --rejoin-timeout for the lost agent to come
   /// back, otaform-agent --rejoin); empty: continue under the deadline clock, else abort.
   std::string on_fault;
-  double agent_lease_s = 2;  ///< --agent-lease: [0.1, 86400] s without a broadcast
+  double agent_lease_s = 2;       ///< --agent-lease: [0.1, 86400] s without a broadcast
   double rejoin_timeout_s = 120;  ///< --rejoin-timeout: [0.1, 86400] s
   static constexpr double kMinSeconds = 0.1;
   static constexpr double kMaxSeconds = 86400;
