@@ -245,6 +245,20 @@ std::string tics(const char* axis, const std::vector<double>& values) {
   return t + ")\n";
 }
 
+/// The heatmap's terminal, output, axes and ranges: cells around the sorted values xs, ys.
+std::string heatmap_frame(const std::filesystem::path& out, const SweepAxis& ax,
+                          const SweepAxis& ay, const std::vector<double>& xs,
+                          const std::vector<double>& ys) {
+  const auto ex = edges(ax), ey = edges(ay);
+  return "set terminal pngcairo size 1000,760 enhanced font 'Sans,11'\nset output " +
+         gnuplot_quote((out / "heatmap.png").string()) + "\nset xlabel " +
+         gnuplot_quote(ax.label) + "\nset ylabel " + gnuplot_quote(ay.label) + "\n" +
+         (ax.log_scale ? "set logscale x\n" + tics("x", xs) : "") +
+         (ay.log_scale ? "set logscale y\n" + tics("y", ys) : "") +
+         fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", ex.front(), ex.back(),
+                     ey.front(), ey.back());
+}
+
 /// Mean measured and predicted floor per cell of two axes (x index, y index), over the seeds.
 struct FloorCell {
   double measured = 0.0, predicted = 0.0;
@@ -304,14 +318,7 @@ std::string plot_floor_heatmap(const std::filesystem::path& out, const SweepSpec
                                  ratio_lo, ratio_hi)
                    : std::string("no predicted floor (no drawn receiver noise)");
   std::ostringstream gp;
-  gp << "set terminal pngcairo size 1000,760 enhanced font 'Sans,11'\n"
-     << "set output " << gnuplot_quote((out / "heatmap.png").string()) << "\n"
-     << "set xlabel " << gnuplot_quote(ax.label) << "\nset ylabel " << gnuplot_quote(ay.label)
-     << "\n"
-     << (ax.log_scale ? "set logscale x\n" + tics("x", xs) : "")
-     << (ay.log_scale ? "set logscale y\n" + tics("y", ys) : "")
-     << fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", ex.front(), ex.back(), ey.front(),
-                    ey.back())
+  gp << heatmap_frame(out, ax, ay, xs, ys)
      << "set cblabel 'log10 steady-state formation error [m^2] (mean MSE over t >= horizon/2)'\n"
      << "set palette defined (0 '#f7fbff', 0.5 '#6baed6', 1 '#08306b')\n"
      << "set title "
@@ -566,14 +573,7 @@ std::string plot_heatmap(const std::filesystem::path& out, const SweepSpec& spec
                                             t_lo, t_hi);
   const bool curve_visible = x_is_period && t_lo <= ex.back();
   std::ostringstream gp;
-  gp << "set terminal pngcairo size 1000,760 enhanced font 'Sans,11'\n"
-     << "set output " << gnuplot_quote((out / "heatmap.png").string()) << "\n"
-     << "set xlabel " << gnuplot_quote(ax.label) << "\nset ylabel " << gnuplot_quote(ay.label)
-     << "\n"
-     << (ax.log_scale ? "set logscale x\n" + tics("x", xs) : "")
-     << (ay.log_scale ? "set logscale y\n" + tics("y", ys) : "")
-     << fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", ex.front(), ex.back(), ey.front(),
-                    ey.back())
+  gp << heatmap_frame(out, ax, ay, xs, ys)
      << "set cbrange [-3:3]\nset cblabel 'mean decay rate of MSE [1/s] (clipped to +-3)'\n"
      << "set palette defined (-3 '#2166ac', 0 '#f7f7f7', 3 '#b2182b')\n"
      << "set key outside bottom center horizontal\n"

@@ -166,8 +166,10 @@ struct HasHeadwayLaw<P, std::void_t<decltype(std::declval<P&>().law)>> : std::tr
 /// An agent of platform `params` (defaults, with the headway law's mu != 0 where it has one) at
 /// an awkward pose, hearing only itself through fading h (its partner is silent this round):
 /// zeta = (h p~) / h is p~ up to round-off, and the agent must rest exactly for a whole period.
+/// An agent of platform `Params` (defaults, with the headway law's mu != 0 where it has one) at
+/// an awkward pose.
 template <class Params>
-void expect_rest_when_it_hears_only_itself(double h) {
+AgentSpec awkward_agent() {
   AgentSpec spec;
   spec.id = 0;
   spec.displacement = Vec2(5.1, -2.9);
@@ -176,6 +178,12 @@ void expect_rest_when_it_hears_only_itself(double h) {
   Params params{};
   if constexpr (HasHeadwayLaw<Params>::value) params.law.mu = 0.5;
   spec.dynamics = params;
+  return spec;
+}
+
+template <class Params>
+void expect_rest_when_it_hears_only_itself(double h) {
+  const AgentSpec spec = awkward_agent<Params>();
   FormationAgent agent(spec, IntegratorSpec{});
   AgentSpec partner = spec;
   partner.id = 1;
@@ -216,14 +224,7 @@ TEST(FormationAgent, EveryPlatformRestsWhenItHearsOnlyItself) {
 /// round-off is at the range's magnitude, so a large range must not make a lone agent move.
 template <class Params>
 void expect_rest_through_a_radio(double half_width, int groups) {
-  AgentSpec spec;
-  spec.id = 0;
-  spec.displacement = Vec2(5.1, -2.9);
-  spec.position = Vec2(1.3, 0.7);
-  spec.heading = 0.4;
-  Params params{};
-  if constexpr (HasHeadwayLaw<Params>::value) params.law.mu = 0.5;
-  spec.dynamics = params;
+  const AgentSpec spec = awkward_agent<Params>();
   RadioSpec radio;
   radio.power = 0.37;
   radio.lo = Vec2(-half_width, -0.3 * half_width);

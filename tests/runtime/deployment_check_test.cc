@@ -259,6 +259,20 @@ TEST(ReceiverReaders, TheirRangesCutTheReceiversIntoTheChannelsAggregateGroups) 
   EXPECT_TRUE(aggregate_groups({{0, 0}}, 0).empty());
 }
 
+TEST(ReceiverReaders, WithoutEveryAgentTheRangesAreThoseOfTheProcessesThereAre) {
+  // A rejoining channel service goes on without an agent killed while no channel ran.
+  using otaform::runtime::receiver_ranges;
+  const PeerIdentity self = peer(kOurs, "channel", 50, 1);
+  const std::vector<PeerIdentity> peers = {host_of({0, 1}, 100, 11),
+                                           peer(kOurs, "agent-3", 100, 14)};
+  EXPECT_FALSE(receiver_ranges(self, peers, 4).has_value()) << "agent 2 has no process";
+  const auto partial = receiver_ranges(self, peers, 4, /*every_agent=*/false);
+  ASSERT_TRUE(partial.has_value());
+  auto sorted = *partial;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(sorted, (std::vector<std::pair<int, int>>{{0, 1}, {3, 3}}));
+}
+
 TEST(ReceiverReaders, FewEnoughReadersTakeOneSampleOfEveryReceiversAggregate) {
   using otaform::runtime::aggregate_samples;
   using otaform::runtime::kOneAggregateSampleEntries;

@@ -346,50 +346,50 @@ TEST(RuntimeRejoin, ADeadlineRunGoesOnWithoutItsChannelServiceAndItsSuccessorIsR
 
 /// A supervisor (systemd's Restart=always, Kubernetes) restarts a killed process at once, well
 /// within the lease: the replacement waits for the lease to run out and takes over; it used to
-/// be refused ("it is not lost") and the run failed after its rejoin timeout.
-TEST(RuntimeRejoin, AChannelServiceRestartedAtOnceWaitsForTheLeaseAndTheRunIsUninterrupted) {
-  constexpr int kDomain = 225;
-  TempDir dir("rejoin_channel_at_once");
+/// be refused ("it is not lost") and the run failed after its rejoin timeout. `kill` kills the
+/// process, `replace` starts its replacement 0.3 s later, whose waiting the orchestrator says
+/// with `asks` in its log; the summary's one restart has `restart_key` = `restart_value`. The
+/// run, lockstep throughout, is the simulation of its DIR/scenario.json.
+template <class Kill, class Replace>
+void expect_restarted_at_once(int domain, const std::string& tag, const Kill& kill,
+                              const Replace& replace, const std::string& asks,
+                              const char* restart_key, const json& restart_value) {
+  TempDir dir(tag);
   const fs::path out = dir.path() / "run";
-  auto run = start_run(out, kDomain,
+  auto run = start_run(out, domain,
                        {"--real-time-factor", "2", "--on-fault", "continue", "--agent-lease", "2"});
-  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 40, *run)) << run->output();
-  ASSERT_NO_FATAL_FAILURE(kill_channel(kDomain)) << run->output();
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 30, *run)) << run->output();
+  ASSERT_NO_FATAL_FAILURE(kill()) << run->output();
   std::this_thread::sleep_for(milliseconds(300));
-  auto back = rejoin_as(out, dir.path() / "rejoin", kDomain, "channel");
+  auto back = replace(out, dir.path() / "rejoin");
   ASSERT_EQ(run->wait(milliseconds(90000)), 0) << run->output();
   EXPECT_EQ(back->wait(milliseconds(30000)), 0) << back->output();
-  EXPECT_NE(run->output().find("channel asks to rejoin: the channel service reported"),
-            std::string::npos)
-      << run->output();
+  EXPECT_NE(run->output().find(asks), std::string::npos) << run->output();
   EXPECT_EQ(run->output().find("refused the rejoin"), std::string::npos) << run->output();
   const json r = read_json(out / "summary.json").at("runs").at(0);
   EXPECT_EQ(r.at("rounds"), 200);
   ASSERT_EQ(r.at("restarts").size(), 1u) << r.dump();
-  EXPECT_EQ(r.at("restarts").at(0).at("process"), "channel");
+  EXPECT_EQ(r.at("restarts").at(0).at(restart_key), restart_value);
   const fs::path sim = simulate(out / "scenario.json", dir.path() / "sim");
   expect_same_run(sim, out, {"default"});
 }
 
+TEST(RuntimeRejoin, AChannelServiceRestartedAtOnceWaitsForTheLeaseAndTheRunIsUninterrupted) {
+  constexpr int kDomain = 225;
+  expect_restarted_at_once(
+      kDomain, "rejoin_channel_at_once", [] { kill_channel(kDomain); },
+      [](const fs::path& run_out, const fs::path& out) {
+        return rejoin_as(run_out, out, kDomain, "channel");
+      },
+      "channel asks to rejoin: the channel service reported", "process", "channel");
+}
+
 TEST(RuntimeRejoin, AnAgentRestartedAtOnceWaitsForTheLeaseAndTheRunIsUninterrupted) {
   constexpr int kDomain = 226;
-  TempDir dir("rejoin_agent_at_once");
-  const fs::path out = dir.path() / "run";
-  auto run = start_run(out, kDomain,
-                       {"--real-time-factor", "2", "--on-fault", "continue", "--agent-lease", "2"});
-  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 20, *run)) << run->output();
-  kill_agent(kDomain, 2);
-  std::this_thread::sleep_for(milliseconds(300));
-  auto back = rejoin(out, dir.path() / "rejoin", kDomain, 2);
-  ASSERT_EQ(run->wait(milliseconds(90000)), 0) << run->output();
-  EXPECT_EQ(back->wait(milliseconds(30000)), 0) << back->output();
-  EXPECT_NE(run->output().find("agent-2 asks to rejoin: agent 2 reported"), std::string::npos)
-      << run->output();
-  const json r = read_json(out / "summary.json").at("runs").at(0);
-  ASSERT_EQ(r.at("restarts").size(), 1u) << r.dump();
-  EXPECT_EQ(r.at("restarts").at(0).at("agent"), 2);
-  const fs::path sim = simulate(kScenario, dir.path() / "sim");
-  expect_same_run(sim, out, {"default"});
+  expect_restarted_at_once(
+      kDomain, "rejoin_agent_at_once", [] { kill_agent(kDomain, 2); },
+      [](const fs::path& run_out, const fs::path& out) { return rejoin(run_out, out, kDomain, 2); },
+      "agent-2 asks to rejoin: agent 2 reported", "agent", 2);
 }
 
 /// Overlapping faults: an agent killed while the channel service is down. The channel's
