@@ -12,6 +12,7 @@ add_library(otaform_analysis STATIC
   run_theory.cc
   scenario_record.cc
   sweep.cc
+  sweep_shard.cc
 )
 add_library(otaform::analysis ALIAS otaform_analysis)
 target_link_libraries(otaform_analysis

@@ -176,6 +176,7 @@ double finite_or(double v, double fallback) { return std::isfinite(v) ? v : fall
 
 SweepRow run_point(const SweepPoint& point, const std::filesystem::path& scratch, bool keep) {
   SweepRow row;
+  row.point = point.index;
   row.values = point.values;
   row.seed = point.seed;
   row.t_min = point.run.timing.T_min;
@@ -461,21 +462,26 @@ SweepSpec load_sweep(const std::filesystem::path& file) {
 }
 
 SweepResult run_sweep(const SweepSpec& spec, const std::filesystem::path& out, int threads,
-                      bool keep_runs, const std::function<void(int, int)>& progress) {
+                      bool keep_runs, const std::function<void(int, int)>& progress,
+                      const SweepShard& shard) {
+  std::vector<const SweepPoint*> mine;
+  for (const SweepPoint& p : spec.points) {
+    if (shard.has(p.index)) mine.push_back(&p);
+  }
   SweepResult result;
   result.threads = std::max(1, threads);
-  result.rows.resize(spec.points.size());
+  result.rows.resize(mine.size());
   std::atomic<std::size_t> next{0};
   std::mutex done_mutex;
   int done = 0;
   const auto start = Clock::now();
   auto worker = [&] {
-    for (std::size_t i = next++; i < spec.points.size(); i = next++) {
-      const auto scratch = out / "points" / fmt::format("{:05d}", i);
-      result.rows[i] = run_point(spec.points[i], scratch, keep_runs);
+    for (std::size_t i = next++; i < mine.size(); i = next++) {
+      const auto scratch = out / "points" / fmt::format("{:05d}", mine[i]->index);
+      result.rows[i] = run_point(*mine[i], scratch, keep_runs);
       std::lock_guard<std::mutex> lock(done_mutex);
       ++done;
-      if (progress) progress(done, static_cast<int>(spec.points.size()));
+      if (progress) progress(done, static_cast<int>(mine.size()));
     }
   };
   std::vector<std::thread> pool;
@@ -494,22 +500,33 @@ void write_sweep_csv(const std::filesystem::path& out, const SweepSpec& spec,
                      const SweepResult& result) {
   std::filesystem::create_directories(out);
   std::ostringstream f;
+  f << "point,";
   for (const auto& axis : spec.axes) f << axis.path << ',';
   f << "seed,outcome,decay_rate,mse_final,mse_floor,mse_floor_predicted,T_min,theorem1_T_star,"
-       "theorem1,theorem2_min_margin,theorem2,wall_ms,error\n";
+       "theorem1,theorem2_min_margin,theorem2,error\n";
   for (const SweepRow& r : result.rows) {
+    f << r.point << ',';
     for (double v : r.values) f << fmt::format("{:.17g},", v);
     std::string error = r.error;  // one CSV field: no separators, no line breaks
     std::replace(error.begin(), error.end(), ',', ';');
     std::replace_if(
         error.begin(), error.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
-    f << fmt::format(
-        "{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{},{:.3f},{}\n", r.seed,
-        r.error.empty() ? r.outcome : "failed", r.decay_rate, r.mse_final, r.mse_floor,
-        r.mse_floor_predicted, r.t_min, r.t_star, status_word(r.theorem1), r.theorem2_margin,
-        status_word(r.theorem2), r.wall_ms, error);
+    f << fmt::format("{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{},{}\n",
+                     r.seed, r.error.empty() ? r.outcome : "failed", r.decay_rate, r.mse_final,
+                     r.mse_floor, r.mse_floor_predicted, r.t_min, r.t_star,
+                     status_word(r.theorem1), r.theorem2_margin, status_word(r.theorem2), error);
   }
   output::write_file(out / "sweep.csv", f.str());
+}
+
+void write_sweep_timing(const std::filesystem::path& out, const SweepResult& result) {
+  std::filesystem::create_directories(out);
+  std::ostringstream f;
+  f << "point,seed,wall_ms\n";
+  for (const SweepRow& r : result.rows) {
+    f << fmt::format("{},{},{:.3f}\n", r.point, r.seed, r.wall_ms);
+  }
+  output::write_file(out / "timing.csv", f.str());
 }
 
 std::string plot_heatmap(const std::filesystem::path& out, const SweepSpec& spec,

@@ -63,6 +63,7 @@ struct SweepSpec {
 SweepSpec load_sweep(const std::filesystem::path& file);
 
 struct SweepRow {
+  std::size_t point = 0;  ///< SweepPoint::index
   std::vector<double> values;
   std::uint64_t seed = 1;
   std::string outcome;
@@ -81,22 +82,38 @@ struct SweepRow {
   std::string error;  ///< set when the point failed (the sweep carries on)
 };
 
+/// One of `count` parts of a sweep for machines that run them apart (analysis/sweep_shard.h):
+/// the points whose index is `index` mod `count` (interleaved, so that the parts cost alike).
+struct SweepShard {
+  int index = 0;
+  int count = 1;
+  bool has(std::size_t point) const {
+    return point % static_cast<std::size_t>(count) == static_cast<std::size_t>(index);
+  }
+  bool whole() const { return count == 1; }
+};
+
 struct SweepResult {
-  std::vector<SweepRow> rows;  ///< in point order
+  std::vector<SweepRow> rows;  ///< in point order (a shard's: its points only)
   int threads = 1;
   double wall_s = 0.0;
   double job_s = 0.0;  ///< sum of the points' own wall times
 };
 
-/// Runs every point on `threads` threads (each point in its own scratch folder under
-/// out/points/, removed afterwards unless keep_runs). `progress(done, total)` is called under a
-/// lock after each point.
+/// Runs every point of `shard` (all of them by default) on `threads` threads (each point in its
+/// own scratch folder under out/points/, removed afterwards unless keep_runs). `progress(done,
+/// total)` is called under a lock after each point.
 SweepResult run_sweep(const SweepSpec& spec, const std::filesystem::path& out, int threads,
-                      bool keep_runs, const std::function<void(int, int)>& progress = {});
+                      bool keep_runs, const std::function<void(int, int)>& progress = {},
+                      const SweepShard& shard = {});
 
-/// DIR/sweep.csv: one row per grid point and seed.
+/// DIR/sweep.csv: one row per grid point and seed (point, the axes' values, seed, outcome and
+/// the figures), a function of the sweep alone: a sweep run in shards and merged writes it byte
+/// for byte (analysis/sweep_shard.h).
 void write_sweep_csv(const std::filesystem::path& out, const SweepSpec& spec,
                      const SweepResult& result);
+/// DIR/timing.csv: each point's wall time (point, seed, wall_ms).
+void write_sweep_timing(const std::filesystem::path& out, const SweepResult& result);
 
 /// DIR/heatmap.png (+ heatmap.gp, heatmap.dat): mean decay rate per cell, the majority outcome,
 /// the Theorem 1 T* curve and the marks; with metric "floor" the mean steady-state formation

@@ -1,15 +1,19 @@
 #!/usr/bin/env python3
 """Syntax and structure of the container manifests, without an engine or a cluster.
 
-  check_manifests.py KUBERNETES_YAML COMPOSE_YAML SERVICES
+  check_manifests.py KUBERNETES_YAML COMPOSE_YAML SERVICES SWEEP_JOB_YAML SWEEP_SBATCH
 
 KUBERNETES_YAML (docs/kubernetes/otaform.yaml) parses as YAML, and its StatefulSet derives each
 pod's agent id from its ordinal and names the headless Service; COMPOSE_YAML (written by
 `otaform compose`) parses, has the services named (comma-separated), each running `otaform host`
 with --roles on the one network, with the scenario folder mounted read-only, and docker-compose
-(1.29, the Compose Specification's schema; no engine needed) finds it valid. Exit 1 naming the
-first field that is not as expected.
+(1.29, the Compose Specification's schema; no engine needed) finds it valid. SWEEP_JOB_YAML
+(docs/kubernetes/sweep-job.yaml) is an Indexed Job whose N pods run `otaform sweep --shard
+JOB_COMPLETION_INDEX/N` into a folder per index; SWEEP_SBATCH (docs/slurm/sweep.sbatch) is a job
+array 0..N-1 running `--shard SLURM_ARRAY_TASK_ID/N`. Exit 1 naming the first field that is not
+as expected.
 """
+import re
 import shutil
 import subprocess
 import sys
@@ -85,8 +89,40 @@ def check_compose(path, services):
     expect(checked.returncode == 0, f"{path}: docker-compose config: {checked.stderr.strip()}")
 
 
+def check_sweep_job(path):
+    with open(path) as f:
+        docs = [d for d in yaml.safe_load_all(f) if d is not None]
+    expect(len(docs) == 1 and docs[0].get("kind") == "Job", f"{path}: expected one Job")
+    spec = docs[0]["spec"]
+    expect(spec.get("completionMode") == "Indexed",
+           f"{path}: Job.spec.completionMode = {spec.get('completionMode')!r}, expected 'Indexed'")
+    n = spec.get("completions")
+    expect(isinstance(n, int) and n > 0 and spec.get("parallelism") == n,
+           f"{path}: completions {n!r}, parallelism {spec.get('parallelism')!r}: expected N and N")
+    script = " ".join(spec["template"]["spec"]["containers"][0].get("args", []))
+    expect(f"otaform sweep /sweep/sweep.json --shard JOB_COMPLETION_INDEX/{n}" in script,
+           f"{path}: args = {script!r}, expected --shard JOB_COMPLETION_INDEX/{n}")
+    expect("$JOB_COMPLETION_INDEX" in script.split("--out", 1)[-1],
+           f"{path}: args = {script!r}, expected an --out folder per index")
+
+
+def check_sbatch(path):
+    with open(path) as f:
+        text = f.read()
+    array = re.search(r"^#SBATCH --array=0-(\d+)$", text, re.M)
+    expect(array, f"{path}: no '#SBATCH --array=0-M' line (the array must count from 0)")
+    n = int(array.group(1)) + 1
+    expect(f"--shard SLURM_ARRAY_TASK_ID/{n}" in text,
+           f"{path}: expected --shard SLURM_ARRAY_TASK_ID/{n} for the array of {n}")
+    expect("${SLURM_ARRAY_TASK_ID}" in text.split("--out", 1)[-1],
+           f"{path}: expected an --out folder per task")
+
+
 if __name__ == "__main__":
-    expect(len(sys.argv) == 4, "usage: check_manifests.py KUBERNETES_YAML COMPOSE_YAML SERVICES")
+    expect(len(sys.argv) == 6, "usage: check_manifests.py KUBERNETES_YAML COMPOSE_YAML SERVICES "
+                               "SWEEP_JOB_YAML SWEEP_SBATCH")
     check_kubernetes(sys.argv[1])
     check_compose(sys.argv[2], sys.argv[3].split(","))
+    check_sweep_job(sys.argv[4])
+    check_sbatch(sys.argv[5])
     print("check_manifests: ok")

@@ -80,6 +80,11 @@ otaform_process_test(runtime_inject_test runtime_inject 180 system ONE_PROCESS)
 otaform_process_test(ready_scenarios_test ready 180 system DEFINES
   OTAFORM_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 
+# A sweep in shards (sweep_shards_test.cc): four `otaform sweep --shard I/N` processes merged
+# equal the whole sweep byte for byte. No DDS domain.
+otaform_process_test(sweep_shards_test sweep_shards 240 system DEFINES
+  OTAFORM_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+
 # Scale (runtime_scale_test.cc): n = 25, 50, 100 agent processes against the simulator, n = 100
 # in 4 processes of 25, and n = 1000 in 40 processes of 25 on four network-namespace hosts (needs
 # root, else it skips). Label `long` only, not `system` (unit tests alone are
