@@ -252,12 +252,12 @@ std::string heatmap_frame(const std::filesystem::path& out, const SweepAxis& ax,
                           const std::vector<double>& ys) {
   const auto ex = edges(ax), ey = edges(ay);
   return "set terminal pngcairo size 1000,760 enhanced font 'Sans,11'\nset output " +
-         gnuplot_quote((out / "heatmap.png").string()) + "\nset xlabel " +
-         gnuplot_quote(ax.label) + "\nset ylabel " + gnuplot_quote(ay.label) + "\n" +
+         gnuplot_quote((out / "heatmap.png").string()) + "\nset xlabel " + gnuplot_quote(ax.label) +
+         "\nset ylabel " + gnuplot_quote(ay.label) + "\n" +
          (ax.log_scale ? "set logscale x\n" + tics("x", xs) : "") +
          (ay.log_scale ? "set logscale y\n" + tics("y", ys) : "") +
-         fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", ex.front(), ex.back(),
-                     ey.front(), ey.back());
+         fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", ex.front(), ex.back(), ey.front(),
+                     ey.back());
 }
 
 /// Mean measured and predicted floor per cell of two axes (x index, y index), over the seeds.
@@ -513,8 +513,8 @@ void write_sweep_csv(const std::filesystem::path& out, const SweepSpec& spec,
         error.begin(), error.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
     f << fmt::format("{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{},{}\n",
                      r.seed, r.error.empty() ? r.outcome : "failed", r.decay_rate, r.mse_final,
-                     r.mse_floor, r.mse_floor_predicted, r.t_min, r.t_star,
-                     status_word(r.theorem1), r.theorem2_margin, status_word(r.theorem2), error);
+                     r.mse_floor, r.mse_floor_predicted, r.t_min, r.t_star, status_word(r.theorem1),
+                     r.theorem2_margin, status_word(r.theorem2), error);
   }
   output::write_file(out / "sweep.csv", f.str());
 }

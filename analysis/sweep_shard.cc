@@ -15,8 +15,8 @@
 
 #include "config/json_file.h"
 #include "config/limits.h"
-#include "config/scenario_error.h"
 #include "config/scenario_document.h"
+#include "config/scenario_error.h"
 #include "config/scenario_hash.h"
 #include "output/file_io.h"
 
@@ -78,18 +78,18 @@ std::vector<std::string> cells_of(const std::string& line) {
 }
 
 /// A row of sweep.csv as write_sweep_csv wrote it.
-SweepRow row_of(const std::vector<std::string>& cells, std::size_t axes,
-                const std::string& where) {
+SweepRow row_of(const std::vector<std::string>& cells, std::size_t axes, const std::string& where) {
   const std::size_t expected = 1 + axes + 12;
   if (cells.size() != expected) {
-    throw std::runtime_error(fmt::format("{}: {} cells, expected {}", where, cells.size(), expected));
+    throw std::runtime_error(
+        fmt::format("{}: {} cells, expected {}", where, cells.size(), expected));
   }
   const auto number = [&](std::size_t c) {
     char* end = nullptr;
     const double v = std::strtod(cells[c].c_str(), &end);
     if (cells[c].empty() || *end != '\0') {
-      throw std::runtime_error(fmt::format("{}: cell {} = '{}', expected a number", where, c + 1,
-                                           cells[c]));
+      throw std::runtime_error(
+          fmt::format("{}: cell {} = '{}', expected a number", where, c + 1, cells[c]));
     }
     return v;
   };
@@ -197,10 +197,10 @@ MergedSweep merge_sweep_shards(const std::vector<std::filesystem::path>& dirs) {
         merged.spec = spec_of(record.at("sweep"));
         points = record.at("sweep").at("points").get<std::size_t>();
       } else if (record.at("digest") != digest || count != shards) {
-        throw std::runtime_error(fmt::format(
-            "shard {}/{} of sweep {}, expected a shard of {} parts of sweep {} (as {})", index,
-            count, record.at("digest").get<std::string>(), shards, digest,
-            seen.begin()->second.string()));
+        throw std::runtime_error(
+            fmt::format("shard {}/{} of sweep {}, expected a shard of {} parts of sweep {} (as {})",
+                        index, count, record.at("digest").get<std::string>(), shards, digest,
+                        seen.begin()->second.string()));
       }
       if (index < 0 || index >= count) {
         throw std::runtime_error(fmt::format("shard = {}, expected 0..{}", index, count - 1));
@@ -210,7 +210,8 @@ MergedSweep merge_sweep_shards(const std::vector<std::filesystem::path>& dirs) {
             fmt::format("shard {}/{} again (it is {} too)", index, count, it->second.string()));
       }
       const SweepShard shard{index, count};
-      const std::string csv = config::read_regular_file(dir / "sweep.csv", config::kMaxScenarioBytes * 16);
+      const std::string csv =
+          config::read_regular_file(dir / "sweep.csv", config::kMaxScenarioBytes * 16);
       std::istringstream lines(csv);
       std::string line;
       std::getline(lines, line);  // the header
@@ -238,9 +239,8 @@ MergedSweep merge_sweep_shards(const std::vector<std::filesystem::path>& dirs) {
     }
   }
   if (rows.size() != points) {
-    throw std::runtime_error(
-        fmt::format("{} of the sweep's {} points have rows (a shard ended early?)", rows.size(),
-                    points));
+    throw std::runtime_error(fmt::format(
+        "{} of the sweep's {} points have rows (a shard ended early?)", rows.size(), points));
   }
   for (auto& [index, row] : rows) merged.result.rows.push_back(std::move(row));
   return merged;

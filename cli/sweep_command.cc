@@ -49,17 +49,17 @@ int run_sweep_command(const SweepOptions& opt) {
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const std::filesystem::path out =
       opt.out.empty() ? default_out_dir(spec.name, "sweep") : std::filesystem::path(opt.out);
-  const std::string part = opt.shard.whole() ? std::string()
-                                             : fmt::format(", shard {}/{}", opt.shard.index,
-                                                           opt.shard.count);
+  const std::string part = opt.shard.whole()
+                               ? std::string()
+                               : fmt::format(", shard {}/{}", opt.shard.index, opt.shard.count);
   spdlog::info("sweep '{}': {} points ({} seeds each){} on {} threads -> {}", spec.name,
                spec.points.size(), spec.seeds.size(), part, threads, out.string());
   int mine = 0;
   for (const auto& p : spec.points) mine += opt.shard.has(p.index) ? 1 : 0;
   output::Progress progress("sweep", mine);
-  const auto result =
-      analysis::run_sweep(spec, out, threads, opt.keep_runs,
-                          [&](int done, int /*total*/) { progress.update(done); }, opt.shard);
+  const auto result = analysis::run_sweep(
+      spec, out, threads, opt.keep_runs, [&](int done, int /*total*/) { progress.update(done); },
+      opt.shard);
   progress.finish();
   analysis::write_sweep_csv(out, spec, result);
   analysis::write_sweep_timing(out, result);
@@ -78,9 +78,10 @@ int run_sweep_command(const SweepOptions& opt) {
   if (!opt.shard.whole()) {
     // A part of the sweep: no figure of its own; `otaform sweep merge` draws the whole.
     analysis::write_shard_record(out, spec, opt.shard);
-    spdlog::info("sweep: wrote {}/sweep.csv and shard.json (shard {}/{}: merge the {} shards with "
-                 "`otaform sweep merge DIR...`)",
-                 out.string(), opt.shard.index, opt.shard.count, opt.shard.count);
+    spdlog::info(
+        "sweep: wrote {}/sweep.csv and shard.json (shard {}/{}: merge the {} shards with "
+        "`otaform sweep merge DIR...`)",
+        out.string(), opt.shard.index, opt.shard.count, opt.shard.count);
     return failed == 0 ? runtime::kExitOk : runtime::kExitFailed;
   }
   // heatmap.png is named as written only when it is: a figure that failed is a warning.
@@ -140,8 +141,9 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
       ->type_name("I/N");
   auto merge = std::make_shared<MergeOptions>();
   CLI::App* merge_cmd = cmd->add_subcommand(
-      "merge", "Merge the shards of a sweep (`otaform sweep SWEEP --shard I/N`) into its "
-               "sweep.csv and heatmap.png");
+      "merge",
+      "Merge the shards of a sweep (`otaform sweep SWEEP --shard I/N`) into its "
+      "sweep.csv and heatmap.png");
   merge_cmd->add_option("shards", merge->shards, "The shards' output directories")
       ->required()
       ->check(CLI::ExistingDirectory);

@@ -42,7 +42,8 @@ TEST(SweepShards, FourProcessesOfAShardEachMergeIntoTheWholeSweep) {
   }
   const fs::path merged = dir.path() / "merged";
   std::vector<std::string> merge = {kBin + "/otaform", "sweep", "merge", "--out", merged.string()};
-  for (int i : {3, 1, 0, 2}) merge.push_back((dir.path() / ("shard-" + std::to_string(i))).string());
+  for (int i : {3, 1, 0, 2})
+    merge.push_back((dir.path() / ("shard-" + std::to_string(i))).string());
   ASSERT_EQ(run_to_completion(merge, dir.path() / "merge.log", milliseconds(60000)), 0)
       << read_text(dir.path() / "merge.log");
   for (const char* file : {"sweep.csv", "heatmap.png", "floor.png"}) {
