@@ -30,14 +30,6 @@ int Modulation::clipped_components(const Vec2& shifted) const {
   return count;
 }
 
-Vec2 Modulation::value(const SlotVector& amplitudes) const {
-  if (!radio_) return amplitudes.head<kDim>();
-  const RadioSpec& r = *radio_;
-  Vec2 v;
-  for (int c = 0; c < kDim; ++c) v(c) = r.lo(c) + (r.hi(c) - r.lo(c)) * (amplitudes(c) / r.power);
-  return v;
-}
-
 Vec2 Modulation::zeta(const SlotVector& nu) const {
   const double norm = nu(kNormalizationSlot);
   if (!radio_) return Vec2(nu(0) / norm, nu(1) / norm);

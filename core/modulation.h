@@ -33,8 +33,9 @@ class Modulation {
   int clipped_components(const Vec2& shifted) const;
 
   /// The value a transmission carries: p~ as the budget let it through (lo + (hi - lo) q / P),
-  /// or the amplitudes' first kDim entries without a radio.
-  Vec2 value(const SlotVector& amplitudes) const;
+  /// or the amplitudes' first kDim entries without a radio. A broadcast's normalization slot is
+  /// P (or 1), so this is the zeta of its amplitudes alone, bit for bit.
+  Vec2 value(const SlotVector& amplitudes) const { return zeta(amplitudes); }
   /// zeta of a receiver's per-slot sums nu (nu[kNormalizationSlot] = nu' != 0).
   Vec2 zeta(const SlotVector& nu) const;
 

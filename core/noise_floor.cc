@@ -60,18 +60,22 @@ NoiseFloorPredictor::NoiseFloorPredictor(const std::vector<PeriodResponse>& agen
 void NoiseFloorPredictor::add_round(const Matrix& weights, const std::vector<Vec2>& zeta_variance) {
   const Matrix m = keep_ + move_ * weights;
   const Matrix lag = Matrix::Identity(n_, n_) - weights;
-  const Matrix centre = Matrix::Identity(n_, n_) - Matrix::Constant(n_, n_, 1.0 / n_);
+  const bool spread = (spread_.array() > 0.0).any();  // linear agents: no response spread
   double mse = 0.0;
   for (int c = 0; c < kDim; ++c) {
+    // diag((I - H) Sigma (I - H)^T): the agents' offsets from their references.
+    const Eigen::VectorXd offset =
+        spread ? Eigen::VectorXd((lag * sigma_[c]).cwiseProduct(lag).rowwise().sum())
+               : Eigen::VectorXd::Zero(n_);
     Matrix next = m * sigma_[c] * m.transpose();
-    const Matrix offset = lag * sigma_[c] * lag.transpose();
     for (int i = 0; i < n_; ++i) {
       const double q = zeta_variance.empty() ? 0.0 : zeta_variance[static_cast<std::size_t>(i)](c);
       const double g = move_(i, i);
-      next(i, i) += g * g * q + spread_(i) * (offset(i, i) + q);
+      next(i, i) += g * g * q + spread_(i) * (offset(i) + q);
     }
     sigma_[c] = std::move(next);
-    mse += (centre * sigma_[c] * centre).trace() / n_;
+    // tr(Pi Sigma Pi) = tr(Sigma) - 1^T Sigma 1 / n.
+    mse += (sigma_[c].trace() - sigma_[c].sum() / n_) / n_;
   }
   mse_.push_back(mse);
 }

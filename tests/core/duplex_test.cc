@@ -83,10 +83,14 @@ ChannelRealisation hand_round(double w) {
   return r;
 }
 
+/// The three agents' broadcasts (the paper's code).
+std::vector<SlotVector> hand_amplitudes() {
+  return {SlotVector(1, 2, 1), SlotVector(-4, 8, 1), SlotVector(10, 0, 1)};
+}
+
 TEST(HalfDuplex, AReceiverHearsOnlyOtherGroupsAndAddsItselfLocally) {
   const ChannelRealisation r = hand_round(0.5);
-  const std::vector<SlotVector> a = {SlotVector(1, 2, 1), SlotVector(-4, 8, 1),
-                                     SlotVector(10, 0, 1)};
+  const std::vector<SlotVector> a = hand_amplitudes();
   std::vector<Aggregate> out;
   superpose(r, a, r.transmitted, out);
 
@@ -122,8 +126,7 @@ TEST(HalfDuplex, AReceiverHearsOnlyOtherGroupsAndAddsItselfLocally) {
 TEST(HalfDuplex, AnAbsentReceiverAddsNothingOfItsOwnAndAReceiverAloneRestsOnItself) {
   ChannelRealisation r = hand_round(2.0);
   std::vector<char> sent = {1, 0, 1};  // agent 1 missed the round
-  const std::vector<SlotVector> a = {SlotVector(1, 2, 1), SlotVector(-4, 8, 1),
-                                     SlotVector(10, 0, 1)};
+  const std::vector<SlotVector> a = hand_amplitudes();
   std::vector<Aggregate> out;
   superpose(r, a, sent, out);
   // Receivers 0 and 2 heard nobody of the other group: their own value, exactly.
@@ -140,8 +143,7 @@ TEST(HalfDuplex, AnAbsentReceiverAddsNothingOfItsOwnAndAReceiverAloneRestsOnItse
 
 TEST(HalfDuplex, NodeToNodeDecodesTheSameLinksAndTheLocalValue) {
   const ChannelRealisation r = hand_round(0.75);
-  const std::vector<SlotVector> a = {SlotVector(1, 2, 1), SlotVector(-4, 8, 1),
-                                     SlotVector(10, 0, 1)};
+  const std::vector<SlotVector> a = hand_amplitudes();
   std::vector<Aggregate> ota;
   superpose(r, a, r.transmitted, ota);
   for (int i = 0; i < 3; ++i) {

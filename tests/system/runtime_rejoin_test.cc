@@ -153,6 +153,13 @@ std::string agent_rows(const fs::path& dir, int id, bool only, int from = 0) {
   return kept;
 }
 
+/// A return's cause ("... N s after it was last heard ..."): away at least the lease of 1 s.
+void expect_away_at_least_the_lease(const std::string& cause) {
+  const auto after = cause.find(" s after it was last heard");
+  ASSERT_NE(after, std::string::npos) << cause;
+  EXPECT_GE(std::stod(cause.substr(cause.rfind(", ", after) + 2)), 1.0) << cause;
+}
+
 std::string simulate(const fs::path& scenario, const fs::path& out) {
   EXPECT_EQ(run_to_completion(
                 {kBin + "/otaform", "sim", scenario.string(), "--out", out.string(), "--no-plots"},
@@ -249,10 +256,7 @@ TEST(RuntimeRejoin, ADeadlineRunTakesAKilledAgentBackWithTheStateItRejoinedWith)
   EXPECT_LT(returned, 200);
   // Away since it was last heard before it left, at least the lease (its new process's late
   // broadcasts do not count).
-  const std::string cause = r.at("returns").at(0).at("cause");
-  const auto after = cause.find(" s after it was last heard");
-  ASSERT_NE(after, std::string::npos) << cause;
-  EXPECT_GE(std::stod(cause.substr(cause.rfind(", ", after) + 2)), 1.0) << cause;
+  expect_away_at_least_the_lease(r.at("returns").at(0).at("cause"));
   // DIR/scenario.json: the return is a join with the state the agent came back with.
   const json timeline = read_json(out / "scenario.json").at("base").at("channel").at("timeline");
   int restores = 0;
@@ -425,10 +429,7 @@ TEST(RuntimeRejoin, AnAgentKilledWhileTheChannelIsDownComesBackThroughTheChannel
   EXPECT_EQ(r.at("returns").at(0).at("agent"), 3);
   const int returned = r.at("returns").at(0).at("round");
   EXPECT_LT(returned, 200);
-  const std::string cause = r.at("returns").at(0).at("cause");
-  const auto after = cause.find(" s after it was last heard");
-  ASSERT_NE(after, std::string::npos) << cause;
-  EXPECT_GE(std::stod(cause.substr(cause.rfind(", ", after) + 2)), 1.0) << cause;
+  expect_away_at_least_the_lease(r.at("returns").at(0).at("cause"));
   const fs::path sim = simulate(out / "scenario.json", dir.path() / "sim");
   EXPECT_EQ(agent_rows(sim, 3, false), agent_rows(out, 3, false));
   EXPECT_EQ(agent_rows(sim, 3, true, returned), agent_rows(out, 3, true, returned));
