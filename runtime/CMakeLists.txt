@@ -1,5 +1,5 @@
 # otaform::runtime: what the three processes share (options, inbox, signals, logging).
-add_library(otaform_runtime STATIC channel_command_client.cc deployment_check.cc interrupt.cc
+add_library(otaform_runtime STATIC channel_command_client.cc channel_scout.cc deployment_check.cc interrupt.cc
                                    live_option.cc process_options.cc ros2_options.cc)
 add_library(otaform::runtime ALIAS otaform_runtime)
 target_link_libraries(otaform_runtime

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "idl/participant.h"
+#include "runtime/channel_scout.h"
 #include "runtime/inbox.h"
 #include "runtime/process_options.h"
 #include "runtime/secured_join.h"
@@ -48,21 +49,20 @@ std::vector<idl::PeerIdentity> channels(const idl::Participant& node,
 }
 
 /// No deployment given: who has a channel service on the domain? A participant of no deployment
-/// (an id of its own: none of its endpoints would match anyone's) watches discovery until one
-/// shows up, then a moment longer for the others.
+/// (an id of its own: none of its endpoints would match anyone's) watches discovery until it is
+/// quiet (runtime/channel_scout.h) or the deadline passes.
 std::vector<idl::PeerIdentity> scout_channels(const CommandRequest& req, const std::string& issuer,
                                               Clock::time_point deadline) {
   idl::Participant scout(client_options(req, issuer, idl::random_deployment_id()));
-  std::optional<Clock::time_point> first;
-  for (;;) {
-    const auto found = channels(scout, std::nullopt);
-    const auto now = Clock::now();
-    if (!found.empty() && !first) first = now;
-    if ((first && now - *first >= std::chrono::milliseconds(250)) || now >= deadline) {
-      return found;
-    }
+  ChannelScout watch;
+  while (!watch.settled(scout.peers(), Clock::now()) && Clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  for (idl::DeploymentId d : watch.without_channel()) {
+    spdlog::debug("deployment {} is on the domain without a channel service seen",
+                  idl::deployment_id_hex(d));
+  }
+  return watch.channels();
 }
 
 }  // namespace
