@@ -1,10 +1,13 @@
 #include "cli/common_options.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <string>
 
 #include "config/scenario_error.h"
 #include "config/scenario_loader.h"
+#include "output/output_estimate.h"
 #include "runtime/live_option.h"
 
 namespace otaform::cli {
@@ -55,10 +58,33 @@ void CommonOptions::add_to(CLI::App& cmd) {
                "Also record every run as DIR/<slug>.mcap (MCAP, for Foxglove; docs/watching.md)");
   runtime::add_live_option(cmd, live,
                            "; paced at real time unless --real-time-factor says otherwise");
+  cmd.add_flag("--no-space-check", no_space_check,
+               "Run even when the estimate of what the scenario writes exceeds the free space of "
+               "the output directory's file system (docs/outputs.md, \"How much\")");
 }
 
 std::filesystem::path CommonOptions::out_dir(const core::Scenario& s) const {
   return out.empty() ? default_out_dir(s.name, "scenario") : std::filesystem::path(out);
+}
+
+void CommonOptions::check_output_space(const core::Scenario& s, const std::filesystem::path& dir,
+                                       const char* who) const {
+  const output::OutputEstimate estimate = output::estimate_output(s, mcap);
+  const std::string said = output::describe(estimate, s.runs.size());
+  if (estimate.bytes >= output::kLargeOutputBytes) {
+    spdlog::info("{}: scenario '{}' {} to {}", who, s.name, said, dir.string());
+  } else {
+    spdlog::debug("{}: scenario '{}' {} to {}", who, s.name, said, dir.string());
+  }
+  const auto available = output::available_space(dir);
+  if (!available) return;
+  const std::string why = output::space_error(estimate, *available, dir);
+  if (why.empty()) return;
+  if (no_space_check) {
+    spdlog::warn("{}: {}; running anyway (--no-space-check)", who, why);
+    return;
+  }
+  throw CLI::ValidationError("--out", why);
 }
 
 }  // namespace otaform::cli

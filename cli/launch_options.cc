@@ -174,6 +174,7 @@ core::Scenario prepare_launch(const CommonOptions& common, const std::string& lo
   launch.scenario = common.scenario;
   launch.seed = common.seed;
   launch.out_dir = common.out_dir(s);
+  if (launch.roles.orchestrator()) common.check_output_space(s, launch.out_dir, "run");
   launch.plots = common.plots;
   launch.mcap = common.mcap;
   launch.live = common.live;

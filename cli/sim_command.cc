@@ -71,6 +71,7 @@ int run_sim(const SimOptions& opt) {
   const auto out_dir = opt.out_dir(scenario);
   spdlog::info("sim: scenario '{}' ({} runs, seed {}) -> {}", scenario.name, scenario.runs.size(),
                scenario.seed, out_dir.string());
+  opt.check_output_space(scenario, out_dir, "sim");
   const output::DirectoryLock lock(out_dir, "otaform sim");  // before anything is written
   output::OutputDirectory out(out_dir, scenario, "sim");
   out.record_mcap(opt.mcap);

@@ -18,6 +18,7 @@ add_library(otaform_output STATIC
   gnuplot.cc
   live_server.cc
   mcap_writer.cc
+  output_estimate.cc
   output_directory.cc
   plots.cc
   progress.cc

@@ -6,6 +6,7 @@
 /// McapStreamReader) reads the file front to back, and a file cut short by a crash is readable up
 /// to its last complete record (what flush() has put on disk), it only lacks the end.
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -17,6 +18,9 @@ namespace otaform::output {
 
 class McapWriter {
  public:
+  /// Bytes of a Message record beside its data: opcode 1, length 8, channel 2, sequence 4,
+  /// log and publish time 8 each.
+  static constexpr std::size_t kMessageOverhead = 31;
   /// Creates `path` and writes the magic and the Header (profile "", library `library`). Throws
   /// WriteError naming the file when it cannot be created or written.
   McapWriter(const std::filesystem::path& path, const std::string& library);

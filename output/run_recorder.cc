@@ -163,6 +163,44 @@ void RunRecorder::close() {
   if (mcap_) mcap_->close();
 }
 
+InstantText format_instant(const InstantRecord& in, const std::vector<core::Vec2>& shifted,
+                           const RoundFigures& figures) {
+  const bool is_round = in.weights.size() != 0;
+  const std::string tau = is_round ? fmt::format("{:.17g}", core::tau1(in.weights)) : "nan";
+  const std::string hull = is_round ? fmt::format("{:.17g}", in.hull_excess) : "nan";
+  const std::string latency = in.latency_ms >= 0.0 ? fmt::format("{:.6f}", in.latency_ms) : "";
+  const auto count = [is_round](int c) { return is_round ? std::to_string(c) : std::string(); };
+  InstantText text;
+  fmt::memory_buffer agent_rows;
+  for (std::size_t i = 0; i < in.agents.size(); ++i) {
+    const AgentSample& a = in.agents[i];
+    fmt::format_to(std::back_inserter(agent_rows),
+                   "{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", in.k,
+                   in.t, i, a.position.x(), a.position.y(), a.heading, a.reference.x(),
+                   a.reference.y(), shifted[i].x(), shifted[i].y());
+  }
+  text.agents.assign(agent_rows.data(), agent_rows.size());
+  // h_ij,k of receiver i from transmitter j, nonzero entries only.
+  fmt::memory_buffer weight_rows;
+  for (Eigen::Index i = 0; i < in.weights.rows(); ++i) {
+    for (Eigen::Index j = 0; j < in.weights.cols(); ++j) {
+      if (in.weights(i, j) != 0.0) {
+        fmt::format_to(std::back_inserter(weight_rows), "{},{},{},{:.17g}\n", in.k, i, j,
+                       in.weights(i, j));
+      }
+    }
+  }
+  text.weights.assign(weight_rows.data(), weight_rows.size());
+  const core::TransmissionCount& round = figures.round;
+  const core::TransmissionCount& cumulative = figures.total;
+  text.rounds = fmt::format(
+      "{},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", in.k, in.t,
+      figures.mse, figures.disagreement, tau, in.active_links, round.ota, round.node_to_node,
+      cumulative.ota, cumulative.node_to_node, hull, in.channel_events, count(in.transmitters),
+      count(in.late), count(in.held), count(in.clipped), count(in.unnormalized), latency);
+  return text;
+}
+
 void RunRecorder::record(const InstantRecord& in) {
   std::vector<core::Vec2> shifted;
   shifted.reserve(in.agents.size());
@@ -175,36 +213,15 @@ void RunRecorder::record(const InstantRecord& in) {
                : core::TransmissionCount{};
   core::TransmissionCount cumulative = tally_.total;
   cumulative += round;
-
-  const std::string tau = is_round ? fmt::format("{:.17g}", core::tau1(in.weights)) : "nan";
-  const std::string hull = is_round ? fmt::format("{:.17g}", in.hull_excess) : "nan";
-  const std::string latency = in.latency_ms >= 0.0 ? fmt::format("{:.6f}", in.latency_ms) : "";
-  const auto count = [is_round](int c) { return is_round ? std::to_string(c) : std::string(); };
-  fmt::memory_buffer agent_rows;
-  for (std::size_t i = 0; i < in.agents.size(); ++i) {
-    const AgentSample& a = in.agents[i];
-    fmt::format_to(std::back_inserter(agent_rows),
-                   "{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", in.k,
-                   in.t, i, a.position.x(), a.position.y(), a.heading, a.reference.x(),
-                   a.reference.y(), shifted[i].x(), shifted[i].y());
-  }
-  // h_ij,k of receiver i from transmitter j, nonzero entries only.
-  fmt::memory_buffer weight_rows;
-  for (Eigen::Index i = 0; i < in.weights.rows(); ++i) {
-    for (Eigen::Index j = 0; j < in.weights.cols(); ++j) {
-      if (in.weights(i, j) != 0.0) {
-        fmt::format_to(std::back_inserter(weight_rows), "{},{},{},{:.17g}\n", in.k, i, j,
-                       in.weights(i, j));
-      }
-    }
-  }
+  const RoundFigures figures{mse, disagreement, round, cumulative};
+  const InstantText text = format_instant(in, shifted, figures);
   std::vector<TopicMessage> messages;
   if (mcap_ || live_) {
-    messages = topics_.encode(in, shifted, {mse, disagreement, round, cumulative});
+    messages = topics_.encode(in, shifted, figures);
   }
   try {
-    agents_->write({agent_rows.data(), agent_rows.size()});
-    weights_->write({weight_rows.data(), weight_rows.size()});
+    agents_->write(text.agents);
+    weights_->write(text.weights);
     agents_->flush();
     weights_->flush();
     if (mcap_) {
@@ -212,11 +229,7 @@ void RunRecorder::record(const InstantRecord& in) {
       mcap_->flush();
     }
     // Last, once the instant's other rows are on disk (see record()'s comment in the header).
-    rounds_->write(fmt::format(
-        "{},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", in.k, in.t, mse,
-        disagreement, tau, in.active_links, round.ota, round.node_to_node, cumulative.ota,
-        cumulative.node_to_node, hull, in.channel_events, count(in.transmitters), count(in.late),
-        count(in.held), count(in.clipped), count(in.unnormalized), latency));
+    rounds_->write(text.rounds);
     rounds_->flush();
     agents_->commit();
     weights_->commit();

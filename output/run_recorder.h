@@ -58,6 +58,17 @@ struct RunTally {
 nlohmann::json run_summary(const core::RunSpec& run, const RunTally& tally,
                            const nlohmann::json& extra = nlohmann::json::object());
 
+/// One instant's rows of rounds.csv, agents.csv and weights.csv, as RunRecorder::record writes
+/// them (output/output_estimate.h formats a sample instant with it to size a scenario's output).
+struct InstantText {
+  std::string rounds;
+  std::string agents;
+  std::string weights;
+};
+/// The rows of `in`; `shifted[i]` = p_i,k - d_i; `figures`: its metrics and transmissions.
+InstantText format_instant(const InstantRecord& in, const std::vector<core::Vec2>& shifted,
+                           const RoundFigures& figures);
+
 class RunRecorder {
  public:
   /// Creates DIR/<slug>/ and writes the CSV headers; with `mcap`, DIR/<slug>.mcap too

@@ -101,6 +101,7 @@ json round_message(const InstantRecord& in, const RoundFigures& figures) {
   return round;
 }
 
+// Rows whole, zeros too: n^2 numbers (output_estimate.cc sizes recordings so).
 json weights_message(const InstantRecord& in) {
   json h = json::array();
   for (Eigen::Index i = 0; i < in.weights.rows(); ++i) {

@@ -1,4 +1,7 @@
-/// A run that cannot write its results says so: on a full disk (a small tmpfs) `otaform sim` and
+/// A run that cannot write its results says so. Up front: what a scenario writes is estimated
+/// (output/output_estimate.h; within 15 % of what `otaform sim` writes, checked here) and a
+/// scenario that cannot fit on the output file system is refused before anything starts, unless
+/// --no-space-check. During the run: on a full disk (a small tmpfs) `otaform sim` and
 /// `otaform run` end with exit 1 naming the file and the system's reason, first on the terminal
 /// and in summary.json ("failed", the run that broke off "incomplete"), never "wrote
 /// .../summary.json"; what they leave on disk is never a truncated summary, and every CSV ends
@@ -11,9 +14,12 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -136,8 +142,11 @@ TEST(FullDisk, SimEndsWithAnErrorNamingTheFile) {
   if (!disk.mounted()) GTEST_SKIP() << disk.why();
   const fs::path out = disk.path() / "out";
 
-  Child sim({kBin + "/otaform", "sim", kPaper, "--out", out.string(), "--no-plots"},
-            disk.scratch() / "sim.log");
+  // Past the estimate's refusal: what is tested is the disk filling up mid-run (another writer,
+  // or an estimate that was short).
+  Child sim(
+      {kBin + "/otaform", "sim", kPaper, "--out", out.string(), "--no-plots", "--no-space-check"},
+      disk.scratch() / "sim.log");
   const int code = sim.wait(std::chrono::seconds(60));
 
   expect_full_disk_recorded(code, sim.output(), disk.path(), out);
@@ -149,9 +158,9 @@ TEST(FullDisk, ADeploymentEndsWithAnErrorNamingTheFile) {
   if (!disk.mounted()) GTEST_SKIP() << disk.why();
   const fs::path out = disk.path() / "out";
 
-  Child run(
-      {kBin + "/otaform", "run", kPaper, "--out", out.string(), "--no-plots", "--domain", "180"},
-      disk.scratch() / "run.log");
+  Child run({kBin + "/otaform", "run", kPaper, "--out", out.string(), "--no-plots", "--domain",
+             "180", "--no-space-check"},
+            disk.scratch() / "run.log");
   const int code = run.wait(std::chrono::seconds(90));
 
   expect_full_disk_recorded(code, run.output(), disk.path(), out);
@@ -164,6 +173,103 @@ TEST(FullDisk, ADeploymentEndsWithAnErrorNamingTheFile) {
     if (p.value("name", "") == "orchestrator") continue;
     EXPECT_EQ(p.value("exit_code", -1), 4) << p.dump() << "\n" << run.output();
   }
+}
+
+/// The bytes of "writes about 4.81 MB" in a log; -1 when it says none.
+double estimated_bytes(const std::string& log) {
+  static const std::regex said(R"(writes about ([0-9.]+) (B|kB|MB|GB|TB|PB))");
+  std::smatch m;
+  if (!std::regex_search(log, m, said)) return -1.0;
+  const std::string unit = m[2];
+  const double scale = unit == "B"    ? 1.0
+                       : unit == "kB" ? 1e3
+                       : unit == "MB" ? 1e6
+                       : unit == "GB" ? 1e9
+                       : unit == "TB" ? 1e12
+                                      : 1e15;
+  return std::stod(m[1]) * scale;
+}
+
+/// Bytes of the runs' files under `out`: every CSV of a run folder and every recording.
+double written_bytes(const fs::path& out) {
+  double bytes = 0.0;
+  for (const auto& entry : fs::recursive_directory_iterator(out)) {
+    const auto ext = entry.path().extension();
+    if (entry.is_regular_file() && (ext == ".csv" || ext == ".mcap")) {
+      bytes += static_cast<double>(entry.file_size());
+    }
+  }
+  return bytes;
+}
+
+TEST(OutputEstimate, IsWithinFifteenPercentOfWhatSimWrites) {
+  TempDir dir("output_estimate");
+  // 300 single integrators on Erdos-Renyi p = 0.2: weights.csv and the recording's dense
+  // /channel/weights dominate, as in the 500-agent runs that wrote 38 MB/s.
+  const fs::path crowd = dir.path() / "crowd.json";
+  std::ofstream(crowd) << R"({"name": "crowd", "seed": 5, "base": {
+      "agents": {"count": 300, "formation": {"polygon": {"radius": 150}},
+                 "initial_position": {"uniform_box": {"x": [-10, 10], "y": [-10, 10]}},
+                 "dynamics": {"model": "single_integrator", "k": 2}},
+      "timing": {"T": 0.1, "horizon": 1.0}, "integrator": {"method": "rk4", "dt": 0.01},
+      "channel": {"topology": {"kind": "erdos_renyi", "p": 0.2},
+                  "coefficients": {"kind": "uniform", "xi_min": 0.1}}}})";
+  const std::vector<std::string> scenarios = {
+      kPaper, std::string(OTAFORM_SCENARIOS_DIR) + "/radio.json",
+      std::string(OTAFORM_SCENARIOS_DIR) + "/switching.json", crowd.string()};
+  int case_no = 0;
+  for (const std::string& scenario : scenarios) {
+    for (const bool mcap : {false, true}) {
+      const fs::path out = dir.path() / ("out" + std::to_string(case_no++));
+      std::vector<std::string> args = {
+          kBin + "/otaform", "--log-level", "debug",      "sim",
+          scenario,          "--out",       out.string(), "--no-plots"};
+      if (mcap) args.emplace_back("--mcap");
+      const fs::path log = out.string() + ".log";
+      ASSERT_EQ(run_to_completion(args, log, std::chrono::seconds(120)), 0) << read_text(log);
+      const double estimate = estimated_bytes(read_text(log));
+      ASSERT_GT(estimate, 0.0) << "no estimate said:\n" << read_text(log);
+      const double written = written_bytes(out);
+      // Measured (2026-12-25): within 6 % on paper, radio and the crowd, 10 % on switching (its
+      // rows hold short values: tau1 = 1, hull excess 0, t = 24.5); 2 % or less with --mcap.
+      EXPECT_LT(std::abs(estimate - written), 0.15 * written)
+          << scenario << (mcap ? " --mcap" : "") << ": estimated " << estimate << " B, wrote "
+          << written << " B";
+    }
+  }
+}
+
+TEST(OutputEstimate, SimRefusesUpFrontWhatCannotFitAndWritesNothing) {
+  SmallDisk disk("space_sim", 200 * 1024);
+  if (!disk.mounted()) GTEST_SKIP() << disk.why();
+  const fs::path out = disk.path() / "out";
+  const fs::path log = disk.scratch() / "sim.log";
+  EXPECT_EQ(run_to_completion({kBin + "/otaform", "sim", kPaper, "--out", out.string()}, log,
+                              std::chrono::seconds(30)),
+            64)
+      << read_text(log);
+  const std::string said = read_text(log);
+  EXPECT_NE(said.find("--out: the scenario writes about 1."), std::string::npos) << said;
+  EXPECT_NE(said.find(" MB to " + out.string() + " and its file system has 2"), std::string::npos)
+      << said;
+  EXPECT_NE(said.find("--no-space-check"), std::string::npos) << said;
+  EXPECT_FALSE(fs::exists(out)) << "refused, yet it wrote " << out;
+}
+
+TEST(OutputEstimate, ADeploymentIsRefusedBeforeAnyProcessStarts) {
+  SmallDisk disk("space_run", 200 * 1024);
+  if (!disk.mounted()) GTEST_SKIP() << disk.why();
+  const fs::path out = disk.path() / "out";
+  const fs::path log = disk.scratch() / "run.log";
+  EXPECT_EQ(run_to_completion(
+                {kBin + "/otaform", "run", kPaper, "--out", out.string(), "--domain", "181"}, log,
+                std::chrono::seconds(30)),
+            64)
+      << read_text(log);
+  EXPECT_NE(read_text(log).find("--out: the scenario writes about"), std::string::npos)
+      << read_text(log);
+  EXPECT_FALSE(fs::exists(out / "processes.json")) << "processes started";
+  EXPECT_TRUE(leftovers(181, std::chrono::milliseconds(0)).empty());
 }
 
 }  // namespace
