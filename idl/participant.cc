@@ -426,6 +426,15 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
           factory->create_participant(domain_id, qos, d.peer_board.get(), dds::StatusMask::none());
     }
     qos.wire_protocol().participant_id = -1;  // none left: Fast DDS's choice
+    if (d.participant == nullptr) {
+      spdlog::warn(
+          "dds: every shared-memory participant id of DDS domain {} (0..{}) has port files in "
+          "/dev/shm, held by the processes that reached their earlier holders: this participant "
+          "takes Fast DDS's choice, which they may never reach (a late joiner over shm, e.g. an "
+          "inject, joins again when not matched; deployments with many late joiners: transport "
+          "udp_loopback, docs/limits.md)",
+          *d.options.domain, kMaxParticipantId);
+    }
   }
   if (d.participant == nullptr) {
     d.participant = require(

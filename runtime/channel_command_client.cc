@@ -95,9 +95,11 @@ CommandResult send_channel_command(const CommandRequest& req) {
                     std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()));
   };
   // Fast DDS 2.9's PKI-DH handshake can stall for good between two participants (seen on a
-  // loaded machine: a secured inject found no channel in 25 s). A participant that has not
-  // matched the channel within its attempt's window (secured_join_window: 8 s, then 16, 32)
-  // leaves and a new one (a new GUID, new handshakes) joins, until the timeout.
+  // loaded machine: a secured inject found no channel in 25 s), and its shared-memory transport
+  // leaves a newcomer unreached at times (runtime/secured_join.h, kLateJoinAttempt). A
+  // participant that has not matched the channel within its attempt's window (late_join_window:
+  // 8 s, then 16, 32 secured; 3 s, then 6, 12 plain) leaves and a new one (a new GUID, under
+  // shm another participant id) joins, until the timeout.
   const bool secured = !req.security_dir.empty();
   Inbox<idl::ChannelCommandAckMsg> answers;
   std::unique_ptr<idl::Participant> node;
@@ -108,7 +110,7 @@ CommandResult send_channel_command(const CommandRequest& req) {
     node->create_reader<idl::ChannelCommandAckMsg>(
         [&answers](const idl::ChannelCommandAckMsg& ack) { answers.push(ack); });
     writer = &node->create_writer<idl::ChannelCommandMsg>();
-    const auto window = secured ? std::min(left(), secured_join_window(attempt)) : left();
+    const auto window = std::min(left(), late_join_window(secured, attempt));
     if (writer->wait_for_readers(1, window)) break;
     if (left().count() <= 0) {  // kNoChannel: name the channels that are there
       result.other_channels = channels(*node, result.deployment);

@@ -36,6 +36,23 @@ inline std::chrono::milliseconds secured_join_window(int attempt) {
   return std::min(window, kSecuredJoinAttemptMax);
 }
 
+/// A late joiner's first window over shared memory without security (`otaform inject`), doubled
+/// each attempt up to kSecuredJoinAttemptMax. Fast DDS 2.9's shared-memory transport leaves a
+/// newcomer unreached at times: of 16 injects started at once against a running deployment,
+/// 0 to 3 found no channel within 10 s (measured: 6 of 128 over 8 crowds on an idle machine, 64 of
+/// 512 beside a CPU hog), while a new participant (a new GUID, another participant id and its
+/// ports) is reached in the usual 0.3 s. Plain discovery takes 0.3 s, 1–2 s on a loaded machine.
+inline constexpr std::chrono::milliseconds kLateJoinAttempt{3000};
+
+/// The window of attempt `attempt` of a late joiner: secured_join_window under DDS Security,
+/// else kLateJoinAttempt doubled each attempt, at most kSecuredJoinAttemptMax.
+inline std::chrono::milliseconds late_join_window(bool secured, int attempt) {
+  if (secured) return secured_join_window(attempt);
+  std::chrono::milliseconds window = kLateJoinAttempt;
+  for (int i = 1; i < attempt && window < kSecuredJoinAttemptMax; ++i) window *= 2;
+  return std::min(window, kSecuredJoinAttemptMax);
+}
+
 /// The attempts of one process to be matched: due() says when the current one is over (and
 /// tells the log of a wait that is long).
 class SecuredJoin {

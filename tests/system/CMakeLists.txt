@@ -92,6 +92,12 @@ otaform_process_test(sweep_shards_test sweep_shards 240 system DEFINES
 # tools/test.sh, or one case: ctest -R ScaleMultihost --output-on-failure -V. Domains 90..99.
 otaform_process_test(runtime_scale_test scale 1200 long RUN_SERIAL)
 
+# Chaos (runtime_chaos_test.cc): 12 agents over three network-namespace hosts, 100 s at real time
+# under a seeded schedule of overlapping faults (kills, restarts at once, a replacement that dies,
+# the channel killed with an agent, SIGSTOP, a 3 s network cut), deadline and lockstep. Label
+# `long`: ctest -R chaos --output-on-failure; OTAFORM_CHAOS_SEED picks the schedule. Domains 88, 89.
+otaform_process_test(runtime_chaos_test chaos 900 long RUN_SERIAL)
+
 # DDS Security (runtime_security_test.cc): `otaform security init`, a secured deployment against
 # the simulator with an unauthenticated rogue on the domain, an insider speaking for another
 # agent, access control of channel commands. Domains 130..139.
@@ -107,7 +113,8 @@ otaform_process_test(runtime_security_test runtime_security 120 system DEPENDS r
 otaform_process_test(runtime_multihost_test runtime_multihost 60 system)
 
 # Output failures (output_failure_test.cc): a full disk (a small tmpfs; needs root, else the cases
-# skip) ends `otaform sim` and `otaform run` with an error naming the file. Domains 180..189.
+# skip) ends `otaform sim` and `otaform run` with an error naming the file; the output estimate and
+# its refusals up front. Domains 180, 187.
 otaform_process_test(output_failure_test output_failure 120 system DEFINES
   OTAFORM_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 

@@ -6,7 +6,7 @@
 /// and in summary.json ("failed", the run that broke off "incomplete"), never "wrote
 /// .../summary.json"; what they leave on disk is never a truncated summary, and every CSV ends
 /// with a whole row. Mounting a tmpfs
-/// needs root (CAP_SYS_ADMIN); without it the cases skip, saying so. Domains 180..189.
+/// needs root (CAP_SYS_ADMIN); without it the cases skip, saying so. Domains 180, 187.
 
 #include <gtest/gtest.h>
 #include <sys/mount.h>
@@ -262,14 +262,14 @@ TEST(OutputEstimate, ADeploymentIsRefusedBeforeAnyProcessStarts) {
   const fs::path out = disk.path() / "out";
   const fs::path log = disk.scratch() / "run.log";
   EXPECT_EQ(run_to_completion(
-                {kBin + "/otaform", "run", kPaper, "--out", out.string(), "--domain", "181"}, log,
+                {kBin + "/otaform", "run", kPaper, "--out", out.string(), "--domain", "187"}, log,
                 std::chrono::seconds(30)),
             64)
       << read_text(log);
   EXPECT_NE(read_text(log).find("--out: the scenario writes about"), std::string::npos)
       << read_text(log);
   EXPECT_FALSE(fs::exists(out / "processes.json")) << "processes started";
-  EXPECT_TRUE(leftovers(181, std::chrono::milliseconds(0)).empty());
+  EXPECT_TRUE(leftovers(187, std::chrono::milliseconds(0)).empty());
 }
 
 }  // namespace

@@ -12,7 +12,8 @@
 /// two agents is killed waits for both, and one process rejoining as both makes it the
 /// uninterrupted run. A channel service or an agent restarted at once (as a supervisor does)
 /// waits for the lease and the run is uninterrupted; an agent killed while the channel service
-/// is down comes back through the channel's successor. Domains 210..214, 220, 225..227.
+/// is down comes back through the channel's successor; a replacement that dies (waiting for the
+/// lease, or back in the run) is replaced by the next. Domains 210..214, 220, 221, 225..227, 230.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -433,6 +434,52 @@ TEST(RuntimeRejoin, AnAgentKilledWhileTheChannelIsDownComesBackThroughTheChannel
   const fs::path sim = simulate(out / "scenario.json", dir.path() / "sim");
   EXPECT_EQ(agent_rows(sim, 3, false), agent_rows(out, 3, false));
   EXPECT_EQ(agent_rows(sim, 3, true, returned), agent_rows(out, 3, true, returned));
+}
+
+/// A replacement that itself dies: the next one takes its place. `while_waiting`: the first
+/// replacement is killed while it waits for the lost process's lease (started at once, as a
+/// supervisor does), else once it is back in the run (20 rounds later). Either way the run,
+/// lockstep throughout, is the uninterrupted one, with one restart per replacement that came back.
+void expect_second_replacement_takes_over(int domain, const std::string& tag, bool while_waiting) {
+  TempDir dir(tag);
+  const fs::path out = dir.path() / "run";
+  auto run = start_run(out, domain,
+                       {"--real-time-factor", "2", "--on-fault", "continue", "--agent-lease", "2"});
+  ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 30, *run)) << run->output();
+  kill_agent(domain, 1);
+  if (!while_waiting) expect_waiting(out, *run);
+  auto first = rejoin(out, dir.path() / "first", domain, 1);
+  if (while_waiting) {
+    ASSERT_TRUE(
+        wait_until_text(*run, "agent-1 asks to rejoin: agent 1 reported", milliseconds(20000)))
+        << run->output();
+  } else {
+    ASSERT_TRUE(wait_until_text(*run, "agent 1 rejoins run", milliseconds(30000))) << run->output();
+    const auto rows = read_csv(out / "default" / "rounds.csv").size();
+    ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", rows + 20, *run)) << run->output();
+  }
+  kill_agent(domain, 1);  // the first replacement's agent process
+  EXPECT_NE(first->wait(milliseconds(30000)), 0) << first->output();
+  auto second = rejoin(out, dir.path() / "second", domain, 1);
+  ASSERT_EQ(run->wait(milliseconds(120000)), 0) << run->output();
+  EXPECT_EQ(second->wait(milliseconds(30000)), 0) << second->output();
+  EXPECT_EQ(run->output().find("refused the rejoin"), std::string::npos) << run->output();
+
+  const json r = read_json(out / "summary.json").at("runs").at(0);
+  EXPECT_EQ(r.at("rounds"), 200);
+  ASSERT_EQ(r.at("restarts").size(), while_waiting ? 1u : 2u) << r.dump();
+  for (const json& restart : r.at("restarts")) EXPECT_EQ(restart.at("agent"), 1) << r.dump();
+  EXPECT_EQ(r.at("late_broadcasts"), 0);
+  const fs::path sim = simulate(out / "scenario.json", dir.path() / "sim");
+  expect_same_run(sim, out, {"default"});
+}
+
+TEST(RuntimeRejoin, AReplacementKilledWhileItWaitsForTheLeaseIsReplacedAndTheRunIsUninterrupted) {
+  expect_second_replacement_takes_over(221, "rejoin_dies_waiting", true);
+}
+
+TEST(RuntimeRejoin, AReplacementKilledAfterItCameBackIsReplacedAgainAndTheRunIsUninterrupted) {
+  expect_second_replacement_takes_over(230, "rejoin_dies_back", false);
 }
 
 TEST(RuntimeRejoin, ARejoinThatNothingNeedsIsRefused) {
