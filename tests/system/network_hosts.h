@@ -144,6 +144,19 @@ class Hosts {
   std::string error_;
 };
 
+/// argv of `otaform host SCENARIO --roles ROLES --domain D --transport T --out OUT --no-plots`
+/// followed by `extra` (`bin`: the directory of the otaform binaries).
+inline std::vector<std::string> host_argv(const std::string& bin, const std::string& scenario,
+                                          const std::string& roles, int domain, const fs::path& out,
+                                          const std::vector<std::string>& extra = {},
+                                          const std::string& transport = "udp") {
+  std::vector<std::string> argv = {
+      bin + "/otaform",       "host",        scenario,  "--roles", roles,        "--domain",
+      std::to_string(domain), "--transport", transport, "--out",   out.string(), "--no-plots"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return argv;
+}
+
 /// One LAN: a bridge in host "o" (10.77.0.1/24) with `members` on it, the first at 10.77.0.2,
 /// the next at .3, ... (each with its eth0; "a" and "b" unless told).
 inline void build_lan(Hosts& net, const std::vector<std::string>& members = {"a", "b"}) {

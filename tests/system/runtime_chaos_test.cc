@@ -107,19 +107,8 @@ class Chaos {
   /// `otaform host ROLES` in `host`'s namespace; its output in DIR/<name>.log.
   Child& host(const std::string& host, const std::string& roles, const std::string& name,
               std::vector<std::string> extra = {}) {
-    std::vector<std::string> command = {kBin + "/otaform",
-                                        "host",
-                                        scenario_.string(),
-                                        "--roles",
-                                        roles,
-                                        "--domain",
-                                        std::to_string(domain_),
-                                        "--transport",
-                                        "udp",
-                                        "--out",
-                                        (dir_.path() / name).string(),
-                                        "--no-plots"};
-    command.insert(command.end(), extra.begin(), extra.end());
+    const auto command =
+        host_argv(kBin, scenario_.string(), roles, domain_, dir_.path() / name, extra);
     children_.push_back(
         std::make_unique<Child>(net_.exec(host, command), (dir_.path() / name).string() + ".log"));
     return *children_.back();

@@ -83,20 +83,8 @@ std::unique_ptr<Child> start_host(const Hosts& net, const std::string& host, int
                                   const std::string& roles, const fs::path& out,
                                   std::vector<std::string> extra = {},
                                   const std::string& scenario = kScenario) {
-  std::vector<std::string> command = {kBin + "/otaform",
-                                      "host",
-                                      scenario,
-                                      "--roles",
-                                      roles,
-                                      "--domain",
-                                      std::to_string(domain),
-                                      "--transport",
-                                      "udp",
-                                      "--out",
-                                      out.string(),
-                                      "--no-plots",
-                                      "--round-timeout",
-                                      "5"};
+  std::vector<std::string> command =
+      host_argv(kBin, scenario, roles, domain, out, {"--round-timeout", "5"});
   command.insert(command.end(), extra.begin(), extra.end());
   return std::make_unique<Child>(net.exec(host, command), out.string() + ".log");
 }
@@ -462,19 +450,8 @@ TEST(RuntimeMultihost, APartitionTakesAHostsAgentsOutOfADeadlineRunAndTheHealBri
                                              "2",       "--agent-lease", "1"};
   const auto host = [&](const std::string& name, const std::string& roles,
                         std::vector<std::string> extra) {
-    std::vector<std::string> command = {kBin + "/otaform",
-                                        "host",
-                                        scenario,
-                                        "--roles",
-                                        roles,
-                                        "--domain",
-                                        std::to_string(kDomain),
-                                        "--transport",
-                                        "udp",
-                                        "--out",
-                                        (dir.path() / name).string(),
-                                        "--no-plots"};
-    command.insert(command.end(), deadline.begin(), deadline.end());
+    std::vector<std::string> command =
+        host_argv(kBin, scenario, roles, kDomain, dir.path() / name, deadline);
     command.insert(command.end(), extra.begin(), extra.end());
     return std::make_unique<Child>(net.exec(name, command), (dir.path() / name).string() + ".log");
   };
@@ -640,11 +617,8 @@ TEST(RuntimeMultihost, HostWithoutOrchestratorStopsWhenTheOrchestratorVanishes) 
   TempDir dir("multihost_vanish");
   const std::string scenario = std::string(RUNTIME_SCENARIO_DIR) + "/runtime_inject.json";
   auto host = [&](const std::string& roles, const fs::path& out, std::vector<std::string> extra) {
-    std::vector<std::string> args = {
-        kBin + "/otaform",       "host",        scenario, "--roles", roles,        "--domain",
-        std::to_string(kDomain), "--transport", "shm",    "--out",   out.string(), "--no-plots"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    return std::make_unique<Child>(args, out.string() + ".log");
+    return std::make_unique<Child>(host_argv(kBin, scenario, roles, kDomain, out, extra, "shm"),
+                                   out.string() + ".log");
   };
   auto agents = host("channel,agents", dir.path() / "a", {});
   auto orchestrator = host("orchestrator", dir.path() / "o", {"--real-time-factor", "1"});
