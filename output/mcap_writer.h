@@ -1,14 +1,19 @@
 #pragma once
-/// A minimal MCAP writer (https://mcap.dev/spec, major version 0): the leading magic and Header,
-/// then Schema, Channel and Message records appended one by one and flushed by the caller, and on
-/// close() the Data End record (with the CRC-32 of the data section), a Footer without summary
-/// and the trailing magic. No chunks, no indexes: a streaming reader (e.g. @mcap/core's
-/// McapStreamReader) reads the file front to back, and a file cut short by a crash is readable up
-/// to its last complete record (what flush() has put on disk), it only lacks the end.
+/// An MCAP writer (https://mcap.dev/spec, major version 0) whose files a reader can seek in: the
+/// leading magic and Header, the Schema and Channel records, then the messages in Chunks, one per
+/// flush() (a run's instant), each followed by its Message Index records; on close() the Data
+/// End record (with the CRC-32 of the data section), a Summary section (the Schemas and Channels
+/// again, Statistics, a Chunk Index per chunk), a Summary Offset section, the Footer and the
+/// trailing magic. An indexed reader (e.g. @mcap/core's McapIndexedReader) reads the summary and
+/// seeks to a time through the chunk indexes; a streaming one reads front to back, and a file cut
+/// short by a crash is readable up to its last whole chunk (what flush() put on disk), it only
+/// lacks the end. Chunks are not compressed: the one Debian-packaged compressor MCAP readers
+/// share is zstd, and the instants' chunks are small.
 
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -18,9 +23,18 @@ namespace otaform::output {
 
 class McapWriter {
  public:
-  /// Bytes of a Message record beside its data: opcode 1, length 8, channel 2, sequence 4,
-  /// log and publish time 8 each.
-  static constexpr std::size_t kMessageOverhead = 31;
+  /// Bytes a message costs beside its data: its Message record (opcode 1, length 8, channel 2,
+  /// sequence 4, log and publish time 8 each) and its Message Index entry (time and offset, 16).
+  static constexpr std::size_t kMessageOverhead = 31 + 16;
+  /// Bytes a chunk costs for each channel with messages in it: the channel's Message Index record
+  /// (opcode 1, length 8, channel 2, entries' length 4) and its entry in the Chunk Index's offsets
+  /// (channel 2, offset 8).
+  static constexpr std::size_t kChannelInChunkOverhead = 15 + 10;
+  /// Bytes a chunk costs besides: its Chunk record (opcode, length, start and end time, sizes,
+  /// CRC, empty compression, records' length: 49) and its Chunk Index record (opcode, length,
+  /// times, offset, length, offsets' length, index length, empty compression, sizes: 73).
+  static constexpr std::size_t kChunkOverhead = 49 + 73;
+
   /// Creates `path` and writes the magic and the Header (profile "", library `library`). Throws
   /// WriteError naming the file when it cannot be created or written.
   McapWriter(const std::filesystem::path& path, const std::string& library);
@@ -31,12 +45,14 @@ class McapWriter {
   /// A Channel record (id 0, 1, ...) on `topic` with messages in `message_encoding` ("json").
   std::uint16_t add_channel(std::uint16_t schema, const std::string& topic,
                             const std::string& message_encoding);
-  /// A Message record on `channel` logged (and published) at `time_ns`; its sequence number is
-  /// the channel's count of messages so far.
+  /// A Message record on `channel` logged (and published) at `time_ns`, into the open chunk; its
+  /// sequence number is the channel's count of messages so far.
   void write_message(std::uint16_t channel, std::uint64_t time_ns, const std::string& data);
-  /// What has been written so far onto the disk (checked).
+  /// Closes the open chunk (if it has messages) with its message indexes, and puts what has been
+  /// written so far onto the disk (checked).
   void flush();
-  /// Data End, Footer, magic; flushed and closed (checked). Idempotent.
+  /// The last chunk, Data End, the summary, Footer, magic; flushed and closed (checked).
+  /// Idempotent.
   void close();
 
   const std::filesystem::path& path() const { return file_.path(); }
@@ -44,12 +60,34 @@ class McapWriter {
  private:
   /// Writes one record: opcode, content length, content; adds it to the data section's CRC.
   void record(std::uint8_t opcode, const std::string& content, bool in_data_section = true);
+  void write_raw(const std::string& bytes);
+  void close_chunk();
+
+  struct ChunkIndex {
+    std::uint64_t start_time = 0;
+    std::uint64_t end_time = 0;
+    std::uint64_t offset = 0;  ///< of the Chunk record in the file
+    std::uint64_t length = 0;  ///< of the Chunk record
+    std::map<std::uint16_t, std::uint64_t> message_index_offsets;
+    std::uint64_t message_index_length = 0;
+    std::uint64_t records_size = 0;
+  };
 
   OutputFile file_;
+  std::uint64_t offset_ = 0;       ///< bytes written so far
   std::uint32_t crc_;              ///< running zlib crc32 of the data section so far
   std::uint16_t next_schema_ = 1;  ///< schema id 0 means "no schema"
   std::uint16_t next_channel_ = 0;
   std::vector<std::uint32_t> sequence_;  ///< per channel: messages written
+  std::string summary_schemas_;          ///< the Schema records, again for the summary
+  std::string summary_channels_;         ///< the Channel records, again
+  // The open chunk: its records, times and per channel (time, offset) of its messages.
+  std::string chunk_;
+  std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
+  std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;
+  std::vector<ChunkIndex> chunks_;
+  std::uint64_t messages_ = 0;
+  std::uint64_t first_time_ = 0, last_time_ = 0;
   bool closed_ = false;
 };
 

@@ -148,11 +148,14 @@ std::uintmax_t estimate_run_bytes(const core::RunSpec& run, bool mcap) {
     // with every entry zero, which tells an entry's bytes from a nonzero's (the message carries
     // H_k's rows whole today: n^2 entries; a sparse encoding would make the first term vanish).
     const auto sizes = [&](const InstantRecord& instant) {
-      std::array<double, 3> part{};  // per agent, the weights, fixed
+      std::array<double, 3> part{0.0, 0.0, static_cast<double>(McapWriter::kChunkOverhead)};
+      // per agent, the weights, fixed
       for (const TopicMessage& msg : topics.encode(instant, shifted, figures)) {
         const TopicChannel& channel = topics.channels().at(msg.channel);
         if (!channel.recorded) continue;
-        const double size = static_cast<double>(msg.data.size() + McapWriter::kMessageOverhead);
+        // One message per channel and instant, and an instant is a chunk (RunRecorder flushes).
+        const double size = static_cast<double>(msg.data.size() + McapWriter::kMessageOverhead +
+                                                McapWriter::kChannelInChunkOverhead);
         const bool per_agent =
             channel.topic.rfind("/agent_", 0) == 0 || channel.topic == "/formation";
         part[channel.topic == "/channel/weights" ? 1 : per_agent ? 0 : 2] += size;

@@ -1,5 +1,7 @@
-// Reads an otaform MCAP recording with the official MCAP library (@mcap/core's
-// McapStreamReader, CRCs validated) and compares every message with the run's CSVs.
+// Reads an otaform MCAP recording with the official MCAP library, front to back (@mcap/core's
+// McapStreamReader, CRCs validated) and through its summary and indexes (McapIndexedReader:
+// statistics, a chunk per instant, seeking to an instant's time, forwards and in reverse), and
+// compares every message with the run's CSVs.
 //   node check_mcap.cjs FILE.mcap RUN_DIR          a complete recording of RUN_DIR's run
 //   node check_mcap.cjs --truncated CUT.mcap FULL.mcap
 //                                                  a recording cut short (a crash): every
@@ -8,7 +10,7 @@
 "use strict";
 const fs = require("fs");
 const path = require("path");
-const { McapStreamReader } = require("@mcap/core");
+const { McapIndexedReader, McapStreamReader } = require("@mcap/core");
 const { crc32 } = require("@foxglove/crc");
 
 function fail(message) {
@@ -54,8 +56,10 @@ function checkComplete(file, runDir) {
   // The data section's CRC (the magic, the Header and every record up to Data End), recomputed.
   const dataEnd = records.find((r) => r.type === "DataEnd");
   if (!dataEnd) fail(`${file}: no Data End record`);
-  const tail = 13 + 29 + 8; // Data End, a Footer without summary, the magic
-  const computed = crc32(bytes.subarray(0, bytes.length - tail));
+  const footer = records.find((r) => r.type === "Footer");
+  if (!footer || footer.summaryStart === 0n) fail(`${file}: no summary section`);
+  // The data section ends where the Data End record (13 bytes) before the summary begins.
+  const computed = crc32(bytes.subarray(0, Number(footer.summaryStart) - 13));
   if (dataEnd.dataSectionCrc === 0 || dataEnd.dataSectionCrc !== computed) {
     fail(`${file}: data section CRC ${dataEnd.dataSectionCrc}, computed ${computed}`);
   }
@@ -71,8 +75,13 @@ function checkComplete(file, runDir) {
     } else if (r.type === "Channel") {
       if (!schemas.has(r.schemaId)) fail(`channel ${r.topic}: unknown schema ${r.schemaId}`);
       if (r.messageEncoding !== "json") fail(`channel ${r.topic}: encoding ${r.messageEncoding}`);
+      // The summary repeats every Channel record: the same channel, not a new one.
+      const seen = channels.get(r.id);
+      if (seen && (seen.topic !== r.topic || seen.schemaId !== r.schemaId)) {
+        fail(`channel ${r.id}: ${r.topic} in the summary, ${seen.topic} before`);
+      }
       channels.set(r.id, r);
-      byTopic.set(r.topic, []);
+      if (!byTopic.has(r.topic)) byTopic.set(r.topic, []);
     } else if (r.type === "Message") {
       const channel = channels.get(r.channelId);
       if (!channel) fail(`message on unknown channel ${r.channelId}`);
@@ -165,6 +174,51 @@ function checkComplete(file, runDir) {
   for (const list of byTopic.values()) messages += list.length;
   console.log(`ok: ${messages} messages on ${channels.size} channels, ${rounds.length} instants ` +
               `of ${instantOf.size > 0 ? agents.length / instantOf.size : 0} agents`);
+  return { bytes, byTopic, rounds, messages, time };
+}
+
+/// Through the summary and the indexes, as a viewer seeks: statistics equal to what the stream
+/// read, one chunk per instant, and the messages from an instant's time on (and in reverse).
+async function checkIndexed(file, stream) {
+  const { bytes, byTopic, rounds, messages, time } = stream;
+  const reader = await McapIndexedReader.Initialize({
+    readable: {
+      size: async () => BigInt(bytes.length),
+      read: async (offset, length) => bytes.subarray(Number(offset), Number(offset + length)),
+    },
+  });
+  const stats = reader.statistics;
+  if (!stats) fail(`${file}: no Statistics record`);
+  same("statistics: messages", stats.messageCount, BigInt(messages));
+  same("statistics: chunks", stats.chunkCount, rounds.length);
+  same("chunk indexes", reader.chunkIndexes.length, rounds.length);
+  for (const [id, channel] of reader.channelsById) {
+    same(`statistics: messages on ${channel.topic}`, stats.channelMessageCounts.get(id),
+         BigInt(byTopic.get(channel.topic).length));
+  }
+  same("statistics: first time", stats.messageStartTime, time(rounds[0].t));
+  same("statistics: last time", stats.messageEndTime, time(rounds[rounds.length - 1].t));
+  // Seek to the middle instant.
+  const k = Math.floor(rounds.length / 2);
+  const at = time(rounds[k].t);
+  const from = [];
+  for await (const m of reader.readMessages({ startTime: at, topics: ["/round"] })) from.push(m);
+  same("/round messages from the middle instant on", from.length, rounds.length - k);
+  same("the first /round message sought", JSON.parse(new TextDecoder().decode(from[0].data)).k,
+       Number(rounds[k].k));
+  let instant = 0;
+  for await (const m of reader.readMessages({ startTime: at, endTime: at })) {
+    if (m.logTime !== at) fail(`a message at ${m.logTime} ns read for the instant at ${at} ns`);
+    ++instant;
+  }
+  const expected = [...byTopic.values()].filter((list) => list.some((m) => m.time === at)).length;
+  same("messages of the middle instant", instant, expected);
+  const reversed = reader.readMessages({ topics: ["/round"], reverse: true });
+  const last = (await reversed.next()).value;
+  same("the last /round message, read in reverse", JSON.parse(new TextDecoder().decode(last.data)).k,
+       Number(rounds[rounds.length - 1].k));
+  console.log(`ok: indexed: ${reader.chunkIndexes.length} chunks, ${stats.messageCount} messages; ` +
+              `sought instant ${rounds[k].k}: ${from.length} /round messages on, ${instant} at it`);
 }
 
 function checkTruncated(cutFile, fullFile) {
@@ -184,9 +238,7 @@ function checkTruncated(cutFile, fullFile) {
               `before the cut, the same as the complete recording's first`);
 }
 
-try {
+(async () => {
   if (process.argv[2] === "--truncated") checkTruncated(process.argv[3], process.argv[4]);
-  else checkComplete(process.argv[2], process.argv[3]);
-} catch (e) {
-  fail(e.message);
-}
+  else await checkIndexed(process.argv[2], checkComplete(process.argv[2], process.argv[3]));
+})().catch((e) => fail(e.message));

@@ -78,19 +78,28 @@ TEST(OutputEstimate, GrowsWithAgentsRoundsAndTheRecording) {
   EXPECT_NEAR(e.scenario_seconds, 11.0, 1e-9);
 }
 
-TEST(OutputEstimate, AMessageRecordIsItsDataAndTheOverheadTheEstimateCounts) {
+TEST(OutputEstimate, AChunkOfMessagesCostsTheOverheadsTheEstimateCounts) {
   const fs::path dir = fs::temp_directory_path() / ("otaform_estimate_" + std::to_string(getpid()));
   fs::create_directories(dir);
-  const auto size_with = [&](int messages, const std::string& name) {
+  // chunks[c]: messages of chunk c, all on one channel.
+  const auto size_with = [&](const std::vector<int>& chunks, const std::string& name) {
     McapWriter w(dir / name, "test");
     const auto schema = w.add_schema("s", "jsonschema", "{}");
     const auto channel = w.add_channel(schema, "/t", "json");
-    for (int i = 0; i < messages; ++i) w.write_message(channel, 1, "{\"a\":1}");
+    for (const int messages : chunks) {
+      for (int i = 0; i < messages; ++i) w.write_message(channel, 1, "{\"a\":1}");
+      w.flush();
+    }
     w.close();
     return fs::file_size(dir / name);
   };
-  EXPECT_EQ(size_with(3, "three.mcap") - size_with(0, "none.mcap"),
-            3 * (McapWriter::kMessageOverhead + 7));
+  EXPECT_EQ(size_with({3}, "three.mcap") - size_with({1}, "one.mcap"),
+            2 * (McapWriter::kMessageOverhead + 7))
+      << "two more messages in a chunk";
+  EXPECT_EQ(size_with({1, 1}, "two.mcap") - size_with({1}, "one.mcap"),
+            McapWriter::kMessageOverhead + 7 + McapWriter::kChannelInChunkOverhead +
+                McapWriter::kChunkOverhead)
+      << "a chunk more, of one message";
   fs::remove_all(dir);
 }
 
