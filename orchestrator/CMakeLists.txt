@@ -1,6 +1,7 @@
 # otaform::orchestrator: the round loop's parts without DDS (the clock, the instant assembler),
 # unit-tested in tests/orchestrator; otaform-orchestrator adds the DDS node around them.
-add_library(otaform_orchestrator STATIC instant_assembler.cc rejoin_policy.cc tick_clock.cc)
+add_library(otaform_orchestrator STATIC instant_assembler.cc process_places.cc rejoin_policy.cc
+                                        tick_clock.cc)
 add_library(otaform::orchestrator ALIAS otaform_orchestrator)
 target_link_libraries(otaform_orchestrator
   PUBLIC otaform::core otaform::output nlohmann_json::nlohmann_json

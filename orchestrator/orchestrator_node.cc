@@ -417,7 +417,7 @@ double OrchestratorNode::slot_deadline(const core::Schedule& schedule, int k) co
 
 idl::ChannelRestoreMsg OrchestratorNode::channel_restore(std::uint32_t run,
                                                          const InstantAssembler& assembler,
-                                                         nlohmann::json& restarts) const {
+                                                         nlohmann::json& restart) const {
   idl::ChannelRestoreMsg answer;
   answer.run = run;
   answer.accepted = true;
@@ -425,21 +425,17 @@ idl::ChannelRestoreMsg OrchestratorNode::channel_restore(std::uint32_t run,
   answer.events =
       assembler.reported_events().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   const core::Schedule schedule(scenario_.runs[run].timing, scenario_.runs[run].seed);
-  restarts.push_back({{"process", "channel"},
-                      {"round", answer.round},
-                      {"t", schedule.t(static_cast<int>(answer.round))}});
+  restart = {{"process", "channel"},
+             {"round", answer.round},
+             {"t", schedule.t(static_cast<int>(answer.round))}};
   return answer;
 }
 
 void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler& assembler,
-                                      const std::vector<LastReport>& last,
-                                      Clock::time_point last_channel_report,
-                                      nlohmann::json& restarts) {
+                                      const std::vector<LastReport>& last, ProcessPlaces& places,
+                                      std::map<Place, nlohmann::json>& restarts) {
   const bool deadline = options_.clock == runtime::ClockMode::kDeadline;
   const auto now = Clock::now();
-  const auto seconds_since = [&](Clock::time_point t) {
-    return std::chrono::duration<double>(now - t).count();
-  };
   for (const auto& [name, status] : node_->statuses()) {
     if (status.state != "rejoining") continue;
     const auto detail = nlohmann::json::parse(status.detail, nullptr, false);
@@ -458,20 +454,13 @@ void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler&
       spdlog::info("{} still rejoining: its answer again", name);
       continue;
     }
-    // When it first asked: a report of the process it would replace after that shows it alive.
-    const Clock::time_point asked = rejoins_asked_.try_emplace(key, now).first->second;
-    RejoinFacts facts;
-    facts.continue_on_fault = options_.continue_on_fault;
-    facts.lease_s = options_.agent_lease_s;
     if (status.role == idl::kRoleChannel) {
-      facts.silent_s = seconds_since(last_channel_report);
-      facts.reported_since_asked = last_channel_report > asked;
-      const RejoinDecision decision = decide_channel_rejoin(facts);
+      const RejoinDecision decision = places.ask(Place::of_channel(), key, now);
       if (wait_for(key, name, decision)) continue;
       idl::ChannelRestoreMsg answer;
       answer.run = run;
       if (decision.verdict == RejoinVerdict::kAccept) {
-        answer = channel_restore(run, assembler, restarts);
+        answer = channel_restore(run, assembler, restarts[Place::of_channel()]);
         spdlog::warn("a channel service (pid {}) takes over run {} at round {}", status.pid,
                      scenario_.runs[run].slug, answer.round);
       } else {
@@ -490,32 +479,19 @@ void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler&
     answer.nonce = nonce;
     answer.run = run;
     const int i = status.id;
-    RejoinDecision decision;
-    if (i < 0 || i >= static_cast<int>(last.size())) {
-      decision = {RejoinVerdict::kRefuse, fmt::format("agent {} is not in run {} ({} agents)", i,
-                                                      scenario_.runs[run].slug, last.size())};
-    } else {
-      AgentRejoinFacts agent;
-      static_cast<RejoinFacts&>(agent) = facts;
-      const LastReport& report = last[static_cast<std::size_t>(i)];
-      agent.agent = i;
-      agent.reported = report.report.has_value();
-      agent.silent_s = seconds_since(report.at);
-      agent.reported_since_asked = agent.reported && report.at > asked;
-      agent.deadline = deadline;
-      agent.departed = assembler.departed(i);
-      decision = decide_agent_rejoin(agent);
-    }
+    if (i >= 0 && i < static_cast<int>(last.size())) places.set_departed(i, assembler.departed(i));
+    const RejoinDecision decision = places.ask(Place::of_agent(i), key, now);
     if (wait_for(key, name, decision)) continue;
     if (decision.verdict == RejoinVerdict::kAccept) {
-      const idl::AgentReportMsg& from = *last[static_cast<std::size_t>(i)].report;
+      const idl::AgentReportMsg& from = *last[static_cast<std::size_t>(i)];
       answer.accepted = true;
       answer.round = from.round;
       answer.t = from.t;
       answer.state = from.state;
       answer.reference = from.reference;
       answer.at_next_tick = deadline;
-      if (!deadline) restarts.push_back({{"agent", i}, {"round", from.round}, {"t", from.t}});
+      if (!deadline)
+        restarts[Place::of_agent(i)] = {{"agent", i}, {"round", from.round}, {"t", from.t}};
       spdlog::warn("agent {} rejoins run {} from its report of round {} (t = {}){}", i,
                    scenario_.runs[run].slug, answer.round, answer.t,
                    deadline ? ", at the next tick" : "");
@@ -569,10 +545,21 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
                        ? std::optional<StallWatch::Duration>(options_.rejoin_timeout)
                        : std::nullopt,
                    run_start);
-  std::vector<LastReport> last(static_cast<std::size_t>(n), LastReport{std::nullopt, run_start});
-  nlohmann::json restarts = nlohmann::json::array();  // lockstep rejoins
+  std::vector<LastReport> last(static_cast<std::size_t>(n));
+  // Who holds each place of the run (the channel, every agent): the fault policy's state.
+  ProcessPlaces places(n, {options_.continue_on_fault, options_.agent_lease_s, deadline},
+                       run_start);
+  nlohmann::json restarts = nlohmann::json::array();  // lockstep rejoins that took their place
+  // Per place, the restart its accepted replacement records once it reports (the latest one
+  // accepted: one that died first records nothing).
+  std::map<Place, nlohmann::json> accepted_restarts;
+  const auto took_place = [&](Place place) {
+    if (const auto it = accepted_restarts.find(place); it != accepted_restarts.end()) {
+      restarts.push_back(it->second);
+      accepted_restarts.erase(it);
+    }
+  };
   auto last_rejoin_check = run_start;
-  auto last_channel_report = run_start;
   auto send_due_ticks = [&] {
     while (const auto k = clock.take_due(Clock::now())) {
       publish_tick(index, schedule, *k);
@@ -603,7 +590,7 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
     // Every rejoin gets an answer, a refusal under --on-fault abort included.
     if (now - last_rejoin_check >= std::chrono::milliseconds(100)) {
       last_rejoin_check = now;
-      answer_rejoins(index, assembler, last, last_channel_report, restarts);
+      answer_rejoins(index, assembler, last, places, accepted_restarts);
     }
     if (!event) {
       const StallWatch::Verdict verdict = watch.silent(now, !deadline && clock.next_due());
@@ -625,10 +612,15 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
         report != nullptr && report->run == index && report->agent >= 0 && report->agent < n &&
         !idl::reject_reason(*report, {n, {}, -1})) {
       LastReport& latest = last[static_cast<std::size_t>(report->agent)];
-      if (!latest.report || latest.report->round < report->round) latest.report = *report;
-      latest.at = now;
+      if (!latest || latest->round < report->round) latest = *report;
+      if (places.reported(Place::of_agent(report->agent), now)) {
+        took_place(Place::of_agent(report->agent));
+      }
     }
-    if (std::holds_alternative<idl::ChannelReportMsg>(*event)) last_channel_report = now;
+    if (std::holds_alternative<idl::ChannelReportMsg>(*event) &&
+        places.reported(Place::of_channel(), now)) {
+      took_place(Place::of_channel());
+    }
     const idl::ReceiveContext context{
         n, {index, static_cast<std::uint32_t>(assembler.next_instant())}, -1};
     const auto complete =

@@ -30,6 +30,7 @@
 #include "idl/messages.h"
 #include "idl/participant.h"
 #include "idl/ros2_node.h"
+#include "orchestrator/process_places.h"
 #include "orchestrator/rejoin_policy.h"
 #include "output/output_directory.h"
 #include "runtime/deployment_check.h"
@@ -89,10 +90,7 @@ class OrchestratorNode {
   using Event = std::variant<idl::AgentReportMsg, idl::ChannelReportMsg>;
   using Clock = std::chrono::steady_clock;
   /// Per agent of the run in progress: its latest report (what a rejoin resumes from).
-  struct LastReport {
-    std::optional<idl::AgentReportMsg> report;
-    Clock::time_point at;
-  };
+  using LastReport = std::optional<idl::AgentReportMsg>;
 
   /// Hello, hashes, matching, the domain's other deployments and duplicate names
   /// (runtime/deployment_check.h). nullopt when all is well.
@@ -108,21 +106,20 @@ class OrchestratorNode {
   std::string run_one(std::uint32_t index, output::OutputDirectory& out);
   void send_control(const std::string& command);
   void publish_tick(std::uint32_t run, const core::Schedule& schedule, int k);
-  /// Answers every new Status "rejoining" of an agent (otaform-agent --rejoin) with an
-  /// AgentRestore as orchestrator/rejoin_policy.h decides: accepted when the policy is continue
-  /// and the agent's process is lost (under the deadline clock: the channel took it out of the
-  /// run; else: no report from it for the agent lease, so the run waits for it), from its latest
-  /// report; not answered yet while the lease runs (a supervisor's restart within it waits);
-  /// refused when the agent reports after the rejoin asked. Accepted lockstep rejoins go to
-  /// `restarts` ([{agent, round, t}], summary.json). The same for a channel service: accepted
-  /// when no ChannelReport came for the agent lease, at the first round not reported, with the
-  /// timeline events reported so far (restarts: {process "channel", round, t}).
+  /// Answers every new Status "rejoining" of an agent (otaform-agent --rejoin) or a channel
+  /// service as `places` decides (orchestrator/process_places.h: the place's state and
+  /// orchestrator/rejoin_policy.h): an agent from its latest report in `last`, a channel service
+  /// at the first round not reported with the timeline events reported so far; not answered yet
+  /// while it waits (the lease, or a replacement accepted before it). An accepted lockstep rejoin
+  /// leaves in `restarts`, per place, what summary.json's `restarts` lists once it reports
+  /// ({agent, round, t} or {process "channel", round, t}).
   void answer_rejoins(std::uint32_t run, const InstantAssembler& assembler,
-                      const std::vector<LastReport>& last, Clock::time_point last_channel_report,
-                      nlohmann::json& restarts);
-  /// The accepting answer to a channel service's rejoin (answer_rejoins).
+                      const std::vector<LastReport>& last, ProcessPlaces& places,
+                      std::map<Place, nlohmann::json>& restarts);
+  /// The accepting answer to a channel service's rejoin (answer_rejoins), and the restart it
+  /// records once it reports.
   idl::ChannelRestoreMsg channel_restore(std::uint32_t run, const InstantAssembler& assembler,
-                                         nlohmann::json& restarts) const;
+                                         nlohmann::json& restart) const;
   /// True (and said once) when `decision` is to wait: the rejoin `key` is answered later.
   bool wait_for(const std::pair<std::string, std::uint32_t>& key, const std::string& name,
                 const RejoinDecision& decision);
@@ -168,8 +165,7 @@ class OrchestratorNode {
     Clock::time_point sent;
   };
   std::map<std::pair<std::string, std::uint32_t>, SentAnswer> answered_rejoins_;
-  /// When each rejoin (name, nonce) first asked, and those said to be waiting.
-  std::map<std::pair<std::string, std::uint32_t>, Clock::time_point> rejoins_asked_;
+  /// The rejoins (name, nonce) said to be waiting (logged once each).
   std::set<std::pair<std::string, std::uint32_t>> rejoins_waiting_;
 };
 
