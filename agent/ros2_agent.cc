@@ -1,7 +1,9 @@
 #include "agent/ros2_agent.h"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <utility>
 
 namespace otaform::agent {
@@ -81,6 +83,12 @@ void Ros2Agent::command(const core::VelocityCommand& command) {
 void Ros2Agent::stop() {
   if (!on_robot() || !moving_) return;
   command(core::VelocityCommand{});
+  // The process may leave the domain next: the robot must have the stop first (beside a CPU hog
+  // the robot's last command was once the moving one).
+  if (!cmd_vel_->wait_for_acknowledgments(std::chrono::milliseconds(1000))) {
+    spdlog::warn("agent {}: the stop command on {} was not acknowledged within 1 s", id_,
+                 cmd_vel_->topic());
+  }
 }
 
 idl::Rejection Ros2Agent::take(const ros2::OdometryMsg& msg) {

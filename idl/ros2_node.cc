@@ -191,6 +191,14 @@ bool Ros2Writer<Msg>::wait_for_readers(int count, std::chrono::milliseconds time
 }
 
 template <class Msg>
+bool Ros2Writer<Msg>::wait_for_acknowledgments(std::chrono::milliseconds timeout) const {
+  const auto ms = timeout.count();
+  return impl_->writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+             static_cast<std::int32_t>(ms / 1000),
+             static_cast<std::uint32_t>((ms % 1000) * 1'000'000))) == ReturnCode_t::RETCODE_OK;
+}
+
+template <class Msg>
 const std::string& Ros2Writer<Msg>::topic() const {
   return impl_->topic;
 }

@@ -47,6 +47,10 @@ class Ros2Writer {
   int matched_readers() const;
   /// Waits until at least `count` readers are matched; false on timeout.
   bool wait_for_readers(int count, std::chrono::milliseconds timeout) const;
+  /// Waits until every matched reader has acknowledged what was written (a reliable writer; at
+  /// once for a best-effort one); false on timeout. What a process that is about to leave the
+  /// domain calls after its last word (an agent's stop command to its robot).
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) const;
   const std::string& topic() const;
   Ros2Traffic traffic() const;
 

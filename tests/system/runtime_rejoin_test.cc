@@ -361,8 +361,10 @@ void expect_restarted_at_once(int domain, const std::string& tag, const Kill& ki
                               const char* restart_key, const json& restart_value) {
   TempDir dir(tag);
   const fs::path out = dir.path() / "run";
+  // A lease long enough that the replacement asks within it even on a loaded machine (beside a
+  // CPU hog one took 2 s to start and ask: past a lease of 2 s, it was accepted at once).
   auto run = start_run(out, domain,
-                       {"--real-time-factor", "2", "--on-fault", "continue", "--agent-lease", "2"});
+                       {"--real-time-factor", "2", "--on-fault", "continue", "--agent-lease", "5"});
   ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 30, *run)) << run->output();
   ASSERT_NO_FATAL_FAILURE(kill()) << run->output();
   std::this_thread::sleep_for(milliseconds(300));
@@ -443,8 +445,9 @@ TEST(RuntimeRejoin, AnAgentKilledWhileTheChannelIsDownComesBackThroughTheChannel
 void expect_second_replacement_takes_over(int domain, const std::string& tag, bool while_waiting) {
   TempDir dir(tag);
   const fs::path out = dir.path() / "run";
+  // The lease as in expect_restarted_at_once: the first replacement asks within it.
   auto run = start_run(out, domain,
-                       {"--real-time-factor", "2", "--on-fault", "continue", "--agent-lease", "2"});
+                       {"--real-time-factor", "2", "--on-fault", "continue", "--agent-lease", "5"});
   ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 30, *run)) << run->output();
   kill_agent(domain, 1);
   if (!while_waiting) expect_waiting(out, *run);
