@@ -148,17 +148,17 @@ std::uintmax_t estimate_run_bytes(const core::RunSpec& run, bool mcap) {
     // with every entry zero, which tells an entry's bytes from a nonzero's (the message carries
     // H_k's rows whole today: n^2 entries; a sparse encoding would make the first term vanish).
     const auto sizes = [&](const InstantRecord& instant) {
+      // Per agent, the weights, fixed (the chunk's own records among them).
       std::array<double, 3> part{0.0, 0.0, static_cast<double>(McapWriter::kChunkOverhead)};
-      // per agent, the weights, fixed
       for (const TopicMessage& msg : topics.encode(instant, shifted, figures)) {
         const TopicChannel& channel = topics.channels().at(msg.channel);
         if (!channel.recorded) continue;
         // One message per channel and instant, and an instant is a chunk (RunRecorder flushes).
         const double size = static_cast<double>(msg.data.size() + McapWriter::kMessageOverhead +
                                                 McapWriter::kChannelInChunkOverhead);
-        const bool per_agent =
+        const bool agent_topic =
             channel.topic.rfind("/agent_", 0) == 0 || channel.topic == "/formation";
-        part[channel.topic == "/channel/weights" ? 1 : per_agent ? 0 : 2] += size;
+        part[channel.topic == "/channel/weights" ? 1 : agent_topic ? 0 : 2] += size;
       }
       return part;
     };
@@ -167,10 +167,10 @@ std::uintmax_t estimate_run_bytes(const core::RunSpec& run, bool mcap) {
     zeros.weights.setZero();
     const double empty = sizes(zeros)[1];
     const double per_entry = empty / static_cast<double>(m * m);
-    const double per_nonzero = (sampled[1] - empty) / sample_nonzeros;
+    const double nonzero_bytes = (sampled[1] - empty) / sample_nonzeros;
     const double scale = static_cast<double>(n) / static_cast<double>(m);
     const double weights =
-        per_entry * static_cast<double>(n) * static_cast<double>(n) + per_nonzero * nonzeros;
+        per_entry * static_cast<double>(n) * static_cast<double>(n) + nonzero_bytes * nonzeros;
     bytes += (sampled[2] + sampled[0] * scale) * (rounds + 1) + weights * rounds;
   }
   return static_cast<std::uintmax_t>(bytes);

@@ -14,6 +14,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -61,6 +62,21 @@ inline std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
 
 /// rounds.csv without its latency_ms column (wall clock: only distributed runs have it), for
 /// comparing a distributed run with the simulator cell by cell.
+/// The rows of OUT/<slug>/agents.csv kept by keep(k, agent), the header always, each with its
+/// newline: what two runs' agents must agree on where only some agents or rounds count (a
+/// deadline run's replay, a returned agent from its return).
+inline std::string agent_rows_where(const fs::path& out, const std::function<bool(int, int)>& keep,
+                                    const std::string& slug = "default") {
+  std::string kept;
+  for (const std::string& line : text_lines(read_text(out / slug / "agents.csv"))) {
+    const auto cells = csv_cells(line);
+    if (cells.size() < 3 || cells[0] == "k" || keep(std::stoi(cells[0]), std::stoi(cells[2]))) {
+      kept += line + "\n";
+    }
+  }
+  return kept;
+}
+
 inline std::vector<std::vector<std::string>> read_rounds_without_latency(const fs::path& path) {
   auto rows = read_csv(path);
   if (rows.empty()) return rows;

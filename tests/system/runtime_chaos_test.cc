@@ -288,18 +288,6 @@ void run_schedule(Chaos& chaos, const std::vector<Fault>& faults) {
   }
 }
 
-/// agents.csv rows of `out` kept by keep(k, agent) (the header always).
-std::string rows(const fs::path& out, const std::function<bool(int, int)>& keep) {
-  std::string kept;
-  for (const std::string& line : text_lines(read_text(out / "default" / "agents.csv"))) {
-    const auto cells = csv_cells(line);
-    if (cells.size() < 3 || cells[0] == "k" || keep(std::stoi(cells[0]), std::stoi(cells[2]))) {
-      kept += line + "\n";
-    }
-  }
-  return kept;
-}
-
 fs::path simulate(const fs::path& scenario, const fs::path& out) {
   EXPECT_EQ(run_to_completion(
                 {kBin + "/otaform", "sim", scenario.string(), "--out", out.string(), "--no-plots"},
@@ -358,8 +346,8 @@ TEST(Chaos, ADeadlineRunUnderOverlappingFaultsCompletesRecordsThemAndReplays) {
   const auto returned = [&](int k, int i) {
     return last_return.count(i) != 0 && k >= last_return.at(i);
   };
-  EXPECT_EQ(rows(sim, stayed), rows(chaos.out(), stayed));
-  EXPECT_EQ(rows(sim, returned), rows(chaos.out(), returned));
+  EXPECT_EQ(agent_rows_where(sim, stayed), agent_rows_where(chaos.out(), stayed));
+  EXPECT_EQ(agent_rows_where(sim, returned), agent_rows_where(chaos.out(), returned));
   EXPECT_EQ(text_lines(read_text(chaos.out() / "default" / "agents.csv")).size(),
             static_cast<std::size_t>(kRounds + 1) * kAgents + 1);
 }

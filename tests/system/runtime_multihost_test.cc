@@ -498,20 +498,10 @@ TEST(RuntimeMultihost, APartitionTakesAHostsAgentsOutOfADeadlineRunAndTheHealBri
                         sim.string() + ".log", milliseconds(30000)),
       0)
       << read_text(sim.string() + ".log");
-  const auto rows = [](const fs::path& out, const std::function<bool(int, int)>& keep) {
-    std::string kept;
-    for (const std::string& line : text_lines(read_text(out / "default" / "agents.csv"))) {
-      const auto cells = csv_cells(line);
-      if (cells.size() < 3 || cells[0] == "k" || keep(std::stoi(cells[0]), std::stoi(cells[2]))) {
-        kept += line + "\n";
-      }
-    }
-    return kept;
-  };
   const auto host_a = [](int, int i) { return i < 2; };
   const auto returned = [&](int k, int i) { return i >= 2 && k >= back[i]; };
-  EXPECT_EQ(rows(sim, host_a), rows(dir.path() / "o", host_a));
-  EXPECT_EQ(rows(sim, returned), rows(dir.path() / "o", returned));
+  EXPECT_EQ(agent_rows_where(sim, host_a), agent_rows_where(dir.path() / "o", host_a));
+  EXPECT_EQ(agent_rows_where(sim, returned), agent_rows_where(dir.path() / "o", returned));
   EXPECT_EQ(text_lines(read_text(dir.path() / "o" / "default" / "agents.csv")).size(),
             201u * 4 + 1);
   std::cout << "[ multihost ] host b cut off for 3 s: agents 2, 3 left at rounds " << left[2]

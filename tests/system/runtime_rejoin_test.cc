@@ -143,15 +143,8 @@ std::unique_ptr<Child> rejoin(const fs::path& run_out, const fs::path& out, int 
 /// agents.csv rows of `dir` (header first), only agent `id`'s from round `from` on, else all
 /// but agent `id`'s.
 std::string agent_rows(const fs::path& dir, int id, bool only, int from = 0) {
-  std::string kept;
-  bool header = true;
-  for (const std::string& line : text_lines(read_text(dir / "default" / "agents.csv"))) {
-    const auto cells = csv_cells(line);
-    const bool mine = cells.size() > 2 && cells[2] == std::to_string(id);
-    if (header || (only ? mine && std::stoi(cells[0]) >= from : !mine)) kept += line + "\n";
-    header = false;
-  }
-  return kept;
+  return agent_rows_where(
+      dir, [&](int k, int agent) { return only ? agent == id && k >= from : agent != id; });
 }
 
 /// A return's cause ("... N s after it was last heard ..."): away at least the lease of 1 s.
