@@ -82,10 +82,11 @@ double expected_links(const core::RunSpec& run) {
   return pairs;
 }
 
-std::uintmax_t estimate_run_bytes(const core::RunSpec& run, bool mcap) {
+namespace {
+
+std::uintmax_t run_bytes(const core::RunSpec& run, const core::Schedule& schedule, bool mcap) {
   const std::size_t n = run.agents.size();
   if (n == 0) return 0;
-  const core::Schedule schedule(run.timing, run.seed);
   const auto rounds = static_cast<double>(schedule.rounds());
   const double links = expected_links(run);
   const double nonzeros = static_cast<double>(n) + links;  // the self-weights beside the links
@@ -176,11 +177,17 @@ std::uintmax_t estimate_run_bytes(const core::RunSpec& run, bool mcap) {
   return static_cast<std::uintmax_t>(bytes);
 }
 
+}  // namespace
+
+std::uintmax_t estimate_run_bytes(const core::RunSpec& run, bool mcap) {
+  return run_bytes(run, core::Schedule(run.timing, run.seed), mcap);
+}
+
 OutputEstimate estimate_output(const core::Scenario& scenario, bool mcap) {
   OutputEstimate e;
   for (const core::RunSpec& run : scenario.runs) {
-    const core::Schedule schedule(run.timing, run.seed);
-    e.bytes += estimate_run_bytes(run, mcap);
+    const core::Schedule schedule(run.timing, run.seed);  // drawn once per run
+    e.bytes += run_bytes(run, schedule, mcap);
     e.instants += static_cast<std::uint64_t>(schedule.rounds()) + 1;
     e.scenario_seconds += schedule.end();
   }

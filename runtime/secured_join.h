@@ -30,10 +30,15 @@ inline constexpr std::chrono::milliseconds kSecuredJoinAttemptMax{32000};
 
 /// The window of attempt `attempt` (1, 2, ...): kSecuredJoinAttempt doubled each attempt, at
 /// most kSecuredJoinAttemptMax.
-inline std::chrono::milliseconds secured_join_window(int attempt) {
-  std::chrono::milliseconds window = kSecuredJoinAttempt;
+/// `first` doubled for each attempt after the first (1, 2, ...), at most kSecuredJoinAttemptMax.
+inline std::chrono::milliseconds doubled_window(std::chrono::milliseconds first, int attempt) {
+  std::chrono::milliseconds window = first;
   for (int i = 1; i < attempt && window < kSecuredJoinAttemptMax; ++i) window *= 2;
   return std::min(window, kSecuredJoinAttemptMax);
+}
+
+inline std::chrono::milliseconds secured_join_window(int attempt) {
+  return doubled_window(kSecuredJoinAttempt, attempt);
 }
 
 /// A late joiner's first window over shared memory without security (`otaform inject`), doubled
@@ -47,10 +52,7 @@ inline constexpr std::chrono::milliseconds kLateJoinAttempt{3000};
 /// The window of attempt `attempt` of a late joiner: secured_join_window under DDS Security,
 /// else kLateJoinAttempt doubled each attempt, at most kSecuredJoinAttemptMax.
 inline std::chrono::milliseconds late_join_window(bool secured, int attempt) {
-  if (secured) return secured_join_window(attempt);
-  std::chrono::milliseconds window = kLateJoinAttempt;
-  for (int i = 1; i < attempt && window < kSecuredJoinAttemptMax; ++i) window *= 2;
-  return std::min(window, kSecuredJoinAttemptMax);
+  return secured ? secured_join_window(attempt) : doubled_window(kLateJoinAttempt, attempt);
 }
 
 /// The attempts of one process to be matched: due() says when the current one is over (and
