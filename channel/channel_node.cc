@@ -53,6 +53,28 @@ ChannelNode::ChannelNode(const runtime::ProcessOptions& options, bool rejoin)
   // orchestrator, not the name, decides whether this one takes its place.
   if (rejoin) rejoin_nonce_ = runtime::rejoin_nonce();
   join();
+  open_door();
+}
+
+void ChannelNode::open_door() {
+  const idl::Transport transport = *node_->options().transport;
+  if (idl::late_joiner_transport(transport) == transport) return;
+  idl::ParticipantOptions door = node_->options();
+  door.transport = idl::late_joiner_transport(transport);
+  door.fresh_participant_id = false;
+  try {
+    door_ = std::make_unique<idl::Participant>(door);
+    door_ack_writer_ = &door_->create_writer<idl::ChannelCommandAckMsg>();
+    door_->create_reader<idl::ChannelCommandMsg>(
+        [this](const idl::ChannelCommandMsg& m) { inbox_.push(m); });
+  } catch (const std::exception& e) {
+    door_ack_writer_ = nullptr;
+    door_.reset();
+    spdlog::warn(
+        "channel: no door for late joiners on {} ({}): otaform inject cannot reach this "
+        "deployment",
+        idl::transport_name(*door.transport), e.what());
+  }
 }
 
 void ChannelNode::join() {
@@ -367,6 +389,7 @@ void ChannelNode::on_command(const idl::ChannelCommandMsg& msg) {
     spdlog::info("channel: command {} #{} again: answered as before", msg.issuer, msg.seq);
   }
   ack_writer_->write(it->second);
+  if (door_ack_writer_ != nullptr) door_ack_writer_->write(it->second);
 }
 
 idl::ChannelCommandAckMsg ChannelNode::apply_command(const idl::ChannelCommandMsg& msg) {

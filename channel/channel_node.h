@@ -87,6 +87,12 @@ class ChannelNode {
   /// Joins the domain as a new participant (the one before, if any, leaves first): its
   /// writers, its readers and Status "starting".
   void join();
+  /// Over shm, a second participant on UDP loopback with the command reader and an answer
+  /// writer: the door for late joiners (`otaform inject`, idl::late_joiner_transport), so that
+  /// they take none of the domain's shared-memory participant ids. Fast DDS 2.9 cannot be asked
+  /// to do it with one participant: given shm and UDP it listens for participant announcements
+  /// on UDP multicast only, so the deployment's shm-only processes would never find it.
+  void open_door();
   void on_tick(const idl::TickMsg& tick);
   void on_broadcast(const idl::BroadcastMsg& msg);
   void on_command(const idl::ChannelCommandMsg& msg);
@@ -181,6 +187,8 @@ class ChannelNode {
   idl::Writer<idl::LinkMsg>* link_writer_ = nullptr;
   idl::Writer<idl::ChannelReportMsg>* report_writer_ = nullptr;
   idl::Writer<idl::ChannelCommandAckMsg>* ack_writer_ = nullptr;
+  std::unique_ptr<idl::Participant> door_;  ///< open_door; null on other transports
+  idl::Writer<idl::ChannelCommandAckMsg>* door_ack_writer_ = nullptr;
 };
 
 }  // namespace otaform::channel

@@ -13,20 +13,24 @@ namespace {
 
 using nlohmann::json;
 
-void check_size(const json& value, const JsonPath& path, std::size_t n, const char* what) {
-  if (value.size() != n) {
+/// `value` must hold `size` entries; `count` names that number ("n = 6", "3 (x, y and the
+/// normalization slot)") in the error.
+void check_size(const json& value, const JsonPath& path, std::size_t size, const std::string& count,
+                const char* what) {
+  if (value.size() != size) {
     throw_at(path, value,
-             "expected n = " + std::to_string(n) + " " + what + ", found " +
-                 std::to_string(value.size()));
+             "expected " + count + " " + what + ", found " + std::to_string(value.size()));
   }
 }
 
+std::string agents(std::size_t n) { return "n = " + std::to_string(n); }
+
 core::Matrix parse_round(const json& xi, const JsonPath& path, int n) {
   const auto size = static_cast<std::size_t>(n);
-  check_size(xi, path, size, "rows");
+  check_size(xi, path, size, agents(size), "rows");
   // Every row's size before the n x n matrix is allocated: a short file of n empty rows must not
   // allocate n^2 coefficients.
-  for (int i = 0; i < n; ++i) check_size(xi.at(i), path[i], size, "coefficients");
+  for (int i = 0; i < n; ++i) check_size(xi.at(i), path[i], size, agents(size), "coefficients");
   core::Matrix matrix(n, n);
   for (int i = 0; i < n; ++i) {
     const json& row = xi.at(i);
@@ -36,7 +40,8 @@ core::Matrix parse_round(const json& xi, const JsonPath& path, int n) {
 }
 
 std::vector<int> parse_groups(const json& groups, const JsonPath& path, int n) {
-  check_size(groups, path, static_cast<std::size_t>(n), "group indices");
+  check_size(groups, path, static_cast<std::size_t>(n), agents(static_cast<std::size_t>(n)),
+             "group indices");
   std::vector<int> out;
   for (int i = 0; i < n; ++i) {
     out.push_back(static_cast<int>(checked_integer(groups.at(i), path[i], 0, kMaxAgents - 1,
@@ -47,8 +52,11 @@ std::vector<int> parse_groups(const json& groups, const JsonPath& path, int n) {
 
 core::Matrix parse_noise(const json& noise, const JsonPath& path, int n) {
   const auto size = static_cast<std::size_t>(n);
-  check_size(noise, path, size, "rows");
-  for (int i = 0; i < n; ++i) check_size(noise.at(i), path[i], core::kSlots, "noise values");
+  check_size(noise, path, size, agents(size), "rows");
+  for (int i = 0; i < n; ++i) {
+    check_size(noise.at(i), path[i], static_cast<std::size_t>(core::kSlots),
+               std::to_string(core::kSlots) + " (x, y, normalization)", "noise values");
+  }
   core::Matrix matrix(n, core::kSlots);
   for (int i = 0; i < n; ++i) {
     for (int s = 0; s < core::kSlots; ++s) {

@@ -41,6 +41,10 @@ bool uses_shared_memory(Transport transport) {
   return transport == Transport::kSharedMemory || transport == Transport::kDefault;
 }
 
+Transport late_joiner_transport(Transport deployment) {
+  return deployment == Transport::kSharedMemory ? Transport::kUdpLoopback : deployment;
+}
+
 Transport parse_transport(const std::string& name) {
   if (name == "default") return Transport::kDefault;
   if (name == "udp_loopback") return Transport::kUdpLoopback;

@@ -25,9 +25,9 @@ enum class Transport {
 };
 
 struct ParticipantOptions {
-  std::string name;           ///< unique per process, e.g. "agent-3": participant and Status key
-  std::string role;           ///< "agent", "channel" or "orchestrator" (see messages.h)
-  int id = -1;                ///< agent id, -1 for the other roles
+  std::string name;  ///< unique per process, e.g. "agent-3": participant and Status key
+  std::string role;  ///< "agent", "channel" or "orchestrator" (see messages.h)
+  int id = -1;       ///< agent id, -1 for the other roles
   /// The agents of a process that hosts several (otaform-agent --ids, ascending; id is then -1):
   /// in its identity, so that the others know whose Statuses it publishes (publish_status_as).
   /// Empty for one agent (name and id say which) and for the other roles.
@@ -68,6 +68,13 @@ struct ParticipantOptions {
   /// a transport with shared memory. Otherwise Fast DDS picks the lowest free id.
   bool fresh_participant_id = false;
 };
+
+/// The transport a short-lived late joiner (`otaform inject`) uses to reach a deployment on
+/// `deployment`: kUdpLoopback for kSharedMemory (where the channel service keeps a door for late
+/// joiners: channel/channel_node.h), else the same. Over shm each newcomer would take one of the
+/// domain's participant ids, whose port files the deployment's processes then hold for their
+/// lifetime (after ~114 newcomers none are left); sockets are freed when the newcomer leaves.
+Transport late_joiner_transport(Transport deployment);
 
 /// The last DDS domain id: Fast DDS maps domain d to UDP ports 7400 + 250 d + ..., below 65535.
 inline constexpr int kMaxDomain = 232;

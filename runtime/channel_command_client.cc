@@ -26,7 +26,8 @@ idl::ParticipantOptions client_options(const CommandRequest& req, const std::str
   options.name = issuer;
   options.role = idl::kRoleInject;
   options.domain = req.domain;
-  options.transport = req.transport;
+  // Over shm the channel's late joiners' door (UDP loopback): no shared-memory participant id.
+  options.transport = idl::late_joiner_transport(req.transport);
   options.deployment = deployment;
   // Not the participant id of a process that was killed (the others still hold its ports).
   options.fresh_participant_id = true;

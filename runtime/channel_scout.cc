@@ -14,6 +14,7 @@ std::string key_of(const idl::PeerIdentity& p) {
 }  // namespace
 
 bool ChannelScout::settled(const std::vector<idl::PeerIdentity>& peers, Clock::time_point now) {
+  if (!first_) first_ = now;
   channels_.clear();
   deployments_.clear();
   for (const idl::PeerIdentity& p : peers) {
@@ -22,7 +23,7 @@ bool ChannelScout::settled(const std::vector<idl::PeerIdentity>& peers, Clock::t
     if (p.role == idl::kRoleChannel) channels_.push_back(p);
   }
   std::sort(channels_.begin(), channels_.end(), idl::joined_before);
-  if (channels_.empty()) return false;
+  if (channels_.empty() || now - *first_ < kWatch) return false;
   const auto quiet = now - last_new_;
   if (quiet < kQuiet) return false;
   return without_channel().empty() || quiet >= kOrphanQuiet;

@@ -10,6 +10,11 @@
 /// machine beside other tests: a second deployment's channel 300 ms after the first's). A fixed
 /// pause after the first channel therefore sometimes picked the one deployment seen and sent it
 /// an event meant to be refused as ambiguous. The scout settles only when discovery is quiet:
+/// - at least kWatch since it began to watch: over shm a late joiner hears only channel services
+///   (their doors for late joiners on UDP loopback: idl::late_joiner_transport), each answering
+///   its announcement by itself, two of them seen 271 ms apart under ctest -j2 (no agent of the
+///   second deployment to hold the scout meanwhile, as below); Fast DDS announces a newcomer 5
+///   times 100 ms apart, so kWatch outlasts every first answer;
 /// - at least one channel service seen, and no new participant for kQuiet;
 /// - and every deployment seen (by any of its participants) has its channel seen too, or
 ///   discovery has been quiet for kOrphanQuiet (a deployment whose channel is down does not hold
@@ -19,6 +24,7 @@
 ///   every 3 s by Fast DDS's default: kOrphanQuiet outlasts one period.
 
 #include <chrono>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -31,6 +37,7 @@ namespace otaform::runtime {
 class ChannelScout {
  public:
   using Clock = std::chrono::steady_clock;
+  static constexpr std::chrono::milliseconds kWatch{1000};
   static constexpr std::chrono::milliseconds kQuiet{250};
   static constexpr std::chrono::milliseconds kOrphanQuiet{4000};
 
@@ -46,6 +53,7 @@ class ChannelScout {
   std::set<idl::DeploymentId> deployments_;  ///< of the last list
   std::vector<idl::PeerIdentity> channels_;
   Clock::time_point last_new_{};
+  std::optional<Clock::time_point> first_;  ///< the first call of settled: the watch began
 };
 
 }  // namespace otaform::runtime

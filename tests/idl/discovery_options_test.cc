@@ -1,6 +1,8 @@
 // Discovery options: discovery-server addresses, $ROS_DISCOVERY_SERVER, the participant QoS of
 // clients and servers and the lease agents announce (built, no participant created), and host
 // names that resolve late.
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -127,6 +129,13 @@ TEST(DiscoveryQos, WithoutServersDiscoveryStaysSimple) {
   const auto qos = participant_qos(options_for(Transport::kUdpLoopback));
   EXPECT_EQ(qos.wire_protocol().builtin.discovery_config.discoveryProtocol,
             rtps::DiscoveryProtocol_t::SIMPLE);
+}
+
+TEST(LateJoinerTransport, ShmDeploymentsAreJoinedLateOverUdpLoopbackTheOthersAsTheyAre) {
+  EXPECT_EQ(late_joiner_transport(Transport::kSharedMemory), Transport::kUdpLoopback);
+  for (Transport t : {Transport::kDefault, Transport::kUdpLoopback, Transport::kUdp}) {
+    EXPECT_EQ(late_joiner_transport(t), t) << transport_name(t);
+  }
 }
 
 std::int32_t lease_seconds(const eprosima::fastdds::dds::DomainParticipantQos& qos) {

@@ -50,9 +50,25 @@ TEST(ChannelScout, AParticipantOfASecondDeploymentHoldsItUntilThatDeploymentsCha
   EXPECT_EQ(scout.without_channel(), std::vector<idl::DeploymentId>{0xb});
   peers.push_back(peer(0xb, "channel", "channel", "gb", 3));
   EXPECT_FALSE(scout.settled(peers, t0 + milliseconds(400)));
-  EXPECT_TRUE(scout.settled(peers, t0 + milliseconds(650)));
+  EXPECT_FALSE(scout.settled(peers, t0 + milliseconds(650))) << "watched for less than kWatch";
+  EXPECT_TRUE(scout.settled(peers, t0 + ChannelScout::kWatch));
   ASSERT_EQ(scout.channels().size(), 2u) << "ambiguous, as it should be";
   EXPECT_TRUE(scout.without_channel().empty());
+}
+
+TEST(ChannelScout, TwoChannelsSeenApartWithNothingElseAreBothWaitedForUntilTheWatchIsOver) {
+  // Over shm an inject sees the channel services' doors only, each answering by itself: the
+  // second one came 271 ms after the first under ctest -j2.
+  ChannelScout scout;
+  const Clock::time_point t0{};
+  std::vector<idl::PeerIdentity> peers = {peer(0xa, "channel", "channel", "ga", 1)};
+  EXPECT_FALSE(scout.settled(peers, t0 + milliseconds(20)));
+  EXPECT_FALSE(scout.settled(peers, t0 + milliseconds(270))) << "quiet, but watched 250 ms";
+  peers.push_back(peer(0xb, "channel", "channel", "gb", 2));
+  EXPECT_FALSE(scout.settled(peers, t0 + milliseconds(291)));
+  EXPECT_FALSE(scout.settled(peers, t0 + milliseconds(541))) << "quiet, but watched 521 ms";
+  EXPECT_TRUE(scout.settled(peers, t0 + milliseconds(20) + ChannelScout::kWatch));
+  EXPECT_EQ(scout.channels().size(), 2u);
 }
 
 TEST(ChannelScout, ADeploymentWhoseChannelIsDownHoldsItOnlyForTheOrphanWait) {

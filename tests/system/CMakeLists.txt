@@ -73,7 +73,7 @@ otaform_process_test(runtime_channel_test runtime_channel 120 system DEFINES
 # Runtime injection (runtime_inject_test.cc): `otaform inject` into a paced `otaform run`, the
 # round the metrics name, the replay in the simulator, refusals. Domains 150..159. One process:
 # its cases check one shared 10 s deployment.
-otaform_process_test(runtime_inject_test runtime_inject 180 system ONE_PROCESS)
+otaform_process_test(runtime_inject_test runtime_inject 180 system ONE_PROCESS DEPENDS rogue_publisher)
 
 # Every ready scenario of scenarios/ under `otaform run` against `otaform sim`
 # (ready_scenarios_test.cc). One case per file, domains 100..119.

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -34,6 +35,16 @@ inline std::string read_text(const fs::path& path) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+/// The JSON document in `path` (when it is not: a failure of the test, and an empty object).
+inline nlohmann::json read_json(const fs::path& path) {
+  try {
+    return nlohmann::json::parse(read_text(path));
+  } catch (const nlohmann::json::exception& e) {
+    ADD_FAILURE() << path << ": " << e.what();
+    return nlohmann::json::object();
+  }
 }
 
 /// The lines of a text, without their line ends.

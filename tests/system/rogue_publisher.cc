@@ -43,6 +43,10 @@ int main(int argc, char** argv) {
   app.add_option("--transport", transport);
   app.add_option("--security", security, "Join as an authenticated insider (DDS Security)");
   app.add_option("--identity", identity, "Its identity, e.g. agent-1");
+  bool fresh_id = false;
+  app.add_flag("--fresh-participant-id", fresh_id,
+               "Over shm, a participant id whose ports nobody holds (as otaform's replacements "
+               "take: idl::ParticipantOptions::fresh_participant_id)");
   app.add_option("--impersonate", impersonate,
                  "Only write well-formed Broadcasts under this agent's id, following the ticks");
   CLI11_PARSE(app, argc, argv);
@@ -56,6 +60,7 @@ int main(int argc, char** argv) {
   opt.swarm_size = agents + 8;  // room for its own out-of-range keys on the writer side
   opt.domain = domain;
   opt.transport = idl::parse_transport(transport);
+  opt.fresh_participant_id = fresh_id;
   if (!deployment.empty()) opt.deployment = idl::parse_deployment_id(deployment, "--deployment-id");
   if (!security.empty()) {
     opt.security_dir = security;

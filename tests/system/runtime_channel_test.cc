@@ -110,8 +110,6 @@ TEST(RuntimeChannel, NodeToNodeMatchesOtaWithDropoutAndAgentsLeaving) {
 
 const std::vector<std::string> kRadioSlugs = {"clip_noise_g2", "rotating_g3", "timeline", "trace"};
 
-nlohmann::json read_json(const fs::path& path) { return nlohmann::json::parse(read_text(path)); }
-
 TEST(RuntimeChannel, RunMatchesSimWithTheRadioUnderEveryOption) {
   constexpr int kDomain = 123;
   TempDir dir("radio");

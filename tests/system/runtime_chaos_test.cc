@@ -43,8 +43,6 @@ const std::string kBin = OTAFORM_BIN_DIR;
 constexpr int kAgents = 12;
 constexpr int kRounds = 1000;  // T = 0.1 s: 100 s at real time
 
-json read_json(const fs::path& path) { return json::parse(read_text(path)); }
-
 /// 12 agents, a mix of platforms; 1000 rounds of 0.1 s.
 void write_scenario(const fs::path& path) {
   json agents = json::array();
@@ -376,21 +374,45 @@ TEST(Chaos, ALockstepRunUnderOverlappingFaultsIsTheUninterruptedRun) {
 /// participant ids, docs/limits.md), then the same over udp_loopback: every one is answered.
 /// Without the rejoin of an inject not matched in 3 s, 6 of 128 failed on an idle machine and
 /// 64 of 512 beside a hog.
+/// The shared-memory port files of DDS domain `domain` in /dev/shm (Fast DDS names them
+/// fastrtps_port<P>, P = 7400 + 250 domain + ...; their lock files end in _el or _sl).
+int shm_port_files(int domain) {
+  const int first = 7400 + 250 * domain;
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator("/dev/shm")) {
+    const std::string name = entry.path().filename().string();
+    const std::string prefix = "fastrtps_port";
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const int port = std::stoi(digits);
+    if (port >= first && port < first + 250) ++count;
+  }
+  return count;
+}
+
+/// 512 injects in crowds of 16 into a paced run beside a CPU hog (the "500"), over shm
+/// and over udp_loopback: every one is answered, and over shm none takes a shared-memory
+/// participant id (they join at the channel's late joiners' door, UDP loopback), so the domain's
+/// port files are as many after the crowds as before (before the door, each inject left two
+/// behind and past ~114 of them the domain had no participant id left).
 TEST(Chaos, CrowdsOfSixteenInjectsBesideACpuHogAllFindTheChannel) {
+  constexpr int kCrowds = 32;
   for (const std::string transport : {"shm", "udp_loopback"}) {
     TempDir dir("chaos_crowds_" + transport);
     const fs::path scenario = dir.path() / "crowds.json";
     json s = read_json(std::string(RUNTIME_SCENARIO_DIR) + "/runtime_inject.json");
-    s["base"]["timing"]["horizon"] = 300;
+    s["base"]["timing"]["horizon"] = 1200;  // outlasts the crowds; stopped after them
     std::ofstream(scenario) << s.dump();
     const fs::path out = dir.path() / "run";
     Child run({kBin + "/otaform", "run", scenario.string(), "--out", out.string(), "--domain", "87",
                "--transport", transport, "--real-time-factor", "1", "--no-plots"},
               dir.path() / "run.log");
     ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 10, run)) << run.output();
+    const int port_files_before = shm_port_files(87);
     Child hog({"/bin/sh", "-c", "exec yes > /dev/null"}, dir.path() / "hog.log");
-    int failed = 0, rejoined = 0;
-    for (int crowd = 0; crowd < 7; ++crowd) {
+    int failed = 0, rejoined = 0, accepted = 0;
+    for (int crowd = 0; crowd < kCrowds; ++crowd) {
       std::vector<std::unique_ptr<Child>> injects;
       for (int i = 0; i < 16; ++i) {
         injects.push_back(std::make_unique<Child>(
@@ -401,7 +423,13 @@ TEST(Chaos, CrowdsOfSixteenInjectsBesideACpuHogAllFindTheChannel) {
       for (auto& inject : injects) {
         const int code = inject->wait(milliseconds(60000));
         const std::string said = inject->output();
-        if (code != 0) {
+        // Answered: accepted (exit 0), or past the channel's 256 commands a run refused as such
+        // (exit 1): either way it found the channel. Not found: exit 3.
+        const bool refused_as_full =
+            code == 1 &&
+            said.find("has accepted 256 commands, the most one run takes") != std::string::npos;
+        if (code == 0) ++accepted;
+        if (code != 0 && !refused_as_full) {
           ++failed;
           ADD_FAILURE() << transport << ": an inject of crowd " << crowd << " exited " << code
                         << ":\n"
@@ -410,10 +438,15 @@ TEST(Chaos, CrowdsOfSixteenInjectsBesideACpuHogAllFindTheChannel) {
         if (said.find("joining again") != std::string::npos) ++rejoined;
       }
     }
+    EXPECT_EQ(accepted, 256) << transport << ": the channel takes 256 commands a run";
     hog.stop(milliseconds(5000));
+    const int port_files_after = shm_port_files(87);
+    EXPECT_EQ(port_files_after, port_files_before) << transport;
     EXPECT_EQ(run.stop(milliseconds(30000)), 130) << run.output();
-    std::cout << "[ crowds ] " << transport << ": 112 injects, " << failed << " failed, "
-              << rejoined << " joined again\n";
+    std::cout << "[ crowds ] " << transport << ": " << kCrowds * 16 << " injects, " << accepted
+              << " accepted, " << failed << " not answered, " << rejoined
+              << " joined again; shm port files of the domain " << port_files_before << " before, "
+              << port_files_after << " after\n";
   }
 }
 

@@ -42,8 +42,6 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-json read_json(const fs::path& file) { return json::parse(read_text(file)); }
-
 /// Whether process `pid` runs (exists and is no zombie: this machine's init reaps late).
 bool process_runs(pid_t pid) {
   const std::string stat = read_text("/proc/" + std::to_string(pid) + "/stat");

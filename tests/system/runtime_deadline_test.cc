@@ -30,8 +30,6 @@ using nlohmann::json;
 const std::string kBin = OTAFORM_BIN_DIR;
 const std::string kScenarios = RUNTIME_SCENARIO_DIR;
 
-json read_json(const fs::path& path) { return json::parse(read_text(path)); }
-
 /// `otaform sim OUT/scenario.json` into `sim`: the simulator's account of the run.
 void simulate_record(const fs::path& out, const fs::path& sim) {
   ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", (out / "scenario.json").string(), "--out",

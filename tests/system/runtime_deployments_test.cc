@@ -31,12 +31,6 @@ const std::string kPaper = std::string(OTAFORM_SCENARIOS_DIR) + "/paper.json";
 const std::string kInject = std::string(RUNTIME_SCENARIO_DIR) + "/runtime_inject.json";
 const std::string kShort = std::string(RUNTIME_SCENARIO_DIR) + "/runtime_short.json";
 
-json read_json(const fs::path& path) {
-  const auto j = json::parse(read_text(path), nullptr, false);
-  if (j.is_discarded()) ADD_FAILURE() << path << " is not JSON";
-  return j;
-}
-
 /// `otaform sim` of `scenario` into `out`; its exit code.
 int simulate(const std::string& scenario, const fs::path& out) {
   return run_to_completion(

@@ -27,12 +27,6 @@ using nlohmann::json;
 const std::string kBin = OTAFORM_BIN_DIR;
 const std::string kShort = std::string(RUNTIME_SCENARIO_DIR) + "/runtime_short.json";
 
-json read_json(const fs::path& path) {
-  const auto j = json::parse(read_text(path), nullptr, false);
-  if (j.is_discarded()) ADD_FAILURE() << path << " is not JSON";
-  return j;
-}
-
 int simulate(const fs::path& out) {
   return run_to_completion({kBin + "/otaform", "sim", kShort, "--out", out.string(), "--no-plots"},
                            out.string() + ".log", milliseconds(60000));

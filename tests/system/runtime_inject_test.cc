@@ -15,6 +15,7 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -332,26 +333,30 @@ TEST(InjectAfterAKill, TheProcessThatMadeTheDiscoveryPortTakesNoOnesPortWithItWh
   // next one to join made a new port that nobody else read, and no newcomer was heard again (a
   // killed agent, 1 kill in 3 to 10, made a rejoin or an inject fail). The launcher holds the
   // lock too (deploy/shm_cleanup.h, DiscoveryPortKeeper). Here the port's maker is a bystander
-  // that came first: an inject for a deployment that never comes.
+  // over shm that came first (a participant of a deployment that never comes); the newcomer
+  // after its death is another shm participant (injects join over UDP loopback: both are tried).
   constexpr int kDomain = 157;
   TempDir dir("inject_port_maker");
-  const fs::path nowhere = dir.path() / "nowhere", out = dir.path() / "run";
-  fs::create_directories(nowhere);
-  {
-    std::ofstream record(nowhere / "deployment.json");
-    record << json{{"deployment_id", "00000000000000ab"}, {"domain", kDomain}, {"transport", "shm"}}
-                  .dump();
-  }
+  const fs::path out = dir.path() / "run";
   const fs::path port = "/dev/shm/fastrtps_port" + std::to_string(7400 + 250 * kDomain);
   const fs::path port_lock = port.string() + "_sl";
-  Child maker({kBin + "/otaform", "inject", "--deployment", nowhere.string(), "--timeout", "60",
-               "--json", R"({"leave": [1]})"},
-              dir.path() / "maker.log");
+  // A shm participant that floods `deployment` with samples it rejects for `seconds`; like
+  // otaform's own replacements it takes a participant id whose ports nobody holds (the killed
+  // maker's id would be Fast DDS's choice, and the others still hold that one's ports).
+  const auto shm_participant = [&](const std::string& deployment, const std::string& seconds,
+                                   const std::string& log) {
+    return std::make_unique<Child>(
+        std::vector<std::string>{kBin + "/rogue_publisher", "--domain", std::to_string(kDomain),
+                                 "--agents", "4", "--seconds", seconds, "--transport", "shm",
+                                 "--deployment-id", deployment, "--fresh-participant-id"},
+        dir.path() / log);
+  };
+  const auto maker = shm_participant("00000000000000ab", "600", "maker.log");
   const auto made_by = Clock::now() + milliseconds(10000);
-  while (lock_holders(port_lock) != std::set<pid_t>{maker.pid()} && Clock::now() < made_by) {
+  while (lock_holders(port_lock) != std::set<pid_t>{maker->pid()} && Clock::now() < made_by) {
     std::this_thread::sleep_for(milliseconds(20));
   }
-  ASSERT_EQ(lock_holders(port_lock), std::set<pid_t>{maker.pid()})
+  ASSERT_EQ(lock_holders(port_lock), std::set<pid_t>{maker->pid()})
       << read_text(dir.path() / "maker.log");
 
   Child run({kBin + "/otaform", "run", kScenario, "--out", out.string(), "--domain",
@@ -360,10 +365,21 @@ TEST(InjectAfterAKill, TheProcessThatMadeTheDiscoveryPortTakesNoOnesPortWithItWh
             dir.path() / "run.log");
   ASSERT_TRUE(wait_for_rows(out / "default" / "rounds.csv", 5, run)) << run.output();
   // The launcher holds the port beside its maker, and nobody of the deployment made it.
-  EXPECT_EQ(lock_holders(port_lock), (std::set<pid_t>{maker.pid(), run.pid()}));
-  ASSERT_EQ(::kill(maker.pid(), SIGKILL), 0);
-  maker.wait(milliseconds(5000));
+  EXPECT_EQ(lock_holders(port_lock), (std::set<pid_t>{maker->pid(), run.pid()}));
+  ASSERT_EQ(::kill(maker->pid(), SIGKILL), 0);
+  maker->wait(milliseconds(5000));
 
+  // A shm newcomer of the deployment is reached: it hears the orchestrator's ticks (and floods
+  // the run with samples it rejects) ...
+  const std::string deployment =
+      read_json(out / "deployment.json").at("deployment_id").get<std::string>();
+  const auto newcomer = shm_participant(deployment, "4", "newcomer.log");
+  EXPECT_EQ(newcomer->wait(milliseconds(30000)), 0) << newcomer->output();
+  std::smatch saw;
+  const std::string said = newcomer->output();
+  ASSERT_TRUE(std::regex_search(said, saw, std::regex("saw ([0-9]+) ticks"))) << said;
+  EXPECT_GT(std::stoull(saw[1].str()), 0u) << said;
+  // ... and so is an inject.
   const Injected next = inject(out, R"({"leave": [1]})", dir.path() / "next.log");
   EXPECT_EQ(next.code, 0) << next.output;
   EXPECT_TRUE(next.answer.value("accepted", false)) << next.output;

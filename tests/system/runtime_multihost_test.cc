@@ -132,12 +132,6 @@ std::set<std::string> entries(const fs::path& dir) {
   return names;
 }
 
-nlohmann::json read_json(const fs::path& path) {
-  const auto j = nlohmann::json::parse(read_text(path), nullptr, false);
-  if (j.is_discarded()) ADD_FAILURE() << path << " is not JSON";
-  return j;
-}
-
 void run_sim(const fs::path& out) {
   const int rc =
       run_to_completion({kBin + "/otaform", "sim", kScenario, "--out", out.string(), "--no-plots"},

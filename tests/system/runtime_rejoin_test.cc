@@ -38,8 +38,6 @@ const std::string kScenario = std::string(RUNTIME_SCENARIO_DIR) + "/runtime_rejo
 /// participant id (idl/qos.h: unused_shm_participant_id).
 const std::string kTransport = "shm";
 
-json read_json(const fs::path& path) { return json::parse(read_text(path)); }
-
 /// Waits until `text` is in the output of `child`, for at most `timeout`.
 bool wait_until_text(const Child& child, const std::string& text, milliseconds timeout) {
   const auto deadline = Clock::now() + timeout;

@@ -120,15 +120,6 @@ std::vector<ProcInfo> wait_children(pid_t parent, std::size_t count, millisecond
 
 // --- output files ---------------------------------------------------------------------------
 
-nlohmann::json read_json(const fs::path& path) {
-  try {
-    return nlohmann::json::parse(read_text(path));
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << path << ": " << e.what();
-    return nlohmann::json::object();
-  }
-}
-
 std::vector<std::string> common_run_args(const std::string& file, const fs::path& out, int domain,
                                          const std::string& transport = "shm") {
   return {kBin + "/otaform", "run",        scenario(file),         "--out",
