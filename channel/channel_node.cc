@@ -62,6 +62,7 @@ void ChannelNode::open_door() {
   idl::ParticipantOptions door = node_->options();
   door.transport = idl::late_joiner_transport(transport);
   door.fresh_participant_id = false;
+  door.announcement_period = idl::kDoorAnnouncement;  // a lost answer is made up for at once
   try {
     door_ = std::make_unique<idl::Participant>(door);
     door_ack_writer_ = &door_->create_writer<idl::ChannelCommandAckMsg>();

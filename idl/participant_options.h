@@ -67,7 +67,16 @@ struct ParticipantOptions {
   /// (idl/qos.h: unused_shm_participant_id): for a process started in place of a killed one on
   /// a transport with shared memory. Otherwise Fast DDS picks the lowest free id.
   bool fresh_participant_id = false;
+  /// How often the participant announces itself (Fast DDS's default: 3 s). A newcomer that lost
+  /// the answer to its own announcement hears of this participant at the next one: the channel's
+  /// door for late joiners announces every kDoorAnnouncement.
+  std::optional<std::chrono::milliseconds> announcement_period;
 };
+
+/// The announcement period of the channel service's door for late joiners
+/// (channel/channel_node.h): an inject looking for the domain's channels watches for 1 s
+/// (runtime::ChannelScout::kWatch), three of these periods.
+inline constexpr std::chrono::milliseconds kDoorAnnouncement{250};
 
 /// The transport a short-lived late joiner (`otaform inject`) uses to reach a deployment on
 /// `deployment`: kUdpLoopback for kSharedMemory (where the channel service keeps a door for late

@@ -79,7 +79,7 @@ TopicPlan topic_plan(Topic topic, int n) {
     case Topic::kAgentRestore:  // one instance per agent, an answer per rejoin
       return {true, kStatusDepth, n + kExtraProcesses};
     case Topic::kChannelRestore:  // unkeyed: an answer per rejoin of the channel service
-    case Topic::kTick:  // one writer, one sample per round (two at a run boundary)
+    case Topic::kTick:            // one writer, one sample per round (two at a run boundary)
     case Topic::kControl:
     // Commands and their answers: unkeyed, a handful per run; every reader takes each sample
     // as it arrives, the history only covers a reader that matches late.
@@ -366,6 +366,13 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& options,
   qos.name(options.name);
   // Agents of a large deployment announce a long lease (kLongAgentLeaseProcesses says why),
   // unless the user's profile chose one.
+  if (options.announcement_period) {
+    const auto ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(*options.announcement_period).count();
+    qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
+        eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1000000000),
+                                       static_cast<std::uint32_t>(ns % 1000000000));
+  }
   auto& lease = qos.wire_protocol().builtin.discovery_config.leaseDuration;
   if (options.role == kRoleAgent && agent_processes(options) >= kLongAgentLeaseProcesses &&
       lease == dds::DomainParticipantQos().wire_protocol().builtin.discovery_config.leaseDuration) {

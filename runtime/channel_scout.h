@@ -12,9 +12,10 @@
 /// an event meant to be refused as ambiguous. The scout settles only when discovery is quiet:
 /// - at least kWatch since it began to watch: over shm a late joiner hears only channel services
 ///   (their doors for late joiners on UDP loopback: idl::late_joiner_transport), each answering
-///   its announcement by itself, two of them seen 271 ms apart under ctest -j2 (no agent of the
-///   second deployment to hold the scout meanwhile, as below); Fast DDS announces a newcomer 5
-///   times 100 ms apart, so kWatch outlasts every first answer;
+///   its announcement by itself (no agent of the second deployment to hold the scout meanwhile,
+///   as below): two of them were seen 271 ms apart under ctest -j2, and once beside a CPU hog a
+///   door's answer was lost and the door seen only 1 s later. A door announces itself every
+///   idl::kDoorAnnouncement (250 ms): kWatch is four of them;
 /// - at least one channel service seen, and no new participant for kQuiet;
 /// - and every deployment seen (by any of its participants) has its channel seen too, or
 ///   discovery has been quiet for kOrphanQuiet (a deployment whose channel is down does not hold

@@ -138,6 +138,18 @@ TEST(LateJoinerTransport, ShmDeploymentsAreJoinedLateOverUdpLoopbackTheOthersAsT
   }
 }
 
+TEST(AnnouncementQos, AParticipantAnnouncesItselfAtItsPeriodOrFastDdssDefault) {
+  const auto period = [](const eprosima::fastdds::dds::DomainParticipantQos& qos) {
+    return qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod;
+  };
+  ParticipantOptions door = options_for(Transport::kUdpLoopback);
+  EXPECT_EQ(period(participant_qos(door)), period(eprosima::fastdds::dds::DomainParticipantQos()));
+  door.announcement_period = kDoorAnnouncement;
+  const auto set = period(participant_qos(door));
+  EXPECT_EQ(set.seconds, 0);
+  EXPECT_EQ(set.nanosec, 250000000u);
+}
+
 std::int32_t lease_seconds(const eprosima::fastdds::dds::DomainParticipantQos& qos) {
   return qos.wire_protocol().builtin.discovery_config.leaseDuration.seconds;
 }
