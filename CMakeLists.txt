@@ -82,6 +82,11 @@ if(OTAFORM_BUILD_TESTS)
     add_subdirectory(tests)
   endif()
 endif()
+# `import otaform` (python/CMakeLists.txt): built where pybind11 and Python's headers are, with
+# its pytest suite among the tests.
+if(NOT OTAFORM_FUZZ)
+  add_subdirectory(python)
+endif()
 # Fuzz targets: libFuzzer runs (OTAFORM_FUZZ) or replays of their corpus as unit tests.
 if(OTAFORM_FUZZ OR OTAFORM_BUILD_TESTS)
   enable_testing()

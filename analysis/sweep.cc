@@ -174,7 +174,10 @@ void check_point_count(const SweepSpec& spec) {
 
 double finite_or(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
 
-SweepRow run_point(const SweepPoint& point, const std::filesystem::path& scratch, bool keep) {
+}  // namespace
+
+SweepRow run_sweep_point(const SweepPoint& point, const std::filesystem::path& scratch,
+                         bool keep) {
   SweepRow row;
   row.point = point.index;
   row.values = point.values;
@@ -216,6 +219,8 @@ SweepRow run_point(const SweepPoint& point, const std::filesystem::path& scratch
   }
   return row;
 }
+
+namespace {
 
 /// Cell edges around sorted values: midpoints (geometric on a log axis), ends mirrored.
 std::vector<double> edges(const SweepAxis& axis) {
@@ -478,7 +483,7 @@ SweepResult run_sweep(const SweepSpec& spec, const std::filesystem::path& out, i
   auto worker = [&] {
     for (std::size_t i = next++; i < mine.size(); i = next++) {
       const auto scratch = out / "points" / fmt::format("{:05d}", mine[i]->index);
-      result.rows[i] = run_point(*mine[i], scratch, keep_runs);
+      result.rows[i] = run_sweep_point(*mine[i], scratch, keep_runs);
       std::lock_guard<std::mutex> lock(done_mutex);
       ++done;
       if (progress) progress(done, static_cast<int>(mine.size()));

@@ -82,6 +82,11 @@ struct SweepRow {
   std::string error;  ///< set when the point failed (the sweep carries on)
 };
 
+/// Runs one point in `scratch` (its run's files; removed afterwards unless `keep`): what
+/// run_sweep does on each thread, and the Python module's sweep point by point. A point that
+/// fails gives a row with `error` set.
+SweepRow run_sweep_point(const SweepPoint& point, const std::filesystem::path& scratch, bool keep);
+
 /// One of `count` parts of a sweep for machines that run them apart (analysis/sweep_shard.h):
 /// the points whose index is `index` mod `count` (interleaved, so that the parts cost alike).
 struct SweepShard {

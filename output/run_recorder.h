@@ -13,6 +13,7 @@
 #include "core/metrics.h"
 #include "core/scenario.h"
 #include "output/file_io.h"
+#include "output/instant_sink.h"
 #include "output/run_mcap.h"
 #include "output/run_record.h"
 #include "output/run_topics.h"
@@ -69,14 +70,14 @@ struct InstantText {
 InstantText format_instant(const InstantRecord& in, const std::vector<core::Vec2>& shifted,
                            const RoundFigures& figures);
 
-class RunRecorder {
+class RunRecorder : public InstantSink {
  public:
   /// Creates DIR/<slug>/ and writes the CSV headers; with `mcap`, DIR/<slug>.mcap too
   /// (output/run_mcap.h); with `live`, tells it the run begins (it must outlive this). Throws
   /// WriteError (output/file_io.h) naming the file when one cannot be opened or written.
   RunRecorder(const std::filesystem::path& out_dir, const core::RunSpec& run, bool mcap = false,
               TopicSink* live = nullptr);
-  ~RunRecorder();
+  ~RunRecorder() override;
   RunRecorder(const RunRecorder&) = delete;
   RunRecorder& operator=(const RunRecorder&) = delete;
 
@@ -85,7 +86,7 @@ class RunRecorder {
   /// instant before (whole rows, the same instant in each: last_instant()) and closed, and the
   /// summary counts what is on disk. rounds.csv is written last: an instant in it is whole in
   /// agents.csv and weights.csv, whenever the writer stops (recover_run relies on it).
-  void record(const InstantRecord& instant);
+  void record(const InstantRecord& instant) override;
   /// Closes the files, checked (the run's rows are all on disk when it returns).
   void close();
 

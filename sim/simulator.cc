@@ -71,7 +71,7 @@ class RestoreQueue {
 
 }  // namespace
 
-void simulate_run(const core::RunSpec& run, output::RunRecorder& recorder,
+void simulate_run(const core::RunSpec& run, output::InstantSink& recorder,
                   const ProgressFn& progress, const RoundObserver& observer) {
   const int n = static_cast<int>(run.agents.size());
   std::vector<core::FormationAgent> agents;
