@@ -202,5 +202,13 @@ find_package(CycloneDDS REQUIRED)
 idlc_generate(TARGET ros2_peer_types FILES ${OTAFORM_ROS2_IDL} DEFAULT_EXTENSIBILITY final)
 add_executable(ros2_peer ros2_peer.c)
 target_link_libraries(ros2_peer PRIVATE ros2_peer_types CycloneDDS::ddsc m)
+# ros2_raw (Fast DDS, no layout: the serialized payloads as they came) captures a run's samples
+# and plays a robot with bytes encoded by tests/ros2wire/ros2_wire.cjs (Foxglove's
+# rosmsg2-serialization with the official ROS 2 definitions, pinned in its package-lock.json,
+# `npm ci` into the build folder on the first run), which decodes the capture. Domain 231.
+add_executable(ros2_raw ros2_raw.cc)
+target_link_libraries(ros2_raw PRIVATE fastrtps CLI11::CLI11 otaform_warnings)
 otaform_process_test(runtime_ros2_test runtime_ros2 300 system ONE_PROCESS DEPENDS ros2_peer
-  DEFINES ROS2_PEER_PATH="$<TARGET_FILE:ros2_peer>")
+  ros2_raw DEFINES ROS2_PEER_PATH="$<TARGET_FILE:ros2_peer>" ROS2_RAW_PATH="$<TARGET_FILE:ros2_raw>"
+  ROS2_WIRE_SOURCE_DIR="${PROJECT_SOURCE_DIR}/tests/ros2wire"
+  ROS2_WIRE_DIR="${CMAKE_BINARY_DIR}/ros2_wire")

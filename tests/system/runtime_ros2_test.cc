@@ -3,7 +3,10 @@
 /// `otaform run` over udp_loopback publishes and plays the robot of an agent on
 /// --ros2-odometry; every message it received and sent is checked against the run's agents.csv,
 /// to the last bit. Without the option no ROS 2 topic is on the domain and the run equals the
-/// simulator. Domains 217 and 218; the cases run one after the other (one ctest entry).
+/// simulator. And on the wire, against ROS 2's own definitions rather than otaform's IDL: every
+/// sample as ros2_raw took its bytes, decoded by Foxglove's rosmsg2-serialization
+/// (tests/ros2wire), and a robot's Odometry encoded by it. Domains 217, 218 and 231; the cases
+/// run one after the other (one ctest entry).
 
 #include <gtest/gtest.h>
 
@@ -30,6 +33,9 @@ constexpr int kAgents = 3;
 constexpr double kPeriod = 0.1;  // runtime_ros2.json: T
 constexpr double kGain = 1.5;    // runtime_ros2.json: agent 1's single integrator, k
 const std::string kNamespace = "otaform_test/swarm";
+const std::string kRaw = ROS2_RAW_PATH;
+const fs::path kWireSource = ROS2_WIRE_SOURCE_DIR;
+const fs::path kWire = ROS2_WIRE_DIR;
 
 /// t_k as a ROS 2 stamp, computed here on its own: llround(t * 1e9) nanoseconds.
 struct Stamp {
@@ -575,6 +581,102 @@ TEST(RuntimeRos2, OptionsThatCannotWorkAreRefusedBeforeAnythingStarts) {
   refused({"--ros2-odometry", "1"},
           "--ros2-odometry-sync stamp with a scenario of 2 runs, expected one run");
   EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
+/// ros2_wire.cjs (tests/ros2wire: Foxglove's rosmsg2-serialization with the official ROS 2
+/// definitions, `npm ci` into the build folder once) with `args`: its exit code, output in `log`.
+int ros2_wire(const std::vector<std::string>& args, const fs::path& log) {
+  npm_ci(kWireSource, kWire, {"package.json", "package-lock.json", "ros2_wire.cjs"},
+         fs::path("@foxglove") / "rosmsg2-serialization" / "package.json");
+  std::vector<std::string> command = {"/usr/bin/env", "node", (kWire / "ros2_wire.cjs").string()};
+  command.insert(command.end(), args.begin(), args.end());
+  return run_to_completion(command, log, milliseconds(60000));
+}
+
+/// What ros2_raw captured, decoded by ros2_wire.cjs, as a PeerLog (poses, references,
+/// formations, commands).
+PeerLog decoded_log(const fs::path& jsonl) {
+  PeerLog log;
+  const auto pose_of = [](const nlohmann::json& p) {
+    const auto& at = p.at("position");
+    const auto& q = p.at("orientation");
+    return Pose{at.at("x"), at.at("y"), at.at("z"), q.at("x"), q.at("y"), q.at("z"), q.at("w")};
+  };
+  const auto stamp_at = [](const nlohmann::json& header) {
+    return Stamp{header.at("stamp").at("sec"), header.at("stamp").at("nanosec")};
+  };
+  for (const std::string& line : text_lines(read_text(jsonl))) {
+    const auto j = nlohmann::json::parse(line);
+    const std::string kind = j.at("kind");
+    const auto& m = j.at("message");
+    if (kind == "pose" || kind == "reference") {
+      StampedPose p{stamp_at(m.at("header")), m.at("header").at("frame_id"), pose_of(m.at("pose"))};
+      (kind == "pose" ? log.poses : log.references)[j.at("agent").get<int>()].push_back(p);
+    } else if (kind == "formation") {
+      Formation f{stamp_at(m.at("header")), m.at("header").at("frame_id"), {}};
+      for (const auto& p : m.at("poses")) f.poses.push_back(pose_of(p));
+      log.formations.push_back(f);
+    } else if (kind == "cmd") {
+      const auto& l = m.at("linear");
+      const auto& a = m.at("angular");
+      log.commands.push_back(Command{static_cast<long long>(log.commands.size()), l.at("x"),
+                                     l.at("y"), l.at("z"), a.at("x"), a.at("y"), a.at("z")});
+    }
+  }
+  return log;
+}
+
+TEST(RuntimeRos2, OnTheWireEverySampleIsRos2sOwnMessageAndARos2EncodedOdometryIsTaken) {
+  // Not otaform's IDL on both sides (as ros2_peer is): the bytes on the wire, decoded by
+  // Foxglove's rosmsg2-serialization with ROS 2's own definitions; agent 1's robot publishes
+  // Odometry that library encoded (a robot that stands at (4, -2) whatever it is told).
+  TempDir dir("ros2_wire");
+  const fs::path run = dir.path() / "run", odometry = dir.path() / "odometry.hex";
+  const int instants = 21;  // runtime_ros2.json: T = 0.1, horizon 2 s
+  ASSERT_EQ(ros2_wire({"odometry", odometry.string(), "1", "4", "-2", "0",
+                       std::to_string(instants + 1), std::to_string(kPeriod)},
+                      dir.path() / "encode.log"),
+            0)
+      << read_text(dir.path() / "encode.log");
+  const fs::path capture = dir.path() / "capture.txt";
+  Child raw({kRaw, "--domain", "231", "--ns", kNamespace, "--agents", std::to_string(kAgents),
+             "--capture", capture.string(), "--robot", "1", "--odometry", odometry.string()},
+            dir.path() / "raw.log");
+  ASSERT_EQ(otaform({"run", kScenario, "--out", run.string(), "--no-plots", "--domain", "231",
+                     "--transport", "udp_loopback", "--ros2", kNamespace, "--ros2-odometry", "1",
+                     "--ros2-wait-subscribers"},
+                    dir.path() / "run.log"),
+            0)
+      << read_text(dir.path() / "run.log");
+  EXPECT_EQ(raw.stop(milliseconds(10000)), 0) << raw.output();
+  const fs::path decoded = dir.path() / "decoded.jsonl";
+  ASSERT_EQ(ros2_wire({"decode", capture.string(), decoded.string()}, dir.path() / "decode.log"), 0)
+      << read_text(dir.path() / "decode.log");
+  const PeerLog log = decoded_log(decoded);
+  const auto agents = read_agents(run / "run" / "agents.csv");
+  ASSERT_EQ(agents.at(1).size(), static_cast<std::size_t>(instants));
+  // PoseStamped and PoseArray: every field as agents.csv has it, to the last bit.
+  expect_messages_equal_agents_csv(log, agents);
+  // The encoded Odometry was taken: agent 1 stood where the robot said, at every instant.
+  for (const AgentRow& row : agents.at(1)) {
+    EXPECT_EQ(row.x, 4.0) << "instant " << row.k;
+    EXPECT_EQ(row.y, -2.0) << "instant " << row.k;
+  }
+  // Twist: the law's command at each sampled state, then the stop.
+  ASSERT_EQ(log.commands.size(), static_cast<std::size_t>(instants)) << "commands on the wire";
+  const std::vector<AgentRow>& rows = agents.at(1);
+  for (std::size_t k = 0; k + 1 < rows.size(); ++k) {
+    SCOPED_TRACE("period " + std::to_string(k));
+    const Command& c = log.commands[k];
+    EXPECT_EQ(c.lx, -kGain * (rows[k].x - rows[k].ref_x));
+    EXPECT_EQ(c.ly, -kGain * (rows[k].y - rows[k].ref_y));
+    EXPECT_EQ(c.lz, 0.0);
+    EXPECT_EQ(c.ax, 0.0);
+    EXPECT_EQ(c.ay, 0.0);
+    EXPECT_EQ(c.az, 0.0);
+  }
+  EXPECT_EQ(log.commands.back().lx, 0.0);
+  EXPECT_EQ(log.commands.back().ly, 0.0);
 }
 
 }  // namespace
