@@ -30,8 +30,6 @@ packages=(
   libeigen3-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libvalijson-dev libcli11-dev
   zlib1g-dev libwebsocketpp-dev libasio-dev
   gnuplot-nox procps openssl
-  # The Python module (python/, docs/python.md): pybind11, Python's headers and numpy.
-  pybind11-dev python3-dev python3-numpy
 )
 # And those of the tests, benchmarks and tools (clang, libclang-rt-14-dev and llvm: the libFuzzer
 # build of tools/fuzz.sh, run by tools/test.sh; fastdds-tools: the discovery-server tests' own
@@ -58,9 +56,11 @@ test_packages=(
   # gdb: the system test that kills an agent while it holds a lock of Fast DDS's shared-memory
   # transport (it stops the agent at that instant; tests/system/runtime_test.cc).
   gdb
-  # The Python module's tests (python/tests): pytest, scipy (sparse H_k), matplotlib (the
-  # example's figure), venv (pip install from the checkout).
-  python3-pytest python3-scipy python3-matplotlib python3-venv
+  # The Python module (python/, docs/python.md; the full build makes it, tools/paper.sh does
+  # not): pybind11, Python's headers and numpy; its tests: pytest, scipy (sparse H_k),
+  # matplotlib (the example's figure), venv (pip install from the checkout).
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy python3-matplotlib
+  python3-venv
 )
 if ! $main_only; then packages+=("${test_packages[@]}"); fi
 
