@@ -2,6 +2,9 @@
 # the live view (a Foxglove WebSocket server).
 find_package(fmt REQUIRED)
 find_package(ZLIB REQUIRED)  # crc32 of MCAP's data section
+# zstd: MCAP's chunk compression (libzstd-dev; tools/setup.sh), found through pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 find_package(Threads REQUIRED)
 # The live view's WebSocket server: websocketpp (header-only) over standalone asio, Debian's
 # libwebsocketpp-dev and libasio-dev (tools/setup.sh).
@@ -30,7 +33,7 @@ add_library(otaform_output STATIC
 add_library(otaform::output ALIAS otaform_output)
 target_link_libraries(otaform_output
   PUBLIC otaform::core nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt ZLIB::ZLIB spdlog::spdlog websocketpp::websocketpp Threads::Threads
+  PRIVATE fmt::fmt ZLIB::ZLIB PkgConfig::ZSTD spdlog::spdlog websocketpp::websocketpp Threads::Threads
           otaform_warnings)
 target_include_directories(otaform_output SYSTEM PRIVATE ${OTAFORM_ASIO_INCLUDE_DIR})
 target_compile_definitions(otaform_output PRIVATE OTAFORM_VERSION="${PROJECT_VERSION}")

@@ -1,6 +1,7 @@
 #include "output/mcap_writer.h"
 
 #include <zlib.h>
+#include <zstd.h>
 
 #include <algorithm>
 #include <string_view>
@@ -113,6 +114,16 @@ void McapWriter::write_message(std::uint16_t channel, std::uint64_t time_ns,
   ++messages_;
 }
 
+std::string McapWriter::compressed(const std::string& records) {
+  if (records.size() < kCompressFrom) return {};
+  std::string out(ZSTD_compressBound(records.size()), '\0');
+  const std::size_t size =
+      ZSTD_compress(out.data(), out.size(), records.data(), records.size(), kZstdLevel);
+  if (ZSTD_isError(size) != 0U || size + 2 * 4 >= records.size()) return {};  // no help
+  out.resize(size);
+  return out;
+}
+
 void McapWriter::close_chunk() {
   if (chunk_.empty()) return;
   ChunkIndex index;
@@ -120,15 +131,21 @@ void McapWriter::close_chunk() {
   index.end_time = chunk_end_;
   index.offset = offset_;
   index.records_size = chunk_.size();
+  const std::string zstd = compressed(chunk_);
+  const std::string& stored = zstd.empty() ? chunk_ : zstd;
+  index.compression = zstd.empty() ? "" : "zstd";
+  index.stored_size = stored.size();
   std::string content;
   put(content, chunk_start_);
   put(content, chunk_end_);
   put(content, static_cast<std::uint64_t>(chunk_.size()));  // uncompressed_size
   put(content, crc_update(static_cast<std::uint32_t>(crc32(0L, Z_NULL, 0)), chunk_));
-  put_string(content, "");                                  // compression: none
-  put(content, static_cast<std::uint64_t>(chunk_.size()));  // records: uint64 length prefix
-  content.append(chunk_);
+  put_string(content, index.compression);
+  put(content, static_cast<std::uint64_t>(stored.size()));  // records: uint64 length prefix
+  content.append(stored);
   record(kChunk, content);
+  // Stored plain, the chunk and its index would hold the records whole and no compression name.
+  if (!zstd.empty()) saved_ += chunk_.size() - zstd.size() - 2 * index.compression.size();
   index.length = offset_ - index.offset;
   const std::uint64_t indexes_start = offset_;
   for (const auto& [channel, entries] : chunk_index_) {
@@ -200,8 +217,8 @@ void McapWriter::close() {
       put(content, at);
     }
     put(content, c.message_index_length);
-    put_string(content, "");       // compression
-    put(content, c.records_size);  // compressed_size
+    put_string(content, c.compression);
+    put(content, c.stored_size);   // compressed_size
     put(content, c.records_size);  // uncompressed_size
     chunk_indexes += framed(kChunkIndex, content);
   }

@@ -7,8 +7,9 @@
 /// trailing magic. An indexed reader (e.g. @mcap/core's McapIndexedReader) reads the summary and
 /// seeks to a time through the chunk indexes; a streaming one reads front to back, and a file cut
 /// short by a crash is readable up to its last whole chunk (what flush() put on disk), it only
-/// lacks the end. Chunks are not compressed: the one Debian-packaged compressor MCAP readers
-/// share is zstd, and the instants' chunks are small.
+/// lacks the end. A chunk of kCompressFrom bytes or more is compressed with zstd (level
+/// kZstdLevel, Debian's libzstd: the compressor every MCAP reader has) where that makes it
+/// smaller; deterministic, so that a deployment's recording still equals the simulator's.
 
 #include <cstddef>
 #include <cstdint>
@@ -34,6 +35,9 @@ class McapWriter {
   /// CRC, empty compression, records' length: 49) and its Chunk Index record (opcode, length,
   /// times, offset, length, offsets' length, index length, empty compression, sizes: 73).
   static constexpr std::size_t kChunkOverhead = 49 + 73;
+  /// Chunks at least this large are compressed (when zstd makes them smaller).
+  static constexpr std::size_t kCompressFrom = 512;
+  static constexpr int kZstdLevel = 3;
 
   /// Creates `path` and writes the magic and the Header (profile "", library `library`). Throws
   /// WriteError naming the file when it cannot be created or written.
@@ -56,12 +60,20 @@ class McapWriter {
   void close();
 
   const std::filesystem::path& path() const { return file_.path(); }
+  /// Bytes written so far (the file's size once closed).
+  std::uint64_t size() const { return offset_; }
+  /// What size() would be had no chunk been compressed: what output/output_estimate.h predicts,
+  /// an upper bound of the recording.
+  std::uint64_t uncompressed_size() const { return offset_ + saved_; }
 
  private:
   /// Writes one record: opcode, content length, content; adds it to the data section's CRC.
   void record(std::uint8_t opcode, const std::string& content, bool in_data_section = true);
   void write_raw(const std::string& bytes);
   void close_chunk();
+  /// `records` compressed with zstd, or empty when they are under kCompressFrom bytes or zstd
+  /// does not make the chunk smaller.
+  static std::string compressed(const std::string& records);
 
   struct ChunkIndex {
     std::uint64_t start_time = 0;
@@ -70,7 +82,9 @@ class McapWriter {
     std::uint64_t length = 0;  ///< of the Chunk record
     std::map<std::uint16_t, std::uint64_t> message_index_offsets;
     std::uint64_t message_index_length = 0;
-    std::uint64_t records_size = 0;
+    std::uint64_t records_size = 0;  ///< uncompressed
+    std::uint64_t stored_size = 0;   ///< as stored (compressed or not)
+    std::string compression;         ///< "zstd" or "" (none)
   };
 
   OutputFile file_;
@@ -86,6 +100,7 @@ class McapWriter {
   std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;
   std::vector<ChunkIndex> chunks_;
+  std::uint64_t saved_ = 0;  ///< bytes compression saved, over the chunks so far
   std::uint64_t messages_ = 0;
   std::uint64_t first_time_ = 0, last_time_ = 0;
   bool closed_ = false;

@@ -24,6 +24,9 @@ class RunMcap {
   void record(const std::vector<TopicMessage>& messages);
   void flush() { writer_.flush(); }
   void close() { writer_.close(); }
+  /// The recording's size and what it would be with no chunk compressed (McapWriter).
+  std::uint64_t size() const { return writer_.size(); }
+  std::uint64_t uncompressed_size() const { return writer_.uncompressed_size(); }
 
  private:
   McapWriter writer_;

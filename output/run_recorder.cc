@@ -252,7 +252,12 @@ void RunRecorder::record(const InstantRecord& in) {
 }
 
 nlohmann::json RunRecorder::summary(const nlohmann::json& extra) const {
-  return run_summary(run_, tally_, extra);
+  nlohmann::json summary = run_summary(run_, tally_, extra);
+  if (mcap_) {
+    summary["mcap"] = {{"bytes", mcap_->size()},
+                       {"uncompressed_bytes", mcap_->uncompressed_size()}};
+  }
+  return summary;
 }
 
 namespace {

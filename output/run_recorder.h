@@ -90,7 +90,8 @@ class RunRecorder : public InstantSink {
   /// Closes the files, checked (the run's rows are all on disk when it returns).
   void close();
 
-  /// summary.json entry for this run; `extra` fields (e.g. DDS traffic) are merged in.
+  /// summary.json entry for this run; `extra` fields (e.g. DDS traffic) are merged in; with a
+  /// recording, "mcap": {"bytes", "uncompressed_bytes"} (McapWriter::uncompressed_size).
   nlohmann::json summary(const nlohmann::json& extra = nlohmann::json::object()) const;
 
   const std::filesystem::path& dir() const { return dir_; }

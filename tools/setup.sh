@@ -28,7 +28,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen
   libeigen3-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libvalijson-dev libcli11-dev
-  zlib1g-dev libwebsocketpp-dev libasio-dev
+  zlib1g-dev libzstd-dev libwebsocketpp-dev libasio-dev
   gnuplot-nox procps openssl
 )
 # And those of the tests, benchmarks and tools (clang, libclang-rt-14-dev and llvm: the libFuzzer

@@ -3,6 +3,9 @@
 // statistics, a chunk per instant, seeking to an instant's time, forwards and in reverse), and
 // compares every message with the run's CSVs.
 //   node check_mcap.cjs FILE.mcap RUN_DIR          a complete recording of RUN_DIR's run
+//   node check_mcap.cjs --layout LAYOUT.json FILE.mcap RUN_DIR
+//                                                  a Foxglove layout's topics and message paths
+//                                                  are in that recording
 //   node check_mcap.cjs --truncated CUT.mcap FULL.mcap
 //                                                  a recording cut short (a crash): every
 //                                                  complete record reads, and they are FULL's first
@@ -12,6 +15,17 @@ const fs = require("fs");
 const path = require("path");
 const { McapIndexedReader, McapStreamReader } = require("@mcap/core");
 const { crc32 } = require("@foxglove/crc");
+const { decompress } = require("fzstd");
+
+/// What otaform compresses its chunks with (zstd, where it helps): fzstd, a zstd decoder of its
+/// own, not otaform's code.
+const decompressHandlers = {
+  zstd: (data, size) => {
+    const out = decompress(data);
+    if (BigInt(out.length) !== size) fail(`a zstd chunk of ${out.length} bytes, expected ${size}`);
+    return out;
+  },
+};
 
 function fail(message) {
   console.error(`mcap check failed: ${message}`);
@@ -20,7 +34,7 @@ function fail(message) {
 
 /// Every record of `bytes`, in order; `complete` tells whether the reader saw the end.
 function readAll(bytes) {
-  const reader = new McapStreamReader({ validateCrcs: true });
+  const reader = new McapStreamReader({ validateCrcs: true, decompressHandlers });
   reader.append(bytes);
   const records = [];
   for (let record; (record = reader.nextRecord()); ) records.push(record);
@@ -182,6 +196,7 @@ function checkComplete(file, runDir) {
 async function checkIndexed(file, stream) {
   const { bytes, byTopic, rounds, messages, time } = stream;
   const reader = await McapIndexedReader.Initialize({
+    decompressHandlers,
     readable: {
       size: async () => BigInt(bytes.length),
       read: async (offset, length) => bytes.subarray(Number(offset), Number(offset + length)),
@@ -192,6 +207,16 @@ async function checkIndexed(file, stream) {
   same("statistics: messages", stats.messageCount, BigInt(messages));
   same("statistics: chunks", stats.chunkCount, rounds.length);
   same("chunk indexes", reader.chunkIndexes.length, rounds.length);
+  // Compressed where it helps: a chunk's index says how, and a zstd chunk is smaller.
+  let zstd = 0;
+  for (const c of reader.chunkIndexes) {
+    if (c.compression === "zstd") {
+      ++zstd;
+      if (c.compressedSize >= c.uncompressedSize) fail(`a zstd chunk of ${c.compressedSize} bytes`);
+    } else if (c.compression !== "" || c.compressedSize !== c.uncompressedSize) {
+      fail(`a chunk stored as '${c.compression}', ${c.compressedSize} of ${c.uncompressedSize} B`);
+    }
+  }
   for (const [id, channel] of reader.channelsById) {
     same(`statistics: messages on ${channel.topic}`, stats.channelMessageCounts.get(id),
          BigInt(byTopic.get(channel.topic).length));
@@ -217,7 +242,7 @@ async function checkIndexed(file, stream) {
   const last = (await reversed.next()).value;
   same("the last /round message, read in reverse", JSON.parse(new TextDecoder().decode(last.data)).k,
        Number(rounds[rounds.length - 1].k));
-  console.log(`ok: indexed: ${reader.chunkIndexes.length} chunks, ${stats.messageCount} messages; ` +
+  console.log(`ok: indexed: ${reader.chunkIndexes.length} chunks (${zstd} zstd), ${stats.messageCount} messages; ` +
               `sought instant ${rounds[k].k}: ${from.length} /round messages on, ${instant} at it`);
 }
 
@@ -238,7 +263,36 @@ function checkTruncated(cutFile, fullFile) {
               `before the cut, the same as the complete recording's first`);
 }
 
+/// A Foxglove layout (docs/foxglove/formation.json) against a recording: every topic its panels
+/// show is a channel of the recording, and every message path's field is in that topic's
+/// messages.
+function checkLayout(layoutFile, stream) {
+  const layout = JSON.parse(fs.readFileSync(layoutFile, "utf8"));
+  const panels = Object.keys(layout.configById);
+  const named = JSON.stringify(layout.layout);
+  for (const id of panels) if (!named.includes(`"${id}"`)) fail(`${layoutFile}: ${id} is not laid out`);
+  const shown = [];
+  for (const [id, config] of Object.entries(layout.configById)) {
+    if (id.startsWith("3D!")) shown.push(...Object.keys(config.topics).map((t) => [t, null]));
+    if (id.startsWith("Plot!")) {
+      for (const p of config.paths) shown.push([p.value.slice(0, p.value.indexOf(".")),
+                                                p.value.slice(p.value.indexOf(".") + 1)]);
+    }
+    if (id.startsWith("RawMessages!")) shown.push([config.topicPath, null]);
+  }
+  for (const [topic, field] of shown) {
+    const messages = stream.byTopic.get(topic);
+    if (!messages || messages.length === 0) fail(`${layoutFile}: no message on ${topic} in the recording`);
+    if (field !== null && !(field in messages[0].data)) {
+      fail(`${layoutFile}: ${topic} messages have no field '${field}'`);
+    }
+  }
+  console.log(`ok: layout: ${panels.length} panels, ${shown.length} topics and paths, all recorded`);
+}
+
 (async () => {
   if (process.argv[2] === "--truncated") checkTruncated(process.argv[3], process.argv[4]);
-  else await checkIndexed(process.argv[2], checkComplete(process.argv[2], process.argv[3]));
+  else if (process.argv[2] === "--layout") {
+    checkLayout(process.argv[3], checkComplete(process.argv[4], process.argv[5]));
+  } else await checkIndexed(process.argv[2], checkComplete(process.argv[2], process.argv[3]));
 })().catch((e) => fail(e.message));

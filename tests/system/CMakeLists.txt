@@ -162,11 +162,12 @@ otaform_process_test(runtime_deployments_test runtime_deployments 120 system DEF
 # MCAP recordings (runtime_mcap_test.cc): read back with the official MCAP library (@mcap/core
 # from npm, pinned in tests/mcap/package-lock.json, `npm ci` into the build directory on the first
 # run) and compared with the CSVs; a deployment's recording equals the simulator's byte for byte;
-# a recording cut short reads up to its last complete record. Needs node and npm
+# a recording cut short reads up to its last complete record; zstd chunks (read with fzstd); the
+# Foxglove layout of docs/foxglove/ names only what a recording has. Needs node and npm
 # (tools/setup.sh). Domain 215.
 otaform_process_test(runtime_mcap_test runtime_mcap 300 system ONE_PROCESS DEFINES
   MCAP_READER_SOURCE_DIR="${PROJECT_SOURCE_DIR}/tests/mcap"
-  MCAP_READER_DIR="${CMAKE_BINARY_DIR}/mcap_reader")
+  MCAP_READER_DIR="${CMAKE_BINARY_DIR}/mcap_reader" OTAFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The live view (runtime_live_test.cc): `otaform sim --live` and `otaform run --live` watched by
 # Foxglove's own client (@foxglove/ws-protocol over ws, pinned in tests/live/package-lock.json,

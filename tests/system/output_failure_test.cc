@@ -190,14 +190,23 @@ double estimated_bytes(const std::string& log) {
   return std::stod(m[1]) * scale;
 }
 
-/// Bytes of the runs' files under `out`: every CSV of a run folder and every recording.
+/// Bytes of the runs' files under `out`: every CSV of a run folder, and every recording as it
+/// would be stored plain (summary.json's mcap.uncompressed_bytes: what the estimate predicts, an
+/// upper bound of the zstd-compressed file, whose size must be the one summary.json gives).
 double written_bytes(const fs::path& out) {
   double bytes = 0.0;
   for (const auto& entry : fs::recursive_directory_iterator(out)) {
-    const auto ext = entry.path().extension();
-    if (entry.is_regular_file() && (ext == ".csv" || ext == ".mcap")) {
+    if (entry.is_regular_file() && entry.path().extension() == ".csv") {
       bytes += static_cast<double>(entry.file_size());
     }
+  }
+  const nlohmann::json summary = read_json(out / "summary.json");
+  for (const auto& run : summary.at("runs")) {
+    if (!run.contains("mcap")) continue;
+    const fs::path recording = out / (run.at("slug").get<std::string>() + ".mcap");
+    EXPECT_EQ(run["mcap"]["bytes"].get<std::uintmax_t>(), fs::file_size(recording));
+    EXPECT_LE(run["mcap"]["bytes"].get<double>(), run["mcap"]["uncompressed_bytes"].get<double>());
+    bytes += run["mcap"]["uncompressed_bytes"].get<double>();
   }
   return bytes;
 }
@@ -231,7 +240,8 @@ TEST(OutputEstimate, IsWithinFifteenPercentOfWhatSimWrites) {
       ASSERT_GT(estimate, 0.0) << "no estimate said:\n" << read_text(log);
       const double written = written_bytes(out);
       // Measured (2026-12-25): within 6 % on paper, radio and the crowd, 10 % on switching (its
-      // rows hold short values: tau1 = 1, hull excess 0, t = 24.5); 2 % or less with --mcap.
+      // rows hold short values: tau1 = 1, hull excess 0, t = 24.5); 2 % or less with --mcap
+      // (the recording as stored plain).
       EXPECT_LT(std::abs(estimate - written), 0.15 * written)
           << scenario << (mcap ? " --mcap" : "") << ": estimated " << estimate << " B, wrote "
           << written << " B";

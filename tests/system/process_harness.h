@@ -340,20 +340,26 @@ inline int run_to_completion(std::vector<std::string> args, const fs::path& log,
 
 /// A test-side npm package of the source tree (e.g. tests/mcap: a third-party reader pinned by its
 /// package-lock.json) in `target`, a folder of the build: `files` copied from `source`, then
-/// `npm ci` unless node_modules/`installed` is there already (once per build; the registry is
-/// reachable in CI, node and npm come from tools/setup.sh). Fails the test naming npm's output.
+/// `npm ci` unless node_modules/`installed` is there already from an `npm ci` of the same
+/// package-lock.json (once per build and pinned set; the registry is reachable in CI, node and
+/// npm come from tools/setup.sh). Fails the test naming npm's output.
 inline void npm_ci(const fs::path& source, const fs::path& target,
                    const std::vector<std::string>& files, const fs::path& installed) {
   fs::create_directories(target);
   for (const std::string& f : files) {
     fs::copy_file(source / f, target / f, fs::copy_options::overwrite_existing);
   }
-  if (fs::exists(target / "node_modules" / installed)) return;
+  const fs::path installed_lock = target / "node_modules" / ".otaform-package-lock.json";
+  if (fs::exists(target / "node_modules" / installed) &&
+      read_text(installed_lock) == read_text(target / "package-lock.json")) {
+    return;
+  }
   ASSERT_EQ(run_to_completion({"/usr/bin/env", "npm", "ci", "--prefix", target.string(),
                                "--no-audit", "--no-fund"},
                               target / "npm.log", milliseconds(180000)),
             0)
       << read_text(target / "npm.log");
+  fs::copy_file(target / "package-lock.json", installed_lock, fs::copy_options::overwrite_existing);
 }
 
 }  // namespace otaform::system_test

@@ -21,6 +21,8 @@ const std::string kBin = OTAFORM_BIN_DIR;
 const std::string kScenario = std::string(RUNTIME_SCENARIO_DIR) + "/runtime_short.json";
 const fs::path kReaderSource = MCAP_READER_SOURCE_DIR;
 const fs::path kReader = MCAP_READER_DIR;
+const std::string kPaper = std::string(OTAFORM_SOURCE_DIR) + "/scenarios/paper.json";
+const std::string kLayout = std::string(OTAFORM_SOURCE_DIR) + "/docs/foxglove/formation.json";
 
 /// `npm ci` of the pinned reader into the build directory, once per build (the registry is
 /// reachable in CI; node and npm come from tools/setup.sh).
@@ -56,7 +58,43 @@ TEST(RuntimeMcap, ASimulatorRecordingReadsBackWithTheOfficialReaderAndMatchesThe
     EXPECT_EQ(check({(out / (slug + ".mcap")).string(), (out / slug).string()}, log), 0)
         << read_text(log);
     EXPECT_NE(read_text(log).find("ok: "), std::string::npos) << read_text(log);
+    // Every chunk compressed (zstd makes each instant's chunk smaller), and summary.json says by
+    // how much: the file's size, and what it would be stored plain.
+    const std::string said = read_text(log);
+    const auto chunks = said.find(" chunks (");
+    ASSERT_NE(chunks, std::string::npos) << said;
+    const std::size_t count_at = said.rfind(' ', chunks - 1) + 1;
+    EXPECT_EQ(said.substr(count_at, chunks - count_at),
+              said.substr(chunks + 9, said.find(' ', chunks + 9) - chunks - 9))
+        << "every chunk zstd:\n"
+        << said;
+    const auto summary = read_json(out / "summary.json");
+    for (const auto& run : summary["runs"]) {
+      if (run["slug"] != slug) continue;
+      const auto bytes = run.at("mcap").at("bytes").get<std::uintmax_t>();
+      EXPECT_EQ(bytes, fs::file_size(out / (slug + ".mcap")));
+      // Measured (2026-12-25): 2.6x smaller (runtime_short.json), 2.8-3.1x (paper.json).
+      EXPECT_LT(2 * bytes, run.at("mcap").at("uncompressed_bytes").get<std::uintmax_t>())
+          << "zstd saves less than half";
+    }
   }
+}
+
+TEST(RuntimeMcap, TheFoxgloveLayoutInDocsShowsTopicsAndFieldsOfThePapersRecording) {
+  TempDir dir("mcap_layout");
+  const fs::path out = dir.path() / "paper";
+  ASSERT_EQ(run_to_completion(
+                {kBin + "/otaform", "sim", kPaper, "--out", out.string(), "--no-plots", "--mcap"},
+                dir.path() / "sim.log", milliseconds(60000)),
+            0)
+      << read_text(dir.path() / "sim.log");
+  const fs::path log = dir.path() / "layout.log";
+  EXPECT_EQ(check({"--layout", kLayout, (out / "run1-mu0-T0.1.mcap").string(),
+                   (out / "run1-mu0-T0.1").string()},
+                  log),
+            0)
+      << read_text(log);
+  EXPECT_NE(read_text(log).find("ok: layout: 4 panels"), std::string::npos) << read_text(log);
 }
 
 TEST(RuntimeMcap, ADeploymentRecordsWhatTheSimulatorRecordsByteForByte) {
