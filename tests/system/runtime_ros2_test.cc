@@ -235,6 +235,17 @@ void expect_messages_equal_agents_csv(const PeerLog& log,
   }
 }
 
+/// Agent 1's command of a period: its single integrator's law u = -k (p_k - r_k+) at the sampled
+/// state (`row`), in the plane.
+void expect_law_command(const Command& c, const AgentRow& row) {
+  EXPECT_EQ(c.lx, -kGain * (row.x - row.ref_x));
+  EXPECT_EQ(c.ly, -kGain * (row.y - row.ref_y));
+  EXPECT_EQ(c.lz, 0.0);
+  EXPECT_EQ(c.ax, 0.0);
+  EXPECT_EQ(c.ay, 0.0);
+  EXPECT_EQ(c.az, 0.0);
+}
+
 /// The (kind, topic, type) of every endpoint on a ROS 2 topic ("rt/...") but the peer's own.
 std::set<std::string> ros2_endpoints(const PeerLog& log) {
   std::set<std::string> found;
@@ -361,12 +372,7 @@ TEST(RuntimeRos2, AnAgentOnACycloneRobotTakesItsOdometryAndSendsItItsLawsCommand
     SCOPED_TRACE("period " + std::to_string(k));
     const Command& c = log.commands[k];
     EXPECT_EQ(c.index, static_cast<long long>(k));
-    EXPECT_EQ(c.lx, -kGain * (rows[k].x - rows[k].ref_x));
-    EXPECT_EQ(c.ly, -kGain * (rows[k].y - rows[k].ref_y));
-    EXPECT_EQ(c.lz, 0.0);
-    EXPECT_EQ(c.ax, 0.0);
-    EXPECT_EQ(c.ay, 0.0);
-    EXPECT_EQ(c.az, 0.0);
+    expect_law_command(c, rows[k]);
     // What the robot made of it: p_{k+1} = p_k + T u_k exactly (its heading stays 0).
     EXPECT_EQ(log.odometry[k + 1].x, log.odometry[k].x + kPeriod * c.lx);
     EXPECT_EQ(log.odometry[k + 1].y, log.odometry[k].y + kPeriod * c.ly);
@@ -667,13 +673,7 @@ TEST(RuntimeRos2, OnTheWireEverySampleIsRos2sOwnMessageAndARos2EncodedOdometryIs
   const std::vector<AgentRow>& rows = agents.at(1);
   for (std::size_t k = 0; k + 1 < rows.size(); ++k) {
     SCOPED_TRACE("period " + std::to_string(k));
-    const Command& c = log.commands[k];
-    EXPECT_EQ(c.lx, -kGain * (rows[k].x - rows[k].ref_x));
-    EXPECT_EQ(c.ly, -kGain * (rows[k].y - rows[k].ref_y));
-    EXPECT_EQ(c.lz, 0.0);
-    EXPECT_EQ(c.ax, 0.0);
-    EXPECT_EQ(c.ay, 0.0);
-    EXPECT_EQ(c.az, 0.0);
+    expect_law_command(log.commands[k], rows[k]);
   }
   EXPECT_EQ(log.commands.back().lx, 0.0);
   EXPECT_EQ(log.commands.back().ly, 0.0);
