@@ -75,7 +75,7 @@ struct ParticipantOptions {
 
 /// The announcement period of the channel service's door for late joiners
 /// (channel/channel_node.h): an inject looking for the domain's channels watches for 1 s
-/// (runtime::ChannelScout::kWatch), three of these periods.
+/// (runtime::ChannelScout::kWatch), four of these periods.
 inline constexpr std::chrono::milliseconds kDoorAnnouncement{250};
 
 /// The transport a short-lived late joiner (`otaform inject`) uses to reach a deployment on

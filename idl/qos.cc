@@ -364,8 +364,6 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& options,
   }
   dds::DomainParticipantQos qos = base;
   qos.name(options.name);
-  // Agents of a large deployment announce a long lease (kLongAgentLeaseProcesses says why),
-  // unless the user's profile chose one.
   if (options.announcement_period) {
     const auto ns =
         std::chrono::duration_cast<std::chrono::nanoseconds>(*options.announcement_period).count();
@@ -373,6 +371,8 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& options,
         eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1000000000),
                                        static_cast<std::uint32_t>(ns % 1000000000));
   }
+  // Agents of a large deployment announce a long lease (kLongAgentLeaseProcesses says why),
+  // unless the user's profile chose one.
   auto& lease = qos.wire_protocol().builtin.discovery_config.leaseDuration;
   if (options.role == kRoleAgent && agent_processes(options) >= kLongAgentLeaseProcesses &&
       lease == dds::DomainParticipantQos().wire_protocol().builtin.discovery_config.leaseDuration) {
