@@ -58,9 +58,10 @@ test_packages=(
   gdb
   # The Python module (python/, docs/python.md; the full build makes it, tools/paper.sh does
   # not): pybind11, Python's headers and numpy; its tests: pytest, scipy (sparse H_k),
-  # matplotlib (the example's figure), venv (pip install from the checkout).
+  # matplotlib (the example's figure), venv, setuptools and wheel (pip install from the checkout
+  # without downloading a build backend).
   pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy python3-matplotlib
-  python3-venv
+  python3-venv python3-setuptools python3-wheel
 )
 if ! $main_only; then packages+=("${test_packages[@]}"); fi
 
