@@ -36,6 +36,7 @@
 #include "bench/spawn_self.h"
 #include "idl/participant.h"
 #include "runtime/deployment_check.h"
+#include "runtime/domain_option.h"
 
 namespace idl = otaform::idl;
 using Clock = std::chrono::steady_clock;
@@ -227,7 +228,7 @@ int run_clock(const Config& cfg) {
   auto& control = node.create_writer<idl::ControlMsg>();
   std::mutex mutex;
   std::condition_variable cv;
-  int closed = -1;                // the last round whose ChannelReport is in
+  int closed = -1;                       // the last round whose ChannelReport is in
   std::map<std::uint32_t, int> reports;  // instant -> AgentReports in
   node.create_reader<idl::ChannelReportMsg>([&](const idl::ChannelReportMsg& cr) {
     std::lock_guard<std::mutex> lock(mutex);
@@ -260,9 +261,8 @@ int run_clock(const Config& cfg) {
   }
   if (ok) {  // the final instant: every agent's last report
     std::unique_lock<std::mutex> lock(mutex);
-    ok = cv.wait_for(lock, cfg.timeout, [&] {
-      return reports[static_cast<std::uint32_t>(cfg.rounds)] >= cfg.n;
-    });
+    ok = cv.wait_for(lock, cfg.timeout,
+                     [&] { return reports[static_cast<std::uint32_t>(cfg.rounds)] >= cfg.n; });
   }
   const auto end = Clock::now();
   idl::ControlMsg stop;
@@ -307,8 +307,8 @@ int launch(const Config& cfg) {
   int code = run_clock(cfg);
   for (pid_t pid : children) {
     int status = 0;
-    if (pid > 0 && (::waitpid(pid, &status, 0) != pid || !WIFEXITED(status) ||
-                    WEXITSTATUS(status) != 0)) {
+    if (pid > 0 &&
+        (::waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)) {
       code = code == 0 ? 1 : code;
     }
   }
@@ -324,7 +324,7 @@ int main(int argc, char** argv) {
   CLI::App app{"dds_floor: otaform's lockstep dataflow over bare Fast DDS, no otaform logic"};
   app.add_option("--n", cfg.n, "agents (processes)")->check(CLI::Range(1, 1000));
   app.add_option("--rounds", cfg.rounds, "rounds")->check(CLI::Range(1, 1000000));
-  app.add_option("--domain", cfg.domain, "DDS domain")->check(CLI::Range(0, 232));
+  otaform::runtime::add_domain_option(app, cfg.domain, "default: " + std::to_string(cfg.domain));
   app.add_option("--transport", cfg.transport, "default, shm, udp_loopback or udp");
   app.add_option("--discovery-server", cfg.discovery_server,
                  "ADDR:PORT: the clock serves discovery, the others are its clients");

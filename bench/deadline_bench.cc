@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "bench/scale_scenario.h"
+#include "runtime/domain_option.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -83,7 +84,7 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::Range(1e-3, 1e6));
   app.add_option("--rounds", rounds, "Rounds of the scale scenario")->check(CLI::Range(1, 100000));
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  otaform::runtime::add_domain_option(app, domain, "default: " + std::to_string(domain));
   app.add_flag("--no-paper", no_paper, "Skip the paper's scenario");
   CLI11_PARSE(app, argc, argv);
 

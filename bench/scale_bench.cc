@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "bench/scale_scenario.h"
+#include "runtime/domain_option.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -55,10 +56,10 @@ int shell(const std::string& command) {
 /// The floor's result (dds_floor prints one JSON line), or null when it failed.
 json run_floor(int n, int rounds, int domain, const std::string& transport,
                const std::string& server, const fs::path& out) {
-  const std::string cmd = "'" + self_dir() + "/dds_floor' --n " + std::to_string(n) +
-                          " --rounds " + std::to_string(rounds) + " --domain " +
-                          std::to_string(domain) + " --transport " + transport + server + " > '" +
-                          out.string() + "' 2> '" + out.string() + ".log'";
+  const std::string cmd = "'" + self_dir() + "/dds_floor' --n " + std::to_string(n) + " --rounds " +
+                          std::to_string(rounds) + " --domain " + std::to_string(domain) +
+                          " --transport " + transport + server + " > '" + out.string() + "' 2> '" +
+                          out.string() + ".log'";
   if (shell(cmd) != 0) return nullptr;
   // Its result is its one JSON line; the participants' log lines (discovery) come before it.
   std::ifstream in(out);
@@ -109,7 +110,7 @@ int main(int argc, char** argv) {
   std::vector<int> per_process = {1};
   app.add_option("--n", sizes, "Swarm sizes")->delimiter(',')->check(CLI::Range(2, 500));
   app.add_option("--rounds", rounds, "Rounds per run")->check(CLI::Range(1, 100000));
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  otaform::runtime::add_domain_option(app, domain, "default: " + std::to_string(domain));
   app.add_option("--transport", transport, "shm or udp_loopback")
       ->check(CLI::IsMember({"shm", "udp_loopback"}));
   app.add_option("--discovery", discoveries,

@@ -11,6 +11,7 @@
 #include "cli/common_options.h"
 #include "config/scenario_loader.h"
 #include "deploy/compose_file.h"
+#include "runtime/domain_option.h"
 #include "runtime/exit_codes.h"
 
 namespace otaform::cli {
@@ -39,9 +40,8 @@ void add_compose_command(CLI::App& app, int& exit_code) {
       ->required();
   cmd->add_option("--image", opt->compose.image, "The otaform image (tools/image.sh)")
       ->capture_default_str();
-  cmd->add_option("--domain", opt->compose.domain,
-                  "DDS domain id 0..232 of the deployment (its network is private)")
-      ->check(CLI::Range(0, 232))
+  runtime::add_domain_option(*cmd, opt->compose.domain,
+                             "of the deployment, whose network is private")
       ->capture_default_str();
   cmd->add_option("--discovery-server-port", opt->compose.discovery_server_port,
                   "Discover through a discovery server on this port instead of multicast: the "

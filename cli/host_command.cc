@@ -15,6 +15,7 @@
 #include "deploy/local_launcher.h"
 #include "deploy/role_set.h"
 #include "idl/participant_options.h"
+#include "runtime/domain_option.h"
 #include "runtime/process_options.h"
 
 namespace otaform::cli {
@@ -53,9 +54,8 @@ void add_host_command(CLI::App& app, const std::string& log_level, int& exit_cod
                   "What this host runs, comma-separated: orchestrator, channel, agents (all) or "
                   "agents=IDS with ids and ranges (e.g. orchestrator,channel or agents=0-2,5)")
       ->required();
-  cmd->add_option("--domain", launch->domain,
-                  "DDS domain id 0..232, the same on every host (default: $OTAFORM_DOMAIN)")
-      ->check(CLI::Range(0, 232));
+  runtime::add_domain_option(*cmd, launch->domain,
+                             "the same on every host; default: $OTAFORM_DOMAIN");
   cmd->add_option("--transport", launch->transport,
                   "udp (default: UDPv4 on every non-loopback interface, no shared memory), "
                   "default (Fast DDS's built-ins), or shm / udp_loopback (one machine only)")

@@ -18,6 +18,7 @@
 #include "config/json_file.h"
 #include "config/scenario_error.h"
 #include "runtime/channel_command_client.h"
+#include "runtime/domain_option.h"
 #include "runtime/exit_codes.h"
 #include "runtime/process_options.h"
 
@@ -103,8 +104,8 @@ void resolve_target(const InjectOptions& opt, runtime::CommandRequest& req) {
     }
     // Read at full width: a domain of 2^32 is no domain 0.
     try {
-      config::checked_integer(record["domain"], config::JsonPath("domain"), 0, 232,
-                              "expected a DDS domain id 0..232");
+      config::checked_integer(record["domain"], config::JsonPath("domain"), 0, idl::kMaxDomain,
+                              "expected a DDS domain id 0.." + std::to_string(idl::kMaxDomain));
     } catch (const config::ScenarioError& e) {
       throw std::runtime_error(file + ": " + e.what());
     }
@@ -262,10 +263,7 @@ void add_inject_command(CLI::App& app, int& exit_code) {
                   "Output directory of the running `otaform run` (its deployment.json names the "
                   "deployment id, domain and transport)")
       ->check(CLI::ExistingDirectory);
-  cmd->add_option("--domain", opt->domain,
-                  "DDS domain id 0..232 (default: from --deployment, "
-                  "else $OTAFORM_DOMAIN)")
-      ->check(CLI::Range(0, 232));
+  runtime::add_domain_option(*cmd, opt->domain, "default: from --deployment, else $OTAFORM_DOMAIN");
   cmd->add_option("--transport", opt->transport,
                   "shm, udp_loopback, udp or default (default: from --deployment, else shm)")
       ->check(CLI::IsMember({"shm", "udp_loopback", "udp", "default"}));

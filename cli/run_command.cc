@@ -7,6 +7,7 @@
 #include "cli/launch_options.h"
 #include "deploy/local_launcher.h"
 #include "idl/deployment.h"
+#include "runtime/domain_option.h"
 #include "runtime/process_options.h"
 
 namespace otaform::cli {
@@ -20,9 +21,7 @@ void add_run_command(CLI::App& app, const std::string& log_level, int& exit_code
       "Run a scenario as a distributed deployment on this machine: orchestrator, channel "
       "service and one process per agent (or per --agents-per-process agents) over Fast DDS");
   common->add_to(*cmd);
-  cmd->add_option("--domain", launch->domain,
-                  "DDS domain id 0..232 (default: $OTAFORM_DOMAIN, else from the pid)")
-      ->check(CLI::Range(0, 232));
+  runtime::add_domain_option(*cmd, launch->domain, "default: $OTAFORM_DOMAIN, else from the pid");
   CLI::Option* transport =
       cmd->add_option("--transport", launch->transport,
                       "shm (default; udp_loopback with --discovery-server) or udp_loopback: both "

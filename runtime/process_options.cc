@@ -21,6 +21,7 @@
 #include "config/scenario_loader.h"
 #include "idl/profiles_file.h"
 #include "idl/topics.h"
+#include "runtime/domain_option.h"
 #include "runtime/exit_codes.h"
 
 namespace otaform::runtime {
@@ -74,8 +75,7 @@ void ProcessOptions::add_to(CLI::App& app) {
       ->check(CLI::ExistingFile);
   app.add_option("--seed", seed, "Override the scenario's seed")
       ->check(CLI::Validator([](std::string& s) { return config::seed_option_error(s); }, "SEED"));
-  app.add_option("--domain", domain, "DDS domain id 0..232 (default: $OTAFORM_DOMAIN, else 0)")
-      ->check(CLI::Range(0, 232));
+  add_domain_option(app, domain, "default: $OTAFORM_DOMAIN, else 0");
   app.add_option("--transport", transport,
                  "default | udp_loopback | shm | udp (default: $OTAFORM_TRANSPORT, else default)")
       ->check(CLI::IsMember({"default", "udp_loopback", "shm", "udp"}));
