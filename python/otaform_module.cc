@@ -62,16 +62,12 @@ class Recording : public output::InstantSink {
     for (const output::AgentSample& a : in.agents) {
       shifted.push_back(a.shifted());
       positions.push_back(a.position);
-      position_.insert(position_.end(), {a.position.x(), a.position.y()});
       heading_.push_back(a.heading);
     }
-    const double mse = core::formation_mse(shifted);
-    t_.push_back(in.t);
-    mse_.push_back(mse);
     disagreement_.push_back(core::disagreement(shifted));
     data_.times.push_back(in.t);
     data_.realised.positions.push_back(positions);
-    tally_.add_instant(in.t, mse, in.latency_ms);
+    tally_.add_instant(in.t, core::formation_mse(shifted), in.latency_ms);
     if (in.weights.size() == 0) return;  // the final instant: no round
     const core::TransmissionCount round =
         core::round_transmissions(in.active_links, run_.channel.duplex.groups);
@@ -81,47 +77,58 @@ class Recording : public output::InstantSink {
     std::vector<core::Vec2> references;
     for (const output::AgentSample& a : in.agents) {
       references.push_back(a.reference);
-      reference_.insert(reference_.end(), {a.reference.x(), a.reference.y()});
       held_.push_back(a.held);
     }
     data_.realised.references.push_back(references);
-    const int k = static_cast<int>(data_.weights.size());
-    for (int i = 0; i < in.weights.rows(); ++i) {
-      for (int j = 0; j < in.weights.cols(); ++j) {
-        if (in.weights(i, j) == 0.0) continue;
-        h_round_.push_back(k);
-        h_row_.push_back(i);
-        h_col_.push_back(j);
-        h_value_.push_back(in.weights(i, j));
-      }
-    }
     data_.weights.push_back(in.weights);
     tally_.add_round(round, in);
     tally_.add_agents(in.agents);
   }
 
-  /// The arrays, as a dict of numpy arrays (K rounds, n agents).
+  /// The arrays, as a dict of numpy arrays (K rounds, n agents): times, positions, references and
+  /// H_k from the RunData, the MSE from the tally, the rest as recorded.
   py::dict arrays() const {
-    const auto instants = static_cast<py::ssize_t>(t_.size());
+    const auto instants = static_cast<py::ssize_t>(data_.times.size());
     const auto rounds = static_cast<py::ssize_t>(ota_.size());
     const auto n = static_cast<py::ssize_t>(n_);
+    const auto flat = [](const std::vector<std::vector<core::Vec2>>& points) {
+      std::vector<double> xy;
+      for (const auto& instant : points) {
+        for (const core::Vec2& p : instant) xy.insert(xy.end(), {p.x(), p.y()});
+      }
+      return xy;
+    };
+    // H_k as COO: weights.csv's rows (k, i, j, h), nonzeros only.
+    std::vector<int> h_round, h_row, h_col;
+    std::vector<double> h_value;
+    for (std::size_t k = 0; k < data_.weights.size(); ++k) {
+      const core::Matrix& h = data_.weights[k];
+      for (int i = 0; i < h.rows(); ++i) {
+        for (int j = 0; j < h.cols(); ++j) {
+          if (h(i, j) == 0.0) continue;
+          h_round.push_back(static_cast<int>(k));
+          h_row.push_back(i);
+          h_col.push_back(j);
+          h_value.push_back(h(i, j));
+        }
+      }
+    }
     py::dict d;
-    d["t"] = array(t_, {instants});
-    d["positions"] = array(position_, {instants, n, 2});
+    d["t"] = array(data_.times, {instants});
+    d["positions"] = array(flat(data_.realised.positions), {instants, n, 2});
     d["headings"] = array(heading_, {instants, n});
-    d["references"] = array(reference_, {rounds, n, 2});
-    d["held"] = array(std::vector<std::uint8_t>(held_.begin(), held_.end()), {rounds, n})
-                    .attr("astype")("bool");
-    d["mse"] = array(mse_, {instants});
+    d["references"] = array(flat(data_.realised.references), {rounds, n, 2});
+    d["held"] = array(held_, {rounds, n}).attr("astype")("bool");
+    d["mse"] = array(tally_.mse, {instants});
     d["disagreement"] = array(disagreement_, {instants});
     d["ota_transmissions"] = array(ota_, {rounds});
     d["node_to_node_transmissions"] = array(node_to_node_, {rounds});
     d["active_links"] = array(active_links_, {rounds});
-    const auto nnz = static_cast<py::ssize_t>(h_value_.size());
-    d["weights_round"] = array(h_round_, {nnz});
-    d["weights_row"] = array(h_row_, {nnz});
-    d["weights_col"] = array(h_col_, {nnz});
-    d["weights_value"] = array(h_value_, {nnz});
+    const auto nnz = static_cast<py::ssize_t>(h_value.size());
+    d["weights_round"] = array(h_round, {nnz});
+    d["weights_row"] = array(h_row, {nnz});
+    d["weights_col"] = array(h_col, {nnz});
+    d["weights_value"] = array(h_value, {nnz});
     return d;
   }
   nlohmann::json summary() const { return output::run_summary(run_, tally_); }
@@ -131,12 +138,10 @@ class Recording : public output::InstantSink {
  private:
   core::RunSpec run_;
   int n_;
-  std::vector<double> t_, position_, heading_, reference_, mse_, disagreement_;
+  std::vector<double> heading_, disagreement_;
   std::vector<std::uint8_t> held_;
   std::vector<long long> ota_, node_to_node_;
   std::vector<int> active_links_;
-  std::vector<int> h_round_, h_row_, h_col_;
-  std::vector<double> h_value_;
   analysis::RunData data_;
   output::RunTally tally_;
 };

@@ -96,11 +96,11 @@ CommandResult send_channel_command(const CommandRequest& req) {
                     std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()));
   };
   // Fast DDS 2.9's PKI-DH handshake can stall for good between two participants (seen on a
-  // loaded machine: a secured inject found no channel in 25 s), and its shared-memory transport
-  // leaves a newcomer unreached at times (runtime/secured_join.h, kLateJoinAttempt). A
-  // participant that has not matched the channel within its attempt's window (late_join_window:
-  // 8 s, then 16, 32 secured; 3 s, then 6, 12 plain) leaves and a new one (a new GUID, under
-  // shm another participant id) joins, until the timeout.
+  // loaded machine: a secured inject found no channel in 25 s), and a newcomer's first answer
+  // can be lost (runtime/secured_join.h, kLateJoinAttempt; over shm, before the channel's door,
+  // its shared-memory transport left newcomers unreached at times). A participant that has not
+  // matched the channel within its attempt's window (late_join_window: 8 s, then 16, 32
+  // secured; 3 s, then 6, 12 plain) leaves and a new one (a new GUID) joins, until the timeout.
   const bool secured = !req.security_dir.empty();
   Inbox<idl::ChannelCommandAckMsg> answers;
   std::unique_ptr<idl::Participant> node;
