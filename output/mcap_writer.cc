@@ -114,11 +114,15 @@ void McapWriter::write_message(std::uint16_t channel, std::uint64_t time_ns,
   ++messages_;
 }
 
+void McapWriter::ZstdContextFree::operator()(ZSTD_CCtx_s* context) const { ZSTD_freeCCtx(context); }
+
 std::string McapWriter::compressed(const std::string& records) {
   if (records.size() < kCompressFrom) return {};
+  if (!zstd_) zstd_.reset(ZSTD_createCCtx());
+  if (!zstd_) return {};  // no memory for a context: stored plain
   std::string out(ZSTD_compressBound(records.size()), '\0');
-  const std::size_t size =
-      ZSTD_compress(out.data(), out.size(), records.data(), records.size(), kZstdLevel);
+  const std::size_t size = ZSTD_compressCCtx(zstd_.get(), out.data(), out.size(), records.data(),
+                                             records.size(), kZstdLevel);
   if (ZSTD_isError(size) != 0U || size + 2 * 4 >= records.size()) return {};  // no help
   out.resize(size);
   return out;

@@ -15,10 +15,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "output/file_io.h"
+
+struct ZSTD_CCtx_s;  // <zstd.h>'s ZSTD_CCtx
 
 namespace otaform::output {
 
@@ -73,7 +76,7 @@ class McapWriter {
   void close_chunk();
   /// `records` compressed with zstd, or empty when they are under kCompressFrom bytes or zstd
   /// does not make the chunk smaller.
-  static std::string compressed(const std::string& records);
+  std::string compressed(const std::string& records);
 
   struct ChunkIndex {
     std::uint64_t start_time = 0;
@@ -87,6 +90,11 @@ class McapWriter {
     std::string compression;         ///< "zstd" or "" (none)
   };
 
+  /// One zstd compression context for every chunk (ZSTD_compress would make one per chunk).
+  struct ZstdContextFree {
+    void operator()(ZSTD_CCtx_s* context) const;
+  };
+  std::unique_ptr<ZSTD_CCtx_s, ZstdContextFree> zstd_;
   OutputFile file_;
   std::uint64_t offset_ = 0;       ///< bytes written so far
   std::uint32_t crc_;              ///< running zlib crc32 of the data section so far
