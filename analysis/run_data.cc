@@ -84,9 +84,8 @@ RunData load_run_data(const std::filesystem::path& run_dir) {
   const auto weights_path = run_dir / "weights.csv";
   if (std::error_code ec; !std::filesystem::exists(weights_path, ec)) return data;
   const auto weights = read_table(weights_path, {"k", "i", "j", "h"}, c);
-  data.weights.assign(static_cast<std::size_t>(data.rounds()),
-                      core::Matrix::Zero(data.n_agents, data.n_agents));
   const auto rounds = static_cast<std::size_t>(data.rounds());
+  std::vector<std::vector<Eigen::Triplet<double, int>>> entries(rounds);
   for (const auto& row : weights.rows()) {
     // A run that broke off (summary.json: "incomplete") ends on a round's instant: its H_k is
     // recorded but the interval after it never was. Its rounds are those before.
@@ -94,7 +93,12 @@ RunData load_run_data(const std::filesystem::path& run_dir) {
     if (k == rounds) continue;
     const std::size_t i = index_cell(row[c[1]], n, weights_path, "i");
     const std::size_t j = index_cell(row[c[2]], n, weights_path, "j");
-    data.weights[k](static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = row[c[3]];
+    entries[k].emplace_back(static_cast<int>(i), static_cast<int>(j), row[c[3]]);
+  }
+  data.weights.assign(rounds, core::SparseMatrix(data.n_agents, data.n_agents));
+  for (std::size_t k = 0; k < rounds; ++k) {  // a repeated entry takes its last value
+    data.weights[k].setFromTriplets(entries[k].begin(), entries[k].end(),
+                                    [](double, double last) { return last; });
   }
   data.has_weights = true;
   return data;

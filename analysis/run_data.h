@@ -24,7 +24,7 @@ void check_csv_file(const std::filesystem::path& file);
 struct RunData {
   std::vector<double> times;          ///< t_0..t_K
   core::RealisedRun realised;         ///< p_i,k (k = 0..K), r_i,k+ (k = 0..K-1)
-  std::vector<core::Matrix> weights;  ///< H_0..H_{K-1}; empty when weights.csv is absent
+  std::vector<core::SparseMatrix> weights;  ///< H_0..H_{K-1}; empty when weights.csv is absent
   bool has_weights = false;
   int n_agents = 0;
   int rounds() const { return static_cast<int>(realised.references.size()); }

@@ -37,3 +37,10 @@ target_link_libraries(dds_floor
 # bench/spawn_self.h
 target_include_directories(dds_roundtrip PRIVATE ${PROJECT_SOURCE_DIR})
 target_include_directories(dds_floor PRIVATE ${PROJECT_SOURCE_DIR})
+
+# swarm_bench: `otaform sim` at 10^3..10^5 agents (one child process each): round, analysis,
+# peak RSS, OTA vs node-to-node transmissions.
+add_executable(swarm_bench swarm_bench.cc)
+target_link_libraries(swarm_bench
+  PRIVATE otaform::sim otaform::config otaform::analysis CLI11::CLI11 otaform_warnings)
+target_include_directories(swarm_bench PRIVATE ${PROJECT_SOURCE_DIR})

@@ -32,4 +32,20 @@ inline nlohmann::json scale_scenario(int n, int rounds) {
               {"coefficients", {{"kind", "uniform"}, {"xi_min", 0.1}}}}}}}};
 }
 
+/// The swarm of bench/swarm_bench.cc: n agents of `model` (single_integrator, or the paper's
+/// unicycle) on the scale scenario's circle, erdos_renyi_sparse with mean in-degree 2 ln n
+/// (4 up to n = 100), T = 0.1 s, RK4 with step `dt`.
+inline nlohmann::json swarm_scenario(int n, int rounds, const std::string& model, double dt) {
+  nlohmann::json s = scale_scenario(n, rounds);
+  s["name"] = "swarm-" + std::to_string(n);
+  nlohmann::json& base = s["base"];
+  base["channel"]["topology"] = {{"kind", "erdos_renyi_sparse"},
+                                 {"p", scale_edge_probability(n)}};
+  base["integrator"]["dt"] = dt;
+  if (model == "unicycle") {
+    base["agents"]["dynamics"] = {{"model", "unicycle"}, {"gamma", 5}, {"mu", 0}, {"kappa", 0.9}};
+  }
+  return s;
+}
+
 }  // namespace otaform::bench

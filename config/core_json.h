@@ -31,8 +31,9 @@ struct EnumSpellings<core::IntegratorMethod> {
 
 template <>
 struct EnumSpellings<core::TopologyKind> {
-  static constexpr std::array<std::pair<core::TopologyKind, std::string_view>, 5> values{
+  static constexpr std::array<std::pair<core::TopologyKind, std::string_view>, 6> values{
       {{core::TopologyKind::kErdosRenyi, "erdos_renyi"},
+       {core::TopologyKind::kErdosRenyiSparse, "erdos_renyi_sparse"},
        {core::TopologyKind::kComplete, "complete"},
        {core::TopologyKind::kRing, "ring"},
        {core::TopologyKind::kGeometric, "geometric"},

@@ -7,8 +7,15 @@
 
 namespace otaform::config {
 
-/// Agents in one run (every round holds three n x n coefficient matrices).
-inline constexpr int kMaxAgents = 2048;
+/// Agents in one run: a round holds its links' entries (sparse, O(n + m)), not n x n matrices.
+inline constexpr int kMaxAgents = 100'000;
+/// Agents above which only a sparse channel is accepted: topologies drawn in O(n + m)
+/// (erdos_renyi_sparse, ring), no Gilbert-Elliott outages (a chain per pair), no trace (dense
+/// matrices in a file). Up to it every channel is.
+inline constexpr int kMaxDenseAgents = 2048;
+/// Links a large swarm's round may expect (p n (n - 1)): each is kept in the round's coefficient
+/// slots, H_k and its record, about 60 bytes in all.
+inline constexpr double kMaxRoundLinks = 5e7;
 /// Runs in one scenario.
 inline constexpr int kMaxRuns = 1000;
 /// Communication rounds in one run: floor(horizon / T_min).

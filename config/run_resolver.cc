@@ -134,19 +134,40 @@ core::TopologySpec resolve_topology(const json& topology, const JsonPath& path, 
   spec.kind = read_enum<core::TopologyKind>(topology.at("kind"), path / "kind");
   switch (spec.kind) {
     case core::TopologyKind::kErdosRenyi:
-      spec.edge_probability = topology.at("p").get<double>();
+    case core::TopologyKind::kErdosRenyiSparse: {
+      const bool by_degree = topology.contains("mean_degree");
+      const char* field = by_degree ? "mean_degree" : "p";
+      if (spec.kind == core::TopologyKind::kErdosRenyiSparse &&
+          by_degree == topology.contains("p")) {
+        throw_at(path / "kind", topology.at("kind"),
+                 "expected exactly one of p (the edge probability) and mean_degree (p (n - 1)) "
+                 "for an erdos_renyi_sparse topology");
+      }
+      if (by_degree) {
+        const double degree = topology.at("mean_degree").get<double>();
+        if (!(degree <= n - 1)) {
+          throw_at(path / "mean_degree", topology.at("mean_degree"),
+                   "expected a mean in-degree <= n - 1 = " + std::to_string(n - 1));
+        }
+        spec.edge_probability = degree / (n - 1);
+      } else {
+        spec.edge_probability = topology.at("p").get<double>();
+      }
       // Rounds resample until the graph is strongly connected: refuse a p for which that
       // practically never happens (the round would resample 10^5 times and fail).
       if (core::erdos_renyi_connectivity_bound(n, spec.edge_probability) < kMinConnectivity) {
-        throw_at(path / "p", topology.at("p"),
-                 "expected a p >= " +
-                     number(std::ceil(core::erdos_renyi_min_p(n, kMinConnectivity) * 1e4) / 1e4) +
-                     " for " + std::to_string(n) +
-                     " agents: with a smaller p, fewer than 1 draw in 100 gives every agent "
-                     "someone to hear, and each round resamples until its graph is strongly "
-                     "connected");
+        const double least = core::erdos_renyi_min_p(n, kMinConnectivity);
+        const std::string bound =
+            by_degree ? "a mean_degree >= " + number(std::ceil(least * (n - 1) * 100) / 100)
+                      : "a p >= " + number(std::ceil(least * 1e4) / 1e4);
+        throw_at(path / field, topology.at(field),
+                 "expected " + bound + " for " + std::to_string(n) + " agents: with a smaller " +
+                     (by_degree ? "one" : "p") +
+                     ", fewer than 1 draw in 100 gives every agent someone to hear, and each "
+                     "round resamples until its graph is strongly connected");
       }
       break;
+    }
     case core::TopologyKind::kGeometric:
       spec.radius = topology.at("radius").get<double>();
       break;
@@ -160,6 +181,23 @@ core::TopologySpec resolve_topology(const json& topology, const JsonPath& path, 
     case core::TopologyKind::kComplete:
     case core::TopologyKind::kRing:
       break;
+  }
+  if (n > kMaxDenseAgents && spec.kind != core::TopologyKind::kErdosRenyiSparse &&
+      spec.kind != core::TopologyKind::kRing) {
+    throw_at(path / "kind", topology.at("kind"),
+             "expected erdos_renyi_sparse or ring for " + std::to_string(n) + " > " +
+                 std::to_string(kMaxDenseAgents) +
+                 " agents: this kind costs n^2 a round (docs/limits.md; erdos_renyi_sparse "
+                 "draws the same graphs' distribution in O(n + m))");
+  }
+  if (n > kMaxDenseAgents && spec.kind == core::TopologyKind::kErdosRenyiSparse &&
+      spec.edge_probability * n * (n - 1.0) > kMaxRoundLinks) {
+    const char* field = topology.contains("mean_degree") ? "mean_degree" : "p";
+    throw_at(path / field, topology.at(field),
+             "expected at most " + std::to_string(static_cast<long long>(kMaxRoundLinks)) +
+                 " links a round for " + std::to_string(n) + " agents (a mean in-degree <= " +
+                 std::to_string(static_cast<long long>(kMaxRoundLinks / n)) +
+                 "; docs/limits.md)");
   }
   if (spec.kind != core::TopologyKind::kSwitching) return spec;
   const auto graphs = topology.find("graphs");
@@ -251,6 +289,17 @@ core::DuplexSpec resolve_duplex(const json& duplex, const JsonPath& path, int n)
   spec.assignment = read_enum<core::GroupAssignment>(duplex.at("assignment"), path / "assignment");
   spec.self_weight = duplex.at("self_weight").get<double>();
   return spec;
+}
+
+/// Gilbert-Elliott keeps a chain per ordered pair: refused for a large swarm.
+void check_outages_fit(const core::ImpairmentSpec& spec, const JsonPath& path, int n) {
+  if (n > kMaxDenseAgents && spec.outages.enabled()) {
+    throw ScenarioError((path / "outages").str(), "",
+                        "expected no outages for " + std::to_string(n) + " > " +
+                            std::to_string(kMaxDenseAgents) +
+                            " agents: Gilbert-Elliott keeps a chain per pair of agents, n^2 "
+                            "states (docs/limits.md)");
+  }
 }
 
 core::ImpairmentSpec resolve_impairments(const json& impairments) {
@@ -399,6 +448,7 @@ void resolve_channel(const json& channel, const JsonPath& path, core::RunSpec& r
                                            base_dir, traces);
   if (const auto i = channel.find("impairments"); i != channel.end()) {
     spec.impairments = resolve_impairments(*i);
+    check_outages_fit(spec.impairments, path / "impairments", n);
   }
   if (const auto t = channel.find("timeline"); t != channel.end()) {
     spec.timeline = resolve_timeline(*t, path / "timeline", run, base_dir, traces);
@@ -422,6 +472,7 @@ core::ChannelEvent resolve_channel_event(const nlohmann::json& entry, const Json
   }
   if (const auto i = entry.find("impairments"); i != entry.end()) {
     event.impairments = resolve_impairments(*i);
+    check_outages_fit(*event.impairments, where / "impairments", n);
   }
   if (const auto l = entry.find("leave"); l != entry.end()) {
     event.leave = agent_ids(*l, where / "leave", n);

@@ -48,6 +48,7 @@ json topology_document(const core::TopologySpec& topology) {
   json doc = {{"kind", topology.kind}};
   switch (topology.kind) {
     case core::TopologyKind::kErdosRenyi:
+    case core::TopologyKind::kErdosRenyiSparse:
       doc["p"] = topology.edge_probability;
       break;
     case core::TopologyKind::kGeometric:

@@ -44,7 +44,7 @@ std::vector<int> parse_groups(const json& groups, const JsonPath& path, int n) {
              "group indices");
   std::vector<int> out;
   for (int i = 0; i < n; ++i) {
-    out.push_back(static_cast<int>(checked_integer(groups.at(i), path[i], 0, kMaxAgents - 1,
+    out.push_back(static_cast<int>(checked_integer(groups.at(i), path[i], 0, kMaxDenseAgents - 1,
                                                    "expected a group index 0 <= g < n")));
   }
   return out;
@@ -75,9 +75,10 @@ core::CoefficientTrace parse_trace(const nlohmann::json& doc, const std::string&
     trace_file_validator().validate(doc, JsonPath());
     core::CoefficientTrace trace;
     trace.n =
-        static_cast<int>(checked_integer(doc.at("n"), JsonPath("n"), 1, kMaxAgents,
+        static_cast<int>(checked_integer(doc.at("n"), JsonPath("n"), 1, kMaxDenseAgents,
                                          "expected an integer agent count in 1.." +
-                                             std::to_string(kMaxAgents) + " (docs/limits.md)"));
+                                             std::to_string(kMaxDenseAgents) +
+                                             " (a trace's rounds are dense; docs/limits.md)"));
     const JsonPath rounds("rounds");
     const json& entries = doc.at("rounds");
     for (std::size_t k = 0; k < entries.size(); ++k) {

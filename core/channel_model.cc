@@ -24,7 +24,7 @@ SettingChannel::SettingChannel(const ChannelSpec& spec, int n, std::uint64_t see
   }
 }
 
-Matrix SettingChannel::coefficients(int round, const std::vector<Vec2>& positions) const {
+SparseMatrix SettingChannel::coefficients(int round, const std::vector<Vec2>& positions) const {
   const CoefficientSpec& c = spec_.coefficients;
   if (const auto* replayed = std::get_if<TraceCoefficients>(&c)) {
     const CoefficientTrace& trace = *replayed->trace;
@@ -32,7 +32,7 @@ Matrix SettingChannel::coefficients(int round, const std::vector<Vec2>& position
       throw std::out_of_range("trace has " + std::to_string(trace.rounds.size()) +
                               " rounds, round " + std::to_string(round) + " requested");
     }
-    return trace.rounds[static_cast<std::size_t>(round)];
+    return sparse_of(trace.rounds[static_cast<std::size_t>(round)]);
   }
   const bool geometric = spec_.topology.kind == TopologyKind::kGeometric || needs_positions(c);
   const bool located = positions.size() == static_cast<std::size_t>(n_);
@@ -41,19 +41,19 @@ Matrix SettingChannel::coefficients(int round, const std::vector<Vec2>& position
                                 std::to_string(positions.size()));
   }
   const std::vector<Vec2>& p = located ? positions : origin_;
-  Matrix xi = draw_topology(spec_.topology, p, seed_, round);
+  SparseMatrix xi = draw_topology(spec_.topology, p, seed_, round);
   draw_coefficients(c, seed_, round, p, xi);
   return xi;
 }
 
 void SettingChannel::realise(int round, const std::vector<Vec2>& positions,
                              ChannelRealisation& out) const {
-  Matrix xi = coefficients(round, positions);
+  SparseMatrix xi = coefficients(round, positions);
   if (outages_) {
     outages_->advance_to(round);
     for (int i = 0; i < n_; ++i) {
-      for (int j = 0; j < n_; ++j) {
-        if (outages_->out(i, j)) xi(i, j) = 0.0;
+      for (SparseMatrix::InnerIterator it(xi, i); it; ++it) {
+        if (outages_->out(i, static_cast<int>(it.col()))) it.valueRef() = 0.0;
       }
     }
   }

@@ -37,7 +37,7 @@ class SettingChannel final : public ChannelModel {
                ChannelRealisation& out) const override;
 
  private:
-  Matrix coefficients(int round, const std::vector<Vec2>& positions) const;
+  SparseMatrix coefficients(int round, const std::vector<Vec2>& positions) const;
 
   ChannelSpec spec_;
   int n_;

@@ -60,7 +60,7 @@ struct RoundOutcome {
   /// Node-to-node only: the messages receiver i decodes, one per active link (self included),
   /// ascending transmitter; empty over the air.
   std::vector<std::vector<DecodedLink>> links;
-  Matrix weights;            ///< realised H_k (zero rows where nothing arrived)
+  SparseMatrix weights;      ///< realised H_k (zero rows where nothing arrived)
   int active_links = 0;      ///< links j -> i, i != j, that carried something
   int slot_uses = 0;         ///< radio slots: OTA kSlots per round, node-to-node 2 per link
   int contributors = 0;      ///< transmitters summed, over all receivers

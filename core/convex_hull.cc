@@ -56,4 +56,27 @@ double hull_distance(const Vec2& point, std::vector<Vec2> points) {
   return inside ? 0.0 : best;
 }
 
+double diameter(std::vector<Vec2> points) {
+  const std::vector<Vec2> h = hull(std::move(points));
+  const std::size_t m = h.size();
+  if (m < 2) return 0.0;
+  if (m == 2) return (h[0] - h[1]).norm();
+  double best = 0.0;
+  std::size_t j = 1;
+  for (std::size_t i = 0; i < m; ++i) {
+    const Vec2& a = h[i];
+    const Vec2& b = h[(i + 1) % m];
+    // The vertex farthest from edge ab: the area of (a, b, h[j]) grows until it, then falls.
+    for (std::size_t steps = 0;
+         steps < m && cross(a, b, h[(j + 1) % m]) > cross(a, b, h[j % m]); ++steps) {
+      j = (j + 1) % m;
+    }
+    for (std::size_t d = 0; d < 3; ++d) {  // j's neighbours too: ties and rounding
+      const Vec2& c = h[(j + m - 1 + d) % m];
+      best = std::max({best, (a - c).norm(), (b - c).norm()});
+    }
+  }
+  return best;
+}
+
 }  // namespace otaform::core

@@ -68,7 +68,7 @@ double ModelTraits<PathLossCoefficients>::draw(const PathLossCoefficients& c,
 }
 
 void draw_coefficients(const CoefficientSpec& spec, std::uint64_t seed, int round,
-                       const std::vector<Vec2>& positions, Matrix& xi) {
+                       const std::vector<Vec2>& positions, SparseMatrix& xi) {
   std::visit(
       [&](const auto& c) {
         using P = std::decay_t<decltype(c)>;
@@ -82,9 +82,9 @@ void draw_coefficients(const CoefficientSpec& spec, std::uint64_t seed, int roun
           }
           LinkDraw link{seed, round, 0, 0, &positions};
           for (link.i = 0; link.i < xi.rows(); ++link.i) {
-            for (link.j = 0; link.j < xi.cols(); ++link.j) {
-              double& x = xi(link.i, link.j);
-              if (x != 0.0) x = ModelTraits<P>::draw(c, link);
+            for (SparseMatrix::InnerIterator it(xi, link.i); it; ++it) {
+              link.j = static_cast<int>(it.col());
+              if (it.value() != 0.0) it.valueRef() = ModelTraits<P>::draw(c, link);
             }
           }
         }

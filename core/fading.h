@@ -23,6 +23,6 @@ double path_gain(double distance, double exponent, double reference_distance, do
 /// are 0 stay 0. Throws std::invalid_argument for a trace (it replaces the graph itself) and for
 /// a model that needs positions when `positions` does not hold one per agent.
 void draw_coefficients(const CoefficientSpec& spec, std::uint64_t seed, int round,
-                       const std::vector<Vec2>& positions, Matrix& xi);
+                       const std::vector<Vec2>& positions, SparseMatrix& xi);
 
 }  // namespace otaform::core

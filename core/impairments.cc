@@ -17,14 +17,19 @@ void draw_dropout(double dropout, std::uint64_t seed, int round, std::vector<cha
 
 void apply_slot_drift(double drift, std::uint64_t seed, int round, ChannelRealisation& channel) {
   if (drift <= 0.0) return;
-  const Matrix& base = channel.links();
+  const SparseMatrix& base = channel.links();
+  for (int s = 0; s < kNormalizationSlot; ++s) channel.xi[s] = base;  // base's entries, drifted
   for (int i = 0; i < base.rows(); ++i) {
-    for (int j = 0; j < base.cols(); ++j) {
-      if (base(i, j) <= 0.0) continue;
+    for (SparseMatrix::InnerIterator it(base, i); it; ++it) {
+      if (it.value() <= 0.0) continue;
+      const auto j = static_cast<std::uint64_t>(it.col());
       RandomStream rng(seed, StreamPurpose::kSlotDrift, static_cast<std::uint64_t>(round),
-                       static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(j));
+                       static_cast<std::uint64_t>(i), j);
+      // the entry's place in base: the same in each slot's copy of it
+      const Eigen::Index at = &it.value() - base.valuePtr();
       for (int s = 0; s < kNormalizationSlot; ++s) {
-        channel.xi[s](i, j) = std::min(1.0, base(i, j) * (1.0 + drift * rng.uniform(-1.0, 1.0)));
+        channel.xi[s].valuePtr()[at] =
+            std::min(1.0, it.value() * (1.0 + drift * rng.uniform(-1.0, 1.0)));
       }
     }
   }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/convex_hull.h"
+
 namespace otaform::core {
 
 double formation_mse(const std::vector<Vec2>& shifted) {
@@ -15,6 +17,7 @@ double formation_mse(const std::vector<Vec2>& shifted) {
 }
 
 double disagreement(const std::vector<Vec2>& x) {
+  if (x.size() > kPairwiseDisagreement) return diameter(x);
   double worst = 0.0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     for (std::size_t j = i + 1; j < x.size(); ++j) worst = std::max(worst, (x[i] - x[j]).norm());
@@ -22,10 +25,12 @@ double disagreement(const std::vector<Vec2>& x) {
   return worst;
 }
 
-int active_links(const Matrix& links) {
+int active_links(const SparseMatrix& links) {
   int count = 0;
   for (Eigen::Index i = 0; i < links.rows(); ++i) {
-    for (Eigen::Index j = 0; j < links.cols(); ++j) count += (i != j && links(i, j) > 0.0);
+    for (SparseMatrix::InnerIterator it(links, i); it; ++it) {
+      count += (it.col() != i && it.value() > 0.0);
+    }
   }
   return count;
 }

@@ -1,6 +1,7 @@
 #pragma once
 /// Formation metrics and transmission accounting.
 
+#include <cstddef>
 #include <vector>
 
 #include "core/types.h"
@@ -9,10 +10,14 @@ namespace otaform::core {
 
 /// MSE_k = (1/n) sum_i ||p~_i - mean_j p~_j||^2  (formation error of the shifted positions).
 double formation_mse(const std::vector<Vec2>& shifted);
+/// Swarms up to which disagreement() compares every pair (as it always did: the same bits);
+/// beyond, the convex hull's rotating calipers give the same maximum in O(n log n).
+constexpr std::size_t kPairwiseDisagreement = 2048;
 /// Delta(x) = max_ij ||x_i - x_j||.
 double disagreement(const std::vector<Vec2>& x);
 /// Directed links j -> i with i != j and a nonzero coefficient.
-int active_links(const Matrix& links);
+int active_links(const SparseMatrix& links);
+inline int active_links(const Matrix& links) { return active_links(sparse_of(links)); }
 
 /// Orthogonal transmissions of one round.
 struct TransmissionCount {

@@ -57,7 +57,9 @@ NoiseFloorPredictor::NoiseFloorPredictor(const std::vector<PeriodResponse>& agen
   }
 }
 
-void NoiseFloorPredictor::add_round(const Matrix& weights, const std::vector<Vec2>& zeta_variance) {
+void NoiseFloorPredictor::add_round(const SparseMatrix& sparse_weights,
+                                    const std::vector<Vec2>& zeta_variance) {
+  const Matrix weights(sparse_weights);  // n <= kMaxAgents: the recursion is dense anyway
   const Matrix m = keep_ + move_ * weights;
   const Matrix lag = Matrix::Identity(n_, n_) - weights;
   const bool spread = (spread_.array() > 0.0).any();  // linear agents: no response spread

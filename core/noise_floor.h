@@ -52,7 +52,7 @@ class NoiseFloorPredictor {
 
   /// Round k: its realised H_k (n x n) and the variance of each receiver's zeta (n entries;
   /// empty: no noise this round).
-  void add_round(const Matrix& weights, const std::vector<Vec2>& zeta_variance);
+  void add_round(const SparseMatrix& weights, const std::vector<Vec2>& zeta_variance);
 
   /// Predicted MSE after each round added so far (the instant k + 1).
   const std::vector<double>& mse() const { return mse_; }

@@ -25,6 +25,7 @@ enum class StreamPurpose : std::uint64_t {
   kSlotDrift = 12,         ///< slot drift, keyed (round, i, j), counter = slot
   kNoise = 13,             ///< receiver noise, keyed (round, i), pairs of normals per slot
   kDuplexGroups = 14,      ///< half-duplex random groups, keyed (round)
+  kSparseTopology = 15,    ///< erdos_renyi_sparse: the gaps between edges, keyed (round, attempt)
   kTest = 99,
 };
 

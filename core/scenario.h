@@ -41,10 +41,12 @@ struct IntegratorSpec {
   double dt = 1e-3;
 };
 
-enum class TopologyKind { kErdosRenyi, kComplete, kRing, kGeometric, kSwitching };
+/// kErdosRenyiSparse: the same distribution as kErdosRenyi drawn in O(n + m) (core/topology.h).
+enum class TopologyKind { kErdosRenyi, kComplete, kRing, kGeometric, kSwitching, kErdosRenyiSparse };
 struct TopologySpec {
   TopologyKind kind = TopologyKind::kErdosRenyi;
-  double edge_probability = 0.2;  ///< directed Erdos-Renyi, resampled until strongly connected
+  /// directed Erdos-Renyi (both kinds), resampled until strongly connected
+  double edge_probability = 0.2;
   double radius = 1.0;            ///< geometric: j -> i when ||p_i - p_j|| <= radius
   int period = 3;                 ///< switching: L, round k uses graph k mod L
   /// switching: the L graphs (0/1 adjacency with self-loops); empty = the generated sequence in

@@ -26,18 +26,10 @@ double tau1_pairwise(const Matrix& a) {
 /// the row sums: only pairs of rows that share a column need a sum of minima, and of the others
 /// (disjoint rows) only the one with the largest s_i + s_j counts. With c_s entries in column s
 /// that is O(sum_s c_s^2 + n log n) instead of O(n^3): a realised H_k has a few entries a row.
-double tau1_sparse(const Matrix& a) {
-  const auto n = static_cast<std::size_t>(a.rows());
-  std::vector<double> sum(n, 0.0);
-  std::vector<std::vector<std::pair<std::uint32_t, double>>> columns(n);
-  for (Eigen::Index s = 0; s < a.cols(); ++s) {
-    for (Eigen::Index i = 0; i < a.rows(); ++i) {
-      const double v = a(i, s);
-      if (v == 0.0) continue;
-      columns[static_cast<std::size_t>(s)].emplace_back(static_cast<std::uint32_t>(i), v);
-      sum[static_cast<std::size_t>(i)] += v;
-    }
-  }
+/// `columns[s]` holds column s's nonzeros (row, value) by ascending row, `sum` the row sums.
+double tau1_of_columns(const std::vector<std::vector<std::pair<std::uint32_t, double>>>& columns,
+                       const std::vector<double>& sum) {
+  const std::size_t n = sum.size();
   std::unordered_map<std::uint64_t, double> overlap;  // key i * n + j, i < j
   for (const auto& column : columns) {
     for (std::size_t x = 0; x < column.size(); ++x) {
@@ -73,6 +65,23 @@ double tau1_sparse(const Matrix& a) {
   return worst;
 }
 
+using Columns = std::vector<std::vector<std::pair<std::uint32_t, double>>>;
+
+double tau1_sparse(const Matrix& a) {
+  const auto n = static_cast<std::size_t>(a.rows());
+  std::vector<double> sum(n, 0.0);
+  Columns columns(n);
+  for (Eigen::Index s = 0; s < a.cols(); ++s) {
+    for (Eigen::Index i = 0; i < a.rows(); ++i) {
+      const double v = a(i, s);
+      if (v == 0.0) continue;
+      columns[static_cast<std::size_t>(s)].emplace_back(static_cast<std::uint32_t>(i), v);
+      sum[static_cast<std::size_t>(i)] += v;
+    }
+  }
+  return tau1_of_columns(columns, sum);
+}
+
 }  // namespace
 
 double tau1(const Matrix& a) {
@@ -81,6 +90,53 @@ double tau1(const Matrix& a) {
   const Eigen::Index nonzeros = (a.array() != 0.0).count();
   if ((a.array() < 0.0).any() || nonzeros > a.size() / 8) return tau1_pairwise(a);
   return tau1_sparse(a);
+}
+
+double tau1(const SparseMatrix& a) {
+  if (a.rows() <= 1) return 0.0;
+  const auto n = static_cast<std::size_t>(a.rows());
+  Eigen::Index nonzeros = 0;
+  bool negative = false;
+  for (Eigen::Index k = 0; k < a.nonZeros(); ++k) {
+    nonzeros += a.valuePtr()[k] != 0.0;
+    negative = negative || a.valuePtr()[k] < 0.0;
+  }
+  if (negative || nonzeros > a.size() / 8) return tau1(Matrix(a));  // as the dense form decides
+  std::vector<double> sum(n, 0.0);
+  for (Eigen::Index i = 0; i < a.rows(); ++i) {
+    for (SparseMatrix::InnerIterator it(a, i); it; ++it) {
+      if (it.value() != 0.0) sum[static_cast<std::size_t>(i)] += it.value();
+    }
+  }
+  // The two largest rows (in tau1_of_columns's order) sharing no column: every pair's value is at
+  // most theirs, so it is the answer, without the O(sum_s c_s^2) overlaps. A large H_k's rows
+  // rarely meet (d^2 / n).
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+  std::sort(order.begin(), order.end(),
+            [&sum](std::uint32_t x, std::uint32_t y) { return sum[x] > sum[y]; });
+  {
+    std::vector<Eigen::Index> first;
+    for (SparseMatrix::InnerIterator it(a, order[0]); it; ++it) {
+      if (it.value() != 0.0) first.push_back(it.col());
+    }
+    bool meet = false;
+    for (SparseMatrix::InnerIterator it(a, order[1]); it && !meet; ++it) {
+      meet = it.value() != 0.0 && std::binary_search(first.begin(), first.end(), it.col());
+    }
+    if (!meet) return 0.5 * (sum[order[0]] + sum[order[1]]);
+  }
+  std::fill(sum.begin(), sum.end(), 0.0);
+  Columns columns(n);
+  for (Eigen::Index i = 0; i < a.rows(); ++i) {  // by rows: each column's rows ascend
+    for (SparseMatrix::InnerIterator it(a, i); it; ++it) {
+      if (it.value() == 0.0) continue;
+      columns[static_cast<std::size_t>(it.col())].emplace_back(static_cast<std::uint32_t>(i),
+                                                               it.value());
+      sum[static_cast<std::size_t>(i)] += it.value();
+    }
+  }
+  return tau1_of_columns(columns, sum);
 }
 
 double tau1_overlap(const Matrix& a) {
@@ -98,10 +154,17 @@ SparseRows sparse_rows(const Matrix& h) { return h.sparseView(0.0, 0.0); }
 
 Matrix left_multiply(const SparseRows& h, const Matrix& p) { return h * p; }
 
-Matrix window_product(const std::vector<Matrix>& h, std::size_t k, std::size_t length) {
-  Matrix p = h.at(k);
-  for (std::size_t s = 1; s < length; ++s) p = left_multiply(sparse_rows(h.at(k + s)), p);
+Matrix window_product(const std::vector<SparseMatrix>& h, std::size_t k, std::size_t length) {
+  Matrix p(h.at(k));
+  for (std::size_t s = 1; s < length; ++s) p = left_multiply(h.at(k + s), p);
   return p;
+}
+
+Matrix window_product(const std::vector<Matrix>& h, std::size_t k, std::size_t length) {
+  std::vector<SparseMatrix> sparse;
+  sparse.reserve(h.size());
+  for (const Matrix& hk : h) sparse.push_back(sparse_rows(hk));
+  return window_product(sparse, k, length);
 }
 
 bool is_row_stochastic(const Matrix& a, double tol) {

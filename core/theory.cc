@@ -63,44 +63,161 @@ TightSegment tight_segment(const Vec2& p0, const Vec2& r, const Vec2& p1, double
   return {sigma, interval_delta(in, sigma)};
 }
 
-std::vector<double> window_tau1(const std::vector<Matrix>& h, int window) {
+namespace {
+
+std::vector<SparseMatrix> sparse_all(const std::vector<Matrix>& h) {
+  std::vector<SparseMatrix> out;
+  out.reserve(h.size());
+  for (const Matrix& hk : h) out.push_back(sparse_rows(hk));
+  return out;
+}
+
+/// Row i of the window product H_{k+L-1} ... H_k, as its support (ascending) in `support`:
+/// e_i^T times each factor in turn over a dense scratch `value` (all zero on entry and on
+/// return). Adds the entries touched to `work`.
+void window_row(const std::vector<SparseMatrix>& h, std::size_t k, std::size_t length, int i,
+                std::vector<double>& value, std::vector<int>& support, std::vector<int>& next,
+                long long& work) {
+  support.assign(1, i);
+  value[static_cast<std::size_t>(i)] = 1.0;
+  for (std::size_t f = length; f-- > 0;) {  // H_{k+L-1} first
+    const SparseMatrix& factor = h[k + f];
+    next.clear();
+    std::vector<double> row(support.size());
+    for (std::size_t e = 0; e < support.size(); ++e) {
+      row[e] = value[static_cast<std::size_t>(support[e])];
+      value[static_cast<std::size_t>(support[e])] = 0.0;
+    }
+    for (std::size_t e = 0; e < support.size(); ++e) {
+      for (SparseMatrix::InnerIterator it(factor, support[e]); it; ++it) {
+        ++work;
+        if (it.value() == 0.0) continue;
+        double& v = value[static_cast<std::size_t>(it.col())];
+        if (v == 0.0) next.push_back(static_cast<int>(it.col()));
+        v += row[e] * it.value();
+      }
+    }
+    support.swap(next);
+  }
+  std::sort(support.begin(), support.end());
+  for (int c : support) value[static_cast<std::size_t>(c)] = 0.0;
+}
+
+}  // namespace
+
+// Rows are tried from the shortest rows of the last factor on.
+double unformed_window_tau1(const std::vector<SparseMatrix>& h, std::size_t k, std::size_t length,
+                            long long budget) {
+  const int n = static_cast<int>(h[k].rows());
+  std::vector<int> order(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
+  const SparseMatrix& last = h[k + length - 1];
+  std::stable_sort(order.begin(), order.end(), [&last](int x, int y) {
+    return last.outerIndexPtr()[x + 1] - last.outerIndexPtr()[x] <
+           last.outerIndexPtr()[y + 1] - last.outerIndexPtr()[y];
+  });
+  std::vector<double> value(static_cast<std::size_t>(n), 0.0);
+  std::vector<char> taken(static_cast<std::size_t>(n), 0);
+  std::vector<int> first;
+  std::vector<int> other;
+  std::vector<int> next;
+  long long work = 0;
+  for (int a : order) {  // candidates for the first row, shortest first
+    window_row(h, k, length, a, value, first, next, work);
+    if (first.empty()) continue;  // a row where nothing arrived
+    for (int c : first) taken[static_cast<std::size_t>(c)] = 1;
+    for (int b : order) {
+      if (b == a) continue;
+      if (work > budget) return std::numeric_limits<double>::quiet_NaN();
+      window_row(h, k, length, b, value, other, next, work);
+      const bool disjoint =
+          !other.empty() && std::none_of(other.begin(), other.end(), [&taken](int c) {
+            return taken[static_cast<std::size_t>(c)] != 0;
+          });
+      if (disjoint) return 1.0;
+    }
+    for (int c : first) taken[static_cast<std::size_t>(c)] = 0;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+namespace {
+
+/// tau_1 of the window (k, L): dense as before up to kDenseWindowAgents, else
+/// unformed_window_tau1 (L = 1: tau1 of the sparse H_k itself).
+double window_tau1_at(const std::vector<SparseMatrix>& h, std::size_t k, std::size_t length) {
+  if (length == 1) return tau1(h[k]);
+  if (h[k].rows() > kDenseWindowAgents) return unformed_window_tau1(h, k, length);
+  return tau1(window_product(h, k, length));
+}
+
+}  // namespace
+
+std::vector<double> window_tau1(const std::vector<SparseMatrix>& h, int window) {
   std::vector<double> out;
   if (window < 1 || h.size() < static_cast<std::size_t>(window)) return out;
   out.reserve(h.size() - static_cast<std::size_t>(window) + 1);
   for (std::size_t k = 0; k + static_cast<std::size_t>(window) <= h.size(); ++k) {
-    out.push_back(tau1(window_product(h, k, static_cast<std::size_t>(window))));
+    out.push_back(window_tau1_at(h, k, static_cast<std::size_t>(window)));
   }
   return out;
 }
 
-std::vector<MixingWindow> mixing_curve(const std::vector<Matrix>& h, int max_window) {
+std::vector<double> window_tau1(const std::vector<Matrix>& h, int window) {
+  return window_tau1(sparse_all(h), window);
+}
+
+std::vector<MixingWindow> mixing_curve(const std::vector<SparseMatrix>& h, int max_window) {
   const int longest = std::min<int>(max_window, static_cast<int>(h.size()));
   std::vector<MixingWindow> curve(static_cast<std::size_t>(std::max(longest, 0)));
-  for (int l = 1; l <= longest; ++l) curve[static_cast<std::size_t>(l - 1)].window = l;
-  // products[k] = H_{k+L-1} ... H_k, extended by one factor per length: K * L_max products,
-  // each a sparse H times a dense product (left_multiply, as window_product).
-  std::vector<Matrix> products(h.begin(), h.end());
-  std::vector<SparseRows> factors;
-  if (longest > 1) {
-    for (const Matrix& hk : h) factors.push_back(sparse_rows(hk));
-  }
   for (int l = 1; l <= longest; ++l) {
     MixingWindow& w = curve[static_cast<std::size_t>(l - 1)];
+    w.window = l;
     w.tau1_worst = 0.0;
-    const std::size_t starts = h.size() - static_cast<std::size_t>(l) + 1;
-    for (std::size_t k = 0; k < starts; ++k) {
-      if (l > 1) {
-        products[k] = left_multiply(factors[k + static_cast<std::size_t>(l) - 1], products[k]);
-      }
-      const double t = tau1(products[k]);
-      if (!(t <= w.tau1_worst)) {  // NaN counts as the worst
-        w.tau1_worst = std::isfinite(t) ? t : 1.0;
-        w.worst_start = k;
+  }
+  // The worst start of each length, starts in increasing order (the first worst is kept).
+  const auto take = [&curve](int l, std::size_t k, double t) {
+    MixingWindow& w = curve[static_cast<std::size_t>(l - 1)];
+    if (!(t <= w.tau1_worst)) {  // NaN counts as the worst
+      w.tau1_worst = std::isfinite(t) ? t : 1.0;
+      w.worst_start = k;
+    }
+  };
+  const bool dense = h.empty() || h.front().rows() <= kDenseWindowAgents;
+  if (dense) {
+    // One product at a time: H_{k+L-1} ... H_k for L = 1..L_max from each start k, each factor
+    // applied to the dense product over its nonzero entries (left_multiply, as window_product).
+    for (std::size_t k = 0; k < h.size(); ++k) {
+      const int lengths = std::min<int>(longest, static_cast<int>(h.size() - k));
+      if (lengths < 1) continue;
+      take(1, k, tau1(h[k]));
+      Matrix product;
+      for (int l = 2; l <= lengths; ++l) {
+        product = l == 2 ? left_multiply(h[k + 1], Matrix(h[k]))
+                         : left_multiply(h[k + static_cast<std::size_t>(l) - 1], product);
+        take(l, k, tau1(product));
       }
     }
-    w.mu = std::max(0.0, 1.0 - w.tau1_worst);
+  } else {
+    for (int l = 1; l <= longest; ++l) {
+      const std::size_t starts = h.size() - static_cast<std::size_t>(l) + 1;
+      for (std::size_t k = 0; k < starts; ++k) {
+        const double t = window_tau1_at(h, k, static_cast<std::size_t>(l));
+        if (std::isnan(t)) {  // not computed: this length and the longer ones are left out
+          curve.resize(static_cast<std::size_t>(l - 1));
+          for (MixingWindow& w : curve) w.mu = std::max(0.0, 1.0 - w.tau1_worst);
+          return curve;
+        }
+        take(l, k, t);
+      }
+    }
   }
+  for (MixingWindow& w : curve) w.mu = std::max(0.0, 1.0 - w.tau1_worst);
   return curve;
+}
+
+std::vector<MixingWindow> mixing_curve(const std::vector<Matrix>& h, int max_window) {
+  return mixing_curve(sparse_all(h), max_window);
 }
 
 Theorem1Result theorem1(const std::vector<TrackingBound>& agents,

@@ -48,11 +48,28 @@ struct MixingWindow {
   std::size_t worst_start = 0;
 };
 
+/// Swarms up to which a window product is formed as a dense n x n matrix (32 MiB at 2048) and its
+/// tau_1 computed pair by pair. Beyond, no n x n object is formed: see window_tau1.
+constexpr int kDenseWindowAgents = 2048;
+
 /// tau_1 of the backward window product of length L starting at every k = 0..K-L (empty when
-/// K < L). Sizes: h[k] is n x n row-stochastic.
+/// K < L). Sizes: h[k] is n x n row-stochastic. For n > kDenseWindowAgents and L >= 2 the product
+/// is not formed: rows of it are, one at a time (O(d^L) each), until two rows with no column in
+/// common certify tau_1 = 1; when none is found within a work budget the value is NaN (not
+/// computed). docs/theory.md, "Large swarms".
+std::vector<double> window_tau1(const std::vector<SparseMatrix>& h, int window);
 std::vector<double> window_tau1(const std::vector<Matrix>& h, int window);
 
-/// The mixing curve for L = 1..max_window (lengths longer than the run are left out).
+/// What window_tau1 does for a large swarm's window (k, L), at any n: 1 when two nonzero rows of
+/// H_{k+L-1} ... H_k share no column (tau_1 = 1 exactly for row-stochastic factors), found from
+/// the rows one at a time; NaN when no such pair is found within `work` entries touched (every
+/// pair is tried when the budget allows: then NaN means tau_1 < 1).
+double unformed_window_tau1(const std::vector<SparseMatrix>& h, std::size_t k, std::size_t length,
+                            long long work = 20'000'000);
+
+/// The mixing curve for L = 1..max_window (lengths longer than the run are left out, and for
+/// n > kDenseWindowAgents the lengths from the first one with a start not computed on).
+std::vector<MixingWindow> mixing_curve(const std::vector<SparseMatrix>& h, int max_window);
 std::vector<MixingWindow> mixing_curve(const std::vector<Matrix>& h, int max_window);
 
 /// Theorem 1 on a run: the Assumption 2 pair of the curve with the smallest T* (the weakest

@@ -48,7 +48,9 @@ void TimelineChannel::realise(int round, const std::vector<Vec2>& positions,
   for (int j = 0; j < n_; ++j) {
     if (in[static_cast<std::size_t>(j)]) continue;
     out.transmitted[static_cast<std::size_t>(j)] = 0;
-    for (auto& slot : out.xi) slot.row(j).setZero();
+    for (auto& slot : out.xi) {
+      for (SparseMatrix::InnerIterator it(slot, j); it; ++it) it.valueRef() = 0.0;
+    }
     if (out.noise.size() != 0) out.noise.row(j).setZero();
   }
 }

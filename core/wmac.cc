@@ -7,15 +7,18 @@
 
 namespace otaform::core {
 
-void ChannelRealisation::set_all_slots(const Matrix& coefficients) {
+void ChannelRealisation::set_all_slots(const SparseMatrix& coefficients) {
   for (auto& slot : xi) slot = coefficients;
 }
 
 int delivered_links(const ChannelRealisation& channel, const std::vector<char>& transmitted) {
-  const int n = channel.size();
+  const SparseMatrix& links = channel.links();
   int count = 0;
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) count += i != j && channel.hears(i, j, transmitted);
+  for (int i = 0; i < channel.size(); ++i) {
+    for (SparseMatrix::InnerIterator it(links, i); it; ++it) {
+      const int j = static_cast<int>(it.col());
+      count += i != j && channel.hears(i, j, it.value(), transmitted);
+    }
   }
   return count;
 }
@@ -36,14 +39,28 @@ void superpose(const ChannelRealisation& channel, const std::vector<SlotVector>&
   const int n = channel.size();
   out.resize(n);
   const bool noisy = channel.noise.size() != 0;
+  const SparseMatrix& links = channel.links();
   for (int i = 0; i < n; ++i) {
     Aggregate& a = out[i];
     a.nu.setZero();
     a.contributors = 0;
-    for (int j = 0; j < n; ++j) {
-      if (!channel.hears(i, j, transmitted)) continue;
+    // The component slots' entries of row i, walked beside the normalization slot's (a slot
+    // without an entry where the normalization slot has one contributes 0 xi a_j).
+    static_assert(kNormalizationSlot == 2, "one iterator per component slot");
+    std::array<SparseMatrix::InnerIterator, kNormalizationSlot> slot{
+        {SparseMatrix::InnerIterator(channel.xi[0], i),
+         SparseMatrix::InnerIterator(channel.xi[1], i)}};
+    for (SparseMatrix::InnerIterator it(links, i); it; ++it) {
+      const int j = static_cast<int>(it.col());
+      if (!channel.hears(i, j, it.value(), transmitted)) continue;
       ++a.contributors;
-      for (int s = 0; s < kSlots; ++s) a.nu(s) += channel.xi[s](i, j) * amplitudes[j](s);
+      for (int s = 0; s < kNormalizationSlot; ++s) {
+        auto& at = slot[static_cast<std::size_t>(s)];
+        while (at && at.col() < j) ++at;
+        const double xi = at && at.col() == j ? at.value() : 0.0;
+        a.nu(s) += xi * amplitudes[j](s);
+      }
+      a.nu(kNormalizationSlot) += it.value() * amplitudes[j](kNormalizationSlot);
     }
     if (const double w = channel.local_weight(i, transmitted); w > 0.0) {
       ++a.contributors;
@@ -58,15 +75,22 @@ std::vector<DecodedLink> decode_links(const ChannelRealisation& channel,
                                       const std::vector<SlotVector>& amplitudes,
                                       const std::vector<char>& transmitted, int receiver) {
   std::vector<DecodedLink> links;
-  for (int j = 0; j < channel.size(); ++j) {
-    if (channel.hears(receiver, j, transmitted)) {
-      links.push_back({j, amplitudes[j], channel.links()(receiver, j)});
-    } else if (j == receiver) {
-      if (const double w = channel.local_weight(receiver, transmitted); w > 0.0) {
-        links.push_back({j, amplitudes[j], w});
-      }
+  const double w = channel.local_weight(receiver, transmitted);
+  bool own = false;  // the local weight's message, in its place among the transmitters
+  const auto add_own = [&](int before) {
+    if (!own && w > 0.0 && receiver < before) {
+      links.push_back({receiver, amplitudes[receiver], w});
+      own = true;
+    }
+  };
+  for (SparseMatrix::InnerIterator it(channel.links(), receiver); it; ++it) {
+    const int j = static_cast<int>(it.col());
+    add_own(j + (j == receiver ? 1 : 0));
+    if (channel.hears(receiver, j, it.value(), transmitted)) {
+      links.push_back({j, amplitudes[j], it.value()});
     }
   }
+  add_own(channel.size() + 1);
   return links;
 }
 
@@ -84,22 +108,34 @@ Aggregate combine_decoded(std::vector<DecodedLink> links) {
   return a;
 }
 
-Matrix realised_weights(const ChannelRealisation& channel, const std::vector<char>& transmitted) {
+SparseMatrix realised_weights(const ChannelRealisation& channel,
+                              const std::vector<char>& transmitted) {
   const int n = channel.size();
-  Matrix h = Matrix::Zero(n, n);
+  const SparseMatrix& links = channel.links();
+  SparseMatrix h(n, n);
+  h.reserve(links.nonZeros() + n);
   for (int i = 0; i < n; ++i) {
+    h.startVec(i);
     double sum = 0.0;
-    for (int j = 0; j < n; ++j) {
-      if (channel.hears(i, j, transmitted)) sum += channel.links()(i, j);
+    for (SparseMatrix::InnerIterator it(links, i); it; ++it) {
+      if (channel.hears(i, static_cast<int>(it.col()), it.value(), transmitted)) sum += it.value();
     }
     const double w = channel.local_weight(i, transmitted);
     sum += w;
     if (sum <= 0.0) continue;
-    for (int j = 0; j < n; ++j) {
-      if (channel.hears(i, j, transmitted)) h(i, j) = channel.links()(i, j) / sum;
+    bool own = !(w > 0.0);  // under half duplex h_ii = w / sum, never heard over the air
+    for (SparseMatrix::InnerIterator it(links, i); it; ++it) {
+      const int j = static_cast<int>(it.col());
+      if (!own && j >= i) {
+        h.insertBack(i, i) = w / sum;
+        own = true;
+        if (j == i) continue;
+      }
+      if (channel.hears(i, j, it.value(), transmitted)) h.insertBack(i, j) = it.value() / sum;
     }
-    if (w > 0.0) h(i, i) = w / sum;
+    if (!own) h.insertBack(i, i) = w / sum;
   }
+  h.finalize();
   return h;
 }
 
@@ -111,8 +147,11 @@ double hull_excess(const ChannelRealisation& channel, const std::vector<SlotVect
   for (int i = 0; i < static_cast<int>(aggregates.size()); ++i) {
     if (!aggregates[i].valid) continue;
     heard.clear();
-    for (int j = 0; j < channel.size(); ++j) {
-      if (channel.hears(i, j, transmitted)) heard.push_back(modulation.value(amplitudes[j]));
+    for (SparseMatrix::InnerIterator it(channel.links(), i); it; ++it) {
+      const int j = static_cast<int>(it.col());
+      if (channel.hears(i, j, it.value(), transmitted)) {
+        heard.push_back(modulation.value(amplitudes[j]));
+      }
     }
     if (channel.local_weight(i, transmitted) > 0.0) {
       heard.push_back(modulation.value(amplitudes[i]));

@@ -19,7 +19,8 @@ namespace otaform::core {
 /// One round's physical channel. xi[s](i, j) is the coefficient from transmitter j to receiver i
 /// in slot s (0 = no link, xi_ii > 0); under TDMA all slots hold the same matrix.
 struct ChannelRealisation {
-  std::array<Matrix, kSlots> xi;
+  /// By rows: the entries a receiver has are the links it may hear (stored zeros: links out).
+  std::array<SparseMatrix, kSlots> xi;
   Matrix noise;  ///< n x kSlots additive receiver noise per slot; empty = none
   /// The variance of each entry of `noise` when it was drawn (sigma^2 times the sub-rounds
   /// listened to); 0 without noise or when it was replayed from a trace.
@@ -33,12 +34,16 @@ struct ChannelRealisation {
   double self_weight = 1.0;  ///< w: half duplex, a receiver's own amplitudes added locally
 
   /// Link coefficients of the normalization slot: the round's graph and weights.
-  const Matrix& links() const { return xi[kNormalizationSlot]; }
+  const SparseMatrix& links() const { return xi[kNormalizationSlot]; }
   int size() const { return static_cast<int>(links().rows()); }
-  /// Receiver i hears transmitter j over the air: j sent (sent[j]), xi_ij > 0 in the
-  /// normalization slot and, under half duplex, j transmits in another sub-round than i.
+  /// Receiver i hears transmitter j over the air, whose normalization-slot coefficient is xi_ij:
+  /// j sent (sent[j]), xi_ij > 0 and, under half duplex, j transmits in another sub-round than i.
+  bool hears(int i, int j, double xi_ij, const std::vector<char>& sent) const {
+    return sent[j] && xi_ij > 0.0 && (groups.empty() || groups[i] != groups[j]);
+  }
+  /// The same, looking xi_ij up (O(log d)).
   bool hears(int i, int j, const std::vector<char>& sent) const {
-    return sent[j] && links()(i, j) > 0.0 && (groups.empty() || groups[i] != groups[j]);
+    return hears(i, j, links().coeff(i, j), sent);
   }
   /// The weight receiver i gives its own amplitudes locally: w under half duplex when i sent[i]
   /// (a receiver whose own broadcast is absent has nothing to add), else 0.
@@ -46,7 +51,8 @@ struct ChannelRealisation {
     return !groups.empty() && sent[i] ? self_weight : 0.0;
   }
   /// Same coefficients in every slot.
-  void set_all_slots(const Matrix& coefficients);
+  void set_all_slots(const SparseMatrix& coefficients);
+  void set_all_slots(const Matrix& coefficients) { set_all_slots(sparse_of(coefficients)); }
 };
 
 /// Directed links j -> i (i != j) with a coefficient whose transmitter sent (transmitted[j]):
@@ -96,7 +102,8 @@ Aggregate combine_decoded(std::vector<DecodedLink> links);
 /// The round's realised row-stochastic H_k: h_ij = xi_ij / sum_j xi_ij over the normalization
 /// slot and the transmitters receiver i heard, its local weight w in h_ii under half duplex
 /// (zero rows where nothing arrived).
-Matrix realised_weights(const ChannelRealisation& channel, const std::vector<char>& transmitted);
+SparseMatrix realised_weights(const ChannelRealisation& channel,
+                              const std::vector<char>& transmitted);
 
 /// How far the round's aggregates stray from what a convex combination can reach: the largest
 /// distance of a valid zeta_i from the convex hull of the values receiver i heard (hears(), and

@@ -26,6 +26,7 @@
 #include "idl/agent_ids.h"
 #include "idl/deployment.h"
 #include "idl/participant_options.h"
+#include "idl/sparse_weights.h"
 #include "output/directory_lock.h"
 #include "output/file_io.h"
 #include "output/output_directory.h"
@@ -480,6 +481,12 @@ std::string process_count_error(const LaunchOptions& opt, const core::Scenario& 
            ", expected K >= 1";
   }
   const auto n = static_cast<std::size_t>(core::max_agents(scenario));
+  if (n > idl::kMaxSide) {
+    return "otaform " + opt.command + ": " + std::to_string(n) + " agents, expected at most " +
+           std::to_string(idl::kMaxSide) +
+           " in a deployment (a ChannelReport indexes H_k's entries i n + j in 32 bits; "
+           "docs/limits.md): run larger swarms with `otaform sim`";
+  }
   const std::size_t processes =
       process_count(opt, agent_groups(opt.roles.agent_ids(n), opt.agents_per_process));
   if (processes <= static_cast<std::size_t>(kMaxProcessesPerHost)) return "";

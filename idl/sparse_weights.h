@@ -18,6 +18,9 @@
 
 namespace otaform::idl {
 
+/// The largest side whose entries i side + j fit the 32-bit index: a deployment's agents.
+inline constexpr std::uint32_t kMaxSide = 65535;
+
 struct SparseWeights {
   std::uint32_t side = 0;
   std::vector<std::uint32_t> index;  ///< i * side + j of each nonzero entry, increasing
@@ -43,6 +46,22 @@ inline SparseWeights sparse_weights(const core::Matrix& h) {
   return out;
 }
 
+/// The same from a sparse H_k (entries exactly 0 left out).
+inline SparseWeights sparse_weights(const core::SparseMatrix& h) {
+  SparseWeights out;
+  out.side = static_cast<std::uint32_t>(h.rows());
+  const auto side = static_cast<std::uint64_t>(h.rows());
+  for (Eigen::Index i = 0; i < h.outerSize(); ++i) {
+    for (core::SparseMatrix::InnerIterator it(h, i); it; ++it) {
+      if (it.value() == 0.0) continue;
+      out.index.push_back(static_cast<std::uint32_t>(static_cast<std::uint64_t>(i) * side +
+                                                     static_cast<std::uint64_t>(it.col())));
+      out.value.push_back(it.value());
+    }
+  }
+  return out;
+}
+
 /// The side x side matrix of `h` (0 x 0 for side 0), zero where no entry is listed. Meant for a
 /// validated sample (side = n: idl/validate.h); an index >= side * side or an entry without a
 /// value is ignored all the same, and a repeated index takes its last value.
@@ -56,6 +75,23 @@ inline core::Matrix dense_weights(const SparseWeights& h) {
     out(static_cast<Eigen::Index>(h.index[s] / h.side),
         static_cast<Eigen::Index>(h.index[s] % h.side)) = h.value[s];
   }
+  return out;
+}
+
+/// The same as a sparse matrix: O(entries), no side x side object.
+inline core::SparseMatrix sparse_matrix(const SparseWeights& h) {
+  const auto side = static_cast<Eigen::Index>(h.side);
+  const std::size_t entries = std::min(h.index.size(), h.value.size());
+  const auto size = static_cast<std::uint64_t>(h.side) * h.side;
+  std::vector<Eigen::Triplet<double, int>> listed;
+  listed.reserve(entries);
+  for (std::size_t s = 0; s < entries; ++s) {
+    if (h.index[s] >= size) continue;
+    listed.emplace_back(static_cast<int>(h.index[s] / h.side), static_cast<int>(h.index[s] % h.side),
+                        h.value[s]);
+  }
+  core::SparseMatrix out(side, side);
+  out.setFromTriplets(listed.begin(), listed.end(), [](double, double last) { return last; });
   return out;
 }
 

@@ -208,7 +208,7 @@ AssembledInstant InstantAssembler::assemble(int k) {
   }
   if (last) return out;
   const idl::ChannelReportMsg& channel = *d.channel;
-  rec.weights = idl::dense_weights(channel.h);
+  rec.weights = idl::sparse_matrix(channel.h);
   rec.active_links = static_cast<int>(channel.active_links);
   rec.hull_excess = channel.hull_excess;
   rec.channel_events = static_cast<int>(channel.events);

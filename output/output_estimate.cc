@@ -64,6 +64,7 @@ double expected_links(const core::RunSpec& run) {
   }
   switch (topology.kind) {
     case core::TopologyKind::kErdosRenyi:
+    case core::TopologyKind::kErdosRenyiSparse:
       return topology.edge_probability * pairs;
     case core::TopologyKind::kComplete:
       return pairs;
@@ -106,7 +107,8 @@ std::uintmax_t run_bytes(const core::RunSpec& run, const core::Schedule& schedul
   std::nth_element(widths.begin(), widths.begin() + 32, widths.end());
   in.k = widths[32].second;
   in.t = schedule.t(in.k);
-  in.weights = core::Matrix::Zero(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+  core::Matrix weights =
+      core::Matrix::Zero(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
   std::vector<core::Vec2> shifted;
   for (std::size_t i = 0; i < m; ++i) {
     AgentSample a;
@@ -120,9 +122,10 @@ std::uintmax_t run_bytes(const core::RunSpec& run, const core::Schedule& schedul
     in.agents.push_back(a);
     shifted.push_back(a.shifted().unaryExpr(&full));
     for (std::size_t d = 0; d <= in_degree; ++d) {
-      in.weights(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>((i + d) % m)) = full(0.1);
+      weights(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>((i + d) % m)) = full(0.1);
     }
   }
+  in.weights = core::sparse_of(weights);
   const double sample_nonzeros = static_cast<double>(m * (in_degree + 1));
   in.active_links = static_cast<int>(links);
   in.hull_excess = full(1e-16);

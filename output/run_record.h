@@ -28,7 +28,7 @@ struct InstantRecord {
   int k = 0;
   double t = 0.0;
   std::vector<AgentSample> agents;
-  core::Matrix weights;
+  core::SparseMatrix weights;
   int active_links = 0;
   /// core::hull_excess of the round's aggregates (0 under TDMA without noise).
   double hull_excess = 0.0;

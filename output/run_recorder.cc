@@ -1,5 +1,6 @@
 #include "output/run_recorder.h"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string_view>
+#include <thread>
 
 #include "core/outcome.h"
 #include "core/stochastic.h"
@@ -163,6 +165,48 @@ void RunRecorder::close() {
   if (mcap_) mcap_->close();
 }
 
+namespace {
+
+/// x as {:.17g} writes it (printf's %.17g: both are specified so), by std::to_chars, which is
+/// a third faster: an instant of 10^5 agents has 2.4 10^6 weights.
+void append_g17(fmt::memory_buffer& out, double x) {
+  char digits[32];
+  const auto end = std::to_chars(digits, digits + sizeof digits, x, std::chars_format::general, 17);
+  out.append(digits, end.ptr);
+}
+
+/// Rows first..last of a table, each appended by `row(buffer, i)`.
+template <class Row>
+void append_rows(fmt::memory_buffer& out, std::size_t first, std::size_t last, const Row& row) {
+  for (std::size_t i = first; i < last; ++i) row(out, i);
+}
+
+/// Rows 0..n-1 as one text: in two halves on two threads when there are at least `parallel_from`
+/// of them (a large swarm's instant: 10^5 agent rows, 2.4 10^6 weights), the halves joined in
+/// order, so the text is the same either way.
+template <class Row>
+std::string format_rows(std::size_t n, std::size_t parallel_from, const Row& row) {
+  fmt::memory_buffer head;
+  if (n < parallel_from || std::thread::hardware_concurrency() < 2) {
+    append_rows(head, 0, n, row);
+    return std::string(head.data(), head.size());
+  }
+  fmt::memory_buffer tail;
+  std::thread second([&tail, n, &row] { append_rows(tail, n / 2, n, row); });
+  append_rows(head, 0, n / 2, row);
+  second.join();
+  std::string text;
+  text.reserve(head.size() + tail.size());
+  text.append(head.data(), head.size());
+  text.append(tail.data(), tail.size());
+  return text;
+}
+
+/// Rows (agents, or H_k's receivers) from which an instant is formatted on two threads.
+constexpr std::size_t kParallelRows = 4096;
+
+}  // namespace
+
 InstantText format_instant(const InstantRecord& in, const std::vector<core::Vec2>& shifted,
                            const RoundFigures& figures) {
   const bool is_round = in.weights.size() != 0;
@@ -171,26 +215,29 @@ InstantText format_instant(const InstantRecord& in, const std::vector<core::Vec2
   const std::string latency = in.latency_ms >= 0.0 ? fmt::format("{:.6f}", in.latency_ms) : "";
   const auto count = [is_round](int c) { return is_round ? std::to_string(c) : std::string(); };
   InstantText text;
-  fmt::memory_buffer agent_rows;
-  for (std::size_t i = 0; i < in.agents.size(); ++i) {
-    const AgentSample& a = in.agents[i];
-    fmt::format_to(std::back_inserter(agent_rows),
-                   "{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", in.k,
-                   in.t, i, a.position.x(), a.position.y(), a.heading, a.reference.x(),
-                   a.reference.y(), shifted[i].x(), shifted[i].y());
-  }
-  text.agents.assign(agent_rows.data(), agent_rows.size());
+  text.agents = format_rows(in.agents.size(), kParallelRows,
+                            [&in, &shifted](fmt::memory_buffer& out, std::size_t i) {
+                              const AgentSample& a = in.agents[i];
+                              fmt::format_to(fmt::appender(out),
+                                             FMT_COMPILE("{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:."
+                                                         "17g},{:.17g},{:.17g},{:.17g}\n"),
+                                             in.k, in.t, i, a.position.x(), a.position.y(),
+                                             a.heading, a.reference.x(), a.reference.y(),
+                                             shifted[i].x(), shifted[i].y());
+                            });
   // h_ij,k of receiver i from transmitter j, nonzero entries only.
-  fmt::memory_buffer weight_rows;
-  for (Eigen::Index i = 0; i < in.weights.rows(); ++i) {
-    for (Eigen::Index j = 0; j < in.weights.cols(); ++j) {
-      if (in.weights(i, j) != 0.0) {
-        fmt::format_to(std::back_inserter(weight_rows), "{},{},{},{:.17g}\n", in.k, i, j,
-                       in.weights(i, j));
-      }
-    }
-  }
-  text.weights.assign(weight_rows.data(), weight_rows.size());
+  text.weights = format_rows(static_cast<std::size_t>(in.weights.rows()), kParallelRows,
+                             [&in](fmt::memory_buffer& out, std::size_t i) {
+                               const auto row = static_cast<Eigen::Index>(i);
+                               for (core::SparseMatrix::InnerIterator it(in.weights, row); it;
+                                    ++it) {
+                                 if (it.value() == 0.0) continue;
+                                 fmt::format_to(fmt::appender(out), FMT_COMPILE("{},{},{},"),
+                                                in.k, row, it.col());
+                                 append_g17(out, it.value());
+                                 out.push_back('\n');
+                               }
+                             });
   const core::TransmissionCount& round = figures.round;
   const core::TransmissionCount& cumulative = figures.total;
   text.rounds = fmt::format(

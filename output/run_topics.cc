@@ -104,10 +104,13 @@ json round_message(const InstantRecord& in, const RoundFigures& figures) {
 // Rows whole, zeros too: n^2 numbers (output_estimate.cc sizes recordings so).
 json weights_message(const InstantRecord& in) {
   json h = json::array();
+  std::vector<double> dense(static_cast<std::size_t>(in.weights.cols()));
   for (Eigen::Index i = 0; i < in.weights.rows(); ++i) {
-    json row = json::array();
-    for (Eigen::Index j = 0; j < in.weights.cols(); ++j) row.push_back(in.weights(i, j));
-    h.push_back(std::move(row));
+    std::fill(dense.begin(), dense.end(), 0.0);
+    for (core::SparseMatrix::InnerIterator it(in.weights, i); it; ++it) {
+      dense[static_cast<std::size_t>(it.col())] = it.value();
+    }
+    h.push_back(dense);
   }
   return {{"k", in.k}, {"t", in.t}, {"h", std::move(h)}};
 }

@@ -102,14 +102,14 @@ class Recording : public output::InstantSink {
     std::vector<int> h_round, h_row, h_col;
     std::vector<double> h_value;
     for (std::size_t k = 0; k < data_.weights.size(); ++k) {
-      const core::Matrix& h = data_.weights[k];
+      const core::SparseMatrix& h = data_.weights[k];
       for (int i = 0; i < h.rows(); ++i) {
-        for (int j = 0; j < h.cols(); ++j) {
-          if (h(i, j) == 0.0) continue;
+        for (core::SparseMatrix::InnerIterator it(h, i); it; ++it) {
+          if (it.value() == 0.0) continue;
           h_round.push_back(static_cast<int>(k));
           h_row.push_back(i);
-          h_col.push_back(j);
-          h_value.push_back(h(i, j));
+          h_col.push_back(static_cast<int>(it.col()));
+          h_value.push_back(it.value());
         }
       }
     }

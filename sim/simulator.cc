@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -69,6 +70,31 @@ class RestoreQueue {
   std::size_t next_ = 0;
 };
 
+/// Agents a worker thread takes at least: below that a thread costs more than it saves.
+constexpr std::size_t kAgentsPerWorker = 256;
+
+/// Every agent's flow over [t0, t1], on every core for a large swarm. Each agent's flow reads and
+/// writes only that agent, so the split changes no number.
+void flow_all(std::vector<core::FormationAgent>& agents, double t0, double t1) {
+  const std::size_t cores = std::max(1U, std::thread::hardware_concurrency());
+  const std::size_t workers = std::min(cores, agents.size() / kAgentsPerWorker);
+  const auto flow = [&agents, t0, t1](std::size_t first, std::size_t last) {
+    for (std::size_t i = first; i < last; ++i) agents[i].flow(t0, t1);
+  };
+  if (workers <= 1) {
+    flow(0, agents.size());
+    return;
+  }
+  std::vector<std::thread> threads;
+  const std::size_t share = (agents.size() + workers - 1) / workers;
+  for (std::size_t w = 1; w < workers; ++w) {
+    threads.emplace_back(flow, std::min(agents.size(), w * share),
+                         std::min(agents.size(), (w + 1) * share));
+  }
+  flow(0, std::min(agents.size(), share));
+  for (std::thread& t : threads) t.join();
+}
+
 }  // namespace
 
 void simulate_run(const core::RunSpec& run, output::InstantSink& recorder,
@@ -112,7 +138,7 @@ void simulate_run(const core::RunSpec& run, output::InstantSink& recorder,
       in.agents[i].unnormalized = round.unnormalized[i] != 0;
     }
     recorder.record(in);
-    for (auto& a : agents) a.flow(schedule.t(k), schedule.t(k + 1));
+    flow_all(agents, schedule.t(k), schedule.t(k + 1));
     if (progress) progress(k + 1, schedule.rounds());
   }
   recorder.record(sample(schedule.rounds(), schedule.end(), agents));

@@ -262,7 +262,7 @@ TEST_F(HostileDirectory, CsvIndexCellsAreCheckedBeforeTheyIndexMemory) {
   EXPECT_THAT(with_agents(",0,0,"), HasSubstr("agents.csv: k = nan, expected an integer in 0.."));
   EXPECT_THAT(with_agents("-1,0,0,"), HasSubstr("agents.csv: k = -1, expected an integer"));
   EXPECT_THAT(with_agents("0,0,1e300,"),
-              HasSubstr("agents.csv: agent = 1e+300, expected an integer in 0..2047"));
+              HasSubstr("agents.csv: agent = 1e+300, expected an integer in 0..99999"));
   // 2 billion instants for 33 rows: allocated before.
   EXPECT_THAT(with_agents("2e9,0,0,"),
               HasSubstr("agents.csv: k = 2000000000, expected an integer in 0..32"));

@@ -75,10 +75,10 @@ TEST(Limits, IntegersBeyond2To63AreRefusedWhereTheyAre) {
 }
 
 TEST(Limits, SwarmsRunsAndTimelinesAreBounded) {
-  EXPECT_THAT(error_with({{"agents", {{"count", 100000}}}}),
-              HasSubstr("base.agents.count = 100000, expected an integer count in 2..2048"));
+  EXPECT_THAT(error_with({{"agents", {{"count", 200000}}}}),
+              HasSubstr("base.agents.count = 200000, expected an integer count in 2..100000"));
   EXPECT_THAT(error_with({{"agents", {{"count", 2147483648LL}}}}),
-              HasSubstr("expected an integer count in 2..2048"));
+              HasSubstr("expected an integer count in 2..100000"));
   json many = explicit_scenario();
   const json agent = many["base"]["agents"][2];
   many["base"]["agents"] = json::array();
@@ -88,7 +88,7 @@ TEST(Limits, SwarmsRunsAndTimelinesAreBounded) {
     many["base"]["agents"].push_back(a);
   }
   EXPECT_THAT(error_of([&] { parse_scenario(many, "."); }),
-              HasSubstr("base.agents: has 2049 agents, expected at most 2048"));
+              HasSubstr("base.agents: has 100001 agents, expected at most 100000"));
   json runs = generator_scenario();
   for (int r = 0; r <= kMaxRuns; ++r) runs["runs"].push_back({{"slug", "r" + std::to_string(r)}});
   EXPECT_THAT(error_of([&] { parse_scenario(runs, "."); }),
@@ -163,6 +163,58 @@ TEST(Limits, AnInjectedCommandIsCheckedTheSameWay) {
               HasSubstr("command.topology.p = 1e-09, expected a p >="));
   EXPECT_THAT(command(R"({"impairments": {"noise": {"snr_db": -1e308}}})"),
               HasSubstr("-100 <= snr_db <= 300"));
+}
+
+TEST(Limits, ALargeSwarmTakesOnlyASparseChannel) {
+  const auto large = [](const json& channel) {
+    return json{{"agents",
+                 {{"count", 3000}, {"dynamics", {{"model", "single_integrator"}, {"gamma", nullptr}}}}},
+                {"channel", channel}};
+  };
+  for (const char* kind : {"erdos_renyi", "complete", "switching"}) {
+    json topology = {{"kind", kind}};
+    if (std::string(kind) == "erdos_renyi") topology["p"] = 0.01;
+    EXPECT_THAT(error_with(large({{"topology", topology}})),
+                HasSubstr("base.channel.topology.kind = \"" + std::string(kind) +
+                          "\", expected erdos_renyi_sparse or ring for 3000 > 2048 agents"));
+  }
+  EXPECT_THAT(error_with(large({{"topology", {{"kind", "geometric"}, {"radius", 1}}}})),
+              HasSubstr("expected erdos_renyi_sparse or ring for 3000 > 2048 agents"));
+  EXPECT_THAT(
+      error_with(large({{"topology", {{"kind", "erdos_renyi_sparse"}, {"mean_degree", 20}}},
+                        {"impairments", {{"outages", {{"p_good_bad", 0.1}, {"p_bad_good", 0.5}}}}}})),
+      HasSubstr("base.channel.impairments.outages: expected no outages for 3000 > 2048 agents"));
+  json crowded = large({{"topology", {{"kind", "erdos_renyi_sparse"}, {"p", 0.9}}}});
+  crowded["agents"]["count"] = 10000;  // 9e7 links a round expected
+  EXPECT_THAT(error_with(crowded),
+              HasSubstr("base.channel.topology.p = 0.9, expected at most 50000000 links a round for "
+                        "10000 agents (a mean in-degree <= 5000"));
+  // What a large swarm may have: erdos_renyi_sparse by mean in-degree, or a ring.
+  json fine = generator_scenario();
+  fine["base"].merge_patch(large({{"topology", {{"kind", "erdos_renyi_sparse"}, {"mean_degree", 16}}}}));
+  const core::Scenario s = parse_scenario(fine, ".");
+  EXPECT_DOUBLE_EQ(s.runs.front().channel.topology.edge_probability, 16.0 / 2999);
+  fine["base"]["channel"]["topology"] = {{"kind", "ring"}};
+  EXPECT_NO_THROW(parse_scenario(fine, "."));
+}
+
+TEST(Limits, SparseErdosRenyiTakesExactlyOneOfPAndMeanDegree) {
+  EXPECT_THAT(error_with({{"channel", {{"topology", {{"kind", "erdos_renyi_sparse"}}}}}}),
+              HasSubstr("base.channel.topology.kind = \"erdos_renyi_sparse\", expected exactly one "
+                        "of p (the edge probability) and mean_degree"));
+  EXPECT_THAT(error_with({{"channel",
+                           {{"topology",
+                             {{"kind", "erdos_renyi_sparse"}, {"p", 0.5}, {"mean_degree", 1.5}}}}}}),
+              HasSubstr("expected exactly one of p (the edge probability) and mean_degree"));
+  EXPECT_THAT(error_with({{"channel",
+                           {{"topology", {{"kind", "erdos_renyi_sparse"}, {"mean_degree", 4}}}}}}),
+              HasSubstr("base.channel.topology.mean_degree = 4, expected a mean in-degree <= n - 1 "
+                        "= 3"));
+  EXPECT_THAT(error_with({{"channel",
+                           {{"topology", {{"kind", "erdos_renyi_sparse"}, {"mean_degree", 0.01}}}}}}),
+              HasSubstr("base.channel.topology.mean_degree = 0.01, expected a mean_degree >= "));
+  EXPECT_THAT(error_with({{"channel", {{"topology", {{"kind", "erdos_renyi"}, {"mean_degree", 2}}}}}}),
+              HasSubstr("mean_degree"));  // erdos_renyi takes p only (the schema)
 }
 
 }  // namespace

@@ -57,7 +57,7 @@ TEST(ChannelModel, UniformCoefficientsLieInRangeOnLinksAndVanishOffLinks) {
       ASSERT_EQ(out.size(), kN);
       for (int i = 0; i < kN; ++i) {
         for (int j = 0; j < kN; ++j) {
-          const double xi = out.links()(i, j);
+          const double xi = out.links().coeff(i, j);
           if (graph(i, j) != 0.0) {
             EXPECT_GT(xi, xi_min) << "round " << round << " (" << i << ", " << j << ")";
             EXPECT_LE(xi, 1.0) << "round " << round << " (" << i << ", " << j << ")";
@@ -77,7 +77,8 @@ TEST(ChannelModel, UniformCoefficientsAreEqualInAllSlotsWithoutNoise) {
 
   channel.realise(4, kPositions, out);
 
-  for (int s = 0; s < kSlots; ++s) EXPECT_EQ(out.xi[s], out.links()) << "slot " << s;
+  for (int s = 0; s < kSlots; ++s)
+    EXPECT_EQ(Matrix(out.xi[s]), Matrix(out.links())) << "slot " << s;
   EXPECT_EQ(out.noise.size(), 0);
 }
 
@@ -91,8 +92,8 @@ TEST(ChannelModel, UniformCoefficientsSpreadOverTheirRange) {
     channel.realise(round, kPositions, out);
     for (int i = 0; i < kN; ++i) {
       for (int j = 0; j < kN; ++j) {
-        if (out.links()(i, j) == 0.0) continue;
-        sum += out.links()(i, j);
+        if (out.links().coeff(i, j) == 0.0) continue;
+        sum += out.links().coeff(i, j);
         ++count;
       }
     }
@@ -112,7 +113,8 @@ TEST(ChannelModel, UniformCoefficientsAreDrawnPerLink) {
 
     channel.realise(round, kPositions, out);
 
-    std::vector<double> values(out.links().data(), out.links().data() + out.links().size());
+    const Matrix links = out.links();
+    std::vector<double> values(links.data(), links.data() + links.size());
     std::sort(values.begin(), values.end());
     EXPECT_EQ(std::adjacent_find(values.begin(), values.end()), values.end()) << "round " << round;
   }
@@ -142,7 +144,7 @@ TEST(ChannelModel, TraceReplayReproducesHandComputedRound) {
   EXPECT_DOUBLE_EQ(out[2].zeta.x(), 0.0);
   EXPECT_DOUBLE_EQ(out[2].zeta.y(), 4.5);
   EXPECT_EQ(out[0].contributors, 2);
-  for (int s = 0; s < kSlots; ++s) EXPECT_EQ(realisation.xi[s], hand_trace()->rounds[1]);
+  for (int s = 0; s < kSlots; ++s) EXPECT_EQ(Matrix(realisation.xi[s]), hand_trace()->rounds[1]);
 }
 
 TEST(ChannelModel, RoundPastTraceThrowsOutOfRange) {
@@ -170,8 +172,8 @@ TEST(ChannelModel, FactoryModelReplaysTracesAndDrawsTheRest) {
   replay->realise(1, std::vector<Vec2>(3, Vec2::Zero()), replayed);
   SettingChannel(paper_channel(0.0), kN, 1).realise(2, kPositions, direct);
 
-  EXPECT_EQ(replayed.links(), hand_trace()->rounds[1]);
-  EXPECT_EQ(drawn.links(), direct.links());
+  EXPECT_EQ(Matrix(replayed.links()), hand_trace()->rounds[1]);
+  EXPECT_EQ(Matrix(drawn.links()), Matrix(direct.links()));
   EXPECT_EQ(drawn.transmitted, std::vector<char>(kN, 1));
 }
 
@@ -183,7 +185,7 @@ TEST(ChannelModel, CompleteTopologyGivesEveryLinkACoefficient) {
 
   channel.realise(0, kPositions, out);
 
-  EXPECT_TRUE((out.links().array() > 0.0).all());
+  EXPECT_TRUE((Matrix(out.links()).array() > 0.0).all());
 }
 
 }  // namespace

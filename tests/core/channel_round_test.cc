@@ -61,7 +61,7 @@ TEST(ChannelRound, EveryoneHeardIsTheModelsRealisationSuperposed) {
       EXPECT_EQ(out.aggregates[i].zeta, expected[i].zeta);
       EXPECT_TRUE(out.aggregates[i].valid);
     }
-    EXPECT_EQ(out.weights, realised_weights(direct, direct.transmitted));
+    EXPECT_EQ(Matrix(out.weights), Matrix(realised_weights(direct, direct.transmitted)));
     EXPECT_EQ(out.active_links, delivered_links(direct, direct.transmitted));
     EXPECT_EQ(out.slot_uses, kSlots);
     EXPECT_EQ(out.present_count, kN);
@@ -91,7 +91,7 @@ TEST(ChannelRound, NodeToNodeGivesTheSameAggregatesAndCountsTwoSlotsPerLink) {
     EXPECT_EQ(messages, b.contributors);
     EXPECT_EQ(b.active_links, a.active_links);
     EXPECT_EQ(b.slot_uses, round_transmissions(b.active_links).node_to_node);
-    EXPECT_EQ(a.weights, b.weights);
+    EXPECT_EQ(Matrix(a.weights), Matrix(b.weights));
   }
 }
 
@@ -115,11 +115,12 @@ TEST(ChannelRound, AnAbsentTransmitterIsInNoSumNorInTheNormalizationSlot) {
   superpose(silent, in.amplitudes, sent, expected);
   for (int i = 0; i < kN; ++i) {
     double normalization = 0.0;
-    for (int j = 0; j < kN; ++j) normalization += j == 2 ? 0.0 : out.realisation.links()(i, j);
+    for (int j = 0; j < kN; ++j)
+      normalization += j == 2 ? 0.0 : out.realisation.links().coeff(i, j);
     EXPECT_DOUBLE_EQ(out.aggregates[i].normalization(), normalization) << "receiver " << i;
     EXPECT_EQ(out.aggregates[i].nu, expected[i].nu);
     EXPECT_EQ(out.aggregates[i].contributors, kN - 1);  // all but agent 2 (agent 2: all but itself)
-    EXPECT_EQ(out.weights(i, 2), 0.0);
+    EXPECT_EQ(out.weights.coeff(i, 2), 0.0);
   }
   // Agent 2 still receives what the others sent: a complete graph without its own term.
   EXPECT_TRUE(out.aggregates[2].valid);
@@ -147,8 +148,8 @@ TEST(ChannelRound, WhatAnAbsentTransmitterWouldHaveSentIsNeverRead) {
   clean.run(0, in, a);
   dirty.run(0, garbage, b);
 
-  EXPECT_EQ(a.realisation.links(), b.realisation.links());
-  EXPECT_EQ(a.weights, b.weights);
+  EXPECT_EQ(Matrix(a.realisation.links()), Matrix(b.realisation.links()));
+  EXPECT_EQ(Matrix(a.weights), Matrix(b.weights));
   for (int i = 0; i < kN; ++i) {
     EXPECT_EQ(a.aggregates[i].nu, b.aggregates[i].nu) << "receiver " << i;
     EXPECT_TRUE(b.aggregates[i].nu.allFinite());
@@ -176,7 +177,7 @@ TEST(ChannelRound, AnAbsentTransmitterCountsWhereItLastBroadcast) {
   channel.run(1, second, out);
   reference.run(1, expected_positions, expected);
 
-  EXPECT_EQ(out.realisation.links(), expected.realisation.links());
+  EXPECT_EQ(Matrix(out.realisation.links()), Matrix(expected.realisation.links()));
 }
 
 TEST(ChannelRound, BeforeItsFirstBroadcastAnAbsentTransmitterCountsAtItsInitialPosition) {
@@ -200,9 +201,10 @@ TEST(ChannelRound, BeforeItsFirstBroadcastAnAbsentTransmitterCountsAtItsInitialP
 
   channel.run(0, in, out);
 
-  EXPECT_GT(out.realisation.links()(1, 0), 0.0);  // agent 1 is within 1.5 m of agent 0's start
-  EXPECT_EQ(out.realisation.links()(2, 0), 0.0);
-  EXPECT_EQ(out.weights(1, 0), 0.0);  // but agent 0 sent nothing
+  EXPECT_GT(out.realisation.links().coeff(1, 0),
+            0.0);  // agent 1 is within 1.5 m of agent 0's start
+  EXPECT_EQ(out.realisation.links().coeff(2, 0), 0.0);
+  EXPECT_EQ(out.weights.coeff(1, 0), 0.0);  // but agent 0 sent nothing
 }
 
 TEST(ChannelRound, CountsTheTimelineEventsOfTheRound) {
@@ -246,7 +248,7 @@ TEST(ChannelRound, AResetChangesTheRoundsFromItsEventOnOnly) {
   for (int k = 0; k < 5; ++k) {
     channel.run(k, in, a);
     untouched.run(k, in, b);
-    EXPECT_EQ(a.weights, b.weights) << "round " << k;
+    EXPECT_EQ(Matrix(a.weights), Matrix(b.weights)) << "round " << k;
   }
   channel.run(5, in, a);
   EXPECT_EQ(a.active_links, kN * (kN - 1));
@@ -271,7 +273,7 @@ TEST(ChannelRound, ATransmitterLateByTheTimelineIsAbsentFromThatRoundOnly) {
     for (int i = 0; i < kN; ++i) {
       EXPECT_EQ(a.aggregates[i].nu, b.aggregates[i].nu) << "round " << k << " receiver " << i;
     }
-    EXPECT_EQ(a.weights, b.weights) << "round " << k;
+    EXPECT_EQ(Matrix(a.weights), Matrix(b.weights)) << "round " << k;
     EXPECT_EQ(a.late, b.late);
     EXPECT_EQ(a.late_count, k == 3 ? 1 : 0);
     EXPECT_EQ(a.late[4], k == 3 ? 1 : 0);
@@ -343,7 +345,7 @@ TEST(ChannelRound, AHeldReceiverGetsAnInvalidAggregateAndTheMetricsOfWhatWasDeli
           EXPECT_EQ(a.links[i].empty(), is_held);
         }
       }
-      EXPECT_EQ(a.weights, b.weights);
+      EXPECT_EQ(Matrix(a.weights), Matrix(b.weights));
       EXPECT_EQ(a.active_links, b.active_links);
       EXPECT_EQ(a.hull_excess, b.hull_excess);
       EXPECT_EQ(a.contributors, b.contributors);
@@ -378,7 +380,7 @@ TEST(ChannelRound, ARadioWithoutNoiseOrClippingGivesThePlainRoundsReferences) {
     RoundOutcome x, y;
     a.run(k, input_at(1.5), x);
     b.run(k, powered_input(radio, 1.5), y);
-    EXPECT_EQ(x.weights, y.weights) << "the radio changes no coefficient";
+    EXPECT_EQ(Matrix(x.weights), Matrix(y.weights)) << "the radio changes no coefficient";
     EXPECT_EQ(x.active_links, y.active_links);
     EXPECT_EQ(y.clipped_count, 0);
     EXPECT_LE(y.hull_excess, 1e-12);

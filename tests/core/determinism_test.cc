@@ -95,7 +95,8 @@ TEST(Determinism, ChannelRealisationDoesNotDependOnCallOrder) {
   for (int k = 0; k < 20; ++k) forward.realise(k, positions, first[k]);
   for (int k = 19; k >= 0; --k) backward.realise(k, positions, second[k]);
 
-  for (int k = 0; k < 20; ++k) EXPECT_EQ(first[k].links(), second[k].links()) << "round " << k;
+  for (int k = 0; k < 20; ++k)
+    EXPECT_EQ(Matrix(first[k].links()), Matrix(second[k].links())) << "round " << k;
 }
 
 TEST(Determinism, DifferentSeedGivesDifferentChannels) {
@@ -110,7 +111,7 @@ TEST(Determinism, DifferentSeedGivesDifferentChannels) {
     ChannelRealisation rb;
     a.realise(k, positions, ra);
     b.realise(k, positions, rb);
-    different += ra.links() != rb.links();
+    different += Matrix(ra.links()) != Matrix(rb.links());
   }
 
   EXPECT_EQ(different, 20);

@@ -77,7 +77,8 @@ TEST(Fading, RayleighCoefficientsHaveTheClosedFormMean) {
   for (int round = 0; round < 2000; ++round) {
     ChannelRealisation out;
     channel.realise(round, positions, out);
-    ASSERT_TRUE((out.links().array() >= 1e-3).all() && (out.links().array() <= 1.0).all());
+    ASSERT_TRUE((Matrix(out.links()).array() >= 1e-3).all() &&
+                (Matrix(out.links()).array() <= 1.0).all());
     sum += out.links().sum();
     count += 36;
   }
@@ -102,7 +103,7 @@ TEST(Fading, PathLossFollowsLogDistanceWithLogNormalShadowing) {
     ChannelRealisation out;
     channel.realise(round, positions, out);
     for (int j = 1; j < 4; ++j) {
-      const double db = 10.0 * std::log10(out.links()(0, j));
+      const double db = 10.0 * std::log10(out.links().coeff(0, j));
       sum[j] += db;
       sum2[j] += db * db;
     }
@@ -132,20 +133,21 @@ TEST(Fading, StaticCoefficientsAreDrawnOnceAndHeld) {
   for (int round = 1; round < 30; ++round) {
     ChannelRealisation out;
     channel.realise(round, positions, out);
-    EXPECT_EQ(out.links(), first.links()) << "round " << round;
+    EXPECT_EQ(Matrix(out.links()), Matrix(first.links())) << "round " << round;
   }
-  EXPECT_TRUE((first.links().array() > 0.2).all() && (first.links().array() <= 1.0).all());
+  EXPECT_TRUE((Matrix(first.links()).array() > 0.2).all() &&
+              (Matrix(first.links()).array() <= 1.0).all());
 }
 
 TEST(Fading, UniformDrawsArePapersStreams) {
   // The paper's xi ~ U(0, 1] keeps its exact numbers: stream (kCoefficient, round, i, j).
-  Matrix xi = Matrix::Ones(3, 3);
+  SparseMatrix xi = sparse_of(Matrix::Ones(3, 3));
   CoefficientSpec spec;
   draw_coefficients(spec, 5, 7, {}, xi);
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
       RandomStream rng(5, StreamPurpose::kCoefficient, 7, i, j);
-      EXPECT_EQ(xi(i, j), rng.uniform_open_closed(0.0, 1.0));
+      EXPECT_EQ(xi.coeff(i, j), rng.uniform_open_closed(0.0, 1.0));
     }
   }
 }

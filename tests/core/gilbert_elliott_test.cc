@@ -79,10 +79,10 @@ TEST(GilbertElliott, OutagesRemoveLinksFromTheRealisationButNeverSelfLoops) {
     channel.realise(k, positions, out);
     chain.advance_to(k);
     for (int i = 0; i < kN; ++i) {
-      EXPECT_GT(out.links()(i, i), 0.0);
+      EXPECT_GT(out.links().coeff(i, i), 0.0);
       for (int j = 0; j < kN; ++j) {
-        EXPECT_EQ(out.links()(i, j) == 0.0, chain.out(i, j)) << k << " " << i << " " << j;
-        removed += out.links()(i, j) == 0.0;
+        EXPECT_EQ(out.links().coeff(i, j) == 0.0, chain.out(i, j)) << k << " " << i << " " << j;
+        removed += out.links().coeff(i, j) == 0.0;
       }
     }
   }

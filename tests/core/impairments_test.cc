@@ -121,7 +121,7 @@ TEST(Impairments, WithoutImpairmentsEveryoneTransmitsAndSlotsAgree) {
   ChannelRealisation r;
   channel.realise(3, std::vector<Vec2>(kN, Vec2::Zero()), r);
   EXPECT_EQ(r.transmitted, std::vector<char>(kN, 1));
-  for (int s = 0; s < kSlots; ++s) EXPECT_EQ(r.xi[s], r.links());
+  for (int s = 0; s < kSlots; ++s) EXPECT_EQ(Matrix(r.xi[s]), Matrix(r.links()));
   EXPECT_EQ(r.noise.size(), 0);
 }
 
@@ -138,16 +138,16 @@ TEST(Impairments, SlotDriftKeepsTheNormalizationSlotAndStaysWithinItsSpread) {
     ChannelRealisation base;
     drifting.realise(k, positions, r);
     reference.realise(k, positions, base);
-    EXPECT_EQ(r.links(), base.links());
+    EXPECT_EQ(Matrix(r.links()), Matrix(base.links()));
     for (int s = 0; s < kNormalizationSlot; ++s) {
-      EXPECT_NE(r.xi[s], r.links());
+      EXPECT_NE(Matrix(r.xi[s]), Matrix(r.links()));
       for (int i = 0; i < kN; ++i) {
         for (int j = 0; j < kN; ++j) {
-          const double xi = base.links()(i, j);
-          EXPECT_EQ(r.xi[s](i, j) == 0.0, xi == 0.0);
+          const double xi = base.links().coeff(i, j);
+          EXPECT_EQ(r.xi[s].coeff(i, j) == 0.0, xi == 0.0);
           if (xi == 0.0) continue;
-          EXPECT_LE(r.xi[s](i, j), 1.0);
-          EXPECT_LE(std::abs(r.xi[s](i, j) / xi - 1.0), 0.2 + 1e-12);
+          EXPECT_LE(r.xi[s].coeff(i, j), 1.0);
+          EXPECT_LE(std::abs(r.xi[s].coeff(i, j) / xi - 1.0), 0.2 + 1e-12);
         }
       }
     }

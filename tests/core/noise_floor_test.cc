@@ -38,7 +38,7 @@ TEST(NoiseFloorPredictor, WithPerfectTrackingAndFullMixingTheErrorIsTheNoisesSpr
   NoiseFloorPredictor predictor(std::vector<PeriodResponse>(n, {0.0, 0.0}),
                                 std::vector<Vec2>(n, Vec2(1.0, -2.0)));
   const Matrix h = Matrix::Constant(n, n, 1.0 / n);
-  for (int k = 0; k < 5; ++k) predictor.add_round(h, std::vector<Vec2>(n, Vec2(q, q)));
+  for (int k = 0; k < 5; ++k) predictor.add_round(sparse_of(h), std::vector<Vec2>(n, Vec2(q, q)));
   for (const double mse : predictor.mse()) EXPECT_NEAR(mse, 2.0 * q * (n - 1) / n, 1e-12);
 }
 
@@ -48,8 +48,8 @@ TEST(NoiseFloorPredictor, TheInitialDisagreementDecaysAsTheNoiseFreeRunWithoutNo
   const std::vector<PeriodResponse> half(2, {0.5, 0.25});
   const std::vector<Vec2> start = {Vec2(0, 0), Vec2(2, 0)};
   NoiseFloorPredictor alone(half, start), mixed(half, start);
-  alone.add_round(Matrix::Identity(2, 2), {});
-  mixed.add_round(Matrix::Constant(2, 2, 0.5), {});
+  alone.add_round(sparse_of(Matrix::Identity(2, 2)), {});
+  mixed.add_round(sparse_of(Matrix::Constant(2, 2, 0.5)), {});
   EXPECT_NEAR(alone.mse().back(), 1.0, 1e-12);   // (1/2)(1 + 1)
   EXPECT_NEAR(mixed.mse().back(), 0.25, 1e-12);  // positions halfway: +-0.5
 }
@@ -77,7 +77,7 @@ TEST(NoiseFloorPredictor, AgreesWithAMonteCarloOfItsLinearModel) {
     q.push_back(v);
   }
   NoiseFloorPredictor predictor(agents, std::vector<Vec2>(n, Vec2::Zero()));
-  for (int k = 0; k < rounds; ++k) predictor.add_round(h[k], q[k]);
+  for (int k = 0; k < rounds; ++k) predictor.add_round(sparse_of(h[k]), q[k]);
   double empirical = 0.0;
   RandomStream noise(2, StreamPurpose::kTest);
   for (int t = 0; t < trials; ++t) {

@@ -46,7 +46,7 @@ TEST(Topology, GeometricLinksAgentsWithinTheRadiusBothWays) {
   TopologySpec spec;
   spec.kind = TopologyKind::kGeometric;
   spec.radius = 1.0;
-  EXPECT_EQ(draw_topology(spec, p, 1, 0), expected);
+  EXPECT_EQ(Matrix(draw_topology(spec, p, 1, 0)), expected);
   EXPECT_THROW(draw_topology(spec, 4, 1, 0), std::invalid_argument);
 }
 
@@ -58,14 +58,14 @@ TEST(Topology, SwitchingGraphsAreDisconnectedButEveryThreeRoundsHoldEveryLink) {
                           switching_topology(spec, kN, k + 2);
     EXPECT_TRUE((united.array() > 0.0).all()) << "window from round " << k;
   }
-  EXPECT_EQ(switching_topology(spec, kN, 4), switching_topology(spec, kN, 1));
+  EXPECT_EQ(Matrix(switching_topology(spec, kN, 4)), Matrix(switching_topology(spec, kN, 1)));
 }
 
 TEST(Topology, ExplicitSwitchingSequenceIsReplayedCyclically) {
   TopologySpec spec = switching(2);
   spec.sequence = {ring_topology(3), complete_topology(3)};
-  EXPECT_EQ(switching_topology(spec, 3, 0), ring_topology(3));
-  EXPECT_EQ(switching_topology(spec, 3, 3), complete_topology(3));
+  EXPECT_EQ(Matrix(switching_topology(spec, 3, 0)), Matrix(ring_topology(3)));
+  EXPECT_EQ(Matrix(switching_topology(spec, 3, 3)), Matrix(complete_topology(3)));
 }
 
 TEST(Assumption2, SwitchingWithLThreeMixesOnlyOverThreeRoundWindows) {

@@ -20,7 +20,8 @@ TEST(Timeline, WithoutEventsTheTimelineIsItsSetting) {
   ChannelSpec spec;
   const TimelineChannel timeline(spec, kTimelineAgents, 3);
   const SettingChannel setting(spec, kTimelineAgents, 3);
-  for (int k = 0; k < 10; ++k) EXPECT_EQ(realise(timeline, k).links(), realise(setting, k).links());
+  for (int k = 0; k < 10; ++k)
+    EXPECT_EQ(Matrix(realise(timeline, k).links()), Matrix(realise(setting, k).links()));
 }
 
 TEST(Timeline, AModelSwitchedInAtARoundDrawsWhatItWouldHaveDrawnFromTheStart) {
@@ -41,7 +42,8 @@ TEST(Timeline, AModelSwitchedInAtARoundDrawsWhatItWouldHaveDrawnFromTheStart) {
 
   for (int k = 0; k < 10; ++k) {
     const SettingChannel& expected = k < 4 ? before_model : after_model;
-    EXPECT_EQ(realise(timeline, k).links(), realise(expected, k).links()) << "round " << k;
+    EXPECT_EQ(Matrix(realise(timeline, k).links()), Matrix(realise(expected, k).links()))
+        << "round " << k;
   }
 }
 
@@ -62,7 +64,7 @@ TEST(Timeline, AnAgentOutOfTheChannelNeitherSendsNorReceivesUntilItJoins) {
     const ChannelRealisation r = realise(timeline, k);
     const bool out = k >= 2 && k < 5;
     EXPECT_EQ(r.transmitted[3] == 0, out) << "round " << k;
-    EXPECT_EQ(r.links().row(3).isZero(), out) << "round " << k;
+    EXPECT_EQ(Matrix(r.links()).row(3).isZero(), out) << "round " << k;
     std::vector<Aggregate> aggregates;
     superpose(r, amplitudes, r.transmitted, aggregates);
     EXPECT_EQ(aggregates[3].valid, !out) << "round " << k;
@@ -107,10 +109,10 @@ TEST(Timeline, AnEventAddedLaterLeavesTheRoundsBeforeItAsTheyWere) {
     const auto a = realise(before, k);
     const auto b = realise(after, k);
     if (k < 6) {
-      EXPECT_EQ(a.links(), b.links()) << "round " << k;
+      EXPECT_EQ(Matrix(a.links()), Matrix(b.links())) << "round " << k;
       EXPECT_EQ(a.transmitted, b.transmitted) << "round " << k;
     } else {
-      EXPECT_NE(a.links(), b.links()) << "round " << k;
+      EXPECT_NE(Matrix(a.links()), Matrix(b.links())) << "round " << k;
       EXPECT_EQ(b.transmitted[2], 0) << "round " << k;
     }
   }

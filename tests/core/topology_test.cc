@@ -12,7 +12,7 @@ namespace {
 /// Independent of the graph search in core: a digraph on n nodes is strongly connected iff
 /// (I + A)^(n-1) has no zero entry (by squaring, kept 0/1: (I + A)^m for m >= n - 1 has the
 /// same zeros).
-bool strongly_connected_by_matrix_power(const Matrix& a) {
+bool strongly_connected_by_squaring(const Matrix& a) {
   const auto n = a.rows();
   Matrix reach = Matrix::Identity(n, n) + (a.array() != 0.0).cast<double>().matrix();
   for (Eigen::Index power = 1; power + 1 < n; power *= 2) {
@@ -38,7 +38,7 @@ TEST(Topology, ErdosRenyiDrawsAreStronglyConnectedZeroOneWithSelfLoops) {
     ASSERT_EQ(a.rows(), 6);
     ASSERT_EQ(a.cols(), 6);
     EXPECT_TRUE(is_strongly_connected(a)) << "round " << round;
-    EXPECT_TRUE(strongly_connected_by_matrix_power(a)) << "round " << round;
+    EXPECT_TRUE(strongly_connected_by_squaring(a)) << "round " << round;
     EXPECT_TRUE((a.diagonal().array() == 1.0).all()) << "round " << round;
     EXPECT_TRUE((a.array() == 0.0 || a.array() == 1.0).all()) << "round " << round;
   }
@@ -57,7 +57,7 @@ Matrix erdos_renyi_by_definition(int n, double p, std::uint64_t seed, int round)
         if (i != j && rng.uniform() < p) a(i, j) = 1.0;
       }
     }
-    if (strongly_connected_by_matrix_power(a)) return a;
+    if (strongly_connected_by_squaring(a)) return a;
   }
 }
 
@@ -72,7 +72,7 @@ TEST(Topology, ErdosRenyiDrawIsTheStreamsFirstStronglyConnectedAttempt) {
                        Case{40, 0.1}, Case{100, 0.04}}) {
     for (std::uint64_t seed : {1ULL, 77ULL}) {
       for (int round = 0; round < (c.n < 100 ? 8 : 3); ++round) {
-        ASSERT_EQ(draw_topology(topology(TopologyKind::kErdosRenyi, c.p), c.n, seed, round),
+        ASSERT_EQ(Matrix(draw_topology(topology(TopologyKind::kErdosRenyi, c.p), c.n, seed, round)),
                   erdos_renyi_by_definition(c.n, c.p, seed, round))
             << "n " << c.n << " p " << c.p << " seed " << seed << " round " << round;
       }
@@ -82,8 +82,8 @@ TEST(Topology, ErdosRenyiDrawIsTheStreamsFirstStronglyConnectedAttempt) {
 
 TEST(Topology, SameSeedAndRoundGiveSameGraph) {
   for (int round : {0, 1, 17, 299}) {
-    EXPECT_EQ(draw_topology(paper_topology(), 6, 5, round),
-              draw_topology(paper_topology(), 6, 5, round));
+    EXPECT_EQ(Matrix(draw_topology(paper_topology(), 6, 5, round)),
+              Matrix(draw_topology(paper_topology(), 6, 5, round)));
   }
 }
 
@@ -93,8 +93,8 @@ TEST(Topology, DifferentRoundsGiveDifferentGraphs) {
   // pair of 100 rounds must differ.
   int different = 0;
   for (int round = 0; round < 100; ++round) {
-    different += draw_topology(paper_topology(), 6, 9, round) !=
-                 draw_topology(paper_topology(), 6, 9, round + 1);
+    different += Matrix(draw_topology(paper_topology(), 6, 9, round)) !=
+                 Matrix(draw_topology(paper_topology(), 6, 9, round + 1));
   }
   EXPECT_EQ(different, 100);
 }
@@ -102,8 +102,8 @@ TEST(Topology, DifferentRoundsGiveDifferentGraphs) {
 TEST(Topology, DifferentSeedsGiveDifferentGraphs) {
   int different = 0;
   for (int round = 0; round < 100; ++round) {
-    different += draw_topology(paper_topology(), 6, 1, round) !=
-                 draw_topology(paper_topology(), 6, 2, round);
+    different += Matrix(draw_topology(paper_topology(), 6, 1, round)) !=
+                 Matrix(draw_topology(paper_topology(), 6, 2, round));
   }
   EXPECT_EQ(different, 100);
 }
@@ -115,7 +115,8 @@ TEST(Topology, ImpossibleErdosRenyiDrawThrows) {
 }
 
 TEST(Topology, ErdosRenyiWithCertainEdgesIsComplete) {
-  EXPECT_EQ(draw_topology(topology(TopologyKind::kErdosRenyi, 1.0), 4, 1, 0), Matrix::Ones(4, 4));
+  EXPECT_EQ(Matrix(draw_topology(topology(TopologyKind::kErdosRenyi, 1.0), 4, 1, 0)),
+            Matrix::Ones(4, 4));
 }
 
 TEST(Topology, DisconnectedGraphIsNotStronglyConnected) {
@@ -124,7 +125,7 @@ TEST(Topology, DisconnectedGraphIsNotStronglyConnected) {
   two_islands(2, 3) = two_islands(3, 2) = 1.0;
 
   EXPECT_FALSE(is_strongly_connected(two_islands));
-  EXPECT_FALSE(strongly_connected_by_matrix_power(two_islands));
+  EXPECT_FALSE(strongly_connected_by_squaring(two_islands));
 }
 
 TEST(Topology, OneWayPathIsNotStronglyConnected) {
@@ -150,7 +151,7 @@ TEST(Topology, RingLinksEachNodeToItsSuccessor) {
     }
   }
   EXPECT_TRUE(is_strongly_connected(ring));
-  EXPECT_EQ(draw_topology(topology(TopologyKind::kRing, 0.2), n, 3, 7), ring);
+  EXPECT_EQ(Matrix(draw_topology(topology(TopologyKind::kRing, 0.2), n, 3, 7)), ring);
 }
 
 TEST(Topology, RingWithoutOneEdgeIsNotStronglyConnected) {
@@ -165,12 +166,12 @@ TEST(Topology, CompleteGraphHasEveryLinkAndSelfLoop) {
 
   EXPECT_EQ(complete, Matrix::Ones(4, 4));
   EXPECT_TRUE(is_strongly_connected(complete));
-  EXPECT_EQ(draw_topology(topology(TopologyKind::kComplete, 0.2), 4, 3, 7), complete);
+  EXPECT_EQ(Matrix(draw_topology(topology(TopologyKind::kComplete, 0.2), 4, 3, 7)), complete);
 }
 
 TEST(Topology, SingleNodeIsStronglyConnected) {
   EXPECT_TRUE(is_strongly_connected(Matrix::Ones(1, 1)));
-  EXPECT_EQ(ring_topology(1), Matrix::Ones(1, 1));
+  EXPECT_EQ(Matrix(ring_topology(1)), Matrix::Ones(1, 1));
 }
 
 TEST(ErdosRenyiConnectivityBound, BoundsTheStronglyConnectedShareOfDraws) {

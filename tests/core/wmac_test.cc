@@ -65,7 +65,7 @@ class Wmac : public ::testing::Test {
 };
 
 TEST_F(Wmac, SetAllSlotsPutsSameCoefficientsInEverySlot) {
-  for (int s = 0; s < kSlots; ++s) EXPECT_EQ(channel_.xi[s], example_coefficients());
+  for (int s = 0; s < kSlots; ++s) EXPECT_EQ(Matrix(channel_.xi[s]), example_coefficients());
   EXPECT_EQ(channel_.size(), kExampleAgents);
 }
 
@@ -141,7 +141,7 @@ TEST_F(Wmac, MissingTransmitterDropsOutOfEverySumAndOfH) {
 
   EXPECT_TRUE(h.col(3).isZero(0.0));
   EXPECT_TRUE(is_row_stochastic(h));
-  EXPECT_EQ(h, realised_weights(without, all_sent_));
+  EXPECT_EQ(h, Matrix(realised_weights(without, all_sent_)));
   const int expected[kExampleAgents] = {3, 2, 2, 3, 2};
   for (int i = 0; i < kExampleAgents; ++i) {
     EXPECT_EQ(out[i].contributors, expected[i]) << "receiver " << i;
@@ -258,7 +258,7 @@ TEST(WmacDrift, SlotDriftPushesZetaOutOfConvexHull) {
       0.3, 0.9, 0.6,    //
       0.4, 0.4, 0.8;
   channel.set_all_slots(xi);
-  channel.xi[0] = 1.5 * xi;
+  channel.xi[0] = sparse_of(1.5 * xi);
   const std::vector<Vec2> shifted = {Vec2(2.5, 0.0), Vec2(2.6, 1.0), Vec2(2.7, -1.0)};
   std::vector<Aggregate> out;
 
@@ -301,13 +301,13 @@ TEST(HullExcess, IsTheDistanceOfZetaFromTheHullWhenTheSlotsDisagree) {
   TwoAgents two;
   // Receiver 0's x slot hears transmitter 1 three times stronger than its normalization slot:
   // nu_x = 3 * 2 = 6, nu' = 2, zeta_x = 3, one unit beyond the segment [0, 2].
-  two.channel.xi[0](0, 1) = 3.0;
+  two.channel.xi[0].coeffRef(0, 1) = 3.0;
   EXPECT_DOUBLE_EQ(two.excess(), 1.0);
 }
 
 TEST(HullExcess, CountsOnlyWhatTheReceiverHeard) {
   TwoAgents two;
-  two.channel.xi[0](0, 1) = 3.0;
+  two.channel.xi[0].coeffRef(0, 1) = 3.0;
   two.sent = {1, 0};  // transmitter 1 silent: receiver 0 hears itself, zeta = (0, 0)
   EXPECT_EQ(two.excess(), 0.0);
   two.sent = {0, 0};  // nobody sent: no valid aggregate, nothing to measure

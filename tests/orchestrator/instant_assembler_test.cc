@@ -126,7 +126,7 @@ TEST_F(InstantAssemblerTest, InstantWaitsForTheNextAgentReportsCarryingItsRefere
     EXPECT_EQ(s.reference, core::Vec2(10.0 * i, 10.0)) << i;       // AgentReport(1)
     EXPECT_EQ(s.displacement, spec_.agents[i].displacement) << i;  // the scenario
   }
-  EXPECT_EQ(rec.weights, weights(0));  // H_0, from its nonzero entries
+  EXPECT_EQ(core::Matrix(rec.weights), weights(0));  // H_0, from its nonzero entries
   EXPECT_EQ(rec.active_links, 2);
   EXPECT_EQ(rec.channel_events, 0);
   EXPECT_EQ(a.next_instant(), 1);
@@ -166,7 +166,7 @@ TEST_F(InstantAssemblerTest, ArrivalOrderDoesNotChangeTheRecords) {
       const auto& g = got[k].record;
       const auto& e = expected[k].record;
       EXPECT_EQ(g.k, static_cast<int>(k)) << "seed " << seed;
-      EXPECT_EQ(g.weights, e.weights) << "seed " << seed << ", k " << k;
+      EXPECT_EQ(core::Matrix(g.weights), core::Matrix(e.weights)) << "seed " << seed << ", k " << k;
       for (std::size_t i = 0; i < g.agents.size(); ++i) {
         EXPECT_EQ(g.agents[i].position, e.agents[i].position);
         EXPECT_EQ(g.agents[i].reference, e.agents[i].reference);

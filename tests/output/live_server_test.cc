@@ -180,8 +180,8 @@ InstantRecord instant(int k, std::size_t n) {
         {core::Vec2(static_cast<double>(i), 0.1 * k), 0.0, core::Vec2::Zero(), core::Vec2::Zero()});
   }
   // Not stochastic, but long numbers: about 19 bytes an entry in the /channel/weights message.
-  in.weights =
-      core::Matrix::Constant(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n), 1.0 / 3.0);
+  in.weights = core::sparse_of(core::Matrix::Constant(static_cast<Eigen::Index>(n),
+                                                      static_cast<Eigen::Index>(n), 1.0 / 3.0));
   return in;
 }
 

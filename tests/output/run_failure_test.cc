@@ -44,7 +44,7 @@ InstantRecord closing_in(int k, bool round = true) {
   in.agents = {{core::Vec2(-spread, 0.5), 0.1, core::Vec2(0.3, 0.0), core::Vec2::Zero()},
                {core::Vec2(spread, -0.5), 0.2, core::Vec2(-0.3, 0.0), core::Vec2::Zero()}};
   if (round) {
-    in.weights = core::Matrix::Constant(2, 2, 0.5);
+    in.weights = core::sparse_of(core::Matrix::Constant(2, 2, 0.5));
     in.active_links = 2;
     in.transmitters = 2;
     in.latency_ms = 1.0 + k;

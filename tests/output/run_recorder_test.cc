@@ -33,7 +33,7 @@ class RunRecorderTest : public ::testing::Test {
     in.agents = {{core::Vec2(-spread, 0), 0.0, core::Vec2::Zero(), core::Vec2::Zero()},
                  {core::Vec2(spread, 0), 0.0, core::Vec2::Zero(), core::Vec2::Zero()}};
     if (round) {
-      in.weights = core::Matrix::Constant(2, 2, 0.5);
+      in.weights = core::sparse_of(core::Matrix::Constant(2, 2, 0.5));
       in.active_links = 2;
     }
     return in;

@@ -19,7 +19,7 @@ InstantRecord instant(int k, bool round) {
   in.agents = {{core::Vec2(1.5, -2.0), 0.75, core::Vec2(0.25, 0.5), core::Vec2(1.0, 0.0)},
                {core::Vec2(-1.0, 3.0), 0.0, core::Vec2(-0.5, 1.0), core::Vec2(-1.0, 0.0)}};
   if (round) {
-    in.weights = core::Matrix::Constant(2, 2, 0.5);
+    in.weights = core::sparse_of(core::Matrix::Constant(2, 2, 0.5));
     in.active_links = 2;
     in.transmitters = 2;
   }

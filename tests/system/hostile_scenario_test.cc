@@ -233,9 +233,13 @@ std::vector<HostileCase> hostile_cases() {
          });
        },
        {"runs: has 100000 runs, expected at most 1000"}},
-      {"Agents100000",
+      {"Agents200000",
+       [] { return mutated([](json& d) { d["base"]["agents"]["count"] = 200000; }); },
+       {"runs[0].agents.count = 200000, expected an integer count in 2..100000"}},
+      {"Agents100000OnADenseTopology",
        [] { return mutated([](json& d) { d["base"]["agents"]["count"] = 100000; }); },
-       {"runs[0].agents.count = 100000, expected an integer count in 2..2048"}},
+       {"runs[0].channel.topology.kind = \"erdos_renyi\", expected erdos_renyi_sparse or ring for "
+        "100000 > 2048 agents"}},
       {"FileOver16MiB",
        [] { return mutated([](json& d) { d["description"] = std::string(17 << 20, 'x'); }); },
        {"scenario.json: expected a file of at most 16 MiB, it has "}},
