@@ -14,6 +14,7 @@
 #include "config/channel_command.h"
 #include "core/backoff.h"
 #include "core/overloaded.h"
+#include "idl/agent_ids.h"
 #include "idl/topics.h"
 #include "idl/validate.h"
 #include "orchestrator/instant_assembler.h"
@@ -92,6 +93,34 @@ std::string join(const std::vector<std::string>& v) {
   std::string out;
   for (const auto& s : v) out += (out.empty() ? "" : ", ") + s;
   return out;
+}
+
+/// Process names for a log line or a refusal: as they are up to 8 agents; more agents ("agent-<i>"
+/// names: 3000 of a 10 000-agent deployment) as their count and id ranges, cut after about 300
+/// characters, then the other names.
+std::string names_text(const std::vector<std::string>& names) {
+  std::vector<int> ids;
+  std::vector<std::string> other;
+  for (const std::string& name : names) {
+    const std::string digits = name.rfind("agent-", 0) == 0 ? name.substr(6) : "";
+    const bool id = !digits.empty() && digits.size() < 10 &&
+                    std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (id) {
+      ids.push_back(std::stoi(digits));
+    } else {
+      other.push_back(name);
+    }
+  }
+  constexpr std::size_t kListed = 8;
+  if (ids.size() <= kListed) return join(names);
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  std::string ranges = idl::agent_ids_text(ids);
+  if (constexpr std::size_t kShown = 300; ranges.size() > kShown) {
+    ranges = ranges.substr(0, ranges.rfind(',', kShown)) + ",...";
+  }
+  other.insert(other.begin(), std::to_string(ids.size()) + " agents (ids " + ranges + ")");
+  return join(other);
 }
 
 }  // namespace
@@ -227,18 +256,18 @@ std::optional<runtime::Refusal> OrchestratorNode::handshake() {
   std::vector<std::string> problems;
   if (!mismatched.empty()) {
     problems.push_back(fmt::format("scenario hash mismatch, expected {} ({}): {}", scenario_.hash,
-                                   process_.scenario, join(mismatched)));
+                                   process_.scenario, names_text(mismatched)));
   }
   if (!other_deployment.empty()) {
     problems.push_back(fmt::format(
         "in another deployment than {}: {} (give every process of a deployment the same "
         "--deployment-id)",
-        idl::deployment_id_hex(self.deployment), join(other_deployment)));
+        idl::deployment_id_hex(self.deployment), names_text(other_deployment)));
   }
   if (!not_discovered.empty()) {
     problems.push_back(fmt::format(
         "{} of {} processes not discovered within {} s: {}", not_discovered.size(), names.size(),
-        options_.discovery_timeout.count() / 1000.0, join(not_discovered)));
+        options_.discovery_timeout.count() / 1000.0, names_text(not_discovered)));
   }
   if (!problems.empty()) return refused(join(problems));
   const auto not_ready =
@@ -246,7 +275,7 @@ std::optional<runtime::Refusal> OrchestratorNode::handshake() {
                                [](const idl::StatusMsg& s) { return s.state == "ready"; });
   if (!not_ready.empty()) {
     return refused(fmt::format("not ready within {} s: {}",
-                               options_.discovery_timeout.count() / 1000.0, join(not_ready)));
+                               options_.discovery_timeout.count() / 1000.0, names_text(not_ready)));
   }
   // One Tick reader per process, however many agents it hosts.
   const auto processes = static_cast<int>(runtime::processes_holding(self, node_->peers(), names));
@@ -699,13 +728,16 @@ nlohmann::json OrchestratorNode::collect_traffic(std::uint32_t run,
                                return std::find(gone.begin(), gone.end(), name) != gone.end();
                              }),
               names.end());
+  // 5 s, or 2 ms an agent: a 10 000-agent deployment's 40 processes on two cores take longer.
+  const auto patience =
+      std::chrono::milliseconds(std::max<long long>(5000, 2LL * core::max_agents(scenario_)));
   const auto missing = node_->wait_for_statuses(
-      names, std::chrono::milliseconds(5000), [run](const idl::StatusMsg& s) {
+      names, patience, [run](const idl::StatusMsg& s) {
         if (s.state != "run-done") return false;
         const auto d = nlohmann::json::parse(s.detail, nullptr, false);
         return d.is_object() && d.value("run", -1) == static_cast<int>(run);
       });
-  if (!missing.empty()) spdlog::warn("no traffic report of run {} from {}", run, join(missing));
+  if (!missing.empty()) spdlog::warn("no traffic report of run {} from {}", run, names_text(missing));
   std::map<std::string, nlohmann::json> now;
   for (const auto& [name, status] : node_->statuses()) {
     if (status.state != "run-done") continue;

@@ -107,7 +107,7 @@ std::uintmax_t run_bytes(const core::RunSpec& run, const core::Schedule& schedul
   std::nth_element(widths.begin(), widths.begin() + 32, widths.end());
   in.k = widths[32].second;
   in.t = schedule.t(in.k);
-  core::Matrix weights =
+  core::Matrix sample_weights =
       core::Matrix::Zero(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
   std::vector<core::Vec2> shifted;
   for (std::size_t i = 0; i < m; ++i) {
@@ -122,10 +122,11 @@ std::uintmax_t run_bytes(const core::RunSpec& run, const core::Schedule& schedul
     in.agents.push_back(a);
     shifted.push_back(a.shifted().unaryExpr(&full));
     for (std::size_t d = 0; d <= in_degree; ++d) {
-      weights(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>((i + d) % m)) = full(0.1);
+      sample_weights(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>((i + d) % m)) =
+          full(0.1);
     }
   }
-  in.weights = core::sparse_of(weights);
+  in.weights = core::sparse_of(sample_weights);
   const double sample_nonzeros = static_cast<double>(m * (in_degree + 1));
   in.active_links = static_cast<int>(links);
   in.hull_excess = full(1e-16);

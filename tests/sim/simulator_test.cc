@@ -212,7 +212,7 @@ TEST_F(SimulatorTest, ChannelEventsColumnNamesTheRoundsOfTimelineEvents) {
 }
 
 /// Agent `agent`'s row of instant k in agents.csv (rows are k-major, agents in id order).
-const std::vector<double>& agent_row(const output::CsvTable& agents, int k, int agent, int n = 5) {
+output::CsvTable::Row agent_row(const output::CsvTable& agents, int k, int agent, int n = 5) {
   return agents.rows()[static_cast<std::size_t>(k * n + agent)];
 }
 

@@ -5,7 +5,8 @@
 /// agent with "Interprocess mutex timeout when locking" during the minutes of discovery; UDP has
 /// no such lock.) And 1000 agents in 40 processes of 25 on four network-namespace hosts, with the
 /// orchestrator and the channel service on a fifth, over transport udp through the orchestrator's
-/// discovery server (needs root, else it skips; namespaces as in runtime_multihost_test.cc).
+/// discovery server (needs root, else it skips; namespaces as in runtime_multihost_test.cc); and
+/// 10 000 agents in 40 processes of 250 the same way (issue 31).
 /// Each case prints its discovery time, round latency and the peak RSS (VmHWM) of every process
 /// of the deployment; it asserts only correctness, never timing, and that no process needed the
 /// teardown guard (an abort inside Fast DDS while leaving the domain, after its work: issue 13
@@ -205,20 +206,24 @@ INSTANTIATE_TEST_SUITE_P(Agents, Scale,
 
 // --- several hosts -----------------------------------------------------------------------------
 
-/// Issue 13's deployment: n = 1000 agents, 25 to a process, 250 on each of hosts a, b, c, d (10
-/// processes each), the orchestrator and the channel service on host o, which serves discovery
-/// (42 participants: multicast discovery would announce every one to every other).
-TEST(ScaleMultihost, AThousandAgentsInFortyProcessesOnFourHostsMatchTheSimulator) {
-  SKIP_WITHOUT_NETNS_PRIVILEGE();
-  constexpr int kN = 1000;
-  constexpr int kPerProcess = 25;
-  constexpr int kDomain = 94;
+/// A deployment over four network-namespace hosts: n agents, `per_process` to a process, n / 4 on
+/// each of hosts a, b, c, d, the orchestrator and the channel service on host o, which serves
+/// discovery (multicast discovery would announce every participant to every other). `scenario`
+/// is the swarm's file, simulated into dir/sim.
+void expect_multihost_deployment(int n, int per_process, int domain, const std::string& net_tag,
+                                 const nlohmann::json& scenario, const std::string& tag) {
   const std::vector<std::string> agent_hosts = {"a", "b", "c", "d"};
-  TempDir dir("scale_multihost");
-  Hosts net("k1000", dir.path());
+  TempDir dir("scale_multihost_" + std::to_string(n));
+  Hosts net(net_tag, dir.path());
   ASSERT_NO_FATAL_FAILURE(build_lan(net, agent_hosts));
-  const fs::path file = simulate(dir, kN);
-  ASSERT_FALSE(::testing::Test::HasFailure());
+  const fs::path file = dir.path() / "scale.json";
+  std::ofstream(file) << scenario.dump(2);
+  ASSERT_EQ(run_to_completion(
+                {kBin + "/otaform", "sim", file.string(), "--out", (dir.path() / "sim").string(),
+                 "--no-plots"},
+                dir.path() / "sim.log", milliseconds(600000)),
+            0)
+      << read_text(dir.path() / "sim.log");
 
   const auto host = [&](const std::string& name, const std::string& roles,
                         const std::string& discovery) {
@@ -228,9 +233,9 @@ TEST(ScaleMultihost, AThousandAgentsInFortyProcessesOnFourHostsMatchTheSimulator
                                         "--roles",
                                         roles,
                                         "--agents-per-process",
-                                        std::to_string(kPerProcess),
+                                        std::to_string(per_process),
                                         "--domain",
-                                        std::to_string(kDomain),
+                                        std::to_string(domain),
                                         "--transport",
                                         "udp",
                                         "--discovery-server",
@@ -244,11 +249,11 @@ TEST(ScaleMultihost, AThousandAgentsInFortyProcessesOnFourHostsMatchTheSimulator
                                         "120"};
     return std::make_unique<Child>(net.exec(name, command), dir.path() / (name + ".log"));
   };
-  PeakRss rss(kDomain);
+  PeakRss rss(domain);
   const auto start = Clock::now();
   auto o = host("o", "orchestrator,channel", "0.0.0.0:11811");
   std::vector<std::unique_ptr<Child>> agents;
-  const int per_host = kN / static_cast<int>(agent_hosts.size());
+  const int per_host = n / static_cast<int>(agent_hosts.size());
   for (std::size_t h = 0; h < agent_hosts.size(); ++h) {
     const int first = static_cast<int>(h) * per_host;
     agents.push_back(
@@ -257,24 +262,29 @@ TEST(ScaleMultihost, AThousandAgentsInFortyProcessesOnFourHostsMatchTheSimulator
              "10.77.0.1:11811"));
   }
   ASSERT_EQ(rss.wait(*o, milliseconds(1200000)), 0) << o->output();
+  const auto run_done = Clock::now();
   for (std::size_t h = 0; h < agents.size(); ++h) {
-    // Hosts without the orchestrator exit 0 once its "shutdown" has reached all their processes.
-    EXPECT_EQ(rss.wait(*agents[h], milliseconds(60000)), 0) << agents[h]->output();
+    // Hosts without the orchestrator exit 0 once its "shutdown" has reached all their processes
+    // and they have left the domain: at n = 10 000 (250 agents' readers and writers a process)
+    // that took up to 100 s after the orchestrator's exit.
+    EXPECT_EQ(rss.wait(*agents[h], milliseconds(60000 + 30 * n)), 0) << agents[h]->output();
   }
+  std::printf("[ %s ] the agent hosts exited %.1f s after the orchestrator's host\n", tag.c_str(),
+              std::chrono::duration<double>(Clock::now() - run_done).count());
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  EXPECT_TRUE(leftovers(kDomain, milliseconds(5000)).empty());
+  EXPECT_TRUE(leftovers(domain, milliseconds(5000)).empty());
 
-  const std::string tag = "n = 1000, K = 25, 5 hosts";
-  expect_converged_as_simulated(dir.path() / "sim", dir.path() / "o", kN, tag);
-  // 40 agent processes, 10 on each agent host, and the orchestrator and the channel.
-  EXPECT_EQ(rss.kib().size(), 42U) << "the sampler saw too few of the deployment's processes";
+  expect_converged_as_simulated(dir.path() / "sim", dir.path() / "o", n, tag);
+  // n / per_process agent processes, a quarter on each agent host, the orchestrator, the channel.
+  EXPECT_EQ(rss.kib().size(), static_cast<std::size_t>(n / per_process + 2))
+      << "the sampler saw too few of the deployment's processes";
   for (const auto& name : agent_hosts) {
     std::size_t logs = 0;
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(dir.path() / name / "logs", ec)) {
       logs += e.path().filename().string().rfind("agents-", 0) == 0 ? 1 : 0;
     }
-    EXPECT_EQ(logs, static_cast<std::size_t>(per_host / kPerProcess)) << "host " << name;
+    EXPECT_EQ(logs, static_cast<std::size_t>(per_host / per_process)) << "host " << name;
   }
   rss.print(tag);
   for (const std::string& name :
@@ -283,6 +293,22 @@ TEST(ScaleMultihost, AThousandAgentsInFortyProcessesOnFourHostsMatchTheSimulator
   }
   std::printf("[ %s ] the deployment took %.1f s, from the first host's start to the last's exit\n",
               tag.c_str(), seconds);
+}
+
+/// Issue 13's deployment: n = 1000 agents in 40 processes of 25 (42 participants).
+TEST(ScaleMultihost, AThousandAgentsInFortyProcessesOnFourHostsMatchTheSimulator) {
+  SKIP_WITHOUT_NETNS_PRIVILEGE();
+  expect_multihost_deployment(1000, 25, 94, "k1000", otaform::bench::scale_scenario(1000, kRounds),
+                              "n = 1000, K = 25, 5 hosts");
+}
+
+/// Issue 31's: n = 10 000 agents in 40 processes of 250, erdos_renyi_sparse with mean in-degree
+/// 2 ln n (bench/scale_scenario.h's swarm_scenario).
+TEST(ScaleMultihost, TenThousandAgentsInFortyProcessesOnFourHostsMatchTheSimulator) {
+  SKIP_WITHOUT_NETNS_PRIVILEGE();
+  expect_multihost_deployment(10000, 250, 95, "k10000",
+                              otaform::bench::swarm_scenario(10000, kRounds, "single_integrator", 0.01),
+                              "n = 10000, K = 250, 5 hosts");
 }
 
 }  // namespace
