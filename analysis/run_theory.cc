@@ -62,7 +62,11 @@ RunTheory compute_run_theory(const core::RunSpec& run, const RunData& data,
   t.has_weights = data.has_weights;
   if (data.has_weights) {
     t.curve = core::mixing_curve(data.weights, options.max_window);
-    for (const auto& h : data.weights) t.tau1_rounds.push_back(core::tau1(h));
+    if (!t.curve.empty()) {
+      t.tau1_rounds = t.curve.front().tau1;  // tau_1(H_k): the windows of length 1
+    } else {
+      for (const auto& h : data.weights) t.tau1_rounds.push_back(core::tau1(h));
+    }
   }
   std::vector<core::TrackingBound> bounds;
   for (const auto& a : t.tracking) bounds.push_back(a.bound);
@@ -70,7 +74,10 @@ RunTheory compute_run_theory(const core::RunSpec& run, const RunData& data,
   t.theorem1 = core::theorem1(bounds, t.curve, run.timing.T_min);
   t.theorem2 = core::theorem2(data.realised, t.curve, options.sigma_grid);
   if (data.has_weights && t.theorem2.window > 0) {
-    t.tau1_window = core::window_tau1(data.weights, t.theorem2.window);
+    // The curve computed every start of Theorem 2's window already.
+    const auto w = static_cast<std::size_t>(t.theorem2.window);
+    t.tau1_window = w <= t.curve.size() ? t.curve[w - 1].tau1
+                                        : core::window_tau1(data.weights, t.theorem2.window);
   }
   return t;
 }

@@ -31,4 +31,5 @@ add_library(otaform_core STATIC
 )
 add_library(otaform::core ALIAS otaform_core)
 target_include_directories(otaform_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(otaform_core PUBLIC Eigen3::Eigen PRIVATE otaform_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(otaform_core PUBLIC Eigen3::Eigen PRIVATE Threads::Threads otaform_warnings)

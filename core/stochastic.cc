@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 #include <utility>
 
@@ -10,13 +11,46 @@ namespace otaform::core {
 
 namespace {
 
-/// The definition, pair by pair over contiguous rows: O(n^3).
+/// Rows from which tau1_pairwise prunes pairs (below, every pair is compared).
+constexpr Eigen::Index kPrunedRows = 64;
+/// Pivot rows of the pruning.
+constexpr int kPivots = 12;
+
+/// The definition, pair by pair over contiguous rows: O(n^3) for n rows, max_ij of
+/// ||row_i - row_j||_1 / 2. From kPrunedRows rows on, pairs that cannot be the farthest are
+/// skipped: with d(i, p) the distances to a few pivot rows p (each a farthest row from the
+/// pivots before it), d(i, j) <= d(i, p) + d(p, j), so a pair whose bound is below the farthest
+/// pair found by a margin far above the rounding of these sums (1e-9 against ~1e-13) is not the
+/// maximum. Every pair that could be is compared as the definition compares it, so the result is
+/// the definition's number to the bit; a window product whose rows have mixed is all but a few
+/// pairs pruned.
 double tau1_pairwise(const Matrix& a) {
   const Matrix rows = a.transpose();  // column i is row i of a
+  const Eigen::Index n = rows.cols();
+  const auto distance = [&rows](Eigen::Index i, Eigen::Index j) {
+    return (rows.col(i) - rows.col(j)).cwiseAbs().sum();  // the same bits either way round
+  };
   double worst = 0.0;
-  for (Eigen::Index i = 0; i < rows.cols(); ++i) {
-    for (Eigen::Index j = i + 1; j < rows.cols(); ++j) {
-      worst = std::max(worst, (rows.col(i) - rows.col(j)).cwiseAbs().sum());
+  if (n < kPrunedRows) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = i + 1; j < n; ++j) worst = std::max(worst, distance(i, j));
+    }
+    return 0.5 * worst;
+  }
+  Matrix to_pivot(n, kPivots);  // to_pivot(i, t): distance of row i from pivot t
+  Eigen::VectorXd nearest = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
+  Eigen::Index pivot = 0;
+  for (int t = 0; t < kPivots; ++t) {
+    for (Eigen::Index i = 0; i < n; ++i) to_pivot(i, t) = i == pivot ? 0.0 : distance(pivot, i);
+    worst = std::max(worst, to_pivot.col(t).maxCoeff());
+    nearest = nearest.cwiseMin(to_pivot.col(t));
+    nearest.maxCoeff(&pivot);  // the row farthest from every pivot so far
+  }
+  constexpr double kMargin = 1e-9;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = i + 1; j < n; ++j) {
+      if ((to_pivot.row(i) + to_pivot.row(j)).minCoeff() < worst - kMargin) continue;
+      worst = std::max(worst, distance(i, j));
     }
   }
   return 0.5 * worst;

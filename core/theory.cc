@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 
 #include "core/stochastic.h"
 
@@ -178,6 +179,7 @@ std::vector<MixingWindow> mixing_curve(const std::vector<SparseMatrix>& h, int m
   // The worst start of each length, starts in increasing order (the first worst is kept).
   const auto take = [&curve](int l, std::size_t k, double t) {
     MixingWindow& w = curve[static_cast<std::size_t>(l - 1)];
+    w.tau1.push_back(t);
     if (!(t <= w.tau1_worst)) {  // NaN counts as the worst
       w.tau1_worst = std::isfinite(t) ? t : 1.0;
       w.worst_start = k;
@@ -185,17 +187,38 @@ std::vector<MixingWindow> mixing_curve(const std::vector<SparseMatrix>& h, int m
   };
   const bool dense = h.empty() || h.front().rows() <= kDenseWindowAgents;
   if (dense) {
-    // One product at a time: H_{k+L-1} ... H_k for L = 1..L_max from each start k, each factor
-    // applied to the dense product over its nonzero entries (left_multiply, as window_product).
-    for (std::size_t k = 0; k < h.size(); ++k) {
-      const int lengths = std::min<int>(longest, static_cast<int>(h.size() - k));
-      if (lengths < 1) continue;
-      take(1, k, tau1(h[k]));
-      Matrix product;
-      for (int l = 2; l <= lengths; ++l) {
-        product = l == 2 ? left_multiply(h[k + 1], Matrix(h[k]))
-                         : left_multiply(h[k + static_cast<std::size_t>(l) - 1], product);
-        take(l, k, tau1(product));
+    // One product at a time per worker: H_{k+L-1} ... H_k for L = 1..L_max from each start k,
+    // each factor applied to the dense product over its nonzero entries (left_multiply, as
+    // window_product); starts shared out among the cores from kParallelWindowAgents agents on,
+    // the values then taken in start order (the same curve on any number of cores).
+    const std::size_t starts = h.size();
+    std::vector<double> tau(starts * static_cast<std::size_t>(std::max(longest, 0)), 0.0);
+    const auto from = [&](std::size_t first, std::size_t stride) {
+      for (std::size_t k = first; k < starts; k += stride) {
+        const int lengths = std::min<int>(longest, static_cast<int>(starts - k));
+        if (lengths < 1) continue;
+        double* row = tau.data() + k * static_cast<std::size_t>(longest);
+        row[0] = tau1(h[k]);
+        Matrix product;
+        for (int l = 2; l <= lengths; ++l) {
+          product = l == 2 ? left_multiply(h[k + 1], Matrix(h[k]))
+                           : left_multiply(h[k + static_cast<std::size_t>(l) - 1], product);
+          row[l - 1] = tau1(product);
+        }
+      }
+    };
+    const std::size_t workers =
+        !h.empty() && h.front().rows() >= kParallelWindowAgents
+            ? std::max<std::size_t>(1, std::min<std::size_t>(std::thread::hardware_concurrency(),
+                                                             starts))
+            : 1;
+    std::vector<std::thread> threads;
+    for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(from, w, workers);
+    from(0, workers);
+    for (std::thread& t : threads) t.join();
+    for (int l = 1; l <= longest; ++l) {
+      for (std::size_t k = 0; k + static_cast<std::size_t>(l) <= starts; ++k) {
+        take(l, k, tau[k * static_cast<std::size_t>(longest) + static_cast<std::size_t>(l) - 1]);
       }
     }
   } else {

@@ -46,11 +46,15 @@ struct MixingWindow {
   double tau1_worst = 1;  ///< max_k tau_1(H_{k+L-1} ... H_k), k = 0..K-L
   double mu = 0;          ///< 1 - tau1_worst: the best mu Assumption 2 holds with for this L
   std::size_t worst_start = 0;
+  /// tau_1 of the window from each start k = 0..K-L: window_tau1's values, kept as computed.
+  std::vector<double> tau1;
 };
 
 /// Swarms up to which a window product is formed as a dense n x n matrix (32 MiB at 2048) and its
 /// tau_1 computed pair by pair. Beyond, no n x n object is formed: see window_tau1.
 constexpr int kDenseWindowAgents = 2048;
+/// Swarms from which the dense window products of different starts are formed on every core.
+constexpr int kParallelWindowAgents = 256;
 
 /// tau_1 of the backward window product of length L starting at every k = 0..K-L (empty when
 /// K < L). Sizes: h[k] is n x n row-stochastic. For n > kDenseWindowAgents and L >= 2 the product

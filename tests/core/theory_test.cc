@@ -169,7 +169,7 @@ RealisedRun straight_line_run(double k, double period, int rounds) {
 
 TEST(Theorem2, StraightLinesAreCertifiedWithSigmaMinAtTheTravelledFraction) {
   const double travelled = 1.0 - std::exp(-1.0 * 0.5);         // 0.393...
-  const std::vector<MixingWindow> curve = {{1, 0.0, 1.0, 0}};  // b(s) = s / 2
+  const std::vector<MixingWindow> curve = {{1, 0.0, 1.0, 0, {}}};  // b(s) = s / 2
   const auto r = theorem2(straight_line_run(1.0, 0.5, 5), curve, 1000);
   EXPECT_TRUE(r.certified);
   EXPECT_EQ(r.window, 1);
@@ -182,14 +182,14 @@ TEST(Theorem2, StraightLinesAreCertifiedWithSigmaMinAtTheTravelledFraction) {
 }
 
 TEST(Theorem2, NotCertifiedWithoutMixing) {
-  const std::vector<MixingWindow> curve = {{1, 1.0, 0.0, 0}};
+  const std::vector<MixingWindow> curve = {{1, 1.0, 0.0, 0, {}}};
   const auto r = theorem2(straight_line_run(1.0, 0.5, 3), curve);
   EXPECT_FALSE(r.certified);
   EXPECT_EQ(r.bound, 0.0);
 }
 
 TEST(Theorem2, CurvedPathsHaveSmallerMarginsThanStraightOnes) {
-  const std::vector<MixingWindow> curve = {{1, 0.5, 0.5, 0}};
+  const std::vector<MixingWindow> curve = {{1, 0.5, 0.5, 0, {}}};
   const auto straight = theorem2(straight_line_run(1.0, 0.5, 3), curve);
   RealisedRun bent = straight_line_run(1.0, 0.5, 3);
   for (std::size_t k = 1; k < bent.positions.size(); ++k) bent.positions[k][0].y() += 0.3;
@@ -201,7 +201,7 @@ TEST(Theorem2, CurvedPathsHaveSmallerMarginsThanStraightOnes) {
 TEST(Theorem2, DivergedPositionsAreNotCertified) {
   RealisedRun run = straight_line_run(1.0, 0.5, 3);
   run.positions[2][1] = Vec2(std::nan(""), 0.0);
-  const auto r = theorem2(run, {{1, 0.0, 1.0, 0}});
+  const auto r = theorem2(run, {{1, 0.0, 1.0, 0, {}}});
   EXPECT_FALSE(r.certified);
   EXPECT_EQ(r.min_margin, -kInf);
 }
