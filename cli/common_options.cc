@@ -8,6 +8,7 @@
 #include "config/scenario_error.h"
 #include "config/scenario_loader.h"
 #include "output/output_estimate.h"
+#include "output/run_topics.h"
 #include "runtime/live_option.h"
 
 namespace otaform::cli {
@@ -69,6 +70,15 @@ std::filesystem::path CommonOptions::out_dir(const core::Scenario& s) const {
 
 void CommonOptions::check_output_space(const core::Scenario& s, const std::filesystem::path& dir,
                                        const char* who) const {
+  if (const int n = core::max_agents(s); (mcap || live) && n > output::kMaxTopicAgents) {
+    throw CLI::ValidationError(
+        mcap ? "--mcap" : "--live",
+        std::to_string(n) + " agents, expected at most " +
+            std::to_string(output::kMaxTopicAgents) +
+            " for a recording or the live view (an instant carries H_k whole, n^2 numbers on "
+            "/channel/weights, and three topics an agent; docs/limits.md): drop the option, the "
+            "CSVs hold every instant");
+  }
   const output::OutputEstimate estimate = output::estimate_output(s, mcap);
   const std::string said = output::describe(estimate, s.runs.size());
   if (estimate.bytes >= output::kLargeOutputBytes) {

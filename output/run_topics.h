@@ -54,6 +54,10 @@ struct TopicMessage {
   std::string data;
 };
 
+/// Agents up to which a run's topics are recorded (--mcap) and served (--live): an instant carries
+/// H_k whole (n^2 numbers on /channel/weights) and three topics an agent.
+inline constexpr int kMaxTopicAgents = 2048;
+
 /// The messages' encoding and their schemas' encoding.
 inline constexpr const char* kMessageEncoding = "json";
 inline constexpr const char* kSchemaEncoding = "jsonschema";

@@ -15,6 +15,7 @@
 #include "core/stochastic.h"
 #include "core/theory.h"
 #include "core/topology.h"
+#include "graph_reference.h"
 
 namespace otaform::core {
 namespace {
@@ -26,15 +27,7 @@ TopologySpec erdos_renyi(TopologyKind kind, double p) {
   return spec;
 }
 
-/// Reachability by repeated squaring of (I + A), kept 0/1: independent of the graph search.
-bool strongly_connected_by_matrix_power(const Matrix& a) {
-  const auto n = a.rows();
-  Matrix reach = Matrix::Identity(n, n) + (a.array() != 0.0).cast<double>().matrix();
-  for (Eigen::Index power = 1; power + 1 < n; power *= 2) {
-    reach = ((reach * reach).array() > 0.0).cast<double>().matrix();
-  }
-  return (reach.array() > 0.0).all();
-}
+using reference::strongly_connected_by_squaring;
 
 /// A random 0/1 digraph with self-loops, edge probability p.
 Matrix random_graph(int n, double p, std::uint64_t seed) {
@@ -67,7 +60,7 @@ TEST(SwarmScale, SparseErdosRenyiDrawsAreStronglyConnectedZeroOneWithSelfLoops) 
         draw_topology(erdos_renyi(TopologyKind::kErdosRenyiSparse, 0.3), 8, 42, round);
     const Matrix dense(a);
     ASSERT_EQ(dense.rows(), 8);
-    EXPECT_TRUE(strongly_connected_by_matrix_power(dense)) << "round " << round;
+    EXPECT_TRUE(strongly_connected_by_squaring(dense)) << "round " << round;
     EXPECT_TRUE(((dense.array() == 0.0) || (dense.array() == 1.0)).all());
     EXPECT_TRUE((dense.diagonal().array() == 1.0).all());
     EXPECT_EQ(a.nonZeros(), (dense.array() != 0.0).count()) << "no stored zeros";
@@ -127,7 +120,7 @@ TEST(SwarmScale, StronglyConnectedAgreesWithMatrixPowers) {
   for (std::uint64_t seed = 1; seed <= 300; ++seed) {
     const int n = 2 + static_cast<int>(seed % 12);
     const Matrix a = random_graph(n, 0.15 + 0.002 * static_cast<double>(seed % 100), seed);
-    const bool want = strongly_connected_by_matrix_power(a);
+    const bool want = strongly_connected_by_squaring(a);
     connected += want;
     EXPECT_EQ(is_strongly_connected(sparse_of(a)), want) << "seed " << seed;
   }

@@ -5,21 +5,12 @@
 #include <stdexcept>
 
 #include "core/random_stream.h"
+#include "graph_reference.h"
 
 namespace otaform::core {
 namespace {
 
-/// Independent of the graph search in core: a digraph on n nodes is strongly connected iff
-/// (I + A)^(n-1) has no zero entry (by squaring, kept 0/1: (I + A)^m for m >= n - 1 has the
-/// same zeros).
-bool strongly_connected_by_squaring(const Matrix& a) {
-  const auto n = a.rows();
-  Matrix reach = Matrix::Identity(n, n) + (a.array() != 0.0).cast<double>().matrix();
-  for (Eigen::Index power = 1; power + 1 < n; power *= 2) {
-    reach = ((reach * reach).array() > 0.0).cast<double>().matrix();
-  }
-  return (reach.array() > 0.0).all();
-}
+using reference::strongly_connected_by_squaring;
 
 /// A topology of `kind` with edge probability `p` (the other fields at their defaults).
 TopologySpec topology(TopologyKind kind, double p) {

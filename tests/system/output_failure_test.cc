@@ -266,6 +266,36 @@ TEST(OutputEstimate, SimRefusesUpFrontWhatCannotFitAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out)) << "refused, yet it wrote " << out;
 }
 
+TEST(OutputEstimate, ALargeSwarmIsNotRecordedNorServed) {
+  // 3000 agents: an instant's topics would carry H_k whole (9 10^6 numbers) and 9000 poses.
+  TempDir dir("large_swarm_topics");
+  const fs::path file = dir.path() / "swarm.json";
+  std::ofstream(file) << nlohmann::json{
+      {"name", "swarm"},
+      {"base",
+       {{"agents",
+         {{"count", 3000},
+          {"formation", {{"polygon", {{"radius", 100}}}}},
+          {"initial_position", {{"uniform_box", {{"x", {-10, 10}}, {"y", {-10, 10}}}}}},
+          {"dynamics", {{"model", "single_integrator"}}}}},
+        {"timing", {{"T", 0.1}, {"horizon", 0.2}}},
+        {"channel", {{"topology", {{"kind", "erdos_renyi_sparse"}, {"mean_degree", 16}}}}}}}};
+  for (const std::vector<std::string>& option :
+       {std::vector<std::string>{"--mcap"}, std::vector<std::string>{"--live", "0"}}) {
+    const fs::path out = dir.path() / ("out" + option.front());
+    std::vector<std::string> args = {kBin + "/otaform", "sim", file.string(), "--out", out.string()};
+    args.insert(args.end(), option.begin(), option.end());
+    const fs::path log = dir.path() / "sim.log";
+    EXPECT_EQ(run_to_completion(args, log, std::chrono::seconds(60)), 64) << read_text(log);
+    const std::string said = read_text(log);
+    EXPECT_NE(said.find(option.front() + ": 3000 agents, expected at most 2048 for a recording or "
+                                         "the live view"),
+              std::string::npos)
+        << said;
+    EXPECT_FALSE(fs::exists(out)) << "refused, yet it wrote " << out;
+  }
+}
+
 TEST(OutputEstimate, ADeploymentIsRefusedBeforeAnyProcessStarts) {
   SmallDisk disk("space_run", 200 * 1024);
   if (!disk.mounted()) GTEST_SKIP() << disk.why();
