@@ -52,7 +52,10 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 
 add_library(otaform_warnings INTERFACE)
-target_compile_options(otaform_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+# -Werror=switch-enum: every switch over an enum names each of its values (no default: a new
+# value is a compile error where it must be handled).
+target_compile_options(otaform_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Werror=switch -Werror=switch-enum)
 if(OTAFORM_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # A batch #includes its sources, and GCC takes an included file for a header: a class of a .cc
   # with a member of that file's anonymous namespace would be a real problem in a header, not here.

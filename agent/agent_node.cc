@@ -154,8 +154,15 @@ void AgentNode::on_restore(const idl::AgentRestoreMsg& msg) {
   // The channel's history may hold the aggregate the lost process was waiting for (and later
   // ones, if it had broadcast further than it reported): take them in order.
   for (const Event& event : kept) {
-    std::visit(core::Overloaded{[this](const idl::AggregateMsg& m) { on_aggregate(m); },
-                                [this](const idl::LinkMsg& m) { on_link(m); }, [](const auto&) {}},
+    std::visit(core::Overloaded{
+                   [this](const idl::AggregateMsg& m) { on_aggregate(m); },
+                   [this](const idl::LinkMsg& m) { on_link(m); },
+                   // Never kept (handle()): ticks of rounds before the restore, the restore.
+                   [](const idl::TickMsg&) {},
+                   [](const idl::AgentRestoreMsg&) {},
+                   // The robot's pose from before the restore: the restore's state replaces it.
+                   [](const Odometry&) {},
+               },
                event);
   }
   // Still waiting for that round: its broadcast may never have reached the channel.

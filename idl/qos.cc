@@ -245,16 +245,17 @@ std::vector<std::string> listening_addresses(const std::string& host, Transport 
       return {"127.0.0.1"};
     case Transport::kUdp:
       return network_addresses();
-    default: {
-      std::vector<std::string> all = {"127.0.0.1"};
-      std::vector<net::IPFinder::info_IP> found;
-      net::IPFinder::getIPs(&found, false);
-      for (const auto& ip : found) {
-        if (ip.type == net::IPFinder::IP4) all.push_back(ip.name);
-      }
-      return all;
-    }
+    case Transport::kDefault:
+    case Transport::kSharedMemory:
+      break;
   }
+  std::vector<std::string> all = {"127.0.0.1"};  // loopback and every interface's address
+  std::vector<net::IPFinder::info_IP> found;
+  net::IPFinder::getIPs(&found, false);
+  for (const auto& ip : found) {
+    if (ip.type == net::IPFinder::IP4) all.push_back(ip.name);
+  }
+  return all;
 }
 
 net::Locator_t udp_locator(const std::string& address, int port) {

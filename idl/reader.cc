@@ -26,9 +26,10 @@ const char* rejected_reason(dds::SampleRejectedStatusKind kind) {
       return "samples limit";
     case dds::REJECTED_BY_SAMPLES_PER_INSTANCE_LIMIT:
       return "samples-per-instance limit";
-    default:
-      return "no reason given";
+    case dds::NOT_REJECTED:
+      break;
   }
+  return "no reason given";
 }
 
 }  // namespace
