@@ -36,7 +36,7 @@
 #include "bench/spawn_self.h"
 #include "idl/participant.h"
 #include "runtime/deployment_check.h"
-#include "runtime/domain_option.h"
+#include "runtime/dds_options.h"
 
 namespace idl = otaform::idl;
 using Clock = std::chrono::steady_clock;

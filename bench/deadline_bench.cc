@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "bench/scale_scenario.h"
-#include "runtime/domain_option.h"
+#include "runtime/dds_options.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

@@ -11,7 +11,7 @@
 #include "cli/common_options.h"
 #include "config/scenario_loader.h"
 #include "deploy/compose_file.h"
-#include "runtime/domain_option.h"
+#include "runtime/dds_options.h"
 #include "runtime/exit_codes.h"
 
 namespace otaform::cli {

@@ -15,7 +15,7 @@
 #include "deploy/local_launcher.h"
 #include "deploy/role_set.h"
 #include "idl/participant_options.h"
-#include "runtime/domain_option.h"
+#include "runtime/dds_options.h"
 #include "runtime/process_options.h"
 
 namespace otaform::cli {
@@ -56,14 +56,16 @@ void add_host_command(CLI::App& app, const std::string& log_level, int& exit_cod
       ->required();
   runtime::add_domain_option(*cmd, launch->domain,
                              "the same on every host; default: $OTAFORM_DOMAIN");
-  cmd->add_option("--transport", launch->transport,
-                  "udp (default: UDPv4 on every non-loopback interface, no shared memory), "
-                  "default (Fast DDS's built-ins), or shm / udp_loopback (one machine only)")
-      ->check(CLI::IsMember({"udp", "default", "shm", "udp_loopback"}));
-  cmd->add_option("--peers", host->peers,
-                  "Transport udp: discover these hosts by unicast, comma-separated IPv4 addresses "
-                  "or host names (default: $OTAFORM_PEERS, else multicast discovery)")
-      ->delimiter(',');
+  runtime::add_transport_option(
+      *cmd, launch->transport,
+      {idl::Transport::kUdp, idl::Transport::kDefault, idl::Transport::kSharedMemory,
+       idl::Transport::kUdpLoopback},
+      "udp (default: UDPv4 on every non-loopback interface, no shared memory), "
+      "default (Fast DDS's built-ins), or shm / udp_loopback (one machine only)");
+  runtime::add_peers_option(*cmd, host->peers,
+                            "Transport udp: discover these hosts by unicast, comma-separated IPv4 "
+                            "addresses or host names (default: $OTAFORM_PEERS, else multicast "
+                            "discovery)");
   add_launch_options(*cmd, *launch, *odometry_ids);
   cmd->add_flag("--rejoin", launch->rejoin,
                 "The agents (or channel service) of --roles come back into the run in progress in "

@@ -18,7 +18,7 @@
 #include "config/json_file.h"
 #include "config/scenario_error.h"
 #include "runtime/channel_command_client.h"
-#include "runtime/domain_option.h"
+#include "runtime/dds_options.h"
 #include "runtime/exit_codes.h"
 #include "runtime/process_options.h"
 
@@ -264,9 +264,9 @@ void add_inject_command(CLI::App& app, int& exit_code) {
                   "deployment id, domain and transport)")
       ->check(CLI::ExistingDirectory);
   runtime::add_domain_option(*cmd, opt->domain, "default: from --deployment, else $OTAFORM_DOMAIN");
-  cmd->add_option("--transport", opt->transport,
-                  "shm, udp_loopback, udp or default (default: from --deployment, else shm)")
-      ->check(CLI::IsMember({"shm", "udp_loopback", "udp", "default"}));
+  runtime::add_transport_option(
+      *cmd, opt->transport, {idl::kTransports.begin(), idl::kTransports.end()},
+      "shm, udp_loopback, udp or default (default: from --deployment, else shm)");
   cmd->add_option(
          "--timeout", opt->timeout_s,
          "Seconds for each step: to find the deployment (without an id), to find its channel "
@@ -278,17 +278,13 @@ void add_inject_command(CLI::App& app, int& exit_code) {
                   "DDS Security directory (default: from --deployment, else "
                   "$OTAFORM_SECURITY_DIR, else none)")
       ->check(CLI::ExistingDirectory);
-  cmd->add_option("--peers", opt->peers,
-                  "Transport udp: unicast discovery peers, comma-separated (default: from "
-                  "--deployment, else $OTAFORM_PEERS, else multicast)")
-      ->delimiter(',');
-  cmd->add_option("--discovery-server", opt->discovery_servers,
-                  "Discovery-server client of these ADDR:PORT, comma-separated (default: from "
-                  "--deployment, else $ROS_DISCOVERY_SERVER, else multicast or --peers)")
-      ->delimiter(',')
-      ->check(CLI::Validator(
-          [](std::string& v) { return runtime::discovery_server_error(v, "--discovery-server"); },
-          "ADDR:PORT"));
+  runtime::add_peers_option(*cmd, opt->peers,
+                            "Transport udp: unicast discovery peers, comma-separated (default: "
+                            "from --deployment, else $OTAFORM_PEERS, else multicast)");
+  runtime::add_discovery_server_option(
+      *cmd, opt->discovery_servers,
+      "Discovery-server client of these ADDR:PORT, comma-separated (default: from "
+      "--deployment, else $ROS_DISCOVERY_SERVER, else multicast or --peers)");
   cmd->add_option("--identity", opt->identity, "Identity in the security directory")
       ->capture_default_str();
   runtime::add_deployment_id_option(

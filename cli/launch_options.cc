@@ -13,6 +13,7 @@
 #include "idl/participant_options.h"
 #include "output/live_server.h"
 #include "runtime/process_options.h"
+#include "runtime/dds_options.h"
 #include "runtime/ros2_options.h"
 
 namespace otaform::cli {
@@ -32,15 +33,12 @@ void add_launch_options(CLI::App& cmd, deploy::LaunchOptions& launch, std::strin
                  "DDS Security: the directory of `otaform security init` (every process "
                  "authenticates with its own identity and may use only its role's topics)")
       ->check(CLI::ExistingDirectory);
-  cmd.add_option("--discovery-server", launch.discovery_servers,
-                 "Discover through discovery servers instead of multicast: ADDR:PORT, "
-                 "comma-separated (entry i is server id i, e.g. `fastdds discovery -i 0 -l ADDR "
-                 "-p PORT`); a first entry 0.0.0.0:PORT makes this host's orchestrator the "
-                 "server on PORT (default: $ROS_DISCOVERY_SERVER when set, else multicast)")
-      ->delimiter(',')
-      ->check(CLI::Validator(
-          [](std::string& v) { return runtime::discovery_server_error(v, "--discovery-server"); },
-          "ADDR:PORT"));
+  runtime::add_discovery_server_option(
+      cmd, launch.discovery_servers,
+      "Discover through discovery servers instead of multicast: ADDR:PORT, "
+      "comma-separated (entry i is server id i, e.g. `fastdds discovery -i 0 -l ADDR "
+      "-p PORT`); a first entry 0.0.0.0:PORT makes this host's orchestrator the "
+      "server on PORT (default: $ROS_DISCOVERY_SERVER when set, else multicast)");
   cmd.add_option("--agents-per-process", launch.agents_per_process,
                  "Agents per agent process, K >= 1 (default 1: one process per agent): the agents "
                  "in groups of K, each group one otaform-agent --ids process with one DDS "

@@ -7,7 +7,7 @@
 #include "cli/launch_options.h"
 #include "deploy/local_launcher.h"
 #include "idl/deployment.h"
-#include "runtime/domain_option.h"
+#include "runtime/dds_options.h"
 #include "runtime/process_options.h"
 
 namespace otaform::cli {
@@ -23,10 +23,10 @@ void add_run_command(CLI::App& app, const std::string& log_level, int& exit_code
   common->add_to(*cmd);
   runtime::add_domain_option(*cmd, launch->domain, "default: $OTAFORM_DOMAIN, else from the pid");
   CLI::Option* transport =
-      cmd->add_option("--transport", launch->transport,
-                      "shm (default; udp_loopback with --discovery-server) or udp_loopback: both "
-                      "stay on this host")
-          ->check(CLI::IsMember({"shm", "udp_loopback"}));
+      runtime::add_transport_option(
+          *cmd, launch->transport, {idl::Transport::kSharedMemory, idl::Transport::kUdpLoopback},
+          "shm (default; udp_loopback with --discovery-server) or udp_loopback: both stay on "
+          "this host");
   add_launch_options(*cmd, *launch, *odometry_ids);
   cmd->callback([common, launch, odometry_ids, transport, &log_level, &exit_code]() {
     // A discovery server is reached over UDP: its natural transport on one machine.

@@ -46,12 +46,12 @@ Transport late_joiner_transport(Transport deployment) {
 }
 
 Transport parse_transport(const std::string& name) {
-  if (name == "default") return Transport::kDefault;
-  if (name == "udp_loopback") return Transport::kUdpLoopback;
-  if (name == "shm") return Transport::kSharedMemory;
-  if (name == "udp") return Transport::kUdp;
-  throw std::invalid_argument("transport = '" + name +
-                              "', expected one of default, udp_loopback, shm, udp");
+  std::string names;
+  for (const Transport t : kTransports) {
+    if (name == transport_name(t)) return t;
+    names += (names.empty() ? "" : ", ") + std::string(transport_name(t));
+  }
+  throw std::invalid_argument("transport = '" + name + "', expected one of " + names);
 }
 
 Transport transport_from_env() {

@@ -2,6 +2,7 @@
 /// How a process joins the otaform DDS domain: who it is, how large the swarm is (which sizes the
 /// instance limits), which domain and which transports. Validated when the Participant is made.
 
+#include <array>
 #include <chrono>
 #include <functional>
 #include <optional>
@@ -107,7 +108,11 @@ enum class DdsLog { kError, kWarning, kInfo };
 /// $OTAFORM_DDS_LOG: "error" (the default), "warning" or "info"; unset or empty: kError.
 /// Throws std::invalid_argument naming the variable, its value and the names expected.
 DdsLog dds_log_from_env();
-/// "default", "udp_loopback", "shm", "udp" -> Transport; throws std::invalid_argument otherwise.
+/// Every transport, in the order options and messages list them.
+inline constexpr std::array<Transport, 4> kTransports{Transport::kDefault, Transport::kUdpLoopback,
+                                                      Transport::kSharedMemory, Transport::kUdp};
+/// transport_name(t) -> t ("default", "udp_loopback", "shm", "udp"); throws
+/// std::invalid_argument otherwise.
 Transport parse_transport(const std::string& name);
 /// Whether participants on `transport` talk over shared memory (shm, and default's shm part).
 bool uses_shared_memory(Transport transport);

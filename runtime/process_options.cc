@@ -21,7 +21,7 @@
 #include "config/scenario_loader.h"
 #include "idl/profiles_file.h"
 #include "idl/topics.h"
-#include "runtime/domain_option.h"
+#include "runtime/dds_options.h"
 #include "runtime/exit_codes.h"
 
 namespace otaform::runtime {
@@ -76,21 +76,18 @@ void ProcessOptions::add_to(CLI::App& app) {
   app.add_option("--seed", seed, "Override the scenario's seed")
       ->check(CLI::Validator([](std::string& s) { return config::seed_option_error(s); }, "SEED"));
   add_domain_option(app, domain, "default: $OTAFORM_DOMAIN, else 0");
-  app.add_option("--transport", transport,
-                 "default | udp_loopback | shm | udp (default: $OTAFORM_TRANSPORT, else default)")
-      ->check(CLI::IsMember({"default", "udp_loopback", "shm", "udp"}));
-  app.add_option("--peers", peers,
-                 "Transport udp: unicast discovery peers, the IPv4 addresses or host names of the "
-                 "other hosts, comma-separated (default: $OTAFORM_PEERS, else multicast discovery)")
-      ->delimiter(',');
-  app.add_option("--discovery-server", discovery_servers,
-                 "Discover through these discovery servers instead of multicast: ADDR:PORT, "
-                 "comma-separated, entry i being server id i (default: $ROS_DISCOVERY_SERVER "
-                 "when set, else multicast or --peers); transports udp, udp_loopback, default")
-      ->delimiter(',')
-      ->check(CLI::Validator(
-          [](std::string& v) { return discovery_server_error(v, "--discovery-server"); },
-          "ADDR:PORT"));
+  add_transport_option(
+      app, transport, {idl::kTransports.begin(), idl::kTransports.end()},
+      "default | udp_loopback | shm | udp (default: $OTAFORM_TRANSPORT, else default)");
+  add_peers_option(app, peers,
+                   "Transport udp: unicast discovery peers, the IPv4 addresses or host names of "
+                   "the other hosts, comma-separated (default: $OTAFORM_PEERS, else multicast "
+                   "discovery)");
+  add_discovery_server_option(
+      app, discovery_servers,
+      "Discover through these discovery servers instead of multicast: ADDR:PORT, "
+      "comma-separated, entry i being server id i (default: $ROS_DISCOVERY_SERVER "
+      "when set, else multicast or --peers); transports udp, udp_loopback, default");
   app.add_option("--security", security,
                  "DDS Security directory of `otaform security init` (default: "
                  "$OTAFORM_SECURITY_DIR, else none); the process authenticates as its name")

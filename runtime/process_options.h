@@ -64,9 +64,6 @@ std::optional<int> resolve_domain(const std::optional<int>& domain);
 /// XML profiles file (line 3: ...)". Every command that joins a DDS domain calls it first.
 void check_profiles_file();
 
-/// Checks a --discovery-server list (or --serve-discovery with `serve`): empty when every
-/// entry is ADDR:PORT, else "--discovery-server = 'x', expected ADDR:PORT (...)".
-std::string discovery_server_error(const std::string& text, const std::string& option);
 
 /// Checks a --deployment-id: empty when it is 1 to 16 hex digits, else
 /// "--deployment-id = 'xyz', expected 1 to 16 hexadecimal digits".
