@@ -66,8 +66,8 @@ class AgentNode {
     idl::ros2::OdometryMsg msg;
   };
   /// What the process's readers hand its agents, in the order they came.
-  using Event = std::variant<idl::TickMsg, idl::AggregateMsg, idl::LinkMsg, idl::AgentRestoreMsg,
-                             Odometry>;
+  using Event =
+      std::variant<idl::TickMsg, idl::AggregateMsg, idl::LinkMsg, idl::AgentRestoreMsg, Odometry>;
 
   /// Agent `id` of `scenario` (which outlives it; the id is checked by the process).
   /// rejoin: come back into a run in progress (otaform-agent --rejoin) instead of starting one.
@@ -171,8 +171,8 @@ class AgentNode {
   std::unique_ptr<core::Schedule> schedule_;  ///< t_k of the run in progress
   /// The timeline restores of this agent in the run in progress, with their rounds.
   std::vector<std::pair<int, const core::StateRestore*>> restores_;
-  std::uint64_t late_aggregates_ = 0;         ///< aggregates that came after the agent held
-  std::vector<core::DecodedLink> links_;      ///< node-to-node messages of next_round_
+  std::uint64_t late_aggregates_ = 0;     ///< aggregates that came after the agent held
+  std::vector<core::DecodedLink> links_;  ///< node-to-node messages of next_round_
   std::uint64_t rejected_ = 0;
   std::uint64_t rejected_odometry_ = 0;
   /// Rejoin: the nonce of this agent's Status "rejoining"; awaiting the restore while set.

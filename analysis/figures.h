@@ -26,5 +26,4 @@ std::string plot_margins(const std::filesystem::path& dir, const std::vector<Fig
 std::string plot_theory_figures(const std::filesystem::path& dir,
                                 const std::vector<FigureRun>& runs);
 
-
 }  // namespace otaform::analysis

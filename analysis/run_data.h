@@ -22,8 +22,8 @@ inline constexpr std::size_t kMaxCsvBytes = std::size_t{2} << 30;
 void check_csv_file(const std::filesystem::path& file);
 
 struct RunData {
-  std::vector<double> times;          ///< t_0..t_K
-  core::RealisedRun realised;         ///< p_i,k (k = 0..K), r_i,k+ (k = 0..K-1)
+  std::vector<double> times;                ///< t_0..t_K
+  core::RealisedRun realised;               ///< p_i,k (k = 0..K), r_i,k+ (k = 0..K-1)
   std::vector<core::SparseMatrix> weights;  ///< H_0..H_{K-1}; empty when weights.csv is absent
   bool has_weights = false;
   int n_agents = 0;

@@ -176,8 +176,7 @@ double finite_or(double v, double fallback) { return std::isfinite(v) ? v : fall
 
 }  // namespace
 
-SweepRow run_sweep_point(const SweepPoint& point, const std::filesystem::path& scratch,
-                         bool keep) {
+SweepRow run_sweep_point(const SweepPoint& point, const std::filesystem::path& scratch, bool keep) {
   SweepRow row;
   row.point = point.index;
   row.values = point.values;

@@ -35,8 +35,8 @@
 #include "bench/scale_scenario.h"
 #include "bench/spawn_self.h"
 #include "idl/participant.h"
-#include "runtime/deployment_check.h"
 #include "runtime/dds_options.h"
+#include "runtime/deployment_check.h"
 
 namespace idl = otaform::idl;
 using Clock = std::chrono::steady_clock;

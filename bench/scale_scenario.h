@@ -39,8 +39,7 @@ inline nlohmann::json swarm_scenario(int n, int rounds, const std::string& model
   nlohmann::json s = scale_scenario(n, rounds);
   s["name"] = "swarm-" + std::to_string(n);
   nlohmann::json& base = s["base"];
-  base["channel"]["topology"] = {{"kind", "erdos_renyi_sparse"},
-                                 {"p", scale_edge_probability(n)}};
+  base["channel"]["topology"] = {{"kind", "erdos_renyi_sparse"}, {"p", scale_edge_probability(n)}};
   base["integrator"]["dt"] = dt;
   if (model == "unicycle") {
     base["agents"]["dynamics"] = {{"model", "unicycle"}, {"gamma", 5}, {"mu", 0}, {"kappa", 0.9}};

@@ -75,8 +75,8 @@ class TimedSink final : public otaform::output::InstantSink {
 int child(int n, int rounds, const std::string& model, double dt, const fs::path& result) {
   const fs::path dir = fs::temp_directory_path() / ("otaform_swarm_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const otaform::core::Scenario scenario = otaform::config::parse_scenario(
-      otaform::bench::swarm_scenario(n, rounds, model, dt), ".");
+  const otaform::core::Scenario scenario =
+      otaform::config::parse_scenario(otaform::bench::swarm_scenario(n, rounds, model, dt), ".");
   const otaform::core::RunSpec& run = scenario.runs.front();
   std::vector<double> round_ms, channel_ms;
   long long links = 0;
@@ -155,9 +155,9 @@ int main(int argc, char** argv) {
   for (int n : sizes) {
     const fs::path result = fs::temp_directory_path() /
                             ("otaform_swarm_result_" + std::to_string(::getpid()) + ".json");
-    const pid_t pid = otaform::bench::spawn_self(
-        {"--child", std::to_string(n), "--rounds", std::to_string(rounds), "--model", model, "--dt",
-         std::to_string(dt), "--result", result.string()});
+    const pid_t pid = otaform::bench::spawn_self({"--child", std::to_string(n), "--rounds",
+                                                  std::to_string(rounds), "--model", model, "--dt",
+                                                  std::to_string(dt), "--result", result.string()});
     int status = 0;
     if (pid < 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status) ||
         WEXITSTATUS(status) != 0) {

@@ -73,8 +73,7 @@ void CommonOptions::check_output_space(const core::Scenario& s, const std::files
   if (const int n = core::max_agents(s); (mcap || live) && n > output::kMaxTopicAgents) {
     throw CLI::ValidationError(
         mcap ? "--mcap" : "--live",
-        std::to_string(n) + " agents, expected at most " +
-            std::to_string(output::kMaxTopicAgents) +
+        std::to_string(n) + " agents, expected at most " + std::to_string(output::kMaxTopicAgents) +
             " for a recording or the live view (an instant carries H_k whole, n^2 numbers on "
             "/channel/weights, and three topics an agent; docs/limits.md): drop the option, the "
             "CSVs hold every instant");

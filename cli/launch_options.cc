@@ -12,8 +12,8 @@
 #include "deploy/role_set.h"
 #include "idl/participant_options.h"
 #include "output/live_server.h"
-#include "runtime/process_options.h"
 #include "runtime/dds_options.h"
+#include "runtime/process_options.h"
 #include "runtime/ros2_options.h"
 
 namespace otaform::cli {

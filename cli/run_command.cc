@@ -22,11 +22,10 @@ void add_run_command(CLI::App& app, const std::string& log_level, int& exit_code
       "service and one process per agent (or per --agents-per-process agents) over Fast DDS");
   common->add_to(*cmd);
   runtime::add_domain_option(*cmd, launch->domain, "default: $OTAFORM_DOMAIN, else from the pid");
-  CLI::Option* transport =
-      runtime::add_transport_option(
-          *cmd, launch->transport, {idl::Transport::kSharedMemory, idl::Transport::kUdpLoopback},
-          "shm (default; udp_loopback with --discovery-server) or udp_loopback: both stay on "
-          "this host");
+  CLI::Option* transport = runtime::add_transport_option(
+      *cmd, launch->transport, {idl::Transport::kSharedMemory, idl::Transport::kUdpLoopback},
+      "shm (default; udp_loopback with --discovery-server) or udp_loopback: both stay on "
+      "this host");
   add_launch_options(*cmd, *launch, *odometry_ids);
   cmd->callback([common, launch, odometry_ids, transport, &log_level, &exit_code]() {
     // A discovery server is reached over UDP: its natural transport on one machine.

@@ -196,8 +196,7 @@ core::TopologySpec resolve_topology(const json& topology, const JsonPath& path, 
     throw_at(path / field, topology.at(field),
              "expected at most " + std::to_string(static_cast<long long>(kMaxRoundLinks)) +
                  " links a round for " + std::to_string(n) + " agents (a mean in-degree <= " +
-                 std::to_string(static_cast<long long>(kMaxRoundLinks / n)) +
-                 "; docs/limits.md)");
+                 std::to_string(static_cast<long long>(kMaxRoundLinks / n)) + "; docs/limits.md)");
   }
   if (spec.kind != core::TopologyKind::kSwitching) return spec;
   const auto graphs = topology.find("graphs");

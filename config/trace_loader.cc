@@ -74,11 +74,10 @@ core::CoefficientTrace parse_trace(const nlohmann::json& doc, const std::string&
   try {
     trace_file_validator().validate(doc, JsonPath());
     core::CoefficientTrace trace;
-    trace.n =
-        static_cast<int>(checked_integer(doc.at("n"), JsonPath("n"), 1, kMaxDenseAgents,
-                                         "expected an integer agent count in 1.." +
-                                             std::to_string(kMaxDenseAgents) +
-                                             " (a trace's rounds are dense; docs/limits.md)"));
+    trace.n = static_cast<int>(
+        checked_integer(doc.at("n"), JsonPath("n"), 1, kMaxDenseAgents,
+                        "expected an integer agent count in 1.." + std::to_string(kMaxDenseAgents) +
+                            " (a trace's rounds are dense; docs/limits.md)"));
     const JsonPath rounds("rounds");
     const json& entries = doc.at("rounds");
     for (std::size_t k = 0; k < entries.size(); ++k) {

@@ -67,8 +67,8 @@ double diameter(std::vector<Vec2> points) {
     const Vec2& a = h[i];
     const Vec2& b = h[(i + 1) % m];
     // The vertex farthest from edge ab: the area of (a, b, h[j]) grows until it, then falls.
-    for (std::size_t steps = 0;
-         steps < m && cross(a, b, h[(j + 1) % m]) > cross(a, b, h[j % m]); ++steps) {
+    for (std::size_t steps = 0; steps < m && cross(a, b, h[(j + 1) % m]) > cross(a, b, h[j % m]);
+         ++steps) {
       j = (j + 1) % m;
     }
     for (std::size_t d = 0; d < 3; ++d) {  // j's neighbours too: ties and rounding

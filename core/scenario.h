@@ -42,13 +42,20 @@ struct IntegratorSpec {
 };
 
 /// kErdosRenyiSparse: the same distribution as kErdosRenyi drawn in O(n + m) (core/topology.h).
-enum class TopologyKind { kErdosRenyi, kComplete, kRing, kGeometric, kSwitching, kErdosRenyiSparse };
+enum class TopologyKind {
+  kErdosRenyi,
+  kComplete,
+  kRing,
+  kGeometric,
+  kSwitching,
+  kErdosRenyiSparse
+};
 struct TopologySpec {
   TopologyKind kind = TopologyKind::kErdosRenyi;
   /// directed Erdos-Renyi (both kinds), resampled until strongly connected
   double edge_probability = 0.2;
-  double radius = 1.0;            ///< geometric: j -> i when ||p_i - p_j|| <= radius
-  int period = 3;                 ///< switching: L, round k uses graph k mod L
+  double radius = 1.0;  ///< geometric: j -> i when ||p_i - p_j|| <= radius
+  int period = 3;       ///< switching: L, round k uses graph k mod L
   /// switching: the L graphs (0/1 adjacency with self-loops); empty = the generated sequence in
   /// which, in round k, receivers i = k (mod L) hear every transmitter and the others only
   /// themselves (core/topology.h).

@@ -209,8 +209,8 @@ std::vector<MixingWindow> mixing_curve(const std::vector<SparseMatrix>& h, int m
     };
     const std::size_t workers =
         !h.empty() && h.front().rows() >= kParallelWindowAgents
-            ? std::max<std::size_t>(1, std::min<std::size_t>(std::thread::hardware_concurrency(),
-                                                             starts))
+            ? std::max<std::size_t>(
+                  1, std::min<std::size_t>(std::thread::hardware_concurrency(), starts))
             : 1;
     std::vector<std::thread> threads;
     for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(from, w, workers);

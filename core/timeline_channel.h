@@ -31,7 +31,7 @@ class TimelineChannel final : public ChannelModel {
   const SettingChannel& segment(int round) const;
 
   int n_;
-  std::vector<Segment> segments_;      ///< ascending first_round, the first at 0
+  std::vector<Segment> segments_;       ///< ascending first_round, the first at 0
   std::vector<ChannelEvent> timeline_;  ///< sorted by round
 };
 

@@ -35,11 +35,11 @@ double erdos_renyi_min_p(int n, double bound);
 /// disconnected). Switching: switching_topology. Throws std::invalid_argument for a geometric
 /// spec without n positions.
 SparseMatrix draw_topology(const TopologySpec& spec, const std::vector<Vec2>& positions,
-                     std::uint64_t seed, int round, int max_attempts = 100000);
+                           std::uint64_t seed, int round, int max_attempts = 100000);
 /// The same for kinds that do not depend on positions (throws std::invalid_argument for
 /// geometric).
 SparseMatrix draw_topology(const TopologySpec& spec, int n, std::uint64_t seed, int round,
-                     int max_attempts = 100000);
+                           int max_attempts = 100000);
 
 /// Links within `radius` of each other's positions, self-loops included.
 SparseMatrix geometric_topology(const std::vector<Vec2>& positions, double radius);

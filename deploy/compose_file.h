@@ -2,8 +2,9 @@
 /// A compose file (compose.yaml, for podman-compose and docker compose) that runs a deployment
 /// as one container per host: `otaform compose SCENARIO --hosts "orchestrator,channel;agents=0-1;
 /// agents=2-3"`. Each service runs `otaform host` with its role set over transport udp on one
-/// private bridge network (multicast discovery, or a discovery server), with the scenario's folder mounted read-only and
-/// the output folder bound from the machine that runs compose (docs/deployment.md, "Containers").
+/// private bridge network (multicast discovery, or a discovery server), with the scenario's folder
+/// mounted read-only and the output folder bound from the machine that runs compose
+/// (docs/deployment.md, "Containers").
 
 #include <cstddef>
 #include <filesystem>

@@ -47,7 +47,7 @@ struct LaunchOptions {
   /// refusing (set when the user gave --deployment-id: sharing the domain on purpose).
   bool share_domain = false;
   bool plots = true;
-  bool mcap = false;  ///< the orchestrator records DIR/<slug>.mcap (--mcap)
+  bool mcap = false;                  ///< the orchestrator records DIR/<slug>.mcap (--mcap)
   std::optional<std::uint16_t> live;  ///< the orchestrator serves the live view there (--live)
   /// The agents (and the channel service) come back into the run in progress in place of their
   /// lost processes (otaform-agent / otaform-channel --rejoin; `otaform host --roles agents=I

@@ -4,7 +4,8 @@
 /// built-in plugins (PKI-DH authentication, Access-Permissions, AES-GCM-GMAC) read.
 ///
 ///   otaform security init DIR --scenario F      ->  DIR/ca.pem, DIR/governance.p7s,
-///                                                   DIR/permissions.p7s, DIR/identities/<name>.{pem,key}
+///                                                   DIR/permissions.p7s,
+///                                                   DIR/identities/<name>.{pem,key}
 ///
 /// Every process of a deployment started with `--security DIR` authenticates with its own
 /// identity (orchestrator, channel, agent-<i>, inject) and may publish and subscribe only the

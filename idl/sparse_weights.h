@@ -87,8 +87,8 @@ inline core::SparseMatrix sparse_matrix(const SparseWeights& h) {
   listed.reserve(entries);
   for (std::size_t s = 0; s < entries; ++s) {
     if (h.index[s] >= size) continue;
-    listed.emplace_back(static_cast<int>(h.index[s] / h.side), static_cast<int>(h.index[s] % h.side),
-                        h.value[s]);
+    listed.emplace_back(static_cast<int>(h.index[s] / h.side),
+                        static_cast<int>(h.index[s] % h.side), h.value[s]);
   }
   core::SparseMatrix out(side, side);
   out.setFromTriplets(listed.begin(), listed.end(), [](double, double last) { return last; });

@@ -103,8 +103,9 @@ std::string names_text(const std::vector<std::string>& names) {
   std::vector<std::string> other;
   for (const std::string& name : names) {
     const std::string digits = name.rfind("agent-", 0) == 0 ? name.substr(6) : "";
-    const bool id = !digits.empty() && digits.size() < 10 &&
-                    std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; });
+    const bool id =
+        !digits.empty() && digits.size() < 10 &&
+        std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; });
     if (id) {
       ids.push_back(std::stoi(digits));
     } else {
@@ -731,13 +732,13 @@ nlohmann::json OrchestratorNode::collect_traffic(std::uint32_t run,
   // 5 s, or 2 ms an agent: a 10 000-agent deployment's 40 processes on two cores take longer.
   const auto patience =
       std::chrono::milliseconds(std::max<long long>(5000, 2LL * core::max_agents(scenario_)));
-  const auto missing = node_->wait_for_statuses(
-      names, patience, [run](const idl::StatusMsg& s) {
-        if (s.state != "run-done") return false;
-        const auto d = nlohmann::json::parse(s.detail, nullptr, false);
-        return d.is_object() && d.value("run", -1) == static_cast<int>(run);
-      });
-  if (!missing.empty()) spdlog::warn("no traffic report of run {} from {}", run, names_text(missing));
+  const auto missing = node_->wait_for_statuses(names, patience, [run](const idl::StatusMsg& s) {
+    if (s.state != "run-done") return false;
+    const auto d = nlohmann::json::parse(s.detail, nullptr, false);
+    return d.is_object() && d.value("run", -1) == static_cast<int>(run);
+  });
+  if (!missing.empty())
+    spdlog::warn("no traffic report of run {} from {}", run, names_text(missing));
   std::map<std::string, nlohmann::json> now;
   for (const auto& [name, status] : node_->statuses()) {
     if (status.state != "run-done") continue;

@@ -215,29 +215,27 @@ InstantText format_instant(const InstantRecord& in, const std::vector<core::Vec2
   const std::string latency = in.latency_ms >= 0.0 ? fmt::format("{:.6f}", in.latency_ms) : "";
   const auto count = [is_round](int c) { return is_round ? std::to_string(c) : std::string(); };
   InstantText text;
-  text.agents = format_rows(in.agents.size(), kParallelRows,
-                            [&in, &shifted](fmt::memory_buffer& out, std::size_t i) {
-                              const AgentSample& a = in.agents[i];
-                              fmt::format_to(fmt::appender(out),
-                                             FMT_COMPILE("{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:."
-                                                         "17g},{:.17g},{:.17g},{:.17g}\n"),
-                                             in.k, in.t, i, a.position.x(), a.position.y(),
-                                             a.heading, a.reference.x(), a.reference.y(),
-                                             shifted[i].x(), shifted[i].y());
-                            });
+  text.agents = format_rows(
+      in.agents.size(), kParallelRows, [&in, &shifted](fmt::memory_buffer& out, std::size_t i) {
+        const AgentSample& a = in.agents[i];
+        fmt::format_to(fmt::appender(out),
+                       FMT_COMPILE("{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:."
+                                   "17g},{:.17g},{:.17g},{:.17g}\n"),
+                       in.k, in.t, i, a.position.x(), a.position.y(), a.heading, a.reference.x(),
+                       a.reference.y(), shifted[i].x(), shifted[i].y());
+      });
   // h_ij,k of receiver i from transmitter j, nonzero entries only.
-  text.weights = format_rows(static_cast<std::size_t>(in.weights.rows()), kParallelRows,
-                             [&in](fmt::memory_buffer& out, std::size_t i) {
-                               const auto row = static_cast<Eigen::Index>(i);
-                               for (core::SparseMatrix::InnerIterator it(in.weights, row); it;
-                                    ++it) {
-                                 if (it.value() == 0.0) continue;
-                                 fmt::format_to(fmt::appender(out), FMT_COMPILE("{},{},{},"),
-                                                in.k, row, it.col());
-                                 append_g17(out, it.value());
-                                 out.push_back('\n');
-                               }
-                             });
+  text.weights = format_rows(
+      static_cast<std::size_t>(in.weights.rows()), kParallelRows,
+      [&in](fmt::memory_buffer& out, std::size_t i) {
+        const auto row = static_cast<Eigen::Index>(i);
+        for (core::SparseMatrix::InnerIterator it(in.weights, row); it; ++it) {
+          if (it.value() == 0.0) continue;
+          fmt::format_to(fmt::appender(out), FMT_COMPILE("{},{},{},"), in.k, row, it.col());
+          append_g17(out, it.value());
+          out.push_back('\n');
+        }
+      });
   const core::TransmissionCount& round = figures.round;
   const core::TransmissionCount& cumulative = figures.total;
   text.rounds = fmt::format(

@@ -24,10 +24,11 @@ struct CommandRequest {
   std::string body;    ///< one timeline event as JSON (config/channel_command.h)
   std::string issuer;  ///< empty: "<host>/inject-<pid>"
   std::uint32_t seq = 1;
-  std::chrono::milliseconds timeout{10000};  ///< per step: finding the deployment (no id), then the channel and its answer
-  std::string security_dir;                  ///< DDS Security directory; empty: none
-  std::string identity = "inject";           ///< identity in security_dir
-  std::vector<std::string> peers;            ///< transport udp: unicast discovery peers
+  std::chrono::milliseconds timeout{
+      10000};  ///< per step: finding the deployment (no id), then the channel and its answer
+  std::string security_dir;                    ///< DDS Security directory; empty: none
+  std::string identity = "inject";             ///< identity in security_dir
+  std::vector<std::string> peers;              ///< transport udp: unicast discovery peers
   std::vector<std::string> discovery_servers;  ///< ADDR:PORT; empty: multicast or peers
   /// The deployment whose channel service gets the command (only its endpoints match). Unset:
   /// the one deployment with a channel service on the domain, found by discovery; none or

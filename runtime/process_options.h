@@ -64,7 +64,6 @@ std::optional<int> resolve_domain(const std::optional<int>& domain);
 /// XML profiles file (line 3: ...)". Every command that joins a DDS domain calls it first.
 void check_profiles_file();
 
-
 /// Checks a --deployment-id: empty when it is 1 to 16 hex digits, else
 /// "--deployment-id = 'xyz', expected 1 to 16 hexadecimal digits".
 std::string deployment_id_error(const std::string& text);

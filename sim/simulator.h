@@ -19,8 +19,9 @@ using ProgressFn = std::function<void(int, int)>;
 /// Called with each round k's channel outcome (e.g. the noise-floor prediction of a sweep).
 using RoundObserver = std::function<void(int, const core::RoundOutcome&)>;
 
-/// Runs one run, feeding every instant to the recorder (its files: output::RunRecorder). Throws std::invalid_argument before the
-/// first round for a restore of an agent outside the swarm or with a state of another size.
+/// Runs one run, feeding every instant to the recorder (its files: output::RunRecorder). Throws
+/// std::invalid_argument before the first round for a restore of an agent outside the swarm or with
+/// a state of another size.
 void simulate_run(const core::RunSpec& run, output::InstantSink& recorder,
                   const ProgressFn& progress = {}, const RoundObserver& observer = {});
 

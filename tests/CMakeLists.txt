@@ -2,9 +2,9 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Unit tests mirror the sources; system tests start real processes over real Fast DDS; layering
-# checks the #include lines against docs/design.md §4.
+# checks the #include lines against docs/design.md §4; format, the layout against .clang-format.
 set(otaform_test_suites core config output sim analysis idl runtime orchestrator deploy system
-                        layering)
+                        layering format)
 if(OTAFORM_SANITIZE)
   # The sanitizer build (tools/sanitize.sh) runs the unit tests, not the processes.
   list(REMOVE_ITEM otaform_test_suites system)

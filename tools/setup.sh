@@ -32,8 +32,8 @@ packages=(
   gnuplot-nox procps openssl
 )
 # And those of the tests, benchmarks and tools (clang, libclang-rt-14-dev and llvm: the libFuzzer
-# build of tools/fuzz.sh, run by tools/test.sh; fastdds-tools: the discovery-server tests' own
-# `fastdds discovery` server; iproute2 and iptables: the multi-host tests' network namespaces and
+# build of tools/fuzz.sh, run by tools/test.sh; clang-format: tests/format; fastdds-tools: the
+# discovery-server tests' own `fastdds discovery` server; iproute2 and iptables: the multi-host tests' network namespaces and
 # their packet loss and partitions; podman and the rest of its line: tools/image.sh and the
 # container tests, ctest -L containers, which write their own containers.conf (runc, ulimits) and
 # pass it in CONTAINERS_CONF, leaving /etc/containers alone; busybox-static is the image's shell;
@@ -44,7 +44,7 @@ packages=(
 test_packages=(
   libgtest-dev libgmock-dev libbenchmark-dev fastdds-tools
   iproute2 iptables
-  clang libclang-rt-14-dev llvm
+  clang libclang-rt-14-dev llvm clang-format
   podman podman-compose runc netavark aardvark-dns slirp4netns uidmap busybox-static python3-yaml
   docker-compose
   # The container tests' docker case: dockerd (no systemd needed: the test starts its own daemon,

@@ -60,12 +60,12 @@ TEST(ReadEnum, ASpellingGivesItsValueAndWritesBackTheSame) {
 
 TEST(ReadEnum, AnUnknownSpellingThrowsNamingTheFieldTheValueAndTheSpellings) {
   // nlohmann's enum mapping took an unknown string for the first value (erdos_renyi, ota, rk4).
-  EXPECT_EQ(error_of([] {
-              read_enum<core::TopologyKind>(json("star"),
-                                            JsonPath("base.channel") / "topology" / "kind");
-            }),
-            "base.channel.topology.kind = \"star\", expected one of erdos_renyi, erdos_renyi_sparse, "
-            "complete, ring, geometric, switching");
+  EXPECT_EQ(
+      error_of([] {
+        read_enum<core::TopologyKind>(json("star"), JsonPath("base.channel") / "topology" / "kind");
+      }),
+      "base.channel.topology.kind = \"star\", expected one of erdos_renyi, erdos_renyi_sparse, "
+      "complete, ring, geometric, switching");
   EXPECT_EQ(error_of([] { read_enum<core::Protocol>(json("OTA"), JsonPath("c") / "protocol"); }),
             "c.protocol = \"OTA\", expected one of ota, node_to_node");
   EXPECT_EQ(error_of([] { read_enum<core::IntegratorMethod>(json(4), JsonPath("i") / "method"); }),

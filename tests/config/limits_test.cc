@@ -167,9 +167,10 @@ TEST(Limits, AnInjectedCommandIsCheckedTheSameWay) {
 
 TEST(Limits, ALargeSwarmTakesOnlyASparseChannel) {
   const auto large = [](const json& channel) {
-    return json{{"agents",
-                 {{"count", 3000}, {"dynamics", {{"model", "single_integrator"}, {"gamma", nullptr}}}}},
-                {"channel", channel}};
+    return json{
+        {"agents",
+         {{"count", 3000}, {"dynamics", {{"model", "single_integrator"}, {"gamma", nullptr}}}}},
+        {"channel", channel}};
   };
   for (const char* kind : {"erdos_renyi", "complete", "switching"}) {
     json topology = {{"kind", kind}};
@@ -181,17 +182,20 @@ TEST(Limits, ALargeSwarmTakesOnlyASparseChannel) {
   EXPECT_THAT(error_with(large({{"topology", {{"kind", "geometric"}, {"radius", 1}}}})),
               HasSubstr("expected erdos_renyi_sparse or ring for 3000 > 2048 agents"));
   EXPECT_THAT(
-      error_with(large({{"topology", {{"kind", "erdos_renyi_sparse"}, {"mean_degree", 20}}},
-                        {"impairments", {{"outages", {{"p_good_bad", 0.1}, {"p_bad_good", 0.5}}}}}})),
+      error_with(
+          large({{"topology", {{"kind", "erdos_renyi_sparse"}, {"mean_degree", 20}}},
+                 {"impairments", {{"outages", {{"p_good_bad", 0.1}, {"p_bad_good", 0.5}}}}}})),
       HasSubstr("base.channel.impairments.outages: expected no outages for 3000 > 2048 agents"));
   json crowded = large({{"topology", {{"kind", "erdos_renyi_sparse"}, {"p", 0.9}}}});
   crowded["agents"]["count"] = 10000;  // 9e7 links a round expected
-  EXPECT_THAT(error_with(crowded),
-              HasSubstr("base.channel.topology.p = 0.9, expected at most 50000000 links a round for "
-                        "10000 agents (a mean in-degree <= 5000"));
+  EXPECT_THAT(
+      error_with(crowded),
+      HasSubstr("base.channel.topology.p = 0.9, expected at most 50000000 links a round for "
+                "10000 agents (a mean in-degree <= 5000"));
   // What a large swarm may have: erdos_renyi_sparse by mean in-degree, or a ring.
   json fine = generator_scenario();
-  fine["base"].merge_patch(large({{"topology", {{"kind", "erdos_renyi_sparse"}, {"mean_degree", 16}}}}));
+  fine["base"].merge_patch(
+      large({{"topology", {{"kind", "erdos_renyi_sparse"}, {"mean_degree", 16}}}}));
   const core::Scenario s = parse_scenario(fine, ".");
   EXPECT_DOUBLE_EQ(s.runs.front().channel.topology.edge_probability, 16.0 / 2999);
   fine["base"]["channel"]["topology"] = {{"kind", "ring"}};
@@ -202,19 +206,22 @@ TEST(Limits, SparseErdosRenyiTakesExactlyOneOfPAndMeanDegree) {
   EXPECT_THAT(error_with({{"channel", {{"topology", {{"kind", "erdos_renyi_sparse"}}}}}}),
               HasSubstr("base.channel.topology.kind = \"erdos_renyi_sparse\", expected exactly one "
                         "of p (the edge probability) and mean_degree"));
-  EXPECT_THAT(error_with({{"channel",
-                           {{"topology",
-                             {{"kind", "erdos_renyi_sparse"}, {"p", 0.5}, {"mean_degree", 1.5}}}}}}),
-              HasSubstr("expected exactly one of p (the edge probability) and mean_degree"));
+  EXPECT_THAT(
+      error_with(
+          {{"channel",
+            {{"topology", {{"kind", "erdos_renyi_sparse"}, {"p", 0.5}, {"mean_degree", 1.5}}}}}}),
+      HasSubstr("expected exactly one of p (the edge probability) and mean_degree"));
   EXPECT_THAT(error_with({{"channel",
                            {{"topology", {{"kind", "erdos_renyi_sparse"}, {"mean_degree", 4}}}}}}),
               HasSubstr("base.channel.topology.mean_degree = 4, expected a mean in-degree <= n - 1 "
                         "= 3"));
-  EXPECT_THAT(error_with({{"channel",
-                           {{"topology", {{"kind", "erdos_renyi_sparse"}, {"mean_degree", 0.01}}}}}}),
-              HasSubstr("base.channel.topology.mean_degree = 0.01, expected a mean_degree >= "));
-  EXPECT_THAT(error_with({{"channel", {{"topology", {{"kind", "erdos_renyi"}, {"mean_degree", 2}}}}}}),
-              HasSubstr("mean_degree"));  // erdos_renyi takes p only (the schema)
+  EXPECT_THAT(
+      error_with(
+          {{"channel", {{"topology", {{"kind", "erdos_renyi_sparse"}, {"mean_degree", 0.01}}}}}}),
+      HasSubstr("base.channel.topology.mean_degree = 0.01, expected a mean_degree >= "));
+  EXPECT_THAT(
+      error_with({{"channel", {{"topology", {{"kind", "erdos_renyi"}, {"mean_degree", 2}}}}}}),
+      HasSubstr("mean_degree"));  // erdos_renyi takes p only (the schema)
 }
 
 }  // namespace

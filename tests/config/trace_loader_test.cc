@@ -86,8 +86,9 @@ TEST(TraceLoader, RejectsGroupsAndNoiseOfTheWrongShape) {
 
   json row = two_round_trace();
   row["rounds"][1]["noise"] = {{0, 0, 0}, {0, 0}, {0, 0, 0}};
-  EXPECT_EQ(error_of([&] { parse_trace(row, "t.json"); }),
-            "t.json: rounds[1].noise[1] = [0,0], expected 3 (x, y, normalization) noise values, found 2");
+  EXPECT_EQ(
+      error_of([&] { parse_trace(row, "t.json"); }),
+      "t.json: rounds[1].noise[1] = [0,0], expected 3 (x, y, normalization) noise values, found 2");
 
   json negative = two_round_trace();
   negative["rounds"][0]["groups"] = {0, -1, 1};

@@ -193,9 +193,8 @@ TEST(SwarmScale, ALargeSwarmsMixingCurveStopsWhereNoWindowIsComputed) {
   constexpr int kN = 3000;
   std::vector<SparseMatrix> h;
   for (int k = 0; k < 8; ++k) {
-    const SparseMatrix graph =
-        draw_topology(erdos_renyi(TopologyKind::kErdosRenyiSparse, 2.0 * std::log(kN) / kN), kN,
-                      11, k);
+    const SparseMatrix graph = draw_topology(
+        erdos_renyi(TopologyKind::kErdosRenyiSparse, 2.0 * std::log(kN) / kN), kN, 11, k);
     SparseMatrix w = graph;
     for (int i = 0; i < kN; ++i) {
       const double row = graph.outerIndexPtr()[i + 1] - graph.outerIndexPtr()[i];
@@ -258,7 +257,8 @@ TEST(SwarmScale, ALargeSwarmsDisagreementIsItsFarthestPair) {
   }
   double pairwise = 0.0;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    for (std::size_t j = i + 1; j < x.size(); ++j) pairwise = std::max(pairwise, (x[i] - x[j]).norm());
+    for (std::size_t j = i + 1; j < x.size(); ++j)
+      pairwise = std::max(pairwise, (x[i] - x[j]).norm());
   }
   EXPECT_NEAR(disagreement(x), pairwise, 1e-12 * pairwise);
 }

@@ -168,7 +168,7 @@ RealisedRun straight_line_run(double k, double period, int rounds) {
 }
 
 TEST(Theorem2, StraightLinesAreCertifiedWithSigmaMinAtTheTravelledFraction) {
-  const double travelled = 1.0 - std::exp(-1.0 * 0.5);         // 0.393...
+  const double travelled = 1.0 - std::exp(-1.0 * 0.5);             // 0.393...
   const std::vector<MixingWindow> curve = {{1, 0.0, 1.0, 0, {}}};  // b(s) = s / 2
   const auto r = theorem2(straight_line_run(1.0, 0.5, 5), curve, 1000);
   EXPECT_TRUE(r.certified);

@@ -283,7 +283,8 @@ TEST(OutputEstimate, ALargeSwarmIsNotRecordedNorServed) {
   for (const std::vector<std::string>& option :
        {std::vector<std::string>{"--mcap"}, std::vector<std::string>{"--live", "0"}}) {
     const fs::path out = dir.path() / ("out" + option.front());
-    std::vector<std::string> args = {kBin + "/otaform", "sim", file.string(), "--out", out.string()};
+    std::vector<std::string> args = {kBin + "/otaform", "sim", file.string(), "--out",
+                                     out.string()};
     args.insert(args.end(), option.begin(), option.end());
     const fs::path log = dir.path() / "sim.log";
     EXPECT_EQ(run_to_completion(args, log, std::chrono::seconds(60)), 64) << read_text(log);

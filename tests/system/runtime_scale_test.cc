@@ -218,10 +218,9 @@ void expect_multihost_deployment(int n, int per_process, int domain, const std::
   ASSERT_NO_FATAL_FAILURE(build_lan(net, agent_hosts));
   const fs::path file = dir.path() / "scale.json";
   std::ofstream(file) << scenario.dump(2);
-  ASSERT_EQ(run_to_completion(
-                {kBin + "/otaform", "sim", file.string(), "--out", (dir.path() / "sim").string(),
-                 "--no-plots"},
-                dir.path() / "sim.log", milliseconds(600000)),
+  ASSERT_EQ(run_to_completion({kBin + "/otaform", "sim", file.string(), "--out",
+                               (dir.path() / "sim").string(), "--no-plots"},
+                              dir.path() / "sim.log", milliseconds(600000)),
             0)
       << read_text(dir.path() / "sim.log");
 
@@ -306,9 +305,10 @@ TEST(ScaleMultihost, AThousandAgentsInFortyProcessesOnFourHostsMatchTheSimulator
 /// 2 ln n (bench/scale_scenario.h's swarm_scenario).
 TEST(ScaleMultihost, TenThousandAgentsInFortyProcessesOnFourHostsMatchTheSimulator) {
   SKIP_WITHOUT_NETNS_PRIVILEGE();
-  expect_multihost_deployment(10000, 250, 95, "k10000",
-                              otaform::bench::swarm_scenario(10000, kRounds, "single_integrator", 0.01),
-                              "n = 10000, K = 250, 5 hosts");
+  expect_multihost_deployment(
+      10000, 250, 95, "k10000",
+      otaform::bench::swarm_scenario(10000, kRounds, "single_integrator", 0.01),
+      "n = 10000, K = 250, 5 hosts");
 }
 
 }  // namespace
