@@ -358,11 +358,23 @@ extern "C" void on_teardown_abort(int /*sig*/) {
   [[maybe_unused]] const auto written = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
   ::_exit(kExitTeardownAbort);
 }
+
+extern "C" void on_teardown_deadline(int /*sig*/) {
+  static const char kMessage[] =
+      "still leaving the DDS domain after the run was complete (the teardown guard's deadline): "
+      "exiting without the rest of the teardown; the results stand\n";
+  [[maybe_unused]] const auto written = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  ::_exit(kExitTeardownAbort);
+}
 }  // namespace
 
-void arm_teardown_guard() {
+void arm_teardown_guard(unsigned deadline_seconds) {
   g_teardown_armed.store(true);
   std::signal(SIGABRT, on_teardown_abort);
+  // The teardown's own deadline; a later SIGINT / SIGTERM still shortens it to
+  // kStopDeadlineSeconds (on_process_signal), ending the same way.
+  std::signal(SIGALRM, on_teardown_deadline);
+  ::alarm(deadline_seconds);
 }
 
 std::string host_name() {

@@ -150,8 +150,10 @@ void install_terminate_handler();
 
 /// From now on a SIGABRT (a failed assertion inside Fast DDS while this process leaves the
 /// domain) ends the process with kExitTeardownAbort and a line on stderr saying so, instead of a
-/// core dump: call it once the process's part of the run is complete and reported.
-void arm_teardown_guard();
+/// core dump: call it once the process's part of the run is complete and reported. So does a
+/// teardown still running `deadline_seconds` later (seen at 10 000 agents: a 250-agent process
+/// over UDP that never finished leaving the domain kept its host from exiting for minutes).
+void arm_teardown_guard(unsigned deadline_seconds = 20);
 
 /// {"<topic>": {"samples": N, "bytes": B}, ...} of what this process sent (topics with traffic).
 nlohmann::json sent_traffic_json(const idl::TrafficCounter& traffic);

@@ -55,6 +55,28 @@ TEST(TeardownGuard, AnArmedAbortExitsWithTheTeardownCodeAndSaysWhy) {
       << err;
 }
 
+TEST(TeardownGuard, AnArmedTeardownThatDoesNotEndExitsAtItsDeadlineAndSaysWhy) {
+  const auto [status, err] = in_child([] {
+    otaform::runtime::install_signal_handlers();
+    otaform::runtime::arm_teardown_guard(1);
+    std::this_thread::sleep_for(std::chrono::seconds(30));  // a teardown that does not end
+  });
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  EXPECT_EQ(WEXITSTATUS(status), otaform::runtime::kExitTeardownAbort);
+  EXPECT_NE(err.find("still leaving the DDS domain after the run was complete"), std::string::npos)
+      << err;
+}
+
+TEST(TeardownGuard, AnArmedTeardownThatEndsInTimeKeepsItsCode) {
+  const auto [status, err] = in_child([] {
+    otaform::runtime::install_signal_handlers();
+    otaform::runtime::arm_teardown_guard(2);
+    ::_exit(0);
+  });
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << err;
+}
+
 TEST(TeardownGuard, UnarmedAnAbortStaysAnAbort) {
   const auto [status, err] = in_child([] { std::abort(); });
   ASSERT_TRUE(WIFSIGNALED(status)) << status;
