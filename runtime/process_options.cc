@@ -372,9 +372,16 @@ void arm_teardown_guard(unsigned deadline_seconds) {
   g_teardown_armed.store(true);
   std::signal(SIGABRT, on_teardown_abort);
   // The teardown's own deadline; a later SIGINT / SIGTERM still shortens it to
-  // kStopDeadlineSeconds (on_process_signal), ending the same way.
+  // kStopDeadlineSeconds (on_process_signal), ending the same way. A stop already requested
+  // keeps its shorter deadline and its exit code (kExitStopDeadline): the launchers kill 3 s
+  // after SIGTERM, so 20 s from now would come too late.
+  if (g_stop.load()) return;
   std::signal(SIGALRM, on_teardown_deadline);
-  ::alarm(deadline_seconds);
+  const unsigned pending = ::alarm(deadline_seconds);
+  if (g_stop.load()) {  // a signal came in between: its deadline stands
+    std::signal(SIGALRM, on_stop_deadline);
+    ::alarm(pending > 0 ? pending : 1);
+  }
 }
 
 std::string host_name() {

@@ -77,6 +77,20 @@ TEST(TeardownGuard, AnArmedTeardownThatEndsInTimeKeepsItsCode) {
   EXPECT_EQ(WEXITSTATUS(status), 0) << err;
 }
 
+TEST(TeardownGuard, ArmedAfterSigtermTheStopDeadlineStands) {
+  // The launchers kill 3 s after SIGTERM: a guard armed after it must not push its 2 s out.
+  const auto [status, err] = in_child([] {
+    otaform::runtime::install_signal_handlers();
+    std::raise(SIGTERM);
+    otaform::runtime::arm_teardown_guard(20);
+    std::this_thread::sleep_for(std::chrono::seconds(30));  // a teardown that does not end
+  });
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  EXPECT_EQ(WEXITSTATUS(status), otaform::runtime::kExitStopDeadline);
+  EXPECT_NE(err.find("still leaving the DDS domain 2 s after SIGINT / SIGTERM"), std::string::npos)
+      << err;
+}
+
 TEST(TeardownGuard, UnarmedAnAbortStaysAnAbort) {
   const auto [status, err] = in_child([] { std::abort(); });
   ASSERT_TRUE(WIFSIGNALED(status)) << status;
