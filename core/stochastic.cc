@@ -160,14 +160,12 @@ double tau1(const SparseMatrix& a) {
     }
     if (!meet) return 0.5 * (sum[order[0]] + sum[order[1]]);
   }
-  std::fill(sum.begin(), sum.end(), 0.0);
-  Columns columns(n);
+  Columns columns(n);  // the row sums are those above (the same additions, in the same order)
   for (Eigen::Index i = 0; i < a.rows(); ++i) {  // by rows: each column's rows ascend
     for (SparseMatrix::InnerIterator it(a, i); it; ++it) {
       if (it.value() == 0.0) continue;
       columns[static_cast<std::size_t>(it.col())].emplace_back(static_cast<std::uint32_t>(i),
                                                                it.value());
-      sum[static_cast<std::size_t>(i)] += it.value();
     }
   }
   return tau1_of_columns(columns, sum);
@@ -194,11 +192,15 @@ Matrix window_product(const std::vector<SparseMatrix>& h, std::size_t k, std::si
   return p;
 }
 
-Matrix window_product(const std::vector<Matrix>& h, std::size_t k, std::size_t length) {
-  std::vector<SparseMatrix> sparse;
+std::vector<SparseRows> sparse_rows(const std::vector<Matrix>& h) {
+  std::vector<SparseRows> sparse;
   sparse.reserve(h.size());
   for (const Matrix& hk : h) sparse.push_back(sparse_rows(hk));
-  return window_product(sparse, k, length);
+  return sparse;
+}
+
+Matrix window_product(const std::vector<Matrix>& h, std::size_t k, std::size_t length) {
+  return window_product(sparse_rows(h), k, length);
 }
 
 bool is_row_stochastic(const Matrix& a, double tol) {

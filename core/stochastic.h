@@ -22,6 +22,8 @@ double tau1_overlap(const Matrix& a);
 /// entries a row.
 using SparseRows = SparseMatrix;
 SparseRows sparse_rows(const Matrix& h);
+/// Each of a run's H_k so.
+std::vector<SparseRows> sparse_rows(const std::vector<Matrix>& h);
 /// H P (H n x n, P n x m) over H's nonzero entries only: (H P)_ic = sum_{j: H_ij != 0} H_ij P_jc,
 /// O(m nnz(H)) instead of the dense product's O(n^2 m): at n = 1000 with 15 entries a row,
 /// 70x fewer multiplications. Equal to H * P up to rounding (the terms are summed in another

@@ -66,13 +66,6 @@ TightSegment tight_segment(const Vec2& p0, const Vec2& r, const Vec2& p1, double
 
 namespace {
 
-std::vector<SparseMatrix> sparse_all(const std::vector<Matrix>& h) {
-  std::vector<SparseMatrix> out;
-  out.reserve(h.size());
-  for (const Matrix& hk : h) out.push_back(sparse_rows(hk));
-  return out;
-}
-
 /// Row i of the window product H_{k+L-1} ... H_k, as its support (ascending) in `support`:
 /// e_i^T times each factor in turn over a dense scratch `value` (all zero on entry and on
 /// return). Adds the entries touched to `work`.
@@ -165,7 +158,7 @@ std::vector<double> window_tau1(const std::vector<SparseMatrix>& h, int window) 
 }
 
 std::vector<double> window_tau1(const std::vector<Matrix>& h, int window) {
-  return window_tau1(sparse_all(h), window);
+  return window_tau1(sparse_rows(h), window);
 }
 
 std::vector<MixingWindow> mixing_curve(const std::vector<SparseMatrix>& h, int max_window) {
@@ -240,7 +233,7 @@ std::vector<MixingWindow> mixing_curve(const std::vector<SparseMatrix>& h, int m
 }
 
 std::vector<MixingWindow> mixing_curve(const std::vector<Matrix>& h, int max_window) {
-  return mixing_curve(sparse_all(h), max_window);
+  return mixing_curve(sparse_rows(h), max_window);
 }
 
 Theorem1Result theorem1(const std::vector<TrackingBound>& agents,

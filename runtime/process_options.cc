@@ -33,14 +33,20 @@ extern "C" void on_process_signal(int /*sig*/) {
   if (!g_stop.exchange(true)) ::alarm(kStopDeadlineSeconds);  // the first one starts the deadline
 }
 
+/// Async-signal-safe: a line on stderr, then _exit(code).
+template <std::size_t N>
+[[noreturn]] void say_and_exit(const char (&line)[N], int code) {
+  [[maybe_unused]] const auto written = ::write(STDERR_FILENO, line, N - 1);
+  ::_exit(code);
+}
+
 extern "C" void on_stop_deadline(int /*sig*/) {
   static_assert(kStopDeadlineSeconds == 2, "the message below says 2 s");
   static const char kMessage[] =
       "still leaving the DDS domain 2 s after SIGINT / SIGTERM (a send is blocked, e.g. on the "
       "shared-memory port of a process killed while it held the port's lock): exiting without "
       "the rest of the teardown\n";
-  [[maybe_unused]] const auto written = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
-  ::_exit(kExitStopDeadline);
+  say_and_exit(kMessage, kExitStopDeadline);
 }
 
 [[noreturn]] void on_terminate() {
@@ -355,16 +361,14 @@ extern "C" void on_teardown_abort(int /*sig*/) {
   static const char kMessage[] =
       "aborted while leaving the DDS domain after the run was complete (a Fast DDS assertion in "
       "participant teardown); the results stand\n";
-  [[maybe_unused]] const auto written = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
-  ::_exit(kExitTeardownAbort);
+  say_and_exit(kMessage, kExitTeardownAbort);
 }
 
 extern "C" void on_teardown_deadline(int /*sig*/) {
   static const char kMessage[] =
       "still leaving the DDS domain after the run was complete (the teardown guard's deadline): "
       "exiting without the rest of the teardown; the results stand\n";
-  [[maybe_unused]] const auto written = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
-  ::_exit(kExitTeardownAbort);
+  say_and_exit(kMessage, kExitTeardownAbort);
 }
 }  // namespace
 
