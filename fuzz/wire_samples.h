@@ -14,17 +14,8 @@
 
 namespace otaform::fuzz {
 
-/// Every message type of idl/messages.h, in a tuple for iteration.
-using AllMessages =
-    std::tuple<idl::TickMsg, idl::BroadcastMsg, idl::AgentReportMsg, idl::AggregateMsg,
-               idl::LinkMsg, idl::ChannelReportMsg, idl::StatusMsg, idl::ControlMsg,
-               idl::ChannelCommandMsg, idl::ChannelCommandAckMsg, idl::AgentRestoreMsg,
-               idl::ChannelRestoreMsg>;
-
-template <class F>
-void for_each_message_type(F&& f) {
-  std::apply([&](auto... none) { (f(none), ...); }, AllMessages{});
-}
+using idl::AllMessages;
+using idl::for_each_message_type;
 
 /// The bytes a DataWriter of Msg sends for `sample`.
 template <class Msg>

@@ -67,31 +67,13 @@ inline bool within_bounds(const Aggregate& a) {
 
 namespace otaform::idl {
 
-void to_wire(const TickMsg& msg, wire::Tick& out);
-void from_wire(const wire::Tick& in, TickMsg& out);
-void to_wire(const BroadcastMsg& msg, wire::Broadcast& out);
-void from_wire(const wire::Broadcast& in, BroadcastMsg& out);
-void to_wire(const AgentReportMsg& msg, wire::AgentReport& out);
-void from_wire(const wire::AgentReport& in, AgentReportMsg& out);
-void to_wire(const AggregateMsg& msg, wire::Aggregate& out);
-void from_wire(const wire::Aggregate& in, AggregateMsg& out);
-void to_wire(const LinkMsg& msg, wire::LinkMessage& out);
-void from_wire(const wire::LinkMessage& in, LinkMsg& out);
-/// h travels as it is (its nonzero entries, idl/sparse_weights.h); validate.h checks it.
-void to_wire(const ChannelReportMsg& msg, wire::ChannelReport& out);
-void from_wire(const wire::ChannelReport& in, ChannelReportMsg& out);
-void to_wire(const StatusMsg& msg, wire::Status& out);
-void from_wire(const wire::Status& in, StatusMsg& out);
-void to_wire(const ControlMsg& msg, wire::Control& out);
-void from_wire(const wire::Control& in, ControlMsg& out);
-void to_wire(const ChannelCommandMsg& msg, wire::ChannelCommand& out);
-void from_wire(const wire::ChannelCommand& in, ChannelCommandMsg& out);
-void to_wire(const ChannelCommandAckMsg& msg, wire::ChannelCommandAck& out);
-void from_wire(const wire::ChannelCommandAck& in, ChannelCommandAckMsg& out);
-void to_wire(const AgentRestoreMsg& msg, wire::AgentRestore& out);
-void from_wire(const wire::AgentRestore& in, AgentRestoreMsg& out);
-void to_wire(const ChannelRestoreMsg& msg, wire::ChannelRestore& out);
-void from_wire(const wire::ChannelRestore& in, ChannelRestoreMsg& out);
+/// Each message to and from its wire type (a ChannelReport's h travels as it is, its nonzero
+/// entries: idl/sparse_weights.h; validate.h checks it).
+#define OTAFORM_DECLARE_CONVERSIONS(Msg, Wire, topic, name) \
+  void to_wire(const Msg& msg, wire::Wire& out);            \
+  void from_wire(const wire::Wire& in, Msg& out);
+OTAFORM_MESSAGE_TYPES(OTAFORM_DECLARE_CONVERSIONS)
+#undef OTAFORM_DECLARE_CONVERSIONS
 
 /// Serialized payload of a sample as it goes on the wire: CDR plus the 4-byte encapsulation header
 /// (what the generated TopicDataType's getSerializedSizeProvider returns).
@@ -103,66 +85,13 @@ std::uint32_t serialized_size(const Wire& sample) {
 /// The generated wire type and its TopicDataType for each message (deserialize never throws).
 template <class Msg>
 struct WireTraits;
-template <>
-struct WireTraits<TickMsg> {
-  using Wire = wire::Tick;
-  using PubSub = CheckedType<wire::TickPubSubType>;
-};
-template <>
-struct WireTraits<BroadcastMsg> {
-  using Wire = wire::Broadcast;
-  using PubSub = CheckedType<wire::BroadcastPubSubType>;
-};
-template <>
-struct WireTraits<AgentReportMsg> {
-  using Wire = wire::AgentReport;
-  using PubSub = CheckedType<wire::AgentReportPubSubType>;
-};
-template <>
-struct WireTraits<AggregateMsg> {
-  using Wire = wire::Aggregate;
-  using PubSub = CheckedType<wire::AggregatePubSubType>;
-};
-template <>
-struct WireTraits<LinkMsg> {
-  using Wire = wire::LinkMessage;
-  using PubSub = CheckedType<wire::LinkMessagePubSubType>;
-};
-template <>
-struct WireTraits<ChannelReportMsg> {
-  using Wire = wire::ChannelReport;
-  using PubSub = CheckedType<wire::ChannelReportPubSubType>;
-};
-template <>
-struct WireTraits<StatusMsg> {
-  using Wire = wire::Status;
-  using PubSub = CheckedType<wire::StatusPubSubType>;
-};
-template <>
-struct WireTraits<ControlMsg> {
-  using Wire = wire::Control;
-  using PubSub = CheckedType<wire::ControlPubSubType>;
-};
-
-template <>
-struct WireTraits<ChannelCommandMsg> {
-  using Wire = wire::ChannelCommand;
-  using PubSub = CheckedType<wire::ChannelCommandPubSubType>;
-};
-template <>
-struct WireTraits<ChannelCommandAckMsg> {
-  using Wire = wire::ChannelCommandAck;
-  using PubSub = CheckedType<wire::ChannelCommandAckPubSubType>;
-};
-template <>
-struct WireTraits<AgentRestoreMsg> {
-  using Wire = wire::AgentRestore;
-  using PubSub = CheckedType<wire::AgentRestorePubSubType>;
-};
-template <>
-struct WireTraits<ChannelRestoreMsg> {
-  using Wire = wire::ChannelRestore;
-  using PubSub = CheckedType<wire::ChannelRestorePubSubType>;
-};
+#define OTAFORM_WIRE_TRAITS(Msg, Wire_, topic, name)     \
+  template <>                                            \
+  struct WireTraits<Msg> {                               \
+    using Wire = wire::Wire_;                            \
+    using PubSub = CheckedType<wire::Wire_##PubSubType>; \
+  };
+OTAFORM_MESSAGE_TYPES(OTAFORM_WIRE_TRAITS)
+#undef OTAFORM_WIRE_TRAITS
 
 }  // namespace otaform::idl

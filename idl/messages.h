@@ -6,9 +6,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/types.h"
+#include "idl/message_types.h"
 #include "idl/sparse_weights.h"
 #include "idl/topics.h"
 
@@ -294,5 +296,29 @@ struct ChannelRestoreMsg {
   std::uint32_t round = 0;
   std::string events;
 };
+
+// Each struct names the topic the list gives it.
+#define OTAFORM_CHECK_TOPIC(Msg, Wire, topic, name) \
+  static_assert(Msg::kTopic == Topic::topic, #Msg " must carry Topic::" #topic);
+OTAFORM_MESSAGE_TYPES(OTAFORM_CHECK_TOPIC)
+#undef OTAFORM_CHECK_TOPIC
+
+namespace detail {
+template <class First, class... Rest>
+struct TupleOfRest {
+  using type = std::tuple<Rest...>;
+};
+}  // namespace detail
+
+/// Every message type, in the order of idl/message_types.h.
+#define OTAFORM_MESSAGE_TYPE(Msg, Wire, topic, name) , Msg
+using AllMessages = detail::TupleOfRest<void OTAFORM_MESSAGE_TYPES(OTAFORM_MESSAGE_TYPE)>::type;
+#undef OTAFORM_MESSAGE_TYPE
+
+/// Calls f(Msg{}) for every message type, in that order.
+template <class F>
+void for_each_message_type(F&& f) {
+  std::apply([&](auto... none) { (f(none), ...); }, AllMessages{});
+}
 
 }  // namespace otaform::idl

@@ -473,18 +473,9 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_unique<Im
     throw std::runtime_error("Fast DDS could not register the content filter " +
                              std::string(kReceiverFilterClass));
   }
-  d.register_topic<TickMsg>();
-  d.register_topic<BroadcastMsg>();
-  d.register_topic<AgentReportMsg>();
-  d.register_topic<AggregateMsg>();
-  d.register_topic<LinkMsg>();
-  d.register_topic<ChannelReportMsg>();
-  d.register_topic<StatusMsg>();
-  d.register_topic<ControlMsg>();
-  d.register_topic<ChannelCommandMsg>();
-  d.register_topic<ChannelCommandAckMsg>();
-  d.register_topic<AgentRestoreMsg>();
-  d.register_topic<ChannelRestoreMsg>();
+#define OTAFORM_REGISTER_TOPIC(Msg, Wire, topic, name) d.register_topic<Msg>();
+  OTAFORM_MESSAGE_TYPES(OTAFORM_REGISTER_TOPIC)
+#undef OTAFORM_REGISTER_TOPIC
   spdlog::debug("dds: joined as {}", where);
 }
 
@@ -616,21 +607,10 @@ DeploymentId Participant::deployment() const { return *impl_->options.deployment
 bool Participant::secure() const { return !impl_->options.security_dir->empty(); }
 dds::DomainParticipant* Participant::dds_participant() const { return impl_->participant; }
 
-#define OTAFORM_IDL_INSTANTIATE(Msg)                       \
+#define OTAFORM_IDL_INSTANTIATE(Msg, Wire, topic, name)    \
   template Writer<Msg>& Participant::create_writer<Msg>(); \
   template Reader<Msg>& Participant::create_reader<Msg>(Reader<Msg>::Callback, ReaderOptions);
-OTAFORM_IDL_INSTANTIATE(TickMsg)
-OTAFORM_IDL_INSTANTIATE(BroadcastMsg)
-OTAFORM_IDL_INSTANTIATE(AgentReportMsg)
-OTAFORM_IDL_INSTANTIATE(AggregateMsg)
-OTAFORM_IDL_INSTANTIATE(LinkMsg)
-OTAFORM_IDL_INSTANTIATE(ChannelReportMsg)
-OTAFORM_IDL_INSTANTIATE(StatusMsg)
-OTAFORM_IDL_INSTANTIATE(ControlMsg)
-OTAFORM_IDL_INSTANTIATE(ChannelCommandMsg)
-OTAFORM_IDL_INSTANTIATE(ChannelCommandAckMsg)
-OTAFORM_IDL_INSTANTIATE(AgentRestoreMsg)
-OTAFORM_IDL_INSTANTIATE(ChannelRestoreMsg)
+OTAFORM_MESSAGE_TYPES(OTAFORM_IDL_INSTANTIATE)
 #undef OTAFORM_IDL_INSTANTIATE
 
 }  // namespace otaform::idl

@@ -146,41 +146,11 @@ class Participant {
   std::unique_ptr<Impl> impl_;
 };
 
-extern template Writer<TickMsg>& Participant::create_writer<TickMsg>();
-extern template Writer<BroadcastMsg>& Participant::create_writer<BroadcastMsg>();
-extern template Writer<AgentReportMsg>& Participant::create_writer<AgentReportMsg>();
-extern template Writer<AggregateMsg>& Participant::create_writer<AggregateMsg>();
-extern template Writer<LinkMsg>& Participant::create_writer<LinkMsg>();
-extern template Writer<ChannelReportMsg>& Participant::create_writer<ChannelReportMsg>();
-extern template Writer<StatusMsg>& Participant::create_writer<StatusMsg>();
-extern template Writer<ControlMsg>& Participant::create_writer<ControlMsg>();
-extern template Writer<ChannelCommandMsg>& Participant::create_writer<ChannelCommandMsg>();
-extern template Writer<ChannelCommandAckMsg>& Participant::create_writer<ChannelCommandAckMsg>();
-extern template Writer<AgentRestoreMsg>& Participant::create_writer<AgentRestoreMsg>();
-extern template Writer<ChannelRestoreMsg>& Participant::create_writer<ChannelRestoreMsg>();
-extern template Reader<TickMsg>& Participant::create_reader<TickMsg>(Reader<TickMsg>::Callback,
-                                                                     ReaderOptions);
-extern template Reader<BroadcastMsg>& Participant::create_reader<BroadcastMsg>(
-    Reader<BroadcastMsg>::Callback, ReaderOptions);
-extern template Reader<AgentReportMsg>& Participant::create_reader<AgentReportMsg>(
-    Reader<AgentReportMsg>::Callback, ReaderOptions);
-extern template Reader<AggregateMsg>& Participant::create_reader<AggregateMsg>(
-    Reader<AggregateMsg>::Callback, ReaderOptions);
-extern template Reader<LinkMsg>& Participant::create_reader<LinkMsg>(Reader<LinkMsg>::Callback,
-                                                                     ReaderOptions);
-extern template Reader<ChannelReportMsg>& Participant::create_reader<ChannelReportMsg>(
-    Reader<ChannelReportMsg>::Callback, ReaderOptions);
-extern template Reader<StatusMsg>& Participant::create_reader<StatusMsg>(
-    Reader<StatusMsg>::Callback, ReaderOptions);
-extern template Reader<ControlMsg>& Participant::create_reader<ControlMsg>(
-    Reader<ControlMsg>::Callback, ReaderOptions);
-extern template Reader<ChannelCommandMsg>& Participant::create_reader<ChannelCommandMsg>(
-    Reader<ChannelCommandMsg>::Callback, ReaderOptions);
-extern template Reader<ChannelCommandAckMsg>& Participant::create_reader<ChannelCommandAckMsg>(
-    Reader<ChannelCommandAckMsg>::Callback, ReaderOptions);
-extern template Reader<AgentRestoreMsg>& Participant::create_reader<AgentRestoreMsg>(
-    Reader<AgentRestoreMsg>::Callback, ReaderOptions);
-extern template Reader<ChannelRestoreMsg>& Participant::create_reader<ChannelRestoreMsg>(
-    Reader<ChannelRestoreMsg>::Callback, ReaderOptions);
+#define OTAFORM_EXTERN_ENDPOINTS(Msg, Wire, topic, name)                              \
+  extern template Writer<Msg>& Participant::create_writer<Msg>();                     \
+  extern template Reader<Msg>& Participant::create_reader<Msg>(Reader<Msg>::Callback, \
+                                                               ReaderOptions);
+OTAFORM_MESSAGE_TYPES(OTAFORM_EXTERN_ENDPOINTS)
+#undef OTAFORM_EXTERN_ENDPOINTS
 
 }  // namespace otaform::idl

@@ -137,17 +137,8 @@ bool Reader<Msg>::wait_for_writers(int count, std::chrono::milliseconds timeout)
   return detail::poll_until([&] { return matched_writers() >= count; }, timeout);
 }
 
-template class Reader<TickMsg>;
-template class Reader<BroadcastMsg>;
-template class Reader<AgentReportMsg>;
-template class Reader<AggregateMsg>;
-template class Reader<LinkMsg>;
-template class Reader<ChannelReportMsg>;
-template class Reader<StatusMsg>;
-template class Reader<ControlMsg>;
-template class Reader<ChannelCommandMsg>;
-template class Reader<ChannelCommandAckMsg>;
-template class Reader<AgentRestoreMsg>;
-template class Reader<ChannelRestoreMsg>;
+#define OTAFORM_INSTANTIATE_READER(Msg, Wire, topic, name) template class Reader<Msg>;
+OTAFORM_MESSAGE_TYPES(OTAFORM_INSTANTIATE_READER)
+#undef OTAFORM_INSTANTIATE_READER
 
 }  // namespace otaform::idl

@@ -46,13 +46,8 @@ class Reader {
   std::unique_ptr<Impl> impl_;
 };
 
-extern template class Reader<TickMsg>;
-extern template class Reader<BroadcastMsg>;
-extern template class Reader<AgentReportMsg>;
-extern template class Reader<AggregateMsg>;
-extern template class Reader<LinkMsg>;
-extern template class Reader<ChannelReportMsg>;
-extern template class Reader<StatusMsg>;
-extern template class Reader<ControlMsg>;
+#define OTAFORM_EXTERN_READER(Msg, Wire, topic, name) extern template class Reader<Msg>;
+OTAFORM_MESSAGE_TYPES(OTAFORM_EXTERN_READER)
+#undef OTAFORM_EXTERN_READER
 
 }  // namespace otaform::idl

@@ -59,17 +59,8 @@ bool Writer<Msg>::wait_for_readers(int count, std::chrono::milliseconds timeout)
   return detail::poll_until([&] { return matched_readers() >= count; }, timeout);
 }
 
-template class Writer<TickMsg>;
-template class Writer<BroadcastMsg>;
-template class Writer<AgentReportMsg>;
-template class Writer<AggregateMsg>;
-template class Writer<LinkMsg>;
-template class Writer<ChannelReportMsg>;
-template class Writer<StatusMsg>;
-template class Writer<ControlMsg>;
-template class Writer<ChannelCommandMsg>;
-template class Writer<ChannelCommandAckMsg>;
-template class Writer<AgentRestoreMsg>;
-template class Writer<ChannelRestoreMsg>;
+#define OTAFORM_INSTANTIATE_WRITER(Msg, Wire, topic, name) template class Writer<Msg>;
+OTAFORM_MESSAGE_TYPES(OTAFORM_INSTANTIATE_WRITER)
+#undef OTAFORM_INSTANTIATE_WRITER
 
 }  // namespace otaform::idl

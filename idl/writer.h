@@ -1,7 +1,7 @@
 #pragma once
 /// Typed writer of one otaform topic (the topic is Msg::kTopic). Made and owned by Participant:
 /// `Writer<BroadcastMsg>& w = node.create_writer<BroadcastMsg>();` stays valid while the
-/// Participant lives. Explicitly instantiated for the message types of idl/messages.h only.
+/// Participant lives. Explicitly instantiated for the message types of idl/message_types.h only.
 
 #include <chrono>
 #include <memory>
@@ -42,13 +42,8 @@ class Writer {
   std::unique_ptr<Impl> impl_;
 };
 
-extern template class Writer<TickMsg>;
-extern template class Writer<BroadcastMsg>;
-extern template class Writer<AgentReportMsg>;
-extern template class Writer<AggregateMsg>;
-extern template class Writer<LinkMsg>;
-extern template class Writer<ChannelReportMsg>;
-extern template class Writer<StatusMsg>;
-extern template class Writer<ControlMsg>;
+#define OTAFORM_EXTERN_WRITER(Msg, Wire, topic, name) extern template class Writer<Msg>;
+OTAFORM_MESSAGE_TYPES(OTAFORM_EXTERN_WRITER)
+#undef OTAFORM_EXTERN_WRITER
 
 }  // namespace otaform::idl
