@@ -331,7 +331,10 @@ void AgentNode::step(std::uint32_t round, double t, double t_next, const core::A
   const auto start = std::chrono::steady_clock::now();
   if (on_robot_) {
     // The law at the sampled state, held over (t, t_next]: the robot moves, not the model.
-    ros2_->command(*core::velocity_command(agent_->system(), agent_->state(), agent_->reference()));
+    // odometry_error() refused a platform without velocity commands before the process started.
+    ros2_->command(*core::velocity_command(
+        scenario_.runs[*run_].agents[static_cast<std::size_t>(id_)].dynamics, agent_->system(),
+        agent_->state(), agent_->reference()));
   } else {
     agent_->flow(t, t_next);
   }

@@ -16,8 +16,13 @@ namespace otaform::core {
 class TrackingSystem;
 
 /// Entries of dynamics models also have
+///   static constexpr bool kVelocityCommanded;                // driven by velocity commands
 ///   static std::unique_ptr<TrackingSystem> build(const P&);  // defined next to the system
-/// which core::make_tracking_system calls (a missing definition does not link).
+/// which core::velocity_commanded and core::make_tracking_system read (a missing definition does
+/// not compile, or not link). kVelocityCommanded: a robot can drive the platform by velocity
+/// commands (ROS 2 cmd_vel, core/velocity_command.h): its state is its pose and nothing else,
+/// the position (2 values) or the position and heading (3 values); tests/core check it against
+/// each system's state.
 
 /// u = -k (p - r).
 struct SingleIntegratorParams {
@@ -29,6 +34,7 @@ struct ModelTraits<SingleIntegratorParams> {
   static constexpr std::array<Param<SingleIntegratorParams>, 1> kParams{{
       {"k", 0, [](auto& p) { return &p.k; }},
   }};
+  static constexpr bool kVelocityCommanded = true;
   static std::unique_ptr<TrackingSystem> build(const SingleIntegratorParams& params);
 };
 
@@ -58,6 +64,7 @@ struct ModelTraits<UnicycleParams> {
   static constexpr std::string_view kName = "unicycle";
   static constexpr std::array<Param<UnicycleParams>, 3> kParams =
       headway_law_params<UnicycleParams>();
+  static constexpr bool kVelocityCommanded = true;
   static std::unique_ptr<TrackingSystem> build(const UnicycleParams& params);
 };
 
@@ -73,6 +80,8 @@ struct ModelTraits<DoubleIntegratorParams> {
       {"kp", 0, [](auto& p) { return &p.kp; }},
       {"kd", 1, [](auto& p) { return &p.kd; }},
   }};
+  /// driven by accelerations: its state holds its velocity too
+  static constexpr bool kVelocityCommanded = false;
   static std::unique_ptr<TrackingSystem> build(const DoubleIntegratorParams& params);
 };
 
@@ -94,6 +103,7 @@ struct ModelTraits<DifferentialDriveParams> {
                {"axle_length", 4, [](auto& p) { return &p.axle_length; }},
                {"max_wheel_speed", 5, [](auto& p) { return &p.max_wheel_speed; }},
            }});
+  static constexpr bool kVelocityCommanded = true;
   static std::unique_ptr<TrackingSystem> build(const DifferentialDriveParams& params);
 };
 
@@ -112,6 +122,7 @@ struct ModelTraits<CarLikeParams> {
       {"wheelbase", 1, [](auto& p) { return &p.wheelbase; }},
       {"max_steering", 2, [](auto& p) { return &p.max_steering; }},
   }};
+  static constexpr bool kVelocityCommanded = true;
   static std::unique_ptr<TrackingSystem> build(const CarLikeParams& params);
 };
 

@@ -1,18 +1,23 @@
 #include "core/velocity_command.h"
 
 #include <cmath>
+#include <type_traits>
+#include <variant>
 
 namespace otaform::core {
 
-bool velocity_commanded(const TrackingSystem& system) {
-  const State at_rest = system.initial_state(Vec2::Zero(), 0.0);
-  const bool heading = system.heading(at_rest).has_value();
-  return system.state_dim() == (heading ? 3 : 2);
+bool velocity_commanded(const DynamicsSpec& spec) {
+  return std::visit(
+      [](const auto& params) {
+        return ModelTraits<std::decay_t<decltype(params)>>::kVelocityCommanded;
+      },
+      spec);
 }
 
-std::optional<VelocityCommand> velocity_command(const TrackingSystem& system, const State& x,
+std::optional<VelocityCommand> velocity_command(const DynamicsSpec& spec,
+                                                const TrackingSystem& system, const State& x,
                                                 const Vec2& r) {
-  if (!velocity_commanded(system) || x.size() != system.state_dim()) return std::nullopt;
+  if (!velocity_commanded(spec) || x.size() != system.state_dim()) return std::nullopt;
   State dx;
   system.derivative(x, r, dx);
   VelocityCommand command;

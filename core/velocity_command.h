@@ -5,6 +5,7 @@
 
 #include <optional>
 
+#include "core/dynamics_models.h"
 #include "core/tracking_system.h"
 #include "core/types.h"
 
@@ -18,17 +19,19 @@ struct VelocityCommand {
   double angular = 0.0;
 };
 
-/// Whether `system` is driven by velocities: its state is its pose and nothing else, i.e. the
-/// position (2 values, no heading: single integrator) or the position and heading (3 values:
-/// unicycle, differential drive, car-like). A double integrator (position and velocity, driven
-/// by accelerations) is not.
-bool velocity_commanded(const TrackingSystem& system);
+/// Whether the platform `spec` names is driven by velocities, as its entry of the dynamics table
+/// declares (ModelTraits<P>::kVelocityCommanded, core/dynamics_models.h): single integrator,
+/// unicycle, differential drive and car-like are; a double integrator (driven by accelerations)
+/// is not.
+bool velocity_commanded(const DynamicsSpec& spec);
 
-/// The command of `system`'s law at state x toward reference r: the pose rates of
-/// x' = f(x, u(x, r)) (TrackingSystem::derivative) in the body frame. Without a heading,
-/// linear = p'; with heading th, linear = (e . p', (J e) . p') with e = (cos th, sin th), angular
-/// = th'. nullopt when !velocity_commanded(system) or x.size() != system.state_dim().
-std::optional<VelocityCommand> velocity_command(const TrackingSystem& system, const State& x,
+/// The command of `system`'s law (the system of `spec`, core::make_tracking_system) at state x
+/// toward reference r: the pose rates of x' = f(x, u(x, r)) (TrackingSystem::derivative) in the
+/// body frame. Without a heading, linear = p'; with heading th, linear = (e . p', (J e) . p') with
+/// e = (cos th, sin th), angular = th'. nullopt when !velocity_commanded(spec) or
+/// x.size() != system.state_dim().
+std::optional<VelocityCommand> velocity_command(const DynamicsSpec& spec,
+                                                const TrackingSystem& system, const State& x,
                                                 const Vec2& r);
 
 }  // namespace otaform::core

@@ -4,7 +4,6 @@
 
 #include <stdexcept>
 
-#include "core/dynamics_factory.h"
 #include "core/velocity_command.h"
 #include "idl/participant_options.h"
 #include "idl/ros2_messages.h"
@@ -114,8 +113,7 @@ namespace {
 std::string velocity_commanded_models() {
   std::string names;
   for (const std::string_view name : core::model_names<core::DynamicsSpec>()) {
-    const auto model = core::default_model<core::DynamicsSpec>(name);
-    if (!core::velocity_commanded(*core::make_tracking_system(*model))) continue;
+    if (!core::velocity_commanded(*core::default_model<core::DynamicsSpec>(name))) continue;
     names += (names.empty() ? "" : ", ") + std::string(name);
   }
   return names;
@@ -143,13 +141,12 @@ std::string odometry_error(const core::Scenario& scenario, const std::vector<int
         return fmt::format("--ros2-odometry: agent {} is not in run '{}' ({} agents)", id, run.slug,
                            run.agents.size());
       }
-      const auto system =
-          core::make_tracking_system(run.agents[static_cast<std::size_t>(id)].dynamics);
-      if (!core::velocity_commanded(*system)) {
+      const core::DynamicsSpec& dynamics = run.agents[static_cast<std::size_t>(id)].dynamics;
+      if (!core::velocity_commanded(dynamics)) {
         return fmt::format(
             "--ros2-odometry: agent {} of run '{}' is a {}, expected a platform driven by "
             "velocity commands ({})",
-            id, run.slug, system->name(), velocity_commanded_models());
+            id, run.slug, core::model_name(dynamics), velocity_commanded_models());
       }
     }
   }

@@ -5,6 +5,7 @@
 #include "core/car_like.h"
 #include "core/differential_drive.h"
 #include "core/double_integrator.h"
+#include "core/dynamics_factory.h"
 #include "core/single_integrator.h"
 #include "core/unicycle.h"
 
@@ -16,7 +17,7 @@ TEST(VelocityCommand, SingleIntegratorCommandIsItsLawsWorldVelocityToTheLastBit)
   const State x = system.initial_state(Vec2(3.0, 1.0), 0.0);
   const Vec2 r(-0.25, 2.125);
 
-  const auto command = velocity_command(system, x, r);
+  const auto command = velocity_command(SingleIntegratorParams{1.5}, system, x, r);
 
   ASSERT_TRUE(command.has_value());
   // What a robot integrating the command must reproduce from the messages alone (docs/ros2.md).
@@ -27,9 +28,9 @@ TEST(VelocityCommand, SingleIntegratorCommandIsItsLawsWorldVelocityToTheLastBit)
 
 /// (v, omega) of a law against the body-frame command: forward = v, no sideways speed, yaw rate =
 /// omega; and the rates rebuilt from the command equal the model's derivative.
-void expect_unicycle_command(const TrackingSystem& system, const State& x, const Vec2& r,
-                             const Vec2& v_omega) {
-  const auto command = velocity_command(system, x, r);
+void expect_unicycle_command(const DynamicsSpec& spec, const TrackingSystem& system, const State& x,
+                             const Vec2& r, const Vec2& v_omega) {
+  const auto command = velocity_command(spec, system, x, r);
   ASSERT_TRUE(command.has_value());
   EXPECT_NEAR(command->linear.x(), v_omega(0), 1e-12);
   EXPECT_NEAR(command->linear.y(), 0.0, 1e-12);
@@ -47,13 +48,13 @@ TEST(VelocityCommand, HeadwayPlatformsCommandTheirLawsForwardSpeedAndYawRate) {
   unicycle_params.law = {2.0, 0.3, 0.8};
   const Unicycle unicycle(unicycle_params);
   const State x = unicycle.initial_state(Vec2(-1.0, 0.5), 2.0);
-  expect_unicycle_command(unicycle, x, r, unicycle.control(x, r));
+  expect_unicycle_command(unicycle_params, unicycle, x, r, unicycle.control(x, r));
 
   DifferentialDriveParams drive_params;
   drive_params.max_wheel_speed = 5.0;  // saturated here: the command is the applied (v, omega)
   const DifferentialDrive drive(drive_params);
   ASSERT_LT(drive.saturation_scale(x, r), 1.0);
-  expect_unicycle_command(drive, x, r, drive.control(x, r));
+  expect_unicycle_command(drive_params, drive, x, r, drive.control(x, r));
 }
 
 TEST(VelocityCommand, CarLikeCommandsItsSpeedAndTheYawRateOfItsCurvature) {
@@ -61,26 +62,39 @@ TEST(VelocityCommand, CarLikeCommandsItsSpeedAndTheYawRateOfItsCurvature) {
   const State x = car.initial_state(Vec2(0.0, 0.0), 0.3);
   const Vec2 r(4.0, 1.0);
   const Vec2 v_c = car.control(x, r);
-  expect_unicycle_command(car, x, r, Vec2(v_c(0), v_c(0) * v_c(1)));
+  expect_unicycle_command(CarLikeParams{}, car, x, r, Vec2(v_c(0), v_c(0) * v_c(1)));
 }
 
 TEST(VelocityCommand, OnlyPlatformsWhoseStateIsTheirPoseAreVelocityCommanded) {
-  EXPECT_TRUE(velocity_commanded(SingleIntegrator(SingleIntegratorParams{})));
-  EXPECT_TRUE(velocity_commanded(Unicycle(UnicycleParams{})));
-  EXPECT_TRUE(velocity_commanded(DifferentialDrive(DifferentialDriveParams{})));
-  EXPECT_TRUE(velocity_commanded(CarLike(CarLikeParams{})));
+  EXPECT_TRUE(velocity_commanded(SingleIntegratorParams{}));
+  EXPECT_TRUE(velocity_commanded(UnicycleParams{}));
+  EXPECT_TRUE(velocity_commanded(DifferentialDriveParams{}));
+  EXPECT_TRUE(velocity_commanded(CarLikeParams{}));
+  EXPECT_FALSE(velocity_commanded(DoubleIntegratorParams{}));
   const DoubleIntegrator accelerated(DoubleIntegratorParams{});
-  EXPECT_FALSE(velocity_commanded(accelerated));
-  EXPECT_FALSE(
-      velocity_command(accelerated, accelerated.initial_state(Vec2(1.0, 1.0), 0.0), Vec2::Zero())
-          .has_value());
+  EXPECT_FALSE(velocity_command(DoubleIntegratorParams{}, accelerated,
+                                accelerated.initial_state(Vec2(1.0, 1.0), 0.0), Vec2::Zero())
+                   .has_value());
+}
+
+// What each entry of the dynamics table declares (kVelocityCommanded) is what its system is: a
+// state that is the pose and nothing else, the position or the position and heading.
+TEST(VelocityCommand, TheTablesDeclarationAgreesWithEverySystemsState) {
+  for (const std::string_view name : model_names<DynamicsSpec>()) {
+    const DynamicsSpec spec = *default_model<DynamicsSpec>(name);
+    const auto system = make_tracking_system(spec);
+    const State x = system->initial_state(Vec2(1.0, -2.0), 0.5);
+    const bool pose_only = system->state_dim() == (system->heading(x).has_value() ? 3 : 2);
+    EXPECT_EQ(velocity_commanded(spec), pose_only) << name;
+    EXPECT_EQ(velocity_command(spec, *system, x, Vec2(3.0, 1.0)).has_value(), pose_only) << name;
+  }
 }
 
 TEST(VelocityCommand, AStateOfAnotherSizeHasNoCommand) {
   const Unicycle unicycle(UnicycleParams{});
   State x(2);
   x << 1.0, 2.0;
-  EXPECT_FALSE(velocity_command(unicycle, x, Vec2::Zero()).has_value());
+  EXPECT_FALSE(velocity_command(UnicycleParams{}, unicycle, x, Vec2::Zero()).has_value());
 }
 
 }  // namespace
