@@ -14,6 +14,7 @@
 #include "config/json_path.h"
 #include "config/scenario_error.h"
 #include "core/scenario.h"
+#include "core/topology.h"
 
 namespace otaform::config {
 
@@ -29,15 +30,16 @@ struct EnumSpellings<core::IntegratorMethod> {
       {{core::IntegratorMethod::kRk4, "rk4"}, {core::IntegratorMethod::kEuler, "euler"}}};
 };
 
+/// The topology kinds' names are their rows' in core::kTopologyKinds.
+template <std::size_t... I>
+constexpr auto topology_spellings(std::index_sequence<I...>) {
+  return std::array<std::pair<core::TopologyKind, std::string_view>, sizeof...(I)>{
+      {{core::kTopologyKinds[I].kind, core::kTopologyKinds[I].name}...}};
+}
 template <>
 struct EnumSpellings<core::TopologyKind> {
-  static constexpr std::array<std::pair<core::TopologyKind, std::string_view>, 6> values{
-      {{core::TopologyKind::kErdosRenyi, "erdos_renyi"},
-       {core::TopologyKind::kErdosRenyiSparse, "erdos_renyi_sparse"},
-       {core::TopologyKind::kComplete, "complete"},
-       {core::TopologyKind::kRing, "ring"},
-       {core::TopologyKind::kGeometric, "geometric"},
-       {core::TopologyKind::kSwitching, "switching"}}};
+  static constexpr auto values =
+      topology_spellings(std::make_index_sequence<core::kTopologyKinds.size()>{});
 };
 
 template <>

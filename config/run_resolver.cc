@@ -132,9 +132,9 @@ core::Matrix edge_graph(const json& edges, const JsonPath& path, int n) {
 core::TopologySpec resolve_topology(const json& topology, const JsonPath& path, int n) {
   core::TopologySpec spec;
   spec.kind = read_enum<core::TopologyKind>(topology.at("kind"), path / "kind");
-  switch (spec.kind) {
-    case core::TopologyKind::kErdosRenyi:
-    case core::TopologyKind::kErdosRenyiSparse: {
+  const core::TopologyEntry& entry = core::topology_entry(spec.kind);
+  switch (entry.parameter) {
+    case core::TopologyParameter::kEdgeProbability: {
       const bool by_degree = topology.contains("mean_degree");
       const char* field = by_degree ? "mean_degree" : "p";
       if (spec.kind == core::TopologyKind::kErdosRenyiSparse &&
@@ -168,24 +168,22 @@ core::TopologySpec resolve_topology(const json& topology, const JsonPath& path, 
       }
       break;
     }
-    case core::TopologyKind::kGeometric:
+    case core::TopologyParameter::kRadius:
       spec.radius = topology.at("radius").get<double>();
       break;
-    case core::TopologyKind::kSwitching:
+    case core::TopologyParameter::kPeriod:
       if (topology.contains("period")) {  // no schema default: see graphs
         spec.period = static_cast<int>(
             checked_integer(topology.at("period"), path / "period", 2, kMaxRounds,
                             "expected an integer period 2 <= L <= " + std::to_string(kMaxRounds)));
       }
       break;
-    case core::TopologyKind::kComplete:
-    case core::TopologyKind::kRing:
+    case core::TopologyParameter::kNone:
       break;
   }
-  if (n > kMaxDenseAgents && spec.kind != core::TopologyKind::kErdosRenyiSparse &&
-      spec.kind != core::TopologyKind::kRing) {
+  if (n > kMaxDenseAgents && !entry.sparse) {
     throw_at(path / "kind", topology.at("kind"),
-             "expected erdos_renyi_sparse or ring for " + std::to_string(n) + " > " +
+             "expected " + core::topology_names(true) + " for " + std::to_string(n) + " > " +
                  std::to_string(kMaxDenseAgents) +
                  " agents: this kind costs n^2 a round (docs/limits.md; erdos_renyi_sparse "
                  "draws the same graphs' distribution in O(n + m))");
@@ -198,7 +196,7 @@ core::TopologySpec resolve_topology(const json& topology, const JsonPath& path, 
                  " links a round for " + std::to_string(n) + " agents (a mean in-degree <= " +
                  std::to_string(static_cast<long long>(kMaxRoundLinks / n)) + "; docs/limits.md)");
   }
-  if (spec.kind != core::TopologyKind::kSwitching) return spec;
+  if (entry.parameter != core::TopologyParameter::kPeriod) return spec;
   const auto graphs = topology.find("graphs");
   if (graphs == topology.end()) {
     if (spec.period > n) {

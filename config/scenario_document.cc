@@ -6,6 +6,7 @@
 
 #include "config/core_json.h"
 #include "core/overloaded.h"
+#include "core/topology.h"
 
 namespace otaform::config {
 namespace {
@@ -46,15 +47,14 @@ json edge_list(const core::Matrix& graph) {
 
 json topology_document(const core::TopologySpec& topology) {
   json doc = {{"kind", topology.kind}};
-  switch (topology.kind) {
-    case core::TopologyKind::kErdosRenyi:
-    case core::TopologyKind::kErdosRenyiSparse:
+  switch (core::topology_entry(topology.kind).parameter) {
+    case core::TopologyParameter::kEdgeProbability:
       doc["p"] = topology.edge_probability;
       break;
-    case core::TopologyKind::kGeometric:
+    case core::TopologyParameter::kRadius:
       doc["radius"] = topology.radius;
       break;
-    case core::TopologyKind::kSwitching:
+    case core::TopologyParameter::kPeriod:
       doc["period"] = topology.period;
       if (!topology.sequence.empty()) {
         json graphs = json::array();
@@ -62,8 +62,7 @@ json topology_document(const core::TopologySpec& topology) {
         doc["graphs"] = graphs;
       }
       break;
-    case core::TopologyKind::kComplete:
-    case core::TopologyKind::kRing:
+    case core::TopologyParameter::kNone:
       break;
   }
   return doc;

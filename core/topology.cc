@@ -234,26 +234,11 @@ SparseMatrix switching_topology(const TopologySpec& spec, int n, int round) {
   return a;
 }
 
-SparseMatrix draw_topology(const TopologySpec& spec, const std::vector<Vec2>& positions,
-                           std::uint64_t seed, int round, int max_attempts) {
-  const int n = static_cast<int>(positions.size());
-  bool (*draw)(int, double, std::uint64_t, int, int, Receivers&) = nullptr;
-  switch (spec.kind) {
-    case TopologyKind::kComplete:
-      return complete_topology(n);
-    case TopologyKind::kRing:
-      return ring_topology(n);
-    case TopologyKind::kGeometric:
-      return geometric_topology(positions, spec.radius);
-    case TopologyKind::kSwitching:
-      return switching_topology(spec, n, round);
-    case TopologyKind::kErdosRenyi:
-      draw = draw_erdos_renyi;
-      break;
-    case TopologyKind::kErdosRenyiSparse:
-      draw = draw_sparse_erdos_renyi;
-      break;
-  }
+namespace {
+
+SparseMatrix draw_connected(bool (*draw)(int, double, std::uint64_t, int, int, Receivers&),
+                            const TopologySpec& spec, int n, std::uint64_t seed, int round,
+                            int max_attempts) {
   Receivers g;
   for (int attempt = 0; attempt < max_attempts; ++attempt) {
     if (draw(n, spec.edge_probability, seed, round, attempt, g)) return with_self_loops(g);
@@ -262,6 +247,76 @@ SparseMatrix draw_topology(const TopologySpec& spec, const std::vector<Vec2>& po
       "topology: no strongly connected Erdos-Renyi graph with n = " + std::to_string(n) +
       ", p = " + std::to_string(spec.edge_probability) + " in " + std::to_string(max_attempts) +
       " draws of round " + std::to_string(round));
+}
+
+int topology_size(const std::vector<Vec2>& positions) { return static_cast<int>(positions.size()); }
+
+}  // namespace
+
+namespace topology_draws {
+
+SparseMatrix erdos_renyi(const TopologySpec& spec, const std::vector<Vec2>& positions,
+                         std::uint64_t seed, int round, int max_attempts) {
+  return draw_connected(draw_erdos_renyi, spec, topology_size(positions), seed, round,
+                        max_attempts);
+}
+SparseMatrix erdos_renyi_sparse(const TopologySpec& spec, const std::vector<Vec2>& positions,
+                                std::uint64_t seed, int round, int max_attempts) {
+  return draw_connected(draw_sparse_erdos_renyi, spec, topology_size(positions), seed, round,
+                        max_attempts);
+}
+SparseMatrix complete(const TopologySpec&, const std::vector<Vec2>& positions, std::uint64_t, int,
+                      int) {
+  return complete_topology(topology_size(positions));
+}
+SparseMatrix ring(const TopologySpec&, const std::vector<Vec2>& positions, std::uint64_t, int,
+                  int) {
+  return ring_topology(topology_size(positions));
+}
+SparseMatrix geometric(const TopologySpec& spec, const std::vector<Vec2>& positions, std::uint64_t,
+                       int, int) {
+  return geometric_topology(positions, spec.radius);
+}
+SparseMatrix switching(const TopologySpec& spec, const std::vector<Vec2>& positions, std::uint64_t,
+                       int round, int) {
+  return switching_topology(spec, topology_size(positions), round);
+}
+
+double erdos_renyi_links(const TopologySpec& spec, double n) {
+  return spec.edge_probability * (n * (n > 0 ? n - 1 : 0));
+}
+double complete_links(const TopologySpec&, double n) { return n * (n > 0 ? n - 1 : 0); }
+double ring_links(const TopologySpec&, double n) { return n; }
+double switching_links(const TopologySpec& spec, double n) {
+  if (spec.sequence.empty()) return std::ceil(n / spec.period) * (n - 1);
+  const Matrix& first = spec.sequence.front();
+  double links = 0.0;
+  for (Eigen::Index i = 0; i < first.rows(); ++i) {
+    for (Eigen::Index j = 0; j < first.cols(); ++j) {
+      if (i != j && first(i, j) != 0.0) links += 1.0;
+    }
+  }
+  return links;
+}
+
+}  // namespace topology_draws
+
+std::string topology_names(bool sparse_only) {
+  std::vector<std::string_view> names;
+  for (const TopologyEntry& entry : kTopologyKinds) {
+    if (!sparse_only || entry.sparse) names.push_back(entry.name);
+  }
+  std::string text;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) text += i + 1 == names.size() ? " or " : ", ";
+    text += names[i];
+  }
+  return text;
+}
+
+SparseMatrix draw_topology(const TopologySpec& spec, const std::vector<Vec2>& positions,
+                           std::uint64_t seed, int round, int max_attempts) {
+  return topology_entry(spec.kind).draw(spec, positions, seed, round, max_attempts);
 }
 
 SparseMatrix draw_topology(const TopologySpec& spec, int n, std::uint64_t seed, int round,

@@ -2,7 +2,11 @@
 /// Communication graphs per round, as 0/1 adjacency with self-loops: A(i, j) = 1 when receiver i
 /// hears transmitter j, kept sparse by rows (core::SparseMatrix).
 
+#include <array>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/scenario.h"
@@ -40,6 +44,78 @@ SparseMatrix draw_topology(const TopologySpec& spec, const std::vector<Vec2>& po
 /// geometric).
 SparseMatrix draw_topology(const TopologySpec& spec, int n, std::uint64_t seed, int round,
                            int max_attempts = 100000);
+
+/// How a topology kind is parametrised in a scenario file.
+enum class TopologyParameter {
+  kNone,             ///< complete, ring
+  kEdgeProbability,  ///< "p" (or "mean_degree" = p (n - 1)): TopologySpec::edge_probability
+  kRadius,           ///< "radius": TopologySpec::radius
+  kPeriod,           ///< "period" and "graphs": TopologySpec::period and sequence
+};
+
+/// One row of the table of topology kinds.
+struct TopologyEntry {
+  TopologyKind kind;
+  std::string_view name;  ///< the scenario file's "kind"
+  TopologyParameter parameter;
+  /// A round costs O(n + links) in time and memory: the kinds a swarm beyond config's
+  /// kMaxDenseAgents may use (docs/limits.md).
+  bool sparse;
+  /// Round k's graph, self-loops included (draw_topology's contract).
+  SparseMatrix (*draw)(const TopologySpec& spec, const std::vector<Vec2>& positions,
+                       std::uint64_t seed, int round, int max_attempts);
+  /// The expected number of links j -> i, i != j, of one round of n agents; nullptr when it
+  /// depends on where the agents are (geometric: estimate it by drawing).
+  double (*expected_links)(const TopologySpec& spec, double n);
+};
+
+namespace topology_draws {
+// The rows' functions (core/topology.cc).
+SparseMatrix erdos_renyi(const TopologySpec&, const std::vector<Vec2>&, std::uint64_t, int, int);
+SparseMatrix erdos_renyi_sparse(const TopologySpec&, const std::vector<Vec2>&, std::uint64_t, int,
+                                int);
+SparseMatrix complete(const TopologySpec&, const std::vector<Vec2>&, std::uint64_t, int, int);
+SparseMatrix ring(const TopologySpec&, const std::vector<Vec2>&, std::uint64_t, int, int);
+SparseMatrix geometric(const TopologySpec&, const std::vector<Vec2>&, std::uint64_t, int, int);
+SparseMatrix switching(const TopologySpec&, const std::vector<Vec2>&, std::uint64_t, int, int);
+double erdos_renyi_links(const TopologySpec& spec, double n);
+double complete_links(const TopologySpec& spec, double n);
+double ring_links(const TopologySpec& spec, double n);
+double switching_links(const TopologySpec& spec, double n);
+}  // namespace topology_draws
+
+/// The table of topology kinds, one row per TopologyKind, in the order the schema and the error
+/// messages list them: config/ reads and writes a topology's fields by its row's parameter and
+/// refuses a dense kind beyond kMaxDenseAgents by its `sparse`, output/ estimates a run's size
+/// by its expected_links, and draw_topology draws through it. Adding a kind: its enumerator
+/// (core/scenario.h), its row and draw here and in core/topology.cc, its branch of
+/// config/scenario.schema.json (tests check the schema's enum against the names here).
+inline constexpr std::array<TopologyEntry, 6> kTopologyKinds{{
+    {TopologyKind::kErdosRenyi, "erdos_renyi", TopologyParameter::kEdgeProbability, false,
+     topology_draws::erdos_renyi, topology_draws::erdos_renyi_links},
+    {TopologyKind::kErdosRenyiSparse, "erdos_renyi_sparse", TopologyParameter::kEdgeProbability,
+     true, topology_draws::erdos_renyi_sparse, topology_draws::erdos_renyi_links},
+    {TopologyKind::kComplete, "complete", TopologyParameter::kNone, false, topology_draws::complete,
+     topology_draws::complete_links},
+    {TopologyKind::kRing, "ring", TopologyParameter::kNone, true, topology_draws::ring,
+     topology_draws::ring_links},
+    {TopologyKind::kGeometric, "geometric", TopologyParameter::kRadius, false,
+     topology_draws::geometric, nullptr},
+    {TopologyKind::kSwitching, "switching", TopologyParameter::kPeriod, false,
+     topology_draws::switching, topology_draws::switching_links},
+}};
+
+/// The row of `kind`; throws std::invalid_argument for a kind without one (tests/core check that
+/// every TopologyKind has one).
+constexpr const TopologyEntry& topology_entry(TopologyKind kind) {
+  for (const TopologyEntry& entry : kTopologyKinds) {
+    if (entry.kind == kind) return entry;
+  }
+  throw std::invalid_argument("topology: a kind without a row in core::kTopologyKinds");
+}
+
+/// "a, b or c": the names of the kinds that are sparse (or, with sparse = false, of all kinds).
+std::string topology_names(bool sparse_only);
 
 /// Links within `radius` of each other's positions, self-loops included.
 SparseMatrix geometric_topology(const std::vector<Vec2>& positions, double radius);

@@ -11,6 +11,7 @@
 #include "core/channel_model.h"
 #include "core/dynamics_factory.h"
 #include "core/schedule.h"
+#include "core/topology.h"
 #include "core/wmac.h"
 #include "output/mcap_writer.h"
 #include "output/run_recorder.h"
@@ -21,16 +22,6 @@ namespace {
 
 /// Agents in the sample instant that is formatted and scaled.
 constexpr std::size_t kSampleAgents = 16;
-
-double off_diagonal_nonzeros(const core::Matrix& xi) {
-  double links = 0.0;
-  for (Eigen::Index i = 0; i < xi.rows(); ++i) {
-    for (Eigen::Index j = 0; j < xi.cols(); ++j) {
-      if (i != j && xi(i, j) != 0.0) links += 1.0;
-    }
-  }
-  return links;
-}
 
 /// Round 0's coefficients of `run` over its first `m` agents (its trace, coefficient model and
 /// topology), links counted.
@@ -62,25 +53,14 @@ double expected_links(const core::RunSpec& run) {
       // No strongly connected draw, a trace shorter than asked: the kind's expectation below.
     }
   }
-  switch (topology.kind) {
-    case core::TopologyKind::kErdosRenyi:
-    case core::TopologyKind::kErdosRenyiSparse:
-      return topology.edge_probability * pairs;
-    case core::TopologyKind::kComplete:
-      return pairs;
-    case core::TopologyKind::kRing:
-      return static_cast<double>(n);
-    case core::TopologyKind::kSwitching:
-      if (!topology.sequence.empty()) return off_diagonal_nonzeros(topology.sequence.front());
-      return std::ceil(static_cast<double>(n) / topology.period) * static_cast<double>(n - 1);
-    case core::TopologyKind::kGeometric: {
-      // Density of the first kDrawnAgents agents' graph, over every pair.
-      const std::size_t m = std::min(n, kDrawnAgents);
-      const double sampled = drawn_links(run, m);
-      return sampled * pairs / (static_cast<double>(m) * static_cast<double>(m - 1));
-    }
-  }
-  return pairs;
+  const core::TopologyEntry& entry = core::topology_entry(topology.kind);
+  if (entry.expected_links != nullptr)
+    return entry.expected_links(topology, static_cast<double>(n));
+  // Positions decide (geometric): the density of the first kDrawnAgents agents' graph, over
+  // every pair.
+  const std::size_t m = std::min(n, kDrawnAgents);
+  const double sampled = drawn_links(run, m);
+  return sampled * pairs / (static_cast<double>(m) * static_cast<double>(m - 1));
 }
 
 namespace {

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <string_view>
+#include <vector>
 
 #include "core/random_stream.h"
 #include "graph_reference.h"
@@ -163,6 +165,96 @@ TEST(Topology, CompleteGraphHasEveryLinkAndSelfLoop) {
 TEST(Topology, SingleNodeIsStronglyConnected) {
   EXPECT_TRUE(is_strongly_connected(Matrix::Ones(1, 1)));
   EXPECT_EQ(Matrix(ring_topology(1)), Matrix::Ones(1, 1));
+}
+
+/// What the table must say of each kind. The switch names every kind (-Werror=switch-enum): a new
+/// kind is a compile error here until its row is checked too.
+struct ExpectedRow {
+  std::string_view name;
+  TopologyParameter parameter;
+  bool sparse;
+};
+ExpectedRow expected_row(TopologyKind kind) {
+  switch (kind) {
+    case TopologyKind::kErdosRenyi:
+      return {"erdos_renyi", TopologyParameter::kEdgeProbability, false};
+    case TopologyKind::kErdosRenyiSparse:
+      return {"erdos_renyi_sparse", TopologyParameter::kEdgeProbability, true};
+    case TopologyKind::kComplete:
+      return {"complete", TopologyParameter::kNone, false};
+    case TopologyKind::kRing:
+      return {"ring", TopologyParameter::kNone, true};
+    case TopologyKind::kGeometric:
+      return {"geometric", TopologyParameter::kRadius, false};
+    case TopologyKind::kSwitching:
+      return {"switching", TopologyParameter::kPeriod, false};
+  }
+  return {};
+}
+
+TEST(TopologyTable, EveryKindHasOneRowWithItsNameParameterAndCost) {
+  const std::vector<TopologyKind> kinds = {
+      TopologyKind::kErdosRenyi, TopologyKind::kComplete,  TopologyKind::kRing,
+      TopologyKind::kGeometric,  TopologyKind::kSwitching, TopologyKind::kErdosRenyiSparse};
+  ASSERT_EQ(kTopologyKinds.size(), kinds.size());
+  for (const TopologyKind kind : kinds) {
+    int rows = 0;
+    for (const TopologyEntry& entry : kTopologyKinds) rows += entry.kind == kind ? 1 : 0;
+    EXPECT_EQ(rows, 1) << static_cast<int>(kind);
+    const TopologyEntry& entry = topology_entry(kind);
+    const ExpectedRow expected = expected_row(kind);
+    EXPECT_EQ(entry.name, expected.name);
+    EXPECT_EQ(entry.parameter, expected.parameter) << expected.name;
+    EXPECT_EQ(entry.sparse, expected.sparse) << expected.name;
+    EXPECT_NE(entry.draw, nullptr) << expected.name;
+  }
+  EXPECT_EQ(topology_names(true), "erdos_renyi_sparse or ring");
+  EXPECT_EQ(topology_names(false),
+            "erdos_renyi, erdos_renyi_sparse, complete, ring, geometric or switching");
+}
+
+double off_diagonal_links(const SparseMatrix& a) {
+  double links = 0.0;
+  for (int i = 0; i < a.outerSize(); ++i) {
+    for (SparseMatrix::InnerIterator it(a, i); it; ++it) links += it.col() != i ? 1.0 : 0.0;
+  }
+  return links;
+}
+
+// A row's expected links are its draws' (exactly where the graph is fixed, on average where it is
+// random): output/'s size estimate rests on them.
+TEST(TopologyTable, ExpectedLinksAreTheDrawnGraphs) {
+  const int n = 40;
+  TopologySpec spec;
+  for (const TopologyKind kind :
+       {TopologyKind::kComplete, TopologyKind::kRing, TopologyKind::kSwitching}) {
+    spec.kind = kind;
+    spec.period = 4;
+    for (int round = 0; round < 4; ++round) {
+      EXPECT_EQ(off_diagonal_links(draw_topology(spec, n, 1, round)),
+                topology_entry(kind).expected_links(spec, n))
+          << topology_entry(kind).name << " round " << round;
+    }
+  }
+  spec.kind = TopologyKind::kSwitching;
+  spec.sequence = {Matrix::Identity(3, 3), Matrix::Ones(3, 3)};
+  spec.period = 2;
+  EXPECT_EQ(topology_entry(spec.kind).expected_links(spec, 3), 0.0);  // the first graph's
+  spec.sequence.clear();
+  for (const TopologyKind kind : {TopologyKind::kErdosRenyi, TopologyKind::kErdosRenyiSparse}) {
+    spec.kind = kind;
+    spec.edge_probability = 0.3;
+    double total = 0.0;
+    const int rounds = 200;
+    for (int round = 0; round < rounds; ++round) {
+      total += off_diagonal_links(draw_topology(spec, n, 7, round));
+    }
+    const double expected = topology_entry(kind).expected_links(spec, n);
+    EXPECT_DOUBLE_EQ(expected, 0.3 * n * (n - 1));
+    // 200 rounds of Binomial(1560, 0.3): the mean's standard deviation is 1.3 links.
+    EXPECT_NEAR(total / rounds, expected, 6.0) << topology_entry(kind).name;
+  }
+  EXPECT_EQ(topology_entry(TopologyKind::kGeometric).expected_links, nullptr);
 }
 
 TEST(ErdosRenyiConnectivityBound, BoundsTheStronglyConnectedShareOfDraws) {
