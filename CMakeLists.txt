@@ -21,7 +21,7 @@ option(OTAFORM_FUZZ "Build only the libFuzzer targets (fuzz/); needs clang" OFF)
 
 # Unity builds (CMake's UNITY_BUILD): every target compiles its sources in batches of 8, so that
 # Fast DDS, nlohmann::json, Eigen, CLI11 and GoogleTest are parsed once per batch instead of once
-# per file (a fresh build on 2 cores: README, "Tests and benchmarks"). Sources that share a batch
+# per file (a fresh build on 2 cores: docs/development.md). Sources that share a batch
 # share their anonymous namespaces: a name defined twice is a compile error, never a silent mix.
 # -DOTAFORM_UNITY_BUILD=OFF for quicker rebuilds of one changed file while developing.
 option(OTAFORM_UNITY_BUILD "Compile each target's sources in batches (unity build)" ON)

@@ -1,37 +1,9 @@
 #pragma once
-/// One agent of the swarm: a thin DDS adapter around core::FormationAgent, the very object the
-/// simulator runs. Its process (agent/agent_host.h: one agent, or several with --ids) hands it
-/// its events and gives it the writers it speaks through:
-///   Tick(run, 0)      initialise run `run`, publish AgentReport(0) and Broadcast(0) = p~_i,0
-///   Aggregate(k)      jump r_i = d_i + zeta_i,k, flow over (t_k, t_{k+1}], publish Broadcast(k+1)
-///                     (to the channel) and AgentReport(k+1) (to the orchestrator)
-///   LinkMessage(k)    node-to-node: collect the round's link messages, combine, then as above
-///   Tick(final)       report this run's DDS traffic in the Status ("run-done"), once the
-///                     agent's report and broadcast of the final instant are out too (the
-///                     Tick can overtake the last Aggregate, and on a robot with sync latest
-///                     that instant waits for this very Tick): run_done_due()
-/// Deadline clock (Tick.slot_deadline > 0): a Tick(k') that arrives while the aggregate of an
-/// earlier round k < k' is still awaited ends round k without it: the agent holds its reference,
-/// flows over (t_k, t_{k+1}] and reports the round as held (AgentReport(k+1).held); an aggregate
-/// that comes after that is dropped.
-/// Rejoin (--rejoin, --on-fault continue): an agent started for one whose process was lost
-/// announces itself with Status "rejoining" ({"nonce": N}) and takes nothing until the
-/// orchestrator's AgentRestore answers: it resumes from the state that agent last reported, at
-/// once awaiting that round's aggregate (lockstep and paced clocks: the run waited for it; an
-/// aggregate that came before the answer, from the channel's history, is kept for it), or at the
-/// next tick's round (deadline clock: the channel takes it back in when its broadcast of that
-/// round is in time, and records the state it rejoined with).
-/// A timeline restore (DIR/scenario.json of a run in which an agent rejoined) sets this agent's
-/// state at the start of its round, before the report and broadcast of that round, as the
-/// simulator does.
-/// Statuses go out under the agent's own name, agent-<id>, whichever process hosts it.
-/// ROS 2 (--ros2, docs/ros2.md): every instant's pose and every jump's reference also go out as
-/// ROS 2 messages (agent/ros2_agent.h). On a robot (--ros2-odometry) the agent does not
-/// integrate its model: after the jump at t_k it sends the robot the velocity command of its law
-/// at p_i,k (core::velocity_command), and the state of instant k+1 is the robot's odometry
-/// stamped t_{k+1} (sync stamp) or the newest odometry once Tick(k+1) is in (sync latest); its
-/// report and broadcast of k+1 wait for it, up to --ros2-odometry-timeout (then it fails naming
-/// the topic). At the end of a run, and when it exits, it sends a zero command.
+/// AgentNode: one agent of the swarm as a thin DDS adapter around core::FormationAgent, the very
+/// object the simulator runs (on a robot, core::velocity_command and agent/ros2_agent.h). Its
+/// process (agent/agent_host.h) hands it Ticks, Aggregates, LinkMessages and AgentRestores and
+/// gives it the writers it speaks through (agent/outbox.h).
+/// (protocol: docs/runtime.md#otaform-agent)
 
 #include <chrono>
 #include <cstdint>

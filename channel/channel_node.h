@@ -1,38 +1,9 @@
 #pragma once
-/// otaform-channel: the wireless multiple-access channel as a service. Per round it gathers every
-/// agent's Broadcast, draws the round's channel from the scenario's model (core::ChannelModel,
-/// the same object the simulator uses), superposes slot by slot (normalization slot included)
-/// and publishes one Aggregate per receiver, or, for the node-to-node baseline, one LinkMessage
-/// per active link; then a ChannelReport with the round's counts and H_k.
-///
-/// Channel commands (otaform inject) change the channel of the run in progress: a command is
-/// validated like a timeline entry, added to the run's timeline from the next round the channel
-/// has not yet drawn (or the later round it names), and answered with a ChannelCommandAck; the
-/// ChannelReport of the round where it takes effect carries it, so the metrics name that round.
-/// The run is then exactly the run of the scenario with that event in its timeline.
-///
-/// Deadline clock (Tick.slot_deadline > 0): a round's slot closes once every broadcast is in, or
-/// slot_deadline after its tick arrived, or when a later tick arrives, whichever comes first; the
-/// broadcasts not in by then are absent from the round (core::ChannelRound's presence input),
-/// and the ChannelReport names them (late). One that arrives after the close is dropped and
-/// counted, never applied to a later round. A tick that skips rounds (the ones between were lost
-/// while this process was stopped) closes them at once: their slots are over.
-///
-/// Lost agents (--on-fault continue, Tick.agent_lease > 0): an agent not heard from for the
-/// lease leaves the run from the next round; a broadcast of it that later comes in time for its
-/// slot (its process came back: otaform-agent --rejoin, a stopped process resumed, a network
-/// healed) brings it back from that round, with the state it broadcast: a join and a
-/// core::StateRestore, recorded like the departure (issuer "channel"), so that the simulator
-/// replays both.
-///
-/// Restart (--rejoin, --on-fault continue): a channel service started in place of a lost one
-/// announces itself with Status "rejoining" and takes nothing until the orchestrator's
-/// ChannelRestore answers with the round to take over (the first one whose ChannelReport did not
-/// come) and the timeline events the lost service reported (injections, departures, returns).
-/// The draws are counter-based by round and every topic keeps its recent history for a late
-/// reader (the round's ticks and broadcasts included), so the new service runs that round and
-/// the next exactly as the lost one would have: a lockstep run is the uninterrupted run. A
-/// command the lost service accepted for a round it had not reported is lost with it.
+/// ChannelNode (otaform-channel): the wireless multiple-access channel as a service. A DDS
+/// adapter around core::ChannelRound (the simulator's round: core::ChannelModel draws, slot-by-slot
+/// superposition): per round it gathers the Broadcasts and publishes the Aggregates (or
+/// LinkMessages) and a ChannelReport; it also takes otaform inject's ChannelCommands.
+/// (protocol: docs/runtime.md#otaform-channel)
 
 #include <atomic>
 #include <chrono>

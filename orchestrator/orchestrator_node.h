@@ -1,19 +1,9 @@
 #pragma once
-/// otaform-orchestrator: drives the sampling clock t_k of a distributed lockstep run and writes
-/// the same output directory as `otaform sim`.
-///
-/// Start-up: waits until every expected process (agent-0..n-1, channel) has said hello, refuses
-/// to start when one is missing after --discovery-timeout (naming it) or reports another scenario
-/// hash (naming it and both hashes), when another deployment's orchestrator came first on the
-/// domain, or when two processes of this deployment claim one name (naming both).
-/// Per round, the critical path is two DDS hops (Broadcast agent -> channel, Aggregate channel ->
-/// agent); the orchestrator runs beside it: on ChannelReport(k) it publishes Tick(k+1) while the
-/// agents integrate, and records instant k once AgentReport(k), ChannelReport(k) and
-/// AgentReport(k+1) (which carries r_k+, the reference held over (t_k, t_{k+1}]) are in.
-/// Injections (otaform inject) reach it through the ChannelReport of the round where they take
-/// effect: rounds.csv counts them (channel_events), summary.json lists them (injections).
-/// The round loop here does the DDS I/O only: TickClock says when Tick(k) is due, InstantAssembler
-/// turns the reports into records and names what a stalled round waits for.
+/// OrchestratorNode (otaform-orchestrator): drives the sampling clock t_k of a distributed run and
+/// writes the same output directory as `otaform sim` (output::RunRecorder). Its round loop does
+/// the DDS I/O only: TickClock says when Tick(k) is due, InstantAssembler turns the reports into
+/// records, StallWatch, ProcessPlaces and rejoin_policy.h decide about silent and lost processes.
+/// (protocol: docs/runtime.md#otaform-orchestrator)
 
 #include <atomic>
 #include <chrono>
