@@ -17,22 +17,9 @@
 #include "runtime/agent_readers.h"
 #include "runtime/rejoin.h"
 #include "runtime/secured_join.h"
-#include "runtime/stopped_gap.h"
 
 namespace otaform::channel {
 namespace {
-
-/// A message to `receiver` for the round of `tick`, carrying its flow interval (t_k, t_{k+1}].
-template <class Msg>
-Msg addressed(int receiver, const idl::TickMsg& tick) {
-  Msg m;
-  m.receiver = receiver;
-  m.run = tick.run;
-  m.round = tick.round;
-  m.t = tick.t;
-  m.t_next = tick.t_next;
-  return m;
-}
 
 /// What it keeps of what came before the answer: the topics' histories (8 rounds of broadcasts
 /// per agent, 16 ticks) and then some.
@@ -204,8 +191,7 @@ int ChannelNode::run() {
     // or starved, and the agents' silence over it is not theirs (the agent lease).
     const auto now = Clock::now();
     if (now - last_wake_ > std::chrono::milliseconds(250)) {
-      runtime::forgive_stopped_gap<Clock>(last_heard_, last_wake_, now);
-      runtime::forgive_stopped_gap<Clock>(heard_before_leaving_, last_wake_, now);
+      leases_.forgive_gap(last_wake_, now);
     }
     last_wake_ = now;
     advance();  // a slot whose deadline has passed closes
@@ -296,7 +282,7 @@ void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
     if (deadline_) {
       ++late_arrivals_;
       if (round_run_ && *round_run_ == msg.run) {
-        last_heard_[static_cast<std::size_t>(msg.agent)] = Clock::now();  // late, not gone
+        leases_.heard(static_cast<std::size_t>(msg.agent), Clock::now());  // late, not gone
       }
       spdlog::debug("channel: broadcast of agent {} in run {} round {} came after its slot closed",
                     msg.agent, msg.run, msg.round);
@@ -309,10 +295,10 @@ void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
   }
   if (too_far_ahead(idl::round_of(msg), "broadcast")) return;
   const auto agent = static_cast<std::size_t>(msg.agent);
-  if (round_run_ && *round_run_ == msg.run && away(agent)) {
-    if (static_cast<int>(msg.round) < departed_from_[agent]) return;  // from before it left
+  if (round_run_ && *round_run_ == msg.run && leases_.away(agent)) {
+    if (static_cast<int>(msg.round) < leases_.departed_from(agent)) return;  // before it left
     take_back(msg);
-    if (away(agent)) return;
+    if (leases_.away(agent)) return;
   }
   PendingRound& round = pending(idl::round_of(msg));
   auto& slot = round.broadcasts[agent];
@@ -331,10 +317,7 @@ void ChannelNode::on_broadcast(const idl::BroadcastMsg& msg) {
   }
   slot = msg;
   ++round.received;
-  if (round_run_ && *round_run_ == msg.run &&
-      static_cast<std::size_t>(msg.agent) < last_heard_.size()) {
-    last_heard_[static_cast<std::size_t>(msg.agent)] = Clock::now();
-  }
+  if (round_run_ && *round_run_ == msg.run) leases_.heard(agent, Clock::now());
   advance();
 }
 
@@ -348,14 +331,7 @@ void ChannelNode::close_skipped(idl::RoundId next, double slot_deadline) {
   for (std::uint32_t r = current_.round; r < end; ++r) {
     PendingRound& skipped = pending({run, r});
     if (skipped.tick) continue;
-    idl::TickMsg missing;
-    missing.run = run;
-    missing.round = r;
-    missing.t = schedule.t(static_cast<int>(r));
-    missing.final = r == rounds;
-    missing.t_next = missing.final ? missing.t : schedule.t(static_cast<int>(r) + 1);
-    missing.slot_deadline = slot_deadline;
-    skipped.tick = missing;
+    skipped.tick = scheduled_tick(run, r, schedule, slot_deadline);
     skipped.closes_at = Clock::now();
   }
 }
@@ -377,62 +353,27 @@ bool ChannelNode::too_far_ahead(idl::RoundId id, const char* what) {
 }
 
 void ChannelNode::on_command(const idl::ChannelCommandMsg& msg) {
-  const auto key = std::make_pair(msg.issuer, msg.seq);
-  auto it = answered_.find(key);
-  if (it == answered_.end()) {
-    if (answer_order_.size() >= kAnswersKept) {
-      answered_.erase(answer_order_.front());
-      answer_order_.pop_front();
-    }
-    it = answered_.emplace(key, apply_command(msg)).first;
-    answer_order_.push_back(key);
+  const CommandAnswers::Key key{msg.issuer, msg.seq};
+  const idl::ChannelCommandAckMsg* answer = answers_.find(key);
+  if (answer == nullptr) {
+    answer = &answers_.remember(key, apply_command(msg));
   } else {
     spdlog::info("channel: command {} #{} again: answered as before", msg.issuer, msg.seq);
   }
-  ack_writer_->write(it->second);
-  if (door_ack_writer_ != nullptr) door_ack_writer_->write(it->second);
+  ack_writer_->write(*answer);
+  if (door_ack_writer_ != nullptr) door_ack_writer_->write(*answer);
 }
 
 idl::ChannelCommandAckMsg ChannelNode::apply_command(const idl::ChannelCommandMsg& msg) {
-  idl::ChannelCommandAckMsg ack;
-  ack.issuer = msg.issuer;
-  ack.seq = msg.seq;
-  ack.run = current_.run;
-  ack.applied_round = current_.round;
-  if (current_.run >= scenario_.runs.size()) {
-    ack.reason = "the deployment has run all its " + std::to_string(scenario_.runs.size()) +
-                 " runs: no run in progress to apply it to";
+  const std::size_t accepted =
+      current_.run < scenario_.runs.size() ? injections_[current_.run].size() : 0;
+  CommandDecision decision = decide_command(msg, scenario_, current_, accepted, base_dir_);
+  const idl::ChannelCommandAckMsg& ack = decision.ack;
+  if (!decision.injection) {
     spdlog::warn("channel: refused command {} #{}: {}", msg.issuer, msg.seq, ack.reason);
     return ack;
   }
-  const core::RunSpec& spec = scenario_.runs[current_.run];
-  if (injections_[current_.run].size() >= kMaxInjectionsPerRun) {
-    ack.reason = "run " + spec.slug + " has accepted " + std::to_string(kMaxInjectionsPerRun) +
-                 " commands, the most one run takes";
-    spdlog::warn("channel: refused command {} #{}: {}", msg.issuer, msg.seq, ack.reason);
-    return ack;
-  }
-  core::ChannelEvent event;
-  try {
-    event =
-        config::parse_channel_command(msg.body, spec, static_cast<int>(current_.round), base_dir_);
-  } catch (const config::ScenarioError& e) {
-    ack.reason = e.what();
-    spdlog::warn("channel: refused command {} #{}: {}", msg.issuer, msg.seq, ack.reason);
-    return ack;
-  } catch (const std::exception& e) {
-    // Whatever else a malformed command trips over, it is refused: the run goes on.
-    ack.reason = std::string("command: not a channel event this run can take (") + e.what() + ")";
-    spdlog::warn("channel: refused command {} #{}: {}", msg.issuer, msg.seq, ack.reason);
-    return ack;
-  }
-  const nlohmann::json document = config::event_document(event);
-  ack.accepted = true;
-  ack.applied_round = static_cast<std::uint32_t>(event.round);
-  ack.applied_t = core::Schedule(spec.timing, spec.seed).t(event.round);
-  ack.event = document.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  injections_[current_.run].push_back(
-      {event, {{"issuer", msg.issuer}, {"seq", msg.seq}, {"event", document}}});
+  injections_[current_.run].push_back(std::move(*decision.injection));
   // The model of the run in progress is rebuilt with the event in its timeline; the rounds
   // before event.round draw exactly what they drew (the model is a function of the round).
   if (round_run_ && *round_run_ == current_.run) start_run(current_.run);
@@ -483,10 +424,12 @@ bool ChannelNode::on_restore(const idl::ChannelRestoreMsg& msg) {
     const std::string issuer = record.value("issuer", std::string());
     if (issuer == "channel") {
       ++own_events_;
-      for (int i : injection.event.leave)
-        departed_from_[static_cast<std::size_t>(i)] = injection.event.round;
-      for (int i : injection.event.join)
-        back_from_[static_cast<std::size_t>(i)] = injection.event.round;
+      for (int i : injection.event.leave) {
+        leases_.restore_departure(static_cast<std::size_t>(i), injection.event.round);
+      }
+      for (int i : injection.event.join) {
+        leases_.restore_return(static_cast<std::size_t>(i), injection.event.round);
+      }
       continue;
     }
     idl::ChannelCommandAckMsg ack;
@@ -497,8 +440,7 @@ bool ChannelNode::on_restore(const idl::ChannelRestoreMsg& msg) {
     ack.applied_round = static_cast<std::uint32_t>(injection.event.round);
     ack.applied_t = schedule_of(msg.run).t(injection.event.round);
     ack.event = record.value("event", nlohmann::json()).dump();
-    const auto key = std::make_pair(ack.issuer, ack.seq);
-    if (answered_.emplace(key, ack).second) answer_order_.push_back(key);
+    answers_.remember({ack.issuer, ack.seq}, ack);
   }
   spdlog::warn(
       "channel takes over run {} ({}) at round {} with {} timeline events of the lost "
@@ -512,10 +454,7 @@ void ChannelNode::start_run(std::uint32_t run) {
   if (!round_run_ || *round_run_ != run) {
     round_ = std::make_unique<core::ChannelRound>(spec);
     round_run_ = run;
-    last_heard_.assign(spec.agents.size(), Clock::now());
-    heard_before_leaving_.assign(spec.agents.size(), Clock::now());
-    departed_from_.assign(spec.agents.size(), -1);
-    back_from_.assign(spec.agents.size(), -1);
+    leases_.reset(spec.agents.size(), Clock::now());
     spdlog::debug("channel: run {} ({}) starts", run, spec.slug);
   }
   if (injections_[run].empty()) return;
@@ -538,24 +477,18 @@ void ChannelNode::depart_silent(const idl::TickMsg& tick) {
   const core::RunSpec& spec = scenario_.runs[tick.run];
   const auto next = static_cast<int>(tick.round) + 1;
   if (next >= schedule_of(tick.run).rounds()) return;  // no round left to leave from
-  const auto now = Clock::now();
-  bool changed = false;
-  for (std::size_t i = 0; i < departed_from_.size(); ++i) {
-    const double silent_s = std::chrono::duration<double>(now - last_heard_[i]).count();
-    if (away(i) || silent_s <= tick.agent_lease) continue;
-    departed_from_[i] = next;
-    heard_before_leaving_[i] = last_heard_[i];
-    changed = true;
+  const auto departures = leases_.expire(tick.agent_lease, next, Clock::now());
+  for (const AgentLeases::Departure& departure : departures) {
     core::ChannelEvent event;
-    event.round = next;
-    event.leave = {static_cast<int>(i)};
-    const std::string cause =
-        fmt::format("no broadcast for {:.2f} s (agent lease {} s)", silent_s, tick.agent_lease);
-    record_own_event(tick.run, event, i, cause);
-    spdlog::warn("channel: agent {} leaves run {} ({}) from round {}: {}", i, tick.run, spec.slug,
-                 next, cause);
+    event.round = departure.from;
+    event.leave = {static_cast<int>(departure.agent)};
+    const std::string cause = fmt::format("no broadcast for {:.2f} s (agent lease {} s)",
+                                          departure.silent_s, tick.agent_lease);
+    record_own_event(tick.run, event, departure.agent, cause);
+    spdlog::warn("channel: agent {} leaves run {} ({}) from round {}: {}", departure.agent,
+                 tick.run, spec.slug, departure.from, cause);
   }
-  if (changed) start_run(tick.run);  // its model, with the departures in its timeline
+  if (!departures.empty()) start_run(tick.run);  // its model, with the departures in its timeline
 }
 
 void ChannelNode::take_back(const idl::BroadcastMsg& msg) {
@@ -570,9 +503,8 @@ void ChannelNode::take_back(const idl::BroadcastMsg& msg) {
         msg.agent, msg.run, msg.round, msg.state.size(), dim);
     return;
   }
-  // Since it was last heard before it left (late broadcasts since have refreshed last_heard_).
-  const double away_s =
-      std::chrono::duration<double>(Clock::now() - heard_before_leaving_[agent]).count();
+  const int departed_from = leases_.departed_from(agent);
+  const double away_s = leases_.take_back(agent, static_cast<int>(msg.round), Clock::now());
   core::ChannelEvent event;
   event.round = static_cast<int>(msg.round);
   event.join = {msg.agent};
@@ -581,42 +513,25 @@ void ChannelNode::take_back(const idl::BroadcastMsg& msg) {
   restore.state = msg.state;
   restore.reference = msg.reference;
   event.restore = {restore};
-  back_from_[agent] = event.round;
-  last_heard_[agent] = Clock::now();
   const std::string cause = fmt::format(
       "back: its broadcast of round {} came in time for its slot, {:.2f} s after it was last "
       "heard (it left from round {})",
-      msg.round, away_s, departed_from_[agent]);
+      msg.round, away_s, departed_from);
   record_own_event(msg.run, event, agent, cause);
   spdlog::warn("channel: agent {} is back in run {} ({}) from round {}", msg.agent, msg.run,
                spec.slug, msg.round);
   start_run(msg.run);  // its model, with the return in its timeline
 }
 
-bool ChannelNode::away(std::size_t agent) const {
-  return agent < departed_from_.size() && departed_from_[agent] >= 0 &&
-         back_from_[agent] < departed_from_[agent];  // back from the round it left: not away
-}
-
-bool ChannelNode::gone(std::size_t agent, const idl::TickMsg& tick) const {
-  if (!round_run_ || *round_run_ != tick.run || agent >= departed_from_.size() ||
-      departed_from_[agent] < 0) {
-    return false;
-  }
-  const int round = static_cast<int>(tick.round);
-  const bool back = back_from_[agent] >= departed_from_[agent] && round >= back_from_[agent];
-  return round >= departed_from_[agent] && !back;
-}
-
 bool ChannelNode::closed(const PendingRound& round, Clock::time_point now) const {
   if (!round.tick) return false;
-  int awaited = static_cast<int>(round.broadcasts.size());  // every agent still in the run
-  for (std::size_t j = 0; j < round.broadcasts.size(); ++j) {
-    if (!round.broadcasts[j] && gone(j, *round.tick)) --awaited;
-  }
-  if (round.received >= awaited) return true;
-  if (!round.closes_at) return false;  // lockstep: every broadcast
-  return now >= *round.closes_at || (latest_tick_ && idl::round_of(*round.tick) < *latest_tick_);
+  const bool leased = round_run_ && *round_run_ == round.tick->run;  // else no one has left yet
+  const int awaited =
+      leased ? leases_.awaited(static_cast<int>(round.tick->round),
+                               [&round](std::size_t j) { return round.broadcasts[j].has_value(); })
+             : static_cast<int>(round.broadcasts.size());
+  const bool later_tick = latest_tick_ && idl::round_of(*round.tick) < *latest_tick_;
+  return slot_closed(round.received, awaited, round.closes_at, later_tick, now);
 }
 
 std::optional<ChannelNode::Clock::time_point> ChannelNode::next_close() const {
@@ -650,81 +565,23 @@ void ChannelNode::advance() {
 
 void ChannelNode::superpose_round(const idl::TickMsg& tick, const PendingRound& round) {
   const int n = static_cast<int>(round.broadcasts.size());
-  core::RoundInput input;
-  input.amplitudes.assign(n, core::SlotVector::Zero());
-  input.positions.assign(n, core::Vec2::Zero());
-  input.present.assign(n, 1);
-  for (int j = 0; j < n; ++j) {
-    if (!round.broadcasts[j]) {  // the slot closed without it (deadline clock)
-      input.present[j] = 0;
-      continue;
-    }
-    input.amplitudes[j] = round.broadcasts[j]->slots;
-    input.positions[j] = round.broadcasts[j]->position;
-  }
-  round_->run(static_cast<int>(tick.round), input, outcome_);
+  round_->run(static_cast<int>(tick.round), round_input(round.broadcasts), outcome_);
   if (round_->spec().protocol == core::Protocol::kNodeToNode) {
-    for (int i = 0; i < n; ++i) {
-      std::vector<core::DecodedLink> links = outcome_.links[i];
-      // A receiver that decoded nothing (its own broadcast dropped, no neighbour heard) still
-      // gets one message, of weight 0, so that it completes the round holding its reference.
-      if (links.empty()) links.push_back({i, core::SlotVector(0.0, 0.0, 1.0), 0.0});
-      for (const auto& l : links) {
-        idl::LinkMsg m = addressed<idl::LinkMsg>(i, tick);
-        m.transmitter = l.transmitter;
-        m.value = l.amplitude.head<2>();
-        m.weight = l.weight;
-        m.link_count = static_cast<int>(links.size());
-        link_writer_->write(m);
-      }
-    }
+    for (const idl::LinkMsg& m : link_messages(tick, outcome_, n)) link_writer_->write(m);
   } else {
     // One sample for every receiver while the readers are few enough to take it whole
     // (runtime::aggregate_samples), else one per group of receivers that one agent process
     // hosts: a round of n = 25 or 50 with one agent a process took a third less than with a
     // sample per receiver (bench/README.md).
-    const auto header = addressed<idl::AggregateMsg>(0, tick);
-    std::vector<idl::AggregateValue> values;
-    for (const auto& [first, group_last] : aggregate_groups_) {
-      const int last = std::min(group_last, n - 1);  // this run may have fewer agents
-      if (first > last) continue;
-      values.clear();
-      for (int i = first; i <= last; ++i) {
-        const core::Aggregate& a = outcome_.aggregates[i];
-        values.push_back({a.nu, a.zeta, a.contributors, a.valid});
-      }
-      aggregate_writer_->write(idl::aggregates_for(first, values, header));
+    for (const idl::AggregateMsg& m : aggregate_samples(tick, outcome_, aggregate_groups_, n)) {
+      aggregate_writer_->write(m);
     }
   }
-  idl::ChannelReportMsg report;
-  report.run = tick.run;
-  report.round = tick.round;
-  report.active_links = static_cast<std::uint32_t>(outcome_.active_links);
-  report.slot_uses = static_cast<std::uint32_t>(outcome_.slot_uses);
-  report.contributors_total = static_cast<std::uint32_t>(outcome_.contributors);
-  report.h = idl::sparse_weights(outcome_.weights);
-  report.hull_excess = outcome_.hull_excess;
-  report.events = static_cast<std::uint32_t>(outcome_.channel_events);
-  report.transmitters = static_cast<std::uint32_t>(outcome_.transmitter_count);
-  for (int j = 0; j < n; ++j) {
-    if (outcome_.late[j]) report.late.push_back(j);  // an agent out of the run is never late
-    if (outcome_.held[j]) report.held.push_back(j);
-    if (outcome_.unnormalized[j]) report.unnormalized.push_back(j);
-  }
-  if (outcome_.clipped_count > 0) report.clipped = outcome_.clipped;
   if (round.received < n) {
     spdlog::debug("channel: run {} round {} closed with {} of {} broadcasts", tick.run, tick.round,
                   round.received, n);
   }
-  nlohmann::json injected = nlohmann::json::array();
-  for (const Injection& injection : injections_[tick.run]) {
-    if (injection.event.round == static_cast<int>(tick.round)) injected.push_back(injection.record);
-  }
-  // The issuer is whatever a command's sender wrote: bytes that are not UTF-8 are replaced.
-  if (!injected.empty()) {
-    report.injected = injected.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  }
-  report_writer_->write(report);
+  report_writer_->write(channel_report(tick, outcome_, n, injections_[tick.run]));
 }
 
 }  // namespace otaform::channel

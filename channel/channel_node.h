@@ -18,6 +18,9 @@
 #include <variant>
 #include <vector>
 
+#include "channel/commands.h"
+#include "channel/round_messages.h"
+#include "channel/slot_policy.h"
 #include "core/channel_round.h"
 #include "core/scenario.h"
 #include "core/schedule.h"
@@ -42,12 +45,7 @@ class ChannelNode {
  private:
   using Event =
       std::variant<idl::TickMsg, idl::BroadcastMsg, idl::ChannelCommandMsg, idl::ChannelRestoreMsg>;
-  /// An accepted command: its event and how the report names it ({issuer, seq, event}).
-  struct Injection {
-    core::ChannelEvent event;
-    nlohmann::json record;
-  };
-  using Clock = std::chrono::steady_clock;
+  using Clock = SteadyClock;
   struct PendingRound {
     std::optional<idl::TickMsg> tick;
     std::vector<std::optional<idl::BroadcastMsg>> broadcasts;
@@ -92,15 +90,10 @@ class ChannelNode {
   /// When the slot of the current round closes (nullopt: no deadline is running).
   std::optional<Clock::time_point> next_close() const;
   void start_run(std::uint32_t run);
-  /// --on-fault continue (Tick.agent_lease > 0), closing the slot of `tick`: every agent not
-  /// heard from (a broadcast of any round, late ones too) for longer than the lease leaves the
-  /// run from the next round, as a timeline event named in that round's ChannelReport (issuer
-  /// "channel", with its cause), like an injection.
+  /// --on-fault continue (Tick.agent_lease > 0), closing the slot of `tick`: the agents whose
+  /// lease ran out (AgentLeases::expire) leave the run from the next round, as timeline events
+  /// named in that round's ChannelReport (issuer "channel", with its cause), like an injection.
   void depart_silent(const idl::TickMsg& tick);
-  /// Whether `agent` is out of the run by the round of `tick` (the lease ran out before it).
-  bool gone(std::size_t agent, const idl::TickMsg& tick) const;
-  /// Whether `agent` of run round_run_ has left and not come back (as of the latest event).
-  bool away(std::size_t agent) const;
   /// A broadcast of an agent that is away, in time for its round's slot: it is back from that
   /// round (a timeline join with the state it broadcast).
   void take_back(const idl::BroadcastMsg& msg);
@@ -121,14 +114,7 @@ class ChannelNode {
   /// processes' receiver readers when the service became ready): one sample per group a round.
   std::vector<std::pair<int, int>> aggregate_groups_;
   std::map<std::uint32_t, std::vector<Injection>> injections_;  ///< accepted, by run
-  /// Answers by (issuer, seq), the oldest forgotten beyond kAnswersKept (bounded memory under a
-  /// flood of commands; a repeat older than that is answered anew, and refused if it was applied
-  /// to a round that has passed).
-  std::map<std::pair<std::string, std::uint32_t>, idl::ChannelCommandAckMsg> answered_;
-  std::deque<std::pair<std::string, std::uint32_t>> answer_order_;
-  static constexpr std::size_t kAnswersKept = 4096;
-  /// Each accepted command rebuilds the run's channel model with one more event: bounded.
-  static constexpr std::size_t kMaxInjectionsPerRun = 256;
+  CommandAnswers answers_;  ///< by (issuer, seq): a command that comes again is answered as before
   std::filesystem::path base_dir_;  ///< trace files of commands are relative to the scenario
   std::map<std::pair<std::uint32_t, std::uint32_t>, PendingRound> pending_;
   std::unique_ptr<core::Schedule> schedule_;
@@ -136,16 +122,9 @@ class ChannelNode {
   std::optional<idl::RoundId> latest_tick_;  ///< the latest tick that arrived
   bool deadline_ = false;                    ///< the latest tick carried a slot deadline
   std::uint64_t rejected_ = 0;
-  std::uint64_t late_arrivals_ = 0;            ///< broadcasts that came after their slot closed
-  std::vector<Clock::time_point> last_heard_;  ///< per agent of run round_run_: its last broadcast
-  /// Per agent of run round_run_: its last broadcast before its latest departure.
-  std::vector<Clock::time_point> heard_before_leaving_;
-  /// Per agent of run round_run_: the round from which it is out of the run (the lease), -1.
-  std::vector<int> departed_from_;
-  /// Per agent of run round_run_: the round from which it is back after its latest departure
-  /// (when >= departed_from_), -1.
-  std::vector<int> back_from_;
-  std::uint32_t own_events_ = 0;  ///< seq of the channel's own events (departures, returns)
+  std::uint64_t late_arrivals_ = 0;  ///< broadcasts that came after their slot closed
+  AgentLeases leases_;               ///< the agents of run round_run_: heard, out of the run, back
+  std::uint32_t own_events_ = 0;     ///< seq of the channel's own events (departures, returns)
   /// Rejoin: the nonce of this process's Status "rejoining"; awaiting the restore while set.
   std::optional<std::uint32_t> rejoin_nonce_;
   std::vector<Event> before_restore_;           ///< rejoin: what came before the restore, in order

@@ -140,15 +140,23 @@ struct AggregateMsg {
   int last() const { return receiver + static_cast<int>(next.size()); }
 };
 
+/// A message to `receiver` (an AggregateMsg, a LinkMsg) of the round `of` is of (a TickMsg, or a
+/// message of that round): its run and round, t and t_next (the flow interval that follows).
+template <class Msg, class Of>
+Msg addressed(int receiver, const Of& of) {
+  Msg m;
+  m.receiver = receiver;
+  m.run = of.run;
+  m.round = of.round;
+  m.t = of.t;
+  m.t_next = of.t_next;
+  return m;
+}
+
 /// Receiver `receiver`'s own message out of `msg`, whose receiver..last() must hold it (no
 /// next).
 inline AggregateMsg aggregate_of(const AggregateMsg& msg, int receiver) {
-  AggregateMsg own;
-  own.receiver = receiver;
-  own.run = msg.run;
-  own.round = msg.round;
-  own.t = msg.t;
-  own.t_next = msg.t_next;
+  AggregateMsg own = addressed<AggregateMsg>(receiver, msg);
   const AggregateValue value =
       receiver == msg.receiver ? AggregateValue{msg.nu, msg.zeta, msg.contributors, msg.valid}
                                : msg.next.at(static_cast<std::size_t>(receiver - msg.receiver - 1));

@@ -1,7 +1,7 @@
 #pragma once
 /// A process's loop that was stopped or starved (SIGSTOP, a CPU hog) for a gap must not blame the
 /// peers it heard nothing from over the gap: the times it last heard them move forward by it
-/// (the channel's agent lease, channel/channel_node.cc). Only times from before the gap move:
+/// (the channel's agent lease, channel/slot_policy.h). Only times from before the gap move:
 /// one refreshed while the loop was away (a sample handled late in the same pass) is already
 /// recent, and moving it too would put it in the future ("-24.07 s after it was last heard").
 
