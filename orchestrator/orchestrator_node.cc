@@ -17,6 +17,7 @@
 #include "idl/agent_ids.h"
 #include "idl/topics.h"
 #include "idl/validate.h"
+#include "orchestrator/handshake.h"
 #include "orchestrator/instant_assembler.h"
 #include "orchestrator/stall_watch.h"
 #include "orchestrator/tick_clock.h"
@@ -87,41 +88,6 @@ const char* clock_name(runtime::ClockMode mode) {
       break;
   }
   return "lockstep";
-}
-
-std::string join(const std::vector<std::string>& v) {
-  std::string out;
-  for (const auto& s : v) out += (out.empty() ? "" : ", ") + s;
-  return out;
-}
-
-/// Process names for a log line or a refusal: as they are up to 8 agents; more agents ("agent-<i>"
-/// names: 3000 of a 10 000-agent deployment) as their count and id ranges, cut after about 300
-/// characters, then the other names.
-std::string names_text(const std::vector<std::string>& names) {
-  std::vector<int> ids;
-  std::vector<std::string> other;
-  for (const std::string& name : names) {
-    const std::string digits = name.rfind("agent-", 0) == 0 ? name.substr(6) : "";
-    const bool id =
-        !digits.empty() && digits.size() < 10 &&
-        std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; });
-    if (id) {
-      ids.push_back(std::stoi(digits));
-    } else {
-      other.push_back(name);
-    }
-  }
-  constexpr std::size_t kListed = 8;
-  if (ids.size() <= kListed) return join(names);
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  std::string ranges = idl::agent_ids_text(ids);
-  if (constexpr std::size_t kShown = 300; ranges.size() > kShown) {
-    ranges = ranges.substr(0, ranges.rfind(',', kShown)) + ",...";
-  }
-  other.insert(other.begin(), std::to_string(ids.size()) + " agents (ids " + ranges + ")");
-  return join(other);
 }
 
 }  // namespace
@@ -223,54 +189,19 @@ std::optional<runtime::Refusal> OrchestratorNode::handshake() {
     return refused("interrupted during the start-up handshake (" + std::to_string(missing.size()) +
                    " process(es) not ready yet)");
   }
-  auto statuses = node_->statuses();
-  std::vector<std::string> mismatched, other_deployment, not_discovered;
-  for (const auto& name : names) {
-    auto it = statuses.find(name);
-    if (it != statuses.end() && it->second.scenario_hash != scenario_.hash) {
-      mismatched.push_back(fmt::format("{} (pid {}) has scenario hash {}", name, it->second.pid,
-                                       it->second.scenario_hash));
-    }
-  }
+  Discovered found{names, missing, node_->statuses(), {}};
   // Missing here but on the domain in another deployment: started with another scenario file
   // (its hash derives another deployment id) or another --deployment-id. (Not when the domain is
   // shared on purpose: the other deployment has namesakes of its own.)
-  const auto elsewhere = options_.share_domain
-                             ? std::vector<idl::PeerIdentity>{}
-                             : runtime::namesakes_elsewhere(self, node_->peers(), missing);
-  for (const auto& name : missing) {
-    auto it = std::find_if(elsewhere.begin(), elsewhere.end(),
-                           [&](const idl::PeerIdentity& p) { return p.name == name; });
-    if (it == elsewhere.end()) {
-      // A Status without the participant's identity would be a discovery that did not finish.
-      not_discovered.push_back(statuses.count(name) == 0
-                                   ? name
-                                   : name + " (its Status came, its participant's identity not)");
-    } else if (it->scenario_hash != scenario_.hash) {
-      mismatched.push_back(fmt::format("{} has scenario hash {} (so it is in deployment {})",
-                                       idl::describe(*it), it->scenario_hash,
-                                       idl::deployment_id_hex(it->deployment)));
-    } else {
-      other_deployment.push_back(idl::describe(*it));
-    }
+  if (!options_.share_domain) {
+    found.elsewhere = runtime::namesakes_elsewhere(self, node_->peers(), missing);
   }
-  std::vector<std::string> problems;
-  if (!mismatched.empty()) {
-    problems.push_back(fmt::format("scenario hash mismatch, expected {} ({}): {}", scenario_.hash,
-                                   process_.scenario, names_text(mismatched)));
+  if (const std::string why =
+          handshake_refusal(found, scenario_.hash, process_.scenario, self.deployment,
+                            options_.discovery_timeout.count() / 1000.0);
+      !why.empty()) {
+    return refused(why);
   }
-  if (!other_deployment.empty()) {
-    problems.push_back(fmt::format(
-        "in another deployment than {}: {} (give every process of a deployment the same "
-        "--deployment-id)",
-        idl::deployment_id_hex(self.deployment), names_text(other_deployment)));
-  }
-  if (!not_discovered.empty()) {
-    problems.push_back(fmt::format(
-        "{} of {} processes not discovered within {} s: {}", not_discovered.size(), names.size(),
-        options_.discovery_timeout.count() / 1000.0, names_text(not_discovered)));
-  }
-  if (!problems.empty()) return refused(join(problems));
   const auto not_ready =
       node_->wait_for_statuses(names, options_.discovery_timeout,
                                [](const idl::StatusMsg& s) { return s.state == "ready"; });
@@ -746,35 +677,9 @@ nlohmann::json OrchestratorNode::collect_traffic(std::uint32_t run,
     if (d.is_object() && d.value("run", -1) == static_cast<int>(run)) now[name] = d["traffic"];
   }
   now["orchestrator"] = runtime::sent_traffic_json(node_->traffic());
-  nlohmann::json by_topic = nlohmann::json::object();
-  std::uint64_t samples = 0, bytes = 0;
-  for (const auto& [name, traffic] : now) {
-    const nlohmann::json before =
-        last_traffic_.count(name) ? last_traffic_[name] : nlohmann::json::object();
-    for (const auto& [topic, t] : traffic.items()) {
-      // Counters are cumulative per process; one that counts less than before is a new process
-      // under the same name (an agent that rejoined), counted from its start.
-      const auto since = [&](const char* field) {
-        const auto total = t[field].get<std::uint64_t>();
-        const auto earlier =
-            before.value(topic, nlohmann::json::object()).value(field, std::uint64_t{0});
-        return total >= earlier ? total - earlier : total;
-      };
-      const std::uint64_t s = since("samples");
-      const std::uint64_t b = since("bytes");
-      auto& slot = by_topic[topic];
-      if (slot.is_null()) slot = {{"samples", 0}, {"bytes", 0}};
-      slot["samples"] = slot.value("samples", std::uint64_t{0}) + s;
-      slot["bytes"] = slot.value("bytes", std::uint64_t{0}) + b;
-      samples += s;
-      bytes += b;
-    }
-    last_traffic_[name] = traffic;
-  }
-  return {{"by_topic", by_topic},
-          {"samples", samples},
-          {"bytes", bytes},
-          {"complete", missing.empty()}};
+  nlohmann::json traffic = traffic_.run(now);
+  traffic["complete"] = missing.empty();
+  return traffic;
 }
 
 }  // namespace otaform::orchestrator

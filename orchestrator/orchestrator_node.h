@@ -22,6 +22,7 @@
 #include "idl/ros2_node.h"
 #include "orchestrator/process_places.h"
 #include "orchestrator/rejoin_policy.h"
+#include "orchestrator/traffic_ledger.h"
 #include "output/output_directory.h"
 #include "runtime/deployment_check.h"
 #include "runtime/inbox.h"
@@ -136,9 +137,9 @@ class OrchestratorNode {
   core::Scenario ran_;
   runtime::Inbox<Event> inbox_;
   std::uint32_t control_seq_ = 0;
-  bool interrupted_ = false;                            ///< the run ended on SIGINT / SIGTERM
-  std::atomic<std::uint64_t> impostors_{0};             ///< reports of one agent written by another
-  std::map<std::string, nlohmann::json> last_traffic_;  ///< cumulative sent traffic per process
+  bool interrupted_ = false;                 ///< the run ended on SIGINT / SIGTERM
+  std::atomic<std::uint64_t> impostors_{0};  ///< reports of one agent written by another
+  TrafficLedger traffic_;  ///< each run's DDS traffic from the processes' cumulative counters
   std::unique_ptr<idl::Participant> node_;
   Clock::time_point joined_;  ///< when node_ joined the domain
   idl::Writer<idl::TickMsg>* tick_writer_ = nullptr;
