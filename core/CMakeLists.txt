@@ -21,6 +21,7 @@ add_library(otaform_core STATIC
   schedule.cc
   single_integrator.cc
   stochastic.cc
+  swarm_run.cc
   theory.cc
   theory_step_response.cc
   timeline_channel.cc

@@ -1,6 +1,5 @@
 # otaform::sim: the in-process reference simulator.
-find_package(Threads REQUIRED)
 add_library(otaform_sim STATIC simulator.cc)
 add_library(otaform::sim ALIAS otaform_sim)
 target_link_libraries(otaform_sim PUBLIC otaform::core otaform::output
-  PRIVATE Threads::Threads otaform_warnings)
+  PRIVATE otaform_warnings)

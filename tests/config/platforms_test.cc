@@ -13,6 +13,7 @@
 #include "core/metrics.h"
 #include "core/outcome.h"
 #include "core/schedule.h"
+#include "core/swarm_run.h"
 #include "core/wmac.h"
 #include "scenario_samples.h"
 
@@ -161,31 +162,18 @@ TEST(HeterogeneousScenario, MixesTheFourPlatformsInOneFormation) {
   EXPECT_GE(counts[4], 1);  // car_like
 }
 
-/// MSE_k of the run, from the core objects wired as the simulator wires them.
+/// MSE_k of the run, stepped by the simulator's round driver (core::SwarmRun).
 std::vector<double> simulate_mse(const core::RunSpec& run, std::vector<double>& times) {
-  const int n = static_cast<int>(run.agents.size());
-  std::vector<core::FormationAgent> agents;
-  for (const auto& spec : run.agents) agents.emplace_back(spec, run.integrator);
-  const core::Schedule schedule(run.timing, run.seed);
-  core::ChannelRound channel(run);
-  core::RoundInput input;
-  input.amplitudes.resize(n);
-  input.positions.resize(n);
-  core::RoundOutcome round;
-  std::vector<core::Vec2> shifted(n);
+  core::SwarmRun swarm(run);
   std::vector<double> mse;
-  for (int k = 0; k <= schedule.rounds(); ++k) {
-    for (int i = 0; i < n; ++i) {
-      input.amplitudes[i] = agents[i].broadcast();
-      input.positions[i] = agents[i].position();
-      shifted[i] = agents[i].shifted_position();
-    }
-    times.push_back(schedule.t(k));
+  for (int k = 0;; ++k) {
+    std::vector<core::Vec2> shifted;
+    for (const auto& a : swarm.agents()) shifted.push_back(a.shifted_position());
+    times.push_back(swarm.schedule().t(k));
     mse.push_back(core::formation_mse(shifted));
-    if (k == schedule.rounds()) break;
-    channel.run(k, input, round);
-    for (int i = 0; i < n; ++i) agents[i].receive(round.aggregates[i]);
-    for (auto& a : agents) a.flow(schedule.t(k), schedule.t(k + 1));
+    if (k == swarm.rounds()) break;
+    swarm.exchange(k);
+    swarm.flow(k);
   }
   return mse;
 }

@@ -24,6 +24,7 @@ add_executable(otaform_core_tests
   schedule_test.cc
   single_integrator_test.cc
   stochastic_test.cc
+  swarm_run_test.cc
   swarm_scale_test.cc
   switching_topology_test.cc
   theory_test.cc

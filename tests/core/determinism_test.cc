@@ -12,6 +12,7 @@
 #include "core/formation_agent.h"
 #include "core/random_stream.h"
 #include "core/schedule.h"
+#include "core/swarm_run.h"
 #include "test_constants.h"
 
 namespace otaform::core {
@@ -39,28 +40,16 @@ RunSpec small_run(std::uint64_t seed) {
   return run;
 }
 
-/// Every agent's state at every instant, flattened: the simulator's loop in miniature, around the
-/// one channel round (core/channel_round.h).
+/// Every agent's state at every instant, flattened: the simulator's round driver
+/// (core/swarm_run.h) around the one channel round (core/channel_round.h).
 std::vector<double> run_trajectory(const RunSpec& run) {
-  std::vector<FormationAgent> agents;
-  for (const AgentSpec& spec : run.agents) agents.emplace_back(spec, run.integrator);
-  const Schedule schedule(run.timing, run.seed);
-  ChannelRound channel(run);
-  RoundInput input;
-  input.positions.resize(kN);
-  input.amplitudes.resize(kN);
-  RoundOutcome round;
+  SwarmRun swarm(run);
   std::vector<double> trace;
-  for (int k = 0; k < schedule.rounds(); ++k) {
-    for (int i = 0; i < kN; ++i) {
-      input.positions[i] = agents[i].position();
-      input.amplitudes[i] = agents[i].broadcast();
-    }
-    channel.run(k, input, round);
-    for (int i = 0; i < kN; ++i) {
-      agents[i].receive(round.aggregates[i]);
-      agents[i].flow(schedule.t(k), schedule.t(k + 1));
-      for (int s = 0; s < agents[i].state().size(); ++s) trace.push_back(agents[i].state()(s));
+  for (int k = 0; k < swarm.rounds(); ++k) {
+    swarm.exchange(k);
+    swarm.flow(k);
+    for (const FormationAgent& agent : swarm.agents()) {
+      for (int s = 0; s < agent.state().size(); ++s) trace.push_back(agent.state()(s));
     }
   }
   return trace;

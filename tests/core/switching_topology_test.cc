@@ -9,6 +9,7 @@
 #include "core/metrics.h"
 #include "core/schedule.h"
 #include "core/stochastic.h"
+#include "core/swarm_run.h"
 #include "core/topology.h"
 #include "test_constants.h"
 
@@ -95,30 +96,16 @@ TEST(Assumption2, RunUnderSwitchingTopologyWithLThreeConverges) {
     agent.dynamics = SingleIntegratorParams{2.0};
     run.agents.push_back(agent);
   }
-  std::vector<FormationAgent> agents;
-  for (const AgentSpec& a : run.agents) agents.emplace_back(a, run.integrator);
-  const Schedule schedule(run.timing, run.seed);
-  ChannelRound channel(run);
-  RoundInput input;
-  input.amplitudes.resize(kN);
-  input.positions.resize(kN);
-  RoundOutcome round;
+  SwarmRun swarm(run);
   auto mse = [&] {
     std::vector<Vec2> shifted;
-    for (const auto& a : agents) shifted.push_back(a.position() - a.displacement());
+    for (const auto& a : swarm.agents()) shifted.push_back(a.position() - a.displacement());
     return formation_mse(shifted);
   };
   const double start = mse();
-  for (int k = 0; k < schedule.rounds(); ++k) {
-    for (int i = 0; i < kN; ++i) {
-      input.positions[i] = agents[i].position();
-      input.amplitudes[i] = agents[i].broadcast();
-    }
-    channel.run(k, input, round);
-    for (int i = 0; i < kN; ++i) {
-      agents[i].receive(round.aggregates[i]);
-      agents[i].flow(schedule.t(k), schedule.t(k + 1));
-    }
+  for (int k = 0; k < swarm.rounds(); ++k) {
+    swarm.exchange(k);
+    swarm.flow(k);
   }
   EXPECT_GT(start, 1.0);
   EXPECT_LT(mse(), 1e-4 * start);
