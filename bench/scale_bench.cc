@@ -108,7 +108,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> discoveries = {"multicast"};
   bool no_floor = false;
   std::vector<int> per_process = {1};
-  app.add_option("--n", sizes, "Swarm sizes")->delimiter(',')->check(CLI::Range(2, 500));
+  // Up to the dense limit (config/limits.h): the scale scenario's erdos_renyi kind. n > 500
+  // wants --agents-per-process (the floor, one process per agent, goes to 1000: --no-floor).
+  app.add_option("--n", sizes, "Swarm sizes")->delimiter(',')->check(CLI::Range(2, 2048));
   app.add_option("--rounds", rounds, "Rounds per run")->check(CLI::Range(1, 100000));
   otaform::runtime::add_domain_option(app, domain, "default: " + std::to_string(domain));
   app.add_option("--transport", transport, "shm or udp_loopback")
@@ -121,7 +123,7 @@ int main(int argc, char** argv) {
   app.add_option("--agents-per-process", per_process,
                  "Agents per agent process, each run at every n (default 1)")
       ->delimiter(',')
-      ->check(CLI::Range(1, 500));
+      ->check(CLI::Range(1, 2048));
   std::optional<int> start_gap;
   app.add_option("--start-gap", start_gap,
                  "otaform run --start-gap MS (default: the launcher's, 40 ms from 64 agent "

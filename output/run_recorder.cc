@@ -178,28 +178,28 @@ void append_g17(fmt::memory_buffer& out, double x) {
 /// Rows first..last of a table, each appended by `row(buffer, i)`.
 template <class Row>
 void append_rows(fmt::memory_buffer& out, std::size_t first, std::size_t last, const Row& row) {
+  out.clear();  // its capacity stays
   for (std::size_t i = first; i < last; ++i) row(out, i);
 }
 
-/// Rows 0..n-1 as one text: in two halves on two threads when there are at least `parallel_from`
-/// of them (a large swarm's instant: 10^5 agent rows, 2.4 10^6 weights), the halves joined in
-/// order, so the text is the same either way.
+/// Rows 0..n-1 into `text`: in two halves on two threads when there are at least
+/// `parallel_from` of them (a large swarm's instant: 10^5 agent rows, 2.4 10^6 weights), one
+/// after the other, so the text is the same either way.
 template <class Row>
-std::string format_rows(std::size_t n, std::size_t parallel_from, const Row& row) {
-  fmt::memory_buffer head;
+void format_rows(std::size_t n, std::size_t parallel_from, const Row& row, TextParts& text) {
   if (n < parallel_from || std::thread::hardware_concurrency() < 2) {
-    append_rows(head, 0, n, row);
-    return std::string(head.data(), head.size());
+    append_rows(text.head, 0, n, row);
+    text.tail.clear();
+    return;
   }
-  fmt::memory_buffer tail;
-  std::thread second([&tail, n, &row] { append_rows(tail, n / 2, n, row); });
-  append_rows(head, 0, n / 2, row);
+  std::thread second([&text, n, &row] { append_rows(text.tail, n / 2, n, row); });
+  append_rows(text.head, 0, n / 2, row);
   second.join();
-  std::string text;
-  text.reserve(head.size() + tail.size());
-  text.append(head.data(), head.size());
-  text.append(tail.data(), tail.size());
-  return text;
+}
+
+void write_parts(OutputFile& file, const TextParts& text) {
+  file.write(std::string_view(text.head.data(), text.head.size()));
+  file.write(std::string_view(text.tail.data(), text.tail.size()));
 }
 
 /// Rows (agents, or H_k's receivers) from which an instant is formatted on two threads.
@@ -207,25 +207,39 @@ constexpr std::size_t kParallelRows = 4096;
 
 }  // namespace
 
+std::string TextParts::str() const {
+  std::string text(head.data(), head.size());
+  text.append(tail.data(), tail.size());
+  return text;
+}
+
 InstantText format_instant(const InstantRecord& in, const std::vector<core::Vec2>& shifted,
                            const RoundFigures& figures) {
+  InstantText text;
+  format_instant(in, shifted, figures, text);
+  return text;
+}
+
+void format_instant(const InstantRecord& in, const std::vector<core::Vec2>& shifted,
+                    const RoundFigures& figures, InstantText& text) {
   const bool is_round = in.weights.size() != 0;
   const std::string tau = is_round ? fmt::format("{:.17g}", core::tau1(in.weights)) : "nan";
   const std::string hull = is_round ? fmt::format("{:.17g}", in.hull_excess) : "nan";
   const std::string latency = in.latency_ms >= 0.0 ? fmt::format("{:.6f}", in.latency_ms) : "";
   const auto count = [is_round](int c) { return is_round ? std::to_string(c) : std::string(); };
-  InstantText text;
-  text.agents = format_rows(
-      in.agents.size(), kParallelRows, [&in, &shifted](fmt::memory_buffer& out, std::size_t i) {
+  format_rows(
+      in.agents.size(), kParallelRows,
+      [&in, &shifted](fmt::memory_buffer& out, std::size_t i) {
         const AgentSample& a = in.agents[i];
         fmt::format_to(fmt::appender(out),
                        FMT_COMPILE("{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:."
                                    "17g},{:.17g},{:.17g},{:.17g}\n"),
                        in.k, in.t, i, a.position.x(), a.position.y(), a.heading, a.reference.x(),
                        a.reference.y(), shifted[i].x(), shifted[i].y());
-      });
+      },
+      text.agents);
   // h_ij,k of receiver i from transmitter j, nonzero entries only.
-  text.weights = format_rows(
+  format_rows(
       static_cast<std::size_t>(in.weights.rows()), kParallelRows,
       [&in](fmt::memory_buffer& out, std::size_t i) {
         const auto row = static_cast<Eigen::Index>(i);
@@ -235,7 +249,8 @@ InstantText format_instant(const InstantRecord& in, const std::vector<core::Vec2
           append_g17(out, it.value());
           out.push_back('\n');
         }
-      });
+      },
+      text.weights);
   const core::TransmissionCount& round = figures.round;
   const core::TransmissionCount& cumulative = figures.total;
   text.rounds = fmt::format(
@@ -243,7 +258,6 @@ InstantText format_instant(const InstantRecord& in, const std::vector<core::Vec2
       figures.mse, figures.disagreement, tau, in.active_links, round.ota, round.node_to_node,
       cumulative.ota, cumulative.node_to_node, hull, in.channel_events, count(in.transmitters),
       count(in.late), count(in.held), count(in.clipped), count(in.unnormalized), latency);
-  return text;
 }
 
 void RunRecorder::record(const InstantRecord& in) {
@@ -259,14 +273,15 @@ void RunRecorder::record(const InstantRecord& in) {
   core::TransmissionCount cumulative = tally_.total;
   cumulative += round;
   const RoundFigures figures{mse, disagreement, round, cumulative};
-  const InstantText text = format_instant(in, shifted, figures);
+  InstantText& text = text_;
+  format_instant(in, shifted, figures, text);
   std::vector<TopicMessage> messages;
   if (mcap_ || live_) {
     messages = topics_.encode(in, shifted, figures);
   }
   try {
-    agents_->write(text.agents);
-    weights_->write(text.weights);
+    write_parts(*agents_, text.agents);
+    write_parts(*weights_, text.weights);
     agents_->flush();
     weights_->flush();
     if (mcap_) {

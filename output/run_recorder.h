@@ -4,6 +4,8 @@
 /// and keeps what the summary needs. With a TopicSink (the live view) it hands it the same
 /// messages as the recording (output/run_topics.h), once they are on disk.
 
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -59,14 +61,27 @@ struct RunTally {
 nlohmann::json run_summary(const core::RunSpec& run, const RunTally& tally,
                            const nlohmann::json& extra = nlohmann::json::object());
 
+/// A table's rows of one instant as text, in two parts (a large table's halves, formatted on two
+/// threads), in order. RunRecorder keeps one from instant to instant so that its storage is
+/// reused: an instant of 10^5 agents is about 100 MB of text, which a fresh buffer would grow into
+/// (copying itself as it grows) and fault in page by page every instant.
+struct TextParts {
+  fmt::memory_buffer head;
+  fmt::memory_buffer tail;
+  std::size_t size() const { return head.size() + tail.size(); }
+  std::string str() const;
+};
 /// One instant's rows of rounds.csv, agents.csv and weights.csv, as RunRecorder::record writes
 /// them (output/output_estimate.h formats a sample instant with it to size a scenario's output).
 struct InstantText {
   std::string rounds;
-  std::string agents;
-  std::string weights;
+  TextParts agents;
+  TextParts weights;
 };
-/// The rows of `in`; `shifted[i]` = p_i,k - d_i; `figures`: its metrics and transmissions.
+/// The rows of `in` into `text` (its storage reused); `shifted[i]` = p_i,k - d_i; `figures`: its
+/// metrics and transmissions.
+void format_instant(const InstantRecord& in, const std::vector<core::Vec2>& shifted,
+                    const RoundFigures& figures, InstantText& text);
 InstantText format_instant(const InstantRecord& in, const std::vector<core::Vec2>& shifted,
                            const RoundFigures& figures);
 
@@ -107,6 +122,7 @@ class RunRecorder : public InstantSink {
   std::unique_ptr<OutputFile> rounds_;
   std::unique_ptr<OutputFile> agents_;
   std::unique_ptr<OutputFile> weights_;
+  InstantText text_;  ///< the instant's rows, its storage reused from instant to instant
   RunTopics topics_;
   std::unique_ptr<RunMcap> mcap_;
   TopicSink* live_ = nullptr;
