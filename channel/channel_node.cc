@@ -7,9 +7,7 @@
 #include <chrono>
 #include <thread>
 
-#include "config/channel_command.h"
 #include "config/scenario_document.h"
-#include "config/scenario_error.h"
 #include "core/backoff.h"
 #include "core/dynamics_factory.h"
 #include "core/overloaded.h"
@@ -388,58 +386,21 @@ bool ChannelNode::on_restore(const idl::ChannelRestoreMsg& msg) {
     spdlog::error("channel: the orchestrator refused the rejoin: {}", msg.reason);
     return false;
   }
-  if (msg.run >= scenario_.runs.size() ||
-      msg.round > static_cast<std::uint32_t>(schedule_of(msg.run).rounds())) {
-    spdlog::error(
-        "channel: rejected the orchestrator's restore: run {} round {} is not in the "
-        "scenario",
-        msg.run, msg.round);
+  Takeover takeover = take_over(msg, scenario_, base_dir_);
+  if (!takeover.error.empty()) {
+    spdlog::error("channel: rejected the orchestrator's restore: {}", takeover.error);
     return false;
   }
   const core::RunSpec& spec = scenario_.runs[msg.run];
-  const auto records = nlohmann::json::parse(msg.events, nullptr, false);
-  if (!msg.events.empty() && !records.is_array()) {
-    spdlog::error("channel: rejected the orchestrator's restore: its events are not a JSON array");
-    return false;
-  }
-  std::vector<Injection> injections;
-  std::vector<std::pair<std::size_t, const core::ChannelEvent*>> own;  // (agent, its event)
-  try {
-    for (const nlohmann::json& record : records.is_array() ? records : nlohmann::json::array()) {
-      injections.push_back(
-          {config::parse_recorded_event(record.at("event"), spec, base_dir_), record});
-    }
-  } catch (const std::exception& e) {
-    spdlog::error("channel: rejected the orchestrator's restore: an event it handed over: {}",
-                  e.what());
-    return false;
-  }
-  injections_[msg.run] = std::move(injections);
+  injections_[msg.run] = std::move(takeover.injections);
   current_ = {msg.run, msg.round};
   start_run(msg.run);
   // The channel's own events say who is out of the run and who came back; the injections'
   // (issuer, seq) are answered as before if their command comes again.
-  for (const Injection& injection : injections_[msg.run]) {
-    const nlohmann::json& record = injection.record;
-    const std::string issuer = record.value("issuer", std::string());
-    if (issuer == "channel") {
-      ++own_events_;
-      for (int i : injection.event.leave) {
-        leases_.restore_departure(static_cast<std::size_t>(i), injection.event.round);
-      }
-      for (int i : injection.event.join) {
-        leases_.restore_return(static_cast<std::size_t>(i), injection.event.round);
-      }
-      continue;
-    }
-    idl::ChannelCommandAckMsg ack;
-    ack.issuer = issuer;
-    ack.seq = record.value("seq", 0U);
-    ack.accepted = true;
-    ack.run = msg.run;
-    ack.applied_round = static_cast<std::uint32_t>(injection.event.round);
-    ack.applied_t = schedule_of(msg.run).t(injection.event.round);
-    ack.event = record.value("event", nlohmann::json()).dump();
+  own_events_ += takeover.own_events;
+  for (const auto& [agent, from] : takeover.departures) leases_.restore_departure(agent, from);
+  for (const auto& [agent, from] : takeover.returns) leases_.restore_return(agent, from);
+  for (const idl::ChannelCommandAckMsg& ack : takeover.answers) {
     answers_.remember({ack.issuer, ack.seq}, ack);
   }
   spdlog::warn(

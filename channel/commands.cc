@@ -51,6 +51,63 @@ CommandDecision decide_command(const idl::ChannelCommandMsg& msg, const core::Sc
   return decision;
 }
 
+Takeover take_over(const idl::ChannelRestoreMsg& msg, const core::Scenario& scenario,
+                   const std::filesystem::path& base_dir) {
+  Takeover takeover;
+  if (msg.run >= scenario.runs.size()) {
+    takeover.error = "run " + std::to_string(msg.run) + " round " + std::to_string(msg.round) +
+                     " is not in the scenario";
+    return takeover;
+  }
+  const core::RunSpec& spec = scenario.runs[msg.run];
+  const core::Schedule schedule(spec.timing, spec.seed);
+  if (msg.round > static_cast<std::uint32_t>(schedule.rounds())) {
+    takeover.error = "run " + std::to_string(msg.run) + " round " + std::to_string(msg.round) +
+                     " is not in the scenario";
+    return takeover;
+  }
+  const auto records = nlohmann::json::parse(msg.events, nullptr, false);
+  if (!msg.events.empty() && !records.is_array()) {
+    takeover.error = "its events are not a JSON array";
+    return takeover;
+  }
+  try {
+    for (const nlohmann::json& record : records.is_array() ? records : nlohmann::json::array()) {
+      takeover.injections.push_back(
+          {config::parse_recorded_event(record.at("event"), spec, base_dir), record});
+    }
+  } catch (const std::exception& e) {
+    takeover.error = std::string("an event it handed over: ") + e.what();
+    takeover.injections.clear();
+    return takeover;
+  }
+  for (const Injection& injection : takeover.injections) {
+    const nlohmann::json& record = injection.record;
+    const std::string issuer = record.value("issuer", std::string());
+    const int round = injection.event.round;
+    if (issuer == "channel") {
+      ++takeover.own_events;
+      for (int i : injection.event.leave) {
+        takeover.departures.emplace_back(static_cast<std::size_t>(i), round);
+      }
+      for (int i : injection.event.join) {
+        takeover.returns.emplace_back(static_cast<std::size_t>(i), round);
+      }
+      continue;
+    }
+    idl::ChannelCommandAckMsg ack;
+    ack.issuer = issuer;
+    ack.seq = record.value("seq", 0U);
+    ack.accepted = true;
+    ack.run = msg.run;
+    ack.applied_round = static_cast<std::uint32_t>(round);
+    ack.applied_t = schedule.t(round);
+    ack.event = record.value("event", nlohmann::json()).dump();
+    takeover.answers.push_back(ack);
+  }
+  return takeover;
+}
+
 const idl::ChannelCommandAckMsg* CommandAnswers::find(const Key& key) const {
   const auto it = answers_.find(key);
   return it == answers_.end() ? nullptr : &it->second;

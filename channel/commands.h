@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "core/scenario.h"
 #include "idl/messages.h"
@@ -41,6 +42,23 @@ struct CommandDecision {
 CommandDecision decide_command(const idl::ChannelCommandMsg& msg, const core::Scenario& scenario,
                                idl::RoundId current, std::size_t accepted,
                                const std::filesystem::path& base_dir);
+
+/// What a channel service that rejoins (--rejoin) takes over from the orchestrator's accepted
+/// answer: the lost service's timeline events as the run's injections (their records as it
+/// reported them), the answers its commands got (a command that comes again is answered as
+/// before), who its own events took out of the run and brought back, and how many of them there
+/// were (the seq of its next own event follows). `error` says why the answer cannot be taken:
+/// a run or round not in the scenario, events that are not a JSON array or not events of the run.
+struct Takeover {
+  std::vector<Injection> injections;
+  std::vector<idl::ChannelCommandAckMsg> answers;
+  std::vector<std::pair<std::size_t, int>> departures;  ///< (agent, the round it is out from)
+  std::vector<std::pair<std::size_t, int>> returns;     ///< (agent, the round it is back from)
+  std::uint32_t own_events = 0;
+  std::string error;
+};
+Takeover take_over(const idl::ChannelRestoreMsg& msg, const core::Scenario& scenario,
+                   const std::filesystem::path& base_dir);
 
 /// The answers by (issuer, seq), the oldest forgotten beyond `kept` (bounded memory under a
 /// flood of commands; a repeat older than that is answered anew, and refused if it was applied

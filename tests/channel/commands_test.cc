@@ -72,6 +72,60 @@ TEST(DecideCommand, RefusalsSayWhyAndAddNothing) {
   EXPECT_FALSE(refused("not json", {0, 4}, 0).empty());
 }
 
+idl::ChannelRestoreMsg restore(std::uint32_t run, std::uint32_t round, const std::string& events) {
+  idl::ChannelRestoreMsg msg;
+  msg.accepted = true;
+  msg.run = run;
+  msg.round = round;
+  msg.events = events;
+  return msg;
+}
+
+TEST(TakeOver, TheLostServicesEventsBecomeInjectionsAnswersDeparturesAndReturns) {
+  const core::Scenario scenario = small_scenario();
+  const core::RunSpec& run = scenario.runs.at(0);
+  const std::string events = R"([
+    {"issuer": "inject-2", "seq": 5, "event": {"round": 2, "coefficients": {"kind": "rayleigh"}}},
+    {"issuer": "channel", "seq": 1, "cause": "no broadcast", "agent": 3,
+     "event": {"round": 4, "leave": [3]}},
+    {"issuer": "channel", "seq": 2, "cause": "back", "agent": 3,
+     "event": {"round": 7, "join": [3], "restore": [{"agent": 3, "state": [0.5, 1.5, 0.25],
+                                                    "reference": [0, 1]}]}}
+  ])";
+
+  const Takeover takeover = take_over(restore(0, 8, events), scenario, ".");
+
+  ASSERT_EQ(takeover.error, "");
+  ASSERT_EQ(takeover.injections.size(), 3U);
+  EXPECT_EQ(takeover.injections[0].event.round, 2);
+  EXPECT_EQ(takeover.injections[1].record.at("cause"), "no broadcast");
+  EXPECT_EQ(takeover.own_events, 2U);
+  EXPECT_EQ(takeover.departures, (std::vector<std::pair<std::size_t, int>>{{3, 4}}));
+  EXPECT_EQ(takeover.returns, (std::vector<std::pair<std::size_t, int>>{{3, 7}}));
+  ASSERT_EQ(takeover.answers.size(), 1U);
+  EXPECT_EQ(takeover.answers[0].issuer, "inject-2");
+  EXPECT_EQ(takeover.answers[0].seq, 5U);
+  EXPECT_TRUE(takeover.answers[0].accepted);
+  EXPECT_EQ(takeover.answers[0].applied_round, 2U);
+  EXPECT_EQ(takeover.answers[0].applied_t, core::Schedule(run.timing, run.seed).t(2));
+  EXPECT_TRUE(take_over(restore(0, 10, ""), scenario, ".").error.empty());  // nothing to take
+}
+
+TEST(TakeOver, AnAnswerItCannotTakeSaysWhy) {
+  const core::Scenario scenario = small_scenario();
+  EXPECT_EQ(take_over(restore(1, 0, ""), scenario, ".").error,
+            "run 1 round 0 is not in the scenario");
+  EXPECT_EQ(take_over(restore(0, 11, ""), scenario, ".").error,
+            "run 0 round 11 is not in the scenario");
+  EXPECT_EQ(take_over(restore(0, 3, R"({"round": 1})"), scenario, ".").error,
+            "its events are not a JSON array");
+  const Takeover bad = take_over(
+      restore(0, 3, R"([{"issuer": "x", "seq": 1, "event": {"round": 1, "leave": [9]}}])"),
+      scenario, ".");
+  EXPECT_EQ(bad.error.rfind("an event it handed over: ", 0), 0U) << bad.error;
+  EXPECT_TRUE(bad.injections.empty());
+}
+
 TEST(CommandAnswers, ACommandThatComesAgainIsAnsweredAsBefore) {
   CommandAnswers answers(8);
   idl::ChannelCommandAckMsg first;
