@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -13,6 +14,7 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/log/StdoutErrConsumer.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -22,6 +24,7 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "idl/convert.h"
 #include "idl/endpoint_util.h"
@@ -279,10 +282,36 @@ struct Participant::Impl {
   /// their listeners; only then are the listeners (endpoints, destroyed after this body) freed.
   ~Impl() {
     if (participant == nullptr) return;
+    quiet_heartbeats();
     if (participant->delete_contained_entities() != ReturnCode_t::RETCODE_OK) {
       spdlog::warn("dds: could not delete every entity of participant '{}'", options.name);
     }
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  }
+
+  /// Before the writers are deleted, their periodic heartbeat (every 50 ms, writer_qos) is put
+  /// off by an hour, and the one already due is let pass: in Fast DDS 2.9 a heartbeat that runs
+  /// while a writer releases its history (RTPSWriter::deinit) can hold the writer's lock for
+  /// long (gdb on a 250-agent process of a 10 000-agent deployment that its teardown guard then
+  /// ended: the main thread in release_change, the event thread in
+  /// add_gaps_for_holes_in_history_). Nothing is sent after this: the work is done.
+  void quiet_heartbeats() {
+    std::vector<dds::DataWriter*> writers;
+    if (publisher == nullptr || !publisher->get_datawriters(writers)) return;
+    bool quieted = false;
+    for (dds::DataWriter* writer : writers) {
+      dds::DataWriterQos qos = writer->get_qos();
+      if (qos.reliability().kind != dds::RELIABLE_RELIABILITY_QOS) continue;
+      qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(3600, 0);
+      if (writer->set_qos(qos) == ReturnCode_t::RETCODE_OK) {
+        quieted = true;
+      } else {  // its heartbeat stays as it was
+        spdlog::debug("dds: the heartbeat of a {} writer could not be put off",
+                      writer->get_topic()->get_name());
+      }
+    }
+    // A heartbeat scheduled at the old period still fires once.
+    if (quieted) std::this_thread::sleep_for(2 * std::chrono::milliseconds(50));
   }
 
   /// Why Fast DDS may have refused an endpoint: under DDS Security, a topic outside the grant.
