@@ -329,7 +329,7 @@ void ChannelNode::close_skipped(idl::RoundId next, double slot_deadline) {
   for (std::uint32_t r = current_.round; r < end; ++r) {
     PendingRound& skipped = pending({run, r});
     if (skipped.tick) continue;
-    skipped.tick = scheduled_tick(run, r, schedule, slot_deadline);
+    skipped.tick = idl::scheduled_tick(run, r, schedule, slot_deadline);
     skipped.closes_at = Clock::now();
   }
 }

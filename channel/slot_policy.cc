@@ -82,17 +82,4 @@ bool slot_closed(int received, int awaited, std::optional<SteadyClock::time_poin
   return now >= *closes_at || later_tick;
 }
 
-idl::TickMsg scheduled_tick(std::uint32_t run, std::uint32_t round, const core::Schedule& schedule,
-                            double slot_deadline) {
-  const auto rounds = static_cast<std::uint32_t>(schedule.rounds());
-  idl::TickMsg tick;
-  tick.run = run;
-  tick.round = round;
-  tick.t = schedule.t(static_cast<int>(round));
-  tick.final = round == rounds;
-  tick.t_next = tick.final ? tick.t : schedule.t(static_cast<int>(round) + 1);
-  tick.slot_deadline = slot_deadline;
-  return tick;
-}
-
 }  // namespace otaform::channel

@@ -6,8 +6,6 @@
 ///     a broadcast of it that comes in time for its slot;
 ///   - slot_closed: when a round's slot closes (every broadcast of those still in, or, under the
 ///     deadline clock, its deadline or a later round's tick);
-///   - scheduled_tick: the tick of a round whose own never came (the deadline clock's skipped
-///     rounds, closed at once).
 /// Protocol: docs/runtime.md#otaform-channel.
 
 #include <chrono>
@@ -16,7 +14,6 @@
 #include <optional>
 #include <vector>
 
-#include "core/schedule.h"
 #include "idl/messages.h"
 
 namespace otaform::channel {
@@ -95,11 +92,5 @@ class AgentLeases {
 /// `closes_at`) waits for every broadcast.
 bool slot_closed(int received, int awaited, std::optional<SteadyClock::time_point> closes_at,
                  bool later_tick, SteadyClock::time_point now);
-
-/// The tick of round `round` of run `run` as the orchestrator would have sent it: its t and
-/// t_next from `schedule`, final at the last instant, with `slot_deadline`. For the rounds of
-/// the deadline clock whose tick never came (lost while this process was stopped or starved).
-idl::TickMsg scheduled_tick(std::uint32_t run, std::uint32_t round, const core::Schedule& schedule,
-                            double slot_deadline);
 
 }  // namespace otaform::channel

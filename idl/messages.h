@@ -9,6 +9,7 @@
 #include <tuple>
 #include <vector>
 
+#include "core/schedule.h"
 #include "core/types.h"
 #include "idl/message_types.h"
 #include "idl/sparse_weights.h"
@@ -30,6 +31,22 @@ struct TickMsg {
   /// Wall-clock seconds without a broadcast after which an agent is gone; 0: abort policy.
   double agent_lease = 0.0;
 };
+
+/// Tick(run, round) as the schedule has it: t = t_round and t_next = t_{round+1}, final (and
+/// t_next = t) at the last instant, with `slot_deadline` (0: lockstep) and no agent lease. What
+/// the orchestrator sends, and what the channel service takes for a round whose tick never came
+/// (the deadline clock's rounds lost while it was stopped or starved).
+inline TickMsg scheduled_tick(std::uint32_t run, std::uint32_t round,
+                              const core::Schedule& schedule, double slot_deadline) {
+  TickMsg tick;
+  tick.run = run;
+  tick.round = round;
+  tick.t = schedule.t(static_cast<int>(round));
+  tick.final = round == static_cast<std::uint32_t>(schedule.rounds());
+  tick.t_next = tick.final ? tick.t : schedule.t(static_cast<int>(round) + 1);
+  tick.slot_deadline = slot_deadline;
+  return tick;
+}
 
 /// Agent `agent`'s broadcast of round k: slots = [p~_x, p~_y, 1] (normalization slot last).
 /// position, heading, reference: metadata for metrics and geometric channel models.

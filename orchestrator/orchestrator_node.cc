@@ -474,13 +474,8 @@ bool OrchestratorNode::wait_for(const std::pair<std::string, std::uint32_t>& key
 }
 
 void OrchestratorNode::publish_tick(std::uint32_t run, const core::Schedule& schedule, int k) {
-  idl::TickMsg tick;
-  tick.run = run;
-  tick.round = static_cast<std::uint32_t>(k);
-  tick.t = schedule.t(k);
-  tick.final = k == schedule.rounds();
-  tick.t_next = tick.final ? tick.t : schedule.t(k + 1);
-  tick.slot_deadline = slot_deadline(schedule, k);
+  idl::TickMsg tick =
+      idl::scheduled_tick(run, static_cast<std::uint32_t>(k), schedule, slot_deadline(schedule, k));
   tick.agent_lease = tick.slot_deadline > 0.0 ? options_.agent_lease_s : 0.0;
   if (!tick_writer_->write(tick)) spdlog::error("tick {} of run {} could not be written", k, run);
 }

@@ -143,7 +143,7 @@ TEST(ScheduledTick, IsTheOrchestratorsTickOfThatRoundFinalAtTheLastInstant) {
   const core::Schedule schedule(timing, 1);
   ASSERT_EQ(schedule.rounds(), 4);
 
-  const idl::TickMsg tick = scheduled_tick(2, 1, schedule, 0.125);
+  const idl::TickMsg tick = idl::scheduled_tick(2, 1, schedule, 0.125);
   EXPECT_EQ(tick.run, 2U);
   EXPECT_EQ(tick.round, 1U);
   EXPECT_EQ(tick.t, schedule.t(1));
@@ -152,7 +152,7 @@ TEST(ScheduledTick, IsTheOrchestratorsTickOfThatRoundFinalAtTheLastInstant) {
   EXPECT_EQ(tick.slot_deadline, 0.125);
   EXPECT_EQ(tick.agent_lease, 0.0);
 
-  const idl::TickMsg last = scheduled_tick(2, 4, schedule, 0.125);
+  const idl::TickMsg last = idl::scheduled_tick(2, 4, schedule, 0.125);
   EXPECT_TRUE(last.final);
   EXPECT_EQ(last.t, schedule.t(4));
   EXPECT_EQ(last.t_next, last.t);
