@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <limits>
+#include <numeric>
 #include <unordered_map>
 #include <utility>
 
@@ -13,56 +13,171 @@ namespace {
 
 /// Rows from which tau1_pairwise prunes pairs (below, every pair is compared).
 constexpr Eigen::Index kPrunedRows = 64;
-/// Pivot rows of the pruning.
-constexpr int kPivots = 12;
+/// A pair is skipped only when its bound is below the farthest pair found so far by this much,
+/// relative to the largest row's L1 norm: far above the rounding of the sums that make the bound
+/// and the distance (about n u, 5e-13 at n = 2048), so a skipped pair cannot be the farthest.
+constexpr double kMargin = 1e-9;
+/// tau1_of_columns goes row by row while n^2 <= kRowsPerPair times the pairs of entries that
+/// share a column: a map insertion costs about as much as that many accumulator steps.
+constexpr double kRowsPerPair = 32.0;
 
-/// The definition, pair by pair over contiguous rows: O(n^3) for n rows, max_ij of
-/// ||row_i - row_j||_1 / 2. From kPrunedRows rows on, pairs that cannot be the farthest are
-/// skipped: with d(i, p) the distances to a few pivot rows p (each a farthest row from the
-/// pivots before it), d(i, j) <= d(i, p) + d(p, j), so a pair whose bound is below the farthest
-/// pair found by a margin far above the rounding of these sums (1e-9 against ~1e-13) is not the
-/// maximum. Every pair that could be is compared as the definition compares it, so the result is
-/// the definition's number to the bit; a window product whose rows have mixed is all but a few
-/// pairs pruned.
+/// The distance of two rows, columns i and j of `rows` (a transposed: contiguous rows), as the
+/// definition sums it: the same bits either way round.
+double row_distance(const Matrix& rows, Eigen::Index i, Eigen::Index j) {
+  return (rows.col(i) - rows.col(j)).cwiseAbs().sum();
+}
+
+/// The farthest pair by the triangle inequality through the mean row c: d(i, j) <= d(i, c) +
+/// d(c, j) (any c gives a bound; the entrywise median, nearer in L1, compares fewer pairs but
+/// costs more than it saves). Rows by decreasing d(i, c); for each, its partners down the order
+/// until even the bound cannot beat the farthest pair found. A mixed window product has a few
+/// outlying rows and the rest near c: at n = 1000, 0.1-2 % of the pairs are compared for L >= 4,
+/// 10-20 % at L = 3.
+double farthest_through_center(const Matrix& rows, double margin) {
+  const Eigen::Index n = rows.cols();
+  const Eigen::VectorXd center = rows.rowwise().mean();
+  Eigen::VectorXd radius(n);
+  for (Eigen::Index i = 0; i < n; ++i) radius[i] = (rows.col(i) - center).cwiseAbs().sum();
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), Eigen::Index{0});
+  std::sort(order.begin(), order.end(), [&radius](Eigen::Index x, Eigen::Index y) {
+    return radius[x] > radius[y] || (radius[x] == radius[y] && x < y);
+  });
+  double worst = 0.0;
+  for (std::size_t x = 0; x + 1 < order.size(); ++x) {
+    const double rx = radius[order[x]];
+    if (rx + radius[order[x + 1]] < worst - margin) break;  // nor any later pair
+    for (std::size_t y = x + 1; y < order.size(); ++y) {
+      if (rx + radius[order[y]] < worst - margin) break;
+      worst = std::max(worst, row_distance(rows, order[x], order[y]));
+    }
+  }
+  return worst;
+}
+
+/// The farthest pair of a nonnegative A from its overlaps: d(i, j) = s_i + s_j - 2 sum_s
+/// min(A_is, A_js) (s_i the row sums) up to rounding, the minima summed over the columns the two
+/// rows share, O(sum_s c_s^2) for c_s entries in column s; only pairs whose estimate comes
+/// within the margin of the farthest found are compared by the definition. A window product of
+/// two sparse rounds (a fifth of its entries nonzero at n = 1000, every pair of rows at
+/// about the same distance) compares a few pairs instead of all.
+double farthest_from_overlaps(const Matrix& a, const Matrix& rows, double margin) {
+  const Eigen::Index n = a.rows();
+  const Eigen::Index m = a.cols();
+  // Column s's nonzero entries, by ascending row: entries begin[s] .. begin[s + 1] - 1.
+  std::vector<std::size_t> begin(static_cast<std::size_t>(m) + 1, 0);
+  std::vector<Eigen::Index> row_of;
+  std::vector<double> value_of;
+  for (Eigen::Index s = 0; s < m; ++s) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (a(i, s) == 0.0) continue;
+      row_of.push_back(i);
+      value_of.push_back(a(i, s));
+    }
+    begin[static_cast<std::size_t>(s) + 1] = row_of.size();
+  }
+  const Eigen::VectorXd sum = a.rowwise().sum();
+  std::vector<std::size_t> below(begin.begin(), begin.end() - 1);  // first entry below row x
+  std::vector<double> shared(static_cast<std::size_t>(n));
+  double worst = 0.0;
+  for (Eigen::Index x = 0; x + 1 < n; ++x) {
+    std::fill(shared.begin() + x + 1, shared.end(), 0.0);
+    for (Eigen::Index s = 0; s < m; ++s) {
+      const double v = rows(s, x);
+      if (v == 0.0) continue;
+      const std::size_t end = begin[static_cast<std::size_t>(s) + 1];
+      std::size_t& e = below[static_cast<std::size_t>(s)];
+      while (e < end && row_of[e] <= x) ++e;
+      for (std::size_t f = e; f < end; ++f) {
+        shared[static_cast<std::size_t>(row_of[f])] += std::min(v, value_of[f]);
+      }
+    }
+    for (Eigen::Index y = x + 1; y < n; ++y) {
+      if (sum[x] + sum[y] - 2.0 * shared[static_cast<std::size_t>(y)] < worst - margin) continue;
+      worst = std::max(worst, row_distance(rows, x, y));
+    }
+  }
+  return worst;
+}
+
+/// The definition, max_ij of ||row_i - row_j||_1 / 2, over contiguous rows; O(n^3) for n rows.
+/// From kPrunedRows rows on, pairs that cannot be the farthest are skipped (above): every pair
+/// that could be is compared as the definition compares it, so the result is the definition's
+/// number to the bit. A nonnegative A with at most a quarter of its entries in a column on
+/// average goes by its overlaps, any other by the mean row.
 double tau1_pairwise(const Matrix& a) {
   const Matrix rows = a.transpose();  // column i is row i of a
   const Eigen::Index n = rows.cols();
-  const auto distance = [&rows](Eigen::Index i, Eigen::Index j) {
-    return (rows.col(i) - rows.col(j)).cwiseAbs().sum();  // the same bits either way round
-  };
-  double worst = 0.0;
   if (n < kPrunedRows) {
+    double worst = 0.0;
     for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index j = i + 1; j < n; ++j) worst = std::max(worst, distance(i, j));
+      for (Eigen::Index j = i + 1; j < n; ++j) worst = std::max(worst, row_distance(rows, i, j));
     }
     return 0.5 * worst;
   }
-  Matrix to_pivot(n, kPivots);  // to_pivot(i, t): distance of row i from pivot t
-  Eigen::VectorXd nearest = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
-  Eigen::Index pivot = 0;
-  for (int t = 0; t < kPivots; ++t) {
-    for (Eigen::Index i = 0; i < n; ++i) to_pivot(i, t) = i == pivot ? 0.0 : distance(pivot, i);
-    worst = std::max(worst, to_pivot.col(t).maxCoeff());
-    nearest = nearest.cwiseMin(to_pivot.col(t));
-    nearest.maxCoeff(&pivot);  // the row farthest from every pivot so far
-  }
-  constexpr double kMargin = 1e-9;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index j = i + 1; j < n; ++j) {
-      if ((to_pivot.row(i) + to_pivot.row(j)).minCoeff() < worst - kMargin) continue;
-      worst = std::max(worst, distance(i, j));
+  const double margin = kMargin * std::max(1.0, rows.cwiseAbs().colwise().sum().maxCoeff());
+  if ((a.array() >= 0.0).all()) {
+    double column_pairs = 0.0;  // sum_s c_s^2
+    for (Eigen::Index s = 0; s < a.cols(); ++s) {
+      const auto c = static_cast<double>((a.col(s).array() != 0.0).count());
+      column_pairs += c * c;
+    }
+    if (column_pairs <=
+        0.25 * static_cast<double>(n) * static_cast<double>(n) * static_cast<double>(a.cols())) {
+      return 0.5 * farthest_from_overlaps(a, rows, margin);
     }
   }
-  return 0.5 * worst;
+  return 0.5 * farthest_through_center(rows, margin);
+}
+
+/// A's nonzeros by columns: `columns[s]` holds column s's (row, value) by ascending row.
+using Columns = std::vector<std::vector<std::pair<std::uint32_t, double>>>;
+
+/// tau1_of_columns's number (below) with the overlaps of one row at a time in a dense
+/// accumulator instead of a map over pairs: O(n^2 + sum_s c_s^2) time, O(n + nnz) memory. Each
+/// pair's minima are added in ascending column order there and here, and the disjoint pairs'
+/// best is the same maximum, so the result is the same to the bit.
+double tau1_by_rows(const Columns& columns, const std::vector<double>& sum) {
+  const std::size_t n = sum.size();
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> entries(n);  // (column, at)
+  for (std::size_t s = 0; s < columns.size(); ++s) {
+    for (std::size_t at = 0; at < columns[s].size(); ++at) {
+      entries[columns[s][at].first].emplace_back(static_cast<std::uint32_t>(s),
+                                                 static_cast<std::uint32_t>(at));
+    }
+  }
+  std::vector<double> shared(n, 0.0);
+  std::vector<char> met(n, 0);
+  double worst = 0.0;     // over pairs that share a column
+  double disjoint = 0.0;  // over pairs that share none: (s_i + s_j) / 2
+  for (std::size_t x = 0; x < n; ++x) {
+    for (const auto& [s, at] : entries[x]) {
+      const auto& column = columns[s];
+      for (std::size_t y = at + 1; y < column.size(); ++y) {
+        shared[column[y].first] += std::min(column[at].second, column[y].second);
+        met[column[y].first] = 1;
+      }
+    }
+    for (std::size_t y = x + 1; y < n; ++y) {
+      const double half = 0.5 * (sum[x] + sum[y]);
+      if (met[y] != 0) {
+        worst = std::max(worst, half - shared[y]);
+      } else {
+        disjoint = std::max(disjoint, half);
+      }
+      shared[y] = 0.0;
+      met[y] = 0;
+    }
+  }
+  return std::max(worst, disjoint);
 }
 
 /// For a nonnegative A, 1/2 sum_s |A_is - A_js| = (s_i + s_j)/2 - sum_s min(A_is, A_js) with s_i
 /// the row sums: only pairs of rows that share a column need a sum of minima, and of the others
 /// (disjoint rows) only the one with the largest s_i + s_j counts. With c_s entries in column s
 /// that is O(sum_s c_s^2 + n log n) instead of O(n^3): a realised H_k has a few entries a row.
-/// `columns[s]` holds column s's nonzeros (row, value) by ascending row, `sum` the row sums.
-double tau1_of_columns(const std::vector<std::vector<std::pair<std::uint32_t, double>>>& columns,
-                       const std::vector<double>& sum) {
+/// The overlaps are kept in a map over pairs: O(sum_s c_s^2) memory. `sum` holds the row sums.
+double tau1_by_map(const Columns& columns, const std::vector<double>& sum) {
   const std::size_t n = sum.size();
   std::unordered_map<std::uint64_t, double> overlap;  // key i * n + j, i < j
   for (const auto& column : columns) {
@@ -99,12 +214,30 @@ double tau1_of_columns(const std::vector<std::vector<std::pair<std::uint32_t, do
   return worst;
 }
 
-using Columns = std::vector<std::vector<std::pair<std::uint32_t, double>>>;
+/// The pairs of entries that share a column, sum_s c_s (c_s - 1) / 2.
+double column_pairs(const Columns& columns) {
+  double pairs = 0.0;
+  for (const auto& column : columns) {
+    const auto c = static_cast<double>(column.size());
+    pairs += 0.5 * c * (c - 1.0);
+  }
+  return pairs;
+}
 
-double tau1_sparse(const Matrix& a) {
+/// tau_1 of a nonnegative A from its overlaps: row by row while n^2 <= kRowsPerPair times the
+/// pairs that share a column (a window product of two rounds, any H_k of a few thousand
+/// agents), else by a map over the pairs (a large swarm's H_k: O(nnz)-ish memory, no n^2 scan).
+double tau1_of_columns(const Columns& columns, const std::vector<double>& sum) {
+  const auto n = static_cast<double>(sum.size());
+  return n * n <= kRowsPerPair * column_pairs(columns) ? tau1_by_rows(columns, sum)
+                                                       : tau1_by_map(columns, sum);
+}
+
+/// A's nonzeros by columns and its row sums (A nonnegative, square).
+std::pair<Columns, std::vector<double>> columns_of(const Matrix& a) {
   const auto n = static_cast<std::size_t>(a.rows());
-  std::vector<double> sum(n, 0.0);
-  Columns columns(n);
+  std::pair<Columns, std::vector<double>> out{Columns(n), std::vector<double>(n, 0.0)};
+  auto& [columns, sum] = out;
   for (Eigen::Index s = 0; s < a.cols(); ++s) {
     for (Eigen::Index i = 0; i < a.rows(); ++i) {
       const double v = a(i, s);
@@ -113,10 +246,24 @@ double tau1_sparse(const Matrix& a) {
       sum[static_cast<std::size_t>(i)] += v;
     }
   }
+  return out;
+}
+
+double tau1_sparse(const Matrix& a) {
+  const auto [columns, sum] = columns_of(a);
   return tau1_of_columns(columns, sum);
 }
 
 }  // namespace
+
+namespace detail {
+
+double tau1_from_overlaps(const Matrix& a, bool by_rows) {
+  const auto [columns, sum] = columns_of(a);
+  return by_rows ? tau1_by_rows(columns, sum) : tau1_by_map(columns, sum);
+}
+
+}  // namespace detail
 
 double tau1(const Matrix& a) {
   if (a.rows() <= 1) return 0.0;

@@ -37,4 +37,10 @@ Matrix window_product(const std::vector<Matrix>& h, std::size_t k, std::size_t l
 /// Every entry >= -tol and every row sums to 1 within tol.
 bool is_row_stochastic(const Matrix& a, double tol = 1e-12);
 
+namespace detail {
+/// tau_1 of a nonnegative square A from the overlaps of its rows, row by row or by a map over the
+/// pairs (tau1 picks by size): exposed for the test that both give the same bits.
+double tau1_from_overlaps(const Matrix& a, bool by_rows);
+}  // namespace detail
+
 }  // namespace otaform::core

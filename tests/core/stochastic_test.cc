@@ -113,6 +113,62 @@ TEST(Stochastic, SparseTau1EqualsTheDefinition) {
   EXPECT_EQ(tau1(Matrix::Identity(1, 1)), 0.0);
 }
 
+/// The definition as tau1 sums each pair (over contiguous rows), every pair compared: the number
+/// the pruned comparison must give to the bit.
+double tau1_every_pair(const Matrix& a) {
+  const Matrix rows = a.transpose();
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < rows.cols(); ++i) {
+    for (Eigen::Index j = i + 1; j < rows.cols(); ++j) {
+      worst = std::max(worst, (rows.col(i) - rows.col(j)).cwiseAbs().sum());
+    }
+  }
+  return 0.5 * worst;
+}
+
+TEST(Stochastic, PrunedTau1IsEveryPairsNumberToTheBit) {
+  RandomStream rng(4, StreamPurpose::kTest);
+  for (int n : {64, 150, 300}) {
+    // Window products of sparse rounds: a fifth nonzero after two (the overlaps decide which
+    // pairs to compare), nearly every entry after three and mixed later (the mean row does).
+    std::vector<SparseMatrix> h;
+    for (int k = 0; k < 6; ++k) h.push_back(sparse_rows(random_sparse(n, 4, false, rng)));
+    for (std::size_t length = 1; length <= h.size(); ++length) {
+      const Matrix p = window_product(h, 0, length);
+      if ((p.array() != 0.0).count() <= p.size() / 8) continue;  // the sparse form's (above)
+
+      EXPECT_EQ(tau1(p), tau1_every_pair(p)) << "n " << n << ", L " << length;
+    }
+    // A mixed product with one outlying row; rows that are not stochastic; a signed entry.
+    Matrix mixed = window_product(h, 0, h.size());
+    mixed.row(n / 2) = random_sparse(n, n / 4, false, rng).row(0);
+    Matrix scaled = random_sparse(n, n / 6, true, rng);
+    Matrix full = random_row_stochastic(n, false, rng);
+    Matrix signed_rows = full;
+    signed_rows(1, 2) = -0.5;
+    for (const Matrix* a : {&mixed, &scaled, &full, &signed_rows}) {
+      EXPECT_EQ(tau1(*a), tau1_every_pair(*a)) << "n " << n;
+    }
+  }
+}
+
+TEST(Stochastic, OverlapsRowByRowAndByMapGiveTheSameBits) {
+  RandomStream rng(5, StreamPurpose::kTest);
+  for (int n : {2, 5, 40, 200}) {
+    for (int per_row : {0, 1, 3, 12}) {
+      for (bool scale : {false, true}) {
+        Matrix a = random_sparse(n, per_row, scale, rng);
+        if (per_row == 1) a.row(n - 1).setZero();  // a row where nothing arrived
+
+        const double by_rows = detail::tau1_from_overlaps(a, true);
+
+        EXPECT_EQ(by_rows, detail::tau1_from_overlaps(a, false)) << "n " << n << ", " << per_row;
+        EXPECT_NEAR(by_rows, tau1_by_definition(a), 1e-14) << "n " << n << ", " << per_row;
+      }
+    }
+  }
+}
+
 TEST(Stochastic, Tau1IsSubmultiplicative) {
   RandomStream rng(2, StreamPurpose::kTest);
   for (int n : kSizes) {
