@@ -285,7 +285,10 @@ int AgentHost::run() {
   // then hit an assertion in its participant-liveliness check (PDP.cpp: "GUID_t::unknown() !=
   // remote_participant->m_guid") in a 100-agent deployment. Processes leave 5 ms apart, in the
   // order of their agents (the process of agents jK .. jK + K - 1 leaves j-th).
-  if (lifecycle_.exit_code() == runtime::kExitOk) runtime::arm_teardown_guard();
+  if (lifecycle_.exit_code() == runtime::kExitOk) {
+    runtime::arm_teardown_guard();
+    node_->await_acknowledgments(runtime::kLeaveAcknowledgmentBudget);
+  }
   if (lifecycle_.shut_down() && lifecycle_.exit_code() != runtime::kExitOrphaned) {
     const int slot = ids_.front() / static_cast<int>(ids_.size());
     std::this_thread::sleep_for(std::chrono::milliseconds(5 * std::min(slot, 200)));

@@ -282,36 +282,45 @@ struct Participant::Impl {
   /// their listeners; only then are the listeners (endpoints, destroyed after this body) freed.
   ~Impl() {
     if (participant == nullptr) return;
-    quiet_heartbeats();
+    leave_readers();
     if (participant->delete_contained_entities() != ReturnCode_t::RETCODE_OK) {
       spdlog::warn("dds: could not delete every entity of participant '{}'", options.name);
     }
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
   }
 
-  /// Before the writers are deleted, their periodic heartbeat (every 50 ms, writer_qos) is put
-  /// off by an hour, and the one already due is let pass: in Fast DDS 2.9 a heartbeat that runs
-  /// while a writer releases its history (RTPSWriter::deinit) can hold the writer's lock for
-  /// long (gdb on a 250-agent process of a 10 000-agent deployment that its teardown guard then
-  /// ended: the main thread in release_change, the event thread in
-  /// add_gaps_for_holes_in_history_). Nothing is sent after this: the work is done.
-  void quiet_heartbeats() {
-    std::vector<dds::DataWriter*> writers;
-    if (publisher == nullptr || !publisher->get_datawriters(writers)) return;
-    bool quieted = false;
-    for (dds::DataWriter* writer : writers) {
-      dds::DataWriterQos qos = writer->get_qos();
-      if (qos.reliability().kind != dds::RELIABLE_RELIABILITY_QOS) continue;
-      qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(3600, 0);
-      if (writer->set_qos(qos) == ReturnCode_t::RETCODE_OK) {
-        quieted = true;
-      } else {  // its heartbeat stays as it was
-        spdlog::debug("dds: the heartbeat of a {} writer could not be put off",
-                      writer->get_topic()->get_name());
-      }
+  /// Before the writers are deleted, they leave every reader: the publisher moves to a partition
+  /// of its own, so each writer unmatches its readers on the spot (EDP re-pairs it; 2 ms here)
+  /// and, with no reader left, its periodic heartbeat is cancelled. In Fast DDS 2.9 a periodic
+  /// heartbeat that runs while a writer releases its history (RTPSWriter::deinit releases the
+  /// changes one at a time, each under the writer's lock) builds the GAPs of the history's holes
+  /// from changes already released, and never ends: gdb on a 250-agent process of a 10 000-agent
+  /// deployment that its teardown guard then ended showed the main thread in release_change and
+  /// the event thread in add_gaps_for_holes_in_history_ -> RTPSGapBuilder::add, holding the lock.
+  /// (Putting the heartbeat off by set_qos does not do it: 2.9 answers OK and keeps the period.)
+  /// Under DDS Security the grant names the publisher's partitions: it stays where it is.
+  void leave_readers() {
+    if (publisher == nullptr || (options.security_dir && !options.security_dir->empty())) return;
+    dds::PublisherQos qos = publisher->get_qos();
+    qos.partition().clear();
+    qos.partition().push_back(("otaform-leaving-" + self.guid).c_str());
+    if (publisher->set_qos(qos) != ReturnCode_t::RETCODE_OK) {
+      spdlog::debug("dds: the writers of '{}' could not leave their readers", options.name);
+      return;
     }
-    // A heartbeat scheduled at the old period still fires once.
-    if (quieted) std::this_thread::sleep_for(2 * std::chrono::milliseconds(50));
+    std::vector<dds::DataWriter*> writers;
+    if (!publisher->get_datawriters(writers)) return;
+    const auto matched = [&writers] {
+      return std::any_of(writers.begin(), writers.end(), [](dds::DataWriter* w) {
+        dds::PublicationMatchedStatus status;
+        return w->get_publication_matched_status(status) == ReturnCode_t::RETCODE_OK &&
+               status.current_count > 0;
+      });
+    };
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+    while (matched() && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
   }
 
   /// Why Fast DDS may have refused an endpoint: under DDS Security, a topic outside the grant.
@@ -573,6 +582,28 @@ void Participant::watch_statuses() {
   std::call_once(d.board_once, [this, &d] {
     create_reader<StatusMsg>([&board = d.board](const StatusMsg& s) { board.update(s); });
   });
+}
+
+std::size_t Participant::await_acknowledgments(std::chrono::milliseconds budget) {
+  std::vector<dds::DataWriter*> writers;
+  if (impl_->publisher == nullptr || !impl_->publisher->get_datawriters(writers)) return 0;
+  const auto deadline = std::chrono::steady_clock::now() + budget;
+  std::size_t waiting = 0;
+  for (dds::DataWriter* writer : writers) {
+    if (writer->get_qos().reliability().kind != dds::RELIABLE_RELIABILITY_QOS) continue;
+    const auto left =
+        std::max(std::chrono::nanoseconds(0), std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                  deadline - std::chrono::steady_clock::now()));
+    const eprosima::fastrtps::Duration_t wait(
+        static_cast<std::int32_t>(left.count() / 1'000'000'000),
+        static_cast<std::uint32_t>(left.count() % 1'000'000'000));
+    if (writer->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK) ++waiting;
+  }
+  if (waiting > 0) {
+    spdlog::debug("dds: {} of {} writers of '{}' still unacknowledged after {} ms", waiting,
+                  writers.size(), impl_->options.name, budget.count());
+  }
+  return waiting;
 }
 
 bool Participant::publish_status(const std::string& state, const std::string& detail) {

@@ -90,6 +90,13 @@ class Participant {
   /// seconds under packet loss). So the processes wait on both sides before round 0.
   int matched_writers(Topic topic) const;
 
+  /// Waits until every sample of this participant's reliable writers has been acknowledged by
+  /// every reader matched now, or `budget` passes (shared by all the writers). Returns the
+  /// writers still waiting. A process whose part of a run is done calls it before it leaves the
+  /// domain: a writer with nothing unacknowledged sends no periodic heartbeat, and in Fast DDS 2.9
+  /// a heartbeat that builds the GAPs of a keyed history while the writer releases it can hold
+  /// the writer for good (docs/runtime.md, "Leaving the domain").
+  std::size_t await_acknowledgments(std::chrono::milliseconds budget);
   /// Publishes this process's Status: name, role, id, scenario hash from the options, its pid,
   /// and `state` ("ready", "failed", "done", ...). Transient-local: late joiners see the latest.
   bool publish_status(const std::string& state, const std::string& detail = {});

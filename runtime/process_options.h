@@ -2,6 +2,7 @@
 /// Command-line options every otaform process shares, and its start-up (logging, signals).
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -154,6 +155,11 @@ void install_terminate_handler();
 /// teardown still running `deadline_seconds` later (seen at 10 000 agents: a 250-agent process
 /// over UDP that never finished leaving the domain kept its host from exiting for minutes).
 void arm_teardown_guard(unsigned deadline_seconds = 20);
+
+/// How long a process whose part of a run is done waits for its last samples ("done" among them)
+/// to be acknowledged before it leaves the domain (idl::Participant::await_acknowledgments): at
+/// once where every reader is there to acknowledge, at most this where one is gone.
+inline constexpr std::chrono::milliseconds kLeaveAcknowledgmentBudget{2000};
 
 /// {"<topic>": {"samples": N, "bytes": B}, ...} of what this process sent (topics with traffic).
 nlohmann::json sent_traffic_json(const idl::TrafficCounter& traffic);
