@@ -103,13 +103,6 @@ nlohmann::json AgentNode::traffic() const {
   return carries_traffic_ ? runtime::sent_traffic_json(node_->traffic()) : nlohmann::json::object();
 }
 
-bool AgentNode::expected(std::uint32_t run, std::uint32_t round, const char* what) const {
-  if (run_ && *run_ == run && round == next_round_) return true;
-  spdlog::debug("agent {}: dropped {} of run {} round {} (awaiting run {} round {})", id_, what,
-                run, round, run_ ? static_cast<int>(*run_) : -1, next_round_);
-  return false;
-}
-
 void AgentNode::on_restore(const idl::AgentRestoreMsg& msg) {
   if (msg.agent != id_ || !rejoin_nonce_ || msg.nonce != *rejoin_nonce_) return;  // not ours
   rejoin_nonce_.reset();
@@ -211,13 +204,14 @@ void AgentNode::on_tick(const idl::TickMsg& tick) {
   }
   if (run_ && tick.run < *run_) return;  // a run over (a rejoining process gets the history)
   if (resume_after_ && *run_ == tick.run) {
-    if (tick.round <= *resume_after_) return;
     // Rejoin under the deadline clock: the agent is back at this round with its restored state
     // (at the final instant there is no round left to take part in: the run is over for it too).
+    const Resumption resumption = resumption_at(*resume_after_, tick.round, tick.final);
+    if (resumption == Resumption::kWait) return;
     resume_after_.reset();
     next_round_ = tick.round;
     links_.clear();
-    if (!tick.final) {
+    if (resumption == Resumption::kRejoin) {
       complete({tick.round, tick.t, 0, 0.0, false, std::nullopt, true});
       return;
     }
@@ -268,30 +262,39 @@ void AgentNode::publish_run_done() {
 
 template <class Msg>
 bool AgentNode::accept(const Msg& msg, const char* what) {
-  if (resume_after_) return false;  // rejoining at the next tick: not in a round yet
-  if (awaiting_) {
-    // On a robot, before its broadcast of the round: no aggregate of it can be real.
-    ++rejected_;
-    spdlog::warn(
-        "agent {}: rejected {} of round {}: it came before this agent's broadcast of "
-        "round {} (awaiting its odometry)",
-        id_, what, msg.round, awaiting_->round);
-    return false;
+  const IntakeState state{resume_after_.has_value(),
+                          awaiting_ ? std::optional<std::uint32_t>(awaiting_->round) : std::nullopt,
+                          run_,
+                          next_round_,
+                          static_cast<int>(scenario_.runs[run_.value_or(0)].agents.size()),
+                          id_};
+  const IntakeVerdict verdict = intake_of(msg, state);
+  switch (verdict.intake) {
+    case Intake::kTake:
+      return true;
+    case Intake::kResuming:
+      return false;
+    case Intake::kBeforeBroadcast:
+      ++rejected_;
+      spdlog::warn(
+          "agent {}: rejected {} of round {}: it came before this agent's broadcast of "
+          "round {} (awaiting its odometry)",
+          id_, what, msg.round, awaiting_->round);
+      return false;
+    case Intake::kLate:
+      ++late_aggregates_;
+      spdlog::debug("agent {}: {} of round {} came after the round was over", id_, what, msg.round);
+      return false;
+    case Intake::kRejected:
+      ++rejected_;
+      spdlog::warn("agent {}: rejected {}: {}", id_, what, verdict.reason);
+      return false;
+    case Intake::kNotAwaited:
+      spdlog::debug("agent {}: dropped {} of run {} round {} (awaiting run {} round {})", id_, what,
+                    msg.run, msg.round, run_ ? static_cast<int>(*run_) : -1, next_round_);
+      return false;
   }
-  const int n = static_cast<int>(scenario_.runs[run_.value_or(0)].agents.size());
-  if (run_ && msg.run == *run_ && msg.round < next_round_ &&
-      !idl::reject_reason(msg, {n, {}, id_})) {
-    // Well-formed, of a round already over: it came after this agent held (deadline clock).
-    ++late_aggregates_;
-    spdlog::debug("agent {}: {} of round {} came after the round was over", id_, what, msg.round);
-    return false;
-  }
-  if (auto why = idl::reject_reason(msg, {n, {run_.value_or(0), next_round_}, id_})) {
-    ++rejected_;
-    spdlog::warn("agent {}: rejected {}: {}", id_, what, *why);
-    return false;
-  }
-  return expected(msg.run, msg.round, what);
+  return false;
 }
 
 void AgentNode::on_aggregate(const idl::AggregateMsg& msg) {
@@ -306,23 +309,19 @@ void AgentNode::on_aggregate(const idl::AggregateMsg& msg) {
 
 void AgentNode::on_link(const idl::LinkMsg& msg) {
   if (!accept(msg, "link message")) return;
-  for (const auto& l : links_) {
-    if (l.transmitter == msg.transmitter) {
+  core::Aggregate a;
+  switch (links_.add(msg, a)) {
+    case LinkCollector::Added::kDuplicate:
       ++rejected_;
       spdlog::warn("agent {}: duplicate link message from {} in round {}", id_, msg.transmitter,
                    msg.round);
       return;
-    }
+    case LinkCollector::Added::kWaiting:
+      return;
+    case LinkCollector::Added::kComplete:
+      step(msg.round, msg.t, msg.t_next, &a);
+      return;
   }
-  core::DecodedLink link;
-  link.transmitter = msg.transmitter;
-  link.amplitude << msg.value, 1.0;
-  link.weight = msg.weight;
-  links_.push_back(link);
-  if (static_cast<int>(links_.size()) < msg.link_count) return;
-  const core::Aggregate a = core::combine_decoded(links_);
-  links_.clear();
-  step(msg.round, msg.t, msg.t_next, &a);
 }
 
 void AgentNode::step(std::uint32_t round, double t, double t_next, const core::Aggregate* a) {

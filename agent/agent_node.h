@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "agent/outbox.h"
+#include "agent/round_intake.h"
 #include "core/formation_agent.h"
 #include "core/scenario.h"
 #include "core/schedule.h"
@@ -129,8 +130,8 @@ class AgentNode {
   /// (a timeline restore at `round`); else its reference.
   void report(std::uint32_t round, double t, int steps, double flow_us, bool held = false,
               const core::Vec2* held_over = nullptr);
-  bool expected(std::uint32_t run, std::uint32_t round, const char* what) const;
-  /// Valid (idl/validate.h) and of the awaited round; logs and counts what it drops.
+  /// Valid (idl/validate.h) and of the awaited round (agent/round_intake.h decides); logs and
+  /// counts what it drops.
   template <class Msg>
   bool accept(const Msg& msg, const char* what);
 
@@ -143,8 +144,8 @@ class AgentNode {
   std::unique_ptr<core::Schedule> schedule_;  ///< t_k of the run in progress
   /// The timeline restores of this agent in the run in progress, with their rounds.
   std::vector<std::pair<int, const core::StateRestore*>> restores_;
-  std::uint64_t late_aggregates_ = 0;     ///< aggregates that came after the agent held
-  std::vector<core::DecodedLink> links_;  ///< node-to-node messages of next_round_
+  std::uint64_t late_aggregates_ = 0;  ///< aggregates that came after the agent held
+  LinkCollector links_;                ///< node-to-node messages of next_round_
   std::uint64_t rejected_ = 0;
   std::uint64_t rejected_odometry_ = 0;
   /// Rejoin: the nonce of this agent's Status "rejoining"; awaiting the restore while set.

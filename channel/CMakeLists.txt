@@ -4,7 +4,7 @@
 add_library(otaform_channel STATIC commands.cc round_messages.cc slot_policy.cc)
 add_library(otaform::channel ALIAS otaform_channel)
 target_link_libraries(otaform_channel PUBLIC otaform::core otaform::config otaform::idl
-                                      nlohmann_json::nlohmann_json PRIVATE otaform_warnings)
+                                      nlohmann_json::nlohmann_json PRIVATE fmt::fmt otaform_warnings)
 
 add_executable(otaform-channel main.cc channel_node.cc)
 target_link_libraries(otaform-channel PRIVATE otaform::channel otaform::runtime otaform::core

@@ -1,6 +1,5 @@
 #include "channel/channel_node.h"
 
-#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -199,7 +198,10 @@ int ChannelNode::run() {
   node_->publish_status("done", runtime::sent_traffic_json(node_->traffic()).dump());
   spdlog::info("channel exits ({} messages rejected); {} broadcasts came after their slot closed",
                rejected_ + impostors_.load(), late_arrivals_);
-  if (lifecycle_.exit_code() == runtime::kExitOk) runtime::arm_teardown_guard();
+  if (lifecycle_.exit_code() == runtime::kExitOk) {
+    runtime::arm_teardown_guard();
+    node_->await_acknowledgments(runtime::kLeaveAcknowledgmentBudget);
+  }
   return lifecycle_.exit_code();
 }
 
@@ -335,15 +337,8 @@ void ChannelNode::close_skipped(idl::RoundId next, double slot_deadline) {
 }
 
 bool ChannelNode::too_far_ahead(idl::RoundId id, const char* what) {
-  // Lockstep keeps at most the current and the next round in flight; anything further ahead is
-  // a faulty or hostile sender, and buffering it would let it grow this process without bound.
-  // Under a deadline clock the agents follow the ticks, not this process, which may lag behind
-  // them by as many rounds as it was stopped or starved for: a wider, still bounded, window.
   const std::uint32_t lookahead = deadline_ ? kDeadlineLookahead : kLookahead;
-  const bool ahead = id.run == current_.run
-                         ? id.round > current_.round + lookahead
-                         : !(id.run == current_.run + 1 && id.round <= lookahead);
-  if (!ahead) return false;
+  if (!beyond_lookahead(id, current_, lookahead)) return false;
   ++rejected_;
   spdlog::warn("channel: rejected {} of run {} round {}: expected run {} round {}..{}", what,
                id.run, id.round, current_.run, current_.round, current_.round + lookahead);
@@ -440,14 +435,10 @@ void ChannelNode::depart_silent(const idl::TickMsg& tick) {
   if (next >= schedule_of(tick.run).rounds()) return;  // no round left to leave from
   const auto departures = leases_.expire(tick.agent_lease, next, Clock::now());
   for (const AgentLeases::Departure& departure : departures) {
-    core::ChannelEvent event;
-    event.round = departure.from;
-    event.leave = {static_cast<int>(departure.agent)};
-    const std::string cause = fmt::format("no broadcast for {:.2f} s (agent lease {} s)",
-                                          departure.silent_s, tick.agent_lease);
-    record_own_event(tick.run, event, departure.agent, cause);
+    const LeaseEvent left = departure_event(departure, tick.agent_lease);
+    record_own_event(tick.run, left.event, departure.agent, left.cause);
     spdlog::warn("channel: agent {} leaves run {} ({}) from round {}: {}", departure.agent,
-                 tick.run, spec.slug, departure.from, cause);
+                 tick.run, spec.slug, departure.from, left.cause);
   }
   if (!departures.empty()) start_run(tick.run);  // its model, with the departures in its timeline
 }
@@ -466,19 +457,9 @@ void ChannelNode::take_back(const idl::BroadcastMsg& msg) {
   }
   const int departed_from = leases_.departed_from(agent);
   const double away_s = leases_.take_back(agent, static_cast<int>(msg.round), Clock::now());
-  core::ChannelEvent event;
-  event.round = static_cast<int>(msg.round);
-  event.join = {msg.agent};
-  core::StateRestore restore;
-  restore.agent = msg.agent;
-  restore.state = msg.state;
-  restore.reference = msg.reference;
-  event.restore = {restore};
-  const std::string cause = fmt::format(
-      "back: its broadcast of round {} came in time for its slot, {:.2f} s after it was last "
-      "heard (it left from round {})",
-      msg.round, away_s, departed_from);
-  record_own_event(msg.run, event, agent, cause);
+  const LeaseEvent back =
+      return_event(msg.agent, msg.round, msg.state, msg.reference, away_s, departed_from);
+  record_own_event(msg.run, back.event, agent, back.cause);
   spdlog::warn("channel: agent {} is back in run {} ({}) from round {}", msg.agent, msg.run,
                spec.slug, msg.round);
   start_run(msg.run);  // its model, with the return in its timeline

@@ -1,5 +1,7 @@
 #include "channel/slot_policy.h"
 
+#include <fmt/format.h>
+
 #include "runtime/stopped_gap.h"
 
 namespace otaform::channel {
@@ -80,6 +82,37 @@ bool slot_closed(int received, int awaited, std::optional<SteadyClock::time_poin
   if (received >= awaited) return true;
   if (!closes_at) return false;  // lockstep: every broadcast
   return now >= *closes_at || later_tick;
+}
+
+bool beyond_lookahead(idl::RoundId id, idl::RoundId current, std::uint32_t lookahead) {
+  return id.run == current.run ? id.round > current.round + lookahead
+                               : !(id.run == current.run + 1 && id.round <= lookahead);
+}
+
+LeaseEvent departure_event(const AgentLeases::Departure& departure, double lease_s) {
+  LeaseEvent out;
+  out.event.round = departure.from;
+  out.event.leave = {static_cast<int>(departure.agent)};
+  out.cause =
+      fmt::format("no broadcast for {:.2f} s (agent lease {} s)", departure.silent_s, lease_s);
+  return out;
+}
+
+LeaseEvent return_event(int agent, std::uint32_t round, const core::State& state,
+                        const core::Vec2& reference, double away_s, int departed_from) {
+  LeaseEvent out;
+  out.event.round = static_cast<int>(round);
+  out.event.join = {agent};
+  core::StateRestore restore;
+  restore.agent = agent;
+  restore.state = state;
+  restore.reference = reference;
+  out.event.restore = {restore};
+  out.cause = fmt::format(
+      "back: its broadcast of round {} came in time for its slot, {:.2f} s after it was last "
+      "heard (it left from round {})",
+      round, away_s, departed_from);
+  return out;
 }
 
 }  // namespace otaform::channel

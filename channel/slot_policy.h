@@ -12,8 +12,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
+#include "core/scenario.h"
 #include "idl/messages.h"
 
 namespace otaform::channel {
@@ -92,5 +94,25 @@ class AgentLeases {
 /// `closes_at`) waits for every broadcast.
 bool slot_closed(int received, int awaited, std::optional<SteadyClock::time_point> closes_at,
                  bool later_tick, SteadyClock::time_point now);
+
+/// Whether a message of round `id` is further ahead of the channel's current round than it
+/// buffers: `lookahead` rounds of the current run, or the first `lookahead` of the next. Lockstep
+/// keeps at most the current and the next round in flight, so anything further is a faulty or
+/// hostile sender; under a deadline clock the agents follow the ticks, not the channel, which may
+/// lag behind by as many rounds as it was stopped or starved for: a wider, still bounded, window.
+bool beyond_lookahead(idl::RoundId id, idl::RoundId current, std::uint32_t lookahead);
+
+/// A timeline event the channel records of its own (an agent out of the run, or back), and why.
+struct LeaseEvent {
+  core::ChannelEvent event;
+  std::string cause;
+};
+/// `departure` as the event that replays it (leave from its round) and its cause.
+LeaseEvent departure_event(const AgentLeases::Departure& departure, double lease_s);
+/// Agent `agent` back in the run from `round` (its broadcast of it came in time, `away_s` after
+/// it was last heard; it left from `departed_from`): join, with the broadcast's state and
+/// reference as its restore.
+LeaseEvent return_event(int agent, std::uint32_t round, const core::State& state,
+                        const core::Vec2& reference, double away_s, int departed_from);
 
 }  // namespace otaform::channel

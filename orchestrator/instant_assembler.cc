@@ -263,4 +263,19 @@ std::string InstantAssembler::missing() const {
   return "";
 }
 
+ReportIntake take_report(const idl::AgentReportMsg& m, InstantAssembler& assembler,
+                         const idl::ReceiveContext& context, InstantAssembler::Clock::time_point) {
+  if (auto why = idl::reject_reason(m, context)) return {"agent report: " + *why, std::nullopt};
+  assembler.add(m);
+  return {};
+}
+
+ReportIntake take_report(const idl::ChannelReportMsg& m, InstantAssembler& assembler,
+                         const idl::ReceiveContext& context,
+                         InstantAssembler::Clock::time_point now) {
+  if (auto why = idl::reject_reason(m, context)) return {"channel report: " + *why, std::nullopt};
+  if (assembler.add(m, now) != InstantAssembler::Added::kNew) return {};
+  return {std::nullopt, static_cast<int>(m.round)};
+}
+
 }  // namespace otaform::orchestrator

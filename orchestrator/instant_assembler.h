@@ -31,6 +31,7 @@
 #include "core/scenario.h"
 #include "core/schedule.h"
 #include "idl/messages.h"
+#include "idl/validate.h"
 #include "output/run_record.h"
 
 namespace otaform::orchestrator {
@@ -144,5 +145,16 @@ class InstantAssembler {
   /// what an agent that left and sends no more reports keeps.
   std::vector<output::AgentSample> last_sample_;
 };
+
+/// A report as the round loop takes it in: validated (idl/validate.h), then added.
+struct ReportIntake {
+  std::optional<std::string> rejected;  ///< why it was rejected (then not added)
+  std::optional<int> completes;         ///< k, when it is a new ChannelReport(k)
+};
+ReportIntake take_report(const idl::AgentReportMsg& m, InstantAssembler& assembler,
+                         const idl::ReceiveContext& context, InstantAssembler::Clock::time_point);
+ReportIntake take_report(const idl::ChannelReportMsg& m, InstantAssembler& assembler,
+                         const idl::ReceiveContext& context,
+                         InstantAssembler::Clock::time_point now);
 
 }  // namespace otaform::orchestrator

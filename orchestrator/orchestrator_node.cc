@@ -19,6 +19,8 @@
 #include "idl/validate.h"
 #include "orchestrator/handshake.h"
 #include "orchestrator/instant_assembler.h"
+#include "orchestrator/rejoin_answers.h"
+#include "orchestrator/run_summary.h"
 #include "orchestrator/stall_watch.h"
 #include "orchestrator/tick_clock.h"
 #include "output/progress.h"
@@ -31,51 +33,6 @@ namespace {
 double ms_between(std::chrono::steady_clock::time_point a,
                   std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
-}
-
-/// Validates a report (a rejection is logged) and hands it to `assembler`. Returns k when it is
-/// a new ChannelReport(k): round k is complete.
-std::optional<int> take_in(const idl::AgentReportMsg& m, InstantAssembler& assembler,
-                           const idl::ReceiveContext& context,
-                           std::chrono::steady_clock::time_point) {
-  if (auto why = idl::reject_reason(m, context)) {
-    spdlog::warn("rejected agent report: {}", *why);
-  } else {
-    assembler.add(m);
-  }
-  return std::nullopt;
-}
-
-std::optional<int> take_in(const idl::ChannelReportMsg& m, InstantAssembler& assembler,
-                           const idl::ReceiveContext& context,
-                           std::chrono::steady_clock::time_point now) {
-  if (auto why = idl::reject_reason(m, context)) {
-    spdlog::warn("rejected channel report: {}", *why);
-    return std::nullopt;
-  }
-  if (assembler.add(m, now) != InstantAssembler::Added::kNew) return std::nullopt;
-  return static_cast<int>(m.round);
-}
-
-/// Logs what otaform inject changed in instant k (the record of it goes to summary.json).
-void log_injections(const AssembledInstant& ready) {
-  const output::InstantRecord& rec = ready.record;
-  if (!ready.unreadable_injections.empty()) {
-    spdlog::warn("round {}: unreadable injection record from the channel: {}", rec.k,
-                 ready.unreadable_injections);
-  }
-  for (const nlohmann::json& entry : ready.injections) {
-    if (entry.contains("cause")) {  // the channel took an agent out of the run, or back in
-      const bool back = entry.value("event", nlohmann::json::object()).contains("join");
-      spdlog::warn("round {} (t = {}): agent {} {} the run: {}", rec.k, rec.t,
-                   entry.value("agent", -1), back ? "is back in" : "left",
-                   entry.value("cause", std::string()));
-      continue;
-    }
-    spdlog::info("round {} (t = {}): injection {} #{} took effect: {}", rec.k, rec.t,
-                 entry.value("issuer", std::string("?")), entry.value("seq", 0),
-                 entry.value("event", nlohmann::json()).dump());
-  }
 }
 
 const char* clock_name(runtime::ClockMode mode) {
@@ -255,23 +212,11 @@ std::optional<runtime::Refusal> OrchestratorNode::handshake() {
   return std::nullopt;
 }
 
-nlohmann::json OrchestratorNode::deployment_record() const {
-  nlohmann::json others = nlohmann::json::array();
-  for (const idl::PeerIdentity& p : node_->foreign_deployments()) {
-    others.push_back({{"deployment", idl::deployment_id_hex(p.deployment)},
-                      {"seen", p.name},
-                      {"role", p.role},
-                      {"pid", p.pid},
-                      {"host", p.host},
-                      {"scenario_hash", p.scenario_hash}});
-  }
-  return {{"id", idl::deployment_id_hex(node_->deployment())},
-          {"domain", node_->domain()},
-          {"other_deployments", others},
-          {"foreign_participants", node_->foreign_participants()}};
-}
-
 int OrchestratorNode::run() {
+  const auto deployment = [this] {  // the others seen so far included
+    return deployment_json(node_->deployment(), node_->domain(), node_->foreign_deployments(),
+                           node_->foreign_participants());
+  };
   node_->publish_status("ready");
   if (const auto refusal = handshake()) {
     spdlog::error("{}", refusal->reason);
@@ -294,7 +239,7 @@ int OrchestratorNode::run() {
   output::OutputDirectory out(options_.out_dir, scenario_, "run");
   out.record_mcap(options_.mcap);
   out.stream_to(options_.live);
-  out.summary().set("deployment", deployment_record());
+  out.summary().set("deployment", deployment());
   // From joining the domain to every process ready and matched: the deployment's discovery time.
   out.summary().set("discovery_ms", ms_between(joined_, start));
   analysis::write_scenario_record(options_.out_dir, scenario_);  // what runs, before it runs
@@ -311,7 +256,7 @@ int OrchestratorNode::run() {
   // is recorded first (its own error, not summary.json's), then gets them if it can.
   const auto finish_summary = [&] {
     out.summary().set("wall_ms", wall_ms);
-    out.summary().set("deployment", deployment_record());  // the others seen while it ran too
+    out.summary().set("deployment", deployment());  // the others seen while it ran too
   };
   if (error.empty()) {
     try {
@@ -369,108 +314,70 @@ void OrchestratorNode::send_control(const std::string& command) {
 double OrchestratorNode::slot_deadline(const core::Schedule& schedule, int k) const {
   if (options_.clock != runtime::ClockMode::kDeadline) return 0.0;
   if (options_.slot_deadline_s > 0.0) return options_.slot_deadline_s;
-  // Half the round's period on the wall clock (the final instant: half the last period).
-  if (schedule.rounds() == 0) return runtime::ClockOptions::kMinSlotDeadline;
-  const int from = std::min(k, schedule.rounds() - 1);
-  return std::max(0.5 * (schedule.t(from + 1) - schedule.t(from)) / options_.real_time_factor,
-                  runtime::ClockOptions::kMinSlotDeadline);
-}
-
-idl::ChannelRestoreMsg OrchestratorNode::channel_restore(std::uint32_t run,
-                                                         const InstantAssembler& assembler,
-                                                         nlohmann::json& restart) const {
-  idl::ChannelRestoreMsg answer;
-  answer.run = run;
-  answer.accepted = true;
-  answer.round = static_cast<std::uint32_t>(assembler.first_unreported_round());
-  answer.events =
-      assembler.reported_events().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  const core::Schedule schedule(scenario_.runs[run].timing, scenario_.runs[run].seed);
-  restart = {{"process", "channel"},
-             {"round", answer.round},
-             {"t", schedule.t(static_cast<int>(answer.round))}};
-  return answer;
+  return half_period(schedule, k, options_.real_time_factor,
+                     runtime::ClockOptions::kMinSlotDeadline);
 }
 
 void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler& assembler,
                                       const std::vector<LastReport>& last, ProcessPlaces& places,
-                                      std::map<Place, nlohmann::json>& restarts) {
+                                      PendingRestarts& restarts) {
   const bool deadline = options_.clock == runtime::ClockMode::kDeadline;
   const auto now = Clock::now();
+  const auto send = core::Overloaded{
+      [this](const idl::AgentRestoreMsg& m) { return restore_writer_->write(m); },
+      [this](const idl::ChannelRestoreMsg& m) { return channel_restore_writer_->write(m); }};
   for (const auto& [name, status] : node_->statuses()) {
-    if (status.state != "rejoining") continue;
-    const auto detail = nlohmann::json::parse(status.detail, nullptr, false);
-    if (!detail.is_object() || !detail.contains("nonce") || !detail["nonce"].is_number_unsigned())
-      continue;
-    const auto nonce = detail["nonce"].get<std::uint32_t>();
-    const std::pair<std::string, std::uint32_t> key{name, nonce};
-    if (auto it = answered_rejoins_.find(key); it != answered_rejoins_.end()) {
-      if (now - it->second.sent < std::chrono::seconds(1)) continue;
-      it->second.sent = now;
-      std::visit(
-          core::Overloaded{
-              [this](const idl::AgentRestoreMsg& m) { restore_writer_->write(m); },
-              [this](const idl::ChannelRestoreMsg& m) { channel_restore_writer_->write(m); }},
-          it->second.answer);
-      spdlog::info("{} still rejoining: its answer again", name);
-      continue;
-    }
-    if (status.role == idl::kRoleChannel) {
-      const RejoinDecision decision = places.ask(Place::of_channel(), key, now);
-      if (wait_for(key, name, decision)) continue;
-      idl::ChannelRestoreMsg answer;
-      answer.run = run;
-      if (decision.verdict == RejoinVerdict::kAccept) {
-        answer = channel_restore(run, assembler, restarts[Place::of_channel()]);
-        spdlog::warn("a channel service (pid {}) takes over run {} at round {}", status.pid,
-                     scenario_.runs[run].slug, answer.round);
-      } else {
-        answer.reason = decision.reason;
-        spdlog::warn("refused the rejoin of the channel service (pid {}): {}", status.pid,
-                     answer.reason);
+    const auto nonce = rejoin_nonce(status);
+    if (!nonce) continue;
+    const RejoinKey key{name, *nonce};
+    if (rejoins_.answered(key)) {
+      if (const auto* again = rejoins_.resend_due(key, now)) {
+        std::visit(send, *again);
+        spdlog::info("{} still rejoining: its answer again", name);
       }
-      answer.nonce = nonce;
-      if (!channel_restore_writer_->write(answer)) spdlog::error("the answer to its rejoin failed");
-      answered_rejoins_[key] = {answer, now};
       continue;
     }
-    if (status.role != idl::kRoleAgent) continue;
-    idl::AgentRestoreMsg answer;
-    answer.agent = status.id;
-    answer.nonce = nonce;
-    answer.run = run;
+    const bool channel = status.role == idl::kRoleChannel;
+    if (!channel && status.role != idl::kRoleAgent) continue;
     const int i = status.id;
-    if (i >= 0 && i < static_cast<int>(last.size())) places.set_departed(i, assembler.departed(i));
-    const RejoinDecision decision = places.ask(Place::of_agent(i), key, now);
-    if (wait_for(key, name, decision)) continue;
-    if (decision.verdict == RejoinVerdict::kAccept) {
-      const idl::AgentReportMsg& from = *last[static_cast<std::size_t>(i)];
-      answer.accepted = true;
-      answer.round = from.round;
-      answer.t = from.t;
-      answer.state = from.state;
-      answer.reference = from.reference;
-      answer.at_next_tick = deadline;
-      if (!deadline)
-        restarts[Place::of_agent(i)] = {{"agent", i}, {"round", from.round}, {"t", from.t}};
-      spdlog::warn("agent {} rejoins run {} from its report of round {} (t = {}){}", i,
-                   scenario_.runs[run].slug, answer.round, answer.t,
-                   deadline ? ", at the next tick" : "");
-    } else {
-      answer.reason = decision.reason;
-      spdlog::warn("refused the rejoin of {} (pid {}): {}", name, status.pid, answer.reason);
+    const bool known = !channel && i >= 0 && i < static_cast<int>(last.size());
+    if (known) places.set_departed(i, assembler.departed(i));
+    const Place place = channel ? Place::of_channel() : Place::of_agent(i);
+    const RejoinDecision decision = places.ask(place, key, now);
+    if (decision.verdict == RejoinVerdict::kWait) {
+      if (rejoins_.first_wait(key)) spdlog::info("{} asks to rejoin: {}", name, decision.reason);
+      continue;
     }
-    if (!restore_writer_->write(answer)) spdlog::error("the answer to {}'s rejoin failed", name);
-    answered_rejoins_[key] = {answer, now};
+    RejoinAnswers::Answer answer;
+    if (channel) {
+      const auto m = channel_restore_answer(
+          run, *nonce, decision, assembler.first_unreported_round(), assembler.reported_events());
+      if (m.accepted) {
+        const core::Schedule schedule(scenario_.runs[run].timing, scenario_.runs[run].seed);
+        restarts.accepted(place, restart_record(m, schedule));
+        spdlog::warn("a channel service (pid {}) takes over run {} at round {}", status.pid,
+                     scenario_.runs[run].slug, m.round);
+      } else {
+        spdlog::warn("refused the rejoin of the channel service (pid {}): {}", status.pid,
+                     m.reason);
+      }
+      answer = m;
+    } else {
+      const LastReport* from = known ? &last[static_cast<std::size_t>(i)] : nullptr;
+      const auto m = agent_restore_answer(run, *nonce, i, decision,
+                                          from != nullptr && *from ? &**from : nullptr, deadline);
+      if (m.accepted) {
+        if (auto record = restart_record(m)) restarts.accepted(place, *record);
+        spdlog::warn("agent {} rejoins run {} from its report of round {} (t = {}){}", i,
+                     scenario_.runs[run].slug, m.round, m.t, deadline ? ", at the next tick" : "");
+      } else {
+        spdlog::warn("refused the rejoin of {} (pid {}): {}", name, status.pid, m.reason);
+      }
+      answer = m;
+    }
+    if (!std::visit(send, answer)) spdlog::error("the answer to {}'s rejoin failed", name);
+    rejoins_.sent(key, std::move(answer), now);
   }
-}
-
-bool OrchestratorNode::wait_for(const std::pair<std::string, std::uint32_t>& key,
-                                const std::string& name, const RejoinDecision& decision) {
-  if (decision.verdict != RejoinVerdict::kWait) return false;
-  if (rejoins_waiting_.insert(key).second)
-    spdlog::info("{} asks to rejoin: {}", name, decision.reason);
-  return true;
 }
 
 void OrchestratorNode::publish_tick(std::uint32_t run, const core::Schedule& schedule, int k) {
@@ -505,16 +412,7 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
   // Who holds each place of the run (the channel, every agent): the fault policy's state.
   ProcessPlaces places(n, {options_.continue_on_fault, options_.agent_lease_s, deadline},
                        run_start);
-  nlohmann::json restarts = nlohmann::json::array();  // lockstep rejoins that took their place
-  // Per place, the restart its accepted replacement records once it reports (the latest one
-  // accepted: one that died first records nothing).
-  std::map<Place, nlohmann::json> accepted_restarts;
-  const auto took_place = [&](Place place) {
-    if (const auto it = accepted_restarts.find(place); it != accepted_restarts.end()) {
-      restarts.push_back(it->second);
-      accepted_restarts.erase(it);
-    }
-  };
+  PendingRestarts restarts;  // lockstep and paced rejoins that took their place
   auto last_rejoin_check = run_start;
   auto send_due_ticks = [&] {
     while (const auto k = clock.take_due(Clock::now())) {
@@ -546,7 +444,7 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
     // Every rejoin gets an answer, a refusal under --on-fault abort included.
     if (now - last_rejoin_check >= std::chrono::milliseconds(100)) {
       last_rejoin_check = now;
-      answer_rejoins(index, assembler, last, places, accepted_restarts);
+      answer_rejoins(index, assembler, last, places, restarts);
     }
     if (!event) {
       const StallWatch::Verdict verdict = watch.silent(now, !deadline && clock.next_due());
@@ -570,81 +468,55 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
       LastReport& latest = last[static_cast<std::size_t>(report->agent)];
       if (!latest || latest->round < report->round) latest = *report;
       if (places.reported(Place::of_agent(report->agent), now)) {
-        took_place(Place::of_agent(report->agent));
+        restarts.took_place(Place::of_agent(report->agent));
       }
     }
     if (std::holds_alternative<idl::ChannelReportMsg>(*event) &&
         places.reported(Place::of_channel(), now)) {
-      took_place(Place::of_channel());
+      restarts.took_place(Place::of_channel());
     }
     const idl::ReceiveContext context{
         n, {index, static_cast<std::uint32_t>(assembler.next_instant())}, -1};
-    const auto complete =
-        std::visit([&](const auto& m) { return take_in(m, assembler, context, now); }, *event);
-    if (complete) {
-      clock.round_complete(*complete);
+    const ReportIntake intake =
+        std::visit([&](const auto& m) { return take_report(m, assembler, context, now); }, *event);
+    if (intake.rejected) spdlog::warn("rejected {}", *intake.rejected);
+    if (intake.completes) {
+      clock.round_complete(*intake.completes);
       send_due_ticks();  // Tick(k+1) first: the agents integrate while instant k is written
     }
     while (const auto ready = assembler.pop_ready()) {
-      log_injections(*ready);
+      for (const LogLine& line : injection_lines(*ready)) {
+        if (line.warning) {
+          spdlog::warn("{}", line.text);
+        } else {
+          spdlog::info("{}", line.text);
+        }
+      }
       recorder.record(ready->record);
       publish_formation(ready->record);
       progress.update(std::min(assembler.next_instant(), schedule.rounds()));
     }
   }
   progress.finish();
+  const ClockRecord clocked{clock_name(options_.clock), options_.real_time_factor, jitter_ms,
+                            deadline, options_.slot_deadline_s};
+  const double wall_ms = ms_between(run_start, Clock::now());  // before the traffic reports
   const nlohmann::json extra =
-      run_extra(index, assembler, ms_between(run_start, Clock::now()), restarts, jitter_ms);
+      run_extra(assembler, wall_ms, collect_traffic(index, departed_names(assembler, n)),
+                restarts.restarts(), clocked);
   const nlohmann::json summary = out.end_run(extra);
   add_to_record(index, assembler.injections(), assembler.observed());
   analysis::log_run_summary(summary);
   return "";
 }
 
-nlohmann::json OrchestratorNode::run_extra(std::uint32_t index, const InstantAssembler& assembler,
-                                           double wall_ms, const nlohmann::json& restarts,
-                                           const std::vector<double>& jitter_ms) {
-  const int n = static_cast<int>(scenario_.runs[index].agents.size());
-  std::vector<std::string> gone;  // agents that left the run send no traffic report
-  for (int i = 0; i < n; ++i) {
-    if (assembler.departed(i)) gone.push_back("agent-" + std::to_string(i));
-  }
-  nlohmann::json extra = {{"wall_ms", wall_ms},
-                          {"dds_traffic", collect_traffic(index, gone)},
-                          {"injections", assembler.injections()}};
-  if (!assembler.departures().empty()) extra["departures"] = assembler.departures();
-  if (!assembler.returns().empty()) extra["returns"] = assembler.returns();
-  if (!restarts.empty()) extra["restarts"] = restarts;
-  extra["clock"] = clock_name(options_.clock);
-  if (options_.real_time_factor > 0.0) {
-    extra["real_time_factor"] = options_.real_time_factor;
-    extra["tick_jitter_ms"] = output::percentiles_json(jitter_ms);
-  }
-  if (options_.clock == runtime::ClockMode::kDeadline) {
-    extra["slot_deadline_s"] = options_.slot_deadline_s > 0.0
-                                   ? nlohmann::json(options_.slot_deadline_s)
-                                   : nlohmann::json("half the period");
-  }
-  return extra;
-}
-
 void OrchestratorNode::add_to_record(std::uint32_t run, const nlohmann::json& injections,
                                      const std::vector<core::ChannelEvent>& observed) {
-  core::RunSpec& spec = ran_.runs[run];
-  const std::filesystem::path base_dir = std::filesystem::path(process_.scenario).parent_path();
-  for (const nlohmann::json& injection : injections) {
-    try {  // the channel resolved it already; this only turns the document back into an event
-      spec.channel.timeline.push_back(
-          config::parse_recorded_event(injection.at("event"), spec, base_dir));
-    } catch (const std::exception& e) {
-      spdlog::warn("{}: injection {} left out of scenario.json: {}", spec.slug, injection.dump(),
-                   e.what());
-    }
+  for (const std::string& why :
+       add_recorded_events(ran_.runs[run], injections, observed,
+                           std::filesystem::path(process_.scenario).parent_path())) {
+    spdlog::warn("{}", why);
   }
-  // What missed its slot, as the events that replay it (late and held of one round each).
-  spec.channel.timeline.insert(spec.channel.timeline.end(), observed.begin(), observed.end());
-  std::stable_sort(spec.channel.timeline.begin(), spec.channel.timeline.end(),
-                   [](const auto& a, const auto& b) { return a.round < b.round; });
 }
 
 nlohmann::json OrchestratorNode::collect_traffic(std::uint32_t run,

@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <map>
 #include <optional>
-#include <set>
 #include <string>
 #include <variant>
 #include <vector>
@@ -21,7 +20,7 @@
 #include "idl/participant.h"
 #include "idl/ros2_node.h"
 #include "orchestrator/process_places.h"
-#include "orchestrator/rejoin_policy.h"
+#include "orchestrator/rejoin_answers.h"
 #include "orchestrator/traffic_ledger.h"
 #include "output/output_directory.h"
 #include "runtime/deployment_check.h"
@@ -91,8 +90,6 @@ class OrchestratorNode {
   /// missing.
   std::vector<std::string> discover(const std::vector<std::string>& names,
                                     std::optional<runtime::Refusal>& conflict);
-  /// summary.json's "deployment": id, domain, the other deployments seen on the domain.
-  nlohmann::json deployment_record() const;
   /// One run of the scenario; returns an error message, empty on success.
   std::string run_one(std::uint32_t index, output::OutputDirectory& out);
   void send_control(const std::string& command);
@@ -101,25 +98,14 @@ class OrchestratorNode {
   /// service as `places` decides (orchestrator/process_places.h: the place's state and
   /// orchestrator/rejoin_policy.h): an agent from its latest report in `last`, a channel service
   /// at the first round not reported with the timeline events reported so far; not answered yet
-  /// while it waits (the lease, or a replacement accepted before it). An accepted lockstep rejoin
-  /// leaves in `restarts`, per place, what summary.json's `restarts` lists once it reports
-  /// ({agent, round, t} or {process "channel", round, t}).
+  /// while it waits (the lease, or a replacement accepted before it). The answers themselves are
+  /// orchestrator/rejoin_answers.h's; an accepted rejoin's restart goes to `restarts`, recorded
+  /// once it reports.
   void answer_rejoins(std::uint32_t run, const InstantAssembler& assembler,
                       const std::vector<LastReport>& last, ProcessPlaces& places,
-                      std::map<Place, nlohmann::json>& restarts);
-  /// The accepting answer to a channel service's rejoin (answer_rejoins), and the restart it
-  /// records once it reports.
-  idl::ChannelRestoreMsg channel_restore(std::uint32_t run, const InstantAssembler& assembler,
-                                         nlohmann::json& restart) const;
-  /// True (and said once) when `decision` is to wait: the rejoin `key` is answered later.
-  bool wait_for(const std::pair<std::string, std::uint32_t>& key, const std::string& name,
-                const RejoinDecision& decision);
+                      PendingRestarts& restarts);
   /// The DDS traffic of run `run`, from every process's "run-done" Status but those `gone`.
   nlohmann::json collect_traffic(std::uint32_t run, const std::vector<std::string>& gone);
-  /// What summary.json records of run `index` beside the recorder's numbers: wall time, DDS
-  /// traffic, injections, departures and returns, rejoins, the clock and its jitter.
-  nlohmann::json run_extra(std::uint32_t index, const InstantAssembler& assembler, double wall_ms,
-                           const nlohmann::json& restarts, const std::vector<double>& jitter_ms);
   /// Adds the injections recorded in run `run`, and the slot outcomes observed in it (late
   /// broadcasts, held references), to ran_'s timeline of that run.
   void add_to_record(std::uint32_t run, const nlohmann::json& injections,
@@ -148,16 +134,7 @@ class OrchestratorNode {
   idl::Writer<idl::ChannelRestoreMsg>* channel_restore_writer_ = nullptr;
   std::unique_ptr<idl::Ros2Node> ros2_;  ///< --ros2, on node_: goes before it
   idl::Ros2Writer<idl::ros2::PoseArrayMsg>* formation_writer_ = nullptr;
-  /// The answers to rejoins by (name, nonce), and when each was last sent: sent again while the
-  /// process still says "rejoining" a second later (an answer to a participant not yet fully
-  /// discovered can be lost).
-  struct SentAnswer {
-    std::variant<idl::AgentRestoreMsg, idl::ChannelRestoreMsg> answer;
-    Clock::time_point sent;
-  };
-  std::map<std::pair<std::string, std::uint32_t>, SentAnswer> answered_rejoins_;
-  /// The rejoins (name, nonce) said to be waiting (logged once each).
-  std::set<std::pair<std::string, std::uint32_t>> rejoins_waiting_;
+  RejoinAnswers rejoins_;  ///< the rejoins answered, and those told to wait
 };
 
 }  // namespace otaform::orchestrator

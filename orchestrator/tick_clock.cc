@@ -1,5 +1,6 @@
 #include "orchestrator/tick_clock.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace otaform::orchestrator {
@@ -36,6 +37,12 @@ TickClock::Clock::time_point TickClock::due_at(int k) const {
   if (real_time_factor_ <= 0.0) return start_;
   const std::chrono::duration<double> offset((schedule_.t(k) - schedule_.t(0)) / real_time_factor_);
   return start_ + std::chrono::duration_cast<Clock::duration>(offset);
+}
+
+double half_period(const core::Schedule& schedule, int k, double real_time_factor, double minimum) {
+  if (schedule.rounds() == 0) return minimum;
+  const int from = std::min(k, schedule.rounds() - 1);
+  return std::max(0.5 * (schedule.t(from + 1) - schedule.t(from)) / real_time_factor, minimum);
 }
 
 }  // namespace otaform::orchestrator

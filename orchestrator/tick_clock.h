@@ -51,4 +51,9 @@ class TickClock {
   int sent_ = -1;      ///< the last tick sent
 };
 
+/// Half of round k's period on the wall clock, (t_{k+1} - t_k) / 2 / real_time_factor (the final
+/// instant, k = K: half the last period; no rounds: `minimum`), at least `minimum`: a deadline
+/// clock's slot deadline unless one is given.
+double half_period(const core::Schedule& schedule, int k, double real_time_factor, double minimum);
+
 }  // namespace otaform::orchestrator

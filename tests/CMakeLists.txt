@@ -3,7 +3,8 @@ include(GoogleTest)
 
 # Unit tests mirror the sources; system tests start real processes over real Fast DDS; layering
 # checks the #include lines against docs/design.md §4; format, the layout against .clang-format.
-set(otaform_test_suites core config output sim analysis idl runtime orchestrator channel deploy system
+set(otaform_test_suites core config output sim analysis idl runtime orchestrator channel agent deploy
+                        system
                         layering format)
 if(OTAFORM_SANITIZE)
   # The sanitizer build (tools/sanitize.sh) runs the unit tests, not the processes.

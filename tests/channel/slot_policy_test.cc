@@ -158,5 +158,38 @@ TEST(ScheduledTick, IsTheOrchestratorsTickOfThatRoundFinalAtTheLastInstant) {
   EXPECT_EQ(last.t_next, last.t);
 }
 
+TEST(BeyondLookahead, BuffersTheCurrentRoundsWindowAndTheNextRunsFirstRounds) {
+  const idl::RoundId current{1, 10};
+  EXPECT_FALSE(beyond_lookahead({1, 10}, current, 2));
+  EXPECT_FALSE(beyond_lookahead({1, 12}, current, 2));
+  EXPECT_TRUE(beyond_lookahead({1, 13}, current, 2));
+  EXPECT_FALSE(beyond_lookahead({1, 3}, current, 2));  // behind: the slot logic drops it
+  EXPECT_FALSE(beyond_lookahead({2, 0}, current, 2));
+  EXPECT_FALSE(beyond_lookahead({2, 2}, current, 2));
+  EXPECT_TRUE(beyond_lookahead({2, 3}, current, 2));
+  EXPECT_TRUE(beyond_lookahead({3, 0}, current, 2));
+  EXPECT_FALSE(beyond_lookahead({1, 266}, current, 256));  // the deadline clock's window
+}
+
+TEST(LeaseEvents, ADepartureAndAReturnAreTheEventsThatReplayThem) {
+  const LeaseEvent left = departure_event({4, 7, 1.2345}, 0.5);
+  EXPECT_EQ(left.event.round, 7);
+  EXPECT_EQ(left.event.leave, (std::vector<int>{4}));
+  EXPECT_TRUE(left.event.join.empty());
+  EXPECT_EQ(left.cause, "no broadcast for 1.23 s (agent lease 0.5 s)");
+
+  const core::State state = core::State::Constant(3, 0.5);
+  const LeaseEvent back = return_event(4, 9, state, core::Vec2(1.0, 2.0), 0.75, 7);
+  EXPECT_EQ(back.event.round, 9);
+  EXPECT_EQ(back.event.join, (std::vector<int>{4}));
+  ASSERT_EQ(back.event.restore.size(), 1u);
+  EXPECT_EQ(back.event.restore[0].agent, 4);
+  EXPECT_EQ(back.event.restore[0].state, state);
+  EXPECT_EQ(back.event.restore[0].reference, core::Vec2(1.0, 2.0));
+  EXPECT_EQ(back.cause,
+            "back: its broadcast of round 9 came in time for its slot, 0.75 s after it was last "
+            "heard (it left from round 7)");
+}
+
 }  // namespace
 }  // namespace otaform::channel

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <random>
 #include <variant>
@@ -449,6 +450,38 @@ TEST_F(InstantAssemblerTest, OnlyTheChannelsDeparturesCount) {
   EXPECT_FALSE(a.pop_ready());
   EXPECT_FALSE(a.departed(2));
   EXPECT_TRUE(a.departures().empty());
+}
+
+TEST_F(InstantAssemblerTest, TakeReportRejectsWhatIsInvalidAndSaysWhenARoundIsComplete) {
+  InstantAssembler a(spec_, kRun, schedule_);
+  const idl::ReceiveContext context{kAgents, {kRun, 0}, -1};
+  idl::AgentReportMsg nan = agent(0, 0);
+  nan.position.x() = std::nan("");
+
+  const ReportIntake rejected = take_report(nan, a, context, kT0);
+
+  ASSERT_TRUE(rejected.rejected);
+  EXPECT_EQ(rejected.rejected->rfind("agent report: AgentReport.", 0), 0u) << *rejected.rejected;
+  EXPECT_FALSE(rejected.completes);
+  for (int i = 0; i < kAgents; ++i) {
+    const ReportIntake taken = take_report(agent(i, 0), a, context, kT0);
+    EXPECT_FALSE(taken.rejected) << *taken.rejected;
+    EXPECT_FALSE(taken.completes);
+  }
+  const ReportIntake complete = take_report(channel(0), a, context, kT0);
+  EXPECT_FALSE(complete.rejected);
+  EXPECT_EQ(complete.completes, 0);
+  EXPECT_FALSE(take_report(channel(0), a, context, kT0).completes);  // a duplicate completes none
+  idl::ChannelReportMsg stray = channel(1);
+  stray.round = 1000;
+  const ReportIntake beyond = take_report(stray, a, context, kT0);
+  EXPECT_FALSE(beyond.rejected);  // well-formed: the assembler ignores a round out of the run
+  EXPECT_FALSE(beyond.completes);
+  idl::ChannelReportMsg bad = channel(1);
+  bad.hull_excess = std::nan("");
+  const ReportIntake malformed = take_report(bad, a, context, kT0);
+  ASSERT_TRUE(malformed.rejected);
+  EXPECT_EQ(malformed.rejected->rfind("channel report: ", 0), 0u) << *malformed.rejected;
 }
 
 }  // namespace

@@ -139,5 +139,28 @@ TEST(TickClock, RandomPeriodsPaceFromTheirOwnInstants) {
   }
 }
 
+TEST(HalfPeriod, IsHalfTheRoundsPeriodOnTheWallClockAndTheLastOneAtTheEnd) {
+  core::TimingSpec timing;
+  timing.T_min = 0.1;
+  timing.T_max = 0.3;  // periods drawn per round
+  timing.horizon = 2.0;
+  const core::Schedule schedule(timing, 4);
+  const int last = schedule.rounds();
+  ASSERT_GT(last, 2);
+
+  for (int k = 0; k < last; ++k) {
+    EXPECT_DOUBLE_EQ(half_period(schedule, k, 2.0, 1e-5),
+                     0.25 * (schedule.t(k + 1) - schedule.t(k)))
+        << "k " << k;
+  }
+  EXPECT_DOUBLE_EQ(half_period(schedule, last, 1.0, 1e-5),
+                   0.5 * (schedule.t(last) - schedule.t(last - 1)));
+  // At least the minimum, also with no rounds at all.
+  EXPECT_DOUBLE_EQ(half_period(schedule, 0, 1e9, 1e-3), 1e-3);
+  core::TimingSpec none = timing;
+  none.horizon = 0.0;
+  EXPECT_DOUBLE_EQ(half_period(core::Schedule(none, 4), 0, 1.0, 1e-3), 1e-3);
+}
+
 }  // namespace
 }  // namespace otaform::orchestrator
