@@ -600,8 +600,8 @@ std::size_t Participant::await_acknowledgments(std::chrono::milliseconds budget)
     if (writer->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK) ++waiting;
   }
   if (waiting > 0) {
-    spdlog::debug("dds: {} of {} writers of '{}' still unacknowledged after {} ms", waiting,
-                  writers.size(), impl_->options.name, budget.count());
+    spdlog::info("dds: {} of {} writers of '{}' still unacknowledged after {} ms: leaving anyway",
+                 waiting, writers.size(), impl_->options.name, budget.count());
   }
   return waiting;
 }

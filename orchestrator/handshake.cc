@@ -7,6 +7,14 @@
 #include "idl/agent_ids.h"
 
 namespace otaform::orchestrator {
+
+std::vector<std::string> expected_names(int agents) {
+  std::vector<std::string> names;
+  names.reserve(static_cast<std::size_t>(std::max(agents, 0)) + 1);
+  for (int i = 0; i < agents; ++i) names.push_back("agent-" + std::to_string(i));
+  names.push_back("channel");
+  return names;
+}
 namespace {
 
 std::string joined(const std::vector<std::string>& v) {

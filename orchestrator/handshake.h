@@ -13,6 +13,10 @@
 
 namespace otaform::orchestrator {
 
+/// The processes a deployment of `agents` agents waits for, by Status name: agent-0 ..
+/// agent-<agents - 1>, then channel.
+std::vector<std::string> expected_names(int agents);
+
 /// Process names for a log line or a refusal: as they are up to 8 agents; more agents ("agent-<i>"
 /// names: 3000 of a 10 000-agent deployment) as their count and id ranges, cut after about 300
 /// characters, then the other names.

@@ -84,14 +84,6 @@ void OrchestratorNode::publish_formation(const output::InstantRecord& instant) {
   formation_writer_->write(msg);
 }
 
-std::vector<std::string> OrchestratorNode::expected_names() const {
-  const int n = core::max_agents(scenario_);
-  std::vector<std::string> names;
-  for (int i = 0; i < n; ++i) names.push_back("agent-" + std::to_string(i));
-  names.push_back("channel");
-  return names;
-}
-
 std::vector<std::string> OrchestratorNode::discover(const std::vector<std::string>& names,
                                                     std::optional<runtime::Refusal>& conflict) {
   // Participants already on the domain announce themselves within a few ms of our joining; give
@@ -131,7 +123,7 @@ std::vector<std::string> OrchestratorNode::discover(const std::vector<std::strin
 }
 
 std::optional<runtime::Refusal> OrchestratorNode::handshake() {
-  const auto names = expected_names();
+  const auto names = expected_names(core::max_agents(scenario_));
   const idl::PeerIdentity& self = node_->identity();
   spdlog::info("waiting for {} processes (timeout {} s) on domain {}, deployment {}", names.size(),
                options_.discovery_timeout.count() / 1000.0, node_->domain(),
@@ -521,27 +513,18 @@ void OrchestratorNode::add_to_record(std::uint32_t run, const nlohmann::json& in
 
 nlohmann::json OrchestratorNode::collect_traffic(std::uint32_t run,
                                                  const std::vector<std::string>& gone) {
-  auto names = expected_names();
-  names.erase(std::remove_if(names.begin(), names.end(),
-                             [&](const std::string& name) {
-                               return std::find(gone.begin(), gone.end(), name) != gone.end();
-                             }),
-              names.end());
+  const auto names = reporting(expected_names(core::max_agents(scenario_)), gone);
   // 5 s, or 2 ms an agent: a 10 000-agent deployment's 40 processes on two cores take longer.
   const auto patience =
       std::chrono::milliseconds(std::max<long long>(5000, 2LL * core::max_agents(scenario_)));
   const auto missing = node_->wait_for_statuses(names, patience, [run](const idl::StatusMsg& s) {
-    if (s.state != "run-done") return false;
-    const auto d = nlohmann::json::parse(s.detail, nullptr, false);
-    return d.is_object() && d.value("run", -1) == static_cast<int>(run);
+    return run_done_traffic(s, run).has_value();
   });
   if (!missing.empty())
     spdlog::warn("no traffic report of run {} from {}", run, names_text(missing));
   std::map<std::string, nlohmann::json> now;
   for (const auto& [name, status] : node_->statuses()) {
-    if (status.state != "run-done") continue;
-    const auto d = nlohmann::json::parse(status.detail, nullptr, false);
-    if (d.is_object() && d.value("run", -1) == static_cast<int>(run)) now[name] = d["traffic"];
+    if (auto traffic = run_done_traffic(status, run)) now[name] = std::move(*traffic);
   }
   now["orchestrator"] = runtime::sent_traffic_json(node_->traffic());
   nlohmann::json traffic = traffic_.run(now);

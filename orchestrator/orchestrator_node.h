@@ -112,7 +112,6 @@ class OrchestratorNode {
                      const std::vector<core::ChannelEvent>& observed);
   /// Tick(k).slot_deadline: 0 unless the clock is a deadline clock.
   double slot_deadline(const core::Schedule& schedule, int k) const;
-  std::vector<std::string> expected_names() const;
   /// With --ros2: instant k's positions p_i,k (and headings), agent by agent, stamped t_k.
   void publish_formation(const output::InstantRecord& instant);
 

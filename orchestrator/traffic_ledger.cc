@@ -1,5 +1,7 @@
 #include "orchestrator/traffic_ledger.h"
 
+#include <algorithm>
+
 namespace otaform::orchestrator {
 
 nlohmann::json TrafficLedger::run(const std::map<std::string, nlohmann::json>& totals) {
@@ -27,6 +29,24 @@ nlohmann::json TrafficLedger::run(const std::map<std::string, nlohmann::json>& t
     last_[name] = traffic;
   }
   return {{"by_topic", by_topic}, {"samples", samples}, {"bytes", bytes}};
+}
+
+std::optional<nlohmann::json> run_done_traffic(const idl::StatusMsg& status, std::uint32_t run) {
+  if (status.state != "run-done") return std::nullopt;
+  const auto detail = nlohmann::json::parse(status.detail, nullptr, false);
+  if (!detail.is_object() || detail.value("run", -1) != static_cast<long long>(run)) {
+    return std::nullopt;
+  }
+  return detail.value("traffic", nlohmann::json());
+}
+
+std::vector<std::string> reporting(const std::vector<std::string>& expected,
+                                   const std::vector<std::string>& gone) {
+  std::vector<std::string> names;
+  for (const std::string& name : expected) {
+    if (std::find(gone.begin(), gone.end(), name) == gone.end()) names.push_back(name);
+  }
+  return names;
 }
 
 }  // namespace otaform::orchestrator

@@ -6,7 +6,11 @@
 #include <cstdint>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "idl/messages.h"
 
 namespace otaform::orchestrator {
 
@@ -23,5 +27,14 @@ class TrafficLedger {
  private:
   std::map<std::string, nlohmann::json> last_;  ///< cumulative sent traffic per process
 };
+
+/// The traffic report in a process's Status "run-done" of run `run` (detail {"run": run,
+/// "traffic": {...}}); nullopt for any other Status.
+std::optional<nlohmann::json> run_done_traffic(const idl::StatusMsg& status, std::uint32_t run);
+
+/// The processes `expected` less those `gone` (agents that left the run send no report), in
+/// order.
+std::vector<std::string> reporting(const std::vector<std::string>& expected,
+                                   const std::vector<std::string>& gone);
 
 }  // namespace otaform::orchestrator

@@ -74,5 +74,11 @@ TEST(NamesText, UpToEightAgentsAsTheyAreMoreAsCountAndIdRanges) {
   EXPECT_NE(text.find(",...)"), std::string::npos) << text;
 }
 
+TEST(ExpectedNames, EveryAgentThenTheChannel) {
+  EXPECT_EQ(expected_names(3),
+            (std::vector<std::string>{"agent-0", "agent-1", "agent-2", "channel"}));
+  EXPECT_EQ(expected_names(0), (std::vector<std::string>{"channel"}));
+}
+
 }  // namespace
 }  // namespace otaform::orchestrator

@@ -49,5 +49,34 @@ TEST(TrafficLedger, AProcessWithoutAReportCountsNothingAndKeepsItsCountsForTheNe
   EXPECT_TRUE(ledger.run({}).at("by_topic").empty());
 }
 
+TEST(RunDoneTraffic, IsTheTrafficOfARunDoneStatusOfThatRunOnly) {
+  idl::StatusMsg s;
+  s.name = "agent-1";
+  s.state = "run-done";
+  s.detail = R"({"run": 2, "traffic": {"broadcast": {"samples": 3, "bytes": 300}}})";
+
+  const auto traffic = run_done_traffic(s, 2);
+
+  ASSERT_TRUE(traffic);
+  EXPECT_EQ((*traffic)["broadcast"]["samples"], 3);
+  EXPECT_FALSE(run_done_traffic(s, 1));
+  s.state = "done";
+  EXPECT_FALSE(run_done_traffic(s, 2));
+  s.state = "run-done";
+  s.detail = "not json";
+  EXPECT_FALSE(run_done_traffic(s, 2));
+  s.detail = R"({"run": 2})";  // of the run, without counts: it reported, with none
+  ASSERT_TRUE(run_done_traffic(s, 2));
+  EXPECT_TRUE(run_done_traffic(s, 2)->is_null());
+}
+
+TEST(Reporting, IsTheExpectedProcessesLessThoseGoneInOrder) {
+  EXPECT_EQ(reporting({"agent-0", "agent-1", "agent-2", "channel"}, {"agent-1"}),
+            (std::vector<std::string>{"agent-0", "agent-2", "channel"}));
+  EXPECT_EQ(reporting({"agent-0", "channel"}, {}),
+            (std::vector<std::string>{"agent-0", "channel"}));
+  EXPECT_TRUE(reporting({"agent-0"}, {"agent-0", "agent-9"}).empty());
+}
+
 }  // namespace
 }  // namespace otaform::orchestrator
