@@ -478,6 +478,24 @@ TEST_F(DdsConvertTest, StatusCarriesTheOptionsOfItsParticipant) {
   EXPECT_EQ(s.detail, "all endpoints created");
 }
 
+TEST_F(DdsConvertTest, WhatAProcessSaidLastIsAcknowledgedBeforeItLeaves) {
+  // A second participant on the domain reads this one's statuses (another reader, another
+  // participant: the acknowledgment goes over the transport, not within the process).
+  idl::Participant peer{test_options("convert-peer")};
+  node.publish_status("ready");
+  peer.publish_status("ready");
+  ASSERT_TRUE(node.wait_for_statuses({"convert-peer"}, milliseconds(5000)).empty());
+  ASSERT_TRUE(peer.wait_for_statuses({"convert-test"}, milliseconds(5000)).empty());
+  node.publish_status("done", "the last word");
+
+  EXPECT_EQ(node.await_acknowledgments(milliseconds(5000)), 0u);
+
+  const auto heard =
+      peer.wait_for_statuses({"convert-test"}, milliseconds(5000),
+                             [](const idl::StatusMsg& s) { return s.state == "done"; });
+  EXPECT_TRUE(heard.empty());
+}
+
 TEST_F(DdsConvertTest, ControlKeepsEveryField) {
   const auto got = round_trip(node, idl::ControlMsg{3, "shutdown"});
   ASSERT_TRUE(got);
