@@ -105,8 +105,8 @@ double farthest_from_overlaps(const Matrix& a, const Matrix& rows, double margin
 /// that could be is compared as the definition compares it, so the result is the definition's
 /// number to the bit. A nonnegative A with at most a quarter of its entries in a column on
 /// average goes by its overlaps, any other by the mean row.
-double tau1_pairwise(const Matrix& a) {
-  const Matrix rows = a.transpose();  // column i is row i of a
+double tau1_pairwise(const Matrix& a, Matrix& rows) {
+  rows = a.transpose();  // column i is row i of a
   const Eigen::Index n = rows.cols();
   if (n < kPrunedRows) {
     double worst = 0.0;
@@ -266,10 +266,15 @@ double tau1_from_overlaps(const Matrix& a, bool by_rows) {
 }  // namespace detail
 
 double tau1(const Matrix& a) {
+  Matrix rows;
+  return tau1(a, rows);
+}
+
+double tau1(const Matrix& a, Matrix& rows) {
   if (a.rows() <= 1) return 0.0;
   // The sparse form needs A >= 0 and pays off while rows are short (H_k; not window products).
   const Eigen::Index nonzeros = (a.array() != 0.0).count();
-  if ((a.array() < 0.0).any() || nonzeros > a.size() / 8) return tau1_pairwise(a);
+  if ((a.array() < 0.0).any() || nonzeros > a.size() / 8) return tau1_pairwise(a, rows);
   return tau1_sparse(a);
 }
 
@@ -332,6 +337,8 @@ double tau1_overlap(const Matrix& a) {
 SparseRows sparse_rows(const Matrix& h) { return h.sparseView(0.0, 0.0); }
 
 Matrix left_multiply(const SparseRows& h, const Matrix& p) { return h * p; }
+
+void left_multiply(const SparseRows& h, const Matrix& p, Matrix& out) { out.noalias() = h * p; }
 
 Matrix window_product(const std::vector<SparseMatrix>& h, std::size_t k, std::size_t length) {
   Matrix p(h.at(k));

@@ -13,6 +13,9 @@ namespace otaform::core {
 /// A sparse nonnegative A (a round's H_k: a few entries a row) takes O(n d^2) for d entries a
 /// column instead of the definition's O(n^3); 0 for n <= 1.
 double tau1(const Matrix& a);
+/// The same, with `rows` as the workspace for A's rows laid out contiguously (A transposed): a
+/// caller that computes many (the mixing curve) reuses one instead of a fresh n x n matrix each.
+double tau1(const Matrix& a, Matrix& rows);
 /// The same number for a sparse A, in O(sum_s c_s^2 + n log n) time and O(nnz) memory (no n x n
 /// object unless more than 1/8 of A's entries are nonzero).
 double tau1(const SparseMatrix& a);
@@ -29,6 +32,8 @@ std::vector<SparseRows> sparse_rows(const std::vector<Matrix>& h);
 /// 70x fewer multiplications. Equal to H * P up to rounding (the terms are summed in another
 /// order).
 Matrix left_multiply(const SparseRows& h, const Matrix& p);
+/// The same into `out` (its storage reused when it has the size already; `out` is not `p`).
+void left_multiply(const SparseRows& h, const Matrix& p, Matrix& out);
 /// Backward product H_{k+L-1} ... H_{k+1} H_k of consecutive rounds' weights (Assumption 2's
 /// window of length L starting at round k), each factor applied with left_multiply. Requires
 /// k + L <= h.size() and L >= 1.

@@ -187,16 +187,20 @@ std::vector<MixingWindow> mixing_curve(const std::vector<SparseMatrix>& h, int m
     const std::size_t starts = h.size();
     std::vector<double> tau(starts * static_cast<std::size_t>(std::max(longest, 0)), 0.0);
     const auto from = [&](std::size_t first, std::size_t stride) {
+      // Two n x n buffers for the worker's products, reused from one to the next (a fresh
+      // matrix a product is faulted in page by page: a fifth of the time at n = 2048): the
+      // product, and the next one, which holds tau_1's rows in between.
+      Matrix product, next;
       for (std::size_t k = first; k < starts; k += stride) {
         const int lengths = std::min<int>(longest, static_cast<int>(starts - k));
         if (lengths < 1) continue;
         double* row = tau.data() + k * static_cast<std::size_t>(longest);
         row[0] = tau1(h[k]);
-        Matrix product;
         for (int l = 2; l <= lengths; ++l) {
-          product = l == 2 ? left_multiply(h[k + 1], Matrix(h[k]))
-                           : left_multiply(h[k + static_cast<std::size_t>(l) - 1], product);
-          row[l - 1] = tau1(product);
+          if (l == 2) product = h[k];
+          left_multiply(h[k + static_cast<std::size_t>(l) - 1], product, next);
+          product.swap(next);
+          row[l - 1] = tau1(product, next);
         }
       }
     };

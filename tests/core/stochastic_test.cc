@@ -260,6 +260,22 @@ TEST(StochasticWindow, SparseLeftProductEqualsTheDenseOne) {
   }
 }
 
+TEST(StochasticWindow, ReusedBuffersGiveTheSameBits) {
+  RandomStream rng(8, StreamPurpose::kTest);
+  Matrix out = Matrix::Constant(3, 5, 7.0);  // another size, then reused at each size
+  Matrix rows = Matrix::Constant(2, 2, -1.0);
+  for (int n : {2, 9, 70, 120}) {
+    const SparseRows h = sparse_rows(random_sparse(n, 4, false, rng));
+    const Matrix p = random_row_stochastic(n, false, rng);
+
+    left_multiply(h, p, out);
+
+    EXPECT_EQ(out, left_multiply(h, p)) << "n " << n;
+    EXPECT_EQ(tau1(out, rows), tau1(out)) << "n " << n;
+    EXPECT_EQ(tau1(p, rows), tau1(p)) << "n " << n;
+  }
+}
+
 TEST(StochasticWindow, MixingOnlyOverTheWindow) {
   // Two permutation-like rounds never mix alone (tau1 = 1) but their product can.
   Matrix p(2, 2), q(2, 2);
