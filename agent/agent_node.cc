@@ -263,7 +263,7 @@ void AgentNode::publish_run_done() {
 template <class Msg>
 bool AgentNode::accept(const Msg& msg, const char* what) {
   const IntakeState state{resume_after_.has_value(),
-                          awaiting_ ? std::optional<std::uint32_t>(awaiting_->round) : std::nullopt,
+                          awaiting_.has_value(),
                           run_,
                           next_round_,
                           static_cast<int>(scenario_.runs[run_.value_or(0)].agents.size()),

@@ -8,7 +8,7 @@ namespace {
 template <class Msg>
 IntakeVerdict intake(const Msg& msg, const IntakeState& s) {
   if (s.resuming) return {Intake::kResuming, {}};
-  if (s.awaiting_round) return {Intake::kBeforeBroadcast, {}};
+  if (s.awaiting_odometry) return {Intake::kBeforeBroadcast, {}};
   if (s.run && msg.run == *s.run && msg.round < s.next_round &&
       !idl::reject_reason(msg, {s.agents, {}, s.id})) {
     return {Intake::kLate, {}};

@@ -18,9 +18,9 @@ namespace otaform::agent {
 /// Where the agent is, as far as its intake of a round's messages goes.
 struct IntakeState {
   bool resuming = false;  ///< a deadline-clock rejoin not yet back: in no round
-  /// On a robot: the round whose odometry it awaits before it broadcasts (no aggregate of that
+  /// On a robot: it awaits the odometry of its round before it broadcasts (no aggregate of that
   /// round can be real yet).
-  std::optional<std::uint32_t> awaiting_round;
+  bool awaiting_odometry = false;
   std::optional<std::uint32_t> run;  ///< the run it is in (none yet: not started)
   std::uint32_t next_round = 0;      ///< the round whose aggregate it awaits
   int agents = 0;                    ///< the run's n (ids must be below it)

@@ -54,18 +54,15 @@ CommandDecision decide_command(const idl::ChannelCommandMsg& msg, const core::Sc
 Takeover take_over(const idl::ChannelRestoreMsg& msg, const core::Scenario& scenario,
                    const std::filesystem::path& base_dir) {
   Takeover takeover;
-  if (msg.run >= scenario.runs.size()) {
+  const auto not_in_scenario = [&] {
     takeover.error = "run " + std::to_string(msg.run) + " round " + std::to_string(msg.round) +
                      " is not in the scenario";
     return takeover;
-  }
+  };
+  if (msg.run >= scenario.runs.size()) return not_in_scenario();
   const core::RunSpec& spec = scenario.runs[msg.run];
   const core::Schedule schedule(spec.timing, spec.seed);
-  if (msg.round > static_cast<std::uint32_t>(schedule.rounds())) {
-    takeover.error = "run " + std::to_string(msg.run) + " round " + std::to_string(msg.round) +
-                     " is not in the scenario";
-    return takeover;
-  }
+  if (msg.round > static_cast<std::uint32_t>(schedule.rounds())) return not_in_scenario();
   const auto records = nlohmann::json::parse(msg.events, nullptr, false);
   if (!msg.events.empty() && !records.is_array()) {
     takeover.error = "its events are not a JSON array";

@@ -55,118 +55,63 @@ double farthest_through_center(const Matrix& rows, double margin) {
   return worst;
 }
 
-/// The farthest pair of a nonnegative A from its overlaps: d(i, j) = s_i + s_j - 2 sum_s
-/// min(A_is, A_js) (s_i the row sums) up to rounding, the minima summed over the columns the two
-/// rows share, O(sum_s c_s^2) for c_s entries in column s; only pairs whose estimate comes
-/// within the margin of the farthest found are compared by the definition. A window product of
-/// two sparse rounds (a fifth of its entries nonzero at n = 1000, every pair of rows at
-/// about the same distance) compares a few pairs instead of all.
-double farthest_from_overlaps(const Matrix& a, const Matrix& rows, double margin) {
-  const Eigen::Index n = a.rows();
-  const Eigen::Index m = a.cols();
-  // Column s's nonzero entries, by ascending row: entries begin[s] .. begin[s + 1] - 1.
-  std::vector<std::size_t> begin(static_cast<std::size_t>(m) + 1, 0);
-  std::vector<Eigen::Index> row_of;
-  std::vector<double> value_of;
-  for (Eigen::Index s = 0; s < m; ++s) {
-    for (Eigen::Index i = 0; i < n; ++i) {
-      if (a(i, s) == 0.0) continue;
-      row_of.push_back(i);
-      value_of.push_back(a(i, s));
-    }
-    begin[static_cast<std::size_t>(s) + 1] = row_of.size();
-  }
-  const Eigen::VectorXd sum = a.rowwise().sum();
-  std::vector<std::size_t> below(begin.begin(), begin.end() - 1);  // first entry below row x
-  std::vector<double> shared(static_cast<std::size_t>(n));
-  double worst = 0.0;
-  for (Eigen::Index x = 0; x + 1 < n; ++x) {
-    std::fill(shared.begin() + x + 1, shared.end(), 0.0);
-    for (Eigen::Index s = 0; s < m; ++s) {
-      const double v = rows(s, x);
-      if (v == 0.0) continue;
-      const std::size_t end = begin[static_cast<std::size_t>(s) + 1];
-      std::size_t& e = below[static_cast<std::size_t>(s)];
-      while (e < end && row_of[e] <= x) ++e;
-      for (std::size_t f = e; f < end; ++f) {
-        shared[static_cast<std::size_t>(row_of[f])] += std::min(v, value_of[f]);
-      }
-    }
-    for (Eigen::Index y = x + 1; y < n; ++y) {
-      if (sum[x] + sum[y] - 2.0 * shared[static_cast<std::size_t>(y)] < worst - margin) continue;
-      worst = std::max(worst, row_distance(rows, x, y));
-    }
-  }
-  return worst;
-}
-
-/// The definition, max_ij of ||row_i - row_j||_1 / 2, over contiguous rows; O(n^3) for n rows.
-/// From kPrunedRows rows on, pairs that cannot be the farthest are skipped (above): every pair
-/// that could be is compared as the definition compares it, so the result is the definition's
-/// number to the bit. A nonnegative A with at most a quarter of its entries in a column on
-/// average goes by its overlaps, any other by the mean row.
-double tau1_pairwise(const Matrix& a, Matrix& rows) {
-  rows = a.transpose();  // column i is row i of a
-  const Eigen::Index n = rows.cols();
-  if (n < kPrunedRows) {
-    double worst = 0.0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index j = i + 1; j < n; ++j) worst = std::max(worst, row_distance(rows, i, j));
-    }
-    return 0.5 * worst;
-  }
-  const double margin = kMargin * std::max(1.0, rows.cwiseAbs().colwise().sum().maxCoeff());
-  if ((a.array() >= 0.0).all()) {
-    double column_pairs = 0.0;  // sum_s c_s^2
-    for (Eigen::Index s = 0; s < a.cols(); ++s) {
-      const auto c = static_cast<double>((a.col(s).array() != 0.0).count());
-      column_pairs += c * c;
-    }
-    if (column_pairs <=
-        0.25 * static_cast<double>(n) * static_cast<double>(n) * static_cast<double>(a.cols())) {
-      return 0.5 * farthest_from_overlaps(a, rows, margin);
-    }
-  }
-  return 0.5 * farthest_through_center(rows, margin);
-}
-
 /// A's nonzeros by columns: `columns[s]` holds column s's (row, value) by ascending row.
 using Columns = std::vector<std::vector<std::pair<std::uint32_t, double>>>;
 
-/// tau1_of_columns's number (below) with the overlaps of one row at a time in a dense
-/// accumulator instead of a map over pairs: O(n^2 + sum_s c_s^2) time, O(n + nnz) memory. Each
-/// pair's minima are added in ascending column order there and here, and the disjoint pairs'
-/// best is the same maximum, so the result is the same to the bit.
-double tau1_by_rows(const Columns& columns, const std::vector<double>& sum) {
-  const std::size_t n = sum.size();
-  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> entries(n);  // (column, at)
-  for (std::size_t s = 0; s < columns.size(); ++s) {
-    for (std::size_t at = 0; at < columns[s].size(); ++at) {
-      entries[columns[s][at].first].emplace_back(static_cast<std::uint32_t>(s),
-                                                 static_cast<std::uint32_t>(at));
+/// The overlaps sum_s min(A_xs, A_ys) of one row x with every later row y, a row at a time in a
+/// dense accumulator: O(n + sum over x's columns of their entries below x) a row, O(n + nnz)
+/// memory. Each pair's minima are added in ascending column order (as tau1_by_map adds them).
+class LaterOverlaps {
+ public:
+  explicit LaterOverlaps(const Columns& columns, std::size_t n)
+      : columns_(columns), entries_(n), shared_(n, 0.0), met_(n, 0) {
+    for (std::size_t s = 0; s < columns.size(); ++s) {
+      for (std::size_t at = 0; at < columns[s].size(); ++at) {
+        entries_[columns[s][at].first].emplace_back(static_cast<std::uint32_t>(s),
+                                                    static_cast<std::uint32_t>(at));
+      }
     }
   }
-  std::vector<double> shared(n, 0.0);
-  std::vector<char> met(n, 0);
+  /// Row x's overlaps with the rows after it: shared(y) and met(y) (whether they share a
+  /// column) for y > x, until the next call.
+  void of(std::size_t x) {
+    std::fill(shared_.begin() + static_cast<std::ptrdiff_t>(x) + 1, shared_.end(), 0.0);
+    std::fill(met_.begin() + static_cast<std::ptrdiff_t>(x) + 1, met_.end(), 0);
+    for (const auto& [s, at] : entries_[x]) {
+      const auto& column = columns_[s];
+      for (std::size_t y = at + 1; y < column.size(); ++y) {
+        shared_[column[y].first] += std::min(column[at].second, column[y].second);
+        met_[column[y].first] = 1;
+      }
+    }
+  }
+  double shared(std::size_t y) const { return shared_[y]; }
+  bool met(std::size_t y) const { return met_[y] != 0; }
+
+ private:
+  const Columns& columns_;
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> entries_;  // (column, at)
+  std::vector<double> shared_;
+  std::vector<char> met_;
+};
+
+/// tau1_of_columns's number (below) with the overlaps row by row (LaterOverlaps) instead of a
+/// map over pairs; the disjoint pairs' best is the same maximum, so the result is the same to
+/// the bit.
+double tau1_by_rows(const Columns& columns, const std::vector<double>& sum) {
+  const std::size_t n = sum.size();
+  LaterOverlaps overlaps(columns, n);
   double worst = 0.0;     // over pairs that share a column
   double disjoint = 0.0;  // over pairs that share none: (s_i + s_j) / 2
   for (std::size_t x = 0; x < n; ++x) {
-    for (const auto& [s, at] : entries[x]) {
-      const auto& column = columns[s];
-      for (std::size_t y = at + 1; y < column.size(); ++y) {
-        shared[column[y].first] += std::min(column[at].second, column[y].second);
-        met[column[y].first] = 1;
-      }
-    }
+    overlaps.of(x);
     for (std::size_t y = x + 1; y < n; ++y) {
       const double half = 0.5 * (sum[x] + sum[y]);
-      if (met[y] != 0) {
-        worst = std::max(worst, half - shared[y]);
+      if (overlaps.met(y)) {
+        worst = std::max(worst, half - overlaps.shared(y));
       } else {
         disjoint = std::max(disjoint, half);
       }
-      shared[y] = 0.0;
-      met[y] = 0;
     }
   }
   return std::max(worst, disjoint);
@@ -233,10 +178,11 @@ double tau1_of_columns(const Columns& columns, const std::vector<double>& sum) {
                                                        : tau1_by_map(columns, sum);
 }
 
-/// A's nonzeros by columns and its row sums (A nonnegative, square).
+/// A's nonzeros by columns and its row sums (A nonnegative).
 std::pair<Columns, std::vector<double>> columns_of(const Matrix& a) {
   const auto n = static_cast<std::size_t>(a.rows());
-  std::pair<Columns, std::vector<double>> out{Columns(n), std::vector<double>(n, 0.0)};
+  std::pair<Columns, std::vector<double>> out{Columns(static_cast<std::size_t>(a.cols())),
+                                              std::vector<double>(n, 0.0)};
   auto& [columns, sum] = out;
   for (Eigen::Index s = 0; s < a.cols(); ++s) {
     for (Eigen::Index i = 0; i < a.rows(); ++i) {
@@ -247,6 +193,57 @@ std::pair<Columns, std::vector<double>> columns_of(const Matrix& a) {
     }
   }
   return out;
+}
+
+/// The farthest pair of a nonnegative A from its overlaps: d(i, j) = s_i + s_j - 2 sum_s
+/// min(A_is, A_js) (s_i the row sums) up to rounding, from LaterOverlaps; only pairs whose
+/// estimate comes within the margin of the farthest found are compared by the definition. A
+/// window product of two sparse rounds (a fifth of its entries nonzero at n = 1000, every pair of
+/// rows at about the same distance) compares a few pairs instead of all.
+double farthest_from_overlaps(const Matrix& a, const Matrix& rows, double margin) {
+  const auto [columns, sum] = columns_of(a);
+  const std::size_t n = sum.size();
+  LaterOverlaps overlaps(columns, n);
+  double worst = 0.0;
+  for (std::size_t x = 0; x + 1 < n; ++x) {
+    overlaps.of(x);
+    for (std::size_t y = x + 1; y < n; ++y) {
+      if (sum[x] + sum[y] - 2.0 * overlaps.shared(y) < worst - margin) continue;
+      worst = std::max(
+          worst, row_distance(rows, static_cast<Eigen::Index>(x), static_cast<Eigen::Index>(y)));
+    }
+  }
+  return worst;
+}
+
+/// The definition, max_ij of ||row_i - row_j||_1 / 2, over contiguous rows; O(n^3) for n rows.
+/// From kPrunedRows rows on, pairs that cannot be the farthest are skipped (above): every pair
+/// that could be is compared as the definition compares it, so the result is the definition's
+/// number to the bit. A nonnegative A with at most a quarter of its entries in a column on
+/// average goes by its overlaps, any other by the mean row.
+double tau1_pairwise(const Matrix& a, bool nonnegative, Matrix& rows) {
+  rows = a.transpose();  // column i is row i of a
+  const Eigen::Index n = rows.cols();
+  if (n < kPrunedRows) {
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = i + 1; j < n; ++j) worst = std::max(worst, row_distance(rows, i, j));
+    }
+    return 0.5 * worst;
+  }
+  const double margin = kMargin * std::max(1.0, rows.cwiseAbs().colwise().sum().maxCoeff());
+  if (nonnegative) {
+    double column_fill = 0.0;  // sum_s c_s^2
+    for (Eigen::Index s = 0; s < a.cols(); ++s) {
+      const auto c = static_cast<double>((a.col(s).array() != 0.0).count());
+      column_fill += c * c;
+    }
+    if (column_fill <=
+        0.25 * static_cast<double>(n) * static_cast<double>(n) * static_cast<double>(a.cols())) {
+      return 0.5 * farthest_from_overlaps(a, rows, margin);
+    }
+  }
+  return 0.5 * farthest_through_center(rows, margin);
 }
 
 double tau1_sparse(const Matrix& a) {
@@ -274,7 +271,8 @@ double tau1(const Matrix& a, Matrix& rows) {
   if (a.rows() <= 1) return 0.0;
   // The sparse form needs A >= 0 and pays off while rows are short (H_k; not window products).
   const Eigen::Index nonzeros = (a.array() != 0.0).count();
-  if ((a.array() < 0.0).any() || nonzeros > a.size() / 8) return tau1_pairwise(a, rows);
+  const bool nonnegative = !(a.array() < 0.0).any();
+  if (!nonnegative || nonzeros > a.size() / 8) return tau1_pairwise(a, nonnegative, rows);
   return tau1_sparse(a);
 }
 

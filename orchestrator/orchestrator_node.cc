@@ -310,7 +310,8 @@ double OrchestratorNode::slot_deadline(const core::Schedule& schedule, int k) co
                      runtime::ClockOptions::kMinSlotDeadline);
 }
 
-void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler& assembler,
+void OrchestratorNode::answer_rejoins(std::uint32_t run, const core::Schedule& schedule,
+                                      const InstantAssembler& assembler,
                                       const std::vector<LastReport>& last, ProcessPlaces& places,
                                       PendingRestarts& restarts) {
   const bool deadline = options_.clock == runtime::ClockMode::kDeadline;
@@ -345,7 +346,6 @@ void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler&
       const auto m = channel_restore_answer(
           run, *nonce, decision, assembler.first_unreported_round(), assembler.reported_events());
       if (m.accepted) {
-        const core::Schedule schedule(scenario_.runs[run].timing, scenario_.runs[run].seed);
         restarts.accepted(place, restart_record(m, schedule));
         spdlog::warn("a channel service (pid {}) takes over run {} at round {}", status.pid,
                      scenario_.runs[run].slug, m.round);
@@ -355,9 +355,10 @@ void OrchestratorNode::answer_rejoins(std::uint32_t run, const InstantAssembler&
       }
       answer = m;
     } else {
-      const LastReport* from = known ? &last[static_cast<std::size_t>(i)] : nullptr;
-      const auto m = agent_restore_answer(run, *nonce, i, decision,
-                                          from != nullptr && *from ? &**from : nullptr, deadline);
+      const LastReport none;
+      const LastReport& from = known ? last[static_cast<std::size_t>(i)] : none;
+      const auto m =
+          agent_restore_answer(run, *nonce, i, decision, from ? &*from : nullptr, deadline);
       if (m.accepted) {
         if (auto record = restart_record(m)) restarts.accepted(place, *record);
         spdlog::warn("agent {} rejoins run {} from its report of round {} (t = {}){}", i,
@@ -436,7 +437,7 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
     // Every rejoin gets an answer, a refusal under --on-fault abort included.
     if (now - last_rejoin_check >= std::chrono::milliseconds(100)) {
       last_rejoin_check = now;
-      answer_rejoins(index, assembler, last, places, restarts);
+      answer_rejoins(index, schedule, assembler, last, places, restarts);
     }
     if (!event) {
       const StallWatch::Verdict verdict = watch.silent(now, !deadline && clock.next_due());
@@ -490,8 +491,8 @@ std::string OrchestratorNode::run_one(std::uint32_t index, output::OutputDirecto
     }
   }
   progress.finish();
-  const ClockRecord clocked{clock_name(options_.clock), options_.real_time_factor, jitter_ms,
-                            deadline, options_.slot_deadline_s};
+  const ClockRecord clocked{clock_name(options_.clock), options_.real_time_factor,
+                            std::move(jitter_ms), deadline, options_.slot_deadline_s};
   const double wall_ms = ms_between(run_start, Clock::now());  // before the traffic reports
   const nlohmann::json extra =
       run_extra(assembler, wall_ms, collect_traffic(index, departed_names(assembler, n)),

@@ -101,9 +101,9 @@ class OrchestratorNode {
   /// while it waits (the lease, or a replacement accepted before it). The answers themselves are
   /// orchestrator/rejoin_answers.h's; an accepted rejoin's restart goes to `restarts`, recorded
   /// once it reports.
-  void answer_rejoins(std::uint32_t run, const InstantAssembler& assembler,
-                      const std::vector<LastReport>& last, ProcessPlaces& places,
-                      PendingRestarts& restarts);
+  void answer_rejoins(std::uint32_t run, const core::Schedule& schedule,
+                      const InstantAssembler& assembler, const std::vector<LastReport>& last,
+                      ProcessPlaces& places, PendingRestarts& restarts);
   /// The DDS traffic of run `run`, from every process's "run-done" Status but those `gone`.
   nlohmann::json collect_traffic(std::uint32_t run, const std::vector<std::string>& gone);
   /// Adds the injections recorded in run `run`, and the slot outcomes observed in it (late

@@ -88,7 +88,7 @@ TEST(Intake, NothingIsTakenWhileResumingOrBeforeTheRobotsBroadcast) {
   IntakeState resuming = in_round_5();
   resuming.resuming = true;
   IntakeState awaiting = in_round_5();
-  awaiting.awaiting_round = 5;
+  awaiting.awaiting_odometry = true;
 
   EXPECT_EQ(intake_of(aggregate(1, 5), resuming).intake, Intake::kResuming);
   EXPECT_EQ(intake_of(link(0, 2, 1.0), resuming).intake, Intake::kResuming);
